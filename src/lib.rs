@@ -1,0 +1,25 @@
+//! Tessera: scientific-visualization building blocks with a stable C ABI.
+//!
+//! The crate is organised by capability (see `DESIGN.md` in the shared folder):
+//!
+//! * [`grid`]: regular grids of scalar samples, point location, nearest and
+//!   trilinear sampling, and the Marschner–Lobb test signal;
+//! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
+//! * [`ffi`]: the C ABI (`include/tessera.h`), a thin layer over the modules above.
+//!
+//! Parallel work runs on Tessera's own thread pool ([`parallel`]), whose size the
+//! host sets, so Tessera never competes with a host's own pool.
+
+pub mod error;
+pub mod ffi;
+pub mod grid;
+pub mod io;
+pub mod parallel;
+
+pub use error::{Error, ErrorKind, Result};
+
+/// Crate version, e.g. `"0.1.0"`.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Version of the C ABI. It grows only when the ABI changes incompatibly.
+pub const ABI_VERSION: u32 = 1;
