@@ -21,5 +21,5 @@ pub use error::{Error, ErrorKind, Result};
 /// Crate version, e.g. `"0.1.0"`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// Version of the C ABI. It grows only when the ABI changes incompatibly.
-pub const ABI_VERSION: u32 = 1;
+/// Version of the C ABI (see `tsr_abi_version`).
+pub use ffi::TSR_ABI_VERSION as ABI_VERSION;

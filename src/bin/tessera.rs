@@ -1,1 +1,224 @@
-fn main(){}
+//! The `tessera` command-line tool: the demo, and one subcommand per capability.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use tessera::grid::{marschner_lobb, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions};
+use tessera::io::{self, nrrd, Endian};
+use tessera::Result;
+
+#[derive(Parser)]
+#[command(name = "tessera", version, about = "Tessera: scientific-visualization building blocks")]
+struct Cli {
+    /// Worker threads (0: one per core).
+    #[arg(long, global = true, default_value_t = 0)]
+    threads: usize,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Writes the built-in Marschner–Lobb volume and its renderings to a folder.
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Prints a volume's geometry, scalar type and value range.
+    Info { file: PathBuf },
+    /// Writes the Marschner–Lobb volume with n³ samples (.nrrd, .nhdr, .vtk or .raw).
+    MarschnerLobb {
+        /// Samples per axis.
+        #[arg(short, default_value_t = 41)]
+        n: usize,
+        output: PathBuf,
+    },
+    /// Samples a volume at a point and prints value and gradient.
+    Sample {
+        file: PathBuf,
+        x: f64,
+        y: f64,
+        z: f64,
+        #[arg(long, value_enum, default_value_t = Recon::Linear)]
+        recon: Recon,
+        /// Outside the domain: clamp, report, or a constant value.
+        #[arg(long, default_value = "clamp")]
+        outside: String,
+    },
+    /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
+    Convert {
+        input: PathBuf,
+        output: PathBuf,
+        /// gzip-compress NRRD data.
+        #[arg(long)]
+        gzip: bool,
+        /// Write VTK legacy files as ASCII instead of BINARY.
+        #[arg(long)]
+        ascii: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Recon {
+    Nearest,
+    Linear,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = tessera::parallel::set_num_threads(cli.threads).and_then(|_| run(cli.command));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("tessera: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<()> {
+    match command {
+        Command::Demo { out } => demo(&out),
+        Command::Info { file } => {
+            let g = io::read_grid(&file)?;
+            print_info(&file, &g);
+            Ok(())
+        }
+        Command::MarschnerLobb { n, output } => {
+            let g = marschner_lobb(n)?;
+            save(&g, &output, false, false)?;
+            println!("wrote {} ({n}³ Marschner–Lobb samples)", output.display());
+            Ok(())
+        }
+        Command::Sample { file, x, y, z, recon, outside } => {
+            let g = io::read_grid(&file)?;
+            let options = SampleOptions {
+                reconstruction: match recon {
+                    Recon::Nearest => Reconstruction::Nearest,
+                    Recon::Linear => Reconstruction::Linear,
+                },
+                outside: parse_outside(&outside)?,
+            };
+            let s = g.sample([x, y, z], &options)?;
+            println!(
+                "value {}\ngradient {} {} {}\ninside {}",
+                s.value, s.gradient[0], s.gradient[1], s.gradient[2], s.inside
+            );
+            Ok(())
+        }
+        Command::Convert { input, output, gzip, ascii } => {
+            let g = io::read_grid(&input)?;
+            save(&g, &output, gzip, ascii)?;
+            println!("wrote {}", output.display());
+            Ok(())
+        }
+    }
+}
+
+fn parse_outside(s: &str) -> Result<Outside> {
+    match s {
+        "clamp" => Ok(Outside::Clamp),
+        "report" => Ok(Outside::Report),
+        v => v
+            .parse::<f32>()
+            .ok()
+            .filter(|c| c.is_finite())
+            .map(Outside::Constant)
+            .ok_or_else(|| tessera::Error::invalid(format!("--outside: expected clamp, report or a number, got {v:?}"))),
+    }
+}
+
+fn print_info(path: &Path, g: &Grid) {
+    let [lo, hi] = g.range();
+    let b = g.bounds();
+    println!("file     {}", path.display());
+    println!("dims     {} x {} x {}", g.dims()[0], g.dims()[1], g.dims()[2]);
+    println!("origin   {:?}", g.origin());
+    println!("spacing  {:?}", g.spacing());
+    println!("bounds   {:?} .. {:?}", b[0], b[1]);
+    println!("type     {:?}", g.scalar_type());
+    println!("range    {lo} .. {hi}");
+}
+
+/// Saves by extension: .nrrd (attached), .nhdr (detached), .vtk, .raw (little endian).
+fn save(g: &Grid, path: &Path, gzip: bool, ascii: bool) -> Result<()> {
+    let name = path.to_string_lossy().to_ascii_lowercase();
+    let encoding = if gzip { nrrd::NrrdEncoding::Gzip } else { nrrd::NrrdEncoding::Raw };
+    if name.ends_with(".nrrd") || name.ends_with(".nhdr") {
+        let detached = name.ends_with(".nhdr");
+        nrrd::write(g, path, &nrrd::NrrdWriteOptions { encoding, detached })
+    } else if name.ends_with(".vtk") {
+        io::vtk::write(g, path, !ascii)
+    } else if name.ends_with(".raw") {
+        io::raw::write(g, path, Endian::Little)
+    } else {
+        Err(tessera::Error::invalid(format!(
+            "{}: unknown output format (use .nrrd, .nhdr, .vtk or .raw)",
+            path.display()
+        )))
+    }
+}
+
+/// Renders the xy plane z = `z` of `g` at `scale`× the sample density with the
+/// given reconstruction, as a row-major image with +y up.
+fn slice_image(g: &Grid, z: f64, scale: usize, reconstruction: Reconstruction) -> Result<(usize, usize, Vec<f32>)> {
+    let [nx, ny, _] = g.dims();
+    let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
+    let (o, s) = (g.origin(), g.spacing());
+    let points: Vec<[f64; 3]> = (0..w * h)
+        .map(|p| {
+            let (col, row) = (p % w, h - 1 - p / w);
+            [
+                o[0] + col as f64 * s[0] / scale as f64,
+                o[1] + row as f64 * s[1] / scale as f64,
+                z,
+            ]
+        })
+        .collect();
+    let mut pixels = vec![0.0; points.len()];
+    let options = SampleOptions {
+        reconstruction,
+        outside: Outside::Clamp,
+    };
+    g.sample_batch(&points, &options, &mut pixels, None, None)?;
+    Ok((w, h, pixels))
+}
+
+fn demo(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| tessera::Error::io_at(out, e))?;
+    let mut wrote = Vec::new();
+    let n = 41;
+    let g = marschner_lobb(n)?;
+    let volume = out.join("marschner_lobb_41.nrrd");
+    nrrd::write(&g, &volume, &nrrd::NrrdWriteOptions::default())?;
+    wrote.push((volume, format!("Marschner–Lobb volume, {n}³ float samples on [-1,1]³")));
+
+    let scale = 4;
+    for (name, recon) in [("nearest", Reconstruction::Nearest), ("trilinear", Reconstruction::Linear)] {
+        let (w, h, pixels) = slice_image(&g, 0.0, scale, recon)?;
+        let path = out.join(format!("ml41_slice_z0_{name}_4x.png"));
+        io::png::write_gray(&path, w, h, &pixels, 0.0, 1.0)?;
+        wrote.push((path, format!("central slice z = 0, {name} reconstruction, {w}x{h} (4x)")));
+    }
+    let (w, h, _) = slice_image(&g, 0.0, scale, Reconstruction::Linear)?;
+    let ml = MarschnerLobb::default();
+    let exact: Vec<f32> = (0..w * h)
+        .map(|p| {
+            let (col, row) = (p % w, h - 1 - p / w);
+            let x = -1.0 + 2.0 * col as f64 / (w - 1) as f64;
+            let y = -1.0 + 2.0 * row as f64 / (h - 1) as f64;
+            ml.value([x, y, 0.0]) as f32
+        })
+        .collect();
+    let path = out.join("ml_slice_z0_exact.png");
+    io::png::write_gray(&path, w, h, &exact, 0.0, 1.0)?;
+    wrote.push((path, format!("the analytic signal on the same slice, {w}x{h}")));
+
+    println!("Tessera {} demo: wrote", tessera::VERSION);
+    for (path, what) in wrote {
+        println!("  {:<40} {what}", path.display());
+    }
+    Ok(())
+}

@@ -1,1 +1,166 @@
-//! The C ABI.
+//! The C ABI. Every entry point runs through [`guard`], which catches panics,
+//! maps [`Error`] kinds to `tsr_status` and records the message for
+//! `tsr_last_error_message()`. Arguments are validated before anything is
+//! written, so a failing call leaves every out-argument untouched.
+
+mod args;
+pub mod grid;
+// pub mod io; (enabled once src/io lands)
+
+use std::cell::RefCell;
+use std::ffi::{c_char, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pub(crate) use args::*;
+
+use crate::{Error, ErrorKind, Result};
+
+/// Status returned by every fallible function. `TSR_OK` is 0; values are never
+/// reused. On failure `tsr_last_error_message()` describes what went wrong.
+#[allow(non_camel_case_types)]
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum tsr_status {
+    /// Success.
+    TSR_OK = 0,
+    /// A required pointer argument was NULL.
+    TSR_ERROR_NULL_ARGUMENT = 1,
+    /// An argument was out of range, inconsistent, misaligned or not finite.
+    TSR_ERROR_INVALID_ARGUMENT = 2,
+    /// Memory could not be allocated (or the request would overflow memory).
+    TSR_ERROR_OUT_OF_MEMORY = 3,
+    /// The operating system reported an I/O error (e.g. a file does not exist).
+    TSR_ERROR_IO = 4,
+    /// A file was malformed; the message names the line or field.
+    TSR_ERROR_PARSE = 5,
+    /// The input is geometrically degenerate for the operation.
+    TSR_ERROR_DEGENERATE = 6,
+    /// No suitable GPU device is available.
+    TSR_ERROR_NO_DEVICE = 7,
+    /// An internal error (a bug in Tessera); the message has details.
+    TSR_ERROR_INTERNAL = 8,
+}
+
+use tsr_status::*;
+
+impl From<ErrorKind> for tsr_status {
+    fn from(kind: ErrorKind) -> Self {
+        match kind {
+            ErrorKind::NullArgument => TSR_ERROR_NULL_ARGUMENT,
+            ErrorKind::InvalidArgument => TSR_ERROR_INVALID_ARGUMENT,
+            ErrorKind::OutOfMemory => TSR_ERROR_OUT_OF_MEMORY,
+            ErrorKind::Io => TSR_ERROR_IO,
+            ErrorKind::Parse => TSR_ERROR_PARSE,
+            ErrorKind::Degenerate => TSR_ERROR_DEGENERATE,
+            ErrorKind::NoDevice => TSR_ERROR_NO_DEVICE,
+            ErrorKind::Internal => TSR_ERROR_INTERNAL,
+        }
+    }
+}
+
+thread_local! {
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+fn set_last_error(message: &str) {
+    let c = CString::new(message.replace('\0', " ")).unwrap_or_default();
+    LAST_ERROR.with(|e| *e.borrow_mut() = c);
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("unknown panic")
+}
+
+/// Runs the body of an entry point: catches panics, records errors.
+pub(crate) fn guard(f: impl FnOnce() -> Result<()>) -> tsr_status {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => TSR_OK,
+        Ok(Err(e)) => {
+            set_last_error(&e.message);
+            e.kind.into()
+        }
+        Err(payload) => {
+            set_last_error(&format!(
+                "internal error (please report): {}",
+                panic_message(payload.as_ref())
+            ));
+            TSR_ERROR_INTERNAL
+        }
+    }
+}
+
+/// Like [`guard`] for entry points that cannot fail but must not unwind;
+/// returns `fallback` on a panic.
+pub(crate) fn guard_value<T>(fallback: T, f: impl FnOnce() -> T) -> T {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+}
+
+/// The human-readable message of the most recent failed call on the calling
+/// thread ("" if none has failed). Successful calls leave it unchanged. The
+/// pointer stays valid until the next failing call on this thread; never NULL.
+#[no_mangle]
+pub extern "C" fn tsr_last_error_message() -> *const c_char {
+    guard_value(c"".as_ptr(), || LAST_ERROR.with(|e| e.borrow().as_ptr()))
+}
+
+/// A static name for a status value, e.g. "TSR_ERROR_PARSE"; unknown values
+/// give "unknown status". Never NULL.
+#[no_mangle]
+pub extern "C" fn tsr_status_string(status: u32) -> *const c_char {
+    let s: &'static std::ffi::CStr = match status {
+        0 => c"TSR_OK",
+        1 => c"TSR_ERROR_NULL_ARGUMENT",
+        2 => c"TSR_ERROR_INVALID_ARGUMENT",
+        3 => c"TSR_ERROR_OUT_OF_MEMORY",
+        4 => c"TSR_ERROR_IO",
+        5 => c"TSR_ERROR_PARSE",
+        6 => c"TSR_ERROR_DEGENERATE",
+        7 => c"TSR_ERROR_NO_DEVICE",
+        8 => c"TSR_ERROR_INTERNAL",
+        _ => c"unknown status",
+    };
+    s.as_ptr()
+}
+
+/// Version of the C ABI; it changes only on incompatible changes. Compare it
+/// with `TSR_ABI_VERSION` from the header you compiled against.
+#[no_mangle]
+pub extern "C" fn tsr_abi_version() -> u32 {
+    TSR_ABI_VERSION
+}
+
+/// The ABI version this header describes; it grows only on incompatible changes.
+pub const TSR_ABI_VERSION: u32 = 1;
+
+/// The library version as a static NUL-terminated string, e.g. "0.1.0".
+#[no_mangle]
+pub extern "C" fn tsr_version_string() -> *const c_char {
+    concat!(env!("CARGO_PKG_VERSION"), "\0").as_ptr().cast()
+}
+
+/// Sets the number of worker threads Tessera's parallel functions use, for
+/// the whole process; 0 means one per core (the default). Calls already
+/// running finish on the previous pool. Not meant to be called concurrently
+/// with itself.
+///
+/// Errors: `TSR_ERROR_INVALID_ARGUMENT` above 4096 threads.
+#[no_mangle]
+pub extern "C" fn tsr_set_num_threads(threads: u32) -> tsr_status {
+    guard(|| crate::parallel::set_num_threads(threads as usize))
+}
+
+/// The number of worker threads Tessera's parallel functions use.
+#[no_mangle]
+pub extern "C" fn tsr_get_num_threads() -> u32 {
+    guard_value(1, || crate::parallel::num_threads() as u32)
+}
+
+impl Error {
+    pub(crate) fn null(name: &str) -> Self {
+        Error::new(ErrorKind::NullArgument, format!("argument `{name}` is NULL"))
+    }
+}

@@ -10,7 +10,7 @@ use super::Grid;
 const BOUNDARY_TOLERANCE: f64 = 4.0 * f64::EPSILON;
 
 /// Location of one coordinate on one axis.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AxisLocation {
     /// Cell index, `0 ≤ cell ≤ max(n − 2, 0)`.
     pub cell: usize,

@@ -6,7 +6,6 @@
 use std::f64::consts::PI;
 
 use super::Grid;
-use crate::error::try_vec;
 use crate::{parallel, Error, Result};
 use rayon::prelude::*;
 
@@ -67,7 +66,8 @@ impl MarschnerLobb {
             .checked_mul(n)
             .and_then(|m| m.checked_mul(n))
             .ok_or_else(|| Error::invalid(format!("Marschner-Lobb grid {n}³ overflows")))?;
-        let mut values: Vec<f32> = try_vec(count, "Marschner-Lobb samples")?;
+        let mut values = super::sample_buffer(count)?;
+        values.resize(count, 0.0);
         parallel::install(|| {
             values.par_chunks_mut(n * n).enumerate().for_each(|(k, slab)| {
                 for (idx, v) in slab.iter_mut().enumerate() {

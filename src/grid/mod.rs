@@ -112,6 +112,30 @@ pub fn check_geometry(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3]) -> 
     Ok(count)
 }
 
+/// An empty vector with capacity for `count` samples. On Linux the buffer is
+/// advised to use transparent huge pages: sampling at random points of a large
+/// volume is bound by TLB misses, and 2 MiB pages remove most of them.
+pub fn sample_buffer(count: usize) -> Result<Vec<f32>> {
+    let mut v: Vec<f32> = Vec::new();
+    v.try_reserve_exact(count)
+        .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} grid samples")))?;
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(v.as_mut_ptr() as usize, count * std::mem::size_of::<f32>());
+    Ok(v)
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge_pages(addr: usize, len: usize) {
+    const HUGE: usize = 1 << 21;
+    let start = addr.next_multiple_of(HUGE);
+    let end = (addr + len) & !(HUGE - 1);
+    if end > start {
+        // SAFETY: the range lies inside an allocation we own; madvise only
+        // changes paging behaviour and its failure is harmless.
+        unsafe { libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE) };
+    }
+}
+
 impl Grid {
     /// Creates an f32 grid that takes ownership of `values`.
     pub fn new(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3], values: Vec<f32>) -> Result<Self> {
@@ -163,10 +187,7 @@ impl Grid {
                 data.len()
             )));
         }
-        let mut values = Vec::new();
-        values
-            .try_reserve_exact(count)
-            .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} grid samples")))?;
+        let mut values = sample_buffer(count)?;
         match data {
             Scalars::U8(s) => values.extend(s.iter().map(|&v| v as f32)),
             Scalars::U16(s) => values.extend(s.iter().map(|&v| v as f32)),

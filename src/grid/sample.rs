@@ -58,6 +58,9 @@ pub struct Sample {
 /// to balance 2 to 64 threads on a few thousand points.
 const CHUNK: usize = 2048;
 
+/// Points located (and their cells prefetched) ahead of evaluation.
+const BLOCK: usize = 32;
+
 fn check_point(p: &[f64; 3], index: usize) -> Result<()> {
     if p.iter().all(|c| c.is_finite()) {
         Ok(())
@@ -118,21 +121,7 @@ impl Grid {
                 .zip(points.par_chunks(CHUNK))
                 .zip(grads)
                 .zip(flags)
-                .map(|(((vals, pts), mut grad), mut flag)| {
-                    let mut outside = 0;
-                    for (k, p) in pts.iter().enumerate() {
-                        let s = self.sample_unchecked(*p, options);
-                        vals[k] = s.value;
-                        if let Some(g) = grad.as_deref_mut() {
-                            g[k] = s.gradient;
-                        }
-                        if let Some(f) = flag.as_deref_mut() {
-                            f[k] = s.inside as u8;
-                        }
-                        outside += !s.inside as usize;
-                    }
-                    outside
-                })
+                .map(|(((vals, pts), grad), flag)| self.sample_run(pts, options, vals, grad, flag))
                 .sum();
             Ok(outside)
         })?
@@ -141,8 +130,17 @@ impl Grid {
     /// Samples at a point known to be finite.
     #[inline(always)]
     fn sample_unchecked(&self, p: [f64; 3], options: &SampleOptions) -> Sample {
-        let l: [AxisLocation; 3] =
-            std::array::from_fn(|a| locate_axis(p[a], self.origin[a], self.spacing[a], self.dims[a]));
+        self.evaluate(&self.locate_point(p), options)
+    }
+
+    #[inline(always)]
+    fn locate_point(&self, p: [f64; 3]) -> [AxisLocation; 3] {
+        std::array::from_fn(|a| locate_axis(p[a], self.origin[a], self.spacing[a], self.dims[a]))
+    }
+
+    /// Reconstructs the value at a located point.
+    #[inline(always)]
+    fn evaluate(&self, l: &[AxisLocation; 3], options: &SampleOptions) -> Sample {
         let inside = !(l[0].clamped || l[1].clamped || l[2].clamped);
         if !inside {
             match options.outside {
@@ -172,8 +170,63 @@ impl Grid {
                     inside,
                 }
             }
-            Reconstruction::Linear => self.trilinear(&l, inside),
+            Reconstruction::Linear => self.trilinear(l, inside),
         }
+    }
+
+    /// Samples a run of points: locates them all and prefetches the cache lines
+    /// of their cells first, so that the memory latency of up to `BLOCK` random
+    /// cells overlaps instead of adding up.
+    fn sample_run(
+        &self,
+        pts: &[[f64; 3]],
+        options: &SampleOptions,
+        vals: &mut [f32],
+        mut grads: Option<&mut [[f32; 3]]>,
+        mut flags: Option<&mut [u8]>,
+    ) -> usize {
+        let mut outside = 0;
+        let mut locs = [[AxisLocation::default(); 3]; BLOCK];
+        for (b, block) in pts.chunks(BLOCK).enumerate() {
+            for (k, p) in block.iter().enumerate() {
+                locs[k] = self.locate_point(*p);
+                self.prefetch_cell(&locs[k]);
+            }
+            for (k, l) in locs[..block.len()].iter().enumerate() {
+                let s = self.evaluate(l, options);
+                let idx = b * BLOCK + k;
+                vals[idx] = s.value;
+                if let Some(g) = grads.as_deref_mut() {
+                    g[idx] = s.gradient;
+                }
+                if let Some(f) = flags.as_deref_mut() {
+                    f[idx] = s.inside as u8;
+                }
+                outside += !s.inside as usize;
+            }
+        }
+        outside
+    }
+
+    /// Hints the CPU to load the cache lines holding a cell's corners.
+    #[inline(always)]
+    fn prefetch_cell(&self, l: &[AxisLocation; 3]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            let [nx, ny, _] = self.dims;
+            let base = self.index(l[0].cell, l[1].cell, l[2].cell);
+            let ptr = self.values.as_ptr();
+            for offset in [0, nx, nx * ny, nx * ny + nx] {
+                // Prefetching never faults; wrapping_add keeps the pointer
+                // arithmetic defined even for an offset past the end.
+                let p = ptr.wrapping_add(base + offset);
+                // SAFETY: _mm_prefetch only hints the cache; SSE is baseline on x86_64.
+                unsafe { _mm_prefetch(p.cast::<i8>(), _MM_HINT_T0) };
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = l;
     }
 
     #[inline(always)]

@@ -1,0 +1,132 @@
+//! Checked conversions of raw C arguments into Rust references.
+
+use std::ffi::{c_char, CStr};
+use std::path::Path;
+
+use crate::{Error, Result};
+
+/// A shared reference from a pointer that must not be NULL.
+pub(crate) fn arg_ref<'a, T>(p: *const T, name: &str) -> Result<&'a T> {
+    check_pointer(p, name)?;
+    // SAFETY: non-NULL and aligned; the caller guarantees it points to a T.
+    Ok(unsafe { &*p })
+}
+
+/// A mutable reference from an out-pointer that must not be NULL.
+pub(crate) fn arg_mut<'a, T>(p: *mut T, name: &str) -> Result<&'a mut T> {
+    check_pointer(p, name)?;
+    // SAFETY: as for `arg_ref`; the caller grants exclusive access.
+    Ok(unsafe { &mut *p })
+}
+
+/// An optional out-pointer: NULL gives `None`.
+pub(crate) fn arg_opt_mut<'a, T>(p: *mut T, name: &str) -> Result<Option<&'a mut T>> {
+    if p.is_null() {
+        Ok(None)
+    } else {
+        arg_mut(p, name).map(Some)
+    }
+}
+
+/// A slice of `len` elements; NULL is accepted only when `len` is 0.
+pub(crate) fn arg_slice<'a, T>(p: *const T, len: usize, name: &str) -> Result<&'a [T]> {
+    if len == 0 && p.is_null() {
+        return Ok(&[]);
+    }
+    check_pointer(p, name)?;
+    check_len::<T>(len, name)?;
+    // SAFETY: non-NULL, aligned, size checked; the caller guarantees `len` elements.
+    Ok(unsafe { std::slice::from_raw_parts(p, len) })
+}
+
+/// A mutable slice of `len` elements; NULL is accepted only when `len` is 0.
+pub(crate) fn arg_slice_mut<'a, T>(p: *mut T, len: usize, name: &str) -> Result<&'a mut [T]> {
+    if len == 0 && p.is_null() {
+        return Ok(&mut []);
+    }
+    check_pointer(p, name)?;
+    check_len::<T>(len, name)?;
+    // SAFETY: as for `arg_slice`, with exclusive access granted by the caller.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, len) })
+}
+
+/// An optional mutable slice: NULL gives `None`.
+pub(crate) fn arg_opt_slice_mut<'a, T>(p: *mut T, len: usize, name: &str) -> Result<Option<&'a mut [T]>> {
+    if p.is_null() {
+        Ok(None)
+    } else {
+        arg_slice_mut(p, len, name).map(Some)
+    }
+}
+
+/// `n` points of 3 doubles each, x y z interleaved.
+pub(crate) fn arg_points<'a>(p: *const f64, n: usize, name: &str) -> Result<&'a [[f64; 3]]> {
+    n.checked_mul(3)
+        .ok_or_else(|| Error::invalid(format!("`{name}`: {n} points overflow")))?;
+    arg_slice(p.cast::<[f64; 3]>(), n, name)
+}
+
+/// Three doubles that must all be finite.
+pub(crate) fn arg_vec3(p: *const f64, name: &str) -> Result<[f64; 3]> {
+    let v: [f64; 3] = arg_slice(p, 3, name)?.try_into().expect("length 3");
+    Ok(v)
+}
+
+/// A NUL-terminated UTF-8 path.
+pub(crate) fn arg_path<'a>(p: *const c_char, name: &str) -> Result<&'a Path> {
+    check_pointer(p, name)?;
+    // SAFETY: non-NULL; the caller guarantees a NUL-terminated string.
+    let s = unsafe { CStr::from_ptr(p) };
+    let s = s
+        .to_str()
+        .map_err(|_| Error::invalid(format!("`{name}` is not valid UTF-8")))?;
+    if s.is_empty() {
+        return Err(Error::invalid(format!("`{name}` is an empty path")));
+    }
+    Ok(Path::new(s))
+}
+
+/// Reads an options struct whose first field is `uint32_t struct_size`; NULL
+/// gives the defaults. Callers built against an older, smaller struct are
+/// accepted as long as they cover `min_size` (the first released layout);
+/// fields beyond their `struct_size` take default values.
+pub(crate) fn arg_options<T: Copy>(p: *const T, defaults: T, min_size: usize, name: &str) -> Result<T> {
+    if p.is_null() {
+        return Ok(defaults);
+    }
+    check_pointer(p, name)?;
+    // SAFETY: non-NULL and aligned; every options struct starts with a u32 size.
+    let size = unsafe { *p.cast::<u32>() } as usize;
+    if size < min_size || size > std::mem::size_of::<T>() {
+        return Err(Error::invalid(format!(
+            "`{name}`: struct_size is {size}, expected {} (fill it with the _default() function)",
+            std::mem::size_of::<T>()
+        )));
+    }
+    let mut out = defaults;
+    // SAFETY: copies the `size` bytes the caller declared, over a valid T.
+    unsafe {
+        std::ptr::copy_nonoverlapping(p.cast::<u8>(), (&mut out as *mut T).cast::<u8>(), size);
+    }
+    Ok(out)
+}
+
+fn check_pointer<T>(p: *const T, name: &str) -> Result<()> {
+    if p.is_null() {
+        return Err(Error::null(name));
+    }
+    if !(p as usize).is_multiple_of(std::mem::align_of::<T>()) {
+        return Err(Error::invalid(format!(
+            "`{name}` is not aligned to {} bytes",
+            std::mem::align_of::<T>()
+        )));
+    }
+    Ok(())
+}
+
+fn check_len<T>(len: usize, name: &str) -> Result<()> {
+    match len.checked_mul(std::mem::size_of::<T>()) {
+        Some(b) if b <= isize::MAX as usize => Ok(()),
+        _ => Err(Error::invalid(format!("`{name}`: length {len} overflows"))),
+    }
+}
