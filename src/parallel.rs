@@ -58,7 +58,10 @@ fn pool() -> Result<Arc<ThreadPool>> {
         let n = default_threads();
         *slot = Some((n, build(n)?));
     }
-    Ok(slot.as_ref().map(|(_, p)| p.clone()).expect("pool was just set"))
+    Ok(slot
+        .as_ref()
+        .map(|(_, p)| p.clone())
+        .expect("pool was just set"))
 }
 
 /// Runs `f` inside Tessera's pool, so rayon iterators in it use that pool.

@@ -9,7 +9,11 @@ use tessera::io::{self, nrrd, Endian};
 use tessera::Result;
 
 #[derive(Parser)]
-#[command(name = "tessera", version, about = "Tessera: scientific-visualization building blocks")]
+#[command(
+    name = "tessera",
+    version,
+    about = "Tessera: scientific-visualization building blocks"
+)]
 struct Cli {
     /// Worker threads (0: one per core).
     #[arg(long, global = true, default_value_t = 0)]
@@ -92,7 +96,14 @@ fn run(command: Command) -> Result<()> {
             println!("wrote {} ({n}³ Marschner–Lobb samples)", output.display());
             Ok(())
         }
-        Command::Sample { file, x, y, z, recon, outside } => {
+        Command::Sample {
+            file,
+            x,
+            y,
+            z,
+            recon,
+            outside,
+        } => {
             let g = io::read_grid(&file)?;
             let options = SampleOptions {
                 reconstruction: match recon {
@@ -108,7 +119,12 @@ fn run(command: Command) -> Result<()> {
             );
             Ok(())
         }
-        Command::Convert { input, output, gzip, ascii } => {
+        Command::Convert {
+            input,
+            output,
+            gzip,
+            ascii,
+        } => {
             let g = io::read_grid(&input)?;
             save(&g, &output, gzip, ascii)?;
             println!("wrote {}", output.display());
@@ -126,7 +142,11 @@ fn parse_outside(s: &str) -> Result<Outside> {
             .ok()
             .filter(|c| c.is_finite())
             .map(Outside::Constant)
-            .ok_or_else(|| tessera::Error::invalid(format!("--outside: expected clamp, report or a number, got {v:?}"))),
+            .ok_or_else(|| {
+                tessera::Error::invalid(format!(
+                    "--outside: expected clamp, report or a number, got {v:?}"
+                ))
+            }),
     }
 }
 
@@ -134,7 +154,12 @@ fn print_info(path: &Path, g: &Grid) {
     let [lo, hi] = g.range();
     let b = g.bounds();
     println!("file     {}", path.display());
-    println!("dims     {} x {} x {}", g.dims()[0], g.dims()[1], g.dims()[2]);
+    println!(
+        "dims     {} x {} x {}",
+        g.dims()[0],
+        g.dims()[1],
+        g.dims()[2]
+    );
     println!("origin   {:?}", g.origin());
     println!("spacing  {:?}", g.spacing());
     println!("bounds   {:?} .. {:?}", b[0], b[1]);
@@ -145,7 +170,11 @@ fn print_info(path: &Path, g: &Grid) {
 /// Saves by extension: .nrrd (attached), .nhdr (detached), .vtk, .raw (little endian).
 fn save(g: &Grid, path: &Path, gzip: bool, ascii: bool) -> Result<()> {
     let name = path.to_string_lossy().to_ascii_lowercase();
-    let encoding = if gzip { nrrd::NrrdEncoding::Gzip } else { nrrd::NrrdEncoding::Raw };
+    let encoding = if gzip {
+        nrrd::NrrdEncoding::Gzip
+    } else {
+        nrrd::NrrdEncoding::Raw
+    };
     if name.ends_with(".nrrd") || name.ends_with(".nhdr") {
         let detached = name.ends_with(".nhdr");
         nrrd::write(g, path, &nrrd::NrrdWriteOptions { encoding, detached })
@@ -163,7 +192,12 @@ fn save(g: &Grid, path: &Path, gzip: bool, ascii: bool) -> Result<()> {
 
 /// Renders the xy plane z = `z` of `g` at `scale`× the sample density with the
 /// given reconstruction, as a row-major image with +y up.
-fn slice_image(g: &Grid, z: f64, scale: usize, reconstruction: Reconstruction) -> Result<(usize, usize, Vec<f32>)> {
+fn slice_image(
+    g: &Grid,
+    z: f64,
+    scale: usize,
+    reconstruction: Reconstruction,
+) -> Result<(usize, usize, Vec<f32>)> {
     let [nx, ny, _] = g.dims();
     let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
     let (o, s) = (g.origin(), g.spacing());
@@ -193,16 +227,14 @@ fn demo(out: &Path) -> Result<()> {
     let g = marschner_lobb(n)?;
     let volume = out.join("marschner_lobb_41.nrrd");
     nrrd::write(&g, &volume, &nrrd::NrrdWriteOptions::default())?;
-    wrote.push((volume, format!("Marschner–Lobb volume, {n}³ float samples on [-1,1]³")));
+    wrote.push((
+        volume,
+        format!("Marschner–Lobb volume, {n}³ float samples on [-1,1]³"),
+    ));
 
+    // All three slice images share the analytic slice's value range as window.
     let scale = 4;
-    for (name, recon) in [("nearest", Reconstruction::Nearest), ("trilinear", Reconstruction::Linear)] {
-        let (w, h, pixels) = slice_image(&g, 0.0, scale, recon)?;
-        let path = out.join(format!("ml41_slice_z0_{name}_4x.png"));
-        io::png::write_gray(&path, w, h, &pixels, 0.0, 1.0)?;
-        wrote.push((path, format!("central slice z = 0, {name} reconstruction, {w}x{h} (4x)")));
-    }
-    let (w, h, _) = slice_image(&g, 0.0, scale, Reconstruction::Linear)?;
+    let (w, h) = ((n - 1) * scale + 1, (n - 1) * scale + 1);
     let ml = MarschnerLobb::default();
     let exact: Vec<f32> = (0..w * h)
         .map(|p| {
@@ -212,9 +244,27 @@ fn demo(out: &Path) -> Result<()> {
             ml.value([x, y, 0.0]) as f32
         })
         .collect();
+    let (lo, hi) = exact
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(l, u), &v| (l.min(v), u.max(v)));
+    for (name, recon) in [
+        ("nearest", Reconstruction::Nearest),
+        ("trilinear", Reconstruction::Linear),
+    ] {
+        let (w, h, pixels) = slice_image(&g, 0.0, scale, recon)?;
+        let path = out.join(format!("ml41_slice_z0_{name}_4x.png"));
+        io::png::write_gray(&path, w, h, &pixels, lo, hi)?;
+        wrote.push((
+            path,
+            format!("central slice z = 0, {name} reconstruction, {w}x{h} (4x)"),
+        ));
+    }
     let path = out.join("ml_slice_z0_exact.png");
-    io::png::write_gray(&path, w, h, &exact, 0.0, 1.0)?;
-    wrote.push((path, format!("the analytic signal on the same slice, {w}x{h}")));
+    io::png::write_gray(&path, w, h, &exact, lo, hi)?;
+    wrote.push((
+        path,
+        format!("the analytic signal on the same slice, {w}x{h}"),
+    ));
 
     println!("Tessera {} demo: wrote", tessera::VERSION);
     for (path, what) in wrote {

@@ -51,7 +51,11 @@ pub(crate) fn arg_slice_mut<'a, T>(p: *mut T, len: usize, name: &str) -> Result<
 }
 
 /// An optional mutable slice: NULL gives `None`.
-pub(crate) fn arg_opt_slice_mut<'a, T>(p: *mut T, len: usize, name: &str) -> Result<Option<&'a mut [T]>> {
+pub(crate) fn arg_opt_slice_mut<'a, T>(
+    p: *mut T,
+    len: usize,
+    name: &str,
+) -> Result<Option<&'a mut [T]>> {
     if p.is_null() {
         Ok(None)
     } else {
@@ -90,7 +94,12 @@ pub(crate) fn arg_path<'a>(p: *const c_char, name: &str) -> Result<&'a Path> {
 /// gives the defaults. Callers built against an older, smaller struct are
 /// accepted as long as they cover `min_size` (the first released layout);
 /// fields beyond their `struct_size` take default values.
-pub(crate) fn arg_options<T: Copy>(p: *const T, defaults: T, min_size: usize, name: &str) -> Result<T> {
+pub(crate) fn arg_options<T: Copy>(
+    p: *const T,
+    defaults: T,
+    min_size: usize,
+    name: &str,
+) -> Result<T> {
     if p.is_null() {
         return Ok(defaults);
     }

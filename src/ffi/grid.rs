@@ -3,8 +3,13 @@
 
 use std::ffi::c_void;
 
-use super::{arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice, arg_slice_mut, arg_vec3, guard, tsr_status};
-use crate::grid::{Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars};
+use super::{
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
+    arg_slice_mut, arg_vec3, guard, tsr_status,
+};
+use crate::grid::{
+    Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
+};
 use crate::{Error, Result};
 
 /// Opaque handle to a regular grid: samples at `origin + (i, j, k)·spacing`,
@@ -78,7 +83,9 @@ pub(crate) fn scalar_type_from_c(t: tsr_scalar_type) -> Result<ScalarType> {
         TSR_SCALAR_U16 => Ok(ScalarType::U16),
         TSR_SCALAR_I16 => Ok(ScalarType::I16),
         TSR_SCALAR_F32 => Ok(ScalarType::F32),
-        _ => Err(Error::invalid(format!("unknown scalar type {t} (expected TSR_SCALAR_*)"))),
+        _ => Err(Error::invalid(format!(
+            "unknown scalar type {t} (expected TSR_SCALAR_*)"
+        ))),
     }
 }
 
@@ -92,17 +99,30 @@ fn scalar_type_to_c(t: ScalarType) -> tsr_scalar_type {
 }
 
 fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> {
-    let o = arg_options(p, tsr_sample_options_default(), std::mem::size_of::<tsr_sample_options>(), "options")?;
+    let o = arg_options(
+        p,
+        tsr_sample_options_default(),
+        std::mem::size_of::<tsr_sample_options>(),
+        "options",
+    )?;
     let reconstruction = match o.reconstruction {
         TSR_RECON_NEAREST => Reconstruction::Nearest,
         TSR_RECON_LINEAR => Reconstruction::Linear,
-        r => return Err(Error::invalid(format!("unknown reconstruction {r} (expected TSR_RECON_*)"))),
+        r => {
+            return Err(Error::invalid(format!(
+                "unknown reconstruction {r} (expected TSR_RECON_*)"
+            )))
+        }
     };
     let outside = match o.outside {
         TSR_OUTSIDE_CLAMP => Outside::Clamp,
         TSR_OUTSIDE_CONSTANT => Outside::Constant(o.outside_value),
         TSR_OUTSIDE_REPORT => Outside::Report,
-        m => return Err(Error::invalid(format!("unknown outside mode {m} (expected TSR_OUTSIDE_*)"))),
+        m => {
+            return Err(Error::invalid(format!(
+                "unknown outside mode {m} (expected TSR_OUTSIDE_*)"
+            )))
+        }
     };
     Ok(SampleOptions {
         reconstruction,
@@ -131,7 +151,7 @@ pub(crate) fn give_grid(out: &mut *mut tsr_grid, grid: Grid) {
 /// overflowing dims, bad spacing or origin, wrong count, unknown type,
 /// non-finite samples), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
 #[no_mangle]
-pub extern "C" fn tsr_grid_create(
+pub unsafe extern "C" fn tsr_grid_create(
     dims: *const usize,
     origin: *const f64,
     spacing: *const f64,
@@ -164,7 +184,10 @@ pub extern "C" fn tsr_grid_create(
 /// Errors: `TSR_ERROR_INVALID_ARGUMENT` for n < 2 or n³ overflowing,
 /// `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`.
 #[no_mangle]
-pub extern "C" fn tsr_grid_create_marschner_lobb(n: usize, out: *mut *mut tsr_grid) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_create_marschner_lobb(
+    n: usize,
+    out: *mut *mut tsr_grid,
+) -> tsr_status {
     guard(|| {
         let out = arg_mut(out, "out")?;
         let grid = MarschnerLobb::default().grid(n)?;
@@ -180,7 +203,11 @@ pub extern "C" fn tsr_grid_create_marschner_lobb(n: usize, out: *mut *mut tsr_gr
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` for a
 /// non-finite point.
 #[no_mangle]
-pub extern "C" fn tsr_marschner_lobb_eval(point: *const f64, value: *mut f64, gradient: *mut f64) -> tsr_status {
+pub unsafe extern "C" fn tsr_marschner_lobb_eval(
+    point: *const f64,
+    value: *mut f64,
+    gradient: *mut f64,
+) -> tsr_status {
     guard(|| {
         let p = finite_point(arg_vec3(point, "point")?)?;
         let value = arg_mut(value, "value")?;
@@ -204,7 +231,7 @@ fn finite_point(p: [f64; 3]) -> Result<[f64; 3]> {
 
 /// Releases a grid. NULL is accepted and ignored.
 #[no_mangle]
-pub extern "C" fn tsr_grid_free(grid: *mut tsr_grid) {
+pub unsafe extern "C" fn tsr_grid_free(grid: *mut tsr_grid) {
     let _ = guard(|| {
         if !grid.is_null() {
             // SAFETY: the pointer came from Box::into_raw in this library.
@@ -216,7 +243,7 @@ pub extern "C" fn tsr_grid_free(grid: *mut tsr_grid) {
 
 /// Writes the sample counts (nx, ny, nz) to `dims` (3 size_t).
 #[no_mangle]
-pub extern "C" fn tsr_grid_dims(grid: *const tsr_grid, dims: *mut usize) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_dims(grid: *const tsr_grid, dims: *mut usize) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         arg_slice_mut(dims, 3, "dims")?.copy_from_slice(&g.dims());
@@ -226,7 +253,7 @@ pub extern "C" fn tsr_grid_dims(grid: *const tsr_grid, dims: *mut usize) -> tsr_
 
 /// Writes the position of sample (0,0,0) to `origin` (3 doubles, world units).
 #[no_mangle]
-pub extern "C" fn tsr_grid_origin(grid: *const tsr_grid, origin: *mut f64) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_origin(grid: *const tsr_grid, origin: *mut f64) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         arg_slice_mut(origin, 3, "origin")?.copy_from_slice(&g.origin());
@@ -236,7 +263,7 @@ pub extern "C" fn tsr_grid_origin(grid: *const tsr_grid, origin: *mut f64) -> ts
 
 /// Writes the sample spacing to `spacing` (3 doubles, world units).
 #[no_mangle]
-pub extern "C" fn tsr_grid_spacing(grid: *const tsr_grid, spacing: *mut f64) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_spacing(grid: *const tsr_grid, spacing: *mut f64) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         arg_slice_mut(spacing, 3, "spacing")?.copy_from_slice(&g.spacing());
@@ -247,7 +274,10 @@ pub extern "C" fn tsr_grid_spacing(grid: *const tsr_grid, spacing: *mut f64) -> 
 /// Writes the type the samples were created or read as (`TSR_SCALAR_*`) to
 /// `*type`; files are saved in this type.
 #[no_mangle]
-pub extern "C" fn tsr_grid_scalar_type(grid: *const tsr_grid, r#type: *mut tsr_scalar_type) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_scalar_type(
+    grid: *const tsr_grid,
+    r#type: *mut tsr_scalar_type,
+) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         *arg_mut(r#type, "type")? = scalar_type_to_c(g.scalar_type());
@@ -258,7 +288,11 @@ pub extern "C" fn tsr_grid_scalar_type(grid: *const tsr_grid, r#type: *mut tsr_s
 /// Borrows the samples: `*values` receives a pointer to `*count` floats
 /// (x-fastest), owned by the grid and valid until `tsr_grid_free(grid)`.
 #[no_mangle]
-pub extern "C" fn tsr_grid_values(grid: *const tsr_grid, values: *mut *const f32, count: *mut usize) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_values(
+    grid: *const tsr_grid,
+    values: *mut *const f32,
+    count: *mut usize,
+) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         let values = arg_mut(values, "values")?;
@@ -277,7 +311,7 @@ pub extern "C" fn tsr_grid_values(grid: *const tsr_grid, values: *mut *const f32
 ///
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite point).
 #[no_mangle]
-pub extern "C" fn tsr_grid_locate(
+pub unsafe extern "C" fn tsr_grid_locate(
     grid: *const tsr_grid,
     point: *const f64,
     cell: *mut usize,
@@ -310,7 +344,7 @@ pub extern "C" fn tsr_grid_locate(
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
 /// point, bad options).
 #[no_mangle]
-pub extern "C" fn tsr_grid_sample(
+pub unsafe extern "C" fn tsr_grid_sample(
     grid: *const tsr_grid,
     options: *const tsr_sample_options,
     point: *const f64,
@@ -349,7 +383,7 @@ pub extern "C" fn tsr_grid_sample(
 /// non-finite coordinate — the message names the first such point — or bad
 /// options). Nothing is written on error.
 #[no_mangle]
-pub extern "C" fn tsr_grid_sample_batch(
+pub unsafe extern "C" fn tsr_grid_sample_batch(
     grid: *const tsr_grid,
     options: *const tsr_sample_options,
     points: *const f64,

@@ -2,7 +2,9 @@
 
 use std::ffi::c_char;
 
-use super::grid::{give_grid, grid_ref, scalar_type_from_c, tsr_grid, tsr_scalar_type, TSR_SCALAR_F32};
+use super::grid::{
+    give_grid, grid_ref, scalar_type_from_c, tsr_grid, tsr_scalar_type, TSR_SCALAR_F32,
+};
 use super::{arg_mut, arg_options, arg_path, arg_slice, guard, tsr_status};
 use crate::io::nrrd::{NrrdEncoding, NrrdWriteOptions};
 use crate::io::raw::RawLayout;
@@ -91,7 +93,9 @@ fn endian_from_c(e: tsr_endian) -> Result<Endian> {
     match e {
         TSR_ENDIAN_LITTLE => Ok(Endian::Little),
         TSR_ENDIAN_BIG => Ok(Endian::Big),
-        _ => Err(Error::invalid(format!("unknown endianness {e} (expected TSR_ENDIAN_*)"))),
+        _ => Err(Error::invalid(format!(
+            "unknown endianness {e} (expected TSR_ENDIAN_*)"
+        ))),
     }
 }
 
@@ -104,7 +108,7 @@ fn endian_from_c(e: tsr_endian) -> Result<Endian> {
 /// file), `TSR_ERROR_PARSE` (malformed file; the message names the line or
 /// field), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
 #[no_mangle]
-pub extern "C" fn tsr_grid_load(path: *const c_char, out: *mut *mut tsr_grid) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_load(path: *const c_char, out: *mut *mut tsr_grid) -> tsr_status {
     guard(|| {
         let path = arg_path(path, "path")?;
         let out = arg_mut(out, "out")?;
@@ -118,13 +122,22 @@ pub extern "C" fn tsr_grid_load(path: *const c_char, out: *mut *mut tsr_grid) ->
 ///
 /// Errors: as `tsr_grid_load`, plus `TSR_ERROR_INVALID_ARGUMENT` for a bad layout.
 #[no_mangle]
-pub extern "C" fn tsr_grid_load_raw(path: *const c_char, layout: *const tsr_raw_layout, out: *mut *mut tsr_grid) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_load_raw(
+    path: *const c_char,
+    layout: *const tsr_raw_layout,
+    out: *mut *mut tsr_grid,
+) -> tsr_status {
     guard(|| {
         let path = arg_path(path, "path")?;
         if layout.is_null() {
             return Err(Error::null("layout"));
         }
-        let l = arg_options(layout, tsr_raw_layout_default(), std::mem::size_of::<tsr_raw_layout>(), "layout")?;
+        let l = arg_options(
+            layout,
+            tsr_raw_layout_default(),
+            std::mem::size_of::<tsr_raw_layout>(),
+            "layout",
+        )?;
         let out = arg_mut(out, "out")?;
         let layout = RawLayout {
             dims: l.dims,
@@ -144,16 +157,29 @@ pub extern "C" fn tsr_grid_load_raw(path: *const c_char, layout: *const tsr_raw_
 ///
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
 #[no_mangle]
-pub extern "C" fn tsr_grid_save_nrrd(grid: *const tsr_grid, path: *const c_char, options: *const tsr_nrrd_write_options) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_save_nrrd(
+    grid: *const tsr_grid,
+    path: *const c_char,
+    options: *const tsr_nrrd_write_options,
+) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         let path = arg_path(path, "path")?;
-        let o = arg_options(options, tsr_nrrd_write_options_default(), std::mem::size_of::<tsr_nrrd_write_options>(), "options")?;
+        let o = arg_options(
+            options,
+            tsr_nrrd_write_options_default(),
+            std::mem::size_of::<tsr_nrrd_write_options>(),
+            "options",
+        )?;
         let encoding = match o.encoding {
             TSR_NRRD_RAW => NrrdEncoding::Raw,
             TSR_NRRD_GZIP => NrrdEncoding::Gzip,
             TSR_NRRD_ASCII => NrrdEncoding::Ascii,
-            e => return Err(Error::invalid(format!("unknown NRRD encoding {e} (expected TSR_NRRD_*)"))),
+            e => {
+                return Err(Error::invalid(format!(
+                    "unknown NRRD encoding {e} (expected TSR_NRRD_*)"
+                )))
+            }
         };
         let options = NrrdWriteOptions {
             encoding,
@@ -168,7 +194,11 @@ pub extern "C" fn tsr_grid_save_nrrd(grid: *const tsr_grid, path: *const c_char,
 ///
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO`.
 #[no_mangle]
-pub extern "C" fn tsr_grid_save_vtk(grid: *const tsr_grid, path: *const c_char, binary: u32) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_save_vtk(
+    grid: *const tsr_grid,
+    path: *const c_char,
+    binary: u32,
+) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         let path = arg_path(path, "path")?;
@@ -180,7 +210,11 @@ pub extern "C" fn tsr_grid_save_vtk(grid: *const tsr_grid, path: *const c_char, 
 ///
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
 #[no_mangle]
-pub extern "C" fn tsr_grid_save_raw(grid: *const tsr_grid, path: *const c_char, endian: tsr_endian) -> tsr_status {
+pub unsafe extern "C" fn tsr_grid_save_raw(
+    grid: *const tsr_grid,
+    path: *const c_char,
+    endian: tsr_endian,
+) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
         let path = arg_path(path, "path")?;
@@ -194,7 +228,7 @@ pub extern "C" fn tsr_grid_save_raw(grid: *const tsr_grid, path: *const c_char, 
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (zero size,
 /// overflowing size, lo ≥ hi or non-finite), `TSR_ERROR_IO`.
 #[no_mangle]
-pub extern "C" fn tsr_image_write_png_gray(
+pub unsafe extern "C" fn tsr_image_write_png_gray(
     path: *const c_char,
     width: usize,
     height: usize,
@@ -209,7 +243,9 @@ pub extern "C" fn tsr_image_write_png_gray(
             .ok_or_else(|| Error::invalid(format!("image {width}x{height} overflows")))?;
         let pixels = arg_slice(pixels, count, "pixels")?;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(Error::invalid(format!("PNG window [{lo}, {hi}] must be finite with lo < hi")));
+            return Err(Error::invalid(format!(
+                "PNG window [{lo}, {hi}] must be finite with lo < hi"
+            )));
         }
         io::png::write_gray(path, width, height, pixels, lo, hi)
     })

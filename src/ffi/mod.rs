@@ -2,10 +2,15 @@
 //! maps [`Error`] kinds to `tsr_status` and records the message for
 //! `tsr_last_error_message()`. Arguments are validated before anything is
 //! written, so a failing call leaves every out-argument untouched.
+//!
+//! Entry points that take pointers are `unsafe`: their one safety contract,
+//! stated once in the header's preamble, is that every non-NULL pointer points
+//! to the number of elements the function's documentation gives.
+#![allow(clippy::missing_safety_doc)]
 
 mod args;
 pub mod grid;
-// pub mod io; (enabled once src/io lands)
+pub mod io;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, CString};
@@ -161,6 +166,112 @@ pub extern "C" fn tsr_get_num_threads() -> u32 {
 
 impl Error {
     pub(crate) fn null(name: &str) -> Self {
-        Error::new(ErrorKind::NullArgument, format!("argument `{name}` is NULL"))
+        Error::new(
+            ErrorKind::NullArgument,
+            format!("argument `{name}` is NULL"),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CStr;
+
+    fn last_message() -> String {
+        // SAFETY: tsr_last_error_message never returns NULL.
+        unsafe { CStr::from_ptr(tsr_last_error_message()) }
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    #[test]
+    fn panics_become_internal_errors() {
+        let status = guard(|| panic!("boom {}", 42));
+        assert_eq!(status, TSR_ERROR_INTERNAL);
+        assert!(last_message().contains("boom 42"), "{}", last_message());
+    }
+
+    #[test]
+    fn errors_map_to_status_and_message() {
+        let status = guard(|| Err(Error::parse("line 3: bad field")));
+        assert_eq!(status, TSR_ERROR_PARSE);
+        assert_eq!(last_message(), "line 3: bad field");
+        // Success leaves the last failure's message in place.
+        assert_eq!(guard(|| Ok(())), TSR_OK);
+        assert_eq!(last_message(), "line 3: bad field");
+        let status = guard(|| Err(Error::invalid("nul \0 inside")));
+        assert_eq!(status, TSR_ERROR_INVALID_ARGUMENT);
+        assert_eq!(last_message(), "nul   inside");
+    }
+
+    #[test]
+    fn messages_are_per_thread() {
+        guard(|| Err(Error::io("main thread")));
+        std::thread::spawn(|| {
+            assert_eq!(last_message(), "");
+            guard(|| Err(Error::io("other thread")));
+        })
+        .join()
+        .unwrap();
+        assert_eq!(last_message(), "main thread");
+    }
+
+    #[test]
+    fn status_names_and_versions() {
+        // SAFETY: static strings.
+        let name = |s| {
+            unsafe { CStr::from_ptr(tsr_status_string(s)) }
+                .to_str()
+                .unwrap()
+        };
+        assert_eq!(name(TSR_ERROR_PARSE as u32), "TSR_ERROR_PARSE");
+        assert_eq!(name(999), "unknown status");
+        assert_eq!(tsr_abi_version(), TSR_ABI_VERSION);
+        let v = unsafe { CStr::from_ptr(tsr_version_string()) };
+        assert_eq!(v.to_str().unwrap(), crate::VERSION);
+    }
+
+    #[test]
+    fn options_struct_size_is_checked() {
+        #[derive(Clone, Copy)]
+        #[repr(C)]
+        struct Opts {
+            struct_size: u32,
+            a: u32,
+            b: u32,
+        }
+        let defaults = Opts {
+            struct_size: 12,
+            a: 1,
+            b: 2,
+        };
+        let old = Opts {
+            struct_size: 8,
+            a: 5,
+            b: 99,
+        };
+        let got = arg_options(&old, defaults, 8, "o").unwrap();
+        assert_eq!(
+            (got.a, got.b),
+            (5, 2),
+            "fields past struct_size keep defaults"
+        );
+        let bad = Opts {
+            struct_size: 4,
+            a: 0,
+            b: 0,
+        };
+        assert!(arg_options(&bad, defaults, 8, "o").is_err());
+        let too_big = Opts {
+            struct_size: 64,
+            a: 0,
+            b: 0,
+        };
+        assert!(arg_options(&too_big, defaults, 8, "o").is_err());
+        assert_eq!(
+            arg_options(std::ptr::null(), defaults, 8, "o").unwrap().a,
+            1
+        );
     }
 }

@@ -71,19 +71,16 @@ impl Grid {
         if p.iter().any(|c| !c.is_finite()) {
             return None;
         }
-        let mut loc = CellLocation {
-            cell: [0; 3],
-            alpha: [0.0; 3],
-        };
-        for a in 0..3 {
-            let l = locate_axis(p[a], self.origin[a], self.spacing[a], self.dims[a]);
-            if l.clamped {
-                return None;
-            }
-            loc.cell[a] = l.cell;
-            loc.alpha[a] = l.alpha;
+        let l: [AxisLocation; 3] = std::array::from_fn(|a| {
+            locate_axis(p[a], self.origin[a], self.spacing[a], self.dims[a])
+        });
+        if l.iter().any(|a| a.clamped) {
+            return None;
         }
-        Some(loc)
+        Some(CellLocation {
+            cell: l.map(|a| a.cell),
+            alpha: l.map(|a| a.alpha),
+        })
     }
 }
 

@@ -20,7 +20,10 @@ pub struct MarschnerLobb {
 
 impl Default for MarschnerLobb {
     fn default() -> Self {
-        MarschnerLobb { f_m: 6.0, alpha: 0.25 }
+        MarschnerLobb {
+            f_m: 6.0,
+            alpha: 0.25,
+        }
     }
 }
 
@@ -38,8 +41,13 @@ impl MarschnerLobb {
         let norm = 2.0 * (1.0 + self.alpha);
         // dρ_r/dr = π² f_M sin(πr/2) sin(2π f_M cos(πr/2)); divided by r it stays
         // finite at r = 0, where sin(πr/2)/r → π/2.
-        let sin_over_r = if r > 1e-300 { (PI * r / 2.0).sin() / r } else { PI / 2.0 };
-        let drho_over_r = PI * PI * self.f_m * sin_over_r * (2.0 * PI * self.f_m * (PI * r / 2.0).cos()).sin();
+        let sin_over_r = if r > 1e-300 {
+            (PI * r / 2.0).sin() / r
+        } else {
+            PI / 2.0
+        };
+        let drho_over_r =
+            PI * PI * self.f_m * sin_over_r * (2.0 * PI * self.f_m * (PI * r / 2.0).cos()).sin();
         let radial = self.alpha * drho_over_r / norm;
         [
             radial * p[0],
@@ -69,13 +77,20 @@ impl MarschnerLobb {
         let mut values = super::sample_buffer(count)?;
         values.resize(count, 0.0);
         parallel::install(|| {
-            values.par_chunks_mut(n * n).enumerate().for_each(|(k, slab)| {
-                for (idx, v) in slab.iter_mut().enumerate() {
-                    let (i, j) = (idx % n, idx / n);
-                    let p = [-1.0 + i as f64 * h, -1.0 + j as f64 * h, -1.0 + k as f64 * h];
-                    *v = self.value(p) as f32;
-                }
-            })
+            values
+                .par_chunks_mut(n * n)
+                .enumerate()
+                .for_each(|(k, slab)| {
+                    for (idx, v) in slab.iter_mut().enumerate() {
+                        let (i, j) = (idx % n, idx / n);
+                        let p = [
+                            -1.0 + i as f64 * h,
+                            -1.0 + j as f64 * h,
+                            -1.0 + k as f64 * h,
+                        ];
+                        *v = self.value(p) as f32;
+                    }
+                })
         })?;
         Grid::new([n; 3], [-1.0; 3], [h; 3], values)
     }
@@ -106,14 +121,23 @@ mod tests {
     fn gradient_matches_central_differences() {
         let ml = MarschnerLobb::default();
         let h = 1e-6;
-        for p in [[0.3, -0.2, 0.1], [0.0, 0.0, 0.5], [-0.7, 0.6, -0.9], [1e-9, 0.0, 0.0]] {
+        for p in [
+            [0.3, -0.2, 0.1],
+            [0.0, 0.0, 0.5],
+            [-0.7, 0.6, -0.9],
+            [1e-9, 0.0, 0.0],
+        ] {
             let g = ml.gradient(p);
             for a in 0..3 {
                 let (mut lo, mut hi) = (p, p);
                 lo[a] -= h;
                 hi[a] += h;
                 let fd = (ml.value(hi) - ml.value(lo)) / (2.0 * h);
-                assert!((fd - g[a]).abs() < 1e-6 * (1.0 + g[a].abs()), "{p:?} axis {a}: {fd} vs {}", g[a]);
+                assert!(
+                    (fd - g[a]).abs() < 1e-6 * (1.0 + g[a].abs()),
+                    "{p:?} axis {a}: {fd} vs {}",
+                    g[a]
+                );
             }
         }
     }

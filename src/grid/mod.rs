@@ -86,7 +86,10 @@ pub fn check_geometry(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3]) -> 
     let count = dims
         .iter()
         .try_fold(1usize, |acc, &d| acc.checked_mul(d))
-        .filter(|&n| n.checked_mul(std::mem::size_of::<f32>()).is_some_and(|b| b <= isize::MAX as usize))
+        .filter(|&n| {
+            n.checked_mul(std::mem::size_of::<f32>())
+                .is_some_and(|b| b <= isize::MAX as usize)
+        })
         .ok_or_else(|| Error::invalid(format!("grid dims {dims:?} overflow the address space")))?;
     for a in 0..3 {
         if !origin[a].is_finite() {
@@ -138,7 +141,12 @@ fn advise_huge_pages(addr: usize, len: usize) {
 
 impl Grid {
     /// Creates an f32 grid that takes ownership of `values`.
-    pub fn new(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3], values: Vec<f32>) -> Result<Self> {
+    pub fn new(
+        dims: [usize; 3],
+        origin: [f64; 3],
+        spacing: [f64; 3],
+        values: Vec<f32>,
+    ) -> Result<Self> {
         Self::with_type(dims, origin, spacing, values, ScalarType::F32)
     }
 
@@ -176,7 +184,12 @@ impl Grid {
     }
 
     /// Creates a grid by converting (copying) samples of any supported type.
-    pub fn from_scalars(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3], data: Scalars<'_>) -> Result<Self> {
+    pub fn from_scalars(
+        dims: [usize; 3],
+        origin: [f64; 3],
+        spacing: [f64; 3],
+        data: Scalars<'_>,
+    ) -> Result<Self> {
         let count = check_geometry(dims, origin, spacing)?;
         if data.len() != count {
             return Err(Error::invalid(format!(
@@ -247,7 +260,9 @@ impl Grid {
     pub fn range(&self) -> [f32; 2] {
         self.values
             .iter()
-            .fold([f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| [lo.min(v), hi.max(v)])
+            .fold([f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| {
+                [lo.min(v), hi.max(v)]
+            })
     }
     /// Consumes the grid and returns its samples.
     pub fn into_values(self) -> Vec<f32> {
@@ -277,17 +292,25 @@ mod tests {
 
     #[test]
     fn converts_scalar_types() {
-        let g = Grid::from_scalars([3, 1, 1], [0.0; 3], [1.0; 3], Scalars::I16(&[-5, 0, 32767])).unwrap();
+        let g = Grid::from_scalars([3, 1, 1], [0.0; 3], [1.0; 3], Scalars::I16(&[-5, 0, 32767]))
+            .unwrap();
         assert_eq!(g.values(), &[-5.0, 0.0, 32767.0]);
         assert_eq!(g.scalar_type(), ScalarType::I16);
-        let g = Grid::from_scalars([2, 1, 1], [0.0; 3], [1.0; 3], Scalars::U16(&[65535, 1])).unwrap();
+        let g =
+            Grid::from_scalars([2, 1, 1], [0.0; 3], [1.0; 3], Scalars::U16(&[65535, 1])).unwrap();
         assert_eq!(g.values(), &[65535.0, 1.0]);
         assert_eq!(g.range(), [1.0, 65535.0]);
     }
 
     #[test]
     fn indexing_is_x_fastest() {
-        let g = Grid::new([2, 3, 4], [1.0, 2.0, 3.0], [0.5, 1.0, 2.0], (0..24).map(|v| v as f32).collect()).unwrap();
+        let g = Grid::new(
+            [2, 3, 4],
+            [1.0, 2.0, 3.0],
+            [0.5, 1.0, 2.0],
+            (0..24).map(|v| v as f32).collect(),
+        )
+        .unwrap();
         assert_eq!(g.value(1, 2, 3), (1 + 2 * (2 + 3 * 3)) as f32);
         assert_eq!(g.bounds(), [[1.0, 2.0, 3.0], [1.5, 4.0, 9.0]]);
     }

@@ -104,7 +104,10 @@ impl Grid {
             )));
         }
         parallel::install(|| {
-            if let Some(bad) = points.par_iter().position_first(|p| !p.iter().all(|c| c.is_finite())) {
+            if let Some(bad) = points
+                .par_iter()
+                .position_first(|p| !p.iter().all(|c| c.is_finite()))
+            {
                 return check_point(&points[bad], bad).map(|_| 0);
             }
             let chunks = n.div_ceil(CHUNK);
@@ -302,10 +305,19 @@ mod tests {
     fn trilinear_reproduces_linear_functions_and_gradients() {
         let g = linear_grid();
         let o = SampleOptions::default();
-        for p in [[-0.3, 0.61, 3.3], [0.5, 1.0, 8.0], [-1.0, 0.5, 2.0], [0.1, 0.9, 7.9]] {
+        for p in [
+            [-0.3, 0.61, 3.3],
+            [0.5, 1.0, 8.0],
+            [-1.0, 0.5, 2.0],
+            [0.1, 0.9, 7.9],
+        ] {
             let s = g.sample(p, &o).unwrap();
             let exact = 1.0 + 2.0 * p[0] - 3.0 * p[1] + 0.5 * p[2];
-            assert!((s.value as f64 - exact).abs() < 1e-5, "{p:?}: {} vs {exact}", s.value);
+            assert!(
+                (s.value as f64 - exact).abs() < 1e-5,
+                "{p:?}: {} vs {exact}",
+                s.value
+            );
             for (a, e) in [2.0, -3.0, 0.5].iter().enumerate() {
                 assert!((s.gradient[a] as f64 - e).abs() < 1e-5, "{:?}", s.gradient);
             }
@@ -318,7 +330,9 @@ mod tests {
         let g = linear_grid();
         let p = [0.75, 0.7, 3.0]; // x beyond x_max = 0.5
         let clamp = g.sample(p, &SampleOptions::default()).unwrap();
-        let on_face = g.sample([0.5, 0.7, 3.0], &SampleOptions::default()).unwrap();
+        let on_face = g
+            .sample([0.5, 0.7, 3.0], &SampleOptions::default())
+            .unwrap();
         assert_eq!(clamp.value, on_face.value);
         assert_eq!(clamp.gradient[0], 0.0);
         assert!((clamp.gradient[1] + 3.0).abs() < 1e-5);
@@ -357,7 +371,11 @@ mod tests {
         let pts: Vec<[f64; 3]> = (0..5000)
             .map(|i| {
                 let t = i as f64 / 5000.0;
-                [-1.2 + 1.9 * t, 0.4 + (7.0 * t).fract() * 0.7, 1.8 + (13.0 * t).fract() * 6.3]
+                [
+                    -1.2 + 1.9 * t,
+                    0.4 + (7.0 * t).fract() * 0.7,
+                    1.8 + (13.0 * t).fract() * 6.3,
+                ]
             })
             .collect();
         let mut vals = vec![0.0; pts.len()];
@@ -380,15 +398,22 @@ mod tests {
         let mut bad = pts.clone();
         bad[4321][1] = f64::NAN;
         let mut vals2 = vec![1.5; pts.len()];
-        let e = g.sample_batch(&bad, &o, &mut vals2, None, None).unwrap_err();
+        let e = g
+            .sample_batch(&bad, &o, &mut vals2, None, None)
+            .unwrap_err();
         assert!(e.message.contains("point 4321"), "{}", e.message);
-        assert!(vals2.iter().all(|&v| v == 1.5), "outputs must stay untouched");
+        assert!(
+            vals2.iter().all(|&v| v == 1.5),
+            "outputs must stay untouched"
+        );
     }
 
     #[test]
     fn two_dimensional_grid() {
         let g = Grid::new([2, 2, 1], [0.0; 3], [1.0; 3], vec![0.0, 1.0, 2.0, 3.0]).unwrap();
-        let s = g.sample([0.5, 0.5, 0.0], &SampleOptions::default()).unwrap();
+        let s = g
+            .sample([0.5, 0.5, 0.0], &SampleOptions::default())
+            .unwrap();
         assert_eq!(s.value, 1.5);
         assert_eq!(s.gradient, [1.0, 2.0, 0.0]);
         assert!(s.inside);

@@ -1,1 +1,142 @@
-//! File formats.
+//! File formats for grids and images: NRRD ([`nrrd`]), raw sample dumps
+//! ([`raw`]), VTK legacy structured points ([`vtk`]) and PNG output ([`png`]).
+//!
+//! Readers never panic on malformed input: they return [`Error`] of kind
+//! `Parse` whose message names the file and the line or field at fault, or of
+//! kind `Io` when the operating system fails.
+
+pub mod nrrd;
+pub mod png;
+pub mod raw;
+pub mod vtk;
+
+mod samples;
+mod text;
+
+use std::io::{BufWriter, Read, Write};
+use std::path::Path;
+
+use crate::grid::Grid;
+use crate::{Error, Result};
+
+/// Byte order of multi-byte samples in a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Endian {
+    Little,
+    Big,
+}
+
+impl Endian {
+    /// The byte order of the machine running this code.
+    pub fn native() -> Self {
+        if cfg!(target_endian = "big") {
+            Endian::Big
+        } else {
+            Endian::Little
+        }
+    }
+}
+
+/// Reads a grid, choosing the format by extension (.nrrd/.nhdr → NRRD, .vtk →
+/// VTK legacy) or, failing that, by magic bytes ("NRRD000", "# vtk DataFile").
+pub fn read_grid(path: &Path) -> Result<Grid> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("nrrd" | "nhdr") => return nrrd::read(path),
+        Some("vtk") => return vtk::read(path),
+        _ => {}
+    }
+    let mut magic = Vec::with_capacity(14);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(14).read_to_end(&mut magic))
+        .map_err(|e| Error::io_at(path, e))?;
+    if magic.starts_with(b"NRRD000") {
+        nrrd::read(path)
+    } else if magic.starts_with(b"# vtk DataFile") {
+        vtk::read(path)
+    } else {
+        Err(Error::parse(format!(
+            "{}: unrecognised grid format (expected a .nrrd, .nhdr or .vtk file, \
+             or one starting with \"NRRD000\" or \"# vtk DataFile\")",
+            path.display()
+        )))
+    }
+}
+
+/// Creates `path` and fills it through a buffered writer; failures become
+/// I/O errors naming `path`.
+pub(crate) fn write_file(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let file = std::fs::File::create(path).map_err(|e| Error::io_at(path, e))?;
+    let mut w = BufWriter::new(file);
+    fill(&mut w)
+        .and_then(|()| w.flush())
+        .map_err(|e| Error::io_at(path, e))
+}
+
+#[cfg(test)]
+pub(crate) mod testutil {
+    use std::path::PathBuf;
+
+    /// A fresh, empty scratch directory for one test.
+    pub fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("tessera-io-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create scratch directory");
+        dir
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::ScalarType;
+    use crate::ErrorKind;
+
+    fn grid() -> Grid {
+        Grid::with_type(
+            [2, 2, 1],
+            [1.0, 2.0, 3.0],
+            [0.5, 0.25, 1.0],
+            vec![0.0, 1.0, 2.0, 3.0],
+            ScalarType::U8,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn native_endian_matches_target() {
+        let little = 1u16.to_ne_bytes() == [1, 0];
+        assert_eq!(Endian::native() == Endian::Little, little);
+    }
+
+    #[test]
+    fn dispatches_by_extension_and_magic() {
+        let dir = testutil::scratch("dispatch");
+        let g = grid();
+        nrrd::write(&g, &dir.join("a.nrrd"), &Default::default()).unwrap();
+        vtk::write(&g, &dir.join("a.vtk"), true).unwrap();
+        assert_eq!(read_grid(&dir.join("a.nrrd")).unwrap(), g);
+        assert_eq!(read_grid(&dir.join("a.vtk")).unwrap(), g);
+        std::fs::rename(dir.join("a.nrrd"), dir.join("a.dat")).unwrap();
+        std::fs::rename(dir.join("a.vtk"), dir.join("b.dat")).unwrap();
+        assert_eq!(read_grid(&dir.join("a.dat")).unwrap(), g);
+        assert_eq!(read_grid(&dir.join("b.dat")).unwrap(), g);
+        std::fs::write(dir.join("c.dat"), b"P5 2 2 255\n").unwrap();
+        let e = read_grid(&dir.join("c.dat")).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Parse);
+        assert!(
+            e.message.contains("c.dat: unrecognised grid format"),
+            "{}",
+            e.message
+        );
+        let e = read_grid(&dir.join("missing.dat")).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Io);
+        assert!(e.message.contains("missing.dat"), "{}", e.message);
+    }
+}

@@ -1,0 +1,176 @@
+//! Line-numbered scanning of text (headers and ASCII data) and the error
+//! messages that point at a line.
+
+use std::path::Path;
+
+use super::samples::{self, DiskType};
+use crate::{Error, Result};
+
+/// A parse error at `line` (1-based) of `file`.
+pub(crate) fn at(file: &Path, line: usize, message: impl std::fmt::Display) -> Error {
+    Error::parse(format!("{}: line {line}: {message}", file.display()))
+}
+
+/// Whitespace-separated tokens of a byte buffer, tracking the line each
+/// token is on.
+pub(crate) struct Tokens<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+    line: usize,
+}
+
+impl<'a> Tokens<'a> {
+    /// Scans `bytes`, whose first byte is on line `first_line`.
+    pub fn new(bytes: &'a [u8], first_line: usize) -> Self {
+        Tokens {
+            bytes,
+            pos: 0,
+            line: first_line,
+        }
+    }
+
+    /// The line the scanner is on.
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// Byte offset of the scanner in the buffer.
+    pub fn pos(&self) -> usize {
+        self.pos
+    }
+
+    /// The bytes after the scanner.
+    pub fn remaining(&self) -> &'a [u8] {
+        &self.bytes[self.pos..]
+    }
+
+    /// The rest of the current line, without its line ending; `None` at the
+    /// end of the buffer. Moves to the start of the next line.
+    pub fn rest_of_line(&mut self) -> Option<&'a str> {
+        if self.pos >= self.bytes.len() {
+            return None;
+        }
+        let rest = &self.bytes[self.pos..];
+        let end = rest.iter().position(|&b| b == b'\n');
+        let text = &rest[..end.unwrap_or(rest.len())];
+        self.pos += end.map_or(rest.len(), |e| e + 1);
+        if end.is_some() {
+            self.line += 1;
+        }
+        let text = text.strip_suffix(b"\r").unwrap_or(text);
+        Some(std::str::from_utf8(text).unwrap_or("\u{fffd}"))
+    }
+
+    /// The next token and its line, or `None` at the end of the buffer.
+    /// A token that is not UTF-8 is returned as U+FFFD, which no caller accepts.
+    pub fn next_token(&mut self) -> Option<(&'a str, usize)> {
+        while let Some(&b) = self.bytes.get(self.pos) {
+            if !b.is_ascii_whitespace() {
+                break;
+            }
+            if b == b'\n' {
+                self.line += 1;
+            }
+            self.pos += 1;
+        }
+        let start = self.pos;
+        while self
+            .bytes
+            .get(self.pos)
+            .is_some_and(|b| !b.is_ascii_whitespace())
+        {
+            self.pos += 1;
+        }
+        (self.pos > start).then(|| {
+            (
+                std::str::from_utf8(&self.bytes[start..self.pos]).unwrap_or("\u{fffd}"),
+                self.line,
+            )
+        })
+    }
+
+    /// Parses the next `count` tokens as samples of `ty`.
+    pub fn samples(&mut self, file: &Path, count: usize, ty: DiskType) -> Result<Vec<f32>> {
+        self.samples_with(
+            file,
+            count,
+            |t| samples::parse_text(t, ty),
+            &samples::text_expectation(ty),
+        )
+    }
+
+    /// Parses the next `count` tokens with `parse`, which returns `None` for a
+    /// token that is not `expected`.
+    pub fn samples_with(
+        &mut self,
+        file: &Path,
+        count: usize,
+        parse: impl Fn(&str) -> Option<f32>,
+        expected: &str,
+    ) -> Result<Vec<f32>> {
+        let mut out = Vec::new();
+        out.try_reserve_exact(count.min(self.bytes.len() / 2 + 1))
+            .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} grid samples")))?;
+        for i in 0..count {
+            let Some((token, line)) = self.next_token() else {
+                return Err(at(
+                    file,
+                    self.line,
+                    format!("data ends after {i} of {count} samples"),
+                ));
+            };
+            match parse(token) {
+                Some(v) => out.push(v),
+                None => {
+                    return Err(at(
+                        file,
+                        line,
+                        format!("sample {i} is '{token}', expected {expected}"),
+                    ))
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tracks_lines() {
+        let mut t = Tokens::new(b"a b\r\n\n  c\nrest of line\nx", 3);
+        assert_eq!(t.next_token(), Some(("a", 3)));
+        assert_eq!(t.rest_of_line(), Some(" b"));
+        assert_eq!(t.next_token(), Some(("c", 5)));
+        assert_eq!(t.rest_of_line(), Some(""));
+        assert_eq!(t.rest_of_line(), Some("rest of line"));
+        assert_eq!(t.line(), 7);
+        assert_eq!(t.rest_of_line(), Some("x"));
+        assert_eq!(t.rest_of_line(), None);
+        assert_eq!(t.next_token(), None);
+    }
+
+    #[test]
+    fn sample_errors_name_line_and_index() {
+        let f = Path::new("d.txt");
+        let e = Tokens::new(b"1 2\n3 x", 10)
+            .samples(f, 4, DiskType::U8)
+            .unwrap_err();
+        assert_eq!(
+            e.message,
+            "d.txt: line 11: sample 3 is 'x', expected an integer in 0..=255"
+        );
+        let e = Tokens::new(b"1 2\n", 1)
+            .samples(f, 3, DiskType::F32)
+            .unwrap_err();
+        assert_eq!(e.message, "d.txt: line 2: data ends after 2 of 3 samples");
+        assert_eq!(
+            Tokens::new(b" -1.5e2 ", 1)
+                .samples(f, 1, DiskType::F64)
+                .unwrap(),
+            [-150.0]
+        );
+    }
+}
