@@ -97,9 +97,7 @@ pub(crate) fn byte_count(file: &Path, count: usize, ty: DiskType) -> Result<usiz
 /// Decodes `bytes` (exactly a whole number of samples) into f32.
 pub(crate) fn decode(bytes: &[u8], ty: DiskType, endian: Endian) -> Result<Vec<f32>> {
     let n = bytes.len() / ty.size();
-    let mut out = Vec::new();
-    out.try_reserve_exact(n)
-        .map_err(|_| Error::out_of_memory(format!("cannot allocate {n} grid samples")))?;
+    let mut out = crate::grid::sample_buffer(n)?;
     let big = endian == Endian::Big;
     macro_rules! run {
         ($t:ty, $n:literal) => {

@@ -1,0 +1,19 @@
+# Benchmarks: Tessera beside the reference library, same input, same run.
+#   scripts/bench [--points N] [--size N]      (builds and installs Tessera first)
+# or by hand:
+#   cmake -S benches -B build/benches -DCMAKE_PREFIX_PATH=<tessera prefix> -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build/benches && build/benches/grid_sampling
+cmake_minimum_required(VERSION 3.16)
+project(TesseraBenches LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Tessera REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore)
+
+add_executable(grid_sampling grid_sampling.cpp)
+target_link_libraries(grid_sampling PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore)
+set_target_properties(grid_sampling PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(grid_sampling PRIVATE -Wall -Wextra -pedantic)

@@ -1,0 +1,30 @@
+# C++ examples of the Tessera C++ wrapper (tessera.hpp).
+#   cmake -S examples_cpp -B build/examples_cpp -DCMAKE_PREFIX_PATH=<tessera prefix>
+#   cmake --build build/examples_cpp && ctest --test-dir build/examples_cpp
+cmake_minimum_required(VERSION 3.16)
+project(TesseraExamplesCpp LANGUAGES CXX)
+
+find_package(Tessera REQUIRED)
+enable_testing()
+
+add_executable(sample_grid_cpp sample_grid.cpp)
+target_link_libraries(sample_grid_cpp PRIVATE Tessera::tessera)
+set_target_properties(sample_grid_cpp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  CXX_EXTENSIONS OFF
+  # Warnings in tessera.hpp count too: do not treat the package's headers as system headers.
+  NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(sample_grid_cpp PRIVATE -Wall -Wextra -pedantic)
+
+add_test(NAME cpp_sample_grid_generated COMMAND sample_grid_cpp)
+add_test(NAME cpp_sample_grid_missing_file
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sample_grid_cpp>
+          -DARG=${CMAKE_CURRENT_BINARY_DIR}/no-such-volume.nrrd
+          -DREGEX=TSR_ERROR_IO.*no-such-volume
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+# A volume written by teem (unu), when the repository's test data is present.
+set(_teem_volume "${CMAKE_CURRENT_SOURCE_DIR}/../tests/data/teem_i16_detached.nhdr")
+if(EXISTS "${_teem_volume}")
+  add_test(NAME cpp_sample_grid_teem_file COMMAND sample_grid_cpp "${_teem_volume}")
+  set_tests_properties(cpp_sample_grid_teem_file PROPERTIES TIMEOUT 10)
+endif()
+set_tests_properties(cpp_sample_grid_generated cpp_sample_grid_missing_file PROPERTIES TIMEOUT 10)

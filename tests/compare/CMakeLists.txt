@@ -1,0 +1,118 @@
+# Validates Tessera, through its installed C ABI and C++ wrapper, against the
+# reference libraries (VTK 9; CGAL, TetGen and OpenSubdiv are located for
+# later tests) and exercises the ABI's error paths.
+#
+#   cmake -S tests/compare -B build/compare -DCMAKE_PREFIX_PATH=<tessera prefix>
+#   cmake --build build/compare && ctest --test-dir build/compare --output-on-failure
+cmake_minimum_required(VERSION 3.16)
+project(TesseraCompare LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Tessera REQUIRED)
+find_package(Threads REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage)
+message(STATUS "VTK ${VTK_VERSION}")
+
+# --- Reference libraries for later tests: located and reported, not required yet.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  message(STATUS "CGAL ${CGAL_VERSION}: found")
+else()
+  message(STATUS "CGAL: not found")
+endif()
+
+# TetGen 1.5 (libtet1.5-dev): sources must #define TETLIBRARY before <tetgen.h>.
+find_path(TETGEN_INCLUDE_DIR tetgen.h)
+find_library(TETGEN_LIBRARY NAMES tet)
+if(TETGEN_INCLUDE_DIR AND TETGEN_LIBRARY)
+  set(TETGEN_FOUND TRUE)
+  message(STATUS "TetGen: ${TETGEN_LIBRARY} (headers in ${TETGEN_INCLUDE_DIR})")
+else()
+  set(TETGEN_FOUND FALSE)
+  message(STATUS "TetGen: not found")
+endif()
+
+# OpenSubdiv 3.5: Debian's OpenSubdivTargets.cmake names static libraries the
+# package does not ship, so find_package(OpenSubdiv) fails; locate osdCPU directly.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h)
+find_library(OPENSUBDIV_CPU_LIBRARY NAMES osdCPU)
+if(OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY)
+  set(OPENSUBDIV_FOUND TRUE)
+  message(STATUS "OpenSubdiv: ${OPENSUBDIV_CPU_LIBRARY} (headers in ${OPENSUBDIV_INCLUDE_DIR})")
+else()
+  set(OPENSUBDIV_FOUND FALSE)
+  message(STATUS "OpenSubdiv: not found")
+endif()
+
+enable_testing()
+
+set(_c_warnings -Wall -Wextra -pedantic)
+set(_cxx_warnings -Wall -Wextra -pedantic)
+# Scratch directory for files the tests write.
+set(TESSERA_TEST_TMP "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}")
+
+function(tessera_c_test name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+    NO_SYSTEM_FROM_IMPORTED ON)  # warnings in tessera.h count
+  target_compile_options(${name} PRIVATE ${_c_warnings})
+endfunction()
+
+function(tessera_cxx_test name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+    CXX_EXTENSIONS OFF)
+  target_compile_options(${name} PRIVATE ${_cxx_warnings})
+endfunction()
+
+# (a) Trilinear and nearest sampling against vtkImageInterpolator.
+tessera_cxx_test(compare_vtk_interpolator compare_vtk_interpolator.cpp)
+target_link_libraries(compare_vtk_interpolator PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore)
+add_test(NAME compare_vtk_interpolator COMMAND compare_vtk_interpolator)
+
+# (a2) File interchange with VTK: Tessera's files read by VTK's readers and
+# VTK's writer's files read by Tessera, bit-exact.
+tessera_cxx_test(compare_vtk_io compare_vtk_io.cpp)
+target_link_libraries(compare_vtk_io PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOImage)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/compare_vtk_io")
+add_test(NAME compare_vtk_io COMMAND compare_vtk_io "${TESSERA_TEST_TMP}/compare_vtk_io")
+
+# (b) Error paths of the C ABI, in plain C11.
+tessera_c_test(error_paths error_paths.c)
+target_link_libraries(error_paths PRIVATE Tessera::tessera Threads::Threads m)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/error_paths")
+add_test(NAME error_paths COMMAND error_paths "${TESSERA_TEST_TMP}/error_paths")
+
+# (c) The C++ wrapper. Its header's warnings count: not a system header here,
+# and -Werror so a warning in tessera.hpp fails the build.
+tessera_cxx_test(cpp_wrapper cpp_wrapper.cpp)
+target_link_libraries(cpp_wrapper PRIVATE Tessera::tessera)
+set_target_properties(cpp_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(cpp_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/cpp_wrapper")
+add_test(NAME cpp_wrapper COMMAND cpp_wrapper "${TESSERA_TEST_TMP}/cpp_wrapper")
+
+# (d) The same C program linked against the shared and the static library.
+tessera_c_test(static_link_shared static_link.c)
+target_link_libraries(static_link_shared PRIVATE Tessera::tessera_shared m)
+target_compile_definitions(static_link_shared PRIVATE LINKAGE="shared")
+add_test(NAME static_link_shared COMMAND static_link_shared)
+
+tessera_c_test(static_link_static static_link.c)
+target_link_libraries(static_link_static PRIVATE Tessera::tessera_static m)
+target_compile_definitions(static_link_static PRIVATE LINKAGE="static")
+add_test(NAME static_link_static COMMAND static_link_static)
+# The static build must not need libtessera.so at run time.
+add_test(NAME static_link_static_no_dso
+  COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:static_link_static>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_tessera_dso.cmake)
+
+set_tests_properties(compare_vtk_interpolator compare_vtk_io error_paths cpp_wrapper static_link_shared
+  static_link_static static_link_static_no_dso PROPERTIES TIMEOUT 10)
