@@ -248,12 +248,18 @@ fn reads_vtk_written_by_vtk() {
 fn mayavi_file(path: &str) -> Option<PathBuf> {
     if let Some(root) = std::env::var_os("TSR_REAL_DATA_ROOT") {
         let p = PathBuf::from(root).join(path.trim_start_matches('/'));
-        assert!(p.exists(), "{} missing under TSR_REAL_DATA_ROOT", p.display());
+        assert!(
+            p.exists(),
+            "{} missing under TSR_REAL_DATA_ROOT",
+            p.display()
+        );
         return Some(p);
     }
     let p = PathBuf::from(path);
     if !p.exists() {
-        eprintln!("skipped: {path} not found (install Debian's mayavi2 package, or run ./scripts/test)");
+        eprintln!(
+            "skipped: {path} not found (install Debian's mayavi2 package, or run ./scripts/test)"
+        );
     }
     p.exists().then_some(p)
 }

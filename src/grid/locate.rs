@@ -56,10 +56,11 @@ pub(crate) fn locate_axis(x: f64, origin: f64, spacing: f64, n: usize) -> AxisLo
             clamped: t > cells + tol,
         };
     }
-    let cell = t.floor();
+    // 0 ≤ t < n − 1 here, so truncation is the floor (and avoids a libm call).
+    let cell = t as usize;
     AxisLocation {
-        cell: cell as usize,
-        alpha: t - cell,
+        cell,
+        alpha: t - cell as f64,
         clamped: false,
     }
 }

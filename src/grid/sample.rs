@@ -10,8 +10,8 @@ use crate::{parallel, Error, Result};
 /// How values between samples are reconstructed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Reconstruction {
-    /// The nearest sample; ties (α = ½) go to the higher index, as in VTK.
-    /// The gradient is zero.
+    /// The nearest sample; ties (α = ½, within 1e-9 voxel) go to the higher
+    /// index, as in VTK. The gradient is zero.
     Nearest,
     /// Trilinear interpolation of the cell's 8 corners; the gradient is the
     /// analytic gradient of that interpolant (piecewise constant across cells,
@@ -58,8 +58,27 @@ pub struct Sample {
 /// to balance 2 to 64 threads on a few thousand points.
 const CHUNK: usize = 2048;
 
-/// Points located (and their cells prefetched) ahead of evaluation.
-const BLOCK: usize = 32;
+/// Nearest reconstruction treats fractional positions within this distance
+/// (in voxels) of ½ as ties and rounds them up, so that points computed as
+/// `origin + (i + ½)·spacing` round up whatever the floating-point error.
+const NEAREST_TIE: f64 = 1e-9;
+
+/// Points located (and their cells prefetched) one block ahead of evaluation;
+/// measured best among 4..64 on 256³ volumes (larger blocks overfill the
+/// cache's miss queues).
+const BLOCK: usize = 4;
+
+/// Whether every coordinate is finite: a branch-free, vectorisable parallel
+/// scan (the batch must be validated before any output is written).
+fn all_finite(points: &[[f64; 3]]) -> bool {
+    /// The exponent bits of an f64: all set for ±∞ and NaN.
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    points.as_flattened().par_chunks(3 * CHUNK).all(|coords| {
+        coords.iter().fold(0u64, |bad, c| {
+            bad | ((c.to_bits() & EXPONENT == EXPONENT) as u64)
+        }) == 0
+    })
+}
 
 fn check_point(p: &[f64; 3], index: usize) -> Result<()> {
     if p.iter().all(|c| c.is_finite()) {
@@ -104,10 +123,9 @@ impl Grid {
             )));
         }
         parallel::install(|| {
-            if let Some(bad) = points
-                .par_iter()
-                .position_first(|p| !p.iter().all(|c| c.is_finite()))
-            {
+            if !all_finite(points) {
+                let bad = points.iter().position(|p| !p.iter().all(|c| c.is_finite()));
+                let bad = bad.expect("a non-finite coordinate was found");
                 return check_point(&points[bad], bad).map(|_| 0);
             }
             let chunks = n.div_ceil(CHUNK);
@@ -133,7 +151,7 @@ impl Grid {
     /// Samples at a point known to be finite.
     #[inline(always)]
     fn sample_unchecked(&self, p: [f64; 3], options: &SampleOptions) -> Sample {
-        self.evaluate(&self.locate_point(p), options)
+        self.evaluate::<true>(&self.locate_point(p), options)
     }
 
     #[inline(always)]
@@ -141,9 +159,10 @@ impl Grid {
         std::array::from_fn(|a| locate_axis(p[a], self.origin[a], self.spacing[a], self.dims[a]))
     }
 
-    /// Reconstructs the value at a located point.
+    /// Reconstructs the value (and, if `GRAD`, the gradient; else it is left 0)
+    /// at a located point.
     #[inline(always)]
-    fn evaluate(&self, l: &[AxisLocation; 3], options: &SampleOptions) -> Sample {
+    fn evaluate<const GRAD: bool>(&self, l: &[AxisLocation; 3], options: &SampleOptions) -> Sample {
         let inside = !(l[0].clamped || l[1].clamped || l[2].clamped);
         if !inside {
             match options.outside {
@@ -166,21 +185,37 @@ impl Grid {
         }
         match options.reconstruction {
             Reconstruction::Nearest => {
-                let [i, j, k] = std::array::from_fn(|a| l[a].cell + (l[a].alpha >= 0.5) as usize);
+                let [i, j, k] =
+                    std::array::from_fn(|a| l[a].cell + (l[a].alpha >= 0.5 - NEAREST_TIE) as usize);
                 Sample {
                     value: self.values[self.index(i, j, k)],
                     gradient: [0.0; 3],
                     inside,
                 }
             }
-            Reconstruction::Linear => self.trilinear(l, inside),
+            Reconstruction::Linear => self.trilinear::<GRAD>(l, inside),
         }
     }
 
-    /// Samples a run of points: locates them all and prefetches the cache lines
-    /// of their cells first, so that the memory latency of up to `BLOCK` random
-    /// cells overlaps instead of adding up.
+    /// Samples a run of points, locating and prefetching the cells of the next
+    /// `BLOCK` points before evaluating the current ones, so that the memory
+    /// latency of random cells overlaps with computation instead of adding up.
     fn sample_run(
+        &self,
+        pts: &[[f64; 3]],
+        options: &SampleOptions,
+        vals: &mut [f32],
+        grads: Option<&mut [[f32; 3]]>,
+        flags: Option<&mut [u8]>,
+    ) -> usize {
+        match grads {
+            Some(g) => self.sample_run_with::<true>(pts, options, vals, Some(g), flags),
+            None => self.sample_run_with::<false>(pts, options, vals, None, flags),
+        }
+    }
+
+    #[inline(always)]
+    fn sample_run_with<const GRAD: bool>(
         &self,
         pts: &[[f64; 3]],
         options: &SampleOptions,
@@ -189,14 +224,26 @@ impl Grid {
         mut flags: Option<&mut [u8]>,
     ) -> usize {
         let mut outside = 0;
-        let mut locs = [[AxisLocation::default(); 3]; BLOCK];
-        for (b, block) in pts.chunks(BLOCK).enumerate() {
+        // Software pipeline: block b + 1 is located and prefetched before block b
+        // is evaluated, so its cells arrive while block b computes.
+        let mut current = [[AxisLocation::default(); 3]; BLOCK];
+        let mut next = current;
+        let blocks: Vec<&[[f64; 3]]> = pts.chunks(BLOCK).collect();
+        let locate_block = |block: &[[f64; 3]], locs: &mut [[AxisLocation; 3]; BLOCK]| {
             for (k, p) in block.iter().enumerate() {
                 locs[k] = self.locate_point(*p);
                 self.prefetch_cell(&locs[k]);
             }
-            for (k, l) in locs[..block.len()].iter().enumerate() {
-                let s = self.evaluate(l, options);
+        };
+        if let Some(first) = blocks.first() {
+            locate_block(first, &mut current);
+        }
+        for (b, block) in blocks.iter().enumerate() {
+            if let Some(following) = blocks.get(b + 1) {
+                locate_block(following, &mut next);
+            }
+            for (k, l) in current[..block.len()].iter().enumerate() {
+                let s = self.evaluate::<GRAD>(l, options);
                 let idx = b * BLOCK + k;
                 vals[idx] = s.value;
                 if let Some(g) = grads.as_deref_mut() {
@@ -207,6 +254,7 @@ impl Grid {
                 }
                 outside += !s.inside as usize;
             }
+            std::mem::swap(&mut current, &mut next);
         }
         outside
     }
@@ -233,7 +281,7 @@ impl Grid {
     }
 
     #[inline(always)]
-    fn trilinear(&self, l: &[AxisLocation; 3], inside: bool) -> Sample {
+    fn trilinear<const GRAD: bool>(&self, l: &[AxisLocation; 3], inside: bool) -> Sample {
         let [nx, ny, nz] = self.dims;
         let sx = (nx > 1) as usize;
         let sy = if ny > 1 { nx } else { 0 };
@@ -257,6 +305,13 @@ impl Grid {
         let c0 = c00 + ay * (c10 - c00);
         let c1 = c01 + ay * (c11 - c01);
         let value = c0 + az * (c1 - c0);
+        if !GRAD {
+            return Sample {
+                value,
+                gradient: [0.0; 3],
+                inside,
+            };
+        }
         let dx0 = d00 + ay * (d10 - d00);
         let dx1 = d01 + ay * (d11 - d01);
         let gx = dx0 + az * (dx1 - dx0);
