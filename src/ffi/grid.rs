@@ -8,7 +8,7 @@ use super::{
     arg_slice_mut, arg_vec3, guard, tsr_status,
 };
 use crate::grid::{
-    Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
+    finite_point, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
 };
 use crate::{Error, Result};
 
@@ -219,14 +219,6 @@ pub unsafe extern "C" fn tsr_marschner_lobb_eval(
         }
         Ok(())
     })
-}
-
-fn finite_point(p: [f64; 3]) -> Result<[f64; 3]> {
-    if p.iter().all(|c| c.is_finite()) {
-        Ok(p)
-    } else {
-        Err(Error::invalid(format!("point {p:?} is not finite")))
-    }
 }
 
 /// Releases a grid. NULL is accepted and ignored.

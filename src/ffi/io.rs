@@ -147,7 +147,13 @@ pub unsafe extern "C" fn tsr_grid_load_raw(
             endian: endian_from_c(l.endian)?,
             header_bytes: l.header_bytes,
         };
-        give_grid(out, io::raw::read(path, &layout)?);
+        let grid = io::raw::read(path, &layout).map_err(|mut e| {
+            if e.kind == crate::ErrorKind::InvalidArgument {
+                e.message = format!("layout: {}", e.message);
+            }
+            e
+        })?;
+        give_grid(out, grid);
         Ok(())
     })
 }

@@ -11,7 +11,7 @@ mod sample;
 
 pub use locate::{AxisLocation, CellLocation};
 pub use marschner_lobb::{marschner_lobb, MarschnerLobb};
-pub use sample::{Outside, Reconstruction, Sample, SampleOptions};
+pub use sample::{finite_point, Outside, Reconstruction, Sample, SampleOptions};
 
 use crate::{Error, Result};
 

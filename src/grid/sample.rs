@@ -80,12 +80,13 @@ fn all_finite(points: &[[f64; 3]]) -> bool {
     })
 }
 
-fn check_point(p: &[f64; 3], index: usize) -> Result<()> {
+/// `p` itself if all its coordinates are finite, else an `InvalidArgument` error.
+pub fn finite_point(p: [f64; 3]) -> Result<[f64; 3]> {
     if p.iter().all(|c| c.is_finite()) {
-        Ok(())
+        Ok(p)
     } else {
         Err(Error::invalid(format!(
-            "point {index} has a non-finite coordinate {p:?}"
+            "point {p:?} has a non-finite coordinate"
         )))
     }
 }
@@ -93,8 +94,7 @@ fn check_point(p: &[f64; 3], index: usize) -> Result<()> {
 impl Grid {
     /// Samples the grid at world point `p`. Fails only for a non-finite `p`.
     pub fn sample(&self, p: [f64; 3], options: &SampleOptions) -> Result<Sample> {
-        check_point(&p, 0)?;
-        Ok(self.sample_unchecked(p, options))
+        Ok(self.sample_unchecked(finite_point(p)?, options))
     }
 
     /// Samples at many points, in parallel on Tessera's pool. `values` has one
@@ -126,7 +126,10 @@ impl Grid {
             if !all_finite(points) {
                 let bad = points.iter().position(|p| !p.iter().all(|c| c.is_finite()));
                 let bad = bad.expect("a non-finite coordinate was found");
-                return check_point(&points[bad], bad).map(|_| 0);
+                return Err(Error::invalid(format!(
+                    "point {bad} of the batch has a non-finite coordinate {:?}",
+                    points[bad]
+                )));
             }
             let chunks = n.div_ceil(CHUNK);
             let grads: Vec<Option<&mut [[f32; 3]]>> = match gradients {
