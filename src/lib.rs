@@ -4,6 +4,8 @@
 //!
 //! * [`grid`]: regular grids of scalar samples, point location, nearest and
 //!   trilinear sampling, and the Marschner–Lobb test signal;
+//! * [`recon`]: reconstruction kernels (Keys, BC-splines, interpolating
+//!   B-splines) with derivatives, tensor-product sampling, resampling;
 //! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
 //! * [`ffi`]: the C ABI (`include/tessera.h`), a thin layer over the modules above.
 //!
@@ -15,6 +17,7 @@ pub mod ffi;
 pub mod grid;
 pub mod io;
 pub mod parallel;
+pub mod recon;
 
 pub use error::{Error, ErrorKind, Result};
 

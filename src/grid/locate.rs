@@ -31,7 +31,7 @@ pub struct CellLocation {
 /// Locates coordinate `x` on an axis with `n` samples; outside coordinates are
 /// clamped to the nearest end and flagged. `x` must not be NaN.
 #[inline(always)]
-pub(crate) fn locate_axis(x: f64, origin: f64, spacing: f64, n: usize) -> AxisLocation {
+pub fn locate_axis(x: f64, origin: f64, spacing: f64, n: usize) -> AxisLocation {
     let cells = (n - 1) as f64;
     let t = (x - origin) / spacing;
     let tol = BOUNDARY_TOLERANCE * cells.max(1.0);

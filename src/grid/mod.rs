@@ -9,9 +9,9 @@ mod locate;
 mod marschner_lobb;
 mod sample;
 
-pub use locate::{AxisLocation, CellLocation};
+pub use locate::{locate_axis, AxisLocation, CellLocation};
 pub use marschner_lobb::{marschner_lobb, MarschnerLobb};
-pub use sample::{finite_point, Outside, Reconstruction, Sample, SampleOptions};
+pub use sample::{check_batch_finite, finite_point, Outside, NEAREST_TIE, Reconstruction, Sample, SampleOptions};
 
 use crate::{Error, Result};
 

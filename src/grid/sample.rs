@@ -61,7 +61,7 @@ const CHUNK: usize = 2048;
 /// Nearest reconstruction treats fractional positions within this distance
 /// (in voxels) of ½ as ties and rounds them up, so that points computed as
 /// `origin + (i + ½)·spacing` round up whatever the floating-point error.
-const NEAREST_TIE: f64 = 1e-9;
+pub const NEAREST_TIE: f64 = 1e-9;
 
 /// Points located (and their cells prefetched) one block ahead of evaluation;
 /// measured best among 4..64 on 256³ volumes (larger blocks overfill the
@@ -78,6 +78,20 @@ fn all_finite(points: &[[f64; 3]]) -> bool {
             bad | ((c.to_bits() & EXPONENT == EXPONENT) as u64)
         }) == 0
     })
+}
+
+/// Checks that every point of a batch is finite; the error names the first
+/// offending point.
+pub fn check_batch_finite(points: &[[f64; 3]]) -> Result<()> {
+    if parallel::install(|| all_finite(points))? {
+        return Ok(());
+    }
+    let bad = points.iter().position(|p| !p.iter().all(|c| c.is_finite()));
+    let bad = bad.expect("a non-finite coordinate was found");
+    Err(Error::invalid(format!(
+        "point {bad} of the batch has a non-finite coordinate {:?}",
+        points[bad]
+    )))
 }
 
 /// `p` itself if all its coordinates are finite, else an `InvalidArgument` error.
@@ -123,14 +137,7 @@ impl Grid {
             )));
         }
         parallel::install(|| {
-            if !all_finite(points) {
-                let bad = points.iter().position(|p| !p.iter().all(|c| c.is_finite()));
-                let bad = bad.expect("a non-finite coordinate was found");
-                return Err(Error::invalid(format!(
-                    "point {bad} of the batch has a non-finite coordinate {:?}",
-                    points[bad]
-                )));
-            }
+            check_batch_finite(points)?;
             let chunks = n.div_ceil(CHUNK);
             let grads: Vec<Option<&mut [[f32; 3]]>> = match gradients {
                 Some(g) => g.chunks_mut(CHUNK).map(Some).collect(),
