@@ -25,6 +25,18 @@
 #define TSR_ABI_VERSION 1
 
 /**
+ * Nearest reconstruction treats fractional positions within this distance
+ * (in voxels) of ½ as ties and rounds them up, so that points computed as
+ * `origin + (i + ½)·spacing` round up whatever the floating-point error.
+ */
+#define NEAREST_TIE 1e-9
+
+/**
+ * The pole of the cubic B-spline's inverse filter.
+ */
+#define POLE -0.2679491924311227
+
+/**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
  * reused. On failure `tsr_last_error_message()` describes what went wrong.
  */
@@ -79,6 +91,11 @@ typedef uint32_t tsr_status;
 #endif // __cplusplus
 
 /**
+ * A 1D reconstruction kernel.
+ */
+typedef struct Kernel Kernel;
+
+/**
  * Opaque handle to a regular grid: samples at `origin + (i, j, k)·spacing`,
  * stored x-fastest, held as float. Create with `tsr_grid_create`,
  * `tsr_grid_create_marschner_lobb` or `tsr_grid_load*`; release with
@@ -86,6 +103,13 @@ typedef uint32_t tsr_status;
  * grid concurrently.
  */
 typedef struct tsr_grid tsr_grid;
+
+/**
+ * Opaque handle to a grid prepared for one kernel (it keeps the grid alive:
+ * the grid handle may be freed first; for the interpolating B-spline it holds
+ * the prefiltered coefficients). Immutable: safe to use from many threads.
+ */
+typedef struct tsr_sampler tsr_sampler;
 
 /**
  * Reconstruction used between samples (a 32-bit value).
@@ -189,6 +213,72 @@ typedef struct tsr_raw_layout {
 } tsr_raw_layout;
 
 /**
+ * Kernel family (a 32-bit value).
+ */
+typedef uint32_t tsr_kernel_type;
+
+/**
+ * A reconstruction kernel. Fill with `tsr_kernel_default()` or
+ * `tsr_kernel_preset()`.
+ */
+typedef struct tsr_kernel {
+    /**
+     * `sizeof(tsr_kernel)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_KERNEL_*`.
+     */
+    tsr_kernel_type type;
+    /**
+     * Keys' parameter v (`TSR_KERNEL_KEYS`); finite.
+     */
+    double v;
+    /**
+     * BC-spline B (`TSR_KERNEL_BC`); finite.
+     */
+    double b;
+    /**
+     * BC-spline C (`TSR_KERNEL_BC`); finite.
+     */
+    double c;
+} tsr_kernel;
+
+/**
+ * How cubic sums are evaluated (a 32-bit value).
+ */
+typedef uint32_t tsr_evaluation;
+
+/**
+ * Options for sampler queries. Fill with `tsr_sampler_options_default()`.
+ */
+typedef struct tsr_sampler_options {
+    /**
+     * `sizeof(tsr_sampler_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_OUTSIDE_*` for points outside the domain; default clamp. Taps beyond
+     * the border of points inside repeat the edge sample (mirror the
+     * coefficients for the interpolating B-spline).
+     */
+    tsr_outside outside;
+    /**
+     * Value outside with `TSR_OUTSIDE_CONSTANT`; default 0.
+     */
+    float outside_value;
+    /**
+     * `TSR_EVAL_*`; default `TSR_EVAL_DIRECT`. Hessians need `TSR_EVAL_DIRECT`.
+     */
+    tsr_evaluation evaluation;
+} tsr_sampler_options;
+
+/**
+ * Named kernels for `tsr_kernel_preset` (a 32-bit value).
+ */
+typedef uint32_t tsr_kernel_preset;
+
+/**
  * uint8_t samples.
  */
 #define TSR_SCALAR_U8 1
@@ -258,6 +348,95 @@ typedef struct tsr_raw_layout {
  * Whitespace-separated decimal text.
  */
 #define TSR_NRRD_ASCII 3
+
+/**
+ * Nearest sample (ties go up); derivatives 0.
+ */
+#define TSR_KERNEL_NEAREST 1
+
+/**
+ * Linear (tent); trilinear in 3D.
+ */
+#define TSR_KERNEL_LINEAR 2
+
+/**
+ * Keys' interpolating cubic h(x; v), parameter `v` (−0.5: Catmull-Rom).
+ */
+#define TSR_KERNEL_KEYS 3
+
+/**
+ * Mitchell–Netravali BC-spline, parameters `b`, `c`.
+ */
+#define TSR_KERNEL_BC 4
+
+/**
+ * Cubic B-spline on prefiltered coefficients: interpolates the samples; C².
+ */
+#define TSR_KERNEL_INTERPOLATING_BSPLINE 5
+
+/**
+ * Keys v = −0.5, i.e. BC (0, 0.5): what VTK's cubic interpolation uses.
+ */
+#define TSR_PRESET_CATMULL_ROM 1
+
+/**
+ * The approximating cubic B-spline, BC (1, 0).
+ */
+#define TSR_PRESET_B_SPLINE 2
+
+/**
+ * The notch filter, BC (1.5, −0.25).
+ */
+#define TSR_PRESET_NOTCH 3
+
+/**
+ * Mitchell–Netravali's BC (1/3, 1/3).
+ */
+#define TSR_PRESET_MITCHELL 4
+
+/**
+ * The interpolating cubic B-spline.
+ */
+#define TSR_PRESET_INTERPOLATING_BSPLINE 5
+
+/**
+ * Trilinear.
+ */
+#define TSR_PRESET_LINEAR 6
+
+/**
+ * Nearest.
+ */
+#define TSR_PRESET_NEAREST 7
+
+/**
+ * The direct sum over all 4ⁿ taps.
+ */
+#define TSR_EVAL_DIRECT 1
+
+/**
+ * Weighted linear fetches (Sigg & Hadwiger; Ruijters et al.): 2 per axis
+ * where both weight pairs keep one sign, else 3 or 4; always exact.
+ */
+#define TSR_EVAL_LINEAR_FETCH 2
+
+/**
+ * Always 2 fetches per axis with offsets clamped to [0, 1], as texture
+ * hardware does: exact for B-spline and notch, wrong for Catmull-Rom/Mitchell.
+ */
+#define TSR_EVAL_TWO_FETCHES_PER_AXIS 3
+
+
+
+
+
+
+
+
+
+
+
+
 
 #ifdef __cplusplus
 extern "C" {
@@ -502,6 +681,121 @@ tsr_status tsr_image_write_png_gray(const char *path,
                                     const float *pixels,
                                     float lo,
                                     float hi);
+
+/**
+ * The default kernel: Catmull-Rom (`TSR_KERNEL_KEYS`, v = −0.5).
+ */
+struct tsr_kernel tsr_kernel_default(void);
+
+/**
+ * Default sampler options: clamp outside, direct evaluation.
+ */
+struct tsr_sampler_options tsr_sampler_options_default(void);
+
+/**
+ * Writes the named kernel to `*out`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown preset).
+ */
+tsr_status tsr_kernel_preset(tsr_kernel_preset preset, struct tsr_kernel *out);
+
+/**
+ * Kernel weights at fractional position `alpha` ∈ [0, 1] for the taps at
+ * offsets −1, 0, 1, 2: `w` (4 doubles) the value weights ω, and, when not NULL,
+ * `d1` the derivative weights δ (per voxel) and `d2` the second-derivative
+ * weights (per voxel²).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad kernel,
+ * alpha outside [0, 1] or NaN).
+ */
+tsr_status tsr_kernel_weights(const struct tsr_kernel *kernel,
+                              double alpha,
+                              double *w,
+                              double *d1,
+                              double *d2);
+
+/**
+ * Prepares `grid` for reconstruction with `kernel` (NULL: Catmull-Rom). The
+ * sampler shares the grid's samples, so `grid` may be freed afterwards. For
+ * the interpolating B-spline this computes the coefficients (3 recursive
+ * passes over the volume, parallel).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad kernel;
+ * an axis with fewer samples than the kernel needs: 4 for cubics, 2 for linear,
+ * 1 makes the axis inactive), `TSR_ERROR_OUT_OF_MEMORY`.
+ */
+tsr_status tsr_sampler_create(const struct tsr_grid *grid,
+                              const struct tsr_kernel *kernel,
+                              struct tsr_sampler **out);
+
+/**
+ * Releases a sampler. NULL is accepted and ignored.
+ */
+void tsr_sampler_free(struct tsr_sampler *sampler);
+
+/**
+ * Samples at one `point` (3 doubles, world units): `*value`, and when not
+ * NULL `gradient` (3 floats, per world unit), `hessian` (6 floats: xx xy xz yy
+ * yz zz, per world unit²; C² kernels only) and `*inside`. `options` may be NULL.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
+ * point, bad options, a Hessian from a kernel that is not C²).
+ */
+tsr_status tsr_sampler_sample(const struct tsr_sampler *sampler,
+                              const struct tsr_sampler_options *options,
+                              const double *point,
+                              float *value,
+                              float *gradient,
+                              float *hessian,
+                              uint8_t *inside);
+
+/**
+ * Samples at `n` points (3n doubles, x y z interleaved) in parallel on
+ * Tessera's pool; bit-identical results for any thread count. Caller-allocated
+ * outputs: `values` (n floats, required), `gradients` (3n floats or NULL),
+ * `hessians` (6n floats or NULL; C² kernels and `TSR_EVAL_DIRECT` only),
+ * `inside` (n bytes or NULL); `*n_outside` (or NULL) receives the number of
+ * points outside the domain. Safe to call concurrently on one sampler.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a non-finite
+ * coordinate — the message names the first — bad options, Hessians that the
+ * kernel or evaluation cannot give). Nothing is written on error.
+ */
+tsr_status tsr_sampler_sample_batch(const struct tsr_sampler *sampler,
+                                    const struct tsr_sampler_options *options,
+                                    const double *points,
+                                    size_t n,
+                                    float *values,
+                                    float *gradients,
+                                    float *hessians,
+                                    uint8_t *inside,
+                                    size_t *n_outside);
+
+/**
+ * Computes the interpolating cubic B-spline coefficients of `grid` (pole
+ * √3 − 2, mirror boundary) into a new float grid of the same geometry.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`.
+ */
+tsr_status tsr_grid_bspline_coefficients(const struct tsr_grid *grid, struct tsr_grid **out);
+
+/**
+ * Resamples `grid` with `kernel` (NULL: Catmull-Rom) onto the lattice `dims`
+ * (3 size_t) × `origin` (3 doubles) × `spacing` (3 doubles), like
+ * vtkImageResize / vtkImageReslice without rotation. `options` may be NULL;
+ * its outside mode must be clamp or constant. `*out` receives a new float grid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * geometry or kernel, grid too small for the kernel, report mode),
+ * `TSR_ERROR_OUT_OF_MEMORY`.
+ */
+tsr_status tsr_grid_resample(const struct tsr_grid *grid,
+                             const struct tsr_kernel *kernel,
+                             const size_t *dims,
+                             const double *origin,
+                             const double *spacing,
+                             const struct tsr_sampler_options *options,
+                             struct tsr_grid **out);
 
 #ifdef __cplusplus
 }  // extern "C"

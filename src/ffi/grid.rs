@@ -2,6 +2,7 @@
 //! sampling, and the Marschner–Lobb signal.
 
 use std::ffi::c_void;
+use std::sync::Arc;
 
 use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
@@ -18,7 +19,7 @@ use crate::{Error, Result};
 /// `tsr_grid_free`. Grids are immutable: any number of threads may use one
 /// grid concurrently.
 #[allow(non_camel_case_types)]
-pub struct tsr_grid(pub(crate) Grid);
+pub struct tsr_grid(pub(crate) Arc<Grid>);
 
 /// Scalar type of grid samples (a 32-bit value).
 #[allow(non_camel_case_types)]
@@ -131,12 +132,17 @@ fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> 
 }
 
 pub(crate) fn grid_ref<'a>(grid: *const tsr_grid) -> Result<&'a Grid> {
-    arg_ref(grid, "grid").map(|g| &g.0)
+    arg_ref(grid, "grid").map(|g| &*g.0)
+}
+
+/// A shared reference-counted handle on the grid, for objects that keep it.
+pub(crate) fn grid_arc(grid: *const tsr_grid) -> Result<Arc<Grid>> {
+    arg_ref(grid, "grid").map(|g| g.0.clone())
 }
 
 /// Hands a new grid to the caller through `out`.
 pub(crate) fn give_grid(out: &mut *mut tsr_grid, grid: Grid) {
-    *out = Box::into_raw(Box::new(tsr_grid(grid)));
+    *out = Box::into_raw(Box::new(tsr_grid(Arc::new(grid))));
 }
 
 /// Creates a grid by copying `count` samples of type `type` from `data`

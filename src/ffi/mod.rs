@@ -11,6 +11,7 @@
 mod args;
 pub mod grid;
 pub mod io;
+pub mod recon;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, CString};

@@ -56,7 +56,14 @@ pub fn marschner_lobb_study(n: usize, points: usize) -> Result<Vec<AccuracyRow>>
             let sampler = Sampler::new(grid.clone(), kernel)?;
             let mut values = vec![0.0; pts.len()];
             let mut grads = vec![[0.0; 3]; pts.len()];
-            sampler.sample_batch(&pts, &SamplerOptions::default(), &mut values, Some(&mut grads), None, None)?;
+            sampler.sample_batch(
+                &pts,
+                &SamplerOptions::default(),
+                &mut values,
+                Some(&mut grads),
+                None,
+                None,
+            )?;
             let mut row = AccuracyRow {
                 kernel,
                 value_rms: 0.0,
@@ -66,7 +73,10 @@ pub fn marschner_lobb_study(n: usize, points: usize) -> Result<Vec<AccuracyRow>>
             };
             for ((v, g), (ev, eg)) in values.iter().zip(&grads).zip(&exact) {
                 let dv = (*v as f64 - ev).abs();
-                let dg = (0..3).map(|a| (g[a] as f64 - eg[a]).powi(2)).sum::<f64>().sqrt();
+                let dg = (0..3)
+                    .map(|a| (g[a] as f64 - eg[a]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
                 row.value_rms += dv * dv;
                 row.gradient_rms += dg * dg;
                 row.value_max = row.value_max.max(dv);

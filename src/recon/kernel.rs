@@ -53,7 +53,9 @@ impl Kernel {
         if finite {
             Ok(())
         } else {
-            Err(Error::invalid(format!("kernel parameters must be finite, got {self:?}")))
+            Err(Error::invalid(format!(
+                "kernel parameters must be finite, got {self:?}"
+            )))
         }
     }
 
@@ -104,7 +106,10 @@ impl Kernel {
     /// `p = [a3, a2, a1, a0]` on [0, 1) and `q` on [1, 2).
     fn cubic_pieces(&self) -> ([f64; 4], [f64; 4]) {
         match *self {
-            Kernel::Keys { v } => ([v + 2.0, -(v + 3.0), 0.0, 1.0], [v, -5.0 * v, 8.0 * v, -4.0 * v]),
+            Kernel::Keys { v } => (
+                [v + 2.0, -(v + 3.0), 0.0, 1.0],
+                [v, -5.0 * v, 8.0 * v, -4.0 * v],
+            ),
             Kernel::Bc { b, c } => (
                 [
                     (12.0 - 9.0 * b - 6.0 * c) / 6.0,
@@ -198,7 +203,12 @@ impl Kernel {
         // h(α − o) with |α − o|: tap −1 at 1 + α, tap 0 at α, tap 1 at 1 − α
         // (x < 0: odd derivatives change sign), tap 2 at 2 − α (x < 0).
         let s = if order == 1 { -1.0 } else { 1.0 };
-        [piece(&q, 1.0 + alpha), piece(&p, alpha), s * piece(&p, 1.0 - alpha), s * piece(&q, 2.0 - alpha)]
+        [
+            piece(&q, 1.0 + alpha),
+            piece(&p, alpha),
+            s * piece(&p, 1.0 - alpha),
+            s * piece(&q, 2.0 - alpha),
+        ]
     }
 }
 
@@ -223,15 +233,34 @@ mod tests {
                 let d = k.derivative_weights(alpha);
                 let s = k.second_derivative_weights(alpha);
                 for (o, off) in [-1.0, 0.0, 1.0, 2.0].iter().enumerate() {
-                    assert!((w[o] - k.eval(alpha - off, 0)).abs() < 1e-14, "{k:?} α={alpha} tap {o}");
-                    assert!((d[o] - k.eval(alpha - off, 1)).abs() < 1e-13, "{k:?} α={alpha} δ tap {o}");
-                    assert!((s[o] - k.eval(alpha - off, 2)).abs() < 1e-12, "{k:?} α={alpha} δ² tap {o}");
+                    assert!(
+                        (w[o] - k.eval(alpha - off, 0)).abs() < 1e-14,
+                        "{k:?} α={alpha} tap {o}"
+                    );
+                    assert!(
+                        (d[o] - k.eval(alpha - off, 1)).abs() < 1e-13,
+                        "{k:?} α={alpha} δ tap {o}"
+                    );
+                    assert!(
+                        (s[o] - k.eval(alpha - off, 2)).abs() < 1e-12,
+                        "{k:?} α={alpha} δ² tap {o}"
+                    );
                 }
-                assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14, "{k:?} sums to 1");
-                assert!(d.iter().sum::<f64>().abs() < 1e-13, "{k:?} derivative sums to 0");
+                assert!(
+                    (w.iter().sum::<f64>() - 1.0).abs() < 1e-14,
+                    "{k:?} sums to 1"
+                );
+                assert!(
+                    d.iter().sum::<f64>().abs() < 1e-13,
+                    "{k:?} derivative sums to 0"
+                );
                 // Derivative of a linear ramp f(o) = o is 1: the kernels reproduce
                 // linear functions.
-                let ramp: f64 = d.iter().zip([-1.0, 0.0, 1.0, 2.0]).map(|(d, o)| d * o).sum();
+                let ramp: f64 = d
+                    .iter()
+                    .zip([-1.0, 0.0, 1.0, 2.0])
+                    .map(|(d, o)| d * o)
+                    .sum();
                 assert!((ramp - 1.0).abs() < 1e-13, "{k:?} ramp derivative {ramp}");
             }
         }
@@ -246,7 +275,11 @@ mod tests {
                 let d = k.derivative_weights(alpha);
                 for o in 0..4 {
                     let fd = (hi[o] - lo[o]) / (2.0 * h);
-                    assert!((fd - d[o]).abs() < 1e-8, "{k:?} α={alpha} tap {o}: {fd} vs {}", d[o]);
+                    assert!(
+                        (fd - d[o]).abs() < 1e-8,
+                        "{k:?} α={alpha} tap {o}: {fd} vs {}",
+                        d[o]
+                    );
                 }
             }
         }
@@ -276,7 +309,10 @@ mod tests {
         let k = Kernel::B_SPLINE;
         for x in [1.0, 2.0] {
             let e = 1e-9;
-            assert!((k.eval(x - e, 2) - k.eval(x + e, 2)).abs() < 1e-6, "h'' continuous at {x}");
+            assert!(
+                (k.eval(x - e, 2) - k.eval(x + e, 2)).abs() < 1e-6,
+                "h'' continuous at {x}"
+            );
         }
         // Catmull-Rom's second derivative jumps at x = 1: C¹ only.
         let c = Kernel::CATMULL_ROM;
@@ -287,7 +323,12 @@ mod tests {
     #[test]
     fn rejects_non_finite_parameters() {
         assert!(Kernel::Keys { v: f64::NAN }.validate().is_err());
-        assert!(Kernel::Bc { b: 0.0, c: f64::INFINITY }.validate().is_err());
+        assert!(Kernel::Bc {
+            b: 0.0,
+            c: f64::INFINITY
+        }
+        .validate()
+        .is_err());
         assert!(Kernel::MITCHELL.validate().is_ok());
     }
 }

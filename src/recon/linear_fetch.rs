@@ -69,7 +69,11 @@ fn pair(t: &AxisTaps, w: &Weights, i: usize, force: bool) -> Option<Fetch> {
     if !(same_sign || force) {
         return None;
     }
-    let a = if sum != 0.0 { (w[i + 1] / sum).clamp(0.0, 1.0) } else { 0.0 };
+    let a = if sum != 0.0 {
+        (w[i + 1] / sum).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     Some(Fetch {
         lo: t.index[i],
         hi: t.index[i + 1],
@@ -138,7 +142,11 @@ fn sum(v: &[f32], fx: &Fetches, fy: &Fetches, fz: &Fetches) -> f64 {
 
 /// Value and (for `ORDER` ≥ 1) gradient per voxel by linear fetches; the
 /// gradient's axis uses the derivative weights δ, the others ω.
-pub(crate) fn evaluate<const ORDER: u32>(v: &[f32], t: &[AxisTaps; 3], evaluation: Evaluation) -> Derivatives {
+pub(crate) fn evaluate<const ORDER: u32>(
+    v: &[f32],
+    t: &[AxisTaps; 3],
+    evaluation: Evaluation,
+) -> Derivatives {
     let fw: [Fetches; 3] = std::array::from_fn(|a| axis_fetches(&t[a], &t[a].w, evaluation));
     let value = sum(v, &fw[0], &fw[1], &fw[2]);
     let mut g = [0.0; 3];

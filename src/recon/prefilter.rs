@@ -41,10 +41,12 @@ pub fn bspline_coefficients(grid: &Grid) -> Result<Grid> {
     c.extend(grid.values().iter().map(|&v| v as f64));
     parallel::install(|| {
         if nx > 1 {
-            c.par_chunks_mut(nx).for_each(|row| filter_strided(row, 1, 1, nx));
+            c.par_chunks_mut(nx)
+                .for_each(|row| filter_strided(row, 1, 1, nx));
         }
         if ny > 1 {
-            c.par_chunks_mut(nx * ny).for_each(|slab| filter_strided(slab, nx, nx, ny));
+            c.par_chunks_mut(nx * ny)
+                .for_each(|slab| filter_strided(slab, nx, nx, ny));
         }
         if nz > 1 {
             // Columns along z interleave in memory; filter them in blocks of
@@ -57,7 +59,9 @@ pub fn bspline_coefficients(grid: &Grid) -> Result<Grid> {
                 let ptr = &ptr;
                 // SAFETY: tasks touch the disjoint column ranges c0..c1 of every
                 // slice; the buffer outlives the parallel loop.
-                let view = |k: usize| unsafe { std::slice::from_raw_parts_mut(ptr.0.add(k * nxy + c0), c1 - c0) };
+                let view = |k: usize| unsafe {
+                    std::slice::from_raw_parts_mut(ptr.0.add(k * nxy + c0), c1 - c0)
+                };
                 filter_slices(view, nz);
             });
         }
@@ -163,7 +167,10 @@ fn filter_line(line: &mut [f64]) {
     let len = line.len();
     let ptr = line.as_mut_ptr();
     // SAFETY: each view is the single element k of `line`; distinct k never alias.
-    filter_slices(|k| unsafe { std::slice::from_raw_parts_mut(ptr.add(k), 1) }, len);
+    filter_slices(
+        |k| unsafe { std::slice::from_raw_parts_mut(ptr.add(k), 1) },
+        len,
+    );
 }
 
 #[cfg(test)]
@@ -183,7 +190,9 @@ mod tests {
     #[test]
     fn coefficients_interpolate_every_sample() {
         for len in [2, 3, 5, 17, 40, 100] {
-            let s: Vec<f64> = (0..len).map(|k| ((k * 7919) % 13) as f64 - 6.0 + 0.1 * k as f64).collect();
+            let s: Vec<f64> = (0..len)
+                .map(|k| ((k * 7919) % 13) as f64 - 6.0 + 0.1 * k as f64)
+                .collect();
             let mut c = s.clone();
             filter_line(&mut c);
             for (k, &v) in s.iter().enumerate() {
@@ -216,7 +225,11 @@ mod tests {
                     }
                 }
             }
-            assert!((r - g.value(i, j, k) as f64).abs() < 2e-6, "({i},{j},{k}): {r} vs {}", g.value(i, j, k));
+            assert!(
+                (r - g.value(i, j, k) as f64).abs() < 2e-6,
+                "({i},{j},{k}): {r} vs {}",
+                g.value(i, j, k)
+            );
         }
     }
 }

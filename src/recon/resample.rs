@@ -57,14 +57,19 @@ pub fn resample(sampler: &Sampler, target: &Geometry, options: &SamplerOptions) 
     values.resize(count, 0.0);
     let [nx, ny, _] = target.dims;
     parallel::install(|| {
-        values.par_chunks_mut(nx).enumerate().for_each(|(row, out)| {
-            let (j, k) = (row % ny, row / ny);
-            for (i, v) in out.iter_mut().enumerate() {
-                let ijk = [i, j, k];
-                let p = std::array::from_fn(|a| target.origin[a] + ijk[a] as f64 * target.spacing[a]);
-                *v = sampler.sample_unchecked::<0>(p, options).value;
-            }
-        })
+        values
+            .par_chunks_mut(nx)
+            .enumerate()
+            .for_each(|(row, out)| {
+                let (j, k) = (row % ny, row / ny);
+                for (i, v) in out.iter_mut().enumerate() {
+                    let ijk = [i, j, k];
+                    let p = std::array::from_fn(|a| {
+                        target.origin[a] + ijk[a] as f64 * target.spacing[a]
+                    });
+                    *v = sampler.sample_unchecked::<0>(p, options).value;
+                }
+            })
     })?;
     Grid::new(target.dims, target.origin, target.spacing, values)
 }

@@ -122,7 +122,9 @@ impl Sampler {
             || hessians.as_ref().is_some_and(|h| h.len() != n)
             || inside.as_ref().is_some_and(|f| f.len() != n)
         {
-            return Err(Error::invalid(format!("sample_batch: output lengths do not match the {n} points")));
+            return Err(Error::invalid(format!(
+                "sample_batch: output lengths do not match the {n} points"
+            )));
         }
         if hessians.is_some() && !self.kernel.is_c2() {
             return Err(Error::invalid(format!(
@@ -131,7 +133,9 @@ impl Sampler {
             )));
         }
         if hessians.is_some() && options.evaluation != Evaluation::Direct {
-            return Err(Error::invalid("Hessians are evaluated directly: use Evaluation::Direct"));
+            return Err(Error::invalid(
+                "Hessians are evaluated directly: use Evaluation::Direct",
+            ));
         }
         crate::grid::check_batch_finite(points)?;
         let order = if hessians.is_some() {
@@ -181,7 +185,11 @@ impl Sampler {
 
     /// Samples at a finite point, with derivatives up to `ORDER`.
     #[inline(always)]
-    pub(crate) fn sample_unchecked<const ORDER: u32>(&self, p: [f64; 3], options: &SamplerOptions) -> KernelSample {
+    pub(crate) fn sample_unchecked<const ORDER: u32>(
+        &self,
+        p: [f64; 3],
+        options: &SamplerOptions,
+    ) -> KernelSample {
         let g = &*self.grid;
         let l: [AxisLocation; 3] = std::array::from_fn(|a| {
             crate::grid::locate_axis(p[a], g.origin()[a], g.spacing()[a], g.dims()[a])

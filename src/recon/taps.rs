@@ -32,7 +32,13 @@ impl AxisTaps {
     /// `stride`. `ORDER` is the highest derivative needed (0, 1 or 2). An axis
     /// with one sample has the single tap 0 with weight 1 and zero derivatives.
     #[inline(always)]
-    pub fn new<const ORDER: u32>(kernel: &Kernel, l: &AxisLocation, n: usize, stride: usize, border: Border) -> Self {
+    pub fn new<const ORDER: u32>(
+        kernel: &Kernel,
+        l: &AxisLocation,
+        n: usize,
+        stride: usize,
+        border: Border,
+    ) -> Self {
         if n == 1 {
             return AxisTaps {
                 first: 1,
@@ -62,8 +68,16 @@ impl AxisTaps {
             last,
             index,
             w: kernel.weights(l.alpha),
-            d1: if ORDER >= 1 { kernel.derivative_weights(l.alpha) } else { [0.0; 4] },
-            d2: if ORDER >= 2 { kernel.second_derivative_weights(l.alpha) } else { [0.0; 4] },
+            d1: if ORDER >= 1 {
+                kernel.derivative_weights(l.alpha)
+            } else {
+                [0.0; 4]
+            },
+            d2: if ORDER >= 2 {
+                kernel.second_derivative_weights(l.alpha)
+            } else {
+                [0.0; 4]
+            },
         }
     }
 }
