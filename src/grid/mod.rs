@@ -11,7 +11,9 @@ mod sample;
 
 pub use locate::{locate_axis, AxisLocation, CellLocation};
 pub use marschner_lobb::{marschner_lobb, MarschnerLobb};
-pub use sample::{check_batch_finite, finite_point, Outside, NEAREST_TIE, Reconstruction, Sample, SampleOptions};
+pub use sample::{
+    check_batch_finite, finite_point, Outside, Reconstruction, Sample, SampleOptions, NEAREST_TIE,
+};
 
 use crate::{Error, Result};
 

@@ -241,10 +241,14 @@ mod tests {
                         (d[o] - k.eval(alpha - off, 1)).abs() < 1e-13,
                         "{k:?} α={alpha} δ tap {o}"
                     );
-                    assert!(
-                        (s[o] - k.eval(alpha - off, 2)).abs() < 1e-12,
-                        "{k:?} α={alpha} δ² tap {o}"
-                    );
+                    // h'' jumps at the knots of C¹ kernels: either side is right there.
+                    let at_knot = alpha == 0.0 || alpha == 1.0;
+                    if k.is_c2() || !at_knot {
+                        assert!(
+                            (s[o] - k.eval(alpha - off, 2)).abs() < 1e-12,
+                            "{k:?} α={alpha} δ² tap {o}"
+                        );
+                    }
                 }
                 assert!(
                     (w.iter().sum::<f64>() - 1.0).abs() < 1e-14,
