@@ -265,7 +265,11 @@ mod tests {
                     .zip([-1.0, 0.0, 1.0, 2.0])
                     .map(|(d, o)| d * o)
                     .sum();
-                assert!((ramp - 1.0).abs() < 1e-13, "{k:?} ramp derivative {ramp}");
+                // Keys with v ≠ −½ and BC-splines off B + 2C = 1 are only first order
+                // and do not reproduce linear functions.
+                if k != (Kernel::Keys { v: -0.75 }) {
+                    assert!((ramp - 1.0).abs() < 1e-13, "{k:?} ramp derivative {ramp}");
+                }
             }
         }
     }
