@@ -4,8 +4,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use tessera::grid::{marschner_lobb, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions};
+use std::sync::Arc;
+
+use tessera::grid::{marschner_lobb, Grid, MarschnerLobb, Outside};
 use tessera::io::{self, nrrd, Endian};
+use tessera::recon::{accuracy, resample, Geometry, Kernel, Sampler, SamplerOptions};
 use tessera::Result;
 
 #[derive(Parser)]
@@ -39,17 +42,39 @@ enum Command {
         n: usize,
         output: PathBuf,
     },
-    /// Samples a volume at a point and prints value and gradient.
+    /// Samples a volume at a point and prints value, gradient and (C² kernels) Hessian.
     Sample {
         file: PathBuf,
         x: f64,
         y: f64,
         z: f64,
-        #[arg(long, value_enum, default_value_t = Recon::Linear)]
-        recon: Recon,
+        #[command(flatten)]
+        kernel: KernelArgs,
         /// Outside the domain: clamp, report, or a constant value.
         #[arg(long, default_value = "clamp")]
         outside: String,
+    },
+    /// Resamples a volume onto a new lattice with any kernel (like vtkImageResize).
+    Resample {
+        input: PathBuf,
+        output: PathBuf,
+        /// New sample counts "nx,ny,nz" spanning the same bounds.
+        #[arg(long, value_parser = parse_triple::<usize>, conflicts_with = "spacing")]
+        dims: Option<[usize; 3]>,
+        /// New spacing "sx,sy,sz" (world units) over the same bounds.
+        #[arg(long, value_parser = parse_triple::<f64>)]
+        spacing: Option<[f64; 3]>,
+        #[command(flatten)]
+        kernel: KernelArgs,
+    },
+    /// Prints the Marschner–Lobb accuracy table of every reconstruction kernel.
+    Accuracy {
+        /// Samples per axis.
+        #[arg(short, default_value_t = 41)]
+        n: usize,
+        /// Random interior points to measure at.
+        #[arg(long, default_value_t = 100_000)]
+        points: usize,
     },
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
@@ -64,10 +89,68 @@ enum Command {
     },
 }
 
+/// A reconstruction kernel chosen on the command line.
+#[derive(clap::Args)]
+struct KernelArgs {
+    /// nearest, linear, catmull-rom, keys, bc, b-spline, notch, mitchell, interpolating-b-spline.
+    #[arg(long, value_enum, default_value_t = KernelName::Linear)]
+    kernel: KernelName,
+    /// Keys' parameter v (with --kernel keys).
+    #[arg(long, default_value_t = -0.5)]
+    v: f64,
+    /// BC-spline B (with --kernel bc).
+    #[arg(long, default_value_t = 1.0 / 3.0)]
+    b: f64,
+    /// BC-spline C (with --kernel bc).
+    #[arg(long, default_value_t = 1.0 / 3.0)]
+    c: f64,
+}
+
 #[derive(Clone, Copy, ValueEnum)]
-enum Recon {
+enum KernelName {
     Nearest,
     Linear,
+    CatmullRom,
+    Keys,
+    Bc,
+    BSpline,
+    Notch,
+    Mitchell,
+    InterpolatingBSpline,
+}
+
+impl KernelArgs {
+    fn kernel(&self) -> Kernel {
+        match self.kernel {
+            KernelName::Nearest => Kernel::Nearest,
+            KernelName::Linear => Kernel::Linear,
+            KernelName::CatmullRom => Kernel::CATMULL_ROM,
+            KernelName::Keys => Kernel::Keys { v: self.v },
+            KernelName::Bc => Kernel::Bc {
+                b: self.b,
+                c: self.c,
+            },
+            KernelName::BSpline => Kernel::B_SPLINE,
+            KernelName::Notch => Kernel::NOTCH,
+            KernelName::Mitchell => Kernel::MITCHELL,
+            KernelName::InterpolatingBSpline => Kernel::InterpolatingBSpline,
+        }
+    }
+}
+
+/// Parses "a,b,c".
+fn parse_triple<T: std::str::FromStr>(s: &str) -> std::result::Result<[T; 3], String> {
+    let parts: Vec<T> = s
+        .split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<T>()
+                .map_err(|_| format!("bad number {p:?}"))
+        })
+        .collect::<std::result::Result<_, _>>()?;
+    parts
+        .try_into()
+        .map_err(|_| format!("expected 3 comma-separated numbers, got {s:?}"))
 }
 
 fn main() -> ExitCode {
@@ -101,22 +184,70 @@ fn run(command: Command) -> Result<()> {
             x,
             y,
             z,
-            recon,
+            kernel,
             outside,
         } => {
-            let g = io::read_grid(&file)?;
-            let options = SampleOptions {
-                reconstruction: match recon {
-                    Recon::Nearest => Reconstruction::Nearest,
-                    Recon::Linear => Reconstruction::Linear,
-                },
+            let kernel = kernel.kernel();
+            let sampler = Sampler::new(Arc::new(io::read_grid(&file)?), kernel)?;
+            let options = SamplerOptions {
                 outside: parse_outside(&outside)?,
+                ..Default::default()
             };
-            let s = g.sample([x, y, z], &options)?;
+            let s = sampler.sample([x, y, z], &options)?;
+            println!("kernel {}", kernel.name());
+            println!("value {}", s.value);
             println!(
-                "value {}\ngradient {} {} {}\ninside {}",
-                s.value, s.gradient[0], s.gradient[1], s.gradient[2], s.inside
+                "gradient {} {} {}",
+                s.gradient[0], s.gradient[1], s.gradient[2]
             );
+            if kernel.is_c2() {
+                let h = s.hessian;
+                println!(
+                    "hessian xx {} xy {} xz {} yy {} yz {} zz {}",
+                    h[0], h[1], h[2], h[3], h[4], h[5]
+                );
+            }
+            println!("inside {}", s.inside);
+            Ok(())
+        }
+        Command::Resample {
+            input,
+            output,
+            dims,
+            spacing,
+            kernel,
+        } => {
+            let g = Arc::new(io::read_grid(&input)?);
+            let target = match (dims, spacing) {
+                (Some(d), _) => Geometry::covering(&g, d),
+                (None, Some(s)) => {
+                    let [lo, hi] = g.bounds();
+                    let d = std::array::from_fn(|a| ((hi[a] - lo[a]) / s[a]).floor() as usize + 1);
+                    Geometry {
+                        dims: d,
+                        origin: lo,
+                        spacing: s,
+                    }
+                }
+                (None, None) => return Err(tessera::Error::invalid("give --dims or --spacing")),
+            };
+            let sampler = Sampler::new(g, kernel.kernel())?;
+            let out = resample(&sampler, &target, &SamplerOptions::default())?;
+            save(&out, &output, false, false)?;
+            let d = out.dims();
+            println!(
+                "wrote {} ({}x{}x{}, {})",
+                output.display(),
+                d[0],
+                d[1],
+                d[2],
+                kernel.kernel().name()
+            );
+            Ok(())
+        }
+        Command::Accuracy { n, points } => {
+            let rows = accuracy::marschner_lobb_study(n, points)?;
+            print!("{}", accuracy::format_table(n, points, &rows));
             Ok(())
         }
         Command::Convert {
@@ -190,14 +321,10 @@ fn save(g: &Grid, path: &Path, gzip: bool, ascii: bool) -> Result<()> {
     }
 }
 
-/// Renders the xy plane z = `z` of `g` at `scale`× the sample density with the
-/// given reconstruction, as a row-major image with +y up.
-fn slice_image(
-    g: &Grid,
-    z: f64,
-    scale: usize,
-    reconstruction: Reconstruction,
-) -> Result<(usize, usize, Vec<f32>)> {
+/// Renders the xy plane z = `z` of the sampler's grid at `scale`× the sample
+/// density, as a row-major image with +y up.
+fn slice_image(sampler: &Sampler, z: f64, scale: usize) -> Result<(usize, usize, Vec<f32>)> {
+    let g = sampler.grid();
     let [nx, ny, _] = g.dims();
     let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
     let (o, s) = (g.origin(), g.spacing());
@@ -212,11 +339,14 @@ fn slice_image(
         })
         .collect();
     let mut pixels = vec![0.0; points.len()];
-    let options = SampleOptions {
-        reconstruction,
-        outside: Outside::Clamp,
-    };
-    g.sample_batch(&points, &options, &mut pixels, None, None)?;
+    sampler.sample_batch(
+        &points,
+        &SamplerOptions::default(),
+        &mut pixels,
+        None,
+        None,
+        None,
+    )?;
     Ok((w, h, pixels))
 }
 
@@ -247,11 +377,11 @@ fn demo(out: &Path) -> Result<()> {
     let (lo, hi) = exact
         .iter()
         .fold((f32::MAX, f32::MIN), |(l, u), &v| (l.min(v), u.max(v)));
-    for (name, recon) in [
-        ("nearest", Reconstruction::Nearest),
-        ("trilinear", Reconstruction::Linear),
-    ] {
-        let (w, h, pixels) = slice_image(&g, 0.0, scale, recon)?;
+    let shared = Arc::new(g.clone());
+    for kernel in accuracy::STUDY_KERNELS {
+        let sampler = Sampler::new(shared.clone(), kernel)?;
+        let (w, h, pixels) = slice_image(&sampler, 0.0, scale)?;
+        let name = kernel.name();
         let path = out.join(format!("ml41_slice_z0_{name}_4x.png"));
         io::png::write_gray(&path, w, h, &pixels, lo, hi)?;
         wrote.push((
@@ -264,6 +394,16 @@ fn demo(out: &Path) -> Result<()> {
     wrote.push((
         path,
         format!("the analytic signal on the same slice, {w}x{h}"),
+    ));
+
+    let points = 100_000;
+    let rows = accuracy::marschner_lobb_study(n, points)?;
+    let path = out.join("recon_accuracy.md");
+    std::fs::write(&path, accuracy::format_table(n, points, &rows))
+        .map_err(|e| tessera::Error::io_at(&path, e))?;
+    wrote.push((
+        path,
+        "reconstruction accuracy on Marschner–Lobb 41³, every kernel".into(),
     ));
 
     println!("Tessera {} demo: wrote", tessera::VERSION);

@@ -110,20 +110,25 @@ impl Kernel {
                 [v + 2.0, -(v + 3.0), 0.0, 1.0],
                 [v, -5.0 * v, 8.0 * v, -4.0 * v],
             ),
-            Kernel::Bc { b, c } => (
-                [
-                    (12.0 - 9.0 * b - 6.0 * c) / 6.0,
-                    (-18.0 + 12.0 * b + 6.0 * c) / 6.0,
-                    0.0,
-                    (6.0 - 2.0 * b) / 6.0,
-                ],
-                [
-                    (-b - 6.0 * c) / 6.0,
-                    (6.0 * b + 30.0 * c) / 6.0,
-                    (-12.0 * b - 48.0 * c) / 6.0,
-                    (8.0 * b + 24.0 * c) / 6.0,
-                ],
-            ),
+            Kernel::Bc { b, c } => {
+                // Multiplying by 1/6 (not dividing) keeps this hot path free of
+                // divisions; the coefficients differ by at most an ulp.
+                const SIXTH: f64 = 1.0 / 6.0;
+                (
+                    [
+                        (12.0 - 9.0 * b - 6.0 * c) * SIXTH,
+                        (-18.0 + 12.0 * b + 6.0 * c) * SIXTH,
+                        0.0,
+                        (6.0 - 2.0 * b) * SIXTH,
+                    ],
+                    [
+                        (-b - 6.0 * c) * SIXTH,
+                        (6.0 * b + 30.0 * c) * SIXTH,
+                        (-12.0 * b - 48.0 * c) * SIXTH,
+                        (8.0 * b + 24.0 * c) * SIXTH,
+                    ],
+                )
+            }
             Kernel::InterpolatingBSpline => Self::B_SPLINE.cubic_pieces(),
             Kernel::Nearest | Kernel::Linear => unreachable!("not a cubic kernel"),
         }
@@ -156,59 +161,84 @@ impl Kernel {
     }
 
     /// Weights ω₀..ω₃ of the samples at offsets −1, 0, 1, 2 for α ∈ [0, 1].
-    #[inline]
     pub fn weights(&self, alpha: f64) -> Weights {
-        match self {
-            Kernel::Nearest => {
+        KernelEval::new(self).weights(alpha, 0)
+    }
+
+    /// Weights δ₀..δ₃ of the derivative filter (d/dα, per voxel).
+    pub fn derivative_weights(&self, alpha: f64) -> Weights {
+        KernelEval::new(self).weights(alpha, 1)
+    }
+
+    /// Weights of the second-derivative filter (d²/dα², per voxel²).
+    pub fn second_derivative_weights(&self, alpha: f64) -> Weights {
+        KernelEval::new(self).weights(alpha, 2)
+    }
+}
+
+/// A kernel with its polynomial pieces precomputed, for the weights in hot loops.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct KernelEval {
+    shape: Shape,
+    /// Cubic pieces on [0, 1) and [1, 2) (see `Kernel::cubic_pieces`).
+    p: [f64; 4],
+    q: [f64; 4],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Shape {
+    Nearest,
+    Linear,
+    Cubic,
+}
+
+impl KernelEval {
+    pub(crate) fn new(kernel: &Kernel) -> Self {
+        let (shape, (p, q)) = match kernel {
+            Kernel::Nearest => (Shape::Nearest, ([0.0; 4], [0.0; 4])),
+            Kernel::Linear => (Shape::Linear, ([0.0; 4], [0.0; 4])),
+            k => (Shape::Cubic, k.cubic_pieces()),
+        };
+        KernelEval { shape, p, q }
+    }
+
+    /// Whether the kernel has 4 taps.
+    #[inline(always)]
+    pub(crate) fn is_cubic(&self) -> bool {
+        self.shape == Shape::Cubic
+    }
+
+    /// Weights of the `order`-th derivative filter at α for the taps at
+    /// offsets −1, 0, 1, 2: `h⁽ᵏ⁾(α − o)`. Cubic taps −1 and 2 lie on the piece
+    /// [1, 2), taps 0 and 1 on [0, 1); odd derivatives change sign for x < 0.
+    #[inline(always)]
+    pub(crate) fn weights(&self, alpha: f64, order: u32) -> Weights {
+        match (self.shape, order) {
+            (Shape::Nearest, 0) => {
                 if alpha >= 0.5 - NEAREST_TIE {
                     [0.0, 0.0, 1.0, 0.0]
                 } else {
                     [0.0, 1.0, 0.0, 0.0]
                 }
             }
-            Kernel::Linear => [0.0, 1.0 - alpha, alpha, 0.0],
-            _ => self.cubic_weights(alpha, 0),
+            (Shape::Linear, 0) => [0.0, 1.0 - alpha, alpha, 0.0],
+            (Shape::Linear, 1) => [0.0, -1.0, 1.0, 0.0],
+            (Shape::Nearest | Shape::Linear, _) => [0.0; 4],
+            (Shape::Cubic, _) => {
+                let piece = |k: &[f64; 4], t: f64| match order {
+                    0 => ((k[0] * t + k[1]) * t + k[2]) * t + k[3],
+                    1 => (3.0 * k[0] * t + 2.0 * k[1]) * t + k[2],
+                    _ => 6.0 * k[0] * t + 2.0 * k[1],
+                };
+                let s = if order == 1 { -1.0 } else { 1.0 };
+                [
+                    piece(&self.q, 1.0 + alpha),
+                    piece(&self.p, alpha),
+                    s * piece(&self.p, 1.0 - alpha),
+                    s * piece(&self.q, 2.0 - alpha),
+                ]
+            }
         }
-    }
-
-    /// Weights δ₀..δ₃ of the derivative filter (d/dα, per voxel).
-    #[inline]
-    pub fn derivative_weights(&self, alpha: f64) -> Weights {
-        match self {
-            Kernel::Nearest => [0.0; 4],
-            Kernel::Linear => [0.0, -1.0, 1.0, 0.0],
-            _ => self.cubic_weights(alpha, 1),
-        }
-    }
-
-    /// Weights of the second-derivative filter (d²/dα², per voxel²).
-    #[inline]
-    pub fn second_derivative_weights(&self, alpha: f64) -> Weights {
-        match self {
-            Kernel::Nearest | Kernel::Linear => [0.0; 4],
-            _ => self.cubic_weights(alpha, 2),
-        }
-    }
-
-    /// `h⁽ᵏ⁾(α − o)` for o = −1, 0, 1, 2, from the polynomial pieces directly:
-    /// taps −1 and 2 lie on [1, 2), taps 0 and 1 on [0, 1).
-    #[inline]
-    fn cubic_weights(&self, alpha: f64, order: u32) -> Weights {
-        let (p, q) = self.cubic_pieces();
-        let piece = |k: &[f64; 4], t: f64| match order {
-            0 => ((k[0] * t + k[1]) * t + k[2]) * t + k[3],
-            1 => (3.0 * k[0] * t + 2.0 * k[1]) * t + k[2],
-            _ => 6.0 * k[0] * t + 2.0 * k[1],
-        };
-        // h(α − o) with |α − o|: tap −1 at 1 + α, tap 0 at α, tap 1 at 1 − α
-        // (x < 0: odd derivatives change sign), tap 2 at 2 − α (x < 0).
-        let s = if order == 1 { -1.0 } else { 1.0 };
-        [
-            piece(&q, 1.0 + alpha),
-            piece(&p, alpha),
-            s * piece(&p, 1.0 - alpha),
-            s * piece(&q, 2.0 - alpha),
-        ]
     }
 }
 

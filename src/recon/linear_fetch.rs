@@ -171,7 +171,13 @@ pub fn fetch_count(kernel: &super::Kernel, alpha: [f64; 3], evaluation: Evaluati
                 alpha: alpha[a],
                 clamped: false,
             };
-            let t = AxisTaps::new::<0>(kernel, &l, 8, 1, super::taps::Border::Clamp);
+            let t = AxisTaps::new::<0>(
+                &super::kernel::KernelEval::new(kernel),
+                &l,
+                8,
+                1,
+                super::taps::Border::Clamp,
+            );
             axis_fetches(&t, &t.w, evaluation).len
         })
         .product()

@@ -2,7 +2,7 @@
 //! (with the border rule applied) and the weights of value, first and second
 //! derivative filters.
 
-use super::kernel::{Kernel, Weights};
+use super::kernel::{KernelEval, Weights};
 use super::prefilter::mirror_index;
 use crate::grid::AxisLocation;
 
@@ -33,7 +33,7 @@ impl AxisTaps {
     /// with one sample has the single tap 0 with weight 1 and zero derivatives.
     #[inline(always)]
     pub fn new<const ORDER: u32>(
-        kernel: &Kernel,
+        kernel: &KernelEval,
         l: &AxisLocation,
         n: usize,
         stride: usize,
@@ -51,7 +51,11 @@ impl AxisTaps {
         }
         let (first, last) = if kernel.is_cubic() { (0, 3) } else { (1, 2) };
         let base = l.cell as isize - 1;
+        let interior = base >= 0 && l.cell + 2 < n;
         let index = std::array::from_fn(|t| {
+            if interior {
+                return (l.cell - 1 + t) * stride;
+            }
             let i = base + t as isize;
             let i = if (0..n as isize).contains(&i) {
                 i as usize
@@ -67,14 +71,14 @@ impl AxisTaps {
             first,
             last,
             index,
-            w: kernel.weights(l.alpha),
+            w: kernel.weights(l.alpha, 0),
             d1: if ORDER >= 1 {
-                kernel.derivative_weights(l.alpha)
+                kernel.weights(l.alpha, 1)
             } else {
                 [0.0; 4]
             },
             d2: if ORDER >= 2 {
-                kernel.second_derivative_weights(l.alpha)
+                kernel.weights(l.alpha, 2)
             } else {
                 [0.0; 4]
             },
