@@ -96,6 +96,18 @@ typedef uint32_t tsr_status;
 typedef struct Kernel Kernel;
 
 /**
+ * Opaque handle to a curvilinear grid: the i, j, k topology of a regular
+ * grid with an arbitrary position (double x, y, z) and a float sample at
+ * every vertex, both stored x-fastest (`index = i + nx·(j + ny·k)`). Each
+ * cell is the trilinear image of the unit cube (VTK's hexahedron: corner
+ * (a, b, c) ∈ {0,1}³ is vertex (i + a, j + b, k + c)), and samples are
+ * interpolated trilinearly in its parametric coordinates ξ. Create with
+ * `tsr_curvilinear_grid_create`; release with `tsr_curvilinear_grid_free`.
+ * Grids are immutable: any number of threads may use one grid concurrently.
+ */
+typedef struct tsr_curvilinear_grid tsr_curvilinear_grid;
+
+/**
  * Opaque handle to a regular grid: samples at `origin + (i, j, k)·spacing`,
  * stored x-fastest, held as float. Create with `tsr_grid_create`,
  * `tsr_grid_create_marschner_lobb` or `tsr_grid_load*`; release with
@@ -276,7 +288,7 @@ typedef struct tsr_sampler_options {
 /**
  * Named kernels for `tsr_kernel_preset` (a 32-bit value).
  */
-typedef uint32_t tsr_kernel_preset;
+typedef uint32_t tsr_preset;
 
 /**
  * uint8_t samples.
@@ -480,6 +492,137 @@ tsr_status tsr_set_num_threads(uint32_t threads);
  * The number of worker threads Tessera's parallel functions use.
  */
 uint32_t tsr_get_num_threads(void);
+
+/**
+ * Creates a curvilinear grid by copying `count` vertex positions and
+ * samples, x-fastest; `count` must equal dims[0]·dims[1]·dims[2].
+ *
+ * - `dims`: 3 vertex counts, each ≥ 2 (a grid has volume on every axis).
+ * - `points`: 3·count finite doubles, x y z interleaved, world units.
+ * - `values`: count finite floats.
+ *
+ * Every cell must be valid: its Jacobian determinant, checked at its 8
+ * corners and its centre, nonzero and of one sign for the whole grid (a grid
+ * with all cells negatively oriented, i.e. left-handed i, j, k, is accepted).
+ * Creation validates the cells and builds the location index in parallel on
+ * Tessera's pool; the result does not depend on the thread count.
+ *
+ * On success `*out` receives a new grid to release with
+ * `tsr_curvilinear_grid_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (dims below 2, more than 2³² − 1 vertices,
+ * wrong count, non-finite positions or samples — the message names the first
+ * bad index), `TSR_ERROR_DEGENERATE` (a folded, flat or inverted cell; the
+ * message names its (i, j, k)), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_curvilinear_grid_create(const size_t *dims,
+                                       const double *points,
+                                       const float *values,
+                                       size_t count,
+                                       struct tsr_curvilinear_grid **out);
+
+/**
+ * Releases a curvilinear grid. NULL is accepted and ignored.
+ */
+void tsr_curvilinear_grid_free(struct tsr_curvilinear_grid *grid);
+
+/**
+ * Writes the vertex counts (nx, ny, nz) to `dims` (3 size_t).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_curvilinear_grid_dims(const struct tsr_curvilinear_grid *grid, size_t *dims);
+
+/**
+ * Writes the axis-aligned bounding box of the vertices: `lower` and `upper`
+ * (3 doubles each, world units).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_curvilinear_grid_bounds(const struct tsr_curvilinear_grid *grid,
+                                       double *lower,
+                                       double *upper);
+
+/**
+ * Locates `point` (3 doubles, world units): `cell` (3 size_t) receives the
+ * (i, j, k) of the cell containing it and `xi` (3 doubles) its parametric
+ * position there, in [0, 1]³, such that the cell's trilinear map gives back
+ * the point to about 1e-12 of the cell's size. A point lies in a cell when
+ * Newton's inversion of the cell's map (from the centre, with a subdivision
+ * search where that fails) finds ξ within [−1e-9, 1 + 1e-9]³; on a face shared
+ * by several cells the lowest linear cell index i + (nx−1)·(j + (ny−1)·k)
+ * wins. `*inside` receives 1 when the point lies in the grid; otherwise 0,
+ * and `cell`/`xi` are left untouched.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite point).
+ */
+tsr_status tsr_curvilinear_grid_locate(const struct tsr_curvilinear_grid *grid,
+                                       const double *point,
+                                       size_t *cell,
+                                       double *xi,
+                                       uint8_t *inside);
+
+/**
+ * Like `tsr_curvilinear_grid_locate`, starting from the cell `hint` (3
+ * size_t, e.g. the previous answer along a streamline; clamped to the grid):
+ * walks from cell to cell towards the point and falls back to the full search
+ * when the walk leaves the grid or has not arrived after 16 cells. On a face
+ * shared by several cells it may return another of them than
+ * `tsr_curvilinear_grid_locate`; the sampled values agree.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite point).
+ */
+tsr_status tsr_curvilinear_grid_locate_from(const struct tsr_curvilinear_grid *grid,
+                                            const size_t *hint,
+                                            const double *point,
+                                            size_t *cell,
+                                            double *xi,
+                                            uint8_t *inside);
+
+/**
+ * Samples the grid at one `point` (3 doubles, world units). `*value`
+ * receives the value; `gradient` (3 floats, value per world unit, ∇f = J⁻ᵀ∇_ξf
+ * of the trilinear interpolant in the located cell) and `*inside` (1 inside
+ * the grid, else 0) are written when not NULL. `options` may be NULL for the
+ * defaults; its reconstruction must be `TSR_RECON_LINEAR` (trilinear in ξ) or
+ * `TSR_RECON_NEAREST` (the cell corner nearest in ξ, ties up; gradient 0).
+ * Outside the grid: `TSR_OUTSIDE_CLAMP` samples the nearest point of the
+ * grid's boundary surface (the bilinear faces of its boundary cells) and keeps
+ * only the gradient's components along the boundary there (tangential on a
+ * face, along the edge on an edge, none at a corner); `TSR_OUTSIDE_CONSTANT`
+ * and `TSR_OUTSIDE_REPORT` behave as for regular grids.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
+ * point, bad options or another reconstruction).
+ */
+tsr_status tsr_curvilinear_grid_sample(const struct tsr_curvilinear_grid *grid,
+                                       const struct tsr_sample_options *options,
+                                       const double *point,
+                                       float *value,
+                                       float *gradient,
+                                       uint8_t *inside);
+
+/**
+ * Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
+ * as `tsr_curvilinear_grid_sample` does, in parallel on Tessera's pool; the
+ * result does not depend on the thread count. Caller-allocated outputs:
+ * `values` (n floats, required), `gradients` (3n floats, or NULL), `inside`
+ * (n bytes, 1 inside / 0 outside, or NULL); `*n_outside` (or NULL) receives
+ * the number of points outside the grid. `options` may be NULL for the
+ * defaults. Safe to call concurrently on the same grid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+ * non-finite coordinate — the message names the first such point — bad
+ * options or another reconstruction). Nothing is written on error.
+ */
+tsr_status tsr_curvilinear_grid_sample_batch(const struct tsr_curvilinear_grid *grid,
+                                             const struct tsr_sample_options *options,
+                                             const double *points,
+                                             size_t n,
+                                             float *values,
+                                             float *gradients,
+                                             uint8_t *inside,
+                                             size_t *n_outside);
 
 /**
  * Default sampling options: trilinear, clamp to the border.
@@ -697,7 +840,7 @@ struct tsr_sampler_options tsr_sampler_options_default(void);
  *
  * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown preset).
  */
-tsr_status tsr_kernel_preset(tsr_kernel_preset preset, struct tsr_kernel *out);
+tsr_status tsr_kernel_preset(tsr_preset preset, struct tsr_kernel *out);
 
 /**
  * Kernel weights at fractional position `alpha` ∈ [0, 1] for the taps at

@@ -373,6 +373,385 @@ private:
     tsr_grid* handle_ = nullptr;
 };
 
+// --- Reconstruction kernels and samplers (tsr_kernel, tsr_sampler) ---------
+
+/// Kernel weights at one fractional position α ∈ [0, 1], for the taps at
+/// offsets −1, 0, 1, 2 from the cell's lower corner (see tsr_kernel_weights).
+struct KernelWeights {
+    std::array<double, 4> value{};  ///< ω: value weights (sum to 1).
+    std::array<double, 4> first{};  ///< δ: first-derivative weights, per voxel.
+    std::array<double, 4> second{}; ///< Second-derivative weights, per voxel².
+};
+
+/// A reconstruction kernel: a tsr_kernel, so it can be passed wherever the C
+/// struct is expected. The default is Catmull-Rom (tsr_kernel_default()).
+struct Kernel : tsr_kernel {
+    /// Catmull-Rom (Keys, v = −0.5), the library default.
+    Kernel() : tsr_kernel(tsr_kernel_default()) {}
+
+    /// A copy of a C kernel (validated when it is used).
+    explicit Kernel(const tsr_kernel& kernel) : tsr_kernel(kernel) {}
+
+    /// A named kernel (TSR_PRESET_*); throws on an unknown preset.
+    static Kernel preset(uint32_t which) {
+        Kernel k;
+        check(tsr_kernel_preset(which, &k));
+        return k;
+    }
+
+    /// Keys' cubic with parameter v (−0.5: Catmull-Rom); throws unless v is finite.
+    static Kernel keys(double v_param) {
+        Kernel k;
+        k.type = TSR_KERNEL_KEYS;
+        k.v = v_param;
+        k.validate();
+        return k;
+    }
+
+    /// Mitchell–Netravali BC-spline; throws unless b and c are finite.
+    static Kernel bc(double b_param, double c_param) {
+        Kernel k;
+        k.type = TSR_KERNEL_BC;
+        k.b = b_param;
+        k.c = c_param;
+        k.validate();
+        return k;
+    }
+
+    /// Catmull-Rom: Keys v = −0.5, BC (0, 0.5); what VTK's cubic mode uses.
+    static Kernel catmull_rom() { return preset(TSR_PRESET_CATMULL_ROM); }
+    /// The approximating cubic B-spline, BC (1, 0); C².
+    static Kernel b_spline() { return preset(TSR_PRESET_B_SPLINE); }
+    /// The notch filter, BC (1.5, −0.25).
+    static Kernel notch() { return preset(TSR_PRESET_NOTCH); }
+    /// Mitchell–Netravali's BC (1/3, 1/3).
+    static Kernel mitchell() { return preset(TSR_PRESET_MITCHELL); }
+    /// The interpolating cubic B-spline (prefiltered coefficients); C².
+    static Kernel interpolating_bspline() { return preset(TSR_PRESET_INTERPOLATING_BSPLINE); }
+    /// Linear (trilinear in 3D).
+    static Kernel linear() { return preset(TSR_PRESET_LINEAR); }
+    /// Nearest sample.
+    static Kernel nearest() { return preset(TSR_PRESET_NEAREST); }
+
+    /// The weights at fractional position `alpha` ∈ [0, 1]; throws for a bad
+    /// kernel or alpha outside [0, 1].
+    KernelWeights weights(double alpha) const {
+        KernelWeights w;
+        check(tsr_kernel_weights(this, alpha, w.value.data(), w.first.data(), w.second.data()));
+        return w;
+    }
+
+private:
+    void validate() const { (void)weights(0.0); }
+};
+
+/// Sampler query options: a tsr_sampler_options initialised from
+/// tsr_sampler_options_default() (clamp outside, direct evaluation).
+struct SamplerOptions : tsr_sampler_options {
+    /// The library defaults.
+    SamplerOptions() : tsr_sampler_options(tsr_sampler_options_default()) {}
+
+    /// Defaults with the given outside mode (TSR_OUTSIDE_*), outside value and
+    /// evaluation (TSR_EVAL_*).
+    explicit SamplerOptions(tsr_outside out, float out_value = 0.0f,
+                            tsr_evaluation eval = TSR_EVAL_DIRECT)
+        : SamplerOptions() {
+        outside = out;
+        outside_value = out_value;
+        evaluation = eval;
+    }
+
+    /// Clamp outside, with the given evaluation (TSR_EVAL_*).
+    static SamplerOptions with_evaluation(tsr_evaluation eval) {
+        return SamplerOptions(TSR_OUTSIDE_CLAMP, 0.0f, eval);
+    }
+};
+
+/// A reconstruction at one point (see tsr_sampler_sample).
+struct KernelSample {
+    float value = 0.0f;              ///< Reconstructed value.
+    std::array<float, 3> gradient{}; ///< Gradient, value per world unit.
+    std::array<float, 6> hessian{};  ///< xx xy xz yy yz zz per world unit² (zero unless requested).
+    bool inside = false;             ///< Whether the point is in the closed domain.
+};
+
+/// Results of Sampler::sample_batch, one entry per point.
+struct KernelBatchSamples {
+    std::vector<float> values;                   ///< Reconstructed values.
+    std::vector<std::array<float, 3>> gradients; ///< Gradients (empty unless requested).
+    std::vector<std::array<float, 6>> hessians;  ///< Hessians (empty unless requested).
+    std::vector<uint8_t> inside;                 ///< 1 inside the domain, 0 outside.
+    size_t n_outside = 0;                        ///< Number of points outside the domain.
+};
+
+namespace detail {
+static_assert(sizeof(std::array<float, 6>) == 6 * sizeof(float), "array<float,6> must be packed");
+} // namespace detail
+
+/// A grid prepared for one kernel (tsr_sampler*). Move-only; the handle is
+/// released in the destructor. It shares the grid's samples, so the Grid may
+/// be destroyed first. Const methods may be called concurrently. Methods on an
+/// empty (moved-from) Sampler throw Error(TSR_ERROR_NULL_ARGUMENT).
+class Sampler {
+public:
+    /// An empty sampler (no handle).
+    Sampler() noexcept = default;
+
+    /// Prepares `grid` for `kernel` (for the interpolating B-spline this
+    /// computes the coefficients). Throws for a bad kernel or a grid too small
+    /// for it (cubics need 4 samples on every axis that has more than 1).
+    explicit Sampler(const Grid& grid, const Kernel& kernel = Kernel()) : kernel_(kernel) {
+        check(tsr_sampler_create(grid.handle(), &kernel_, &handle_));
+    }
+
+    Sampler(const Sampler&) = delete;
+    Sampler& operator=(const Sampler&) = delete;
+
+    Sampler(Sampler&& other) noexcept : handle_(other.release()), kernel_(other.kernel_) {}
+
+    Sampler& operator=(Sampler&& other) noexcept {
+        if (this != &other) {
+            tsr_sampler_free(handle_);
+            handle_ = other.release();
+            kernel_ = other.kernel_;
+        }
+        return *this;
+    }
+
+    ~Sampler() { tsr_sampler_free(handle_); }
+
+    /// The kernel this sampler was created with.
+    const Kernel& kernel() const noexcept { return kernel_; }
+
+    /// Samples one world point: value, gradient, inside flag and, when
+    /// `with_hessian` (C² kernels and TSR_EVAL_DIRECT only, else it throws),
+    /// the Hessian.
+    KernelSample sample(const std::array<double, 3>& p, const SamplerOptions& options = {},
+                        bool with_hessian = false) const {
+        KernelSample s;
+        uint8_t inside = 0;
+        check(tsr_sampler_sample(handle_, &options, p.data(), &s.value, s.gradient.data(),
+                                 with_hessian ? s.hessian.data() : nullptr, &inside));
+        s.inside = inside != 0;
+        return s;
+    }
+
+    /// Samples many points in parallel; gradients and Hessians are filled only
+    /// when requested. Bit-identical whatever the thread count.
+    KernelBatchSamples sample_batch(const std::vector<std::array<double, 3>>& points,
+                                    const SamplerOptions& options = {},
+                                    bool with_gradients = false,
+                                    bool with_hessians = false) const {
+        const size_t n = points.size();
+        KernelBatchSamples r;
+        r.values.resize(n);
+        r.inside.resize(n);
+        if (with_gradients) {
+            r.gradients.resize(n);
+        }
+        if (with_hessians) {
+            r.hessians.resize(n);
+        }
+        r.n_outside = sample_batch(points.empty() ? nullptr : points.front().data(), n,
+                                   r.values.data(),
+                                   with_gradients && n > 0 ? r.gradients.front().data() : nullptr,
+                                   with_hessians && n > 0 ? r.hessians.front().data() : nullptr,
+                                   r.inside.data(), options);
+        return r;
+    }
+
+    /// Samples `n` points (3n doubles, x y z interleaved) into caller buffers:
+    /// `values` (n floats, required), `gradients` (3n floats or NULL),
+    /// `hessians` (6n floats or NULL), `inside` (n bytes or NULL). Returns the
+    /// number of points outside the domain. Nothing is written when it throws.
+    size_t sample_batch(const double* points, size_t n, float* values,
+                        float* gradients = nullptr, float* hessians = nullptr,
+                        uint8_t* inside = nullptr, const SamplerOptions& options = {}) const {
+        size_t n_outside = 0;
+        check(tsr_sampler_sample_batch(handle_, &options, points, n, values, gradients, hessians,
+                                       inside, &n_outside));
+        return n_outside;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_sampler* handle() const noexcept { return handle_; }
+
+    /// Gives up ownership: returns the handle (free it with tsr_sampler_free).
+    tsr_sampler* release() noexcept { return std::exchange(handle_, nullptr); }
+
+    /// Whether this object holds a handle.
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_sampler* handle_ = nullptr;
+    Kernel kernel_;
+};
+
+/// The interpolating cubic B-spline coefficients of `grid` (pole √3 − 2,
+/// mirror boundary), as a new float grid of the same geometry.
+inline Grid bspline_coefficients(const Grid& grid) {
+    tsr_grid* g = nullptr;
+    check(tsr_grid_bspline_coefficients(grid.handle(), &g));
+    return Grid(g);
+}
+
+/// Resamples `grid` with `kernel` onto the lattice dims × origin × spacing
+/// (a new float grid). The outside mode of `options` must be clamp or constant.
+inline Grid resample(const Grid& grid, const Kernel& kernel, const std::array<size_t, 3>& dims,
+                     const std::array<double, 3>& origin, const std::array<double, 3>& spacing,
+                     const SamplerOptions& options = {}) {
+    tsr_grid* g = nullptr;
+    check(tsr_grid_resample(grid.handle(), &kernel, dims.data(), origin.data(), spacing.data(),
+                            &options, &g));
+    return Grid(g);
+}
+
+// --- Curvilinear grids (tsr_curvilinear_grid) ------------------------------
+
+/// An owned, immutable curvilinear grid (tsr_curvilinear_grid*): the i, j, k
+/// topology of a regular grid with an arbitrary position and a float sample
+/// at every vertex, x-fastest. Move-only; the handle is released in the
+/// destructor. Const methods may be called concurrently. Methods on an empty
+/// (moved-from) grid throw Error(TSR_ERROR_NULL_ARGUMENT). In the Location
+/// results, `cell` is the cell (i, j, k) and `alpha` the parametric position
+/// ξ ∈ [0, 1]³ in it.
+class CurvilinearGrid {
+public:
+    /// An empty grid (no handle).
+    CurvilinearGrid() noexcept = default;
+
+    /// Takes ownership of `handle` (may be NULL).
+    explicit CurvilinearGrid(tsr_curvilinear_grid* handle) noexcept : handle_(handle) {}
+
+    CurvilinearGrid(const CurvilinearGrid&) = delete;
+    CurvilinearGrid& operator=(const CurvilinearGrid&) = delete;
+
+    CurvilinearGrid(CurvilinearGrid&& other) noexcept : handle_(other.release()) {}
+
+    CurvilinearGrid& operator=(CurvilinearGrid&& other) noexcept {
+        if (this != &other) {
+            tsr_curvilinear_grid_free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+
+    ~CurvilinearGrid() { tsr_curvilinear_grid_free(handle_); }
+
+    /// Copies `count` vertex positions (`points`: 3·count doubles, x y z
+    /// interleaved, world units) and samples, x-fastest; `count` must equal
+    /// dims[0]·dims[1]·dims[2], each dim ≥ 2. Throws TSR_ERROR_DEGENERATE for
+    /// a folded, flat or inverted cell (the message names it).
+    static CurvilinearGrid create(const std::array<size_t, 3>& dims, const double* points,
+                                  const float* values, size_t count) {
+        tsr_curvilinear_grid* g = nullptr;
+        check(tsr_curvilinear_grid_create(dims.data(), points, values, count, &g));
+        return CurvilinearGrid(g);
+    }
+
+    /// As create(dims, points, values, count) with vectors of equal length.
+    static CurvilinearGrid create(const std::array<size_t, 3>& dims,
+                                  const std::vector<std::array<double, 3>>& points,
+                                  const std::vector<float>& values) {
+        if (points.size() != values.size()) {
+            throw Error(TSR_ERROR_INVALID_ARGUMENT,
+                        "CurvilinearGrid::create: " + std::to_string(points.size()) +
+                            " points but " + std::to_string(values.size()) + " values");
+        }
+        return create(dims, points.empty() ? nullptr : points.front().data(), values.data(),
+                      values.size());
+    }
+
+    /// Vertex counts (nx, ny, nz).
+    std::array<size_t, 3> dims() const {
+        std::array<size_t, 3> d{};
+        check(tsr_curvilinear_grid_dims(handle_, d.data()));
+        return d;
+    }
+
+    /// Bounding box of the vertices: {lower, upper} corners, world units.
+    std::array<std::array<double, 3>, 2> bounds() const {
+        std::array<std::array<double, 3>, 2> b{};
+        check(tsr_curvilinear_grid_bounds(handle_, b[0].data(), b[1].data()));
+        return b;
+    }
+
+    /// Locates a world point: its cell and parametric position when inside.
+    Location locate(const std::array<double, 3>& p) const {
+        Location l;
+        uint8_t inside = 0;
+        check(tsr_curvilinear_grid_locate(handle_, p.data(), l.cell.data(), l.alpha.data(),
+                                          &inside));
+        l.inside = inside != 0;
+        return l;
+    }
+
+    /// Locates a world point by walking from the cell `hint` (e.g. the last
+    /// answer), falling back to locate() when the walk does not arrive.
+    Location locate_from(const std::array<size_t, 3>& hint, const std::array<double, 3>& p) const {
+        Location l;
+        uint8_t inside = 0;
+        check(tsr_curvilinear_grid_locate_from(handle_, hint.data(), p.data(), l.cell.data(),
+                                               l.alpha.data(), &inside));
+        l.inside = inside != 0;
+        return l;
+    }
+
+    /// Samples one world point (value, gradient, inside flag). The options'
+    /// reconstruction must be TSR_RECON_LINEAR or TSR_RECON_NEAREST.
+    Sample sample(const std::array<double, 3>& p, const SampleOptions& options = {}) const {
+        Sample s;
+        uint8_t inside = 0;
+        check(tsr_curvilinear_grid_sample(handle_, &options, p.data(), &s.value,
+                                          s.gradient.data(), &inside));
+        s.inside = inside != 0;
+        return s;
+    }
+
+    /// Samples many points in parallel; gradients are filled only when
+    /// `with_gradients` is true. Deterministic whatever the thread count.
+    BatchSamples sample_batch(const std::vector<std::array<double, 3>>& points,
+                              const SampleOptions& options = {},
+                              bool with_gradients = false) const {
+        const size_t n = points.size();
+        BatchSamples r;
+        r.values.resize(n);
+        r.inside.resize(n);
+        if (with_gradients) {
+            r.gradients.resize(n);
+        }
+        r.n_outside = sample_batch(points.empty() ? nullptr : points.front().data(), n,
+                                   r.values.data(),
+                                   with_gradients && n > 0 ? r.gradients.front().data() : nullptr,
+                                   r.inside.data(), options);
+        return r;
+    }
+
+    /// Samples `n` points (3n doubles, x y z interleaved) into caller buffers:
+    /// `values` (n floats, required), `gradients` (3n floats or NULL), `inside`
+    /// (n bytes or NULL). Returns the number of points outside the grid.
+    /// Nothing is written when it throws.
+    size_t sample_batch(const double* points, size_t n, float* values, float* gradients = nullptr,
+                        uint8_t* inside = nullptr, const SampleOptions& options = {}) const {
+        size_t n_outside = 0;
+        check(tsr_curvilinear_grid_sample_batch(handle_, &options, points, n, values, gradients,
+                                                inside, &n_outside));
+        return n_outside;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_curvilinear_grid* handle() const noexcept { return handle_; }
+
+    /// Gives up ownership: returns the handle (free it with tsr_curvilinear_grid_free).
+    tsr_curvilinear_grid* release() noexcept { return std::exchange(handle_, nullptr); }
+
+    /// Whether this object holds a handle.
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_curvilinear_grid* handle_ = nullptr;
+};
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

@@ -9,6 +9,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 mod args;
+pub mod curvilinear;
 pub mod grid;
 pub mod io;
 pub mod recon;

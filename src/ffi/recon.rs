@@ -47,21 +47,21 @@ pub struct tsr_kernel {
 
 /// Named kernels for `tsr_kernel_preset` (a 32-bit value).
 #[allow(non_camel_case_types)]
-pub type tsr_kernel_preset = u32;
+pub type tsr_preset = u32;
 /// Keys v = −0.5, i.e. BC (0, 0.5): what VTK's cubic interpolation uses.
-pub const TSR_PRESET_CATMULL_ROM: tsr_kernel_preset = 1;
+pub const TSR_PRESET_CATMULL_ROM: tsr_preset = 1;
 /// The approximating cubic B-spline, BC (1, 0).
-pub const TSR_PRESET_B_SPLINE: tsr_kernel_preset = 2;
+pub const TSR_PRESET_B_SPLINE: tsr_preset = 2;
 /// The notch filter, BC (1.5, −0.25).
-pub const TSR_PRESET_NOTCH: tsr_kernel_preset = 3;
+pub const TSR_PRESET_NOTCH: tsr_preset = 3;
 /// Mitchell–Netravali's BC (1/3, 1/3).
-pub const TSR_PRESET_MITCHELL: tsr_kernel_preset = 4;
+pub const TSR_PRESET_MITCHELL: tsr_preset = 4;
 /// The interpolating cubic B-spline.
-pub const TSR_PRESET_INTERPOLATING_BSPLINE: tsr_kernel_preset = 5;
+pub const TSR_PRESET_INTERPOLATING_BSPLINE: tsr_preset = 5;
 /// Trilinear.
-pub const TSR_PRESET_LINEAR: tsr_kernel_preset = 6;
+pub const TSR_PRESET_LINEAR: tsr_preset = 6;
 /// Nearest.
-pub const TSR_PRESET_NEAREST: tsr_kernel_preset = 7;
+pub const TSR_PRESET_NEAREST: tsr_preset = 7;
 
 /// How cubic sums are evaluated (a 32-bit value).
 #[allow(non_camel_case_types)]
@@ -125,10 +125,7 @@ pub extern "C" fn tsr_sampler_options_default() -> tsr_sampler_options {
 ///
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown preset).
 #[no_mangle]
-pub unsafe extern "C" fn tsr_kernel_preset(
-    preset: tsr_kernel_preset,
-    out: *mut tsr_kernel,
-) -> tsr_status {
+pub unsafe extern "C" fn tsr_kernel_preset(preset: tsr_preset, out: *mut tsr_kernel) -> tsr_status {
     guard(|| {
         let out = arg_mut(out, "out")?;
         let k = match preset {

@@ -5,10 +5,12 @@
 //! Samples are read as u8, u16, i16 or f32 and held as f32; the type they were
 //! read as is remembered so that files are written back in it.
 
+mod curvilinear;
 mod locate;
 mod marschner_lobb;
 mod sample;
 
+pub use curvilinear::CurvilinearGrid;
 pub use locate::{locate_axis, AxisLocation, CellLocation};
 pub use marschner_lobb::{marschner_lobb, MarschnerLobb};
 pub use sample::{

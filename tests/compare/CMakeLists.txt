@@ -116,3 +116,39 @@ add_test(NAME static_link_static_no_dso
 
 set_tests_properties(compare_vtk_interpolator compare_vtk_io error_paths cpp_wrapper static_link_shared
   static_link_static static_link_static_no_dso PROPERTIES TIMEOUT 10)
+
+# (e) Curvilinear grids (tessera::CurvilinearGrid) against vtkStructuredGrid,
+# vtkStaticCellLocator and vtkHexahedron: location, values, gradients.
+tessera_cxx_test(compare_vtk_curvilinear compare_vtk_curvilinear.cpp)
+target_link_libraries(compare_vtk_curvilinear PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel)
+add_test(NAME compare_vtk_curvilinear COMMAND compare_vtk_curvilinear)
+set_tests_properties(compare_vtk_curvilinear PROPERTIES TIMEOUT 30)
+
+# (f) Reconstruction kernels: tricubic Catmull-Rom against vtkImageInterpolator
+# (cubic, clamp); the interpolating B-spline against vtkImageBSplineCoefficients
+# + vtkImageBSplineInterpolator (mirror); the C ABI's error paths; the C++ wrapper.
+tessera_cxx_test(compare_vtk_cubic compare_vtk_cubic.cpp)
+target_link_libraries(compare_vtk_cubic PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore)
+add_test(NAME compare_vtk_cubic COMMAND compare_vtk_cubic)
+
+tessera_cxx_test(compare_vtk_bspline compare_vtk_bspline.cpp)
+target_link_libraries(compare_vtk_bspline PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore)
+add_test(NAME compare_vtk_bspline COMMAND compare_vtk_bspline)
+
+tessera_c_test(recon_error_paths recon_error_paths.c)
+target_link_libraries(recon_error_paths PRIVATE Tessera::tessera Threads::Threads m)
+add_test(NAME recon_error_paths COMMAND recon_error_paths)
+
+# Same strict flags as cpp_wrapper: a warning in tessera.hpp fails the build.
+tessera_cxx_test(recon_wrapper recon_wrapper.cpp)
+target_link_libraries(recon_wrapper PRIVATE Tessera::tessera)
+set_target_properties(recon_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(recon_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME recon_wrapper COMMAND recon_wrapper)
+
+set_tests_properties(compare_vtk_cubic compare_vtk_bspline recon_error_paths recon_wrapper
+  PROPERTIES TIMEOUT 30)
