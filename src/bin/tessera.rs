@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::sync::Arc;
 
-use tessera::grid::{marschner_lobb, Grid, MarschnerLobb, Outside};
+use tessera::grid::{marschner_lobb, CurvilinearGrid, Grid, MarschnerLobb, Outside, SampleOptions};
 use tessera::io::{self, nrrd, Endian};
 use tessera::recon::{accuracy, resample, Geometry, Kernel, Sampler, SamplerOptions};
 use tessera::Result;
@@ -350,6 +350,48 @@ fn slice_image(sampler: &Sampler, z: f64, scale: usize) -> Result<(usize, usize,
     Ok((w, h, pixels))
 }
 
+/// A curvilinear grid: a cylindrical shell (r ∈ [0.3, 1], θ ∈ [0, 2π) minus a
+/// gap, z ∈ [−0.2, 0.2]) carrying the Marschner–Lobb signal at its vertices,
+/// rendered trilinearly on the plane z = 0 (white outside the shell).
+fn curvilinear_demo(out: &Path, ml: &MarschnerLobb) -> Result<(PathBuf, String)> {
+    let dims = [48, 180, 5];
+    let mut points = Vec::with_capacity(dims.iter().product());
+    for k in 0..dims[2] {
+        for j in 0..dims[1] {
+            for i in 0..dims[0] {
+                let r = 0.3 + 0.7 * i as f64 / (dims[0] - 1) as f64;
+                let t = 0.3 + 5.8 * j as f64 / (dims[1] - 1) as f64;
+                let z = -0.2 + 0.4 * k as f64 / (dims[2] - 1) as f64;
+                points.push([r * t.cos(), r * t.sin(), z]);
+            }
+        }
+    }
+    let values = points.iter().map(|&p| ml.value(p) as f32).collect();
+    let grid = CurvilinearGrid::new(dims, points, values)?;
+    let (w, h) = (241, 241);
+    let pixels: Vec<[f64; 3]> = (0..w * h)
+        .map(|p| {
+            let (col, row) = (p % w, h - 1 - p / w);
+            [
+                -1.0 + 2.0 * col as f64 / (w - 1) as f64,
+                -1.0 + 2.0 * row as f64 / (h - 1) as f64,
+                0.0,
+            ]
+        })
+        .collect();
+    let mut image = vec![0.0; pixels.len()];
+    let options = SampleOptions {
+        outside: Outside::Constant(1.0),
+        ..Default::default()
+    };
+    grid.sample_batch(&pixels, &options, &mut image, None, None)?;
+    let path = out.join("curvilinear_shell_z0.png");
+    io::png::write_gray(&path, w, h, &image, 0.0, 1.0)?;
+    let what =
+        format!("a 48x180x5 curvilinear cylindrical shell sampled trilinearly at z = 0, {w}x{h}");
+    Ok((path, what))
+}
+
 fn demo(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| tessera::Error::io_at(out, e))?;
     let mut wrote = Vec::new();
@@ -395,6 +437,9 @@ fn demo(out: &Path) -> Result<()> {
         path,
         format!("the analytic signal on the same slice, {w}x{h}"),
     ));
+
+    let (path, what) = curvilinear_demo(out, &ml)?;
+    wrote.push((path, what));
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;
