@@ -81,6 +81,10 @@ enum tsr_status
      * An internal error (a bug in Tessera); the message has details.
      */
     TSR_ERROR_INTERNAL = 8,
+    /**
+     * The progress callback returned 0: the operation stopped, nothing was written.
+     */
+    TSR_ERROR_CANCELLED = 9,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

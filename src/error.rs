@@ -21,6 +21,8 @@ pub enum ErrorKind {
     NoDevice,
     /// A bug in Tessera (a caught panic, a broken invariant).
     Internal,
+    /// A progress callback asked to stop.
+    Cancelled,
 }
 
 /// An error with its kind and a human-readable message.

@@ -17,6 +17,7 @@ pub mod ffi;
 pub mod grid;
 pub mod io;
 pub mod parallel;
+pub mod progress;
 pub mod recon;
 
 pub use error::{Error, ErrorKind, Result};

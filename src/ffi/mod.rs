@@ -46,6 +46,8 @@ pub enum tsr_status {
     TSR_ERROR_NO_DEVICE = 7,
     /// An internal error (a bug in Tessera); the message has details.
     TSR_ERROR_INTERNAL = 8,
+    /// The progress callback returned 0: the operation stopped, nothing was written.
+    TSR_ERROR_CANCELLED = 9,
 }
 
 use tsr_status::*;
@@ -61,6 +63,7 @@ impl From<ErrorKind> for tsr_status {
             ErrorKind::Degenerate => TSR_ERROR_DEGENERATE,
             ErrorKind::NoDevice => TSR_ERROR_NO_DEVICE,
             ErrorKind::Internal => TSR_ERROR_INTERNAL,
+            ErrorKind::Cancelled => TSR_ERROR_CANCELLED,
         }
     }
 }
@@ -128,6 +131,7 @@ pub extern "C" fn tsr_status_string(status: u32) -> *const c_char {
         6 => c"TSR_ERROR_DEGENERATE",
         7 => c"TSR_ERROR_NO_DEVICE",
         8 => c"TSR_ERROR_INTERNAL",
+        9 => c"TSR_ERROR_CANCELLED",
         _ => c"unknown status",
     };
     s.as_ptr()
@@ -165,6 +169,14 @@ pub extern "C" fn tsr_set_num_threads(threads: u32) -> tsr_status {
 pub extern "C" fn tsr_get_num_threads() -> u32 {
     guard_value(1, || crate::parallel::num_threads() as u32)
 }
+
+/// Progress callback for long operations: receives `user` and the finished
+/// fraction in [0, 1] (about 100 calls, one at a time, possibly from a worker
+/// thread); returns nonzero to continue, 0 to cancel (the operation then
+/// returns `TSR_ERROR_CANCELLED` and writes no output).
+#[allow(non_camel_case_types)]
+pub type tsr_progress_fn =
+    Option<unsafe extern "C" fn(user: *mut std::ffi::c_void, fraction: f64) -> i32>;
 
 impl Error {
     pub(crate) fn null(name: &str) -> Self {
