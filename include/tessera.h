@@ -128,6 +128,53 @@ typedef struct tsr_grid tsr_grid;
 typedef struct tsr_sampler tsr_sampler;
 
 /**
+ * How `tsr_grid_bilateral` evaluates the filter (a 32-bit value).
+ */
+typedef uint32_t tsr_bilateral_method;
+
+/**
+ * Units of Gaussian σ (a 32-bit value).
+ */
+typedef uint32_t tsr_sigma_units;
+
+/**
+ * Options of `tsr_grid_bilateral`. Fill with `tsr_bilateral_options_default()`.
+ */
+typedef struct tsr_bilateral_options {
+    /**
+     * `sizeof(tsr_bilateral_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_BILATERAL_BRUTE` or `TSR_BILATERAL_LATTICE`; default lattice.
+     */
+    tsr_bilateral_method method;
+    /**
+     * Range σ_r in sample units (weights e^{−Δv²/(2σ_r²)}); finite and > 0;
+     * default 0.1 (data in [0, 1]).
+     */
+    double sigma_range;
+    /**
+     * Truncation radius r = ceil(radius_factor·σ) voxels per axis (ITK's
+     * rounding); finite and > 0; default 3. The brute force sums over it;
+     * both methods require r ≤ n − 1 on every axis with n > 1 samples.
+     */
+    double radius_factor;
+    /**
+     * `TSR_SIGMA_VOXELS` or `TSR_SIGMA_WORLD`; default voxels.
+     */
+    tsr_sigma_units units;
+} tsr_bilateral_options;
+
+/**
+ * Progress callback for long operations: receives `user` and the finished
+ * fraction in [0, 1] (about 100 calls, one at a time, possibly from a worker
+ * thread); returns nonzero to continue, 0 to cancel (the operation then
+ * returns `TSR_ERROR_CANCELLED` and writes no output).
+ */
+typedef int32_t (*tsr_progress_fn)(void *user, double fraction);
+
+/**
  * Reconstruction used between samples (a 32-bit value).
  */
 typedef uint32_t tsr_reconstruction;
@@ -158,6 +205,44 @@ typedef struct tsr_sample_options {
      */
     float outside_value;
 } tsr_sample_options;
+
+/**
+ * Values beyond the border of the volume (a 32-bit value).
+ */
+typedef uint32_t tsr_border;
+
+/**
+ * Options for the filters. Fill with `tsr_filter_options_default()`.
+ */
+typedef struct tsr_filter_options {
+    /**
+     * `sizeof(tsr_filter_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_BORDER_*`; default `TSR_BORDER_DEFAULT`.
+     */
+    tsr_border border;
+    /**
+     * Value beyond the border with `TSR_BORDER_CONSTANT`; finite; default 0.
+     */
+    float border_value;
+    /**
+     * `TSR_SIGMA_*` for `tsr_grid_gaussian`; default `TSR_SIGMA_VOXELS`.
+     */
+    tsr_sigma_units sigma_units;
+    /**
+     * Gaussian radius ⌊radius_factor·σ⌋ voxels per axis (VTK's rule: 13 taps
+     * at σ = 2 with the default 3); finite, > 0.
+     */
+    double radius_factor;
+} tsr_filter_options;
+
+/**
+ * Gradient operator (a 32-bit value). All give value units per world unit and
+ * the exact slope on a linear ramp, except `TSR_GRADIENT_VTK_SOBEL`.
+ */
+typedef uint32_t tsr_gradient_operator;
 
 /**
  * Scalar type of grid samples (a 32-bit value).
@@ -293,6 +378,84 @@ typedef struct tsr_sampler_options {
  * Named kernels for `tsr_kernel_preset` (a 32-bit value).
  */
 typedef uint32_t tsr_preset;
+
+/**
+ * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
+ * clipped to the domain (only existing samples contribute), in double.
+ */
+#define TSR_BILATERAL_BRUTE 1
+
+/**
+ * The permutohedral lattice (Adams, Baek & Davis 2010) in the 4D space
+ * (x/σx, y/σy, z/σz, v/σr): a fast approximation of the untruncated filter.
+ */
+#define TSR_BILATERAL_LATTICE 2
+
+/**
+ * The filter's own default: `TSR_BORDER_RENORMALIZE` for the Gaussian (VTK's
+ * behaviour), `TSR_BORDER_CLAMP` for convolution and gradients.
+ */
+#define TSR_BORDER_DEFAULT 0
+
+/**
+ * Repeat the edge sample (vtkImageGradient, vtkImageSobel3D).
+ */
+#define TSR_BORDER_CLAMP 1
+
+/**
+ * Whole-sample mirror: s[−k] = s[k], s[n−1+k] = s[n−1−k].
+ */
+#define TSR_BORDER_MIRROR 2
+
+/**
+ * The constant `border_value`.
+ */
+#define TSR_BORDER_CONSTANT 3
+
+/**
+ * Drop taps beyond the border and rescale the others to the kernel's sum
+ * (vtkImageGaussianSmooth). Kernels with non-negative weights only; not for
+ * gradients.
+ */
+#define TSR_BORDER_RENORMALIZE 4
+
+/**
+ * σ in samples (VTK's convention).
+ */
+#define TSR_SIGMA_VOXELS 1
+
+/**
+ * σ in world units (divided by each axis's spacing).
+ */
+#define TSR_SIGMA_WORLD 2
+
+/**
+ * (s[i+1] − s[i−1]) / 2h; with `TSR_BORDER_CLAMP` identical to
+ * vtkImageGradient (HandleBoundaries on).
+ */
+#define TSR_GRADIENT_CENTRAL_DIFFERENCE 1
+
+/**
+ * 3×3×3 Sobel: [−1 0 1] along the axis, [1 3 1; 3 6 3; 1 3 1] across, ÷ 44h.
+ */
+#define TSR_GRADIENT_SOBEL44 2
+
+/**
+ * 3×3×3 Sobel: [−1 0 1] along the axis, [1 2 1]⊗[1 2 1] across, ÷ 32h.
+ */
+#define TSR_GRADIENT_SOBEL32 3
+
+/**
+ * vtkImageSobel3D's weights: [−1 0 1] along, [0.586 1 0.586; 1 2 1; 0.586 1
+ * 0.586] across, × 0.060445/h: 1.00871 × the slope of a ramp.
+ */
+#define TSR_GRADIENT_VTK_SOBEL 4
+
+/**
+ * Derivative of the interpolating cubic B-spline at the vertices (prefiltered
+ * coefficients, mirror border whatever the option says).
+ */
+#define TSR_GRADIENT_BSPLINE 5
 
 /**
  * uint8_t samples.
@@ -498,6 +661,31 @@ tsr_status tsr_set_num_threads(uint32_t threads);
 uint32_t tsr_get_num_threads(void);
 
 /**
+ * Default bilateral options: lattice, σ_r 0.1, radius factor 3, voxels.
+ */
+struct tsr_bilateral_options tsr_bilateral_options_default(void);
+
+/**
+ * Bilateral-filters `grid`: weights e^{−Σ(Δx_a)²/(2σ_a²)}·e^{−Δv²/(2σ_r²)},
+ * normalised by their sum. `sigma_spatial` is 3 doubles (x, y, z, in
+ * `options->units`); `options` may be NULL (defaults). `*out` receives a new
+ * float grid with the input's geometry. Deterministic: bit-identical for any
+ * thread count. `progress` (may be NULL) is called with `user` from any of
+ * Tessera's threads, one call at a time; returning 0 cancels.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a σ ≤ 0 or
+ * not finite, a bad radius factor, a radius too large for the volume, bad
+ * options), `TSR_ERROR_CANCELLED`, `TSR_ERROR_OUT_OF_MEMORY`. Nothing is
+ * written on error.
+ */
+tsr_status tsr_grid_bilateral(const struct tsr_grid *grid,
+                              const double *sigma_spatial,
+                              const struct tsr_bilateral_options *options,
+                              tsr_progress_fn progress,
+                              void *user,
+                              struct tsr_grid **out);
+
+/**
  * Creates a curvilinear grid by copying `count` vertex positions and
  * samples, x-fastest; `count` must equal dims[0]·dims[1]·dims[2].
  *
@@ -627,6 +815,94 @@ tsr_status tsr_curvilinear_grid_sample_batch(const struct tsr_curvilinear_grid *
                                              float *gradients,
                                              uint8_t *inside,
                                              size_t *n_outside);
+
+/**
+ * Default filter options: the filter's default border, σ in voxels, radius factor 3.
+ */
+struct tsr_filter_options tsr_filter_options_default(void);
+
+/**
+ * Smooths `grid` with a sampled, normalised Gaussian e^{−d²/(2σ²)} of
+ * standard deviation `sigma` (3 doubles: x, y, z, in `options->sigma_units`),
+ * exactly as vtkImageGaussianSmooth does with the same σ (voxels) and radius
+ * factor: radius ⌊radius_factor·σ⌋, renormalised where truncated at the border
+ * (the default border). For a kernel written e^{−d²/σ'²} pass σ = σ'/√2.
+ * Axes with one sample are left as they are. `options`
+ * may be NULL. `progress` (or NULL) is called with `user` about 100 times,
+ * possibly from worker threads, one call at a time; returning 0 cancels.
+ * On success `*out` receives a new float grid of the same geometry.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (σ ≤ 0 or
+ * not finite, bad options, a radius larger than the axis's sample count),
+ * `TSR_ERROR_CANCELLED`, `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
+ */
+tsr_status tsr_grid_gaussian(const struct tsr_grid *grid,
+                             const double *sigma,
+                             const struct tsr_filter_options *options,
+                             tsr_progress_fn progress,
+                             void *user,
+                             struct tsr_grid **out);
+
+/**
+ * Convolves `grid` with one centred 1D kernel per axis: `kx` (`nkx` doubles,
+ * odd, the weight for offset −r first), `ky`, `kz`. A NULL kernel with length
+ * 0 leaves its axis as it is; so do axes with one sample. Each kernel may have
+ * at most 2n + 1 taps on an axis of n samples. Computed in float in three
+ * passes on Tessera's pool, bit-identical for any thread count. `options` may
+ * be NULL (border: clamp); `progress`/`user` as for `tsr_grid_gaussian`.
+ * `*out` receives a new float grid of the same geometry.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (even
+ * length, non-finite weight, kernel too long, negative weights with
+ * `TSR_BORDER_RENORMALIZE`, a non-finite result), `TSR_ERROR_CANCELLED`,
+ * `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
+ */
+tsr_status tsr_grid_convolve_separable(const struct tsr_grid *grid,
+                                       const double *kx,
+                                       size_t nkx,
+                                       const double *ky,
+                                       size_t nky,
+                                       const double *kz,
+                                       size_t nkz,
+                                       const struct tsr_filter_options *options,
+                                       tsr_progress_fn progress,
+                                       void *user,
+                                       struct tsr_grid **out);
+
+/**
+ * The gradient of `grid` at every vertex with `op`, in value units per world
+ * unit, into the caller's `out`: 3 floats (x, y, z) per sample, x-fastest,
+ * `capacity` floats available (at least 3 · sample count). `options` may be
+ * NULL (border: clamp; `TSR_BORDER_RENORMALIZE` is rejected). Along an axis
+ * with one sample the component is 0. `progress`/`user` as for
+ * `tsr_grid_gaussian`; with a callback the result is computed in a temporary
+ * buffer first, so a cancelled call writes nothing.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+ * operator, bad options, `capacity` too small), `TSR_ERROR_CANCELLED`,
+ * `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
+ */
+tsr_status tsr_grid_gradient(const struct tsr_grid *grid,
+                             tsr_gradient_operator op,
+                             const struct tsr_filter_options *options,
+                             float *out,
+                             size_t capacity,
+                             tsr_progress_fn progress,
+                             void *user);
+
+/**
+ * The gradient magnitude |∇| of `grid` with `op` (world units) as a new float
+ * grid of the same geometry in `*out`. Arguments as for `tsr_grid_gradient`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`,
+ * `TSR_ERROR_CANCELLED`, `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
+ */
+tsr_status tsr_grid_gradient_magnitude(const struct tsr_grid *grid,
+                                       tsr_gradient_operator op,
+                                       const struct tsr_filter_options *options,
+                                       tsr_progress_fn progress,
+                                       void *user,
+                                       struct tsr_grid **out);
 
 /**
  * Default sampling options: trilinear, clamp to the border.

@@ -6,6 +6,7 @@
 //!   trilinear sampling, and the Marschner–Lobb test signal;
 //! * [`recon`]: reconstruction kernels (Keys, BC-splines, interpolating
 //!   B-splines) with derivatives, tensor-product sampling, resampling;
+//! * [`filter`]: separable convolution, Gaussian smoothing, gradient operators;
 //! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
 //! * [`ffi`]: the C ABI (`include/tessera.h`), a thin layer over the modules above.
 //!
@@ -14,6 +15,7 @@
 
 pub mod error;
 pub mod ffi;
+pub mod filter;
 pub mod grid;
 pub mod io;
 pub mod parallel;

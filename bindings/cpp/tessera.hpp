@@ -752,6 +752,114 @@ private:
     tsr_curvilinear_grid* handle_ = nullptr;
 };
 
+// --- Volume filters (tsr_grid_gaussian, tsr_grid_gradient, ...) ------------
+
+/// Filter options (tsr_filter_options) filled with the defaults: the filter's
+/// own border (TSR_BORDER_DEFAULT), σ in voxels, radius factor 3.
+struct FilterOptions : tsr_filter_options {
+    FilterOptions() : tsr_filter_options(tsr_filter_options_default()) {}
+};
+
+namespace detail {
+/// No progress callback.
+struct NoProgress {};
+
+template <class F> int call_progress(void* user, double fraction) noexcept {
+    try {
+        return (*static_cast<F*>(user))(fraction) ? 1 : 0;
+    } catch (...) {
+        return 0; // an exception cancels: it must not cross the C boundary
+    }
+}
+
+/// The C callback and user pointer for a callable `bool(double)`.
+template <class F> std::pair<tsr_progress_fn, void*> progress_args(F& f) noexcept {
+    if constexpr (std::is_same_v<std::decay_t<F>, NoProgress>) {
+        return {nullptr, nullptr};
+    } else {
+        return {&call_progress<std::remove_reference_t<F>>, static_cast<void*>(&f)};
+    }
+}
+} // namespace detail
+
+/// Gaussian smoothing e^{−d²/(2σ²)} with σ per axis (x, y, z; units per
+/// `options.sigma_units`), as vtkImageGaussianSmooth. `progress` is any
+/// callable `bool(double fraction)`, called from worker threads one call at a
+/// time; returning false (or throwing) cancels and this throws
+/// Error(TSR_ERROR_CANCELLED).
+template <class F = detail::NoProgress>
+Grid gaussian(const Grid& grid, const std::array<double, 3>& sigma,
+              const FilterOptions& options = {}, F&& progress = {}) {
+    auto [fn, user] = detail::progress_args(progress);
+    tsr_grid* g = nullptr;
+    check(tsr_grid_gaussian(grid.handle(), sigma.data(), &options, fn, user, &g));
+    return Grid(g);
+}
+
+/// Separable convolution with one odd-length centred kernel per axis (an empty
+/// vector leaves the axis as it is); border per `options` (default clamp).
+template <class F = detail::NoProgress>
+Grid convolve_separable(const Grid& grid, const std::vector<double>& kx,
+                        const std::vector<double>& ky, const std::vector<double>& kz,
+                        const FilterOptions& options = {}, F&& progress = {}) {
+    auto [fn, user] = detail::progress_args(progress);
+    tsr_grid* g = nullptr;
+    check(tsr_grid_convolve_separable(grid.handle(), kx.empty() ? nullptr : kx.data(), kx.size(),
+                                      ky.empty() ? nullptr : ky.data(), ky.size(),
+                                      kz.empty() ? nullptr : kz.data(), kz.size(), &options, fn,
+                                      user, &g));
+    return Grid(g);
+}
+
+/// The gradient (TSR_GRADIENT_*) at every vertex, world units: 3 floats per
+/// sample, x-fastest. Border per `options` (default clamp).
+template <class F = detail::NoProgress>
+std::vector<float> gradient(const Grid& grid, tsr_gradient_operator op,
+                            const FilterOptions& options = {}, F&& progress = {}) {
+    const std::array<size_t, 3> d = grid.dims();
+    std::vector<float> out(3 * d[0] * d[1] * d[2]);
+    auto [fn, user] = detail::progress_args(progress);
+    check(tsr_grid_gradient(grid.handle(), op, &options, out.data(), out.size(), fn, user));
+    return out;
+}
+
+/// The gradient magnitude |∇| as a new float grid.
+template <class F = detail::NoProgress>
+Grid gradient_magnitude(const Grid& grid, tsr_gradient_operator op,
+                        const FilterOptions& options = {}, F&& progress = {}) {
+    auto [fn, user] = detail::progress_args(progress);
+    tsr_grid* g = nullptr;
+    check(tsr_grid_gradient_magnitude(grid.handle(), op, &options, fn, user, &g));
+    return Grid(g);
+}
+
+// --- Bilateral filter (tsr_grid_bilateral) ----------------------------------
+
+/// Bilateral options (tsr_bilateral_options) filled with the defaults:
+/// permutohedral lattice, σ_r 0.1, radius factor 3, σ in voxels.
+struct BilateralOptions : tsr_bilateral_options {
+    BilateralOptions() : tsr_bilateral_options(tsr_bilateral_options_default()) {}
+
+    /// Defaults with the given method (TSR_BILATERAL_*) and range σ.
+    BilateralOptions(tsr_bilateral_method m, double sigma_r) : BilateralOptions() {
+        method = m;
+        sigma_range = sigma_r;
+    }
+};
+
+/// Bilateral filter: weights e^{−|Δx|²/(2σ²)}·e^{−Δv²/(2σ_r²)} with spatial σ
+/// per axis (x, y, z; units per `options.units`) and σ_r = `options.sigma_range`,
+/// by brute force or on the permutohedral lattice. `progress` as for
+/// gaussian(); a new float grid of the same geometry.
+template <class F = detail::NoProgress>
+Grid bilateral(const Grid& grid, const std::array<double, 3>& sigma,
+               const BilateralOptions& options = {}, F&& progress = {}) {
+    auto [fn, user] = detail::progress_args(progress);
+    tsr_grid* g = nullptr;
+    check(tsr_grid_bilateral(grid.handle(), sigma.data(), &options, fn, user, &g));
+    return Grid(g);
+}
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

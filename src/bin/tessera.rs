@@ -6,6 +6,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::sync::Arc;
 
+use tessera::filter::bilateral::noise::add_gaussian_noise;
+use tessera::filter::bilateral::{bilateral, BilateralMethod, BilateralOptions};
+use tessera::filter::{
+    gaussian, gradient, gradient_magnitude, Border, GaussianOptions, GradientOperator, SigmaUnits,
+};
 use tessera::grid::{marschner_lobb, CurvilinearGrid, Grid, MarschnerLobb, Outside, SampleOptions};
 use tessera::io::{self, nrrd, Endian};
 use tessera::recon::{accuracy, resample, Geometry, Kernel, Sampler, SamplerOptions};
@@ -75,6 +80,49 @@ enum Command {
         /// Random interior points to measure at.
         #[arg(long, default_value_t = 100_000)]
         points: usize,
+    },
+    /// Edge-preserving bilateral filter, brute force or permutohedral lattice.
+    Bilateral {
+        input: PathBuf,
+        output: PathBuf,
+        /// Spatial σ: one value or "sx,sy,sz" (voxels; world units with --world).
+        #[arg(long, value_parser = parse_sigma)]
+        sigma: [f64; 3],
+        /// Range σ, in sample units.
+        #[arg(long)]
+        sigma_range: f64,
+        #[arg(long, value_enum, default_value_t = BilateralMethodName::Lattice)]
+        method: BilateralMethodName,
+        /// Truncation radius ceil(factor·σ) voxels (brute force; also bounds σ).
+        #[arg(long, default_value_t = 3.0)]
+        radius_factor: f64,
+        /// σ in world units instead of voxels.
+        #[arg(long)]
+        world: bool,
+    },
+    /// Gaussian smoothing e^(−d²/2σ²) as vtkImageGaussianSmooth (renormalised at the border).
+    Smooth {
+        input: PathBuf,
+        output: PathBuf,
+        /// σ: one value or "sx,sy,sz" (voxels; world units with --world).
+        #[arg(long, value_parser = parse_sigma)]
+        sigma: [f64; 3],
+        /// Radius ⌊factor·σ⌋ voxels.
+        #[arg(long, default_value_t = 3.0)]
+        radius_factor: f64,
+        /// σ in world units instead of voxels.
+        #[arg(long)]
+        world: bool,
+    },
+    /// Gradient (world units) written as OUT_x, OUT_y, OUT_z, or its magnitude as OUT.
+    Gradient {
+        input: PathBuf,
+        output: PathBuf,
+        #[arg(long, value_enum, default_value_t = GradientName::Sobel44)]
+        operator: GradientName,
+        /// Write |∇| to OUTPUT instead of the three components.
+        #[arg(long)]
+        magnitude: bool,
     },
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
@@ -250,6 +298,103 @@ fn run(command: Command) -> Result<()> {
             print!("{}", accuracy::format_table(n, points, &rows));
             Ok(())
         }
+        Command::Bilateral {
+            input,
+            output,
+            sigma,
+            sigma_range,
+            method,
+            radius_factor,
+            world,
+        } => {
+            let options = BilateralOptions {
+                method: match method {
+                    BilateralMethodName::Lattice => BilateralMethod::Lattice,
+                    BilateralMethodName::Brute => BilateralMethod::Brute,
+                },
+                sigma_range,
+                radius_factor,
+                units: if world {
+                    SigmaUnits::World
+                } else {
+                    SigmaUnits::Voxels
+                },
+            };
+            let g = io::read_grid(&input)?;
+            let bar = |f: f64| {
+                let n = (f * 40.0).round() as usize;
+                eprint!(
+                    "\rbilateral [{}{}] {:3.0}%",
+                    "#".repeat(n),
+                    ".".repeat(40 - n),
+                    f * 100.0
+                );
+                if f >= 1.0 {
+                    eprintln!();
+                }
+                true
+            };
+            let out = bilateral(&g, sigma, &options, Some(&bar))?;
+            save(&out, &output, false, false)?;
+            println!("wrote {}", output.display());
+            Ok(())
+        }
+        Command::Smooth {
+            input,
+            output,
+            sigma,
+            radius_factor,
+            world,
+        } => {
+            let g = io::read_grid(&input)?;
+            let options = GaussianOptions {
+                units: if world {
+                    SigmaUnits::World
+                } else {
+                    SigmaUnits::Voxels
+                },
+                radius_factor,
+                ..Default::default()
+            };
+            let bar = progress_bar("smooth");
+            let out = gaussian(&g, sigma, &options, Some(&bar))?;
+            save(&out, &output, false, false)?;
+            println!("wrote {}", output.display());
+            Ok(())
+        }
+        Command::Gradient {
+            input,
+            output,
+            operator,
+            magnitude,
+        } => {
+            let g = io::read_grid(&input)?;
+            let op = operator.operator();
+            let bar = progress_bar("gradient");
+            if magnitude {
+                let m = gradient_magnitude(&g, op, Border::Clamp, Some(&bar))?;
+                save(&m, &output, false, false)?;
+                println!("wrote {}", output.display());
+                return Ok(());
+            }
+            let d = gradient(&g, op, Border::Clamp, Some(&bar))?;
+            let stem = output.with_extension("");
+            let ext = output
+                .extension()
+                .map_or("nrrd".into(), |e| e.to_string_lossy());
+            for (a, axis) in ["x", "y", "z"].iter().enumerate() {
+                let c = Grid::new(
+                    g.dims(),
+                    g.origin(),
+                    g.spacing(),
+                    d.iter().map(|v| v[a]).collect(),
+                )?;
+                let path = PathBuf::from(format!("{}_{axis}.{ext}", stem.display()));
+                save(&c, &path, false, false)?;
+                println!("wrote {}", path.display());
+            }
+            Ok(())
+        }
         Command::Convert {
             input,
             output,
@@ -392,6 +537,103 @@ fn curvilinear_demo(out: &Path, ml: &MarschnerLobb) -> Result<(PathBuf, String)>
     Ok((path, what))
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum BilateralMethodName {
+    Lattice,
+    Brute,
+}
+
+/// Parses "s" (all axes) or "sx,sy,sz".
+fn parse_sigma(s: &str) -> std::result::Result<[f64; 3], String> {
+    match s.parse::<f64>() {
+        Ok(v) => Ok([v; 3]),
+        Err(_) => parse_triple(s),
+    }
+}
+
+/// Marschner–Lobb 41³ plus Gaussian noise (σ 0.05, seed 1) and its lattice
+/// bilateral (σ_d 1 voxel, σ_r 0.15): the central slices z = 0, 4× magnified.
+fn bilateral_demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
+    let noisy = add_gaussian_noise(g, 0.05, 1)?;
+    let options = BilateralOptions {
+        sigma_range: 0.15,
+        ..Default::default()
+    };
+    let filtered = bilateral(&noisy, [1.0; 3], &options, None)?;
+    let mut wrote = Vec::new();
+    for (grid, name, what) in [
+        (
+            noisy,
+            "ml41_noisy_z0.png",
+            "noisy Marschner–Lobb 41³ (noise σ 0.05)",
+        ),
+        (
+            filtered,
+            "ml41_bilateral_z0.png",
+            "its lattice bilateral (σ_d 1 voxel, σ_r 0.15)",
+        ),
+    ] {
+        let sampler = Sampler::new(Arc::new(grid), Kernel::Linear)?;
+        let (w, h, pixels) = slice_image(&sampler, 0.0, 4)?;
+        let path = out.join(name);
+        io::png::write_gray(&path, w, h, &pixels, 0.0, 1.0)?;
+        wrote.push((path, format!("{what}, slice z = 0, {w}x{h} (4x)")));
+    }
+    Ok(wrote)
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GradientName {
+    Central,
+    Sobel44,
+    Sobel32,
+    VtkSobel,
+    BSpline,
+}
+
+impl GradientName {
+    fn operator(self) -> GradientOperator {
+        match self {
+            GradientName::Central => GradientOperator::CentralDifference,
+            GradientName::Sobel44 => GradientOperator::Sobel44,
+            GradientName::Sobel32 => GradientOperator::Sobel32,
+            GradientName::VtkSobel => GradientOperator::VtkSobel,
+            GradientName::BSpline => GradientOperator::BSpline,
+        }
+    }
+}
+
+/// A 40-column progress bar on stderr; never cancels.
+fn progress_bar(label: &'static str) -> impl Fn(f64) -> bool + Sync {
+    move |f: f64| {
+        let n = (f * 40.0).round() as usize;
+        eprint!(
+            "\r{label} [{}{}] {:3.0}%",
+            "#".repeat(n),
+            ".".repeat(40 - n),
+            f * 100.0
+        );
+        if f >= 1.0 {
+            eprintln!();
+        }
+        true
+    }
+}
+
+/// |∇| of the Marschner–Lobb volume (cubic B-spline derivative at the
+/// vertices), its central slice z = 0 magnified 4× trilinearly, window [0, max].
+fn gradient_demo(out: &Path, g: &Grid) -> Result<(PathBuf, String)> {
+    let m = gradient_magnitude(g, GradientOperator::BSpline, Border::Mirror, None)?;
+    let sampler = Sampler::new(Arc::new(m), Kernel::Linear)?;
+    let (w, h, pixels) = slice_image(&sampler, 0.0, 4)?;
+    let hi = pixels.iter().fold(0.0f32, |a, &v| a.max(v));
+    let path = out.join("ml41_gradient_magnitude_z0.png");
+    io::png::write_gray(&path, w, h, &pixels, 0.0, hi)?;
+    let what =
+        format!("|∇| (cubic B-spline derivative), slice z = 0, {w}x{h} (4x), window 0..{hi:.1}");
+    Ok((path, what))
+}
+
 fn demo(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| tessera::Error::io_at(out, e))?;
     let mut wrote = Vec::new();
@@ -440,6 +682,8 @@ fn demo(out: &Path) -> Result<()> {
 
     let (path, what) = curvilinear_demo(out, &ml)?;
     wrote.push((path, what));
+    wrote.extend(bilateral_demo(out, &g)?);
+    wrote.push(gradient_demo(out, &g)?);
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;

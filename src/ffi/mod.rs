@@ -9,7 +9,9 @@
 #![allow(clippy::missing_safety_doc)]
 
 mod args;
+pub mod bilateral;
 pub mod curvilinear;
+pub mod filter;
 pub mod grid;
 pub mod io;
 pub mod recon;
@@ -177,6 +179,27 @@ pub extern "C" fn tsr_get_num_threads() -> u32 {
 #[allow(non_camel_case_types)]
 pub type tsr_progress_fn =
     Option<unsafe extern "C" fn(user: *mut std::ffi::c_void, fraction: f64) -> i32>;
+
+/// Wraps a C progress callback as a Rust one (`None` when `f` is NULL).
+pub(crate) struct CProgress {
+    f: unsafe extern "C" fn(*mut std::ffi::c_void, f64) -> i32,
+    user: *mut std::ffi::c_void,
+}
+
+// SAFETY: the caller of an entry point taking a callback promises that it may
+// be called from any thread (documented on every such function); calls are
+// serialised by `Progress`.
+unsafe impl Sync for CProgress {}
+
+impl CProgress {
+    pub(crate) fn new(f: tsr_progress_fn, user: *mut std::ffi::c_void) -> Option<Self> {
+        f.map(|f| CProgress { f, user })
+    }
+    pub(crate) fn call(&self, fraction: f64) -> bool {
+        // SAFETY: a valid C function pointer supplied by the caller.
+        unsafe { (self.f)(self.user, fraction) != 0 }
+    }
+}
 
 impl Error {
     pub(crate) fn null(name: &str) -> Self {

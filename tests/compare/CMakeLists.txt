@@ -13,7 +13,7 @@ endif()
 
 find_package(Tessera REQUIRED)
 find_package(Threads REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage ImagingGeneral)
 message(STATUS "VTK ${VTK_VERSION}")
 
 # --- Reference libraries for later tests: located and reported, not required yet.
@@ -152,3 +152,34 @@ add_test(NAME recon_wrapper COMMAND recon_wrapper)
 
 set_tests_properties(compare_vtk_cubic compare_vtk_bspline recon_error_paths recon_wrapper
   PROPERTIES TIMEOUT 30)
+
+# (g) Bilateral filter: the C ABI's error paths and cancellation (plain C11),
+# and the C++ wrapper. The reference is Tessera's own brute force (ITK's
+# BilateralImageFilter is not part of this suite).
+tessera_c_test(bilateral_error_paths bilateral_error_paths.c)
+target_link_libraries(bilateral_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME bilateral_error_paths COMMAND bilateral_error_paths)
+
+tessera_cxx_test(bilateral_wrapper bilateral_wrapper.cpp)
+target_link_libraries(bilateral_wrapper PRIVATE Tessera::tessera)
+set_target_properties(bilateral_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(bilateral_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME bilateral_wrapper COMMAND bilateral_wrapper)
+
+set_tests_properties(bilateral_error_paths bilateral_wrapper PROPERTIES TIMEOUT 30)
+
+# (g) Volume filters: Gaussian against vtkImageGaussianSmooth, central
+# differences against vtkImageGradient, VTK-weight Sobel against
+# vtkImageSobel3D (through the C++ wrapper); the filter C ABI's error paths
+# and cancellation from a C progress callback.
+tessera_cxx_test(compare_vtk_filter compare_vtk_filter.cpp)
+target_link_libraries(compare_vtk_filter PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::ImagingGeneral)
+add_test(NAME compare_vtk_filter COMMAND compare_vtk_filter)
+
+tessera_c_test(filter_error_paths filter_error_paths.c)
+target_link_libraries(filter_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME filter_error_paths COMMAND filter_error_paths)
+
+set_tests_properties(compare_vtk_filter filter_error_paths PROPERTIES TIMEOUT 30)
