@@ -70,7 +70,7 @@ pub(crate) fn arg_points<'a>(p: *const f64, n: usize, name: &str) -> Result<&'a 
     arg_slice(p.cast::<[f64; 3]>(), n, name)
 }
 
-/// Three doubles that must all be finite.
+/// Three doubles (finiteness is checked by the caller where it matters).
 pub(crate) fn arg_vec3(p: *const f64, name: &str) -> Result<[f64; 3]> {
     let v: [f64; 3] = arg_slice(p, 3, name)?.try_into().expect("length 3");
     Ok(v)

@@ -9,7 +9,7 @@ use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
     arg_slice_mut, arg_vec3, guard, tsr_status,
 };
-use crate::grid::Outside;
+use crate::grid::{check_geometry, finite_point, Outside};
 use crate::recon::{prefilter, resample, Evaluation, Geometry, Kernel, Sampler, SamplerOptions};
 use crate::{Error, Result};
 
@@ -313,7 +313,7 @@ pub unsafe extern "C" fn tsr_sampler_sample(
     guard(|| {
         let s = &arg_ref(sampler, "sampler")?.0;
         let o = sampler_options_from_c(options)?;
-        let p = arg_vec3(point, "point")?;
+        let p = finite_point(arg_vec3(point, "point")?)?;
         let value = arg_mut(value, "value")?;
         let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
         let hessian = arg_opt_slice_mut(hessian, 6, "hessian")?;
@@ -326,7 +326,7 @@ pub unsafe extern "C" fn tsr_sampler_sample(
             &[p],
             &o,
             &mut v,
-            Some(&mut g),
+            gradient.is_some().then_some(&mut g[..]),
             hessian.is_some().then_some(&mut h[..]),
             Some(&mut f),
         )?;
@@ -429,6 +429,13 @@ pub unsafe extern "C" fn tsr_grid_resample(
         };
         let o = sampler_options_from_c(options)?;
         let out = arg_mut(out, "out")?;
+        // Cheap checks first: the sampler may prefilter the whole volume.
+        check_geometry(target.dims, target.origin, target.spacing)?;
+        if o.outside == Outside::Report {
+            return Err(Error::invalid(
+                "resampling needs a value everywhere: the outside mode must be TSR_OUTSIDE_CLAMP or TSR_OUTSIDE_CONSTANT, not TSR_OUTSIDE_REPORT",
+            ));
+        }
         let s = Sampler::new(g, k)?;
         give_grid(out, resample(&s, &target, &o)?);
         Ok(())

@@ -53,9 +53,13 @@ impl Kernel {
         if finite {
             Ok(())
         } else {
-            Err(Error::invalid(format!(
-                "kernel parameters must be finite, got {self:?}"
-            )))
+            Err(Error::invalid(match *self {
+                Kernel::Keys { v } => format!("Keys kernel parameter v must be finite, got {v}"),
+                Kernel::Bc { b, c } => {
+                    format!("BC-spline parameters must be finite, got B = {b}, C = {c}")
+                }
+                _ => unreachable!("only parametric kernels can be non-finite"),
+            }))
         }
     }
 

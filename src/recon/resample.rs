@@ -49,7 +49,7 @@ impl Geometry {
 pub fn resample(sampler: &Sampler, target: &Geometry, options: &SamplerOptions) -> Result<Grid> {
     if options.outside == Outside::Report {
         return Err(Error::invalid(
-            "resampling needs a value everywhere: use the Clamp or Constant outside mode, not Report",
+            "resampling needs a value everywhere: use the clamp or constant outside mode (TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT), not report",
         ));
     }
     let count = check_geometry(target.dims, target.origin, target.spacing)?;

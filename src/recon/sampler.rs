@@ -136,7 +136,7 @@ impl Sampler {
         }
         if hessians.is_some() && options.evaluation != Evaluation::Direct {
             return Err(Error::invalid(
-                "Hessians are evaluated directly: use Evaluation::Direct",
+                "Hessians need direct evaluation (TSR_EVAL_DIRECT, Evaluation::Direct)",
             ));
         }
         crate::grid::check_batch_finite(points)?;
