@@ -1,17 +1,12 @@
 //! C functions for curvilinear grids: creation, getters, point location and
 //! sampling.
 
-use super::grid::{
-    tsr_sample_options, tsr_sample_options_default, TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT,
-    TSR_OUTSIDE_REPORT, TSR_RECON_LINEAR, TSR_RECON_NEAREST,
-};
+use super::grid::{sample_options_from_c, tsr_sample_options};
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
-    arg_slice_mut, arg_vec3, guard, tsr_status,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_ref, arg_slice, arg_slice_mut,
+    arg_vec3, guard, tsr_status,
 };
-use crate::grid::{
-    finite_point, CellLocation, CurvilinearGrid, Outside, Reconstruction, SampleOptions,
-};
+use crate::grid::{finite_point, CellLocation, CurvilinearGrid};
 use crate::{Error, Result};
 
 /// Opaque handle to a curvilinear grid: the i, j, k topology of a regular
@@ -36,41 +31,6 @@ fn copy<T: Copy>(data: &[T], what: &str) -> Result<Vec<T>> {
         .map_err(|_| Error::out_of_memory(format!("cannot allocate {} {what}", data.len())))?;
     v.extend_from_slice(data);
     Ok(v)
-}
-
-/// Sampling options for a curvilinear grid: `TSR_RECON_LINEAR` or
-/// `TSR_RECON_NEAREST` only.
-fn options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> {
-    let o = arg_options(
-        p,
-        tsr_sample_options_default(),
-        std::mem::size_of::<tsr_sample_options>(),
-        "options",
-    )?;
-    let reconstruction = match o.reconstruction {
-        TSR_RECON_NEAREST => Reconstruction::Nearest,
-        TSR_RECON_LINEAR => Reconstruction::Linear,
-        r => {
-            return Err(Error::invalid(format!(
-                "curvilinear grids sample with TSR_RECON_LINEAR or TSR_RECON_NEAREST, got \
-                 reconstruction {r}"
-            )))
-        }
-    };
-    let outside = match o.outside {
-        TSR_OUTSIDE_CLAMP => Outside::Clamp,
-        TSR_OUTSIDE_CONSTANT => Outside::Constant(o.outside_value),
-        TSR_OUTSIDE_REPORT => Outside::Report,
-        m => {
-            return Err(Error::invalid(format!(
-                "unknown outside mode {m} (expected TSR_OUTSIDE_*)"
-            )))
-        }
-    };
-    Ok(SampleOptions {
-        reconstruction,
-        outside,
-    })
 }
 
 /// Creates a curvilinear grid by copying `count` vertex positions and
@@ -262,7 +222,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_sample(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let o = options_from_c(options)?;
+        let o = sample_options_from_c(options)?;
         let p = arg_vec3(point, "point")?;
         let value = arg_mut(value, "value")?;
         let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
@@ -303,7 +263,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_sample_batch(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let o = options_from_c(options)?;
+        let o = sample_options_from_c(options)?;
         let pts = arg_points(points, n, "points")?;
         let values = arg_slice_mut(values, n, "values")?;
         let gradients = arg_opt_slice_mut(gradients.cast::<[f32; 3]>(), n, "gradients")?;
@@ -321,6 +281,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_sample_batch(
 mod tests {
     use super::super::tsr_status::*;
     use super::*;
+    use crate::ffi::grid::tsr_sample_options_default;
 
     fn unit_cube_grid() -> *mut tsr_curvilinear_grid {
         let pts: Vec<f64> = (0..8)

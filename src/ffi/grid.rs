@@ -99,7 +99,7 @@ fn scalar_type_to_c(t: ScalarType) -> tsr_scalar_type {
     }
 }
 
-fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> {
+pub(crate) fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> {
     let o = arg_options(
         p,
         tsr_sample_options_default(),
@@ -115,20 +115,23 @@ fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> 
             )))
         }
     };
-    let outside = match o.outside {
-        TSR_OUTSIDE_CLAMP => Outside::Clamp,
-        TSR_OUTSIDE_CONSTANT => Outside::Constant(o.outside_value),
-        TSR_OUTSIDE_REPORT => Outside::Report,
-        m => {
-            return Err(Error::invalid(format!(
-                "unknown outside mode {m} (expected TSR_OUTSIDE_*)"
-            )))
-        }
-    };
+    let outside = outside_from_c(o.outside, o.outside_value)?;
     Ok(SampleOptions {
         reconstruction,
         outside,
     })
+}
+
+/// The outside-domain behaviour from a `TSR_OUTSIDE_*` value and its constant.
+pub(crate) fn outside_from_c(mode: tsr_outside, value: f32) -> Result<Outside> {
+    match mode {
+        TSR_OUTSIDE_CLAMP => Ok(Outside::Clamp),
+        TSR_OUTSIDE_CONSTANT => Ok(Outside::Constant(value)),
+        TSR_OUTSIDE_REPORT => Ok(Outside::Report),
+        m => Err(Error::invalid(format!(
+            "unknown outside mode {m} (expected TSR_OUTSIDE_*)"
+        ))),
+    }
 }
 
 pub(crate) fn grid_ref<'a>(grid: *const tsr_grid) -> Result<&'a Grid> {

@@ -2,8 +2,7 @@
 //! Hessian, B-spline coefficients, resampling, and kernel weights.
 
 use super::grid::{
-    give_grid, grid_arc, grid_ref, tsr_grid, tsr_outside, TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT,
-    TSR_OUTSIDE_REPORT,
+    give_grid, grid_arc, grid_ref, outside_from_c, tsr_grid, tsr_outside, TSR_OUTSIDE_CLAMP,
 };
 use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
@@ -193,16 +192,7 @@ fn sampler_options_from_c(p: *const tsr_sampler_options) -> Result<SamplerOption
         std::mem::size_of::<tsr_sampler_options>(),
         "options",
     )?;
-    let outside = match o.outside {
-        TSR_OUTSIDE_CLAMP => Outside::Clamp,
-        TSR_OUTSIDE_CONSTANT => Outside::Constant(o.outside_value),
-        TSR_OUTSIDE_REPORT => Outside::Report,
-        m => {
-            return Err(Error::invalid(format!(
-                "unknown outside mode {m} (expected TSR_OUTSIDE_*)"
-            )))
-        }
-    };
+    let outside = outside_from_c(o.outside, o.outside_value)?;
     let evaluation = match o.evaluation {
         TSR_EVAL_DIRECT => Evaluation::Direct,
         TSR_EVAL_LINEAR_FETCH => Evaluation::LinearFetch,
