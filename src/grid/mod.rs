@@ -5,6 +5,7 @@
 //! Samples are read as u8, u16, i16 or f32 and held as f32; the type they were
 //! read as is remembered so that files are written back in it.
 
+pub mod batch;
 mod curvilinear;
 mod locate;
 mod marschner_lobb;

@@ -124,38 +124,9 @@ impl Grid {
         gradients: Option<&mut [[f32; 3]]>,
         inside: Option<&mut [u8]>,
     ) -> Result<usize> {
-        let n = points.len();
-        let lengths_ok = values.len() == n
-            && gradients.as_ref().is_none_or(|g| g.len() == n)
-            && inside.as_ref().is_none_or(|f| f.len() == n);
-        if !lengths_ok {
-            return Err(Error::invalid(format!(
-                "sample_batch: {n} points but {} values, {:?} gradients, {:?} inside flags",
-                values.len(),
-                gradients.as_ref().map(|g| g.len()),
-                inside.as_ref().map(|f| f.len())
-            )));
-        }
-        parallel::install(|| {
-            check_batch_finite(points)?;
-            let chunks = n.div_ceil(CHUNK);
-            let grads: Vec<Option<&mut [[f32; 3]]>> = match gradients {
-                Some(g) => g.chunks_mut(CHUNK).map(Some).collect(),
-                None => (0..chunks).map(|_| None).collect(),
-            };
-            let flags: Vec<Option<&mut [u8]>> = match inside {
-                Some(f) => f.chunks_mut(CHUNK).map(Some).collect(),
-                None => (0..chunks).map(|_| None).collect(),
-            };
-            let outside = values
-                .par_chunks_mut(CHUNK)
-                .zip(points.par_chunks(CHUNK))
-                .zip(grads)
-                .zip(flags)
-                .map(|(((vals, pts), grad), flag)| self.sample_run(pts, options, vals, grad, flag))
-                .sum();
-            Ok(outside)
-        })?
+        super::batch::run_batch(points, values, gradients, inside, CHUNK, |c| {
+            self.sample_run(c.points, options, c.values, c.gradients, c.inside)
+        })
     }
 
     /// Samples at a point known to be finite.

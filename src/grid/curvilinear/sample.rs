@@ -2,14 +2,12 @@
 //! containing the point, with the gradient in world units by the chain rule
 //! (∇f = J⁻ᵀ·∇_ξ f); outside the grid, as the [`Outside`] option says.
 
-use rayon::prelude::*;
-
 use super::hex::{inverse_rows, weights, Hex};
 use super::patch::Foot;
 use super::vec3::{add, dot, scale, sub, Vec3};
 use super::{corner_ids, CurvilinearGrid};
 use crate::grid::{finite_point, Outside, Reconstruction, Sample, SampleOptions};
-use crate::{parallel, Error, Result};
+use crate::Result;
 
 /// Points per parallel task.
 const CHUNK: usize = 1024;
@@ -42,65 +40,28 @@ impl CurvilinearGrid {
         gradients: Option<&mut [[f32; 3]]>,
         inside: Option<&mut [u8]>,
     ) -> Result<usize> {
-        let n = points.len();
-        let lengths_ok = values.len() == n
-            && gradients.as_ref().is_none_or(|g| g.len() == n)
-            && inside.as_ref().is_none_or(|f| f.len() == n);
-        if !lengths_ok {
-            return Err(Error::invalid(format!(
-                "sample_batch: {n} points but {} values, {:?} gradients, {:?} inside flags",
-                values.len(),
-                gradients.as_ref().map(|g| g.len()),
-                inside.as_ref().map(|f| f.len())
-            )));
-        }
-        parallel::install(|| {
-            let bad = points
-                .par_iter()
-                .position_first(|p| !p.iter().all(|c| c.is_finite()));
-            if let Some(bad) = bad {
-                return Err(Error::invalid(format!(
-                    "point {bad} of the batch has a non-finite coordinate {:?}",
-                    points[bad]
-                )));
-            }
-            let chunks = n.div_ceil(CHUNK);
-            let grads: Vec<Option<&mut [[f32; 3]]>> = match gradients {
-                Some(g) => g.chunks_mut(CHUNK).map(Some).collect(),
-                None => (0..chunks).map(|_| None).collect(),
-            };
-            let flags: Vec<Option<&mut [u8]>> = match inside {
-                Some(f) => f.chunks_mut(CHUNK).map(Some).collect(),
-                None => (0..chunks).map(|_| None).collect(),
-            };
-            let outside = values
-                .par_chunks_mut(CHUNK)
-                .zip(points.par_chunks(CHUNK))
-                .zip(grads)
-                .zip(flags)
-                .map(|(((vals, pts), mut grad), mut flag)| {
-                    let mut outside = 0;
-                    for (k, p) in pts.iter().enumerate() {
-                        for stage in 0..4 {
-                            if let Some(q) = pts.get(k + PREFETCH_AHEAD - stage) {
-                                self.prefetch(*q, stage);
-                            }
-                        }
-                        let s = self.sample_finite(*p, options);
-                        vals[k] = s.value;
-                        if let Some(g) = grad.as_deref_mut() {
-                            g[k] = s.gradient;
-                        }
-                        if let Some(f) = flag.as_deref_mut() {
-                            f[k] = s.inside as u8;
-                        }
-                        outside += !s.inside as usize;
+        crate::grid::batch::run_batch(points, values, gradients, inside, CHUNK, |c| {
+            let mut outside = 0;
+            let mut out = c.gradients;
+            let mut flags = c.inside;
+            for (k, p) in c.points.iter().enumerate() {
+                for stage in 0..4 {
+                    if let Some(q) = c.points.get(k + PREFETCH_AHEAD - stage) {
+                        self.prefetch(*q, stage);
                     }
-                    outside
-                })
-                .sum();
-            Ok(outside)
-        })?
+                }
+                let s = self.sample_finite(*p, options);
+                c.values[k] = s.value;
+                if let Some(g) = out.as_deref_mut() {
+                    g[k] = s.gradient;
+                }
+                if let Some(f) = flags.as_deref_mut() {
+                    f[k] = s.inside as u8;
+                }
+                outside += !s.inside as usize;
+            }
+            outside
+        })
     }
 
     /// Samples at a point known to be finite.
