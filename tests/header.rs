@@ -25,3 +25,33 @@ fn committed_header_is_fresh() {
         "include/tessera.h is stale: run ./scripts/gen-header and commit the result"
     );
 }
+
+/// The header compiles as C11 and as C++17 without warnings (catches name
+/// clashes between typedefs and functions, which cbindgen does not).
+#[test]
+fn header_compiles_as_c_and_cpp() {
+    let header = Path::new(env!("CARGO_MANIFEST_DIR")).join("include/tessera.h");
+    for (compiler, lang, std) in [("cc", "c", "-std=c11"), ("c++", "c++", "-std=c++17")] {
+        let out = std::process::Command::new(compiler)
+            .args([
+                "-fsyntax-only",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                std,
+                "-x",
+                lang,
+            ])
+            .arg(&header)
+            .output();
+        let Ok(out) = out else {
+            eprintln!("skipped: no {compiler} on this machine");
+            continue;
+        };
+        assert!(
+            out.status.success(),
+            "{compiler} rejects include/tessera.h:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
