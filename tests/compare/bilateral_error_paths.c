@@ -17,52 +17,7 @@
 
 #include <tessera.h>
 
-static int checks = 0;
-static int failures = 0;
-
-static void report(int ok, int line, const char *what, const char *detail)
-{
-    ++checks;
-    if (!ok) {
-        ++failures;
-    }
-    printf("[%s] line %d: %s%s%s\n", ok ? "ok" : "FAIL", line, what, detail ? " -- " : "",
-           detail ? detail : "");
-}
-
-#define EXPECT(cond) report((cond) ? 1 : 0, __LINE__, #cond, NULL)
-
-/* A failure provoked right before each expected failure, so a stale message
- * cannot pass for the new one. */
-static char primed[512];
-
-static void prime(void)
-{
-    if (tsr_set_num_threads(0xFFFFFFFFu) != TSR_ERROR_INVALID_ARGUMENT) {
-        ++failures;
-    }
-    snprintf(primed, sizeof primed, "%s", tsr_last_error_message());
-}
-
-static void expect_error(tsr_status got, tsr_status want, const char *needle, const char *expr, int line)
-{
-    const char *msg = tsr_last_error_message();
-    char detail[1024];
-    int ok = got == want && msg != NULL && msg[0] != '\0' && strcmp(msg, primed) != 0 &&
-             strstr(msg, needle) != NULL;
-    snprintf(detail, sizeof detail, "%s (want %s), message \"%s\" (must mention \"%s\")",
-             tsr_status_string((uint32_t)got), tsr_status_string((uint32_t)want), msg ? msg : "(null)",
-             needle);
-    report(ok, line, expr, detail);
-}
-
-#define EXPECT_ERROR(call, want, needle)                                                           \
-    do {                                                                                           \
-        tsr_status got_;                                                                           \
-        prime();                                                                                   \
-        got_ = (call);                                                                             \
-        expect_error(got_, (want), (needle), #call, __LINE__);                                    \
-    } while (0)
+#include "expect.h"
 
 static int sentinel_storage;
 #define SENTINEL ((tsr_grid *)(void *)&sentinel_storage)

@@ -56,6 +56,8 @@
 //    approximating cubic B-spline must each exceed the bound by more than 10x.
 #include <tessera.h>
 
+#include "compare_common.hpp"
+
 #include <vtkImageData.h>
 #include <vtkImageInterpolator.h>
 #include <vtkNew.h>
@@ -69,32 +71,6 @@
 #include <vector>
 
 namespace {
-
-int failures = 0;
-
-void expect(bool ok, const char* what) {
-    std::printf("  [%s] %s\n", ok ? "ok" : "FAIL", what);
-    if (!ok) {
-        ++failures;
-    }
-}
-
-void check_status(tsr_status s, const char* what) {
-    if (s != TSR_OK) {
-        std::fprintf(stderr, "%s failed: %s: %s\n", what, tsr_status_string(static_cast<uint32_t>(s)),
-                     tsr_last_error_message());
-        std::exit(1);
-    }
-}
-
-struct Volume {
-    std::array<size_t, 3> dims{};
-    std::array<double, 3> origin{}, spacing{};
-    const float* values = nullptr;
-    size_t count = 0;
-
-    float at(size_t i, size_t j, size_t k) const { return values[i + dims[0] * (j + dims[1] * k)]; }
-};
 
 // Catmull-Rom h(x) (Keys v = -0.5) and h'(x), written independently of both libraries.
 double catmull_rom(double x) {
@@ -152,67 +128,6 @@ ModelSample tricubic_double(const Volume& v, const std::array<double, 3>& t) {
         }
     }
     return m;
-}
-
-// Constants of a cubic kernel, from tsr_kernel_weights over alpha in [0, 1].
-struct KernelConstants {
-    double W = 0.0; // max sum |omega|
-    double E = 0.0; // max sum |e| (first derivative on differences)
-    double F = 0.0; // max sum |delta|
-    double G = 0.0; // max sum |g| (second derivative on differences)
-};
-
-KernelConstants kernel_constants(const tsr_kernel& k) {
-    KernelConstants c;
-    const int steps = 20000;
-    for (int s = 0; s <= steps; ++s) {
-        const double alpha = static_cast<double>(s) / steps;
-        double w[4], d1[4], d2[4];
-        check_status(tsr_kernel_weights(&k, alpha, w, d1, d2), "tsr_kernel_weights");
-        double sw = 0.0, sd = 0.0, se = 0.0, sg = 0.0, cum1 = 0.0, cum2 = 0.0;
-        for (int i = 0; i < 4; ++i) {
-            sw += std::fabs(w[i]);
-            sd += std::fabs(d1[i]);
-            if (i < 3) {
-                cum1 += d1[i];
-                cum2 += d2[i];
-                se += std::fabs(cum1);
-                sg += std::fabs(cum2);
-            }
-        }
-        c.W = std::max(c.W, sw);
-        c.E = std::max(c.E, se);
-        c.F = std::max(c.F, sd);
-        c.G = std::max(c.G, sg);
-    }
-    // The sums are piecewise polynomials of low degree: a 1e-4 step leaves an
-    // error far below this relative margin.
-    const double margin = 1.0 + 1e-6;
-    c.W *= margin;
-    c.E *= margin;
-    c.F *= margin;
-    c.G *= margin;
-    return c;
-}
-
-struct Diff {
-    double max = 0.0, rms = 0.0;
-    size_t worst = 0;
-};
-
-Diff difference(const std::vector<float>& t, const std::vector<double>& v) {
-    Diff d;
-    double sum_sq = 0.0;
-    for (size_t i = 0; i < t.size(); ++i) {
-        const double e = std::fabs(static_cast<double>(t[i]) - v[i]);
-        if (e > d.max) {
-            d.max = e;
-            d.worst = i;
-        }
-        sum_sq += e * e;
-    }
-    d.rms = std::sqrt(sum_sq / static_cast<double>(t.size()));
-    return d;
 }
 
 std::vector<float> tessera_sample(const tsr_grid* grid, const tsr_kernel& kernel, const std::vector<double>& pts,

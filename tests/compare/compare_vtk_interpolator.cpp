@@ -39,6 +39,8 @@
 //    (its maximum difference must exceed 100 times the bound).
 #include <tessera.h>
 
+#include "compare_common.hpp"
+
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkImageInterpolator.h>
@@ -54,32 +56,6 @@
 #include <vector>
 
 namespace {
-
-int failures = 0;
-
-void expect(bool ok, const char* what) {
-    std::printf("  [%s] %s\n", ok ? "ok" : "FAIL", what);
-    if (!ok) {
-        ++failures;
-    }
-}
-
-void check_status(tsr_status s, const char* what) {
-    if (s != TSR_OK) {
-        std::fprintf(stderr, "%s failed: %s: %s\n", what, tsr_status_string(static_cast<uint32_t>(s)),
-                     tsr_last_error_message());
-        std::exit(1);
-    }
-}
-
-struct Volume {
-    std::array<size_t, 3> dims{};
-    std::array<double, 3> origin{}, spacing{};
-    const float* values = nullptr;
-    size_t count = 0;
-
-    float at(size_t i, size_t j, size_t k) const { return values[i + dims[0] * (j + dims[1] * k)]; }
-};
 
 // Trilinear interpolation in double at structured position t (cell + fraction
 // per axis, clamped to the last cell at the far face), for the model checks.
