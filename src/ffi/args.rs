@@ -139,3 +139,33 @@ fn check_len<T>(len: usize, name: &str) -> Result<()> {
         _ => Err(Error::invalid(format!("`{name}`: length {len} overflows"))),
     }
 }
+
+/// The arguments every batch-sampling entry point shares, checked: `n` points
+/// (3n doubles), `values` (n floats, required), `gradients` (3n floats or
+/// NULL), `inside` (n bytes or NULL) and `n_outside` (or NULL).
+pub(crate) struct BatchArgs<'a> {
+    pub points: &'a [[f64; 3]],
+    pub values: &'a mut [f32],
+    pub gradients: Option<&'a mut [[f32; 3]]>,
+    pub inside: Option<&'a mut [u8]>,
+    pub n_outside: Option<&'a mut usize>,
+}
+
+impl BatchArgs<'_> {
+    pub(crate) fn new(
+        points: *const f64,
+        n: usize,
+        values: *mut f32,
+        gradients: *mut f32,
+        inside: *mut u8,
+        n_outside: *mut usize,
+    ) -> Result<Self> {
+        Ok(BatchArgs {
+            points: arg_points(points, n, "points")?,
+            values: arg_slice_mut(values, n, "values")?,
+            gradients: arg_opt_slice_mut(gradients.cast::<[f32; 3]>(), n, "gradients")?,
+            inside: arg_opt_slice_mut(inside, n, "inside")?,
+            n_outside: arg_opt_mut(n_outside, "n_outside")?,
+        })
+    }
+}

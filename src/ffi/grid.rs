@@ -5,8 +5,8 @@ use std::ffi::c_void;
 use std::sync::Arc;
 
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
-    arg_slice_mut, arg_vec3, guard, tsr_status,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
+    arg_vec3, guard, tsr_status, BatchArgs,
 };
 use crate::grid::{
     finite_point, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
@@ -397,13 +397,9 @@ pub unsafe extern "C" fn tsr_grid_sample_batch(
     guard(|| {
         let g = grid_ref(grid)?;
         let o = sample_options_from_c(options)?;
-        let pts = arg_points(points, n, "points")?;
-        let values = arg_slice_mut(values, n, "values")?;
-        let gradients = arg_opt_slice_mut(gradients.cast::<[f32; 3]>(), n, "gradients")?;
-        let inside = arg_opt_slice_mut(inside, n, "inside")?;
-        let n_outside = arg_opt_mut(n_outside, "n_outside")?;
-        let outside = g.sample_batch(pts, &o, values, gradients, inside)?;
-        if let Some(c) = n_outside {
+        let b = BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
+        let outside = g.sample_batch(b.points, &o, b.values, b.gradients, b.inside)?;
+        if let Some(c) = b.n_outside {
             *c = outside;
         }
         Ok(())

@@ -5,8 +5,8 @@ use super::grid::{
     give_grid, grid_arc, grid_ref, outside_from_c, tsr_grid, tsr_outside, TSR_OUTSIDE_CLAMP,
 };
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice,
-    arg_slice_mut, arg_vec3, guard, tsr_status,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
+    arg_vec3, guard, tsr_status, BatchArgs,
 };
 use crate::grid::{check_geometry, finite_point, Outside};
 use crate::recon::{prefilter, resample, Evaluation, Geometry, Kernel, Sampler, SamplerOptions};
@@ -359,14 +359,10 @@ pub unsafe extern "C" fn tsr_sampler_sample_batch(
     guard(|| {
         let s = &arg_ref(sampler, "sampler")?.0;
         let o = sampler_options_from_c(options)?;
-        let pts = arg_points(points, n, "points")?;
-        let values = arg_slice_mut(values, n, "values")?;
-        let gradients = arg_opt_slice_mut(gradients.cast::<[f32; 3]>(), n, "gradients")?;
+        let b = BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
         let hessians = arg_opt_slice_mut(hessians.cast::<[f32; 6]>(), n, "hessians")?;
-        let inside = arg_opt_slice_mut(inside, n, "inside")?;
-        let n_outside = arg_opt_mut(n_outside, "n_outside")?;
-        let outside = s.sample_batch(pts, &o, values, gradients, hessians, inside)?;
-        if let Some(c) = n_outside {
+        let outside = s.sample_batch(b.points, &o, b.values, b.gradients, hessians, b.inside)?;
+        if let Some(c) = b.n_outside {
             *c = outside;
         }
         Ok(())
