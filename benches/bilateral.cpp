@@ -19,6 +19,8 @@
 // threads must be bit-identical, or the run fails.
 #include <tessera.h>
 
+#include "bench_common.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,26 +33,6 @@
 #include <vector>
 
 namespace {
-
-void check(tsr_status s, const char* what) {
-    if (s != TSR_OK) {
-        std::fprintf(stderr, "%s failed: %s: %s\n", what, tsr_status_string(static_cast<uint32_t>(s)),
-                     tsr_last_error_message());
-        std::exit(1);
-    }
-}
-
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.rfind("model name", 0) == 0) {
-            const size_t colon = line.find(':');
-            return colon == std::string::npos ? line : line.substr(colon + 2);
-        }
-    }
-    return "unknown";
-}
 
 double now() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -15,6 +15,8 @@
 // write), on 1 thread and on 2 threads copying one half each.
 #include <tessera.h>
 
+#include "bench_common.hpp"
+
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkImageGaussianSmooth.h>
@@ -37,22 +39,6 @@
 #include <vector>
 
 namespace {
-
-void check(tsr_status s, const char* what) {
-    if (s != TSR_OK) {
-        std::fprintf(stderr, "%s failed: %s: %s\n", what, tsr_status_string(static_cast<uint32_t>(s)),
-                     tsr_last_error_message());
-        std::exit(1);
-    }
-}
-
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
 
 double best_of(int runs, const char* label, const std::function<void()>& body) {
     double best = 1e300;

@@ -14,6 +14,8 @@
 // side can be optimised away and a fast wrong answer fails the run.
 #include <tessera.h>
 
+#include "bench_common.hpp"
+
 #include <vtkImageData.h>
 #include <vtkImageInterpolator.h>
 #include <vtkNew.h>
@@ -37,26 +39,6 @@
 #include <unistd.h>
 
 namespace {
-
-void check(tsr_status s, const char* what) {
-    if (s != TSR_OK) {
-        std::fprintf(stderr, "%s failed: %s: %s\n", what, tsr_status_string(static_cast<uint32_t>(s)),
-                     tsr_last_error_message());
-        std::exit(1);
-    }
-}
-
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.rfind("model name", 0) == 0) {
-            const size_t colon = line.find(':');
-            return colon == std::string::npos ? line : line.substr(colon + 2);
-        }
-    }
-    return "unknown";
-}
 
 // Best of `runs` wall-clock times of `body`, printing each.
 double best_of(int runs, const char* label, const std::function<void()>& body) {
@@ -89,16 +71,6 @@ Agreement compare(const std::vector<float>& t, const std::vector<double>& v) {
         a.checksum_vtk += v[i];
     }
     return a;
-}
-
-size_t parse_size(const char* s, const char* flag) {
-    char* end = nullptr;
-    const unsigned long long v = std::strtoull(s, &end, 10);
-    if (end == s || *end != '\0' || v == 0) {
-        std::fprintf(stderr, "%s needs a positive integer, got '%s'\n", flag, s);
-        std::exit(2);
-    }
-    return static_cast<size_t>(v);
 }
 
 } // namespace

@@ -28,6 +28,8 @@
 // fails the run.
 #include <tessera.h>
 
+#include "bench_common.hpp"
+
 #include <vtkImageBSplineCoefficients.h>
 #include <vtkImageBSplineInterpolator.h>
 #include <vtkImageData.h>
@@ -53,26 +55,6 @@
 #include <unistd.h>
 
 namespace {
-
-void check(tsr_status s, const char* what) {
-    if (s != TSR_OK) {
-        std::fprintf(stderr, "%s failed: %s: %s\n", what, tsr_status_string(static_cast<uint32_t>(s)),
-                     tsr_last_error_message());
-        std::exit(1);
-    }
-}
-
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.rfind("model name", 0) == 0) {
-            const size_t colon = line.find(':');
-            return colon == std::string::npos ? line : line.substr(colon + 2);
-        }
-    }
-    return "unknown";
-}
 
 // One timed configuration: `setup` (untimed, e.g. the thread count) then `body`.
 struct Config {
@@ -108,16 +90,6 @@ double max_diff(const std::vector<float>& t, const std::vector<double>& v) {
     double m = 0.0;
     for (size_t i = 0; i < t.size(); ++i) m = std::max(m, std::fabs(static_cast<double>(t[i]) - v[i]));
     return m;
-}
-
-size_t parse_size(const char* s, const char* flag) {
-    char* end = nullptr;
-    const unsigned long long v = std::strtoull(s, &end, 10);
-    if (end == s || *end != '\0' || v == 0) {
-        std::fprintf(stderr, "%s needs a positive integer, got '%s'\n", flag, s);
-        std::exit(2);
-    }
-    return static_cast<size_t>(v);
 }
 
 // Constants of a cubic kernel from tsr_kernel_weights (see compare_vtk_cubic):
