@@ -7,6 +7,8 @@
 //! * [`recon`]: reconstruction kernels (Keys, BC-splines, interpolating
 //!   B-splines) with derivatives, tensor-product sampling, resampling;
 //! * [`filter`]: separable convolution, Gaussian smoothing, gradient operators;
+//! * [`tet`]: tetrahedral meshes (half-faces, point location, interpolation,
+//!   gradients, quality, grid tetrahedralization);
 //! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
 //! * [`ffi`]: the C ABI (`include/tessera.h`), a thin layer over the modules above.
 //!
@@ -21,6 +23,7 @@ pub mod io;
 pub mod parallel;
 pub mod progress;
 pub mod recon;
+pub mod tet;
 
 pub use error::{Error, ErrorKind, Result};
 
