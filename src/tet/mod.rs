@@ -11,3 +11,13 @@
 mod data;
 
 pub use data::{NamedArray, TetData};
+mod interp;
+mod link;
+mod locate;
+mod mesh;
+pub mod predicates;
+
+pub use interp::Interpolated;
+pub use link::link_half_faces;
+pub use locate::OUTSIDE;
+pub use mesh::{BoundarySurface, BuildOptions, TetMesh, BOUNDARY, FACE_VERTICES, MAX_TETS};

@@ -1,0 +1,239 @@
+//! Point location: a stochastic visibility walk with exact orientation
+//! tests, started from a hint or from a seed taken from a uniform grid of
+//! tet bounding boxes. The same grid is the fallback when a walk leaves the
+//! mesh through a boundary face, so location is exact in non-convex meshes
+//! too: any tet containing p has its box in p's grid cell.
+
+use rayon::prelude::*;
+
+use super::mesh::{TetMesh, BOUNDARY, FACE_VERTICES};
+use super::predicates::orient;
+
+/// The result for a point outside every tet.
+pub const OUTSIDE: u32 = u32::MAX;
+
+/// Uniform grid over the mesh's bounding box; cell c lists (ascending) the
+/// tets whose bounding box meets it.
+#[derive(Debug)]
+pub(crate) struct Locator {
+    lower: [f64; 3],
+    upper: [f64; 3],
+    inv_size: [f64; 3],
+    dims: [usize; 3],
+    start: Vec<u32>,
+    tets: Vec<u32>,
+}
+
+impl Locator {
+    /// About two tets per cell on average, cells as cubic as the box allows.
+    pub(crate) fn new(mesh: &TetMesh) -> Self {
+        let points = mesh.points();
+        let mut lower = [f64::INFINITY; 3];
+        let mut upper = [f64::NEG_INFINITY; 3];
+        for t in mesh.tets() {
+            for &v in t {
+                let p = points[v as usize];
+                for a in 0..3 {
+                    lower[a] = lower[a].min(p[a]);
+                    upper[a] = upper[a].max(p[a]);
+                }
+            }
+        }
+        let extent = [0, 1, 2].map(|a| (upper[a] - lower[a]).max(f64::MIN_POSITIVE));
+        let cells = (mesh.num_tets() as f64 / 2.0).max(1.0);
+        let h = (extent[0] * extent[1] * extent[2] / cells).cbrt();
+        let dims = extent.map(|e| ((e / h).round() as usize).clamp(1, 1 << 10));
+        let inv_size = [0, 1, 2].map(|a| dims[a] as f64 / extent[a]);
+        let mut locator = Locator {
+            lower,
+            upper,
+            inv_size,
+            dims,
+            start: Vec::new(),
+            tets: Vec::new(),
+        };
+        locator.bin(mesh);
+        locator
+    }
+
+    /// Cell coordinate of x along axis a, clamped to the grid.
+    fn cell_coord(&self, x: f64, a: usize) -> usize {
+        let c = ((x - self.lower[a]) * self.inv_size[a]).floor();
+        (c.max(0.0) as usize).min(self.dims[a] - 1)
+    }
+
+    fn cell_range(&self, mesh: &TetMesh, t: usize) -> [[usize; 2]; 3] {
+        let c = mesh.corners(t);
+        [0, 1, 2].map(|a| {
+            let lo = c.iter().map(|p| p[a]).fold(f64::INFINITY, f64::min);
+            let hi = c.iter().map(|p| p[a]).fold(f64::NEG_INFINITY, f64::max);
+            [self.cell_coord(lo, a), self.cell_coord(hi, a)]
+        })
+    }
+
+    fn bin(&mut self, mesh: &TetMesh) {
+        let [nx, ny, nz] = self.dims;
+        let ranges: Vec<[[usize; 2]; 3]> = (0..mesh.num_tets())
+            .into_par_iter()
+            .map(|t| self.cell_range(mesh, t))
+            .collect();
+        let mut count = vec![0u32; nx * ny * nz + 1];
+        let each = |r: &[[usize; 2]; 3], f: &mut dyn FnMut(usize)| {
+            for k in r[2][0]..=r[2][1] {
+                for j in r[1][0]..=r[1][1] {
+                    for i in r[0][0]..=r[0][1] {
+                        f(i + nx * (j + ny * k));
+                    }
+                }
+            }
+        };
+        for r in &ranges {
+            each(r, &mut |c| count[c + 1] += 1);
+        }
+        for c in 1..count.len() {
+            count[c] += count[c - 1];
+        }
+        let mut cursor = count.clone();
+        let mut tets = vec![0u32; count[nx * ny * nz] as usize];
+        // Tets are visited in ascending order, so every cell's list is sorted.
+        for (t, r) in ranges.iter().enumerate() {
+            each(r, &mut |c| {
+                tets[cursor[c] as usize] = t as u32;
+                cursor[c] += 1;
+            });
+        }
+        self.start = count;
+        self.tets = tets;
+    }
+
+    /// The tets whose boxes meet p's cell; empty when p is outside the box.
+    fn candidates(&self, p: [f64; 3]) -> &[u32] {
+        if (0..3).any(|a| !(p[a] >= self.lower[a] && p[a] <= self.upper[a])) {
+            return &[];
+        }
+        let [i, j, k] = [0, 1, 2].map(|a| self.cell_coord(p[a], a));
+        let c = i + self.dims[0] * (j + self.dims[1] * k);
+        &self.tets[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
+    /// Edge length of a cell along its longest side (world units).
+    fn cell_size(&self) -> f64 {
+        (0..3).map(|a| 1.0 / self.inv_size[a]).fold(0.0, f64::max)
+    }
+}
+
+/// Whether the closed tet t contains p (exact).
+fn contains(mesh: &TetMesh, t: usize, p: [f64; 3]) -> bool {
+    (0..4).all(|f| {
+        let [a, b, c] = mesh.half_face(4 * t + f).map(|v| mesh.points()[v as usize]);
+        orient(a, b, c, p) <= 0.0
+    })
+}
+
+/// A small deterministic generator for the walk's face order.
+fn seed(p: [f64; 3]) -> u64 {
+    let h = p[0].to_bits() ^ p[1].to_bits().rotate_left(21) ^ p[2].to_bits().rotate_left(42);
+    h.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1
+}
+
+enum Walk {
+    Found(usize),
+    /// Left the mesh through a boundary face or ran too long.
+    Lost,
+}
+
+fn walk(mesh: &TetMesh, start: usize, p: [f64; 3], max_steps: usize) -> Walk {
+    let points = mesh.points();
+    let tets = mesh.tets();
+    let opposite = mesh.opposite();
+    let mut rng = seed(p);
+    let mut t = start;
+    let mut came = BOUNDARY;
+    'step: for _ in 0..max_steps {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        let first = (rng >> 32) as usize;
+        let tet = tets[t];
+        for k in 0..4 {
+            let f = (first + k) & 3;
+            let h = (4 * t + f) as u32;
+            if h == came {
+                continue;
+            }
+            let l = FACE_VERTICES[f];
+            let [a, b, c] = [l[0], l[1], l[2]].map(|i| points[tet[i] as usize]);
+            if orient(a, b, c, p) > 0.0 {
+                let n = opposite[h as usize];
+                if n == BOUNDARY {
+                    return Walk::Lost;
+                }
+                t = n as usize / 4;
+                came = n;
+                continue 'step;
+            }
+        }
+        return Walk::Found(t);
+    }
+    Walk::Lost
+}
+
+impl TetMesh {
+    /// The tet containing p (closed tets: a point on a shared face or edge
+    /// gets one of the tets sharing it), or `None` outside the mesh. The walk
+    /// starts at `hint` when given (any valid tet; a nearby one is fastest),
+    /// else at a seed from the location grid. Non-finite p is outside.
+    pub fn locate(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
+        let loc = self.locator();
+        let cands = loc.candidates(p);
+        if cands.is_empty() {
+            return None;
+        }
+        let start = hint
+            .filter(|&h| h < self.num_tets())
+            .unwrap_or(cands[0] as usize);
+        let max_steps = 64 + 8 * (self.num_tets() as f64).cbrt() as usize;
+        match walk(self, start, p, max_steps) {
+            Walk::Found(t) => Some(t),
+            Walk::Lost => cands
+                .iter()
+                .map(|&t| t as usize)
+                .find(|&t| contains(self, t, p)),
+        }
+    }
+
+    /// Locates many points (3 doubles each) in parallel, writing each
+    /// point's tet or [`OUTSIDE`] to `out`. Within fixed blocks of points
+    /// the walk starts from the previous point's tet when that point is
+    /// within two grid cells, so coherent queries (along rays, slices) walk
+    /// a step or two; the blocks do not depend on the thread count.
+    pub fn locate_batch(&self, points: &[[f64; 3]], out: &mut [u32]) -> crate::Result<()> {
+        if points.len() != out.len() {
+            return Err(crate::Error::invalid(format!(
+                "{} points but room for {} results",
+                points.len(),
+                out.len()
+            )));
+        }
+        let loc = self.locator();
+        let near = 2.0 * loc.cell_size();
+        crate::parallel::install(|| {
+            points
+                .par_chunks(256)
+                .zip(out.par_chunks_mut(256))
+                .for_each(|(ps, os)| {
+                    let mut prev: Option<([f64; 3], usize)> = None;
+                    for (p, o) in ps.iter().zip(os) {
+                        let hint = prev
+                            .filter(|(q, _)| (0..3).all(|a| (p[a] - q[a]).abs() <= near))
+                            .map(|(_, t)| t);
+                        let found = self.locate(*p, hint);
+                        *o = found.map_or(OUTSIDE, |t| t as u32);
+                        if let Some(t) = found {
+                            prev = Some((*p, t));
+                        }
+                    }
+                });
+        })
+    }
+}

@@ -1,0 +1,114 @@
+//! Exact orientation predicate (Shewchuk's adaptive arithmetic via the
+//! `robust` crate), in Tessera's sign convention.
+
+use robust::{orient3d, Coord3D};
+
+fn coord(p: [f64; 3]) -> Coord3D<f64> {
+    Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
+/// A value whose sign is exactly that of det[b−a, c−a, d−a]: positive when
+/// (a, b, c, d) is a positively oriented tet, i.e. when `d` lies on the side
+/// of triangle (a, b, c) from which it appears clockwise. (Shewchuk's
+/// `orient3d` has the opposite sign, like the 4×4 homogeneous determinant.)
+#[inline]
+pub fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    -orient3d(coord(a), coord(b), coord(c), coord(d))
+}
+
+/// det[b−a, c−a, d−a] in plain floating point: six times the signed volume.
+#[inline]
+pub fn det3(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    let u = sub(b, a);
+    let v = sub(c, a);
+    let w = sub(d, a);
+    dot(u, cross(v, w))
+}
+
+#[inline]
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[inline]
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_tet_is_positive() {
+        let o = [0.0; 3];
+        let (x, y, z) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+        assert_eq!(orient(o, x, y, z), 1.0);
+        assert_eq!(det3(o, x, y, z), 1.0);
+        assert_eq!(orient(o, y, x, z), -1.0);
+        assert_eq!(orient(o, x, y, [0.5, 0.5, 0.0]), 0.0);
+    }
+
+    #[test]
+    fn sign_is_exact_for_nearly_coplanar_points() {
+        // Integer coordinates near 2^26: products need 80 bits, so the plain
+        // determinant rounds; i128 arithmetic gives the exact sign.
+        let exact = |p: [[i64; 3]; 4]| {
+            let d = |a: usize, c: usize| (p[a][c] - p[0][c]) as i128;
+            let m = [
+                [d(1, 0), d(1, 1), d(1, 2)],
+                [d(2, 0), d(2, 1), d(2, 2)],
+                [d(3, 0), d(3, 1), d(3, 2)],
+            ];
+            (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+                .signum()
+        };
+        let mut rng = 7u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 40) as i64
+        };
+        let base = 1i64 << 26;
+        let (mut wrong_naive, mut zero) = (0, 0);
+        for _ in 0..2000 {
+            let a = [base + next(), base + next(), base + next()];
+            let u = [next() - (1 << 23), next() - (1 << 23), next() - (1 << 23)];
+            let v = [next() - (1 << 23), next() - (1 << 23), next() - (1 << 23)];
+            let (s, t) = (next() % 5 - 2, next() % 5 - 2);
+            let eps = next() % 3 - 1;
+            let b = [0, 1, 2].map(|c| a[c] + u[c]);
+            let c = [0, 1, 2].map(|c| a[c] + v[c]);
+            let d = [0, 1, 2].map(|c| a[c] + s * u[c] + t * v[c] + if c == 0 { eps } else { 0 });
+            let pts = [a, b, c, d];
+            let f = pts.map(|p| p.map(|x| x as f64));
+            let got = orient(f[0], f[1], f[2], f[3]);
+            let want = exact(pts);
+            assert_eq!(got.partial_cmp(&0.0).unwrap() as i128, want, "{pts:?}");
+            wrong_naive +=
+                (det3(f[0], f[1], f[2], f[3]).partial_cmp(&0.0).unwrap() as i128 != want) as usize;
+            zero += (want == 0) as usize;
+        }
+        assert!(
+            wrong_naive > 0,
+            "the test must include cases the naive determinant gets wrong"
+        );
+        assert!(zero > 0);
+    }
+}
