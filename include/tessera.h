@@ -25,6 +25,16 @@
 #define TSR_ABI_VERSION 1
 
 /**
+ * `opposite[h]` of a boundary half-face.
+ */
+#define TSR_BOUNDARY UINT32_MAX
+
+/**
+ * The tet index reported for a point outside the mesh.
+ */
+#define TSR_NO_TET UINT32_MAX
+
+/**
  * Nearest reconstruction treats fractional positions within this distance
  * (in voxels) of ½ as ties and rounds them up, so that points computed as
  * `origin + (i + ½)·spacing` round up whatever the floating-point error.
@@ -35,6 +45,21 @@
  * The pole of the cubic B-spline's inverse filter.
  */
 #define POLE -0.2679491924311227
+
+/**
+ * The result for a point outside every tet.
+ */
+#define OUTSIDE UINT32_MAX
+
+/**
+ * `opposite[h]` of a half-face on the boundary.
+ */
+#define BOUNDARY UINT32_MAX
+
+/**
+ * The most tets a mesh may have: half-face ids 4·t + f stay below [`BOUNDARY`].
+ */
+#define MAX_TETS ((size_t)BOUNDARY / 4)
 
 /**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
@@ -126,6 +151,21 @@ typedef struct tsr_grid tsr_grid;
  * the prefiltered coefficients). Immutable: safe to use from many threads.
  */
 typedef struct tsr_sampler tsr_sampler;
+
+/**
+ * Opaque handle to a tetrahedral mesh with half-face adjacency: vertex
+ * positions (double x y z), tets as 4 vertex indices (uint32_t), all
+ * positively oriented (det[x1−x0, x2−x0, x3−x0] > 0), `opposite` links and
+ * named per-vertex double attributes. Half-face f of tet t is 4·t + f, the
+ * face opposite local vertex f, vertices in order (1,2,3), (0,3,2), (0,1,3),
+ * (1,0,2): counter-clockwise seen from outside.
+ *
+ * Thread safety: functions taking a `const tsr_tetmesh *` may be called
+ * concurrently (the location index is built once, on first use, safely);
+ * `tsr_tetmesh_add_attribute` must not run concurrently with any other call
+ * on the same mesh.
+ */
+typedef struct tsr_tetmesh tsr_tetmesh;
 
 /**
  * How `tsr_grid_bilateral` evaluates the filter (a 32-bit value).
@@ -380,6 +420,22 @@ typedef struct tsr_sampler_options {
 typedef uint32_t tsr_preset;
 
 /**
+ * Options for building a tetrahedral mesh. Fill with
+ * `tsr_tetmesh_options_default()`.
+ */
+typedef struct tsr_tetmesh_options {
+    /**
+     * `sizeof(tsr_tetmesh_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Nonzero: swap local vertices 2 and 3 of negatively oriented tets
+     * instead of failing (default 0). Zero-volume tets fail either way.
+     */
+    uint32_t fix_orientation;
+} tsr_tetmesh_options;
+
+/**
  * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
  * clipped to the domain (only existing samples contribute), in double.
  */
@@ -616,6 +672,12 @@ typedef uint32_t tsr_preset;
 
 
 
+
+/**
+ * Local vertices of half-face f (the face opposite local vertex f), ordered
+ * counter-clockwise seen from outside a positive tet.
+ */
+#define FACE_VERTICES { { 1, 2, 3, }, { 0, 3, 2, }, { 0, 1, 3, }, { 1, 0, 2, }, }
 
 #ifdef __cplusplus
 extern "C" {
@@ -1219,6 +1281,216 @@ tsr_status tsr_grid_resample(const struct tsr_grid *grid,
                              const double *spacing,
                              const struct tsr_sampler_options *options,
                              struct tsr_grid **out);
+
+/**
+ * The default mesh options: reject negatively oriented tets.
+ */
+struct tsr_tetmesh_options tsr_tetmesh_options_default(void);
+
+/**
+ * Creates a mesh by copying `n_points` positions (3·n_points finite
+ * doubles) and `n_tets` tets (4·n_tets vertex indices, 0-based), then
+ * validating and linking it in O(n_points + n_tets) on Tessera's pool.
+ * `options` may be NULL (defaults).
+ *
+ * On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (no tets,
+ * more than 2³⁰ − 1 tets or 2³² − 1 vertices, a non-finite position, an
+ * index out of range); `TSR_ERROR_DEGENERATE` (a zero-volume tet, a
+ * negatively oriented tet without `fix_orientation`, a face shared by three
+ * or more tets, duplicate tets, two tets overlapping across a face); the
+ * message names the first offending vertex or tet. `*out` is untouched on
+ * error.
+ */
+tsr_status tsr_tetmesh_create(const double *points,
+                              size_t n_points,
+                              const uint32_t *tets,
+                              size_t n_tets,
+                              const struct tsr_tetmesh_options *options,
+                              struct tsr_tetmesh **out);
+
+/**
+ * Releases a mesh. NULL is accepted and ignored.
+ */
+void tsr_tetmesh_free(struct tsr_tetmesh *mesh);
+
+/**
+ * Writes the vertex count, the tet count and how many input tets were
+ * flipped by `fix_orientation`; any of the three out-pointers may be NULL.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+ */
+tsr_status tsr_tetmesh_counts(const struct tsr_tetmesh *mesh,
+                              size_t *n_points,
+                              size_t *n_tets,
+                              size_t *n_flipped);
+
+/**
+ * Borrows the mesh's arrays: `points` (3·n_points doubles), `tets`
+ * (4·n_tets indices, positively oriented, in input order) and `opposite`
+ * (4·n_tets half-face ids or `TSR_BOUNDARY`). Any out-pointer may be NULL.
+ * The arrays belong to the mesh and stay valid until it is freed.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+ */
+tsr_status tsr_tetmesh_arrays(const struct tsr_tetmesh *mesh,
+                              const double **points,
+                              const uint32_t **tets,
+                              const uint32_t **opposite);
+
+/**
+ * Adds a per-vertex attribute by copying `count` finite doubles (`count`
+ * must equal the vertex count) under `name` (UTF-8, NUL-terminated);
+ * `*index` (may be NULL) receives its index. Attribute arrays already
+ * borrowed stay valid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (wrong
+ * count, a non-finite value, a name that is not UTF-8).
+ */
+tsr_status tsr_tetmesh_add_attribute(struct tsr_tetmesh *mesh,
+                                     const char *name,
+                                     const double *values,
+                                     size_t count,
+                                     uint32_t *index);
+
+/**
+ * Writes the number of per-vertex attributes to `*count`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_tetmesh_num_attributes(const struct tsr_tetmesh *mesh, uint32_t *count);
+
+/**
+ * Borrows attribute `index`: its NUL-terminated name (`name`, may be NULL)
+ * and its n_points values (`values`, may be NULL), owned by the mesh and
+ * valid until it is freed.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
+ * (index out of range).
+ */
+tsr_status tsr_tetmesh_attribute(const struct tsr_tetmesh *mesh,
+                                 uint32_t index,
+                                 const char **name,
+                                 const double **values);
+
+/**
+ * Finds the first attribute called `name` and writes its index.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
+ * attribute; the message lists the names there are).
+ */
+tsr_status tsr_tetmesh_attribute_index(const struct tsr_tetmesh *mesh,
+                                       const char *name,
+                                       uint32_t *index);
+
+/**
+ * The boundary half-faces (ids 4·t + f, ascending) into the caller's
+ * `faces` array of `capacity` entries; `*count` receives their number.
+ * Pass `faces` = NULL to query the count.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+ * (`capacity` too small; nothing is written).
+ */
+tsr_status tsr_tetmesh_boundary_faces(const struct tsr_tetmesh *mesh,
+                                      uint32_t *faces,
+                                      size_t capacity,
+                                      size_t *count);
+
+/**
+ * The boundary surface as triangles of mesh vertex indices, counter-
+ * clockwise seen from outside, in the order of `tsr_tetmesh_boundary_faces`:
+ * `triangles` holds `capacity` triangles (3·capacity uint32_t) and
+ * `*count` receives the triangle count. Pass NULL to query the count.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+ * (`capacity` too small; nothing is written).
+ */
+tsr_status tsr_tetmesh_boundary_triangles(const struct tsr_tetmesh *mesh,
+                                          uint32_t *triangles,
+                                          size_t capacity,
+                                          size_t *count);
+
+/**
+ * Locates one point: `*tet` receives the containing tet (closed tets: a
+ * point on a shared face gets one of its tets) or `TSR_NO_TET`, and
+ * `weights` (4 doubles, may be NULL) its barycentric coordinates in that
+ * tet (untouched when outside). The walk starts at `hint` (a tet index,
+ * ideally near the point) unless it is `TSR_NO_TET` or out of range.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+ * (non-finite point).
+ */
+tsr_status tsr_tetmesh_locate_point(const struct tsr_tetmesh *mesh,
+                                    const double *point,
+                                    uint32_t hint,
+                                    uint32_t *tet,
+                                    double *weights);
+
+/**
+ * Locates `count` points (3·count doubles) in parallel; `tets` (count
+ * uint32_t) receives each containing tet or `TSR_NO_TET`. Coherent
+ * queries (consecutive points close together) walk from the previous
+ * result and cost a step or two. Deterministic whatever the thread count.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+ * non-finite point; the message gives its index). Nothing is written on
+ * error.
+ */
+tsr_status tsr_tetmesh_locate(const struct tsr_tetmesh *mesh,
+                              const double *points,
+                              size_t count,
+                              uint32_t *tets);
+
+/**
+ * Interpolates attribute `attribute` barycentrically at `count` points
+ * (3·count doubles) in parallel: `values` (count doubles) receives the
+ * values, `outside_value` for points outside the mesh; `tets` (count
+ * uint32_t, may be NULL) the containing tets or `TSR_NO_TET`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+ * (attribute index out of range, a non-finite point). Nothing is written
+ * on error.
+ */
+tsr_status tsr_tetmesh_interpolate(const struct tsr_tetmesh *mesh,
+                                   uint32_t attribute,
+                                   const double *points,
+                                   size_t count,
+                                   double outside_value,
+                                   uint32_t *tets,
+                                   double *values);
+
+/**
+ * Gradients of attribute `attribute` (world units): with `per_vertex` 0,
+ * the constant gradient of the linear interpolant in every tet
+ * (`gradients` holds 3·n_tets doubles); otherwise the volume-weighted mean
+ * of the gradients of the tets around each vertex (3·n_points doubles; 0 at
+ * vertices no tet uses). Both reproduce a linear field exactly up to
+ * rounding.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+ * (attribute index out of range).
+ */
+tsr_status tsr_tetmesh_gradients(const struct tsr_tetmesh *mesh,
+                                 uint32_t attribute,
+                                 uint32_t per_vertex,
+                                 double *gradients);
+
+/**
+ * Continuous gradients of attribute `attribute` at `count` points: the
+ * barycentric interpolation of the per-vertex gradients (see
+ * `tsr_tetmesh_gradients`) in the containing tet. `gradients` (3·count
+ * doubles) receives them, `outside_value` in all three components outside
+ * the mesh; `tets` (count uint32_t, may be NULL) the containing tets.
+ *
+ * Errors: as `tsr_tetmesh_interpolate`.
+ */
+tsr_status tsr_tetmesh_interpolate_gradient(const struct tsr_tetmesh *mesh,
+                                            uint32_t attribute,
+                                            const double *points,
+                                            size_t count,
+                                            double outside_value,
+                                            uint32_t *tets,
+                                            double *gradients);
 
 #ifdef __cplusplus
 }  // extern "C"

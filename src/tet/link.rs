@@ -40,7 +40,7 @@ fn sorted(v: [u32; 3]) -> ([u32; 3], bool) {
 }
 
 /// Views a `u32` slice as atomics for disjoint parallel writes.
-fn as_atomic(v: &mut [u32]) -> &[AtomicU32] {
+pub(crate) fn as_atomic(v: &mut [u32]) -> &[AtomicU32] {
     // SAFETY: AtomicU32 has the size and alignment of u32, and the exclusive
     // borrow guarantees no other access for the returned lifetime.
     unsafe { &*(v as *mut [u32] as *const [AtomicU32]) }

@@ -4,13 +4,21 @@
 //! mesh through a boundary face, so location is exact in non-convex meshes
 //! too: any tet containing p has its box in p's grid cell.
 
+use std::sync::atomic::Ordering::Relaxed;
+
 use rayon::prelude::*;
+
+use super::link::as_atomic;
 
 use super::mesh::{TetMesh, BOUNDARY, FACE_VERTICES};
 use super::predicates::orient;
 
 /// The result for a point outside every tet.
 pub const OUTSIDE: u32 = u32::MAX;
+
+/// Tets per location-grid cell, on average: with fewer cells each tet's box
+/// meets fewer of them (less memory), with more the seeds are nearer.
+const CELL_TETS: f64 = 6.0;
 
 /// Uniform grid over the mesh's bounding box; cell c lists (ascending) the
 /// tets whose bounding box meets it.
@@ -25,7 +33,7 @@ pub(crate) struct Locator {
 }
 
 impl Locator {
-    /// About two tets per cell on average, cells as cubic as the box allows.
+    /// About [`CELL_TETS`] tets per cell on average, cells as cubic as the box allows.
     pub(crate) fn new(mesh: &TetMesh) -> Self {
         let points = mesh.points();
         let mut lower = [f64::INFINITY; 3];
@@ -40,7 +48,7 @@ impl Locator {
             }
         }
         let extent = [0, 1, 2].map(|a| (upper[a] - lower[a]).max(f64::MIN_POSITIVE));
-        let cells = (mesh.num_tets() as f64 / 2.0).max(1.0);
+        let cells = (mesh.num_tets() as f64 / CELL_TETS).max(1.0);
         let h = (extent[0] * extent[1] * extent[2] / cells).cbrt();
         let dims = extent.map(|e| ((e / h).round() as usize).clamp(1, 1 << 10));
         let inv_size = [0, 1, 2].map(|a| dims[a] as f64 / extent[a]);
@@ -71,14 +79,13 @@ impl Locator {
         })
     }
 
+    /// Bins tets by bounding box in two parallel passes (count, fill), then
+    /// sorts each cell's list so the result is independent of scheduling.
     fn bin(&mut self, mesh: &TetMesh) {
         let [nx, ny, nz] = self.dims;
-        let ranges: Vec<[[usize; 2]; 3]> = (0..mesh.num_tets())
-            .into_par_iter()
-            .map(|t| self.cell_range(mesh, t))
-            .collect();
-        let mut count = vec![0u32; nx * ny * nz + 1];
-        let each = |r: &[[usize; 2]; 3], f: &mut dyn FnMut(usize)| {
+        let cells = nx * ny * nz;
+        let each = |t: usize, f: &mut dyn FnMut(usize)| {
+            let r = self.cell_range(mesh, t);
             for k in r[2][0]..=r[2][1] {
                 for j in r[1][0]..=r[1][1] {
                     for i in r[0][0]..=r[0][1] {
@@ -87,22 +94,44 @@ impl Locator {
                 }
             }
         };
-        for r in &ranges {
-            each(r, &mut |c| count[c + 1] += 1);
+        let mut start = vec![0u32; cells + 1];
+        {
+            let count = as_atomic(&mut start[1..]);
+            (0..mesh.num_tets())
+                .into_par_iter()
+                .with_min_len(4096)
+                .for_each(|t| each(t, &mut |c| _ = count[c].fetch_add(1, Relaxed)));
         }
-        for c in 1..count.len() {
-            count[c] += count[c - 1];
+        for c in 1..start.len() {
+            start[c] += start[c - 1];
         }
-        let mut cursor = count.clone();
-        let mut tets = vec![0u32; count[nx * ny * nz] as usize];
-        // Tets are visited in ascending order, so every cell's list is sorted.
-        for (t, r) in ranges.iter().enumerate() {
-            each(r, &mut |c| {
-                tets[cursor[c] as usize] = t as u32;
-                cursor[c] += 1;
-            });
+        let mut tets = vec![0u32; start[cells] as usize];
+        {
+            let mut cursor = start[..cells].to_vec();
+            let cursor = as_atomic(&mut cursor);
+            let slots = as_atomic(&mut tets);
+            (0..mesh.num_tets())
+                .into_par_iter()
+                .with_min_len(4096)
+                .for_each(|t| {
+                    each(t, &mut |c| {
+                        let s = cursor[c].fetch_add(1, Relaxed);
+                        slots[s as usize].store(t as u32, Relaxed);
+                    })
+                });
         }
-        self.start = count;
+        let mut rest = tets.as_mut_slice();
+        let mut lists = Vec::with_capacity(cells);
+        for c in 0..cells {
+            let (list, tail) = rest.split_at_mut((start[c + 1] - start[c]) as usize);
+            lists.push(list);
+            rest = tail;
+        }
+        lists
+            .par_iter_mut()
+            .with_min_len(1024)
+            .for_each(|l| l.sort_unstable());
+        self.start = start;
         self.tets = tets;
     }
 

@@ -254,9 +254,13 @@ impl TetMesh {
         }
     }
 
-    /// The point-location index, built on first use.
+    /// The point-location index, built on first use (on Tessera's pool).
+    /// Batch operations fetch it before they fan out, so a worker never
+    /// re-enters its initialisation.
     pub(crate) fn locator(&self) -> &Locator {
-        self.locator.get_or_init(|| Locator::new(self))
+        self.locator.get_or_init(|| {
+            crate::parallel::install(|| Locator::new(self)).unwrap_or_else(|_| Locator::new(self))
+        })
     }
 }
 

@@ -1,0 +1,551 @@
+//! C functions for tetrahedral meshes: creation, arrays, attributes,
+//! boundary, point location, interpolation and gradients.
+
+use std::ffi::{c_char, CStr, CString};
+
+use rayon::prelude::*;
+
+use super::{
+    arg_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
+    tsr_status,
+};
+use crate::grid::check_batch_finite;
+use crate::tet::{BuildOptions, TetMesh};
+use crate::{Error, Result};
+
+/// Opaque handle to a tetrahedral mesh with half-face adjacency: vertex
+/// positions (double x y z), tets as 4 vertex indices (uint32_t), all
+/// positively oriented (det[x1−x0, x2−x0, x3−x0] > 0), `opposite` links and
+/// named per-vertex double attributes. Half-face f of tet t is 4·t + f, the
+/// face opposite local vertex f, vertices in order (1,2,3), (0,3,2), (0,1,3),
+/// (1,0,2): counter-clockwise seen from outside.
+///
+/// Thread safety: functions taking a `const tsr_tetmesh *` may be called
+/// concurrently (the location index is built once, on first use, safely);
+/// `tsr_tetmesh_add_attribute` must not run concurrently with any other call
+/// on the same mesh.
+#[allow(non_camel_case_types)]
+pub struct tsr_tetmesh {
+    pub(crate) mesh: TetMesh,
+    names: Vec<CString>,
+}
+
+impl tsr_tetmesh {
+    pub(crate) fn new(mesh: TetMesh) -> Self {
+        let names = mesh.attributes().iter().map(|a| c_name(&a.name)).collect();
+        tsr_tetmesh { mesh, names }
+    }
+}
+
+fn c_name(name: &str) -> CString {
+    CString::new(name.replace('\0', " ")).unwrap_or_default()
+}
+
+/// `opposite[h]` of a boundary half-face.
+pub const TSR_BOUNDARY: u32 = u32::MAX;
+/// The tet index reported for a point outside the mesh.
+pub const TSR_NO_TET: u32 = u32::MAX;
+
+/// Options for building a tetrahedral mesh. Fill with
+/// `tsr_tetmesh_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_tetmesh_options {
+    /// `sizeof(tsr_tetmesh_options)`.
+    pub struct_size: u32,
+    /// Nonzero: swap local vertices 2 and 3 of negatively oriented tets
+    /// instead of failing (default 0). Zero-volume tets fail either way.
+    pub fix_orientation: u32,
+}
+
+/// The default mesh options: reject negatively oriented tets.
+#[no_mangle]
+pub extern "C" fn tsr_tetmesh_options_default() -> tsr_tetmesh_options {
+    tsr_tetmesh_options {
+        struct_size: std::mem::size_of::<tsr_tetmesh_options>() as u32,
+        fix_orientation: 0,
+    }
+}
+
+pub(crate) fn build_options(options: *const tsr_tetmesh_options) -> Result<BuildOptions> {
+    let o = arg_options(options, tsr_tetmesh_options_default(), 8, "options")?;
+    Ok(BuildOptions {
+        fix_orientation: o.fix_orientation != 0,
+    })
+}
+
+pub(crate) fn mesh_ref<'a>(mesh: *const tsr_tetmesh) -> Result<&'a TetMesh> {
+    arg_ref(mesh, "mesh").map(|m| &m.mesh)
+}
+
+/// Hands a new mesh to the caller.
+pub(crate) fn give_mesh(out: &mut *mut tsr_tetmesh, mesh: TetMesh) {
+    *out = Box::into_raw(Box::new(tsr_tetmesh::new(mesh)));
+}
+
+/// Creates a mesh by copying `n_points` positions (3·n_points finite
+/// doubles) and `n_tets` tets (4·n_tets vertex indices, 0-based), then
+/// validating and linking it in O(n_points + n_tets) on Tessera's pool.
+/// `options` may be NULL (defaults).
+///
+/// On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (no tets,
+/// more than 2³⁰ − 1 tets or 2³² − 1 vertices, a non-finite position, an
+/// index out of range); `TSR_ERROR_DEGENERATE` (a zero-volume tet, a
+/// negatively oriented tet without `fix_orientation`, a face shared by three
+/// or more tets, duplicate tets, two tets overlapping across a face); the
+/// message names the first offending vertex or tet. `*out` is untouched on
+/// error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_create(
+    points: *const f64,
+    n_points: usize,
+    tets: *const u32,
+    n_tets: usize,
+    options: *const tsr_tetmesh_options,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
+    guard(|| {
+        let points = arg_points(points, n_points, "points")?;
+        n_tets
+            .checked_mul(4)
+            .ok_or_else(|| Error::invalid(format!("{n_tets} tets overflow")))?;
+        let tets = arg_slice(tets.cast::<[u32; 4]>(), n_tets, "tets")?;
+        let options = build_options(options)?;
+        let out = arg_mut(out, "out")?;
+        let mesh = TetMesh::new(copy(points)?, copy(tets)?, options)?;
+        give_mesh(out, mesh);
+        Ok(())
+    })
+}
+
+fn copy<T: Copy>(data: &[T]) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(data.len())
+        .map_err(|_| Error::out_of_memory(format!("cannot copy {} mesh elements", data.len())))?;
+    v.extend_from_slice(data);
+    Ok(v)
+}
+
+/// Releases a mesh. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_free(mesh: *mut tsr_tetmesh) {
+    let _ = guard(|| {
+        if !mesh.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(mesh) });
+        }
+        Ok(())
+    });
+}
+
+/// Writes the vertex count, the tet count and how many input tets were
+/// flipped by `fix_orientation`; any of the three out-pointers may be NULL.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_counts(
+    mesh: *const tsr_tetmesh,
+    n_points: *mut usize,
+    n_tets: *mut usize,
+    n_flipped: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let n_points = arg_opt_slice_mut(n_points, 1, "n_points")?;
+        let n_tets = arg_opt_slice_mut(n_tets, 1, "n_tets")?;
+        let n_flipped = arg_opt_slice_mut(n_flipped, 1, "n_flipped")?;
+        if let Some(p) = n_points {
+            p[0] = m.num_points();
+        }
+        if let Some(t) = n_tets {
+            t[0] = m.num_tets();
+        }
+        if let Some(f) = n_flipped {
+            f[0] = m.flipped();
+        }
+        Ok(())
+    })
+}
+
+/// Borrows the mesh's arrays: `points` (3·n_points doubles), `tets`
+/// (4·n_tets indices, positively oriented, in input order) and `opposite`
+/// (4·n_tets half-face ids or `TSR_BOUNDARY`). Any out-pointer may be NULL.
+/// The arrays belong to the mesh and stay valid until it is freed.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_arrays(
+    mesh: *const tsr_tetmesh,
+    points: *mut *const f64,
+    tets: *mut *const u32,
+    opposite: *mut *const u32,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let points = arg_opt_slice_mut(points, 1, "points")?;
+        let tets = arg_opt_slice_mut(tets, 1, "tets")?;
+        let opposite = arg_opt_slice_mut(opposite, 1, "opposite")?;
+        if let Some(p) = points {
+            p[0] = m.points().as_ptr().cast();
+        }
+        if let Some(t) = tets {
+            t[0] = m.tets().as_ptr().cast();
+        }
+        if let Some(o) = opposite {
+            o[0] = m.opposite().as_ptr();
+        }
+        Ok(())
+    })
+}
+
+/// Adds a per-vertex attribute by copying `count` finite doubles (`count`
+/// must equal the vertex count) under `name` (UTF-8, NUL-terminated);
+/// `*index` (may be NULL) receives its index. Attribute arrays already
+/// borrowed stay valid.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (wrong
+/// count, a non-finite value, a name that is not UTF-8).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
+    mesh: *mut tsr_tetmesh,
+    name: *const c_char,
+    values: *const f64,
+    count: usize,
+    index: *mut u32,
+) -> tsr_status {
+    guard(|| {
+        let m = arg_mut(mesh, "mesh")?;
+        let name = arg_name(name)?;
+        let values = copy(arg_slice(values, count, "values")?)?;
+        let index = arg_opt_slice_mut(index, 1, "index")?;
+        let i = m.mesh.add_attribute(name, values)?;
+        m.names.push(c_name(name));
+        if let Some(out) = index {
+            out[0] = i as u32;
+        }
+        Ok(())
+    })
+}
+
+fn arg_name<'a>(name: *const c_char) -> Result<&'a str> {
+    if name.is_null() {
+        return Err(Error::null("name"));
+    }
+    // SAFETY: non-NULL; the caller guarantees a NUL-terminated string.
+    unsafe { CStr::from_ptr(name) }
+        .to_str()
+        .map_err(|_| Error::invalid("`name` is not valid UTF-8"))
+}
+
+/// Writes the number of per-vertex attributes to `*count`.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_num_attributes(
+    mesh: *const tsr_tetmesh,
+    count: *mut u32,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        *arg_mut(count, "count")? = m.attributes().len() as u32;
+        Ok(())
+    })
+}
+
+/// Borrows attribute `index`: its NUL-terminated name (`name`, may be NULL)
+/// and its n_points values (`values`, may be NULL), owned by the mesh and
+/// valid until it is freed.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
+/// (index out of range).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_attribute(
+    mesh: *const tsr_tetmesh,
+    index: u32,
+    name: *mut *const c_char,
+    values: *mut *const f64,
+) -> tsr_status {
+    guard(|| {
+        let m = arg_ref(mesh, "mesh")?;
+        let v = m.mesh.attribute(index as usize)?;
+        let name = arg_opt_slice_mut(name, 1, "name")?;
+        let values = arg_opt_slice_mut(values, 1, "values")?;
+        if let Some(n) = name {
+            n[0] = m.names[index as usize].as_ptr();
+        }
+        if let Some(o) = values {
+            o[0] = v.as_ptr();
+        }
+        Ok(())
+    })
+}
+
+/// Finds the first attribute called `name` and writes its index.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
+/// attribute; the message lists the names there are).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_attribute_index(
+    mesh: *const tsr_tetmesh,
+    name: *const c_char,
+    index: *mut u32,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let name = arg_name(name)?;
+        let index = arg_mut(index, "index")?;
+        let i = m.attribute_index(name).ok_or_else(|| {
+            let names: Vec<&str> = m.attributes().iter().map(|a| a.name.as_str()).collect();
+            Error::invalid(format!(
+                "no attribute `{name}` (the mesh has: {})",
+                names.join(", ")
+            ))
+        })?;
+        *index = i as u32;
+        Ok(())
+    })
+}
+
+/// Copies data to a caller array with a capacity and a size query: with
+/// `out` NULL only `*count` is written.
+fn write_counted<T: Copy>(
+    data: &[T],
+    out: *mut T,
+    capacity: usize,
+    count: *mut usize,
+) -> Result<()> {
+    let count = arg_mut(count, "count")?;
+    if out.is_null() {
+        *count = data.len();
+        return Ok(());
+    }
+    if capacity < data.len() {
+        return Err(Error::invalid(format!(
+            "capacity {capacity} is below the {} elements to write (pass NULL to query)",
+            data.len()
+        )));
+    }
+    arg_slice_mut(out, data.len(), "out")?.copy_from_slice(data);
+    *count = data.len();
+    Ok(())
+}
+
+/// The boundary half-faces (ids 4·t + f, ascending) into the caller's
+/// `faces` array of `capacity` entries; `*count` receives their number.
+/// Pass `faces` = NULL to query the count.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+/// (`capacity` too small; nothing is written).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_boundary_faces(
+    mesh: *const tsr_tetmesh,
+    faces: *mut u32,
+    capacity: usize,
+    count: *mut usize,
+) -> tsr_status {
+    guard(|| write_counted(&mesh_ref(mesh)?.boundary_faces(), faces, capacity, count))
+}
+
+/// The boundary surface as triangles of mesh vertex indices, counter-
+/// clockwise seen from outside, in the order of `tsr_tetmesh_boundary_faces`:
+/// `triangles` holds `capacity` triangles (3·capacity uint32_t) and
+/// `*count` receives the triangle count. Pass NULL to query the count.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+/// (`capacity` too small; nothing is written).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_boundary_triangles(
+    mesh: *const tsr_tetmesh,
+    triangles: *mut u32,
+    capacity: usize,
+    count: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let tris: Vec<[u32; 3]> = m
+            .boundary_faces()
+            .into_iter()
+            .map(|h| m.half_face(h as usize))
+            .collect();
+        write_counted(&tris, triangles.cast::<[u32; 3]>(), capacity, count)
+    })
+}
+
+/// Locates one point: `*tet` receives the containing tet (closed tets: a
+/// point on a shared face gets one of its tets) or `TSR_NO_TET`, and
+/// `weights` (4 doubles, may be NULL) its barycentric coordinates in that
+/// tet (untouched when outside). The walk starts at `hint` (a tet index,
+/// ideally near the point) unless it is `TSR_NO_TET` or out of range.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+/// (non-finite point).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_locate_point(
+    mesh: *const tsr_tetmesh,
+    point: *const f64,
+    hint: u32,
+    tet: *mut u32,
+    weights: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let p = crate::grid::finite_point(super::arg_vec3(point, "point")?)?;
+        let tet = arg_mut(tet, "tet")?;
+        let weights = arg_opt_slice_mut(weights, 4, "weights")?;
+        let hint = (hint != TSR_NO_TET).then_some(hint as usize);
+        match m.locate(p, hint) {
+            Some(t) => {
+                if let Some(w) = weights {
+                    w.copy_from_slice(&m.barycentric(t, p));
+                }
+                *tet = t as u32;
+            }
+            None => *tet = TSR_NO_TET,
+        }
+        Ok(())
+    })
+}
+
+/// Locates `count` points (3·count doubles) in parallel; `tets` (count
+/// uint32_t) receives each containing tet or `TSR_NO_TET`. Coherent
+/// queries (consecutive points close together) walk from the previous
+/// result and cost a step or two. Deterministic whatever the thread count.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+/// non-finite point; the message gives its index). Nothing is written on
+/// error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_locate(
+    mesh: *const tsr_tetmesh,
+    points: *const f64,
+    count: usize,
+    tets: *mut u32,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let points = arg_points(points, count, "points")?;
+        let tets = arg_slice_mut(tets, count, "tets")?;
+        check_batch_finite(points)?;
+        m.locate_batch(points, tets)
+    })
+}
+
+/// Interpolates attribute `attribute` barycentrically at `count` points
+/// (3·count doubles) in parallel: `values` (count doubles) receives the
+/// values, `outside_value` for points outside the mesh; `tets` (count
+/// uint32_t, may be NULL) the containing tets or `TSR_NO_TET`.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+/// (attribute index out of range, a non-finite point). Nothing is written
+/// on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_interpolate(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    points: *const f64,
+    count: usize,
+    outside_value: f64,
+    tets: *mut u32,
+    values: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        m.attribute(attribute as usize)?;
+        let points = arg_points(points, count, "points")?;
+        let values = arg_slice_mut(values, count, "values")?;
+        let tets = arg_opt_slice_mut(tets, count, "tets")?;
+        check_batch_finite(points)?;
+        let mut own: Vec<u32>;
+        let tets = match tets {
+            Some(t) => t,
+            None => {
+                own = crate::error::try_vec(count, "tet indices")?;
+                &mut own
+            }
+        };
+        m.interpolate_batch(attribute as usize, points, outside_value, tets, values)
+    })
+}
+
+/// Gradients of attribute `attribute` (world units): with `per_vertex` 0,
+/// the constant gradient of the linear interpolant in every tet
+/// (`gradients` holds 3·n_tets doubles); otherwise the volume-weighted mean
+/// of the gradients of the tets around each vertex (3·n_points doubles; 0 at
+/// vertices no tet uses). Both reproduce a linear field exactly up to
+/// rounding.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`
+/// (attribute index out of range).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_gradients(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    per_vertex: u32,
+    gradients: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        m.attribute(attribute as usize)?;
+        let n = if per_vertex != 0 {
+            m.num_points()
+        } else {
+            m.num_tets()
+        };
+        let out = arg_slice_mut(gradients.cast::<[f64; 3]>(), n, "gradients")?;
+        let g = if per_vertex != 0 {
+            m.vertex_gradients(attribute as usize)?
+        } else {
+            m.tet_gradients(attribute as usize)?
+        };
+        out.copy_from_slice(&g);
+        Ok(())
+    })
+}
+
+/// Continuous gradients of attribute `attribute` at `count` points: the
+/// barycentric interpolation of the per-vertex gradients (see
+/// `tsr_tetmesh_gradients`) in the containing tet. `gradients` (3·count
+/// doubles) receives them, `outside_value` in all three components outside
+/// the mesh; `tets` (count uint32_t, may be NULL) the containing tets.
+///
+/// Errors: as `tsr_tetmesh_interpolate`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_interpolate_gradient(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    points: *const f64,
+    count: usize,
+    outside_value: f64,
+    tets: *mut u32,
+    gradients: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        m.attribute(attribute as usize)?;
+        let points = arg_points(points, count, "points")?;
+        let out = arg_slice_mut(gradients.cast::<[f64; 3]>(), count, "gradients")?;
+        let tets = arg_opt_slice_mut(tets, count, "tets")?;
+        check_batch_finite(points)?;
+        let mut found: Vec<u32> = crate::error::try_vec(count, "tet indices")?;
+        m.locate_batch(points, &mut found)?;
+        let vg = m.vertex_gradients(attribute as usize)?;
+        crate::parallel::install(|| {
+            out.par_iter_mut()
+                .with_min_len(1024)
+                .zip(points.par_iter().zip(found.par_iter()))
+                .for_each(|(o, (p, &t))| {
+                    *o = if t == TSR_NO_TET {
+                        [outside_value; 3]
+                    } else {
+                        m.gradient_at(&vg, t as usize, *p)
+                    };
+                })
+        })?;
+        if let Some(t) = tets {
+            t.copy_from_slice(&found);
+        }
+        Ok(())
+    })
+}
