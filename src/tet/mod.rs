@@ -9,5 +9,7 @@
 //! (1,0,2): counter-clockwise seen from outside a positive tet.
 
 mod data;
+pub mod grid_tets;
+pub mod quality;
 
 pub use data::{NamedArray, TetData};
