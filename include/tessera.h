@@ -436,6 +436,64 @@ typedef struct tsr_tetmesh_options {
 } tsr_tetmesh_options;
 
 /**
+ * How grid cells are split into tets (a 32-bit value).
+ */
+typedef uint32_t tsr_cell_split;
+
+/**
+ * Quality of one tet. Degenerate tets give volume 0, radius ratio 0,
+ * radius–edge ratio +inf and dihedral angles of 0° or 180°.
+ */
+typedef struct tsr_tet_quality {
+    /**
+     * Signed volume, world units cubed (positive in a mesh).
+     */
+    double volume;
+    /**
+     * 3·inradius / circumradius: 1 for the regular tet, → 0 for slivers
+     * (VTK's RadiusRatio is the reciprocal).
+     */
+    double radius_ratio;
+    /**
+     * Circumradius / shortest edge: √6/4 ≈ 0.612 for the regular tet
+     * (TetGen's and CGAL's Delaunay-refinement measure).
+     */
+    double radius_edge_ratio;
+    /**
+     * Smallest of the 6 interior dihedral angles, degrees.
+     */
+    double min_dihedral;
+    /**
+     * Largest of the 6 interior dihedral angles, degrees.
+     */
+    double max_dihedral;
+} tsr_tet_quality;
+
+/**
+ * Minimum, maximum and mean of one quality measure over a mesh.
+ */
+typedef struct tsr_quality_range {
+    double min;
+    double max;
+    double mean;
+} tsr_quality_range;
+
+/**
+ * Statistics of every quality measure over a mesh (see `tsr_tet_quality`).
+ */
+typedef struct tsr_tet_quality_stats {
+    struct tsr_quality_range volume;
+    struct tsr_quality_range radius_ratio;
+    struct tsr_quality_range radius_edge_ratio;
+    struct tsr_quality_range min_dihedral;
+    struct tsr_quality_range max_dihedral;
+    /**
+     * Sum of the tet volumes (the mesh volume), world units cubed.
+     */
+    double total_volume;
+} tsr_tet_quality_stats;
+
+/**
  * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
  * clipped to the domain (only existing samples contribute), in double.
  */
@@ -660,6 +718,17 @@ typedef struct tsr_tetmesh_options {
  * hardware does: exact for B-spline and notch, wrong for Catmull-Rom/Mitchell.
  */
 #define TSR_EVAL_TWO_FETCHES_PER_AXIS 3
+
+/**
+ * 5 tets per cell: a central tet and 4 corners, mirrored in a checkerboard
+ * so neighbouring cells share face diagonals.
+ */
+#define TSR_CELL_SPLIT_FIVE 5
+
+/**
+ * 6 tets per cell around the diagonal from vertex (i,j,k) to (i+1,j+1,k+1).
+ */
+#define TSR_CELL_SPLIT_SIX 6
 
 
 
@@ -1491,6 +1560,47 @@ tsr_status tsr_tetmesh_interpolate_gradient(const struct tsr_tetmesh *mesh,
                                             double outside_value,
                                             uint32_t *tets,
                                             double *gradients);
+
+/**
+ * Tetrahedralizes a regular grid: its vertices (in grid order) become the
+ * mesh's vertices, each cell is split into 5 or 6 positively oriented tets
+ * (cell by cell, x-fastest), conforming across cells, and the samples
+ * become the attribute "scalars" (index 0).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+ * split, a grid with a single vertex on some axis, more than 2³⁰ − 1 tets).
+ */
+tsr_status tsr_tetmesh_from_grid(const struct tsr_grid *grid,
+                                 tsr_cell_split split,
+                                 struct tsr_tetmesh **out);
+
+/**
+ * As `tsr_tetmesh_from_grid` for a curvilinear grid (a left-handed grid
+ * gives positively oriented tets too).
+ *
+ * Errors: as `tsr_tetmesh_from_grid`, and `TSR_ERROR_DEGENERATE` when a
+ * cell's split has a zero-volume or inverted tet (a cell far from affine).
+ */
+tsr_status tsr_tetmesh_from_curvilinear_grid(const struct tsr_curvilinear_grid *grid,
+                                             tsr_cell_split split,
+                                             struct tsr_tetmesh **out);
+
+/**
+ * Writes the quality of every tet to `out` (n_tets entries), computed in
+ * parallel.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`.
+ */
+tsr_status tsr_tetmesh_quality(const struct tsr_tetmesh *mesh, struct tsr_tet_quality *out);
+
+/**
+ * Writes the minimum, maximum and mean of each quality measure, computed
+ * in parallel and identical bit for bit whatever the thread count.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_tetmesh_quality_stats(const struct tsr_tetmesh *mesh,
+                                     struct tsr_tet_quality_stats *out);
 
 #ifdef __cplusplus
 }  // extern "C"

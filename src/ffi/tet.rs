@@ -5,12 +5,17 @@ use std::ffi::{c_char, CStr, CString};
 
 use rayon::prelude::*;
 
+use super::curvilinear::tsr_curvilinear_grid;
+use super::grid::{grid_arc, tsr_grid};
 use super::{
     arg_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
     tsr_status,
 };
 use crate::grid::check_batch_finite;
-use crate::tet::{BuildOptions, TetMesh};
+use crate::tet::{
+    qualities, quality_stats, tetrahedralize_curvilinear, tetrahedralize_grid, BuildOptions,
+    CellSplit, TetData, TetMesh, TetQuality,
+};
 use crate::{Error, Result};
 
 /// Opaque handle to a tetrahedral mesh with half-face adjacency: vertex
@@ -546,6 +551,180 @@ pub unsafe extern "C" fn tsr_tetmesh_interpolate_gradient(
         if let Some(t) = tets {
             t.copy_from_slice(&found);
         }
+        Ok(())
+    })
+}
+
+/// How grid cells are split into tets (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_cell_split = u32;
+/// 5 tets per cell: a central tet and 4 corners, mirrored in a checkerboard
+/// so neighbouring cells share face diagonals.
+pub const TSR_CELL_SPLIT_FIVE: tsr_cell_split = 5;
+/// 6 tets per cell around the diagonal from vertex (i,j,k) to (i+1,j+1,k+1).
+pub const TSR_CELL_SPLIT_SIX: tsr_cell_split = 6;
+
+fn cell_split(split: tsr_cell_split) -> Result<CellSplit> {
+    match split {
+        TSR_CELL_SPLIT_FIVE => Ok(CellSplit::Five),
+        TSR_CELL_SPLIT_SIX => Ok(CellSplit::Six),
+        _ => Err(Error::invalid(format!(
+            "cell split {split} is neither TSR_CELL_SPLIT_FIVE (5) nor TSR_CELL_SPLIT_SIX (6)"
+        ))),
+    }
+}
+
+/// Builds a mesh from raw data (used by the loaders and the grid splitters).
+fn mesh_from_data(data: TetData, options: BuildOptions, out: &mut *mut tsr_tetmesh) -> Result<()> {
+    let mesh = TetMesh::from_data(data, options)?;
+    give_mesh(out, mesh);
+    Ok(())
+}
+
+/// Tetrahedralizes a regular grid: its vertices (in grid order) become the
+/// mesh's vertices, each cell is split into 5 or 6 positively oriented tets
+/// (cell by cell, x-fastest), conforming across cells, and the samples
+/// become the attribute "scalars" (index 0).
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+/// split, a grid with a single vertex on some axis, more than 2³⁰ − 1 tets).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_from_grid(
+    grid: *const tsr_grid,
+    split: tsr_cell_split,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_arc(grid)?;
+        let split = cell_split(split)?;
+        let out = arg_mut(out, "out")?;
+        let data = tetrahedralize_grid(&g, split)?;
+        mesh_from_data(data, BuildOptions::default(), out)
+    })
+}
+
+/// As `tsr_tetmesh_from_grid` for a curvilinear grid (a left-handed grid
+/// gives positively oriented tets too).
+///
+/// Errors: as `tsr_tetmesh_from_grid`, and `TSR_ERROR_DEGENERATE` when a
+/// cell's split has a zero-volume or inverted tet (a cell far from affine).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_from_curvilinear_grid(
+    grid: *const tsr_curvilinear_grid,
+    split: tsr_cell_split,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
+    guard(|| {
+        let g = &arg_ref(grid, "grid")?.0;
+        let split = cell_split(split)?;
+        let out = arg_mut(out, "out")?;
+        let data = tetrahedralize_curvilinear(g, split)?;
+        mesh_from_data(data, BuildOptions::default(), out)
+    })
+}
+
+/// Quality of one tet. Degenerate tets give volume 0, radius ratio 0,
+/// radius–edge ratio +inf and dihedral angles of 0° or 180°.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_tet_quality {
+    /// Signed volume, world units cubed (positive in a mesh).
+    pub volume: f64,
+    /// 3·inradius / circumradius: 1 for the regular tet, → 0 for slivers
+    /// (VTK's RadiusRatio is the reciprocal).
+    pub radius_ratio: f64,
+    /// Circumradius / shortest edge: √6/4 ≈ 0.612 for the regular tet
+    /// (TetGen's and CGAL's Delaunay-refinement measure).
+    pub radius_edge_ratio: f64,
+    /// Smallest of the 6 interior dihedral angles, degrees.
+    pub min_dihedral: f64,
+    /// Largest of the 6 interior dihedral angles, degrees.
+    pub max_dihedral: f64,
+}
+
+impl From<TetQuality> for tsr_tet_quality {
+    fn from(q: TetQuality) -> Self {
+        tsr_tet_quality {
+            volume: q.volume,
+            radius_ratio: q.radius_ratio,
+            radius_edge_ratio: q.radius_edge_ratio,
+            min_dihedral: q.min_dihedral,
+            max_dihedral: q.max_dihedral,
+        }
+    }
+}
+
+/// Minimum, maximum and mean of one quality measure over a mesh.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_quality_range {
+    pub min: f64,
+    pub max: f64,
+    pub mean: f64,
+}
+
+/// Statistics of every quality measure over a mesh (see `tsr_tet_quality`).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_tet_quality_stats {
+    pub volume: tsr_quality_range,
+    pub radius_ratio: tsr_quality_range,
+    pub radius_edge_ratio: tsr_quality_range,
+    pub min_dihedral: tsr_quality_range,
+    pub max_dihedral: tsr_quality_range,
+    /// Sum of the tet volumes (the mesh volume), world units cubed.
+    pub total_volume: f64,
+}
+
+/// Writes the quality of every tet to `out` (n_tets entries), computed in
+/// parallel.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_quality(
+    mesh: *const tsr_tetmesh,
+    out: *mut tsr_tet_quality,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let out = arg_slice_mut(out, m.num_tets(), "out")?;
+        let q = qualities(m.points(), m.tets())?;
+        for (o, q) in out.iter_mut().zip(q) {
+            *o = q.into();
+        }
+        Ok(())
+    })
+}
+
+/// Writes the minimum, maximum and mean of each quality measure, computed
+/// in parallel and identical bit for bit whatever the thread count.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_quality_stats(
+    mesh: *const tsr_tetmesh,
+    out: *mut tsr_tet_quality_stats,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let out = arg_mut(out, "out")?;
+        let s = quality_stats(m.points(), m.tets())?;
+        let r = |s: crate::tet::quality::Stats| tsr_quality_range {
+            min: s.min,
+            max: s.max,
+            mean: s.mean,
+        };
+        *out = tsr_tet_quality_stats {
+            volume: r(s.volume),
+            radius_ratio: r(s.radius_ratio),
+            radius_edge_ratio: r(s.radius_edge_ratio),
+            min_dihedral: r(s.min_dihedral),
+            max_dihedral: r(s.max_dihedral),
+            total_volume: s.volume.sum,
+        };
         Ok(())
     })
 }

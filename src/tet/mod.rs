@@ -10,16 +10,17 @@
 
 mod data;
 pub mod grid_tets;
-pub mod quality;
-
-pub use data::{NamedArray, TetData};
 mod interp;
 mod link;
 mod locate;
 mod mesh;
 pub mod predicates;
+pub mod quality;
 
+pub use data::{NamedArray, TetData};
+pub use grid_tets::{tetrahedralize_curvilinear, tetrahedralize_grid, CellSplit};
 pub use interp::Interpolated;
 pub use link::link_half_faces;
 pub use locate::OUTSIDE;
 pub use mesh::{BoundarySurface, BuildOptions, TetMesh, BOUNDARY, FACE_VERTICES, MAX_TETS};
+pub use quality::{qualities, quality_stats, tet_quality, QualityStats, TetQuality};
