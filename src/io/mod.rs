@@ -1,5 +1,8 @@
 //! File formats for grids and images: NRRD ([`nrrd`]), raw sample dumps
-//! ([`raw`]), VTK legacy structured points ([`vtk`]) and PNG output ([`png`]).
+//! ([`raw`]), VTK legacy structured points ([`vtk`]) and PNG output ([`png`]);
+//! for tetrahedral meshes ([`TetData`]): TetGen `.node`/`.ele`/`.face`
+//! ([`tetgen`]) and VTK legacy unstructured grids ([`vtk::ugrid`]), chosen by
+//! extension in [`read_tetmesh`] and [`write_tetmesh`].
 //!
 //! Readers never panic on malformed input: they return [`Error`] of kind
 //! `Parse` whose message names the file and the line or field at fault, or of
@@ -8,15 +11,18 @@
 pub mod nrrd;
 pub mod png;
 pub mod raw;
+pub mod tetgen;
 pub mod vtk;
 
 mod samples;
+mod tetdata;
 mod text;
 
 use std::io::{BufWriter, Read, Write};
 use std::path::Path;
 
 use crate::grid::Grid;
+use crate::tet::TetData;
 use crate::{Error, Result};
 
 /// Byte order of multi-byte samples in a file.
@@ -40,11 +46,7 @@ impl Endian {
 /// Reads a grid, choosing the format by extension (.nrrd/.nhdr → NRRD, .vtk →
 /// VTK legacy) or, failing that, by magic bytes ("NRRD000", "# vtk DataFile").
 pub fn read_grid(path: &Path) -> Result<Grid> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
+    match extension(path).as_deref() {
         Some("nrrd" | "nhdr") => return nrrd::read(path),
         Some("vtk") => return vtk::read(path),
         _ => {}
@@ -64,6 +66,45 @@ pub fn read_grid(path: &Path) -> Result<Grid> {
             path.display()
         )))
     }
+}
+
+/// Reads a tetrahedral mesh, choosing the format by extension: `.ele` or
+/// `.node` → TetGen ([`tetgen::read_tetgen`], which also reads the other
+/// files of the basename), `.vtk` → VTK legacy unstructured grid.
+pub fn read_tetmesh(path: &Path) -> Result<TetData> {
+    match is_vtk_mesh(path)? {
+        true => vtk::ugrid::read_ugrid(path),
+        false => tetgen::read_tetgen(path),
+    }
+}
+
+/// Writes a tetrahedral mesh, choosing the format by extension: `.vtk` →
+/// ASCII VTK legacy unstructured grid, `.ele` or `.node` → TetGen files of
+/// that basename, numbered from 0.
+pub fn write_tetmesh(path: &Path, data: &TetData) -> Result<()> {
+    match is_vtk_mesh(path)? {
+        true => vtk::ugrid::write_ugrid(path, data, false),
+        false => tetgen::write_tetgen(path, data, false),
+    }
+}
+
+/// Whether a mesh path names a VTK file rather than TetGen files.
+fn is_vtk_mesh(path: &Path) -> Result<bool> {
+    match extension(path).as_deref() {
+        Some("vtk") => Ok(true),
+        Some("ele" | "node") => Ok(false),
+        _ => Err(Error::invalid(format!(
+            "{}: unknown tetrahedral mesh format (expected .ele, .node or .vtk)",
+            path.display()
+        ))),
+    }
+}
+
+/// The extension of `path`, lower-cased.
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
 }
 
 /// Creates `path` and fills it through a buffered writer; failures become

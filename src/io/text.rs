@@ -12,7 +12,8 @@ pub(crate) fn at(file: &Path, line: usize, message: impl std::fmt::Display) -> E
 }
 
 /// Whitespace-separated tokens of a byte buffer, tracking the line each
-/// token is on.
+/// token is on. Cloning gives a cheap look-ahead.
+#[derive(Clone)]
 pub(crate) struct Tokens<'a> {
     bytes: &'a [u8],
     pos: usize,
@@ -42,6 +43,17 @@ impl<'a> Tokens<'a> {
     /// The bytes after the scanner.
     pub fn remaining(&self) -> &'a [u8] {
         &self.bytes[self.pos..]
+    }
+
+    /// The next `n` bytes (binary data), or `None` when fewer remain. Newline
+    /// bytes among them still count as lines, so line numbers stay those an
+    /// editor shows.
+    pub fn take_bytes(&mut self, n: usize) -> Option<&'a [u8]> {
+        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len())?;
+        let taken = &self.bytes[self.pos..end];
+        self.line += taken.iter().filter(|&&b| b == b'\n').count();
+        self.pos = end;
+        Some(taken)
     }
 
     /// The rest of the current line, without its line ending; `None` at the
@@ -150,6 +162,18 @@ mod tests {
         assert_eq!(t.rest_of_line(), Some("x"));
         assert_eq!(t.rest_of_line(), None);
         assert_eq!(t.next_token(), None);
+    }
+
+    #[test]
+    fn takes_bytes_counting_newlines() {
+        let mut t = Tokens::new(b"a\n\x00\n\x01b c", 1);
+        assert_eq!(t.next_token(), Some(("a", 1)));
+        t.rest_of_line();
+        assert_eq!(t.take_bytes(3), Some(&b"\x00\n\x01"[..]));
+        assert_eq!(t.line(), 3);
+        assert_eq!(t.clone().next_token(), Some(("b", 3)));
+        assert_eq!(t.take_bytes(4), None);
+        assert_eq!(t.next_token(), Some(("b", 3)));
     }
 
     #[test]

@@ -7,8 +7,9 @@
 //! `float` and `double` (read into f32), and `COLOR_SCALARS name 1`, which is
 //! how VTK writes unsigned char scalars (fractions of 255 in ASCII files).
 //! Sections after the scalars are ignored. Negative spacings are flipped as
-//! for NRRD.
+//! for NRRD. Tetrahedral meshes (`UNSTRUCTURED_GRID`) are in [`ugrid`].
 
+pub mod ugrid;
 mod write;
 
 #[cfg(test)]
@@ -31,7 +32,7 @@ pub fn read(path: &Path) -> Result<Grid> {
         path,
         t: Tokens::new(&bytes, 1),
     };
-    let binary = r.preamble()?;
+    let binary = r.preamble("STRUCTURED_POINTS")?.binary;
     let Lattice {
         dims,
         origin,
@@ -70,6 +71,14 @@ struct Lattice {
     spacing: [f64; 3],
     /// Samples (`POINT_DATA`).
     count: usize,
+}
+
+/// What the first lines of a legacy file say.
+struct Preamble {
+    binary: bool,
+    /// The major file version (5 for VTK 9's default 5.1), 0 when unreadable
+    /// (as VTK reads it).
+    major: u32,
 }
 
 /// The token scanner of one file, with messages naming it.
@@ -115,10 +124,12 @@ impl Reader<'_> {
         Ok(out)
     }
 
-    /// Magic line, title line, ASCII or BINARY and `DATASET STRUCTURED_POINTS`;
-    /// returns whether the file is binary.
-    fn preamble(&mut self) -> Result<bool> {
+    /// Magic line with the version, title line, ASCII or BINARY and
+    /// `DATASET <dataset>`.
+    fn preamble(&mut self, dataset: &str) -> Result<Preamble> {
         let magic = self.t.rest_of_line().unwrap_or("");
+        let version = magic.get(22..).and_then(|v| v.trim().split('.').next());
+        let major = version.and_then(|v| v.parse().ok()).unwrap_or(0);
         if !magic.to_ascii_lowercase().starts_with("# vtk datafile") {
             let shown: String = magic.chars().take(32).collect();
             let expected = "\"# vtk DataFile Version\"";
@@ -139,10 +150,10 @@ impl Reader<'_> {
         };
         self.expect("DATASET")?;
         match self.keyword("a dataset type")? {
-            (k, _) if k == "structured_points" => Ok(binary),
+            (k, _) if k.eq_ignore_ascii_case(dataset) => Ok(Preamble { binary, major }),
             (k, line) => Err(self.err(
                 line,
-                format!("dataset type {k:?} is not supported (only STRUCTURED_POINTS)"),
+                format!("dataset type {k:?} is not supported (only {dataset})"),
             )),
         }
     }
