@@ -1602,6 +1602,35 @@ tsr_status tsr_tetmesh_quality(const struct tsr_tetmesh *mesh, struct tsr_tet_qu
 tsr_status tsr_tetmesh_quality_stats(const struct tsr_tetmesh *mesh,
                                      struct tsr_tet_quality_stats *out);
 
+/**
+ * Loads a tet mesh, choosing the format by extension: TetGen `.ele` or
+ * `.node` (the pair base.node + base.ele is read, and base.face when
+ * present; 0- or 1-based, point attributes become attributes
+ * "attribute0", …) or VTK legacy `.vtk` UNSTRUCTURED_GRID of tetrahedra
+ * (ASCII or BINARY, versions 4.2 and 5.1; POINT_DATA scalars and 1-component
+ * fields become attributes with their names). `options` may be NULL.
+ *
+ * On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO` (missing file),
+ * `TSR_ERROR_PARSE` (malformed file, non-tet cells; the message names file
+ * and line), and every error of `tsr_tetmesh_create`. `*out` is untouched
+ * on error.
+ */
+tsr_status tsr_tetmesh_load(const char *path,
+                            const struct tsr_tetmesh_options *options,
+                            struct tsr_tetmesh **out);
+
+/**
+ * Writes the mesh and its attributes, by extension: `.vtk` (VTK legacy 4.2
+ * ASCII UNSTRUCTURED_GRID, attributes as POINT_DATA) or `.ele` / `.node`
+ * (TetGen base.node with attributes + base.ele, 0-based). Numbers are
+ * written with round-trip precision.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+ * extension), `TSR_ERROR_IO`.
+ */
+tsr_status tsr_tetmesh_save(const struct tsr_tetmesh *mesh, const char *path);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif  // __cplusplus

@@ -250,3 +250,31 @@ fn orientation_is_checked_and_fixed() {
     let e = TetMesh::new(points, vec![], BuildOptions::default()).unwrap_err();
     assert!(e.message.contains("no tets"), "{}", e.message);
 }
+
+#[test]
+fn tetrahedralized_grids_link_and_interpolate_like_trilinear_at_vertices() {
+    use tessera::grid::marschner_lobb;
+    use tessera::tet::{tetrahedralize_grid, CellSplit};
+    let g = marschner_lobb(9).unwrap();
+    for (split, per_cell) in [(CellSplit::Five, 5), (CellSplit::Six, 6)] {
+        let mesh = TetMesh::from_data(
+            tetrahedralize_grid(&g, split).unwrap(),
+            BuildOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(mesh.num_tets(), per_cell * 8 * 8 * 8);
+        // Each boundary quad is split in two: 6 faces of 8×8 quads.
+        assert_eq!(mesh.boundary_faces().len(), 2 * 6 * 64);
+        assert_eq!(mesh.flipped(), 0);
+        // At grid vertices the interpolant is the sample itself.
+        let a = mesh.attribute_index("scalars").unwrap();
+        for (i, &p) in mesh.points().iter().enumerate().step_by(7) {
+            let got = mesh.interpolate(a, p, None).unwrap().unwrap();
+            let want = g.values()[i] as f64;
+            assert!(
+                (got.value - want).abs() <= 1e-15 * want.abs().max(1.0),
+                "{got:?} vs {want}"
+            );
+        }
+    }
+}

@@ -860,6 +860,240 @@ Grid bilateral(const Grid& grid, const std::array<double, 3>& sigma,
     return Grid(g);
 }
 
+// --- Tetrahedral meshes (tsr_tetmesh_*) ------------------------------------
+
+/// How grid cells are split into tets (TSR_CELL_SPLIT_FIVE or _SIX).
+enum class CellSplit : tsr_cell_split { Five = TSR_CELL_SPLIT_FIVE, Six = TSR_CELL_SPLIT_SIX };
+
+/// A point located in a mesh: the containing tet (TSR_NO_TET outside) and
+/// its barycentric weights (valid only when inside).
+struct TetLocation {
+    uint32_t tet = TSR_NO_TET;
+    std::array<double, 4> weights{};
+    bool inside() const noexcept { return tet != TSR_NO_TET; }
+};
+
+/// Batch interpolation results: a value and the containing tet per point.
+struct TetSamples {
+    std::vector<double> values;
+    std::vector<uint32_t> tets;
+};
+
+/// A tetrahedral mesh with half-face adjacency (move-only owner of a
+/// tsr_tetmesh). Const member functions may be called concurrently.
+class TetMesh {
+public:
+    /// An empty mesh object (no handle).
+    TetMesh() noexcept = default;
+
+    /// Takes ownership of `handle` (may be NULL).
+    explicit TetMesh(tsr_tetmesh* handle) noexcept : handle_(handle) {}
+
+    TetMesh(const TetMesh&) = delete;
+    TetMesh& operator=(const TetMesh&) = delete;
+    TetMesh(TetMesh&& other) noexcept : handle_(other.release()) {}
+    TetMesh& operator=(TetMesh&& other) noexcept {
+        if (this != &other) {
+            tsr_tetmesh_free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~TetMesh() { tsr_tetmesh_free(handle_); }
+
+    /// Copies and validates positions and tets (0-based indices) and links
+    /// the half-faces. With `fix_orientation`, negatively oriented tets are
+    /// flipped (vertices 2 and 3 swapped) instead of rejected.
+    static TetMesh create(const std::vector<std::array<double, 3>>& points,
+                          const std::vector<std::array<uint32_t, 4>>& tets,
+                          bool fix_orientation = false) {
+        tsr_tetmesh_options o = tsr_tetmesh_options_default();
+        o.fix_orientation = fix_orientation ? 1 : 0;
+        tsr_tetmesh* m = nullptr;
+        check(tsr_tetmesh_create(points.empty() ? nullptr : points.front().data(), points.size(),
+                                 tets.empty() ? nullptr : tets.front().data(), tets.size(), &o,
+                                 &m));
+        return TetMesh(m);
+    }
+
+    /// Loads a TetGen .node/.ele pair (give either file or the basename) or
+    /// a VTK legacy unstructured grid of tets (.vtk); point attributes come along.
+    static TetMesh load(const std::string& path, bool fix_orientation = false) {
+        tsr_tetmesh_options o = tsr_tetmesh_options_default();
+        o.fix_orientation = fix_orientation ? 1 : 0;
+        tsr_tetmesh* m = nullptr;
+        check(tsr_tetmesh_load(path.c_str(), &o, &m));
+        return TetMesh(m);
+    }
+
+    /// Splits every grid cell into 5 or 6 tets (conforming); the samples
+    /// become the attribute "scalars".
+    static TetMesh from_grid(const Grid& grid, CellSplit split = CellSplit::Six) {
+        tsr_tetmesh* m = nullptr;
+        check(tsr_tetmesh_from_grid(grid.handle(), static_cast<tsr_cell_split>(split), &m));
+        return TetMesh(m);
+    }
+
+    /// As from_grid for a curvilinear grid.
+    static TetMesh from_grid(const CurvilinearGrid& grid, CellSplit split = CellSplit::Six) {
+        tsr_tetmesh* m = nullptr;
+        check(tsr_tetmesh_from_curvilinear_grid(grid.handle(), static_cast<tsr_cell_split>(split),
+                                                &m));
+        return TetMesh(m);
+    }
+
+    /// Writes the mesh and its attributes (.vtk legacy, or TetGen .node/.ele).
+    void save(const std::string& path) const { check(tsr_tetmesh_save(handle_, path.c_str())); }
+
+    size_t num_points() const {
+        size_t n = 0;
+        check(tsr_tetmesh_counts(handle_, &n, nullptr, nullptr));
+        return n;
+    }
+    size_t num_tets() const {
+        size_t n = 0;
+        check(tsr_tetmesh_counts(handle_, nullptr, &n, nullptr));
+        return n;
+    }
+    /// How many input tets were flipped by fix_orientation.
+    size_t num_flipped() const {
+        size_t n = 0;
+        check(tsr_tetmesh_counts(handle_, nullptr, nullptr, &n));
+        return n;
+    }
+
+    /// Vertex positions (3 doubles each), owned by the mesh.
+    const std::array<double, 3>* points() const {
+        const double* p = nullptr;
+        check(tsr_tetmesh_arrays(handle_, &p, nullptr, nullptr));
+        return reinterpret_cast<const std::array<double, 3>*>(p);
+    }
+    /// Tets (4 vertex indices, positively oriented), owned by the mesh.
+    const std::array<uint32_t, 4>* tets() const {
+        const uint32_t* t = nullptr;
+        check(tsr_tetmesh_arrays(handle_, nullptr, &t, nullptr));
+        return reinterpret_cast<const std::array<uint32_t, 4>*>(t);
+    }
+    /// opposite[4t + f]: the neighbour's half-face or TSR_BOUNDARY (4·num_tets entries).
+    const uint32_t* opposite() const {
+        const uint32_t* o = nullptr;
+        check(tsr_tetmesh_arrays(handle_, nullptr, nullptr, &o));
+        return o;
+    }
+
+    /// Adds a per-vertex attribute (one finite value per vertex); returns its index.
+    uint32_t add_attribute(const std::string& name, const std::vector<double>& values) {
+        uint32_t index = 0;
+        check(tsr_tetmesh_add_attribute(handle_, name.c_str(), values.data(), values.size(),
+                                        &index));
+        return index;
+    }
+    /// Index of the attribute called `name` (throws if there is none).
+    uint32_t attribute_index(const std::string& name) const {
+        uint32_t index = 0;
+        check(tsr_tetmesh_attribute_index(handle_, name.c_str(), &index));
+        return index;
+    }
+    uint32_t num_attributes() const {
+        uint32_t n = 0;
+        check(tsr_tetmesh_num_attributes(handle_, &n));
+        return n;
+    }
+    std::string attribute_name(uint32_t index) const {
+        const char* name = nullptr;
+        check(tsr_tetmesh_attribute(handle_, index, &name, nullptr));
+        return name;
+    }
+    /// The attribute's num_points() values, owned by the mesh.
+    const double* attribute(uint32_t index) const {
+        const double* v = nullptr;
+        check(tsr_tetmesh_attribute(handle_, index, nullptr, &v));
+        return v;
+    }
+
+    /// Boundary half-faces (4t + f), ascending.
+    std::vector<uint32_t> boundary_faces() const {
+        size_t n = 0;
+        check(tsr_tetmesh_boundary_faces(handle_, nullptr, 0, &n));
+        std::vector<uint32_t> f(n);
+        check(tsr_tetmesh_boundary_faces(handle_, f.data(), f.size(), &n));
+        return f;
+    }
+    /// Boundary triangles (mesh vertex indices), counter-clockwise from outside.
+    std::vector<std::array<uint32_t, 3>> boundary_triangles() const {
+        size_t n = 0;
+        check(tsr_tetmesh_boundary_triangles(handle_, nullptr, 0, &n));
+        std::vector<std::array<uint32_t, 3>> t(n);
+        check(tsr_tetmesh_boundary_triangles(handle_, n ? t.front().data() : nullptr, n, &n));
+        return t;
+    }
+
+    /// Locates one point, walking from `hint` (a nearby tet) when given.
+    TetLocation locate(const std::array<double, 3>& p, uint32_t hint = TSR_NO_TET) const {
+        TetLocation l;
+        check(tsr_tetmesh_locate_point(handle_, p.data(), hint, &l.tet, l.weights.data()));
+        return l;
+    }
+    /// Locates many points in parallel; TSR_NO_TET for points outside.
+    std::vector<uint32_t> locate(const std::vector<std::array<double, 3>>& points) const {
+        std::vector<uint32_t> t(points.size());
+        check(tsr_tetmesh_locate(handle_, points.empty() ? nullptr : points.front().data(),
+                                 points.size(), t.data()));
+        return t;
+    }
+    /// Interpolates attribute `attribute` barycentrically at many points
+    /// (`outside` where no tet contains the point).
+    TetSamples interpolate(uint32_t attribute, const std::vector<std::array<double, 3>>& points,
+                           double outside = 0.0) const {
+        TetSamples s;
+        s.values.resize(points.size());
+        s.tets.resize(points.size());
+        check(tsr_tetmesh_interpolate(handle_, attribute,
+                                      points.empty() ? nullptr : points.front().data(),
+                                      points.size(), outside, s.tets.data(), s.values.data()));
+        return s;
+    }
+    /// Constant per-tet gradients (per_vertex false) or volume-weighted
+    /// per-vertex gradients (true) of attribute `attribute`.
+    std::vector<std::array<double, 3>> gradients(uint32_t attribute, bool per_vertex) const {
+        std::vector<std::array<double, 3>> g(per_vertex ? num_points() : num_tets());
+        check(tsr_tetmesh_gradients(handle_, attribute, per_vertex ? 1 : 0, g.front().data()));
+        return g;
+    }
+    /// Continuous gradients at points (interpolated vertex gradients).
+    std::vector<std::array<double, 3>>
+    interpolate_gradient(uint32_t attribute, const std::vector<std::array<double, 3>>& points,
+                         double outside = 0.0) const {
+        std::vector<std::array<double, 3>> g(points.size());
+        check(tsr_tetmesh_interpolate_gradient(
+            handle_, attribute, points.empty() ? nullptr : points.front().data(), points.size(),
+            outside, nullptr, points.empty() ? nullptr : g.front().data()));
+        return g;
+    }
+
+    /// Quality of every tet (volume, radius ratio, radius–edge ratio, dihedral angles).
+    std::vector<tsr_tet_quality> quality() const {
+        std::vector<tsr_tet_quality> q(num_tets());
+        check(tsr_tetmesh_quality(handle_, q.data()));
+        return q;
+    }
+    /// Minimum, maximum and mean of each quality measure.
+    tsr_tet_quality_stats quality_stats() const {
+        tsr_tet_quality_stats s{};
+        check(tsr_tetmesh_quality_stats(handle_, &s));
+        return s;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_tetmesh* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (free it with tsr_tetmesh_free).
+    tsr_tetmesh* release() noexcept { return std::exchange(handle_, nullptr); }
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_tetmesh* handle_ = nullptr;
+};
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

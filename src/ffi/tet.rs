@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
-    arg_mut, arg_opt_slice_mut, arg_options, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
-    tsr_status,
+    arg_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
+    arg_slice_mut, guard, tsr_status,
 };
 use crate::grid::check_batch_finite;
 use crate::tet::{
@@ -726,5 +726,50 @@ pub unsafe extern "C" fn tsr_tetmesh_quality_stats(
             total_volume: s.volume.sum,
         };
         Ok(())
+    })
+}
+
+/// Loads a tet mesh, choosing the format by extension: TetGen `.ele` or
+/// `.node` (the pair base.node + base.ele is read, and base.face when
+/// present; 0- or 1-based, point attributes become attributes
+/// "attribute0", …) or VTK legacy `.vtk` UNSTRUCTURED_GRID of tetrahedra
+/// (ASCII or BINARY, versions 4.2 and 5.1; POINT_DATA scalars and 1-component
+/// fields become attributes with their names). `options` may be NULL.
+///
+/// On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO` (missing file),
+/// `TSR_ERROR_PARSE` (malformed file, non-tet cells; the message names file
+/// and line), and every error of `tsr_tetmesh_create`. `*out` is untouched
+/// on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_load(
+    path: *const c_char,
+    options: *const tsr_tetmesh_options,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let options = build_options(options)?;
+        let out = arg_mut(out, "out")?;
+        mesh_from_data(crate::io::read_tetmesh(path)?, options, out)
+    })
+}
+
+/// Writes the mesh and its attributes, by extension: `.vtk` (VTK legacy 4.2
+/// ASCII UNSTRUCTURED_GRID, attributes as POINT_DATA) or `.ele` / `.node`
+/// (TetGen base.node with attributes + base.ele, 0-based). Numbers are
+/// written with round-trip precision.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+/// extension), `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_save(
+    mesh: *const tsr_tetmesh,
+    path: *const c_char,
+) -> tsr_status {
+    guard(|| {
+        let m = mesh_ref(mesh)?;
+        let path = arg_path(path, "path")?;
+        crate::io::write_tetmesh(path, &m.to_data())
     })
 }

@@ -53,7 +53,8 @@ pub fn read_tetgen(path: &Path) -> Result<TetData> {
 }
 
 /// Writes `base.node`, `base.ele` and, when `data.faces` is not empty,
-/// `base.face` (a trailing `.node` or `.ele` on `base` is dropped), numbering
+/// `base.face` — otherwise an existing `base.face` is removed, so the files
+/// read back as written (a trailing `.node` or `.ele` on `base` is dropped), numbering
 /// from 1 when `one_based`, else from 0. Numbers are written in their
 /// shortest round-trip form, so reading the files back gives `data` bit for
 /// bit except attribute names (TetGen has none). `InvalidArgument` when
@@ -91,7 +92,12 @@ pub fn write_tetgen(base: &Path, data: &TetData, one_based: bool) -> Result<()> 
         Ok(())
     })?;
     if data.faces.is_empty() {
-        return Ok(());
+        // A stale base.face would be read back with the new mesh.
+        let face = suffixed(&base, "face");
+        return match std::fs::remove_file(&face) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io_at(&face, e)),
+            _ => Ok(()),
+        };
     }
     write_file(&suffixed(&base, "face"), |w| {
         let markers = &data.face_markers;

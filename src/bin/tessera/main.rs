@@ -3,6 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod tet;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use std::sync::Arc;
 
@@ -123,6 +125,28 @@ enum Command {
         /// Write |∇| to OUTPUT instead of the three components.
         #[arg(long)]
         magnitude: bool,
+    },
+    /// Prints a tet mesh's sizes, attributes and quality statistics (.ele, .node, .vtk).
+    Tetinfo { mesh: PathBuf },
+    /// Locates points (text: x y z per line) in a tet mesh and interpolates an attribute.
+    Locate {
+        mesh: PathBuf,
+        points: PathBuf,
+        /// Output text file: one line "tet value" per point (tet −1 outside).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Attribute to interpolate (default: the first).
+        #[arg(long)]
+        attribute: Option<String>,
+    },
+    /// Splits every cell of a volume into 5 or 6 tets and writes the mesh (.vtk or .ele).
+    TetrahedralizeGrid {
+        input: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Tets per cell: 5 or 6.
+        #[arg(long, default_value_t = 6)]
+        split: u32,
     },
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
@@ -393,6 +417,42 @@ fn run(command: Command) -> Result<()> {
                 save(&c, &path, false, false)?;
                 println!("wrote {}", path.display());
             }
+            Ok(())
+        }
+        Command::Tetinfo { mesh } => {
+            print!("{}", tet::info(&tet::load(&mesh)?)?);
+            Ok(())
+        }
+        Command::Locate {
+            mesh,
+            points,
+            output,
+            attribute,
+        } => {
+            let m = tet::load(&mesh)?;
+            let p = tet::read_points(&points)?;
+            let text = tet::locate(&m, &p, attribute.as_deref())?;
+            std::fs::write(&output, text).map_err(|e| tessera::Error::io_at(&output, e))?;
+            println!("located {} points, wrote {}", p.len(), output.display());
+            Ok(())
+        }
+        Command::TetrahedralizeGrid {
+            input,
+            output,
+            split,
+        } => {
+            let split = match split {
+                5 => tessera::tet::CellSplit::Five,
+                6 => tessera::tet::CellSplit::Six,
+                _ => return Err(tessera::Error::invalid("--split must be 5 or 6")),
+            };
+            let m = tet::tetrahedralize(&input, &output, split)?;
+            println!(
+                "wrote {}: {} vertices, {} tets",
+                output.display(),
+                m.num_points(),
+                m.num_tets()
+            );
             Ok(())
         }
         Command::Convert {
@@ -684,6 +744,7 @@ fn demo(out: &Path) -> Result<()> {
     wrote.push((path, what));
     wrote.extend(bilateral_demo(out, &g)?);
     wrote.push(gradient_demo(out, &g)?);
+    wrote.extend(tet::demo(out, &g, &ml)?);
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;

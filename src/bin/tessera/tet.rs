@@ -1,0 +1,224 @@
+//! Tetrahedral-mesh subcommands (`tetinfo`, `locate`, `tetrahedralize-grid`)
+//! and the demo's tet-mesh section.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use tessera::grid::{Grid, MarschnerLobb};
+use tessera::io;
+use tessera::tet::{quality_stats, tetrahedralize_grid, BuildOptions, CellSplit, TetMesh, OUTSIDE};
+use tessera::{Error, Result};
+
+/// Loads a mesh (.ele/.node/.vtk), flipping negatively oriented tets.
+pub fn load(path: &Path) -> Result<TetMesh> {
+    TetMesh::from_data(
+        io::read_tetmesh(path)?,
+        BuildOptions {
+            fix_orientation: true,
+        },
+    )
+}
+
+/// The `tetinfo` report: sizes, boundary, attributes and quality statistics.
+pub fn info(mesh: &TetMesh) -> Result<String> {
+    let s = quality_stats(mesh.points(), mesh.tets())?;
+    let mut r = String::new();
+    let boundary = mesh.boundary_faces().len();
+    let _ = writeln!(
+        r,
+        "vertices {}, tets {}, boundary triangles {boundary}, flipped on load {}",
+        mesh.num_points(),
+        mesh.num_tets(),
+        mesh.flipped()
+    );
+    let names: Vec<&str> = mesh.attributes().iter().map(|a| a.name.as_str()).collect();
+    let _ = writeln!(
+        r,
+        "attributes: {}",
+        if names.is_empty() {
+            "none".to_owned()
+        } else {
+            names.join(", ")
+        }
+    );
+    let _ = writeln!(r, "total volume {:.9e}", s.volume.sum);
+    let _ = writeln!(
+        r,
+        "{:<22} {:>14} {:>14} {:>14}",
+        "measure", "min", "mean", "max"
+    );
+    for (name, m) in [
+        ("volume", s.volume),
+        ("radius ratio 3r/R", s.radius_ratio),
+        ("radius-edge R/lmin", s.radius_edge_ratio),
+        ("min dihedral (deg)", s.min_dihedral),
+        ("max dihedral (deg)", s.max_dihedral),
+    ] {
+        let _ = writeln!(
+            r,
+            "{name:<22} {:>14.6e} {:>14.6e} {:>14.6e}",
+            m.min, m.mean, m.max
+        );
+    }
+    Ok(r)
+}
+
+/// Reads whitespace-separated x y z triples, one point per line (`#`
+/// comments and blank lines allowed).
+pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io_at(path, e))?;
+    let mut points = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(str::parse)
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| {
+                Error::parse(format!(
+                    "{}: line {}: expected numbers",
+                    path.display(),
+                    i + 1
+                ))
+            })?;
+        match v[..] {
+            [x, y, z] if v.iter().all(|c| c.is_finite()) => points.push([x, y, z]),
+            _ => {
+                return Err(Error::parse(format!(
+                    "{}: line {}: expected three finite coordinates x y z",
+                    path.display(),
+                    i + 1
+                )))
+            }
+        }
+    }
+    Ok(points)
+}
+
+/// Locates points and interpolates one attribute: one line "tet value" per
+/// point (tet −1 and value nan outside), or "tet" when the mesh has none.
+pub fn locate(mesh: &TetMesh, points: &[[f64; 3]], attribute: Option<&str>) -> Result<String> {
+    let attr = match attribute {
+        Some(name) => Some(
+            mesh.attribute_index(name)
+                .ok_or_else(|| Error::invalid(format!("the mesh has no attribute `{name}`")))?,
+        ),
+        None => (!mesh.attributes().is_empty()).then_some(0),
+    };
+    let mut tets = vec![0u32; points.len()];
+    let mut values = vec![f64::NAN; points.len()];
+    match attr {
+        Some(a) => mesh.interpolate_batch(a, points, f64::NAN, &mut tets, &mut values)?,
+        None => mesh.locate_batch(points, &mut tets)?,
+    }
+    let mut out = String::with_capacity(points.len() * 24);
+    if let Some(a) = attr {
+        let _ = writeln!(out, "# tet {}", mesh.attributes()[a].name);
+    }
+    for (&t, v) in tets.iter().zip(&values) {
+        let t = if t == OUTSIDE { -1 } else { t as i64 };
+        if attr.is_some() {
+            let _ = writeln!(out, "{t} {v:e}");
+        } else {
+            let _ = writeln!(out, "{t}");
+        }
+    }
+    Ok(out)
+}
+
+/// Tetrahedralizes a volume file and writes the mesh (.vtk or .ele).
+pub fn tetrahedralize(input: &Path, output: &Path, split: CellSplit) -> Result<TetMesh> {
+    let grid = io::read_grid(input)?;
+    let data = tetrahedralize_grid(&grid, split)?;
+    io::write_tetmesh(output, &data)?;
+    TetMesh::from_data(data, BuildOptions::default())
+}
+
+/// The demo's tet section: the Marschner–Lobb volume split into tets,
+/// interpolated on the central slice (compare with the trilinear slice) and
+/// its gradient magnitude from per-vertex gradients; the quality report.
+pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, String)>> {
+    let mut wrote = Vec::new();
+    let data = tetrahedralize_grid(g, CellSplit::Five)?;
+    let mesh = TetMesh::from_data(data, BuildOptions::default())?;
+    let [lo, hi] = g.bounds();
+    let scale = 4;
+    let [nx, ny, _] = g.dims();
+    let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
+    let points: Vec<[f64; 3]> = (0..w * h)
+        .map(|p| {
+            let (col, row) = (p % w, h - 1 - p / w);
+            [
+                lo[0] + (hi[0] - lo[0]) * col as f64 / (w - 1) as f64,
+                lo[1] + (hi[1] - lo[1]) * row as f64 / (h - 1) as f64,
+                0.5 * (lo[2] + hi[2]),
+            ]
+        })
+        .collect();
+    let mut tets = vec![0u32; points.len()];
+    let mut values = vec![0.0; points.len()];
+    mesh.interpolate_batch(0, &points, 0.0, &mut tets, &mut values)?;
+    let exact: Vec<f64> = points.iter().map(|&p| ml.value(p)).collect();
+    let (vlo, vhi) = exact
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, u), &v| (l.min(v), u.max(v)));
+    let pixels: Vec<f32> = values.iter().map(|&v| v as f32).collect();
+    let path = out.join("ml41_slice_z0_tets5_4x.png");
+    io::png::write_gray(&path, w, h, &pixels, vlo as f32, vhi as f32)?;
+    wrote.push((
+        path,
+        format!("central slice through the 5-tets-per-cell mesh, barycentric, {w}x{h}"),
+    ));
+
+    let vg = mesh.vertex_gradients(0)?;
+    let mag: Vec<f32> = points
+        .iter()
+        .zip(&tets)
+        .map(|(&p, &t)| {
+            let d = mesh.gradient_at(&vg, t as usize, p);
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() as f32
+        })
+        .collect();
+    let top = mag.iter().fold(0.0f32, |m, &v| m.max(v));
+    let path = out.join("ml41_slice_z0_tets5_gradmag_4x.png");
+    io::png::write_gray(&path, w, h, &mag, 0.0, top)?;
+    wrote.push((
+        path,
+        "|∇f| from volume-weighted vertex gradients, interpolated".into(),
+    ));
+
+    let rms = (values
+        .iter()
+        .zip(&exact)
+        .map(|(v, e)| (v - e) * (v - e))
+        .sum::<f64>()
+        / values.len() as f64)
+        .sqrt();
+    let mut report = info(&mesh)?;
+    let _ = writeln!(
+        report,
+        "central-slice RMS error against the analytic signal: {rms:.6e}"
+    );
+    let path = out.join("tet_mesh_ml41.md");
+    std::fs::write(
+        &path,
+        format!("# Marschner–Lobb 41³, 5 tets per cell\n\n```\n{report}```\n"),
+    )
+    .map_err(|e| Error::io_at(&path, e))?;
+    wrote.push((
+        path,
+        "tet mesh of the volume: sizes and quality statistics".into(),
+    ));
+
+    let coarse = tessera::grid::marschner_lobb(17)?;
+    let path = out.join("ml17_tets6.vtk");
+    io::write_tetmesh(&path, &tetrahedralize_grid(&coarse, CellSplit::Six)?)?;
+    wrote.push((
+        path,
+        "Marschner–Lobb 17³ as 6 tets per cell, VTK unstructured grid".into(),
+    ));
+    Ok(wrote)
+}
