@@ -29,3 +29,17 @@ if(EXISTS "${_teem_volume}")
   set_tests_properties(c_sample_grid_teem_file PROPERTIES TIMEOUT 10)
 endif()
 set_tests_properties(c_sample_grid_generated c_sample_grid_missing_file PROPERTIES TIMEOUT 10)
+
+add_executable(tet_mesh tet_mesh.c)
+target_link_libraries(tet_mesh PRIVATE Tessera::tessera m)
+set_target_properties(tet_mesh PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+  NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(tet_mesh PRIVATE -Wall -Wextra -pedantic)
+# The Marschner-Lobb volume split into tets; a linear field must be reproduced.
+add_test(NAME c_tet_mesh_generated COMMAND tet_mesh)
+add_test(NAME c_tet_mesh_missing_file
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tet_mesh>
+          -DARG=${CMAKE_CURRENT_BINARY_DIR}/no-such-mesh.ele
+          -DREGEX=TSR_ERROR_IO.*no-such-mesh
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(c_tet_mesh_generated c_tet_mesh_missing_file PROPERTIES TIMEOUT 20)

@@ -28,3 +28,16 @@ if(EXISTS "${_teem_volume}")
   set_tests_properties(cpp_sample_grid_teem_file PROPERTIES TIMEOUT 10)
 endif()
 set_tests_properties(cpp_sample_grid_generated cpp_sample_grid_missing_file PROPERTIES TIMEOUT 10)
+
+add_executable(tet_mesh_cpp tet_mesh.cpp)
+target_link_libraries(tet_mesh_cpp PRIVATE Tessera::tessera)
+set_target_properties(tet_mesh_cpp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  CXX_EXTENSIONS OFF NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(tet_mesh_cpp PRIVATE -Wall -Wextra -pedantic)
+add_test(NAME cpp_tet_mesh_generated COMMAND tet_mesh_cpp)
+add_test(NAME cpp_tet_mesh_bad_file
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tet_mesh_cpp>
+          -DARG=${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt
+          -DREGEX=TSR_ERROR_INVALID_ARGUMENT
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(cpp_tet_mesh_generated cpp_tet_mesh_bad_file PROPERTIES TIMEOUT 20)
