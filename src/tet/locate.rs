@@ -30,6 +30,9 @@ pub(crate) struct Locator {
     dims: [usize; 3],
     start: Vec<u32>,
     tets: Vec<u32>,
+    /// Per cell, the listed tet whose centroid is nearest the cell centre:
+    /// where walks start.
+    seeds: Vec<u32>,
 }
 
 impl Locator {
@@ -59,6 +62,7 @@ impl Locator {
             dims,
             start: Vec::new(),
             tets: Vec::new(),
+            seeds: Vec::new(),
         };
         locator.bin(mesh);
         locator
@@ -133,16 +137,47 @@ impl Locator {
             .for_each(|l| l.sort_unstable());
         self.start = start;
         self.tets = tets;
+        self.seeds = (0..cells)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|c| self.seed_of(mesh, c))
+            .collect();
     }
 
-    /// The tets whose boxes meet p's cell; empty when p is outside the box.
-    fn candidates(&self, p: [f64; 3]) -> &[u32] {
+    /// The tet of cell c's list with its centroid nearest the cell centre
+    /// (the first such; `u32::MAX` for an empty cell).
+    fn seed_of(&self, mesh: &TetMesh, c: usize) -> u32 {
+        let [nx, ny, _] = self.dims;
+        let ijk = [c % nx, (c / nx) % ny, c / (nx * ny)];
+        let centre: [f64; 3] =
+            [0, 1, 2].map(|a| self.lower[a] + (ijk[a] as f64 + 0.5) / self.inv_size[a]);
+        let mut best = (f64::INFINITY, u32::MAX);
+        for &t in self.list(c) {
+            let q = mesh.corners(t as usize);
+            let d: f64 = (0..3)
+                .map(|a| {
+                    let m = 0.25 * (q[0][a] + q[1][a] + q[2][a] + q[3][a]) - centre[a];
+                    m * m
+                })
+                .sum();
+            if d < best.0 {
+                best = (d, t);
+            }
+        }
+        best.1
+    }
+
+    fn list(&self, c: usize) -> &[u32] {
+        &self.tets[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
+    /// The cell containing p, `None` outside the box (or for NaN).
+    fn cell(&self, p: [f64; 3]) -> Option<usize> {
         if (0..3).any(|a| !(p[a] >= self.lower[a] && p[a] <= self.upper[a])) {
-            return &[];
+            return None;
         }
         let [i, j, k] = [0, 1, 2].map(|a| self.cell_coord(p[a], a));
-        let c = i + self.dims[0] * (j + self.dims[1] * k);
-        &self.tets[self.start[c] as usize..self.start[c + 1] as usize]
+        Some(i + self.dims[0] * (j + self.dims[1] * k))
     }
 
     /// Edge length of a cell along its longest side (world units).
@@ -214,17 +249,20 @@ impl TetMesh {
     /// else at a seed from the location grid. Non-finite p is outside.
     pub fn locate(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
         let loc = self.locator();
-        let cands = loc.candidates(p);
-        if cands.is_empty() {
+        let cell = loc.cell(p)?;
+        let seed = loc.seeds[cell];
+        if seed == u32::MAX {
+            // No tet's box meets the cell: p is in no tet.
             return None;
         }
         let start = hint
             .filter(|&h| h < self.num_tets())
-            .unwrap_or(cands[0] as usize);
+            .unwrap_or(seed as usize);
         let max_steps = 64 + 8 * (self.num_tets() as f64).cbrt() as usize;
         match walk(self, start, p, max_steps) {
             Walk::Found(t) => Some(t),
-            Walk::Lost => cands
+            Walk::Lost => loc
+                .list(cell)
                 .iter()
                 .map(|&t| t as usize)
                 .find(|&t| contains(self, t, p)),
