@@ -13,7 +13,8 @@ endif()
 
 find_package(Tessera REQUIRED)
 find_package(Threads REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage ImagingGeneral)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage ImagingGeneral
+  FiltersGeneral FiltersGeometry IOXML)
 message(STATUS "VTK ${VTK_VERSION}")
 
 # --- Reference libraries for later tests: located and reported, not required yet.
@@ -183,3 +184,22 @@ target_link_libraries(filter_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME filter_error_paths COMMAND filter_error_paths)
 
 set_tests_properties(compare_vtk_filter filter_error_paths PROPERTIES TIMEOUT 30)
+
+# (h) Tetrahedral meshes: location, interpolation, neighbours and boundary
+# against vtkUnstructuredGrid (VTK_TETRA from vtkDataSetTriangleFilter),
+# vtkStaticCellLocator, vtkTetra and GetCellNeighbors, on a triangulated image
+# and on the real CFD grid fire_ug.vtu from Debian's mayavi2 (skipped, exit 77,
+# when absent; ./scripts/test fetches it and sets TSR_REAL_DATA_ROOT); the tet
+# C ABI's error paths (plain C11).
+tessera_cxx_test(compare_vtk_tet compare_vtk_tet.cpp)
+target_link_libraries(compare_vtk_tet PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel
+  VTK::ImagingCore VTK::FiltersGeneral VTK::FiltersGeometry VTK::IOXML)
+add_test(NAME compare_vtk_tet_grid COMMAND compare_vtk_tet grid)
+add_test(NAME compare_vtk_tet_fire COMMAND compare_vtk_tet fire)
+set_tests_properties(compare_vtk_tet_fire PROPERTIES SKIP_RETURN_CODE 77)
+
+tessera_c_test(tet_error_paths tet_error_paths.c)
+target_link_libraries(tet_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME tet_error_paths COMMAND tet_error_paths)
+
+set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths PROPERTIES TIMEOUT 60)
