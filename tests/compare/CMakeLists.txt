@@ -14,7 +14,7 @@ endif()
 find_package(Tessera REQUIRED)
 find_package(Threads REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage ImagingGeneral
-  FiltersGeneral FiltersGeometry IOXML)
+  FiltersCore FiltersGeneral FiltersGeometry FiltersVerdict IOXML)
 message(STATUS "VTK ${VTK_VERSION}")
 
 # --- Reference libraries for later tests: located and reported, not required yet.
@@ -202,4 +202,12 @@ tessera_c_test(tet_error_paths tet_error_paths.c)
 target_link_libraries(tet_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME tet_error_paths COMMAND tet_error_paths)
 
-set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths PROPERTIES TIMEOUT 60)
+# Quality measures against vtkMeshQuality (Verdict) on a Delaunay mesh and a
+# triangulated image.
+tessera_cxx_test(compare_vtk_quality compare_vtk_quality.cpp)
+target_link_libraries(compare_vtk_quality PRIVATE Tessera::tessera VTK::CommonCore
+  VTK::CommonDataModel VTK::CommonMath VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersVerdict)
+add_test(NAME compare_vtk_quality COMMAND compare_vtk_quality)
+
+set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths compare_vtk_quality
+  PROPERTIES TIMEOUT 60)
