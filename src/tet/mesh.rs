@@ -101,6 +101,24 @@ impl TetMesh {
         })?
     }
 
+    /// A mesh from parts that are valid by construction (positive tets,
+    /// symmetric links), e.g. a Delaunay tetrahedralization's.
+    pub(crate) fn from_linked(
+        points: Vec<[f64; 3]>,
+        tets: Vec<[u32; 4]>,
+        opposite: Vec<u32>,
+    ) -> Self {
+        debug_assert_eq!(opposite.len(), 4 * tets.len());
+        TetMesh {
+            points,
+            tets,
+            opposite,
+            attributes: Vec::new(),
+            flipped: 0,
+            locator: OnceLock::new(),
+        }
+    }
+
     /// Builds a mesh from file or generator data, keeping its per-vertex
     /// attributes (each must have one finite value per vertex).
     pub fn from_data(data: TetData, options: BuildOptions) -> Result<Self> {

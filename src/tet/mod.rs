@@ -9,6 +9,7 @@
 //! (1,0,2): counter-clockwise seen from outside a positive tet.
 
 mod data;
+pub mod delaunay;
 pub mod grid_tets;
 mod interp;
 mod link;
@@ -18,6 +19,7 @@ pub mod predicates;
 pub mod quality;
 
 pub use data::{NamedArray, TetData};
+pub use delaunay::{delaunay, Delaunay};
 pub use grid_tets::{tetrahedralize_curvilinear, tetrahedralize_grid, CellSplit};
 pub use interp::Interpolated;
 pub use link::link_half_faces;

@@ -15,10 +15,32 @@ fn coord(p: [f64; 3]) -> Coord3D<f64> {
 /// (a, b, c, d) is a positively oriented tet, i.e. when `d` lies on the side
 /// of triangle (a, b, c) from which it appears clockwise. (Shewchuk's
 /// `orient3d` has the opposite sign, like the 4×4 homogeneous determinant.)
+///
+/// The floating-point determinant is returned directly when it exceeds
+/// Shewchuk's stage-A error bound (inlined: the common case); otherwise the
+/// adaptive exact evaluation decides.
 #[inline]
 pub fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
+    let (bdx, bdy, bdz) = (b[0] - d[0], b[1] - d[1], b[2] - d[2]);
+    let (cdx, cdy, cdz) = (c[0] - d[0], c[1] - d[1], c[2] - d[2]);
+    let (bc, cb) = (bdx * cdy, cdx * bdy);
+    let (ca, ac) = (cdx * ady, adx * cdy);
+    let (ab, ba) = (adx * bdy, bdx * ady);
+    let det = adz * (bc - cb) + bdz * (ca - ac) + cdz * (ab - ba);
+    let permanent = (bc.abs() + cb.abs()) * adz.abs()
+        + (ca.abs() + ac.abs()) * bdz.abs()
+        + (ab.abs() + ba.abs()) * cdz.abs();
+    if det.abs() > O3D_ERRBOUND_A * permanent {
+        return -det;
+    }
     -orient3d(coord(a), coord(b), coord(c), coord(d))
 }
+
+/// Machine epsilon as Shewchuk defines it (half an ulp of 1).
+pub(crate) const EPSILON: f64 = f64::EPSILON / 2.0;
+/// Stage-A relative error bound of the 3×3 orientation determinant.
+const O3D_ERRBOUND_A: f64 = (7.0 + 56.0 * EPSILON) * EPSILON;
 
 /// det[b−a, c−a, d−a] in plain floating point: six times the signed volume.
 #[inline]
