@@ -3,6 +3,7 @@
 # or by hand:
 #   cmake -S benches -B build/benches -DCMAKE_PREFIX_PATH=<tessera prefix> -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build/benches && build/benches/grid_sampling && build/benches/recon_sampling
+# benches/tet.cpp also needs CGAL (header-only, libcgal-dev); it is skipped without it.
 cmake_minimum_required(VERSION 3.16)
 project(TesseraBenches LANGUAGES CXX)
 
@@ -32,3 +33,15 @@ add_executable(bilateral bilateral.cpp)
 target_link_libraries(bilateral PRIVATE Tessera::tessera)
 set_target_properties(bilateral PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_compile_options(bilateral PRIVATE -Wall -Wextra -pedantic)
+
+# Tetrahedral meshes against VTK (links, neighbours, vtkStaticCellLocator) and
+# CGAL (Delaunay_triangulation_3::locate); CGAL provides the Delaunay mesh.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  add_executable(tet tet.cpp)
+  target_link_libraries(tet PRIVATE Tessera::tessera CGAL::CGAL VTK::CommonCore VTK::CommonDataModel)
+  set_target_properties(tet PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(tet PRIVATE -Wall -Wextra -pedantic)
+else()
+  message(STATUS "CGAL not found: benches/tet.cpp is not built")
+endif()

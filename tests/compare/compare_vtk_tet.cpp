@@ -33,6 +33,10 @@
 //    1e-3 (parametric) outside it: near a face it may return the neighbour
 //    that does not contain the point, and near the boundary it finds points
 //    that are outside the mesh. Tessera decides containment exactly.
+//    Which of several accepting cells VTK returns changes from run to run
+//    (BuildLocator sorts the bins' cell lists with an unstable parallel
+//    sort), so the split of the counts below between "same", "tie" and
+//    "VTK tolerance" moves by ~0.01% between runs; Tessera's answers do not.
 //
 // Asserted (tolerances):
 //  * Tessera's tet contains the point: VTK's own weights in that tet are all
@@ -57,6 +61,9 @@
 //    and links back. The boundary triangles (sorted triples) equal both VTK's
 //    faces without neighbour and vtkDataSetSurfaceFilter's triangles, and
 //    each Tessera boundary triangle faces away from its tet.
+//  * Per-tet gradients equal vtkTetra::Derivatives within 1e-9 of max |g|
+//    (both exact for the linear interpolant, in double), and Tessera's
+//    located tets and values are bit-identical with 1 thread and the pool.
 // Besides the uniform points, 5% of the points lie on random faces of random
 // tets (interior and boundary), so ties are exercised.
 #include <tessera.h>
@@ -65,6 +72,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
+#include <vtkCellTypes.h>
 #include <vtkDataArray.h>
 #include <vtkDataSetSurfaceFilter.h>
 #include <vtkDataSetTriangleFilter.h>
@@ -89,6 +97,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <random>
 #include <string>
@@ -192,7 +201,7 @@ tsr_tetmesh* to_tessera(const Case& c, uint32_t& attr) {
     return mesh;
 }
 
-// 1 - sum and the three coordinates, as tsr_tetmesh_locate_point gives them.
+// The smallest of n barycentric weights.
 double min_weight(const double* w, int n) { return *std::min_element(w, w + n); }
 
 // (a) Location and interpolation at n random points: uniform in the bounding
@@ -234,6 +243,18 @@ void compare_location(const Case& c, const tsr_tetmesh* mesh, uint32_t attr, siz
     check_status(tsr_tetmesh_interpolate(mesh, attr, q.data(), n, std::nan(""), tsr_tet.data(), tsr_val.data()),
                  "tsr_tetmesh_interpolate");
     const double t_tsr = seconds_since(t0);
+    const uint32_t threads = tsr_get_num_threads();
+    {
+        // Deterministic whatever the thread count: 1 thread, bit for bit.
+        std::vector<uint32_t> tet1(n);
+        std::vector<double> val1(n);
+        check_status(tsr_set_num_threads(1), "tsr_set_num_threads(1)");
+        check_status(tsr_tetmesh_interpolate(mesh, attr, q.data(), n, std::nan(""), tet1.data(), val1.data()),
+                     "tsr_tetmesh_interpolate");
+        check_status(tsr_set_num_threads(0), "tsr_set_num_threads(0)");
+        expect(tet1 == tsr_tet && std::memcmp(val1.data(), tsr_val.data(), n * sizeof(double)) == 0,
+               "Tessera's tets and values with 1 thread equal those with the default pool, bit for bit");
+    }
 
     // VTK: FindCell's cell and weights, and the value from those weights.
     t0 = std::chrono::steady_clock::now();
@@ -352,7 +373,7 @@ void compare_location(const Case& c, const tsr_tetmesh* mesh, uint32_t attr, siz
                 max_tsr_only_w, worst_vtk_only_w);
     std::printf("timing (informational): Tessera tsr_tetmesh_interpolate %.3f s (%u threads, index built on first "
                 "call); VTK BuildLocator %.3f s + FindCell/weights %.3f s (1 thread)\n",
-                t_tsr, tsr_get_num_threads(), t_build, t_vtk);
+                t_tsr, threads, t_build, t_vtk);
     expect(bad_contain == 0, "Tessera's tet contains each point it locates (VTK's weights >= -1e-10)");
     expect(bad_value == 0, "values agree with VTK's in the same tet within 1e-9 of the range");
     expect(bad_tie == 0, "where the tets differ but both contain the point: |w| <= 1e-9, values within 1e-9");
@@ -466,6 +487,31 @@ void compare_neighbours(const Case& c, const tsr_tetmesh* mesh) {
     expect(inward == 0, "Tessera's boundary triangles are its half-faces, counter-clockwise seen from outside");
 }
 
+// Per-tet gradients (tsr_tetmesh_gradients, per_vertex = 0) against
+// vtkTetra::Derivatives in the same cell: both are the exact gradient of the
+// linear interpolant in double (Tessera by cross products, VTK by inverting
+// the Jacobian), so they agree to rounding: within 1e-9 of the largest |g|.
+void compare_gradients(const Case& c, const tsr_tetmesh* mesh, uint32_t attr) {
+    const size_t nt = c.tets.size() / 4;
+    std::vector<double> g(3 * nt);
+    check_status(tsr_tetmesh_gradients(mesh, attr, 0, g.data()), "tsr_tetmesh_gradients");
+    vtkNew<vtkGenericCell> cell;
+    double max_diff = 0.0, max_g = 0.0;
+    for (size_t t = 0; t < nt; ++t) {
+        c.ug->GetCell(static_cast<vtkIdType>(t), cell);
+        double vals[4], pc[3] = {0.25, 0.25, 0.25}, d[3];
+        for (int k = 0; k < 4; ++k) vals[k] = c.field[static_cast<size_t>(cell->GetPointId(k))];
+        cell->Derivatives(0, pc, vals, 1, d);
+        for (int a = 0; a < 3; ++a) {
+            max_diff = std::max(max_diff, std::fabs(g[3 * t + a] - d[a]));
+            max_g = std::max(max_g, std::fabs(d[a]));
+        }
+    }
+    std::printf("per-tet gradients: max |tessera - vtkTetra::Derivatives| = %.3g, max |g| = %.4g (ratio %.3g)\n",
+                max_diff, max_g, max_diff / max_g);
+    expect(max_diff <= 1e-9 * max_g, "per-tet gradients agree with vtkTetra::Derivatives within 1e-9 of max |g|");
+}
+
 // Marschner-Lobb on [-1, 1]^3 (f_M = 6, alpha = 1/4), in [0, 1].
 double marschner_lobb(double x, double y, double z) {
     const double pi = std::acos(-1.0), alpha = 0.25, fm = 6.0;
@@ -517,6 +563,7 @@ int run_grid() {
         uint32_t attr = 0;
         tsr_tetmesh* mesh = to_tessera(c, attr);
         compare_neighbours(c, mesh);
+        compare_gradients(c, mesh, attr);
         tsr_tetmesh_free(mesh);
     }
     return 0;
@@ -552,7 +599,7 @@ int run_fire() {
                 path.c_str(), static_cast<long long>(in->GetNumberOfPoints()),
                 in->GetPoints()->GetData()->GetDataTypeAsString(), static_cast<long long>(in->GetNumberOfCells()),
                 b[0], b[1], b[2], b[3], b[4], b[5]);
-    for (const auto& t : types) std::printf(" %zu of VTK type %d", t.second, t.first);
+    for (const auto& t : types) std::printf(" %zu %s (type %d)", t.second, vtkCellTypes::GetClassNameFromTypeId(t.first), t.first);
     std::printf("\npoint arrays:");
     for (int i = 0; i < in->GetPointData()->GetNumberOfArrays(); ++i) {
         vtkDataArray* a = in->GetPointData()->GetArray(i);
@@ -629,6 +676,7 @@ int run_fire() {
 
     compare_location(c, mesh, attr, 1000000, 0xf17eULL);
     compare_neighbours(c, mesh);
+    compare_gradients(c, mesh, attr);
     tsr_tetmesh_free(mesh);
     return 0;
 }
