@@ -35,33 +35,6 @@
 #define TSR_NO_TET UINT32_MAX
 
 /**
- * Nearest reconstruction treats fractional positions within this distance
- * (in voxels) of ½ as ties and rounds them up, so that points computed as
- * `origin + (i + ½)·spacing` round up whatever the floating-point error.
- */
-#define NEAREST_TIE 1e-9
-
-/**
- * The pole of the cubic B-spline's inverse filter.
- */
-#define POLE -0.2679491924311227
-
-/**
- * The result for a point outside every tet.
- */
-#define OUTSIDE UINT32_MAX
-
-/**
- * `opposite[h]` of a half-face on the boundary.
- */
-#define BOUNDARY UINT32_MAX
-
-/**
- * The most tets a mesh may have: half-face ids 4·t + f stay below [`BOUNDARY`].
- */
-#define MAX_TETS ((size_t)BOUNDARY / 4)
-
-/**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
  * reused. On failure `tsr_last_error_message()` describes what went wrong.
  */
@@ -741,12 +714,6 @@ typedef struct tsr_tet_quality_stats {
 
 
 
-
-/**
- * Local vertices of half-face f (the face opposite local vertex f), ordered
- * counter-clockwise seen from outside a positive tet.
- */
-#define FACE_VERTICES { { 1, 2, 3, }, { 0, 3, 2, }, { 0, 1, 3, }, { 1, 0, 2, }, }
 
 #ifdef __cplusplus
 extern "C" {

@@ -55,3 +55,22 @@ fn header_compiles_as_c_and_cpp() {
         );
     }
 }
+
+/// Every macro the header defines carries the library's prefix, so including
+/// it cannot clash with a host's names (e.g. an `OUTSIDE` enumerator).
+#[test]
+fn every_macro_is_prefixed() {
+    let header =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/tessera.h"))
+            .expect("include/tessera.h");
+    let bad: Vec<&str> = header
+        .lines()
+        .filter_map(|l| l.strip_prefix("#define "))
+        .map(|l| l.split_whitespace().next().unwrap_or(""))
+        .filter(|name| !name.starts_with("TSR_") && *name != "TESSERA_H")
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "unprefixed macros in include/tessera.h: {bad:?}"
+    );
+}

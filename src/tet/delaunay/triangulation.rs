@@ -7,7 +7,7 @@ use crate::tet::predicates::orient;
 use crate::tet::FACE_VERTICES;
 
 /// The vertex "at infinity": every hull face has an infinite tet beyond it.
-pub const INF: u32 = u32::MAX;
+pub(crate) const INF: u32 = u32::MAX;
 /// Marks a deleted tet (its slot is on the free list).
 const DEAD: u32 = u32::MAX - 1;
 
