@@ -30,8 +30,7 @@ pub(crate) struct Locator {
     dims: [usize; 3],
     start: Vec<u32>,
     tets: Vec<u32>,
-    /// Per cell, the listed tet whose centroid is nearest the cell centre:
-    /// where walks start.
+    /// Per cell, where walks start: a tet whose centroid is in the cell.
     seeds: Vec<u32>,
 }
 
@@ -137,47 +136,47 @@ impl Locator {
             .for_each(|l| l.sort_unstable());
         self.start = start;
         self.tets = tets;
-        self.seeds = (0..cells)
-            .into_par_iter()
-            .with_min_len(1024)
-            .map(|c| self.seed_of(mesh, c))
-            .collect();
-    }
-
-    /// The tet of cell c's list with its centroid nearest the cell centre
-    /// (the first such; `u32::MAX` for an empty cell).
-    fn seed_of(&self, mesh: &TetMesh, c: usize) -> u32 {
-        let [nx, ny, _] = self.dims;
-        let ijk = [c % nx, (c / nx) % ny, c / (nx * ny)];
-        let centre: [f64; 3] =
-            [0, 1, 2].map(|a| self.lower[a] + (ijk[a] as f64 + 0.5) / self.inv_size[a]);
-        let mut best = (f64::INFINITY, u32::MAX);
-        for &t in self.list(c) {
-            let q = mesh.corners(t as usize);
-            let d: f64 = (0..3)
-                .map(|a| {
-                    let m = 0.25 * (q[0][a] + q[1][a] + q[2][a] + q[3][a]) - centre[a];
-                    m * m
-                })
-                .sum();
-            if d < best.0 {
-                best = (d, t);
-            }
+        // Seeds: per cell the lowest-numbered tet whose centroid lies in it
+        // (a walk from there is about a cell long), else the cell's first
+        // listed tet; none for a cell no tet's box meets.
+        let mut seeds = vec![u32::MAX; cells];
+        {
+            let best = as_atomic(&mut seeds);
+            (0..mesh.num_tets())
+                .into_par_iter()
+                .with_min_len(4096)
+                .for_each(|t| {
+                    let q = mesh.corners(t);
+                    let centroid: [f64; 3] =
+                        std::array::from_fn(|a| 0.25 * (q[0][a] + q[1][a] + q[2][a] + q[3][a]));
+                    best[self.cell(centroid)].fetch_min(t as u32, Relaxed);
+                });
         }
-        best.1
+        seeds
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(c, s)| {
+                if *s == u32::MAX {
+                    *s = self.list(c).first().copied().unwrap_or(u32::MAX);
+                }
+            });
+        self.seeds = seeds;
     }
 
     fn list(&self, c: usize) -> &[u32] {
         &self.tets[self.start[c] as usize..self.start[c + 1] as usize]
     }
 
-    /// The cell containing p, `None` outside the box (or for NaN).
-    fn cell(&self, p: [f64; 3]) -> Option<usize> {
-        if (0..3).any(|a| !(p[a] >= self.lower[a] && p[a] <= self.upper[a])) {
-            return None;
-        }
+    /// Whether p is in the mesh's bounding box (false for NaN).
+    fn in_box(&self, p: [f64; 3]) -> bool {
+        (0..3).all(|a| p[a] >= self.lower[a] && p[a] <= self.upper[a])
+    }
+
+    /// The cell containing p, which must be in the box.
+    fn cell(&self, p: [f64; 3]) -> usize {
         let [i, j, k] = [0, 1, 2].map(|a| self.cell_coord(p[a], a));
-        Some(i + self.dims[0] * (j + self.dims[1] * k))
+        i + self.dims[0] * (j + self.dims[1] * k)
     }
 
     /// Edge length of a cell along its longest side (world units).
@@ -218,16 +217,15 @@ fn walk(mesh: &TetMesh, start: usize, p: [f64; 3], max_steps: usize) -> Walk {
         rng ^= rng >> 7;
         rng ^= rng << 17;
         let first = (rng >> 32) as usize;
-        let tet = tets[t];
+        let q = tets[t].map(|v| points[v as usize]);
         for k in 0..4 {
             let f = (first + k) & 3;
             let h = (4 * t + f) as u32;
             if h == came {
                 continue;
             }
-            let l = FACE_VERTICES[f];
-            let [a, b, c] = [l[0], l[1], l[2]].map(|i| points[tet[i] as usize]);
-            if orient(a, b, c, p) > 0.0 {
+            let [a, b, c] = FACE_VERTICES[f];
+            if orient(q[a], q[b], q[c], p) > 0.0 {
                 let n = opposite[h as usize];
                 if n == BOUNDARY {
                     return Walk::Lost;
@@ -249,20 +247,22 @@ impl TetMesh {
     /// else at a seed from the location grid. Non-finite p is outside.
     pub fn locate(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
         let loc = self.locator();
-        let cell = loc.cell(p)?;
-        let seed = loc.seeds[cell];
-        if seed == u32::MAX {
-            // No tet's box meets the cell: p is in no tet.
+        if !loc.in_box(p) {
             return None;
         }
-        let start = hint
-            .filter(|&h| h < self.num_tets())
-            .unwrap_or(seed as usize);
+        let start = match hint.filter(|&h| h < self.num_tets()) {
+            Some(h) => h,
+            None => match loc.seeds[loc.cell(p)] {
+                // No tet's box meets the cell: p is in no tet.
+                u32::MAX => return None,
+                seed => seed as usize,
+            },
+        };
         let max_steps = 64 + 8 * (self.num_tets() as f64).cbrt() as usize;
         match walk(self, start, p, max_steps) {
             Walk::Found(t) => Some(t),
             Walk::Lost => loc
-                .list(cell)
+                .list(loc.cell(p))
                 .iter()
                 .map(|&t| t as usize)
                 .find(|&t| contains(self, t, p)),
