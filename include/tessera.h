@@ -1598,6 +1598,38 @@ tsr_status tsr_tetmesh_load(const char *path,
  */
 tsr_status tsr_tetmesh_save(const struct tsr_tetmesh *mesh, const char *path);
 
+/**
+ * Delaunay tetrahedralization of `n_points` points (3·n_points finite
+ * doubles, |x| ≤ 1e60) by incremental insertion in spatial (BRIO/Hilbert)
+ * order with exact predicates. Degenerate input is handled by a symbolic
+ * perturbation that depends on the points only: cospherical points (a
+ * regular grid) give a valid tetrahedralization without flat tets, the same
+ * whatever the insertion order. Equal points are merged into the lowest
+ * index (see `tsr_tetmesh_duplicates`); the mesh keeps every input point,
+ * in input order, with merged ones unused. The boundary is the convex hull.
+ *
+ * On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
+ * non-finite or too large coordinate, naming the point; more than 2³² − 3
+ * points); `TSR_ERROR_DEGENERATE` (fewer than 4 distinct points, or all
+ * coplanar: no tetrahedralization exists); `TSR_ERROR_OUT_OF_MEMORY`.
+ * `*out` is untouched on error.
+ */
+tsr_status tsr_delaunay(const double *points, size_t n_points, struct tsr_tetmesh **out);
+
+/**
+ * Borrows the duplicates a Delaunay tetrahedralization merged: `*pairs`
+ * receives 2·`*count` indices, pairs (duplicate, kept) sorted by duplicate,
+ * where `kept` is the lowest index of equal points (the one the tets use).
+ * Meshes not made by `tsr_delaunay` have none (`*count` = 0). The array
+ * belongs to the mesh (valid until it is freed); `pairs` may be NULL.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, count).
+ */
+tsr_status tsr_tetmesh_duplicates(const struct tsr_tetmesh *mesh,
+                                  const uint32_t **pairs,
+                                  size_t *count);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif  // __cplusplus

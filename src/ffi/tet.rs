@@ -33,12 +33,18 @@ use crate::{Error, Result};
 pub struct tsr_tetmesh {
     pub(crate) mesh: TetMesh,
     names: Vec<CString>,
+    /// (duplicate, kept) input points merged by a Delaunay tetrahedralization.
+    duplicates: Vec<[u32; 2]>,
 }
 
 impl tsr_tetmesh {
     pub(crate) fn new(mesh: TetMesh) -> Self {
         let names = mesh.attributes().iter().map(|a| c_name(&a.name)).collect();
-        tsr_tetmesh { mesh, names }
+        tsr_tetmesh {
+            mesh,
+            names,
+            duplicates: Vec::new(),
+        }
     }
 }
 
@@ -771,5 +777,61 @@ pub unsafe extern "C" fn tsr_tetmesh_save(
         let m = mesh_ref(mesh)?;
         let path = arg_path(path, "path")?;
         crate::io::write_tetmesh(path, &m.to_data())
+    })
+}
+
+/// Delaunay tetrahedralization of `n_points` points (3·n_points finite
+/// doubles, |x| ≤ 1e60) by incremental insertion in spatial (BRIO/Hilbert)
+/// order with exact predicates. Degenerate input is handled by a symbolic
+/// perturbation that depends on the points only: cospherical points (a
+/// regular grid) give a valid tetrahedralization without flat tets, the same
+/// whatever the insertion order. Equal points are merged into the lowest
+/// index (see `tsr_tetmesh_duplicates`); the mesh keeps every input point,
+/// in input order, with merged ones unused. The boundary is the convex hull.
+///
+/// On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
+/// non-finite or too large coordinate, naming the point; more than 2³² − 3
+/// points); `TSR_ERROR_DEGENERATE` (fewer than 4 distinct points, or all
+/// coplanar: no tetrahedralization exists); `TSR_ERROR_OUT_OF_MEMORY`.
+/// `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_delaunay(
+    points: *const f64,
+    n_points: usize,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
+    guard(|| {
+        let points = copy(arg_points(points, n_points, "points")?)?;
+        let out = arg_mut(out, "out")?;
+        let d = crate::tet::delaunay(points)?;
+        let mut handle = tsr_tetmesh::new(d.mesh);
+        handle.duplicates = d.duplicates;
+        *out = Box::into_raw(Box::new(handle));
+        Ok(())
+    })
+}
+
+/// Borrows the duplicates a Delaunay tetrahedralization merged: `*pairs`
+/// receives 2·`*count` indices, pairs (duplicate, kept) sorted by duplicate,
+/// where `kept` is the lowest index of equal points (the one the tets use).
+/// Meshes not made by `tsr_delaunay` have none (`*count` = 0). The array
+/// belongs to the mesh (valid until it is freed); `pairs` may be NULL.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, count).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_duplicates(
+    mesh: *const tsr_tetmesh,
+    pairs: *mut *const u32,
+    count: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let m = arg_ref(mesh, "mesh")?;
+        let pairs = arg_opt_slice_mut(pairs, 1, "pairs")?;
+        *arg_mut(count, "count")? = m.duplicates.len();
+        if let Some(p) = pairs {
+            p[0] = m.duplicates.as_ptr().cast();
+        }
+        Ok(())
     })
 }
