@@ -32,6 +32,9 @@ pub(crate) struct Locator {
     tets: Vec<u32>,
     /// Per cell, where walks start: a tet whose centroid is in the cell.
     seeds: Vec<u32>,
+    /// Walks longer than this (far beyond any walk in a valid mesh) give up
+    /// and test the grid cell's tets.
+    max_steps: usize,
 }
 
 impl Locator {
@@ -62,6 +65,7 @@ impl Locator {
             start: Vec::new(),
             tets: Vec::new(),
             seeds: Vec::new(),
+            max_steps: 64 + 8 * (mesh.num_tets() as f64).cbrt() as usize,
         };
         locator.bin(mesh);
         locator
@@ -258,8 +262,7 @@ impl TetMesh {
                 seed => seed as usize,
             },
         };
-        let max_steps = 64 + 8 * (self.num_tets() as f64).cbrt() as usize;
-        match walk(self, start, p, max_steps) {
+        match walk(self, start, p, loc.max_steps) {
             Walk::Found(t) => Some(t),
             Walk::Lost => loc
                 .list(loc.cell(p))
