@@ -159,3 +159,28 @@ fn coordinates_spanning_many_magnitudes() {
     let d = delaunay(pts.clone()).unwrap();
     check_valid(&pts, &d.mesh, 0);
 }
+
+#[test]
+fn parallel_insertion_gives_the_sequential_result_bit_for_bit() {
+    // 80,000 points: the last BRIO rounds are large enough to run on workers.
+    let mut r = rng(21);
+    let pts: Vec<[f64; 3]> = (0..80_000).map(|_| [r(), r(), r()]).collect();
+    let mut grid = Vec::new();
+    for k in 0..44 {
+        for j in 0..44 {
+            for i in 0..44 {
+                grid.push([i as f64, j as f64, k as f64]);
+            }
+        }
+    }
+    for input in [pts, grid] {
+        tessera::parallel::set_num_threads(1).unwrap();
+        let one = delaunay(input.clone()).unwrap();
+        tessera::parallel::set_num_threads(3).unwrap();
+        let three = delaunay(input.clone()).unwrap();
+        tessera::parallel::set_num_threads(0).unwrap();
+        assert_eq!(one.mesh.tets(), three.mesh.tets());
+        assert_eq!(one.mesh.opposite(), three.mesh.opposite());
+        check_valid(&input, &three.mesh, 0);
+    }
+}

@@ -53,8 +53,9 @@ fn hilbert_key(mut x: [u32; 3]) -> u64 {
 
 /// The BRIO order of `points` (indices): a deterministic shuffle, rounds of
 /// doubling size (the last holds about half the points), each sorted by
-/// Hilbert key over the points' bounding box.
-pub fn brio(points: &[[f64; 3]]) -> Vec<u32> {
+/// Hilbert key over the points' bounding box. Also returns where each round
+/// ends in the order.
+pub fn brio(points: &[[f64; 3]]) -> (Vec<u32>, Vec<usize>) {
     let n = points.len();
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
@@ -94,12 +95,14 @@ pub fn brio(points: &[[f64; 3]]) -> Vec<u32> {
         rounds.push(size);
     }
     // Smallest rounds first.
+    let mut ends = Vec::new();
     for len in rounds.iter().rev().chain(std::iter::once(&0)) {
         let end = if *len == 0 { n } else { (start + len).min(n) };
         order[start..end].par_sort_unstable_by_key(|&i| keys[i as usize]);
+        ends.push(end);
         start = end;
     }
-    order
+    (order, ends)
 }
 
 #[cfg(test)]
@@ -133,7 +136,8 @@ mod tests {
         let pts: Vec<[f64; 3]> = (0..1000)
             .map(|i| [(i % 10) as f64, (i / 10 % 10) as f64, (i / 100) as f64])
             .collect();
-        let mut o = brio(&pts);
+        let (mut o, ends) = brio(&pts);
+        assert_eq!(ends.last(), Some(&1000));
         o.sort();
         assert_eq!(o, (0..1000).collect::<Vec<u32>>());
     }

@@ -1,24 +1,117 @@
-//! The incremental Delaunay triangulation: compact tet storage with the
+//! The incremental Delaunay triangulation: compact cell storage with the
 //! infinite vertex closing the convex hull, visibility-walk location and
 //! Bowyer–Watson cavity insertion with the perturbed predicates.
+//!
+//! The same code inserts on one thread and on several: a [`Worker`] locks
+//! every cell it reads or writes (an atomic owner per cell; with `PAR`
+//! false the locks compile away). A worker that meets a cell locked by
+//! another releases everything and reports [`Inserted::Retry`]; nothing has
+//! been modified at that point, so the point can simply be inserted later.
+
+use std::cell::UnsafeCell;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use super::predicates::{circle_conflict, projection, sphere_conflict};
 use crate::tet::predicates::orient;
 use crate::tet::FACE_VERTICES;
 
-/// The vertex "at infinity": every hull face has an infinite tet beyond it.
+/// The vertex "at infinity": every hull face has an infinite cell beyond it.
 pub(crate) const INF: u32 = u32::MAX;
-/// Marks a deleted tet (its slot is on the free list).
-const DEAD: u32 = u32::MAX - 1;
+/// A cell index meaning "none".
+const NONE: u32 = u32::MAX;
 
-/// A tet: vertices (positive orientation, INF allowed in any slot) and, per
-/// face f, the neighbour's half-face 4·t' + f'.
+/// A cell: vertices (positive orientation, INF allowed in any slot) and, per
+/// face f, the neighbour's half-face 4·c' + f'. Aligned to half a cache line.
+/// A deleted (or never used, all-zero) cell has `v[0] == v[1]`.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
 pub struct Cell {
     pub v: [u32; 4],
     pub n: [u32; 4],
-    /// The insertion stamp that last visited this cell.
-    mark: u32,
+}
+
+impl Cell {
+    pub fn is_dead(&self) -> bool {
+        self.v[0] == self.v[1]
+    }
+}
+
+/// Owner (high 32 bits: 0 = unlocked, else a worker's id) and visit stamp
+/// (low 32 bits) of a cell.
+type Meta = AtomicU64;
+
+/// A vector of `n` zero bytes viewed as `T`s, from the allocator's zeroed
+/// pages (untouched pages cost nothing until used).
+fn zeroed<T>(n: usize) -> Vec<T> {
+    if n == 0 || std::mem::size_of::<T>() == 0 {
+        return Vec::new();
+    }
+    let layout = std::alloc::Layout::array::<T>(n).expect("cell storage size");
+    // SAFETY: the layout is nonzero; every T used here (Cell, AtomicU64,
+    // UnsafeCell<Cell>) is valid when all-zero; capacity and length match
+    // the layout the Vec will free with.
+    unsafe {
+        let p = std::alloc::alloc_zeroed(layout) as *mut T;
+        if p.is_null() {
+            std::alloc::handle_alloc_error(layout);
+        }
+        Vec::from_raw_parts(p, n, n)
+    }
+}
+
+/// Preallocated cell storage; `used` slots have been handed out.
+pub struct Store {
+    cells: Vec<UnsafeCell<Cell>>,
+    meta: Vec<Meta>,
+    used: AtomicUsize,
+}
+
+// SAFETY: a cell is read or written only by the worker holding its lock
+// (owner in `meta`, acquired with Acquire and released with Release
+// ordering), or by the single worker of a sequential phase.
+unsafe impl Sync for Store {}
+
+impl Store {
+    pub fn with_capacity(capacity: usize) -> Self {
+        Store {
+            cells: zeroed(capacity),
+            meta: zeroed(capacity),
+            used: AtomicUsize::new(0),
+        }
+    }
+
+    /// Makes room for at least `extra` more cells (needs exclusive access).
+    pub fn reserve(&mut self, extra: usize) {
+        let want = self.used.load(Ordering::Relaxed) + extra;
+        if want > self.cells.len() {
+            let grow = want.max(self.cells.len() + self.cells.len() / 2);
+            self.cells.resize_with(grow, || {
+                UnsafeCell::new(Cell {
+                    v: [0; 4],
+                    n: [0; 4],
+                })
+            });
+            self.meta.resize_with(grow, || AtomicU64::new(0));
+        }
+    }
+
+    /// Number of slots handed out (some may be dead).
+    pub fn len(&self) -> usize {
+        self.used.load(Ordering::Relaxed).min(self.cells.len())
+    }
+
+    /// The cell in slot c (no other thread may be writing it).
+    pub fn get(&self, c: usize) -> Cell {
+        // SAFETY: see `Store`; callers hold exclusive access between phases.
+        unsafe { *self.cells[c].get() }
+    }
+}
+
+/// Clears all stamps and locks (between phases).
+pub fn reset_store(store: &mut Store) {
+    for m in &mut store.meta {
+        *m.get_mut() = 0;
+    }
 }
 
 /// What inserting a point did.
@@ -27,79 +120,56 @@ pub enum Inserted {
     Yes,
     /// The point equals this vertex (already in the triangulation).
     Duplicate(u32),
+    /// Another worker holds a cell this insertion needs; nothing changed.
+    Retry,
+    /// The store has no room for the new cells; nothing changed.
+    Full,
 }
 
-pub struct Triangulation<'p> {
-    pub points: &'p [[f64; 3]],
-    pub cells: Vec<Cell>,
+/// Inserts points into a shared [`Store`]; one per thread. `PAR` selects
+/// locking.
+pub struct Worker<'s, const PAR: bool> {
+    store: &'s Store,
+    points: &'s [[f64; 3]],
+    /// This worker's owner id (≥ 1) and the number of workers.
+    me: u32,
+    workers: u32,
+    /// Slots this worker deleted: dead, still owned, reused first.
     free: Vec<u32>,
-    epoch: u32,
-    /// A finite cell near the last insertion: where the next walk starts.
-    last: u32,
+    /// Fresh slots reserved for this worker.
+    fresh: Vec<u32>,
+    /// Cells locked by the insertion in progress.
+    held: Vec<u32>,
+    /// A cell near the last insertion: where the next walk starts.
+    pub last: u32,
+    attempts: u32,
     rng: u64,
-    // Scratch, reused between insertions.
     stack: Vec<u32>,
     cavity: Vec<u32>,
     boundary: Vec<([u32; 3], u32)>,
+    new: Vec<u32>,
     edges: EdgeTable,
 }
 
-impl<'p> Triangulation<'p> {
-    /// Starts from the positive tet (a, b, c, d) and its 4 infinite neighbours.
-    pub fn new(points: &'p [[f64; 3]], mut t: [u32; 4], capacity: usize) -> Self {
-        let p = |i: u32| points[i as usize];
-        if orient(p(t[0]), p(t[1]), p(t[2]), p(t[3])) < 0.0 {
-            t.swap(2, 3);
-        }
-        let mut tri = Triangulation {
+impl<'s, const PAR: bool> Worker<'s, PAR> {
+    pub fn new(store: &'s Store, points: &'s [[f64; 3]], me: u32, workers: u32, last: u32) -> Self {
+        Worker {
+            store,
             points,
-            cells: Vec::with_capacity(capacity),
+            me,
+            workers,
             free: Vec::new(),
-            epoch: 0,
-            last: 0,
-            rng: 0x9E37_79B9_7F4A_7C15,
+            fresh: Vec::new(),
+            held: Vec::new(),
+            last,
+            attempts: 0,
+            rng: 0x9E37_79B9_7F4A_7C15 ^ u64::from(me),
             stack: Vec::new(),
             cavity: Vec::new(),
             boundary: Vec::new(),
+            new: Vec::new(),
             edges: EdgeTable::default(),
-        };
-        tri.cells.push(Cell {
-            v: t,
-            n: [0; 4],
-            mark: 0,
-        });
-        // Infinite tets beyond each face (x, y, z) (outward order): [x, y, z, INF].
-        let mut new = Vec::new();
-        for (f, face) in FACE_VERTICES.iter().enumerate() {
-            let [x, y, z] = face.map(|l| t[l]);
-            let c = tri.alloc(Cell {
-                v: [x, y, z, INF],
-                n: [0, 0, 0, f as u32],
-                mark: 0,
-            });
-            tri.cells[0].n[f] = 4 * c + 3;
-            new.push(c);
         }
-        tri.link_star(&new);
-        tri
-    }
-
-    fn alloc(&mut self, cell: Cell) -> u32 {
-        if let Some(c) = self.free.pop() {
-            self.cells[c as usize] = cell;
-            c
-        } else {
-            self.cells.push(cell);
-            (self.cells.len() - 1) as u32
-        }
-    }
-
-    pub fn is_dead(&self, c: usize) -> bool {
-        self.cells[c].v[0] == DEAD
-    }
-
-    pub fn is_infinite(&self, c: usize) -> bool {
-        self.cells[c].v.contains(&INF)
     }
 
     #[inline]
@@ -107,33 +177,183 @@ impl<'p> Triangulation<'p> {
         self.points[i as usize]
     }
 
-    /// Links faces 0, 1, 2 of new cells that share apex local vertex 3:
-    /// face k contains the apex and the edge {v0, v1, v2} ∖ {vk}, and two
-    /// new cells sharing that edge are neighbours across it.
-    fn link_star(&mut self, new: &[u32]) {
-        self.edges.reset(new.len() * 3);
-        for &c in new {
-            let v = self.cells[c as usize].v;
-            for k in 0..3 {
-                let (a, b) = match k {
+    /// Locks cell c for this insertion; false when another worker has it.
+    #[inline]
+    fn lock(&mut self, c: u32) -> bool {
+        if !PAR {
+            return true;
+        }
+        let meta = &self.store.meta[c as usize];
+        let cur = meta.load(Ordering::Relaxed);
+        match (cur >> 32) as u32 {
+            0 => {
+                let mine = (u64::from(self.me) << 32) | (cur & 0xFFFF_FFFF);
+                if meta
+                    .compare_exchange(cur, mine, Ordering::Acquire, Ordering::Relaxed)
+                    .is_ok()
+                {
+                    self.held.push(c);
+                    true
+                } else {
+                    false
+                }
+            }
+            o => o == self.me,
+        }
+    }
+
+    /// Unlocks cell c (keeping its stamp).
+    #[inline]
+    fn unlock(&self, c: u32) {
+        let meta = &self.store.meta[c as usize];
+        meta.store(
+            meta.load(Ordering::Relaxed) & 0xFFFF_FFFF,
+            Ordering::Release,
+        );
+    }
+
+    /// Gives back the lock on c taken by this insertion (walk steps).
+    fn drop_lock(&mut self, c: u32) {
+        if PAR {
+            if let Some(pos) = self.held.iter().position(|&h| h == c) {
+                self.held.swap_remove(pos);
+                self.unlock(c);
+            }
+        }
+    }
+
+    /// Releases the cells locked by this insertion, except dead ones
+    /// (those stay with their worker's free list).
+    fn release(&mut self) {
+        if PAR {
+            for k in 0..self.held.len() {
+                let c = self.held[k];
+                if !self.cell(c).is_dead() {
+                    self.unlock(c);
+                }
+            }
+        }
+        self.held.clear();
+    }
+
+    #[inline]
+    fn stamp(&self, c: u32) -> u32 {
+        self.store.meta[c as usize].load(Ordering::Relaxed) as u32
+    }
+
+    #[inline]
+    fn set_stamp(&self, c: u32, stamp: u32) {
+        let owner = if PAR { u64::from(self.me) << 32 } else { 0 };
+        self.store.meta[c as usize].store(owner | u64::from(stamp), Ordering::Relaxed);
+    }
+
+    #[inline]
+    fn cell(&self, c: u32) -> Cell {
+        // SAFETY: the cell is locked by this worker (or the phase is sequential).
+        unsafe { *self.store.cells[c as usize].get() }
+    }
+
+    #[inline]
+    #[allow(clippy::mut_from_ref)]
+    fn cell_mut(&self, c: u32) -> &mut Cell {
+        // SAFETY: locked by this worker; no reference outlives the statement.
+        unsafe { &mut *self.store.cells[c as usize].get() }
+    }
+
+    /// Makes sure `count` cells can be allocated (free or reserved fresh
+    /// slots); false when the store is full.
+    fn reserve(&mut self, count: usize) -> bool {
+        let have = self.free.len() + self.fresh.len();
+        if count <= have {
+            return true;
+        }
+        // Reserve a batch, so workers rarely touch the shared counter.
+        let need = (count - have).max(64);
+        let start = self.store.used.fetch_add(need, Ordering::Relaxed);
+        if start + need > self.store.cells.len() {
+            // The slots past the end stay unused (dead) and are skipped.
+            return false;
+        }
+        self.fresh
+            .extend((start..start + need).rev().map(|c| c as u32));
+        true
+    }
+
+    /// A new cell (locked by this worker) from a slot `reserve` provided.
+    fn alloc(&mut self, cell: Cell) -> u32 {
+        let c = match self.free.pop() {
+            Some(c) => c,
+            None => {
+                let c = self.fresh.pop().expect("reserved before allocating");
+                if PAR {
+                    self.store.meta[c as usize].store(u64::from(self.me) << 32, Ordering::Relaxed);
+                }
+                c
+            }
+        };
+        if PAR {
+            self.held.push(c);
+        }
+        *self.cell_mut(c) = cell;
+        c
+    }
+
+    fn is_infinite(cell: &Cell) -> bool {
+        cell.v.contains(&INF)
+    }
+
+    /// Creates the first positive tet (a, b, c, d) and its 4 infinite
+    /// neighbours in an empty store.
+    pub fn start(&mut self, mut t: [u32; 4]) {
+        assert!(self.reserve(5), "the store holds at least 5 cells");
+        let p = |i: u32| self.points[i as usize];
+        if orient(p(t[0]), p(t[1]), p(t[2]), p(t[3])) < 0.0 {
+            t.swap(2, 3);
+        }
+        let first = self.alloc(Cell { v: t, n: [0; 4] });
+        // Infinite cells beyond each face (x, y, z) (outward order): [x, y, z, INF].
+        self.new.clear();
+        for (f, face) in FACE_VERTICES.iter().enumerate() {
+            let [x, y, z] = face.map(|l| t[l]);
+            let c = self.alloc(Cell {
+                v: [x, y, z, INF],
+                n: [0, 0, 0, 4 * first + f as u32],
+            });
+            self.cell_mut(first).n[f] = 4 * c + 3;
+            self.new.push(c);
+        }
+        self.link_star();
+        self.release();
+        self.last = first;
+    }
+
+    /// Links faces 0, 1, 2 of the new cells (apex at local vertex 3): face
+    /// k holds the apex and the edge {v0, v1, v2} ∖ {vk}; two new cells
+    /// sharing that edge are neighbours across it.
+    fn link_star(&mut self) {
+        self.edges.reset(self.new.len() * 3);
+        for k in 0..self.new.len() {
+            let c = self.new[k];
+            let v = self.cell(c).v;
+            for f in 0..3 {
+                let (a, b) = match f {
                     0 => (v[1], v[2]),
                     1 => (v[0], v[2]),
                     _ => (v[0], v[1]),
                 };
-                let h = 4 * c + k as u32;
+                let h = 4 * c + f as u32;
                 if let Some(g) = self.edges.take_or_put(a, b, h) {
-                    self.cells[c as usize].n[k] = g;
-                    self.cells[g as usize / 4].n[g as usize % 4] = h;
+                    self.cell_mut(c).n[f] = g;
+                    self.cell_mut(g / 4).n[g as usize % 4] = h;
                 }
             }
         }
     }
 
-    /// Whether point p conflicts with cell c (p strictly inside its perturbed
+    /// Whether point p conflicts with cell v (p strictly inside its perturbed
     /// circumsphere; for an infinite cell, beyond its hull face or inside the
     /// face's circumcircle when coplanar).
-    fn conflict(&self, c: u32, p: [f64; 3]) -> bool {
-        let v = self.cells[c as usize].v;
+    fn conflict(&self, v: [u32; 4], p: [f64; 3]) -> bool {
         match v.iter().position(|&x| x == INF) {
             None => sphere_conflict(v.map(|i| self.pt(i)), p),
             Some(i) => {
@@ -149,111 +369,190 @@ impl<'p> Triangulation<'p> {
         }
     }
 
-    /// Walks from the last insertion towards p: returns a cell in conflict
-    /// with p (the finite cell containing it, or the infinite cell beyond the
-    /// hull face it crossed), or the vertex p duplicates.
-    fn locate(&mut self, p: [f64; 3]) -> Result<u32, u32> {
-        let mut c = self.last;
-        if self.is_dead(c as usize) || self.is_infinite(c as usize) {
-            c = (0..self.cells.len() as u32)
-                .find(|&c| !self.is_dead(c as usize) && !self.is_infinite(c as usize))
-                .expect("a finite cell exists");
-        }
-        let mut came = u32::MAX;
+    /// Walks from `last` towards p: a cell in conflict with p (the finite
+    /// cell containing it, or the infinite cell beyond the hull face it
+    /// crossed), the vertex p duplicates, or `Retry`. The final cell stays
+    /// locked; cells passed are released.
+    fn locate(&mut self, p: [f64; 3]) -> Result<u32, Inserted> {
+        let Some(mut c) = self.start_cell() else {
+            return Err(Inserted::Retry);
+        };
+        let mut cell = self.cell(c);
+        let mut came = NONE;
         'walk: loop {
             self.rng ^= self.rng << 13;
             self.rng ^= self.rng >> 7;
             self.rng ^= self.rng << 17;
             let first = (self.rng >> 40) as usize;
-            let cell = self.cells[c as usize];
             let q = cell.v.map(|i| self.pt(i));
             for k in 0..4 {
                 let f = (first + k) & 3;
                 if 4 * c + f as u32 == came {
                     continue;
                 }
-                let l = FACE_VERTICES[f];
-                if orient(q[l[0]], q[l[1]], q[l[2]], p) > 0.0 {
+                let [a, b, d] = FACE_VERTICES[f];
+                if orient(q[a], q[b], q[d], p) > 0.0 {
                     let g = cell.n[f];
                     let next = g / 4;
-                    if self.is_infinite(next as usize) {
+                    if !self.lock(next) {
+                        return Err(Inserted::Retry);
+                    }
+                    // Keep only the cell the walk is in.
+                    self.drop_lock(c);
+                    let n = self.cell(next);
+                    if Self::is_infinite(&n) {
                         return Ok(next);
                     }
                     came = g;
                     c = next;
+                    cell = n;
                     continue 'walk;
                 }
             }
             if let Some(l) = q.iter().position(|&x| x == p) {
-                return Err(cell.v[l]);
+                return Err(Inserted::Duplicate(cell.v[l]));
             }
             return Ok(c);
         }
     }
 
+    /// Locks a live finite cell to start a walk from: `last`, or failing
+    /// that (deleted or locked by another worker since) one of the next
+    /// slots, which are this worker's recent allocations.
+    fn start_cell(&mut self) -> Option<u32> {
+        let n = self.store.len() as u32;
+        let from = if self.last == NONE { 0 } else { self.last };
+        for k in 0..256.min(n) {
+            let c = (from + k) % n;
+            if !self.lock(c) {
+                continue;
+            }
+            let cell = self.cell(c);
+            if !cell.is_dead() && !Self::is_infinite(&cell) {
+                self.last = c;
+                return Some(c);
+            }
+            self.drop_lock(c);
+        }
+        None
+    }
+
+    /// A live finite cell near point `i` (where a worker starts).
+    pub fn walk_to(&mut self, i: u32) -> u32 {
+        let found = match self.locate(self.pt(i)) {
+            Ok(c) => {
+                let cell = self.cell(c);
+                match cell.v.iter().position(|&x| x == INF) {
+                    // Across the hull face from the infinite cell.
+                    Some(k) => cell.n[k] / 4,
+                    None => c,
+                }
+            }
+            Err(_) => self.last,
+        };
+        self.release();
+        found
+    }
+
     /// Inserts point `i`.
     pub fn insert(&mut self, i: u32) -> Inserted {
+        let result = self.try_insert(i);
+        self.release();
+        result
+    }
+
+    fn try_insert(&mut self, i: u32) -> Inserted {
         let p = self.pt(i);
         let seed = match self.locate(p) {
             Ok(c) => c,
-            Err(v) => return Inserted::Duplicate(v),
+            Err(e) => return e,
         };
-        // Stamps: `hit` marks conflict cells, `miss` cells tested clear.
-        if self.epoch >= u32::MAX - 2 {
-            self.cells.iter_mut().for_each(|c| c.mark = 0);
-            self.epoch = 0;
-        }
-        self.epoch += 2;
-        let (hit, miss) = (self.epoch, self.epoch + 1);
-        // Conflict region by search from the seed; the boundary faces are
-        // those between a conflict cell and a non-conflict one.
+        // Stamps unique across workers: `hit` for conflict cells, `miss` for
+        // cells tested clear.
+        self.attempts += 1;
+        let hit = 2 * (self.attempts * self.workers + self.me);
+        let miss = hit + 1;
         self.stack.clear();
         self.cavity.clear();
         self.boundary.clear();
         self.stack.push(seed);
-        self.cells[seed as usize].mark = hit;
+        self.set_stamp(seed, hit);
         while let Some(c) = self.stack.pop() {
             self.cavity.push(c);
-            let cell = self.cells[c as usize];
+            let cell = self.cell(c);
             for (f, face) in FACE_VERTICES.iter().enumerate() {
                 let g = cell.n[f];
                 let d = g / 4;
-                let m = self.cells[d as usize].mark;
-                if m == hit {
+                if !self.lock(d) {
+                    return Inserted::Retry;
+                }
+                let mark = self.stamp(d);
+                if mark == hit {
                     continue;
                 }
-                if m != miss && self.conflict(d, p) {
-                    self.cells[d as usize].mark = hit;
+                if mark != miss && self.conflict(self.cell(d).v, p) {
+                    self.set_stamp(d, hit);
                     self.stack.push(d);
                 } else {
-                    self.cells[d as usize].mark = miss;
+                    self.set_stamp(d, miss);
                     self.boundary.push((face.map(|l| cell.v[l]), g));
                 }
             }
         }
+        if self.boundary.len() > self.cavity.len()
+            && !self.reserve(self.boundary.len() - self.cavity.len())
+        {
+            return Inserted::Full;
+        }
+        // Every cell to change is locked: delete the cavity, fan its
+        // boundary to p.
         for k in 0..self.cavity.len() {
             let c = self.cavity[k];
-            self.cells[c as usize].v[0] = DEAD;
+            let cell = self.cell_mut(c);
+            cell.v[1] = cell.v[0];
             self.free.push(c);
         }
-        let mut new = std::mem::take(&mut self.stack);
-        new.clear();
+        self.new.clear();
         for k in 0..self.boundary.len() {
             let ([x, y, z], g) = self.boundary[k];
             let c = self.alloc(Cell {
                 v: [y, x, z, i],
                 n: [0, 0, 0, g],
-                mark: 0,
             });
-            self.cells[g as usize / 4].n[g as usize % 4] = 4 * c + 3;
-            new.push(c);
+            self.cell_mut(g / 4).n[g as usize % 4] = 4 * c + 3;
+            self.new.push(c);
         }
-        self.link_star(&new);
-        if let Some(&c) = new.iter().find(|&&c| !self.is_infinite(c as usize)) {
+        self.link_star();
+        if let Some(&c) = self
+            .new
+            .iter()
+            .find(|&&c| !Self::is_infinite(&self.cell(c)))
+        {
             self.last = c;
         }
-        self.stack = new;
         Inserted::Yes
+    }
+
+    /// Whether the visit stamps are close to wrapping.
+    pub fn stamps_exhausted(&self) -> bool {
+        self.attempts >= (u32::MAX / 2) / self.workers - 2
+    }
+
+    /// This worker's unused slots (free and reserved), for the next phase.
+    pub fn into_free(mut self) -> Vec<u32> {
+        // Fresh slots are all-zero, hence dead, until written.
+        self.free.append(&mut self.fresh);
+        self.free
+    }
+
+    /// Takes over free slots (dead, owned by a finished worker) as its own.
+    pub fn adopt_free(&mut self, free: Vec<u32>) {
+        if PAR {
+            for &c in &free {
+                self.store.meta[c as usize].store(u64::from(self.me) << 32, Ordering::Relaxed);
+            }
+        }
+        self.free.extend(free);
     }
 }
 
@@ -268,6 +567,9 @@ struct EdgeTable {
 
 impl EdgeTable {
     const EMPTY: u64 = u64::MAX;
+    /// A taken entry: probes continue past it (no real edge has this key,
+    /// whose low half exceeds its high half).
+    const TAKEN: u64 = u64::MAX - 1;
 
     fn reset(&mut self, entries: usize) {
         let size = (2 * entries).next_power_of_two().max(16);
@@ -294,8 +596,7 @@ impl EdgeTable {
                 return None;
             }
             if k == key {
-                // Tombstone that still probes on: a distinct never-used key.
-                self.keys[s] = Self::EMPTY - 1;
+                self.keys[s] = Self::TAKEN;
                 return Some(self.values[s]);
             }
             s = (s + 1) & self.mask;
