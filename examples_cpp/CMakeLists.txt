@@ -41,3 +41,16 @@ add_test(NAME cpp_tet_mesh_bad_file
           -DREGEX=TSR_ERROR_INVALID_ARGUMENT
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cpp_tet_mesh_generated cpp_tet_mesh_bad_file PROPERTIES TIMEOUT 20)
+
+add_executable(delaunay_cpp delaunay.cpp)
+target_link_libraries(delaunay_cpp PRIVATE Tessera::tessera)
+set_target_properties(delaunay_cpp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  CXX_EXTENSIONS OFF NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(delaunay_cpp PRIVATE -Wall -Wextra -pedantic)
+add_test(NAME cpp_delaunay_random COMMAND delaunay_cpp)
+# Three points: the library's TSR_ERROR_DEGENERATE reaches main's handler.
+add_test(NAME cpp_delaunay_too_few_points
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:delaunay_cpp> -DARG=3
+          -DREGEX=TSR_ERROR_DEGENERATE.*3.points
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(cpp_delaunay_random cpp_delaunay_too_few_points PROPERTIES TIMEOUT 20)

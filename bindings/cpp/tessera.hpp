@@ -942,6 +942,20 @@ public:
         return TetMesh(m);
     }
 
+    /// Delaunay tetrahedralization of `points` (finite, |x| <= 1e60), exact
+    /// and deterministic; degenerate input (cospherical, coplanar subsets)
+    /// gets a valid mesh without flat tets. The mesh keeps every point in
+    /// input order and its boundary is the convex hull; equal points are
+    /// merged into the lowest index (see duplicates()), the others unused.
+    /// Throws tessera::Error: TSR_ERROR_INVALID_ARGUMENT (a non-finite or too
+    /// large coordinate, naming the point), TSR_ERROR_DEGENERATE (fewer than
+    /// 4 distinct points, or all coplanar), TSR_ERROR_OUT_OF_MEMORY.
+    static TetMesh delaunay(const std::vector<std::array<double, 3>>& points) {
+        tsr_tetmesh* m = nullptr;
+        check(tsr_delaunay(points.empty() ? nullptr : points.front().data(), points.size(), &m));
+        return TetMesh(m);
+    }
+
     /// Writes the mesh and its attributes (.vtk legacy, or TetGen .node/.ele).
     void save(const std::string& path) const { check(tsr_tetmesh_save(handle_, path.c_str())); }
 
@@ -1069,6 +1083,20 @@ public:
             handle_, attribute, points.empty() ? nullptr : points.front().data(), points.size(),
             outside, nullptr, points.empty() ? nullptr : g.front().data()));
         return g;
+    }
+
+    /// The points delaunay() merged, as (duplicate, kept) sorted by duplicate;
+    /// `kept` is the lowest index of equal points, the one the tets use.
+    /// Empty for meshes not made by delaunay().
+    std::vector<std::array<uint32_t, 2>> duplicates() const {
+        const uint32_t* p = nullptr;
+        size_t n = 0;
+        check(tsr_tetmesh_duplicates(handle_, &p, &n));
+        std::vector<std::array<uint32_t, 2>> d(n);
+        for (size_t i = 0; i < n; i++) {
+            d[i] = {p[2 * i], p[2 * i + 1]};
+        }
+        return d;
     }
 
     /// Quality of every tet (volume, radius ratio, radius–edge ratio, dihedral angles).

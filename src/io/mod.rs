@@ -2,7 +2,8 @@
 //! ([`raw`]), VTK legacy structured points ([`vtk`]) and PNG output ([`png`]);
 //! for tetrahedral meshes ([`TetData`]): TetGen `.node`/`.ele`/`.face`
 //! ([`tetgen`]) and VTK legacy unstructured grids ([`vtk::ugrid`]), chosen by
-//! extension in [`read_tetmesh`] and [`write_tetmesh`].
+//! extension in [`read_tetmesh`] and [`write_tetmesh`]; point clouds (TetGen
+//! `.node`, `.xyz`/`.pts`/`.txt`, OBJ, PLY) by extension in [`read_points`] ([`points`]).
 //!
 //! Readers never panic on malformed input: they return [`Error`] of kind
 //! `Parse` whose message names the file and the line or field at fault, or of
@@ -10,6 +11,7 @@
 
 pub mod nrrd;
 pub mod png;
+pub mod points;
 pub mod raw;
 pub mod tetgen;
 pub mod vtk;
@@ -24,6 +26,8 @@ use std::path::Path;
 use crate::grid::Grid;
 use crate::tet::TetData;
 use crate::{Error, Result};
+
+pub use points::read_points;
 
 /// Byte order of multi-byte samples in a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -42,13 +42,28 @@ pub fn read_tetgen(path: &Path) -> Result<TetData> {
     let node_bytes = std::fs::read(&node).map_err(|e| Error::io_at(&node, e))?;
     let ele_bytes = std::fs::read(&ele).map_err(|e| Error::io_at(&ele, e))?;
     let mut data = TetData::default();
-    let first = read_node(&mut Records::new(&node, &node_bytes), &mut data)?;
+    let first = parse_node(&mut Records::new(&node, &node_bytes), &mut data)?;
     read_ele(&mut Records::new(&ele, &ele_bytes), first, &mut data)?;
     match std::fs::read(&face) {
         Ok(bytes) => read_face(&mut Records::new(&face, &bytes), first, &mut data)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
         Err(e) => return Err(Error::io_at(&face, e)),
     }
+    Ok(data)
+}
+
+/// Reads a `.node` file alone: the points, their attributes (`attribute0`…)
+/// and markers, with no tets. `path` is the `.node` file (any case of the
+/// extension) or the basename without extension. A missing file is an `Io`
+/// error naming it; malformed content a `Parse` error naming file and line.
+pub fn read_node(path: &Path) -> Result<TetData> {
+    let node = match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("node") => path.to_path_buf(),
+        _ => suffixed(&basename(path), "node"),
+    };
+    let bytes = std::fs::read(&node).map_err(|e| Error::io_at(&node, e))?;
+    let mut data = TetData::default();
+    parse_node(&mut Records::new(&node, &bytes), &mut data)?;
     Ok(data)
 }
 
@@ -137,7 +152,7 @@ fn suffixed(base: &Path, ext: &str) -> PathBuf {
 }
 
 /// Reads the points; returns the index of the first point (0 or 1).
-fn read_node(r: &mut Records, data: &mut TetData) -> Result<usize> {
+fn parse_node(r: &mut Records, data: &mut TetData) -> Result<usize> {
     let mut h = r.next("the header line")?;
     let n = h.count("the number of points")?;
     let dim = h.optional_count("the dimension", 3)?;

@@ -202,6 +202,11 @@ tessera_c_test(tet_error_paths tet_error_paths.c)
 target_link_libraries(tet_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME tet_error_paths COMMAND tet_error_paths)
 
+# tsr_delaunay and tsr_tetmesh_duplicates: failures, 1e-12 .. 1e12 coordinates, duplicates.
+tessera_c_test(delaunay_error_paths delaunay_error_paths.c)
+target_link_libraries(delaunay_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME delaunay_error_paths COMMAND delaunay_error_paths)
+
 # Quality measures against vtkMeshQuality (Verdict) on a Delaunay mesh and a
 # triangulated image.
 tessera_cxx_test(compare_vtk_quality compare_vtk_quality.cpp)
@@ -209,5 +214,5 @@ target_link_libraries(compare_vtk_quality PRIVATE Tessera::tessera VTK::CommonCo
   VTK::CommonDataModel VTK::CommonMath VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersVerdict)
 add_test(NAME compare_vtk_quality COMMAND compare_vtk_quality)
 
-set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths compare_vtk_quality
-  PROPERTIES TIMEOUT 60)
+set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths delaunay_error_paths
+  compare_vtk_quality PROPERTIES TIMEOUT 60)

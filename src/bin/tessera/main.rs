@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod delaunay;
 mod tet;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -138,6 +139,13 @@ enum Command {
         /// Attribute to interpolate (default: the first).
         #[arg(long)]
         attribute: Option<String>,
+    },
+    /// Delaunay-tetrahedralizes points (.node, .xyz, .pts, .txt, .obj, .ply); writes
+    /// TetGen .node/.ele/.face (the convex hull) or a .vtk unstructured grid.
+    Delaunay {
+        points: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
     },
     /// Splits every cell of a volume into 5 or 6 tets and writes the mesh (.vtk or .ele).
     TetrahedralizeGrid {
@@ -434,6 +442,10 @@ fn run(command: Command) -> Result<()> {
             let text = tet::locate(&m, &p, attribute.as_deref())?;
             std::fs::write(&output, text).map_err(|e| tessera::Error::io_at(&output, e))?;
             println!("located {} points, wrote {}", p.len(), output.display());
+            Ok(())
+        }
+        Command::Delaunay { points, output } => {
+            print!("{}", delaunay::run(&points, &output)?);
             Ok(())
         }
         Command::TetrahedralizeGrid {

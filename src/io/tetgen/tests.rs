@@ -111,6 +111,37 @@ fn writes_the_documented_layout() {
 }
 
 #[test]
+fn reads_a_node_file_alone() {
+    let dir = scratch("tetgen-node-alone");
+    std::fs::write(dir.join("cloud.NODE"), NODE).unwrap();
+    let d = read_node(&dir.join("cloud.NODE")).unwrap();
+    assert_eq!(d.points.len(), 5);
+    assert_eq!(d.points[4], [1.0; 3]);
+    assert_eq!(d.point_attributes[0].values, [7.5, -1e-3, 0.25, 1e300, 0.0]);
+    assert_eq!(d.point_markers, Some(vec![2, 0, 0, -4, 1]));
+    assert!(d.tets.is_empty() && d.faces.is_empty());
+    // The basename (or the .ele name) finds base.node; no .ele is needed.
+    std::fs::write(dir.join("m.1.node"), "1\n0 0.5 0 0\n").unwrap();
+    for path in ["m.1", "m.1.ele", "m.1.node"] {
+        assert_eq!(
+            read_node(&dir.join(path)).unwrap().points,
+            [[0.5, 0.0, 0.0]]
+        );
+    }
+    let e = read_node(&dir.join("none.node")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io);
+    assert!(e.message.contains("none.node"), "{}", e.message);
+    std::fs::write(dir.join("bad.node"), "2\n0 0 0 0\n1 1 1\n").unwrap();
+    let e = read_node(&dir.join("bad.node")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Parse);
+    assert!(
+        e.message.contains("bad.node: line 3: missing z"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
 fn missing_files_are_io_errors_naming_them() {
     let dir = scratch("tetgen-missing");
     std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
