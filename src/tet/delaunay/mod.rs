@@ -171,6 +171,17 @@ fn sequential(
     }
 }
 
+/// What a worker of a parallel round leaves behind.
+struct WorkerResult {
+    /// A cell near its last insertion.
+    last: u32,
+    /// Its unused slots.
+    free: Vec<u32>,
+    /// Points it could not insert (another worker's locks, a full store).
+    later: Vec<u32>,
+    duplicates: Vec<[u32; 2]>,
+}
+
 /// Inserts a round on `threads` workers, each taking a contiguous stretch of
 /// the Hilbert-sorted round (so they work far apart); returns the points
 /// that met another worker's locks (or a full store), to insert afterwards.
@@ -198,7 +209,7 @@ fn parallel_round(
         shares[k % threads].push(c);
     }
     let store_ref: &Store = store;
-    let results: Vec<(Vec<u32>, Vec<u32>, Vec<[u32; 2]>, u32)> = round
+    let results: Vec<WorkerResult> = round
         .par_chunks(chunk)
         .zip(shares.into_par_iter())
         .zip(starts.into_par_iter())
@@ -219,16 +230,20 @@ fn parallel_round(
                     Inserted::Retry | Inserted::Full => later.push(i),
                 }
             }
-            let last = w.last;
-            (w.into_free(), later, dups, last)
+            WorkerResult {
+                last: w.last,
+                free: w.into_free(),
+                later,
+                duplicates: dups,
+            }
         })
         .collect();
     let mut pending = Vec::new();
-    for (f, later, dups, l) in results {
-        free.extend(f);
-        pending.extend(later);
-        duplicates.extend(dups);
-        *last = l;
+    for r in results {
+        free.extend(r.free);
+        pending.extend(r.later);
+        duplicates.extend(r.duplicates);
+        *last = r.last;
     }
     reset_store(store);
     pending
