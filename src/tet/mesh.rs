@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use super::link::link_half_faces;
 use super::locate::Locator;
-use super::predicates::{det3, orient};
+use super::predicates::orient;
 use super::{NamedArray, TetData};
 use crate::{Error, ErrorKind, Result};
 
@@ -183,10 +183,10 @@ impl TetMesh {
         self.tets[t].map(|v| self.points[v as usize])
     }
 
-    /// Signed volume of tet t (positive), world units cubed.
+    /// Volume of tet t (positive: its sign is exact), world units cubed.
     pub fn volume(&self, t: usize) -> f64 {
         let [a, b, c, d] = self.corners(t);
-        det3(a, b, c, d) / 6.0
+        orient(a, b, c, d) / 6.0
     }
 
     /// Per-vertex attributes in the order they were added.

@@ -94,7 +94,9 @@ fn normalizing_scale(m: f64) -> f64 {
 
 /// Quality of the tet with vertices `p` (finite positions, world units).
 pub fn tet_quality(p: &[Vec3; 4]) -> TetQuality {
-    let volume = dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0;
+    // The exact predicate's value: right sign always (a plain determinant
+    // can come out ≤ 0 for a valid tet whose coordinates span many magnitudes).
+    let volume = crate::tet::predicates::orient(p[0], p[1], p[2], p[3]) / 6.0;
     let m = p[1..]
         .iter()
         .flat_map(|q| sub(*q, p[0]))

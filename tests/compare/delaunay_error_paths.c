@@ -185,8 +185,7 @@ static void failures_(void)
 }
 
 /* Checks the mesh of `n` points is valid; returns the number of tets. */
-static size_t check_mesh(const tsr_tetmesh *m, const double *p, size_t n, size_t n_unused,
-                         int double_volumes_positive)
+static size_t check_mesh(const tsr_tetmesh *m, const double *p, size_t n, size_t n_unused)
 {
     size_t np = 0, nt = 0, t, h, nb = 0, n_used = 0, hull_vertices = 0;
     const uint32_t *tets = NULL, *opp = NULL;
@@ -251,10 +250,10 @@ static size_t check_mesh(const tsr_tetmesh *m, const double *p, size_t n, size_t
         EXPECT((long)hull_vertices - (long)(3 * n_tris / 2) + (long)n_tris == 2);
         EXPECT(fabsl(volume - enclosed) <= 1e-12L * enclosed);
     }
-    /* The library's own volumes, in plain double with vertex 0 as the base:
-     * positive on well-scaled input; where points 1e-12 apart meet points
-     * at distance 1 they can round to zero or below (the mesh is still
-     * right: the exact orientation above decides). */
+    /* The library's own volumes come from the exact orientation predicate's
+     * value, so they are positive for every tet, also where points 1e-12
+     * apart meet points at distance 1 (a plain double determinant gives
+     * zero or negative volumes there). */
     q = malloc(nt * sizeof *q);
     EXPECT(q != NULL);
     if (q != NULL) {
@@ -262,10 +261,8 @@ static size_t check_mesh(const tsr_tetmesh *m, const double *p, size_t n, size_t
         for (t = 0; t < nt; ++t) {
             q_nonpositive += !(q[t].volume > 0);
         }
-        printf("   tsr_tetmesh_quality: %zu of %zu volumes not positive in double\n", q_nonpositive, nt);
-        if (double_volumes_positive) {
-            EXPECT(q_nonpositive == 0);
-        }
+        printf("   tsr_tetmesh_quality: %zu of %zu volumes not positive\n", q_nonpositive, nt);
+        EXPECT(q_nonpositive == 0);
     }
     free(q);
     free(tris);
@@ -300,7 +297,7 @@ static void wide_range(void)
     if (m == NULL) {
         return;
     }
-    check_mesh(m, p, N, 0, 0);
+    check_mesh(m, p, N, 0);
     EXPECT_OK(tsr_tetmesh_duplicates(m, &pairs, &count));
     EXPECT(count == 0);
     tsr_tetmesh_free(m);
@@ -335,7 +332,7 @@ static void duplicates(void)
     count = SENTINEL_SIZE;
     EXPECT_OK(tsr_tetmesh_duplicates(m, &pairs, &count));
     EXPECT(count == 4 && pairs != NULL && pairs != SENTINEL_PAIRS && memcmp(pairs, want, sizeof want) == 0);
-    EXPECT(check_mesh(m, p, 13, 4, 1) == 12); /* the centre joined to the 12 hull triangles */
+    EXPECT(check_mesh(m, p, 13, 4) == 12); /* the centre joined to the 12 hull triangles */
     EXPECT_OK(tsr_tetmesh_arrays(m, NULL, &tets, NULL));
     EXPECT_OK(tsr_tetmesh_counts(m, NULL, &nt, NULL));
     for (t = 0; tets != NULL && t < 4 * nt; ++t) {
