@@ -4,6 +4,8 @@
 #   cmake -S benches -B build/benches -DCMAKE_PREFIX_PATH=<tessera prefix> -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build/benches && build/benches/grid_sampling && build/benches/recon_sampling
 # benches/tet.cpp also needs CGAL (header-only, libcgal-dev); it is skipped without it.
+# benches/delaunay.cpp needs CGAL and TetGen (libtet1.5-dev), and TBB (libtbb-dev) for
+# CGAL's parallel row.
 cmake_minimum_required(VERSION 3.16)
 project(TesseraBenches LANGUAGES CXX)
 
@@ -44,4 +46,25 @@ if(CGAL_FOUND)
   target_compile_options(tet PRIVATE -Wall -Wextra -pedantic)
 else()
   message(STATUS "CGAL not found: benches/tet.cpp is not built")
+endif()
+
+# Delaunay tetrahedralization against CGAL (sequential, and parallel when TBB
+# and CGAL_TBB_support are found) and TetGen (libtet1.5-dev).
+find_path(TETGEN_INCLUDE_DIR tetgen.h)
+find_library(TETGEN_LIBRARY NAMES tet)
+if(CGAL_FOUND AND TETGEN_INCLUDE_DIR AND TETGEN_LIBRARY)
+  add_executable(delaunay delaunay.cpp)
+  target_include_directories(delaunay PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(delaunay PRIVATE Tessera::tessera CGAL::CGAL ${TETGEN_LIBRARY})
+  find_package(TBB QUIET)
+  include(CGAL_TBB_support)
+  if(TARGET CGAL::TBB_support)
+    target_link_libraries(delaunay PRIVATE CGAL::TBB_support) # TBB::tbb, TBB::tbbmalloc, CGAL_LINKED_WITH_TBB
+  else()
+    message(STATUS "TBB not found: benches/delaunay.cpp runs without CGAL's parallel row")
+  endif()
+  set_target_properties(delaunay PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(delaunay PRIVATE -Wall -Wextra -pedantic)
+else()
+  message(STATUS "CGAL or TetGen not found: benches/delaunay.cpp is not built")
 endif()

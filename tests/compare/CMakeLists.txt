@@ -211,3 +211,27 @@ add_test(NAME compare_vtk_quality COMMAND compare_vtk_quality)
 
 set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths compare_vtk_quality
   PROPERTIES TIMEOUT 60)
+
+# (i) Delaunay tetrahedralization (tsr_delaunay) against CGAL's
+# Delaunay_triangulation_3 and TetGen's tetrahedralize("Q"): identical tet sets
+# on random points and on a real scan in general position (kitten.xyz from
+# Debian's libcgal-demo, fetched by ./scripts/test; exit 77 when absent), and
+# validity with CGAL's exact predicates on cospherical, duplicated and real
+# input. Skipped (exit 77) when CGAL or TetGen is missing.
+set(_delaunay_cases random grid sphere duplicates real)
+if(CGAL_FOUND AND TETGEN_FOUND)
+  tessera_cxx_test(compare_delaunay compare_delaunay.cpp)
+  target_include_directories(compare_delaunay PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(compare_delaunay PRIVATE Tessera::tessera CGAL::CGAL ${TETGEN_LIBRARY})
+  foreach(_case IN LISTS _delaunay_cases)
+    add_test(NAME compare_delaunay_${_case} COMMAND compare_delaunay ${_case})
+  endforeach()
+else()
+  tessera_c_test(skip_missing skip_missing.c)
+  foreach(_case IN LISTS _delaunay_cases)
+    add_test(NAME compare_delaunay_${_case} COMMAND skip_missing "compare_delaunay needs CGAL and TetGen")
+  endforeach()
+endif()
+foreach(_case IN LISTS _delaunay_cases)
+  set_tests_properties(compare_delaunay_${_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+endforeach()
