@@ -10,6 +10,8 @@ mod triangulation;
 
 pub use predicates::{in_sphere, sphere_conflict};
 
+use std::sync::atomic::Ordering::Relaxed;
+
 use rayon::prelude::*;
 
 use triangulation::{initial_tet, reset_store, Inserted, Store, Worker, INF};
@@ -279,35 +281,28 @@ fn merge_to_lowest(duplicates: &mut Vec<[u32; 2]>, tets: &mut [[u32; 4]]) {
     *duplicates = out;
 }
 
-/// Sorts canonical tets by their vertices: a counting sort on the first
-/// (lowest) vertex, then a sort of each vertex's few tets by the others.
-fn sort_by_first_vertex(tets: &mut Vec<([u32; 4], u32, [u8; 4])>, n_points: usize) {
-    let mut start = vec![0usize; n_points + 1];
-    for t in tets.iter() {
-        start[t.0[0] as usize + 1] += 1;
+/// Even permutations bringing local slot `k` to position 0.
+const LEAD: [[usize; 4]; 4] = [[0, 1, 2, 3], [1, 0, 3, 2], [2, 3, 0, 1], [3, 2, 1, 0]];
+
+/// The canonical form of a live finite cell: the slot permutation (new
+/// position → old slot) of the even permutation that puts its lowest vertex
+/// first and the lowest of the others second; `None` for dead or infinite
+/// cells.
+#[inline]
+fn canonical_perm(cell: &triangulation::Cell) -> Option<[usize; 4]> {
+    let v = cell.v;
+    if cell.is_dead() || v.contains(&INF) {
+        return None;
     }
-    for i in 1..start.len() {
-        start[i] += start[i - 1];
+    let lo = (0..4).min_by_key(|&k| v[k]).expect("4 slots");
+    let mut perm = LEAD[lo];
+    // A rotation of slots 1..3 (even) puts the lowest of them second.
+    let r = (1..4).min_by_key(|&k| v[perm[k]]).expect("3 slots");
+    let tail = [perm[1], perm[2], perm[3]];
+    for k in 0..3 {
+        perm[1 + k] = tail[(r - 1 + k) % 3];
     }
-    let mut cursor = start.clone();
-    let mut sorted = vec![([0u32; 4], 0u32, [0u8; 4]); tets.len()];
-    for t in tets.iter() {
-        let c = &mut cursor[t.0[0] as usize];
-        sorted[*c] = *t;
-        *c += 1;
-    }
-    let mut rest = sorted.as_mut_slice();
-    let mut buckets = Vec::with_capacity(n_points);
-    for v in 0..n_points {
-        let (bucket, tail) = rest.split_at_mut(start[v + 1] - start[v]);
-        buckets.push(bucket);
-        rest = tail;
-    }
-    buckets
-        .par_iter_mut()
-        .with_min_len(4096)
-        .for_each(|b| b.sort_unstable_by_key(|t| t.0));
-    *tets = sorted;
+    Some(perm)
 }
 
 /// The finite cells in a canonical form that depends only on the set of
@@ -316,63 +311,113 @@ fn sort_by_first_vertex(tets: &mut Vec<([u32; 4], u32, [u8; 4])>, n_points: usiz
 /// comes first and the lowest of the others second, tets ordered by their
 /// local vertices (spatially coherent: local indices follow the insertion
 /// order), then mapped to input indices; links to infinite cells become
-/// boundary markers.
+/// boundary markers. A counting sort on the first vertex, then a sort of
+/// each vertex's few tets.
 fn canonical_cells(store: &Store, order: &[u32]) -> (Vec<[u32; 4]>, Vec<u32>) {
-    // Even permutations bringing local slot `first` to position 0.
-    const LEAD: [[usize; 4]; 4] = [[0, 1, 2, 3], [1, 0, 3, 2], [2, 3, 0, 1], [3, 2, 1, 0]];
+    use crate::tet::link::as_atomic;
     let cells = store.len();
-    // (canonical local vertices, old cell, slot permutation new→old).
-    let mut finite: Vec<([u32; 4], u32, [u8; 4])> = (0..cells)
-        .into_par_iter()
-        .with_min_len(4096)
-        .filter_map(|c| {
-            let cell = store.get(c);
-            let v = cell.v;
-            if cell.is_dead() || v.contains(&INF) {
-                return None;
+    let n = order.len();
+    // Passes in storage order read the store sequentially; only the
+    // scatter into buckets and the link lookups are random.
+    let key = |c: usize| {
+        let cell = store.get(c);
+        canonical_perm(&cell).map(|p| p.map(|k| cell.v[k]))
+    };
+    let mut start = vec![0u32; n + 1];
+    {
+        let count = as_atomic(&mut start[1..]);
+        (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
+            if let Some(k) = key(c) {
+                count[k[0] as usize].fetch_add(1, Relaxed);
             }
-            let lo = (0..4).min_by_key(|&k| v[k]).expect("4 slots");
-            let mut perm = LEAD[lo];
-            // Rotate slots 1..3 (an even permutation) to put the lowest second.
-            let r = (1..4).min_by_key(|&k| v[perm[k]]).expect("3 slots");
-            let tail = [perm[1], perm[2], perm[3]];
-            for k in 0..3 {
-                perm[1 + k] = tail[(r - 1 + k) % 3];
-            }
-            Some((perm.map(|k| v[k]), c as u32, perm.map(|k| k as u8)))
-        })
-        .collect();
-    sort_by_first_vertex(&mut finite, order.len());
-    let mut id = vec![u32::MAX; cells];
-    // new slot of old slot k, per old cell
-    let mut slot_of = vec![[0u8; 4]; cells];
-    for (t, (_, c, perm)) in finite.iter().enumerate() {
-        id[*c as usize] = t as u32;
-        for (new, &old) in perm.iter().enumerate() {
-            slot_of[*c as usize][old as usize] = new as u8;
-        }
+        });
     }
-    let opposite: Vec<u32> = finite
+    for v in 1..start.len() {
+        start[v] += start[v - 1];
+    }
+    let total = start[n] as usize;
+    // (canonical vertices, old cell), bucketed by first vertex.
+    let mut keyed: Vec<([u32; 4], u32)> = Vec::with_capacity(total);
+    {
+        let mut cursor = start[..n].to_vec();
+        let cursor = as_atomic(&mut cursor);
+        let base = keyed.as_mut_ptr() as usize;
+        (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
+            if let Some(k) = key(c) {
+                let at = cursor[k[0] as usize].fetch_add(1, Relaxed) as usize;
+                // SAFETY: every `at` is distinct (one cursor increment each)
+                // and below `total`, the length of `keyed`.
+                unsafe { (base as *mut ([u32; 4], u32)).add(at).write((k, c as u32)) };
+            }
+        });
+        // SAFETY: the cursors started at the bucket starts and every bucket
+        // received exactly its count, so all `total` entries are written.
+        unsafe { keyed.set_len(total) };
+    }
+    // Sort each vertex's bucket (a few tets) by the canonical vertices.
+    let chunk = 1024;
+    let mut rest = keyed.as_mut_slice();
+    let mut pieces = Vec::with_capacity(n.div_ceil(chunk));
+    for b in (0..n).step_by(chunk) {
+        let e = (b + chunk).min(n);
+        let (piece, tail) = rest.split_at_mut((start[e] - start[b]) as usize);
+        pieces.push((b, piece));
+        rest = tail;
+    }
+    pieces.par_iter_mut().for_each(|(b, piece)| {
+        let mut at = 0;
+        for v in *b..(*b + chunk).min(n) {
+            let len = (start[v + 1] - start[v]) as usize;
+            piece[at..at + len].sort_unstable();
+            at += len;
+        }
+    });
+    drop(start);
+    let mut new_id = vec![u32::MAX; cells];
+    {
+        let ids = as_atomic(&mut new_id);
+        keyed
+            .par_iter()
+            .enumerate()
+            .with_min_len(4096)
+            .for_each(|(t, (_, c))| ids[*c as usize].store(t as u32, Relaxed));
+    }
+    let tets: Vec<[u32; 4]> = keyed
         .par_iter()
         .with_min_len(4096)
-        .flat_map_iter(|(_, c, perm)| {
-            let n = store.get(*c as usize).n;
-            let id = &id;
-            let slot_of = &slot_of;
-            perm.map(move |old| {
-                let g = n[old as usize];
-                let (d, f) = (g as usize / 4, g as usize % 4);
-                match id[d] {
-                    u32::MAX => BOUNDARY,
-                    t => 4 * t + u32::from(slot_of[d][f]),
-                }
-            })
-        })
+        .map(|(k, _)| k.map(|v| order[v as usize]))
         .collect();
-    let tets = finite
-        .into_par_iter()
+    drop(keyed);
+    // New half-face of every old half-face of a finite cell, in storage order.
+    let mut new_hf = vec![BOUNDARY; 4 * cells];
+    new_hf
+        .par_chunks_mut(4)
+        .enumerate()
         .with_min_len(4096)
-        .map(|(v, _, _)| v.map(|i| order[i as usize]))
-        .collect();
+        .for_each(|(c, hf)| {
+            if new_id[c] != u32::MAX {
+                let perm = canonical_perm(&store.get(c)).expect("a finite cell");
+                for (k, &o) in perm.iter().enumerate() {
+                    hf[o] = 4 * new_id[c] + k as u32;
+                }
+            }
+        });
+    let mut opposite: Vec<u32> = Vec::with_capacity(4 * total);
+    {
+        let base = opposite.as_mut_ptr() as usize;
+        (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
+            if new_id[c] != u32::MAX {
+                let cell = store.get(c);
+                for f in 0..4 {
+                    let at = new_hf[4 * c + f] as usize;
+                    // SAFETY: new_hf maps the 4·total half-faces of finite
+                    // cells one to one onto 0..4·total.
+                    unsafe { (base as *mut u32).add(at).write(new_hf[cell.n[f] as usize]) };
+                }
+            }
+        });
+        // SAFETY: every entry was written exactly once above.
+        unsafe { opposite.set_len(4 * total) };
+    }
     (tets, opposite)
 }
