@@ -99,3 +99,85 @@ pub fn run(input: &Path, output: &Path) -> Result<String> {
     let _ = writeln!(r, "wrote {written} in {:.1} ms", write.as_secs_f64() * 1e3);
     Ok(r)
 }
+
+/// The demo's Delaunay section: 20,000 random points in [−1, 1]³ plus the
+/// cube's corners, tetrahedralized, carrying the Marschner–Lobb signal, and
+/// the central slice interpolated through that irregular mesh.
+pub fn demo(
+    out: &Path,
+    ml: &tessera::grid::MarschnerLobb,
+) -> Result<Vec<(std::path::PathBuf, String)>> {
+    let mut s = 0x5DEE_CE66_Du64;
+    let mut r = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        2.0 * ((s >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    };
+    let mut points: Vec<[f64; 3]> = (0..20_000).map(|_| [r(), r(), r()]).collect();
+    for c in 0..8 {
+        points.push([0, 1, 2].map(|a| if c >> a & 1 == 1 { 1.0 } else { -1.0 }));
+    }
+    let start = Instant::now();
+    let d = delaunay(points)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let mut mesh = d.mesh;
+    let values = mesh.points().iter().map(|&p| ml.value(p)).collect();
+    let a = mesh.add_attribute("marschner_lobb", values)?;
+    let mut wrote = Vec::new();
+    let path = out.join("delaunay_20k_ml.vtk");
+    io::write_tetmesh(&path, &mesh.to_data())?;
+    wrote.push((
+        path,
+        format!(
+            "Delaunay tetrahedralization of 20,008 points ({} tets) with the signal",
+            mesh.num_tets()
+        ),
+    ));
+    let (w, h) = (161, 161);
+    let grid: Vec<[f64; 3]> = (0..w * h)
+        .map(|p| {
+            let (col, row) = (p % w, h - 1 - p / w);
+            [
+                -1.0 + 2.0 * col as f64 / (w - 1) as f64,
+                -1.0 + 2.0 * row as f64 / (h - 1) as f64,
+                0.0,
+            ]
+        })
+        .collect();
+    let mut tets = vec![0u32; grid.len()];
+    let mut slice = vec![0.0; grid.len()];
+    mesh.interpolate_batch(a, &grid, 0.0, &mut tets, &mut slice)?;
+    let exact: Vec<f64> = grid.iter().map(|&p| ml.value(p)).collect();
+    let (lo, hi) = exact
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, u), &v| (l.min(v), u.max(v)));
+    let pixels: Vec<f32> = slice.iter().map(|&v| v as f32).collect();
+    let path = out.join("delaunay_20k_slice_z0.png");
+    io::png::write_gray(&path, w, h, &pixels, lo as f32, hi as f32)?;
+    wrote.push((
+        path,
+        format!("central slice through it, barycentric, {w}x{h}"),
+    ));
+    let stats = tessera::tet::quality_stats(mesh.points(), mesh.tets())?;
+    let mut report = String::new();
+    let _ = writeln!(
+        report,
+        "# Delaunay tetrahedralization of 20,008 points in [-1,1]^3\n\n\
+         tets {}, hull triangles {}, {seconds:.3} s on {} threads\n\
+         radius ratio 3r/R: min {:.3e}, mean {:.3}; dihedral angles {:.2}..{:.2} degrees\n\
+         total volume {:.15} (the cube's: 8)",
+        mesh.num_tets(),
+        mesh.boundary_faces().len(),
+        tessera::parallel::num_threads(),
+        stats.radius_ratio.min,
+        stats.radius_ratio.mean,
+        stats.min_dihedral.min,
+        stats.max_dihedral.max,
+        stats.volume.sum
+    );
+    let path = out.join("delaunay_20k.md");
+    std::fs::write(&path, report).map_err(|e| Error::io_at(&path, e))?;
+    wrote.push((path, "its size, time and quality".into()));
+    Ok(wrote)
+}

@@ -757,6 +757,7 @@ fn demo(out: &Path) -> Result<()> {
     wrote.extend(bilateral_demo(out, &g)?);
     wrote.push(gradient_demo(out, &g)?);
     wrote.extend(tet::demo(out, &g, &ml)?);
+    wrote.extend(delaunay::demo(out, &ml)?);
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;

@@ -73,6 +73,7 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
     let threads = crate::parallel::num_threads();
     let (store, mut duplicates) =
         crate::parallel::install(|| insert_all(&sorted, start, &rounds, threads))?;
+    drop(sorted);
     for d in &mut duplicates {
         *d = d.map(|i| order[i as usize]);
     }
@@ -388,32 +389,39 @@ fn canonical_cells(store: &Store, order: &[u32]) -> (Vec<[u32; 4]>, Vec<u32>) {
         .map(|(k, _)| k.map(|v| order[v as usize]))
         .collect();
     drop(keyed);
-    // New half-face of every old half-face of a finite cell, in storage order.
-    let mut new_hf = vec![BOUNDARY; 4 * cells];
-    new_hf
-        .par_chunks_mut(4)
-        .enumerate()
+    // New slot of each old slot (2 bits each) of every finite cell.
+    let new_slot: Vec<u8> = (0..cells)
+        .into_par_iter()
         .with_min_len(4096)
-        .for_each(|(c, hf)| {
-            if new_id[c] != u32::MAX {
-                let perm = canonical_perm(&store.get(c)).expect("a finite cell");
-                for (k, &o) in perm.iter().enumerate() {
-                    hf[o] = 4 * new_id[c] + k as u32;
-                }
-            }
-        });
+        .map(|c| match canonical_perm(&store.get(c)) {
+            Some(perm) => perm
+                .iter()
+                .enumerate()
+                .fold(0u8, |bits, (k, &o)| bits | (k as u8) << (2 * o)),
+            None => 0,
+        })
+        .collect();
+    // Links: for old half-face (c, o), the neighbour's cell d and face f
+    // give the new half-face 4·new_id[d] + (f's new slot in d).
     let mut opposite: Vec<u32> = Vec::with_capacity(4 * total);
     {
         let base = opposite.as_mut_ptr() as usize;
         (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
-            if new_id[c] != u32::MAX {
-                let cell = store.get(c);
-                for f in 0..4 {
-                    let at = new_hf[4 * c + f] as usize;
-                    // SAFETY: new_hf maps the 4·total half-faces of finite
-                    // cells one to one onto 0..4·total.
-                    unsafe { (base as *mut u32).add(at).write(new_hf[cell.n[f] as usize]) };
-                }
+            let t = new_id[c];
+            if t == u32::MAX {
+                return;
+            }
+            let cell = store.get(c);
+            let perm = canonical_perm(&cell).expect("a finite cell");
+            for (k, &o) in perm.iter().enumerate() {
+                let g = cell.n[o] as usize;
+                let d = g / 4;
+                let link = match new_id[d] {
+                    u32::MAX => BOUNDARY,
+                    u => 4 * u + u32::from(new_slot[d] >> (2 * (g % 4)) & 3),
+                };
+                // SAFETY: (t, k) runs over 0..total × 0..4 once each.
+                unsafe { (base as *mut u32).add(4 * t as usize + k).write(link) };
             }
         });
         // SAFETY: every entry was written exactly once above.
