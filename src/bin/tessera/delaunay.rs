@@ -100,24 +100,21 @@ pub fn run(input: &Path, output: &Path) -> Result<String> {
     Ok(r)
 }
 
-/// The demo's Delaunay section: 20,000 random points in [−1, 1]³ plus the
-/// cube's corners, tetrahedralized, carrying the Marschner–Lobb signal, and
+/// The demo's Delaunay section: 20,000 random points in [−1, 1]³,
+/// tetrahedralized, carrying the Marschner–Lobb signal, and
 /// the central slice interpolated through that irregular mesh.
 pub fn demo(
     out: &Path,
     ml: &tessera::grid::MarschnerLobb,
 ) -> Result<Vec<(std::path::PathBuf, String)>> {
-    let mut s = 0x5DEE_CE66_Du64;
+    let mut s = 0x0005_DEEC_E66D_u64;
     let mut r = || {
         s ^= s << 13;
         s ^= s >> 7;
         s ^= s << 17;
         2.0 * ((s >> 11) as f64 / (1u64 << 53) as f64) - 1.0
     };
-    let mut points: Vec<[f64; 3]> = (0..20_000).map(|_| [r(), r(), r()]).collect();
-    for c in 0..8 {
-        points.push([0, 1, 2].map(|a| if c >> a & 1 == 1 { 1.0 } else { -1.0 }));
-    }
+    let points: Vec<[f64; 3]> = (0..20_000).map(|_| [r(), r(), r()]).collect();
     let start = Instant::now();
     let d = delaunay(points)?;
     let seconds = start.elapsed().as_secs_f64();
@@ -130,7 +127,7 @@ pub fn demo(
     wrote.push((
         path,
         format!(
-            "Delaunay tetrahedralization of 20,008 points ({} tets) with the signal",
+            "Delaunay tetrahedralization of 20,000 random points ({} tets) with the signal",
             mesh.num_tets()
         ),
     ));
@@ -163,10 +160,10 @@ pub fn demo(
     let mut report = String::new();
     let _ = writeln!(
         report,
-        "# Delaunay tetrahedralization of 20,008 points in [-1,1]^3\n\n\
+        "# Delaunay tetrahedralization of 20,000 random points in [-1,1]^3\n\n\
          tets {}, hull triangles {}, {seconds:.3} s on {} threads\n\
          radius ratio 3r/R: min {:.3e}, mean {:.3}; dihedral angles {:.2}..{:.2} degrees\n\
-         total volume {:.15} (the cube's: 8)",
+         volume of the convex hull {:.6}",
         mesh.num_tets(),
         mesh.boundary_faces().len(),
         tessera::parallel::num_threads(),
