@@ -88,7 +88,7 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
 
 /// Rounds smaller than this are inserted on one thread: with few points
 /// in flight the workers would keep meeting each other.
-const PARALLEL_ROUND: usize = 1 << 15;
+const PARALLEL_ROUND: usize = 1 << 13;
 
 /// Inserts every point (indices into `points`, in BRIO order) and returns
 /// the cell store and the (duplicate, kept) pairs found, in local indices.
