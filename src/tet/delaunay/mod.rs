@@ -99,7 +99,10 @@ fn insert_all(
     threads: usize,
 ) -> (Store, Vec<[u32; 2]>) {
     let n = points.len();
-    let mut store = Store::with_capacity(7 * n + 1024);
+    // Uniform points end with about 6.8 cells each; the slots are zero pages,
+    // so capacity that is never used costs address space, not memory, and
+    // the store rarely has to grow (a copy of everything).
+    let mut store = Store::with_capacity(8 * n + 4096);
     let mut duplicates = Vec::new();
     let mut free = Vec::new();
     let mut last;
@@ -163,13 +166,18 @@ fn sequential(
                 }
                 Inserted::Full => break,
                 Inserted::Retry => unreachable!("no locks on one thread"),
+                Inserted::Stuck => {
+                    panic!("Delaunay insertion: a walk did not terminate (internal error)")
+                }
             }
         }
         *last = w.last;
         *free = w.into_free();
-        // Full or stamps used up: grow, forget the stamps, go on.
-        let spare = 2 * (todo.len() - k) + 1024;
-        store.reserve(spare.max(store.len() / 4));
+        if k < todo.len() {
+            // Full: grow, go on.
+            store.reserve((7 * (todo.len() - k) + 1024).max(store.len() / 4));
+        }
+        // The next worker counts its stamps from zero again.
         reset_store(store);
     }
 }
@@ -197,7 +205,7 @@ fn parallel_round(
     last: &mut u32,
     duplicates: &mut Vec<[u32; 2]>,
 ) -> Vec<u32> {
-    // About 6.8 cells per point in the end: 7 per point to come suffices.
+    // Room for 7 new cells per point of the round (about 6.8 are needed).
     store.reserve(7 * round.len() + 1024);
     reset_store(store);
     let chunk = round.len().div_ceil(threads);
@@ -230,7 +238,7 @@ fn parallel_round(
                 match w.insert(i) {
                     Inserted::Yes => {}
                     Inserted::Duplicate(v) => dups.push([i, v]),
-                    Inserted::Retry | Inserted::Full => later.push(i),
+                    Inserted::Retry | Inserted::Full | Inserted::Stuck => later.push(i),
                 }
             }
             WorkerResult {

@@ -109,7 +109,9 @@ impl Store {
 
 /// Clears all stamps and locks (between phases).
 pub fn reset_store(store: &mut Store) {
-    for m in &mut store.meta {
+    // Slots past `len` were never touched (and keep their zero pages).
+    let used = store.len();
+    for m in &mut store.meta[..used] {
         *m.get_mut() = 0;
     }
 }
@@ -124,6 +126,8 @@ pub enum Inserted {
     Retry,
     /// The store has no room for the new cells; nothing changed.
     Full,
+    /// The walk did not arrive (a broken triangulation: a bug).
+    Stuck,
 }
 
 /// Inserts points into a shared [`Store`]; one per thread. `PAR` selects
@@ -379,7 +383,10 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
         };
         let mut cell = self.cell(c);
         let mut came = NONE;
-        'walk: loop {
+        // A walk in a valid triangulation ends (with probability 1, being
+        // randomised); the cap only turns a bug into an error, not a hang.
+        let cap = self.store.len() + 1024;
+        'walk: for _ in 0..cap {
             self.rng ^= self.rng << 13;
             self.rng ^= self.rng >> 7;
             self.rng ^= self.rng << 17;
@@ -414,6 +421,7 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
             }
             return Ok(c);
         }
+        Err(Inserted::Stuck)
     }
 
     /// Locks a live finite cell to start a walk from: `last`, or failing
