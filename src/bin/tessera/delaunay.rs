@@ -132,16 +132,7 @@ pub fn demo(
         ),
     ));
     let (w, h) = (161, 161);
-    let grid: Vec<[f64; 3]> = (0..w * h)
-        .map(|p| {
-            let (col, row) = (p % w, h - 1 - p / w);
-            [
-                -1.0 + 2.0 * col as f64 / (w - 1) as f64,
-                -1.0 + 2.0 * row as f64 / (h - 1) as f64,
-                0.0,
-            ]
-        })
-        .collect();
+    let grid = crate::image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0);
     let mut tets = vec![0u32; grid.len()];
     let mut slice = vec![0.0; grid.len()];
     mesh.interpolate_batch(a, &grid, 0.0, &mut tets, &mut slice)?;

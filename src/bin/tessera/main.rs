@@ -129,7 +129,7 @@ enum Command {
     },
     /// Prints a tet mesh's sizes, attributes and quality statistics (.ele, .node, .vtk).
     Tetinfo { mesh: PathBuf },
-    /// Locates points (text: x y z per line) in a tet mesh and interpolates an attribute.
+    /// Locates points (.xyz/.txt/.pts, .obj, .ply, .node) in a tet mesh and interpolates an attribute.
     Locate {
         mesh: PathBuf,
         points: PathBuf,
@@ -353,19 +353,7 @@ fn run(command: Command) -> Result<()> {
                 },
             };
             let g = io::read_grid(&input)?;
-            let bar = |f: f64| {
-                let n = (f * 40.0).round() as usize;
-                eprint!(
-                    "\rbilateral [{}{}] {:3.0}%",
-                    "#".repeat(n),
-                    ".".repeat(40 - n),
-                    f * 100.0
-                );
-                if f >= 1.0 {
-                    eprintln!();
-                }
-                true
-            };
+            let bar = progress_bar("bilateral");
             let out = bilateral(&g, sigma, &options, Some(&bar))?;
             save(&out, &output, false, false)?;
             println!("wrote {}", output.display());
@@ -438,7 +426,7 @@ fn run(command: Command) -> Result<()> {
             attribute,
         } => {
             let m = tet::load(&mesh)?;
-            let p = tet::read_points(&points)?;
+            let p = io::read_points(&points)?;
             let text = tet::locate(&m, &p, attribute.as_deref())?;
             std::fs::write(&output, text).map_err(|e| tessera::Error::io_at(&output, e))?;
             println!("located {} points, wrote {}", p.len(), output.display());
@@ -586,16 +574,7 @@ fn curvilinear_demo(out: &Path, ml: &MarschnerLobb) -> Result<(PathBuf, String)>
     let values = points.iter().map(|&p| ml.value(p) as f32).collect();
     let grid = CurvilinearGrid::new(dims, points, values)?;
     let (w, h) = (241, 241);
-    let pixels: Vec<[f64; 3]> = (0..w * h)
-        .map(|p| {
-            let (col, row) = (p % w, h - 1 - p / w);
-            [
-                -1.0 + 2.0 * col as f64 / (w - 1) as f64,
-                -1.0 + 2.0 * row as f64 / (h - 1) as f64,
-                0.0,
-            ]
-        })
-        .collect();
+    let pixels = image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0);
     let mut image = vec![0.0; pixels.len()];
     let options = SampleOptions {
         outside: Outside::Constant(1.0),
@@ -675,6 +654,27 @@ impl GradientName {
     }
 }
 
+/// The sample points of a w×h image of the rectangle [lo, hi] in the plane
+/// at height z: x to the right, y up (row 0 at the top), corners included.
+pub(crate) fn image_points(
+    w: usize,
+    h: usize,
+    lo: [f64; 2],
+    hi: [f64; 2],
+    z: f64,
+) -> Vec<[f64; 3]> {
+    (0..w * h)
+        .map(|p| {
+            let (col, row) = (p % w, h - 1 - p / w);
+            [
+                lo[0] + (hi[0] - lo[0]) * col as f64 / (w - 1) as f64,
+                lo[1] + (hi[1] - lo[1]) * row as f64 / (h - 1) as f64,
+                z,
+            ]
+        })
+        .collect()
+}
+
 /// A 40-column progress bar on stderr; never cancels.
 fn progress_bar(label: &'static str) -> impl Fn(f64) -> bool + Sync {
     move |f: f64| {
@@ -722,13 +722,9 @@ fn demo(out: &Path) -> Result<()> {
     let scale = 4;
     let (w, h) = ((n - 1) * scale + 1, (n - 1) * scale + 1);
     let ml = MarschnerLobb::default();
-    let exact: Vec<f32> = (0..w * h)
-        .map(|p| {
-            let (col, row) = (p % w, h - 1 - p / w);
-            let x = -1.0 + 2.0 * col as f64 / (w - 1) as f64;
-            let y = -1.0 + 2.0 * row as f64 / (h - 1) as f64;
-            ml.value([x, y, 0.0]) as f32
-        })
+    let exact: Vec<f32> = image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0)
+        .into_iter()
+        .map(|p| ml.value(p) as f32)
         .collect();
     let (lo, hi) = exact
         .iter()

@@ -63,41 +63,6 @@ pub fn info(mesh: &TetMesh) -> Result<String> {
     Ok(r)
 }
 
-/// Reads whitespace-separated x y z triples, one point per line (`#`
-/// comments and blank lines allowed).
-pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io_at(path, e))?;
-    let mut points = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.split('#').next().unwrap_or("").trim();
-        if line.is_empty() {
-            continue;
-        }
-        let v: Vec<f64> = line
-            .split_whitespace()
-            .map(str::parse)
-            .collect::<std::result::Result<_, _>>()
-            .map_err(|_| {
-                Error::parse(format!(
-                    "{}: line {}: expected numbers",
-                    path.display(),
-                    i + 1
-                ))
-            })?;
-        match v[..] {
-            [x, y, z] if v.iter().all(|c| c.is_finite()) => points.push([x, y, z]),
-            _ => {
-                return Err(Error::parse(format!(
-                    "{}: line {}: expected three finite coordinates x y z",
-                    path.display(),
-                    i + 1
-                )))
-            }
-        }
-    }
-    Ok(points)
-}
-
 /// Locates points and interpolates one attribute: one line "tet value" per
 /// point (tet −1 and value nan outside), or "tet" when the mesh has none.
 pub fn locate(mesh: &TetMesh, points: &[[f64; 3]], attribute: Option<&str>) -> Result<String> {
@@ -148,16 +113,7 @@ pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, St
     let scale = 4;
     let [nx, ny, _] = g.dims();
     let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
-    let points: Vec<[f64; 3]> = (0..w * h)
-        .map(|p| {
-            let (col, row) = (p % w, h - 1 - p / w);
-            [
-                lo[0] + (hi[0] - lo[0]) * col as f64 / (w - 1) as f64,
-                lo[1] + (hi[1] - lo[1]) * row as f64 / (h - 1) as f64,
-                0.5 * (lo[2] + hi[2]),
-            ]
-        })
-        .collect();
+    let points = crate::image_points(w, h, [lo[0], lo[1]], [hi[0], hi[1]], 0.5 * (lo[2] + hi[2]));
     let mut tets = vec![0u32; points.len()];
     let mut values = vec![0.0; points.len()];
     mesh.interpolate_batch(0, &points, 0.0, &mut tets, &mut values)?;
