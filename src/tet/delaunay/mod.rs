@@ -314,6 +314,34 @@ fn canonical_perm(cell: &triangulation::Cell) -> Option<[usize; 4]> {
     Some(perm)
 }
 
+/// Drops the cell numbers from (tet, cell) pairs in place, so the output
+/// never coexists with a copy of itself (it is the peak of memory use).
+fn into_tets(keyed: Vec<([u32; 4], u32)>) -> Vec<[u32; 4]> {
+    let len = keyed.len();
+    if len == 0 {
+        return Vec::new();
+    }
+    let mut keyed = std::mem::ManuallyDrop::new(keyed);
+    let (pairs, cap) = (keyed.as_mut_ptr(), keyed.capacity());
+    let tets = pairs as *mut [u32; 4];
+    // SAFETY: entry i moves from byte 20·i to byte 16·i; going forward, no
+    // write reaches an entry not yet read. The allocation is then shrunk to
+    // exactly `len` tets (same alignment, 4) and owned by the new vector.
+    unsafe {
+        for i in 0..len {
+            let (t, _) = pairs.add(i).read();
+            tets.add(i).write(t);
+        }
+        let old = std::alloc::Layout::array::<([u32; 4], u32)>(cap).expect("layout of the pairs");
+        let new = std::alloc::Layout::array::<[u32; 4]>(len).expect("layout of the tets");
+        let p = std::alloc::realloc(pairs as *mut u8, old, new.size()) as *mut [u32; 4];
+        if p.is_null() {
+            std::alloc::handle_alloc_error(new);
+        }
+        Vec::from_raw_parts(p, len, len)
+    }
+}
+
 /// The finite cells in a canonical form that depends only on the set of
 /// tets (so on the points), not on the insertion's schedule: each tet turned
 /// by an even permutation (orientation kept) so its lowest local vertex
@@ -391,12 +419,11 @@ fn canonical_cells(store: &Store, order: &[u32]) -> (Vec<[u32; 4]>, Vec<u32>) {
             .with_min_len(4096)
             .for_each(|(t, (_, c))| ids[*c as usize].store(t as u32, Relaxed));
     }
-    let tets: Vec<[u32; 4]> = keyed
-        .par_iter()
+    keyed
+        .par_iter_mut()
         .with_min_len(4096)
-        .map(|(k, _)| k.map(|v| order[v as usize]))
-        .collect();
-    drop(keyed);
+        .for_each(|(k, _)| *k = k.map(|v| order[v as usize]));
+    let tets = into_tets(keyed);
     // New slot of each old slot (2 bits each) of every finite cell.
     let new_slot: Vec<u8> = (0..cells)
         .into_par_iter()
