@@ -71,9 +71,10 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
         ));
     };
     let threads = crate::parallel::num_threads();
-    let (store, mut duplicates) =
+    let (mut store, mut duplicates) =
         crate::parallel::install(|| insert_all(&sorted, start, &rounds, threads))?;
     drop(sorted);
+    store.drop_meta();
     for d in &mut duplicates {
         *d = d.map(|i| order[i as usize]);
     }

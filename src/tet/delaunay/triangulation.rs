@@ -95,6 +95,12 @@ impl Store {
         }
     }
 
+    /// Frees the locks and stamps once insertion is over (they are an
+    /// eighth of the store; the output is built after).
+    pub fn drop_meta(&mut self) {
+        self.meta = Vec::new();
+    }
+
     /// Number of slots handed out (some may be dead).
     pub fn len(&self) -> usize {
         self.used.load(Ordering::Relaxed).min(self.cells.len())
