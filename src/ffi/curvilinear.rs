@@ -4,10 +4,10 @@
 use super::grid::{sample_options_from_c, tsr_sample_options};
 use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_ref, arg_slice, arg_slice_mut,
-    arg_vec3, guard, tsr_status, BatchArgs,
+    arg_vec3, copy, guard, tsr_status, BatchArgs,
 };
 use crate::grid::{finite_point, CellLocation, CurvilinearGrid};
-use crate::{Error, Result};
+use crate::Result;
 
 /// Opaque handle to a curvilinear grid: the i, j, k topology of a regular
 /// grid with an arbitrary position (double x, y, z) and a float sample at
@@ -22,15 +22,6 @@ pub struct tsr_curvilinear_grid(pub(crate) CurvilinearGrid);
 
 fn grid_ref<'a>(grid: *const tsr_curvilinear_grid) -> Result<&'a CurvilinearGrid> {
     arg_ref(grid, "grid").map(|g| &g.0)
-}
-
-/// Copies a caller's array, reporting an allocation failure.
-fn copy<T: Copy>(data: &[T], what: &str) -> Result<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(data.len())
-        .map_err(|_| Error::out_of_memory(format!("cannot allocate {} {what}", data.len())))?;
-    v.extend_from_slice(data);
-    Ok(v)
 }
 
 /// Creates a curvilinear grid by copying `count` vertex positions and

@@ -9,7 +9,7 @@ use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
     arg_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
-    arg_slice_mut, guard, tsr_status,
+    arg_slice_mut, copy, guard, tsr_status,
 };
 use crate::grid::check_batch_finite;
 use crate::tet::{
@@ -125,18 +125,10 @@ pub unsafe extern "C" fn tsr_tetmesh_create(
         let tets = arg_slice(tets.cast::<[u32; 4]>(), n_tets, "tets")?;
         let options = build_options(options)?;
         let out = arg_mut(out, "out")?;
-        let mesh = TetMesh::new(copy(points)?, copy(tets)?, options)?;
+        let mesh = TetMesh::new(copy(points, "points")?, copy(tets, "tets")?, options)?;
         give_mesh(out, mesh);
         Ok(())
     })
-}
-
-fn copy<T: Copy>(data: &[T]) -> Result<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(data.len())
-        .map_err(|_| Error::out_of_memory(format!("cannot copy {} mesh elements", data.len())))?;
-    v.extend_from_slice(data);
-    Ok(v)
 }
 
 /// Releases a mesh. NULL is accepted and ignored.
@@ -229,7 +221,7 @@ pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
     guard(|| {
         let m = arg_mut(mesh, "mesh")?;
         let name = arg_name(name)?;
-        let values = copy(arg_slice(values, count, "values")?)?;
+        let values = copy(arg_slice(values, count, "values")?, "values")?;
         let index = arg_opt_slice_mut(index, 1, "index")?;
         let i = m.mesh.add_attribute(name, values)?;
         m.names.push(c_name(name));
@@ -802,7 +794,7 @@ pub unsafe extern "C" fn tsr_delaunay(
     out: *mut *mut tsr_tetmesh,
 ) -> tsr_status {
     guard(|| {
-        let points = copy(arg_points(points, n_points, "points")?)?;
+        let points = copy(arg_points(points, n_points, "points")?, "points")?;
         let out = arg_mut(out, "out")?;
         let d = crate::tet::delaunay(points)?;
         let mut handle = tsr_tetmesh::new(d.mesh);
