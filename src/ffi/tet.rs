@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
-    arg_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
     arg_slice_mut, copy, guard, tsr_status,
 };
 use crate::grid::check_batch_finite;
@@ -156,17 +156,17 @@ pub unsafe extern "C" fn tsr_tetmesh_counts(
 ) -> tsr_status {
     guard(|| {
         let m = mesh_ref(mesh)?;
-        let n_points = arg_opt_slice_mut(n_points, 1, "n_points")?;
-        let n_tets = arg_opt_slice_mut(n_tets, 1, "n_tets")?;
-        let n_flipped = arg_opt_slice_mut(n_flipped, 1, "n_flipped")?;
+        let n_points = arg_opt_mut(n_points, "n_points")?;
+        let n_tets = arg_opt_mut(n_tets, "n_tets")?;
+        let n_flipped = arg_opt_mut(n_flipped, "n_flipped")?;
         if let Some(p) = n_points {
-            p[0] = m.num_points();
+            *p = m.num_points();
         }
         if let Some(t) = n_tets {
-            t[0] = m.num_tets();
+            *t = m.num_tets();
         }
         if let Some(f) = n_flipped {
-            f[0] = m.flipped();
+            *f = m.flipped();
         }
         Ok(())
     })
@@ -187,17 +187,17 @@ pub unsafe extern "C" fn tsr_tetmesh_arrays(
 ) -> tsr_status {
     guard(|| {
         let m = mesh_ref(mesh)?;
-        let points = arg_opt_slice_mut(points, 1, "points")?;
-        let tets = arg_opt_slice_mut(tets, 1, "tets")?;
-        let opposite = arg_opt_slice_mut(opposite, 1, "opposite")?;
+        let points = arg_opt_mut(points, "points")?;
+        let tets = arg_opt_mut(tets, "tets")?;
+        let opposite = arg_opt_mut(opposite, "opposite")?;
         if let Some(p) = points {
-            p[0] = m.points().as_ptr().cast();
+            *p = m.points().as_ptr().cast();
         }
         if let Some(t) = tets {
-            t[0] = m.tets().as_ptr().cast();
+            *t = m.tets().as_ptr().cast();
         }
         if let Some(o) = opposite {
-            o[0] = m.opposite().as_ptr();
+            *o = m.opposite().as_ptr();
         }
         Ok(())
     })
@@ -222,11 +222,11 @@ pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
         let m = arg_mut(mesh, "mesh")?;
         let name = arg_name(name)?;
         let values = copy(arg_slice(values, count, "values")?, "values")?;
-        let index = arg_opt_slice_mut(index, 1, "index")?;
+        let index = arg_opt_mut(index, "index")?;
         let i = m.mesh.add_attribute(name, values)?;
         m.names.push(c_name(name));
         if let Some(out) = index {
-            out[0] = i as u32;
+            *out = i as u32;
         }
         Ok(())
     })
@@ -273,13 +273,13 @@ pub unsafe extern "C" fn tsr_tetmesh_attribute(
     guard(|| {
         let m = arg_ref(mesh, "mesh")?;
         let v = m.mesh.attribute(index as usize)?;
-        let name = arg_opt_slice_mut(name, 1, "name")?;
-        let values = arg_opt_slice_mut(values, 1, "values")?;
+        let name = arg_opt_mut(name, "name")?;
+        let values = arg_opt_mut(values, "values")?;
         if let Some(n) = name {
-            n[0] = m.names[index as usize].as_ptr();
+            *n = m.names[index as usize].as_ptr();
         }
         if let Some(o) = values {
-            o[0] = v.as_ptr();
+            *o = v.as_ptr();
         }
         Ok(())
     })
@@ -819,10 +819,10 @@ pub unsafe extern "C" fn tsr_tetmesh_duplicates(
 ) -> tsr_status {
     guard(|| {
         let m = arg_ref(mesh, "mesh")?;
-        let pairs = arg_opt_slice_mut(pairs, 1, "pairs")?;
+        let pairs = arg_opt_mut(pairs, "pairs")?;
         *arg_mut(count, "count")? = m.duplicates.len();
         if let Some(p) = pairs {
-            p[0] = m.duplicates.as_ptr().cast();
+            *p = m.duplicates.as_ptr().cast();
         }
         Ok(())
     })

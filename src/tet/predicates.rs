@@ -42,15 +42,6 @@ pub(crate) const EPSILON: f64 = f64::EPSILON / 2.0;
 /// Stage-A relative error bound of the 3×3 orientation determinant.
 const O3D_ERRBOUND_A: f64 = (7.0 + 56.0 * EPSILON) * EPSILON;
 
-/// det[b−a, c−a, d−a] in plain floating point: six times the signed volume.
-#[inline]
-pub fn det3(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
-    let u = sub(b, a);
-    let v = sub(c, a);
-    let w = sub(d, a);
-    dot(u, cross(v, w))
-}
-
 #[inline]
 pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -73,6 +64,11 @@ pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The plain floating-point determinant, for comparison.
+    fn det3(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+        dot(sub(b, a), cross(sub(c, a), sub(d, a)))
+    }
 
     #[test]
     fn unit_tet_is_positive() {
