@@ -10,6 +10,7 @@
 
 mod data;
 pub mod delaunay;
+mod fixed;
 pub mod grid_tets;
 mod interp;
 mod link;

@@ -17,8 +17,9 @@ fn coord(p: [f64; 3]) -> Coord3D<f64> {
 /// `orient3d` has the opposite sign, like the 4×4 homogeneous determinant.)
 ///
 /// The floating-point determinant is returned directly when it exceeds
-/// Shewchuk's stage-A error bound (inlined: the common case); otherwise the
-/// adaptive exact evaluation decides.
+/// Shewchuk's stage-A error bound (inlined: the common case); otherwise
+/// fixed-point integer arithmetic decides (±1 or 0) where the coordinates
+/// allow it, else the adaptive exact evaluation.
 #[inline]
 pub fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
     let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
@@ -33,6 +34,9 @@ pub fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
         + (ab.abs() + ba.abs()) * cdz.abs();
     if det.abs() > O3D_ERRBOUND_A * permanent {
         return -det;
+    }
+    if let Some(sign) = super::fixed::orient3d_sign(a, b, c, d) {
+        return -sign;
     }
     -orient3d(coord(a), coord(b), coord(c), coord(d))
 }

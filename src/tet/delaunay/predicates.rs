@@ -70,50 +70,10 @@ pub fn in_sphere(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]
         // which is our negative orientation.
         return -det;
     }
-    if let Some(exact) = in_sphere_small_integers([a, b, c, d, e]) {
-        return exact;
+    if let Some(sign) = crate::tet::fixed::insphere_sign([a, b, c, d, e]) {
+        return -sign;
     }
     -insphere(c3(a), c3(b), c3(c), c3(d), c3(e))
-}
-
-/// Coordinates up to this magnitude take the integer path.
-const SMALL_INTEGER: f64 = (1u64 << 19) as f64;
-
-/// The in-sphere sign computed exactly in 128-bit integers when all five
-/// points have integer coordinates of magnitude ≤ 2¹⁹ (lattices, voxel
-/// indices): the differences are then exact integers ≤ 2²⁰ and every term
-/// of the degree-5 determinant stays below 2¹¹⁰. This settles the many
-/// exact zeros of cospherical lattice points without the adaptive
-/// predicate's expansion arithmetic. `None` for other input.
-fn in_sphere_small_integers(p: [[f64; 3]; 5]) -> Option<f64> {
-    if !p
-        .iter()
-        .flatten()
-        .all(|&x| x.abs() <= SMALL_INTEGER && x == x.trunc())
-    {
-        return None;
-    }
-    let d: [[i128; 3]; 4] =
-        std::array::from_fn(|i| std::array::from_fn(|k| (p[i][k] - p[4][k]) as i128));
-    let lift: [i128; 4] =
-        std::array::from_fn(|i| d[i][0] * d[i][0] + d[i][1] * d[i][1] + d[i][2] * d[i][2]);
-    let minor = |i: usize, j: usize| d[i][0] * d[j][1] - d[j][0] * d[i][1];
-    let (ab, bc, cd, da, ac, bd) = (
-        minor(0, 1),
-        minor(1, 2),
-        minor(2, 3),
-        minor(3, 0),
-        minor(0, 2),
-        minor(1, 3),
-    );
-    let z = |i: usize| d[i][2];
-    let abc = z(0) * bc - z(1) * ac + z(2) * ab;
-    let bcd = z(1) * cd - z(2) * bd + z(3) * bc;
-    let cda = z(2) * da + z(3) * ac + z(0) * cd;
-    let dab = z(3) * ab + z(0) * bd + z(1) * da;
-    let det = (lift[3] * abc - lift[2] * dab) + (lift[1] * cda - lift[0] * bcd);
-    // Same sign convention as the floating-point path above.
-    Some(-(det.signum() as f64))
 }
 
 /// Stage-A relative error bound of the in-sphere determinant.
@@ -248,49 +208,6 @@ mod tests {
         let a = sphere_conflict([O, X, Y, Z], xyz);
         let b = sphere_conflict([X, Y, Z, xyz], O);
         assert_eq!(a, b);
-    }
-
-    #[test]
-    fn integer_path_agrees_with_the_adaptive_predicate() {
-        // Lattice points on spheres x²+y²+z² = r² (many exact zeros) and
-        // random small integers, against Shewchuk's adaptive insphere.
-        let mut on_sphere = Vec::new();
-        for x in -5i32..=5 {
-            for y in -5i32..=5 {
-                for z in -5i32..=5 {
-                    if x * x + y * y + z * z == 25 {
-                        on_sphere.push([x as f64, y as f64, z as f64]);
-                    }
-                }
-            }
-        }
-        let mut s = 17u64;
-        let mut next = |m: u64| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s % m
-        };
-        let (mut zeros, mut checked) = (0, 0);
-        for _ in 0..20_000 {
-            let mut p: [[f64; 3]; 5] =
-                std::array::from_fn(|_| on_sphere[next(on_sphere.len() as u64) as usize]);
-            if next(3) == 0 {
-                p[4] = [0, 1, 2].map(|_| next(13) as f64 - 6.0);
-            }
-            let shift = (next(1 << 18) as f64) - (1u64 << 17) as f64;
-            let p = p.map(|q| q.map(|c| c + shift));
-            let Some(fast) = in_sphere_small_integers(p) else {
-                panic!("integer input must take the integer path");
-            };
-            let exact = -insphere(c3(p[0]), c3(p[1]), c3(p[2]), c3(p[3]), c3(p[4]));
-            assert_eq!(fast, exact.signum() * (exact != 0.0) as i32 as f64, "{p:?}");
-            zeros += (exact == 0.0) as usize;
-            checked += 1;
-        }
-        assert!(zeros > 1000 && zeros < checked, "{zeros} of {checked}");
-        assert_eq!(in_sphere_small_integers([[0.5, 0.0, 0.0]; 5]), None);
-        assert_eq!(in_sphere_small_integers([[1e7, 0.0, 0.0]; 5]), None);
     }
 
     #[test]
