@@ -780,6 +780,9 @@ pub unsafe extern "C" fn tsr_tetmesh_save(
 /// whatever the insertion order. Equal points are merged into the lowest
 /// index (see `tsr_tetmesh_duplicates`); the mesh keeps every input point,
 /// in input order, with merged ones unused. The boundary is the convex hull.
+/// Runs on Tessera's pool: the set of tets does not depend on the thread
+/// count; their order and each tet's rotation (even, orientation kept)
+/// follow the insertion and are reproducible bit for bit with one thread.
 ///
 /// On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a

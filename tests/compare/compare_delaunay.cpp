@@ -398,13 +398,16 @@ void validate(const Input& in, const Mesh& mesh, const std::vector<uint32_t>& ke
                 qs.total_volume, want, hull_volume >= 0.0 ? "exact" : "CGAL's cells", rel, qs.volume.min);
     expect(rel <= 1e-12, "total volume = hull volume within 1e-12 relative");
 
-    // Determinism: 1 thread gives the same arrays bit for bit.
+    // The thread count does not change the tets (their order and rotation
+    // follow the schedule); one thread is reproducible bit for bit.
     check_status(tsr_set_num_threads(1), "tsr_set_num_threads(1)");
     {
-        const Mesh one(in);
-        expect(one.nt == nt && std::equal(one.tets, one.tets + 4 * nt, mesh.tets) &&
-                   std::equal(one.opp, one.opp + 4 * nt, mesh.opp),
-               "tets and opposite[] with 1 thread equal those with the default pool");
+        const Mesh one(in), again(in);
+        expect(one.nt == nt && tet_set(one.tets, nt) == tet_set(mesh.tets, nt),
+               "the tets with 1 thread equal those with the default pool");
+        expect(again.nt == nt && std::equal(one.tets, one.tets + 4 * nt, again.tets) &&
+                   std::equal(one.opp, one.opp + 4 * nt, again.opp),
+               "1 thread: tets and opposite[] equal bit for bit between runs");
     }
     check_status(tsr_set_num_threads(0), "tsr_set_num_threads(0)");
 }

@@ -10,11 +10,9 @@ mod triangulation;
 
 pub use predicates::{in_sphere, sphere_conflict};
 
-use std::sync::atomic::Ordering::Relaxed;
-
 use rayon::prelude::*;
 
-use triangulation::{initial_tet, reset_store, Inserted, Store, Worker, INF};
+use triangulation::{initial_tet, reset_store, Cell, Inserted, Store, Worker, INF};
 
 use super::mesh::{TetMesh, BOUNDARY};
 use crate::{Error, ErrorKind, Result};
@@ -37,6 +35,9 @@ pub struct Delaunay {
 /// `InvalidArgument` for non-finite or too large coordinates or more than
 /// 2³² − 3 points, `Degenerate` when fewer than 4 distinct points or all
 /// points coplanar leave no tetrahedralization.
+///
+/// The set of tets depends on the points only (not on the thread count);
+/// the tets are in storage order, reproducible with one thread.
 pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
     if points.len() > (u32::MAX - 2) as usize {
         return Err(Error::invalid(format!(
@@ -78,7 +79,7 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
     for d in &mut duplicates {
         *d = d.map(|i| order[i as usize]);
     }
-    let (mut tets, opposite) = crate::parallel::install(|| canonical_cells(&store, &order))?;
+    let (mut tets, opposite) = crate::parallel::install(|| compact_cells(&mut store, &order))?;
     drop(store);
     merge_to_lowest(&mut duplicates, &mut tets);
     Ok(Delaunay {
@@ -291,177 +292,71 @@ fn merge_to_lowest(duplicates: &mut Vec<[u32; 2]>, tets: &mut [[u32; 4]]) {
     *duplicates = out;
 }
 
-/// Even permutations bringing local slot `k` to position 0.
-const LEAD: [[usize; 4]; 4] = [[0, 1, 2, 3], [1, 0, 3, 2], [2, 3, 0, 1], [3, 2, 1, 0]];
-
-/// The canonical form of a live finite cell: the slot permutation (new
-/// position → old slot) of the even permutation that puts its lowest vertex
-/// first and the lowest of the others second; `None` for dead or infinite
-/// cells.
-#[inline]
-fn canonical_perm(cell: &triangulation::Cell) -> Option<[usize; 4]> {
-    let v = cell.v;
-    if cell.is_dead() || v.contains(&INF) {
-        return None;
-    }
-    let lo = (0..4).min_by_key(|&k| v[k]).expect("4 slots");
-    let mut perm = LEAD[lo];
-    // A rotation of slots 1..3 (even) puts the lowest of them second.
-    let r = (1..4).min_by_key(|&k| v[perm[k]]).expect("3 slots");
-    let tail = [perm[1], perm[2], perm[3]];
-    for k in 0..3 {
-        perm[1 + k] = tail[(r - 1 + k) % 3];
-    }
-    Some(perm)
-}
-
-/// Drops the cell numbers from (tet, cell) pairs in place, so the output
-/// never coexists with a copy of itself (it is the peak of memory use).
-fn into_tets(keyed: Vec<([u32; 4], u32)>) -> Vec<[u32; 4]> {
-    let len = keyed.len();
-    if len == 0 {
-        return Vec::new();
-    }
-    let mut keyed = std::mem::ManuallyDrop::new(keyed);
-    let (pairs, cap) = (keyed.as_mut_ptr(), keyed.capacity());
-    let tets = pairs as *mut [u32; 4];
-    // SAFETY: entry i moves from byte 20·i to byte 16·i; going forward, no
-    // write reaches an entry not yet read. The allocation is then shrunk to
-    // exactly `len` tets (same alignment, 4) and owned by the new vector.
-    unsafe {
-        for i in 0..len {
-            let (t, _) = pairs.add(i).read();
-            tets.add(i).write(t);
-        }
-        let old = std::alloc::Layout::array::<([u32; 4], u32)>(cap).expect("layout of the pairs");
-        let new = std::alloc::Layout::array::<[u32; 4]>(len).expect("layout of the tets");
-        let p = std::alloc::realloc(pairs as *mut u8, old, new.size()) as *mut [u32; 4];
-        if p.is_null() {
-            std::alloc::handle_alloc_error(new);
-        }
-        Vec::from_raw_parts(p, len, len)
-    }
-}
-
-/// The finite cells in a canonical form that depends only on the set of
-/// tets (so on the points), not on the insertion's schedule: each tet turned
-/// by an even permutation (orientation kept) so its lowest local vertex
-/// comes first and the lowest of the others second, tets ordered by their
-/// local vertices (spatially coherent: local indices follow the insertion
-/// order), then mapped to input indices; links to infinite cells become
-/// boundary markers. A counting sort on the first vertex, then a sort of
-/// each vertex's few tets.
-fn canonical_cells(store: &Store, order: &[u32]) -> (Vec<[u32; 4]>, Vec<u32>) {
-    use crate::tet::link::as_atomic;
-    let cells = store.len();
-    let n = order.len();
-    // Passes in storage order read the store sequentially; only the
-    // scatter into buckets and the link lookups are random.
-    let key = |c: usize| {
+/// The finite cells as tets (input indices) and their links, in storage
+/// order after compaction: the few live cells stored past the first
+/// `live` slots move into the dead or infinite slots below, so almost
+/// every cell keeps its index and both outputs are written in one
+/// streaming pass (storage order follows the insertion, so it is spatially
+/// coherent). Links to infinite cells become [`BOUNDARY`].
+fn compact_cells(store: &mut Store, order: &[u32]) -> (Vec<[u32; 4]>, Vec<u32>) {
+    let len = store.len();
+    let finite = |cell: &Cell| !cell.is_dead() && !cell.v.contains(&INF);
+    // Slots that are not finite cells (in increasing order), infinite cells.
+    let (mut empty, mut infinite) = (Vec::new(), Vec::new());
+    for c in 0..len {
         let cell = store.get(c);
-        canonical_perm(&cell).map(|p| p.map(|k| cell.v[k]))
-    };
-    let mut start = vec![0u32; n + 1];
-    {
-        let count = as_atomic(&mut start[1..]);
-        (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
-            if let Some(k) = key(c) {
-                count[k[0] as usize].fetch_add(1, Relaxed);
+        if !finite(&cell) {
+            empty.push(c as u32);
+            if !cell.is_dead() {
+                infinite.push(c as u32);
             }
-        });
-    }
-    for v in 1..start.len() {
-        start[v] += start[v - 1];
-    }
-    let total = start[n] as usize;
-    // (canonical vertices, old cell), bucketed by first vertex.
-    let mut keyed: Vec<([u32; 4], u32)> = Vec::with_capacity(total);
-    {
-        let mut cursor = start[..n].to_vec();
-        let cursor = as_atomic(&mut cursor);
-        let base = keyed.as_mut_ptr() as usize;
-        (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
-            if let Some(k) = key(c) {
-                let at = cursor[k[0] as usize].fetch_add(1, Relaxed) as usize;
-                // SAFETY: every `at` is distinct (one cursor increment each)
-                // and below `total`, the length of `keyed`.
-                unsafe { (base as *mut ([u32; 4], u32)).add(at).write((k, c as u32)) };
-            }
-        });
-        // SAFETY: the cursors started at the bucket starts and every bucket
-        // received exactly its count, so all `total` entries are written.
-        unsafe { keyed.set_len(total) };
-    }
-    // Sort each vertex's bucket (a few tets) by the canonical vertices.
-    let chunk = 1024;
-    let mut rest = keyed.as_mut_slice();
-    let mut pieces = Vec::with_capacity(n.div_ceil(chunk));
-    for b in (0..n).step_by(chunk) {
-        let e = (b + chunk).min(n);
-        let (piece, tail) = rest.split_at_mut((start[e] - start[b]) as usize);
-        pieces.push((b, piece));
-        rest = tail;
-    }
-    pieces.par_iter_mut().for_each(|(b, piece)| {
-        let mut at = 0;
-        for v in *b..(*b + chunk).min(n) {
-            let len = (start[v + 1] - start[v]) as usize;
-            piece[at..at + len].sort_unstable();
-            at += len;
         }
-    });
-    drop(start);
-    let mut new_id = vec![u32::MAX; cells];
-    {
-        let ids = as_atomic(&mut new_id);
-        keyed
-            .par_iter()
-            .enumerate()
-            .with_min_len(4096)
-            .for_each(|(t, (_, c))| ids[*c as usize].store(t as u32, Relaxed));
     }
-    keyed
-        .par_iter_mut()
-        .with_min_len(4096)
-        .for_each(|(k, _)| *k = k.map(|v| order[v as usize]));
-    let tets = into_tets(keyed);
-    // New slot of each old slot (2 bits each) of every finite cell.
-    let new_slot: Vec<u8> = (0..cells)
+    let live = len - empty.len();
+    // Each infinite cell links its hull face to the finite cell beyond it.
+    for &i in &infinite {
+        let cell = store.get(i as usize);
+        let k = cell
+            .v
+            .iter()
+            .position(|&x| x == INF)
+            .expect("an infinite cell");
+        let g = cell.n[k];
+        store.get_mut(g as usize / 4).n[g as usize % 4] = BOUNDARY;
+    }
+    // Holes below `live` take the finite cells above it; their neighbours'
+    // links follow (a neighbour moved later carries its updated links).
+    let holes = empty.iter().take_while(|&&c| (c as usize) < live);
+    let mut above = empty
+        .iter()
+        .skip_while(|&&c| (c as usize) < live)
+        .peekable();
+    let mut movers = (live..len).filter(move |&c| {
+        while above.next_if(|&&e| (e as usize) < c).is_some() {}
+        above.peek().is_none_or(|&&e| e as usize != c)
+    });
+    for &h in holes {
+        let m = movers
+            .next()
+            .expect("as many finite cells above as holes below");
+        let cell = store.get(m);
+        *store.get_mut(h as usize) = cell;
+        for (f, &g) in cell.n.iter().enumerate() {
+            if g != BOUNDARY {
+                store.get_mut(g as usize / 4).n[g as usize % 4] = 4 * h + f as u32;
+            }
+        }
+    }
+    let store: &Store = store;
+    let tets: Vec<[u32; 4]> = (0..live)
         .into_par_iter()
         .with_min_len(4096)
-        .map(|c| match canonical_perm(&store.get(c)) {
-            Some(perm) => perm
-                .iter()
-                .enumerate()
-                .fold(0u8, |bits, (k, &o)| bits | (k as u8) << (2 * o)),
-            None => 0,
-        })
+        .map(|c| store.get(c).v.map(|v| order[v as usize]))
         .collect();
-    // Links: for old half-face (c, o), the neighbour's cell d and face f
-    // give the new half-face 4·new_id[d] + (f's new slot in d).
-    let mut opposite: Vec<u32> = Vec::with_capacity(4 * total);
-    {
-        let base = opposite.as_mut_ptr() as usize;
-        (0..cells).into_par_iter().with_min_len(4096).for_each(|c| {
-            let t = new_id[c];
-            if t == u32::MAX {
-                return;
-            }
-            let cell = store.get(c);
-            let perm = canonical_perm(&cell).expect("a finite cell");
-            for (k, &o) in perm.iter().enumerate() {
-                let g = cell.n[o] as usize;
-                let d = g / 4;
-                let link = match new_id[d] {
-                    u32::MAX => BOUNDARY,
-                    u => 4 * u + u32::from(new_slot[d] >> (2 * (g % 4)) & 3),
-                };
-                // SAFETY: (t, k) runs over 0..total × 0..4 once each.
-                unsafe { (base as *mut u32).add(4 * t as usize + k).write(link) };
-            }
-        });
-        // SAFETY: every entry was written exactly once above.
-        unsafe { opposite.set_len(4 * total) };
-    }
-    (tets, opposite)
+    let opposite: Vec<[u32; 4]> = (0..live)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map(|c| store.get(c).n)
+        .collect();
+    (tets, opposite.into_flattened())
 }

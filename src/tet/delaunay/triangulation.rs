@@ -111,6 +111,11 @@ impl Store {
         // SAFETY: see `Store`; callers hold exclusive access between phases.
         unsafe { *self.cells[c].get() }
     }
+
+    /// The cell in slot c, to modify between phases.
+    pub fn get_mut(&mut self, c: usize) -> &mut Cell {
+        self.cells[c].get_mut()
+    }
 }
 
 /// Clears all stamps and locks (between phases).
