@@ -20,6 +20,15 @@ pub(crate) const SPAN: i32 = 59;
 /// shared by all, and the number of bits they span (all |X| < 2^span), or
 /// `None` when they span more than [`SPAN`] bits (or are not finite).
 fn integers<const N: usize>(p: &[[f64; 3]; N]) -> Option<([[i64; 3]; N], i32)> {
+    // Small integers (lattices, voxel indices) directly.
+    const SMALL: f64 = (1u64 << SPAN_128) as f64;
+    // (`x as i64` rather than `trunc`, a library call without SSE4.1.)
+    if p.iter()
+        .flatten()
+        .all(|&x| x.abs() < SMALL && x == x as i64 as f64)
+    {
+        return Some((p.map(|q| q.map(|x| x as i64)), SPAN_128));
+    }
     // |x| = m·2^u with an integer mantissa m.
     let split = p.map(|q| {
         q.map(|x| {
