@@ -262,6 +262,24 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
         self.store.meta[c as usize].store(owner | u64::from(stamp), Ordering::Relaxed);
     }
 
+    /// Starts loading the cells (and their stamps) around cavity cell c,
+    /// which are tested when c is popped: the search is bound by memory
+    /// latency, not arithmetic.
+    #[inline]
+    fn prefetch_neighbours(&self, c: u32) {
+        #[cfg(target_arch = "x86_64")]
+        for g in self.cell(c).n {
+            let d = g as usize / 4;
+            // SAFETY: prefetching has no effect on memory; both pointers are
+            // in bounds (d is a valid cell index).
+            unsafe {
+                use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+                _mm_prefetch::<_MM_HINT_T0>(self.store.cells.as_ptr().add(d) as *const i8);
+                _mm_prefetch::<_MM_HINT_T0>(self.store.meta.as_ptr().add(d) as *const i8);
+            }
+        }
+    }
+
     #[inline]
     fn cell(&self, c: u32) -> Cell {
         // SAFETY: the cell is locked by this worker (or the phase is sequential).
@@ -496,6 +514,7 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
         self.boundary.clear();
         self.stack.push(seed);
         self.set_stamp(seed, hit);
+        self.prefetch_neighbours(seed);
         while let Some(c) = self.stack.pop() {
             self.cavity.push(c);
             let cell = self.cell(c);
@@ -512,6 +531,7 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
                 if mark != miss && self.conflict(self.cell(d).v, p) {
                     self.set_stamp(d, hit);
                     self.stack.push(d);
+                    self.prefetch_neighbours(d);
                 } else {
                     self.set_stamp(d, miss);
                     self.boundary.push((face.map(|l| cell.v[l]), g));
