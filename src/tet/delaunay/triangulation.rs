@@ -361,24 +361,22 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
     }
 
     /// Links faces 0, 1, 2 of the new cells (apex at local vertex 3): face
-    /// k holds the apex and the edge {v0, v1, v2} ∖ {vk}; two new cells
-    /// sharing that edge are neighbours across it.
+    /// k holds the apex and an edge of the cavity's boundary, directed as in
+    /// [`star_edges`]. The boundary is a closed oriented surface, so each of
+    /// its edges appears once in each direction: the neighbour across the
+    /// face with edge a→b is the face with edge b→a. All edges go into the
+    /// table first, then every lookup succeeds (no unpredictable branch).
     fn link_star(&mut self) {
         self.edges.reset(self.new.len() * 3);
-        for k in 0..self.new.len() {
-            let c = self.new[k];
-            let v = self.cell(c).v;
-            for f in 0..3 {
-                let (a, b) = match f {
-                    0 => (v[1], v[2]),
-                    1 => (v[0], v[2]),
-                    _ => (v[0], v[1]),
-                };
-                let h = 4 * c + f as u32;
-                if let Some(g) = self.edges.take_or_put(a, b, h) {
-                    self.cell_mut(c).n[f] = g;
-                    self.cell_mut(g / 4).n[g as usize % 4] = h;
-                }
+        for &c in &self.new {
+            for (f, (a, b)) in star_edges(self.cell(c).v).into_iter().enumerate() {
+                self.edges.put(a, b, 4 * c + f as u32);
+            }
+        }
+        for &c in &self.new {
+            let cell = self.cell_mut(c);
+            for (f, (a, b)) in star_edges(cell.v).into_iter().enumerate() {
+                cell.n[f] = self.edges.get(b, a);
             }
         }
     }
@@ -595,8 +593,16 @@ impl<'s, const PAR: bool> Worker<'s, PAR> {
     }
 }
 
-/// A small open-addressing table from an unordered edge to a half-face,
-/// cleared per insertion; each edge of a cavity's boundary is seen twice.
+/// The edges of faces 0, 1, 2 of a new cell [v0, v1, v2, apex], directed
+/// so that the edges of the cavity boundary face (v1, v0, v2) the cell was
+/// built on run the same way round (for every new cell alike).
+#[inline]
+fn star_edges(v: [u32; 4]) -> [(u32, u32); 3] {
+    [(v[2], v[1]), (v[0], v[2]), (v[1], v[0])]
+}
+
+/// A small open-addressing table from a directed edge to a half-face,
+/// cleared per insertion.
 #[derive(Default)]
 struct EdgeTable {
     keys: Vec<u64>,
@@ -605,10 +611,8 @@ struct EdgeTable {
 }
 
 impl EdgeTable {
+    /// An empty slot (no edge runs from the infinite vertex to itself).
     const EMPTY: u64 = u64::MAX;
-    /// A taken entry: probes continue past it (no real edge has this key,
-    /// whose low half exceeds its high half).
-    const TAKEN: u64 = u64::MAX - 1;
 
     fn reset(&mut self, entries: usize) {
         let size = (2 * entries).next_power_of_two().max(16);
@@ -621,24 +625,34 @@ impl EdgeTable {
         self.mask = size - 1;
     }
 
-    /// Returns the half-face stored for edge {a, b} (and removes it), or
-    /// stores `h` for it.
-    fn take_or_put(&mut self, a: u32, b: u32, h: u32) -> Option<u32> {
-        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        let key = (u64::from(lo) << 32) | u64::from(hi);
-        let mut s = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 32) as usize & self.mask;
-        loop {
-            let k = self.keys[s];
-            if k == Self::EMPTY {
-                self.keys[s] = key;
-                self.values[s] = h;
-                return None;
-            }
-            if k == key {
-                self.keys[s] = Self::TAKEN;
-                return Some(self.values[s]);
-            }
+    #[inline]
+    fn slot(&self, key: u64) -> usize {
+        (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 32) as usize & self.mask
+    }
+
+    /// Stores half-face h for edge a→b (not yet stored).
+    #[inline]
+    fn put(&mut self, a: u32, b: u32, h: u32) {
+        let key = (u64::from(a) << 32) | u64::from(b);
+        let mut s = self.slot(key);
+        while self.keys[s] != Self::EMPTY {
             s = (s + 1) & self.mask;
+        }
+        self.keys[s] = key;
+        self.values[s] = h;
+    }
+
+    /// The half-face stored for edge a→b, which must be present.
+    #[inline]
+    fn get(&self, a: u32, b: u32) -> u32 {
+        let key = (u64::from(a) << 32) | u64::from(b);
+        let mut s = self.slot(key);
+        loop {
+            match self.keys[s] {
+                k if k == key => return self.values[s],
+                Self::EMPTY => panic!("Delaunay insertion: an open cavity boundary (internal error)"),
+                _ => s = (s + 1) & self.mask,
+            }
         }
     }
 }
