@@ -26,7 +26,9 @@ fn c3(p: [f64; 3]) -> Coord3D<f64> {
 /// Positive when e lies inside the circumsphere of the positive tet
 /// (a, b, c, d), negative outside, zero when cospherical. Exact.
 /// The floating-point determinant is returned when it exceeds Shewchuk's
-/// stage-A error bound (inlined), else the adaptive exact evaluation decides.
+/// stage-A error bound (inlined, with a semi-static bound on his permanent);
+/// else fixed-point integer arithmetic decides (±1 or 0) where the
+/// coordinates allow it, or the adaptive exact evaluation.
 #[inline]
 pub fn in_sphere(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]) -> f64 {
     let (aex, aey, aez) = (a[0] - e[0], a[1] - e[1], a[2] - e[2]);
@@ -54,18 +56,17 @@ pub fn in_sphere(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]
     let clift = cex * cex + cey * cey + cez * cez;
     let dlift = dex * dex + dey * dey + dez * dez;
     let det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-    let (az, bz, cz, dz) = (aez.abs(), bez.abs(), cez.abs(), dez.abs());
-    let (ab_, ba_) = (aexbey.abs(), bexaey.abs());
-    let (bc_, cb_) = (bexcey.abs(), cexbey.abs());
-    let (cd_, dc_) = (cexdey.abs(), dexcey.abs());
-    let (da_, ad_) = (dexaey.abs(), aexdey.abs());
-    let (ac_, ca_) = (aexcey.abs(), cexaey.abs());
-    let (bd_, db_) = (bexdey.abs(), dexbey.abs());
-    let permanent = ((cd_ + dc_) * bz + (db_ + bd_) * cz + (bc_ + cb_) * dz) * alift
-        + ((da_ + ad_) * cz + (ac_ + ca_) * dz + (cd_ + dc_) * az) * blift
-        + ((ab_ + ba_) * dz + (bd_ + db_) * az + (da_ + ad_) * bz) * clift
-        + ((bc_ + cb_) * az + (ca_ + ac_) * bz + (ab_ + ba_) * cz) * dlift;
-    if det.abs() > ISP_ERRBOUND_A * permanent {
+    // A semi-static bound on Shewchuk's permanent: each of its 24 products
+    // |x·y|·|z|·lift is at most mx·my·mz·(mx² + my² + mz²), with m the largest
+    // magnitude of each difference coordinate.
+    let m = |p: f64, q: f64, r: f64, s: f64| p.abs().max(q.abs()).max(r.abs()).max(s.abs());
+    let (mx, my, mz) = (
+        m(aex, bex, cex, dex),
+        m(aey, bey, cey, dey),
+        m(aez, bez, cez, dez),
+    );
+    let permanent = mx * my * mz * (mx * mx + my * my + mz * mz);
+    if det.abs() > ISP_SEMI_STATIC * permanent {
         // Shewchuk's insphere is positive inside for orient3d(a,b,c,d) > 0,
         // which is our negative orientation.
         return -det;
@@ -76,8 +77,10 @@ pub fn in_sphere(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]
     -insphere(c3(a), c3(b), c3(c), c3(d), c3(e))
 }
 
-/// Stage-A relative error bound of the in-sphere determinant.
-const ISP_ERRBOUND_A: f64 = (16.0 + 224.0 * EPSILON) * EPSILON;
+/// Stage-A relative error bound of the in-sphere determinant (Shewchuk),
+/// times the 24 products of the permanent, with a margin for the rounding
+/// of the bound itself.
+const ISP_SEMI_STATIC: f64 = (16.0 + 224.0 * EPSILON) * EPSILON * 24.0 * (1.0 + 1e-6);
 
 /// Lexicographic order on (x, y, z).
 #[inline]
@@ -208,6 +211,39 @@ mod tests {
         let a = sphere_conflict([O, X, Y, Z], xyz);
         let b = sphere_conflict([X, Y, Z, xyz], O);
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn filter_agrees_with_shewchuk_near_degeneracy() {
+        // Points a few ulps off a common sphere (the filter must hand these
+        // to exact arithmetic), at several scales and offsets.
+        let mut s = 7u64;
+        let mut unit = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let sign = |x: f64| if x == 0.0 { 0.0 } else { x.signum() };
+        let mut decided = 0;
+        for k in 0..20_000 {
+            let scale = 10f64.powi(k % 13 - 6);
+            let centre = [unit(), unit(), unit()].map(|x| (x - 0.5) * scale * 10.0);
+            let p: [[f64; 3]; 5] = std::array::from_fn(|_| {
+                let (t, f) = (
+                    unit() * std::f64::consts::PI,
+                    unit() * std::f64::consts::TAU,
+                );
+                let dir = [t.sin() * f.cos(), t.sin() * f.sin(), t.cos()];
+                let r = scale * (1.0 + (unit() - 0.5) * 1e-14);
+                std::array::from_fn(|i| centre[i] + r * dir[i])
+            });
+            let exact = -insphere(c3(p[0]), c3(p[1]), c3(p[2]), c3(p[3]), c3(p[4]));
+            let fast = in_sphere(p[0], p[1], p[2], p[3], p[4]);
+            assert_eq!(sign(fast), sign(exact), "{p:?}");
+            decided += (exact != 0.0) as usize;
+        }
+        assert!(decided > 10_000);
     }
 
     #[test]

@@ -650,7 +650,9 @@ impl EdgeTable {
         loop {
             match self.keys[s] {
                 k if k == key => return self.values[s],
-                Self::EMPTY => panic!("Delaunay insertion: an open cavity boundary (internal error)"),
+                Self::EMPTY => {
+                    panic!("Delaunay insertion: an open cavity boundary (internal error)")
+                }
                 _ => s = (s + 1) & self.mask,
             }
         }
