@@ -59,8 +59,10 @@ fn integers<const N: usize>(p: &[[f64; 3]; N]) -> Option<([[i64; 3]; N], i32)> {
         std::array::from_fn(|k| {
             let (m, u, _) = split[i][k];
             // Exact: a right shift drops only trailing zeros, a left shift
-            // stays below 2^SPAN.
-            let v = if u >= low {
+            // stays below 2^SPAN (zeros, whose u is arbitrary, stay zero).
+            let v = if m == 0 {
+                0
+            } else if u >= low {
                 m << (u - low)
             } else {
                 m >> (low - u)
