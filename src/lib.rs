@@ -9,6 +9,8 @@
 //! * [`filter`]: separable convolution, Gaussian smoothing, gradient operators;
 //! * [`tet`]: tetrahedral meshes (half-faces, point location, interpolation,
 //!   gradients, quality, grid tetrahedralization);
+//! * [`surface`]: polygon surface meshes, their edges, topology checks, area
+//!   and volume;
 //! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
 //! * [`ffi`]: the C ABI (`include/tessera.h`), a thin layer over the modules above.
 //!
@@ -23,6 +25,7 @@ pub mod io;
 pub mod parallel;
 pub mod progress;
 pub mod recon;
+pub mod surface;
 pub mod tet;
 
 pub use error::{Error, ErrorKind, Result};
