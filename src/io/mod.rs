@@ -3,7 +3,9 @@
 //! for tetrahedral meshes ([`TetData`]): TetGen `.node`/`.ele`/`.face`
 //! ([`tetgen`]) and VTK legacy unstructured grids ([`vtk::ugrid`]), chosen by
 //! extension in [`read_tetmesh`] and [`write_tetmesh`]; point clouds (TetGen
-//! `.node`, `.xyz`/`.pts`/`.txt`, OBJ, PLY) by extension in [`read_points`] ([`points`]).
+//! `.node`, `.xyz`/`.pts`/`.txt`, OBJ, PLY) by extension in [`read_points`] ([`points`]);
+//! surface meshes (OBJ, PLY, OFF, VTK legacy polydata, STL) by extension in
+//! [`read_surface`] and [`write_surface`] ([`surface`]).
 //!
 //! Readers never panic on malformed input: they return [`Error`] of kind
 //! `Parse` whose message names the file and the line or field at fault, or of
@@ -13,6 +15,7 @@ pub mod nrrd;
 pub mod png;
 pub mod points;
 pub mod raw;
+pub mod surface;
 pub mod tetgen;
 pub mod vtk;
 
@@ -28,6 +31,7 @@ use crate::tet::TetData;
 use crate::{Error, Result};
 
 pub use points::read_points;
+pub use surface::{read_surface, write_surface};
 
 /// Byte order of multi-byte samples in a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

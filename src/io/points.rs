@@ -140,7 +140,7 @@ fn parse_obj(path: &Path, bytes: &[u8]) -> Result<Vec<[f64; 3]>> {
 
 /// A PLY scalar type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Scalar {
+pub(super) enum Scalar {
     I8,
     U8,
     I16,
@@ -166,7 +166,7 @@ impl Scalar {
         })
     }
 
-    fn size(self) -> usize {
+    pub(super) fn size(self) -> usize {
         match self {
             Scalar::I8 | Scalar::U8 => 1,
             Scalar::I16 | Scalar::U16 => 2,
@@ -175,7 +175,7 @@ impl Scalar {
         }
     }
 
-    fn is_integer(self) -> bool {
+    pub(super) fn is_integer(self) -> bool {
         !matches!(self, Scalar::F32 | Scalar::F64)
     }
 
@@ -206,7 +206,7 @@ impl Scalar {
 
 /// A property of a PLY element.
 #[derive(Debug, Clone, Copy)]
-enum Property {
+pub(super) enum Property {
     Scalar(Scalar),
     /// A count of type `count`, then that many items of type `item`.
     List {
@@ -215,33 +215,33 @@ enum Property {
     },
 }
 
-struct Element {
-    name: String,
-    count: usize,
-    properties: Vec<(String, Property)>,
+pub(super) struct Element {
+    pub name: String,
+    pub count: usize,
+    pub properties: Vec<(String, Property)>,
     /// The header line declaring it.
-    line: usize,
+    pub line: usize,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Format {
+pub(super) enum Format {
     Ascii,
     Binary { big: bool },
 }
 
 /// What a PLY header declares, and where its data starts.
-struct Header {
-    format: Format,
-    elements: Vec<Element>,
+pub(super) struct Header {
+    pub format: Format,
+    pub elements: Vec<Element>,
     /// Index in `elements` of the `vertex` element.
-    vertex: usize,
+    pub vertex: usize,
     /// Indices in the vertex element's properties of x, y and z.
-    xyz: [usize; 3],
+    pub xyz: [usize; 3],
 }
 
 /// Reads the header up to and including `end_header`, leaving `t` at the
 /// first byte of the data.
-fn ply_header(path: &Path, t: &mut Tokens) -> Result<Header> {
+pub(super) fn ply_header(path: &Path, t: &mut Tokens) -> Result<Header> {
     let magic = t.rest_of_line();
     if magic.map(str::trim_end) != Some("ply") {
         return Err(at(
@@ -401,7 +401,7 @@ fn parse_ply(path: &Path, bytes: &[u8]) -> Result<Vec<[f64; 3]>> {
 }
 
 /// "vertex 3 of 10", "element face 0 of 2".
-fn instance(e: &Element, i: usize) -> String {
+pub(super) fn instance(e: &Element, i: usize) -> String {
     match e.name.as_str() {
         "vertex" => format!("vertex {i} of {}", e.count),
         name => format!("element {name} {i} of {}", e.count),
@@ -410,7 +410,7 @@ fn instance(e: &Element, i: usize) -> String {
 
 /// The next token of `what`, which must be a number (skipped data must be
 /// well formed too, or the vertices after it would be misread).
-fn ascii_number<'a>(
+pub(super) fn ascii_number<'a>(
     path: &Path,
     t: &mut Tokens<'a>,
     what: &dyn Fn() -> String,
@@ -494,15 +494,15 @@ fn ply_ascii(path: &Path, h: &Header, mut t: Tokens) -> Result<Vec<[f64; 3]>> {
 }
 
 /// Binary PLY data, read from a byte offset.
-struct Cursor<'a> {
-    path: &'a Path,
-    bytes: &'a [u8],
-    pos: usize,
-    big: bool,
+pub(super) struct Cursor<'a> {
+    pub path: &'a Path,
+    pub bytes: &'a [u8],
+    pub pos: usize,
+    pub big: bool,
 }
 
 impl<'a> Cursor<'a> {
-    fn err(&self, pos: usize, message: impl Display) -> Error {
+    pub(super) fn err(&self, pos: usize, message: impl Display) -> Error {
         Error::parse(format!(
             "{}: byte offset {pos}: {message}",
             self.path.display()
@@ -510,7 +510,7 @@ impl<'a> Cursor<'a> {
     }
 
     /// The next `n` bytes, in `what`.
-    fn take(&mut self, n: usize, what: &dyn Fn() -> String) -> Result<&'a [u8]> {
+    pub(super) fn take(&mut self, n: usize, what: &dyn Fn() -> String) -> Result<&'a [u8]> {
         match self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()) {
             Some(end) => {
                 let b = &self.bytes[self.pos..end];
@@ -528,7 +528,7 @@ impl<'a> Cursor<'a> {
         }
     }
 
-    fn scalar(&mut self, s: Scalar, what: &dyn Fn() -> String) -> Result<f64> {
+    pub(super) fn scalar(&mut self, s: Scalar, what: &dyn Fn() -> String) -> Result<f64> {
         let big = self.big;
         self.take(s.size(), what).map(|b| s.decode(b, big))
     }

@@ -76,13 +76,9 @@ impl SurfaceMesh {
                     "face {i} {face:?} refers to vertex {v}, but the mesh has {n} vertices"
                 )));
             }
-            if let Some((k, &v)) = face
-                .iter()
-                .enumerate()
-                .find(|&(k, v)| face[..k].contains(v))
-            {
+            if let Some(v) = repeated_vertex(face) {
                 return Err(Error::invalid(format!(
-                    "face {i} {face:?} repeats vertex {v} (at corner {k})"
+                    "face {i} {face:?} repeats vertex {v}"
                 )));
             }
         }
@@ -218,6 +214,21 @@ impl SurfaceMesh {
     pub fn topology(&self) -> Topology {
         self.edges().topology(self)
     }
+}
+
+/// A vertex that occurs twice in `face`, if any: O(k²) for small faces,
+/// O(k log k) for large ones.
+pub(crate) fn repeated_vertex(face: &[u32]) -> Option<u32> {
+    if face.len() <= 16 {
+        return face
+            .iter()
+            .enumerate()
+            .find(|&(k, v)| face[..k].contains(v))
+            .map(|(_, &v)| v);
+    }
+    let mut sorted = face.to_vec();
+    sorted.sort_unstable();
+    sorted.windows(2).find(|w| w[0] == w[1]).map(|w| w[0])
 }
 
 fn check_finite(what: &str, field: &str, values: &[[f64; 3]]) -> Result<()> {

@@ -22,7 +22,7 @@ fn constructors_reject_bad_faces_and_positions() {
     );
     invalid(
         SurfaceMesh::from_faces(p(), [[0, 1, 2, 1]]),
-        "face 0 [0, 1, 2, 1] repeats vertex 1 (at corner 3)",
+        "face 0 [0, 1, 2, 1] repeats vertex 1",
     );
     let mut bad = p();
     bad[2][2] = f64::INFINITY;
@@ -86,6 +86,11 @@ fn accessors_and_fan_triangulation() {
     assert_eq!(tm.num_faces(), 12);
     assert_eq!(tm.face(3), [4, 7, 6]);
     assert_eq!(tm.positions(), c.positions());
+    let big: Vec<u32> = (0..20).chain([7]).collect();
+    invalid(
+        SurfaceMesh::from_faces(vec![[0.0; 3]; 20], [big]),
+        "repeats vertex 7",
+    );
     let pentagon = SurfaceMesh::from_faces(vec![[0.0; 3]; 5], [[0, 1, 2, 3, 4]]).unwrap();
     assert_eq!(pentagon.triangles(), [[0, 1, 2], [0, 2, 3], [0, 3, 4]]);
 }

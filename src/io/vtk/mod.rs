@@ -9,6 +9,7 @@
 //! Sections after the scalars are ignored. Negative spacings are flipped as
 //! for NRRD. Tetrahedral meshes (`UNSTRUCTURED_GRID`) are in [`ugrid`].
 
+pub mod polydata;
 pub mod ugrid;
 mod write;
 
