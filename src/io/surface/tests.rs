@@ -1,1 +1,300 @@
+use super::*;
+use crate::io::testutil::scratch;
+use crate::surface::shapes::{cube, octahedron};
+use crate::surface::NamedArray;
+use crate::ErrorKind;
 
+/// A cube with positions whose decimal forms are long (1/3, 0.1 …), normals
+/// and two attributes, one of them NaN-free but negative and tiny.
+fn decorated() -> SurfaceMesh {
+    let c = cube();
+    let positions: Vec<[f64; 3]> = c
+        .positions()
+        .iter()
+        .map(|p| p.map(|x| x / 3.0 + 0.1))
+        .collect();
+    let normals = positions.iter().map(|p| p.map(|x| x - 0.5)).collect();
+    let mut m = SurfaceMesh::from_faces(positions, c.faces())
+        .unwrap()
+        .with_normals(normals)
+        .unwrap();
+    for (name, scale) in [("temperature", 1.0 / 7.0), ("tiny", -1e-300)] {
+        let values = (0..8).map(|i| i as f64 * scale).collect();
+        m.add_attribute(NamedArray {
+            name: name.into(),
+            values,
+        })
+        .unwrap();
+    }
+    m
+}
+
+fn faces(m: &SurfaceMesh) -> Vec<Vec<u32>> {
+    m.faces().map(<[u32]>::to_vec).collect()
+}
+
+#[test]
+fn round_trips_keep_what_each_format_holds() {
+    let dir = scratch("surface-round-trip");
+    let m = decorated();
+    // (extension, keeps normals, keeps attributes)
+    for (ext, normals, attributes) in [
+        ("obj", true, false),
+        ("ply", true, true),
+        ("off", false, false),
+        ("vtk", true, true),
+    ] {
+        let path = dir.join(format!("m.{ext}"));
+        write_surface(&m, &path).unwrap();
+        let r = read_surface(&path).unwrap();
+        let bits = |m: &SurfaceMesh| -> Vec<u64> {
+            m.positions()
+                .iter()
+                .flatten()
+                .map(|x| x.to_bits())
+                .collect()
+        };
+        assert_eq!(bits(&r), bits(&m), "{ext}");
+        assert_eq!(faces(&r), faces(&m), "{ext}");
+        assert_eq!(
+            r.normals(),
+            if normals { m.normals() } else { None },
+            "{ext}"
+        );
+        let expected = if attributes { m.attributes() } else { &[] };
+        assert_eq!(r.attributes(), expected, "{ext}");
+    }
+    let path = dir.join("ascii.ply");
+    ply::write_ply(&m, &path, false).unwrap();
+    assert_eq!(read_surface(&path).unwrap(), m);
+    assert!(std::fs::read_to_string(&path)
+        .unwrap()
+        .contains("format ascii 1.0"));
+}
+
+#[test]
+fn stl_round_trip_merges_corners_into_the_original_vertices() {
+    let dir = scratch("surface-stl");
+    let m = octahedron();
+    let path = dir.join("o.stl");
+    write_surface(&m, &path).unwrap();
+    assert_eq!(std::fs::metadata(&path).unwrap().len(), 84 + 50 * 8);
+    let r = read_surface(&path).unwrap();
+    // Corners come in first-appearance order: the octahedron's are 0, 2, 4, 1, 3, 5.
+    let order: [u32; 6] = [0, 2, 4, 1, 3, 5];
+    assert_eq!(r.positions(), order.map(|v| m.positions()[v as usize]));
+    let renumbered: Vec<[u32; 3]> = m
+        .triangles()
+        .iter()
+        .map(|t| t.map(|v| order.iter().position(|&o| o == v).unwrap() as u32))
+        .collect();
+    assert_eq!(r.triangles(), renumbered);
+    assert!(r.topology().is_closed());
+    assert_eq!(r.volume(), m.volume());
+}
+
+#[test]
+fn stl_ascii_is_read_with_shared_vertices() {
+    let dir = scratch("surface-stl-ascii");
+    let path = dir.join("t.stl");
+    let facet = |a: &str, b: &str, c: &str| {
+        format!(
+            "facet normal 0 0 1\n outer loop\n  vertex {a}\n  vertex {b}\n  vertex {c}\n endloop\nendfacet\n"
+        )
+    };
+    let text = format!(
+        "solid two\n{}{}{}endsolid two\n",
+        facet("0 0 0", "1 0 0", "0 1 0"),
+        facet("1 0 0", "1 1 0", "0 1 -0"),
+        facet("1 0 0", "1 0 0", "0 1 0"), // degenerate: dropped
+    );
+    std::fs::write(&path, text).unwrap();
+    let r = read_surface(&path).unwrap();
+    assert_eq!(r.num_vertices(), 4);
+    assert_eq!(faces(&r), [[0, 1, 2], [1, 3, 2]]);
+}
+
+#[test]
+fn obj_reads_every_corner_form_and_relative_indices() {
+    let dir = scratch("surface-obj");
+    let path = dir.join("q.obj");
+    let text = "# a quad and a triangle\nv 0 0 0\nv 1 0 0\nv 1 1 0 1.0\nv 0 1 0 0.5 0.5 0.5\n\
+                vt 0 0\nvn 0 0 1\ng part\nf 1 2/1 3//1 4/1/1\nf -4 -3 -1 # relative\nl 1 2\n";
+    std::fs::write(&path, text).unwrap();
+    let r = read_surface(&path).unwrap();
+    assert_eq!(faces(&r), [vec![0, 1, 2, 3], vec![0, 1, 3]]);
+    assert_eq!(r.normals(), None, "corners without normals drop them");
+    std::fs::write(
+        &path,
+        text.replace("f 1 2/1 3//1 4/1/1", "f 1//1 2//1 3//1 4//1")
+            .replace("f -4 -3 -1", "f -4//-1 -3//1 -1//1"),
+    )
+    .unwrap();
+    assert_eq!(
+        read_surface(&path).unwrap().normals(),
+        Some(&[[0.0, 0.0, 1.0]; 4][..])
+    );
+}
+
+/// Writes `text` as `name` and returns the message of the error reading it.
+fn parse_error(dir: &Path, name: &str, text: &[u8]) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    let e = read_surface(&path).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Parse, "{}", e.message);
+    assert!(e.message.contains(name), "{}", e.message);
+    e.message
+}
+
+#[test]
+fn malformed_text_files_name_the_line_and_the_problem() {
+    let dir = scratch("surface-malformed");
+    let ply = |format: &str, body: &str| {
+        format!(
+            "ply\nformat {format} 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+             property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n{body}"
+        )
+    };
+    let vtk =
+        |body: &str| format!("# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n{body}");
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("a.obj", "v 0 0 0\nv 1 0 x\n".into(), "line 2: v: z is \"x\", expected a finite number"),
+        ("b.obj", "v 0 0 0\nf 1 2\n".into(), "line 2: a face of 2 vertices"),
+        ("c.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n".into(), "line 4: vertex index 3 is out of range (there are 3 vertices)"),
+        ("d.obj", "v 0 0 0\nf 1 0 1\n".into(), "line 2: face corner \"0\": vertex index \"0\" is 0"),
+        ("e.obj", "v 0 0 0\nf -2 1 1\n".into(), "reaches before the first of the 1 vertexs so far"),
+        ("f.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1\n".into(), "line 4: the face repeats vertex 0"),
+        ("g.obj", "v 0 0 0\nvn 0 0 1\nf 1//a 1 1\n".into(), "line 3: face corner \"1//a\": normal index \"a\" is not an integer"),
+        ("h.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n".into(), "normal 1 is not defined (there are 0 so far)"),
+        ("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n".into(), "the file ends after 2 of 3 vertices"),
+        ("b.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n".into(), "line 6: face 0: vertex index 3 is out of range"),
+        ("c.off", "OFF\nthree 1 0\n".into(), "line 2: the vertex count is \"three\""),
+        ("d.off", "PLY\n".into(), "line 1: expected \"OFF\""),
+        ("e.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n".into(), "line 5: face 0: index 3 of 4 is \"\""),
+        ("a.ply", ply("ascii", "0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n"), "line 13: element face 0 of 1, property vertex_indices: vertex index 5 is out of range"),
+        ("b.ply", ply("ascii", "0 0 0\n1 0 nan\n"), "line 11: vertex 1 of 3, property z is \"nan\", expected a finite number"),
+        ("c.ply", ply("ascii", "0 0 0\n1 0 0\n0 1 0\n3 0 1\n"), "the file ends in element face 0 of 1"),
+        ("d.ply", ply("ascii", "0 0 0\n1 0 0\n0 1 0\n2.5 0 1\n"), "line 13: element face 0 of 1, property vertex_indices is \"2.5\", expected a vertex count"),
+        ("e.ply", ply("binary_big_endian", ""), "line 2: binary_big_endian PLY is not supported"),
+        ("f.ply", ply("ascii", "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").replace("vertex_indices", "colors"), "line 7: element face has no vertex_indices"),
+        ("a.vtk", vtk("POINTS 3 float\n0 0 0 1 0 0 0 1\n"), "the file ends after 8 of 9 point coordinates"),
+        ("b.vtk", vtk("POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 7\n"), "line 8: POLYGONS values: value 3: cell 0: vertex index 7 is out of range"),
+        ("c.vtk", vtk("POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 2 4\n3 0 1 2\n"), "line 7: POLYGONS 2 4: the 4 values hold 1 cells"),
+        ("d.vtk", vtk("POLYGONS 1 4\n3 0 1 2\n"), "line 5: POLYGONS before POINTS"),
+        ("e.vtk", vtk("POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOINT_DATA 4\n"), "line 7: POINT_DATA 4 does not match the 3 points"),
+        ("f.vtk", vtk("POINTS 1 float\n0 0 0\nTRIANGLE_STRIPS 1 4\n"), "line 7: unexpected \"TRIANGLE_STRIPS\""),
+        ("g.vtk", vtk("POINTS 1 quaternion\n"), "line 5: unknown data type \"quaternion\""),
+        ("h.vtk", vtk("POINTS 1 float\n0 0 0\nPOINT_DATA 1\nSCALARS s float 3\n"), "SCALARS s has 3 components, expected 1"),
+        ("a.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\nendloop\n".into(), "line 6: facet 0: \"endloop\" is not a number"),
+        ("b.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n".into(), "line 9: the file ends before \"endsolid\""),
+        ("c.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 inf\nendloop\nendfacet\nendsolid\n".into(), "line 3: facet 0: a corner coordinate is inf"),
+    ];
+    for (name, text, expected) in cases {
+        let message = parse_error(&dir, name, text.as_bytes());
+        assert!(message.contains(expected), "{name}: {message}");
+    }
+    let e = read_surface(&dir.join("m.xyz")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::InvalidArgument);
+    assert!(
+        e.message.contains("unknown surface mesh format"),
+        "{}",
+        e.message
+    );
+    let e = read_surface(&dir.join("missing.obj")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io);
+}
+
+#[test]
+fn binary_files_fail_cleanly_when_truncated_or_inconsistent() {
+    let dir = scratch("surface-binary");
+    let m = decorated();
+    for ext in ["ply", "stl"] {
+        let path = dir.join(format!("m.{ext}"));
+        write_surface(&m, &path).unwrap();
+        let full = std::fs::read(&path).unwrap();
+        for len in (0..full.len()).step_by(7) {
+            let cut = dir.join(format!("cut.{ext}"));
+            std::fs::write(&cut, &full[..len]).unwrap();
+            assert!(
+                read_surface(&cut).is_err(),
+                "{ext} cut at {len} of {}",
+                full.len()
+            );
+        }
+    }
+    // A binary PLY face index out of range, and a count past the data.
+    let path = dir.join("m.ply");
+    let mut bytes = std::fs::read(&path).unwrap();
+    let n = bytes.len();
+    bytes[n - 4..].copy_from_slice(&100i32.to_le_bytes());
+    let message = parse_error(&dir, "index.ply", &bytes);
+    assert!(message.contains(&format!("byte offset {n}: element face 5 of 6, property vertex_indices: vertex index 100 is out of range")), "{message}");
+    let mut stl = std::fs::read(dir.join("m.stl")).unwrap();
+    stl[80..84].copy_from_slice(&13u32.to_le_bytes());
+    let message = parse_error(&dir, "count.stl", &stl);
+    assert!(
+        message.contains("the header promises 13 triangles (650 bytes), the file holds 600 bytes"),
+        "{message}"
+    );
+}
+
+#[test]
+fn text_files_never_panic_when_truncated() {
+    let dir = scratch("surface-text-cut");
+    let m = decorated();
+    for ext in ["obj", "off", "vtk"] {
+        let path = dir.join(format!("m.{ext}"));
+        write_surface(&m, &path).unwrap();
+        let full = std::fs::read(&path).unwrap();
+        let mut errors = 0;
+        for len in 0..full.len() {
+            let cut = dir.join(format!("cut.{ext}"));
+            std::fs::write(&cut, &full[..len]).unwrap();
+            errors += read_surface(&cut).is_err() as usize;
+        }
+        // Most cuts end inside a record or before a count is met.
+        assert!(errors > full.len() / 2, "{ext}: {errors} of {}", full.len());
+    }
+}
+
+#[test]
+fn writers_refuse_what_the_format_cannot_hold() {
+    let dir = scratch("surface-refuse");
+    let mut m = cube();
+    m.add_attribute(NamedArray {
+        name: "two words".into(),
+        values: vec![0.0; 8],
+    })
+    .unwrap();
+    let e = write_surface(&m, &dir.join("m.ply")).unwrap_err();
+    assert!(
+        e.message
+            .contains("\"two words\" cannot be a PLY property name"),
+        "{}",
+        e.message
+    );
+    let e = write_surface(&m, &dir.join("m.vtk")).unwrap_err();
+    assert!(
+        e.message.contains("not printable ASCII without spaces"),
+        "{}",
+        e.message
+    );
+    let mut m = cube();
+    m.add_attribute(NamedArray {
+        name: "t".into(),
+        values: vec![f64::NAN; 8],
+    })
+    .unwrap();
+    let e = write_surface(&m, &dir.join("m.vtk")).unwrap_err();
+    assert!(e.message.contains("non-finite value NaN"), "{}", e.message);
+    // Binary PLY carries NaN.
+    write_surface(&m, &dir.join("m.ply")).unwrap();
+    assert!(read_surface(&dir.join("m.ply"))
+        .unwrap()
+        .attribute("t")
+        .unwrap()
+        .values[0]
+        .is_nan());
+    let e = write_surface(&m, &dir.join("m.3ds")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::InvalidArgument);
+}

@@ -84,7 +84,8 @@ impl Polydata<'_> {
                 ("points", None) => positions = Some(self.points()?),
                 ("polygons" | "vertices" | "lines", Some(n)) if !point_data => {
                     let keep = k == "polygons";
-                    self.cells(&k, n, keep.then_some(&mut faces))?;
+                    let key = k.to_ascii_uppercase();
+                    self.cells(&key, n, keep.then_some(&mut faces))?;
                 }
                 ("polygons" | "vertices" | "lines", None) => {
                     return Err(self.r.err(line, format!("{word} before POINTS")));
