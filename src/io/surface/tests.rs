@@ -298,3 +298,75 @@ fn writers_refuse_what_the_format_cannot_hold() {
     let e = write_surface(&m, &dir.join("m.3ds")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::InvalidArgument);
 }
+
+#[test]
+fn ply_properties_become_attributes_and_other_data_is_skipped() {
+    let dir = scratch("surface-ply-props");
+    let header = |format: &str| {
+        format!(
+            "ply\nformat {format} 1.0\ncomment extra\nelement vertex 3\nproperty float x\n\
+             property list uchar int ids\nproperty double y\nproperty float z\nproperty int label\n\
+             element edge 1\nproperty int a\nproperty int b\nelement face 1\nproperty uchar flag\n\
+             property list int uint vertex_index\nend_header\n"
+        )
+    };
+    let ascii = header("ascii") + "0 1 9 0 0 -1\n1 0 0 0 7\n0 2 5 6 1 0 3\n0 1\n1 3 0 1 2\n";
+    std::fs::write(dir.join("a.ply"), ascii).unwrap();
+    let mut binary = header("binary_little_endian").into_bytes();
+    for (x, ids, y, z, label) in [
+        (0f32, &[9][..], 0f64, 0f32, -1i32),
+        (1.0, &[], 0.0, 0.0, 7),
+        (0.0, &[5, 6], 1.0, 0.0, 3),
+    ] {
+        binary.extend(x.to_le_bytes());
+        binary.push(ids.len() as u8);
+        ids.iter()
+            .for_each(|i: &i32| binary.extend(i.to_le_bytes()));
+        binary.extend(y.to_le_bytes());
+        binary.extend(z.to_le_bytes());
+        binary.extend(label.to_le_bytes());
+    }
+    binary.extend([0i32, 1].iter().flat_map(|v| v.to_le_bytes()));
+    binary.push(1);
+    binary.extend([3i32, 0, 1, 2].iter().flat_map(|v| v.to_le_bytes()));
+    std::fs::write(dir.join("b.ply"), binary).unwrap();
+    for name in ["a.ply", "b.ply"] {
+        let m = read_surface(&dir.join(name)).unwrap();
+        assert_eq!(
+            m.positions(),
+            [[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            "{name}"
+        );
+        assert_eq!(faces(&m), [[0, 1, 2]], "{name}");
+        assert_eq!(m.normals(), None);
+        assert_eq!(m.attributes().len(), 1, "{name}");
+        assert_eq!(
+            m.attribute("label").unwrap().values,
+            [-1.0, 7.0, 3.0],
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn vtk_5_polydata_uses_offsets_and_connectivity() {
+    let dir = scratch("surface-vtk5");
+    let text = "# vtk DataFile Version 5.1\nvtk output\nASCII\nDATASET POLYDATA\n\
+                POINTS 4 float\n0 0 0 1 0 0 1 1 0 0 1 0\n\
+                METADATA\nINFORMATION 0\n\n\
+                LINES 2 2\nOFFSETS vtktypeint64\n0 2\nCONNECTIVITY vtktypeint64\n0 2\n\
+                POLYGONS 3 7\nOFFSETS vtktypeint64\n0 3 7\nCONNECTIVITY vtktypeint64\n0 1 2 0 1 2 3\n\
+                POINT_DATA 4\nNORMALS Normals float\n0 0 1 0 0 1 0 0 1 0 0 1\n\
+                SCALARS s double\nLOOKUP_TABLE default\n1 2 3 4\n";
+    std::fs::write(dir.join("v.vtk"), text).unwrap();
+    let m = read_surface(&dir.join("v.vtk")).unwrap();
+    assert_eq!(faces(&m), [vec![0, 1, 2], vec![0, 1, 2, 3]]);
+    assert_eq!(m.normals(), Some(&[[0.0, 0.0, 1.0]; 4][..]));
+    assert_eq!(m.attribute("s").unwrap().values, [1.0, 2.0, 3.0, 4.0]);
+    let bad = text.replace("0 3 7\n", "0 4 3\n");
+    let message = parse_error(&dir, "bad.vtk", bad.as_bytes());
+    assert!(
+        message.contains("line 17: offsets: value 2: 3, expected an offset in 4..=7"),
+        "{message}"
+    );
+}
