@@ -27,8 +27,7 @@ pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
     let mut t = Tokens::new(&bytes, 1);
     let mut positions = Vec::new();
     let mut normals = Vec::new();
-    // Per face: its line, its corners as (vertex, normal) 0-based, resolved.
-    let mut faces: Vec<(usize, Vec<(u32, Option<u32>)>)> = Vec::new();
+    let mut faces: Vec<(usize, Vec<Corner>)> = Vec::new();
     loop {
         let line = t.line();
         let Some(text) = t.rest_of_line() else { break };
@@ -80,6 +79,9 @@ pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
     }
 }
 
+/// A face corner as 0-based (vertex, normal); faces are kept with their line.
+type Corner = (u32, Option<u32>);
+
 /// x y z of a `v` or `vn` record, finite.
 fn triple<'a>(
     path: &Path,
@@ -121,7 +123,7 @@ fn corner(
     field: &str,
     vertices: usize,
     normals: usize,
-) -> Result<(u32, Option<u32>)> {
+) -> Result<Corner> {
     let mut parts = field.split('/');
     let resolve = |part: &str, what: &str, defined: usize| -> Result<u32> {
         let bad = |why: &str| {
