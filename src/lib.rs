@@ -27,6 +27,7 @@ pub mod progress;
 pub mod recon;
 pub mod surface;
 pub mod tet;
+mod vec3;
 
 pub use error::{Error, ErrorKind, Result};
 

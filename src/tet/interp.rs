@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::locate::OUTSIDE;
 use super::mesh::TetMesh;
-use super::predicates::{cross, dot, sub};
+use crate::vec3::{cross, dot, sub};
 use crate::Result;
 
 /// Interpolated value (and gradient) at a point, or `None` outside.

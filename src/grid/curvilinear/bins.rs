@@ -5,9 +5,9 @@
 use rayon::prelude::*;
 
 use super::hex::INSIDE;
-use super::vec3::{empty_box, union, Vec3};
 use super::{cell_ijk, corner_ids, CurvilinearGrid};
 use crate::error::try_vec;
+use crate::vec3::{empty_box, union, Vec3};
 use crate::Result;
 
 /// Bins per cell (by volume): with 1, a bin lists about 7 cells and random

@@ -3,7 +3,7 @@
 //! queries (the `Clamp` outside mode).
 
 use super::patch::{closest, Closest, Foot};
-use super::vec3::{box_dist2, empty_box, union, Vec3};
+use crate::vec3::{box_dist2, empty_box, union, Vec3};
 use crate::{Error, Result};
 
 /// Faces per leaf of the hierarchy.

@@ -7,7 +7,7 @@
 //! whose constant term `x_0 − p` is small near a root, so residuals keep their
 //! precision for grids far from the origin.
 
-use super::vec3::{cross, dot, empty_box, norm_inf, scale, sub, union, Vec3};
+use crate::vec3::{cross, dot, empty_box, norm_inf, scale, sub, union, Vec3};
 
 /// Parametric tolerance of "inside a cell": ξ ∈ [−INSIDE, 1 + INSIDE]³. It
 /// absorbs the rounding of points on shared faces (≈ 1e-16) with a wide margin
@@ -172,7 +172,7 @@ pub(super) fn weights([u, v, w]: Vec3) -> [f64; 8] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::curvilinear::vec3::add;
+    use crate::vec3::add;
 
     fn corners(mut f: impl FnMut(Vec3) -> Vec3) -> [Vec3; 8] {
         std::array::from_fn(|n| f([(n & 1) as f64, ((n >> 1) & 1) as f64, (n >> 2) as f64]))

@@ -5,9 +5,9 @@
 
 use super::bins::prefetch;
 use super::hex::{in_cell, Hex};
-use super::vec3::Vec3;
 use super::{corner_ids, CurvilinearGrid};
 use crate::grid::CellLocation;
+use crate::vec3::Vec3;
 
 /// Cells a walk visits before it falls back to the bins.
 const MAX_WALK: usize = 16;

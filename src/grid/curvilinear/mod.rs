@@ -44,7 +44,6 @@ mod locate;
 mod patch;
 mod sample;
 mod validate;
-mod vec3;
 
 #[cfg(test)]
 mod tests;

@@ -1,7 +1,7 @@
 //! Closest points on bilinear patches (the boundary faces of a curvilinear
 //! grid): `x(u, v) = (1−u)(1−v)·q0 + u(1−v)·q1 + (1−u)v·q2 + uv·q3`.
 
-use super::vec3::{add, dot, scale, sub, Vec3};
+use crate::vec3::{add, dot, scale, sub, Vec3};
 
 /// Newton iterations for an interior closest point.
 const MAX_ITERATIONS: usize = 20;

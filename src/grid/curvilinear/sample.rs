@@ -4,9 +4,9 @@
 
 use super::hex::{inverse_rows, weights, Hex};
 use super::patch::Foot;
-use super::vec3::{add, dot, scale, sub, Vec3};
 use super::{corner_ids, CurvilinearGrid};
 use crate::grid::{finite_point, Outside, Reconstruction, Sample, SampleOptions};
+use crate::vec3::{add, dot, scale, sub, Vec3};
 use crate::Result;
 
 /// Points per parallel task.

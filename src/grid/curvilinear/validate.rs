@@ -2,8 +2,8 @@
 
 use rayon::prelude::*;
 
-use super::vec3::{add, cross, dot, scale, sub, Vec3};
 use super::{cell_ijk, corner_ids, degenerate};
+use crate::vec3::{add, cross, dot, scale, sub, Vec3};
 use crate::{Error, Result};
 
 /// Cells whose scaled Jacobian (the determinant over the product of the three

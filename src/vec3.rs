@@ -1,37 +1,45 @@
-//! Small 3-vector and box helpers in f64.
+//! Small 3-vector and box helpers in f64, shared by the modules that need them.
 
-pub(super) type Vec3 = [f64; 3];
+pub(crate) type Vec3 = [f64; 3];
 
-pub(super) fn sub(a: Vec3, b: Vec3) -> Vec3 {
+#[inline]
+pub(crate) fn sub(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
-pub(super) fn add(a: Vec3, b: Vec3) -> Vec3 {
+#[inline]
+pub(crate) fn add(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
-pub(super) fn scale(a: Vec3, s: f64) -> Vec3 {
+#[inline]
+pub(crate) fn scale(a: Vec3, s: f64) -> Vec3 {
     [a[0] * s, a[1] * s, a[2] * s]
 }
-pub(super) fn dot(a: Vec3, b: Vec3) -> f64 {
+#[inline]
+pub(crate) fn dot(a: Vec3, b: Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
-pub(super) fn cross(a: Vec3, b: Vec3) -> Vec3 {
+#[inline]
+pub(crate) fn cross(a: Vec3, b: Vec3) -> Vec3 {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ]
 }
-pub(super) fn norm_inf(a: Vec3) -> f64 {
+#[inline]
+pub(crate) fn norm_inf(a: Vec3) -> f64 {
     a[0].abs().max(a[1].abs()).max(a[2].abs())
 }
 
 /// Axis-aligned box `[lower, upper]` containing nothing.
-pub(super) fn empty_box() -> [Vec3; 2] {
+#[inline]
+pub(crate) fn empty_box() -> [Vec3; 2] {
     [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]]
 }
 
 /// The smallest box containing both boxes.
-pub(super) fn union(a: [Vec3; 2], b: [Vec3; 2]) -> [Vec3; 2] {
+#[inline]
+pub(crate) fn union(a: [Vec3; 2], b: [Vec3; 2]) -> [Vec3; 2] {
     [
         std::array::from_fn(|i| a[0][i].min(b[0][i])),
         std::array::from_fn(|i| a[1][i].max(b[1][i])),
@@ -39,7 +47,8 @@ pub(super) fn union(a: [Vec3; 2], b: [Vec3; 2]) -> [Vec3; 2] {
 }
 
 /// Squared distance from `p` to box `b` (0 inside).
-pub(super) fn box_dist2(b: &[Vec3; 2], p: Vec3) -> f64 {
+#[inline]
+pub(crate) fn box_dist2(b: &[Vec3; 2], p: Vec3) -> f64 {
     (0..3)
         .map(|a| {
             let d = (b[0][a] - p[a]).max(p[a] - b[1][a]).max(0.0);
