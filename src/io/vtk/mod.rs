@@ -89,6 +89,25 @@ struct Reader<'a> {
 }
 
 impl Reader<'_> {
+    /// Skips the `METADATA` block VTK 9 may write after an array: lines up
+    /// to the first blank one.
+    fn skip_metadata(&mut self) {
+        let mut ahead = self.t.clone();
+        if !ahead
+            .next_token()
+            .is_some_and(|(w, _)| w.eq_ignore_ascii_case("metadata"))
+        {
+            return;
+        }
+        self.t = ahead;
+        self.t.rest_of_line();
+        while let Some(line) = self.t.rest_of_line() {
+            if line.trim().is_empty() {
+                break;
+            }
+        }
+    }
+
     fn err(&self, line: usize, message: impl std::fmt::Display) -> Error {
         at(self.path, line, message)
     }

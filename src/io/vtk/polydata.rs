@@ -110,7 +110,7 @@ impl Polydata<'_> {
                         v[k / 3][k % 3] = x;
                     })?;
                     normals = Some(v);
-                    self.metadata();
+                    self.r.skip_metadata();
                 }
                 _ => {
                     let message = format!(
@@ -183,24 +183,6 @@ impl Polydata<'_> {
         Ok(())
     }
 
-    /// Skips a `METADATA` block: lines up to the first blank one.
-    fn metadata(&mut self) {
-        let mut ahead = self.r.t.clone();
-        if !ahead
-            .next_token()
-            .is_some_and(|(w, _)| w.eq_ignore_ascii_case("metadata"))
-        {
-            return;
-        }
-        self.r.t = ahead;
-        self.r.t.rest_of_line();
-        while let Some(line) = self.r.t.rest_of_line() {
-            if line.trim().is_empty() {
-                break;
-            }
-        }
-    }
-
     fn points(&mut self) -> Result<Vec<[f64; 3]>> {
         let n = self.count("the number of points")?;
         self.data_type()?;
@@ -215,7 +197,7 @@ impl Polydata<'_> {
             points[k / 3][k % 3] = v;
             Ok(())
         })?;
-        self.metadata();
+        self.r.skip_metadata();
         Ok(points)
     }
 
@@ -342,7 +324,7 @@ impl Polydata<'_> {
         self.word("the lookup table name")?;
         let mut values = reserve(n, self.len, 2, "scalars")?;
         self.values(n, &format!("scalars {name}"), |_, v| values.push(v))?;
-        self.metadata();
+        self.r.skip_metadata();
         Ok(NamedArray { name, values })
     }
 }

@@ -222,25 +222,6 @@ impl<'a> Ugrid<'a> {
         Ok(())
     }
 
-    /// Skips the `METADATA` block VTK 9 may write after an array: lines up
-    /// to the first blank one.
-    fn metadata(&mut self) {
-        let mut ahead = self.r.t.clone();
-        if !ahead
-            .next_token()
-            .is_some_and(|(w, _)| w.eq_ignore_ascii_case("metadata"))
-        {
-            return;
-        }
-        self.r.t = ahead;
-        self.r.t.rest_of_line();
-        while let Some(line) = self.r.t.rest_of_line() {
-            if line.trim().is_empty() {
-                break;
-            }
-        }
-    }
-
     /// `POINTS n type` and its 3·n coordinates, which must be finite.
     fn points(&mut self) -> Result<Vec<[f64; 3]>> {
         let n = self.count("the number of points")?;
@@ -269,7 +250,7 @@ impl<'a> Ugrid<'a> {
                 Ok(())
             },
         )?;
-        self.metadata();
+        self.r.skip_metadata();
         Ok(points)
     }
 }

@@ -138,7 +138,7 @@ impl Ugrid<'_> {
             }
             None => self.values(total, ty, &what, |_, _, _| Ok(()))?,
         }
-        self.metadata();
+        self.r.skip_metadata();
         Ok(())
     }
 }

@@ -76,7 +76,7 @@ impl Ugrid<'_> {
                 format!("the last offset is {last}, but CONNECTIVITY has {n_conn} entries");
             return Err(self.r.err(line, message));
         }
-        self.metadata();
+        self.r.skip_metadata();
         self.r.expect("CONNECTIVITY")?;
         let ty = self.num_type()?;
         let mut conn: Vec<u32> = reserve(n_conn, self.len, self.min_bytes(ty), "indices")?;
@@ -92,7 +92,7 @@ impl Ugrid<'_> {
                 None => Err(outside(starts.partition_point(|&o| o <= k) - 1, v, line)),
             },
         )?;
-        self.metadata();
+        self.r.skip_metadata();
         data.tets = reserve(cells.count, self.len, 1, "tetrahedra")?;
         for w in starts.windows(2) {
             if let Ok(tet) = <[u32; 4]>::try_from(&conn[w[0]..w[1]]) {
