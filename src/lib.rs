@@ -17,6 +17,7 @@
 //! Parallel work runs on Tessera's own thread pool ([`parallel`]), whose size the
 //! host sets, so Tessera never competes with a host's own pool.
 
+pub mod contour;
 pub mod error;
 pub mod ffi;
 pub mod filter;
