@@ -104,7 +104,8 @@ pub fn tetrahedralize(input: &Path, output: &Path, split: CellSplit) -> Result<T
 
 /// The demo's tet section: the Marschner–Lobb volume split into tets,
 /// interpolated on the central slice (compare with the trilinear slice) and
-/// its gradient magnitude from per-vertex gradients; the quality report.
+/// its gradient magnitude from per-vertex gradients; the quality report;
+/// the isosurface at 0.5 by marching tetrahedra (PLY).
 pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, String)>> {
     let mut wrote = Vec::new();
     let data = tetrahedralize_grid(g, CellSplit::Five)?;
@@ -167,6 +168,21 @@ pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, St
     wrote.push((
         path,
         "tet mesh of the volume: sizes and quality statistics".into(),
+    ));
+
+    let surface = tessera::contour::marching_tetrahedra(&mesh, 0, 0.5)?;
+    let t = surface.topology();
+    let path = out.join("ml41_tets5_iso0.5.ply");
+    io::write_surface(&surface, &path)?;
+    wrote.push((
+        path,
+        format!(
+            "isosurface 0.5 by marching tetrahedra: {} vertices, {} triangles, closed: {}, area {:.4}",
+            surface.num_vertices(),
+            surface.num_faces(),
+            t.is_closed(),
+            surface.area()
+        ),
     ));
 
     let coarse = tessera::grid::marschner_lobb(17)?;
