@@ -61,14 +61,21 @@ pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
     }
 }
 
-/// A coordinate field: a finite number, or a `Parse` error at `line`.
-fn coordinate(path: &Path, line: usize, axis: usize, field: Option<&str>) -> Result<f64> {
+/// Coordinate `axis` of a record from its text field; `prefix` names the
+/// record in messages ("" or e.g. "v: ").
+fn coordinate(
+    path: &Path,
+    line: usize,
+    prefix: &str,
+    axis: usize,
+    field: Option<&str>,
+) -> Result<f64> {
     let name = ["x", "y", "z"][axis];
     let Some(field) = field else {
         return Err(at(
             path,
             line,
-            format!("expected x y z, found {axis} number(s): {name} is missing"),
+            format!("{prefix}expected x y z, found {axis} number(s): {name} is missing"),
         ));
     };
     field
@@ -79,21 +86,28 @@ fn coordinate(path: &Path, line: usize, axis: usize, field: Option<&str>) -> Res
             at(
                 path,
                 line,
-                format!("{name} is {field:?}, expected a finite number"),
+                format!("{prefix}{name} is {field:?}, expected a finite number"),
             )
         })
 }
 
-/// x y z from the first three of `fields`.
-fn triple<'a>(
+/// x y z (finite) from the first three of `fields`; a non-empty `record`
+/// (an OBJ `v`, `vn`) prefixes the messages.
+pub(super) fn triple<'a>(
     path: &Path,
     line: usize,
+    record: &str,
     mut fields: impl Iterator<Item = &'a str>,
 ) -> Result<[f64; 3]> {
+    let prefix = if record.is_empty() {
+        String::new()
+    } else {
+        format!("{record}: ")
+    };
     Ok([
-        coordinate(path, line, 0, fields.next())?,
-        coordinate(path, line, 1, fields.next())?,
-        coordinate(path, line, 2, fields.next())?,
+        coordinate(path, line, &prefix, 0, fields.next())?,
+        coordinate(path, line, &prefix, 1, fields.next())?,
+        coordinate(path, line, &prefix, 2, fields.next())?,
     ])
 }
 
@@ -121,7 +135,7 @@ fn parse_xyz(path: &Path, bytes: &[u8], pts_counts: bool) -> Result<Vec<[f64; 3]
         {
             continue;
         }
-        points.push(triple(path, line, fields)?);
+        points.push(triple(path, line, "", fields)?);
     }
     Ok(points)
 }
@@ -132,7 +146,7 @@ fn parse_obj(path: &Path, bytes: &[u8]) -> Result<Vec<[f64; 3]>> {
     for (line, text) in lines(bytes) {
         let mut fields = text.split_ascii_whitespace();
         if fields.next() == Some("v") {
-            points.push(triple(path, line, fields)?);
+            points.push(triple(path, line, "", fields)?);
         }
     }
     Ok(points)

@@ -15,6 +15,7 @@
 use std::path::Path;
 
 use super::Faces;
+use crate::io::points::triple;
 use crate::io::samples::fmt_float;
 use crate::io::text::{at, Tokens};
 use crate::io::write_file;
@@ -81,38 +82,6 @@ pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
 
 /// A face corner as 0-based (vertex, normal); faces are kept with their line.
 type Corner = (u32, Option<u32>);
-
-/// x y z of a `v` or `vn` record, finite.
-fn triple<'a>(
-    path: &Path,
-    line: usize,
-    record: &str,
-    mut fields: impl Iterator<Item = &'a str>,
-) -> Result<[f64; 3]> {
-    let mut p = [0.0; 3];
-    for (axis, c) in p.iter_mut().enumerate() {
-        let name = ["x", "y", "z"][axis];
-        let Some(field) = fields.next() else {
-            return Err(at(
-                path,
-                line,
-                format!("{record}: {name} is missing, expected x y z"),
-            ));
-        };
-        *c = field
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
-            .ok_or_else(|| {
-                at(
-                    path,
-                    line,
-                    format!("{record}: {name} is {field:?}, expected a finite number"),
-                )
-            })?;
-    }
-    Ok(p)
-}
 
 /// One `v[/vt][/vn]` corner of an `f` record, as 0-based (vertex, normal).
 /// Positive indices may refer to vertices defined later (checked when the
