@@ -1,22 +1,8 @@
 //! Surface meshes against analytic ground truth, and through every file format.
 
 use tessera::io::{read_surface, write_surface};
+use tessera::surface::shapes::cube;
 use tessera::surface::{NamedArray, SurfaceMesh};
-
-fn cube() -> SurfaceMesh {
-    let positions = (0..8)
-        .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64])
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    SurfaceMesh::from_faces(positions, quads).unwrap()
-}
 
 /// The icosahedron of edge 2 centred at the origin: vertices are the cyclic
 /// permutations of (0, ±1, ±φ), faces the triples at mutual distance 2,

@@ -241,7 +241,6 @@ fn check_finite(what: &str, field: &str, values: &[[f64; 3]]) -> Result<()> {
     }
 }
 
-#[cfg(test)]
-pub(crate) mod shapes;
+pub mod shapes;
 #[cfg(test)]
 mod tests;

@@ -1,8 +1,9 @@
-//! Small closed meshes for tests.
+//! Small closed meshes with known area and volume (tests, examples).
 
 use super::SurfaceMesh;
 
-/// The unit cube [0, 1]³ as 6 outward quads; vertex x + 2y + 4z is at (x, y, z).
+/// The unit cube [0, 1]³ as 6 outward quads (area 6, volume 1); vertex
+/// x + 2y + 4z is at (x, y, z).
 pub fn cube() -> SurfaceMesh {
     let positions = (0..8)
         .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64])
@@ -15,7 +16,7 @@ pub fn cube() -> SurfaceMesh {
         [0, 4, 6, 2],
         [1, 3, 7, 5],
     ];
-    SurfaceMesh::from_faces(positions, quads).unwrap()
+    SurfaceMesh::from_faces(positions, quads).expect("a valid mesh")
 }
 
 /// The octahedron with vertices ±x, ±y, ±z (area 4√3, volume 4/3).
@@ -38,5 +39,5 @@ pub fn octahedron() -> SurfaceMesh {
         [3, 1, 5],
         [0, 3, 5],
     ];
-    SurfaceMesh::from_faces(positions, faces).unwrap()
+    SurfaceMesh::from_faces(positions, faces).expect("a valid mesh")
 }
