@@ -51,12 +51,12 @@ fn sphere_area_and_volume_converge_at_second_order() {
     let r: f64 = 0.63;
     let (mut hs, mut area_err, mut volume_err) = (vec![], vec![], vec![]);
     for n in [8, 16, 32] {
-        let (mesh, a) = cube_mesh(n, CellSplit::Five, norm);
-        let s = marching_tetrahedra(&mesh, a, r).unwrap();
+        let (mesh, a) = cube_mesh(n, CellSplit::Five, |p| -norm(p));
+        let s = marching_tetrahedra(&mesh, a, -r).unwrap();
         assert_closed_sphere(&s);
         // Every vertex lies on its edge at the interpolated level.
         let f = s.attribute("f").unwrap();
-        assert!(f.values.iter().all(|&v| (v - r).abs() < 1e-12));
+        assert!(f.values.iter().all(|&v| (v + r).abs() < 1e-12));
         // Normals are the outward radial direction, up to the discretisation.
         for (p, nrm) in s.positions().iter().zip(s.normals().unwrap()) {
             let d = (p[0] * nrm[0] + p[1] * nrm[1] + p[2] * nrm[2]) / norm(*p);
@@ -80,16 +80,17 @@ fn sphere_area_and_volume_converge_at_second_order() {
 }
 
 #[test]
-fn orientation_follows_the_gradient() {
-    // Outward for a minimum at the centre (positive volume), inward for a
-    // maximum (negative volume), on both cell splits.
+fn orientation_faces_decreasing_values() {
+    // Outward for a maximum at the centre (positive volume: the region
+    // above iso is inside), inward for a minimum (negative volume), on
+    // both cell splits.
     for split in [CellSplit::Five, CellSplit::Six] {
-        let (mesh, a) = cube_mesh(10, split, norm);
-        let out = marching_tetrahedra(&mesh, a, 0.5).unwrap();
+        let (mesh, a) = cube_mesh(10, split, |p| -norm(p));
+        let out = marching_tetrahedra(&mesh, a, -0.5).unwrap();
         assert_closed_sphere(&out);
         assert!(out.volume() > 0.0);
-        let (mesh, a) = cube_mesh(10, split, |p| -norm(p));
-        let inward = marching_tetrahedra(&mesh, a, -0.5).unwrap();
+        let (mesh, a) = cube_mesh(10, split, norm);
+        let inward = marching_tetrahedra(&mesh, a, 0.5).unwrap();
         assert!(inward.topology().is_consistently_oriented());
         assert!((inward.volume() + out.volume()).abs() < 1e-12);
     }

@@ -3,12 +3,11 @@
 //! edge, so the surface is closed wherever the level set does not reach
 //! the mesh boundary.
 //!
-//! A vertex is *above* when its value is > iso, else *below* (a value
-//! equal to iso counts as below: the surface then passes through that
-//! vertex, and its edges' crossings coincide there). A tet with one vertex
-//! on one side gives a triangle, two and two a quad (two triangles).
-//! Triangles face towards increasing values (the gradient), which is
-//! outward for a closed surface around a minimum.
+//! Above, below and orientation follow the [module conventions](super): a
+//! vertex equal to iso counts as below (the surface passes through it and
+//! its edges' crossings coincide there), and triangles face out of the
+//! region above iso, towards decreasing values. A tet with one vertex on
+//! one side gives a triangle, two and two a quad (two triangles).
 
 use rayon::prelude::*;
 
@@ -17,8 +16,9 @@ use crate::tet::{TetMesh, FACE_VERTICES};
 use crate::Result;
 
 /// The isosurface at `iso` of vertex attribute `attr` of `mesh`, with
-/// per-vertex normals (the normalised volume-weighted vertex gradients,
-/// interpolated along each edge; zero where the gradient vanishes) and
+/// per-vertex normals (minus the normalised volume-weighted vertex
+/// gradients, interpolated along each edge, so they agree with the
+/// triangles' facing; zero where the gradient vanishes) and
 /// every attribute of the mesh interpolated to the surface vertices.
 /// Vertices are ordered by the crossed edge (lower vertex, higher vertex),
 /// triangles by tet: deterministic for any thread count. (Mesh attributes
@@ -80,7 +80,7 @@ pub fn marching_tetrahedra(mesh: &TetMesh, attr: usize, iso: f64) -> Result<Surf
             let g = lerp3(gradients[a], gradients[b], t);
             let len = crate::vec3::dot(g, g).sqrt();
             if len > 0.0 {
-                g.map(|x| x / len)
+                g.map(|x| -x / len)
             } else {
                 [0.0; 3]
             }
@@ -112,7 +112,7 @@ fn key(a: u32, b: u32) -> u64 {
     (u64::from(lo) << 32) | u64::from(hi)
 }
 
-/// The 0, 1 or 2 triangles of positive tet `t`, facing towards the above
+/// The 0, 1 or 2 triangles of positive tet `t`, facing towards the below
 /// side, with `id(a, b)` the surface vertex on edge a–b.
 fn tet_triangles(
     t: &[u32; 4],
@@ -127,19 +127,19 @@ fn tet_triangles(
         1 | 3 => {
             // The lone vertex k; the face opposite it, (b, c, d), faces away
             // from k (outward of a positive tet), and so does the triangle
-            // parallel to it: towards the above side when k is below.
+            // parallel to it: towards the below side when k is above.
             let k = (0..4)
                 .find(|&k| up[k] == (count == 1))
                 .expect("a lone vertex");
             let [b, c, d] = FACE_VERTICES[k].map(|l| e(k, l));
-            out[0] = if count == 3 { [b, c, d] } else { [b, d, c] };
+            out[0] = if count == 1 { [b, c, d] } else { [b, d, c] };
             1
         }
         2 => {
-            // (a, b) above and (c, d) below as an even permutation of the
+            // (a, b) below and (c, d) above as an even permutation of the
             // tet: the quad ac, bc, bd, ad faces towards a and b.
             let mut p = [0, 1, 2, 3];
-            p.sort_by_key(|&k| !up[k]);
+            p.sort_by_key(|&k| up[k]);
             if !is_even(p) {
                 p.swap(2, 3);
             }

@@ -1,7 +1,19 @@
-//! Contouring: isosurfaces of scalar fields as [`SurfaceMesh`]es.
+//! Contouring: isosurfaces of scalar fields as [`SurfaceMesh`]es and
+//! contours of 2D slices.
+//!
+//! Conventions shared by every contouring routine:
+//! - a sample is *above* when its value is > iso, else *below*; a value
+//!   equal to iso counts as below, so the contour passes through it;
+//! - the region above the iso-value is the *inside* (the bright object of a
+//!   CT scan): surfaces face out of it (towards decreasing values) and 2D
+//!   contours run counter-clockwise around it (outer boundaries
+//!   counter-clockwise, holes clockwise);
+//! - ambiguous faces are resolved by the asymptotic decider
+//!   ([`decider`]), identically in 2D and 3D.
 //!
 //! [`SurfaceMesh`]: crate::surface::SurfaceMesh
 
+pub(crate) mod decider;
 mod marching_tets;
 
 pub use marching_tets::marching_tetrahedra;
