@@ -13,7 +13,10 @@
 //!
 //! [`SurfaceMesh`]: crate::surface::SurfaceMesh
 
+mod cube_cases;
 pub(crate) mod decider;
+mod marching_cubes;
 mod marching_tets;
 
+pub use marching_cubes::{marching_cubes, IsosurfaceOptions, Volume};
 pub use marching_tets::marching_tetrahedra;

@@ -1,0 +1,292 @@
+//! Marching cubes on regular grids: closed, edge-manifold, consistently
+//! oriented surfaces for every level set inside the grid (random fields
+//! full of ambiguous faces included), O(h²) convergence of a sphere's area
+//! and volume, the genus of a torus, determinism across thread counts, and
+//! the edge cases (missing samples, empty and tiny grids, bad arguments).
+
+use tessera::contour::{marching_cubes, IsosurfaceOptions, Volume};
+use tessera::grid::Grid;
+use tessera::surface::SurfaceMesh;
+
+/// A grid of `n` samples per axis over [−1, 1]³.
+fn sampled(n: usize, f: impl Fn([f64; 3]) -> f64) -> Grid {
+    let h = 2.0 / (n - 1) as f64;
+    let mut v = Vec::with_capacity(n * n * n);
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let p = [i, j, k].map(|c| -1.0 + h * c as f64);
+                v.push(f(p) as f32);
+            }
+        }
+    }
+    Grid::new([n; 3], [-1.0; 3], [h; 3], v).unwrap()
+}
+
+fn norm(p: [f64; 3]) -> f64 {
+    (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
+}
+
+fn assert_closed(s: &SurfaceMesh, euler: i64) {
+    let t = s.topology();
+    assert!(t.is_edge_manifold(), "{t:?}");
+    assert!(t.is_closed(), "{t:?}");
+    assert!(t.is_consistently_oriented(), "{t:?}");
+    assert_eq!(t.euler_characteristic(), euler, "{t:?}");
+}
+
+fn slope(h: &[f64], err: &[f64]) -> f64 {
+    let x: Vec<f64> = h.iter().map(|v| v.ln()).collect();
+    let y: Vec<f64> = err.iter().map(|v| v.ln()).collect();
+    let (mx, my) = (
+        x.iter().sum::<f64>() / x.len() as f64,
+        y.iter().sum::<f64>() / y.len() as f64,
+    );
+    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+#[test]
+fn sphere_converges_at_second_order() {
+    // f = −|x| (inside above): a sphere of radius r at iso −r.
+    let r: f64 = 0.71;
+    let (mut hs, mut area_err, mut volume_err) = (vec![], vec![], vec![]);
+    for n in [16, 32, 64] {
+        let g = sampled(n, |p| -norm(p));
+        let s = marching_cubes(&g, -r, &IsosurfaceOptions::default()).unwrap();
+        assert_closed(&s, 2);
+        // Vertices lie on the sphere up to the linear interpolation error,
+        // and normals point outward.
+        let h = 2.0 / (n - 1) as f64;
+        for (p, nrm) in s.positions().iter().zip(s.normals().unwrap()) {
+            assert!((norm(*p) - r).abs() < h * h, "{p:?}");
+            let d = (p[0] * nrm[0] + p[1] * nrm[1] + p[2] * nrm[2]) / norm(*p);
+            assert!(d > 0.99, "normal {nrm:?} at {p:?}");
+        }
+        hs.push(h);
+        area_err.push((s.area() - 4.0 * std::f64::consts::PI * r * r).abs());
+        volume_err.push((s.volume() - 4.0 / 3.0 * std::f64::consts::PI * r.powi(3)).abs());
+    }
+    let (sa, sv) = (slope(&hs, &area_err), slope(&hs, &volume_err));
+    assert!((sa - 2.0).abs() < 0.3, "area slope {sa}: {area_err:?}");
+    assert!((sv - 2.0).abs() < 0.3, "volume slope {sv}: {volume_err:?}");
+    assert!(area_err[2] / (4.0 * std::f64::consts::PI * r * r) < 2e-3);
+}
+
+#[test]
+fn torus_has_genus_one() {
+    let (big, small) = (0.6, 0.25);
+    let g = sampled(40, |p| {
+        let q = (p[0] * p[0] + p[1] * p[1]).sqrt() - big;
+        -(q * q + p[2] * p[2]).sqrt()
+    });
+    let s = marching_cubes(&g, -small, &IsosurfaceOptions::default()).unwrap();
+    assert_closed(&s, 0);
+    let area = 4.0 * std::f64::consts::PI.powi(2) * big * small;
+    assert!(
+        (s.area() / area - 1.0).abs() < 0.01,
+        "{} vs {area}",
+        s.area()
+    );
+}
+
+/// A small deterministic generator (SplitMix64).
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Random samples inside, a below-iso border around them: every level set
+/// is closed, whatever the ambiguities.
+fn random_grid(n: usize, seed: u64, levels: Option<u32>) -> Grid {
+    let mut state = seed;
+    let mut v = Vec::with_capacity(n * n * n);
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let border = [i, j, k].iter().any(|&c| c == 0 || c == n - 1);
+                let x = splitmix(&mut state);
+                let x = match levels {
+                    Some(l) => (x * f64::from(l)).floor(),
+                    None => x,
+                };
+                v.push(if border { -1.0 } else { x as f32 });
+            }
+        }
+    }
+    Grid::new([n; 3], [0.0; 3], [1.0; 3], v).unwrap()
+}
+
+#[test]
+fn random_fields_give_watertight_manifold_oriented_surfaces() {
+    for seed in 0..20 {
+        let g = random_grid(12, seed, None);
+        let s = marching_cubes(&g, 0.5, &IsosurfaceOptions::default()).unwrap();
+        let t = s.topology();
+        assert!(
+            t.is_edge_manifold() && t.is_closed() && t.is_consistently_oriented(),
+            "seed {seed}: {t:?}"
+        );
+        // The enclosed volume is positive (faces point out of the above
+        // region) and below the volume of the grid's interior.
+        assert!(s.volume() > 0.0 && s.volume() < 1000.0);
+    }
+    // Integer samples with iso on a sample value: crossings meet at grid
+    // points, zero-area triangles appear, the topology stays sound.
+    for seed in 0..20 {
+        let g = random_grid(10, 100 + seed, Some(3));
+        let s = marching_cubes(&g, 1.0, &IsosurfaceOptions::default()).unwrap();
+        let t = s.topology();
+        assert!(
+            t.is_edge_manifold() && t.is_closed() && t.is_consistently_oriented(),
+            "seed {seed}: {t:?}"
+        );
+    }
+}
+
+#[test]
+fn ambiguous_face_follows_the_decider() {
+    // Two diagonal above corners on the face z = 0 of a 2×2×2 cell stack.
+    // Joined (saddle above): one surface component; separated: two.
+    let make = |centre: f32| {
+        // 2×2×3 grid: values on layers k = 0 and 1 (the face between them
+        // ambiguous on layer 1 too), below everywhere on layer 2.
+        let layer = [2.0, -1.0, -1.0, 2.0];
+        let mut v: Vec<f32> = layer.iter().map(|&x| x * centre).collect();
+        v.extend(layer.iter().map(|&x| x * centre));
+        v.extend([-1.0f32; 4]);
+        Grid::new([2, 2, 3], [0.0; 3], [1.0; 3], v).unwrap()
+    };
+    let g = make(1.0);
+    let s = marching_cubes(&g, 0.0, &IsosurfaceOptions::default()).unwrap();
+    // Saddle of 2, −1, 2, −1 (cyclic): (4 − 1) / 6 > 0 → joined: the
+    // corners (0,0) and (1,1) are connected, so each cell has one loop.
+    let t = s.topology();
+    assert!(
+        t.is_edge_manifold() && t.is_consistently_oriented(),
+        "{t:?}"
+    );
+    let joined_faces = s.num_faces();
+    let v: Vec<f32> = [1.0, -2.0, -2.0, 1.0, 1.0, -2.0, -2.0, 1.0]
+        .into_iter()
+        .chain([-1.0; 4])
+        .collect();
+    let g = Grid::new([2, 2, 3], [0.0; 3], [1.0; 3], v).unwrap();
+    let s = marching_cubes(&g, 0.0, &IsosurfaceOptions::default()).unwrap();
+    let t = s.topology();
+    assert!(
+        t.is_edge_manifold() && t.is_consistently_oriented(),
+        "{t:?}"
+    );
+    assert_ne!(s.num_faces(), joined_faces);
+    // Separated: two quads through the lower cell layer and two triangles
+    // closing them in the upper, i.e. two components.
+    assert_eq!(s.num_faces(), 4 + 2);
+}
+
+#[test]
+fn same_result_for_every_thread_count() {
+    let g = random_grid(24, 7, None);
+    let run = |threads| {
+        tessera::parallel::set_num_threads(threads).unwrap();
+        marching_cubes(&g, 0.5, &IsosurfaceOptions::default()).unwrap()
+    };
+    let one = run(1);
+    let four = run(4);
+    tessera::parallel::set_num_threads(0).unwrap();
+    assert_eq!(one, four);
+}
+
+#[test]
+fn fields_are_interpolated_and_normals_optional() {
+    let g = sampled(12, |p| -norm(p));
+    let x: Vec<f32> = (0..12 * 12 * 12)
+        .map(|n| (-1.0 + 2.0 / 11.0 * (n % 12) as f64) as f32)
+        .collect();
+    let options = IsosurfaceOptions {
+        normals: false,
+        fields: &[("x", &x)],
+    };
+    let s = marching_cubes(&g, -0.6, &options).unwrap();
+    assert!(s.normals().is_none());
+    let a = s.attribute("x").unwrap();
+    for (p, v) in s.positions().iter().zip(&a.values) {
+        // x is linear along x and constant along y and z: exact up to f32.
+        assert!((p[0] - v).abs() < 1e-6, "{p:?} {v}");
+    }
+    let bad = IsosurfaceOptions {
+        normals: true,
+        fields: &[("short", &x[1..])],
+    };
+    assert!(marching_cubes(&g, -0.6, &bad).is_err());
+}
+
+#[test]
+fn missing_samples_skip_their_cells() {
+    let n = 16;
+    let g = sampled(n, |p| -norm(p));
+    let mut values = g.values().to_vec();
+    // A NaN sample on the sphere's path and an infinite one inside it.
+    let at = |i: usize, j: usize, k: usize| i + n * (j + n * k);
+    values[at(2, 8, 8)] = f32::NAN;
+    values[at(8, 8, 8)] = f32::INFINITY;
+    let volume = Volume {
+        values: &values,
+        ..Volume::from(&g)
+    };
+    let s = marching_cubes(volume, -0.71, &IsosurfaceOptions::default()).unwrap();
+    let t = s.topology();
+    assert!(
+        t.is_edge_manifold() && t.is_consistently_oriented(),
+        "{t:?}"
+    );
+    assert!(t.boundary_edges > 0, "the NaN cells leave a hole");
+    assert!(s
+        .normals()
+        .unwrap()
+        .iter()
+        .all(|n| n.iter().all(|c| c.is_finite())));
+    let full = marching_cubes(&g, -0.71, &IsosurfaceOptions::default()).unwrap();
+    assert!(s.num_faces() < full.num_faces());
+}
+
+#[test]
+fn empty_tiny_and_bad_input() {
+    let g = sampled(8, |p| -norm(p));
+    let o = IsosurfaceOptions::default();
+    // Outside the range: empty, not an error.
+    for iso in [-10.0, 10.0] {
+        let s = marching_cubes(&g, iso, &o).unwrap();
+        assert_eq!((s.num_vertices(), s.num_faces()), (0, 0));
+    }
+    // Tiny grids: no cells, an empty mesh.
+    for dims in [[1, 1, 1], [5, 5, 1], [1, 4, 4]] {
+        let n = dims.iter().product();
+        let g = Grid::new(dims, [0.0; 3], [1.0; 3], (0..n).map(|x| x as f32).collect()).unwrap();
+        let s = marching_cubes(&g, 0.5, &o).unwrap();
+        assert_eq!((s.num_vertices(), s.num_faces()), (0, 0));
+    }
+    // A single cell with one corner above: one triangle facing away from it.
+    let mut v = vec![0.0f32; 8];
+    v[0] = 1.0;
+    let one = Grid::new([2, 2, 2], [0.0; 3], [1.0; 3], v).unwrap();
+    let s = marching_cubes(&one, 0.5, &o).unwrap();
+    assert_eq!((s.num_vertices(), s.num_faces()), (3, 1));
+    assert!(s.volume() > 0.0);
+    // Bad arguments.
+    assert!(marching_cubes(&g, f64::NAN, &o).is_err());
+    let short = Volume {
+        values: &g.values()[1..],
+        ..Volume::from(&g)
+    };
+    assert!(marching_cubes(short, 0.0, &o).is_err());
+    let zero = Volume {
+        dims: [0, 8, 8],
+        ..Volume::from(&g)
+    };
+    assert!(marching_cubes(zero, 0.0, &o).is_err());
+}
