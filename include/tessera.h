@@ -126,6 +126,21 @@ typedef struct tsr_grid tsr_grid;
 typedef struct tsr_sampler tsr_sampler;
 
 /**
+ * Opaque handle to a polygon surface mesh: vertex positions (double x y z,
+ * world units), faces of 3 or more vertices stored compactly (face `i` is
+ * `indices[offsets[i] .. offsets[i+1]]`, offsets as `size_t`, indices as
+ * 0-based `uint32_t`), counter-clockwise seen from outside, optional
+ * per-vertex normals (3 doubles each, not necessarily unit length) and
+ * named per-vertex double attributes. Faces never repeat a vertex and every
+ * index is below the vertex count; positions and normals are finite.
+ *
+ * Thread safety: functions taking a `const tsr_surface *` may be called
+ * concurrently; `tsr_surface_set_normals` and `tsr_surface_add_attribute`
+ * must not run concurrently with any other call on the same mesh.
+ */
+typedef struct tsr_surface tsr_surface;
+
+/**
  * Opaque handle to a tetrahedral mesh with half-face adjacency: vertex
  * positions (double x y z), tets as 4 vertex indices (uint32_t), all
  * positively oriented (det[x1−x0, x2−x0, x3−x0] > 0), `opposite` links and
@@ -391,6 +406,56 @@ typedef struct tsr_sampler_options {
  * Named kernels for `tsr_kernel_preset` (a 32-bit value).
  */
 typedef uint32_t tsr_preset;
+
+/**
+ * Counts and flags describing the topology of a surface (see
+ * `tsr_surface_topology`). Counts are over the faces' edges and the
+ * vertices faces use.
+ */
+typedef struct tsr_topology {
+    /**
+     * Vertices used by at least one face (unused vertices are not counted).
+     */
+    size_t vertices;
+    /**
+     * Undirected edges.
+     */
+    size_t edges;
+    /**
+     * Faces.
+     */
+    size_t faces;
+    /**
+     * Edges used by exactly one face.
+     */
+    size_t boundary_edges;
+    /**
+     * Edges used by three faces or more.
+     */
+    size_t non_manifold_edges;
+    /**
+     * Edges shared by two faces that run along them in the same direction.
+     */
+    size_t inconsistent_edges;
+    /**
+     * V − E + F over `vertices`, `edges`, `faces`: 2 for a sphere, 0 for a
+     * torus, 1 for a disc.
+     */
+    int64_t euler_characteristic;
+    /**
+     * 1 when every edge is used by at most two faces, else 0.
+     */
+    uint32_t edge_manifold;
+    /**
+     * 1 when every edge is used by exactly two faces, else 0.
+     */
+    uint32_t closed;
+    /**
+     * 1 when every edge shared by two faces is run in opposite directions
+     * by them and no edge has three faces or more, else 0.
+     */
+    uint32_t oriented;
+} tsr_topology;
 
 /**
  * Options for building a tetrahedral mesh. Fill with
@@ -1317,6 +1382,222 @@ tsr_status tsr_grid_resample(const struct tsr_grid *grid,
                              const double *spacing,
                              const struct tsr_sampler_options *options,
                              struct tsr_grid **out);
+
+/**
+ * Creates a mesh by copying `n_vertices` positions (3·n_vertices finite
+ * doubles), `n_faces + 1` face offsets (`size_t`, starting at 0,
+ * non-decreasing, each face at least 3 vertices long) and the
+ * `face_offsets[n_faces]` vertex indices they delimit (0-based `uint32_t`).
+ * An empty mesh (no vertices, no faces) is valid; `positions` may be NULL
+ * when `n_vertices` is 0, `face_offsets` when `n_faces` is 0 (and `indices`
+ * when there are no indices).
+ *
+ * On success `*out` receives a mesh to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (sizes
+ * that overflow, more than 2³² − 1 vertices, offsets not starting at 0 or
+ * decreasing, a face of fewer than 3 vertices, an index out of range, a
+ * face repeating a vertex, a non-finite position; the message names the
+ * first offending face or vertex); `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_surface_create(const double *positions,
+                              size_t n_vertices,
+                              const size_t *face_offsets,
+                              const uint32_t *indices,
+                              size_t n_faces,
+                              struct tsr_surface **out);
+
+/**
+ * Creates a triangle mesh by copying `n_vertices` positions (3·n_vertices
+ * finite doubles) and `n_triangles` triangles (3·n_triangles 0-based
+ * `uint32_t`, counter-clockwise seen from outside). `positions` may be
+ * NULL when `n_vertices` is 0, `triangles` when `n_triangles` is 0.
+ *
+ * On success `*out` receives a mesh to release with `tsr_surface_free`.
+ * Errors: as `tsr_surface_create` (`TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` for overflowing sizes, an index out of
+ * range, a repeated vertex in a triangle, a non-finite position;
+ * `TSR_ERROR_OUT_OF_MEMORY`). `*out` is untouched on error.
+ */
+tsr_status tsr_surface_create_triangles(const double *positions,
+                                        size_t n_vertices,
+                                        const uint32_t *triangles,
+                                        size_t n_triangles,
+                                        struct tsr_surface **out);
+
+/**
+ * Releases a mesh. NULL is accepted and ignored.
+ */
+void tsr_surface_free(struct tsr_surface *mesh);
+
+/**
+ * Writes the vertex count, the face count and the number of vertex
+ * indices (`offsets[n_faces]`, the length of the index array); any of the
+ * three out-pointers may be NULL.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+ */
+tsr_status tsr_surface_counts(const struct tsr_surface *mesh,
+                              size_t *n_vertices,
+                              size_t *n_faces,
+                              size_t *n_indices);
+
+/**
+ * Borrows the mesh's arrays: `positions` (3·n_vertices doubles),
+ * `offsets` (n_faces + 1 `size_t`, from 0 to n_indices), `indices`
+ * (n_indices `uint32_t`) and `normals` (3·n_vertices doubles, or NULL when
+ * the mesh has none). Any out-pointer may be NULL. The arrays belong to the
+ * mesh and stay valid until it is freed; `normals` also until the next
+ * `tsr_surface_set_normals` on it.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+ */
+tsr_status tsr_surface_arrays(const struct tsr_surface *mesh,
+                              const double **positions,
+                              const size_t **offsets,
+                              const uint32_t **indices,
+                              const double **normals);
+
+/**
+ * Sets the per-vertex normals by copying `count` vectors (3·count finite
+ * doubles; `count` must equal the vertex count; they need not be unit
+ * length), replacing any present. `normals` NULL with `count` 0 removes the
+ * normals. A normals array borrowed before becomes invalid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh; normals with a nonzero count),
+ * `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a non-finite component; the
+ * message names the vertex). The mesh is unchanged on error.
+ */
+tsr_status tsr_surface_set_normals(struct tsr_surface *mesh, const double *normals, size_t count);
+
+/**
+ * Adds a per-vertex attribute by copying `count` doubles (`count` must
+ * equal the vertex count; any values, NaN included, though VTK files carry
+ * finite ones only) under `name` (UTF-8, NUL-terminated, not yet used by
+ * the mesh); `*index` (may be NULL) receives its index. Attribute arrays
+ * already borrowed stay valid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, name, values with a nonzero
+ * count), `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a name already used or
+ * not UTF-8). The mesh is unchanged on error.
+ */
+tsr_status tsr_surface_add_attribute(struct tsr_surface *mesh,
+                                     const char *name,
+                                     const double *values,
+                                     size_t count,
+                                     uint32_t *index);
+
+/**
+ * Writes the number of per-vertex attributes to `*count`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_surface_num_attributes(const struct tsr_surface *mesh, uint32_t *count);
+
+/**
+ * Borrows attribute `index` (in the order attributes were added or read):
+ * its NUL-terminated name (`name`, may be NULL) and its n_vertices values
+ * (`values`, may be NULL), owned by the mesh and valid until it is freed.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
+ * (index out of range).
+ */
+tsr_status tsr_surface_attribute(const struct tsr_surface *mesh,
+                                 uint32_t index,
+                                 const char **name,
+                                 const double **values);
+
+/**
+ * Finds the attribute called `name` and writes its index.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
+ * attribute; the message lists the names there are).
+ */
+tsr_status tsr_surface_attribute_index(const struct tsr_surface *mesh,
+                                       const char *name,
+                                       uint32_t *index);
+
+/**
+ * Computes the mesh's topology (edge table: O(n log n) in the number of
+ * face corners) into `*out`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_surface_topology(const struct tsr_surface *mesh, struct tsr_topology *out);
+
+/**
+ * Writes the total area (square world units) of the fan triangulation of
+ * the faces (each face split from its first vertex: exact for planar convex
+ * faces); 0 for a mesh without faces.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_surface_area(const struct tsr_surface *mesh, double *area);
+
+/**
+ * Writes the signed volume (cubic world units) the surface encloses, by
+ * the divergence theorem over the fan triangles (Σ det[a, b, c] / 6):
+ * positive for a closed surface oriented outward. For an open surface the
+ * value depends on where the origin is (check `tsr_surface_topology`).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_surface_volume(const struct tsr_surface *mesh, double *volume);
+
+/**
+ * Writes the axis-aligned bounding box of all vertices (faces' or not) to
+ * `bounds` (6 doubles: min x, min y, min z, max x, max y, max z; world
+ * units).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_DEGENERATE` (the mesh has
+ * no vertices; nothing is written).
+ */
+tsr_status tsr_surface_bounds(const struct tsr_surface *mesh, double *bounds);
+
+/**
+ * Creates a new mesh with every face replaced by its fan triangulation
+ * (v0, vk, vk+1) for k = 1 … n−2, face after face, orientation kept; the
+ * positions, normals and attributes are copied. `mesh` is unchanged.
+ *
+ * On success `*out` receives a mesh to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`. `*out` is untouched on error.
+ */
+tsr_status tsr_surface_triangulate(const struct tsr_surface *mesh, struct tsr_surface **out);
+
+/**
+ * Loads a surface mesh, choosing the format by extension
+ * (case-insensitive): `.obj` (Wavefront; positions, per-vertex normals when
+ * consistent, polygons), `.ply` (ASCII, binary little or big endian;
+ * positions, `nx ny nz` normals, other vertex scalars as attributes,
+ * polygons), `.off` (plain `OFF` only; `COFF`, `NOFF`, `4OFF` … are refused),
+ * `.vtk` (VTK legacy `POLYDATA`, ASCII or BINARY, versions up to 4.2 and
+ * 5.x: `POLYGONS`, `TRIANGLE_STRIPS` split into triangles, point `SCALARS`
+ * as attributes, `NORMALS`) or `.stl` (ASCII or binary; corners with equal
+ * coordinates merged into shared vertices).
+ *
+ * On success `*out` receives a mesh to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+ * extension, a path that is not UTF-8), `TSR_ERROR_IO` (missing or
+ * unreadable file), `TSR_ERROR_PARSE` (malformed file, an index out of
+ * range, a non-finite coordinate; the message names the file and the line
+ * or byte offset). `*out` is untouched on error.
+ */
+tsr_status tsr_surface_load(const char *path, struct tsr_surface **out);
+
+/**
+ * Writes the mesh, choosing the format by extension (case-insensitive):
+ * `.ply` binary little endian (doubles: positions bit for bit, normals,
+ * attributes as `double` properties), `.obj` (positions and normals as
+ * round-trip text; no attributes), `.off` (positions and faces), `.vtk`
+ * (VTK legacy 4.2 ASCII `POLYDATA`, round-trip text: positions, polygons,
+ * attributes as `SCALARS`, `NORMALS`) or `.stl` (binary; faces
+ * fan-triangulated, positions rounded to float, no normals or attributes).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+ * extension; an attribute name the format cannot hold, e.g. with spaces
+ * for PLY and VTK; a non-finite attribute value for VTK), `TSR_ERROR_IO`.
+ */
+tsr_status tsr_surface_save(const struct tsr_surface *mesh, const char *path);
 
 /**
  * The default mesh options: reject negatively oriented tets.

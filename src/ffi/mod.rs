@@ -15,6 +15,7 @@ pub mod filter;
 pub mod grid;
 pub mod io;
 pub mod recon;
+pub mod surface;
 pub mod tet;
 
 use std::cell::RefCell;

@@ -48,7 +48,7 @@ impl tsr_tetmesh {
     }
 }
 
-fn c_name(name: &str) -> CString {
+pub(crate) fn c_name(name: &str) -> CString {
     CString::new(name.replace('\0', " ")).unwrap_or_default()
 }
 
@@ -232,7 +232,7 @@ pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
     })
 }
 
-fn arg_name<'a>(name: *const c_char) -> Result<&'a str> {
+pub(crate) fn arg_name<'a>(name: *const c_char) -> Result<&'a str> {
     if name.is_null() {
         return Err(Error::null("name"));
     }

@@ -100,6 +100,18 @@ impl SurfaceMesh {
         Ok(self)
     }
 
+    /// Replaces the per-vertex normals (validated as in
+    /// [`SurfaceMesh::with_normals`]) or removes them (`None`); on error the
+    /// mesh is unchanged.
+    pub fn set_normals(&mut self, normals: Option<Vec<[f64; 3]>>) -> Result<()> {
+        if let Some(n) = &normals {
+            self.check_len("normals", n.len())?;
+            check_finite("normal", "value", n)?;
+        }
+        self.normals = normals;
+        Ok(())
+    }
+
     /// Adds a per-vertex scalar array (one value per vertex, any f64) under
     /// a name not yet used.
     pub fn add_attribute(&mut self, attribute: NamedArray) -> Result<()> {

@@ -2,7 +2,9 @@
 //! follow on it), `vertices faces edges`, one `x y z` line per vertex, one
 //! `n i1 … in` line per face with 0-based indices. Tokens after the ones
 //! needed on a line (colours) are ignored, `#` starts a comment and blank
-//! lines are skipped. Normals and attributes are not written.
+//! lines are skipped. The variants `STOFF`, `COFF`, `NOFF`, `4OFF`, `nOFF`
+//! and their combinations, and `OFF BINARY`, are refused with an error
+//! naming them. Normals and attributes are not written.
 
 use std::path::Path;
 
@@ -31,11 +33,25 @@ pub fn read_off(path: &Path) -> Result<SurfaceMesh> {
         return Err(at(path, 1, "the file is empty, expected \"OFF\""));
     };
     let mut fields = first.split_ascii_whitespace();
-    if fields.next() != Some("OFF") {
+    let magic = fields.next().unwrap_or("");
+    if magic != "OFF" && magic.ends_with("OFF") {
+        let message = format!(
+            "{magic:?} files are not supported: only plain \"OFF\" (the ST, C, N, 4 and n \
+             prefixes add texture coordinates, colours, normals or other dimensions)"
+        );
+        return Err(at(path, line, message));
+    }
+    if magic != "OFF" {
         let shown: String = first.chars().take(32).collect();
         return Err(at(path, line, format!("expected \"OFF\", found {shown:?}")));
     }
     let mut rest: Vec<&str> = fields.collect();
+    if rest
+        .first()
+        .is_some_and(|w| w.eq_ignore_ascii_case("binary"))
+    {
+        return Err(at(path, line, "binary OFF is not supported (only ASCII)"));
+    }
     let mut count_line = line;
     if rest.is_empty() {
         let Some((l, text)) = lines.next() else {

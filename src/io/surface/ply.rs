@@ -1,5 +1,5 @@
-//! PLY surfaces, `ascii` or `binary_little_endian` (`binary_big_endian` is
-//! refused with a clear error).
+//! PLY surfaces, `ascii`, `binary_little_endian` or `binary_big_endian`
+//! (what VTK's `vtkPLYWriter` writes by default).
 //!
 //! Reading: the `vertex` element's `x y z` give positions, `nx ny nz` (all
 //! three) normals, and every other scalar property (any PLY type) becomes a
@@ -35,18 +35,12 @@ pub fn read_ply(path: &Path) -> Result<SurfaceMesh> {
     let h = ply_header(path, &mut t)?;
     let mut src = match h.format {
         Format::Ascii => Source::Ascii(path, t),
-        Format::Binary { big: false } => Source::Binary(Cursor {
+        Format::Binary { big } => Source::Binary(Cursor {
             path,
             bytes: &bytes,
             pos: t.pos(),
-            big: false,
+            big,
         }),
-        Format::Binary { big: true } => {
-            let line = format_line(&bytes);
-            let message = "binary_big_endian PLY is not supported \
-                           (expected ascii or binary_little_endian)";
-            return Err(at(path, line, message));
-        }
     };
     let mut vertices: Option<Vertices> = None;
     let mut faces: Option<Faces> = None;
@@ -81,18 +75,6 @@ pub fn read_ply(path: &Path) -> Result<SurfaceMesh> {
         mesh.add_attribute(a).map_err(|e| in_file(path, e))?;
     }
     Ok(mesh)
-}
-
-/// The line of the `format` header line (the header is valid text).
-fn format_line(bytes: &[u8]) -> usize {
-    let mut t = Tokens::new(bytes, 1);
-    loop {
-        let line = t.line();
-        match t.rest_of_line() {
-            Some(text) if !text.starts_with("format") => {}
-            _ => return line,
-        }
-    }
 }
 
 /// PLY data after the header.
@@ -310,7 +292,8 @@ fn skip(src: &mut Source, e: &Element) -> Result<()> {
     Ok(())
 }
 
-/// Writes `mesh` as PLY, binary little endian or ASCII; see the module
+/// Writes `mesh` as PLY, binary little endian or ASCII (never big endian);
+/// see the module
 /// documentation.
 pub fn write_ply(mesh: &SurfaceMesh, path: &Path, binary: bool) -> Result<()> {
     let reserved = ["x", "y", "z", "nx", "ny", "nz"];

@@ -1,21 +1,29 @@
-//! VTK legacy `DATASET POLYDATA` surfaces, ASCII only.
+//! VTK legacy `DATASET POLYDATA` surfaces, ASCII or BINARY (big endian, as
+//! the legacy format requires).
 //!
 //! Reading: `POINTS n type` (any numeric type, read into f64, finite),
-//! `POLYGONS` in both layouts (up to version 4.2 `POLYGONS n size` lists each
-//! polygon's point count before its indices; from 5.0, `OFFSETS` and
-//! `CONNECTIVITY` arrays), `VERTICES` and `LINES` (read and dropped), then
-//! `POINT_DATA n` with one-component `SCALARS` (with their `LOOKUP_TABLE`
-//! line) as attributes and `NORMALS` as the normals. Keywords are read in any
-//! case; the `METADATA` blocks VTK 9 writes after arrays are skipped.
-//! `BINARY` files, `TRIANGLE_STRIPS`, `CELL_DATA` and `FIELD` data are refused
-//! with an error naming them.
+//! `POLYGONS` and `TRIANGLE_STRIPS` in both layouts (up to version 4.2
+//! `POLYGONS n size` lists each cell's point count before its indices, as
+//! 32-bit integers in BINARY files; from 5.0, `OFFSETS` and `CONNECTIVITY`
+//! arrays of any integer type), `VERTICES` and `LINES` (read and dropped),
+//! then `POINT_DATA n` with one-component `SCALARS` (with their
+//! `LOOKUP_TABLE` line) as attributes and `NORMALS` as the normals. Keywords
+//! are read in any case; the `METADATA` blocks VTK 9 writes after arrays are
+//! skipped. As in VTK (`vtkTriangleStrip::DecomposeStrip`), a strip
+//! (p0, p1, p2, p3, …) gives the triangles (p0, p1, p2), (p2, p1, p3), …,
+//! every odd one flipped to keep the orientation, and the strips' triangles
+//! follow the polygons whatever the order of the sections (VTK numbers cells
+//! verts, lines, polys, strips); triangles with a repeated point (how strips
+//! are joined) are dropped. `CELL_DATA` and `FIELD` data are refused with an
+//! error naming them, and so is the `bit` type in BINARY files.
 //!
-//! Writing: version 4.2, `POINTS … double`, `POLYGONS`, and `POINT_DATA`
-//! with one `SCALARS … double 1` per attribute and `NORMALS`, all as text
-//! that reads back exactly.
+//! Writing: version 4.2 ASCII, `POINTS … double`, `POLYGONS`, and
+//! `POINT_DATA` with one `SCALARS … double 1` per attribute and `NORMALS`,
+//! all as text that reads back exactly.
 
 use std::path::Path;
 
+use super::ugrid::num::Num;
 use super::{Preamble, Reader};
 use crate::io::samples::fmt_float;
 use crate::io::surface::{in_file, Faces};
@@ -23,7 +31,7 @@ use crate::io::tetdata::reserve;
 use crate::io::text::Tokens;
 use crate::io::write_file;
 use crate::surface::{NamedArray, SurfaceMesh};
-use crate::{Error, Result};
+use crate::{Error, ErrorKind, Result};
 
 /// The VTK data type names this reader accepts.
 const TYPES: [&str; 14] = [
@@ -43,7 +51,8 @@ const TYPES: [&str; 14] = [
     "vtktypeuint64",
 ];
 
-/// Reads an ASCII VTK legacy polydata file; see the module documentation.
+/// Reads an ASCII or BINARY VTK legacy polydata file; see the module
+/// documentation.
 pub fn read_polydata(path: &Path) -> Result<SurfaceMesh> {
     let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
     let mut r = Reader {
@@ -51,13 +60,11 @@ pub fn read_polydata(path: &Path) -> Result<SurfaceMesh> {
         t: Tokens::new(&bytes, 1),
     };
     let Preamble { binary, major } = r.preamble("POLYDATA")?;
-    if binary {
-        return Err(r.err(3, "BINARY polydata is not supported (only ASCII)"));
-    }
     let mut p = Polydata {
         r,
         len: bytes.len(),
         offsets: major >= 5,
+        binary,
     };
     p.body()
 }
@@ -68,12 +75,52 @@ struct Polydata<'a> {
     len: usize,
     /// Whether cells use the 5.x `OFFSETS`/`CONNECTIVITY` layout.
     offsets: bool,
+    /// Whether arrays are big-endian binary.
+    binary: bool,
+}
+
+/// Where the cells of a section go.
+enum Sink<'a> {
+    /// Read and dropped (`VERTICES`, `LINES`).
+    Drop,
+    /// Each cell is a face.
+    Polygons(&'a mut Faces),
+    /// Each cell is a strip, split into triangles.
+    Strips(&'a mut Vec<[u32; 3]>),
+}
+
+impl Sink<'_> {
+    /// Takes one cell whose indices are all below `n`.
+    fn cell(&mut self, cell: &[u32], n: usize) -> std::result::Result<(), String> {
+        match self {
+            Sink::Drop => Ok(()),
+            Sink::Polygons(f) => f.push(cell, n),
+            Sink::Strips(t) => {
+                if let Some(&v) = cell.iter().find(|&&v| v as usize >= n) {
+                    return Err(format!(
+                        "vertex index {v} is out of range (there are {n} vertices)"
+                    ));
+                }
+                for (i, w) in cell.windows(3).enumerate() {
+                    let tri = match i % 2 {
+                        0 => [w[0], w[1], w[2]],
+                        _ => [w[1], w[0], w[2]],
+                    };
+                    if tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2] {
+                        t.push(tri);
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
 }
 
 impl Polydata<'_> {
     fn body(&mut self) -> Result<SurfaceMesh> {
         let mut positions: Option<Vec<[f64; 3]>> = None;
         let mut faces = Faces::default();
+        let mut strips = Vec::new();
         let mut normals = None;
         let mut attributes = Vec::new();
         let mut point_data = false;
@@ -82,12 +129,16 @@ impl Polydata<'_> {
             let n = positions.as_ref().map(Vec::len);
             match (k.as_str(), n) {
                 ("points", None) => positions = Some(self.points()?),
-                ("polygons" | "vertices" | "lines", Some(n)) if !point_data => {
-                    let keep = k == "polygons";
+                ("polygons" | "vertices" | "lines" | "triangle_strips", Some(n)) if !point_data => {
                     let key = k.to_ascii_uppercase();
-                    self.cells(&key, n, keep.then_some(&mut faces))?;
+                    let sink = match k.as_str() {
+                        "polygons" => Sink::Polygons(&mut faces),
+                        "triangle_strips" => Sink::Strips(&mut strips),
+                        _ => Sink::Drop,
+                    };
+                    self.cells(&key, n, sink)?;
                 }
-                ("polygons" | "vertices" | "lines", None) => {
+                ("polygons" | "vertices" | "lines" | "triangle_strips", None) => {
                     return Err(self.r.err(line, format!("{word} before POINTS")));
                 }
                 ("point_data", Some(n)) if !point_data => {
@@ -101,9 +152,9 @@ impl Polydata<'_> {
                 ("scalars", Some(n)) if point_data => attributes.push(self.scalars(n)?),
                 ("normals", Some(n)) if point_data => {
                     self.word("the normals' name")?;
-                    self.data_type()?;
+                    let ty = self.data_type()?;
                     let mut v = reserve(n, self.len, 6, "normals")?;
-                    self.values(3 * n, "normal components", |k, x| {
+                    self.values(3 * n, ty, "normal components", |k, x| {
                         if k % 3 == 0 {
                             v.push([0.0; 3]);
                         }
@@ -114,8 +165,8 @@ impl Polydata<'_> {
                 }
                 _ => {
                     let message = format!(
-                        "unexpected {word:?}: expected POINTS, then POLYGONS, VERTICES or LINES, \
-                         then POINT_DATA with SCALARS and NORMALS"
+                        "unexpected {word:?}: expected POINTS, then POLYGONS, TRIANGLE_STRIPS, \
+                         VERTICES or LINES, then POINT_DATA with SCALARS and NORMALS"
                     );
                     return Err(self.r.err(line, message));
                 }
@@ -123,6 +174,12 @@ impl Polydata<'_> {
         }
         let path = self.r.path;
         let positions = positions.ok_or_else(|| self.r.err(self.r.t.line(), "no POINTS"))?;
+        for t in strips {
+            // Checked when the strip was read.
+            faces
+                .push(&t, positions.len())
+                .map_err(|m| Error::new(ErrorKind::Internal, m))?;
+        }
         let mut mesh = faces.into_mesh(path, positions)?;
         if let Some(normals) = normals {
             mesh = mesh.with_normals(normals).map_err(|e| in_file(path, e))?;
@@ -143,30 +200,72 @@ impl Polydata<'_> {
         self.r.keyword(what)
     }
 
-    fn data_type(&mut self) -> Result<()> {
+    /// A data type name; `bit` (ASCII only) reads as bytes of 0 or 1.
+    fn data_type(&mut self) -> Result<Num> {
         let (w, line) = self.word("a data type")?;
-        match TYPES.contains(&w.as_str()) {
-            true => Ok(()),
-            false => Err(self.r.err(line, format!("unknown data type {w:?}"))),
+        if !TYPES.contains(&w.as_str()) {
+            return Err(self.r.err(line, format!("unknown data type {w:?}")));
+        }
+        match Num::from_name(&w) {
+            Some(ty) => Ok(ty),
+            None if !self.binary => Ok(Num::U8),
+            None => Err(self.r.err(
+                line,
+                format!("data type {w:?} is not supported in BINARY files"),
+            )),
         }
     }
 
     /// `count` numbers, each handed to `each` with its index; `what` names
     /// them in messages.
-    fn values(&mut self, count: usize, what: &str, mut each: impl FnMut(usize, f64)) -> Result<()> {
-        self.checked(count, what, |k, v| {
+    fn values(
+        &mut self,
+        count: usize,
+        ty: Num,
+        what: &str,
+        mut each: impl FnMut(usize, f64),
+    ) -> Result<()> {
+        self.checked(count, ty, what, |k, v| {
             each(k, v);
             Ok(())
         })
     }
 
     /// As [`Self::values`], with `each` returning what is wrong with a value.
+    /// ASCII values are parsed as f64 whatever `ty`; binary ones are `count`
+    /// big-endian values of `ty` starting on the next line, reported at the
+    /// line where the block starts.
     fn checked(
         &mut self,
         count: usize,
+        ty: Num,
         what: &str,
         mut each: impl FnMut(usize, f64) -> std::result::Result<(), String>,
     ) -> Result<()> {
+        if self.binary {
+            if count == 0 {
+                return Ok(()); // VTK reads nothing, not even the line ending
+            }
+            self.r.t.rest_of_line();
+            let line = self.r.t.line();
+            let remain = self.r.t.remaining().len();
+            let bytes = count
+                .checked_mul(ty.size())
+                .and_then(|need| self.r.t.take_bytes(need))
+                .ok_or_else(|| {
+                    let size = ty.size();
+                    let message = format!(
+                        "truncated binary data: {count} {what} of {size} bytes each, \
+                         {remain} bytes left"
+                    );
+                    self.r.err(line, message)
+                })?;
+            for (k, b) in bytes.chunks_exact(ty.size()).enumerate() {
+                each(k, ty.decode(b))
+                    .map_err(|m| self.r.err(line, format!("{what}: value {k}: {m}")))?;
+            }
+            return Ok(());
+        }
         for k in 0..count {
             let Some((w, line)) = self.r.t.next_token() else {
                 let message = format!("the file ends after {k} of {count} {what}");
@@ -185,9 +284,9 @@ impl Polydata<'_> {
 
     fn points(&mut self) -> Result<Vec<[f64; 3]>> {
         let n = self.count("the number of points")?;
-        self.data_type()?;
+        let ty = self.data_type()?;
         let mut points = reserve(n, self.len, 6, "points")?;
-        self.checked(n.saturating_mul(3), "point coordinates", |k, v| {
+        self.checked(n.saturating_mul(3), ty, "point coordinates", |k, v| {
             if !v.is_finite() {
                 return Err(format!("point {} has the non-finite coordinate {v}", k / 3));
             }
@@ -201,9 +300,9 @@ impl Polydata<'_> {
         Ok(points)
     }
 
-    /// A cell section (`key` names it) in the file's layout; its cells are
-    /// added to `faces` when given, else dropped.
-    fn cells(&mut self, key: &str, n: usize, mut faces: Option<&mut Faces>) -> Result<()> {
+    /// A cell section (`key` names it) in the file's layout; its cells go
+    /// to `sink`.
+    fn cells(&mut self, key: &str, n: usize, mut sink: Sink) -> Result<()> {
         let line = self.r.t.line();
         let a = self.count(&format!("the {key} cell count"))?;
         let b = self.count(&format!("the {key} size"))?;
@@ -216,7 +315,7 @@ impl Polydata<'_> {
             // a cells, b values: each cell's size, then its indices.
             let mut left = 0usize;
             let mut cell = 0;
-            self.checked(b, &format!("{key} values"), |_, v| {
+            self.checked(b, Num::I32, &format!("{key} values"), |_, v| {
                 if left == 0 {
                     if v.fract() != 0.0 || !(0.0..=b as f64).contains(&v) {
                         return Err(format!("cell {cell} has the size {v}"));
@@ -230,9 +329,9 @@ impl Polydata<'_> {
                     face.push(index(v)?);
                     left -= 1;
                 }
-                match (left, &mut faces) {
-                    (0, Some(f)) => f
-                        .push(&face, n)
+                match left {
+                    0 => sink
+                        .cell(&face, n)
                         .map_err(|m| format!("cell {}: {m}", cell - 1)),
                     _ => Ok(()),
                 }
@@ -255,9 +354,9 @@ impl Polydata<'_> {
             return Ok(());
         }
         self.r.expect("OFFSETS")?;
-        self.data_type()?;
+        let ty = self.data_type()?;
         let mut starts: Vec<usize> = reserve(a, self.len, 2, "offsets")?;
-        self.checked(a, "offsets", |k, v| {
+        self.checked(a, ty, "offsets", |k, v| {
             let prev = starts.last().copied().unwrap_or(0);
             let ok = v.fract() == 0.0 && v >= prev as f64 && v <= b as f64 && (k > 0 || v == 0.0);
             if !ok {
@@ -276,27 +375,31 @@ impl Polydata<'_> {
             let message = format!("the last offset is {:?}, expected {b}", starts.last());
             return Err(self.r.err(line, message));
         }
+        self.r.skip_metadata();
         self.r.expect("CONNECTIVITY")?;
-        self.data_type()?;
+        let ty = self.data_type()?;
         let mut cell = 0;
-        self.checked(b, "connectivity", |k, v| {
-            face.push(index(v)?);
-            while cell + 1 < starts.len() && starts[cell + 1] == k + 1 {
-                if let Some(f) = &mut faces {
-                    f.push(&face, n).map_err(|m| format!("cell {cell}: {m}"))?;
-                }
+        // Cells before the first index (empty ones) are handled with it.
+        let mut flush = |face: &mut Vec<u32>, cell: &mut usize, upto: usize| {
+            while *cell + 1 < starts.len() && starts[*cell + 1] == upto {
+                sink.cell(face, n)
+                    .map_err(|m| format!("cell {cell}: {m}"))?;
                 face.clear();
-                cell += 1;
+                *cell += 1;
             }
-            Ok(())
-        })?;
-        if let Some(f) = &mut faces {
-            // Empty cells past the end of the connectivity.
-            if cell + 1 < starts.len() {
-                let message = format!("cell {cell}: {}", f.push(&[], n).unwrap_err());
-                return Err(self.r.err(line, message));
-            }
+            Ok::<(), String>(())
+        };
+        if b == 0 {
+            flush(&mut face, &mut cell, 0).map_err(|m| self.r.err(line, m))?;
         }
+        self.checked(b, ty, "connectivity", |k, v| {
+            if k == 0 {
+                flush(&mut face, &mut cell, 0)?;
+            }
+            face.push(index(v)?);
+            flush(&mut face, &mut cell, k + 1)
+        })?;
+        self.r.skip_metadata();
         Ok(())
     }
 
@@ -307,7 +410,7 @@ impl Polydata<'_> {
                 .err(self.r.t.line(), "the file ends, expected the scalars' name")
         })?;
         let name = name.to_owned();
-        self.data_type()?;
+        let ty = self.data_type()?;
         let (mut k, mut line) = self.word("LOOKUP_TABLE")?;
         if k.bytes().all(|b| b.is_ascii_digit()) {
             if k != "1" {
@@ -323,7 +426,7 @@ impl Polydata<'_> {
         }
         self.word("the lookup table name")?;
         let mut values = reserve(n, self.len, 2, "scalars")?;
-        self.values(n, &format!("scalars {name}"), |_, v| values.push(v))?;
+        self.values(n, ty, &format!("scalars {name}"), |_, v| values.push(v))?;
         self.r.skip_metadata();
         Ok(NamedArray { name, values })
     }

@@ -21,7 +21,7 @@
 
 mod attributes;
 mod cells;
-mod num;
+pub(super) mod num;
 mod write;
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ pub(super) const NAMES: &str = "char, signed_char, unsigned_char, short, unsigne
 /// A numeric array type. Sizes are those of VTK's legacy files on Linux
 /// (`long` is 64-bit; `vtkidtype` is written as a 32-bit int).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Num {
+pub(in crate::io::vtk) enum Num {
     I8,
     U8,
     I16,
