@@ -1122,6 +1122,251 @@ private:
     tsr_tetmesh* handle_ = nullptr;
 };
 
+// --- Surface meshes (tsr_surface_*) -----------------------------------------
+
+/// Topology of a surface (tsr_topology): counts over the faces' edges and
+/// the vertices faces use, and the derived flags.
+struct SurfaceTopology {
+    size_t vertices = 0, edges = 0, faces = 0;
+    size_t boundary_edges = 0, non_manifold_edges = 0, inconsistent_edges = 0;
+    int64_t euler_characteristic = 0;
+    bool edge_manifold = false, closed = false, oriented = false;
+};
+
+/// Axis-aligned bounds of a surface's vertices.
+struct Bounds {
+    std::array<double, 3> min{}, max{};
+};
+
+/// A polygon surface mesh (move-only owner of a tsr_surface): positions,
+/// faces of 3 or more vertices counter-clockwise from outside (face i is
+/// indices()[offsets()[i] .. offsets()[i+1]]), optional per-vertex normals
+/// and named per-vertex attributes. Const member functions may be called
+/// concurrently. Every failure throws tessera::Error.
+class Surface {
+public:
+    /// An empty object (no handle).
+    Surface() noexcept = default;
+
+    /// Takes ownership of `handle` (may be NULL).
+    explicit Surface(tsr_surface* handle) noexcept : handle_(handle) {}
+
+    Surface(const Surface&) = delete;
+    Surface& operator=(const Surface&) = delete;
+    Surface(Surface&& other) noexcept : handle_(other.release()) {}
+    Surface& operator=(Surface&& other) noexcept {
+        if (this != &other) {
+            tsr_surface_free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~Surface() { tsr_surface_free(handle_); }
+
+    /// Copies and validates positions and polygons given one vector of
+    /// 0-based vertex indices per face (each at least 3, no repeats).
+    static Surface create(const std::vector<std::array<double, 3>>& positions,
+                          const std::vector<std::vector<uint32_t>>& faces) {
+        std::vector<size_t> offsets{0};
+        std::vector<uint32_t> indices;
+        for (const auto& f : faces) {
+            indices.insert(indices.end(), f.begin(), f.end());
+            offsets.push_back(indices.size());
+        }
+        return create(positions, offsets, indices);
+    }
+
+    /// Copies and validates the compact layout: offsets (num_faces + 1,
+    /// from 0 to indices.size()) into the flat index array.
+    static Surface create(const std::vector<std::array<double, 3>>& positions,
+                          const std::vector<size_t>& offsets,
+                          const std::vector<uint32_t>& indices) {
+        tsr_surface* m = nullptr;
+        check(tsr_surface_create(positions.empty() ? nullptr : positions.front().data(),
+                                 positions.size(), offsets.empty() ? nullptr : offsets.data(),
+                                 indices.empty() ? nullptr : indices.data(),
+                                 offsets.empty() ? 0 : offsets.size() - 1, &m));
+        return Surface(m);
+    }
+
+    /// Copies and validates a triangle mesh.
+    static Surface create_triangles(const std::vector<std::array<double, 3>>& positions,
+                                    const std::vector<std::array<uint32_t, 3>>& triangles) {
+        tsr_surface* m = nullptr;
+        check(tsr_surface_create_triangles(
+            positions.empty() ? nullptr : positions.front().data(), positions.size(),
+            triangles.empty() ? nullptr : triangles.front().data(), triangles.size(), &m));
+        return Surface(m);
+    }
+
+    /// Loads .obj, .ply (ASCII, binary little or big endian), .off, .vtk
+    /// (legacy POLYDATA, ASCII or BINARY) or .stl, by extension.
+    static Surface load(const std::string& path) {
+        tsr_surface* m = nullptr;
+        check(tsr_surface_load(path.c_str(), &m));
+        return Surface(m);
+    }
+
+    /// Writes by extension: .ply (binary little endian, doubles), .obj,
+    /// .off, .vtk (legacy 4.2 ASCII) or .stl (binary, float positions).
+    void save(const std::string& path) const { check(tsr_surface_save(handle_, path.c_str())); }
+
+    size_t num_vertices() const {
+        size_t n = 0;
+        check(tsr_surface_counts(handle_, &n, nullptr, nullptr));
+        return n;
+    }
+    size_t num_faces() const {
+        size_t n = 0;
+        check(tsr_surface_counts(handle_, nullptr, &n, nullptr));
+        return n;
+    }
+    /// The length of the flat index array (offsets()[num_faces()]).
+    size_t num_indices() const {
+        size_t n = 0;
+        check(tsr_surface_counts(handle_, nullptr, nullptr, &n));
+        return n;
+    }
+
+    /// Vertex positions (num_vertices()), owned by the mesh.
+    const std::array<double, 3>* positions() const {
+        const double* p = nullptr;
+        check(tsr_surface_arrays(handle_, &p, nullptr, nullptr, nullptr));
+        return reinterpret_cast<const std::array<double, 3>*>(p);
+    }
+    /// Face offsets (num_faces() + 1), owned by the mesh.
+    const size_t* offsets() const {
+        const size_t* o = nullptr;
+        check(tsr_surface_arrays(handle_, nullptr, &o, nullptr, nullptr));
+        return o;
+    }
+    /// The flat vertex index array (num_indices()), owned by the mesh.
+    const uint32_t* indices() const {
+        const uint32_t* i = nullptr;
+        check(tsr_surface_arrays(handle_, nullptr, nullptr, &i, nullptr));
+        return i;
+    }
+    /// Per-vertex normals (num_vertices()), owned by the mesh; NULL if none.
+    const std::array<double, 3>* normals() const {
+        const double* n = nullptr;
+        check(tsr_surface_arrays(handle_, nullptr, nullptr, nullptr, &n));
+        return reinterpret_cast<const std::array<double, 3>*>(n);
+    }
+    /// The vertices of face `i` (copied).
+    std::vector<uint32_t> face(size_t i) const {
+        const size_t* o = offsets();
+        const uint32_t* idx = indices();
+        if (i >= num_faces()) {
+            throw Error(TSR_ERROR_INVALID_ARGUMENT, "face index out of range");
+        }
+        return std::vector<uint32_t>(idx + o[i], idx + o[i + 1]);
+    }
+    /// Every face as a vector of vertex indices (copied).
+    std::vector<std::vector<uint32_t>> faces() const {
+        const size_t* o = offsets();
+        const uint32_t* idx = indices();
+        const size_t n = num_faces();
+        std::vector<std::vector<uint32_t>> f(n);
+        for (size_t i = 0; i < n; i++) {
+            f[i].assign(idx + o[i], idx + o[i + 1]);
+        }
+        return f;
+    }
+
+    /// Sets per-vertex normals (one finite vector per vertex); an empty
+    /// vector removes them.
+    void set_normals(const std::vector<std::array<double, 3>>& normals) {
+        check(tsr_surface_set_normals(handle_, normals.empty() ? nullptr : normals.front().data(),
+                                      normals.size()));
+    }
+
+    /// Adds a per-vertex attribute under a new name; returns its index.
+    uint32_t add_attribute(const std::string& name, const std::vector<double>& values) {
+        uint32_t index = 0;
+        check(tsr_surface_add_attribute(handle_, name.c_str(),
+                                        values.empty() ? nullptr : values.data(), values.size(),
+                                        &index));
+        return index;
+    }
+    /// Index of the attribute called `name` (throws if there is none).
+    uint32_t attribute_index(const std::string& name) const {
+        uint32_t index = 0;
+        check(tsr_surface_attribute_index(handle_, name.c_str(), &index));
+        return index;
+    }
+    uint32_t num_attributes() const {
+        uint32_t n = 0;
+        check(tsr_surface_num_attributes(handle_, &n));
+        return n;
+    }
+    std::string attribute_name(uint32_t index) const {
+        const char* name = nullptr;
+        check(tsr_surface_attribute(handle_, index, &name, nullptr));
+        return name;
+    }
+    /// The attribute's num_vertices() values, owned by the mesh.
+    const double* attribute(uint32_t index) const {
+        const double* v = nullptr;
+        check(tsr_surface_attribute(handle_, index, nullptr, &v));
+        return v;
+    }
+
+    /// Edge-table topology: counts, Euler characteristic, manifold/closed/oriented.
+    SurfaceTopology topology() const {
+        tsr_topology t{};
+        check(tsr_surface_topology(handle_, &t));
+        SurfaceTopology r;
+        r.vertices = t.vertices;
+        r.edges = t.edges;
+        r.faces = t.faces;
+        r.boundary_edges = t.boundary_edges;
+        r.non_manifold_edges = t.non_manifold_edges;
+        r.inconsistent_edges = t.inconsistent_edges;
+        r.euler_characteristic = t.euler_characteristic;
+        r.edge_manifold = t.edge_manifold != 0;
+        r.closed = t.closed != 0;
+        r.oriented = t.oriented != 0;
+        return r;
+    }
+    /// Area of the fan triangulation of the faces (square world units).
+    double area() const {
+        double a = 0.0;
+        check(tsr_surface_area(handle_, &a));
+        return a;
+    }
+    /// Signed enclosed volume (cubic world units; positive for a closed,
+    /// outward-oriented surface).
+    double volume() const {
+        double v = 0.0;
+        check(tsr_surface_volume(handle_, &v));
+        return v;
+    }
+    /// Bounds of all vertices (throws TSR_ERROR_DEGENERATE when there are none).
+    Bounds bounds() const {
+        double b[6] = {0, 0, 0, 0, 0, 0};
+        check(tsr_surface_bounds(handle_, b));
+        Bounds r;
+        r.min = {b[0], b[1], b[2]};
+        r.max = {b[3], b[4], b[5]};
+        return r;
+    }
+    /// A new mesh with every face fan-triangulated (normals, attributes kept).
+    Surface triangulated() const {
+        tsr_surface* m = nullptr;
+        check(tsr_surface_triangulate(handle_, &m));
+        return Surface(m);
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_surface* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (free it with tsr_surface_free).
+    tsr_surface* release() noexcept { return std::exchange(handle_, nullptr); }
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_surface* handle_ = nullptr;
+};
+
 } // namespace tessera
 
 #endif // TESSERA_HPP
