@@ -1252,12 +1252,13 @@ public:
         check(tsr_surface_arrays(handle_, nullptr, nullptr, nullptr, &n));
         return reinterpret_cast<const std::array<double, 3>*>(n);
     }
-    /// The vertices of face `i` (copied).
+    /// The vertices of face `i` (copied); throws std::out_of_range when
+    /// `i >= num_faces()`.
     std::vector<uint32_t> face(size_t i) const {
         const size_t* o = offsets();
         const uint32_t* idx = indices();
         if (i >= num_faces()) {
-            throw Error(TSR_ERROR_INVALID_ARGUMENT, "face index out of range");
+            throw std::out_of_range("tessera::Surface::face: index out of range");
         }
         return std::vector<uint32_t>(idx + o[i], idx + o[i + 1]);
     }

@@ -14,7 +14,7 @@ endif()
 find_package(Tessera REQUIRED)
 find_package(Threads REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore IOLegacy IOImage ImagingGeneral
-  FiltersCore FiltersGeneral FiltersGeometry FiltersVerdict IOXML)
+  FiltersCore FiltersGeneral FiltersGeometry FiltersVerdict IOXML IOPLY IOGeometry)
 message(STATUS "VTK ${VTK_VERSION}")
 
 # --- Reference libraries for later tests: located and reported, not required yet.
@@ -240,3 +240,31 @@ endif()
 foreach(_case IN LISTS _delaunay_cases)
   set_tests_properties(compare_delaunay_${_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 endforeach()
+
+# (j) Surface meshes (tsr_surface_*): the C ABI's error paths (plain C11), the
+# C++ wrapper (tessera::Surface: the closed unit cube's topology, area and
+# volume, round trips through every format), and file interchange with VTK's
+# surface readers and writers (vtkPLYReader/Writer, vtkOBJReader,
+# vtkSTLReader/Writer, vtkPolyDataReader/Writer; IOPLY and IOGeometry).
+tessera_c_test(surface_error_paths surface_error_paths.c)
+target_link_libraries(surface_error_paths PRIVATE Tessera::tessera m)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/surface_error_paths")
+add_test(NAME surface_error_paths COMMAND surface_error_paths "${TESSERA_TEST_TMP}/surface_error_paths")
+
+# Same strict flags as cpp_wrapper: a warning in tessera.hpp fails the build.
+tessera_cxx_test(surface_wrapper surface_wrapper.cpp)
+target_link_libraries(surface_wrapper PRIVATE Tessera::tessera)
+set_target_properties(surface_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(surface_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/surface_wrapper")
+add_test(NAME surface_wrapper COMMAND surface_wrapper "${TESSERA_TEST_TMP}/surface_wrapper")
+
+tessera_cxx_test(compare_vtk_surface_io compare_vtk_surface_io.cpp)
+target_link_libraries(compare_vtk_surface_io PRIVATE Tessera::tessera VTK::CommonCore
+  VTK::CommonDataModel VTK::IOLegacy VTK::IOPLY VTK::IOGeometry VTK::FiltersCore)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/compare_vtk_surface_io")
+add_test(NAME compare_vtk_surface_io COMMAND compare_vtk_surface_io
+  "${TESSERA_TEST_TMP}/compare_vtk_surface_io")
+
+set_tests_properties(surface_error_paths surface_wrapper compare_vtk_surface_io PROPERTIES TIMEOUT 30)
