@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod delaunay;
+mod surface;
 mod tet;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -156,6 +157,13 @@ enum Command {
         #[arg(long, default_value_t = 6)]
         split: u32,
     },
+    /// Prints a surface mesh's sizes, topology (manifold, closed, oriented, Euler
+    /// characteristic, boundary edges), area, volume and bounding box
+    /// (.obj, .ply, .off, .vtk, .stl).
+    Surfinfo { mesh: PathBuf },
+    /// Converts a surface mesh between formats, by extension (.obj, .ply, .off, .vtk,
+    /// .stl); what a format cannot hold (normals, attributes) is dropped.
+    Surfconvert { input: PathBuf, output: PathBuf },
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
         input: PathBuf,
@@ -452,6 +460,21 @@ fn run(command: Command) -> Result<()> {
                 output.display(),
                 m.num_points(),
                 m.num_tets()
+            );
+            Ok(())
+        }
+        Command::Surfinfo { mesh } => {
+            print!("{}", surface::info(&io::read_surface(&mesh)?));
+            Ok(())
+        }
+        Command::Surfconvert { input, output } => {
+            let m = io::read_surface(&input)?;
+            io::write_surface(&m, &output)?;
+            println!(
+                "wrote {} ({} vertices, {} faces)",
+                output.display(),
+                m.num_vertices(),
+                m.num_faces()
             );
             Ok(())
         }
