@@ -569,3 +569,125 @@ pub unsafe extern "C" fn tsr_surface_save(
         crate::io::surface::write_surface(m, path)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::tsr_status::*;
+    use super::*;
+    use crate::surface::shapes::cube;
+
+    /// The unit cube through `tsr_surface_create`.
+    fn cube_handle() -> *mut tsr_surface {
+        let c = cube();
+        let mut m = std::ptr::null_mut();
+        let s = unsafe {
+            tsr_surface_create(
+                c.positions().as_ptr().cast(),
+                c.num_vertices(),
+                c.offsets().as_ptr(),
+                c.indices().as_ptr(),
+                c.num_faces(),
+                &mut m,
+            )
+        };
+        assert_eq!(s, TSR_OK);
+        m
+    }
+
+    #[test]
+    fn cube_topology_area_volume_bounds() {
+        let m = cube_handle();
+        let mut t = std::mem::MaybeUninit::<tsr_topology>::uninit();
+        let (mut area, mut volume, mut bounds) = (0.0, 0.0, [9.0; 6]);
+        unsafe {
+            assert_eq!(tsr_surface_topology(m, t.as_mut_ptr()), TSR_OK);
+            assert_eq!(tsr_surface_area(m, &mut area), TSR_OK);
+            assert_eq!(tsr_surface_volume(m, &mut volume), TSR_OK);
+            assert_eq!(tsr_surface_bounds(m, bounds.as_mut_ptr()), TSR_OK);
+        }
+        let t = unsafe { t.assume_init() };
+        assert_eq!(
+            (t.vertices, t.edges, t.faces, t.euler_characteristic),
+            (8, 12, 6, 2)
+        );
+        assert_eq!((t.edge_manifold, t.closed, t.oriented), (1, 1, 1));
+        assert_eq!((area, volume), (6.0, 1.0));
+        assert_eq!(bounds, [0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        let mut tri = std::ptr::null_mut();
+        let (mut nv, mut nf, mut ni) = (0, 0, 0);
+        unsafe {
+            assert_eq!(tsr_surface_triangulate(m, &mut tri), TSR_OK);
+            assert_eq!(tsr_surface_counts(tri, &mut nv, &mut nf, &mut ni), TSR_OK);
+            tsr_surface_free(tri);
+            tsr_surface_free(m);
+            tsr_surface_free(std::ptr::null_mut());
+        }
+        assert_eq!((nv, nf, ni), (8, 12, 36));
+    }
+
+    #[test]
+    fn failures_leave_outputs_untouched() {
+        let sentinel = 0x5e47 as *mut tsr_surface;
+        let mut out = sentinel;
+        let p = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, f64::NAN];
+        let s =
+            unsafe { tsr_surface_create_triangles(p.as_ptr(), 3, [0, 1, 2].as_ptr(), 1, &mut out) };
+        assert_eq!((s, out), (TSR_ERROR_INVALID_ARGUMENT, sentinel));
+        let s = unsafe {
+            tsr_surface_create(p.as_ptr(), 2, [1, 4].as_ptr(), [0; 4].as_ptr(), 1, &mut out)
+        };
+        assert_eq!((s, out), (TSR_ERROR_INVALID_ARGUMENT, sentinel));
+        let s = unsafe { tsr_surface_load(c"/nonexistent/m.ply".as_ptr(), &mut out) };
+        assert_eq!((s, out), (TSR_ERROR_IO, sentinel));
+        let m = cube_handle();
+        let mut b = [7.0; 6];
+        let s = unsafe { tsr_surface_bounds(std::ptr::null(), b.as_mut_ptr()) };
+        assert_eq!((s, b), (TSR_ERROR_NULL_ARGUMENT, [7.0; 6]));
+        let n = [0.0; 21];
+        let s = unsafe { tsr_surface_set_normals(m, n.as_ptr(), 7) };
+        assert_eq!(s, TSR_ERROR_INVALID_ARGUMENT);
+        let mut normals = [1.0f64].as_ptr();
+        let s = unsafe {
+            tsr_surface_arrays(
+                m,
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                &mut normals,
+            )
+        };
+        assert_eq!((s, normals), (TSR_OK, std::ptr::null()));
+        unsafe { tsr_surface_free(m) };
+    }
+
+    #[test]
+    fn attributes_and_files_round_trip() {
+        let m = cube_handle();
+        let values: Vec<f64> = (0..8).map(|i| i as f64 / 3.0).collect();
+        let mut index = 9;
+        let dir = crate::io::testutil::scratch("ffi-surface");
+        let path = CString::new(dir.join("c.ply").to_str().unwrap()).unwrap();
+        let mut r = std::ptr::null_mut();
+        unsafe {
+            let name = c"third";
+            let s = tsr_surface_add_attribute(m, name.as_ptr(), values.as_ptr(), 8, &mut index);
+            assert_eq!((s, index), (TSR_OK, 0));
+            let s = tsr_surface_add_attribute(m, name.as_ptr(), values.as_ptr(), 8, &mut index);
+            assert_eq!(s, TSR_ERROR_INVALID_ARGUMENT);
+            assert_eq!(tsr_surface_save(m, path.as_ptr()), TSR_OK);
+            assert_eq!(tsr_surface_load(path.as_ptr(), &mut r), TSR_OK);
+            let (mut name_out, mut v) = (std::ptr::null(), std::ptr::null());
+            assert_eq!(tsr_surface_attribute(r, 0, &mut name_out, &mut v), TSR_OK);
+            assert_eq!(std::ffi::CStr::from_ptr(name_out), name);
+            assert_eq!(std::slice::from_raw_parts(v, 8), &values[..]);
+            assert_eq!(
+                tsr_surface_attribute_index(r, name.as_ptr(), &mut index),
+                TSR_OK
+            );
+            assert_eq!(index, 0);
+            assert_eq!((*r).mesh.positions(), cube().positions());
+            tsr_surface_free(r);
+            tsr_surface_free(m);
+        }
+    }
+}
