@@ -25,6 +25,21 @@
 #define TSR_ABI_VERSION 1
 
 /**
+ * `tsr_isosurface_options.ambiguous_faces`: the asymptotic decider.
+ */
+#define TSR_AMBIGUOUS_DECIDER 0
+
+/**
+ * `tsr_isosurface_options.ambiguous_faces`: always join the above corners.
+ */
+#define TSR_AMBIGUOUS_JOIN_ABOVE 1
+
+/**
+ * `tsr_isosurface_options.ambiguous_faces`: always separate them.
+ */
+#define TSR_AMBIGUOUS_SEPARATE_ABOVE 2
+
+/**
  * `opposite[h]` of a boundary half-face.
  */
 #define TSR_BOUNDARY UINT32_MAX
@@ -340,6 +355,30 @@ typedef struct tsr_raw_layout {
      */
     uint64_t header_bytes;
 } tsr_raw_layout;
+
+/**
+ * Options for `tsr_isosurface`. Fill with `tsr_isosurface_options_default()`.
+ */
+typedef struct tsr_isosurface_options {
+    /**
+     * `sizeof(tsr_isosurface_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Nonzero (default 1): per-vertex unit normals, minus the
+     * central-difference gradient interpolated along the edge (they point
+     * the way the triangles face, out of the region above iso).
+     */
+    uint32_t normals;
+    /**
+     * How faces whose corners alternate above and below iso are cut:
+     * `TSR_AMBIGUOUS_DECIDER` (default, the asymptotic decider),
+     * `TSR_AMBIGUOUS_JOIN_ABOVE` (VTK's case-table connectivity) or
+     * `TSR_AMBIGUOUS_SEPARATE_ABOVE`. Every rule gives crack-free,
+     * manifold surfaces.
+     */
+    uint32_t ambiguous_faces;
+} tsr_isosurface_options;
 
 /**
  * Kernel family (a 32-bit value).
@@ -1267,6 +1306,64 @@ tsr_status tsr_image_write_png_gray(const char *path,
                                     const float *pixels,
                                     float lo,
                                     float hi);
+
+/**
+ * The default isosurface options: with normals.
+ */
+struct tsr_isosurface_options tsr_isosurface_options_default(void);
+
+/**
+ * The isosurface at `iso` of a grid by marching cubes, as a triangle mesh
+ * with one vertex per crossed grid edge (world units) and, by default,
+ * normals. Samples > iso are inside; triangles are counter-clockwise seen
+ * from outside (facing decreasing values). Faces shared by two cells are
+ * cut the same way on both sides (asymptotic decider), so a level set
+ * that stays inside the grid gives a closed, edge-manifold, consistently
+ * oriented mesh; a loop through three ambiguous faces of one cell may get
+ * an extra centre vertex (numbered after the edge vertices). The result
+ * is the same for every thread count. An iso-value outside the range, or
+ * a grid with fewer than 2 samples on an axis, gives an empty mesh (not
+ * an error). `options` may be NULL (defaults).
+ *
+ * On success `*out` receives a surface to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
+ * non-finite `iso`, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1
+ * vertices); `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_isosurface(const struct tsr_grid *grid,
+                          double iso,
+                          const struct tsr_isosurface_options *options,
+                          struct tsr_surface **out);
+
+/**
+ * The isosurface at `iso` of raw float samples, as `tsr_isosurface` does
+ * for a grid, carrying further float fields to the vertices.
+ *
+ * - `dims`, `origin`, `spacing`: 3 values each, as for `tsr_grid_create`.
+ * - `values`: dims[0]·dims[1]·dims[2] floats, x fastest. NaN and ±inf
+ *   mark missing samples: cells with such a corner are skipped, leaving a
+ *   hole bounded by open edges.
+ * - `fields`, `names`: `n_fields` pointers each (may be NULL when
+ *   `n_fields` is 0): arrays of as many floats as `values`, interpolated
+ *   linearly along the crossed edges into per-vertex attributes under the
+ *   given names (distinct, UTF-8).
+ *
+ * On success `*out` receives a surface to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * dims, origin or spacing, a non-finite `iso`, repeated or non-UTF-8
+ * names, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1 vertices);
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_isosurface_samples(const size_t *dims,
+                                  const double *origin,
+                                  const double *spacing,
+                                  const float *values,
+                                  double iso,
+                                  size_t n_fields,
+                                  const float *const *fields,
+                                  const char *const *names,
+                                  const struct tsr_isosurface_options *options,
+                                  struct tsr_surface **out);
 
 /**
  * The default kernel: Catmull-Rom (`TSR_KERNEL_KEYS`, v = −0.5).

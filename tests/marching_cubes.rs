@@ -189,6 +189,36 @@ fn ambiguous_face_follows_the_decider() {
 }
 
 #[test]
+fn every_ambiguous_face_rule_is_watertight() {
+    use tessera::contour::AmbiguousFaces;
+    let mut faces = Vec::new();
+    for rule in [
+        AmbiguousFaces::Decider,
+        AmbiguousFaces::JoinAbove,
+        AmbiguousFaces::SeparateAbove,
+    ] {
+        let options = IsosurfaceOptions {
+            ambiguous_faces: rule,
+            ..Default::default()
+        };
+        let mut total = 0;
+        for seed in 0..5 {
+            let s = marching_cubes(&random_grid(10, 300 + seed, None), 0.5, &options).unwrap();
+            let t = s.topology();
+            assert!(
+                t.is_edge_manifold() && t.is_closed() && t.is_consistently_oriented(),
+                "{rule:?} seed {seed}: {t:?}"
+            );
+            total += s.num_faces();
+        }
+        faces.push(total);
+    }
+    // The rules connect differently: joining makes tunnels, separating
+    // more components.
+    assert!(faces[0] != faces[1] && faces[1] != faces[2], "{faces:?}");
+}
+
+#[test]
 fn same_result_for_every_thread_count() {
     let g = random_grid(24, 7, None);
     let run = |threads| {
@@ -210,6 +240,7 @@ fn fields_are_interpolated_and_normals_optional() {
     let options = IsosurfaceOptions {
         normals: false,
         fields: &[("x", &x)],
+        ..Default::default()
     };
     let s = marching_cubes(&g, -0.6, &options).unwrap();
     assert!(s.normals().is_none());
@@ -221,6 +252,7 @@ fn fields_are_interpolated_and_normals_optional() {
     let bad = IsosurfaceOptions {
         normals: true,
         fields: &[("short", &x[1..])],
+        ..Default::default()
     };
     assert!(marching_cubes(&g, -0.6, &bad).is_err());
 }

@@ -1368,6 +1368,61 @@ private:
     tsr_surface* handle_ = nullptr;
 };
 
+// --- Isosurfaces (tsr_isosurface*) -----------------------------------------
+
+/// Options for isosurface(): normals on by default.
+struct IsosurfaceOptions : tsr_isosurface_options {
+    IsosurfaceOptions() : tsr_isosurface_options(tsr_isosurface_options_default()) {}
+    IsosurfaceOptions& with_normals(bool on) {
+        normals = on ? 1 : 0;
+        return *this;
+    }
+    /// TSR_AMBIGUOUS_DECIDER (default), TSR_AMBIGUOUS_JOIN_ABOVE (VTK's
+    /// connectivity) or TSR_AMBIGUOUS_SEPARATE_ABOVE.
+    IsosurfaceOptions& with_ambiguous_faces(uint32_t rule) {
+        ambiguous_faces = rule;
+        return *this;
+    }
+};
+
+/// The marching-cubes isosurface at `iso` of a grid: closed, edge-manifold
+/// and consistently oriented wherever the level set stays inside the grid;
+/// samples > iso are inside, triangles face out of that region. Empty when
+/// iso is outside the range.
+inline Surface isosurface(const Grid& grid, double iso,
+                          const IsosurfaceOptions& options = IsosurfaceOptions()) {
+    tsr_surface* s = nullptr;
+    check(tsr_isosurface(grid.handle(), iso, &options, &s));
+    return Surface(s);
+}
+
+/// A float field carried to the isosurface's vertices (as many samples as
+/// the volume, x fastest).
+struct IsosurfaceField {
+    std::string name;
+    const float* values;
+};
+
+/// The isosurface of raw float samples (x fastest; NaN or inf mark missing
+/// samples, whose cells are skipped), carrying `fields` to per-vertex
+/// attributes.
+inline Surface isosurface(const std::array<size_t, 3>& dims, const std::array<double, 3>& origin,
+                          const std::array<double, 3>& spacing, const float* values, double iso,
+                          const std::vector<IsosurfaceField>& fields = {},
+                          const IsosurfaceOptions& options = IsosurfaceOptions()) {
+    std::vector<const float*> arrays;
+    std::vector<const char*> names;
+    for (const auto& f : fields) {
+        arrays.push_back(f.values);
+        names.push_back(f.name.c_str());
+    }
+    tsr_surface* s = nullptr;
+    check(tsr_isosurface_samples(dims.data(), origin.data(), spacing.data(), values, iso,
+                                 fields.size(), arrays.empty() ? nullptr : arrays.data(),
+                                 names.empty() ? nullptr : names.data(), &options, &s));
+    return Surface(s);
+}
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

@@ -54,6 +54,27 @@ pub struct IsosurfaceOptions<'a> {
     /// interpolated linearly along the crossed edges to per-vertex
     /// attributes.
     pub fields: &'a [(&'a str, &'a [f32])],
+    /// How faces whose corners alternate above and below are cut.
+    pub ambiguous_faces: AmbiguousFaces,
+}
+
+/// The rule for ambiguous faces (corners alternating above, below, above,
+/// below). Every rule depends on the face alone, so each keeps the surface
+/// crack-free and manifold; they differ in which corners the surface
+/// connects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AmbiguousFaces {
+    /// The asymptotic decider: join the above corners when the bilinear
+    /// interpolant's saddle is above iso (the topology of the trilinear
+    /// field on the face). The default.
+    #[default]
+    Decider,
+    /// Always join the two above corners: the connectivity of VTK's
+    /// marching-cubes case table (vtkMarchingCubes, vtkFlyingEdges3D), for
+    /// results comparable with VTK's.
+    JoinAbove,
+    /// Always separate the two above corners.
+    SeparateAbove,
 }
 
 impl Default for IsosurfaceOptions<'_> {
@@ -61,6 +82,7 @@ impl Default for IsosurfaceOptions<'_> {
         IsosurfaceOptions {
             normals: true,
             fields: &[],
+            ambiguous_faces: AmbiguousFaces::Decider,
         }
     }
 }
@@ -104,7 +126,12 @@ pub fn marching_cubes<'a>(
             f.len()
         )));
     }
-    let c = Contour { volume, iso };
+    let c = Contour {
+        volume,
+        iso,
+        threshold: Threshold::new(iso),
+        ambiguous_faces: options.ambiguous_faces,
+    };
     crate::parallel::install(|| c.run(options))?
 }
 
@@ -112,13 +139,53 @@ pub fn marching_cubes<'a>(
 struct Contour<'a> {
     volume: Volume<'a>,
     iso: f64,
+    threshold: Threshold,
+    ambiguous_faces: AmbiguousFaces,
 }
 
-/// Whether the edge between samples `a` and `b` crosses the level: both
-/// present and on different sides.
+/// `v > iso` for f32 samples as one f32 comparison: `iso` rounded to the
+/// nearest f32 `t`, and `v ≥ t` where rounding went up (no f32 lies in
+/// between), `v > t` otherwise. Beyond the f32 range `t` is infinite and
+/// the rule still holds for finite samples.
+#[derive(Debug, Clone, Copy)]
+struct Threshold {
+    t: f32,
+    inclusive: bool,
+}
+
+impl Threshold {
+    fn new(iso: f64) -> Self {
+        let t = iso as f32;
+        Threshold {
+            t,
+            inclusive: f64::from(t) > iso,
+        }
+    }
+
+    /// The class of a sample: below (0), [`ABOVE`] or [`MISSING`].
+    #[inline]
+    fn class(self, v: f32) -> u8 {
+        let above = if self.inclusive {
+            v >= self.t
+        } else {
+            v > self.t
+        };
+        if v.is_finite() {
+            u8::from(above)
+        } else {
+            MISSING
+        }
+    }
+}
+
+const ABOVE: u8 = 1;
+const MISSING: u8 = 2;
+
+/// Whether the edge between two sample classes crosses the level: both
+/// present and on different sides (MISSING xor anything is never 1).
 #[inline]
-fn cut(a: f32, b: f32, iso: f64) -> bool {
-    a.is_finite() && b.is_finite() && ((f64::from(a) > iso) != (f64::from(b) > iso))
+fn cut(a: u8, b: u8) -> bool {
+    a ^ b == 1
 }
 
 /// Vertex numbering of one grid row: where its x-, y- and z-edge vertices
@@ -135,7 +202,7 @@ impl Contour<'_> {
         // Pass 1: crossed edges per row, then their vertex numbers.
         let counts: Vec<[u32; 3]> = (0..nz)
             .into_par_iter()
-            .flat_map_iter(|k| (0..ny).map(move |j| self.row_counts(j, k)))
+            .flat_map_iter(|k| self.layer_counts(k))
             .collect();
         let mut bases: Vec<RowBase> = Vec::with_capacity(counts.len() + 1);
         let mut total = 0u64;
@@ -252,27 +319,37 @@ impl Contour<'_> {
         i + nx * (j + ny * k)
     }
 
-    /// Crossed x-, y- and z-edges starting on row (j, k).
-    fn row_counts(&self, j: usize, k: usize) -> [u32; 3] {
+    /// The classes of grid layer `k` (empty past the last layer).
+    fn classes(&self, k: usize) -> Vec<u8> {
         let [nx, ny, nz] = self.volume.dims;
-        let v = self.volume.values;
-        let row = &v[self.index(0, j, k)..][..nx];
-        let count = |other: &[f32]| {
-            row.iter()
-                .zip(other)
-                .filter(|&(&a, &b)| cut(a, b, self.iso))
-                .count() as u32
-        };
-        let x = count(&row[1..]);
-        let y = match j + 1 < ny {
-            true => count(&v[self.index(0, j + 1, k)..][..nx]),
-            false => 0,
-        };
-        let z = match k + 1 < nz {
-            true => count(&v[self.index(0, j, k + 1)..][..nx]),
-            false => 0,
-        };
-        [x, y, z]
+        if k >= nz {
+            return Vec::new();
+        }
+        let layer = &self.volume.values[nx * ny * k..][..nx * ny];
+        layer.iter().map(|&v| self.threshold.class(v)).collect()
+    }
+
+    /// Crossed x-, y- and z-edges starting on each row of layer `k`.
+    fn layer_counts(&self, k: usize) -> Vec<[u32; 3]> {
+        let [nx, ny, _] = self.volume.dims;
+        let (here, up) = (self.classes(k), self.classes(k + 1));
+        let count =
+            |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|&(&a, &b)| cut(a, b)).count() as u32;
+        (0..ny)
+            .map(|j| {
+                let row = &here[nx * j..][..nx];
+                let x = count(row, &row[1..]);
+                let y = match j + 1 < ny {
+                    true => count(row, &here[nx * (j + 1)..][..nx]),
+                    false => 0,
+                };
+                let z = match up.is_empty() {
+                    true => 0,
+                    false => count(row, &up[nx * j..][..nx]),
+                };
+                [x, y, z]
+            })
+            .collect()
     }
 
     /// Fills the vertices of grid layer `k`: rows by j, each row's x-, y-,
@@ -282,24 +359,22 @@ impl Contour<'_> {
         let k = layer.k;
         let stride = [1, nx, nx * ny];
         let v = self.volume.values;
+        let (here, up) = (self.classes(k), self.classes(k + 1));
         let mut at = 0;
         for j in 0..ny {
+            let row = &here[nx * j..][..nx];
             for axis in 0..3 {
-                let (ni, ok) = match axis {
-                    0 => (nx - 1, true),
-                    1 => (nx, j + 1 < ny),
-                    _ => (nx, k + 1 < nz),
+                let other = match axis {
+                    0 => &row[1..],
+                    1 if j + 1 < ny => &here[nx * (j + 1)..][..nx],
+                    2 if k + 1 < nz => &up[nx * j..][..nx],
+                    _ => continue,
                 };
-                if !ok {
-                    continue;
-                }
-                for i in 0..ni {
+                let crossed = row.iter().zip(other).enumerate();
+                for (i, _) in crossed.filter(|(_, (&a, &b))| cut(a, b)) {
                     let p = self.index(i, j, k);
                     let q = p + stride[axis];
                     let (a, b) = (v[p], v[q]);
-                    if !cut(a, b, self.iso) {
-                        continue;
-                    }
                     let t = (self.iso - f64::from(a)) / (f64::from(b) - f64::from(a));
                     let mut x = [i as f64, j as f64, k as f64];
                     x[axis] += t;
@@ -365,6 +440,8 @@ impl Contour<'_> {
         let table = cube_cases();
         let v = self.volume.values;
         let iso = self.iso;
+        let (here, up) = (self.classes(k), self.classes(k + 1));
+        let mut signature = vec![0u8; nx];
         let (mut out, mut rings) = (Vec::new(), Vec::<Vec<u32>>::new());
         for j in 0..ny - 1 {
             // Rows of the cell row: (j, k), (j+1, k), (j, k+1), (j+1, k+1).
@@ -375,6 +452,18 @@ impl Contour<'_> {
                 j + 1 + ny * (k + 1),
             ];
             let row = rows.map(|r| &v[r * nx..][..nx]);
+            let class = [
+                &here[nx * j..][..nx],
+                &here[nx * (j + 1)..][..nx],
+                &up[nx * j..][..nx],
+                &up[nx * (j + 1)..][..nx],
+            ];
+            // The classes of the four points of the cell row at i, two bits
+            // each: a cell is empty when both its sides are all below or
+            // all above.
+            for (i, s) in signature.iter_mut().enumerate() {
+                *s = class[0][i] | class[1][i] << 2 | class[2][i] << 4 | class[3][i] << 6;
+            }
             let bx = rows.map(|r| bases[r][0]);
             let (by, bz) = (
                 [bases[rows[0]][1], bases[rows[2]][1]],
@@ -382,28 +471,33 @@ impl Contour<'_> {
             );
             let (mut cx, mut cy, mut cz) = ([0u32; 4], [0u32; 2], [0u32; 2]);
             for i in 0..nx - 1 {
+                let (left, right) = (signature[i], signature[i + 1]);
+                if left == right && (left == 0 || left == 0x55) {
+                    continue;
+                }
                 // Corners 0 (i,j,k), 3 (i,j+1,k), 4 (i,j,k+1), 7 (i,j+1,k+1)
                 // on the left, 1, 2, 5, 6 on the right.
-                let val = [
-                    row[0][i],
-                    row[0][i + 1],
-                    row[1][i + 1],
-                    row[1][i],
-                    row[2][i],
-                    row[2][i + 1],
-                    row[3][i + 1],
-                    row[3][i],
+                let cls = [
+                    left & 3,
+                    right & 3,
+                    right >> 2 & 3,
+                    left >> 2 & 3,
+                    left >> 4 & 3,
+                    right >> 4 & 3,
+                    right >> 6,
+                    left >> 6,
                 ];
-                let case = val.iter().enumerate().fold(0usize, |c, (n, &x)| {
-                    c | usize::from(f64::from(x) > iso) << n
-                });
-                let complete = val.iter().all(|x| x.is_finite());
+                let case = cls
+                    .iter()
+                    .enumerate()
+                    .fold(0usize, |c, (n, &x)| c | usize::from(x == ABOVE) << n);
+                let complete = !cls.contains(&MISSING);
                 let mask = match complete {
                     true => table.crossed[case],
                     false => super::cube_cases::EDGES
                         .iter()
                         .enumerate()
-                        .filter(|(_, &(a, b, _))| cut(val[a], val[b], iso))
+                        .filter(|(_, &(a, b, _))| cut(cls[a], cls[b]))
                         .map(|(e, _)| 1u16 << e)
                         .sum(),
                 };
@@ -427,12 +521,27 @@ impl Contour<'_> {
                         bz[1] + cz[1] + bit(10),
                     ];
                     let c = table.cases[case];
-                    let mut sub = 0usize;
+                    let mut sub = match self.ambiguous_faces {
+                        AmbiguousFaces::JoinAbove => (1 << c.ambiguous.count_ones()) - 1,
+                        _ => 0usize,
+                    };
                     let mut b = 0;
                     for (f, q) in FACES.iter().enumerate() {
-                        if c.ambiguous >> f & 1 == 0 {
+                        if c.ambiguous >> f & 1 == 0
+                            || self.ambiguous_faces != AmbiguousFaces::Decider
+                        {
                             continue;
                         }
+                        let val = [
+                            row[0][i],
+                            row[0][i + 1],
+                            row[1][i + 1],
+                            row[1][i],
+                            row[2][i],
+                            row[2][i + 1],
+                            row[3][i + 1],
+                            row[3][i],
+                        ];
                         let d = q.map(|n| f64::from(val[n]) - iso);
                         let joined = match d[0] > 0.0 {
                             true => above_joined(d[0], d[1], d[2], d[3]),
@@ -464,8 +573,8 @@ impl Contour<'_> {
                         }
                     }
                 }
-                for n in 0..4 {
-                    cx[n] += bit(n);
+                for (n, c) in cx.iter_mut().enumerate() {
+                    *c += bit(n);
                 }
                 cy[0] += bit(4);
                 cy[1] += bit(6);

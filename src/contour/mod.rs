@@ -18,5 +18,5 @@ pub(crate) mod decider;
 mod marching_cubes;
 mod marching_tets;
 
-pub use marching_cubes::{marching_cubes, IsosurfaceOptions, Volume};
+pub use marching_cubes::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
 pub use marching_tets::marching_tetrahedra;

@@ -14,6 +14,7 @@ pub mod curvilinear;
 pub mod filter;
 pub mod grid;
 pub mod io;
+pub mod isosurface;
 pub mod recon;
 pub mod surface;
 pub mod tet;

@@ -268,3 +268,14 @@ add_test(NAME compare_vtk_surface_io COMMAND compare_vtk_surface_io
   "${TESSERA_TEST_TMP}/compare_vtk_surface_io")
 
 set_tests_properties(surface_error_paths surface_wrapper compare_vtk_surface_io PROPERTIES TIMEOUT 30)
+
+# (k) Isosurfaces: marching cubes (tsr_isosurface, tsr_isosurface_samples)
+# against vtkFlyingEdges3D and vtkMarchingCubes on Marschner–Lobb 64³ and a
+# sampled sphere: identical crossed edges and vertex positions (float), triangle
+# counts within 1 %, areas within 0.1 %, watertight and manifold surfaces, the
+# sphere's O(h²) convergence; the C ABI's error paths (plain C11).
+tessera_cxx_test(compare_vtk_isosurface compare_vtk_isosurface.cpp)
+target_link_libraries(compare_vtk_isosurface PRIVATE Tessera::tessera VTK::CommonCore
+  VTK::CommonDataModel VTK::FiltersCore)
+add_test(NAME compare_vtk_isosurface COMMAND compare_vtk_isosurface)
+set_tests_properties(compare_vtk_isosurface PROPERTIES TIMEOUT 120)

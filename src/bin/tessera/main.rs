@@ -10,6 +10,7 @@ mod tet;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::sync::Arc;
 
+use tessera::contour::AmbiguousFaces;
 use tessera::filter::bilateral::noise::add_gaussian_noise;
 use tessera::filter::bilateral::{bilateral, BilateralMethod, BilateralOptions};
 use tessera::filter::{
@@ -161,6 +162,25 @@ enum Command {
     /// characteristic, boundary edges), area, volume and bounding box
     /// (.obj, .ply, .off, .vtk, .stl).
     Surfinfo { mesh: PathBuf },
+    /// Extracts the isosurface at --iso of a volume by marching cubes (closed and
+    /// manifold wherever the level set stays inside the grid; samples > iso inside)
+    /// and writes it by extension (.ply, .obj, .off, .vtk, .stl).
+    Isosurface {
+        volume: PathBuf,
+        /// The iso-value.
+        #[arg(long, allow_negative_numbers = true)]
+        iso: f64,
+        /// The surface file to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Leave out per-vertex normals.
+        #[arg(long)]
+        no_normals: bool,
+        /// How ambiguous faces are cut: the asymptotic decider, or VTK's
+        /// fixed rule (join-above) for results comparable with VTK.
+        #[arg(long, value_enum, default_value = "decider")]
+        ambiguous: AmbiguousName,
+    },
     /// Converts a surface mesh between formats, by extension (.obj, .ply, .off, .vtk,
     /// .stl); what a format cannot hold (normals, attributes) is dropped.
     Surfconvert { input: PathBuf, output: PathBuf },
@@ -463,6 +483,35 @@ fn run(command: Command) -> Result<()> {
             );
             Ok(())
         }
+        Command::Isosurface {
+            volume,
+            iso,
+            output,
+            no_normals,
+            ambiguous,
+        } => {
+            let g = io::read_grid(&volume)?;
+            let start = std::time::Instant::now();
+            let options = tessera::contour::IsosurfaceOptions {
+                normals: !no_normals,
+                fields: &[],
+                ambiguous_faces: match ambiguous {
+                    AmbiguousName::Decider => AmbiguousFaces::Decider,
+                    AmbiguousName::JoinAbove => AmbiguousFaces::JoinAbove,
+                    AmbiguousName::SeparateAbove => AmbiguousFaces::SeparateAbove,
+                },
+            };
+            let m = tessera::contour::marching_cubes(&g, iso, &options)?;
+            let seconds = start.elapsed().as_secs_f64();
+            io::write_surface(&m, &output)?;
+            println!(
+                "wrote {}: {} in {:.3} s",
+                output.display(),
+                surface::summary(&m),
+                seconds
+            );
+            Ok(())
+        }
         Command::Surfinfo { mesh } => {
             print!("{}", surface::info(&io::read_surface(&mesh)?));
             Ok(())
@@ -490,6 +539,13 @@ fn run(command: Command) -> Result<()> {
             Ok(())
         }
     }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AmbiguousName {
+    Decider,
+    JoinAbove,
+    SeparateAbove,
 }
 
 fn parse_outside(s: &str) -> Result<Outside> {
@@ -775,6 +831,7 @@ fn demo(out: &Path) -> Result<()> {
     wrote.push((path, what));
     wrote.extend(bilateral_demo(out, &g)?);
     wrote.push(gradient_demo(out, &g)?);
+    wrote.extend(surface::demo(out, &g)?);
     wrote.extend(tet::demo(out, &g, &ml)?);
     wrote.extend(delaunay::demo(out, &ml)?);
 

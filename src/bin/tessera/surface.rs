@@ -1,6 +1,12 @@
-//! Surface-mesh subcommands (`surfinfo`, `surfconvert`).
+//! Surface-mesh subcommands (`isosurface`, `surfinfo`, `surfconvert`) and
+//! the demo's isosurfaces.
 
 use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use tessera::contour::{marching_cubes, IsosurfaceOptions};
+use tessera::grid::Grid;
+use tessera::io;
 
 use tessera::surface::SurfaceMesh;
 
@@ -79,4 +85,35 @@ pub fn info(mesh: &SurfaceMesh) -> String {
         None => r.push_str("bounding box: none (no vertices)\n"),
     }
     r
+}
+
+/// One line about a surface: sizes, soundness and area.
+pub fn summary(mesh: &SurfaceMesh) -> String {
+    let t = mesh.topology();
+    format!(
+        "{} vertices, {} faces, closed {}, edge-manifold {}, oriented {}, area {:.6}",
+        mesh.num_vertices(),
+        mesh.num_faces(),
+        t.is_closed(),
+        t.is_edge_manifold(),
+        t.is_consistently_oriented(),
+        mesh.area()
+    )
+}
+
+/// The demo's marching-cubes isosurfaces of the Marschner–Lobb volume at
+/// 0.5: the 41³ demo volume and a finer 128³ sampling.
+pub fn demo(out: &Path, g: &Grid) -> tessera::Result<Vec<(PathBuf, String)>> {
+    let mut wrote = Vec::new();
+    let fine = tessera::grid::marschner_lobb(128)?;
+    for (grid, n) in [(g, g.dims()[0]), (&fine, 128)] {
+        let surface = marching_cubes(grid, 0.5, &IsosurfaceOptions::default())?;
+        let path = out.join(format!("ml{n}_iso0.5.ply"));
+        io::write_surface(&surface, &path)?;
+        wrote.push((
+            path,
+            format!("isosurface 0.5 by marching cubes: {}", summary(&surface)),
+        ));
+    }
+    Ok(wrote)
 }
