@@ -14,6 +14,10 @@
 //! [`SurfaceMesh`]: crate::surface::SurfaceMesh
 
 pub(crate) mod decider;
+mod marching_squares;
 mod marching_tets;
+mod polygon_stack;
 
+pub use marching_squares::{contour_slice, slice_frame, Polyline};
 pub use marching_tets::marching_tetrahedra;
+pub use polygon_stack::{PolygonStack, StackCounts, StackSlice};

@@ -5,7 +5,8 @@
 //! extension in [`read_tetmesh`] and [`write_tetmesh`]; point clouds (TetGen
 //! `.node`, `.xyz`/`.pts`/`.txt`, OBJ, PLY) by extension in [`read_points`] ([`points`]);
 //! surface meshes (OBJ, PLY, OFF, VTK legacy polydata, STL) by extension in
-//! [`read_surface`] and [`write_surface`] ([`surface`]).
+//! [`read_surface`] and [`write_surface`] ([`surface`]); slice contours
+//! ([`crate::contour::PolygonStack`]) as line-based text ([`polygon_stack`]).
 //!
 //! Readers never panic on malformed input: they return [`Error`] of kind
 //! `Parse` whose message names the file and the line or field at fault, or of
@@ -14,6 +15,7 @@
 pub mod nrrd;
 pub mod png;
 pub mod points;
+pub mod polygon_stack;
 pub mod raw;
 pub mod surface;
 pub mod tetgen;

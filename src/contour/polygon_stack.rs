@@ -1,0 +1,147 @@
+//! A stack of slice contours: the slices of a grid normal to one axis, each
+//! with its position along the axis and its polylines in the slice's
+//! in-plane frame (see [`slice_frame`]). The input of contour tiling; read
+//! and written by [`crate::io::polygon_stack`].
+
+use rayon::prelude::*;
+
+#[cfg(doc)]
+use super::marching_squares::slice_frame;
+use super::marching_squares::{check_args, contour_slice, contour_slice_unchecked, Polyline};
+use crate::grid::Grid;
+use crate::{Error, Result};
+
+/// One slice of a [`PolygonStack`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StackSlice {
+    /// Position along the stack's axis, world units.
+    pub position: f64,
+    /// The contours, `(u, v)` points in world units.
+    pub contours: Vec<Polyline>,
+}
+
+/// Contours on parallel slices normal to `axis` (0, 1, 2 = x, y, z).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolygonStack {
+    axis: usize,
+    slices: Vec<StackSlice>,
+}
+
+/// Totals over a stack: slices, closed and open contours, points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StackCounts {
+    pub slices: usize,
+    pub closed: usize,
+    pub open: usize,
+    pub points: usize,
+}
+
+impl PolygonStack {
+    /// A stack from its parts, validated: `axis ≤ 2`, finite positions and
+    /// points, closed contours of at least 3 points and open ones of at
+    /// least 2. Errors: `InvalidArgument` naming the first offending slice
+    /// or contour.
+    pub fn new(axis: usize, slices: Vec<StackSlice>) -> Result<Self> {
+        super::marching_squares::slice_frame(axis)?;
+        for (s, slice) in slices.iter().enumerate() {
+            if !slice.position.is_finite() {
+                return Err(Error::invalid(format!(
+                    "slice {s}: position {} is not finite",
+                    slice.position
+                )));
+            }
+            for (c, line) in slice.contours.iter().enumerate() {
+                let min = if line.closed { 3 } else { 2 };
+                if line.points.len() < min {
+                    return Err(Error::invalid(format!(
+                        "slice {s} contour {c}: {} {} points, at least {min} needed",
+                        if line.closed { "closed," } else { "open," },
+                        line.points.len()
+                    )));
+                }
+                if let Some(p) = line
+                    .points
+                    .iter()
+                    .position(|p| !p.iter().all(|x| x.is_finite()))
+                {
+                    return Err(Error::invalid(format!(
+                        "slice {s} contour {c}: point {p} {:?} is not finite",
+                        line.points[p]
+                    )));
+                }
+            }
+        }
+        Ok(PolygonStack { axis, slices })
+    }
+
+    /// Contours every slice of `grid` normal to `axis` at `iso`, in
+    /// parallel on Tessera's pool; slice `i` of the stack is grid slice `i`
+    /// (every slice is listed, with no contours where the level set misses
+    /// it). Each slice is ordered as [`contour_slice`] documents, so the
+    /// result is the same whatever the thread count. Errors:
+    /// `InvalidArgument` for `axis > 2` or a non-finite `iso`.
+    pub fn from_grid(grid: &Grid, axis: usize, iso: f64) -> Result<Self> {
+        check_args(axis, iso)?;
+        let n = grid.dims()[axis];
+        let slices = crate::parallel::install(|| {
+            (0..n)
+                .into_par_iter()
+                .map(|i| StackSlice {
+                    position: slice_position(grid, axis, i),
+                    contours: contour_slice_unchecked(grid, axis, i, iso),
+                })
+                .collect()
+        })?;
+        Ok(PolygonStack { axis, slices })
+    }
+
+    /// A stack of the one slice `index` of `grid` normal to `axis`; errors
+    /// as [`contour_slice`].
+    pub fn from_slice(grid: &Grid, axis: usize, index: usize, iso: f64) -> Result<Self> {
+        let contours = contour_slice(grid, axis, index, iso)?;
+        Ok(PolygonStack {
+            axis,
+            slices: vec![StackSlice {
+                position: slice_position(grid, axis, index),
+                contours,
+            }],
+        })
+    }
+
+    /// The axis the slices are normal to (0, 1, 2 = x, y, z).
+    pub fn axis(&self) -> usize {
+        self.axis
+    }
+
+    /// The slices in order.
+    pub fn slices(&self) -> &[StackSlice] {
+        &self.slices
+    }
+
+    /// Consumes the stack and returns its slices.
+    pub fn into_slices(self) -> Vec<StackSlice> {
+        self.slices
+    }
+
+    /// Totals of slices, closed and open contours and points.
+    pub fn counts(&self) -> StackCounts {
+        let mut c = StackCounts {
+            slices: self.slices.len(),
+            ..Default::default()
+        };
+        for line in self.slices.iter().flat_map(|s| &s.contours) {
+            if line.closed {
+                c.closed += 1;
+            } else {
+                c.open += 1;
+            }
+            c.points += line.points.len();
+        }
+        c
+    }
+}
+
+/// World position of slice `i` along `axis`.
+fn slice_position(grid: &Grid, axis: usize, i: usize) -> f64 {
+    grid.origin()[axis] + i as f64 * grid.spacing()[axis]
+}
