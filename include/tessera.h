@@ -119,6 +119,20 @@ typedef struct tsr_curvilinear_grid tsr_curvilinear_grid;
 typedef struct tsr_grid tsr_grid;
 
 /**
+ * Opaque handle to a polygon stack: contours on parallel slices normal to
+ * one axis (0, 1, 2 = x, y, z). Each slice has a position along the axis
+ * (world units) and polylines of (u, v) points (world units) in the
+ * right-handed in-plane frame: axis z → (x, y), axis x → (y, z), axis y →
+ * (z, x). Contours run counter-clockwise around the region where the
+ * values are above (>) the iso-value (holes clockwise); a closed contour
+ * lists each point once, an open one starts and ends on the slice boundary.
+ * Created by `tsr_slice_contours`, `tsr_grid_slices` or
+ * `tsr_polygon_stack_load`; released with `tsr_polygon_stack_free`.
+ * Stacks are immutable: any number of threads may read one concurrently.
+ */
+typedef struct tsr_polygon_stack tsr_polygon_stack;
+
+/**
  * Opaque handle to a grid prepared for one kernel (it keeps the grid alive:
  * the grid handle may be freed first; for the interpolating B-spline it holds
  * the prefiltered coefficients). Immutable: safe to use from many threads.
@@ -782,6 +796,122 @@ tsr_status tsr_grid_bilateral(const struct tsr_grid *grid,
                               tsr_progress_fn progress,
                               void *user,
                               struct tsr_grid **out);
+
+/**
+ * Contours grid slice `index` normal to `axis` (0 = x, 1 = y, 2 = z) at
+ * `iso` by marching squares: one vertex per crossed grid edge (linear
+ * interpolation), ambiguous squares resolved by the asymptotic decider (the
+ * same choice as Tessera's marching cubes), open polylines first (by the
+ * grid edge of their first point), then closed ones (each starting at, and
+ * ordered by, its lowest grid edge). An iso-value outside the grid's range,
+ * or a slice with fewer than 2 samples along u or v, gives a slice with no
+ * contours.
+ *
+ * On success `*out` receives a stack of one slice, to release with
+ * `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, `index` ≥ the grid's sample
+ * count along `axis`, non-finite `iso`). `*out` is untouched on error.
+ */
+tsr_status tsr_slice_contours(const struct tsr_grid *grid,
+                              uint32_t axis,
+                              size_t index,
+                              double iso,
+                              struct tsr_polygon_stack **out);
+
+/**
+ * Contours every slice of `grid` normal to `axis` at `iso`, as
+ * `tsr_slice_contours` does one, in parallel on Tessera's pool; slice i of
+ * the stack is grid slice i (slices the level set misses have no
+ * contours). The result is the same whatever the thread count.
+ *
+ * On success `*out` receives a stack to release with
+ * `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, non-finite `iso`),
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_grid_slices(const struct tsr_grid *grid,
+                           uint32_t axis,
+                           double iso,
+                           struct tsr_polygon_stack **out);
+
+/**
+ * Releases a polygon stack. NULL is accepted and ignored.
+ */
+void tsr_polygon_stack_free(struct tsr_polygon_stack *stack);
+
+/**
+ * Writes the axis the slices are normal to (0 = x, 1 = y, 2 = z) to `*axis`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_polygon_stack_axis(const struct tsr_polygon_stack *stack, uint32_t *axis);
+
+/**
+ * Writes the totals of the stack: slices, closed contours, open contours
+ * and points; any out-pointer may be NULL.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (stack).
+ */
+tsr_status tsr_polygon_stack_counts(const struct tsr_polygon_stack *stack,
+                                    size_t *n_slices,
+                                    size_t *n_closed,
+                                    size_t *n_open,
+                                    size_t *n_points);
+
+/**
+ * Slice `slice` of the stack: `*position` (may be NULL) receives its
+ * position along the axis (world units), `*n_contours` (may be NULL) its
+ * number of contours.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (stack), `TSR_ERROR_INVALID_ARGUMENT`
+ * (`slice` out of range; nothing is written).
+ */
+tsr_status tsr_polygon_stack_slice(const struct tsr_polygon_stack *stack,
+                                   size_t slice,
+                                   double *position,
+                                   size_t *n_contours);
+
+/**
+ * Contour `contour` of slice `slice`: `*closed` (may be NULL) receives 1
+ * for a closed loop (the last point connects to the first) and 0 for an
+ * open polyline, `*n_points` (may be NULL) its point count and `*points`
+ * (may be NULL) its points, 2·n_points doubles u v interleaved, owned by
+ * the stack and valid until it is freed.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (stack), `TSR_ERROR_INVALID_ARGUMENT`
+ * (`slice` or `contour` out of range; nothing is written).
+ */
+tsr_status tsr_polygon_stack_contour(const struct tsr_polygon_stack *stack,
+                                     size_t slice,
+                                     size_t contour,
+                                     uint32_t *closed,
+                                     size_t *n_points,
+                                     const double **points);
+
+/**
+ * Reads a polygon stack from the text format `tessera-polygon-stack 1`
+ * (see README: header line, `axis x|y|z`, `slices <n>`, then per slice
+ * `slice <position> <n_contours>`, per contour `contour closed|open
+ * <n_points>` and one `u v` line per point). `path` is UTF-8,
+ * NUL-terminated.
+ *
+ * On success `*out` receives a stack to release with
+ * `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (path not UTF-8 or empty), `TSR_ERROR_IO`
+ * (the file cannot be read), `TSR_ERROR_PARSE` (malformed; the message
+ * names the file and line). `*out` is untouched on error.
+ */
+tsr_status tsr_polygon_stack_load(const char *path, struct tsr_polygon_stack **out);
+
+/**
+ * Writes the stack to `path` (UTF-8, NUL-terminated) in the text format
+ * read by `tsr_polygon_stack_load`, numbers in the shortest form that reads
+ * back to the same double (the round trip is exact).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
+ * `TSR_ERROR_IO`.
+ */
+tsr_status tsr_polygon_stack_save(const struct tsr_polygon_stack *stack, const char *path);
 
 /**
  * Creates a curvilinear grid by copying `count` vertex positions and

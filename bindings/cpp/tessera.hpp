@@ -1122,6 +1122,137 @@ private:
     tsr_tetmesh* handle_ = nullptr;
 };
 
+
+// --- Slice contours (tsr_polygon_stack) --------------------------------------
+
+/// One contour of a slice: (u, v) points in world units, counter-clockwise
+/// around the region above the iso-value (holes clockwise); `closed` when
+/// the last point connects back to the first.
+struct Contour {
+    bool closed = false;
+    std::vector<std::array<double, 2>> points;
+};
+
+/// Contours on parallel slices normal to one axis (move-only owner of a
+/// tsr_polygon_stack). Points are (u, v) in the right-handed in-plane frame:
+/// axis z → (x, y), x → (y, z), y → (z, x). Const member functions may be
+/// called concurrently.
+class PolygonStack {
+public:
+    /// An empty stack object (no handle).
+    PolygonStack() noexcept = default;
+
+    /// Takes ownership of `handle` (may be NULL).
+    explicit PolygonStack(tsr_polygon_stack* handle) noexcept : handle_(handle) {}
+
+    PolygonStack(const PolygonStack&) = delete;
+    PolygonStack& operator=(const PolygonStack&) = delete;
+    PolygonStack(PolygonStack&& other) noexcept : handle_(other.release()) {}
+    PolygonStack& operator=(PolygonStack&& other) noexcept {
+        if (this != &other) {
+            tsr_polygon_stack_free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~PolygonStack() { tsr_polygon_stack_free(handle_); }
+
+    /// Marching squares on grid slice `index` normal to `axis` (0, 1, 2 =
+    /// x, y, z) at `iso`: a stack of one slice (see tsr_slice_contours).
+    static PolygonStack slice(const Grid& grid, uint32_t axis, size_t index, double iso) {
+        tsr_polygon_stack* s = nullptr;
+        check(tsr_slice_contours(grid.handle(), axis, index, iso, &s));
+        return PolygonStack(s);
+    }
+
+    /// Every slice of `grid` normal to `axis` at `iso` (see tsr_grid_slices).
+    static PolygonStack slices(const Grid& grid, uint32_t axis, double iso) {
+        tsr_polygon_stack* s = nullptr;
+        check(tsr_grid_slices(grid.handle(), axis, iso, &s));
+        return PolygonStack(s);
+    }
+
+    /// Reads the `tessera-polygon-stack 1` text format.
+    static PolygonStack load(const std::string& path) {
+        tsr_polygon_stack* s = nullptr;
+        check(tsr_polygon_stack_load(path.c_str(), &s));
+        return PolygonStack(s);
+    }
+
+    /// Writes the `tessera-polygon-stack 1` text format (exact round trip).
+    void save(const std::string& path) const {
+        check(tsr_polygon_stack_save(handle_, path.c_str()));
+    }
+
+    /// The axis the slices are normal to (0, 1, 2 = x, y, z).
+    uint32_t axis() const {
+        uint32_t a = 0;
+        check(tsr_polygon_stack_axis(handle_, &a));
+        return a;
+    }
+
+    /// The number of slices.
+    size_t num_slices() const {
+        size_t n = 0;
+        check(tsr_polygon_stack_counts(handle_, &n, nullptr, nullptr, nullptr));
+        return n;
+    }
+
+    /// Totals: closed contours, open contours, points.
+    std::array<size_t, 3> counts() const {
+        std::array<size_t, 3> c{};
+        check(tsr_polygon_stack_counts(handle_, nullptr, &c[0], &c[1], &c[2]));
+        return c;
+    }
+
+    /// Position of slice `slice` along the axis, world units.
+    double position(size_t slice) const {
+        double p = 0.0;
+        check(tsr_polygon_stack_slice(handle_, slice, &p, nullptr));
+        return p;
+    }
+
+    /// The number of contours of slice `slice`.
+    size_t num_contours(size_t slice) const {
+        size_t n = 0;
+        check(tsr_polygon_stack_slice(handle_, slice, nullptr, &n));
+        return n;
+    }
+
+    /// A copy of contour `contour` of slice `slice`.
+    Contour contour(size_t slice, size_t contour) const {
+        uint32_t closed = 0;
+        size_t n = 0;
+        const double* p = nullptr;
+        check(tsr_polygon_stack_contour(handle_, slice, contour, &closed, &n, &p));
+        Contour c;
+        c.closed = closed != 0;
+        c.points.resize(n);
+        for (size_t i = 0; i < n; i++) {
+            c.points[i] = {p[2 * i], p[2 * i + 1]};
+        }
+        return c;
+    }
+
+    /// Copies of every contour of slice `slice`.
+    std::vector<Contour> contours(size_t slice) const {
+        std::vector<Contour> out(num_contours(slice));
+        for (size_t i = 0; i < out.size(); i++) {
+            out[i] = contour(slice, i);
+        }
+        return out;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_polygon_stack* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (free it with tsr_polygon_stack_free).
+    tsr_polygon_stack* release() noexcept { return std::exchange(handle_, nullptr); }
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_polygon_stack* handle_ = nullptr;
+};
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

@@ -10,6 +10,7 @@
 
 mod args;
 pub mod bilateral;
+pub mod contour;
 pub mod curvilinear;
 pub mod filter;
 pub mod grid;
