@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod delaunay;
+mod slices;
 mod tet;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -144,6 +145,22 @@ enum Command {
     /// TetGen .node/.ele/.face (the convex hull) or a .vtk unstructured grid.
     Delaunay {
         points: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Marching-squares contours of a volume's slices at an iso-value, written
+    /// as a polygon stack (text: `tessera-polygon-stack 1`).
+    Slices {
+        volume: PathBuf,
+        /// The axis the slices are normal to.
+        #[arg(long, value_enum, default_value_t = slices::AxisName::Z)]
+        axis: slices::AxisName,
+        /// Iso-value; the region above it is the inside (contours run counter-clockwise around it).
+        #[arg(long)]
+        iso: f64,
+        /// Only slice N (0-based) instead of every slice.
+        #[arg(long, value_name = "N")]
+        index: Option<usize>,
         #[arg(short, long)]
         output: PathBuf,
     },
@@ -430,6 +447,16 @@ fn run(command: Command) -> Result<()> {
             let text = tet::locate(&m, &p, attribute.as_deref())?;
             std::fs::write(&output, text).map_err(|e| tessera::Error::io_at(&output, e))?;
             println!("located {} points, wrote {}", p.len(), output.display());
+            Ok(())
+        }
+        Command::Slices {
+            volume,
+            axis,
+            iso,
+            index,
+            output,
+        } => {
+            print!("{}", slices::run(&volume, axis, iso, index, &output)?);
             Ok(())
         }
         Command::Delaunay { points, output } => {
@@ -754,6 +781,16 @@ fn demo(out: &Path) -> Result<()> {
     wrote.push(gradient_demo(out, &g)?);
     wrote.extend(tet::demo(out, &g, &ml)?);
     wrote.extend(delaunay::demo(out, &ml)?);
+    let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None)?;
+    let path = out.join("ml_slices_iso0.5.txt");
+    io::polygon_stack::write(&path, &stack)?;
+    wrote.push((
+        path,
+        format!(
+            "marching squares on every z-slice at 0.5: {}",
+            slices::summary(&stack)
+        ),
+    ));
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;
