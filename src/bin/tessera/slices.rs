@@ -1,6 +1,6 @@
 //! The `slices` subcommand: marching-squares contours of a volume's slices.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use clap::ValueEnum;
 use tessera::contour::PolygonStack;
@@ -56,7 +56,7 @@ pub fn run(
     axis: AxisName,
     iso: f64,
     index: Option<usize>,
-    output: &PathBuf,
+    output: &Path,
 ) -> Result<String> {
     let grid = io::read_grid(input)?;
     let stack = contours(&grid, axis, iso, index)?;
