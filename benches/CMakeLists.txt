@@ -14,7 +14,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 find_package(Tessera REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore ImagingGeneral)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel ImagingCore ImagingGeneral FiltersCore)
 
 add_executable(grid_sampling grid_sampling.cpp)
 target_link_libraries(grid_sampling PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore)
@@ -68,3 +68,10 @@ if(CGAL_FOUND AND TETGEN_INCLUDE_DIR AND TETGEN_LIBRARY)
 else()
   message(STATUS "CGAL or TetGen not found: benches/delaunay.cpp is not built")
 endif()
+
+# Marching squares on every z-slice: tsr_grid_slices against vtkFlyingEdges2D
+# and vtkMarchingSquares run slice by slice.
+add_executable(slices slices.cpp)
+target_link_libraries(slices PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)
+set_target_properties(slices PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(slices PRIVATE -Wall -Wextra -pedantic)

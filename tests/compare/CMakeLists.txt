@@ -240,3 +240,28 @@ endif()
 foreach(_case IN LISTS _delaunay_cases)
   set_tests_properties(compare_delaunay_${_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 endforeach()
+
+# (j) Slice contours (marching squares, tsr_polygon_stack): vertices and
+# segments against vtkMarchingSquares and vtkFlyingEdges2D on a sampled
+# circle, an annulus and every z-slice of Marschner-Lobb 41^3 (connectivity
+# differs only in ambiguous squares, which VTK resolves by a fixed table);
+# the C ABI's error paths (plain C11); the C++ wrapper with strict flags.
+tessera_cxx_test(compare_vtk_contours compare_vtk_contours.cpp)
+target_link_libraries(compare_vtk_contours PRIVATE Tessera::tessera VTK::CommonCore
+  VTK::CommonDataModel VTK::FiltersCore)
+add_test(NAME compare_vtk_contours COMMAND compare_vtk_contours)
+
+tessera_c_test(contour_error_paths contour_error_paths.c)
+target_link_libraries(contour_error_paths PRIVATE Tessera::tessera m)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/contour_error_paths")
+add_test(NAME contour_error_paths COMMAND contour_error_paths "${TESSERA_TEST_TMP}/contour_error_paths")
+
+tessera_cxx_test(contour_wrapper contour_wrapper.cpp)
+target_link_libraries(contour_wrapper PRIVATE Tessera::tessera)
+set_target_properties(contour_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(contour_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/contour_wrapper")
+add_test(NAME contour_wrapper COMMAND contour_wrapper "${TESSERA_TEST_TMP}/contour_wrapper")
+
+set_tests_properties(compare_vtk_contours contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)

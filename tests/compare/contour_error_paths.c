@@ -1,0 +1,178 @@
+/*
+ * contour_error_paths: every documented failure of the slice-contour C ABI
+ * (tsr_slice_contours, tsr_grid_slices, tsr_polygon_stack_*) gives its exact
+ * status, a fresh non-empty message naming the fault, and leaves every
+ * out-argument untouched (pre-set to a sentinel, compared afterwards); then
+ * a save/load round trip through the C ABI is exact. Plain C11.
+ *
+ *   contour_error_paths <scratch directory>
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <tessera.h>
+
+#include "expect.h"
+
+#define SENTINEL_STACK ((tsr_polygon_stack *)(uintptr_t)0x5e47)
+#define SENTINEL_U32 0xA5A5A5A5u
+#define SENTINEL_SIZE ((size_t)123456789)
+#define SENTINEL_F64 (-777.25)
+
+static const char *dir = ".";
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    if (f == NULL) {
+        printf("cannot write %s\n", path);
+        exit(1);
+    }
+    fputs(text, f);
+    fclose(f);
+}
+
+static void contouring(const tsr_grid *g)
+{
+    tsr_polygon_stack *out = SENTINEL_STACK;
+    printf("\n-- tsr_slice_contours, tsr_grid_slices\n");
+    EXPECT_ERROR(tsr_slice_contours(NULL, 2, 0, 0.5, &out), TSR_ERROR_NULL_ARGUMENT, "grid");
+    EXPECT_ERROR(tsr_slice_contours(g, 2, 0, 0.5, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT_ERROR(tsr_slice_contours(g, 3, 0, 0.5, &out), TSR_ERROR_INVALID_ARGUMENT, "axis 3");
+    EXPECT_ERROR(tsr_slice_contours(g, 0xFFFFFFFFu, 0, 0.5, &out), TSR_ERROR_INVALID_ARGUMENT, "axis");
+    EXPECT_ERROR(tsr_slice_contours(g, 1, 9, 0.5, &out), TSR_ERROR_INVALID_ARGUMENT, "slice index 9");
+    EXPECT_ERROR(tsr_slice_contours(g, 1, SIZE_MAX, 0.5, &out), TSR_ERROR_INVALID_ARGUMENT, "out of range");
+    EXPECT_ERROR(tsr_slice_contours(g, 2, 0, NAN, &out), TSR_ERROR_INVALID_ARGUMENT, "not finite");
+    EXPECT_ERROR(tsr_slice_contours(g, 2, 0, INFINITY, &out), TSR_ERROR_INVALID_ARGUMENT, "not finite");
+    EXPECT_ERROR(tsr_grid_slices(NULL, 2, 0.5, &out), TSR_ERROR_NULL_ARGUMENT, "grid");
+    EXPECT_ERROR(tsr_grid_slices(g, 2, 0.5, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT_ERROR(tsr_grid_slices(g, 7, 0.5, &out), TSR_ERROR_INVALID_ARGUMENT, "axis 7");
+    EXPECT_ERROR(tsr_grid_slices(g, 0, -INFINITY, &out), TSR_ERROR_INVALID_ARGUMENT, "not finite");
+    EXPECT(out == SENTINEL_STACK);
+
+    /* An iso-value outside the range: every slice, no contours (not an error). */
+    {
+        tsr_polygon_stack *s = NULL;
+        size_t ns = SENTINEL_SIZE, nc = SENTINEL_SIZE, no = SENTINEL_SIZE, np = SENTINEL_SIZE;
+        EXPECT_OK(tsr_grid_slices(g, 0, 5.0, &s));
+        EXPECT_OK(tsr_polygon_stack_counts(s, &ns, &nc, &no, &np));
+        EXPECT(ns == 9 && nc == 0 && no == 0 && np == 0);
+        tsr_polygon_stack_free(s);
+    }
+}
+
+static void accessors(const tsr_grid *g)
+{
+    tsr_polygon_stack *s = NULL;
+    uint32_t axis = SENTINEL_U32, closed = SENTINEL_U32;
+    size_t n = SENTINEL_SIZE, np = SENTINEL_SIZE;
+    double pos = SENTINEL_F64;
+    const double *pts = (const double *)(uintptr_t)0x10;
+    printf("\n-- accessors\n");
+    EXPECT_OK(tsr_slice_contours(g, 1, 4, 0.5, &s));
+    EXPECT_ERROR(tsr_polygon_stack_axis(NULL, &axis), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_polygon_stack_axis(s, NULL), TSR_ERROR_NULL_ARGUMENT, "axis");
+    EXPECT_ERROR(tsr_polygon_stack_counts(NULL, &n, NULL, NULL, NULL), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_polygon_stack_slice(NULL, 0, &pos, &n), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_polygon_stack_slice(s, 1, &pos, &n), TSR_ERROR_INVALID_ARGUMENT, "slice 1");
+    EXPECT_ERROR(tsr_polygon_stack_contour(NULL, 0, 0, &closed, &np, &pts), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_polygon_stack_contour(s, 1, 0, &closed, &np, &pts), TSR_ERROR_INVALID_ARGUMENT, "slice 1");
+    EXPECT_ERROR(tsr_polygon_stack_contour(s, 0, 99, &closed, &np, &pts), TSR_ERROR_INVALID_ARGUMENT,
+                 "contour 99");
+    EXPECT(axis == SENTINEL_U32 && n == SENTINEL_SIZE && pos == SENTINEL_F64 && closed == SENTINEL_U32 &&
+           np == SENTINEL_SIZE && pts == (const double *)(uintptr_t)0x10);
+
+    EXPECT_OK(tsr_polygon_stack_axis(s, &axis));
+    EXPECT(axis == 1);
+    EXPECT_OK(tsr_polygon_stack_counts(s, &n, NULL, NULL, NULL));
+    EXPECT(n == 1);
+    EXPECT_OK(tsr_polygon_stack_slice(s, 0, &pos, &n));
+    EXPECT(pos == 0.0 && n >= 1); /* slice 4 of 9 on [-1, 1] is y = 0 */
+    EXPECT_OK(tsr_polygon_stack_contour(s, 0, 0, &closed, &np, &pts));
+    EXPECT((closed == 0 && np >= 2) || (closed == 1 && np >= 3));
+    EXPECT(pts != NULL && isfinite(pts[0]) && isfinite(pts[2 * np - 1]));
+    EXPECT_OK(tsr_polygon_stack_contour(s, 0, 0, NULL, NULL, NULL));
+    tsr_polygon_stack_free(s);
+    tsr_polygon_stack_free(NULL); /* harmless */
+}
+
+static int same_stack(const tsr_polygon_stack *a, const tsr_polygon_stack *b)
+{
+    size_t na = 0, nb = 0, s, c;
+    uint32_t aa = 0, ab = 1;
+    if (tsr_polygon_stack_axis(a, &aa) || tsr_polygon_stack_axis(b, &ab) || aa != ab) return 0;
+    if (tsr_polygon_stack_counts(a, &na, NULL, NULL, NULL) || tsr_polygon_stack_counts(b, &nb, NULL, NULL, NULL) ||
+        na != nb)
+        return 0;
+    for (s = 0; s < na; ++s) {
+        double pa = 0, pb = 1;
+        size_t ca = 0, cb = 1;
+        tsr_polygon_stack_slice(a, s, &pa, &ca);
+        tsr_polygon_stack_slice(b, s, &pb, &cb);
+        if (pa != pb || ca != cb) return 0;
+        for (c = 0; c < ca; ++c) {
+            uint32_t ka = 0, kb = 2;
+            size_t ma = 0, mb = 1;
+            const double *xa = NULL, *xb = NULL;
+            tsr_polygon_stack_contour(a, s, c, &ka, &ma, &xa);
+            tsr_polygon_stack_contour(b, s, c, &kb, &mb, &xb);
+            if (ka != kb || ma != mb || memcmp(xa, xb, 2 * ma * sizeof(double)) != 0) return 0;
+        }
+    }
+    return 1;
+}
+
+static void files(const tsr_grid *g)
+{
+    char path[1024];
+    tsr_polygon_stack *out = SENTINEL_STACK, *s = NULL;
+    printf("\n-- tsr_polygon_stack_save, tsr_polygon_stack_load\n");
+    EXPECT_OK(tsr_grid_slices(g, 2, 0.5, &s));
+    snprintf(path, sizeof path, "%s/stack.txt", dir);
+    EXPECT_ERROR(tsr_polygon_stack_save(NULL, path), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_polygon_stack_save(s, NULL), TSR_ERROR_NULL_ARGUMENT, "path");
+    EXPECT_ERROR(tsr_polygon_stack_save(s, ""), TSR_ERROR_INVALID_ARGUMENT, "empty path");
+    EXPECT_ERROR(tsr_polygon_stack_save(s, "/nonexistent-dir/x.txt"), TSR_ERROR_IO, "nonexistent-dir");
+    EXPECT_OK(tsr_polygon_stack_save(s, path));
+    {
+        tsr_polygon_stack *back = NULL;
+        EXPECT_OK(tsr_polygon_stack_load(path, &back));
+        EXPECT(same_stack(s, back));
+        tsr_polygon_stack_free(back);
+    }
+    EXPECT_ERROR(tsr_polygon_stack_load(NULL, &out), TSR_ERROR_NULL_ARGUMENT, "path");
+    EXPECT_ERROR(tsr_polygon_stack_load(path, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    snprintf(path, sizeof path, "%s/missing.txt", dir);
+    EXPECT_ERROR(tsr_polygon_stack_load(path, &out), TSR_ERROR_IO, "missing.txt");
+    snprintf(path, sizeof path, "%s/bad.txt", dir);
+    write_file(path, "tessera-polygon-stack 1\naxis z\nslices 1\nslice 0 1\ncontour open 2\n0 1\n2 x\n");
+    EXPECT_ERROR(tsr_polygon_stack_load(path, &out), TSR_ERROR_PARSE, "line 7");
+    write_file(path, "tessera-polygon-stack 1\naxis q\n");
+    EXPECT_ERROR(tsr_polygon_stack_load(path, &out), TSR_ERROR_PARSE, "line 2: axis is 'q'");
+    write_file(path, "tessera-polygon-stack 1\naxis z\nslices 2\nslice 0 0\n");
+    EXPECT_ERROR(tsr_polygon_stack_load(path, &out), TSR_ERROR_PARSE, "line 5: the file ends");
+    write_file(path, "PLY\n");
+    EXPECT_ERROR(tsr_polygon_stack_load(path, &out), TSR_ERROR_PARSE, "bad.txt: line 1");
+    EXPECT(out == SENTINEL_STACK);
+    tsr_polygon_stack_free(s);
+}
+
+int main(int argc, char **argv)
+{
+    tsr_grid *g = NULL;
+    if (argc > 1) dir = argv[1];
+    printf("contour_error_paths: Tessera %s\n", tsr_version_string());
+    if (tsr_grid_create_marschner_lobb(9, &g) != TSR_OK) {
+        printf("tsr_grid_create_marschner_lobb failed: %s\n", tsr_last_error_message());
+        return 1;
+    }
+    contouring(g);
+    accessors(g);
+    files(g);
+    tsr_grid_free(g);
+    printf("\n%d checks, %d failures\n", checks, failures);
+    return failures == 0 ? 0 : 1;
+}
