@@ -17,9 +17,11 @@
 //    in ambiguous squares (corners alternating above/below), which VTK
 //    resolves with a fixed case table while Tessera uses the asymptotic
 //    decider; the number of ambiguous squares, of those the decider joins,
-//    and of those connected differently are printed, and every difference
-//    must lie in an ambiguous square (differing segments = 2 per differing
-//    square, at most 2 per ambiguous square).
+//    and of those connected differently are printed. Measured: both VTK
+//    filters always separate the above corners of an ambiguous square (cut
+//    each off on its own), so they differ from Tessera exactly in the squares
+//    where the decider joins the above corners (ML 41^3: 516 of 1048
+//    ambiguous squares), 2 segments each -- asserted slice by slice.
 // No sample of these fields equals the iso-value (checked), where Tessera
 // (value > iso is above) and VTK (value >= iso) would differ by convention.
 #include <tessera.hpp>
@@ -221,6 +223,7 @@ void run_field(const std::string& name, const tessera::Grid& g, double iso) {
     for (int filter = 0; filter < 2; ++filter) {
         const char* fname = filter == 0 ? "vtkMarchingSquares" : "vtkFlyingEdges2D";
         Totals tot;
+        size_t slices_off = 0;  // slices where the differences are not 2 per joined square
         for (size_t k = 0; k < d[2]; ++k) {
             auto image = image_of_slice(g, k);
             vtkSmartPointer<vtkPolyData> out;
@@ -240,6 +243,7 @@ void run_field(const std::string& name, const tessera::Grid& g, double iso) {
             }
             const Comparison c = compare(tessera_lines(stack, k), vtk_lines(out), bbox);
             const SliceStats st = slice_stats(g, k, iso);
+            slices_off += c.differing != 2 * st.joined;
             tot.sum.t_points += c.t_points;
             tot.sum.v_points += c.v_points;
             tot.sum.t_segments += c.t_segments;
@@ -265,8 +269,9 @@ void run_field(const std::string& name, const tessera::Grid& g, double iso) {
                       "%zu ambiguous squares (decider joins the above corners in %zu); %zu segments "
                       "differ = %zu squares connected differently",
                       tot.stats.ambiguous, tot.stats.joined, c.differing, c.differing / 2);
-        report(c.differing % 2 == 0 && c.differing <= 2 * tot.stats.ambiguous,
-               name + " " + fname + ": connectivity differs only in ambiguous squares", buf);
+        report(c.differing == 2 * tot.stats.joined && slices_off == 0,
+               name + " " + fname + ": connectivity differs exactly in the ambiguous squares the decider joins",
+               buf);
         std::snprintf(buf, sizeof buf, "%zu samples equal to iso", tot.stats.equal_iso);
         report(tot.stats.equal_iso == 0, name + ": no sample equals iso", buf);
     }
