@@ -84,8 +84,31 @@ pub fn contour_slice(grid: &Grid, axis: usize, index: usize, iso: f64) -> Result
     Ok(contour_slice_unchecked(grid, axis, index, iso))
 }
 
-/// No vertex (an edge that is not crossed) / no successor.
-const NONE: u32 = u32::MAX;
+/// No vertex / no successor.
+const NONE: usize = usize::MAX;
+
+/// Working arrays of [`contour_slice_with`], reused across the slices a
+/// thread contours (every entry read is written first for the slice at hand).
+#[derive(Default)]
+pub(crate) struct Scratch {
+    /// 1 where the sample is above iso, u-fastest.
+    above: Vec<u8>,
+    /// Vertex id of the crossed u-edge / v-edge from each sample.
+    uid: Vec<usize>,
+    vid: Vec<usize>,
+    /// Per vertex: its edge key `2·sample + (1 for a v-edge)`, successor,
+    /// whether it has a predecessor, whether it has been traced.
+    keys: Vec<usize>,
+    next: Vec<usize>,
+    has_in: Vec<bool>,
+    visited: Vec<bool>,
+}
+
+/// Eight consecutive bytes of `a` from `k`.
+#[inline]
+fn word(a: &[u8], k: usize) -> u64 {
+    u64::from_le_bytes(a[k..k + 8].try_into().expect("8 bytes"))
+}
 
 /// The work of [`contour_slice`] on checked arguments.
 pub(crate) fn contour_slice_unchecked(
@@ -94,74 +117,122 @@ pub(crate) fn contour_slice_unchecked(
     index: usize,
     iso: f64,
 ) -> Vec<Polyline> {
+    contour_slice_with(grid, axis, index, iso, &mut Scratch::default())
+}
+
+/// [`contour_slice_unchecked`] with caller-provided working arrays.
+pub(crate) fn contour_slice_with(
+    grid: &Grid,
+    axis: usize,
+    index: usize,
+    iso: f64,
+    s: &mut Scratch,
+) -> Vec<Polyline> {
     let (ua, va) = slice_frame(axis).expect("checked axis");
     let dims = grid.dims();
     let (nu, nv) = (dims[ua], dims[va]);
     if nu < 2 || nv < 2 {
         return Vec::new();
     }
+    let n = nu * nv;
     let strides = [1, dims[0], dims[0] * dims[1]];
     let base = index * strides[axis];
     let (su, sv) = (strides[ua], strides[va]);
     let values = grid.values();
-    // Slice values relative to iso, u-fastest.
-    let mut rel = Vec::with_capacity(nu * nv);
+    // The sample under slice sample k = i + nu·j, and its value relative to
+    // iso (above ⇔ rel > 0 ⇔ value > iso: distinct doubles never subtract to 0).
+    let sample = |k: usize| base + (k % nu) * su + (k / nu) * sv;
+    let rel = |k: usize| f64::from(values[sample(k)]) - iso;
+
+    let a = &mut s.above;
+    a.clear();
     for j in 0..nv {
         let row = base + j * sv;
-        rel.extend((0..nu).map(|i| f64::from(values[row + i * su]) - iso));
-    }
-    let above = |k: usize| rel[k] > 0.0;
-
-    // Vertex ids per crossed edge, assigned in key order (v, u, direction).
-    let mut uid = vec![NONE; nu * nv];
-    let mut vid = vec![NONE; nu * nv];
-    let mut keys: Vec<(u32, bool)> = Vec::new(); // (lower sample, is v-edge)
-    for j in 0..nv {
-        for i in 0..nu {
-            let k = i + nu * j;
-            if i + 1 < nu && above(k) != above(k + 1) {
-                uid[k] = keys.len() as u32;
-                keys.push((k as u32, false));
-            }
-            if j + 1 < nv && above(k) != above(k + nu) {
-                vid[k] = keys.len() as u32;
-                keys.push((k as u32, true));
-            }
+        if su == 1 {
+            a.extend(
+                values[row..row + nu]
+                    .iter()
+                    .map(|&v| u8::from(f64::from(v) > iso)),
+            );
+        } else {
+            a.extend((0..nu).map(|i| u8::from(f64::from(values[row + i * su]) > iso)));
         }
     }
-    if keys.is_empty() {
+    let a = &s.above[..];
+
+    // Vertex ids per crossed edge, assigned in key order (v, u, direction);
+    // runs of 8 samples with no crossed edge are skipped a word at a time.
+    if s.uid.len() < n {
+        s.uid.resize(n, NONE);
+        s.vid.resize(n, NONE);
+    }
+    s.keys.clear();
+    for j in 0..nv {
+        let up = j + 1 < nv;
+        let mut i = 0;
+        while i < nu {
+            let k = i + nu * j;
+            if i + 9 <= nu {
+                let w = word(a, k);
+                if w == word(a, k + 1) && (!up || w == word(a, k + nu)) {
+                    i += 8;
+                    continue;
+                }
+            }
+            if i + 1 < nu && a[k] != a[k + 1] {
+                s.uid[k] = s.keys.len();
+                s.keys.push(2 * k);
+            }
+            if up && a[k] != a[k + nu] {
+                s.vid[k] = s.keys.len();
+                s.keys.push(2 * k + 1);
+            }
+            i += 1;
+        }
+    }
+    let nverts = s.keys.len();
+    if nverts == 0 {
         return Vec::new();
     }
 
     // Directed segments: next[from] = to, with the above region on the left.
-    let mut next = vec![NONE; keys.len()];
-    let mut has_in = vec![false; keys.len()];
-    let mut link = |from: u32, to: u32| {
-        debug_assert!(from != NONE && to != NONE);
-        next[from as usize] = to;
-        has_in[to as usize] = true;
+    s.next.clear();
+    s.next.resize(nverts, NONE);
+    s.has_in.clear();
+    s.has_in.resize(nverts, false);
+    let (uid, vid) = (&s.uid[..], &s.vid[..]);
+    let (next, has_in) = (&mut s.next, &mut s.has_in);
+    let mut link = |from: usize, to: usize| {
+        next[from] = to;
+        has_in[to] = true;
     };
     for j in 0..nv - 1 {
-        for i in 0..nu - 1 {
+        let mut i = 0;
+        while i + 1 < nu {
+            let k = i + nu * j;
+            if i + 9 <= nu {
+                let w = word(a, k);
+                if w == word(a, k + 1) && w == word(a, k + nu) && w == word(a, k + nu + 1) {
+                    i += 8;
+                    continue;
+                }
+            }
+            i += 1;
             // Corners counter-clockwise: c0 (i,j), c1 (i+1,j), c2 (i+1,j+1), c3 (i,j+1);
             // edge e_m runs from c_m to c_(m+1).
-            let c = [
-                i + nu * j,
-                i + 1 + nu * j,
-                i + 1 + nu * (j + 1),
-                i + nu * (j + 1),
-            ];
-            let bits = (0..4).fold(0u8, |acc, m| acc | (u8::from(above(c[m])) << m));
+            let c = [k, k + 1, k + 1 + nu, k + nu];
+            let bits = a[c[0]] | a[c[1]] << 1 | a[c[2]] << 2 | a[c[3]] << 3;
             if bits == 0 || bits == 15 {
                 continue;
             }
+            // Only the crossed ones among these are read.
             let e = [uid[c[0]], vid[c[1]], uid[c[3]], vid[c[0]]];
             match bits {
                 0b0101 | 0b1010 => {
                     // Ambiguous: e0 and e2 run above → below when c0, c2 are above,
                     // else e1 and e3 do. The above corner of the lower sample
                     // index comes first: c0 or c1.
-                    let r = |m: usize| rel[c[m]];
+                    let r = |m: usize| rel(c[m]);
                     let (a0, joined) = if bits == 0b0101 {
                         (0, decider::above_joined(r(0), r(1), r(2), r(3)))
                     } else {
@@ -199,43 +270,49 @@ pub(crate) fn contour_slice_unchecked(
     // World positions of the vertices, from the lower sample of each edge.
     let origin = grid.origin();
     let spacing = grid.spacing();
-    let coord = |a: usize, i: usize| origin[a] + i as f64 * spacing[a];
-    let position = |id: u32| -> [f64; 2] {
-        let (k, along_v) = keys[id as usize];
-        let k = k as usize;
+    let coord = |ax: usize, i: usize| origin[ax] + i as f64 * spacing[ax];
+    let keys = &s.keys[..];
+    let position = |id: usize| -> [f64; 2] {
+        let (k, along_v) = (keys[id] / 2, keys[id] % 2 == 1);
         let (i, j) = (k % nu, k / nu);
         let (kb, ib, jb) = if along_v {
             (k + nu, i, j + 1)
         } else {
             (k + 1, i + 1, j)
         };
-        let t = -rel[k] / (rel[kb] - rel[k]);
+        let (fa, fb) = (rel(k), rel(kb));
+        let t = -fa / (fb - fa);
         let (pu, pv) = (coord(ua, i), coord(va, j));
         let (qu, qv) = (coord(ua, ib), coord(va, jb));
         [pu + t * (qu - pu), pv + t * (qv - pv)]
     };
 
-    let mut visited = vec![false; keys.len()];
+    // Open polylines from their first vertex (no predecessor), in key order;
+    // then closed ones from their smallest key.
+    let (next, has_in) = (&s.next[..], &s.has_in[..]);
+    let visited = &mut s.visited;
+    visited.clear();
+    visited.resize(nverts, false);
     let mut lines = Vec::new();
-    let mut trace = |start: u32, closed: bool, visited: &mut Vec<bool>| {
+    let mut trace = |start: usize, closed: bool, visited: &mut Vec<bool>| {
         let mut points = Vec::new();
         let mut v = start;
-        while v != NONE && !visited[v as usize] {
-            visited[v as usize] = true;
+        while v != NONE && !visited[v] {
+            visited[v] = true;
             points.push(position(v));
-            v = next[v as usize];
+            v = next[v];
         }
         debug_assert!(!closed || v == start, "closed contours return to the start");
         lines.push(Polyline { closed, points });
     };
-    for id in 0..keys.len() as u32 {
-        if !has_in[id as usize] {
-            trace(id, false, &mut visited);
+    for id in 0..nverts {
+        if !has_in[id] {
+            trace(id, false, visited);
         }
     }
-    for id in 0..keys.len() as u32 {
-        if !visited[id as usize] {
-            trace(id, true, &mut visited);
+    for id in 0..nverts {
+        if !visited[id] {
+            trace(id, true, visited);
         }
     }
     lines

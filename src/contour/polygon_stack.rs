@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 #[cfg(doc)]
 use super::marching_squares::slice_frame;
-use super::marching_squares::{check_args, contour_slice, contour_slice_unchecked, Polyline};
+use super::marching_squares::{check_args, contour_slice, contour_slice_with, Polyline, Scratch};
 use crate::grid::Grid;
 use crate::{Error, Result};
 
@@ -86,9 +86,9 @@ impl PolygonStack {
         let slices = crate::parallel::install(|| {
             (0..n)
                 .into_par_iter()
-                .map(|i| StackSlice {
+                .map_init(Scratch::default, |scratch, i| StackSlice {
                     position: slice_position(grid, axis, i),
-                    contours: contour_slice_unchecked(grid, axis, i, iso),
+                    contours: contour_slice_with(grid, axis, i, iso, scratch),
                 })
                 .collect()
         })?;
