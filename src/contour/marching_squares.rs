@@ -305,10 +305,8 @@ pub(crate) fn contour_slice_with(
         debug_assert!(!closed || v == start, "closed contours return to the start");
         lines.push(Polyline { closed, points });
     };
-    for id in 0..nverts {
-        if !has_in[id] {
-            trace(id, false, visited);
-        }
+    for (id, _) in has_in.iter().enumerate().filter(|(_, &h)| !h) {
+        trace(id, false, visited);
     }
     for id in 0..nverts {
         if !visited[id] {
