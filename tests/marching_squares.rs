@@ -434,3 +434,23 @@ fn malformed_files_name_the_line() {
     let e = polygon_stack::read(&dir.join("missing.txt")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);
 }
+
+#[test]
+fn stacks_do_not_depend_on_the_thread_count() {
+    let g = MarschnerLobb::default().grid(48).unwrap();
+    let run = |threads: usize| {
+        tessera::parallel::set_num_threads(threads).unwrap();
+        // The text form: the shortest round-trip digits, so equal text is
+        // equal bits (−0 included).
+        let mut text = Vec::new();
+        for a in 0..3 {
+            let s = PolygonStack::from_grid(&g, a, 0.5).unwrap();
+            polygon_stack::write_to(&mut text, &s).unwrap();
+        }
+        text
+    };
+    let one = run(1);
+    let four = run(4);
+    tessera::parallel::set_num_threads(0).unwrap();
+    assert!(one == four, "1 and 4 threads give different stacks");
+}
