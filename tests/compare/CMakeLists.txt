@@ -243,8 +243,10 @@ endforeach()
 
 # (j) Slice contours (marching squares, tsr_polygon_stack): vertices and
 # segments against vtkMarchingSquares and vtkFlyingEdges2D on a sampled
-# circle, an annulus and every z-slice of Marschner-Lobb 41^3 (connectivity
-# differs only in ambiguous squares, which VTK resolves by a fixed table);
+# circle, an annulus and every x-, y- and z-slice of Marschner-Lobb 41^3
+# (connectivity differs exactly in the saddles the asymptotic decider joins:
+# VTK's fixed tables always separate the above corners; segment directions
+# agree with vtkMarchingSquares);
 # the C ABI's error paths (plain C11); the C++ wrapper with strict flags.
 tessera_cxx_test(compare_vtk_contours compare_vtk_contours.cpp)
 target_link_libraries(compare_vtk_contours PRIVATE Tessera::tessera VTK::CommonCore

@@ -1,10 +1,14 @@
 // compare_vtk_contours: Tessera's marching squares (tsr_grid_slices through
 // tessera::PolygonStack) against VTK 9.1's vtkMarchingSquares and
-// vtkFlyingEdges2D on z-slices of
+// vtkFlyingEdges2D on slices of
 //
 //  * a sampled circle (f = r - |p - c|, 101 x 101, iso 0),
 //  * a sampled annulus (f = min(r - r1, r2 - r), 101 x 101, iso 0),
-//  * every z-slice of the Marschner-Lobb volume (41^3, iso 0.5).
+//  * every slice of the Marschner-Lobb volume (41^3, iso 0.5) normal to x,
+//    to y and to z (VTK's points mapped to Tessera's (u, v) frame:
+//    x -> (y, z), y -> (z, x), z -> (x, y)); vtkFlyingEdges2D on z-slices
+//    only: VTK 9.1's places the points of x- and y-normal images in the x-y
+//    plane.
 //
 // Checks, per field and VTK filter:
 //  * vertices: the same number, and each VTK point matched one-to-one to a
@@ -22,6 +26,10 @@
 //    each off on its own), so they differ from Tessera exactly in the squares
 //    where the decider joins the above corners (ML 41^3: 516 of 1048
 //    ambiguous squares), 2 segments each -- asserted slice by slice.
+//  * orientation (vtkMarchingSquares): every segment both share runs the
+//    same way in VTK's image frame as in Tessera's (u, v) frame -- reversed
+//    on y-normal slices, where VTK's (x, z) is the mirror of Tessera's (z, x).
+//    (vtkFlyingEdges2D's segment directions are printed, not checked.)
 // No sample of these fields equals the iso-value (checked), where Tessera
 // (value > iso is above) and VTK (value >= iso) would differ by convention.
 #include <tessera.hpp>
@@ -63,6 +71,11 @@ void report(bool ok, const std::string& what, const std::string& detail = std::s
 using P2 = std::array<double, 2>;
 using Seg = std::pair<size_t, size_t>;
 
+// The in-plane axes (u, v) of slices normal to `axis`: (u, v, axis) right-handed.
+std::array<int, 2> frame(int axis) {
+    return axis == 0 ? std::array<int, 2>{1, 2} : axis == 1 ? std::array<int, 2>{2, 0} : std::array<int, 2>{0, 1};
+}
+
 Seg unordered(size_t a, size_t b) { return a < b ? Seg{a, b} : Seg{b, a}; }
 
 // One slice's contours as flat vertices and segments.
@@ -83,14 +96,16 @@ Lines tessera_lines(const tessera::PolygonStack& stack, size_t slice) {
     return out;
 }
 
-Lines vtk_lines(vtkPolyData* pd) {
+// VTK's points, mapped to the slice frame of `axis`.
+Lines vtk_lines(vtkPolyData* pd, int axis) {
     Lines out;
+    const auto fr = frame(axis);
     vtkPoints* pts = pd->GetPoints();
     const vtkIdType n = pts ? pts->GetNumberOfPoints() : 0;
     for (vtkIdType i = 0; i < n; ++i) {
         double p[3];
         pts->GetPoint(i, p);
-        out.points.push_back({p[0], p[1]});
+        out.points.push_back({p[fr[0]], p[fr[1]]});
     }
     vtkCellArray* lines = pd->GetLines();
     vtkIdType npts = 0;
@@ -103,22 +118,41 @@ Lines vtk_lines(vtkPolyData* pd) {
     return out;
 }
 
-// A z-slice of a grid as a 2D vtkImageData (float samples).
-vtkSmartPointer<vtkImageData> image_of_slice(const tessera::Grid& g, size_t k) {
+// Sample (i, j) in the slice frame of slice k normal to `axis`.
+float slice_sample(const tessera::Grid& g, int axis, size_t k, size_t i, size_t j) {
     const auto d = g.dims();
-    const auto o = g.origin();
+    const auto f = frame(axis);
+    size_t ijk[3];
+    ijk[f[0]] = i;
+    ijk[f[1]] = j;
+    ijk[axis] = k;
+    return g.values().data[ijk[0] + d[0] * (ijk[1] + d[1] * ijk[2])];
+}
+
+// Slice k normal to `axis` as a 2D vtkImageData (one sample thick along
+// `axis`, float samples, VTK's own x-fastest order).
+vtkSmartPointer<vtkImageData> image_of_slice(const tessera::Grid& g, int axis, size_t k) {
+    auto d = g.dims();
+    auto o = g.origin();
     const auto s = g.spacing();
     const auto v = g.values();
+    o[axis] += static_cast<double>(k) * s[axis];
+    size_t lo[3] = {0, 0, 0};
+    lo[axis] = k;
+    d[axis] = 1;
+    const auto full = g.dims();
     auto image = vtkSmartPointer<vtkImageData>::New();
-    image->SetDimensions(static_cast<int>(d[0]), static_cast<int>(d[1]), 1);
-    image->SetOrigin(o[0], o[1], o[2] + static_cast<double>(k) * s[2]);
+    image->SetDimensions(static_cast<int>(d[0]), static_cast<int>(d[1]), static_cast<int>(d[2]));
+    image->SetOrigin(o[0], o[1], o[2]);
     image->SetSpacing(s[0], s[1], s[2]);
     vtkNew<vtkFloatArray> a;
     a->SetName("f");
-    a->SetNumberOfTuples(static_cast<vtkIdType>(d[0] * d[1]));
-    for (size_t i = 0; i < d[0] * d[1]; ++i) {
-        a->SetValue(static_cast<vtkIdType>(i), v.data[i + d[0] * d[1] * k]);
-    }
+    a->SetNumberOfTuples(static_cast<vtkIdType>(d[0] * d[1] * d[2]));
+    vtkIdType n = 0;
+    for (size_t z = 0; z < d[2]; ++z)
+        for (size_t y = 0; y < d[1]; ++y)
+            for (size_t x = 0; x < d[0]; ++x)
+                a->SetValue(n++, v.data[(x + lo[0]) + full[0] * ((y + lo[1]) + full[1] * (z + lo[2]))]);
     image->GetPointData()->SetScalars(a);
     return image;
 }
@@ -129,15 +163,16 @@ struct SliceStats {
     size_t equal_iso = 0;  // samples equal to iso
 };
 
-SliceStats slice_stats(const tessera::Grid& g, size_t k, double iso) {
+SliceStats slice_stats(const tessera::Grid& g, int axis, size_t k, double iso) {
     SliceStats st;
     const auto d = g.dims();
-    const auto v = g.values();
-    auto f = [&](size_t i, size_t j) { return static_cast<double>(v.data[i + d[0] * (j + d[1] * k)]) - iso; };
-    for (size_t j = 0; j < d[1]; ++j)
-        for (size_t i = 0; i < d[0]; ++i) st.equal_iso += f(i, j) == 0.0;
-    for (size_t j = 0; j + 1 < d[1]; ++j) {
-        for (size_t i = 0; i + 1 < d[0]; ++i) {
+    const auto fr = frame(axis);
+    const size_t nu = d[fr[0]], nv = d[fr[1]];
+    auto f = [&](size_t i, size_t j) { return static_cast<double>(slice_sample(g, axis, k, i, j)) - iso; };
+    for (size_t j = 0; j < nv; ++j)
+        for (size_t i = 0; i < nu; ++i) st.equal_iso += f(i, j) == 0.0;
+    for (size_t j = 0; j + 1 < nv; ++j) {
+        for (size_t i = 0; i + 1 < nu; ++i) {
             const double c[4] = {f(i, j), f(i + 1, j), f(i + 1, j + 1), f(i, j + 1)};
             const bool a[4] = {c[0] > 0, c[1] > 0, c[2] > 0, c[3] > 0};
             if (a[0] == a[2] && a[1] == a[3] && a[0] != a[1]) {
@@ -157,6 +192,7 @@ struct Comparison {
     double max_diff = 0.0;      // max |position difference| / bbox size
     size_t differing = 0;       // Tessera segments (unordered) absent from VTK
     size_t same_direction = 0;  // VTK segments with Tessera's direction
+    size_t reversed = 0;        // VTK segments in the opposite direction
 };
 
 // Matches VTK's points to Tessera's (nearest within tol, one to one) and compares segments.
@@ -203,6 +239,7 @@ Comparison compare(const Lines& t, const Lines& v, double bbox) {
         const Seg m{map[s.first], map[s.second]};
         vset.insert(unordered(m.first, m.second));
         c.same_direction += tdir.count(m);
+        c.reversed += tdir.count(Seg{m.second, m.first});
     }
     for (const Seg& s : tset) c.differing += vset.count(s) == 0;
     return c;
@@ -214,18 +251,25 @@ struct Totals {
     double max_diff = 0.0;
 };
 
-// Compares every z-slice `slices` of g with both VTK filters; returns false on a failure.
-void run_field(const std::string& name, const tessera::Grid& g, double iso) {
+// Compares every slice of g normal to `axis` with both VTK filters.
+void run_field(const std::string& field, const tessera::Grid& g, double iso, int axis = 2) {
     const auto d = g.dims();
     const auto s = g.spacing();
-    const double bbox = std::max(s[0] * static_cast<double>(d[0] - 1), s[1] * static_cast<double>(d[1] - 1));
-    const tessera::PolygonStack stack = tessera::PolygonStack::slices(g, 2, iso);
-    for (int filter = 0; filter < 2; ++filter) {
+    const auto fr = frame(axis);
+    const double bbox = std::max(s[fr[0]] * static_cast<double>(d[fr[0]] - 1),
+                                 s[fr[1]] * static_cast<double>(d[fr[1]] - 1));
+    const std::string name = field + " axis " + "xyz"[axis];
+    const tessera::PolygonStack stack = tessera::PolygonStack::slices(g, static_cast<uint32_t>(axis), iso);
+    // vtkFlyingEdges2D (VTK 9.1) puts the points of an image normal to x or y
+    // in the x-y plane (measured: a 1x3x3 image with origin (0.5, 0, 0) gives
+    // points at (0.5 + y, z, 0)), so it is compared on z-slices only.
+    const int filters = axis == 2 ? 2 : 1;
+    for (int filter = 0; filter < filters; ++filter) {
         const char* fname = filter == 0 ? "vtkMarchingSquares" : "vtkFlyingEdges2D";
         Totals tot;
         size_t slices_off = 0;  // slices where the differences are not 2 per joined square
-        for (size_t k = 0; k < d[2]; ++k) {
-            auto image = image_of_slice(g, k);
+        for (size_t k = 0; k < d[axis]; ++k) {
+            auto image = image_of_slice(g, axis, k);
             vtkSmartPointer<vtkPolyData> out;
             if (filter == 0) {
                 vtkNew<vtkMarchingSquares> ms;
@@ -241,8 +285,8 @@ void run_field(const std::string& name, const tessera::Grid& g, double iso) {
                 fe->Update();
                 out = fe->GetOutput();
             }
-            const Comparison c = compare(tessera_lines(stack, k), vtk_lines(out), bbox);
-            const SliceStats st = slice_stats(g, k, iso);
+            const Comparison c = compare(tessera_lines(stack, k), vtk_lines(out, axis), bbox);
+            const SliceStats st = slice_stats(g, axis, k, iso);
             slices_off += c.differing != 2 * st.joined;
             tot.sum.t_points += c.t_points;
             tot.sum.v_points += c.v_points;
@@ -251,6 +295,7 @@ void run_field(const std::string& name, const tessera::Grid& g, double iso) {
             tot.sum.unmatched += c.unmatched;
             tot.sum.differing += c.differing;
             tot.sum.same_direction += c.same_direction;
+            tot.sum.reversed += c.reversed;
             tot.max_diff = std::max(tot.max_diff, c.max_diff);
             tot.stats.ambiguous += st.ambiguous;
             tot.stats.joined += st.joined;
@@ -272,6 +317,19 @@ void run_field(const std::string& name, const tessera::Grid& g, double iso) {
         report(c.differing == 2 * tot.stats.joined && slices_off == 0,
                name + " " + fname + ": connectivity differs exactly in the ambiguous squares the decider joins",
                buf);
+        if (filter == 0) {
+            // vtkMarchingSquares orients its segments consistently in VTK's
+            // image frame: on x- and z-normal slices that is Tessera's frame,
+            // on y-normal ones VTK's (x, z) is Tessera's (z, x) mirrored.
+            const size_t shared = c.v_segments - c.differing;
+            const size_t agree = axis == 1 ? c.reversed : c.same_direction;
+            std::snprintf(buf, sizeof buf, "%zu shared segments: %zu same direction, %zu reversed", shared,
+                          c.same_direction, c.reversed);
+            report(agree == shared,
+                   name + " " + fname + (axis == 1 ? ": every shared segment reversed (mirrored frame)"
+                                                   : ": every shared segment has Tessera's direction"),
+                   buf);
+        }
         std::snprintf(buf, sizeof buf, "%zu samples equal to iso", tot.stats.equal_iso);
         report(tot.stats.equal_iso == 0, name + ": no sample equals iso", buf);
     }
@@ -299,7 +357,8 @@ int main() {
                              return std::min(r - 0.3, 0.7 - r);
                          }),
                   0.0);
-        run_field("marschner-lobb 41^3", tessera::Grid::marschner_lobb(41), 0.5);
+        const tessera::Grid ml = tessera::Grid::marschner_lobb(41);
+        for (int axis = 0; axis < 3; ++axis) run_field("marschner-lobb 41^3", ml, 0.5, axis);
     } catch (const tessera::Error& e) {
         std::printf("[FAIL] tessera::Error %s: %s\n", e.status_name(), e.what());
         return 1;
