@@ -84,6 +84,9 @@ pub fn contour_slice(grid: &Grid, axis: usize, index: usize, iso: f64) -> Result
     Ok(contour_slice_unchecked(grid, axis, index, iso))
 }
 
+/// Offsets (Δu, Δv) of a square's corners c0..c3, counter-clockwise.
+const CORNERS: [(usize, usize); 4] = [(0, 0), (1, 0), (1, 1), (0, 1)];
+
 /// No vertex / no successor.
 const NONE: usize = usize::MAX;
 
@@ -102,6 +105,18 @@ pub(crate) struct Scratch {
     next: Vec<usize>,
     has_in: Vec<bool>,
     visited: Vec<bool>,
+}
+
+/// The largest f32 ≤ `iso`: for every f32 `v`, `f64::from(v) > iso` exactly
+/// when `v > f32_threshold(iso)` (if iso is an f32 it is its own threshold;
+/// otherwise no f32 lies between the threshold and iso).
+fn f32_threshold(iso: f64) -> f32 {
+    let c = iso as f32;
+    if f64::from(c) > iso {
+        c.next_down()
+    } else {
+        c
+    }
 }
 
 /// Eight consecutive bytes of `a` from `k`.
@@ -139,23 +154,21 @@ pub(crate) fn contour_slice_with(
     let base = index * strides[axis];
     let (su, sv) = (strides[ua], strides[va]);
     let values = grid.values();
-    // The sample under slice sample k = i + nu·j, and its value relative to
-    // iso (above ⇔ rel > 0 ⇔ value > iso: distinct doubles never subtract to 0).
-    let sample = |k: usize| base + (k % nu) * su + (k / nu) * sv;
-    let rel = |k: usize| f64::from(values[sample(k)]) - iso;
+    // The value of slice sample (i, j) relative to iso (above ⇔ rel > 0 ⇔
+    // value > iso: distinct doubles never subtract to 0).
+    let rel = |i: usize, j: usize| f64::from(values[base + i * su + j * sv]) - iso;
 
+    // Above flags, compared in f32 (vectorises twice as wide; exact, see
+    // `f32_threshold`).
+    let t = f32_threshold(iso);
     let a = &mut s.above;
     a.clear();
     for j in 0..nv {
         let row = base + j * sv;
         if su == 1 {
-            a.extend(
-                values[row..row + nu]
-                    .iter()
-                    .map(|&v| u8::from(f64::from(v) > iso)),
-            );
+            a.extend(values[row..row + nu].iter().map(|&v| u8::from(v > t)));
         } else {
-            a.extend((0..nu).map(|i| u8::from(f64::from(values[row + i * su]) > iso)));
+            a.extend((0..nu).map(|i| u8::from(values[row + i * su] > t)));
         }
     }
     let a = &s.above[..];
@@ -232,7 +245,7 @@ pub(crate) fn contour_slice_with(
                     // Ambiguous: e0 and e2 run above → below when c0, c2 are above,
                     // else e1 and e3 do. The above corner of the lower sample
                     // index comes first: c0 or c1.
-                    let r = |m: usize| rel(c[m]);
+                    let r = |m: usize| rel(i - 1 + CORNERS[m].0, j + CORNERS[m].1);
                     let (a0, joined) = if bits == 0b0101 {
                         (0, decider::above_joined(r(0), r(1), r(2), r(3)))
                     } else {
@@ -275,12 +288,8 @@ pub(crate) fn contour_slice_with(
     let position = |id: usize| -> [f64; 2] {
         let (k, along_v) = (keys[id] / 2, keys[id] % 2 == 1);
         let (i, j) = (k % nu, k / nu);
-        let (kb, ib, jb) = if along_v {
-            (k + nu, i, j + 1)
-        } else {
-            (k + 1, i + 1, j)
-        };
-        let (fa, fb) = (rel(k), rel(kb));
+        let (ib, jb) = if along_v { (i, j + 1) } else { (i + 1, j) };
+        let (fa, fb) = (rel(i, j), rel(ib, jb));
         let t = -fa / (fb - fa);
         let (pu, pv) = (coord(ua, i), coord(va, j));
         let (qu, qv) = (coord(ua, ib), coord(va, jb));
@@ -319,6 +328,46 @@ pub(crate) fn contour_slice_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn f32_threshold_agrees_with_f64_comparison() {
+        let isos = [
+            0.5,
+            0.1,
+            -0.1,
+            1.0 / 3.0,
+            0.0,
+            -0.0,
+            1e-45,
+            -1e-45,
+            1e-300,
+            -1e-300,
+            3.5e38,
+            -3.5e38,
+            f64::from(f32::MAX),
+            f64::from(f32::MIN),
+            f64::MAX,
+            f64::MIN,
+        ];
+        for iso in isos {
+            let t = f32_threshold(iso);
+            let c = iso as f32;
+            let near = [
+                c.next_down().next_down(),
+                c.next_down(),
+                c,
+                c.next_up(),
+                c.next_up().next_up(),
+                0.0,
+                -0.0,
+                f32::MAX,
+                f32::MIN,
+            ];
+            for v in near.into_iter().filter(|v| v.is_finite()) {
+                assert_eq!(v > t, f64::from(v) > iso, "v {v:e}, iso {iso:e}, t {t:e}");
+            }
+        }
+    }
 
     fn grid2(nu: usize, nv: usize, v: &[f32]) -> Grid {
         Grid::new([nu, nv, 1], [0.0; 3], [1.0; 3], v.to_vec()).unwrap()
