@@ -15,10 +15,11 @@
 //!   by [`decider::above_joined`] on the four values relative to iso
 //!   (`f64::from(value) − iso`), passed in a canonical order: the above
 //!   corner of the lower sample index first, then the others in
-//!   counter-clockwise cyclic order. (The test `a·c > b·d` is symmetric
-//!   under that cycle and products commute exactly in IEEE arithmetic, so
-//!   marching cubes, which sees the same face with the same four values,
-//!   makes the same choice bit for bit.)
+//!   counter-clockwise cyclic order. (The test `a·c > b·d` does not depend
+//!   on which above corner comes first or on the direction around the
+//!   square, as IEEE products commute exactly, so marching cubes, which
+//!   sees the same face with the same four values, makes the same choice
+//!   bit for bit.)
 //!
 //! Determinism: vertices are keyed by their grid edge, `(v, u, direction)`
 //! lexicographically (the edge's lower sample, v-major, then the u-edge
