@@ -16,7 +16,11 @@
 mod cube_cases;
 pub(crate) mod decider;
 mod marching_cubes;
+mod marching_squares;
 mod marching_tets;
+mod polygon_stack;
 
 pub use marching_cubes::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
+pub use marching_squares::{contour_slice, slice_frame, Polyline};
 pub use marching_tets::marching_tetrahedra;
+pub use polygon_stack::{PolygonStack, StackCounts, StackSlice};
