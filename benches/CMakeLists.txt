@@ -75,3 +75,7 @@ add_executable(slices slices.cpp)
 target_link_libraries(slices PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)
 set_target_properties(slices PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 target_compile_options(slices PRIVATE -Wall -Wextra -pedantic)
+
+# Marching cubes against vtkFlyingEdges3D, vtkSynchronizedTemplates3D and vtkMarchingCubes.
+add_executable(isosurface isosurface.cpp)
+target_link_libraries(isosurface PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)

@@ -11,11 +11,13 @@
 //! Memory beyond the input is three counters per grid row plus the output,
 //! and the result is the same for every thread count.
 
+use std::ops::Range;
+
 use rayon::prelude::*;
 
 use super::cube_cases::{cube_cases, CENTRE, FACES};
 use super::decider::above_joined;
-use crate::grid::{check_geometry, Grid};
+use crate::grid::{check_geometry, filled_buffer, Grid};
 use crate::surface::{NamedArray, SurfaceMesh};
 use crate::{Error, Result};
 
@@ -131,6 +133,7 @@ pub fn marching_cubes<'a>(
         iso,
         threshold: Threshold::new(iso),
         ambiguous_faces: options.ambiguous_faces,
+        half_inv_spacing: volume.spacing.map(|h| 0.5 / h),
     };
     crate::parallel::install(|| c.run(options))?
 }
@@ -141,6 +144,8 @@ struct Contour<'a> {
     iso: f64,
     threshold: Threshold,
     ambiguous_faces: AmbiguousFaces,
+    /// 1 / (2 · spacing), for central differences.
+    half_inv_spacing: [f64; 3],
 }
 
 /// `v > iso` for f32 samples as one f32 comparison: `iso` rounded to the
@@ -162,18 +167,27 @@ impl Threshold {
         }
     }
 
-    /// The class of a sample: below (0), [`ABOVE`] or [`MISSING`].
-    #[inline]
-    fn class(self, v: f32) -> u8 {
-        let above = if self.inclusive {
-            v >= self.t
-        } else {
-            v > self.t
-        };
-        if v.is_finite() {
-            u8::from(above)
-        } else {
-            MISSING
+    /// The classes of `values` (below 0, [`ABOVE`] or [`MISSING`]) into
+    /// `out`, branch-free on the bits so the loop vectorises.
+    fn classify(self, values: &[f32], out: &mut Vec<u8>) {
+        #[inline(always)]
+        fn class(above: bool, v: f32) -> u8 {
+            // Not finite: all exponent bits set.
+            let missing = u8::from(v.to_bits() & 0x7f80_0000 == 0x7f80_0000);
+            (u8::from(above) & (missing ^ 1)) | missing << 1
+        }
+        let t = self.t;
+        out.clear();
+        out.resize(values.len(), 0);
+        match self.inclusive {
+            true => out
+                .iter_mut()
+                .zip(values)
+                .for_each(|(o, &v)| *o = class(v >= t, v)),
+            false => out
+                .iter_mut()
+                .zip(values)
+                .for_each(|(o, &v)| *o = class(v > t, v)),
         }
     }
 }
@@ -188,6 +202,74 @@ fn cut(a: u8, b: u8) -> bool {
     a ^ b == 1
 }
 
+const BYTES_01: u64 = 0x0101_0101_0101_0101;
+
+/// Eight classes as one word, byte `j` from `c[j]`.
+#[inline]
+fn word(c: &[u8]) -> u64 {
+    u64::from_le_bytes(c[..8].try_into().expect("8 bytes"))
+}
+
+/// Bit 8j set where `cut(a[j], b[j])`, for eight pairs at once.
+#[inline]
+fn cut_bits(a: u64, b: u64) -> u64 {
+    let x = a ^ b;
+    x & !(x >> 1) & BYTES_01
+}
+
+/// Calls `f(i)` for every `i` with `cut(a[i], b[i])`, in increasing order.
+fn for_each_cut(a: &[u8], b: &[u8], mut f: impl FnMut(usize)) {
+    let n = a.len().min(b.len());
+    let mut i = 0;
+    while i + 8 <= n {
+        let mut m = cut_bits(word(&a[i..]), word(&b[i..]));
+        while m != 0 {
+            f(i + m.trailing_zeros() as usize / 8);
+            m &= m - 1;
+        }
+        i += 8;
+    }
+    (i..n).filter(|&j| cut(a[j], b[j])).for_each(f);
+}
+
+/// The number of `i` with `cut(a[i], b[i])`.
+fn count_cuts(a: &[u8], b: &[u8]) -> u32 {
+    let n = a.len().min(b.len());
+    let words = n / 8;
+    let full: u32 = (0..words)
+        .map(|w| cut_bits(word(&a[8 * w..]), word(&b[8 * w..])).count_ones())
+        .sum();
+    full + (8 * words..n).filter(|&j| cut(a[j], b[j])).count() as u32
+}
+
+/// The first index whose byte differs from `v`.
+fn first_other(s: &[u8], v: u8) -> Option<usize> {
+    let splat = u64::from(v) * BYTES_01;
+    let mut i = 0;
+    while i + 8 <= s.len() {
+        let x = word(&s[i..]) ^ splat;
+        if x != 0 {
+            return Some(i + x.trailing_zeros() as usize / 8);
+        }
+        i += 8;
+    }
+    (i..s.len()).find(|&j| s[j] != v)
+}
+
+/// The last index whose byte differs from `v`.
+fn last_other(s: &[u8], v: u8) -> Option<usize> {
+    let splat = u64::from(v) * BYTES_01;
+    let mut end = s.len();
+    while end >= 8 {
+        let x = word(&s[end - 8..]) ^ splat;
+        if x != 0 {
+            return Some(end - 1 - x.leading_zeros() as usize / 8);
+        }
+        end -= 8;
+    }
+    (0..end).rev().find(|&j| s[j] != v)
+}
+
 /// Vertex numbering of one grid row: where its x-, y- and z-edge vertices
 /// start.
 type RowBase = [u32; 3];
@@ -200,9 +282,15 @@ impl Contour<'_> {
             return SurfaceMesh::from_parts(Vec::new(), vec![0], Vec::new());
         }
         // Pass 1: crossed edges per row, then their vertex numbers.
-        let counts: Vec<[u32; 3]> = (0..nz)
+        let counts: Vec<[u32; 3]> = layer_chunks(nz)
             .into_par_iter()
-            .flat_map_iter(|k| self.layer_counts(k))
+            .flat_map_iter(|range| {
+                let mut counts = Vec::with_capacity(range.len() * ny);
+                self.for_layers(range, |_, here, up| {
+                    counts.extend(self.layer_counts(here, up))
+                });
+                counts
+            })
             .collect();
         let mut bases: Vec<RowBase> = Vec::with_capacity(counts.len() + 1);
         let mut total = 0u64;
@@ -224,8 +312,8 @@ impl Contour<'_> {
         let bounds: Vec<usize> = (0..=nz).map(layer_start).collect();
 
         // Pass 2: vertices, layer by layer into disjoint slices.
-        let mut positions = vec![[0.0; 3]; n];
-        let mut normals = vec![[0.0; 3]; if options.normals { n } else { 0 }];
+        let mut positions = filled_buffer(n, [0.0; 3])?;
+        let mut normals = filled_buffer(if options.normals { n } else { 0 }, [0.0; 3])?;
         let mut fields: Vec<Vec<f64>> = options.fields.iter().map(|_| vec![0.0; n]).collect();
         {
             let pos = split(&mut positions, &bounds);
@@ -248,19 +336,35 @@ impl Contour<'_> {
                         .collect(),
                 })
                 .collect();
-            layers
-                .into_par_iter()
-                .for_each(|layer| self.layer_vertices(layer, options.fields));
+            let mut layers = layers.into_iter();
+            let groups: Vec<(Range<usize>, Vec<Layer>)> = layer_chunks(nz)
+                .into_iter()
+                .map(|r| (r.clone(), layers.by_ref().take(r.len()).collect()))
+                .collect();
+            groups.into_par_iter().for_each(|(range, group)| {
+                let mut group = group.into_iter();
+                self.for_layers(range, |_, here, up| {
+                    let layer = group.next().expect("one layer per index");
+                    self.layer_vertices(layer, here, up, options.fields)
+                })
+            });
         }
 
         // Pass 3: triangles, cell layer by cell layer; centre vertices of
         // the rare loops that need one are numbered after the edge
         // vertices, layer by layer.
-        let layers: Vec<(Vec<u32>, Vec<Vec<u32>>)> = (0..nz - 1)
+        let layers: Vec<(Vec<u32>, Vec<Vec<u32>>)> = layer_chunks(nz - 1)
             .into_par_iter()
-            .map(|k| self.layer_triangles(k, &bases))
+            .map(|range| {
+                let (mut triangles, mut rings) = (Vec::new(), Vec::new());
+                self.for_layers(range, |k, here, up| {
+                    self.layer_triangles(k, here, up, &bases, &mut triangles, &mut rings)
+                });
+                (triangles, rings)
+            })
             .collect();
-        let mut indices = Vec::with_capacity(layers.iter().map(|l| l.0.len()).sum());
+        let mut indices = filled_buffer(layers.iter().map(|l| l.0.len()).sum(), 0)?;
+        indices.clear();
         let mut centres = Vec::new();
         for (triangles, rings) in layers {
             let first = (n + centres.len()) as u32;
@@ -300,11 +404,8 @@ impl Contour<'_> {
                 f.push(m);
             }
         }
-        let offsets = (0..=indices.len() / 3).map(|f| 3 * f).collect();
-        let mut mesh = SurfaceMesh::from_parts(positions, offsets, indices)?;
-        if options.normals {
-            mesh = mesh.with_normals(normals)?;
-        }
+        let normals = options.normals.then_some(normals);
+        let mut mesh = SurfaceMesh::from_valid_triangles(positions, indices, normals);
         for ((name, _), values) in options.fields.iter().zip(fields) {
             mesh.add_attribute(NamedArray {
                 name: name.to_string(),
@@ -319,22 +420,35 @@ impl Contour<'_> {
         i + nx * (j + ny * k)
     }
 
-    /// The classes of grid layer `k` (empty past the last layer).
-    fn classes(&self, k: usize) -> Vec<u8> {
+    /// The classes of grid layer `k` into `out` (empty past the last layer).
+    fn classify_layer(&self, k: usize, out: &mut Vec<u8>) {
         let [nx, ny, nz] = self.volume.dims;
-        if k >= nz {
-            return Vec::new();
+        match k < nz {
+            true => self
+                .threshold
+                .classify(&self.volume.values[nx * ny * k..][..nx * ny], out),
+            false => out.clear(),
         }
-        let layer = &self.volume.values[nx * ny * k..][..nx * ny];
-        layer.iter().map(|&v| self.threshold.class(v)).collect()
     }
 
-    /// Crossed x-, y- and z-edges starting on each row of layer `k`.
-    fn layer_counts(&self, k: usize) -> Vec<[u32; 3]> {
+    /// Calls `f(k, here, up)` for the layers of `range` in order, with the
+    /// classes of layers k and k + 1 (empty past the last): each layer is
+    /// classified once per range.
+    fn for_layers(&self, range: Range<usize>, mut f: impl FnMut(usize, &[u8], &[u8])) {
+        let (mut here, mut up) = (Vec::new(), Vec::new());
+        self.classify_layer(range.start, &mut here);
+        for k in range {
+            self.classify_layer(k + 1, &mut up);
+            f(k, &here, &up);
+            std::mem::swap(&mut here, &mut up);
+        }
+    }
+
+    /// Crossed x-, y- and z-edges starting on each row of a layer, from its
+    /// classes and those of the layer above.
+    fn layer_counts(&self, here: &[u8], up: &[u8]) -> Vec<[u32; 3]> {
         let [nx, ny, _] = self.volume.dims;
-        let (here, up) = (self.classes(k), self.classes(k + 1));
-        let count =
-            |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|&(&a, &b)| cut(a, b)).count() as u32;
+        let count = count_cuts;
         (0..ny)
             .map(|j| {
                 let row = &here[nx * j..][..nx];
@@ -354,12 +468,17 @@ impl Contour<'_> {
 
     /// Fills the vertices of grid layer `k`: rows by j, each row's x-, y-,
     /// z-edge crossings by i (the numbering of pass 1).
-    fn layer_vertices(&self, mut layer: Layer<'_>, fields: &[(&str, &[f32])]) {
+    fn layer_vertices(
+        &self,
+        mut layer: Layer<'_>,
+        here: &[u8],
+        up: &[u8],
+        fields: &[(&str, &[f32])],
+    ) {
         let [nx, ny, nz] = self.volume.dims;
         let k = layer.k;
         let stride = [1, nx, nx * ny];
         let v = self.volume.values;
-        let (here, up) = (self.classes(k), self.classes(k + 1));
         let mut at = 0;
         for j in 0..ny {
             let row = &here[nx * j..][..nx];
@@ -370,8 +489,7 @@ impl Contour<'_> {
                     2 if k + 1 < nz => &up[nx * j..][..nx],
                     _ => continue,
                 };
-                let crossed = row.iter().zip(other).enumerate();
-                for (i, _) in crossed.filter(|(_, (&a, &b))| cut(a, b)) {
+                for_each_cut(row, other, |i| {
                     let p = self.index(i, j, k);
                     let q = p + stride[axis];
                     let (a, b) = (v[p], v[q]);
@@ -382,15 +500,17 @@ impl Contour<'_> {
                         self.volume.origin[d] + self.volume.spacing[d] * x[d]
                     });
                     if let Some(normals) = layer.normals.as_deref_mut() {
-                        let (gp, gq) = (self.gradient([i, j, k]), {
-                            let mut c = [i, j, k];
-                            c[axis] += 1;
-                            self.gradient(c)
-                        });
+                        let mut c = [i, j, k];
+                        let gp = self.gradient(p, c);
+                        c[axis] += 1;
+                        let gq = self.gradient(q, c);
                         let g: [f64; 3] = std::array::from_fn(|d| gp[d] + t * (gq[d] - gp[d]));
                         let len = crate::vec3::dot(g, g).sqrt();
                         normals[at] = match len > 0.0 {
-                            true => g.map(|c| -c / len),
+                            true => {
+                                let scale = -1.0 / len;
+                                g.map(|c| c * scale)
+                            }
                             false => [0.0; 3],
                         };
                     }
@@ -399,16 +519,35 @@ impl Contour<'_> {
                         out[at] = fa + t * (fb - fa);
                     }
                     at += 1;
-                }
+                });
             }
         }
         debug_assert_eq!(at, layer.positions.len());
     }
 
-    /// The central-difference gradient at grid point `c` (per world unit),
-    /// one-sided where a neighbour is outside the grid or missing, zero
-    /// along an axis with no usable neighbour.
-    fn gradient(&self, c: [usize; 3]) -> [f64; 3] {
+    /// The central-difference gradient at grid point `c` (sample index `p`,
+    /// per world unit), one-sided where a neighbour is outside the grid or
+    /// missing, zero along an axis with no usable neighbour.
+    #[inline]
+    fn gradient(&self, p: usize, c: [usize; 3]) -> [f64; 3] {
+        let [nx, ny, nz] = self.volume.dims;
+        let v = self.volume.values;
+        let inside = |a: usize, n: usize| a > 0 && a + 1 < n;
+        if inside(c[0], nx) && inside(c[1], ny) && inside(c[2], nz) {
+            let s = [1, nx, nx * ny];
+            let g: [f64; 3] = std::array::from_fn(|a| {
+                (f64::from(v[p + s[a]]) - f64::from(v[p - s[a]])) * self.half_inv_spacing[a]
+            });
+            if g.iter().all(|x| x.is_finite()) {
+                return g;
+            }
+        }
+        self.boundary_gradient(c)
+    }
+
+    /// [`Self::gradient`] near the boundary or missing samples.
+    #[cold]
+    fn boundary_gradient(&self, c: [usize; 3]) -> [f64; 3] {
         let v = self.volume.values;
         let at = |c: [usize; 3]| f64::from(v[self.index(c[0], c[1], c[2])]);
         let here = at(c);
@@ -435,14 +574,20 @@ impl Contour<'_> {
     /// The triangles (flat vertex triples) of cell layer `k`, and the loops
     /// fanned around a centre vertex, whose number in the triangles is
     /// `CENTRE_FLAG` plus its index in the layer.
-    fn layer_triangles(&self, k: usize, bases: &[RowBase]) -> (Vec<u32>, Vec<Vec<u32>>) {
+    fn layer_triangles(
+        &self,
+        k: usize,
+        here: &[u8],
+        up: &[u8],
+        bases: &[RowBase],
+        out: &mut Vec<u32>,
+        rings: &mut Vec<Vec<u32>>,
+    ) {
         let [nx, ny, _] = self.volume.dims;
         let table = cube_cases();
         let v = self.volume.values;
         let iso = self.iso;
-        let (here, up) = (self.classes(k), self.classes(k + 1));
         let mut signature = vec![0u8; nx];
-        let (mut out, mut rings) = (Vec::new(), Vec::<Vec<u32>>::new());
         for j in 0..ny - 1 {
             // Rows of the cell row: (j, k), (j+1, k), (j, k+1), (j+1, k+1).
             let rows = [
@@ -461,16 +606,34 @@ impl Contour<'_> {
             // The classes of the four points of the cell row at i, two bits
             // each: a cell is empty when both its sides are all below or
             // all above.
-            for (i, s) in signature.iter_mut().enumerate() {
-                *s = class[0][i] | class[1][i] << 2 | class[2][i] << 4 | class[3][i] << 6;
+            let quads = class[0]
+                .iter()
+                .zip(class[1])
+                .zip(class[2].iter().zip(class[3]));
+            for (s, ((&a, &b), (&c, &d))) in signature.iter_mut().zip(quads) {
+                *s = a | b << 2 | c << 4 | d << 6;
             }
+            // Cells left of the first change (right of the last) along the
+            // row are empty when the row starts (ends) all below or above.
+            let uniform = |s: u8| s == 0 || s == 0x55;
+            let first = match uniform(signature[0]) {
+                true => match first_other(&signature, signature[0]) {
+                    Some(d) => d - 1,
+                    None => continue,
+                },
+                false => 0,
+            };
+            let end = match uniform(signature[nx - 1]) {
+                true => last_other(&signature, signature[nx - 1]).map_or(0, |d| d + 1),
+                false => nx - 1,
+            };
             let bx = rows.map(|r| bases[r][0]);
             let (by, bz) = (
                 [bases[rows[0]][1], bases[rows[2]][1]],
                 [bases[rows[0]][2], bases[rows[1]][2]],
             );
             let (mut cx, mut cy, mut cz) = ([0u32; 4], [0u32; 2], [0u32; 2]);
-            for i in 0..nx - 1 {
+            for i in first..end.min(nx - 1) {
                 let (left, right) = (signature[i], signature[i + 1]);
                 if left == right && (left == 0 || left == 0x55) {
                     continue;
@@ -582,8 +745,14 @@ impl Contour<'_> {
                 cz[1] += bit(10);
             }
         }
-        (out, rings)
     }
+}
+
+/// The ranges of layers that parallel tasks process in order (a few
+/// layers each, so classifying the layer above a task's last is cheap).
+fn layer_chunks(n: usize) -> Vec<Range<usize>> {
+    let size = (n / (8 * rayon::current_num_threads())).clamp(2, 16);
+    (0..n).step_by(size).map(|s| s..(s + size).min(n)).collect()
 }
 
 /// Marks a centre vertex's number within its layer in pass 3.

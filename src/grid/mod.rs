@@ -132,6 +132,19 @@ pub fn sample_buffer(count: usize) -> Result<Vec<f32>> {
     Ok(v)
 }
 
+/// A vector of `count` copies of `value` whose pages (on Linux) are advised
+/// to be transparent huge pages before they are first written: large
+/// outputs (isosurface vertices) then fault in 2 MiB at a time.
+pub(crate) fn filled_buffer<T: Clone>(count: usize, value: T) -> Result<Vec<T>> {
+    let mut v: Vec<T> = Vec::new();
+    v.try_reserve_exact(count)
+        .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} output values")))?;
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(v.as_mut_ptr() as usize, count * std::mem::size_of::<T>());
+    v.resize(count, value);
+    Ok(v)
+}
+
 #[cfg(target_os = "linux")]
 fn advise_huge_pages(addr: usize, len: usize) {
     const HUGE: usize = 1 << 21;

@@ -91,6 +91,38 @@ impl SurfaceMesh {
         })
     }
 
+    /// A triangle mesh (`indices` in triples) from parts its producer
+    /// guarantees valid (as [`SurfaceMesh::from_parts`] and
+    /// [`SurfaceMesh::with_normals`] would check): checked in debug builds
+    /// only, for the contouring routines that build them by construction.
+    pub(crate) fn from_valid_triangles(
+        positions: Vec<[f64; 3]>,
+        indices: Vec<u32>,
+        normals: Option<Vec<[f64; 3]>>,
+    ) -> Self {
+        let offsets = (0..=indices.len() / 3).map(|f| 3 * f).collect();
+        let mesh = SurfaceMesh {
+            positions,
+            offsets,
+            indices,
+            normals,
+            attributes: Vec::new(),
+        };
+        #[cfg(debug_assertions)]
+        {
+            let checked = Self::from_parts(
+                mesh.positions.clone(),
+                mesh.offsets.clone(),
+                mesh.indices.clone(),
+            )
+            .expect("valid triangles");
+            if let Some(n) = &mesh.normals {
+                checked.with_normals(n.clone()).expect("valid normals");
+            }
+        }
+        mesh
+    }
+
     /// Sets per-vertex normals (one finite vector per vertex; they need not
     /// be unit length), replacing any present.
     pub fn with_normals(mut self, normals: Vec<[f64; 3]>) -> Result<Self> {
