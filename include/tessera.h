@@ -1496,6 +1496,25 @@ tsr_status tsr_isosurface_samples(const size_t *dims,
                                   struct tsr_surface **out);
 
 /**
+ * The isosurface at `iso` of vertex attribute `attribute` of a tet mesh by
+ * marching tetrahedra (linear in each tet): one shared vertex per crossed
+ * edge, triangles facing out of the region above iso, unit normals from
+ * the volume-weighted vertex gradients, and every mesh attribute
+ * interpolated to the surface vertices. Closed wherever the level set does
+ * not reach the mesh boundary; the same result for every thread count. An
+ * iso-value outside the attribute's range gives an empty mesh.
+ *
+ * On success `*out` receives a surface to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (an
+ * attribute index out of range, a non-finite `iso`). `*out` is untouched
+ * on error.
+ */
+tsr_status tsr_tetmesh_isosurface(const struct tsr_tetmesh *mesh,
+                                  uint32_t attribute,
+                                  double iso,
+                                  struct tsr_surface **out);
+
+/**
  * The default kernel: Catmull-Rom (`TSR_KERNEL_KEYS`, v = −0.5).
  */
 struct tsr_kernel tsr_kernel_default(void);

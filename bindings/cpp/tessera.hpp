@@ -1396,6 +1396,15 @@ inline Surface isosurface(const Grid& grid, double iso,
     return Surface(s);
 }
 
+/// The marching-tetrahedra isosurface at `iso` of vertex attribute
+/// `attribute` of a tet mesh (linear per tet; normals and every attribute
+/// carried to the vertices).
+inline Surface isosurface(const TetMesh& mesh, uint32_t attribute, double iso) {
+    tsr_surface* s = nullptr;
+    check(tsr_tetmesh_isosurface(mesh.handle(), attribute, iso, &s));
+    return Surface(s);
+}
+
 /// A float field carried to the isosurface's vertices (as many samples as
 /// the volume, x fastest).
 struct IsosurfaceField {

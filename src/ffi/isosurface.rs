@@ -1,11 +1,12 @@
 //! C functions for isosurfaces: marching cubes on grids and on raw float
-//! volumes (which may hold NaN for missing samples).
+//! volumes (which may hold NaN for missing samples), marching tetrahedra on
+//! tet meshes.
 
 use std::ffi::c_char;
 
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, tsr_surface};
-use super::tet::arg_name;
+use super::tet::{arg_name, mesh_ref, tsr_tetmesh};
 use super::{arg_mut, arg_options, arg_slice, arg_vec3, guard, tsr_status};
 use crate::contour::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
 use crate::grid::check_geometry;
@@ -170,6 +171,36 @@ pub unsafe extern "C" fn tsr_isosurface_samples(
             values,
         };
         give_surface(out, marching_cubes(volume, iso, &options)?);
+        Ok(())
+    })
+}
+
+/// The isosurface at `iso` of vertex attribute `attribute` of a tet mesh by
+/// marching tetrahedra (linear in each tet): one shared vertex per crossed
+/// edge, triangles facing out of the region above iso, unit normals from
+/// the volume-weighted vertex gradients, and every mesh attribute
+/// interpolated to the surface vertices. Closed wherever the level set does
+/// not reach the mesh boundary; the same result for every thread count. An
+/// iso-value outside the attribute's range gives an empty mesh.
+///
+/// On success `*out` receives a surface to release with `tsr_surface_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (an
+/// attribute index out of range, a non-finite `iso`). `*out` is untouched
+/// on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_isosurface(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    iso: f64,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        let mesh = mesh_ref(mesh)?;
+        let out = arg_mut(out, "out")?;
+        give_surface(
+            out,
+            crate::contour::marching_tetrahedra(mesh, attribute as usize, iso)?,
+        );
         Ok(())
     })
 }

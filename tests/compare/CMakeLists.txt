@@ -305,3 +305,16 @@ file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/contour_wrapper")
 add_test(NAME contour_wrapper COMMAND contour_wrapper "${TESSERA_TEST_TMP}/contour_wrapper")
 
 set_tests_properties(compare_vtk_contours contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)
+
+# Isosurface C ABI: error paths, empty and tiny inputs, NaN holes, carried
+# fields (plain C11); the C++ wrapper (tessera::isosurface).
+tessera_c_test(isosurface_error_paths isosurface_error_paths.c)
+target_link_libraries(isosurface_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME isosurface_error_paths COMMAND isosurface_error_paths)
+tessera_cxx_test(isosurface_wrapper isosurface_wrapper.cpp)
+target_link_libraries(isosurface_wrapper PRIVATE Tessera::tessera)
+set_target_properties(isosurface_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(isosurface_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME isosurface_wrapper COMMAND isosurface_wrapper)
+set_tests_properties(isosurface_error_paths isosurface_wrapper PROPERTIES TIMEOUT 30)

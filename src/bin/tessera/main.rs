@@ -180,10 +180,16 @@ enum Command {
     /// (.obj, .ply, .off, .vtk, .stl).
     Surfinfo { mesh: PathBuf },
     /// Extracts the isosurface at --iso of a volume by marching cubes (closed and
-    /// manifold wherever the level set stays inside the grid; samples > iso inside)
-    /// and writes it by extension (.ply, .obj, .off, .vtk, .stl).
+    /// manifold wherever the level set stays inside the grid; samples > iso inside),
+    /// or with --attribute of a tet mesh by marching tetrahedra, and writes it by
+    /// extension (.ply, .obj, .off, .vtk, .stl).
     Isosurface {
+        /// A volume (.nrrd, .nhdr, .vtk, .raw), or a tet mesh with --attribute.
         volume: PathBuf,
+        /// Treat the input as a tet mesh (.ele, .vtk unstructured grid) and contour
+        /// this vertex attribute.
+        #[arg(long)]
+        attribute: Option<String>,
         /// The iso-value.
         #[arg(long, allow_negative_numbers = true)]
         iso: f64,
@@ -516,7 +522,18 @@ fn run(command: Command) -> Result<()> {
             output,
             no_normals,
             ambiguous,
+            attribute,
         } => {
+            if let Some(name) = attribute {
+                let mesh = tet::load(&volume)?;
+                let index = mesh.attribute_index(&name).ok_or_else(|| {
+                    tessera::Error::invalid(format!("{}: no attribute {name:?}", volume.display()))
+                })?;
+                let m = tessera::contour::marching_tetrahedra(&mesh, index, iso)?;
+                io::write_surface(&m, &output)?;
+                println!("wrote {}: {}", output.display(), surface::summary(&m));
+                return Ok(());
+            }
             let g = io::read_grid(&volume)?;
             let start = std::time::Instant::now();
             let options = tessera::contour::IsosurfaceOptions {
