@@ -3,13 +3,16 @@
 //! decider), so the isosurface of a level set that stays inside the grid
 //! is closed, edge-manifold and consistently oriented.
 //!
-//! The work runs in three passes in the manner of flying edges (Schroeder,
-//! Maynard and Geveci 2015), each parallel over z-layers: count the
-//! crossed edges of every grid row, give each row its range of vertex
-//! numbers by a prefix sum and compute the vertices, then triangulate the
-//! cells with vertex numbers found by running counters along the rows.
-//! Memory beyond the input is three counters per grid row plus the output,
-//! and the result is the same for every thread count.
+//! The work runs in two passes in the manner of flying edges (Schroeder,
+//! Maynard and Geveci 2015), each parallel over chunks of z-layers whose
+//! samples are classified against iso one layer at a time (a byte per
+//! sample of two layers per task): compute the vertex of every crossed edge
+//! with its count per grid row and axis, and gather them in row order with
+//! each row's first vertex number from a prefix sum; then triangulate the
+//! cells, finding vertex numbers by running counters along the rows and
+//! skipping the empty ends of rows a word at a time. Memory beyond the
+//! input is three counters per grid row plus the output (held twice while
+//! it is gathered), and the result is the same for every thread count.
 
 use std::ops::Range;
 
@@ -17,7 +20,7 @@ use rayon::prelude::*;
 
 use super::cube_cases::{cube_cases, CENTRE, FACES};
 use super::decider::above_joined;
-use crate::grid::{check_geometry, filled_buffer, Grid};
+use crate::grid::{check_geometry, output_buffer, Grid};
 use crate::surface::{NamedArray, SurfaceMesh};
 use crate::{Error, Result};
 
@@ -232,16 +235,6 @@ fn for_each_cut(a: &[u8], b: &[u8], mut f: impl FnMut(usize)) {
     (i..n).filter(|&j| cut(a[j], b[j])).for_each(f);
 }
 
-/// The number of `i` with `cut(a[i], b[i])`.
-fn count_cuts(a: &[u8], b: &[u8]) -> u32 {
-    let n = a.len().min(b.len());
-    let words = n / 8;
-    let full: u32 = (0..words)
-        .map(|w| cut_bits(word(&a[8 * w..]), word(&b[8 * w..])).count_ones())
-        .sum();
-    full + (8 * words..n).filter(|&j| cut(a[j], b[j])).count() as u32
-}
-
 /// The first index whose byte differs from `v`.
 fn first_other(s: &[u8], v: u8) -> Option<usize> {
     let splat = u64::from(v) * BYTES_01;
@@ -281,20 +274,21 @@ impl Contour<'_> {
             // No cells.
             return SurfaceMesh::from_parts(Vec::new(), vec![0], Vec::new());
         }
-        // Pass 1: crossed edges per row, then their vertex numbers.
-        let counts: Vec<[u32; 3]> = layer_chunks(nz)
+        // Pass 1: the vertices of every crossed edge, task by task over
+        // chunks of layers, counted per row and axis; then their numbers.
+        let chunks: Vec<Vertices> = layer_chunks(nz)
             .into_par_iter()
-            .flat_map_iter(|range| {
-                let mut counts = Vec::with_capacity(range.len() * ny);
-                self.for_layers(range, |_, here, up| {
-                    counts.extend(self.layer_counts(here, up))
+            .map(|range| {
+                let mut out = Vertices::new(options);
+                self.for_layers(range, |k, here, up| {
+                    self.layer_vertices(k, here, up, options.fields, &mut out)
                 });
-                counts
+                out
             })
             .collect();
-        let mut bases: Vec<RowBase> = Vec::with_capacity(counts.len() + 1);
+        let mut bases: Vec<RowBase> = Vec::with_capacity(nx * ny);
         let mut total = 0u64;
-        for c in &counts {
+        for c in chunks.iter().flat_map(|c| &c.counts) {
             let b = [0, 1, 2].map(|a| total + c[..a].iter().map(|&x| u64::from(x)).sum::<u64>());
             bases.push(b.map(|x| x as u32));
             total += c.iter().map(|&x| u64::from(x)).sum::<u64>();
@@ -305,50 +299,21 @@ impl Contour<'_> {
             )));
         }
         let n = total as usize;
-        let layer_start = |k: usize| match k {
-            _ if k == nz => n,
-            _ => bases[k * ny][0] as usize,
-        };
-        let bounds: Vec<usize> = (0..=nz).map(layer_start).collect();
-
-        // Pass 2: vertices, layer by layer into disjoint slices.
-        let mut positions = filled_buffer(n, [0.0; 3])?;
-        let mut normals = filled_buffer(if options.normals { n } else { 0 }, [0.0; 3])?;
-        let mut fields: Vec<Vec<f64>> = options.fields.iter().map(|_| vec![0.0; n]).collect();
-        {
-            let pos = split(&mut positions, &bounds);
-            let mut nrm = match options.normals {
-                true => split(&mut normals, &bounds).into_iter().map(Some).collect(),
-                false => (0..nz).map(|_| None).collect::<Vec<_>>(),
-            };
-            let mut per_field: Vec<Vec<&mut [f64]>> =
-                fields.iter_mut().map(|f| split(f, &bounds)).collect();
-            let layers: Vec<Layer> = pos
-                .into_iter()
-                .enumerate()
-                .map(|(k, positions)| Layer {
-                    k,
-                    positions,
-                    normals: nrm[k].take(),
-                    fields: per_field
-                        .iter_mut()
-                        .map(|f| std::mem::take(&mut f[k]))
-                        .collect(),
-                })
-                .collect();
-            let mut layers = layers.into_iter();
-            let groups: Vec<(Range<usize>, Vec<Layer>)> = layer_chunks(nz)
-                .into_iter()
-                .map(|r| (r.clone(), layers.by_ref().take(r.len()).collect()))
-                .collect();
-            groups.into_par_iter().for_each(|(range, group)| {
-                let mut group = group.into_iter();
-                self.for_layers(range, |_, here, up| {
-                    let layer = group.next().expect("one layer per index");
-                    self.layer_vertices(layer, here, up, options.fields)
-                })
-            });
+        let mut positions = output_buffer(n)?;
+        let mut normals = output_buffer(if options.normals { n } else { 0 })?;
+        let mut fields: Vec<Vec<f64>> = options
+            .fields
+            .iter()
+            .map(|_| Vec::with_capacity(n))
+            .collect();
+        for c in &chunks {
+            positions.extend_from_slice(&c.positions);
+            normals.extend_from_slice(&c.normals);
+            for (f, cf) in fields.iter_mut().zip(&c.fields) {
+                f.extend_from_slice(cf);
+            }
         }
+        drop(chunks);
 
         // Pass 3: triangles, cell layer by cell layer; centre vertices of
         // the rare loops that need one are numbered after the edge
@@ -363,8 +328,7 @@ impl Contour<'_> {
                 (triangles, rings)
             })
             .collect();
-        let mut indices = filled_buffer(layers.iter().map(|l| l.0.len()).sum(), 0)?;
-        indices.clear();
+        let mut indices = output_buffer(layers.iter().map(|l| l.0.len()).sum())?;
         let mut centres = Vec::new();
         for (triangles, rings) in layers {
             let first = (n + centres.len()) as u32;
@@ -444,51 +408,31 @@ impl Contour<'_> {
         }
     }
 
-    /// Crossed x-, y- and z-edges starting on each row of a layer, from its
-    /// classes and those of the layer above.
-    fn layer_counts(&self, here: &[u8], up: &[u8]) -> Vec<[u32; 3]> {
-        let [nx, ny, _] = self.volume.dims;
-        let count = count_cuts;
-        (0..ny)
-            .map(|j| {
-                let row = &here[nx * j..][..nx];
-                let x = count(row, &row[1..]);
-                let y = match j + 1 < ny {
-                    true => count(row, &here[nx * (j + 1)..][..nx]),
-                    false => 0,
-                };
-                let z = match up.is_empty() {
-                    true => 0,
-                    false => count(row, &up[nx * j..][..nx]),
-                };
-                [x, y, z]
-            })
-            .collect()
-    }
-
-    /// Fills the vertices of grid layer `k`: rows by j, each row's x-, y-,
-    /// z-edge crossings by i (the numbering of pass 1).
+    /// Appends the vertices of grid layer `k` to `out` in numbering order
+    /// (rows by j, each row's x-, y-, z-edge crossings by i) with their
+    /// count per row and axis.
     fn layer_vertices(
         &self,
-        mut layer: Layer<'_>,
+        k: usize,
         here: &[u8],
         up: &[u8],
         fields: &[(&str, &[f32])],
+        out: &mut Vertices,
     ) {
         let [nx, ny, nz] = self.volume.dims;
-        let k = layer.k;
         let stride = [1, nx, nx * ny];
         let v = self.volume.values;
-        let mut at = 0;
         for j in 0..ny {
             let row = &here[nx * j..][..nx];
-            for axis in 0..3 {
+            let mut counts = [0u32; 3];
+            for (axis, count) in counts.iter_mut().enumerate() {
                 let other = match axis {
                     0 => &row[1..],
                     1 if j + 1 < ny => &here[nx * (j + 1)..][..nx],
                     2 if k + 1 < nz => &up[nx * j..][..nx],
                     _ => continue,
                 };
+                let before = out.positions.len();
                 for_each_cut(row, other, |i| {
                     let p = self.index(i, j, k);
                     let q = p + stride[axis];
@@ -496,33 +440,33 @@ impl Contour<'_> {
                     let t = (self.iso - f64::from(a)) / (f64::from(b) - f64::from(a));
                     let mut x = [i as f64, j as f64, k as f64];
                     x[axis] += t;
-                    layer.positions[at] = std::array::from_fn(|d| {
+                    out.positions.push(std::array::from_fn(|d| {
                         self.volume.origin[d] + self.volume.spacing[d] * x[d]
-                    });
-                    if let Some(normals) = layer.normals.as_deref_mut() {
+                    }));
+                    if out.with_normals {
                         let mut c = [i, j, k];
                         let gp = self.gradient(p, c);
                         c[axis] += 1;
                         let gq = self.gradient(q, c);
                         let g: [f64; 3] = std::array::from_fn(|d| gp[d] + t * (gq[d] - gp[d]));
                         let len = crate::vec3::dot(g, g).sqrt();
-                        normals[at] = match len > 0.0 {
+                        out.normals.push(match len > 0.0 {
                             true => {
                                 let scale = -1.0 / len;
                                 g.map(|c| c * scale)
                             }
                             false => [0.0; 3],
-                        };
+                        });
                     }
-                    for (out, (_, f)) in layer.fields.iter_mut().zip(fields) {
+                    for (values, (_, f)) in out.fields.iter_mut().zip(fields) {
                         let (fa, fb) = (f64::from(f[p]), f64::from(f[q]));
-                        out[at] = fa + t * (fb - fa);
+                        values.push(fa + t * (fb - fa));
                     }
-                    at += 1;
                 });
+                *count = (out.positions.len() - before) as u32;
             }
+            out.counts.push(counts);
         }
-        debug_assert_eq!(at, layer.positions.len());
     }
 
     /// The central-difference gradient at grid point `c` (sample index `p`,
@@ -717,8 +661,9 @@ impl Contour<'_> {
                     let triangles =
                         &table.triangles[span.triangles as usize..][..span.num_triangles as usize];
                     if span.num_centres == 0 {
+                        out.reserve(3 * triangles.len());
                         for t in triangles {
-                            out.extend(t.iter().map(|&e| ids[e as usize]));
+                            out.extend_from_slice(&t.map(|e| ids[e as usize]));
                         }
                     } else {
                         let first = CENTRE_FLAG | rings.len() as u32;
@@ -758,21 +703,24 @@ fn layer_chunks(n: usize) -> Vec<Range<usize>> {
 /// Marks a centre vertex's number within its layer in pass 3.
 const CENTRE_FLAG: u32 = 1 << 31;
 
-/// The output slices of one grid layer.
-struct Layer<'a> {
-    k: usize,
-    positions: &'a mut [[f64; 3]],
-    normals: Option<&'a mut [[f64; 3]]>,
-    fields: Vec<&'a mut [f64]>,
+/// The vertices of a chunk of layers, in numbering order, and their count
+/// per row and edge axis.
+struct Vertices {
+    counts: Vec<[u32; 3]>,
+    positions: Vec<[f64; 3]>,
+    with_normals: bool,
+    normals: Vec<[f64; 3]>,
+    fields: Vec<Vec<f64>>,
 }
 
-/// `v` cut at the ascending `bounds` (first 0, last `v.len()`).
-fn split<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
-    for w in bounds.windows(2) {
-        let (head, tail) = std::mem::take(&mut v).split_at_mut(w[1] - w[0]);
-        out.push(head);
-        v = tail;
+impl Vertices {
+    fn new(options: &IsosurfaceOptions<'_>) -> Self {
+        Vertices {
+            counts: Vec::new(),
+            positions: Vec::new(),
+            with_normals: options.normals,
+            normals: Vec::new(),
+            fields: options.fields.iter().map(|_| Vec::new()).collect(),
+        }
     }
-    out
 }

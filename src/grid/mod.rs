@@ -132,16 +132,16 @@ pub fn sample_buffer(count: usize) -> Result<Vec<f32>> {
     Ok(v)
 }
 
-/// A vector of `count` copies of `value` whose pages (on Linux) are advised
-/// to be transparent huge pages before they are first written: large
-/// outputs (isosurface vertices) then fault in 2 MiB at a time.
-pub(crate) fn filled_buffer<T: Clone>(count: usize, value: T) -> Result<Vec<T>> {
+/// An empty vector with capacity for `count` values whose pages (on
+/// Linux) are advised to be transparent huge pages before they are first
+/// written: large outputs (isosurface vertices) then fault in 2 MiB at a
+/// time.
+pub(crate) fn output_buffer<T>(count: usize) -> Result<Vec<T>> {
     let mut v: Vec<T> = Vec::new();
     v.try_reserve_exact(count)
         .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} output values")))?;
     #[cfg(target_os = "linux")]
     advise_huge_pages(v.as_mut_ptr() as usize, count * std::mem::size_of::<T>());
-    v.resize(count, value);
     Ok(v)
 }
 
