@@ -322,3 +322,66 @@ fn empty_tiny_and_bad_input() {
     };
     assert!(marching_cubes(zero, 0.0, &o).is_err());
 }
+
+/// A file from Debian's mayavi2 package: under TSR_REAL_DATA_ROOT when set
+/// (./scripts/test fetches it; then it must exist), else at its installed
+/// path, else None (the test is skipped with a note).
+fn mayavi_file(path: &str) -> Option<std::path::PathBuf> {
+    if let Some(root) = std::env::var_os("TSR_REAL_DATA_ROOT") {
+        let p = std::path::PathBuf::from(root).join(path.trim_start_matches('/'));
+        assert!(
+            p.exists(),
+            "{} missing under TSR_REAL_DATA_ROOT",
+            p.display()
+        );
+        return Some(p);
+    }
+    let p = std::path::PathBuf::from(path);
+    if !p.exists() {
+        eprintln!(
+            "skipped: {path} not found (install Debian's mayavi2 package, or run ./scripts/test)"
+        );
+    }
+    p.exists().then_some(p)
+}
+
+#[test]
+fn real_ct_heart_is_watertight_inside_the_grid() {
+    let Some(p) = mayavi_file("/usr/share/doc/mayavi2/examples/mayavi/data/heart.vtk") else {
+        return;
+    };
+    let g = tessera::io::read_grid(&p).unwrap();
+    let [nx, ny, nz] = g.dims();
+    let hi = [nx, ny, nz].map(|n| (n - 1) as f64);
+    // Integer levels hit u8 samples exactly (zero-area triangles around
+    // them); the half-integer one does not.
+    for iso in [60.0, 128.0, 127.5] {
+        let s = marching_cubes(&g, iso, &IsosurfaceOptions::default()).unwrap();
+        let t = s.topology();
+        assert!(
+            t.is_edge_manifold() && t.is_consistently_oriented(),
+            "{iso}: {t:?}"
+        );
+        assert!(s.num_faces() > 1000 && s.volume() > 0.0, "{iso}");
+        // Every open edge lies on a face of the grid box (in index units).
+        let edges = s.edges();
+        for e in 0..edges.len() {
+            if edges.uses(e).len() == 1 {
+                let [a, b] = edges.edge(e).map(|v| {
+                    let p = s.positions()[v as usize];
+                    [
+                        p[0] / g.spacing()[0],
+                        p[1] / g.spacing()[1],
+                        p[2] / g.spacing()[2],
+                    ]
+                });
+                let on_box = (0..3).any(|d| {
+                    [0.0, hi[d]]
+                        .iter()
+                        .any(|&w| (a[d] - w).abs() < 1e-9 && (b[d] - w).abs() < 1e-9)
+                });
+                assert!(on_box, "{iso}: open edge {a:?}-{b:?} inside the grid");
+            }
+        }
+    }
+}

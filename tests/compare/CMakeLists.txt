@@ -278,7 +278,9 @@ tessera_cxx_test(compare_vtk_isosurface compare_vtk_isosurface.cpp)
 target_link_libraries(compare_vtk_isosurface PRIVATE Tessera::tessera VTK::CommonCore
   VTK::CommonDataModel VTK::FiltersCore)
 add_test(NAME compare_vtk_isosurface COMMAND compare_vtk_isosurface)
-set_tests_properties(compare_vtk_isosurface PROPERTIES TIMEOUT 120)
+add_test(NAME compare_vtk_isosurface_heart COMMAND compare_vtk_isosurface heart)
+set_tests_properties(compare_vtk_isosurface compare_vtk_isosurface_heart PROPERTIES TIMEOUT 120)
+set_tests_properties(compare_vtk_isosurface_heart PROPERTIES SKIP_RETURN_CODE 77)
 # (l) Slice contours (marching squares, tsr_polygon_stack): vertices and
 # segments against vtkMarchingSquares and vtkFlyingEdges2D on a sampled
 # circle, an annulus and every x-, y- and z-slice of Marschner-Lobb 41^3

@@ -9,7 +9,10 @@
 //  - the sphere's area and volume converge to 4πr² and 4πr³/3 at O(h²)
 //    (fitted log-log slope 2 ± 0.3 over four resolutions);
 //  - the orientation convention: Tessera's faces point out of the region
-//    above iso; VTK's signed volume is reported against it.
+//    above iso; VTK's signed volume is reported against it;
+//  - `compare_vtk_isosurface heart`: a real CT scan (heart.vtk, 32x32x12 u8,
+//    from Debian's mayavi2; exit 77 when absent, ./scripts/test fetches it
+//    and sets TSR_REAL_DATA_ROOT) at two levels, with both face rules.
 #include "compare_common.hpp"
 
 #include <vtkCellArray.h>
@@ -255,8 +258,9 @@ void check_sound(const Volume& v, const Result& r) {
                 (r.t.volume > 0) == (r.f.volume > 0) ? "same facing" : "opposite facing");
 }
 
-// Agreement with VTK under the same face rule.
-void compare_with_vtk(const Volume& v, const Result& r) {
+// Agreement with VTK under the same face rule: the same vertices, triangle
+// counts within 1 %, areas within `area_tol` (relative).
+void compare_with_vtk(const Volume& v, const Result& r, double area_tol = 1e-3) {
     const double rel_tris = std::fabs(static_cast<double>(r.tessera.faces()) -
                                       static_cast<double>(r.flying.faces())) /
                             static_cast<double>(r.flying.faces());
@@ -279,8 +283,9 @@ void compare_with_vtk(const Volume& v, const Result& r) {
         expect(d <= 1e-6 * extent, "vertex positions match vtkFlyingEdges3D to 1e-6 of the box");
     }
     expect(rel_tris <= 0.01, "triangle count within 1 % of vtkFlyingEdges3D");
-    expect(std::fabs(r.t.area / r.f.area - 1.0) <= 1e-3, "area within 0.1 % of vtkFlyingEdges3D");
-    expect(std::fabs(r.t.area / r.m.area - 1.0) <= 1e-3, "area within 0.1 % of vtkMarchingCubes");
+    std::printf("  area tolerance %.2g %%\n", 100.0 * area_tol);
+    expect(std::fabs(r.t.area / r.f.area - 1.0) <= area_tol, "area matches vtkFlyingEdges3D");
+    expect(std::fabs(r.t.area / r.m.area - 1.0) <= area_tol, "area matches vtkMarchingCubes");
     check_sound(v, r);
 }
 
@@ -332,8 +337,42 @@ double slope(const std::vector<double>& h, const std::vector<double>& e) {
 
 } // namespace
 
-int main() {
+int heart() {
+    const char* rel = "/usr/share/doc/mayavi2/examples/mayavi/data/heart.vtk";
+    std::string path = rel;
+    if (const char* root = std::getenv("TSR_REAL_DATA_ROOT")) path = std::string(root) + rel;
+    tsr_grid* g = nullptr;
+    if (tsr_grid_load(path.c_str(), &g) != TSR_OK) {
+        std::printf("skipped: %s not readable (%s)\n", path.c_str(), tsr_last_error_message());
+        return 77;
+    }
+    Volume v;
+    check_status(tsr_grid_dims(g, v.dims.data()), "dims");
+    check_status(tsr_grid_origin(g, v.origin.data()), "origin");
+    check_status(tsr_grid_spacing(g, v.spacing.data()), "spacing");
+    check_status(tsr_grid_values(g, &v.values, &v.count), "values");
+    // Half-integer levels: no u8 sample equals iso (Tessera counts a sample
+    // equal to iso as below, VTK as above). The cells are 1 x 1 x 4, so how
+    // a loop of crossings is split into triangles (Tessera: a fan or the
+    // first split avoiding shared face chords; VTK: its case table) moves
+    // the area by up to ~0.8 %, and VTK's table does not join the above
+    // corners in every case: a few cells connect differently (0.1-0.3 % of
+    // the triangles). Hence 1 % here; the vertices must still agree.
+    for (double iso : {60.5, 127.5}) {
+        compare_with_vtk(v, contour(v, iso, "CT heart 32x32x12", TSR_AMBIGUOUS_JOIN_ABOVE), 1e-2);
+        const Result d = contour(v, iso, "CT heart 32x32x12", TSR_AMBIGUOUS_DECIDER);
+        check_sound(v, d);
+        std::printf("  decider vs VTK: triangles %zu vs %zu, area %+.3f %%\n", d.tessera.faces(),
+                    d.flying.faces(), 100.0 * (d.t.area / d.f.area - 1.0));
+    }
+    tsr_grid_free(g);
+    std::printf("%s: %d failure(s)\n", failures ? "FAILED" : "passed", failures);
+    return failures ? 1 : 0;
+}
+
+int main(int argc, char** argv) {
     vtkSMPTools::Initialize(2);
+    if (argc > 1 && std::string(argv[1]) == "heart") return heart();
     // Marschner–Lobb 64³ (Tessera's built-in sampling on [-1, 1]³).
     tsr_grid* ml = nullptr;
     check_status(tsr_grid_create_marschner_lobb(64, &ml), "tsr_grid_create_marschner_lobb");
