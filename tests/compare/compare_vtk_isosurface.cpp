@@ -240,18 +240,29 @@ Result contour(const Volume& v, double iso, const char* label, uint32_t faces) {
     return r;
 }
 
+// The grid's bounding box and its largest side.
+struct Box {
+    std::array<double, 3> lo{}, hi{};
+    double extent = 0.0;
+};
+
+Box box_of(const Volume& v) {
+    Box b;
+    for (int d = 0; d < 3; ++d) {
+        b.lo[d] = v.origin[d];
+        b.hi[d] = v.origin[d] + v.spacing[d] * static_cast<double>(v.dims[d] - 1);
+        b.extent = std::max(b.extent, b.hi[d] - b.lo[d]);
+    }
+    return b;
+}
+
 // Tessera's own guarantees: manifold, oriented, watertight inside the grid.
 void check_sound(const Volume& v, const Result& r) {
-    std::array<double, 3> lo, hi;
-    double extent = 0.0;
-    for (int d = 0; d < 3; ++d) {
-        lo[d] = v.origin[d];
-        hi[d] = v.origin[d] + v.spacing[d] * static_cast<double>(v.dims[d] - 1);
-        extent = std::max(extent, hi[d] - lo[d]);
-    }
+    const Box box = box_of(v);
+    const double extent = box.extent;
     expect(r.t.topology.edge_manifold && r.t.topology.oriented,
            "Tessera's surface is edge-manifold and consistently oriented");
-    expect(open_only_on_boundary(r.tessera, lo, hi, 1e-9 * extent),
+    expect(open_only_on_boundary(r.tessera, box.lo, box.hi, 1e-9 * extent),
            "Tessera's surface is open only on the grid boundary (watertight inside)");
     // Faces point out of the region above iso: VTK's convention is reported.
     std::printf("  orientation: Tessera volume %+.6f, VTK %+.6f (%s)\n", r.t.volume, r.f.volume,
@@ -269,13 +280,8 @@ void compare_with_vtk(const Volume& v, const Result& r, double area_tol = 1e-3) 
                 100.0 * std::fabs(r.t.area / r.f.area - 1.0));
     expect(r.tessera.vertices() == r.flying.vertices(),
            "one vertex per crossed edge, the same edges as vtkFlyingEdges3D");
-    std::array<double, 3> lo, hi;
-    double extent = 0.0;
-    for (int d = 0; d < 3; ++d) {
-        lo[d] = v.origin[d];
-        hi[d] = v.origin[d] + v.spacing[d] * static_cast<double>(v.dims[d] - 1);
-        extent = std::max(extent, hi[d] - lo[d]);
-    }
+    const Box box = box_of(v);
+    const double extent = box.extent;
     if (r.tessera.vertices() == r.flying.vertices()) {
         const double d = matched_point_difference(v, r.tessera, r.flying);
         std::printf("  max vertex difference, matched by grid edge: %.3g (bound %.3g)\n", d,
