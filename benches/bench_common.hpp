@@ -1,13 +1,16 @@
 // Helpers shared by the benchmark programs: status checks, the CPU model for
-// the report, and command-line numbers.
+// the report, command-line numbers and best-of-N timing.
 #ifndef TESSERA_BENCH_COMMON_HPP
 #define TESSERA_BENCH_COMMON_HPP
 
 #include <tessera.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <string>
 
 namespace {
@@ -43,6 +46,24 @@ inline size_t parse_size(const char* s, const char* flag) {
         std::exit(2);
     }
     return static_cast<size_t>(v);
+}
+
+// Best of `runs` wall-clock times of `body` in seconds, printing each after
+// `label` (padded to `width` columns) and then the best.
+inline double best_of(int runs, const char* label, const std::function<void()>& body,
+                      int width = 34) {
+    double best = 1e300;
+    std::printf("  %-*s", width, label);
+    for (int r = 0; r < runs; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        body();
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf(" %8.4f s", s);
+        best = std::min(best, s);
+    }
+    std::printf("   best %.4f s\n", best);
+    std::fflush(stdout);
+    return best;
 }
 
 } // namespace

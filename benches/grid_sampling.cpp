@@ -40,23 +40,6 @@
 
 namespace {
 
-// Best of `runs` wall-clock times of `body`, printing each.
-double best_of(int runs, const char* label, const std::function<void()>& body) {
-    double best = 1e300;
-    std::printf("  %-26s", label);
-    for (int r = 0; r < runs; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        body();
-        const auto t1 = std::chrono::steady_clock::now();
-        const double s = std::chrono::duration<double>(t1 - t0).count();
-        std::printf(" %8.4f s", s);
-        best = std::min(best, s);
-    }
-    std::printf("   best %.4f s\n", best);
-    std::fflush(stdout);
-    return best;
-}
-
 struct Agreement {
     double max_diff = 0.0;
     double checksum_tessera = 0.0;

@@ -38,20 +38,12 @@
 
 namespace {
 
-double best_of(int runs, const char* label, const std::function<size_t()>& body) {
-    double best = 1e300;
+// best_of for a filter run returning its triangle count, printing the rate.
+double timed(int runs, const char* label, const std::function<size_t()>& body) {
     size_t triangles = 0;
-    std::printf("  %-34s", label);
-    for (int r = 0; r < runs; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        triangles = body();
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf(" %7.4f s", s);
-        best = std::min(best, s);
-    }
-    std::printf("   best %.4f s  %zu triangles  %.1f Mtri/s\n", best, triangles,
+    const double best = best_of(runs, label, [&] { triangles = body(); });
+    std::printf("  %34s %zu triangles, %.1f Mtri/s\n", "", triangles,
                 static_cast<double>(triangles) / best * 1e-6);
-    std::fflush(stdout);
     return best;
 }
 
@@ -129,10 +121,10 @@ int main(int argc, char** argv) {
         std::printf("%u thread(s)\n", threads);
         check(tsr_set_num_threads(threads), "tsr_set_num_threads");
         vtkSMPTools::Initialize(static_cast<int>(threads));
-        const double t = best_of(runs, "Tessera tsr_isosurface", tessera);
-        const double f = best_of(runs, "vtkFlyingEdges3D", [&] { return run_vtk(fe.Get()); });
-        const double s = best_of(runs, "vtkSynchronizedTemplates3D", [&] { return run_vtk(st.Get()); });
-        if (threads == 1) serial_mc = best_of(runs, "vtkMarchingCubes (serial)", [&] { return run_vtk(mc.Get()); });
+        const double t = timed(runs, "Tessera tsr_isosurface", tessera);
+        const double f = timed(runs, "vtkFlyingEdges3D", [&] { return run_vtk(fe.Get()); });
+        const double s = timed(runs, "vtkSynchronizedTemplates3D", [&] { return run_vtk(st.Get()); });
+        if (threads == 1) serial_mc = timed(runs, "vtkMarchingCubes (serial)", [&] { return run_vtk(mc.Get()); });
         std::printf("  ratios (VTK time / Tessera time): FlyingEdges3D %.2fx, SynchronizedTemplates3D "
                     "%.2fx, MarchingCubes %.2fx\n",
                     f / t, s / t, serial_mc / t);

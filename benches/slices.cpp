@@ -44,21 +44,6 @@
 
 namespace {
 
-double best_of(int runs, const char* label, const std::function<void()>& body) {
-    double best = 1e300;
-    std::printf("  %-40s", label);
-    for (int r = 0; r < runs; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        body();
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf(" %8.4f s", s);
-        best = std::min(best, s);
-    }
-    std::printf("   best %.4f s\n", best);
-    std::fflush(stdout);
-    return best;
-}
-
 struct Totals {
     size_t points = 0, segments = 0;
 };

@@ -89,22 +89,6 @@ double now_s() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Best of `runs` wall-clock times of `body`, printing each.
-double best_of(int runs, const char* label, const std::function<void()>& body) {
-    double best = 1e300;
-    std::printf("  %-44s", label);
-    for (int r = 0; r < runs; ++r) {
-        const double t0 = now_s();
-        body();
-        const double s = now_s() - t0;
-        std::printf(" %8.4f s", s);
-        best = std::min(best, s);
-    }
-    std::printf("   best %.4f s\n", best);
-    std::fflush(stdout);
-    return best;
-}
-
 // VmRSS and VmHWM of this process, MiB.
 struct Mem {
     double rss = 0.0, hwm = 0.0;

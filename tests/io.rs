@@ -2,6 +2,9 @@
 //! the reference implementations (teem's `unu`, VTK 9.1; see
 //! tests/data/generate.sh), and real scans shipped by a Debian package.
 
+mod common;
+use common::mayavi_file;
+
 use std::path::{Path, PathBuf};
 
 use tessera::grid::{Grid, ScalarType};
@@ -238,30 +241,6 @@ fn reads_vtk_written_by_vtk() {
         assert_eq!(g.scalar_type(), ty, "{name}");
         assert_eq!(g.values(), &lattice(f)[..], "{name}");
     }
-}
-
-/// Real scans in Debian's `mayavi2` package (its examples and test data).
-/// `./scripts/test` unpacks the package (without installing it) under
-/// `build/realdata` and points `TSR_REAL_DATA_ROOT` there, where the files are
-/// required; elsewhere an installed mayavi2 is used, or the test is skipped
-/// with a note.
-fn mayavi_file(path: &str) -> Option<PathBuf> {
-    if let Some(root) = std::env::var_os("TSR_REAL_DATA_ROOT") {
-        let p = PathBuf::from(root).join(path.trim_start_matches('/'));
-        assert!(
-            p.exists(),
-            "{} missing under TSR_REAL_DATA_ROOT",
-            p.display()
-        );
-        return Some(p);
-    }
-    let p = PathBuf::from(path);
-    if !p.exists() {
-        eprintln!(
-            "skipped: {path} not found (install Debian's mayavi2 package, or run ./scripts/test)"
-        );
-    }
-    p.exists().then_some(p)
 }
 
 #[test]

@@ -4,6 +4,9 @@
 //! and volume, the genus of a torus, determinism across thread counts, and
 //! the edge cases (missing samples, empty and tiny grids, bad arguments).
 
+mod common;
+use common::{mayavi_file, slope};
+
 use tessera::contour::{marching_cubes, IsosurfaceOptions, Volume};
 use tessera::grid::Grid;
 use tessera::surface::SurfaceMesh;
@@ -33,18 +36,6 @@ fn assert_closed(s: &SurfaceMesh, euler: i64) {
     assert!(t.is_closed(), "{t:?}");
     assert!(t.is_consistently_oriented(), "{t:?}");
     assert_eq!(t.euler_characteristic(), euler, "{t:?}");
-}
-
-fn slope(h: &[f64], err: &[f64]) -> f64 {
-    let x: Vec<f64> = h.iter().map(|v| v.ln()).collect();
-    let y: Vec<f64> = err.iter().map(|v| v.ln()).collect();
-    let (mx, my) = (
-        x.iter().sum::<f64>() / x.len() as f64,
-        y.iter().sum::<f64>() / y.len() as f64,
-    );
-    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-    sxy / sxx
 }
 
 #[test]
@@ -321,28 +312,6 @@ fn empty_tiny_and_bad_input() {
         ..Volume::from(&g)
     };
     assert!(marching_cubes(zero, 0.0, &o).is_err());
-}
-
-/// A file from Debian's mayavi2 package: under TSR_REAL_DATA_ROOT when set
-/// (./scripts/test fetches it; then it must exist), else at its installed
-/// path, else None (the test is skipped with a note).
-fn mayavi_file(path: &str) -> Option<std::path::PathBuf> {
-    if let Some(root) = std::env::var_os("TSR_REAL_DATA_ROOT") {
-        let p = std::path::PathBuf::from(root).join(path.trim_start_matches('/'));
-        assert!(
-            p.exists(),
-            "{} missing under TSR_REAL_DATA_ROOT",
-            p.display()
-        );
-        return Some(p);
-    }
-    let p = std::path::PathBuf::from(path);
-    if !p.exists() {
-        eprintln!(
-            "skipped: {path} not found (install Debian's mayavi2 package, or run ./scripts/test)"
-        );
-    }
-    p.exists().then_some(p)
 }
 
 #[test]

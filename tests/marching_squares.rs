@@ -3,6 +3,9 @@
 //! sets, the asymptotic decider on saddles, the axis frames, interpolation
 //! to iso, and the text format.
 
+mod common;
+use common::slope;
+
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
@@ -42,17 +45,6 @@ fn perimeter(p: &[[f64; 2]]) -> f64 {
             (b[0] - a[0]).hypot(b[1] - a[1])
         })
         .sum()
-}
-
-/// Least-squares slope of log(err) against log(h).
-fn slope(h: &[f64], err: &[f64]) -> f64 {
-    let x: Vec<f64> = h.iter().map(|v| v.ln()).collect();
-    let y: Vec<f64> = err.iter().map(|v| v.ln()).collect();
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-    sxy / sxx
 }
 
 /// Bilinear interpolation of slice `index` normal to `axis` at `(u, v)`.

@@ -2,6 +2,9 @@
 //! field converge at O(h²) in area and volume, and every surface is closed,
 //! edge-manifold and consistently oriented.
 
+mod common;
+use common::slope;
+
 use tessera::contour::marching_tetrahedra;
 use tessera::grid::Grid;
 use tessera::surface::SurfaceMesh;
@@ -33,17 +36,6 @@ fn assert_closed_sphere(s: &SurfaceMesh) {
     assert!(t.is_edge_manifold(), "{t:?}");
     assert!(t.is_consistently_oriented(), "{t:?}");
     assert_eq!(t.euler_characteristic(), 2, "{t:?}");
-}
-
-/// Least-squares slope of log(err) against log(h).
-fn slope(h: &[f64], err: &[f64]) -> f64 {
-    let x: Vec<f64> = h.iter().map(|v| v.ln()).collect();
-    let y: Vec<f64> = err.iter().map(|v| v.ln()).collect();
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-    sxy / sxx
 }
 
 #[test]

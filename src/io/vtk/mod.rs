@@ -88,6 +88,31 @@ struct Reader<'a> {
     t: Tokens<'a>,
 }
 
+impl<'a> Reader<'a> {
+    /// The bytes of a BINARY block of `count` values of `size` bytes
+    /// starting on the next line, and that line, for messages (an empty
+    /// block reads nothing, not even the line ending, as VTK). `what` names
+    /// the values.
+    fn binary_block(&mut self, count: usize, size: usize, what: &str) -> Result<(&'a [u8], usize)> {
+        if count == 0 {
+            return Ok((&[], self.t.line()));
+        }
+        self.t.rest_of_line();
+        let line = self.t.line();
+        let remain = self.t.remaining().len();
+        let bytes = count
+            .checked_mul(size)
+            .and_then(|need| self.t.take_bytes(need))
+            .ok_or_else(|| {
+                let message = format!(
+                    "truncated binary data: {count} {what} of {size} bytes each, {remain} bytes left"
+                );
+                self.err(line, message)
+            })?;
+        Ok((bytes, line))
+    }
+}
+
 impl Reader<'_> {
     /// Skips the `METADATA` block VTK 9 may write after an array: lines up
     /// to the first blank one.

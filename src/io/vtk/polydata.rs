@@ -243,23 +243,7 @@ impl Polydata<'_> {
         mut each: impl FnMut(usize, f64) -> std::result::Result<(), String>,
     ) -> Result<()> {
         if self.binary {
-            if count == 0 {
-                return Ok(()); // VTK reads nothing, not even the line ending
-            }
-            self.r.t.rest_of_line();
-            let line = self.r.t.line();
-            let remain = self.r.t.remaining().len();
-            let bytes = count
-                .checked_mul(ty.size())
-                .and_then(|need| self.r.t.take_bytes(need))
-                .ok_or_else(|| {
-                    let size = ty.size();
-                    let message = format!(
-                        "truncated binary data: {count} {what} of {size} bytes each, \
-                         {remain} bytes left"
-                    );
-                    self.r.err(line, message)
-                })?;
+            let (bytes, line) = self.r.binary_block(count, ty.size(), what)?;
             for (k, b) in bytes.chunks_exact(ty.size()).enumerate() {
                 each(k, ty.decode(b))
                     .map_err(|m| self.r.err(line, format!("{what}: value {k}: {m}")))?;

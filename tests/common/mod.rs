@@ -1,0 +1,39 @@
+//! Helpers shared by the integration tests (each test file that uses them
+//! declares `mod common;`).
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// Least-squares slope of log(err) against log(h): the observed order of
+/// convergence.
+pub fn slope(h: &[f64], err: &[f64]) -> f64 {
+    let x: Vec<f64> = h.iter().map(|v| v.ln()).collect();
+    let y: Vec<f64> = err.iter().map(|v| v.ln()).collect();
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+/// A file from Debian's mayavi2 package: under TSR_REAL_DATA_ROOT when set
+/// (./scripts/test fetches the package; then the file must exist), else at
+/// its installed path, else None (the caller skips, with a note).
+pub fn mayavi_file(path: &str) -> Option<PathBuf> {
+    if let Some(root) = std::env::var_os("TSR_REAL_DATA_ROOT") {
+        let p = PathBuf::from(root).join(path.trim_start_matches('/'));
+        assert!(
+            p.exists(),
+            "{} missing under TSR_REAL_DATA_ROOT",
+            p.display()
+        );
+        return Some(p);
+    }
+    let p = PathBuf::from(path);
+    if !p.exists() {
+        eprintln!(
+            "skipped: {path} not found (install Debian's mayavi2 package, or run ./scripts/test)"
+        );
+    }
+    p.exists().then_some(p)
+}
