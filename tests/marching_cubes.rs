@@ -139,6 +139,114 @@ fn random_fields_give_watertight_manifold_oriented_surfaces() {
     }
 }
 
+/// The triangles of a mesh as sorted position triples (bit patterns), for
+/// comparing meshes whose vertex numbering differs.
+fn triangle_set(s: &SurfaceMesh) -> Vec<[[u64; 3]; 3]> {
+    let p = s.positions();
+    let mut t: Vec<_> = (0..s.num_faces())
+        .map(|f| {
+            let v = s.face(f);
+            let mut tri = [0, 1, 2].map(|c| p[v[c] as usize].map(f64::to_bits));
+            // Rotate the smallest corner first: same triangle, same facing.
+            let m = (0..3).min_by_key(|&c| tri[c]).unwrap();
+            tri.rotate_left(m);
+            tri
+        })
+        .collect();
+    t.sort_unstable();
+    t
+}
+
+/// Rows longer than a machine word, of lengths around multiples of 64, with
+/// missing samples next to word boundaries: the same triangles as the
+/// volume moved along x inside a wider grid (a different split of the rows
+/// into words), one vertex per crossed edge, and watertight where no
+/// sample is missing.
+#[test]
+fn long_rows_agree_with_shifted_copies() {
+    let (ny, nz) = (7, 6);
+    for (case, nx) in [63usize, 64, 65, 130].into_iter().enumerate() {
+        let mut state = 40 + case as u64;
+        let mut values: Vec<f32> = (0..nx * ny * nz)
+            .map(|n| {
+                let (i, j, k) = (n % nx, n / nx % ny, n / (nx * ny));
+                let border =
+                    i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1;
+                if border {
+                    -1.0
+                } else {
+                    splitmix(&mut state) as f32
+                }
+            })
+            .collect();
+        let closed = Grid::new([nx, ny, nz], [0.0; 3], [1.0; 3], values.clone()).unwrap();
+        let t = marching_cubes(&closed, 0.5, &IsosurfaceOptions::default())
+            .unwrap()
+            .topology();
+        assert!(
+            t.is_closed() && t.is_edge_manifold() && t.is_consistently_oriented(),
+            "nx {nx}: {t:?}"
+        );
+        for i in [62, 63, 64, 65].into_iter().filter(|&i| i + 1 < nx) {
+            values[i + nx * (2 + ny * 3)] = f32::NAN;
+        }
+        let options = IsosurfaceOptions::default();
+        let volume = Volume {
+            dims: [nx, ny, nz],
+            origin: [0.0; 3],
+            spacing: [1.0; 3],
+            values: &values,
+        };
+        let s = marching_cubes(volume, 0.5, &options).unwrap();
+        // One vertex per crossed edge (both ends present, one above), on
+        // that edge; the rest are centre vertices off the grid lines.
+        let above = |n: usize| values[n] > 0.5;
+        let present = |n: usize| values[n].is_finite();
+        let dims = [nx, ny, nz];
+        for (axis, step) in [1, nx, nx * ny].into_iter().enumerate() {
+            let crossed = (0..values.len())
+                .filter(|&n| {
+                    let c = [n % nx, n / nx % ny, n / (nx * ny)];
+                    c[axis] + 1 < dims[axis]
+                        && present(n)
+                        && present(n + step)
+                        && above(n) != above(n + step)
+                })
+                .count();
+            let on_edges = s
+                .positions()
+                .iter()
+                .filter(|p| (0..3).all(|d| (d == axis) != (p[d].fract() == 0.0)))
+                .count();
+            assert_eq!(on_edges, crossed, "nx {nx} axis {axis}");
+        }
+        for shift in [1usize, 37] {
+            let wide = nx + shift;
+            let mut moved = vec![-1.0f32; wide * ny * nz];
+            for (row, src) in values.chunks_exact(nx).enumerate() {
+                moved[row * wide + shift..][..nx].copy_from_slice(src);
+            }
+            let m = marching_cubes(
+                Volume {
+                    dims: [wide, ny, nz],
+                    origin: [-(shift as f64), 0.0, 0.0],
+                    spacing: [1.0; 3],
+                    values: &moved,
+                },
+                0.5,
+                &options,
+            )
+            .unwrap();
+            assert!(
+                triangle_set(&m) == triangle_set(&s),
+                "nx {nx} shift {shift}: {} against {} triangles",
+                m.num_faces(),
+                s.num_faces()
+            );
+        }
+    }
+}
+
 #[test]
 fn ambiguous_face_follows_the_decider() {
     // Two diagonal above corners on the face z = 0 of a 2×2×2 cell stack.

@@ -14,12 +14,16 @@
 //! input is three counters per grid row plus the output (held twice while
 //! it is gathered), and the result is the same for every thread count.
 
+use std::mem::MaybeUninit;
 use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::cube_cases::{cube_cases, CENTRE, FACES};
+use super::cube_cases::{cube_cases, CENTRE, EDGES, FACES};
 use super::decider::above_joined;
+use super::layer_bits::{
+    cuts_between, for_each_bit, nonempty_cells, pair, x_cuts, LayerBits, Threshold,
+};
 use crate::grid::{check_geometry, output_buffer, Grid};
 use crate::surface::{NamedArray, SurfaceMesh};
 use crate::{Error, Result};
@@ -151,116 +155,19 @@ struct Contour<'a> {
     half_inv_spacing: [f64; 3],
 }
 
-/// `v > iso` for f32 samples as one f32 comparison: `iso` rounded to the
-/// nearest f32 `t`, and `v ≥ t` where rounding went up (no f32 lies in
-/// between), `v > t` otherwise. Beyond the f32 range `t` is infinite and
-/// the rule still holds for finite samples.
-#[derive(Debug, Clone, Copy)]
-struct Threshold {
-    t: f32,
-    inclusive: bool,
-}
-
-impl Threshold {
-    fn new(iso: f64) -> Self {
-        let t = iso as f32;
-        Threshold {
-            t,
-            inclusive: f64::from(t) > iso,
-        }
-    }
-
-    /// The classes of `values` (below 0, [`ABOVE`] or [`MISSING`]) into
-    /// `out`, branch-free on the bits so the loop vectorises.
-    fn classify(self, values: &[f32], out: &mut Vec<u8>) {
-        #[inline(always)]
-        fn class(above: bool, v: f32) -> u8 {
-            // Not finite: all exponent bits set.
-            let missing = u8::from(v.to_bits() & 0x7f80_0000 == 0x7f80_0000);
-            (u8::from(above) & (missing ^ 1)) | missing << 1
-        }
-        let t = self.t;
-        out.clear();
-        out.resize(values.len(), 0);
-        match self.inclusive {
-            true => out
-                .iter_mut()
-                .zip(values)
-                .for_each(|(o, &v)| *o = class(v >= t, v)),
-            false => out
-                .iter_mut()
-                .zip(values)
-                .for_each(|(o, &v)| *o = class(v > t, v)),
-        }
-    }
-}
-
-const ABOVE: u8 = 1;
-const MISSING: u8 = 2;
-
-/// Whether the edge between two sample classes crosses the level: both
-/// present and on different sides (MISSING xor anything is never 1).
+/// Whether the edge between two corner classes (above 1, missing 2)
+/// crosses the level: both present and on different sides.
 #[inline]
 fn cut(a: u8, b: u8) -> bool {
     a ^ b == 1
 }
 
-const BYTES_01: u64 = 0x0101_0101_0101_0101;
-
-/// Eight classes as one word, byte `j` from `c[j]`.
+/// The case bits (corner n: bit n) of a cell from its corner rows' bit
+/// pairs (bit 0 at i, bit 1 at i + 1) in the order (j, k), (j+1, k),
+/// (j, k+1), (j+1, k+1): corners 0, 1 | 3, 2 | 4, 5 | 7, 6.
 #[inline]
-fn word(c: &[u8]) -> u64 {
-    u64::from_le_bytes(c[..8].try_into().expect("8 bytes"))
-}
-
-/// Bit 8j set where `cut(a[j], b[j])`, for eight pairs at once.
-#[inline]
-fn cut_bits(a: u64, b: u64) -> u64 {
-    let x = a ^ b;
-    x & !(x >> 1) & BYTES_01
-}
-
-/// Calls `f(i)` for every `i` with `cut(a[i], b[i])`, in increasing order.
-fn for_each_cut(a: &[u8], b: &[u8], mut f: impl FnMut(usize)) {
-    let n = a.len().min(b.len());
-    let mut i = 0;
-    while i + 8 <= n {
-        let mut m = cut_bits(word(&a[i..]), word(&b[i..]));
-        while m != 0 {
-            f(i + m.trailing_zeros() as usize / 8);
-            m &= m - 1;
-        }
-        i += 8;
-    }
-    (i..n).filter(|&j| cut(a[j], b[j])).for_each(f);
-}
-
-/// The first index whose byte differs from `v`.
-fn first_other(s: &[u8], v: u8) -> Option<usize> {
-    let splat = u64::from(v) * BYTES_01;
-    let mut i = 0;
-    while i + 8 <= s.len() {
-        let x = word(&s[i..]) ^ splat;
-        if x != 0 {
-            return Some(i + x.trailing_zeros() as usize / 8);
-        }
-        i += 8;
-    }
-    (i..s.len()).find(|&j| s[j] != v)
-}
-
-/// The last index whose byte differs from `v`.
-fn last_other(s: &[u8], v: u8) -> Option<usize> {
-    let splat = u64::from(v) * BYTES_01;
-    let mut end = s.len();
-    while end >= 8 {
-        let x = word(&s[end - 8..]) ^ splat;
-        if x != 0 {
-            return Some(end - 1 - x.leading_zeros() as usize / 8);
-        }
-        end -= 8;
-    }
-    (0..end).rev().find(|&j| s[j] != v)
+fn corner_bits(p: [u8; 4]) -> u8 {
+    p[0] | (p[1] & 1) << 3 | (p[1] >> 1) << 2 | p[2] << 4 | (p[3] & 1) << 7 | (p[3] >> 1) << 6
 }
 
 /// Vertex numbering of one grid row: where its x-, y- and z-edge vertices
@@ -274,23 +181,26 @@ impl Contour<'_> {
             // No cells.
             return SurfaceMesh::from_parts(Vec::new(), vec![0], Vec::new());
         }
-        // Pass 1: the vertices of every crossed edge, task by task over
-        // chunks of layers, counted per row and axis; then their numbers.
-        let chunks: Vec<Vertices> = layer_chunks(nz)
-            .into_par_iter()
-            .map(|range| {
-                let mut out = Vertices::new(options);
-                self.for_layers(range, |k, here, up| {
-                    self.layer_vertices(k, here, up, options.fields, &mut out)
-                });
-                out
-            })
-            .collect();
-        let mut bases: Vec<RowBase> = Vec::with_capacity(nx * ny);
+        // Pass 1: the crossed edges of every row, per axis, in parallel over
+        // chunks of layers; then each row's first vertex numbers.
+        let chunks = layer_chunks(nz);
+        let rows_per_chunk = chunks[0].len() * ny;
+        let mut bases: Vec<RowBase> = vec![[0; 3]; ny * nz];
+        bases
+            .par_chunks_mut(rows_per_chunk)
+            .zip(&chunks)
+            .for_each(|(counts, range)| {
+                let first = range.start;
+                self.for_layers(range.clone(), |k, here, up| {
+                    self.layer_counts(here, up, &mut counts[ny * (k - first)..][..ny])
+                })
+            });
         let mut total = 0u64;
-        for c in chunks.iter().flat_map(|c| &c.counts) {
-            let b = [0, 1, 2].map(|a| total + c[..a].iter().map(|&x| u64::from(x)).sum::<u64>());
-            bases.push(b.map(|x| x as u32));
+        for b in &mut bases {
+            let c = *b;
+            for (a, x) in b.iter_mut().enumerate() {
+                *x = (total + c[..a].iter().map(|&x| u64::from(x)).sum::<u64>()) as u32;
+            }
             total += c.iter().map(|&x| u64::from(x)).sum::<u64>();
         }
         if total >= u64::from(CENTRE_FLAG) {
@@ -299,60 +209,110 @@ impl Contour<'_> {
             )));
         }
         let n = total as usize;
+        // Each chunk's vertices are a contiguous run of numbers.
+        let ends: Vec<usize> = (1..chunks.len())
+            .map(|c| bases[c * rows_per_chunk][0] as usize)
+            .chain([n])
+            .collect();
+
+        // Pass 2: each chunk writes its vertices in place and collects the
+        // triangles of its cell layers; centre vertices of the rare loops
+        // that need one are numbered after the edge vertices, chunk by
+        // chunk.
         let mut positions = output_buffer(n)?;
         let mut normals = output_buffer(if options.normals { n } else { 0 })?;
-        let mut fields: Vec<Vec<f64>> = options
+        let mut fields = options
             .fields
             .iter()
-            .map(|_| Vec::with_capacity(n))
+            .map(|_| output_buffer(n))
+            .collect::<Result<Vec<Vec<f64>>>>()?;
+        let mut sinks: Vec<VertexSink> = split_spare(&mut positions, &ends)
+            .into_iter()
+            .map(|positions| VertexSink {
+                positions,
+                normals: &mut [],
+                fields: Vec::new(),
+                len: 0,
+            })
             .collect();
-        for c in &chunks {
-            positions.extend_from_slice(&c.positions);
-            normals.extend_from_slice(&c.normals);
-            for (f, cf) in fields.iter_mut().zip(&c.fields) {
-                f.extend_from_slice(cf);
+        if options.normals {
+            for (sink, part) in sinks.iter_mut().zip(split_spare(&mut normals, &ends)) {
+                sink.normals = part;
             }
         }
-        drop(chunks);
-
-        // Pass 3: triangles, cell layer by cell layer; centre vertices of
-        // the rare loops that need one are numbered after the edge
-        // vertices, layer by layer.
-        let layers: Vec<(Vec<u32>, Vec<Vec<u32>>)> = layer_chunks(nz - 1)
+        for field in &mut fields {
+            for (sink, part) in sinks.iter_mut().zip(split_spare(field, &ends)) {
+                sink.fields.push(part);
+            }
+        }
+        let layers: Vec<(Vec<u32>, Vec<Vec<u32>>)> = sinks
             .into_par_iter()
-            .map(|range| {
+            .zip(&chunks)
+            .map(|(mut sink, range)| {
                 let (mut triangles, mut rings) = (Vec::new(), Vec::new());
-                self.for_layers(range, |k, here, up| {
-                    self.layer_triangles(k, here, up, &bases, &mut triangles, &mut rings)
+                self.for_layers(range.clone(), |k, here, up| {
+                    self.layer_vertices(k, here, up, options.fields, &mut sink);
+                    if k + 1 < nz {
+                        self.layer_triangles(k, here, up, &bases, &mut triangles, &mut rings);
+                    }
                 });
+                assert_eq!(sink.len, sink.positions.len(), "vertices as counted");
                 (triangles, rings)
             })
             .collect();
-        let mut indices = output_buffer(layers.iter().map(|l| l.0.len()).sum())?;
-        let mut centres = Vec::new();
-        for (triangles, rings) in layers {
-            let first = (n + centres.len()) as u32;
-            match rings.is_empty() {
-                true => indices.extend_from_slice(&triangles),
-                false => indices.extend(triangles.iter().map(|&v| match v & CENTRE_FLAG {
-                    0 => v,
-                    _ => first + (v & !CENTRE_FLAG),
-                })),
+        // SAFETY: the chunks' parts partition the first n spare slots of
+        // each buffer, and every chunk wrote all of its part (asserted).
+        unsafe {
+            positions.set_len(n);
+            if options.normals {
+                normals.set_len(n);
             }
-            centres.extend(rings);
+            for f in &mut fields {
+                f.set_len(n);
+            }
         }
-        if n + centres.len() >= CENTRE_FLAG as usize {
+
+        let mut starts = Vec::with_capacity(layers.len());
+        let (mut num_indices, mut num_centres) = (0, 0);
+        for (triangles, rings) in &layers {
+            starts.push((num_indices, (n + num_centres) as u32));
+            num_indices += triangles.len();
+            num_centres += rings.len();
+        }
+        if n + num_centres >= CENTRE_FLAG as usize {
             return Err(Error::invalid(
                 "the isosurface has more than 2^31 - 1 vertices",
             ));
         }
+        let mut indices = output_buffer(num_indices)?;
+        let index_ends: Vec<usize> = starts[1..]
+            .iter()
+            .map(|s| s.0)
+            .chain([num_indices])
+            .collect();
+        split_spare(&mut indices, &index_ends)
+            .into_par_iter()
+            .zip(&layers)
+            .zip(&starts)
+            .for_each(|((part, (triangles, rings)), &(_, first))| {
+                for (slot, &v) in part.iter_mut().zip(triangles) {
+                    slot.write(match rings.is_empty() || v & CENTRE_FLAG == 0 {
+                        true => v,
+                        false => first + (v & !CENTRE_FLAG),
+                    });
+                }
+            });
+        // SAFETY: the parts partition the first num_indices slots and each
+        // is as long as its chunk's triangle list, which filled it.
+        unsafe { indices.set_len(num_indices) };
+
         let mean = |ring: &[u32], at: &dyn Fn(usize) -> [f64; 3]| {
             let s = ring
                 .iter()
                 .fold([0.0; 3], |s, &v| crate::vec3::add(s, at(v as usize)));
             s.map(|c| c / ring.len() as f64)
         };
-        for ring in &centres {
+        for ring in layers.iter().flat_map(|l| &l.1) {
             positions.push(mean(ring, &|v| positions[v]));
             if options.normals {
                 let m = mean(ring, &|v| normals[v]);
@@ -368,6 +328,7 @@ impl Contour<'_> {
                 f.push(m);
             }
         }
+        drop(layers);
         let normals = options.normals.then_some(normals);
         let mut mesh = SurfaceMesh::from_valid_triangles(positions, indices, normals);
         for ((name, _), values) in options.fields.iter().zip(fields) {
@@ -384,22 +345,21 @@ impl Contour<'_> {
         i + nx * (j + ny * k)
     }
 
-    /// The classes of grid layer `k` into `out` (empty past the last layer).
-    fn classify_layer(&self, k: usize, out: &mut Vec<u8>) {
+    /// The bits of grid layer `k` into `out` (empty past the last layer).
+    fn classify_layer(&self, k: usize, out: &mut LayerBits) {
         let [nx, ny, nz] = self.volume.dims;
-        match k < nz {
-            true => self
-                .threshold
-                .classify(&self.volume.values[nx * ny * k..][..nx * ny], out),
-            false => out.clear(),
-        }
+        let layer = match k < nz {
+            true => &self.volume.values[nx * ny * k..][..nx * ny],
+            false => &[],
+        };
+        out.classify(self.threshold, layer, nx);
     }
 
     /// Calls `f(k, here, up)` for the layers of `range` in order, with the
-    /// classes of layers k and k + 1 (empty past the last): each layer is
+    /// bits of layers k and k + 1 (empty past the last): each layer is
     /// classified once per range.
-    fn for_layers(&self, range: Range<usize>, mut f: impl FnMut(usize, &[u8], &[u8])) {
-        let (mut here, mut up) = (Vec::new(), Vec::new());
+    fn for_layers(&self, range: Range<usize>, mut f: impl FnMut(usize, &LayerBits, &LayerBits)) {
+        let (mut here, mut up) = (LayerBits::default(), LayerBits::default());
         self.classify_layer(range.start, &mut here);
         for k in range {
             self.classify_layer(k + 1, &mut up);
@@ -408,51 +368,86 @@ impl Contour<'_> {
         }
     }
 
-    /// Appends the vertices of grid layer `k` to `out` in numbering order
-    /// (rows by j, each row's x-, y-, z-edge crossings by i) with their
-    /// count per row and axis.
+    /// The words of crossed `axis` edges from grid row `j` of a layer
+    /// (`here`, `up` the layer above, empty past the grid); `None` past the
+    /// grid.
+    #[inline]
+    fn edge_cuts<'c>(
+        &self,
+        axis: usize,
+        j: usize,
+        here: &'c LayerBits,
+        up: &'c LayerBits,
+    ) -> Option<impl Iterator<Item = u64> + 'c> {
+        let [nx, ny, _] = self.volume.dims;
+        let row = here.row(j);
+        let other = match axis {
+            0 => None,
+            1 if j + 1 < ny => Some(here.row(j + 1)),
+            2 if !up.is_empty() => Some(up.row(j)),
+            _ => return None,
+        };
+        Some((0..here.words).map(move |w| match other {
+            None => x_cuts(row, nx, w),
+            Some(o) => cuts_between(row, o, w),
+        }))
+    }
+
+    /// The number of crossed edges of each row of a grid layer, per axis.
+    fn layer_counts(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
+        for (j, counts) in out.iter_mut().enumerate() {
+            for (axis, count) in counts.iter_mut().enumerate() {
+                *count = self
+                    .edge_cuts(axis, j, here, up)
+                    .map_or(0, |cuts| cuts.map(u64::count_ones).sum());
+            }
+        }
+    }
+
+    /// Writes the vertices of grid layer `k` to `out` in numbering order
+    /// (rows by j, each row's x-, y-, z-edge crossings by i).
     fn layer_vertices(
         &self,
         k: usize,
-        here: &[u8],
-        up: &[u8],
+        here: &LayerBits,
+        up: &LayerBits,
         fields: &[(&str, &[f32])],
-        out: &mut Vertices,
+        out: &mut VertexSink,
     ) {
-        let [nx, ny, nz] = self.volume.dims;
+        let [nx, ny, _] = self.volume.dims;
         let stride = [1, nx, nx * ny];
         let v = self.volume.values;
+        let [ox, oy, oz] = self.volume.origin;
+        let [hx, hy, hz] = self.volume.spacing;
         for j in 0..ny {
-            let row = &here[nx * j..][..nx];
-            let mut counts = [0u32; 3];
-            for (axis, count) in counts.iter_mut().enumerate() {
-                let other = match axis {
-                    0 => &row[1..],
-                    1 if j + 1 < ny => &here[nx * (j + 1)..][..nx],
-                    2 if k + 1 < nz => &up[nx * j..][..nx],
-                    _ => continue,
+            let start = nx * (j + ny * k);
+            let (y, z) = (oy + hy * j as f64, oz + hz * k as f64);
+            for (axis, &step) in stride.iter().enumerate() {
+                let Some(cuts) = self.edge_cuts(axis, j, here, up) else {
+                    continue;
                 };
-                let before = out.positions.len();
-                for_each_cut(row, other, |i| {
-                    let p = self.index(i, j, k);
-                    let q = p + stride[axis];
-                    let (a, b) = (v[p], v[q]);
-                    let t = (self.iso - f64::from(a)) / (f64::from(b) - f64::from(a));
-                    let mut x = [i as f64, j as f64, k as f64];
-                    x[axis] += t;
-                    out.positions.push(std::array::from_fn(|d| {
-                        self.volume.origin[d] + self.volume.spacing[d] * x[d]
-                    }));
-                    if out.with_normals {
+                for_each_bit(cuts, |i| {
+                    let p = start + i;
+                    let q = p + step;
+                    let (a, b) = (f64::from(v[p]), f64::from(v[q]));
+                    let t = (self.iso - a) / (b - a);
+                    let x = ox + hx * i as f64;
+                    let at = out.len;
+                    out.positions[at].write(match axis {
+                        0 => [x + hx * t, y, z],
+                        1 => [x, y + hy * t, z],
+                        _ => [x, y, z + hz * t],
+                    });
+                    if !out.normals.is_empty() {
                         let mut c = [i, j, k];
                         let gp = self.gradient(p, c);
                         c[axis] += 1;
                         let gq = self.gradient(q, c);
                         let g: [f64; 3] = std::array::from_fn(|d| gp[d] + t * (gq[d] - gp[d]));
-                        let len = crate::vec3::dot(g, g).sqrt();
-                        out.normals.push(match len > 0.0 {
+                        let len2 = crate::vec3::dot(g, g);
+                        out.normals[at].write(match len2 > 0.0 {
                             true => {
-                                let scale = -1.0 / len;
+                                let scale = -1.0 / len2.sqrt();
                                 g.map(|c| c * scale)
                             }
                             false => [0.0; 3],
@@ -460,19 +455,18 @@ impl Contour<'_> {
                     }
                     for (values, (_, f)) in out.fields.iter_mut().zip(fields) {
                         let (fa, fb) = (f64::from(f[p]), f64::from(f[q]));
-                        values.push(fa + t * (fb - fa));
+                        values[at].write(fa + t * (fb - fa));
                     }
+                    out.len += 1;
                 });
-                *count = (out.positions.len() - before) as u32;
             }
-            out.counts.push(counts);
         }
     }
 
     /// The central-difference gradient at grid point `c` (sample index `p`,
     /// per world unit), one-sided where a neighbour is outside the grid or
     /// missing, zero along an axis with no usable neighbour.
-    #[inline]
+    #[inline(always)]
     fn gradient(&self, p: usize, c: [usize; 3]) -> [f64; 3] {
         let [nx, ny, nz] = self.volume.dims;
         let v = self.volume.values;
@@ -517,21 +511,18 @@ impl Contour<'_> {
 
     /// The triangles (flat vertex triples) of cell layer `k`, and the loops
     /// fanned around a centre vertex, whose number in the triangles is
-    /// `CENTRE_FLAG` plus its index in the layer.
+    /// `CENTRE_FLAG` plus its index in the chunk.
     fn layer_triangles(
         &self,
         k: usize,
-        here: &[u8],
-        up: &[u8],
+        here: &LayerBits,
+        up: &LayerBits,
         bases: &[RowBase],
         out: &mut Vec<u32>,
         rings: &mut Vec<Vec<u32>>,
     ) {
         let [nx, ny, _] = self.volume.dims;
         let table = cube_cases();
-        let v = self.volume.values;
-        let iso = self.iso;
-        let mut signature = vec![0u8; nx];
         for j in 0..ny - 1 {
             // Rows of the cell row: (j, k), (j+1, k), (j, k+1), (j+1, k+1).
             let rows = [
@@ -540,79 +531,40 @@ impl Contour<'_> {
                 j + ny * (k + 1),
                 j + 1 + ny * (k + 1),
             ];
-            let row = rows.map(|r| &v[r * nx..][..nx]);
-            let class = [
-                &here[nx * j..][..nx],
-                &here[nx * (j + 1)..][..nx],
-                &up[nx * j..][..nx],
-                &up[nx * (j + 1)..][..nx],
-            ];
-            // The classes of the four points of the cell row at i, two bits
-            // each: a cell is empty when both its sides are all below or
-            // all above.
-            let quads = class[0]
-                .iter()
-                .zip(class[1])
-                .zip(class[2].iter().zip(class[3]));
-            for (s, ((&a, &b), (&c, &d))) in signature.iter_mut().zip(quads) {
-                *s = a | b << 2 | c << 4 | d << 6;
-            }
-            // Cells left of the first change (right of the last) along the
-            // row are empty when the row starts (ends) all below or above.
-            let uniform = |s: u8| s == 0 || s == 0x55;
-            let first = match uniform(signature[0]) {
-                true => match first_other(&signature, signature[0]) {
-                    Some(d) => d - 1,
-                    None => continue,
-                },
-                false => 0,
-            };
-            let end = match uniform(signature[nx - 1]) {
-                true => last_other(&signature, signature[nx - 1]).map_or(0, |d| d + 1),
-                false => nx - 1,
-            };
+            let bits = [here.row(j), here.row(j + 1), up.row(j), up.row(j + 1)];
+            let above = bits.map(|b| b.0);
+            let missing = bits.map(|b| b.1);
+            let complete_row = missing.iter().all(|m| m.iter().all(|&w| w == 0));
             let bx = rows.map(|r| bases[r][0]);
             let (by, bz) = (
                 [bases[rows[0]][1], bases[rows[2]][1]],
                 [bases[rows[0]][2], bases[rows[1]][2]],
             );
+            // Vertex numbers of the row's crossed edges so far; empty cells
+            // have none, so skipping them leaves the counters right.
             let (mut cx, mut cy, mut cz) = ([0u32; 4], [0u32; 2], [0u32; 2]);
-            for i in first..end.min(nx - 1) {
-                let (left, right) = (signature[i], signature[i + 1]);
-                if left == right && (left == 0 || left == 0x55) {
-                    continue;
-                }
-                // Corners 0 (i,j,k), 3 (i,j+1,k), 4 (i,j,k+1), 7 (i,j+1,k+1)
-                // on the left, 1, 2, 5, 6 on the right.
-                let cls = [
-                    left & 3,
-                    right & 3,
-                    right >> 2 & 3,
-                    left >> 2 & 3,
-                    left >> 4 & 3,
-                    right >> 4 & 3,
-                    right >> 6,
-                    left >> 6,
-                ];
-                let case = cls
-                    .iter()
-                    .enumerate()
-                    .fold(0usize, |c, (n, &x)| c | usize::from(x == ABOVE) << n);
-                let complete = !cls.contains(&MISSING);
+            let cells = (0..here.words).map(|w| nonempty_cells(above, nx, w));
+            for_each_bit(cells, |i| {
+                let case = usize::from(corner_bits(above.map(|r| pair(r, i))));
+                let gone = match complete_row {
+                    true => 0,
+                    false => corner_bits(missing.map(|r| pair(r, i))),
+                };
+                let complete = gone == 0;
                 let mask = match complete {
                     true => table.crossed[case],
-                    false => super::cube_cases::EDGES
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, &(a, b, _))| cut(cls[a], cls[b]))
-                        .map(|(e, _)| 1u16 << e)
-                        .sum(),
+                    false => {
+                        let class = |n: usize| (case >> n & 1) as u8 | (gone >> n & 1) << 1;
+                        EDGES
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, &(a, b, _))| cut(class(a), class(b)))
+                            .map(|(e, _)| 1u16 << e)
+                            .sum()
+                    }
                 };
-                if mask == 0 {
-                    continue;
-                }
                 let bit = |e: usize| u32::from(mask >> e & 1);
-                if complete {
+                if complete && mask != 0 {
                     let ids = [
                         bx[0] + cx[0],
                         bx[1] + cx[1],
@@ -628,35 +580,12 @@ impl Contour<'_> {
                         bz[1] + cz[1] + bit(10),
                     ];
                     let c = table.cases[case];
-                    let mut sub = match self.ambiguous_faces {
+                    let sub = match self.ambiguous_faces {
+                        _ if c.ambiguous == 0 => 0,
                         AmbiguousFaces::JoinAbove => (1 << c.ambiguous.count_ones()) - 1,
-                        _ => 0usize,
+                        AmbiguousFaces::SeparateAbove => 0,
+                        AmbiguousFaces::Decider => self.decide(c.ambiguous, rows, i),
                     };
-                    let mut b = 0;
-                    for (f, q) in FACES.iter().enumerate() {
-                        if c.ambiguous >> f & 1 == 0
-                            || self.ambiguous_faces != AmbiguousFaces::Decider
-                        {
-                            continue;
-                        }
-                        let val = [
-                            row[0][i],
-                            row[0][i + 1],
-                            row[1][i + 1],
-                            row[1][i],
-                            row[2][i],
-                            row[2][i + 1],
-                            row[3][i + 1],
-                            row[3][i],
-                        ];
-                        let d = q.map(|n| f64::from(val[n]) - iso);
-                        let joined = match d[0] > 0.0 {
-                            true => above_joined(d[0], d[1], d[2], d[3]),
-                            false => above_joined(d[1], d[2], d[3], d[0]),
-                        };
-                        sub |= usize::from(joined) << b;
-                        b += 1;
-                    }
                     let span = table.spans[c.first as usize + sub];
                     let triangles =
                         &table.triangles[span.triangles as usize..][..span.num_triangles as usize];
@@ -688,8 +617,42 @@ impl Contour<'_> {
                 cy[1] += bit(6);
                 cz[0] += bit(8);
                 cz[1] += bit(10);
-            }
+            });
         }
+    }
+
+    /// The sub-case of a cell with ambiguous faces `ambiguous` (bit f for
+    /// face f): bit b set where the asymptotic decider joins the above
+    /// corners of the b-th ambiguous face. `rows` are the cell row's grid
+    /// rows as in [`Self::layer_triangles`], `i` the cell.
+    #[cold]
+    fn decide(&self, ambiguous: u8, rows: [usize; 4], i: usize) -> usize {
+        let nx = self.volume.dims[0];
+        let at =
+            |r: usize, di: usize| f64::from(self.volume.values[rows[r] * nx + i + di]) - self.iso;
+        // Corner values relative to iso, in corner order.
+        let d = [
+            at(0, 0),
+            at(0, 1),
+            at(1, 1),
+            at(1, 0),
+            at(2, 0),
+            at(2, 1),
+            at(3, 1),
+            at(3, 0),
+        ];
+        let (mut sub, mut b, mut faces) = (0, 0, ambiguous);
+        while faces != 0 {
+            let q = FACES[faces.trailing_zeros() as usize].map(|n| d[n]);
+            let joined = match q[0] > 0.0 {
+                true => above_joined(q[0], q[1], q[2], q[3]),
+                false => above_joined(q[1], q[2], q[3], q[0]),
+            };
+            sub |= usize::from(joined) << b;
+            b += 1;
+            faces &= faces - 1;
+        }
+        sub
     }
 }
 
@@ -703,24 +666,25 @@ fn layer_chunks(n: usize) -> Vec<Range<usize>> {
 /// Marks a centre vertex's number within its layer in pass 3.
 const CENTRE_FLAG: u32 = 1 << 31;
 
-/// The vertices of a chunk of layers, in numbering order, and their count
-/// per row and edge axis.
-struct Vertices {
-    counts: Vec<[u32; 3]>,
-    positions: Vec<[f64; 3]>,
-    with_normals: bool,
-    normals: Vec<[f64; 3]>,
-    fields: Vec<Vec<f64>>,
+/// Where a chunk of layers writes its vertices: its parts of the output
+/// buffers (positions, normals if computed, fields) and how many it wrote.
+struct VertexSink<'a> {
+    positions: &'a mut [MaybeUninit<[f64; 3]>],
+    normals: &'a mut [MaybeUninit<[f64; 3]>],
+    fields: Vec<&'a mut [MaybeUninit<f64>]>,
+    len: usize,
 }
 
-impl Vertices {
-    fn new(options: &IsosurfaceOptions<'_>) -> Self {
-        Vertices {
-            counts: Vec::new(),
-            positions: Vec::new(),
-            with_normals: options.normals,
-            normals: Vec::new(),
-            fields: options.fields.iter().map(|_| Vec::new()).collect(),
-        }
-    }
+/// The spare capacity of `v` up to `ends.last()`, split at `ends`.
+fn split_spare<'a, T>(v: &'a mut Vec<T>, ends: &[usize]) -> Vec<&'a mut [MaybeUninit<T>]> {
+    let mut rest = &mut v.spare_capacity_mut()[..*ends.last().unwrap_or(&0)];
+    let mut start = 0;
+    ends.iter()
+        .map(|&end| {
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut(end - start);
+            rest = tail;
+            start = end;
+            part
+        })
+        .collect()
 }

@@ -15,6 +15,7 @@
 
 mod cube_cases;
 pub(crate) mod decider;
+mod layer_bits;
 mod marching_cubes;
 mod marching_squares;
 mod marching_tets;
