@@ -25,14 +25,7 @@ impl Threshold {
 
     /// The above and missing bits of up to 64 samples (bit n for `v[n]`);
     /// a missing sample is not above.
-    #[inline]
     fn word(self, v: &[f32]) -> (u64, u64) {
-        #[cfg(target_arch = "x86_64")]
-        if v.len() == 64 {
-            // SAFETY: SSE2 is part of the x86-64 baseline: every CPU this
-            // code runs on has it.
-            return unsafe { self.word_sse2(v.try_into().expect("64 samples")) };
-        }
         let (mut above, mut missing) = (0u64, 0u64);
         for (n, &x) in v.iter().enumerate() {
             let finite = x.is_finite();
@@ -46,8 +39,8 @@ impl Threshold {
         (above, missing)
     }
 
-    /// [`Self::word`] for 64 samples, four at a time (SSE2 is part of
-    /// every x86-64 CPU).
+    /// [`Self::word`] for 64 samples, four at a time; words with a sample
+    /// that is not finite (rare) go to the scalar rule.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "sse2")]
     fn word_sse2(self, v: &[f32; 64]) -> (u64, u64) {
@@ -55,20 +48,50 @@ impl Threshold {
         let t = _mm_set1_ps(self.t);
         let inf = _mm_set1_ps(f32::INFINITY);
         let abs = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
-        let (mut above, mut finite) = (0u64, 0u64);
+        let mut above = 0u64;
+        let mut finite = _mm_cmpeq_ps(t, t);
         for (n, quad) in v.chunks_exact(4).enumerate() {
             // SAFETY: `quad` holds four f32s; the load is unaligned.
             let x = unsafe { _mm_loadu_ps(quad.as_ptr()) };
-            // |x| < inf is false for infinities and NaN.
-            let f = _mm_cmplt_ps(_mm_and_ps(x, abs), inf);
             let up = match self.inclusive {
                 true => _mm_cmpge_ps(x, t),
                 false => _mm_cmpgt_ps(x, t),
             };
-            above |= (_mm_movemask_ps(_mm_and_ps(up, f)) as u64) << (4 * n);
-            finite |= (_mm_movemask_ps(f) as u64) << (4 * n);
+            above |= (_mm_movemask_ps(up) as u64) << (4 * n);
+            // |x| < inf is false for infinities and NaN.
+            finite = _mm_and_ps(finite, _mm_cmplt_ps(_mm_and_ps(x, abs), inf));
         }
-        (above, !finite)
+        match _mm_movemask_ps(finite) {
+            0xf => (above, 0),
+            _ => self.word(v),
+        }
+    }
+
+    /// [`Self::word_sse2`] eight samples at a time.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn word_avx2(self, v: &[f32; 64]) -> (u64, u64) {
+        use std::arch::x86_64::*;
+        let t = _mm256_set1_ps(self.t);
+        let inf = _mm256_set1_ps(f32::INFINITY);
+        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let mut above = 0u64;
+        let mut finite = _mm256_cmp_ps::<_CMP_EQ_OQ>(t, t);
+        for (n, oct) in v.chunks_exact(8).enumerate() {
+            // SAFETY: `oct` holds eight f32s; the load is unaligned.
+            let x = unsafe { _mm256_loadu_ps(oct.as_ptr()) };
+            let up = match self.inclusive {
+                true => _mm256_cmp_ps::<_CMP_GE_OQ>(x, t),
+                false => _mm256_cmp_ps::<_CMP_GT_OQ>(x, t),
+            };
+            above |= (_mm256_movemask_ps(up) as u64) << (8 * n);
+            let f = _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_and_ps(x, abs), inf);
+            finite = _mm256_and_ps(finite, f);
+        }
+        match _mm256_movemask_ps(finite) {
+            0xff => (above, 0),
+            _ => self.word(v),
+        }
     }
 }
 
@@ -83,18 +106,64 @@ pub(crate) struct LayerBits {
 
 impl LayerBits {
     /// Classifies a layer's samples (x fastest, rows of `nx`) into `self`;
-    /// an empty slice gives an empty layer.
+    /// an empty slice gives an empty layer. Uses AVX2 where the CPU has it.
     pub(crate) fn classify(&mut self, threshold: Threshold, values: &[f32], nx: usize) {
         self.words = nx.div_ceil(64);
         self.above.clear();
         self.missing.clear();
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked).
+                unsafe { self.push_rows_avx2(threshold, values, nx) };
+            } else {
+                // SAFETY: SSE2 is part of the x86-64 baseline.
+                unsafe { self.push_rows_sse2(threshold, values, nx) };
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.push_rows(threshold, values, nx, |v| threshold.word(v));
+    }
+
+    /// Appends the words of `values`' rows, full words by `full`, the
+    /// rest by the scalar rule.
+    #[inline(always)]
+    fn push_rows(
+        &mut self,
+        threshold: Threshold,
+        values: &[f32],
+        nx: usize,
+        full: impl Fn(&[f32; 64]) -> (u64, u64),
+    ) {
+        let n = values.len() / nx * self.words;
+        self.above.reserve(n);
+        self.missing.reserve(n);
         for row in values.chunks_exact(nx) {
-            for chunk in row.chunks(64) {
-                let (a, m) = threshold.word(chunk);
+            let words = row.chunks_exact(64);
+            let rest = words.remainder();
+            for w in words {
+                let (a, m) = full(w.try_into().expect("64 samples"));
+                self.above.push(a);
+                self.missing.push(m);
+            }
+            if !rest.is_empty() {
+                let (a, m) = threshold.word(rest);
                 self.above.push(a);
                 self.missing.push(m);
             }
         }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "sse2")]
+    fn push_rows_sse2(&mut self, threshold: Threshold, values: &[f32], nx: usize) {
+        self.push_rows(threshold, values, nx, |v| threshold.word_sse2(v));
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn push_rows_avx2(&mut self, threshold: Threshold, values: &[f32], nx: usize) {
+        self.push_rows(threshold, values, nx, |v| threshold.word_avx2(v));
     }
 
     pub(crate) fn is_empty(&self) -> bool {
@@ -165,38 +234,49 @@ pub(crate) fn nonempty_cells(rows: [&[u64]; 4], n: usize, w: usize) -> u64 {
     !((all & all_next) | !(any | any_next)) & below_last(w, n)
 }
 
-/// Bits `i` and `i + 1` of a bit row as bits 0 and 1.
-#[inline]
-pub(crate) fn pair(r: &[u64], i: usize) -> u8 {
-    let bit = |i: usize| (r[i / 64] >> (i % 64)) as u8 & 1;
-    bit(i) | bit(i + 1) << 1
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The SSE2 and the scalar classification agree, NaN and infinities
-    /// included, for both rounding directions of iso.
+    /// The SSE2, AVX2 and scalar classifications agree with `v > iso`,
+    /// NaN and infinities included, for both rounding directions of iso;
+    /// so do layers classified row by row with a partial last word.
     #[test]
-    fn words_agree_with_scalar_rule() {
-        let mut v: Vec<f32> = (0..64).map(|n| (n as f32 - 30.0) * 0.25).collect();
-        v[3] = f32::NAN;
-        v[10] = f32::INFINITY;
-        v[50] = f32::NEG_INFINITY;
-        for iso in [0.5, 0.1, -2.0, 1e40] {
-            let t = Threshold::new(iso);
-            let (a, m) = t.word(&v);
-            for (n, &x) in v.iter().enumerate() {
-                assert_eq!(
-                    a >> n & 1 == 1,
-                    x.is_finite() && f64::from(x) > iso,
-                    "{iso} {n}"
-                );
-                assert_eq!(m >> n & 1 == 1, !x.is_finite());
+    fn words_agree_with_the_rule() {
+        let finite: Vec<f32> = (0..64).map(|n| (n as f32 - 30.0) * 0.25).collect();
+        let mut special = finite.clone();
+        special[3] = f32::NAN;
+        special[10] = f32::INFINITY;
+        special[50] = f32::NEG_INFINITY;
+        for v in [&finite, &special] {
+            for iso in [0.5, 0.1, -2.0, 1e40] {
+                let t = Threshold::new(iso);
+                let expected = (0..64).fold((0u64, 0u64), |(a, m), n| {
+                    let x = v[n];
+                    (
+                        a | u64::from(x.is_finite() && f64::from(x) > iso) << n,
+                        m | u64::from(!x.is_finite()) << n,
+                    )
+                });
+                assert_eq!(t.word(v), expected, "{iso}");
+                let full: &[f32; 64] = v.as_slice().try_into().unwrap();
+                #[cfg(target_arch = "x86_64")]
+                {
+                    // SAFETY: SSE2 is baseline; AVX2 is checked.
+                    assert_eq!(unsafe { t.word_sse2(full) }, expected);
+                    if std::arch::is_x86_feature_detected!("avx2") {
+                        assert_eq!(unsafe { t.word_avx2(full) }, expected);
+                    }
+                }
+                // Two rows of 32 samples: partial words.
+                let mut layer = LayerBits::default();
+                layer.classify(t, v, 32);
+                let mut rows = LayerBits::default();
+                rows.classify(t, &[v.as_slice(), v.as_slice()].concat(), 64);
+                assert_eq!(rows.above, [expected.0; 2]);
+                assert_eq!(rows.missing, [expected.1; 2]);
+                assert_eq!(layer.row(1).0[0], expected.0 >> 32 & ((1 << 32) - 1));
             }
-            let (a5, m5) = t.word(&v[..5]);
-            assert_eq!((a5, m5), (a & 31, m & 31));
         }
     }
 
@@ -212,7 +292,5 @@ mod tests {
         // Cells 0..4: 0 and 2 have differing corners; 1 is all above, 3
         // below and missing.
         assert_eq!(nonempty_cells([&a, &a, &a, &a], 5, 0), 0b0101);
-        assert_eq!(pair(&a, 1), 0b11);
-        assert_eq!(pair(&a, 2), 0b01);
     }
 }

@@ -19,11 +19,9 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::cube_cases::{cube_cases, CENTRE, EDGES, FACES};
+use super::cube_cases::{cube_cases, Span, CENTRE, EDGES, FACES, VARIES};
 use super::decider::above_joined;
-use super::layer_bits::{
-    cuts_between, for_each_bit, nonempty_cells, pair, x_cuts, LayerBits, Threshold,
-};
+use super::layer_bits::{cuts_between, for_each_bit, nonempty_cells, x_cuts, LayerBits, Threshold};
 use crate::grid::{check_geometry, output_buffer, Grid};
 use crate::surface::{NamedArray, SurfaceMesh};
 use crate::{Error, Result};
@@ -163,7 +161,7 @@ fn cut(a: u8, b: u8) -> bool {
 }
 
 /// The case bits (corner n: bit n) of a cell from its corner rows' bit
-/// pairs (bit 0 at i, bit 1 at i + 1) in the order (j, k), (j+1, k),
+/// pairs (bit 0 at i, bit 1 at i + 1, no other bits) in the order (j, k), (j+1, k),
 /// (j, k+1), (j+1, k+1): corners 0, 1 | 3, 2 | 4, 5 | 7, 6.
 #[inline]
 fn corner_bits(p: [u8; 4]) -> u8 {
@@ -181,20 +179,27 @@ impl Contour<'_> {
             // No cells.
             return SurfaceMesh::from_parts(Vec::new(), vec![0], Vec::new());
         }
-        // Pass 1: the crossed edges of every row, per axis, in parallel over
-        // chunks of layers; then each row's first vertex numbers.
+        // Pass 1: the crossed edges of every row, per axis, and the
+        // triangles of every chunk, in parallel over chunks of layers; then
+        // each row's first vertex numbers.
         let chunks = layer_chunks(nz);
         let rows_per_chunk = chunks[0].len() * ny;
         let mut bases: Vec<RowBase> = vec![[0; 3]; ny * nz];
-        bases
+        let chunk_triangles: Vec<usize> = bases
             .par_chunks_mut(rows_per_chunk)
             .zip(&chunks)
-            .for_each(|(counts, range)| {
+            .map(|(counts, range)| {
                 let first = range.start;
+                let mut triangles = 0;
                 self.for_layers(range.clone(), |k, here, up| {
-                    self.layer_counts(here, up, &mut counts[ny * (k - first)..][..ny])
-                })
-            });
+                    self.layer_counts(here, up, &mut counts[ny * (k - first)..][..ny]);
+                    if !up.is_empty() {
+                        triangles += self.layer_triangle_count(k, here, up);
+                    }
+                });
+                triangles
+            })
+            .collect();
         let mut total = 0u64;
         for b in &mut bases {
             let c = *b;
@@ -215,12 +220,20 @@ impl Contour<'_> {
             .chain([n])
             .collect();
 
-        // Pass 2: each chunk writes its vertices in place and collects the
-        // triangles of its cell layers; centre vertices of the rare loops
-        // that need one are numbered after the edge vertices, chunk by
-        // chunk.
+        // Pass 2: each chunk writes its vertices and triangles in place;
+        // centre vertices of the rare loops that need one are numbered after
+        // the edge vertices, chunk by chunk.
+        let num_indices = 3 * chunk_triangles.iter().sum::<usize>();
+        let index_ends: Vec<usize> = chunk_triangles
+            .iter()
+            .scan(0, |end, &t| {
+                *end += 3 * t;
+                Some(*end)
+            })
+            .collect();
         let mut positions = output_buffer(n)?;
         let mut normals = output_buffer(if options.normals { n } else { 0 })?;
+        let mut indices = output_buffer(num_indices)?;
         let mut fields = options
             .fields
             .iter()
@@ -228,11 +241,14 @@ impl Contour<'_> {
             .collect::<Result<Vec<Vec<f64>>>>()?;
         let mut sinks: Vec<VertexSink> = split_spare(&mut positions, &ends)
             .into_iter()
-            .map(|positions| VertexSink {
+            .zip(split_spare(&mut indices, &index_ends))
+            .map(|(positions, triangles)| VertexSink {
                 positions,
                 normals: &mut [],
                 fields: Vec::new(),
                 len: 0,
+                triangles,
+                num_indices: 0,
             })
             .collect();
         if options.normals {
@@ -245,23 +261,29 @@ impl Contour<'_> {
                 sink.fields.push(part);
             }
         }
-        let layers: Vec<(Vec<u32>, Vec<Vec<u32>>)> = sinks
+        let rings: Vec<Vec<Vec<u32>>> = sinks
             .into_par_iter()
             .zip(&chunks)
             .map(|(mut sink, range)| {
-                let (mut triangles, mut rings) = (Vec::new(), Vec::new());
+                let mut rings = Vec::new();
                 self.for_layers(range.clone(), |k, here, up| {
                     self.layer_vertices(k, here, up, options.fields, &mut sink);
-                    if k + 1 < nz {
-                        self.layer_triangles(k, here, up, &bases, &mut triangles, &mut rings);
+                    if !up.is_empty() {
+                        self.layer_triangles(k, here, up, &bases, &mut sink, &mut rings);
                     }
                 });
                 assert_eq!(sink.len, sink.positions.len(), "vertices as counted");
-                (triangles, rings)
+                assert_eq!(
+                    sink.num_indices,
+                    sink.triangles.len(),
+                    "triangles as counted"
+                );
+                rings
             })
             .collect();
-        // SAFETY: the chunks' parts partition the first n spare slots of
-        // each buffer, and every chunk wrote all of its part (asserted).
+        // SAFETY: the chunks' parts partition the first n (num_indices)
+        // spare slots of each buffer, and every chunk wrote all of its parts
+        // (asserted).
         unsafe {
             positions.set_len(n);
             if options.normals {
@@ -270,41 +292,25 @@ impl Contour<'_> {
             for f in &mut fields {
                 f.set_len(n);
             }
+            indices.set_len(num_indices);
         }
-
-        let mut starts = Vec::with_capacity(layers.len());
-        let (mut num_indices, mut num_centres) = (0, 0);
-        for (triangles, rings) in &layers {
-            starts.push((num_indices, (n + num_centres) as u32));
-            num_indices += triangles.len();
-            num_centres += rings.len();
+        let mut first_centre = n;
+        for (c, chunk_rings) in rings.iter().enumerate() {
+            if !chunk_rings.is_empty() {
+                let start = index_ends[c] - 3 * chunk_triangles[c];
+                for v in &mut indices[start..index_ends[c]] {
+                    if *v & CENTRE_FLAG != 0 {
+                        *v = (first_centre + (*v & !CENTRE_FLAG) as usize) as u32;
+                    }
+                }
+            }
+            first_centre += chunk_rings.len();
         }
-        if n + num_centres >= CENTRE_FLAG as usize {
+        if first_centre >= CENTRE_FLAG as usize {
             return Err(Error::invalid(
                 "the isosurface has more than 2^31 - 1 vertices",
             ));
         }
-        let mut indices = output_buffer(num_indices)?;
-        let index_ends: Vec<usize> = starts[1..]
-            .iter()
-            .map(|s| s.0)
-            .chain([num_indices])
-            .collect();
-        split_spare(&mut indices, &index_ends)
-            .into_par_iter()
-            .zip(&layers)
-            .zip(&starts)
-            .for_each(|((part, (triangles, rings)), &(_, first))| {
-                for (slot, &v) in part.iter_mut().zip(triangles) {
-                    slot.write(match rings.is_empty() || v & CENTRE_FLAG == 0 {
-                        true => v,
-                        false => first + (v & !CENTRE_FLAG),
-                    });
-                }
-            });
-        // SAFETY: the parts partition the first num_indices slots and each
-        // is as long as its chunk's triangle list, which filled it.
-        unsafe { indices.set_len(num_indices) };
 
         let mean = |ring: &[u32], at: &dyn Fn(usize) -> [f64; 3]| {
             let s = ring
@@ -312,7 +318,7 @@ impl Contour<'_> {
                 .fold([0.0; 3], |s, &v| crate::vec3::add(s, at(v as usize)));
             s.map(|c| c / ring.len() as f64)
         };
-        for ring in layers.iter().flat_map(|l| &l.1) {
+        for ring in rings.iter().flatten() {
             positions.push(mean(ring, &|v| positions[v]));
             if options.normals {
                 let m = mean(ring, &|v| normals[v]);
@@ -328,7 +334,7 @@ impl Contour<'_> {
                 f.push(m);
             }
         }
-        drop(layers);
+        drop(rings);
         let normals = options.normals.then_some(normals);
         let mut mesh = SurfaceMesh::from_valid_triangles(positions, indices, normals);
         for ((name, _), values) in options.fields.iter().zip(fields) {
@@ -509,32 +515,116 @@ impl Contour<'_> {
         })
     }
 
-    /// The triangles (flat vertex triples) of cell layer `k`, and the loops
-    /// fanned around a centre vertex, whose number in the triangles is
-    /// `CENTRE_FLAG` plus its index in the chunk.
+    /// The bits of cell row `j` of cell layer `k` (grid layers `here`,
+    /// `up`).
+    fn cell_row<'b>(
+        &self,
+        j: usize,
+        k: usize,
+        here: &'b LayerBits,
+        up: &'b LayerBits,
+    ) -> CellRow<'b> {
+        let ny = self.volume.dims[1];
+        let bits = [here.row(j), here.row(j + 1), up.row(j), up.row(j + 1)];
+        let missing = bits.map(|b| b.1);
+        CellRow {
+            rows: [
+                j + ny * k,
+                j + 1 + ny * k,
+                j + ny * (k + 1),
+                j + 1 + ny * (k + 1),
+            ],
+            above: bits.map(|b| b.0),
+            missing,
+            complete: missing.iter().all(|m| m.iter().all(|&w| w == 0)),
+        }
+    }
+
+    /// Calls `f(i, case, gone)` for each non-empty cell of a cell row in
+    /// order, with its case bits (corner n above: bit n) and missing
+    /// corners.
+    #[inline(always)]
+    fn for_each_cell(&self, row: &CellRow, mut f: impl FnMut(usize, usize, u8)) {
+        let nx = self.volume.dims[0];
+        for w in 0..row.above[0].len() {
+            let mut cells = nonempty_cells(row.above, nx, w);
+            if cells == 0 {
+                continue;
+            }
+            // Words w and w + 1 of each row: bits b and b + 1 are a cell's
+            // corners along x.
+            let window =
+                |r: &[u64]| u128::from(r[w]) | u128::from(r.get(w + 1).map_or(0, |&x| x)) << 64;
+            let pairs = |rows: [u128; 4], b: u32| corner_bits(rows.map(|x| (x >> b) as u8 & 3));
+            let above = row.above.map(window);
+            let missing = match row.complete {
+                true => [0; 4],
+                false => row.missing.map(window),
+            };
+            while cells != 0 {
+                let b = cells.trailing_zeros();
+                f(
+                    64 * w + b as usize,
+                    usize::from(pairs(above, b)),
+                    pairs(missing, b),
+                );
+                cells &= cells - 1;
+            }
+        }
+    }
+
+    /// The triangulation of complete cell `i` of case `case` in a cell row
+    /// (grid rows `rows`), its ambiguous faces resolved.
+    #[inline(always)]
+    fn span(&self, case: usize, rows: [usize; 4], i: usize) -> Span {
+        let table = cube_cases();
+        let c = table.cases[case];
+        let sub = match self.ambiguous_faces {
+            _ if c.ambiguous == 0 => 0,
+            AmbiguousFaces::JoinAbove => (1 << c.ambiguous.count_ones()) - 1,
+            AmbiguousFaces::SeparateAbove => 0,
+            AmbiguousFaces::Decider => self.decide(c.ambiguous, rows, i),
+        };
+        table.spans[c.first as usize + sub]
+    }
+
+    /// The number of triangles of cell layer `k`.
+    fn layer_triangle_count(&self, k: usize, here: &LayerBits, up: &LayerBits) -> usize {
+        let ny = self.volume.dims[1];
+        let table = cube_cases();
+        let mut n = 0;
+        for j in 0..ny - 1 {
+            let row = self.cell_row(j, k, here, up);
+            self.for_each_cell(&row, |i, case, gone| {
+                if gone == 0 {
+                    n += usize::from(match table.cases[case].num_triangles {
+                        VARIES => self.span(case, row.rows, i).num_triangles,
+                        t => t,
+                    });
+                }
+            });
+        }
+        n
+    }
+
+    /// Writes the triangles (flat vertex triples) of cell layer `k` to
+    /// `out`, and appends the loops fanned around a centre vertex to
+    /// `rings`; a centre's number in the triangles is `CENTRE_FLAG` plus
+    /// its index in `rings`.
     fn layer_triangles(
         &self,
         k: usize,
         here: &LayerBits,
         up: &LayerBits,
         bases: &[RowBase],
-        out: &mut Vec<u32>,
+        out: &mut VertexSink,
         rings: &mut Vec<Vec<u32>>,
     ) {
-        let [nx, ny, _] = self.volume.dims;
+        let ny = self.volume.dims[1];
         let table = cube_cases();
         for j in 0..ny - 1 {
-            // Rows of the cell row: (j, k), (j+1, k), (j, k+1), (j+1, k+1).
-            let rows = [
-                j + ny * k,
-                j + 1 + ny * k,
-                j + ny * (k + 1),
-                j + 1 + ny * (k + 1),
-            ];
-            let bits = [here.row(j), here.row(j + 1), up.row(j), up.row(j + 1)];
-            let above = bits.map(|b| b.0);
-            let missing = bits.map(|b| b.1);
-            let complete_row = missing.iter().all(|m| m.iter().all(|&w| w == 0));
+            let row = self.cell_row(j, k, here, up);
+            let rows = row.rows;
             let bx = rows.map(|r| bases[r][0]);
             let (by, bz) = (
                 [bases[rows[0]][1], bases[rows[2]][1]],
@@ -543,17 +633,10 @@ impl Contour<'_> {
             // Vertex numbers of the row's crossed edges so far; empty cells
             // have none, so skipping them leaves the counters right.
             let (mut cx, mut cy, mut cz) = ([0u32; 4], [0u32; 2], [0u32; 2]);
-            let cells = (0..here.words).map(|w| nonempty_cells(above, nx, w));
-            for_each_bit(cells, |i| {
-                let case = usize::from(corner_bits(above.map(|r| pair(r, i))));
-                let gone = match complete_row {
-                    true => 0,
-                    false => corner_bits(missing.map(|r| pair(r, i))),
-                };
-                let complete = gone == 0;
-                let mask = match complete {
-                    true => table.crossed[case],
-                    false => {
+            self.for_each_cell(&row, |i, case, gone| {
+                let mask = match gone {
+                    0 => table.crossed[case],
+                    _ => {
                         let class = |n: usize| (case >> n & 1) as u8 | (gone >> n & 1) << 1;
                         EDGES
                             .iter()
@@ -564,7 +647,7 @@ impl Contour<'_> {
                     }
                 };
                 let bit = |e: usize| u32::from(mask >> e & 1);
-                if complete && mask != 0 {
+                if gone == 0 {
                     let ids = [
                         bx[0] + cx[0],
                         bx[1] + cx[1],
@@ -579,35 +662,24 @@ impl Contour<'_> {
                         bz[1] + cz[1],
                         bz[1] + cz[1] + bit(10),
                     ];
-                    let c = table.cases[case];
-                    let sub = match self.ambiguous_faces {
-                        _ if c.ambiguous == 0 => 0,
-                        AmbiguousFaces::JoinAbove => (1 << c.ambiguous.count_ones()) - 1,
-                        AmbiguousFaces::SeparateAbove => 0,
-                        AmbiguousFaces::Decider => self.decide(c.ambiguous, rows, i),
-                    };
-                    let span = table.spans[c.first as usize + sub];
+                    let span = self.span(case, rows, i);
                     let triangles =
                         &table.triangles[span.triangles as usize..][..span.num_triangles as usize];
-                    if span.num_centres == 0 {
-                        out.reserve(3 * triangles.len());
-                        for t in triangles {
-                            out.extend_from_slice(&t.map(|e| ids[e as usize]));
-                        }
-                    } else {
-                        let first = CENTRE_FLAG | rings.len() as u32;
+                    let first = CENTRE_FLAG | rings.len() as u32;
+                    if span.num_centres != 0 {
                         for &(start, len) in
                             &table.centres[span.centres as usize..][..span.num_centres as usize]
                         {
                             let ring = &table.rings[start as usize..][..len as usize];
                             rings.push(ring.iter().map(|&e| ids[e as usize]).collect());
                         }
-                        for t in triangles {
-                            out.extend(t.iter().map(|&e| match e < CENTRE {
-                                true => ids[e as usize],
-                                false => first + u32::from(e - CENTRE),
-                            }));
-                        }
+                    }
+                    for &e in triangles.iter().flatten() {
+                        out.triangles[out.num_indices].write(match e < CENTRE {
+                            true => ids[e as usize],
+                            false => first + u32::from(e - CENTRE),
+                        });
+                        out.num_indices += 1;
                     }
                 }
                 for (n, c) in cx.iter_mut().enumerate() {
@@ -666,13 +738,25 @@ fn layer_chunks(n: usize) -> Vec<Range<usize>> {
 /// Marks a centre vertex's number within its layer in pass 3.
 const CENTRE_FLAG: u32 = 1 << 31;
 
-/// Where a chunk of layers writes its vertices: its parts of the output
-/// buffers (positions, normals if computed, fields) and how many it wrote.
+/// Where a chunk of layers writes its output: its parts of the output
+/// buffers (positions, normals if computed, fields; triangles) and how
+/// much of them it wrote.
 struct VertexSink<'a> {
     positions: &'a mut [MaybeUninit<[f64; 3]>],
     normals: &'a mut [MaybeUninit<[f64; 3]>],
     fields: Vec<&'a mut [MaybeUninit<f64>]>,
     len: usize,
+    triangles: &'a mut [MaybeUninit<u32>],
+    num_indices: usize,
+}
+
+/// The bits of a cell row's four grid rows (j, k), (j+1, k), (j, k+1),
+/// (j+1, k+1), their row numbers, and whether none is missing a sample.
+struct CellRow<'b> {
+    rows: [usize; 4],
+    above: [&'b [u64]; 4],
+    missing: [&'b [u64]; 4],
+    complete: bool,
 }
 
 /// The spare capacity of `v` up to `ends.last()`, split at `ends`.

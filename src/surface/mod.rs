@@ -13,6 +13,8 @@ mod topology;
 pub use crate::tet::NamedArray;
 pub use topology::{EdgeTable, EdgeUse, Topology};
 
+use rayon::prelude::*;
+
 use crate::{Error, Result};
 
 /// A validated polygon mesh. Positions are in world units; face `i` is
@@ -100,7 +102,10 @@ impl SurfaceMesh {
         indices: Vec<u32>,
         normals: Option<Vec<[f64; 3]>>,
     ) -> Self {
-        let offsets = (0..=indices.len() / 3).map(|f| 3 * f).collect();
+        let offsets = (0..=indices.len() / 3)
+            .into_par_iter()
+            .map(|f| 3 * f)
+            .collect();
         let mesh = SurfaceMesh {
             positions,
             offsets,
