@@ -225,7 +225,7 @@ pub(crate) fn cuts_between(r: (&[u64], &[u64]), s: (&[u64], &[u64]), w: usize) -
 /// (j+1, k), (j, k+1), (j+1, k+1) above bits) that are not empty: their
 /// corners are not all above or all below (missing corners count as below,
 /// so a cell whose present corners are all below stays empty).
-#[inline]
+#[inline(always)]
 pub(crate) fn nonempty_cells(rows: [&[u64]; 4], n: usize, w: usize) -> u64 {
     let all = rows[0][w] & rows[1][w] & rows[2][w] & rows[3][w];
     let any = rows[0][w] | rows[1][w] | rows[2][w] | rows[3][w];

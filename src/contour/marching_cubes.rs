@@ -399,8 +399,25 @@ impl Contour<'_> {
         }))
     }
 
-    /// The number of crossed edges of each row of a grid layer, per axis.
+    /// The number of crossed edges of each row of a grid layer, per axis;
+    /// with the POPCNT instruction where the CPU has it.
     fn layer_counts(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("popcnt") {
+            // SAFETY: the CPU has POPCNT (checked).
+            return unsafe { self.layer_counts_popcnt(here, up, out) };
+        }
+        self.count_rows(here, up, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "popcnt")]
+    fn layer_counts_popcnt(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
+        self.count_rows(here, up, out)
+    }
+
+    #[inline(always)]
+    fn count_rows(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
         for (j, counts) in out.iter_mut().enumerate() {
             for (axis, count) in counts.iter_mut().enumerate() {
                 *count = self
