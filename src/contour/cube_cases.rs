@@ -54,13 +54,7 @@ pub(crate) struct Case {
     /// the above corners of the b-th ambiguous face are joined) is at
     /// `first + s`.
     pub first: u16,
-    /// The number of triangles when every sub-case has the same, else
-    /// [`VARIES`].
-    pub num_triangles: u8,
 }
-
-/// [`Case::num_triangles`] of a case whose sub-cases differ in triangles.
-pub(crate) const VARIES: u8 = u8::MAX;
 
 /// One sub-case: its triangles and the loops that need a centre vertex.
 #[derive(Debug, Clone, Copy)]
@@ -123,7 +117,6 @@ fn build() -> CubeCases {
         cases[case] = Case {
             ambiguous: ambiguous.iter().map(|&f| 1u8 << f).sum(),
             first: spans.len() as u16,
-            num_triangles: 0,
         };
         crossed[case] = EDGES
             .iter()
@@ -154,14 +147,6 @@ fn build() -> CubeCases {
                 num_centres: (centres.len() - first_centre) as u8,
             });
         }
-        let subs = &spans[cases[case].first as usize..];
-        cases[case].num_triangles = match subs
-            .iter()
-            .all(|s| s.num_triangles == subs[0].num_triangles)
-        {
-            true => subs[0].num_triangles,
-            false => VARIES,
-        };
     }
     CubeCases {
         cases,

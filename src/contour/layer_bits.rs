@@ -196,17 +196,6 @@ fn next_sample(r: &[u64], w: usize) -> u64 {
     r[w] >> 1 | r.get(w + 1).map_or(0, |x| x << 63)
 }
 
-/// Calls `f(i)` for each set bit `i` of a bit row, in increasing order.
-#[inline]
-pub(crate) fn for_each_bit(words: impl Iterator<Item = u64>, mut f: impl FnMut(usize)) {
-    for (w, mut m) in words.enumerate() {
-        while m != 0 {
-            f(64 * w + m.trailing_zeros() as usize);
-            m &= m - 1;
-        }
-    }
-}
-
 /// Word `w` of the crossed x-edges of a row of `n` samples: both ends
 /// present, one above.
 #[inline]

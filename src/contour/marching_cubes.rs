@@ -19,9 +19,9 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use super::cube_cases::{cube_cases, Span, CENTRE, EDGES, FACES, VARIES};
+use super::cube_cases::{cube_cases, CENTRE, EDGES, FACES};
 use super::decider::above_joined;
-use super::layer_bits::{cuts_between, for_each_bit, nonempty_cells, x_cuts, LayerBits, Threshold};
+use super::layer_bits::{cuts_between, nonempty_cells, x_cuts, LayerBits, Threshold};
 use crate::grid::{check_geometry, output_buffer, Grid};
 use crate::surface::{NamedArray, SurfaceMesh};
 use crate::{Error, Result};
@@ -179,33 +179,19 @@ impl Contour<'_> {
             // No cells.
             return SurfaceMesh::from_parts(Vec::new(), vec![0], Vec::new());
         }
-        // Pass 1: the crossed edges of every row, per axis, and the
-        // triangles of every chunk, in parallel over chunks of layers; then
-        // each row's first vertex numbers.
+        // Pass 1, in parallel over chunks of layers: the crossed edges of
+        // every row and the non-empty cells, triangulated; then each row's
+        // first vertex numbers.
         let chunks = layer_chunks(nz);
-        let rows_per_chunk = chunks[0].len() * ny;
-        let mut bases: Vec<RowBase> = vec![[0; 3]; ny * nz];
-        let chunk_triangles: Vec<usize> = bases
-            .par_chunks_mut(rows_per_chunk)
-            .zip(&chunks)
-            .map(|(counts, range)| {
-                let first = range.start;
-                let mut triangles = 0;
-                self.for_layers(range.clone(), |k, here, up| {
-                    self.layer_counts(here, up, &mut counts[ny * (k - first)..][..ny]);
-                    if !up.is_empty() {
-                        triangles += self.layer_triangle_count(k, here, up);
-                    }
-                });
-                triangles
-            })
+        let scans: Vec<ChunkScan> = chunks
+            .par_iter()
+            .map(|range| self.scan_chunk(range))
             .collect();
+        let mut bases: Vec<RowBase> = Vec::with_capacity(ny * nz);
         let mut total = 0u64;
-        for b in &mut bases {
-            let c = *b;
-            for (a, x) in b.iter_mut().enumerate() {
-                *x = (total + c[..a].iter().map(|&x| u64::from(x)).sum::<u64>()) as u32;
-            }
+        for c in scans.iter().flat_map(|s| &s.row_counts) {
+            let b = [0, 1, 2].map(|a| total + c[..a].iter().map(|&x| u64::from(x)).sum::<u64>());
+            bases.push(b.map(|x| x as u32));
             total += c.iter().map(|&x| u64::from(x)).sum::<u64>();
         }
         if total >= u64::from(CENTRE_FLAG) {
@@ -214,6 +200,8 @@ impl Contour<'_> {
             )));
         }
         let n = total as usize;
+        let rows_per_chunk = chunks[0].len() * ny;
+        let chunk_triangles: Vec<usize> = scans.iter().map(|s| s.triangles).collect();
         // Each chunk's vertices are a contiguous run of numbers.
         let ends: Vec<usize> = (1..chunks.len())
             .map(|c| bases[c * rows_per_chunk][0] as usize)
@@ -264,14 +252,9 @@ impl Contour<'_> {
         let rings: Vec<Vec<Vec<u32>>> = sinks
             .into_par_iter()
             .zip(&chunks)
-            .map(|(mut sink, range)| {
-                let mut rings = Vec::new();
-                self.for_layers(range.clone(), |k, here, up| {
-                    self.layer_vertices(k, here, up, options.fields, &mut sink);
-                    if !up.is_empty() {
-                        self.layer_triangles(k, here, up, &bases, &mut sink, &mut rings);
-                    }
-                });
+            .zip(&scans)
+            .map(|((mut sink, range), scan)| {
+                let rings = self.emit_chunk(range, scan, &bases, options.fields, &mut sink);
                 assert_eq!(sink.len, sink.positions.len(), "vertices as counted");
                 assert_eq!(
                     sink.num_indices,
@@ -334,7 +317,7 @@ impl Contour<'_> {
                 f.push(m);
             }
         }
-        drop(rings);
+        drop((rings, scans));
         let normals = options.normals.then_some(normals);
         let mut mesh = SurfaceMesh::from_valid_triangles(positions, indices, normals);
         for ((name, _), values) in options.fields.iter().zip(fields) {
@@ -399,91 +382,163 @@ impl Contour<'_> {
         }))
     }
 
-    /// The number of crossed edges of each row of a grid layer, per axis;
-    /// with the POPCNT instruction where the CPU has it.
-    fn layer_counts(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("popcnt") {
-            // SAFETY: the CPU has POPCNT (checked).
-            return unsafe { self.layer_counts_popcnt(here, up, out) };
-        }
-        self.count_rows(here, up, out)
+    /// Pass 1 over a chunk of grid layers: its crossed edges and
+    /// non-empty cells.
+    fn scan_chunk(&self, range: &Range<usize>) -> ChunkScan {
+        let mut scan = ChunkScan::default();
+        self.for_layers(range.clone(), |k, here, up| {
+            self.scan_edges(here, up, &mut scan);
+            if !up.is_empty() {
+                self.scan_cells(k, here, up, &mut scan);
+            }
+        });
+        scan
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "popcnt")]
-    fn layer_counts_popcnt(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
-        self.count_rows(here, up, out)
-    }
-
-    #[inline(always)]
-    fn count_rows(&self, here: &LayerBits, up: &LayerBits, out: &mut [RowBase]) {
-        for (j, counts) in out.iter_mut().enumerate() {
+    /// Appends the crossed edges of a grid layer's rows to `scan`: their
+    /// x positions, per row x-, y-, then z-edges, with their counts.
+    fn scan_edges(&self, here: &LayerBits, up: &LayerBits, scan: &mut ChunkScan) {
+        let ny = self.volume.dims[1];
+        for j in 0..ny {
+            let mut counts = [0; 3];
             for (axis, count) in counts.iter_mut().enumerate() {
-                *count = self
-                    .edge_cuts(axis, j, here, up)
-                    .map_or(0, |cuts| cuts.map(u64::count_ones).sum());
+                let Some(cuts) = self.edge_cuts(axis, j, here, up) else {
+                    continue;
+                };
+                let before = scan.edges.len();
+                for (w, mut m) in cuts.enumerate() {
+                    while m != 0 {
+                        scan.edges.push((64 * w) as u32 + m.trailing_zeros());
+                        m &= m - 1;
+                    }
+                }
+                *count = (scan.edges.len() - before) as u32;
+            }
+            scan.row_counts.push(counts);
+        }
+    }
+
+    /// Appends the non-empty cells of cell layer `k` to `scan`, cell row by
+    /// cell row, with their crossed edges and triangulation, and counts
+    /// their triangles.
+    fn scan_cells(&self, k: usize, here: &LayerBits, up: &LayerBits, scan: &mut ChunkScan) {
+        let ny = self.volume.dims[1];
+        let table = cube_cases();
+        for j in 0..ny - 1 {
+            let row = self.cell_row(j, k, here, up);
+            let before = scan.cells.len();
+            self.for_each_cell(&row, |i, case, gone| {
+                let cell = match gone {
+                    0 => {
+                        let span = self.span(case, row.rows, i);
+                        scan.triangles += usize::from(table.spans[span].num_triangles);
+                        Cell {
+                            crossed: table.crossed[case],
+                            span: span as u16,
+                        }
+                    }
+                    _ => {
+                        let class = |n: usize| (case >> n & 1) as u8 | (gone >> n & 1) << 1;
+                        Cell {
+                            crossed: EDGES
+                                .iter()
+                                .enumerate()
+                                .filter(|(_, &(a, b, _))| cut(class(a), class(b)))
+                                .map(|(e, _)| 1u16 << e)
+                                .sum(),
+                            span: NO_SPAN,
+                        }
+                    }
+                };
+                scan.cells.push(cell);
+            });
+            scan.cells_per_row.push((scan.cells.len() - before) as u32);
+        }
+    }
+
+    /// Pass 2 over a chunk of grid layers: the vertices and triangles that
+    /// pass 1 found into `sink`; returns the loops that get a centre vertex.
+    fn emit_chunk(
+        &self,
+        range: &Range<usize>,
+        scan: &ChunkScan,
+        bases: &[RowBase],
+        fields: &[(&str, &[f32])],
+        sink: &mut VertexSink,
+    ) -> Vec<Vec<u32>> {
+        let [nx, ny, nz] = self.volume.dims;
+        let mut rings = Vec::new();
+        let (mut edges, mut counts) = (scan.edges.iter(), scan.row_counts.iter());
+        let (mut cells, mut per_row) = (scan.cells.as_slice(), scan.cells_per_row.iter());
+        for k in range.clone() {
+            for j in 0..ny {
+                let c = counts.next().expect("a count per row");
+                let start = nx * (j + ny * k);
+                for (axis, &n) in c.iter().enumerate() {
+                    for &i in edges.by_ref().take(n as usize) {
+                        self.vertex(start, [i as usize, j, k], axis, fields, sink);
+                    }
+                }
+            }
+            if k + 1 < nz {
+                for j in 0..ny - 1 {
+                    let n = *per_row.next().expect("a count per cell row") as usize;
+                    let (row, rest) = cells.split_at(n);
+                    cells = rest;
+                    self.cell_row_triangles(j, k, row, bases, sink, &mut rings);
+                }
             }
         }
+        rings
     }
 
-    /// Writes the vertices of grid layer `k` to `out` in numbering order
-    /// (rows by j, each row's x-, y-, z-edge crossings by i).
-    fn layer_vertices(
+    /// Writes the vertex of the `axis` edge from grid point `c` (sample
+    /// index `start + c[0]`) to `out`.
+    #[inline]
+    fn vertex(
         &self,
-        k: usize,
-        here: &LayerBits,
-        up: &LayerBits,
+        start: usize,
+        c: [usize; 3],
+        axis: usize,
         fields: &[(&str, &[f32])],
         out: &mut VertexSink,
     ) {
         let [nx, ny, _] = self.volume.dims;
-        let stride = [1, nx, nx * ny];
         let v = self.volume.values;
+        let [i, j, k] = c;
+        let p = start + i;
+        let q = p + [1, nx, nx * ny][axis];
+        let (a, b) = (f64::from(v[p]), f64::from(v[q]));
+        let t = (self.iso - a) / (b - a);
         let [ox, oy, oz] = self.volume.origin;
         let [hx, hy, hz] = self.volume.spacing;
-        for j in 0..ny {
-            let start = nx * (j + ny * k);
-            let (y, z) = (oy + hy * j as f64, oz + hz * k as f64);
-            for (axis, &step) in stride.iter().enumerate() {
-                let Some(cuts) = self.edge_cuts(axis, j, here, up) else {
-                    continue;
-                };
-                for_each_bit(cuts, |i| {
-                    let p = start + i;
-                    let q = p + step;
-                    let (a, b) = (f64::from(v[p]), f64::from(v[q]));
-                    let t = (self.iso - a) / (b - a);
-                    let x = ox + hx * i as f64;
-                    let at = out.len;
-                    out.positions[at].write(match axis {
-                        0 => [x + hx * t, y, z],
-                        1 => [x, y + hy * t, z],
-                        _ => [x, y, z + hz * t],
-                    });
-                    if !out.normals.is_empty() {
-                        let mut c = [i, j, k];
-                        let gp = self.gradient(p, c);
-                        c[axis] += 1;
-                        let gq = self.gradient(q, c);
-                        let g: [f64; 3] = std::array::from_fn(|d| gp[d] + t * (gq[d] - gp[d]));
-                        let len2 = crate::vec3::dot(g, g);
-                        out.normals[at].write(match len2 > 0.0 {
-                            true => {
-                                let scale = -1.0 / len2.sqrt();
-                                g.map(|c| c * scale)
-                            }
-                            false => [0.0; 3],
-                        });
-                    }
-                    for (values, (_, f)) in out.fields.iter_mut().zip(fields) {
-                        let (fa, fb) = (f64::from(f[p]), f64::from(f[q]));
-                        values[at].write(fa + t * (fb - fa));
-                    }
-                    out.len += 1;
-                });
-            }
+        let (x, y, z) = (ox + hx * i as f64, oy + hy * j as f64, oz + hz * k as f64);
+        let at = out.len;
+        out.positions[at].write(match axis {
+            0 => [x + hx * t, y, z],
+            1 => [x, y + hy * t, z],
+            _ => [x, y, z + hz * t],
+        });
+        if !out.normals.is_empty() {
+            let gp = self.gradient(p, c);
+            let mut d = c;
+            d[axis] += 1;
+            let gq = self.gradient(q, d);
+            let g: [f64; 3] = std::array::from_fn(|d| gp[d] + t * (gq[d] - gp[d]));
+            let len2 = crate::vec3::dot(g, g);
+            out.normals[at].write(match len2 > 0.0 {
+                true => {
+                    let scale = -1.0 / len2.sqrt();
+                    g.map(|c| c * scale)
+                }
+                false => [0.0; 3],
+            });
         }
+        for (values, (_, f)) in out.fields.iter_mut().zip(fields) {
+            let (fa, fb) = (f64::from(f[p]), f64::from(f[q]));
+            values[at].write(fa + t * (fb - fa));
+        }
+        out.len += 1;
     }
 
     /// The central-difference gradient at grid point `c` (sample index `p`,
@@ -591,122 +646,95 @@ impl Contour<'_> {
     }
 
     /// The triangulation of complete cell `i` of case `case` in a cell row
-    /// (grid rows `rows`), its ambiguous faces resolved.
+    /// (grid rows `rows`), its ambiguous faces resolved: an index into the
+    /// table's spans.
     #[inline(always)]
-    fn span(&self, case: usize, rows: [usize; 4], i: usize) -> Span {
-        let table = cube_cases();
-        let c = table.cases[case];
+    fn span(&self, case: usize, rows: [usize; 4], i: usize) -> usize {
+        let c = cube_cases().cases[case];
         let sub = match self.ambiguous_faces {
             _ if c.ambiguous == 0 => 0,
             AmbiguousFaces::JoinAbove => (1 << c.ambiguous.count_ones()) - 1,
             AmbiguousFaces::SeparateAbove => 0,
             AmbiguousFaces::Decider => self.decide(c.ambiguous, rows, i),
         };
-        table.spans[c.first as usize + sub]
+        c.first as usize + sub
     }
 
-    /// The number of triangles of cell layer `k`.
-    fn layer_triangle_count(&self, k: usize, here: &LayerBits, up: &LayerBits) -> usize {
-        let ny = self.volume.dims[1];
-        let table = cube_cases();
-        let mut n = 0;
-        for j in 0..ny - 1 {
-            let row = self.cell_row(j, k, here, up);
-            self.for_each_cell(&row, |i, case, gone| {
-                if gone == 0 {
-                    n += usize::from(match table.cases[case].num_triangles {
-                        VARIES => self.span(case, row.rows, i).num_triangles,
-                        t => t,
-                    });
-                }
-            });
-        }
-        n
-    }
-
-    /// Writes the triangles (flat vertex triples) of cell layer `k` to
-    /// `out`, and appends the loops fanned around a centre vertex to
-    /// `rings`; a centre's number in the triangles is `CENTRE_FLAG` plus
-    /// its index in `rings`.
-    fn layer_triangles(
+    /// Writes the triangles (flat vertex triples) of the non-empty `cells`
+    /// of cell row `j` of cell layer `k` to `out`, and appends the loops
+    /// fanned around a centre vertex to `rings`; a centre's number in the
+    /// triangles is `CENTRE_FLAG` plus its index in `rings`.
+    fn cell_row_triangles(
         &self,
+        j: usize,
         k: usize,
-        here: &LayerBits,
-        up: &LayerBits,
+        cells: &[Cell],
         bases: &[RowBase],
         out: &mut VertexSink,
         rings: &mut Vec<Vec<u32>>,
     ) {
         let ny = self.volume.dims[1];
         let table = cube_cases();
-        for j in 0..ny - 1 {
-            let row = self.cell_row(j, k, here, up);
-            let rows = row.rows;
-            let bx = rows.map(|r| bases[r][0]);
-            let (by, bz) = (
-                [bases[rows[0]][1], bases[rows[2]][1]],
-                [bases[rows[0]][2], bases[rows[1]][2]],
-            );
-            // Vertex numbers of the row's crossed edges so far; empty cells
-            // have none, so skipping them leaves the counters right.
-            let (mut cx, mut cy, mut cz) = ([0u32; 4], [0u32; 2], [0u32; 2]);
-            self.for_each_cell(&row, |i, case, gone| {
-                let mask = match gone {
-                    0 => table.crossed[case],
-                    _ => {
-                        let class = |n: usize| (case >> n & 1) as u8 | (gone >> n & 1) << 1;
-                        EDGES
-                            .iter()
-                            .enumerate()
-                            .filter(|(_, &(a, b, _))| cut(class(a), class(b)))
-                            .map(|(e, _)| 1u16 << e)
-                            .sum()
-                    }
-                };
-                let bit = |e: usize| u32::from(mask >> e & 1);
-                if gone == 0 {
-                    let ids = [
-                        bx[0] + cx[0],
-                        bx[1] + cx[1],
-                        bx[2] + cx[2],
-                        bx[3] + cx[3],
-                        by[0] + cy[0],
-                        by[0] + cy[0] + bit(4),
-                        by[1] + cy[1],
-                        by[1] + cy[1] + bit(6),
-                        bz[0] + cz[0],
-                        bz[0] + cz[0] + bit(8),
-                        bz[1] + cz[1],
-                        bz[1] + cz[1] + bit(10),
-                    ];
-                    let span = self.span(case, rows, i);
-                    let triangles =
-                        &table.triangles[span.triangles as usize..][..span.num_triangles as usize];
-                    let first = CENTRE_FLAG | rings.len() as u32;
-                    if span.num_centres != 0 {
-                        for &(start, len) in
-                            &table.centres[span.centres as usize..][..span.num_centres as usize]
-                        {
-                            let ring = &table.rings[start as usize..][..len as usize];
-                            rings.push(ring.iter().map(|&e| ids[e as usize]).collect());
-                        }
-                    }
-                    for &e in triangles.iter().flatten() {
-                        out.triangles[out.num_indices].write(match e < CENTRE {
-                            true => ids[e as usize],
-                            false => first + u32::from(e - CENTRE),
-                        });
-                        out.num_indices += 1;
+        // Rows of the cell row: (j, k), (j+1, k), (j, k+1), (j+1, k+1).
+        let rows = [
+            j + ny * k,
+            j + 1 + ny * k,
+            j + ny * (k + 1),
+            j + 1 + ny * (k + 1),
+        ];
+        let bx = rows.map(|r| bases[r][0]);
+        let (by, bz) = (
+            [bases[rows[0]][1], bases[rows[2]][1]],
+            [bases[rows[0]][2], bases[rows[1]][2]],
+        );
+        // Vertex numbers of the row's crossed edges so far; empty cells
+        // have none, so skipping them leaves the counters right.
+        let (mut cx, mut cy, mut cz) = ([0u32; 4], [0u32; 2], [0u32; 2]);
+        for cell in cells {
+            let mask = cell.crossed;
+            let bit = |e: usize| u32::from(mask >> e & 1);
+            if cell.span != NO_SPAN {
+                let ids = [
+                    bx[0] + cx[0],
+                    bx[1] + cx[1],
+                    bx[2] + cx[2],
+                    bx[3] + cx[3],
+                    by[0] + cy[0],
+                    by[0] + cy[0] + bit(4),
+                    by[1] + cy[1],
+                    by[1] + cy[1] + bit(6),
+                    bz[0] + cz[0],
+                    bz[0] + cz[0] + bit(8),
+                    bz[1] + cz[1],
+                    bz[1] + cz[1] + bit(10),
+                ];
+                let span = table.spans[cell.span as usize];
+                let triangles =
+                    &table.triangles[span.triangles as usize..][..span.num_triangles as usize];
+                let first = CENTRE_FLAG | rings.len() as u32;
+                if span.num_centres != 0 {
+                    for &(start, len) in
+                        &table.centres[span.centres as usize..][..span.num_centres as usize]
+                    {
+                        let ring = &table.rings[start as usize..][..len as usize];
+                        rings.push(ring.iter().map(|&e| ids[e as usize]).collect());
                     }
                 }
-                for (n, c) in cx.iter_mut().enumerate() {
-                    *c += bit(n);
+                for &e in triangles.iter().flatten() {
+                    out.triangles[out.num_indices].write(match e < CENTRE {
+                        true => ids[e as usize],
+                        false => first + u32::from(e - CENTRE),
+                    });
+                    out.num_indices += 1;
                 }
-                cy[0] += bit(4);
-                cy[1] += bit(6);
-                cz[0] += bit(8);
-                cz[1] += bit(10);
-            });
+            }
+            for (n, c) in cx.iter_mut().enumerate() {
+                *c += bit(n);
+            }
+            cy[0] += bit(4);
+            cy[1] += bit(6);
+            cz[0] += bit(8);
+            cz[1] += bit(10);
         }
     }
 
@@ -766,6 +794,34 @@ struct VertexSink<'a> {
     triangles: &'a mut [MaybeUninit<u32>],
     num_indices: usize,
 }
+
+/// What pass 1 found in a chunk of layers, in output order.
+#[derive(Default)]
+struct ChunkScan {
+    /// Crossed edges by the x position of their lower end: rows by layer
+    /// and j, each row's x-, y-, then z-edges.
+    edges: Vec<u32>,
+    /// The number of crossed x-, y-, z-edges of each row.
+    row_counts: Vec<[u32; 3]>,
+    /// Non-empty cells, by cell row and i.
+    cells: Vec<Cell>,
+    /// The number of cells of each cell row.
+    cells_per_row: Vec<u32>,
+    /// The triangles of all cells.
+    triangles: usize,
+}
+
+/// A non-empty cell of a cell row.
+#[derive(Clone, Copy)]
+struct Cell {
+    /// Bit e: cell edge e is crossed.
+    crossed: u16,
+    /// Index of its triangulation in the table's spans, or [`NO_SPAN`] for
+    /// a cell with a missing corner (skipped).
+    span: u16,
+}
+
+const NO_SPAN: u16 = u16::MAX;
 
 /// The bits of a cell row's four grid rows (j, k), (j+1, k), (j, k+1),
 /// (j+1, k+1), their row numbers, and whether none is missing a sample.
