@@ -4,15 +4,20 @@
 //! is closed, edge-manifold and consistently oriented.
 //!
 //! The work runs in two passes in the manner of flying edges (Schroeder,
-//! Maynard and Geveci 2015), each parallel over chunks of z-layers whose
-//! samples are classified against iso one layer at a time (a byte per
-//! sample of two layers per task): compute the vertex of every crossed edge
-//! with its count per grid row and axis, and gather them in row order with
-//! each row's first vertex number from a prefix sum; then triangulate the
-//! cells, finding vertex numbers by running counters along the rows and
-//! skipping the empty ends of rows a word at a time. Memory beyond the
-//! input is three counters per grid row plus the output (held twice while
-//! it is gathered), and the result is the same for every thread count.
+//! Maynard and Geveci 2015), each parallel over chunks of z-layers. Pass 1
+//! classifies the samples against iso one layer at a time into 64-bit
+//! words of above and missing bits (two layers per task, AVX2 or SSE2
+//! compares), finds the crossed edges and the non-empty cells a word at a
+//! time, and keeps them as lists: each crossed edge's x position, each
+//! non-empty cell's crossed edges and triangulation (ambiguous faces
+//! resolved there), with counts per row. A prefix sum gives each row's
+//! first vertex number and each chunk's first triangle. Pass 2 needs no
+//! classification: it computes the listed vertices and writes the
+//! triangles straight into the output, finding vertex numbers by running
+//! counters along the rows. Memory beyond the input and output is
+//! proportional to the output (a few bytes per vertex and cell) plus three
+//! counters per grid row, and the result is the same for every thread
+//! count.
 
 use std::mem::MaybeUninit;
 use std::ops::Range;
