@@ -1,0 +1,354 @@
+//! One level of a subdivision hierarchy: polygon faces, their edges, the
+//! incidence relations the masks need, and the sharpness tags.
+//!
+//! Edges are numbered as OpenSubdiv numbers them: walking the faces in
+//! order, edge `(v_j, v_{j+1})` of a face is new the first time it is
+//! met. Boundary edges (one face) and non-manifold edges (more than two
+//! faces, or two faces running along them the same way) are infinitely
+//! sharp; so are non-manifold vertices (see [`Level::new`]).
+
+use std::collections::HashMap;
+
+use crate::{Error, Result};
+
+/// Sharpness at or above which an edge or vertex is infinitely sharp
+/// (OpenSubdiv's `SHARPNESS_INFINITE`).
+pub const INFINITELY_SHARP: f32 = 10.0;
+
+/// Compressed rows: row `r` is `items[offsets[r]..offsets[r + 1]]`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Rows {
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Rows {
+    /// Rows of `n` lists from (row, item) pairs, items in pair order.
+    fn from_pairs(n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> Self {
+        let mut offsets = vec![0u32; n + 1];
+        for (r, _) in pairs.clone() {
+            offsets[r as usize + 1] += 1;
+        }
+        for r in 0..n {
+            offsets[r + 1] += offsets[r];
+        }
+        let mut next = offsets.clone();
+        let mut items = vec![0; offsets[n] as usize];
+        for (r, x) in pairs {
+            items[next[r as usize] as usize] = x;
+            next[r as usize] += 1;
+        }
+        Rows { offsets, items }
+    }
+
+    pub(crate) fn from_parts(offsets: Vec<u32>, items: Vec<u32>) -> Self {
+        Rows { offsets, items }
+    }
+
+    /// The number of items in all rows.
+    pub(crate) fn row_items(&self) -> usize {
+        self.items.len()
+    }
+
+    pub(crate) fn row(&self, r: usize) -> &[u32] {
+        &self.items[self.offsets[r] as usize..self.offsets[r + 1] as usize]
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+}
+
+/// One level: faces, edges, incidences and sharpness.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Level {
+    num_vertices: usize,
+    pub(crate) faces: Rows,
+    /// Edge j of face f (from its vertex j to j + 1), parallel to `faces`.
+    pub(crate) face_edges: Vec<u32>,
+    pub(crate) edges: Vec<[u32; 2]>,
+    pub(crate) edge_faces: Rows,
+    pub(crate) vertex_edges: Rows,
+    pub(crate) vertex_faces: Rows,
+    pub(crate) edge_sharpness: Vec<f32>,
+    pub(crate) vertex_sharpness: Vec<f32>,
+    pub(crate) holes: Vec<bool>,
+}
+
+impl Level {
+    /// A level from faces (`offsets` into `indices`, at least 3 distinct
+    /// vertices each, all below `num_vertices`) with sharpness tags: edge
+    /// sharpness for vertex pairs that must be edges of the mesh, vertex
+    /// sharpness, and hole faces. Boundary and non-manifold edges and
+    /// non-manifold vertices are made infinitely sharp. A vertex is
+    /// non-manifold when its faces do not form one fan through manifold
+    /// edges, except a vertex on exactly two non-manifold edges with no
+    /// boundary edge and more faces than edges (a crease along a fin),
+    /// which keeps its crease rule.
+    pub fn new(
+        num_vertices: usize,
+        offsets: &[usize],
+        indices: &[u32],
+        creases: &[([u32; 2], f32)],
+        corners: &[(u32, f32)],
+        holes: &[u32],
+    ) -> Result<Self> {
+        if num_vertices >= u32::MAX as usize || indices.len() >= u32::MAX as usize {
+            return Err(Error::invalid(
+                "a subdivision level is limited to 2^32 - 1 vertices and indices",
+            ));
+        }
+        if offsets.first() != Some(&0) || offsets.last() != Some(&indices.len()) {
+            return Err(Error::invalid(
+                "face offsets must run from 0 to the number of indices",
+            ));
+        }
+        let nf = offsets.len() - 1;
+        for f in 0..nf {
+            let face = &indices[offsets[f]..offsets[f + 1]];
+            if face.len() < 3 {
+                return Err(Error::invalid(format!(
+                    "face {f} has {} vertices, fewer than 3",
+                    face.len()
+                )));
+            }
+            if let Some(&v) = face.iter().find(|&&v| v as usize >= num_vertices) {
+                return Err(Error::invalid(format!(
+                    "face {f} uses vertex {v}, but there are {num_vertices}"
+                )));
+            }
+            for (a, &v) in face.iter().enumerate() {
+                if face[a + 1..].contains(&v) {
+                    return Err(Error::invalid(format!("face {f} repeats vertex {v}")));
+                }
+            }
+        }
+        let faces = Rows {
+            offsets: offsets.iter().map(|&o| o as u32).collect(),
+            items: indices.to_vec(),
+        };
+        let mut level = Self::from_faces(num_vertices, faces, vec![false; nf]);
+        let mut lookup: HashMap<[u32; 2], u32> = HashMap::with_capacity(level.edges.len());
+        for (e, &[a, b]) in level.edges.iter().enumerate() {
+            lookup.insert([a.min(b), a.max(b)], e as u32);
+        }
+        for &([a, b], s) in creases {
+            let e = lookup.get(&[a.min(b), a.max(b)]).ok_or_else(|| {
+                Error::invalid(format!("crease ({a}, {b}) is not an edge of the mesh"))
+            })?;
+            if s.is_nan() || s < 0.0 {
+                return Err(Error::invalid(format!(
+                    "crease ({a}, {b}) has sharpness {s}"
+                )));
+            }
+            let e = *e as usize;
+            level.edge_sharpness[e] = level.edge_sharpness[e].max(s.min(INFINITELY_SHARP));
+        }
+        for &(v, s) in corners {
+            if v as usize >= num_vertices || s.is_nan() || s < 0.0 {
+                return Err(Error::invalid(format!(
+                    "corner {v} with sharpness {s}: vertex out of range or sharpness not ≥ 0"
+                )));
+            }
+            let v = v as usize;
+            level.vertex_sharpness[v] = level.vertex_sharpness[v].max(s.min(INFINITELY_SHARP));
+        }
+        for &f in holes {
+            let flag = level
+                .holes
+                .get_mut(f as usize)
+                .ok_or_else(|| Error::invalid(format!("hole {f}: there are {nf} faces")))?;
+            *flag = true;
+        }
+        Ok(level)
+    }
+
+    /// The level of `faces` (already validated), edges and incidences
+    /// derived, boundary and non-manifold components sharpened.
+    pub(crate) fn from_faces(num_vertices: usize, faces: Rows, holes: Vec<bool>) -> Self {
+        let nf = faces.len();
+        let mut lookup: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.items.len());
+        let mut edges: Vec<[u32; 2]> = Vec::new();
+        let mut face_edges = Vec::with_capacity(faces.items.len());
+        for f in 0..nf {
+            let face = faces.row(f);
+            for j in 0..face.len() {
+                let (a, b) = (face[j], face[(j + 1) % face.len()]);
+                let e = *lookup.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                    edges.push([a, b]);
+                    (edges.len() - 1) as u32
+                });
+                face_edges.push(e);
+            }
+        }
+        let edge_faces = Rows::from_pairs(
+            edges.len(),
+            (0..nf).flat_map(|f| {
+                let (s, e) = (faces.offsets[f] as usize, faces.offsets[f + 1] as usize);
+                face_edges[s..e].iter().map(move |&e| (e, f as u32))
+            }),
+        );
+        let vertex_edges = Rows::from_pairs(
+            num_vertices,
+            edges
+                .iter()
+                .enumerate()
+                .flat_map(|(e, &[a, b])| [(a, e as u32), (b, e as u32)]),
+        );
+        let vertex_faces = Rows::from_pairs(
+            num_vertices,
+            (0..nf).flat_map(|f| faces.row(f).iter().map(move |&v| (v, f as u32))),
+        );
+        let mut level = Level {
+            num_vertices,
+            faces,
+            face_edges,
+            edges,
+            edge_faces,
+            vertex_edges,
+            vertex_faces,
+            edge_sharpness: Vec::new(),
+            vertex_sharpness: vec![0.0; num_vertices],
+            holes,
+        };
+        level.edge_sharpness = (0..level.edges.len())
+            .map(|e| match level.is_manifold_interior_edge(e) {
+                true => 0.0,
+                false => INFINITELY_SHARP,
+            })
+            .collect();
+        for v in 0..num_vertices {
+            if level.is_non_manifold_vertex(v) {
+                level.vertex_sharpness[v] = INFINITELY_SHARP;
+            }
+        }
+        level
+    }
+
+    /// Whether edge `e` has two faces running along it in opposite
+    /// directions.
+    fn is_manifold_interior_edge(&self, e: usize) -> bool {
+        let faces = self.edge_faces.row(e);
+        if faces.len() != 2 {
+            return false;
+        }
+        let [a, b] = self.edges[e];
+        let forward = |f: u32| {
+            let face = self.faces.row(f as usize);
+            let j = face
+                .iter()
+                .position(|&v| v == a)
+                .expect("edge vertex in face");
+            face[(j + 1) % face.len()] == b
+        };
+        forward(faces[0]) != forward(faces[1])
+    }
+
+    /// Whether the faces around vertex `v` fail to form one fan (see
+    /// [`Level::new`]).
+    fn is_non_manifold_vertex(&self, v: usize) -> bool {
+        let edges = self.vertex_edges.row(v);
+        let faces = self.vertex_faces.row(v);
+        if faces.is_empty() {
+            return false;
+        }
+        let non_manifold = edges
+            .iter()
+            .filter(|&&e| {
+                self.edge_faces.row(e as usize).len() > 2
+                    || (self.edge_faces.row(e as usize).len() == 2
+                        && !self.is_manifold_interior_edge(e as usize))
+            })
+            .count();
+        let boundary = edges
+            .iter()
+            .filter(|&&e| self.edge_faces.row(e as usize).len() == 1)
+            .count();
+        if non_manifold > 0 {
+            return !(non_manifold == 2 && boundary == 0 && faces.len() > edges.len());
+        }
+        if boundary != 0 && boundary != 2 {
+            return true;
+        }
+        // One fan: the faces are connected through the vertex's manifold
+        // edges.
+        let mut reached = vec![false; faces.len()];
+        let mut stack = vec![0usize];
+        reached[0] = true;
+        while let Some(i) = stack.pop() {
+            for &e in edges {
+                let around = self.edge_faces.row(e as usize);
+                if around.len() == 2 && around.contains(&faces[i]) {
+                    let other = if around[0] == faces[i] {
+                        around[1]
+                    } else {
+                        around[0]
+                    };
+                    if let Some(k) = faces.iter().position(|&f| f == other) {
+                        if !reached[k] {
+                            reached[k] = true;
+                            stack.push(k);
+                        }
+                    }
+                }
+            }
+        }
+        reached.iter().any(|&r| !r)
+    }
+
+    pub fn num_vertices(&self) -> usize {
+        self.num_vertices
+    }
+
+    pub fn num_faces(&self) -> usize {
+        self.faces.len()
+    }
+
+    pub fn num_edges(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Face `f`'s vertices.
+    pub fn face(&self, f: usize) -> &[u32] {
+        self.faces.row(f)
+    }
+
+    /// Face `f`'s edges: edge j runs from its vertex j to j + 1.
+    pub(crate) fn face_edge_row(&self, f: usize) -> &[u32] {
+        let (s, e) = (
+            self.faces.offsets[f] as usize,
+            self.faces.offsets[f + 1] as usize,
+        );
+        &self.face_edges[s..e]
+    }
+
+    /// Whether face `f` is a hole: refined for its neighbours but not part
+    /// of the surface.
+    pub fn is_hole(&self, f: usize) -> bool {
+        self.holes[f]
+    }
+
+    /// Edge `e`'s vertices, in the direction it was first met.
+    pub fn edge(&self, e: usize) -> [u32; 2] {
+        self.edges[e]
+    }
+
+    pub fn edge_sharpness(&self, e: usize) -> f32 {
+        self.edge_sharpness[e]
+    }
+
+    pub fn vertex_sharpness(&self, v: usize) -> f32 {
+        self.vertex_sharpness[v]
+    }
+
+    /// The faces and their offsets with holes left out, for output.
+    pub fn surface_faces(&self) -> (Vec<usize>, Vec<u32>) {
+        let mut offsets = vec![0];
+        let mut indices = Vec::with_capacity(self.faces.items.len());
+        for f in (0..self.num_faces()).filter(|&f| !self.holes[f]) {
+            indices.extend_from_slice(self.face(f));
+            offsets.push(indices.len());
+        }
+        (offsets, indices)
+    }
+}
