@@ -40,6 +40,27 @@
 #define TSR_AMBIGUOUS_SEPARATE_ABOVE 2
 
 /**
+ * `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
+ * smooth along the boundary.
+ */
+#define TSR_BOUNDARY_EDGE_ONLY 0
+
+/**
+ * `tsr_subdiv_options.boundary`: valence-2 corners sharp as well.
+ */
+#define TSR_BOUNDARY_EDGE_AND_CORNER 1
+
+/**
+ * `tsr_subdiv_options.triangles`: the plain Catmark rules.
+ */
+#define TSR_TRIANGLES_CATMARK 0
+
+/**
+ * `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
+ */
+#define TSR_TRIANGLES_SMOOTH 1
+
+/**
  * `opposite[h]` of a boundary half-face.
  */
 #define TSR_BOUNDARY UINT32_MAX
@@ -48,6 +69,12 @@
  * The tet index reported for a point outside the mesh.
  */
 #define TSR_NO_TET UINT32_MAX
+
+/**
+ * Sharpness at or above which an edge or vertex is infinitely sharp
+ * (OpenSubdiv's `SHARPNESS_INFINITE`).
+ */
+#define INFINITELY_SHARP 10.0
 
 /**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
@@ -459,6 +486,53 @@ typedef struct tsr_sampler_options {
  * Named kernels for `tsr_kernel_preset` (a 32-bit value).
  */
 typedef uint32_t tsr_preset;
+
+/**
+ * Options for `tsr_subdivide_catmark`. Fill with
+ * `tsr_subdiv_options_default()`.
+ */
+typedef struct tsr_subdiv_options {
+    /**
+     * `sizeof(tsr_subdiv_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_BOUNDARY_EDGE_ONLY` (default) or `TSR_BOUNDARY_EDGE_AND_CORNER`
+     * (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY / _EDGE_AND_CORNER).
+     */
+    uint32_t boundary;
+    /**
+     * `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
+     * (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
+     */
+    uint32_t triangles;
+} tsr_subdiv_options;
+
+/**
+ * Sharpness tags of a base mesh. Any array may be NULL when its count is
+ * 0. Sharpness is ≥ 0; 10 and above is infinitely sharp; fractional
+ * values blend, decreasing by one per level.
+ */
+typedef struct tsr_subdiv_tags {
+    /**
+     * Creases: `2·n_creases` vertex indices (each pair an edge of the
+     * mesh) and `n_creases` sharpness values.
+     */
+    size_t n_creases;
+    const uint32_t *crease_vertices;
+    const float *crease_sharpness;
+    /**
+     * Corners: `n_corners` vertex indices and sharpness values.
+     */
+    size_t n_corners;
+    const uint32_t *corner_vertices;
+    const float *corner_sharpness;
+    /**
+     * Hole faces: refined for their neighbours, left out of the output.
+     */
+    size_t n_holes;
+    const uint32_t *holes;
+} tsr_subdiv_tags;
 
 /**
  * Counts and flags describing the topology of a surface (see
@@ -1628,6 +1702,42 @@ tsr_status tsr_grid_resample(const struct tsr_grid *grid,
                              const double *spacing,
                              const struct tsr_sampler_options *options,
                              struct tsr_grid **out);
+
+/**
+ * The default subdivision options (OpenSubdiv's regression defaults).
+ */
+struct tsr_subdiv_options tsr_subdiv_options_default(void);
+
+/**
+ * Catmull–Clark subdivision of a polygon mesh, `levels` times, with
+ * OpenSubdiv's Catmark rules.
+ *
+ * - `positions`: 3·`n_vertices` doubles (finite).
+ * - `offsets`: `n_faces + 1` entries from 0: face f is
+ *   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 distinct
+ *   vertices, counter-clockwise seen from outside).
+ * - `tags`, `options`: may be NULL (no creases, corners or holes; the
+ *   defaults).
+ *
+ * On success `*out` receives the last level as a surface (release with
+ * `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+ * `Far::TopologyRefiner` numbers them (children of vertices, then of
+ * faces, then of edges; a base vertex keeps its number), and its faces
+ * in OpenSubdiv's order with those of hole faces left out. Errors:
+ * `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
+ * offsets, tags or options, non-finite positions, output beyond 2³² − 1
+ * vertices or indices, checked before refining);
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_subdivide_catmark(const double *positions,
+                                 size_t n_vertices,
+                                 const size_t *offsets,
+                                 size_t n_faces,
+                                 const uint32_t *indices,
+                                 const struct tsr_subdiv_tags *tags,
+                                 const struct tsr_subdiv_options *options,
+                                 uint32_t levels,
+                                 struct tsr_surface **out);
 
 /**
  * Creates a mesh by copying `n_vertices` positions (3·n_vertices finite

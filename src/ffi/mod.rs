@@ -17,6 +17,7 @@ pub mod grid;
 pub mod io;
 pub mod isosurface;
 pub mod recon;
+pub mod subdiv;
 pub mod surface;
 pub mod tet;
 

@@ -195,7 +195,22 @@ pub(crate) fn refine(parent: &Level, triangles: TriangleRule) -> (Level, Stencil
             holes.push(parent.holes[f]);
         }
     }
-    let mut child = Level::from_faces(nv + nf + ne, Rows::from_parts(offsets, items), holes);
+    // Child edges in OpenSubdiv's order: each face's interior edges (face
+    // point to the children of its edges), then both halves of each edge.
+    let mut edges = Vec::with_capacity(parent.faces.row_items() + 2 * ne);
+    for f in 0..nf {
+        edges.extend(
+            parent
+                .face_edge_row(f)
+                .iter()
+                .map(|&e| [face_child(f), edge_child(e)]),
+        );
+    }
+    for (e, &[a, b]) in parent.edges.iter().enumerate() {
+        let c = edge_child(e as u32);
+        edges.extend([[c, a], [c, b]]);
+    }
+    let mut child = Level::from_faces(nv + nf + ne, Rows::from_parts(offsets, items), holes, edges);
     for (ce, &[a, b]) in child.edges.iter().enumerate() {
         let (lo, hi) = (a.min(b) as usize, a.max(b) as usize);
         if lo < nv && hi >= nv + nf {

@@ -127,7 +127,7 @@ impl Level {
             offsets: offsets.iter().map(|&o| o as u32).collect(),
             items: indices.to_vec(),
         };
-        let mut level = Self::from_faces(num_vertices, faces, vec![false; nf]);
+        let mut level = Self::from_faces(num_vertices, faces, vec![false; nf], Vec::new());
         let mut lookup: HashMap<[u32; 2], u32> = HashMap::with_capacity(level.edges.len());
         for (e, &[a, b]) in level.edges.iter().enumerate() {
             lookup.insert([a.min(b), a.max(b)], e as u32);
@@ -163,12 +163,21 @@ impl Level {
         Ok(level)
     }
 
-    /// The level of `faces` (already validated), edges and incidences
-    /// derived, boundary and non-manifold components sharpened.
-    pub(crate) fn from_faces(num_vertices: usize, faces: Rows, holes: Vec<bool>) -> Self {
+    /// The level of `faces` (already validated), edges numbered in the
+    /// order faces first use them (or as given in `edges`, which must hold
+    /// every face edge once), incidences derived, boundary and
+    /// non-manifold components sharpened.
+    pub(crate) fn from_faces(
+        num_vertices: usize,
+        faces: Rows,
+        holes: Vec<bool>,
+        mut edges: Vec<[u32; 2]>,
+    ) -> Self {
         let nf = faces.len();
         let mut lookup: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.items.len());
-        let mut edges: Vec<[u32; 2]> = Vec::new();
+        for (e, &[a, b]) in edges.iter().enumerate() {
+            lookup.insert((a.min(b), a.max(b)), e as u32);
+        }
         let mut face_edges = Vec::with_capacity(faces.items.len());
         for f in 0..nf {
             let face = faces.row(f);

@@ -232,7 +232,9 @@ if(CGAL_FOUND AND TETGEN_FOUND)
     add_test(NAME compare_delaunay_${_case} COMMAND compare_delaunay ${_case})
   endforeach()
 else()
-  tessera_c_test(skip_missing skip_missing.c)
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
   foreach(_case IN LISTS _delaunay_cases)
     add_test(NAME compare_delaunay_${_case} COMMAND skip_missing "compare_delaunay needs CGAL and TetGen")
   endforeach()
@@ -320,3 +322,20 @@ target_compile_options(isosurface_wrapper PRIVATE -Werror -Wshadow -Wconversion 
   -Wold-style-cast -Wnon-virtual-dtor)
 add_test(NAME isosurface_wrapper COMMAND isosurface_wrapper)
 set_tests_properties(isosurface_error_paths isosurface_wrapper PROPERTIES TIMEOUT 30)
+
+# (m) Catmull-Clark subdivision (tsr_subdivide_catmark) against OpenSubdiv's
+# Far::TopologyRefiner and PrimvarRefinerReal<double>, levels 1-4: same
+# vertex numbering, positions within 1e-12 of the bounding-box diagonal,
+# same faces. Skipped (exit 77) without OpenSubdiv (libosd-dev).
+if(OPENSUBDIV_FOUND)
+  tessera_cxx_test(compare_osd_catmark compare_osd_catmark.cpp)
+  target_include_directories(compare_osd_catmark PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(compare_osd_catmark PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY})
+  add_test(NAME compare_osd_catmark COMMAND compare_osd_catmark)
+else()
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
+  add_test(NAME compare_osd_catmark COMMAND skip_missing "compare_osd_catmark needs OpenSubdiv")
+endif()
+set_tests_properties(compare_osd_catmark PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)

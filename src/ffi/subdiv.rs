@@ -1,0 +1,194 @@
+//! C functions for subdivision surfaces: Catmull–Clark with OpenSubdiv's
+//! Catmark rules.
+
+use super::surface::{give_surface, tsr_surface};
+use super::{arg_mut, arg_options, arg_ref, arg_slice, guard, tsr_status};
+use crate::subdiv::{Boundary, CatmarkOptions, Refiner, Tags, TriangleRule};
+use crate::{Error, Result};
+
+/// Options for `tsr_subdivide_catmark`. Fill with
+/// `tsr_subdiv_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_subdiv_options {
+    /// `sizeof(tsr_subdiv_options)`.
+    pub struct_size: u32,
+    /// `TSR_BOUNDARY_EDGE_ONLY` (default) or `TSR_BOUNDARY_EDGE_AND_CORNER`
+    /// (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY / _EDGE_AND_CORNER).
+    pub boundary: u32,
+    /// `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
+    /// (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
+    pub triangles: u32,
+}
+
+/// `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
+/// smooth along the boundary.
+pub const TSR_BOUNDARY_EDGE_ONLY: u32 = 0;
+/// `tsr_subdiv_options.boundary`: valence-2 corners sharp as well.
+pub const TSR_BOUNDARY_EDGE_AND_CORNER: u32 = 1;
+/// `tsr_subdiv_options.triangles`: the plain Catmark rules.
+pub const TSR_TRIANGLES_CATMARK: u32 = 0;
+/// `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
+pub const TSR_TRIANGLES_SMOOTH: u32 = 1;
+
+/// The default subdivision options (OpenSubdiv's regression defaults).
+#[no_mangle]
+pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
+    tsr_subdiv_options {
+        struct_size: std::mem::size_of::<tsr_subdiv_options>() as u32,
+        boundary: TSR_BOUNDARY_EDGE_ONLY,
+        triangles: TSR_TRIANGLES_CATMARK,
+    }
+}
+
+/// Sharpness tags of a base mesh. Any array may be NULL when its count is
+/// 0. Sharpness is ≥ 0; 10 and above is infinitely sharp; fractional
+/// values blend, decreasing by one per level.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_subdiv_tags {
+    /// Creases: `2·n_creases` vertex indices (each pair an edge of the
+    /// mesh) and `n_creases` sharpness values.
+    pub n_creases: usize,
+    pub crease_vertices: *const u32,
+    pub crease_sharpness: *const f32,
+    /// Corners: `n_corners` vertex indices and sharpness values.
+    pub n_corners: usize,
+    pub corner_vertices: *const u32,
+    pub corner_sharpness: *const f32,
+    /// Hole faces: refined for their neighbours, left out of the output.
+    pub n_holes: usize,
+    pub holes: *const u32,
+}
+
+fn tags_from_c(p: *const tsr_subdiv_tags) -> Result<Tags> {
+    if p.is_null() {
+        return Ok(Tags::default());
+    }
+    let t = arg_ref(p, "tags")?;
+    let pairs = arg_slice(
+        t.crease_vertices,
+        t.n_creases
+            .checked_mul(2)
+            .ok_or_else(|| Error::invalid("tags.n_creases overflows"))?,
+        "tags.crease_vertices",
+    )?;
+    let sharp = arg_slice(t.crease_sharpness, t.n_creases, "tags.crease_sharpness")?;
+    let corners = arg_slice(t.corner_vertices, t.n_corners, "tags.corner_vertices")?;
+    let corner_sharp = arg_slice(t.corner_sharpness, t.n_corners, "tags.corner_sharpness")?;
+    Ok(Tags {
+        creases: pairs
+            .chunks_exact(2)
+            .zip(sharp)
+            .map(|(p, &s)| ([p[0], p[1]], s))
+            .collect(),
+        corners: corners
+            .iter()
+            .copied()
+            .zip(corner_sharp.iter().copied())
+            .collect(),
+        holes: arg_slice(t.holes, t.n_holes, "tags.holes")?.to_vec(),
+    })
+}
+
+fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
+    let o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    let boundary = match o.boundary {
+        TSR_BOUNDARY_EDGE_ONLY => Boundary::EdgeOnly,
+        TSR_BOUNDARY_EDGE_AND_CORNER => Boundary::EdgeAndCorner,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.boundary is {v}, expected 0 or 1"
+            )))
+        }
+    };
+    let triangles = match o.triangles {
+        TSR_TRIANGLES_CATMARK => TriangleRule::Catmark,
+        TSR_TRIANGLES_SMOOTH => TriangleRule::Smooth,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.triangles is {v}, expected 0 or 1"
+            )))
+        }
+    };
+    Ok(CatmarkOptions {
+        boundary,
+        triangles,
+    })
+}
+
+/// Catmull–Clark subdivision of a polygon mesh, `levels` times, with
+/// OpenSubdiv's Catmark rules.
+///
+/// - `positions`: 3·`n_vertices` doubles (finite).
+/// - `offsets`: `n_faces + 1` entries from 0: face f is
+///   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 distinct
+///   vertices, counter-clockwise seen from outside).
+/// - `tags`, `options`: may be NULL (no creases, corners or holes; the
+///   defaults).
+///
+/// On success `*out` receives the last level as a surface (release with
+/// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+/// `Far::TopologyRefiner` numbers them (children of vertices, then of
+/// faces, then of edges; a base vertex keeps its number), and its faces
+/// in OpenSubdiv's order with those of hole faces left out. Errors:
+/// `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
+/// offsets, tags or options, non-finite positions, output beyond 2³² − 1
+/// vertices or indices, checked before refining);
+/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdivide_catmark(
+    positions: *const f64,
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        let flat = arg_slice(
+            positions,
+            n_vertices
+                .checked_mul(3)
+                .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
+            "positions",
+        )?;
+        let offsets = arg_slice(
+            offsets,
+            n_faces
+                .checked_add(1)
+                .ok_or_else(|| Error::invalid("n_faces overflows"))?,
+            "offsets",
+        )?;
+        let n_indices = *offsets.last().expect("n_faces + 1 offsets");
+        let indices = arg_slice(indices, n_indices, "indices")?;
+        let tags = tags_from_c(tags)?;
+        let options = options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        if let Some(v) = positions
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        {
+            return Err(Error::invalid(format!("position {v} is not finite")));
+        }
+        let mesh = crate::parallel::install(|| {
+            Refiner::catmark(
+                n_vertices,
+                offsets,
+                indices,
+                &tags,
+                &options,
+                levels as usize,
+            )?
+            .surface(levels as usize, &positions)
+        })??;
+        give_surface(out, mesh);
+        Ok(())
+    })
+}

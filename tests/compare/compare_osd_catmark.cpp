@@ -1,0 +1,256 @@
+// Catmull-Clark (tsr_subdivide_catmark) against OpenSubdiv 3.5's
+// Far::TopologyRefiner + Far::PrimvarRefinerReal<double> on the same meshes
+// and tags, levels 1-4: the same vertex count and order, positions equal to
+// 1e-12 of the bounding-box diagonal (both sides compute in double; only the
+// order of summation differs), and the same faces in the same order (hole
+// faces left out of Tessera's output, skipped on OpenSubdiv's side).
+//
+// Meshes: a cube; a cube with creases of sharpness 1, 2.5 and infinity, a
+// semi-sharp 0.5 edge and a sharp corner; an open 3x3 quad grid (boundary,
+// both boundary rules); a fan of triangles around a pentagon with a quad
+// (both triangle rules); a torus of 8x6 quads; a cube with a hole.
+#include <tessera.h>
+
+#include "compare_common.hpp"
+
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#include <opensubdiv/version.h>
+
+#include <cmath>
+#include <string>
+
+using namespace OpenSubdiv;
+
+namespace {
+
+struct Mesh {
+    std::string name;
+    std::vector<double> positions;  // 3 per vertex
+    std::vector<int> counts;        // vertices per face
+    std::vector<int> indices;
+    std::vector<int> crease_pairs;
+    std::vector<float> crease_sharpness;
+    std::vector<int> corners;
+    std::vector<float> corner_sharpness;
+    std::vector<int> holes;
+    bool edge_and_corner = false;
+    bool smooth_triangles = false;
+};
+
+struct Point {
+    double p[3];
+    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0.0; }
+    void AddWithWeight(Point const& s, double w) {
+        for (int d = 0; d < 3; ++d) p[d] += w * s.p[d];
+    }
+};
+
+void add_face(Mesh& m, std::initializer_list<int> f) {
+    m.counts.push_back(static_cast<int>(f.size()));
+    m.indices.insert(m.indices.end(), f);
+}
+
+Mesh cube() {
+    Mesh m;
+    m.name = "cube";
+    for (int i = 0; i < 8; ++i)
+        for (int b = 0; b < 3; ++b) m.positions.push_back((i >> b & 1) ? 1.0 : -1.0);
+    add_face(m, {0, 2, 3, 1});
+    add_face(m, {4, 5, 7, 6});
+    add_face(m, {0, 1, 5, 4});
+    add_face(m, {2, 6, 7, 3});
+    add_face(m, {0, 4, 6, 2});
+    add_face(m, {1, 3, 7, 5});
+    return m;
+}
+
+Mesh creased_cube() {
+    Mesh m = cube();
+    m.name = "creased cube";
+    m.crease_pairs = {0, 2, 2, 3, 4, 5, 5, 7, 1, 5};
+    m.crease_sharpness = {1.0f, 2.5f, 10.0f, 10.0f, 0.5f};
+    m.corners = {6};
+    m.corner_sharpness = {3.0f};
+    return m;
+}
+
+Mesh grid(bool edge_and_corner) {
+    Mesh m;
+    m.name = edge_and_corner ? "open grid, edge-and-corner" : "open grid, edge-only";
+    m.edge_and_corner = edge_and_corner;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            m.positions.push_back(i);
+            m.positions.push_back(j);
+            m.positions.push_back(0.1 * ((i * 3 + j * 5) % 4));
+        }
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            const int v = i + 4 * j;
+            add_face(m, {v, v + 1, v + 5, v + 4});
+        }
+    return m;
+}
+
+Mesh mixed(bool smooth_triangles) {
+    Mesh m;
+    m.name = smooth_triangles ? "triangles and a pentagon, TRI_SUB_SMOOTH" : "triangles and a pentagon";
+    m.smooth_triangles = smooth_triangles;
+    // A pentagon 0-4 around the origin, a ring of vertices 5-9 outside it,
+    // triangles and one quad between them, and an apex 10 closing a cone.
+    for (int k = 0; k < 5; ++k) {
+        const double a = 2.0 * M_PI * k / 5.0;
+        m.positions.insert(m.positions.end(), {std::cos(a), std::sin(a), 0.0});
+    }
+    for (int k = 0; k < 5; ++k) {
+        const double a = 2.0 * M_PI * (k + 0.5) / 5.0;
+        m.positions.insert(m.positions.end(), {2.0 * std::cos(a), 2.0 * std::sin(a), -0.3});
+    }
+    add_face(m, {0, 1, 2, 3, 4});
+    for (int k = 0; k < 4; ++k) {
+        add_face(m, {k, 5 + k, (k + 1) % 5});
+        add_face(m, {(k + 1) % 5, 5 + k, 5 + (k + 1) % 5});
+    }
+    add_face(m, {4, 9, 5, 0});
+    return m;
+}
+
+Mesh torus() {
+    Mesh m;
+    m.name = "torus";
+    const int nu = 8, nv = 6;
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const double u = 2.0 * M_PI * i / nu, v = 2.0 * M_PI * j / nv;
+            m.positions.insert(m.positions.end(),
+                               {(2.0 + 0.7 * std::cos(v)) * std::cos(u), (2.0 + 0.7 * std::cos(v)) * std::sin(u),
+                                0.7 * std::sin(v)});
+        }
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const int a = i + nu * j, b = (i + 1) % nu + nu * j, c = (i + 1) % nu + nu * ((j + 1) % nv),
+                      d = i + nu * ((j + 1) % nv);
+            add_face(m, {a, b, c, d});
+        }
+    return m;
+}
+
+Mesh holed_cube() {
+    Mesh m = cube();
+    m.name = "cube with a hole";
+    m.holes = {1};
+    return m;
+}
+
+void compare(const Mesh& m, int levels) {
+    const int nv = static_cast<int>(m.positions.size() / 3);
+    Far::TopologyDescriptor desc;
+    desc.numVertices = nv;
+    desc.numFaces = static_cast<int>(m.counts.size());
+    desc.numVertsPerFace = m.counts.data();
+    desc.vertIndicesPerFace = m.indices.data();
+    desc.numCreases = static_cast<int>(m.crease_sharpness.size());
+    desc.creaseVertexIndexPairs = m.crease_pairs.data();
+    desc.creaseWeights = m.crease_sharpness.data();
+    desc.numCorners = static_cast<int>(m.corners.size());
+    desc.cornerVertexIndices = m.corners.data();
+    desc.cornerWeights = m.corner_sharpness.data();
+    desc.numHoles = static_cast<int>(m.holes.size());
+    desc.holeIndices = m.holes.data();
+    Sdc::Options o;
+    o.SetVtxBoundaryInterpolation(m.edge_and_corner ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
+                                                    : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+    o.SetCreasingMethod(Sdc::Options::CREASE_UNIFORM);
+    o.SetTriangleSubdivision(m.smooth_triangles ? Sdc::Options::TRI_SUB_SMOOTH : Sdc::Options::TRI_SUB_CATMARK);
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    Far::TopologyRefiner* r = Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, o));
+    r->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
+    std::vector<Point> buf(static_cast<size_t>(r->GetNumVerticesTotal()));
+    for (int v = 0; v < nv; ++v)
+        for (int d = 0; d < 3; ++d) buf[v].p[d] = m.positions[3 * v + d];
+    Far::PrimvarRefinerReal<double> pr(*r);
+    Point* src = buf.data();
+    for (int l = 1; l <= levels; ++l) {
+        Point* dst = src + r->GetLevel(l - 1).GetNumVertices();
+        pr.Interpolate(l, src, dst);
+        src = dst;
+    }
+    const Far::TopologyLevel& last = r->GetLevel(levels);
+
+    std::vector<size_t> offsets{0};
+    for (int c : m.counts) offsets.push_back(offsets.back() + static_cast<size_t>(c));
+    std::vector<uint32_t> idx(m.indices.begin(), m.indices.end());
+    std::vector<uint32_t> pairs(m.crease_pairs.begin(), m.crease_pairs.end());
+    std::vector<uint32_t> corners(m.corners.begin(), m.corners.end());
+    std::vector<uint32_t> holes(m.holes.begin(), m.holes.end());
+    tsr_subdiv_tags tags{};
+    tags.n_creases = m.crease_sharpness.size();
+    tags.crease_vertices = pairs.data();
+    tags.crease_sharpness = m.crease_sharpness.data();
+    tags.n_corners = corners.size();
+    tags.corner_vertices = corners.data();
+    tags.corner_sharpness = m.corner_sharpness.data();
+    tags.n_holes = holes.size();
+    tags.holes = holes.data();
+    tsr_subdiv_options opts = tsr_subdiv_options_default();
+    opts.boundary = m.edge_and_corner ? TSR_BOUNDARY_EDGE_AND_CORNER : TSR_BOUNDARY_EDGE_ONLY;
+    opts.triangles = m.smooth_triangles ? TSR_TRIANGLES_SMOOTH : TSR_TRIANGLES_CATMARK;
+    tsr_surface* s = nullptr;
+    check_status(tsr_subdivide_catmark(m.positions.data(), static_cast<size_t>(nv), offsets.data(), m.counts.size(),
+                                       idx.data(), &tags, &opts, static_cast<uint32_t>(levels), &s),
+                 "tsr_subdivide_catmark");
+    size_t n_vertices = 0, n_faces = 0, n_indices = 0;
+    check_status(tsr_surface_counts(s, &n_vertices, &n_faces, &n_indices), "counts");
+    const double* pos = nullptr;
+    const size_t* foff = nullptr;
+    const uint32_t* fidx = nullptr;
+    check_status(tsr_surface_arrays(s, &pos, &foff, &fidx, nullptr), "arrays");
+
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (size_t v = 0; v < m.positions.size() / 3; ++v)
+        for (int d = 0; d < 3; ++d) {
+            lo[d] = std::min(lo[d], m.positions[3 * v + d]);
+            hi[d] = std::max(hi[d], m.positions[3 * v + d]);
+        }
+    const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    bool same_count = n_vertices == static_cast<size_t>(last.GetNumVertices());
+    double worst = 0.0;
+    if (same_count)
+        for (size_t v = 0; v < n_vertices; ++v)
+            for (int d = 0; d < 3; ++d) worst = std::max(worst, std::fabs(pos[3 * v + d] - src[v].p[d]));
+    bool same_faces = true;
+    size_t f_out = 0;
+    for (int f = 0; f < last.GetNumFaces() && same_faces; ++f) {
+        if (last.IsFaceHole(f)) continue;
+        Far::ConstIndexArray fv = last.GetFaceVertices(f);
+        if (f_out >= n_faces || foff[f_out + 1] - foff[f_out] != static_cast<size_t>(fv.size())) {
+            same_faces = false;
+            break;
+        }
+        for (int c = 0; c < fv.size(); ++c)
+            if (fidx[foff[f_out] + static_cast<size_t>(c)] != static_cast<uint32_t>(fv[c])) same_faces = false;
+        ++f_out;
+    }
+    same_faces = same_faces && f_out == n_faces;
+    std::printf("%s, level %d: %zu vertices, %zu faces; max |difference| %.2e (%.2e of the diagonal)\n",
+                m.name.c_str(), levels, n_vertices, n_faces, worst, worst / diag);
+    expect(same_count, "same vertex count as OpenSubdiv");
+    expect(same_count && worst <= 1e-12 * diag, "positions within 1e-12 of the bounding-box diagonal");
+    expect(same_faces, "same faces in the same order (holes left out)");
+    tsr_surface_free(s);
+    delete r;
+}
+
+}  // namespace
+
+int main() {
+    std::printf("OpenSubdiv %d.%d.%d\n", OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
+    const Mesh meshes[] = {cube(),       creased_cube(), grid(false), grid(true),
+                           mixed(false), mixed(true),    torus(),     holed_cube()};
+    for (const Mesh& m : meshes)
+        for (int levels = 1; levels <= 4; ++levels) compare(m, levels);
+    return failures ? 1 : 0;
+}
