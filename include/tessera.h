@@ -61,6 +61,12 @@
 #define TSR_TRIANGLES_SMOOTH 1
 
 /**
+ * Crease and corner sharpness at or above which an edge or vertex is
+ * infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
+ */
+#define TSR_SHARPNESS_INFINITE 10.0
+
+/**
  * `opposite[h]` of a boundary half-face.
  */
 #define TSR_BOUNDARY UINT32_MAX
@@ -69,12 +75,6 @@
  * The tet index reported for a point outside the mesh.
  */
 #define TSR_NO_TET UINT32_MAX
-
-/**
- * Sharpness at or above which an edge or vertex is infinitely sharp
- * (OpenSubdiv's `SHARPNESS_INFINITE`).
- */
-#define INFINITELY_SHARP 10.0
 
 /**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
@@ -510,7 +510,8 @@ typedef struct tsr_subdiv_options {
 
 /**
  * Sharpness tags of a base mesh. Any array may be NULL when its count is
- * 0. Sharpness is ≥ 0; 10 and above is infinitely sharp; fractional
+ * 0. Sharpness is ≥ 0; `TSR_SHARPNESS_INFINITE` (10) and above is
+ * infinitely sharp; fractional
  * values blend, decreasing by one per level.
  */
 typedef struct tsr_subdiv_tags {

@@ -32,6 +32,11 @@ pub const TSR_TRIANGLES_CATMARK: u32 = 0;
 /// `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
 pub const TSR_TRIANGLES_SMOOTH: u32 = 1;
 
+/// Crease and corner sharpness at or above which an edge or vertex is
+/// infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
+pub const TSR_SHARPNESS_INFINITE: f32 = 10.0;
+const _: () = assert!(TSR_SHARPNESS_INFINITE == crate::subdiv::INFINITELY_SHARP);
+
 /// The default subdivision options (OpenSubdiv's regression defaults).
 #[no_mangle]
 pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
@@ -43,7 +48,8 @@ pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
 }
 
 /// Sharpness tags of a base mesh. Any array may be NULL when its count is
-/// 0. Sharpness is ≥ 0; 10 and above is infinitely sharp; fractional
+/// 0. Sharpness is ≥ 0; `TSR_SHARPNESS_INFINITE` (10) and above is
+/// infinitely sharp; fractional
 /// values blend, decreasing by one per level.
 #[allow(non_camel_case_types)]
 #[repr(C)]
