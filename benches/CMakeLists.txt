@@ -79,3 +79,18 @@ target_compile_options(slices PRIVATE -Wall -Wextra -pedantic)
 # Marching cubes against vtkFlyingEdges3D, vtkSynchronizedTemplates3D and vtkMarchingCubes.
 add_executable(isosurface isosurface.cpp)
 target_link_libraries(isosurface PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)
+
+# Catmull-Clark subdivision against OpenSubdiv's Far (libosd-dev); Debian's
+# OpenSubdiv CMake package is unusable (it names static libraries the package
+# does not ship), so osdCPU is located directly.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h)
+find_library(OPENSUBDIV_CPU_LIBRARY NAMES osdCPU)
+if(OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY)
+  add_executable(subdiv subdiv.cpp)
+  target_include_directories(subdiv PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(subdiv PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY})
+  set_target_properties(subdiv PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(subdiv PRIVATE -Wall -Wextra -pedantic)
+else()
+  message(STATUS "OpenSubdiv not found: benches/subdiv.cpp is not built")
+endif()

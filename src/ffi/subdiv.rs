@@ -2,7 +2,9 @@
 //! Catmark rules.
 
 use super::surface::{give_surface, tsr_surface};
-use super::{arg_mut, arg_options, arg_ref, arg_slice, guard, tsr_status};
+use super::{
+    arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status,
+};
 use crate::subdiv::{Boundary, CatmarkOptions, Refiner, Tags, TriangleRule};
 use crate::{Error, Result};
 
@@ -125,6 +127,155 @@ fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
     })
 }
 
+/// A refined subdivision hierarchy: the topology of every level and the
+/// stencils between them, for interpolating any number of attributes.
+#[allow(non_camel_case_types)]
+pub struct tsr_subdiv_refiner(Refiner);
+
+/// The base mesh of a C call, read and checked.
+struct BaseMesh<'a> {
+    n_vertices: usize,
+    offsets: &'a [usize],
+    indices: &'a [u32],
+}
+
+/// # Safety
+/// As for `tsr_subdivide_catmark`'s arguments.
+unsafe fn base_from_c<'a>(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+) -> Result<BaseMesh<'a>> {
+    let offsets = arg_slice(
+        offsets,
+        n_faces
+            .checked_add(1)
+            .ok_or_else(|| Error::invalid("n_faces overflows"))?,
+        "offsets",
+    )?;
+    if offsets.first() != Some(&0) || offsets.windows(2).any(|w| w[1] < w[0]) {
+        return Err(Error::invalid("offsets must start at 0 and never decrease"));
+    }
+    let n_indices = *offsets.last().expect("n_faces + 1 offsets");
+    Ok(BaseMesh {
+        n_vertices,
+        offsets,
+        indices: arg_slice(indices, n_indices, "indices")?,
+    })
+}
+
+/// Refines a polygon mesh's topology `levels` times by Catmull–Clark
+/// (OpenSubdiv's Catmark rules), keeping every level and the stencils
+/// between them; attributes are then interpolated with
+/// `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
+/// (without positions). On success `*out` receives a refiner to release
+/// with `tsr_subdiv_refiner_free`. Errors as for `tsr_subdivide_catmark`;
+/// `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_refine_catmark(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_subdiv_refiner,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+        let tags = tags_from_c(tags)?;
+        let options = options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let refiner = crate::parallel::install(|| {
+            Refiner::catmark(
+                base.n_vertices,
+                base.offsets,
+                base.indices,
+                &tags,
+                &options,
+                levels as usize,
+            )
+        })??;
+        *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
+        Ok(())
+    })
+}
+
+/// The vertex and face counts of level `level` of a refiner (0 is the base
+/// mesh; hole faces included). Any out-pointer may be NULL. Errors:
+/// `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (level beyond
+/// the refinement).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_level_counts(
+    refiner: *const tsr_subdiv_refiner,
+    level: u32,
+    n_vertices: *mut usize,
+    n_faces: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let r = &arg_ref(refiner, "refiner")?.0;
+        if level as usize > r.max_level() {
+            return Err(Error::invalid(format!(
+                "level {level}: refined to {} levels",
+                r.max_level()
+            )));
+        }
+        let l = r.level(level as usize);
+        if let Some(n) = arg_opt_mut(n_vertices, "n_vertices")? {
+            *n = l.num_vertices();
+        }
+        if let Some(n) = arg_opt_mut(n_faces, "n_faces")? {
+            *n = l.num_faces();
+        }
+        Ok(())
+    })
+}
+
+/// Interpolates a per-vertex attribute of `components` doubles per base
+/// vertex (`base`: n_vertices·components values) to the last level,
+/// writing its vertices' values to `out` (last-level vertices·components
+/// doubles), in parallel. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (`components` 0); `out` is untouched on
+/// error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_interpolate(
+    refiner: *const tsr_subdiv_refiner,
+    base: *const f64,
+    components: usize,
+    out: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let r = &arg_ref(refiner, "refiner")?.0;
+        if components == 0 {
+            return Err(Error::invalid("components is 0"));
+        }
+        let count = |n: usize| {
+            n.checked_mul(components)
+                .ok_or_else(|| Error::invalid("components overflows"))
+        };
+        let base = arg_slice(base, count(r.level(0).num_vertices())?, "base")?;
+        let out = arg_slice_mut(out, count(r.level(r.max_level()).num_vertices())?, "out")?;
+        let values = crate::parallel::install(|| r.interpolate(base, components))??;
+        out.copy_from_slice(values.last().expect("a level"));
+        Ok(())
+    })
+}
+
+/// Releases a refiner. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_refiner_free(refiner: *mut tsr_subdiv_refiner) {
+    let _ = guard(|| {
+        if !refiner.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(refiner) });
+        }
+        Ok(())
+    });
+}
+
 /// Catmull–Clark subdivision of a polygon mesh, `levels` times, with
 /// OpenSubdiv's Catmark rules.
 ///
@@ -164,15 +315,8 @@ pub unsafe extern "C" fn tsr_subdivide_catmark(
                 .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
             "positions",
         )?;
-        let offsets = arg_slice(
-            offsets,
-            n_faces
-                .checked_add(1)
-                .ok_or_else(|| Error::invalid("n_faces overflows"))?,
-            "offsets",
-        )?;
-        let n_indices = *offsets.last().expect("n_faces + 1 offsets");
-        let indices = arg_slice(indices, n_indices, "indices")?;
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
         let tags = tags_from_c(tags)?;
         let options = options_from_c(options)?;
         let out = arg_mut(out, "out")?;
@@ -185,9 +329,9 @@ pub unsafe extern "C" fn tsr_subdivide_catmark(
         }
         let mesh = crate::parallel::install(|| {
             Refiner::catmark(
-                n_vertices,
-                offsets,
-                indices,
+                base.n_vertices,
+                base.offsets,
+                base.indices,
                 &tags,
                 &options,
                 levels as usize,
