@@ -126,13 +126,13 @@ pub(crate) fn refine(parent: &Level, triangles: TriangleRule) -> (Level, Stencil
                 mask(p_rule, &sharp, f64::from(w), &mut terms);
             }
         }
-        stencils.push(&terms);
+        stencils.push(&mut terms);
     }
     // Face points.
     for f in 0..nf {
         terms.clear();
         face_point(f, 1.0, &mut terms);
-        stencils.push(&terms);
+        stencils.push(&mut terms);
     }
     // Edge points.
     for e in 0..ne {
@@ -168,36 +168,15 @@ pub(crate) fn refine(parent: &Level, triangles: TriangleRule) -> (Level, Stencil
                 face_point(f as usize, (1.0 - p) * face_w, &mut terms);
             }
         }
-        stencils.push(&terms);
+        stencils.push(&mut terms);
     }
 
-    // Child topology.
+    // Child topology. Child edges in OpenSubdiv's order: each face's
+    // interior edges (face point to the children of its edges), then both
+    // halves of each edge (towards its first, then its second vertex).
     let (face_child, edge_child) = (|f: usize| (nv + f) as u32, |e: u32| (nv + nf) as u32 + e);
-    let mut offsets = vec![0u32];
-    let mut items = Vec::with_capacity(4 * parent.faces.row_items());
-    let mut holes = Vec::new();
-    for f in 0..nf {
-        let face = parent.face(f);
-        let n = face.len();
-        let fe = parent.face_edge_row(f);
-        for j in 0..n {
-            let quad = [
-                face[j],
-                edge_child(fe[j]),
-                face_child(f),
-                edge_child(fe[(j + n - 1) % n]),
-            ];
-            match n {
-                4 => items.extend((0..4).map(|p| quad[(p + 4 - j) % 4])),
-                _ => items.extend(quad),
-            }
-            offsets.push(items.len() as u32);
-            holes.push(parent.holes[f]);
-        }
-    }
-    // Child edges in OpenSubdiv's order: each face's interior edges (face
-    // point to the children of its edges), then both halves of each edge.
-    let mut edges = Vec::with_capacity(parent.faces.row_items() + 2 * ne);
+    let corners = parent.faces.row_items();
+    let mut edges = Vec::with_capacity(corners + 2 * ne);
     for f in 0..nf {
         edges.extend(
             parent
@@ -210,7 +189,49 @@ pub(crate) fn refine(parent: &Level, triangles: TriangleRule) -> (Level, Stencil
         let c = edge_child(e as u32);
         edges.extend([[c, a], [c, b]]);
     }
-    let mut child = Level::from_faces(nv + nf + ne, Rows::from_parts(offsets, items), holes, edges);
+    let half = |e: u32, v: u32| {
+        (corners + 2 * e as usize + usize::from(parent.edges[e as usize][0] != v)) as u32
+    };
+    let mut offsets = Vec::with_capacity(corners + 1);
+    offsets.push(0u32);
+    let mut items = Vec::with_capacity(4 * corners);
+    let mut face_edges = Vec::with_capacity(4 * corners);
+    let mut holes = Vec::with_capacity(corners);
+    let mut first_interior = 0;
+    for f in 0..nf {
+        let face = parent.face(f);
+        let n = face.len();
+        let fe = parent.face_edge_row(f);
+        for j in 0..n {
+            let prev = (j + n - 1) % n;
+            let quad = [
+                face[j],
+                edge_child(fe[j]),
+                face_child(f),
+                edge_child(fe[prev]),
+            ];
+            let quad_edges = [
+                half(fe[j], face[j]),
+                (first_interior + j) as u32,
+                (first_interior + prev) as u32,
+                half(fe[prev], face[j]),
+            ];
+            // A quad's child is rotated so its corner sits at position j.
+            let turn = if n == 4 { 4 - j } else { 0 };
+            items.extend((0..4).map(|p| quad[(p + turn) % 4]));
+            face_edges.extend((0..4).map(|p| quad_edges[(p + turn) % 4]));
+            offsets.push(items.len() as u32);
+            holes.push(parent.holes[f]);
+        }
+        first_interior += n;
+    }
+    let mut child = Level::from_edges(
+        nv + nf + ne,
+        Rows::from_parts(offsets, items),
+        face_edges,
+        edges,
+        holes,
+    );
     for (ce, &[a, b]) in child.edges.iter().enumerate() {
         let (lo, hi) = (a.min(b) as usize, a.max(b) as usize);
         if lo < nv && hi >= nv + nf {

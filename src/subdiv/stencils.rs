@@ -23,17 +23,17 @@ impl Stencils {
         }
     }
 
-    /// Appends a child vertex made of `terms` (parent, weight), merging
-    /// repeated parents in order of first appearance.
-    pub(crate) fn push(&mut self, terms: &[(u32, f64)]) {
+    /// Appends a child vertex made of `terms` (parent, weight), sorted by
+    /// parent with repeated parents merged.
+    pub(crate) fn push(&mut self, terms: &mut [(u32, f64)]) {
+        terms.sort_unstable_by_key(|t| t.0);
         let start = self.sources.len();
-        for &(v, w) in terms {
-            match self.sources[start..].iter().position(|&s| s == v) {
-                Some(i) => self.weights[start + i] += w,
-                None => {
-                    self.sources.push(v);
-                    self.weights.push(w);
-                }
+        for &(v, w) in terms.iter() {
+            if self.sources.len() > start && self.sources.last() == Some(&v) {
+                *self.weights.last_mut().expect("a weight") += w;
+            } else {
+                self.sources.push(v);
+                self.weights.push(w);
             }
         }
         self.offsets.push(self.sources.len() as u32);

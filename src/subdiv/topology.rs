@@ -127,7 +127,7 @@ impl Level {
             offsets: offsets.iter().map(|&o| o as u32).collect(),
             items: indices.to_vec(),
         };
-        let mut level = Self::from_faces(num_vertices, faces, vec![false; nf], Vec::new());
+        let mut level = Self::from_faces(num_vertices, faces, vec![false; nf]);
         let mut lookup: HashMap<[u32; 2], u32> = HashMap::with_capacity(level.edges.len());
         for (e, &[a, b]) in level.edges.iter().enumerate() {
             lookup.insert([a.min(b), a.max(b)], e as u32);
@@ -164,22 +164,13 @@ impl Level {
     }
 
     /// The level of `faces` (already validated), edges numbered in the
-    /// order faces first use them (or as given in `edges`, which must hold
-    /// every face edge once), incidences derived, boundary and
+    /// order faces first use them, incidences derived, boundary and
     /// non-manifold components sharpened.
-    pub(crate) fn from_faces(
-        num_vertices: usize,
-        faces: Rows,
-        holes: Vec<bool>,
-        mut edges: Vec<[u32; 2]>,
-    ) -> Self {
-        let nf = faces.len();
+    pub(crate) fn from_faces(num_vertices: usize, faces: Rows, holes: Vec<bool>) -> Self {
         let mut lookup: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.items.len());
-        for (e, &[a, b]) in edges.iter().enumerate() {
-            lookup.insert((a.min(b), a.max(b)), e as u32);
-        }
+        let mut edges: Vec<[u32; 2]> = Vec::new();
         let mut face_edges = Vec::with_capacity(faces.items.len());
-        for f in 0..nf {
+        for f in 0..faces.len() {
             let face = faces.row(f);
             for j in 0..face.len() {
                 let (a, b) = (face[j], face[(j + 1) % face.len()]);
@@ -190,6 +181,19 @@ impl Level {
                 face_edges.push(e);
             }
         }
+        Self::from_edges(num_vertices, faces, face_edges, edges, holes)
+    }
+
+    /// The level of `faces` whose edges are known: `face_edges[k]` is the
+    /// edge from face vertex k to the next.
+    pub(crate) fn from_edges(
+        num_vertices: usize,
+        faces: Rows,
+        face_edges: Vec<u32>,
+        edges: Vec<[u32; 2]>,
+        holes: Vec<bool>,
+    ) -> Self {
+        let nf = faces.len();
         let edge_faces = Rows::from_pairs(
             edges.len(),
             (0..nf).flat_map(|f| {
