@@ -5,22 +5,18 @@
 //! and the error paths.
 
 use tessera::subdiv::{Boundary, CatmarkOptions, Refiner, Tags, TriangleRule, INFINITELY_SHARP};
+use tessera::surface::shapes;
 
-/// The cube [−1, 1]³: vertex i has coordinates from its bits (x bit 0).
+/// The cube [−1, 1]³ (the library's unit cube scaled about its centre):
+/// positions, face offsets, face vertices.
 fn cube() -> (Vec<[f64; 3]>, Vec<usize>, Vec<u32>) {
-    let p = (0..8)
-        .map(|i| [0, 1, 2].map(|b| if i >> b & 1 == 1 { 1.0 } else { -1.0 }))
+    let c = shapes::cube();
+    let p = c
+        .positions()
+        .iter()
+        .map(|x| x.map(|v| 2.0 * v - 1.0))
         .collect();
-    let faces: [[u32; 4]; 6] = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let offsets = (0..=6).map(|f| 4 * f).collect();
-    (p, offsets, faces.concat())
+    (p, c.offsets().to_vec(), c.indices().to_vec())
 }
 
 fn refine(
