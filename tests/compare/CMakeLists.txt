@@ -323,7 +323,8 @@ target_compile_options(isosurface_wrapper PRIVATE -Werror -Wshadow -Wconversion 
 add_test(NAME isosurface_wrapper COMMAND isosurface_wrapper)
 set_tests_properties(isosurface_error_paths isosurface_wrapper PROPERTIES TIMEOUT 30)
 
-# (m) Catmull-Clark subdivision (tsr_subdivide_catmark) against OpenSubdiv's
+# (m) Catmull-Clark subdivision: the C ABI's error paths (plain C11), and
+# tsr_subdivide_catmark against OpenSubdiv's
 # Far::TopologyRefiner and PrimvarRefinerReal<double>, levels 1-4: same
 # vertex numbering, positions within 1e-12 of the bounding-box diagonal,
 # same faces. Skipped (exit 77) without OpenSubdiv (libosd-dev).
@@ -339,3 +340,7 @@ else()
   add_test(NAME compare_osd_catmark COMMAND skip_missing "compare_osd_catmark needs OpenSubdiv")
 endif()
 set_tests_properties(compare_osd_catmark PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+tessera_c_test(subdiv_error_paths subdiv_error_paths.c)
+target_link_libraries(subdiv_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME subdiv_error_paths COMMAND subdiv_error_paths)
+set_tests_properties(subdiv_error_paths PROPERTIES TIMEOUT 30)

@@ -1,0 +1,150 @@
+/*
+ * subdiv_error_paths: every documented failure of tsr_subdivide_catmark and
+ * the refiner functions gives its exact status and a fresh message naming the
+ * fault and leaves *out untouched -- faces with fewer than 3 or repeated
+ * vertices, indices out of range, decreasing offsets, creases that are not
+ * edges, negative or NaN sharpness, corners and holes out of range, bad
+ * options, non-finite positions, levels whose output would overflow 32-bit
+ * indices (refused before allocating) -- and the successful calls give the
+ * counts Catmull-Clark implies. Plain C11.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include <tessera.h>
+
+#include "expect.h"
+
+#define SENTINEL ((tsr_surface *)(uintptr_t)0x5e47)
+#define REFINER_SENTINEL ((tsr_subdiv_refiner *)(uintptr_t)0x5e48)
+
+int main(void)
+{
+    /* The cube [0, 1]^3: vertex x + 2y + 4z. */
+    double p[24];
+    const size_t offsets[7] = {0, 4, 8, 12, 16, 20, 24};
+    const uint32_t cube[24] = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
+    uint32_t bad[24];
+    const size_t decreasing[7] = {0, 4, 8, 6, 16, 20, 24};
+    const size_t two_gon[2] = {0, 2};
+    uint32_t pair[2] = {0, 7};
+    float sharp = 1.0f;
+    uint32_t vertex = 9, face = 6;
+    tsr_subdiv_tags tags = {0};
+    tsr_subdiv_options options = tsr_subdiv_options_default();
+    tsr_surface *out = SENTINEL;
+    tsr_subdiv_refiner *refiner = REFINER_SENTINEL;
+    size_t i, nv = 0, nf = 0;
+    double values[8], refined[98];
+
+    for (i = 0; i < 8; ++i) {
+        p[3 * i] = (double)(i & 1);
+        p[3 * i + 1] = (double)(i >> 1 & 1);
+        p[3 * i + 2] = (double)(i >> 2 & 1);
+        values[i] = (double)i;
+    }
+
+    /* NULL arguments. */
+    EXPECT_ERROR(tsr_subdivide_catmark(NULL, 8, offsets, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_NULL_ARGUMENT,
+                 "positions");
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, NULL, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_NULL_ARGUMENT,
+                 "offsets");
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, NULL, NULL, NULL, 1, &out), TSR_ERROR_NULL_ARGUMENT,
+                 "indices");
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, NULL, 1, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    tags.n_creases = 1;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 1, &out), TSR_ERROR_NULL_ARGUMENT,
+                 "crease_vertices");
+    tags.n_creases = 0;
+    EXPECT(out == SENTINEL);
+
+    /* Bad faces. */
+    for (i = 0; i < 24; ++i) {
+        bad[i] = cube[i];
+    }
+    bad[5] = 8;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, bad, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "vertex 8");
+    bad[5] = 4;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, bad, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "repeats");
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, two_gon, 1, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "fewer than 3");
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, decreasing, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "offsets");
+
+    /* Bad tags. */
+    tags.n_creases = 1;
+    tags.crease_vertices = pair;
+    tags.crease_sharpness = &sharp;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "not an edge");
+    pair[1] = 2;
+    sharp = -1.0f;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "sharpness");
+    sharp = NAN;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "sharpness");
+    sharp = 2.5f;
+    tags.n_corners = 1;
+    tags.corner_vertices = &vertex;
+    tags.corner_sharpness = &sharp;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "corner 9");
+    vertex = 6;
+    tags.n_holes = 1;
+    tags.holes = &face;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "hole 6");
+    face = 1;
+
+    /* Bad options, positions and levels. */
+    options.boundary = 5;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, &options, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "boundary");
+    options = tsr_subdiv_options_default();
+    options.triangles = 2;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, &options, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "triangles");
+    options = tsr_subdiv_options_default();
+    options.struct_size = 2;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, &options, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "struct_size");
+    options = tsr_subdiv_options_default();
+    p[4] = NAN;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "not finite");
+    p[4] = 0.0;
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, NULL, 16, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "2^32");
+    EXPECT_ERROR(tsr_subdiv_refine_catmark(8, offsets, 6, cube, NULL, NULL, 20, &refiner), TSR_ERROR_INVALID_ARGUMENT,
+                 "2^32");
+    EXPECT(out == SENTINEL && refiner == REFINER_SENTINEL);
+
+    /* Success: the creased, cornered, holed cube at level 2 has 98 vertices
+     * and 96 faces, 16 of them (the hole's) left out of the surface. */
+    EXPECT(tsr_subdivide_catmark(p, 8, offsets, 6, cube, &tags, NULL, 2, &out) == TSR_OK);
+    EXPECT(tsr_surface_counts(out, &nv, &nf, NULL) == TSR_OK && nv == 98 && nf == 80);
+    tsr_surface_free(out);
+    EXPECT(tsr_subdiv_refine_catmark(8, offsets, 6, cube, &tags, NULL, 2, &refiner) == TSR_OK);
+    EXPECT(tsr_subdiv_level_counts(refiner, 2, &nv, &nf) == TSR_OK && nv == 98 && nf == 96);
+    EXPECT_ERROR(tsr_subdiv_level_counts(refiner, 3, &nv, &nf), TSR_ERROR_INVALID_ARGUMENT, "level 3");
+    EXPECT_ERROR(tsr_subdiv_interpolate(refiner, values, 0, refined), TSR_ERROR_INVALID_ARGUMENT, "components");
+    EXPECT_ERROR(tsr_subdiv_interpolate(refiner, NULL, 1, refined), TSR_ERROR_NULL_ARGUMENT, "base");
+    EXPECT(tsr_subdiv_interpolate(refiner, values, 1, refined) == TSR_OK);
+    /* Base vertices keep their numbers; every value stays within the base
+     * range (convex weights on the closed cube). */
+    for (i = 0; i < 98; ++i) {
+        if (!(refined[i] >= 0.0 && refined[i] <= 7.0)) {
+            break;
+        }
+    }
+    EXPECT(i == 98);
+    tsr_subdiv_refiner_free(refiner);
+    tsr_subdiv_refiner_free(NULL);
+
+    printf("%d checks, %d failed\n", checks, failures);
+    return failures ? 1 : 0;
+}
