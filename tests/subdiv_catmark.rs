@@ -29,7 +29,7 @@ fn refine(
 ) -> (Refiner, Vec<[f64; 3]>) {
     let r = Refiner::catmark(p.len(), offsets, indices, tags, options, levels).unwrap();
     let flat: Vec<f64> = p.iter().flatten().copied().collect();
-    let out = r.interpolate(&flat, 3).unwrap().pop().unwrap();
+    let out = r.interpolate(&flat, 3, levels).unwrap();
     let pts = out.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     (r, pts)
 }
@@ -166,7 +166,7 @@ fn stencils_reproduce_affine_functions() {
         let (r, q) = refine(&p, &offsets, &indices, &tags, &options, 3);
         let f = |x: &[f64; 3]| 2.0 * x[0] - 0.5 * x[1] + 3.0 * x[2] + 1.0;
         let values: Vec<f64> = p.iter().map(f).collect();
-        let refined = r.interpolate(&values, 1).unwrap().pop().unwrap();
+        let refined = r.interpolate(&values, 1, 3).unwrap();
         for (x, v) in q.iter().zip(&refined) {
             assert!((f(x) - v).abs() < 1e-12, "{triangles:?}");
         }

@@ -258,8 +258,8 @@ pub unsafe extern "C" fn tsr_subdiv_interpolate(
         };
         let base = arg_slice(base, count(r.level(0).num_vertices())?, "base")?;
         let out = arg_slice_mut(out, count(r.level(r.max_level()).num_vertices())?, "out")?;
-        let values = crate::parallel::install(|| r.interpolate(base, components))??;
-        out.copy_from_slice(values.last().expect("a level"));
+        let values = crate::parallel::install(|| r.interpolate(base, components, r.max_level()))??;
+        out.copy_from_slice(&values);
         Ok(())
     })
 }

@@ -138,8 +138,8 @@ impl Refiner {
     }
 
     /// An attribute with `components` values per base vertex, refined to
-    /// every level: element `l` holds level `l`'s values.
-    pub fn interpolate(&self, base: &[f64], components: usize) -> Result<Vec<Vec<f64>>> {
+    /// level `l` (only the level being made and the one before it are held).
+    pub fn interpolate(&self, base: &[f64], components: usize, l: usize) -> Result<Vec<f64>> {
         if base.len() != components * self.levels[0].num_vertices() {
             return Err(Error::invalid(format!(
                 "{} values for {} vertices of {components} components",
@@ -147,26 +147,24 @@ impl Refiner {
                 self.levels[0].num_vertices()
             )));
         }
-        let mut out = vec![base.to_vec()];
-        for s in &self.stencils[1..] {
-            let next = s.apply(out.last().expect("a level"), components)?;
-            out.push(next);
-        }
-        Ok(out)
-    }
-
-    /// The surface of level `l` (holes left out) with positions refined from
-    /// the base `positions`.
-    pub fn surface(&self, l: usize, positions: &[[f64; 3]]) -> Result<SurfaceMesh> {
         if l > self.max_level() {
             return Err(Error::invalid(format!(
                 "level {l}: refined to {} levels",
                 self.max_level()
             )));
         }
+        let mut values = base.to_vec();
+        for s in &self.stencils[1..=l] {
+            values = s.apply(&values, components)?;
+        }
+        Ok(values)
+    }
+
+    /// The surface of level `l` (holes left out) with positions refined from
+    /// the base `positions`.
+    pub fn surface(&self, l: usize, positions: &[[f64; 3]]) -> Result<SurfaceMesh> {
         let flat: Vec<f64> = positions.iter().flatten().copied().collect();
-        let mut levels = self.interpolate(&flat, 3)?;
-        let p = levels.swap_remove(l);
+        let p = self.interpolate(&flat, 3, l)?;
         let (offsets, indices) = self.levels[l].surface_faces();
         SurfaceMesh::from_parts(
             p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),

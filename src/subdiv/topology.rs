@@ -224,14 +224,15 @@ impl Level {
             vertex_sharpness: vec![0.0; num_vertices],
             holes,
         };
-        level.edge_sharpness = (0..level.edges.len())
-            .map(|e| match level.is_manifold_interior_edge(e) {
-                true => 0.0,
-                false => INFINITELY_SHARP,
-            })
+        let manifold: Vec<bool> = (0..level.edges.len())
+            .map(|e| level.is_manifold_interior_edge(e))
+            .collect();
+        level.edge_sharpness = manifold
+            .iter()
+            .map(|&m| if m { 0.0 } else { INFINITELY_SHARP })
             .collect();
         for v in 0..num_vertices {
-            if level.is_non_manifold_vertex(v) {
+            if level.is_non_manifold_vertex(v, &manifold) {
                 level.vertex_sharpness[v] = INFINITELY_SHARP;
             }
         }
@@ -259,7 +260,8 @@ impl Level {
 
     /// Whether the faces around vertex `v` fail to form one fan (see
     /// [`Level::new`]).
-    fn is_non_manifold_vertex(&self, v: usize) -> bool {
+    /// `manifold[e]`: whether edge e is a manifold interior edge.
+    fn is_non_manifold_vertex(&self, v: usize, manifold: &[bool]) -> bool {
         let edges = self.vertex_edges.row(v);
         let faces = self.vertex_faces.row(v);
         if faces.is_empty() {
@@ -267,11 +269,7 @@ impl Level {
         }
         let non_manifold = edges
             .iter()
-            .filter(|&&e| {
-                self.edge_faces.row(e as usize).len() > 2
-                    || (self.edge_faces.row(e as usize).len() == 2
-                        && !self.is_manifold_interior_edge(e as usize))
-            })
+            .filter(|&&e| self.edge_faces.row(e as usize).len() >= 2 && !manifold[e as usize])
             .count();
         let boundary = edges
             .iter()
