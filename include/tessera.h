@@ -921,7 +921,8 @@ extern "C" {
 /**
  * The human-readable message of the most recent failed call on the calling
  * thread ("" if none has failed). Successful calls leave it unchanged. The
- * pointer stays valid until the next failing call on this thread; never NULL.
+ * pointer stays valid until the next failing call on this thread or until
+ * the thread exits; never NULL.
  */
 const char *tsr_last_error_message(void);
 

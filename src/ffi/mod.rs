@@ -118,7 +118,8 @@ pub(crate) fn guard_value<T>(fallback: T, f: impl FnOnce() -> T) -> T {
 
 /// The human-readable message of the most recent failed call on the calling
 /// thread ("" if none has failed). Successful calls leave it unchanged. The
-/// pointer stays valid until the next failing call on this thread; never NULL.
+/// pointer stays valid until the next failing call on this thread or until
+/// the thread exits; never NULL.
 #[no_mangle]
 pub extern "C" fn tsr_last_error_message() -> *const c_char {
     guard_value(c"".as_ptr(), || LAST_ERROR.with(|e| e.borrow().as_ptr()))

@@ -50,9 +50,10 @@ static const char *write_nrrd(int slot, const char *name, const char *header, si
 
 static void *thread_message(void *arg)
 {
-    /* The message is thread-local: a new thread that has not failed sees "". */
-    const char **out = arg;
-    *out = tsr_last_error_message();
+    /* The message is thread-local: a new thread that has not failed sees "".
+     * The pointer dies with the thread, so the text is copied here. */
+    char *out = arg;
+    snprintf(out, 512, "%s", tsr_last_error_message());
     return NULL;
 }
 
@@ -91,7 +92,7 @@ static void version_and_misc(void)
     {
         /* Successful calls leave the message unchanged; it is per thread. */
         pthread_t th;
-        const char *other = NULL;
+        char other[512] = "not written";
         char before[512];
         tsr_grid *g = NULL;
         prime();
@@ -99,8 +100,8 @@ static void version_and_misc(void)
         EXPECT_OK(tsr_grid_create_marschner_lobb(3, &g));
         EXPECT(strcmp(tsr_last_error_message(), before) == 0);
         tsr_grid_free(g);
-        EXPECT(pthread_create(&th, NULL, thread_message, (void *)&other) == 0 && pthread_join(th, NULL) == 0);
-        EXPECT(other != NULL && other[0] == '\0');
+        EXPECT(pthread_create(&th, NULL, thread_message, (void *)other) == 0 && pthread_join(th, NULL) == 0);
+        EXPECT(other[0] == '\0');
     }
 }
 
