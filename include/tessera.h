@@ -61,6 +61,17 @@
 #define TSR_TRIANGLES_SMOOTH 1
 
 /**
+ * `tsr_subdiv_options.creasing`: semi-sharp creases lose one per level.
+ */
+#define TSR_CREASING_UNIFORM 0
+
+/**
+ * `tsr_subdiv_options.creasing`: Chaikin's rule, sharpness averaged along
+ * crease chains.
+ */
+#define TSR_CREASING_CHAIKIN 1
+
+/**
  * Crease and corner sharpness at or above which an edge or vertex is
  * infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
  */
@@ -183,7 +194,7 @@ typedef struct tsr_sampler tsr_sampler;
 
 /**
  * A refined subdivision hierarchy: the topology of every level and the
- * stencils between them, for interpolating any number of attributes.
+ * masks between them, for interpolating any number of attributes.
  */
 typedef struct tsr_subdiv_refiner tsr_subdiv_refiner;
 
@@ -512,6 +523,11 @@ typedef struct tsr_subdiv_options {
      * (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
      */
     uint32_t triangles;
+    /**
+     * `TSR_CREASING_UNIFORM` (default) or `TSR_CREASING_CHAIKIN`
+     * (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
+     */
+    uint32_t creasing;
 } tsr_subdiv_options;
 
 /**
@@ -1718,7 +1734,7 @@ struct tsr_subdiv_options tsr_subdiv_options_default(void);
 
 /**
  * Refines a polygon mesh's topology `levels` times by Catmull–Clark
- * (OpenSubdiv's Catmark rules), keeping every level and the stencils
+ * (OpenSubdiv's Catmark rules), keeping every level and the masks
  * between them; attributes are then interpolated with
  * `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
  * (without positions). On success `*out` receives a refiner to release

@@ -5,7 +5,7 @@ use super::surface::{give_surface, tsr_surface};
 use super::{
     arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status,
 };
-use crate::subdiv::{Boundary, CatmarkOptions, Refiner, Tags, TriangleRule};
+use crate::subdiv::{Boundary, CatmarkOptions, Creasing, Refiner, Tags, TriangleRule};
 use crate::{Error, Result};
 
 /// Options for `tsr_subdivide_catmark`. Fill with
@@ -22,6 +22,9 @@ pub struct tsr_subdiv_options {
     /// `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
     /// (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
     pub triangles: u32,
+    /// `TSR_CREASING_UNIFORM` (default) or `TSR_CREASING_CHAIKIN`
+    /// (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
+    pub creasing: u32,
 }
 
 /// `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
@@ -33,6 +36,12 @@ pub const TSR_BOUNDARY_EDGE_AND_CORNER: u32 = 1;
 pub const TSR_TRIANGLES_CATMARK: u32 = 0;
 /// `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
 pub const TSR_TRIANGLES_SMOOTH: u32 = 1;
+
+/// `tsr_subdiv_options.creasing`: semi-sharp creases lose one per level.
+pub const TSR_CREASING_UNIFORM: u32 = 0;
+/// `tsr_subdiv_options.creasing`: Chaikin's rule, sharpness averaged along
+/// crease chains.
+pub const TSR_CREASING_CHAIKIN: u32 = 1;
 
 /// Crease and corner sharpness at or above which an edge or vertex is
 /// infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
@@ -46,6 +55,7 @@ pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
         struct_size: std::mem::size_of::<tsr_subdiv_options>() as u32,
         boundary: TSR_BOUNDARY_EDGE_ONLY,
         triangles: TSR_TRIANGLES_CATMARK,
+        creasing: TSR_CREASING_UNIFORM,
     }
 }
 
@@ -121,14 +131,24 @@ fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
             )))
         }
     };
+    let creasing = match o.creasing {
+        TSR_CREASING_UNIFORM => Creasing::Uniform,
+        TSR_CREASING_CHAIKIN => Creasing::Chaikin,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.creasing is {v}, expected 0 or 1"
+            )))
+        }
+    };
     Ok(CatmarkOptions {
         boundary,
         triangles,
+        creasing,
     })
 }
 
 /// A refined subdivision hierarchy: the topology of every level and the
-/// stencils between them, for interpolating any number of attributes.
+/// masks between them, for interpolating any number of attributes.
 #[allow(non_camel_case_types)]
 pub struct tsr_subdiv_refiner(Refiner);
 
@@ -166,7 +186,7 @@ unsafe fn base_from_c<'a>(
 }
 
 /// Refines a polygon mesh's topology `levels` times by Catmull–Clark
-/// (OpenSubdiv's Catmark rules), keeping every level and the stencils
+/// (OpenSubdiv's Catmark rules), keeping every level and the masks
 /// between them; attributes are then interpolated with
 /// `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
 /// (without positions). On success `*out` receives a refiner to release

@@ -1,22 +1,24 @@
 //! Subdivision surfaces. Topology is refined once into levels, each with
-//! the stencils that make its vertices from the previous level's; any
-//! number of per-vertex attributes (positions, colours, scalars) are then
-//! interpolated cheaply and in parallel, the way OpenSubdiv separates
-//! `Far::TopologyRefiner` from primvar refinement.
+//! its incidences and sharpness, from which the masks that make its
+//! vertices from the previous level's follow; any number of per-vertex
+//! attributes (positions, colours, scalars) are then interpolated cheaply
+//! and in parallel, the way OpenSubdiv separates `Far::TopologyRefiner`
+//! from primvar refinement.
 //!
 //! Catmull–Clark follows OpenSubdiv's Catmark rules (see
 //! `docs/opensubdiv-rules.md`): boundaries (edge-only, or edge-and-corner),
-//! infinitely sharp and semi-sharp creases with uniform sharpness decay,
+//! infinitely sharp and semi-sharp creases with uniform or Chaikin decay,
 //! sharp corners, darts, non-manifold edges and vertices made sharp, holes,
 //! and both triangle rules; vertices and faces are numbered as OpenSubdiv
 //! numbers them.
 
 mod catmark;
-mod stencils;
+mod crease;
+mod quad_split;
 mod topology;
 
 pub use catmark::TriangleRule;
-pub use stencils::Stencils;
+pub use crease::Creasing;
 pub use topology::{Level, INFINITELY_SHARP};
 
 use crate::surface::SurfaceMesh;
@@ -41,6 +43,7 @@ pub enum Boundary {
 pub struct CatmarkOptions {
     pub boundary: Boundary,
     pub triangles: TriangleRule,
+    pub creasing: Creasing,
 }
 
 /// Sharpness tags of a base mesh: edges given by their two vertices
@@ -53,12 +56,12 @@ pub struct Tags {
     pub holes: Vec<u32>,
 }
 
-/// A uniformly refined hierarchy: level 0 is the base mesh; level `l + 1`
-/// is made from level `l` by `stencils(l + 1)`.
+/// A uniformly refined hierarchy: level 0 is the base mesh, level `l + 1`
+/// one step of the scheme from level `l`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refiner {
     levels: Vec<Level>,
-    stencils: Vec<Stencils>,
+    options: CatmarkOptions,
 }
 
 impl Refiner {
@@ -109,17 +112,15 @@ impl Refiner {
                 )));
             }
         }
-        let mut refiner = Refiner {
-            levels: vec![base],
-            stencils: vec![Stencils::new()],
-        };
+        let mut refined = vec![base];
         for _ in 0..levels {
-            let (child, stencils) =
-                catmark::refine(refiner.levels.last().expect("base"), options.triangles);
-            refiner.levels.push(child);
-            refiner.stencils.push(stencils);
+            let child = quad_split::split(refined.last().expect("base"), options.creasing);
+            refined.push(child);
         }
-        Ok(refiner)
+        Ok(Refiner {
+            levels: refined,
+            options: *options,
+        })
     }
 
     /// The number of refinements (the last level's index).
@@ -131,15 +132,12 @@ impl Refiner {
         &self.levels[l]
     }
 
-    /// The stencils that make level `l`'s vertices from level `l − 1`'s
-    /// (`l ≥ 1`).
-    pub fn stencils(&self, l: usize) -> &Stencils {
-        &self.stencils[l]
-    }
-
     /// An attribute with `components` values per base vertex, refined to
     /// level `l` (only the level being made and the one before it are held).
     pub fn interpolate(&self, base: &[f64], components: usize, l: usize) -> Result<Vec<f64>> {
+        if components == 0 {
+            return Err(Error::invalid("an attribute needs at least one component"));
+        }
         if base.len() != components * self.levels[0].num_vertices() {
             return Err(Error::invalid(format!(
                 "{} values for {} vertices of {components} components",
@@ -154,8 +152,17 @@ impl Refiner {
             )));
         }
         let mut values = base.to_vec();
-        for s in &self.stencils[1..=l] {
-            values = s.apply(&values, components)?;
+        for k in 1..=l {
+            let mut next = vec![0.0; self.levels[k].num_vertices() * components];
+            catmark::interpolate(
+                &self.levels[k - 1],
+                &self.levels[k],
+                self.options.triangles,
+                &values,
+                &mut next,
+                components,
+            );
+            values = next;
         }
         Ok(values)
     }

@@ -9,6 +9,8 @@
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use crate::{Error, Result};
 
 /// Sharpness at or above which an edge or vertex is infinitely sharp
@@ -18,8 +20,40 @@ pub const INFINITELY_SHARP: f32 = 10.0;
 /// Compressed rows: row `r` is `items[offsets[r]..offsets[r + 1]]`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub(crate) struct Rows {
-    offsets: Vec<u32>,
-    items: Vec<u32>,
+    pub(crate) offsets: Vec<u32>,
+    pub(crate) items: Vec<u32>,
+}
+
+/// Calls `fill(r, row)` for every row of `items`, in parallel over blocks
+/// of rows: row `r` is `items[(offsets[r] - offsets[0]) · scale ..
+/// (offsets[r + 1] - offsets[0]) · scale]`.
+pub(crate) fn par_rows_mut<T: Send>(
+    items: &mut [T],
+    offsets: &[u32],
+    scale: usize,
+    fill: impl Fn(usize, &mut [T]) + Sync,
+) {
+    const BLOCK: usize = 4096;
+    let rows = offsets.len() - 1;
+    let mut blocks = Vec::with_capacity(rows / BLOCK + 1);
+    let mut rest = items;
+    let mut start = 0;
+    while start < rows {
+        let end = (start + BLOCK).min(rows);
+        let len = (offsets[end] - offsets[start]) as usize * scale;
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
+        blocks.push((start, end, head));
+        rest = tail;
+        start = end;
+    }
+    blocks.into_par_iter().for_each(|(start, end, mut block)| {
+        for r in start..end {
+            let len = (offsets[r + 1] - offsets[r]) as usize * scale;
+            let (row, tail) = std::mem::take(&mut block).split_at_mut(len);
+            fill(r, row);
+            block = tail;
+        }
+    });
 }
 
 impl Rows {
@@ -41,15 +75,6 @@ impl Rows {
         Rows { offsets, items }
     }
 
-    pub(crate) fn from_parts(offsets: Vec<u32>, items: Vec<u32>) -> Self {
-        Rows { offsets, items }
-    }
-
-    /// The number of items in all rows.
-    pub(crate) fn row_items(&self) -> usize {
-        self.items.len()
-    }
-
     pub(crate) fn row(&self, r: usize) -> &[u32] {
         &self.items[self.offsets[r] as usize..self.offsets[r + 1] as usize]
     }
@@ -62,7 +87,7 @@ impl Rows {
 /// One level: faces, edges, incidences and sharpness.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Level {
-    num_vertices: usize,
+    pub(crate) num_vertices: usize,
     pub(crate) faces: Rows,
     /// Edge j of face f (from its vertex j to j + 1), parallel to `faces`.
     pub(crate) face_edges: Vec<u32>,
@@ -241,7 +266,7 @@ impl Level {
 
     /// Whether edge `e` has two faces running along it in opposite
     /// directions.
-    fn is_manifold_interior_edge(&self, e: usize) -> bool {
+    pub(crate) fn is_manifold_interior_edge(&self, e: usize) -> bool {
         let faces = self.edge_faces.row(e);
         if faces.len() != 2 {
             return false;

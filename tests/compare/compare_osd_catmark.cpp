@@ -8,7 +8,10 @@
 // Meshes: a cube; a cube with creases of sharpness 1, 2.5 and infinity, a
 // semi-sharp 0.5 edge and a sharp corner; an open 3x3 quad grid (boundary,
 // both boundary rules); a fan of triangles around a pentagon with a quad
-// (both triangle rules); a torus of 8x6 quads; a cube with a hole.
+// (both triangle rules); a torus of 8x6 quads; a cube with a hole; the
+// creased cube and a torus with a ring of creases of varying sharpness
+// under Chaikin creasing (and the ring under uniform creasing); a
+// non-manifold mesh (a fin, two faces along an edge the same way, a bowtie).
 #include <tessera.h>
 
 #include "compare_common.hpp"
@@ -37,6 +40,7 @@ struct Mesh {
     std::vector<int> holes;
     bool edge_and_corner = false;
     bool smooth_triangles = false;
+    bool chaikin = false;
 };
 
 struct Point {
@@ -137,6 +141,47 @@ Mesh torus() {
     return m;
 }
 
+Mesh chaikin_cube() {
+    Mesh m = creased_cube();
+    m.name = "creased cube, CREASE_CHAIKIN";
+    m.chaikin = true;
+    return m;
+}
+
+// The torus with a closed chain of creases of varying sharpness around one
+// ring and a semi-sharp corner on it.
+Mesh crease_ring(bool chaikin) {
+    Mesh m = torus();
+    m.name = chaikin ? "torus with a crease ring, CREASE_CHAIKIN" : "torus with a crease ring";
+    m.chaikin = chaikin;
+    const float sharpness[8] = {0.5f, 1.5f, 3.0f, 2.2f, 0.8f, 4.0f, 1.2f, 2.7f};
+    for (int i = 0; i < 8; ++i) {
+        m.crease_pairs.insert(m.crease_pairs.end(), {i, (i + 1) % 8});
+        m.crease_sharpness.push_back(sharpness[i]);
+    }
+    m.corners = {3};
+    m.corner_sharpness = {1.7f};
+    return m;
+}
+
+// Non-manifold topology: a fin (three quads on one edge), two quads running
+// along an edge the same way, and two triangles sharing only a vertex.
+Mesh non_manifold() {
+    Mesh m;
+    m.name = "non-manifold fin, same-way pair and bowtie";
+    for (int v = 0; v < 19; ++v)
+        m.positions.insert(m.positions.end(),
+                           {std::cos(0.9 * v) * (1.0 + 0.1 * v), std::sin(1.7 * v), 0.3 * v - 0.02 * v * v});
+    add_face(m, {0, 1, 2, 3});
+    add_face(m, {1, 0, 4, 5});
+    add_face(m, {0, 1, 6, 7});
+    add_face(m, {8, 9, 10, 11});
+    add_face(m, {8, 9, 12, 13});
+    add_face(m, {14, 15, 16});
+    add_face(m, {14, 17, 18});
+    return m;
+}
+
 Mesh holed_cube() {
     Mesh m = cube();
     m.name = "cube with a hole";
@@ -162,7 +207,7 @@ void compare(const Mesh& m, int levels) {
     Sdc::Options o;
     o.SetVtxBoundaryInterpolation(m.edge_and_corner ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
                                                     : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-    o.SetCreasingMethod(Sdc::Options::CREASE_UNIFORM);
+    o.SetCreasingMethod(m.chaikin ? Sdc::Options::CREASE_CHAIKIN : Sdc::Options::CREASE_UNIFORM);
     o.SetTriangleSubdivision(m.smooth_triangles ? Sdc::Options::TRI_SUB_SMOOTH : Sdc::Options::TRI_SUB_CATMARK);
     using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
     Far::TopologyRefiner* r = Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, o));
@@ -197,6 +242,7 @@ void compare(const Mesh& m, int levels) {
     tsr_subdiv_options opts = tsr_subdiv_options_default();
     opts.boundary = m.edge_and_corner ? TSR_BOUNDARY_EDGE_AND_CORNER : TSR_BOUNDARY_EDGE_ONLY;
     opts.triangles = m.smooth_triangles ? TSR_TRIANGLES_SMOOTH : TSR_TRIANGLES_CATMARK;
+    opts.creasing = m.chaikin ? TSR_CREASING_CHAIKIN : TSR_CREASING_UNIFORM;
     tsr_surface* s = nullptr;
     check_status(tsr_subdivide_catmark(m.positions.data(), static_cast<size_t>(nv), offsets.data(), m.counts.size(),
                                        idx.data(), &tags, &opts, static_cast<uint32_t>(levels), &s),
@@ -249,7 +295,8 @@ void compare(const Mesh& m, int levels) {
 int main() {
     std::printf("OpenSubdiv %d.%d.%d\n", OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
     const Mesh meshes[] = {cube(),       creased_cube(), grid(false), grid(true),
-                           mixed(false), mixed(true),    torus(),     holed_cube()};
+                           mixed(false), mixed(true),    torus(),     holed_cube(),
+                           chaikin_cube(), crease_ring(false), crease_ring(true), non_manifold()};
     for (const Mesh& m : meshes)
         for (int levels = 1; levels <= 4; ++levels) compare(m, levels);
     return failures ? 1 : 0;

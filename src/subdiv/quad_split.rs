@@ -1,0 +1,364 @@
+//! The topology of one Catmull–Clark step, derived from the parent's
+//! incidences in parallel, without hashing or searching the mesh (as
+//! OpenSubdiv's Vtr refinement does).
+//!
+//! Child vertices: the children of the parent's vertices first (same
+//! numbers), then one per face, then one per edge. Face `f` of n vertices
+//! gives n child quads in a row; child j holds corner j's vertex child, the
+//! children of edges j and j − 1 and the face point, with a quad parent's
+//! child rotated so the corner sits at position j (as OpenSubdiv keeps
+//! each quad's parameterisation). Child edges: each face's interior edges
+//! (face point to the children of its edges), then both halves of each
+//! edge (towards its first, then its second vertex).
+
+use rayon::prelude::*;
+
+use super::crease::{child_edge_sharpness, decay, Creasing};
+use super::topology::{par_rows_mut, Level, Rows, INFINITELY_SHARP};
+
+/// The child level of one Catmull–Clark step of `parent`.
+pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
+    let (nv, nf, ne) = (
+        parent.num_vertices(),
+        parent.num_faces(),
+        parent.num_edges(),
+    );
+    let corners = parent.faces.items.len();
+    let fo = &parent.faces.offsets;
+    let efo = &parent.edge_faces.offsets;
+    let face_child = |f: usize| (nv + f) as u32;
+    let edge_child = |e: u32| (nv + nf) as u32 + e;
+    let half = |e: u32, v: u32| {
+        (corners + 2 * e as usize + usize::from(parent.edges[e as usize][0] != v)) as u32
+    };
+    // The child face at the corner of parent face `f` where `v` is.
+    let corner_of = |f: u32, v: u32| {
+        let face = parent.face(f as usize);
+        fo[f as usize] + face.iter().position(|&x| x == v).expect("vertex of face") as u32
+    };
+    // The two child faces of `f` on either side of its edge `e`.
+    let beside = |f: u32, e: u32| {
+        let fe = parent.face_edge_row(f as usize);
+        let j = fe.iter().position(|&x| x == e).expect("edge of face");
+        let (a, b) = (
+            fo[f as usize] + j as u32,
+            fo[f as usize] + ((j + 1) % fe.len()) as u32,
+        );
+        [a.min(b), a.max(b)]
+    };
+
+    // Faces and their edges.
+    let mut items = vec![0u32; 4 * corners];
+    par_rows_mut(&mut items, fo, 4, |f, out| {
+        let face = parent.face(f);
+        let fe = parent.face_edge_row(f);
+        let n = face.len();
+        for (j, q) in out.chunks_exact_mut(4).enumerate() {
+            let quad = [
+                face[j],
+                edge_child(fe[j]),
+                face_child(f),
+                edge_child(fe[(j + n - 1) % n]),
+            ];
+            let turn = if n == 4 { 4 - j } else { 0 };
+            for (p, x) in q.iter_mut().enumerate() {
+                *x = quad[(p + turn) % 4];
+            }
+        }
+    });
+    let mut face_edges = vec![0u32; 4 * corners];
+    par_rows_mut(&mut face_edges, fo, 4, |f, out| {
+        let face = parent.face(f);
+        let fe = parent.face_edge_row(f);
+        let n = face.len();
+        let first = fo[f] as usize;
+        for (j, q) in out.chunks_exact_mut(4).enumerate() {
+            let prev = (j + n - 1) % n;
+            let quad = [
+                half(fe[j], face[j]),
+                (first + j) as u32,
+                (first + prev) as u32,
+                half(fe[prev], face[j]),
+            ];
+            let turn = if n == 4 { 4 - j } else { 0 };
+            for (p, x) in q.iter_mut().enumerate() {
+                *x = quad[(p + turn) % 4];
+            }
+        }
+    });
+    let faces = Rows {
+        offsets: (0..=corners as u32)
+            .into_par_iter()
+            .map(|k| 4 * k)
+            .collect(),
+        items,
+    };
+    let mut holes = vec![false; corners];
+    par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
+
+    // Edges: interior ones by face, then halves by edge.
+    let mut edges = vec![[0u32; 2]; corners + 2 * ne];
+    let (interior, halves) = edges.split_at_mut(corners);
+    par_rows_mut(interior, fo, 1, |f, out| {
+        for (x, &e) in out.iter_mut().zip(parent.face_edge_row(f)) {
+            *x = [face_child(f), edge_child(e)];
+        }
+    });
+    halves
+        .par_chunks_mut(2)
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, out)| {
+            let [a, b] = parent.edges[e];
+            let c = edge_child(e as u32);
+            out.copy_from_slice(&[[c, a], [c, b]]);
+        });
+
+    // Edge faces: two per interior edge, then each half has its parent
+    // edge's face count.
+    let half_base = 2 * corners as u32;
+    let mut ef_offsets: Vec<u32> = (0..=corners as u32)
+        .into_par_iter()
+        .map(|k| 2 * k)
+        .collect();
+    ef_offsets.par_extend((0..2 * ne).into_par_iter().map(|h| {
+        let (e, i) = (h / 2, h % 2);
+        let n = efo[e + 1] - efo[e];
+        half_base + 2 * efo[e] + n * (i as u32 + 1)
+    }));
+    let mut ef = vec![0u32; ef_offsets[corners + 2 * ne] as usize];
+    let (ef_interior, ef_halves) = ef.split_at_mut(2 * corners);
+    par_rows_mut(ef_interior, fo, 2, |f, out| {
+        for (pair, &e) in out.chunks_exact_mut(2).zip(parent.face_edge_row(f)) {
+            pair.copy_from_slice(&beside(f as u32, e));
+        }
+    });
+    par_rows_mut(ef_halves, efo, 2, |e, out| {
+        let faces = parent.edge_faces.row(e);
+        let (ea, eb) = out.split_at_mut(faces.len());
+        let [a, b] = parent.edges[e];
+        for ((x, y), &f) in ea.iter_mut().zip(eb.iter_mut()).zip(faces) {
+            *x = corner_of(f, a);
+            *y = corner_of(f, b);
+        }
+    });
+    let edge_faces = Rows {
+        offsets: ef_offsets,
+        items: ef,
+    };
+
+    // Vertex faces: each vertex child has its parent's faces' corners, each
+    // face child its face's children, each edge child two per face.
+    let vfo = &parent.vertex_faces.offsets;
+    let vf_total = vfo[nv];
+    let vf_offsets = section_offsets(
+        vfo,
+        fo.par_iter().map(|&o| vf_total + o),
+        efo.par_iter().map(|&o| vf_total + corners as u32 + 2 * o),
+    );
+    let mut vf = vec![0u32; vf_offsets[nv + nf + ne] as usize];
+    let (vf_v, rest) = vf.split_at_mut(vf_total as usize);
+    let (vf_f, vf_e) = rest.split_at_mut(corners);
+    par_rows_mut(vf_v, vfo, 1, |v, out| {
+        for (x, &f) in out.iter_mut().zip(parent.vertex_faces.row(v)) {
+            *x = corner_of(f, v as u32);
+        }
+    });
+    par_rows_mut(vf_f, fo, 1, |f, out| {
+        for (j, x) in out.iter_mut().enumerate() {
+            *x = fo[f] + j as u32;
+        }
+    });
+    par_rows_mut(vf_e, efo, 2, |e, out| {
+        for (pair, &f) in out.chunks_exact_mut(2).zip(parent.edge_faces.row(e)) {
+            pair.copy_from_slice(&beside(f, e as u32));
+        }
+    });
+    let vertex_faces = Rows {
+        offsets: vf_offsets,
+        items: vf,
+    };
+
+    // Vertex edges: each vertex child has its edges' halves, each face
+    // child its face's interior edges, each edge child one interior edge
+    // per face and its two halves.
+    let veo = &parent.vertex_edges.offsets;
+    let ve_total = veo[nv];
+    let edge_rows: Vec<u32> = (0..=ne)
+        .into_par_iter()
+        .map(|e| efo[e] + 2 * e as u32)
+        .collect();
+    let ve_offsets = section_offsets(
+        veo,
+        fo.par_iter().map(|&o| ve_total + o),
+        edge_rows.par_iter().map(|&o| ve_total + corners as u32 + o),
+    );
+    let mut ve = vec![0u32; ve_offsets[nv + nf + ne] as usize];
+    let (ve_v, rest) = ve.split_at_mut(ve_total as usize);
+    let (ve_f, ve_e) = rest.split_at_mut(corners);
+    par_rows_mut(ve_v, veo, 1, |v, out| {
+        for (x, &e) in out.iter_mut().zip(parent.vertex_edges.row(v)) {
+            *x = half(e, v as u32);
+        }
+    });
+    par_rows_mut(ve_f, fo, 1, |f, out| {
+        for (j, x) in out.iter_mut().enumerate() {
+            *x = fo[f] + j as u32;
+        }
+    });
+    par_rows_mut(ve_e, &edge_rows, 1, |e, out| {
+        let faces = parent.edge_faces.row(e);
+        for (x, &f) in out.iter_mut().zip(faces) {
+            let fe = parent.face_edge_row(f as usize);
+            *x = fo[f as usize] + fe.iter().position(|&y| y == e as u32).expect("edge") as u32;
+        }
+        let k = faces.len();
+        out[k] = (corners + 2 * e) as u32;
+        out[k + 1] = (corners + 2 * e + 1) as u32;
+    });
+    let vertex_edges = Rows {
+        offsets: ve_offsets,
+        items: ve,
+    };
+
+    // Sharpness: interior edges smooth, halves decayed; vertex children
+    // decayed, face children smooth, and the child of an edge whose two
+    // faces run along it the same way non-manifold (infinitely sharp).
+    let mut edge_sharpness = vec![0.0f32; corners + 2 * ne];
+    edge_sharpness[corners..]
+        .par_chunks_mut(2)
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, out)| {
+            let s = parent.edge_sharpness[e];
+            if s > 0.0 {
+                let [a, b] = parent.edges[e];
+                out.copy_from_slice(&[
+                    child_edge_sharpness(parent, creasing, e as u32, a),
+                    child_edge_sharpness(parent, creasing, e as u32, b),
+                ]);
+            }
+        });
+    let mut vertex_sharpness = vec![0.0f32; nv + nf + ne];
+    vertex_sharpness[..nv]
+        .par_iter_mut()
+        .zip(&parent.vertex_sharpness)
+        .with_min_len(1024)
+        .for_each(|(c, &s)| *c = decay(s));
+    vertex_sharpness[nv + nf..]
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, c)| {
+            if parent.edge_faces.row(e).len() == 2
+                && parent.edge_sharpness[e] >= INFINITELY_SHARP
+                && !parent.is_manifold_interior_edge(e)
+            {
+                *c = INFINITELY_SHARP;
+            }
+        });
+
+    Level {
+        num_vertices: nv + nf + ne,
+        faces,
+        face_edges,
+        edges,
+        edge_faces,
+        vertex_edges,
+        vertex_faces,
+        edge_sharpness,
+        vertex_sharpness,
+        holes,
+    }
+}
+
+/// The offsets of the child rows of a split: the vertex children's rows
+/// (the parent's `vertex` offsets), then the face children's, then the
+/// edge children's, each already shifted; the first offset of each later
+/// section equals the end of the one before and is dropped.
+fn section_offsets(
+    vertex: &[u32],
+    face: impl IndexedParallelIterator<Item = u32>,
+    edge: impl IndexedParallelIterator<Item = u32>,
+) -> Vec<u32> {
+    let mut offsets = vertex.to_vec();
+    offsets.par_extend(face.skip(1));
+    offsets.par_extend(edge.skip(1));
+    offsets
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The derived child level equals the one built from its faces and
+    /// edges by the general (searching) constructor, incidence for
+    /// incidence, with the parent's sharpness decayed onto it.
+    #[test]
+    fn derived_topology_matches_the_general_construction() {
+        // A quad, a triangle and a pentagon with a boundary, a fin (an edge
+        // with three faces), two faces along one edge the same way, and
+        // semi-sharp creases.
+        let offsets = [0, 4, 7, 12, 15, 18, 21];
+        let indices = [
+            0, 1, 2, 3, 1, 4, 2, 4, 5, 6, 7, 2, 1, 2, 8, 9, 10, 11, 10, 12, 11,
+        ];
+        let creases = [([0, 1], 2.5), ([1, 2], 0.5), ([4, 5], 10.0)];
+        let parent = Level::new(13, &offsets, &indices, &creases, &[(3, 1.5)], &[2]).unwrap();
+        for creasing in [Creasing::Uniform, Creasing::Chaikin] {
+            let mut level = parent.clone();
+            for _ in 0..3 {
+                let child = split(&level, creasing);
+                let mut general = Level::from_edges(
+                    child.num_vertices(),
+                    child.faces.clone(),
+                    child.face_edges.clone(),
+                    child.edges.clone(),
+                    child.holes.clone(),
+                );
+                for (s, &c) in general.edge_sharpness.iter_mut().zip(&child.edge_sharpness) {
+                    *s = s.max(c);
+                }
+                for (s, &p) in general
+                    .vertex_sharpness
+                    .iter_mut()
+                    .zip(&level.vertex_sharpness)
+                {
+                    *s = s.max(decay(p));
+                }
+                assert_eq!(child, general, "{creasing:?}");
+                level = child;
+            }
+        }
+    }
+
+    /// Chaikin's child sharpness, worked by hand: edges of sharpness 2 and 4
+    /// meet at a vertex (¾·2 + ¼·4 − 1 = 1.5 and ¾·4 + ¼·2 − 1 = 2.5); an
+    /// infinitely sharp neighbour takes no part in the average.
+    #[test]
+    fn chaikin_child_sharpness_by_hand() {
+        // A 2 × 2 grid of quads around vertex 4.
+        let offsets = [0, 4, 8, 12, 16];
+        let indices = [0, 1, 4, 3, 1, 2, 5, 4, 3, 4, 7, 6, 4, 5, 8, 7];
+        let creases = [([3, 4], 2.0), ([4, 5], 4.0), ([1, 4], 10.0)];
+        let level = Level::new(9, &offsets, &indices, &creases, &[], &[]).unwrap();
+        let edge = |a: u32, b: u32| {
+            (0..level.num_edges())
+                .find(|&e| {
+                    let [x, y] = level.edge(e);
+                    [x.min(y), x.max(y)] == [a.min(b), a.max(b)]
+                })
+                .unwrap() as u32
+        };
+        let at = |e, v| child_edge_sharpness(&level, Creasing::Chaikin, e, v);
+        assert_eq!(at(edge(3, 4), 4), 1.5);
+        assert_eq!(at(edge(4, 5), 4), 2.5);
+        // At boundary vertex 3 the crease is the only semi-sharp edge.
+        assert_eq!(at(edge(3, 4), 3), 1.0);
+        assert_eq!(at(edge(1, 4), 4), INFINITELY_SHARP);
+        assert_eq!(
+            child_edge_sharpness(&level, Creasing::Uniform, edge(4, 5), 4),
+            3.0
+        );
+    }
+}
