@@ -243,12 +243,12 @@ pub unsafe extern "C" fn tsr_subdiv_level_counts(
                 r.max_level()
             )));
         }
-        let l = r.level(level as usize);
+        let l = level as usize;
         if let Some(n) = arg_opt_mut(n_vertices, "n_vertices")? {
-            *n = l.num_vertices();
+            *n = r.num_vertices(l);
         }
         if let Some(n) = arg_opt_mut(n_faces, "n_faces")? {
-            *n = l.num_faces();
+            *n = r.num_faces(l);
         }
         Ok(())
     })
@@ -276,11 +276,9 @@ pub unsafe extern "C" fn tsr_subdiv_interpolate(
             n.checked_mul(components)
                 .ok_or_else(|| Error::invalid("components overflows"))
         };
-        let base = arg_slice(base, count(r.level(0).num_vertices())?, "base")?;
-        let out = arg_slice_mut(out, count(r.level(r.max_level()).num_vertices())?, "out")?;
-        let values = crate::parallel::install(|| r.interpolate(base, components, r.max_level()))??;
-        out.copy_from_slice(&values);
-        Ok(())
+        let base = arg_slice(base, count(r.num_vertices(0))?, "base")?;
+        let out = arg_slice_mut(out, count(r.num_vertices(r.max_level()))?, "out")?;
+        crate::parallel::install(|| r.interpolate_into(base, components, r.max_level(), out))?
     })
 }
 

@@ -22,28 +22,63 @@ pub enum TriangleRule {
     Smooth,
 }
 
-use super::crease::{rule, vertex_rules, Rule};
+use super::crease::{rule, vertex_rules, Rule, VertexRules};
 use super::topology::INFINITELY_SHARP;
 
-/// `o += w · p`, component by component.
-#[inline]
-pub(crate) fn add(o: &mut [f64], w: f64, p: &[f64]) {
-    for (o, &p) in o.iter_mut().zip(p) {
-        *o += w * p;
+/// `o += w · p`, component by component; `C` components (`C = 0`: as
+/// many as `o` has), so that common counts compile to straight-line code.
+#[inline(always)]
+pub(crate) fn add<const C: usize>(o: &mut [f64], w: f64, p: &[f64]) {
+    match (<&mut [f64; C]>::try_from(&mut *o), <&[f64; C]>::try_from(p)) {
+        (Ok(o), Ok(p)) if C > 0 => {
+            for i in 0..C {
+                o[i] += w * p[i];
+            }
+        }
+        _ => {
+            for (o, &p) in o.iter_mut().zip(p) {
+                *o += w * p;
+            }
+        }
     }
 }
 
 /// Makes the child values `dst` (one group of `c` values per child vertex:
 /// vertex children, face points, edge points) of one Catmull–Clark step
-/// from the parent values `src`.
+/// from the parent values `src`, given the child level's edge and vertex
+/// sharpness.
 pub(crate) fn interpolate(
     parent: &Level,
-    child: &Level,
+    smooth: &[bool],
+    child_edge_sharpness: &[f32],
+    child_vertex_sharpness: &[f32],
     triangles: TriangleRule,
     src: &[f64],
     dst: &mut [f64],
     c: usize,
 ) {
+    let sharpness = (child_edge_sharpness, child_vertex_sharpness);
+    // Common component counts get their own code with the count constant.
+    match c {
+        1 => interpolate_n::<1>(parent, smooth, sharpness, triangles, src, dst, c),
+        2 => interpolate_n::<2>(parent, smooth, sharpness, triangles, src, dst, c),
+        3 => interpolate_n::<3>(parent, smooth, sharpness, triangles, src, dst, c),
+        4 => interpolate_n::<4>(parent, smooth, sharpness, triangles, src, dst, c),
+        _ => interpolate_n::<0>(parent, smooth, sharpness, triangles, src, dst, c),
+    }
+}
+
+/// [`interpolate`] for `C` components (`C = 0`: `c` components).
+fn interpolate_n<const C: usize>(
+    parent: &Level,
+    smooth: &[bool],
+    (child_edge_sharpness, child_vertex_sharpness): (&[f32], &[f32]),
+    triangles: TriangleRule,
+    src: &[f64],
+    dst: &mut [f64],
+    c: usize,
+) {
+    let c = if C == 0 { c } else { C };
     let (nv, nf) = (parent.num_vertices(), parent.num_faces());
     let corners = parent.faces.items.len();
     let at = |v: u32| &src[v as usize * c..][..c];
@@ -59,7 +94,7 @@ pub(crate) fn interpolate(
             let w = 1.0 / face.len() as f64;
             o.fill(0.0);
             for &v in face {
-                add(o, w, at(v));
+                add::<C>(o, w, at(v));
             }
         });
     let fdst: &[f64] = fdst;
@@ -67,7 +102,7 @@ pub(crate) fn interpolate(
     // The sharpness of the child of parent edge `e` next to its end `v`.
     let half = |e: u32, v: u32| {
         let i = usize::from(parent.edges[e as usize][0] != v);
-        child.edge_sharpness[corners + 2 * e as usize + i]
+        child_edge_sharpness[corners + 2 * e as usize + i]
     };
 
     edst.par_chunks_mut(c)
@@ -85,12 +120,12 @@ pub(crate) fn interpolate(
             let child_crease = s > 0.0
                 && (s >= INFINITELY_SHARP
                     || rule(
-                        child.vertex_sharpness[nv + nf + e],
+                        child_vertex_sharpness[nv + nf + e],
                         usize::from(half(e as u32, a) > 0.0) + usize::from(half(e as u32, b) > 0.0),
                     ) == Rule::Crease);
             if child_crease {
-                add(o, 0.5, at(a));
-                add(o, 0.5, at(b));
+                add::<C>(o, 0.5, at(a));
+                add::<C>(o, 0.5, at(b));
                 return;
             }
             let (mut vw, mut fw) = match (triangles, faces) {
@@ -112,10 +147,10 @@ pub(crate) fn interpolate(
                 vw = p * 0.5 + (1.0 - p) * vw;
                 fw *= 1.0 - p;
             }
-            add(o, vw, at(a));
-            add(o, vw, at(b));
+            add::<C>(o, vw, at(a));
+            add::<C>(o, vw, at(b));
             for &f in faces {
-                add(o, fw, face_point(f));
+                add::<C>(o, fw, face_point(f));
             }
         });
 
@@ -138,26 +173,33 @@ pub(crate) fn interpolate(
                 }
             };
             o.fill(0.0);
-            let rules = vertex_rules(parent, child, v, |e| half(e, v as u32));
+            let rules = match smooth[v] {
+                true => VertexRules {
+                    parent: Rule::Smooth,
+                    child: Rule::Smooth,
+                    parent_weight: 1.0,
+                },
+                false => vertex_rules(parent, child_vertex_sharpness[v], v, |e| half(e, v as u32)),
+            };
             let mut apply = |r: Rule, w: f64, sharp: &dyn Fn(u32) -> bool| match r {
                 Rule::Smooth => {
                     let n = edges.len() as f64;
                     let (ew, vw) = (w / (n * n), w * (n - 2.0) / n);
                     for &f in faces {
-                        add(o, ew, face_point(f));
+                        add::<C>(o, ew, face_point(f));
                     }
                     for &e in edges {
-                        add(o, ew, at(far(e)));
+                        add::<C>(o, ew, at(far(e)));
                     }
-                    add(o, vw, at(v as u32));
+                    add::<C>(o, vw, at(v as u32));
                 }
                 Rule::Crease => {
                     for &e in edges.iter().filter(|&&e| sharp(e)) {
-                        add(o, w * 0.125, at(far(e)));
+                        add::<C>(o, w * 0.125, at(far(e)));
                     }
-                    add(o, w * 0.75, at(v as u32));
+                    add::<C>(o, w * 0.75, at(v as u32));
                 }
-                Rule::Corner => add(o, w, at(v as u32)),
+                Rule::Corner => add::<C>(o, w, at(v as u32)),
             };
             let parent_sharp = |e: u32| parent.edge_sharpness[e as usize] > 0.0;
             if rules.parent_weight == 1.0 {

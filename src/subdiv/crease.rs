@@ -85,11 +85,12 @@ pub(crate) struct VertexRules {
     pub parent_weight: f64,
 }
 
-/// The rules of parent vertex `v`; `child_sharpness(e)` is the sharpness of
-/// the child of incident edge `e` next to `v` (on the child level).
+/// The rules of parent vertex `v`, whose child has sharpness `cvs`;
+/// `child_sharpness(e)` is the sharpness of the child of incident edge `e`
+/// next to `v`.
 pub(crate) fn vertex_rules(
     parent: &Level,
-    child: &Level,
+    cvs: f32,
     v: usize,
     child_sharpness: impl Fn(u32) -> f32,
 ) -> VertexRules {
@@ -107,7 +108,6 @@ pub(crate) fn vertex_rules(
             parent_weight: 1.0,
         };
     }
-    let cvs = child.vertex_sharpness[v];
     let child_sharp = edges.iter().filter(|&&e| child_sharpness(e) > 0.0).count();
     let c = rule(cvs, child_sharp);
     if c == p {

@@ -19,7 +19,11 @@ mod topology;
 
 pub use catmark::TriangleRule;
 pub use crease::Creasing;
+use quad_split::ChildFaces;
+use topology::Rows;
 pub use topology::{Level, INFINITELY_SHARP};
+
+use std::sync::OnceLock;
 
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
@@ -57,10 +61,22 @@ pub struct Tags {
 }
 
 /// A uniformly refined hierarchy: level 0 is the base mesh, level `l + 1`
-/// one step of the scheme from level `l`.
+/// one step of the scheme from level `l`. As with OpenSubdiv's default
+/// (`fullTopologyInLastLevel = false`), the last level is kept as faces and
+/// sharpness only; its full incidences are derived the first time
+/// [`Refiner::level`] asks for them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refiner {
+    /// Every level but the last (all of them when nothing was refined).
     levels: Vec<Level>,
+    /// The last level's faces and sharpness, when refined at least once.
+    last: Option<ChildFaces>,
+    /// The last level with its incidences, made on demand.
+    last_full: OnceLock<Level>,
+    /// For every level in `levels`, whether each vertex is smooth (no
+    /// vertex sharpness, no sharp edge): the common case, whose mask needs
+    /// no rule.
+    smooth: Vec<Vec<bool>>,
     options: CatmarkOptions,
 }
 
@@ -113,37 +129,78 @@ impl Refiner {
             }
         }
         let mut refined = vec![base];
-        for _ in 0..levels {
+        for _ in 1..levels {
             let child = quad_split::split(refined.last().expect("base"), options.creasing);
             refined.push(child);
         }
+        let last = (levels > 0)
+            .then(|| quad_split::split_faces(refined.last().expect("base"), options.creasing));
+        let smooth = refined.iter().map(Level::smooth_vertices).collect();
         Ok(Refiner {
             levels: refined,
+            last,
+            last_full: OnceLock::new(),
+            smooth,
             options: *options,
         })
     }
 
     /// The number of refinements (the last level's index).
     pub fn max_level(&self) -> usize {
-        self.levels.len() - 1
+        self.levels.len() - usize::from(self.last.is_none())
     }
 
+    /// Level `l` with its full topology (for the last level, derived on
+    /// the first call).
     pub fn level(&self, l: usize) -> &Level {
-        &self.levels[l]
+        match &self.last {
+            Some(_) if l == self.levels.len() => self.last_full.get_or_init(|| {
+                quad_split::split(self.levels.last().expect("base"), self.options.creasing)
+            }),
+            _ => &self.levels[l],
+        }
+    }
+
+    /// The number of vertices of level `l`.
+    pub fn num_vertices(&self, l: usize) -> usize {
+        match (l, &self.last) {
+            (l, Some(last)) if l == self.levels.len() => last.vertex_sharpness.len(),
+            _ => self.levels[l].num_vertices(),
+        }
+    }
+
+    /// The faces of level `l` (hole faces included) as rows.
+    fn faces(&self, l: usize) -> (&Rows, &[bool]) {
+        match (l, &self.last) {
+            (l, Some(last)) if l == self.levels.len() => (&last.faces, &last.holes),
+            _ => (&self.levels[l].faces, &self.levels[l].holes),
+        }
+    }
+
+    /// The number of faces of level `l`, hole faces included.
+    pub fn num_faces(&self, l: usize) -> usize {
+        self.faces(l).0.len()
     }
 
     /// An attribute with `components` values per base vertex, refined to
-    /// level `l` (only the level being made and the one before it are held).
+    /// level `l`.
     pub fn interpolate(&self, base: &[f64], components: usize, l: usize) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.num_vertices(l.min(self.max_level())) * components];
+        self.interpolate_into(base, components, l, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Refiner::interpolate`] into `out` (level `l`'s vertices ×
+    /// `components` values); only two levels' values are held at a time.
+    pub fn interpolate_into(
+        &self,
+        base: &[f64],
+        components: usize,
+        l: usize,
+        out: &mut [f64],
+    ) -> Result<()> {
         if components == 0 {
             return Err(Error::invalid("an attribute needs at least one component"));
-        }
-        if base.len() != components * self.levels[0].num_vertices() {
-            return Err(Error::invalid(format!(
-                "{} values for {} vertices of {components} components",
-                base.len(),
-                self.levels[0].num_vertices()
-            )));
         }
         if l > self.max_level() {
             return Err(Error::invalid(format!(
@@ -151,20 +208,62 @@ impl Refiner {
                 self.max_level()
             )));
         }
-        let mut values = base.to_vec();
+        let nv0 = self.levels[0].num_vertices();
+        if base.len() != components * nv0 {
+            return Err(Error::invalid(format!(
+                "{} values for {nv0} vertices of {components} components",
+                base.len()
+            )));
+        }
+        if out.len() != components * self.num_vertices(l) {
+            return Err(Error::invalid(format!(
+                "{} output values for {} vertices of {components} components",
+                out.len(),
+                self.num_vertices(l)
+            )));
+        }
+        if l == 0 {
+            out.copy_from_slice(base);
+            return Ok(());
+        }
+        // Levels alternate between `out` and one scratch buffer so that
+        // level l lands in `out`.
+        let mut scratch = match l {
+            1 => Vec::new(),
+            _ => vec![0.0; components * self.num_vertices(l - 1)],
+        };
         for k in 1..=l {
-            let mut next = vec![0.0; self.levels[k].num_vertices() * components];
+            let (n, np) = (
+                components * self.num_vertices(k),
+                components * self.num_vertices(k - 1),
+            );
+            let (src, dst): (&[f64], &mut [f64]) = match (k, (l - k) % 2 == 0) {
+                (1, true) => (base, &mut out[..n]),
+                (1, false) => (base, &mut scratch[..n]),
+                (_, true) => (&scratch[..np], &mut out[..n]),
+                (_, false) => (&out[..np], &mut scratch[..n]),
+            };
+            let (edge_sharpness, vertex_sharpness) = match &self.last {
+                Some(last) if k == self.levels.len() => {
+                    (&last.edge_sharpness[..], &last.vertex_sharpness[..])
+                }
+                _ => (
+                    &self.levels[k].edge_sharpness[..],
+                    &self.levels[k].vertex_sharpness[..],
+                ),
+            };
             catmark::interpolate(
                 &self.levels[k - 1],
-                &self.levels[k],
+                &self.smooth[k - 1],
+                edge_sharpness,
+                vertex_sharpness,
                 self.options.triangles,
-                &values,
-                &mut next,
+                src,
+                dst,
                 components,
             );
-            values = next;
         }
-        Ok(values)
+        Ok(())
     }
 
     /// The surface of level `l` (holes left out) with positions refined from
@@ -172,7 +271,8 @@ impl Refiner {
     pub fn surface(&self, l: usize, positions: &[[f64; 3]]) -> Result<SurfaceMesh> {
         let flat: Vec<f64> = positions.iter().flatten().copied().collect();
         let p = self.interpolate(&flat, 3, l)?;
-        let (offsets, indices) = self.levels[l].surface_faces();
+        let (faces, holes) = self.faces(l);
+        let (offsets, indices) = topology::surface_faces(faces, holes);
         SurfaceMesh::from_parts(
             p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
             offsets,

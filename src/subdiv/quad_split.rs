@@ -47,25 +47,6 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         [a.min(b), a.max(b)]
     };
 
-    // Faces and their edges.
-    let mut items = vec![0u32; 4 * corners];
-    par_rows_mut(&mut items, fo, 4, |f, out| {
-        let face = parent.face(f);
-        let fe = parent.face_edge_row(f);
-        let n = face.len();
-        for (j, q) in out.chunks_exact_mut(4).enumerate() {
-            let quad = [
-                face[j],
-                edge_child(fe[j]),
-                face_child(f),
-                edge_child(fe[(j + n - 1) % n]),
-            ];
-            let turn = if n == 4 { 4 - j } else { 0 };
-            for (p, x) in q.iter_mut().enumerate() {
-                *x = quad[(p + turn) % 4];
-            }
-        }
-    });
     let mut face_edges = vec![0u32; 4 * corners];
     par_rows_mut(&mut face_edges, fo, 4, |f, out| {
         let face = parent.face(f);
@@ -86,15 +67,12 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
         }
     });
-    let faces = Rows {
-        offsets: (0..=corners as u32)
-            .into_par_iter()
-            .map(|k| 4 * k)
-            .collect(),
-        items,
-    };
-    let mut holes = vec![false; corners];
-    par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
+    let ChildFaces {
+        faces,
+        holes,
+        edge_sharpness,
+        vertex_sharpness,
+    } = split_faces(parent, creasing);
 
     // Edges: interior ones by face, then halves by edge.
     let mut edges = vec![[0u32; 2]; corners + 2 * ne];
@@ -221,6 +199,71 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         items: ve,
     };
 
+    Level {
+        num_vertices: nv + nf + ne,
+        faces,
+        face_edges,
+        edges,
+        edge_faces,
+        vertex_edges,
+        vertex_faces,
+        edge_sharpness,
+        vertex_sharpness,
+        holes,
+    }
+}
+
+/// The faces (with their hole flags) and the sharpness of the child level:
+/// all that interpolation and output need of a refinement's last level.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ChildFaces {
+    pub faces: Rows,
+    pub holes: Vec<bool>,
+    pub edge_sharpness: Vec<f32>,
+    pub vertex_sharpness: Vec<f32>,
+}
+
+/// The faces and sharpness of one Catmull–Clark step of `parent`.
+pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
+    let (nv, nf, ne) = (
+        parent.num_vertices(),
+        parent.num_faces(),
+        parent.num_edges(),
+    );
+    let corners = parent.faces.items.len();
+    let fo = &parent.faces.offsets;
+    let face_child = |f: usize| (nv + f) as u32;
+    let edge_child = |e: u32| (nv + nf) as u32 + e;
+
+    // One quad per parent corner.
+    let mut items = vec![0u32; 4 * corners];
+    par_rows_mut(&mut items, fo, 4, |f, out| {
+        let face = parent.face(f);
+        let fe = parent.face_edge_row(f);
+        let n = face.len();
+        for (j, q) in out.chunks_exact_mut(4).enumerate() {
+            let quad = [
+                face[j],
+                edge_child(fe[j]),
+                face_child(f),
+                edge_child(fe[(j + n - 1) % n]),
+            ];
+            let turn = if n == 4 { 4 - j } else { 0 };
+            for (p, x) in q.iter_mut().enumerate() {
+                *x = quad[(p + turn) % 4];
+            }
+        }
+    });
+    let faces = Rows {
+        offsets: (0..=corners as u32)
+            .into_par_iter()
+            .map(|k| 4 * k)
+            .collect(),
+        items,
+    };
+    let mut holes = vec![false; corners];
+    par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
+
     // Sharpness: interior edges smooth, halves decayed; vertex children
     // decayed, face children smooth, and the child of an edge whose two
     // faces run along it the same way non-manifold (infinitely sharp).
@@ -258,17 +301,11 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
         });
 
-    Level {
-        num_vertices: nv + nf + ne,
+    ChildFaces {
         faces,
-        face_edges,
-        edges,
-        edge_faces,
-        vertex_edges,
-        vertex_faces,
+        holes,
         edge_sharpness,
         vertex_sharpness,
-        holes,
     }
 }
 

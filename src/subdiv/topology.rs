@@ -332,6 +332,23 @@ impl Level {
         reached.iter().any(|&r| !r)
     }
 
+    /// Whether each vertex is smooth: no vertex sharpness and no incident
+    /// edge of sharpness > 0.
+    pub(crate) fn smooth_vertices(&self) -> Vec<bool> {
+        (0..self.num_vertices)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|v| {
+                self.vertex_sharpness[v] <= 0.0
+                    && self
+                        .vertex_edges
+                        .row(v)
+                        .iter()
+                        .all(|&e| self.edge_sharpness[e as usize] <= 0.0)
+            })
+            .collect()
+    }
+
     pub fn num_vertices(&self) -> usize {
         self.num_vertices
     }
@@ -379,12 +396,17 @@ impl Level {
 
     /// The faces and their offsets with holes left out, for output.
     pub fn surface_faces(&self) -> (Vec<usize>, Vec<u32>) {
-        let mut offsets = vec![0];
-        let mut indices = Vec::with_capacity(self.faces.items.len());
-        for f in (0..self.num_faces()).filter(|&f| !self.holes[f]) {
-            indices.extend_from_slice(self.face(f));
-            offsets.push(indices.len());
-        }
-        (offsets, indices)
+        surface_faces(&self.faces, &self.holes)
     }
+}
+
+/// `faces` with the `holes` left out: offsets and indices, for output.
+pub(crate) fn surface_faces(faces: &Rows, holes: &[bool]) -> (Vec<usize>, Vec<u32>) {
+    let mut offsets = vec![0];
+    let mut indices = Vec::with_capacity(faces.items.len());
+    for f in (0..faces.len()).filter(|&f| !holes[f]) {
+        indices.extend_from_slice(faces.row(f));
+        offsets.push(indices.len());
+    }
+    (offsets, indices)
 }
