@@ -43,41 +43,39 @@ pub(crate) fn add<const C: usize>(o: &mut [f64], w: f64, p: &[f64]) {
     }
 }
 
+/// One Catmull–Clark step as interpolation sees it: the parent level, its
+/// smooth-vertex flags, and the child level's edge and vertex sharpness.
+pub(crate) struct Step<'a> {
+    pub parent: &'a Level,
+    pub smooth: &'a [bool],
+    pub child_edge_sharpness: &'a [f32],
+    pub child_vertex_sharpness: &'a [f32],
+    pub triangles: TriangleRule,
+}
+
 /// Makes the child values `dst` (one group of `c` values per child vertex:
 /// vertex children, face points, edge points) of one Catmull–Clark step
-/// from the parent values `src`, given the child level's edge and vertex
-/// sharpness.
-pub(crate) fn interpolate(
-    parent: &Level,
-    smooth: &[bool],
-    child_edge_sharpness: &[f32],
-    child_vertex_sharpness: &[f32],
-    triangles: TriangleRule,
-    src: &[f64],
-    dst: &mut [f64],
-    c: usize,
-) {
-    let sharpness = (child_edge_sharpness, child_vertex_sharpness);
+/// from the parent values `src`.
+pub(crate) fn interpolate(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
     // Common component counts get their own code with the count constant.
     match c {
-        1 => interpolate_n::<1>(parent, smooth, sharpness, triangles, src, dst, c),
-        2 => interpolate_n::<2>(parent, smooth, sharpness, triangles, src, dst, c),
-        3 => interpolate_n::<3>(parent, smooth, sharpness, triangles, src, dst, c),
-        4 => interpolate_n::<4>(parent, smooth, sharpness, triangles, src, dst, c),
-        _ => interpolate_n::<0>(parent, smooth, sharpness, triangles, src, dst, c),
+        1 => interpolate_n::<1>(step, src, dst, c),
+        2 => interpolate_n::<2>(step, src, dst, c),
+        3 => interpolate_n::<3>(step, src, dst, c),
+        4 => interpolate_n::<4>(step, src, dst, c),
+        _ => interpolate_n::<0>(step, src, dst, c),
     }
 }
 
 /// [`interpolate`] for `C` components (`C = 0`: `c` components).
-fn interpolate_n<const C: usize>(
-    parent: &Level,
-    smooth: &[bool],
-    (child_edge_sharpness, child_vertex_sharpness): (&[f32], &[f32]),
-    triangles: TriangleRule,
-    src: &[f64],
-    dst: &mut [f64],
-    c: usize,
-) {
+fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
+    let &Step {
+        parent,
+        smooth,
+        child_edge_sharpness,
+        child_vertex_sharpness,
+        triangles,
+    } = step;
     let c = if C == 0 { c } else { C };
     let (nv, nf) = (parent.num_vertices(), parent.num_faces());
     let corners = parent.faces.items.len();

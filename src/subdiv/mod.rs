@@ -237,13 +237,13 @@ impl Refiner {
                 components * self.num_vertices(k),
                 components * self.num_vertices(k - 1),
             );
-            let (src, dst): (&[f64], &mut [f64]) = match (k, (l - k) % 2 == 0) {
+            let (src, dst): (&[f64], &mut [f64]) = match (k, (l - k).is_multiple_of(2)) {
                 (1, true) => (base, &mut out[..n]),
                 (1, false) => (base, &mut scratch[..n]),
                 (_, true) => (&scratch[..np], &mut out[..n]),
                 (_, false) => (&out[..np], &mut scratch[..n]),
             };
-            let (edge_sharpness, vertex_sharpness) = match &self.last {
+            let (child_edge_sharpness, child_vertex_sharpness) = match &self.last {
                 Some(last) if k == self.levels.len() => {
                     (&last.edge_sharpness[..], &last.vertex_sharpness[..])
                 }
@@ -252,16 +252,14 @@ impl Refiner {
                     &self.levels[k].vertex_sharpness[..],
                 ),
             };
-            catmark::interpolate(
-                &self.levels[k - 1],
-                &self.smooth[k - 1],
-                edge_sharpness,
-                vertex_sharpness,
-                self.options.triangles,
-                src,
-                dst,
-                components,
-            );
+            let step = catmark::Step {
+                parent: &self.levels[k - 1],
+                smooth: &self.smooth[k - 1],
+                child_edge_sharpness,
+                child_vertex_sharpness,
+                triangles: self.options.triangles,
+            };
+            catmark::interpolate(&step, src, dst, components);
         }
         Ok(())
     }
