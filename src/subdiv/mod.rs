@@ -12,10 +12,16 @@
 //! numbers them.
 
 mod catmark;
+mod centroid;
+mod features;
+mod shape;
 mod stencils;
 mod topology;
 
 pub use catmark::TriangleRule;
+pub use centroid::subdivide_centroid;
+pub use features::tag_features;
+pub use shape::{read_creases, read_shape, tag_records, write_shape, CreaseMethod, SubdivShape};
 pub use stencils::Stencils;
 pub use topology::{Level, INFINITELY_SHARP};
 

@@ -41,3 +41,33 @@ pub fn octahedron() -> SurfaceMesh {
     ];
     SurfaceMesh::from_faces(positions, faces).expect("a valid mesh")
 }
+
+/// A torus about the z axis of major radius `major` and tube radius
+/// `minor`, as `around × tube` outward quads (every vertex of valence 4);
+/// vertex `i·tube + j` is at angle 2πi/around about z and 2πj/tube about
+/// the tube. Needs `around, tube ≥ 3` and `0 < minor < major`.
+pub fn torus(major: f64, minor: f64, around: usize, tube: usize) -> crate::Result<SurfaceMesh> {
+    if around < 3 || tube < 3 || !(minor > 0.0 && minor < major) {
+        return Err(crate::Error::invalid(format!(
+            "torus {around} × {tube} with radii {major}, {minor}: needs at least 3 × 3 \
+             quads and 0 < minor < major"
+        )));
+    }
+    let tau = std::f64::consts::TAU;
+    let positions = (0..around * tube)
+        .map(|k| {
+            let (u, v) = (
+                tau * (k / tube) as f64 / around as f64,
+                tau * (k % tube) as f64 / tube as f64,
+            );
+            let rho = major + minor * v.cos();
+            [rho * u.cos(), rho * u.sin(), minor * v.sin()]
+        })
+        .collect();
+    let at = |i: usize, j: usize| ((i % around) * tube + j % tube) as u32;
+    let quads = (0..around * tube).map(|k| {
+        let (i, j) = (k / tube, k % tube);
+        [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]
+    });
+    SurfaceMesh::from_faces(positions, quads)
+}

@@ -1,16 +1,20 @@
 //! Wavefront OBJ surfaces.
 //!
-//! Reading: `v x y z [w …]` (w and appended colours ignored), `vn x y z` and
-//! `f` records whose corners are `v`, `v/vt`, `v//vn` or `v/vt/vn`, 1-based
-//! or negative (relative to the records read so far); `#` starts a comment
-//! and every other record (`vt`, `g`, `o`, `s`, `l`, `usemtl` …) is skipped.
-//! OBJ normals belong to face corners; a [`SurfaceMesh`] has one per vertex,
-//! so normals are kept only when every vertex is used by a face and all its
-//! corners name normals of equal value; otherwise they are dropped.
+//! Reading: `v x y z [w …]` (w and appended colours ignored), `vt u [v [w]]`,
+//! `vn x y z` and `f` records whose corners are `v`, `v/vt`, `v//vn` or
+//! `v/vt/vn`, 1-based or negative (relative to the records read so far);
+//! `#` starts a comment and every other record (`g`, `o`, `s`, `l`,
+//! `usemtl` …) is skipped. Texture coordinates are checked (finite numbers,
+//! corners naming defined ones) and then dropped: a [`SurfaceMesh`] has no
+//! place for them. OBJ normals belong to face corners; a [`SurfaceMesh`]
+//! has one per vertex, so normals are kept only when every vertex is used
+//! by a face and all its corners name normals of equal value; otherwise
+//! they are dropped. [`read_obj_tagged`] also returns the `t` (tag) records,
+//! which `subdiv::read_shape` interprets.
 //!
 //! Writing: `v`, then `vn` when the mesh has normals (`f a//a …`), then `f`
-//! records; numbers are written so that they read back exactly. Attributes
-//! are not written.
+//! records; numbers are written in the shortest form that reads back to the
+//! same f64 bit for bit. Attributes are not written.
 
 use std::path::Path;
 
@@ -24,10 +28,22 @@ use crate::{Error, Result};
 
 /// Reads an OBJ file; see the module documentation.
 pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
+    read_obj_tagged(path).map(|(mesh, _)| mesh)
+}
+
+/// A `t` record of an OBJ file: its 1-based line and its fields after `t`
+/// (comment removed).
+pub type TagRecord = (usize, Vec<String>);
+
+/// Reads an OBJ file as [`read_obj`] does, also returning its `t` records
+/// in file order, uninterpreted.
+pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
     let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
     let mut t = Tokens::new(&bytes, 1);
     let mut positions = Vec::new();
     let mut normals = Vec::new();
+    let mut textures = 0usize;
+    let mut tags = Vec::new();
     let mut faces: Vec<(usize, Vec<Corner>)> = Vec::new();
     loop {
         let line = t.line();
@@ -37,10 +53,16 @@ pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
         match fields.next() {
             Some("v") => positions.push(triple(path, line, "v", fields)?),
             Some("vn") => normals.push(triple(path, line, "vn", fields)?),
+            Some("vt") => {
+                texture(path, line, fields)?;
+                textures += 1;
+            }
+            Some("t") => tags.push((line, fields.map(str::to_owned).collect())),
             Some("f") => {
                 let mut corners = Vec::new();
+                let defined = [positions.len(), textures, normals.len()];
                 for field in fields {
-                    corners.push(corner(path, line, field, positions.len(), normals.len())?);
+                    corners.push(corner(path, line, field, defined)?);
                 }
                 faces.push((line, corners));
             }
@@ -72,11 +94,28 @@ pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
         .map(|vn| vn.map(|k| normals[k as usize]))
         .collect();
     let mesh = out.into_mesh(path, positions)?;
-    match per_vertex.filter(|_| keep_normals && n > 0) {
+    let mesh = match per_vertex.filter(|_| keep_normals && n > 0) {
         Some(normals) => mesh
             .with_normals(normals)
-            .map_err(|e| super::in_file(path, e)),
-        None => Ok(mesh),
+            .map_err(|e| super::in_file(path, e))?,
+        None => mesh,
+    };
+    Ok((mesh, tags))
+}
+
+/// Checks a `vt u [v [w]]` record: one to three finite numbers.
+fn texture<'a>(path: &Path, line: usize, fields: impl Iterator<Item = &'a str>) -> Result<()> {
+    let mut count = 0;
+    for field in fields {
+        count += 1;
+        if count > 3 || !field.parse::<f64>().is_ok_and(f64::is_finite) {
+            let message = format!("vt: {field:?} is not the 1 to 3 finite numbers u [v [w]]");
+            return Err(at(path, line, message));
+        }
+    }
+    match count {
+        0 => Err(at(path, line, "vt: expected u [v [w]]")),
+        _ => Ok(()),
     }
 }
 
@@ -84,15 +123,12 @@ pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
 type Corner = (u32, Option<u32>);
 
 /// One `v[/vt][/vn]` corner of an `f` record, as 0-based (vertex, normal).
-/// Positive indices may refer to vertices defined later (checked when the
-/// face is added); negative ones count back from the `defined` so far.
-fn corner(
-    path: &Path,
-    line: usize,
-    field: &str,
-    vertices: usize,
-    normals: usize,
-) -> Result<Corner> {
+/// Positive vertex indices may refer to vertices defined later (checked
+/// when the face is added); texture and normal indices must name records
+/// already read. Negative indices count back from the vertices, texture
+/// coordinates and normals `defined` so far.
+fn corner(path: &Path, line: usize, field: &str, defined: [usize; 3]) -> Result<Corner> {
+    let [vertices, textures, normals] = defined;
     let mut parts = field.split('/');
     let resolve = |part: &str, what: &str, defined: usize| -> Result<u32> {
         let bad = |why: &str| {
@@ -116,7 +152,16 @@ fn corner(
         u32::try_from(zero_based).map_err(|_| bad("does not fit 32 bits"))
     };
     let v = resolve(parts.next().unwrap_or(""), "vertex", vertices)?;
-    let _texture = parts.next();
+    if let Some(part) = parts.next().filter(|p| !p.is_empty()) {
+        let vt = resolve(part, "texture coordinate", textures)?;
+        if vt as usize >= textures {
+            let message = format!(
+                "face corner {field:?}: texture coordinate {} is not defined (there are {textures} so far)",
+                vt as u64 + 1
+            );
+            return Err(at(path, line, message));
+        }
+    }
     let vn = match parts.next() {
         None | Some("") => None,
         Some(part) => {
@@ -140,6 +185,12 @@ fn corner(
 
 /// Writes `mesh` as OBJ; see the module documentation.
 pub fn write_obj(mesh: &SurfaceMesh, path: &Path) -> Result<()> {
+    write_obj_tagged(mesh, path, &[])
+}
+
+/// Writes `mesh` as OBJ followed by one `t` record per entry of `tags`
+/// (each the text after `t `, e.g. `crease 2/1/0 0 1 10`).
+pub fn write_obj_tagged(mesh: &SurfaceMesh, path: &Path, tags: &[String]) -> Result<()> {
     write_file(path, |w| {
         writeln!(w, "# tessera surface mesh")?;
         for p in mesh.positions() {
@@ -160,6 +211,9 @@ pub fn write_obj(mesh: &SurfaceMesh, path: &Path) -> Result<()> {
                 }
             }
             writeln!(w)?;
+        }
+        for tag in tags {
+            writeln!(w, "t {tag}")?;
         }
         Ok(())
     })
