@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod delaunay;
 mod slices;
+mod subdivide;
 mod surface;
 mod tet;
 
@@ -207,6 +208,10 @@ enum Command {
     /// Converts a surface mesh between formats, by extension (.obj, .ply, .off, .vtk,
     /// .stl); what a format cannot hold (normals, attributes) is dropped.
     Surfconvert { input: PathBuf, output: PathBuf },
+    /// Subdivides a surface mesh (Catmull–Clark; creases, corners and holes from
+    /// OpenSubdiv-style OBJ `t` tags, a crease file or a feature angle) and writes
+    /// the last level by extension (.obj, .ply, .off, .vtk, .stl).
+    Subdivide(subdivide::SubdivideArgs),
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
         input: PathBuf,
@@ -571,6 +576,7 @@ fn run(command: Command) -> Result<()> {
             );
             Ok(())
         }
+        Command::Subdivide(args) => subdivide::run(&args),
         Command::Convert {
             input,
             output,
@@ -878,6 +884,7 @@ fn demo(out: &Path) -> Result<()> {
     wrote.extend(surface::demo(out, &g)?);
     wrote.extend(tet::demo(out, &g, &ml)?);
     wrote.extend(delaunay::demo(out, &ml)?);
+    wrote.extend(subdivide::demo(out)?);
     let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None)?;
     let path = out.join("ml_slices_iso0.5.txt");
     io::polygon_stack::write(&path, &stack)?;

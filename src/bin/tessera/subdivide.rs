@@ -1,0 +1,201 @@
+//! The `subdivide` subcommand and the demo's subdivision surfaces.
+
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use tessera::io;
+use tessera::subdiv::{
+    read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary,
+    CreaseMethod, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
+};
+use tessera::surface::{shapes, SurfaceMesh};
+use tessera::{Error, Result};
+
+use crate::surface::summary;
+
+/// A subdivision scheme.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Scheme {
+    /// Catmull–Clark with OpenSubdiv's Catmark rules (creases, corners,
+    /// holes, boundary and triangle options).
+    Catmark,
+    /// Catmull–Clark as bilinear subdivision and centroid averaging: equal
+    /// to catmark where every vertex has valence 4; no tags.
+    Centroid,
+}
+
+/// `--boundary`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum BoundaryName {
+    EdgeOnly,
+    EdgeAndCorner,
+}
+
+/// `--triangles`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum TrianglesName {
+    Catmark,
+    Smooth,
+}
+
+#[derive(clap::Args)]
+pub struct SubdivideArgs {
+    /// The base mesh: .obj (with OpenSubdiv `t` tags), .ply, .off, .vtk or .stl.
+    mesh: PathBuf,
+    #[arg(long, value_enum, default_value = "catmark")]
+    scheme: Scheme,
+    /// Refinement levels.
+    #[arg(long, default_value_t = 1)]
+    levels: usize,
+    /// A crease file (lines `crease v0 v1 sharpness`, `corner v sharpness`,
+    /// `hole f`; 0-based; docs/subdiv-files.md), added to the OBJ tags.
+    #[arg(long)]
+    creases: Option<PathBuf>,
+    /// Boundary interpolation (default: the OBJ tag, else edge-only).
+    #[arg(long, value_enum)]
+    boundary: Option<BoundaryName>,
+    /// Triangle rule (default: the OBJ tag, else catmark).
+    #[arg(long, value_enum)]
+    triangles: Option<TrianglesName>,
+    /// Also make infinitely sharp every edge whose faces meet at more than
+    /// this dihedral angle (degrees), with corners where such edges meet.
+    #[arg(long)]
+    feature_angle: Option<f64>,
+    /// The subdivided surface (.obj, .ply, .off, .vtk, .stl by extension).
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+/// Appends `more`'s tags to `tags`.
+fn extend(tags: &mut Tags, more: Tags) {
+    tags.creases.extend(more.creases);
+    tags.corners.extend(more.corners);
+    tags.holes.extend(more.holes);
+}
+
+/// The base shape with the command line's tags and options applied.
+fn shape(args: &SubdivideArgs) -> Result<SubdivShape> {
+    let mut shape = read_shape(&args.mesh)?;
+    if let Some(path) = &args.creases {
+        let tags = read_creases(path, &shape.mesh)?;
+        extend(&mut shape.tags, tags);
+    }
+    if let Some(angle) = args.feature_angle {
+        let tags = tag_features(&shape.mesh, angle)?;
+        extend(&mut shape.tags, tags);
+    }
+    match args.boundary {
+        Some(BoundaryName::EdgeOnly) => shape.boundary = Boundary::EdgeOnly,
+        Some(BoundaryName::EdgeAndCorner) => shape.boundary = Boundary::EdgeAndCorner,
+        None => {}
+    }
+    match args.triangles {
+        Some(TrianglesName::Catmark) => shape.triangles = TriangleRule::Catmark,
+        Some(TrianglesName::Smooth) => shape.triangles = TriangleRule::Smooth,
+        None => {}
+    }
+    Ok(shape)
+}
+
+/// Subdivides `shape` by `scheme`.
+fn subdivide(shape: &SubdivShape, scheme: Scheme, levels: usize) -> Result<SurfaceMesh> {
+    let m = &shape.mesh;
+    match scheme {
+        Scheme::Catmark => {
+            if shape.crease_method == CreaseMethod::Chaikin {
+                return Err(Error::invalid(
+                    "creasemethod chaikin: the Catmull–Clark refiner implements uniform creasing only",
+                ));
+            }
+            let refiner = Refiner::catmark(
+                m.num_vertices(),
+                m.offsets(),
+                m.indices(),
+                &shape.tags,
+                &shape.catmark_options(),
+                levels,
+            )?;
+            refiner.surface(levels, m.positions())
+        }
+        Scheme::Centroid => {
+            if shape.tags != Tags::default()
+                || shape.boundary != Boundary::EdgeOnly
+                || shape.triangles != TriangleRule::Catmark
+            {
+                return Err(Error::invalid(
+                    "the centroid scheme takes no creases, corners, holes, boundary or triangle \
+                     options (its boundaries are edge-only cubic B-splines)",
+                ));
+            }
+            subdivide_centroid(m, levels)
+        }
+    }
+}
+
+/// Runs `tessera subdivide`.
+pub fn run(args: &SubdivideArgs) -> Result<()> {
+    let shape = shape(args)?;
+    let out = subdivide(&shape, args.scheme, args.levels)?;
+    io::write_surface(&out, &args.output)?;
+    let tags = &shape.tags;
+    println!(
+        "wrote {}: {} levels from {} vertices, {} faces ({} creases, {} corners, {} holes): {}",
+        args.output.display(),
+        args.levels,
+        shape.mesh.num_vertices(),
+        shape.mesh.num_faces(),
+        tags.creases.len(),
+        tags.corners.len(),
+        tags.holes.len(),
+        summary(&out)
+    );
+    Ok(())
+}
+
+/// The demo's creased cube: creases of sharpness 1, 2.5 and ∞ on three
+/// parallel edges and an infinitely sharp corner at (1, 1, 1).
+pub fn creased_cube() -> SubdivShape {
+    let mut shape = SubdivShape::new(shapes::cube());
+    shape.tags = Tags {
+        creases: vec![([0, 1], 1.0), ([2, 3], 2.5), ([4, 5], INFINITELY_SHARP)],
+        corners: vec![(7, INFINITELY_SHARP)],
+        holes: Vec::new(),
+    };
+    shape
+}
+
+/// The demo's subdivision surfaces: the creased cube (its tagged base
+/// shape and Catmull–Clark level 3) and a 16 × 8 torus at level 3.
+pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
+    let mut wrote = Vec::new();
+    let cube = creased_cube();
+    let path = out.join("creased_cube_base.obj");
+    write_shape(&cube, &path)?;
+    wrote.push((
+        path,
+        "the unit cube with creases of sharpness 1, 2.5, ∞ and a corner (OBJ t tags)".into(),
+    ));
+    let levels = 3;
+    let surface = subdivide(&cube, Scheme::Catmark, levels)?;
+    let path = out.join("creased_cube_catmark3.obj");
+    io::write_surface(&surface, &path)?;
+    wrote.push((
+        path,
+        format!(
+            "that cube, Catmull–Clark level {levels}: {}",
+            summary(&surface)
+        ),
+    ));
+    let torus = SubdivShape::new(shapes::torus(1.0, 0.4, 16, 8)?);
+    let surface = subdivide(&torus, Scheme::Catmark, levels)?;
+    let path = out.join("torus_catmark3.obj");
+    io::write_surface(&surface, &path)?;
+    wrote.push((
+        path,
+        format!(
+            "16 × 8 quad torus, Catmull–Clark level {levels}: {}",
+            summary(&surface)
+        ),
+    ));
+    Ok(wrote)
+}

@@ -1,0 +1,296 @@
+//! The `tessera subdivide` command: a creased cube from OBJ `t` tags and
+//! from a crease file (counts, exact vertices, the library's result bit for
+//! bit through OBJ), feature tagging, the centroid scheme, and errors (the
+//! library's message, exit status 1).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use tessera::io::read_surface;
+use tessera::subdiv::{
+    read_shape, subdivide_centroid, CatmarkOptions, Refiner, Tags, INFINITELY_SHARP,
+};
+use tessera::surface::shapes::{cube, torus};
+use tessera::surface::SurfaceMesh;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("subdivide-cli-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn tessera(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tessera"))
+        .args(args)
+        .output()
+        .expect("run tessera")
+}
+
+fn stdout(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn failure(out: &Output) -> String {
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The unit cube (vertex x + 2y + 4z at (x, y, z)) as OBJ, corners with
+/// texture coordinates and normals, then `tags`.
+fn cube_obj(dir: &Path, name: &str, tags: &str) -> String {
+    let mut s = String::new();
+    for p in cube().positions() {
+        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    s += "vt 0 0\nvn 0 0 1\n";
+    for f in cube().faces() {
+        s += "f";
+        for &v in f {
+            s += &format!(" {}/1/1", v + 1);
+        }
+        s += "\n";
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, s + tags).unwrap();
+    path.to_str().unwrap().to_owned()
+}
+
+const TAGS: &str = "t crease 2/1/0 0 1 1\nt crease 2/1/0 2 3 2.5\nt crease 2/1/0 4 5 10\n\
+                    t corner 1/1/0 7 10\n";
+
+fn reference(tags: &Tags, levels: usize) -> SurfaceMesh {
+    let c = cube();
+    Refiner::catmark(
+        8,
+        c.offsets(),
+        c.indices(),
+        tags,
+        &CatmarkOptions::default(),
+        levels,
+    )
+    .unwrap()
+    .surface(levels, c.positions())
+    .unwrap()
+}
+
+fn creased() -> Tags {
+    Tags {
+        creases: vec![([0, 1], 1.0), ([2, 3], 2.5), ([4, 5], INFINITELY_SHARP)],
+        corners: vec![(7, INFINITELY_SHARP)],
+        holes: vec![],
+    }
+}
+
+#[test]
+fn subdivides_a_creased_cube_from_obj_tags_and_from_a_crease_file() {
+    let dir = scratch("cube");
+    let input = cube_obj(&dir, "cube.obj", TAGS);
+    assert_eq!(read_shape(Path::new(&input)).unwrap().tags, creased());
+    let out = dir.join("l1.obj");
+    let text = stdout(&tessera(&[
+        "subdivide",
+        &input,
+        "--levels",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    assert!(
+        text.contains("1 levels from 8 vertices, 6 faces (3 creases, 1 corners, 0 holes): 26 vertices, 24 faces, closed true"),
+        "{text}"
+    );
+    let l1 = read_surface(&out).unwrap();
+    // The corner stays; the first face point is the face's centroid; the
+    // infinitely sharp edge (4, 5), base edge 4, gives its midpoint.
+    assert_eq!(l1.positions()[7], [1.0, 1.0, 1.0]);
+    assert_eq!(l1.positions()[8], [0.5, 0.5, 0.0]);
+    assert_eq!(l1.positions()[8 + 6 + 4], [0.5, 0.0, 1.0]);
+    assert_eq!(
+        l1,
+        reference(&creased(), 1),
+        "the library's surface, bit for bit"
+    );
+    // The same tags from a crease file on an untagged PLY, to PLY.
+    let ply = dir.join("cube.ply");
+    tessera::io::write_surface(&cube(), &ply).unwrap();
+    let creases = dir.join("creases.txt");
+    std::fs::write(
+        &creases,
+        "# the demo's creases\ncrease 0 1 1\ncrease 2 3 2.5\ncrease 4 5 inf\ncorner 7 10\n",
+    )
+    .unwrap();
+    let out = dir.join("l3.ply");
+    stdout(&tessera(&[
+        "subdivide",
+        ply.to_str().unwrap(),
+        "--scheme",
+        "catmark",
+        "--levels",
+        "3",
+        "--creases",
+        creases.to_str().unwrap(),
+        "--boundary",
+        "edge-and-corner",
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    let l3 = read_surface(&out).unwrap();
+    assert_eq!((l3.num_vertices(), l3.num_faces()), (386, 384));
+    assert_eq!(l3.positions(), reference(&creased(), 3).positions());
+    assert_eq!(l3.positions()[7], [1.0, 1.0, 1.0]);
+}
+
+#[test]
+fn a_feature_angle_keeps_the_cube_a_cube() {
+    let dir = scratch("features");
+    let input = cube_obj(&dir, "cube.obj", "");
+    let out = dir.join("l2.obj");
+    let o = out.to_str().unwrap();
+    let text = stdout(&tessera(&[
+        "subdivide",
+        &input,
+        "--levels",
+        "2",
+        "--feature-angle",
+        "30",
+        "-o",
+        o,
+    ]));
+    assert!(text.contains("(12 creases, 8 corners, 0 holes)"), "{text}");
+    let m = read_surface(&out).unwrap();
+    assert_eq!(m.num_vertices(), 98);
+    for p in m.positions() {
+        assert!(
+            p.iter().all(|x| (4.0 * x).fract() == 0.0),
+            "{p:?} is off the quarter grid"
+        );
+        assert!(
+            p.iter().any(|&x| x == 0.0 || x == 1.0),
+            "{p:?} is inside the cube"
+        );
+    }
+}
+
+#[test]
+fn the_centroid_scheme_matches_catmark_on_a_torus() {
+    let dir = scratch("centroid");
+    let t = torus(2.0, 0.5, 8, 6).unwrap();
+    let input = dir.join("torus.obj");
+    tessera::io::write_surface(&t, &input).unwrap();
+    let i = input.to_str().unwrap();
+    let (a, b) = (dir.join("a.obj"), dir.join("b.obj"));
+    for (scheme, out) in [("centroid", &a), ("catmark", &b)] {
+        stdout(&tessera(&[
+            "subdivide",
+            i,
+            "--scheme",
+            scheme,
+            "--levels",
+            "2",
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+    }
+    let (a, b) = (read_surface(&a).unwrap(), read_surface(&b).unwrap());
+    assert_eq!(a, subdivide_centroid(&t, 2).unwrap());
+    assert_eq!(a.indices(), b.indices());
+    let d = a
+        .positions()
+        .iter()
+        .zip(b.positions())
+        .flat_map(|(p, q)| (0..3).map(move |k| (p[k] - q[k]).abs()))
+        .fold(0.0, f64::max);
+    assert!(d <= 1e-14, "{d:e}");
+}
+
+#[test]
+fn bad_input_names_the_file_and_line() {
+    let dir = scratch("errors");
+    let o = dir.join("out.obj");
+    let o = o.to_str().unwrap();
+    let bad_tag = cube_obj(&dir, "badtag.obj", "t crease 2/1/0 0 6 1\n");
+    let message = failure(&tessera(&["subdivide", &bad_tag, "-o", o]));
+    assert!(
+        message.contains("badtag.obj: line 17: t: crease (0, 6) is not an edge of the mesh"),
+        "{message}"
+    );
+    let bad_face = dir.join("badface.obj");
+    std::fs::write(&bad_face, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 5\n").unwrap();
+    let message = failure(&tessera(&[
+        "subdivide",
+        bad_face.to_str().unwrap(),
+        "-o",
+        o,
+    ]));
+    assert!(
+        message.contains("badface.obj: line 4: vertex index 4 is out of range"),
+        "{message}"
+    );
+    let good = cube_obj(&dir, "cube.obj", "");
+    let creases = dir.join("creases.txt");
+    std::fs::write(&creases, "crease 0 1 1\ncrest 0 1 1\n").unwrap();
+    let message = failure(&tessera(&[
+        "subdivide",
+        &good,
+        "--creases",
+        creases.to_str().unwrap(),
+        "-o",
+        o,
+    ]));
+    assert!(
+        message.contains("creases.txt: line 2: unknown keyword \"crest\""),
+        "{message}"
+    );
+    let message = failure(&tessera(&[
+        "subdivide",
+        &good,
+        "--feature-angle",
+        "200",
+        "-o",
+        o,
+    ]));
+    assert!(
+        message.contains("feature angle 200 degrees: expected a number in [0, 180]"),
+        "{message}"
+    );
+    let tagged = cube_obj(&dir, "tagged.obj", TAGS);
+    let message = failure(&tessera(&[
+        "subdivide",
+        &tagged,
+        "--scheme",
+        "centroid",
+        "-o",
+        o,
+    ]));
+    assert!(
+        message.contains("the centroid scheme takes no creases"),
+        "{message}"
+    );
+    let chaikin = cube_obj(&dir, "chaikin.obj", "t creasemethod 0/0/1 chaikin\n");
+    let message = failure(&tessera(&["subdivide", &chaikin, "-o", o]));
+    assert!(message.contains("creasemethod chaikin"), "{message}");
+    let missing = dir.join("missing.obj");
+    let message = failure(&tessera(&["subdivide", missing.to_str().unwrap(), "-o", o]));
+    assert!(message.contains("missing.obj"), "{message}");
+    let message = failure(&tessera(&["subdivide", &good, "--levels", "20", "-o", o]));
+    assert!(message.contains("more than 2^32 - 1"), "{message}");
+    let message = failure(&tessera(&[
+        "subdivide",
+        &good,
+        "-o",
+        dir.join("out.xyz").to_str().unwrap(),
+    ]));
+    assert!(message.contains("unknown surface mesh format"), "{message}");
+}
