@@ -54,3 +54,18 @@ add_test(NAME cpp_delaunay_too_few_points
           -DREGEX=TSR_ERROR_DEGENERATE.*3.points
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cpp_delaunay_random cpp_delaunay_too_few_points PROPERTIES TIMEOUT 20)
+
+add_executable(subdivide_cpp subdivide.cpp)
+target_link_libraries(subdivide_cpp PRIVATE Tessera::tessera)
+set_target_properties(subdivide_cpp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  CXX_EXTENSIONS OFF NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(subdivide_cpp PRIVATE -Wall -Wextra -pedantic)
+add_test(NAME cpp_subdivide_creased_cube COMMAND subdivide_cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/creased_cube.obj)
+# A crease that is not an edge: the library's message reaches main's handler.
+add_test(NAME cpp_subdivide_bad_crease
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:subdivide_cpp>
+          -DARG=--bad-crease
+          -DREGEX=TSR_ERROR_INVALID_ARGUMENT.*crease.*not.an.edge
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(cpp_subdivide_creased_cube cpp_subdivide_bad_crease PROPERTIES TIMEOUT 20)

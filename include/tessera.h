@@ -1795,6 +1795,40 @@ tsr_status tsr_subdivide_catmark(const double *positions,
                                  struct tsr_surface **out);
 
 /**
+ * Tags the sharp features of a polygon mesh (positions, `offsets` and
+ * `indices` as for `tsr_subdivide_catmark`): every interior edge whose two
+ * face normals (Newell's method) are more than `angle_degrees` apart, and
+ * every vertex where three or more such edges meet or where two meet and
+ * the feature line turns by more than `angle_degrees`. All of them are
+ * meant to be infinitely sharp: give each `TSR_SHARPNESS_INFINITE` in
+ * `tsr_subdiv_tags`.
+ *
+ * Outputs are caller-allocated with a size query: `*n_creases` and
+ * `*n_corners` receive the counts. `crease_vertices` receives 2 vertex
+ * indices per crease (ordered by the pair (smaller, larger)) and holds
+ * `crease_capacity` creases; `corner_vertices` receives the corner
+ * vertices in increasing order and holds `corner_capacity`. Pass both
+ * arrays NULL to query the counts only (capacities are then ignored).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * faces or offsets, non-finite positions, `angle_degrees` not in
+ * [0, 180], only one of the arrays NULL, a capacity below its count).
+ * Nothing is written on error.
+ */
+tsr_status tsr_subdiv_tag_features(const double *positions,
+                                   size_t n_vertices,
+                                   const size_t *offsets,
+                                   size_t n_faces,
+                                   const uint32_t *indices,
+                                   double angle_degrees,
+                                   uint32_t *crease_vertices,
+                                   size_t crease_capacity,
+                                   size_t *n_creases,
+                                   uint32_t *corner_vertices,
+                                   size_t corner_capacity,
+                                   size_t *n_corners);
+
+/**
  * Creates a mesh by copying `n_vertices` positions (3·n_vertices finite
  * doubles), `n_faces + 1` face offsets (`size_t`, starting at 0,
  * non-decreasing, each face at least 3 vertices long) and the

@@ -1563,6 +1563,187 @@ private:
 };
 
 
+// --- Subdivision surfaces (tsr_subdivide_catmark, tsr_subdiv_*) -------------
+
+/// Catmull–Clark options (tsr_subdiv_options); the defaults are OpenSubdiv's
+/// regression defaults. Passes wherever the C struct is expected.
+struct SubdivOptions : tsr_subdiv_options {
+    SubdivOptions() : tsr_subdiv_options(tsr_subdiv_options_default()) {}
+    /// TSR_BOUNDARY_EDGE_ONLY (default) or TSR_BOUNDARY_EDGE_AND_CORNER.
+    SubdivOptions& with_boundary(uint32_t rule) {
+        boundary = rule;
+        return *this;
+    }
+    /// TSR_TRIANGLES_CATMARK (default) or TSR_TRIANGLES_SMOOTH.
+    SubdivOptions& with_triangles(uint32_t rule) {
+        triangles = rule;
+        return *this;
+    }
+};
+
+/// Sharpness tags of a base mesh, owning their arrays: creases on edges
+/// (vertex pairs), corners (vertex sharpness) and hole faces, all 0-based.
+/// Sharpness is ≥ 0; TSR_SHARPNESS_INFINITE and above is infinitely sharp.
+struct SubdivTags {
+    std::vector<uint32_t> crease_vertices; ///< 2 per crease
+    std::vector<float> crease_sharpness;
+    std::vector<uint32_t> corner_vertices;
+    std::vector<float> corner_sharpness;
+    std::vector<uint32_t> holes;
+
+    SubdivTags& crease(uint32_t a, uint32_t b, float sharpness) {
+        crease_vertices.push_back(a);
+        crease_vertices.push_back(b);
+        crease_sharpness.push_back(sharpness);
+        return *this;
+    }
+    SubdivTags& corner(uint32_t v, float sharpness) {
+        corner_vertices.push_back(v);
+        corner_sharpness.push_back(sharpness);
+        return *this;
+    }
+    SubdivTags& hole(uint32_t face) {
+        holes.push_back(face);
+        return *this;
+    }
+
+    /// A C view of the arrays, valid while this object is unchanged. Throws
+    /// tessera::Error (TSR_ERROR_INVALID_ARGUMENT) when the arrays disagree
+    /// in length.
+    tsr_subdiv_tags view() const {
+        if (crease_vertices.size() != 2 * crease_sharpness.size() ||
+            corner_vertices.size() != corner_sharpness.size()) {
+            throw Error(TSR_ERROR_INVALID_ARGUMENT,
+                        "SubdivTags: 2 crease vertices per crease sharpness and one corner "
+                        "sharpness per corner vertex are needed");
+        }
+        tsr_subdiv_tags t{};
+        t.n_creases = crease_sharpness.size();
+        t.crease_vertices = crease_vertices.empty() ? nullptr : crease_vertices.data();
+        t.crease_sharpness = crease_sharpness.empty() ? nullptr : crease_sharpness.data();
+        t.n_corners = corner_sharpness.size();
+        t.corner_vertices = corner_vertices.empty() ? nullptr : corner_vertices.data();
+        t.corner_sharpness = corner_sharpness.empty() ? nullptr : corner_sharpness.data();
+        t.n_holes = holes.size();
+        t.holes = holes.empty() ? nullptr : holes.data();
+        return t;
+    }
+};
+
+/// A Catmull–Clark refinement of a base mesh's topology (move-only owner
+/// of a tsr_subdiv_refiner): every level and the stencils between them, so
+/// that any number of per-vertex attributes are interpolated cheaply. Const
+/// member functions may be called concurrently.
+class SubdivRefiner {
+public:
+    SubdivRefiner() noexcept = default;
+    /// Takes ownership of `handle` (may be NULL); `levels` is its refinement depth.
+    SubdivRefiner(tsr_subdiv_refiner* handle, uint32_t levels) noexcept
+        : handle_(handle), levels_(levels) {}
+    SubdivRefiner(const SubdivRefiner&) = delete;
+    SubdivRefiner& operator=(const SubdivRefiner&) = delete;
+    SubdivRefiner(SubdivRefiner&& other) noexcept
+        : levels_(other.levels_) {
+        handle_ = other.release();
+    }
+    SubdivRefiner& operator=(SubdivRefiner&& other) noexcept {
+        if (this != &other) {
+            tsr_subdiv_refiner_free(handle_);
+            levels_ = other.levels_;
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~SubdivRefiner() { tsr_subdiv_refiner_free(handle_); }
+
+    /// Refines the faces of `base` (its positions are not used) `levels`
+    /// times with OpenSubdiv's Catmark rules.
+    static SubdivRefiner catmark(const Surface& base, uint32_t levels,
+                                 const SubdivTags& tags = SubdivTags(),
+                                 const SubdivOptions& options = SubdivOptions()) {
+        const tsr_subdiv_tags t = tags.view();
+        tsr_subdiv_refiner* r = nullptr;
+        check(tsr_subdiv_refine_catmark(base.num_vertices(), base.offsets(), base.num_faces(),
+                                        base.indices(), &t, &options, levels, &r));
+        return SubdivRefiner(r, levels);
+    }
+
+    /// The number of refinements (the last level's index).
+    uint32_t max_level() const noexcept { return levels_; }
+
+    /// Vertices of level `level` (0: the base mesh).
+    size_t num_vertices(uint32_t level) const {
+        size_t n = 0;
+        check(tsr_subdiv_level_counts(handle_, level, &n, nullptr));
+        return n;
+    }
+    /// Faces of level `level`, hole faces included.
+    size_t num_faces(uint32_t level) const {
+        size_t n = 0;
+        check(tsr_subdiv_level_counts(handle_, level, nullptr, &n));
+        return n;
+    }
+
+    /// A per-vertex attribute of `components` doubles per base vertex,
+    /// interpolated to the last level (num_vertices(max_level()) ·
+    /// components values).
+    std::vector<double> interpolate(const std::vector<double>& base, size_t components) const {
+        if (components == 0 || base.size() != components * num_vertices(0)) {
+            throw Error(TSR_ERROR_INVALID_ARGUMENT,
+                        "SubdivRefiner::interpolate: base needs components (> 0) values per base vertex");
+        }
+        std::vector<double> out(num_vertices(levels_) * components);
+        check(tsr_subdiv_interpolate(handle_, base.data(), components, out.data()));
+        return out;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_subdiv_refiner* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (free it with tsr_subdiv_refiner_free).
+    tsr_subdiv_refiner* release() noexcept { return std::exchange(handle_, nullptr); }
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_subdiv_refiner* handle_ = nullptr;
+    uint32_t levels_ = 0;
+};
+
+/// Catmull–Clark subdivision of `base`, `levels` times (OpenSubdiv's Catmark
+/// rules and vertex numbering; faces of holes left out).
+inline Surface subdivide_catmark(const Surface& base, uint32_t levels,
+                                 const SubdivTags& tags = SubdivTags(),
+                                 const SubdivOptions& options = SubdivOptions()) {
+    const tsr_subdiv_tags t = tags.view();
+    tsr_surface* s = nullptr;
+    const double* p = base.num_vertices() == 0 ? nullptr : base.positions()->data();
+    check(tsr_subdivide_catmark(p, base.num_vertices(), base.offsets(),
+                                base.num_faces(), base.indices(), &t, &options, levels, &s));
+    return Surface(s);
+}
+
+/// The sharp features of `mesh` at a dihedral-angle threshold in degrees
+/// (tsr_subdiv_tag_features), as infinitely sharp tags.
+inline SubdivTags tag_features(const Surface& mesh, double angle_degrees) {
+    const double* p = mesh.num_vertices() == 0 ? nullptr : mesh.positions()->data();
+    size_t n_creases = 0, n_corners = 0;
+    check(tsr_subdiv_tag_features(p, mesh.num_vertices(), mesh.offsets(), mesh.num_faces(),
+                                  mesh.indices(), angle_degrees, nullptr, 0, &n_creases, nullptr,
+                                  0, &n_corners));
+    SubdivTags tags;
+    tags.crease_vertices.resize(2 * n_creases);
+    tags.corner_vertices.resize(n_corners);
+    // One spare slot keeps the arrays non-NULL when a count is 0.
+    tags.crease_vertices.reserve(2 * n_creases + 2);
+    tags.corner_vertices.reserve(n_corners + 1);
+    check(tsr_subdiv_tag_features(p, mesh.num_vertices(), mesh.offsets(), mesh.num_faces(),
+                                  mesh.indices(), angle_degrees, tags.crease_vertices.data(),
+                                  n_creases, &n_creases, tags.corner_vertices.data(), n_corners,
+                                  &n_corners));
+    tags.crease_sharpness.assign(n_creases, TSR_SHARPNESS_INFINITE);
+    tags.corner_sharpness.assign(n_corners, TSR_SHARPNESS_INFINITE);
+    return tags;
+}
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

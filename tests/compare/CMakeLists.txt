@@ -344,3 +344,17 @@ tessera_c_test(subdiv_error_paths subdiv_error_paths.c)
 target_link_libraries(subdiv_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME subdiv_error_paths COMMAND subdiv_error_paths)
 set_tests_properties(subdiv_error_paths PROPERTIES TIMEOUT 30)
+
+# (n) Subdivision glue: the C++ wrapper's subdivision section (refiner RAII,
+# subdivide_catmark, tags, options, tag_features, exceptions) on the creased
+# cube with exact values, and tsr_subdiv_tag_features' error paths (plain C11).
+tessera_cxx_test(subdiv_wrapper subdiv_wrapper.cpp)
+target_link_libraries(subdiv_wrapper PRIVATE Tessera::tessera)
+set_target_properties(subdiv_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(subdiv_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME subdiv_wrapper COMMAND subdiv_wrapper)
+tessera_c_test(subdiv_features_error_paths subdiv_features_error_paths.c)
+target_link_libraries(subdiv_features_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME subdiv_features_error_paths COMMAND subdiv_features_error_paths)
+set_tests_properties(subdiv_wrapper subdiv_features_error_paths PROPERTIES TIMEOUT 30)
