@@ -13,13 +13,19 @@
 //! numbers them.
 
 mod catmark;
+mod centroid;
 mod crease;
+mod features;
 mod quad_split;
+mod shape;
 mod topology;
 
 pub use catmark::TriangleRule;
+pub use centroid::subdivide_centroid;
 pub use crease::Creasing;
+pub use features::tag_features;
 use quad_split::ChildFaces;
+pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
 use topology::Rows;
 pub use topology::{Level, INFINITELY_SHARP};
 
