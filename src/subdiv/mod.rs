@@ -11,11 +11,15 @@
 //! and both triangle rules; vertices and faces are numbered as OpenSubdiv
 //! numbers them.
 
+mod butterfly;
 mod catmark;
+mod curve;
 mod stencils;
 mod topology;
 
+pub use butterfly::butterfly;
 pub use catmark::TriangleRule;
+pub use curve::{bspline_limit, subdivide_curve, CurveScheme, FOUR_POINT_TENSION};
 pub use stencils::Stencils;
 pub use topology::{Level, INFINITELY_SHARP};
 
