@@ -72,6 +72,9 @@ fn refine(
     mut tris: Vec<[u32; 3]>,
     levels: usize,
 ) -> Result<(Vec<f64>, Vec<[u32; 3]>)> {
+    if levels == 0 {
+        Topology::new(values.len() / width, &tris)?;
+    }
     for l in 0..levels {
         let topo = Topology::new(values.len() / width, &tris)?;
         if l == 0 {
