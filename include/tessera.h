@@ -67,6 +67,24 @@
 #define TSR_SHARPNESS_INFINITE 10.0
 
 /**
+ * `tsr_subdivide_curve` scheme: the uniform cubic B-spline (old vertices
+ * (1, 6, 1)/8, new ones at edge midpoints; open ends stay fixed).
+ */
+#define TSR_CURVE_BSPLINE 0
+
+/**
+ * `tsr_subdivide_curve` scheme: the interpolating 4-point scheme of Dyn,
+ * Levin and Gregory with tension `tension` ((−w, ½ + w, ½ + w, −w)).
+ */
+#define TSR_CURVE_FOUR_POINT 1
+
+/**
+ * The classic 4-point tension, 1/16: the mask (−1, 9, 9, −1)/16, which
+ * reproduces cubic polynomials.
+ */
+#define TSR_FOUR_POINT_TENSION 0.0625
+
+/**
  * `opposite[h]` of a boundary half-face.
  */
 #define TSR_BOUNDARY UINT32_MAX
@@ -1793,6 +1811,82 @@ tsr_status tsr_subdivide_catmark(const double *positions,
                                  const struct tsr_subdiv_options *options,
                                  uint32_t levels,
                                  struct tsr_surface **out);
+
+/**
+ * Subdivides a polyline `levels` times.
+ *
+ * - `points`: `n_points` points of `components` doubles each (any
+ *   dimension ≥ 1, finite), one after the other.
+ * - `closed`: 1 joins the last point to the first (at least 3 points),
+ *   0 leaves the curve open (at least 2 points).
+ * - `scheme`: `TSR_CURVE_BSPLINE` or `TSR_CURVE_FOUR_POINT`; `tension` is
+ *   the 4-point scheme's w (0 ≤ w < 1/4; `TSR_FOUR_POINT_TENSION` is the
+ *   classic 1/16) and is ignored by the B-spline.
+ * - `out`: caller-allocated room for `capacity` points
+ *   (`capacity`·`components` doubles), or NULL to query the count.
+ *
+ * `*n_out` receives the output point count: closed curves double per
+ * level, open ones go from n to 2n − 1; old (B-spline: smoothed old)
+ * vertices at even positions, new ones between them. Rules in
+ * docs/curves.md. Errors: `TSR_ERROR_NULL_ARGUMENT`;
+ * `TSR_ERROR_INVALID_ARGUMENT` (components 0, too few points, non-finite
+ * values, bad `closed`, `scheme` or `tension`, more than 2³² − 1 output
+ * points — checked before allocating — or `capacity` below the count);
+ * `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
+ */
+tsr_status tsr_subdivide_curve(const double *points,
+                               size_t n_points,
+                               size_t components,
+                               uint32_t closed,
+                               uint32_t scheme,
+                               double tension,
+                               uint32_t levels,
+                               double *out,
+                               size_t capacity,
+                               size_t *n_out);
+
+/**
+ * The limit positions of a cubic B-spline control polygon (of any level):
+ * (p₋ + 4p + p₊)/6 for every point, and for an open curve its end points
+ * themselves. Arguments as for `tsr_subdivide_curve`; `out` receives
+ * `n_points`·`components` doubles. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (as `tsr_subdivide_curve`),
+ * `TSR_ERROR_OUT_OF_MEMORY`; `out` is untouched on error.
+ */
+tsr_status tsr_curve_bspline_limit(const double *points,
+                                   size_t n_points,
+                                   size_t components,
+                                   uint32_t closed,
+                                   double *out);
+
+/**
+ * Subdivides a triangle mesh `levels` times by the modified butterfly
+ * scheme of Zorin, Schröder and Sweldens (interpolating: old vertices stay;
+ * boundary edges use the 4-point rule along the boundary; rules and the
+ * differences from vtkButterflySubdivisionFilter in docs/butterfly.md).
+ *
+ * - `positions`: 3·`n_vertices` finite doubles.
+ * - `triangles`: 3·`n_triangles` vertex indices, counter-clockwise seen
+ *   from outside; the mesh must be a consistently oriented manifold (with
+ *   or without boundary).
+ *
+ * On success `*out` receives the last level (release with
+ * `tsr_surface_free`): the old vertices first, then one per edge in the
+ * order edges are first met walking the triangles through their edges
+ * (c, a), (a, b), (b, c) — VTK's order; triangle f of a level makes
+ * triangles 4f … 4f + 3 of the next. Errors: `TSR_ERROR_NULL_ARGUMENT`;
+ * `TSR_ERROR_INVALID_ARGUMENT` (indices out of range, repeated vertices,
+ * non-finite positions, edges used twice in one direction or by three
+ * triangles, non-manifold vertices, interior vertices of valence below 3,
+ * output beyond 32-bit indices — checked before refining);
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_subdivide_butterfly(const double *positions,
+                                   size_t n_vertices,
+                                   const uint32_t *triangles,
+                                   size_t n_triangles,
+                                   uint32_t levels,
+                                   struct tsr_surface **out);
 
 /**
  * Creates a mesh by copying `n_vertices` positions (3·n_vertices finite

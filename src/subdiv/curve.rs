@@ -37,17 +37,32 @@ const MAX_POINTS: u128 = u32::MAX as u128;
 /// The point count after `levels` refinements of `n` points: closed curves
 /// double, open ones go from n to 2n − 1. Errors when the result would
 /// exceed 2³² − 1 points.
-pub(crate) fn refined_count(n: usize, closed: bool, levels: usize) -> Result<usize> {
-    let mut m = n as u128;
-    for _ in 0..levels {
-        m = if closed { 2 * m } else { 2 * m - 1 };
-        if m > MAX_POINTS {
-            return Err(Error::invalid(format!(
-                "{levels} levels of subdivision of {n} points would make more than 2^32 - 1 points"
-            )));
-        }
+fn refined_count(n: usize, closed: bool, levels: usize) -> Result<usize> {
+    let base = if closed { n } else { n.saturating_sub(1) } as u128;
+    let extra = u128::from(!closed && n > 0);
+    if base == 0 || levels == 0 {
+        return Ok(n);
     }
-    Ok(m as usize)
+    match levels < 64 && (base << levels) + extra <= MAX_POINTS {
+        true => Ok(((base << levels) + extra) as usize),
+        false => Err(Error::invalid(format!(
+            "{levels} levels of subdivision of {n} points would make more than 2^32 - 1 points"
+        ))),
+    }
+}
+
+/// The number of points [`subdivide_curve`] returns for these arguments,
+/// after the same checks (errors as there, without allocating).
+pub fn curve_output_points(
+    points: &[f64],
+    components: usize,
+    closed: bool,
+    scheme: CurveScheme,
+    levels: usize,
+) -> Result<usize> {
+    let n = check(points, components, closed)?;
+    check_scheme(scheme)?;
+    refined_count(n, closed, levels)
 }
 
 /// Checks a polyline and returns its point count.
@@ -106,9 +121,7 @@ pub fn subdivide_curve(
     scheme: CurveScheme,
     levels: usize,
 ) -> Result<Vec<f64>> {
-    let n = check(points, components, closed)?;
-    check_scheme(scheme)?;
-    let total = refined_count(n, closed, levels)?;
+    let total = curve_output_points(points, components, closed, scheme, levels)?;
     let len = total
         .checked_mul(components)
         .ok_or_else(|| Error::invalid("the refined curve's size overflows"))?;

@@ -19,7 +19,9 @@ mod topology;
 
 pub use butterfly::butterfly;
 pub use catmark::TriangleRule;
-pub use curve::{bspline_limit, subdivide_curve, CurveScheme, FOUR_POINT_TENSION};
+pub use curve::{
+    bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
+};
 pub use stencils::Stencils;
 pub use topology::{Level, INFINITELY_SHARP};
 
