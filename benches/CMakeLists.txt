@@ -94,3 +94,10 @@ if(OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY)
 else()
   message(STATUS "OpenSubdiv not found: benches/subdiv.cpp is not built")
 endif()
+
+# Modified butterfly against vtkButterflySubdivisionFilter (VTK 9.1).
+find_package(VTK 9 REQUIRED COMPONENTS FiltersModeling)
+add_executable(butterfly butterfly.cpp)
+target_link_libraries(butterfly PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling)
+set_target_properties(butterfly PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(butterfly PRIVATE -Wall -Wextra -pedantic)

@@ -107,7 +107,12 @@ fn num_edges(m: &SurfaceMesh) -> usize {
 
 #[test]
 fn counts_and_old_vertices_kept_exactly() {
-    for mesh in [torus(8, 6), icosahedron(), shapes::octahedron(), grid(4, |_, _| 0.0)] {
+    for mesh in [
+        torus(8, 6),
+        icosahedron(),
+        shapes::octahedron(),
+        grid(4, |_, _| 0.0),
+    ] {
         let mut cur = mesh.clone();
         for levels in 1..=3 {
             let out = butterfly(&mesh, levels).unwrap();
@@ -160,7 +165,9 @@ fn tetrahedron_uses_the_valence_3_stencils() {
     let edges = m.edges();
     for e in 0..edges.len() {
         let [a, b] = edges.edge(e);
-        let others: Vec<usize> = (0..4).filter(|&v| v != a as usize && v != b as usize).collect();
+        let others: Vec<usize> = (0..4)
+            .filter(|&v| v != a as usize && v != b as usize)
+            .collect();
         let want = [0, 1, 2].map(|k| {
             7.0 / 12.0 * (p[a as usize][k] + p[b as usize][k])
                 - (p[others[0]][k] + p[others[1]][k]) / 12.0
@@ -309,7 +316,13 @@ fn same_result_whatever_the_thread_count() {
 fn bad_input() {
     let e = |m: &SurfaceMesh, levels| butterfly(m, levels).unwrap_err().message;
     assert!(e(&shapes::cube(), 1).contains("needs triangles"));
-    let p = vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let p = vec![
+        [0.0; 3],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ];
     // Three faces on one edge.
     let m = SurfaceMesh::from_faces(p.clone(), [[0u32, 1, 2], [1, 0, 3], [1, 0, 4]]).unwrap();
     assert!(e(&m, 1).contains("edge (0, 1)"));
@@ -317,7 +330,13 @@ fn bad_input() {
     let m = SurfaceMesh::from_faces(p.clone(), [[0u32, 1, 2], [0, 1, 3]]).unwrap();
     assert!(e(&m, 1).contains("consistently oriented"));
     // Two fans at vertex 0 (a bow tie).
-    let q = vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [-1.0, -1.0, 0.0]];
+    let q = vec![
+        [0.0; 3],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [-1.0, -1.0, 0.0],
+    ];
     let m = SurfaceMesh::from_faces(q, [[0u32, 1, 2], [0, 3, 4]]).unwrap();
     assert!(e(&m, 1).contains("vertex 0 is non-manifold"));
     // A closed pillow of two triangles: interior vertices of valence 2.

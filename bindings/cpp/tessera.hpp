@@ -1563,6 +1563,64 @@ private:
 };
 
 
+// --- Curve subdivision and the butterfly scheme (tsr_subdivide_curve,
+// tsr_curve_bspline_limit, tsr_subdivide_butterfly) -------------------------
+
+/// A curve subdivision scheme (docs/curves.md).
+enum class CurveScheme : uint32_t {
+    /// Uniform cubic B-spline; open ends stay fixed.
+    bspline = TSR_CURVE_BSPLINE,
+    /// Interpolating 4-point scheme (Dyn, Levin, Gregory).
+    four_point = TSR_CURVE_FOUR_POINT,
+};
+
+/// Subdivides a polyline of points with `components` values each (stored
+/// one point after the other) `levels` times; returns the refined points in
+/// the same layout. `tension` is the 4-point scheme's w (ignored by the
+/// B-spline).
+inline std::vector<double> subdivide_curve(const std::vector<double>& points, size_t components,
+                                           bool closed, CurveScheme scheme, uint32_t levels,
+                                           double tension = TSR_FOUR_POINT_TENSION) {
+    const size_t n = components == 0 ? 0 : points.size() / components;
+    if (components != 0 && points.size() % components != 0) {
+        throw Error(TSR_ERROR_INVALID_ARGUMENT, "points.size() is not a multiple of components");
+    }
+    const double* p = points.empty() ? nullptr : points.data();
+    const uint32_t c = closed ? 1u : 0u;
+    const uint32_t s = static_cast<uint32_t>(scheme);
+    size_t count = 0;
+    check(tsr_subdivide_curve(p, n, components, c, s, tension, levels, nullptr, 0, &count));
+    std::vector<double> out(count * components);
+    check(tsr_subdivide_curve(p, n, components, c, s, tension, levels, out.data(), count, &count));
+    return out;
+}
+
+/// The limit positions of a cubic B-spline control polygon (same layout).
+inline std::vector<double> bspline_limit(const std::vector<double>& points, size_t components,
+                                         bool closed) {
+    if (components != 0 && points.size() % components != 0) {
+        throw Error(TSR_ERROR_INVALID_ARGUMENT, "points.size() is not a multiple of components");
+    }
+    std::vector<double> out(points.size());
+    check(tsr_curve_bspline_limit(points.empty() ? nullptr : points.data(),
+                                  components == 0 ? 0 : points.size() / components, components,
+                                  closed ? 1u : 0u, out.empty() ? nullptr : out.data()));
+    return out;
+}
+
+/// The modified butterfly scheme applied `levels` times to a triangle mesh
+/// (old vertices first, then one per edge in VTK's order; docs/butterfly.md).
+inline Surface subdivide_butterfly(const std::vector<std::array<double, 3>>& positions,
+                                   const std::vector<std::array<uint32_t, 3>>& triangles,
+                                   uint32_t levels) {
+    tsr_surface* m = nullptr;
+    check(tsr_subdivide_butterfly(positions.empty() ? nullptr : positions.front().data(),
+                                  positions.size(),
+                                  triangles.empty() ? nullptr : triangles.front().data(),
+                                  triangles.size(), levels, &m));
+    return Surface(m);
+}
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

@@ -3,9 +3,7 @@
 
 use super::surface::{give_surface, tsr_surface};
 use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, copy, guard, tsr_status};
-use crate::subdiv::{
-    bspline_limit, butterfly, curve_output_points, subdivide_curve, CurveScheme,
-};
+use crate::subdiv::{bspline_limit, butterfly, curve_output_points, subdivide_curve, CurveScheme};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
@@ -96,7 +94,9 @@ pub unsafe extern "C" fn tsr_subdivide_curve(
             )));
         }
         let out = arg_slice_mut(out, count * components, "out")?;
-        out.copy_from_slice(&subdivide_curve(values, components, closed, scheme, levels)?);
+        out.copy_from_slice(&subdivide_curve(
+            values, components, closed, scheme, levels,
+        )?);
         *n_out = count;
         Ok(())
     })

@@ -53,7 +53,10 @@ pub fn butterfly(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
         values.extend(mesh.attributes().iter().map(|a| a.values[v]));
     }
     let (values, tris) = refine(values, width, tris, levels)?;
-    let positions = values.chunks_exact(width).map(|c| [c[0], c[1], c[2]]).collect();
+    let positions = values
+        .chunks_exact(width)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
     let mut out =
         SurfaceMesh::from_valid_triangles(positions, tris.into_iter().flatten().collect(), None);
     for (k, a) in mesh.attributes().iter().enumerate() {
@@ -80,7 +83,10 @@ fn refine(
         if l == 0 {
             check_size(values.len() / width, topo.num_edges(), tris.len(), levels)?;
         }
-        let refined = (topo.refine_values(&values, width), topo.refine_triangles(&tris));
+        let refined = (
+            topo.refine_values(&values, width),
+            topo.refine_triangles(&tris),
+        );
         (values, tris) = refined;
     }
     Ok((values, tris))
@@ -157,7 +163,8 @@ impl<'a> Topology<'a> {
             out[fill[v] as usize] = h;
             fill[v] += 1;
         }
-        let outgoing = |v: u32| &out[offsets[v as usize] as usize..offsets[v as usize + 1] as usize];
+        let outgoing =
+            |v: u32| &out[offsets[v as usize] as usize..offsets[v as usize + 1] as usize];
         let twin: Vec<u32> = (0..nh as u32)
             .into_par_iter()
             .with_min_len(GRAIN)
@@ -417,7 +424,14 @@ mod tests {
             assert!((s - 0.25).abs() < 1e-15, "K = {k}: {s}");
         }
         // K = 6 by hand: (1/4 + cos(πj/3) + cos(2πj/3)/2)/6.
-        let want = [7.0 / 24.0, 1.0 / 12.0, -1.0 / 12.0, -1.0 / 24.0, -1.0 / 12.0, 1.0 / 12.0];
+        let want = [
+            7.0 / 24.0,
+            1.0 / 12.0,
+            -1.0 / 12.0,
+            -1.0 / 24.0,
+            -1.0 / 12.0,
+            1.0 / 12.0,
+        ];
         for (s, w) in zorin_weights(6).iter().zip(want) {
             assert!((s - w).abs() < 1e-15);
         }

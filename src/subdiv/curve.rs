@@ -159,9 +159,8 @@ pub fn bspline_limit(points: &[f64], components: usize, closed: bool) -> Result<
 
 fn reserve(len: usize) -> Result<Vec<f64>> {
     let mut v = Vec::new();
-    v.try_reserve_exact(len).map_err(|_| {
-        Error::out_of_memory(format!("cannot allocate {len} values for the curve"))
-    })?;
+    v.try_reserve_exact(len)
+        .map_err(|_| Error::out_of_memory(format!("cannot allocate {len} values for the curve")))?;
     Ok(v)
 }
 
@@ -381,8 +380,14 @@ mod tests {
 
     #[test]
     fn four_point_end_rule_by_hand() {
-        let r = subdivide_curve(&[1.0, 2.0, 4.0, 8.0], 1, false, CurveScheme::four_point(), 1)
-            .unwrap();
+        let r = subdivide_curve(
+            &[1.0, 2.0, 4.0, 8.0],
+            1,
+            false,
+            CurveScheme::four_point(),
+            1,
+        )
+        .unwrap();
         assert_eq!(r[1], (5.0 + 30.0 - 20.0 + 8.0) / 16.0);
         assert_eq!(r[5], (5.0 * 8.0 + 15.0 * 4.0 - 5.0 * 2.0 + 1.0) / 16.0);
         assert_eq!(r[3], (-1.0 + 18.0 + 36.0 - 8.0) / 16.0);
@@ -405,9 +410,7 @@ mod tests {
         assert!(e(subdivide_curve(&[0.0; 1], 1, false, s, 1)).contains("at least 2"));
         assert!(e(subdivide_curve(&[0.0; 2], 1, true, s, 1)).contains("at least 3"));
         assert!(e(subdivide_curve(&[0.0, f64::NAN], 1, false, s, 1)).contains("point 1"));
-        assert!(
-            e(subdivide_curve(&[0.0; 3], 1, true, s, 31)).contains("more than 2^32 - 1 points")
-        );
+        assert!(e(subdivide_curve(&[0.0; 3], 1, true, s, 31)).contains("more than 2^32 - 1 points"));
         assert!(e(subdivide_curve(&[0.0; 3], 1, true, s, usize::MAX)).contains("2^32"));
         let w = CurveScheme::FourPoint(0.25);
         assert!(e(subdivide_curve(&[0.0; 3], 1, true, w, 1)).contains("tension"));

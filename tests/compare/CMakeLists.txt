@@ -344,3 +344,24 @@ tessera_c_test(subdiv_error_paths subdiv_error_paths.c)
 target_link_libraries(subdiv_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME subdiv_error_paths COMMAND subdiv_error_paths)
 set_tests_properties(subdiv_error_paths PROPERTIES TIMEOUT 30)
+
+# (n) Curve subdivision and the modified butterfly: the C ABI's error paths
+# (plain C11), the C++ wrapper, and tsr_subdivide_butterfly against
+# vtkButterflySubdivisionFilter (same numbering; closed meshes within 1e-6
+# of the bounding-box diagonal -- VTK writes float -- and, on an open grid,
+# each library checked against its own boundary rule; docs/butterfly.md).
+find_package(VTK 9 REQUIRED COMPONENTS FiltersModeling)
+tessera_c_test(curve_error_paths curve_error_paths.c)
+target_link_libraries(curve_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME curve_error_paths COMMAND curve_error_paths)
+tessera_cxx_test(curve_wrapper curve_wrapper.cpp)
+target_link_libraries(curve_wrapper PRIVATE Tessera::tessera)
+set_target_properties(curve_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(curve_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME curve_wrapper COMMAND curve_wrapper)
+tessera_cxx_test(compare_vtk_butterfly compare_vtk_butterfly.cpp)
+target_link_libraries(compare_vtk_butterfly PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling)
+add_test(NAME compare_vtk_butterfly COMMAND compare_vtk_butterfly)
+set_tests_properties(curve_error_paths curve_wrapper compare_vtk_butterfly PROPERTIES TIMEOUT 60)
