@@ -198,15 +198,14 @@ fn icosahedron_uses_the_valence_5_stencil() {
     // Neighbours of 5 from 0 round the fan, and of 0 from 5.
     let ring5 = [0u32, 11, 4, 9, 1];
     let ring0 = [5u32, 11, 10, 7, 1];
-    let mut want = [0.0; 3];
-    for k in 0..3 {
-        want[k] = 0.375 * (p[5][k] + p[0][k]);
-        for j in 0..5 {
-            want[k] += 0.5 * s[j] * (p[ring5[j] as usize][k] + p[ring0[j] as usize][k]);
-        }
-    }
-    for k in 0..3 {
-        assert!((out.positions()[12][k] - want[k]).abs() < 1e-14);
+    let want = [0, 1, 2].map(|k| {
+        0.375 * (p[5][k] + p[0][k])
+            + (0..5)
+                .map(|j| 0.5 * s[j] * (p[ring5[j] as usize][k] + p[ring0[j] as usize][k]))
+                .sum::<f64>()
+    });
+    for (got, want) in out.positions()[12].iter().zip(want) {
+        assert!((got - want).abs() < 1e-14);
     }
 }
 

@@ -70,7 +70,7 @@ fn check(points: &[f64], components: usize, closed: bool) -> Result<usize> {
     if components == 0 {
         return Err(Error::invalid("components is 0"));
     }
-    if points.len() % components != 0 {
+    if !points.len().is_multiple_of(components) {
         return Err(Error::invalid(format!(
             "{} values are not a whole number of points of {components} components",
             points.len()
@@ -265,7 +265,7 @@ mod tests {
         let pts = flat(&ctrl);
         for levels in 0..6 {
             let refined = subdivide_curve(&pts, 2, true, CurveScheme::BSpline, levels).unwrap();
-            assert_eq!(refined.len(), 2 * 5 << levels);
+            assert_eq!(refined.len(), (2 * 5) << levels);
             let limit = bspline_limit(&refined, 2, true).unwrap();
             let scale = (1u64 << levels) as f64;
             for (j, l) in limit.chunks(2).enumerate() {
