@@ -19,6 +19,7 @@ pub mod isosurface;
 pub mod recon;
 pub mod subdiv;
 pub mod subdiv_features;
+pub mod subdiv_curve;
 pub mod surface;
 pub mod tet;
 

@@ -12,14 +12,17 @@
 //! and both triangle rules; vertices and faces are numbered as OpenSubdiv
 //! numbers them.
 
+mod butterfly;
 mod catmark;
 mod centroid;
 mod crease;
+mod curve;
 mod features;
 mod quad_split;
 mod shape;
 mod topology;
 
+pub use butterfly::butterfly;
 pub use catmark::TriangleRule;
 pub use centroid::subdivide_centroid;
 pub use crease::Creasing;
@@ -27,6 +30,9 @@ pub use features::tag_features;
 use quad_split::ChildFaces;
 pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
 use topology::Rows;
+pub use curve::{
+    bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
+};
 pub use topology::{Level, INFINITELY_SHARP};
 
 use std::sync::OnceLock;
