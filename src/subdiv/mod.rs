@@ -12,10 +12,15 @@
 //! numbers them.
 
 mod catmark;
+mod limit;
 mod stencils;
 mod topology;
 
 pub use catmark::TriangleRule;
+pub use limit::{
+    limit_catmark, limit_loop, limit_stencils_catmark, limit_stencils_loop, Limit, LimitEvaluator,
+    LimitSample, LimitSamples, LimitStencils,
+};
 pub use stencils::Stencils;
 pub use topology::{Level, INFINITELY_SHARP};
 
