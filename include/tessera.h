@@ -182,6 +182,11 @@ typedef struct tsr_polygon_stack tsr_polygon_stack;
 typedef struct tsr_sampler tsr_sampler;
 
 /**
+ * An evaluator of the Catmull–Clark limit surface of one attribute.
+ */
+typedef struct tsr_subdiv_evaluator tsr_subdiv_evaluator;
+
+/**
  * A refined subdivision hierarchy: the topology of every level and the
  * stencils between them, for interpolating any number of attributes.
  */
@@ -1793,6 +1798,90 @@ tsr_status tsr_subdivide_catmark(const double *positions,
                                  const struct tsr_subdiv_options *options,
                                  uint32_t levels,
                                  struct tsr_surface **out);
+
+/**
+ * Catmull–Clark limit positions and tangents at the vertices of level
+ * `level` of a refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
+ * computes them there: `base` (n_vertices·components doubles of the base
+ * mesh) is interpolated to the level and the limit masks applied. Writes
+ * level-vertices·components doubles to each of `out_positions`,
+ * `out_tangents1`, `out_tangents2`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (`components` 0, level beyond the
+ * refinement); the outputs are untouched on error.
+ */
+tsr_status tsr_subdiv_limit(const struct tsr_subdiv_refiner *refiner,
+                            uint32_t level,
+                            const double *base,
+                            size_t components,
+                            double *out_positions,
+                            double *out_tangents1,
+                            double *out_tangents2);
+
+/**
+ * Builds an evaluator for a polygon mesh (arguments as for
+ * `tsr_subdiv_refine_catmark`) and an attribute of `components` finite
+ * doubles per vertex (`values`: n_vertices·components). On success
+ * `*out` receives the evaluator (release with
+ * `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
+ * number of ptex faces (one per quad, n per n-gon, numbered as
+ * OpenSubdiv's `Far::PtexIndices`). Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (as for `tsr_subdiv_refine_catmark`;
+ * `components` 0; non-finite values); the outputs are untouched on error.
+ */
+tsr_status tsr_subdiv_evaluator_create(size_t n_vertices,
+                                       const size_t *offsets,
+                                       size_t n_faces,
+                                       const uint32_t *indices,
+                                       const struct tsr_subdiv_tags *tags,
+                                       const struct tsr_subdiv_options *options,
+                                       const double *values,
+                                       size_t components,
+                                       struct tsr_subdiv_evaluator **out,
+                                       size_t *n_ptex_faces);
+
+/**
+ * Evaluates the limit surface at `n_points` points, in parallel: point i
+ * is ptex face `ptex_faces[i]` at (u, v) = (`uv[2i]`, `uv[2i+1]`) in
+ * [0, 1]². Writes components doubles per point to `out_values`, and the
+ * derivatives along u and v to `out_du` and `out_dv` (either may be NULL).
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (ptex
+ * face out of range or in a hole, u or v outside [0, 1] or NaN); the
+ * outputs are untouched on error.
+ */
+tsr_status tsr_subdiv_evaluate(const struct tsr_subdiv_evaluator *evaluator,
+                               size_t n_points,
+                               const uint32_t *ptex_faces,
+                               const double *uv,
+                               double *out_values,
+                               double *out_du,
+                               double *out_dv);
+
+/**
+ * Releases an evaluator. NULL is accepted and ignored.
+ */
+void tsr_subdiv_evaluator_free(struct tsr_subdiv_evaluator *evaluator);
+
+/**
+ * Loop limit positions and tangents at the vertices of a triangle mesh
+ * (as OpenSubdiv's `Limit` at level 0 of a Loop refiner): mesh, tags
+ * (holes ignored) and options (`boundary` only) as for
+ * `tsr_subdiv_refine_catmark`, `values` n_vertices·components doubles;
+ * writes n_vertices·components doubles to each output. Errors:
+ * `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad mesh or
+ * tags, a face that is not a triangle, `components` 0); the outputs are
+ * untouched on error.
+ */
+tsr_status tsr_subdiv_limit_loop(size_t n_vertices,
+                                 const size_t *offsets,
+                                 size_t n_faces,
+                                 const uint32_t *indices,
+                                 const struct tsr_subdiv_tags *tags,
+                                 const struct tsr_subdiv_options *options,
+                                 const double *values,
+                                 size_t components,
+                                 double *out_positions,
+                                 double *out_tangents1,
+                                 double *out_tangents2);
 
 /**
  * Creates a mesh by copying `n_vertices` positions (3·n_vertices finite

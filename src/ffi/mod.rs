@@ -18,6 +18,7 @@ pub mod io;
 pub mod isosurface;
 pub mod recon;
 pub mod subdiv;
+pub mod subdiv_limit;
 pub mod surface;
 pub mod tet;
 

@@ -342,3 +342,33 @@ pub unsafe extern "C" fn tsr_subdivide_catmark(
         Ok(())
     })
 }
+
+impl tsr_subdiv_refiner {
+    /// The refiner inside the handle, for the other subdivision C modules.
+    pub(crate) fn inner(&self) -> &Refiner {
+        &self.0
+    }
+}
+
+/// Reads the base mesh, tags and options of a C call (as for
+/// `tsr_subdiv_refine_catmark`) for the other subdivision C modules.
+///
+/// # Safety
+/// As for `tsr_subdiv_refine_catmark`'s arguments.
+pub(crate) unsafe fn mesh_from_c<'a>(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+) -> Result<(&'a [usize], &'a [u32], Tags, CatmarkOptions)> {
+    // SAFETY: the caller's arguments, as documented.
+    let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+    Ok((
+        base.offsets,
+        base.indices,
+        tags_from_c(tags)?,
+        options_from_c(options)?,
+    ))
+}
