@@ -344,3 +344,24 @@ tessera_c_test(subdiv_error_paths subdiv_error_paths.c)
 target_link_libraries(subdiv_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME subdiv_error_paths COMMAND subdiv_error_paths)
 set_tests_properties(subdiv_error_paths PROPERTIES TIMEOUT 30)
+
+# (n) Limit evaluation: the C ABI's error paths (plain C11), and vertex
+# limits (Catmark levels 0-3, Loop level 0) and patch evaluation against
+# OpenSubdiv's PrimvarRefinerReal<double>::Limit and Far::PatchTable.
+# Skipped (exit 77) without OpenSubdiv (libosd-dev).
+tessera_c_test(subdiv_limit_error_paths subdiv_limit_error_paths.c)
+target_link_libraries(subdiv_limit_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME subdiv_limit_error_paths COMMAND subdiv_limit_error_paths)
+set_tests_properties(subdiv_limit_error_paths PROPERTIES TIMEOUT 30)
+if(OPENSUBDIV_FOUND)
+  tessera_cxx_test(compare_osd_limit compare_osd_limit.cpp)
+  target_include_directories(compare_osd_limit PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(compare_osd_limit PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY})
+  add_test(NAME compare_osd_limit COMMAND compare_osd_limit)
+else()
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
+  add_test(NAME compare_osd_limit COMMAND skip_missing "compare_osd_limit needs OpenSubdiv")
+endif()
+set_tests_properties(compare_osd_limit PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -1,0 +1,436 @@
+// Limit evaluation against OpenSubdiv 3.5.
+//
+// 1. Vertex limits: tsr_subdiv_limit against Far::PrimvarRefinerReal<double>
+//    ::Limit(src, pos, tan1, tan2) at levels 0-3 (uniform refinement with
+//    fullTopologyInLastLevel), in vertex order: positions and both tangents
+//    within 1e-12 of the bounding-box diagonal. Loop: tsr_subdiv_limit_loop
+//    against Limit at level 0 of a Loop refiner (icosahedron, open triangle
+//    fan, creased tetrahedron).
+// 2. Patches: tsr_subdiv_evaluate against Far::PatchTable (adaptive
+//    refinement, isolation level 10, Gregory-basis end caps, double
+//    precision through the local point stencil table, PatchMap +
+//    EvaluateBasis) at a grid of (u, v) on every ptex face: on REGULAR
+//    patches value and derivatives agree within 1e-12 of the diagonal; on
+//    end-cap patches (which approximate the limit near extraordinary
+//    vertices) the maximum difference is printed and must stay below 1e-3
+//    of the diagonal.
+#include <tessera.h>
+
+#include "compare_common.hpp"
+
+#include <opensubdiv/far/patchMap.h>
+#include <opensubdiv/far/patchTableFactory.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/ptexIndices.h>
+#include <opensubdiv/far/stencilTable.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include <cmath>
+#include <string>
+
+using namespace OpenSubdiv;
+
+namespace {
+
+struct Mesh {
+    std::string name;
+    std::vector<double> positions;  // 3 per vertex
+    std::vector<int> counts;        // vertices per face
+    std::vector<int> indices;
+    std::vector<int> crease_pairs;
+    std::vector<float> crease_sharpness;
+    std::vector<int> corners;
+    std::vector<float> corner_sharpness;
+    std::vector<int> holes;
+    bool edge_and_corner = false;
+    bool smooth_triangles = false;
+};
+
+struct Point {
+    double p[3];
+    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0.0; }
+    void AddWithWeight(Point const& s, double w) {
+        for (int d = 0; d < 3; ++d) p[d] += w * s.p[d];
+    }
+};
+
+void add_face(Mesh& m, std::initializer_list<int> f) {
+    m.counts.push_back(static_cast<int>(f.size()));
+    m.indices.insert(m.indices.end(), f);
+}
+
+Mesh cube() {
+    Mesh m;
+    m.name = "cube";
+    for (int i = 0; i < 8; ++i)
+        for (int b = 0; b < 3; ++b) m.positions.push_back((i >> b & 1) ? 1.0 : -1.0);
+    add_face(m, {0, 2, 3, 1});
+    add_face(m, {4, 5, 7, 6});
+    add_face(m, {0, 1, 5, 4});
+    add_face(m, {2, 6, 7, 3});
+    add_face(m, {0, 4, 6, 2});
+    add_face(m, {1, 3, 7, 5});
+    return m;
+}
+
+Mesh creased_cube() {
+    Mesh m = cube();
+    m.name = "creased cube";
+    m.crease_pairs = {0, 2, 2, 3, 4, 5, 5, 7, 1, 5};
+    m.crease_sharpness = {1.0f, 2.5f, 10.0f, 10.0f, 0.5f};
+    m.corners = {6};
+    m.corner_sharpness = {3.0f};
+    return m;
+}
+
+Mesh grid(bool edge_and_corner) {
+    Mesh m;
+    m.name = edge_and_corner ? "open grid, edge-and-corner" : "open grid, edge-only";
+    m.edge_and_corner = edge_and_corner;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            m.positions.push_back(i);
+            m.positions.push_back(j);
+            m.positions.push_back(0.1 * ((i * 3 + j * 5) % 4));
+        }
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            const int v = i + 4 * j;
+            add_face(m, {v, v + 1, v + 5, v + 4});
+        }
+    return m;
+}
+
+Mesh mixed(bool smooth_triangles) {
+    Mesh m;
+    m.name = smooth_triangles ? "triangles and a pentagon, TRI_SUB_SMOOTH" : "triangles and a pentagon";
+    m.smooth_triangles = smooth_triangles;
+    // A pentagon 0-4 around the origin, a ring of vertices 5-9 outside it,
+    // triangles and one quad between them, and an apex 10 closing a cone.
+    for (int k = 0; k < 5; ++k) {
+        const double a = 2.0 * M_PI * k / 5.0;
+        m.positions.insert(m.positions.end(), {std::cos(a), std::sin(a), 0.0});
+    }
+    for (int k = 0; k < 5; ++k) {
+        const double a = 2.0 * M_PI * (k + 0.5) / 5.0;
+        m.positions.insert(m.positions.end(), {2.0 * std::cos(a), 2.0 * std::sin(a), -0.3});
+    }
+    add_face(m, {0, 1, 2, 3, 4});
+    for (int k = 0; k < 4; ++k) {
+        add_face(m, {k, 5 + k, (k + 1) % 5});
+        add_face(m, {(k + 1) % 5, 5 + k, 5 + (k + 1) % 5});
+    }
+    add_face(m, {4, 9, 5, 0});
+    return m;
+}
+
+Mesh torus() {
+    Mesh m;
+    m.name = "torus";
+    const int nu = 8, nv = 6;
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const double u = 2.0 * M_PI * i / nu, v = 2.0 * M_PI * j / nv;
+            m.positions.insert(m.positions.end(),
+                               {(2.0 + 0.7 * std::cos(v)) * std::cos(u), (2.0 + 0.7 * std::cos(v)) * std::sin(u),
+                                0.7 * std::sin(v)});
+        }
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const int a = i + nu * j, b = (i + 1) % nu + nu * j, c = (i + 1) % nu + nu * ((j + 1) % nv),
+                      d = i + nu * ((j + 1) % nv);
+            add_face(m, {a, b, c, d});
+        }
+    return m;
+}
+
+Mesh holed_cube() {
+    Mesh m = cube();
+    m.name = "cube with a hole";
+    m.holes = {1};
+    return m;
+}
+
+
+double diagonal(const Mesh& m) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (size_t v = 0; v < m.positions.size() / 3; ++v)
+        for (int d = 0; d < 3; ++d) {
+            lo[d] = std::min(lo[d], m.positions[3 * v + d]);
+            hi[d] = std::max(hi[d], m.positions[3 * v + d]);
+        }
+    return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                     (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+Far::TopologyRefiner* osd_refiner(const Mesh& m, Sdc::SchemeType scheme) {
+    Far::TopologyDescriptor desc;
+    desc.numVertices = static_cast<int>(m.positions.size() / 3);
+    desc.numFaces = static_cast<int>(m.counts.size());
+    desc.numVertsPerFace = m.counts.data();
+    desc.vertIndicesPerFace = m.indices.data();
+    desc.numCreases = static_cast<int>(m.crease_sharpness.size());
+    desc.creaseVertexIndexPairs = m.crease_pairs.data();
+    desc.creaseWeights = m.crease_sharpness.data();
+    desc.numCorners = static_cast<int>(m.corners.size());
+    desc.cornerVertexIndices = m.corners.data();
+    desc.cornerWeights = m.corner_sharpness.data();
+    desc.numHoles = static_cast<int>(m.holes.size());
+    desc.holeIndices = m.holes.data();
+    Sdc::Options o;
+    o.SetVtxBoundaryInterpolation(m.edge_and_corner ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
+                                                    : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+    o.SetCreasingMethod(Sdc::Options::CREASE_UNIFORM);
+    o.SetTriangleSubdivision(m.smooth_triangles ? Sdc::Options::TRI_SUB_SMOOTH : Sdc::Options::TRI_SUB_CATMARK);
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    return Factory::Create(desc, Factory::Options(scheme, o));
+}
+
+struct CMesh {
+    std::vector<size_t> offsets{0};
+    std::vector<uint32_t> idx, pairs, corners, holes;
+    tsr_subdiv_tags tags{};
+    tsr_subdiv_options opts = tsr_subdiv_options_default();
+    explicit CMesh(const Mesh& m)
+        : idx(m.indices.begin(), m.indices.end()),
+          pairs(m.crease_pairs.begin(), m.crease_pairs.end()),
+          corners(m.corners.begin(), m.corners.end()),
+          holes(m.holes.begin(), m.holes.end()) {
+        for (int c : m.counts) offsets.push_back(offsets.back() + static_cast<size_t>(c));
+        tags.n_creases = m.crease_sharpness.size();
+        tags.crease_vertices = pairs.data();
+        tags.crease_sharpness = m.crease_sharpness.data();
+        tags.n_corners = corners.size();
+        tags.corner_vertices = corners.data();
+        tags.corner_sharpness = m.corner_sharpness.data();
+        tags.n_holes = holes.size();
+        tags.holes = holes.data();
+        opts.boundary = m.edge_and_corner ? TSR_BOUNDARY_EDGE_AND_CORNER : TSR_BOUNDARY_EDGE_ONLY;
+        opts.triangles = m.smooth_triangles ? TSR_TRIANGLES_SMOOTH : TSR_TRIANGLES_CATMARK;
+    }
+};
+
+double max_diff(const std::vector<Point>& a, const std::vector<double>& b) {
+    double w = 0.0;
+    for (size_t v = 0; v < a.size(); ++v)
+        for (int d = 0; d < 3; ++d) w = std::max(w, std::fabs(a[v].p[d] - b[3 * v + d]));
+    return w;
+}
+
+void compare_vertex_limits(const Mesh& m, int levels) {
+    const int nv = static_cast<int>(m.positions.size() / 3);
+    Far::TopologyRefiner* r = osd_refiner(m, Sdc::SCHEME_CATMARK);
+    Far::TopologyRefiner::UniformOptions uo(levels);
+    uo.fullTopologyInLastLevel = true;
+    r->RefineUniform(uo);
+    std::vector<Point> buf(static_cast<size_t>(r->GetNumVerticesTotal()));
+    for (int v = 0; v < nv; ++v)
+        for (int d = 0; d < 3; ++d) buf[v].p[d] = m.positions[3 * v + d];
+    Far::PrimvarRefinerReal<double> pr(*r);
+    Point* src = buf.data();
+    for (int l = 1; l <= levels; ++l) {
+        Point* dst = src + r->GetLevel(l - 1).GetNumVertices();
+        pr.Interpolate(l, src, dst);
+        src = dst;
+    }
+    const size_t n = static_cast<size_t>(r->GetLevel(levels).GetNumVertices());
+    std::vector<Point> pos(n), t1(n), t2(n);
+    pr.Limit(src, pos, t1, t2);
+
+    CMesh c(m);
+    tsr_subdiv_refiner* tr = nullptr;
+    check_status(tsr_subdiv_refine_catmark(static_cast<size_t>(nv), c.offsets.data(), m.counts.size(), c.idx.data(),
+                                           &c.tags, &c.opts, static_cast<uint32_t>(levels), &tr),
+                 "tsr_subdiv_refine_catmark");
+    size_t tn = 0;
+    check_status(tsr_subdiv_level_counts(tr, static_cast<uint32_t>(levels), &tn, nullptr), "counts");
+    std::vector<double> p(3 * tn), a(3 * tn), b(3 * tn);
+    check_status(tsr_subdiv_limit(tr, static_cast<uint32_t>(levels), m.positions.data(), 3, p.data(), a.data(),
+                                  b.data()),
+                 "tsr_subdiv_limit");
+    const double diag = diagonal(m);
+    expect(tn == n, "same vertex count");
+    if (tn == n) {
+        const double dp = max_diff(pos, p), d1 = max_diff(t1, a), d2 = max_diff(t2, b);
+        std::printf("%s, level %d: limit positions %.2e, tangent1 %.2e, tangent2 %.2e of the diagonal\n",
+                    m.name.c_str(), levels, dp / diag, d1 / diag, d2 / diag);
+        expect(dp <= 1e-12 * diag, "limit positions within 1e-12");
+        expect(d1 <= 1e-12 * diag && d2 <= 1e-12 * diag, "limit tangents within 1e-12");
+    }
+    tsr_subdiv_refiner_free(tr);
+    delete r;
+}
+
+void compare_patches(const Mesh& m) {
+    const int nv = static_cast<int>(m.positions.size() / 3);
+    Far::TopologyRefiner* r = osd_refiner(m, Sdc::SCHEME_CATMARK);
+    Far::PatchTableFactory::Options po(10);
+    po.SetPatchPrecision<double>();
+    po.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
+    po.useInfSharpPatch = true;
+    r->RefineAdaptive(po.GetRefineAdaptiveOptions());
+    Far::PatchTable const* pt = Far::PatchTableFactory::Create(*r, po);
+    const int n_ref = r->GetNumVerticesTotal(), n_loc = pt->GetNumLocalPoints();
+    std::vector<Point> pv(static_cast<size_t>(n_ref + n_loc));
+    for (int v = 0; v < nv; ++v)
+        for (int d = 0; d < 3; ++d) pv[v].p[d] = m.positions[3 * v + d];
+    Far::PrimvarRefinerReal<double> pr(*r);
+    Point* src = pv.data();
+    for (int l = 1; l <= r->GetMaxLevel(); ++l) {
+        Point* dst = src + r->GetLevel(l - 1).GetNumVertices();
+        pr.Interpolate(l, src, dst);
+        src = dst;
+    }
+    if (n_loc) pt->GetLocalPointStencilTable<double>()->UpdateValues(pv.data(), pv.data() + n_ref);
+    Far::PatchMap pmap(*pt);
+    Far::PtexIndices ptex(*r);
+
+    CMesh c(m);
+    tsr_subdiv_evaluator* ev = nullptr;
+    size_t n_ptex = 0;
+    check_status(tsr_subdiv_evaluator_create(static_cast<size_t>(nv), c.offsets.data(), m.counts.size(), c.idx.data(),
+                                             &c.tags, &c.opts, m.positions.data(), 3, &ev, &n_ptex),
+                 "tsr_subdiv_evaluator_create");
+    expect(n_ptex == static_cast<size_t>(ptex.GetNumFaces()), "same number of ptex faces");
+    std::vector<uint32_t> faces;
+    std::vector<double> uv;
+    std::vector<Point> ref, ref_du, ref_dv;
+    std::vector<int> regular;
+    const int steps = 7;
+    for (int f = 0; f < ptex.GetNumFaces(); ++f)
+        for (int i = 0; i <= steps; ++i)
+            for (int j = 0; j <= steps; ++j) {
+                const double u = (i + 0.25) / (steps + 0.5), v = (j + 0.125) / (steps + 0.5);
+                const Far::PatchTable::PatchHandle* h = pmap.FindPatch(f, u, v);
+                if (!h) continue;
+                double w[20], wu[20], wv[20];
+                pt->EvaluateBasis<double>(*h, u, v, w, wu, wv);
+                Far::ConstIndexArray cvs = pt->GetPatchVertices(*h);
+                Point P, Du, Dv;
+                P.Clear();
+                Du.Clear();
+                Dv.Clear();
+                for (int k = 0; k < cvs.size(); ++k) {
+                    P.AddWithWeight(pv[cvs[k]], w[k]);
+                    Du.AddWithWeight(pv[cvs[k]], wu[k]);
+                    Dv.AddWithWeight(pv[cvs[k]], wv[k]);
+                }
+                faces.push_back(static_cast<uint32_t>(f));
+                uv.push_back(u);
+                uv.push_back(v);
+                ref.push_back(P);
+                ref_du.push_back(Du);
+                ref_dv.push_back(Dv);
+                regular.push_back(pt->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::REGULAR);
+            }
+    std::vector<double> val(3 * faces.size()), du(3 * faces.size()), dv(3 * faces.size());
+    check_status(tsr_subdiv_evaluate(ev, faces.size(), faces.data(), uv.data(), val.data(), du.data(), dv.data()),
+                 "tsr_subdiv_evaluate");
+    double reg = 0.0, reg_d = 0.0, cap = 0.0, cap_d = 0.0;
+    size_t n_reg = 0;
+    for (size_t i = 0; i < faces.size(); ++i) {
+        double e = 0.0, ed = 0.0;
+        for (int d = 0; d < 3; ++d) {
+            e = std::max(e, std::fabs(val[3 * i + d] - ref[i].p[d]));
+            ed = std::max(ed, std::max(std::fabs(du[3 * i + d] - ref_du[i].p[d]), std::fabs(dv[3 * i + d] - ref_dv[i].p[d])));
+        }
+        if (regular[i]) {
+            reg = std::max(reg, e);
+            reg_d = std::max(reg_d, ed);
+            ++n_reg;
+        } else {
+            cap = std::max(cap, e);
+            cap_d = std::max(cap_d, ed);
+        }
+    }
+    const double diag = diagonal(m);
+    std::printf("%s, patches: %zu points (%zu on regular patches): regular %.2e (derivatives %.2e), end caps %.2e "
+                "(derivatives %.2e) of the diagonal\n",
+                m.name.c_str(), faces.size(), n_reg, reg / diag, reg_d / diag, cap / diag, cap_d / diag);
+    expect(reg <= 1e-12 * diag && reg_d <= 1e-12 * diag, "regular patches within 1e-12");
+    expect(cap <= 1e-3 * diag, "end-cap patches within 1e-3");
+    tsr_subdiv_evaluator_free(ev);
+    delete pt;
+    delete r;
+}
+
+Mesh icosahedron() {
+    Mesh m;
+    m.name = "Loop icosahedron";
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    m.positions = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t,
+                   0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
+    const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9},  {5, 11, 4},
+                          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6},  {3, 6, 8},
+                          {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+    for (auto& x : f) add_face(m, {x[0], x[1], x[2]});
+    return m;
+}
+
+Mesh fan(bool edge_and_corner) {
+    Mesh m;
+    m.name = edge_and_corner ? "Loop open fan, edge-and-corner" : "Loop open fan, edge-only";
+    m.edge_and_corner = edge_and_corner;
+    m.positions = {0, 0, 0.4};
+    for (int k = 0; k < 5; ++k) {
+        const double a = 2.0 * M_PI * k / 6.0;
+        m.positions.insert(m.positions.end(), {std::cos(a), std::sin(a), 0.1 * k});
+    }
+    for (int k = 1; k < 5; ++k) add_face(m, {0, k, k + 1});
+    return m;
+}
+
+Mesh tetrahedron() {
+    Mesh m;
+    m.name = "Loop creased tetrahedron";
+    m.positions = {1, 1, 1, -1, -1, 1, -1, 1, -1, 1, -1, -1};
+    add_face(m, {0, 1, 2});
+    add_face(m, {0, 3, 1});
+    add_face(m, {0, 2, 3});
+    add_face(m, {1, 3, 2});
+    m.crease_pairs = {0, 1, 1, 2, 2, 3};
+    m.crease_sharpness = {10.0f, 2.0f, 10.0f};
+    m.corners = {3};
+    m.corner_sharpness = {10.0f};
+    return m;
+}
+
+void compare_loop(const Mesh& m) {
+    const int nv = static_cast<int>(m.positions.size() / 3);
+    Far::TopologyRefiner* r = osd_refiner(m, Sdc::SCHEME_LOOP);
+    Far::TopologyRefiner::UniformOptions uo(0);
+    uo.fullTopologyInLastLevel = true;
+    r->RefineUniform(uo);
+    std::vector<Point> src(static_cast<size_t>(nv));
+    for (int v = 0; v < nv; ++v)
+        for (int d = 0; d < 3; ++d) src[v].p[d] = m.positions[3 * v + d];
+    Far::PrimvarRefinerReal<double> pr(*r);
+    std::vector<Point> pos(src.size()), t1(src.size()), t2(src.size());
+    Point* s = src.data();
+    pr.Limit(s, pos, t1, t2);
+    CMesh c(m);
+    std::vector<double> p(3 * src.size()), a(3 * src.size()), b(3 * src.size());
+    check_status(tsr_subdiv_limit_loop(static_cast<size_t>(nv), c.offsets.data(), m.counts.size(), c.idx.data(),
+                                       &c.tags, &c.opts, m.positions.data(), 3, p.data(), a.data(), b.data()),
+                 "tsr_subdiv_limit_loop");
+    const double diag = diagonal(m);
+    const double dp = max_diff(pos, p), d1 = max_diff(t1, a), d2 = max_diff(t2, b);
+    std::printf("%s, level 0: limit positions %.2e, tangent1 %.2e, tangent2 %.2e of the diagonal\n", m.name.c_str(),
+                dp / diag, d1 / diag, d2 / diag);
+    expect(dp <= 1e-12 * diag, "Loop limit positions within 1e-12");
+    expect(d1 <= 1e-12 * diag && d2 <= 1e-12 * diag, "Loop limit tangents within 1e-12");
+    delete r;
+}
+
+}  // namespace
+
+int main() {
+    const Mesh meshes[] = {cube(), creased_cube(), grid(false), grid(true), mixed(false), mixed(true), torus()};
+    for (const Mesh& m : meshes) {
+        for (int levels = 0; levels <= 3; ++levels) compare_vertex_limits(m, levels);
+        compare_patches(m);
+    }
+    for (const Mesh& m : {icosahedron(), fan(false), fan(true), tetrahedron()}) compare_loop(m);
+    return failures ? 1 : 0;
+}
