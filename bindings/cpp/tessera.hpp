@@ -1563,6 +1563,70 @@ private:
 };
 
 
+
+// ---- Subdivision limit evaluation -------------------------------------------
+
+/// Result of SubdivEvaluator::evaluate: components values per point.
+struct LimitSamples {
+    std::vector<double> values, du, dv;
+};
+
+/// Owns a tsr_subdiv_evaluator: exact evaluation of the Catmull-Clark limit
+/// surface of an attribute at ptex (face, u, v), with derivatives.
+class SubdivEvaluator {
+public:
+    /// Mesh as for tsr_subdiv_refine_catmark (offsets: n_faces + 1 entries),
+    /// values: components doubles per vertex. tags/options may be NULL.
+    SubdivEvaluator(size_t n_vertices, const std::vector<size_t>& offsets, const std::vector<uint32_t>& indices,
+                    const std::vector<double>& values, size_t components, const tsr_subdiv_tags* tags = nullptr,
+                    const tsr_subdiv_options* options = nullptr)
+        : components_(components) {
+        if (offsets.empty()) throw Error(TSR_ERROR_INVALID_ARGUMENT, "offsets is empty");
+        if (values.size() != n_vertices * components)
+            throw Error(TSR_ERROR_INVALID_ARGUMENT, "values must hold n_vertices * components doubles");
+        check(tsr_subdiv_evaluator_create(n_vertices, offsets.data(), offsets.size() - 1, indices.data(), tags,
+                                          options, values.data(), components, &handle_, &n_ptex_));
+    }
+    SubdivEvaluator(const SubdivEvaluator&) = delete;
+    SubdivEvaluator& operator=(const SubdivEvaluator&) = delete;
+    SubdivEvaluator(SubdivEvaluator&& o) noexcept
+        : handle_(std::exchange(o.handle_, nullptr)), components_(o.components_), n_ptex_(o.n_ptex_) {}
+    SubdivEvaluator& operator=(SubdivEvaluator&& o) noexcept {
+        if (this != &o) {
+            tsr_subdiv_evaluator_free(handle_);
+            handle_ = std::exchange(o.handle_, nullptr);
+            components_ = o.components_;
+            n_ptex_ = o.n_ptex_;
+        }
+        return *this;
+    }
+    ~SubdivEvaluator() { tsr_subdiv_evaluator_free(handle_); }
+
+    size_t num_ptex_faces() const noexcept { return n_ptex_; }
+    size_t components() const noexcept { return components_; }
+
+    /// Evaluates points ptex[i] at (uv[2i], uv[2i+1]).
+    LimitSamples evaluate(const std::vector<uint32_t>& ptex, const std::vector<double>& uv) const {
+        if (uv.size() != 2 * ptex.size())
+            throw Error(TSR_ERROR_INVALID_ARGUMENT, "uv must hold two doubles per ptex face");
+        LimitSamples s;
+        s.values.resize(ptex.size() * components_);
+        s.du.resize(s.values.size());
+        s.dv.resize(s.values.size());
+        check(tsr_subdiv_evaluate(handle_, ptex.size(), ptex.data(), uv.data(), s.values.data(), s.du.data(),
+                                  s.dv.data()));
+        return s;
+    }
+
+    tsr_subdiv_evaluator* handle() const noexcept { return handle_; }
+
+private:
+    tsr_subdiv_evaluator* handle_ = nullptr;
+    size_t components_ = 0;
+    size_t n_ptex_ = 0;
+};
+
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

@@ -365,3 +365,11 @@ else()
   add_test(NAME compare_osd_limit COMMAND skip_missing "compare_osd_limit needs OpenSubdiv")
 endif()
 set_tests_properties(compare_osd_limit PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# Same strict flags as cpp_wrapper: a warning in tessera.hpp fails the build.
+tessera_cxx_test(subdiv_limit_wrapper subdiv_limit_wrapper.cpp)
+target_link_libraries(subdiv_limit_wrapper PRIVATE Tessera::tessera)
+set_target_properties(subdiv_limit_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(subdiv_limit_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME subdiv_limit_wrapper COMMAND subdiv_limit_wrapper)
+set_tests_properties(subdiv_limit_wrapper PROPERTIES TIMEOUT 30)
