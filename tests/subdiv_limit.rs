@@ -454,7 +454,14 @@ fn derivatives_match_finite_differences() {
         let ev = evaluator(&m);
         let scale = diagonal(&m.p);
         let h = 1e-6;
+        // n-gon sub-faces: derivatives twice the ptex ones (OpenSubdiv's scale).
+        let quad = |p: usize| {
+            (0..m.offsets.len() - 1).any(|f| {
+                ev.ptex_face(f).unwrap() == p && m.offsets[f + 1] - m.offsets[f] == 4
+            })
+        };
         for ptex in 0..ev.num_ptex_faces() {
+            let k = if quad(ptex) { 1.0 } else { 2.0 };
             for &[u, v] in &[[0.3, 0.7], [0.51, 0.13], [0.9, 0.45], [0.02, 0.97]] {
                 let s = ev.evaluate(ptex, u, v).unwrap();
                 let pu = ev.evaluate(ptex, u + h, v).unwrap();
@@ -462,8 +469,8 @@ fn derivatives_match_finite_differences() {
                 let pv = ev.evaluate(ptex, u, v + h).unwrap();
                 let mv = ev.evaluate(ptex, u, v - h).unwrap();
                 for d in 0..3 {
-                    let fu = (pu.value[d] - mu.value[d]) / (2.0 * h);
-                    let fv = (pv.value[d] - mv.value[d]) / (2.0 * h);
+                    let fu = k * (pu.value[d] - mu.value[d]) / (2.0 * h);
+                    let fv = k * (pv.value[d] - mv.value[d]) / (2.0 * h);
                     assert!(
                         (fu - s.du[d]).abs() < 1e-6 * scale && (fv - s.dv[d]).abs() < 1e-6 * scale,
                         "{name} ptex {ptex} ({u}, {v}): du {} vs {fu}, dv {} vs {fv}",

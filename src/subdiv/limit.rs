@@ -682,7 +682,9 @@ pub struct LimitSample {
 /// ((0, 0) at its vertex 0, u towards vertex 1, v towards vertex 3), n per
 /// n-gon (sub-face j at corner j: (0, 0) at vertex j, u towards the
 /// midpoint of edge j, v towards that of edge j − 1, (1, 1) at the
-/// centre).
+/// centre). As in OpenSubdiv's patch evaluation, derivatives on an n-gon's
+/// sub-faces are taken as if the sub-face were a quadrant of a unit
+/// domain: twice the derivatives along its ptex (u, v).
 #[derive(Debug)]
 pub struct LimitEvaluator {
     base: Refiner,
@@ -843,6 +845,9 @@ impl LimitEvaluator {
         if base.face(f).len() != 4 {
             let (r, vals, lf) = self.one_ring(base, base_inc, &self.values, f)?;
             face = child_offset(r.level(0), lf) + sub;
+            // OpenSubdiv scales an n-gon sub-face's derivatives as a
+            // quadrant of its base face (twice the ptex-coordinate ones).
+            scale = 2.0;
             let inc = Incidence::new(r.level(1));
             local = Some((r, vals, inc));
         }

@@ -27,6 +27,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <cmath>
+#include <utility>
 #include <string>
 
 using namespace OpenSubdiv;
@@ -145,12 +146,6 @@ Mesh torus() {
     return m;
 }
 
-Mesh holed_cube() {
-    Mesh m = cube();
-    m.name = "cube with a hole";
-    m.holes = {1};
-    return m;
-}
 
 
 double diagonal(const Mesh& m) {
@@ -297,11 +292,22 @@ void compare_patches(const Mesh& m) {
     std::vector<double> uv;
     std::vector<Point> ref, ref_du, ref_dv;
     std::vector<int> regular;
+    // A grid over each ptex face, plus points within 2^-10 of its corners
+    // (where OpenSubdiv's end caps sit next to extraordinary vertices).
+    std::vector<std::pair<double, double>> params;
     const int steps = 7;
+    for (int i = 0; i <= steps; ++i)
+        for (int j = 0; j <= steps; ++j) params.emplace_back((i + 0.25) / (steps + 0.5), (j + 0.125) / (steps + 0.5));
+    for (double a : {3e-4, 7e-4})
+        for (double b : {1e-4, 9e-4}) {
+            params.emplace_back(a, b);
+            params.emplace_back(1.0 - a, b);
+            params.emplace_back(1.0 - a, 1.0 - b);
+            params.emplace_back(a, 1.0 - b);
+        }
     for (int f = 0; f < ptex.GetNumFaces(); ++f)
-        for (int i = 0; i <= steps; ++i)
-            for (int j = 0; j <= steps; ++j) {
-                const double u = (i + 0.25) / (steps + 0.5), v = (j + 0.125) / (steps + 0.5);
+        for (const auto& [u, v] : params) {
+            {
                 const Far::PatchTable::PatchHandle* h = pmap.FindPatch(f, u, v);
                 if (!h) continue;
                 double w[20], wu[20], wv[20];
