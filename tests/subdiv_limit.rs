@@ -4,6 +4,9 @@
 //! at dyadic parameters, against finite differences of itself, and its
 //! error paths. The OpenSubdiv comparison is tests/compare/compare_osd_limit.cpp.
 
+// Coordinate loops index several arrays at once.
+#![allow(clippy::needless_range_loop)]
+
 use tessera::subdiv::{
     limit_catmark, limit_loop, Boundary, CatmarkOptions, Level, LimitEvaluator, Refiner, Tags,
     INFINITELY_SHARP,
@@ -456,9 +459,8 @@ fn derivatives_match_finite_differences() {
         let h = 1e-6;
         // n-gon sub-faces: derivatives twice the ptex ones (OpenSubdiv's scale).
         let quad = |p: usize| {
-            (0..m.offsets.len() - 1).any(|f| {
-                ev.ptex_face(f).unwrap() == p && m.offsets[f + 1] - m.offsets[f] == 4
-            })
+            (0..m.offsets.len() - 1)
+                .any(|f| ev.ptex_face(f).unwrap() == p && m.offsets[f + 1] - m.offsets[f] == 4)
         };
         for ptex in 0..ev.num_ptex_faces() {
             let k = if quad(ptex) { 1.0 } else { 2.0 };

@@ -567,9 +567,7 @@ fn first_faces(refiner: &Refiner, l: usize) -> Vec<u32> {
                 vf[v] = child_offset[f as usize] + corner(f, v as u32);
             }
         }
-        for f in 0..nf {
-            vf[nv + f] = child_offset[f];
-        }
+        vf[nv..nv + nf].copy_from_slice(&child_offset[..nf]);
         for (e, &f) in edge_first.iter().enumerate() {
             if f != u32::MAX {
                 let n = parent.face(f as usize).len() as u32;

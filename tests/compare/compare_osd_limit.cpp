@@ -10,10 +10,11 @@
 //    refinement, isolation level 10, Gregory-basis end caps, double
 //    precision through the local point stencil table, PatchMap +
 //    EvaluateBasis) at a grid of (u, v) on every ptex face: on REGULAR
-//    patches value and derivatives agree within 1e-12 of the diagonal; on
-//    end-cap patches (which approximate the limit near extraordinary
-//    vertices) the maximum difference is printed and must stay below 1e-3
-//    of the diagonal.
+//    patches above the isolation level, value and derivatives agree within
+//    1e-12 of the diagonal; on end-cap patches and regular patches at the
+//    isolation level (which approximate the limit next to extraordinary
+//    vertices and irregular boundary corners) the maximum difference is
+//    printed, and the value must stay within 1e-3 of the diagonal.
 #include <tessera.h>
 
 #include "compare_common.hpp"
@@ -307,7 +308,6 @@ void compare_patches(const Mesh& m) {
         }
     for (int f = 0; f < ptex.GetNumFaces(); ++f)
         for (const auto& [u, v] : params) {
-            {
                 const Far::PatchTable::PatchHandle* h = pmap.FindPatch(f, u, v);
                 if (!h) continue;
                 double w[20], wu[20], wv[20];
@@ -328,7 +328,11 @@ void compare_patches(const Mesh& m) {
                 ref.push_back(P);
                 ref_du.push_back(Du);
                 ref_dv.push_back(Dv);
-                regular.push_back(pt->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::REGULAR);
+                // Regular patches at the isolation level itself stand in
+                // for irregular features too (e.g. an edge-only valence-2
+                // corner), so they count with the end caps.
+                regular.push_back(pt->GetPatchDescriptor(*h).GetType() == Far::PatchDescriptor::REGULAR &&
+                                  pt->GetPatchParam(*h).GetDepth() < 10);
             }
     std::vector<double> val(3 * faces.size()), du(3 * faces.size()), dv(3 * faces.size());
     check_status(tsr_subdiv_evaluate(ev, faces.size(), faces.data(), uv.data(), val.data(), du.data(), dv.data()),
@@ -351,7 +355,7 @@ void compare_patches(const Mesh& m) {
         }
     }
     const double diag = diagonal(m);
-    std::printf("%s, patches: %zu points (%zu on regular patches): regular %.2e (derivatives %.2e), end caps %.2e "
+    std::printf("%s, patches: %zu points (%zu on regular patches): regular %.2e (derivatives %.2e), end caps and isolation level %.2e "
                 "(derivatives %.2e) of the diagonal\n",
                 m.name.c_str(), faces.size(), n_reg, reg / diag, reg_d / diag, cap / diag, cap_d / diag);
     expect(reg <= 1e-12 * diag && reg_d <= 1e-12 * diag, "regular patches within 1e-12");
