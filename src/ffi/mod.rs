@@ -18,8 +18,9 @@ pub mod io;
 pub mod isosurface;
 pub mod recon;
 pub mod subdiv;
-pub mod subdiv_features;
 pub mod subdiv_curve;
+pub mod subdiv_features;
+pub mod subdiv_limit;
 pub mod surface;
 pub mod tet;
 

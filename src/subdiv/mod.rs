@@ -18,6 +18,7 @@ mod centroid;
 mod crease;
 mod curve;
 mod features;
+mod limit;
 mod quad_split;
 mod shape;
 mod topology;
@@ -26,13 +27,17 @@ pub use butterfly::butterfly;
 pub use catmark::TriangleRule;
 pub use centroid::subdivide_centroid;
 pub use crease::Creasing;
-pub use features::tag_features;
-use quad_split::ChildFaces;
-pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
-use topology::Rows;
 pub use curve::{
     bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
 };
+pub use features::tag_features;
+pub use limit::{
+    limit_catmark, limit_loop, limit_stencils_catmark, limit_stencils_loop, Limit, LimitEvaluator,
+    LimitSample, LimitSamples, LimitStencils,
+};
+use quad_split::ChildFaces;
+pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
+use topology::Rows;
 pub use topology::{Level, INFINITELY_SHARP};
 
 use std::sync::OnceLock;
