@@ -10,7 +10,7 @@
 
 use rayon::prelude::*;
 
-use super::topology::Level;
+use super::topology::{Level, VertexRings};
 
 /// How triangles refine: OpenSubdiv's `TRI_SUB_CATMARK` (the plain rules)
 /// or `TRI_SUB_SMOOTH` (modified edge weights next to triangles, for a
@@ -44,10 +44,10 @@ pub(crate) fn add<const C: usize>(o: &mut [f64], w: f64, p: &[f64]) {
 }
 
 /// One Catmull–Clark step as interpolation sees it: the parent level, its
-/// smooth-vertex flags, and the child level's edge and vertex sharpness.
+/// vertex rings, and the child level's edge and vertex sharpness.
 pub(crate) struct Step<'a> {
     pub parent: &'a Level,
-    pub smooth: &'a [bool],
+    pub rings: &'a VertexRings,
     pub child_edge_sharpness: &'a [f32],
     pub child_vertex_sharpness: &'a [f32],
     pub triangles: TriangleRule,
@@ -71,7 +71,7 @@ pub(crate) fn interpolate(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
 fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
     let &Step {
         parent,
-        smooth,
+        rings,
         child_edge_sharpness,
         child_vertex_sharpness,
         triangles,
@@ -162,16 +162,10 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
                 o.copy_from_slice(at(v as u32));
                 return;
             }
-            let far = |e: u32| {
-                let [a, b] = parent.edges[e as usize];
-                if a as usize == v {
-                    b
-                } else {
-                    a
-                }
-            };
+            let vo = &parent.vertex_edges.offsets;
+            let far = &rings.far[vo[v] as usize..vo[v + 1] as usize];
             o.fill(0.0);
-            let rules = match smooth[v] {
+            let rules = match rings.smooth[v] {
                 true => VertexRules {
                     parent: Rule::Smooth,
                     child: Rule::Smooth,
@@ -186,14 +180,14 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
                     for &f in faces {
                         add::<C>(o, ew, face_point(f));
                     }
-                    for &e in edges {
-                        add::<C>(o, ew, at(far(e)));
+                    for &x in far {
+                        add::<C>(o, ew, at(x));
                     }
                     add::<C>(o, vw, at(v as u32));
                 }
                 Rule::Crease => {
-                    for &e in edges.iter().filter(|&&e| sharp(e)) {
-                        add::<C>(o, w * 0.125, at(far(e)));
+                    for (_, &x) in edges.iter().zip(far).filter(|(&e, _)| sharp(e)) {
+                        add::<C>(o, w * 0.125, at(x));
                     }
                     add::<C>(o, w * 0.75, at(v as u32));
                 }

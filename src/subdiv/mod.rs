@@ -37,8 +37,8 @@ pub use limit::{
 };
 use quad_split::ChildFaces;
 pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
-use topology::Rows;
 pub use topology::{Level, INFINITELY_SHARP};
+use topology::{Rows, VertexRings};
 
 use std::sync::OnceLock;
 
@@ -90,10 +90,8 @@ pub struct Refiner {
     last: Option<ChildFaces>,
     /// The last level with its incidences, made on demand.
     last_full: OnceLock<Level>,
-    /// For every level in `levels`, whether each vertex is smooth (no
-    /// vertex sharpness, no sharp edge): the common case, whose mask needs
-    /// no rule.
-    smooth: Vec<Vec<bool>>,
+    /// For every level in `levels`, what its vertex masks read.
+    rings: Vec<VertexRings>,
     options: CatmarkOptions,
 }
 
@@ -152,12 +150,12 @@ impl Refiner {
         }
         let last = (levels > 0)
             .then(|| quad_split::split_faces(refined.last().expect("base"), options.creasing));
-        let smooth = refined.iter().map(Level::smooth_vertices).collect();
+        let rings = refined.iter().map(VertexRings::new).collect();
         Ok(Refiner {
             levels: refined,
             last,
             last_full: OnceLock::new(),
-            smooth,
+            rings,
             options: *options,
         })
     }
@@ -271,7 +269,7 @@ impl Refiner {
             };
             let step = catmark::Step {
                 parent: &self.levels[k - 1],
-                smooth: &self.smooth[k - 1],
+                rings: &self.rings[k - 1],
                 child_edge_sharpness,
                 child_vertex_sharpness,
                 triangles: self.options.triangles,

@@ -332,23 +332,6 @@ impl Level {
         reached.iter().any(|&r| !r)
     }
 
-    /// Whether each vertex is smooth: no vertex sharpness and no incident
-    /// edge of sharpness > 0.
-    pub(crate) fn smooth_vertices(&self) -> Vec<bool> {
-        (0..self.num_vertices)
-            .into_par_iter()
-            .with_min_len(1024)
-            .map(|v| {
-                self.vertex_sharpness[v] <= 0.0
-                    && self
-                        .vertex_edges
-                        .row(v)
-                        .iter()
-                        .all(|&e| self.edge_sharpness[e as usize] <= 0.0)
-            })
-            .collect()
-    }
-
     pub fn num_vertices(&self) -> usize {
         self.num_vertices
     }
@@ -409,4 +392,40 @@ pub(crate) fn surface_faces(faces: &Rows, holes: &[bool]) -> (Vec<usize>, Vec<u3
         offsets.push(indices.len());
     }
     (offsets, indices)
+}
+
+/// What the vertex masks of a level read besides the values, gathered once
+/// per level so that interpolation reads it in vertex order instead of
+/// chasing edges: whether each vertex is smooth (no vertex sharpness, no
+/// incident edge of sharpness > 0), and the far end of each incident edge
+/// (parallel to `vertex_edges`).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct VertexRings {
+    pub smooth: Vec<bool>,
+    pub far: Vec<u32>,
+}
+
+impl VertexRings {
+    pub(crate) fn new(level: &Level) -> Self {
+        let smooth = (0..level.num_vertices)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|v| {
+                level.vertex_sharpness[v] <= 0.0
+                    && level
+                        .vertex_edges
+                        .row(v)
+                        .iter()
+                        .all(|&e| level.edge_sharpness[e as usize] <= 0.0)
+            })
+            .collect();
+        let mut far = vec![0u32; level.vertex_edges.items.len()];
+        par_rows_mut(&mut far, &level.vertex_edges.offsets, 1, |v, out| {
+            for (x, &e) in out.iter_mut().zip(level.vertex_edges.row(v)) {
+                let [a, b] = level.edges[e as usize];
+                *x = if a as usize == v { b } else { a };
+            }
+        });
+        VertexRings { smooth, far }
+    }
 }
