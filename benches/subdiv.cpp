@@ -5,7 +5,10 @@
 //   topology:      tsr_subdiv_refine_catmark  vs  TopologyRefinerFactory::Create + RefineUniform
 //   interpolation: tsr_subdiv_interpolate (positions, 3 doubles per vertex, every level)
 //                  vs  PrimvarRefinerReal<double>::Interpolate level by level
-// on 1 and 2 threads (OpenSubdiv's Far refiners are serial).
+// on 1 and 2 threads (OpenSubdiv's Far refiners are serial), and the whole
+// pipeline against CGAL 5.5's Subdivision_method_3::CatmullClark_subdivision
+// (serial; topology and geometry in one pass on a Surface_mesh) when CGAL is
+// found. VTK has no Catmull-Clark filter.
 //
 //   subdiv [--size N] [--levels L] [--runs N]
 #include <tessera.h>
@@ -15,6 +18,12 @@
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
+
+#ifdef TESSERA_BENCH_CGAL
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/subdivision_method_3.h>
+#endif
 
 #include <cmath>
 #include <cstring>
@@ -112,6 +121,26 @@ int main(int argc, char** argv) {
     std::vector<double> out(3 * out_vertices);
     auto tsr_interpolate = [&] { check(tsr_subdiv_interpolate(r, positions.data(), 3, out.data()), "interpolate"); };
 
+#ifdef TESSERA_BENCH_CGAL
+    using Kernel = CGAL::Simple_cartesian<double>;
+    using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+    CgalMesh base;
+    {
+        std::vector<CgalMesh::Vertex_index> vs;
+        for (size_t v = 0; v < nv; ++v)
+            vs.push_back(base.add_vertex(Kernel::Point_3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2])));
+        for (size_t f = 0; f < nf; ++f)
+            base.add_face(vs[static_cast<size_t>(indices[4 * f])], vs[static_cast<size_t>(indices[4 * f + 1])],
+                          vs[static_cast<size_t>(indices[4 * f + 2])], vs[static_cast<size_t>(indices[4 * f + 3])]);
+    }
+    size_t cgal_faces = 0;
+    const double ct = best_of(runs, "CGAL CatmullClark_subdivision", [&] {
+        CgalMesh m = base;
+        CGAL::Subdivision_method_3::CatmullClark_subdivision(
+            m, CGAL::parameters::number_of_iterations(static_cast<int>(levels)));
+        cgal_faces = m.number_of_faces();
+    });
+#endif
     const double ot = best_of(runs, "OpenSubdiv Far topology (serial)", osd_topology);
     const double oi = best_of(runs, "OpenSubdiv primvar interpolation", osd_interpolate);
     std::printf("  %zu faces, %zu vertices at level %zu; topology %.1f Mfaces/s\n", out_faces, out_vertices, levels,
@@ -123,6 +152,10 @@ int main(int argc, char** argv) {
         const double ti = best_of(runs, "Tessera interpolation", tsr_interpolate);
         std::printf("  ratios (OpenSubdiv time / Tessera time): topology %.2fx, interpolation %.2fx, both %.2fx\n",
                     ot / tt, oi / ti, (ot + oi) / (tt + ti));
+#ifdef TESSERA_BENCH_CGAL
+        std::printf("  CGAL time / Tessera topology + interpolation: %.2fx (%zu faces)\n", ct / (tt + ti),
+                    cgal_faces);
+#endif
     }
     tsr_subdiv_refiner_free(r);
     delete osd;
