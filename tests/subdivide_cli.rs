@@ -318,3 +318,99 @@ fn chaikin_creasing_from_obj_tags() {
     assert_eq!(got, reference_with(&creases, &chaikin, 2));
     assert_ne!(got, reference(&creases, 2));
 }
+
+/// `--scheme butterfly` on a tetrahedron (OFF) equals the library's
+/// butterfly, and refuses tags.
+#[test]
+fn butterfly_scheme_from_the_cli() {
+    let dir = scratch("butterfly");
+    let input = dir.join("tet.off");
+    std::fs::write(
+        &input,
+        "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    )
+    .unwrap();
+    let out = dir.join("tet2.ply");
+    stdout(&tessera(&[
+        "subdivide",
+        input.to_str().unwrap(),
+        "--scheme",
+        "butterfly",
+        "--levels",
+        "2",
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    let got = read_surface(&out).unwrap();
+    let base = read_surface(&input).unwrap();
+    let want = tessera::subdiv::butterfly(&base, 2).unwrap();
+    assert_eq!(got.num_vertices(), 34);
+    assert_eq!(got.positions(), want.positions());
+    let message = failure(&tessera(&[
+        "subdivide",
+        input.to_str().unwrap(),
+        "--scheme",
+        "butterfly",
+        "--creasing",
+        "chaikin",
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    assert!(
+        message.contains("the butterfly scheme takes no creases"),
+        "{message}"
+    );
+}
+
+/// `tessera subdivide-curve`: a closed square by the B-spline (with its
+/// limit positions) and an open polyline by the 4-point scheme equal the
+/// library's results to the last bit; ragged input is refused.
+#[test]
+fn subdivide_curve_from_the_cli() {
+    use tessera::subdiv::{bspline_limit, subdivide_curve, CurveScheme};
+    let dir = scratch("curve");
+    let read = |p: &Path| -> Vec<f64> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .split_whitespace()
+            .map(|t| t.parse().unwrap())
+            .collect()
+    };
+    let square = dir.join("square.txt");
+    std::fs::write(&square, "# a square\n0 0\n1 0\n1 1\n0 1\n").unwrap();
+    let out = dir.join("square3.txt");
+    let o = out.to_str().unwrap();
+    let args = [
+        "subdivide-curve",
+        square.to_str().unwrap(),
+        "--closed",
+        "--levels",
+        "3",
+    ];
+    stdout(&tessera(&[&args[..], &["--limit", "-o", o]].concat()));
+    let pts = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
+    let refined = subdivide_curve(&pts, 2, true, CurveScheme::BSpline, 3).unwrap();
+    assert_eq!(read(&out), bspline_limit(&refined, 2, true).unwrap());
+    assert_eq!(read(&out).len(), 2 * 32);
+    let line = dir.join("line.txt");
+    std::fs::write(&line, "0 0 0\n1 2 0\n2 1 1\n3 3 0\n4 0 2\n").unwrap();
+    let args = [
+        "subdivide-curve",
+        line.to_str().unwrap(),
+        "--scheme",
+        "four-point",
+    ];
+    stdout(&tessera(&[&args[..], &["--levels", "2", "-o", o]].concat()));
+    let pts = [0., 0., 0., 1., 2., 0., 2., 1., 1., 3., 3., 0., 4., 0., 2.];
+    let want = subdivide_curve(&pts, 3, false, CurveScheme::four_point(), 2).unwrap();
+    assert_eq!(read(&out), want);
+    let ragged = dir.join("ragged.txt");
+    std::fs::write(&ragged, "0 0\n1 0 3\n").unwrap();
+    let message = failure(&tessera(&[
+        "subdivide-curve",
+        ragged.to_str().unwrap(),
+        "-o",
+        o,
+    ]));
+    assert!(message.contains("line 2: 3 values"), "{message}");
+}

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod curve;
 mod delaunay;
 mod slices;
 mod subdivide;
@@ -208,10 +209,14 @@ enum Command {
     /// Converts a surface mesh between formats, by extension (.obj, .ply, .off, .vtk,
     /// .stl); what a format cannot hold (normals, attributes) is dropped.
     Surfconvert { input: PathBuf, output: PathBuf },
-    /// Subdivides a surface mesh (Catmull–Clark; creases, corners and holes from
+    /// Subdivides a surface mesh (Catmull–Clark, centroid averaging or
+    /// butterfly; creases, corners and holes from
     /// OpenSubdiv-style OBJ `t` tags, a crease file or a feature angle) and writes
     /// the last level by extension (.obj, .ply, .off, .vtk, .stl).
     Subdivide(subdivide::SubdivideArgs),
+    /// Subdivides a polyline (uniform cubic B-spline or interpolating 4-point
+    /// scheme, open or closed) from a text file of points.
+    SubdivideCurve(curve::CurveArgs),
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
         input: PathBuf,
@@ -577,6 +582,7 @@ fn run(command: Command) -> Result<()> {
             Ok(())
         }
         Command::Subdivide(args) => subdivide::run(&args),
+        Command::SubdivideCurve(args) => curve::run(&args),
         Command::Convert {
             input,
             output,

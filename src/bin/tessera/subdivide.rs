@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::ValueEnum;
 use tessera::io;
 use tessera::subdiv::{
-    read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary, Refiner,
-    SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
+    butterfly, read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary,
+    Creasing, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
 };
 use tessera::surface::{shapes, SurfaceMesh};
 use tessera::{Error, Result};
@@ -22,6 +22,9 @@ pub enum Scheme {
     /// Catmull–Clark as bilinear subdivision and centroid averaging: equal
     /// to catmark where every vertex has valence 4; no tags.
     Centroid,
+    /// The interpolating modified butterfly (Zorin et al.) on triangles; no
+    /// tags.
+    Butterfly,
 }
 
 /// `--boundary`.
@@ -36,6 +39,13 @@ pub enum BoundaryName {
 pub enum TrianglesName {
     Catmark,
     Smooth,
+}
+
+/// `--creasing`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CreasingName {
+    Uniform,
+    Chaikin,
 }
 
 #[derive(clap::Args)]
@@ -57,6 +67,9 @@ pub struct SubdivideArgs {
     /// Triangle rule (default: the OBJ tag, else catmark).
     #[arg(long, value_enum)]
     triangles: Option<TrianglesName>,
+    /// Semi-sharp crease decay (default: the OBJ tag, else uniform).
+    #[arg(long, value_enum)]
+    creasing: Option<CreasingName>,
     /// Also make infinitely sharp every edge whose faces meet at more than
     /// this dihedral angle (degrees), with corners where such edges meet.
     #[arg(long)]
@@ -94,6 +107,11 @@ fn shape(args: &SubdivideArgs) -> Result<SubdivShape> {
         Some(TrianglesName::Smooth) => shape.triangles = TriangleRule::Smooth,
         None => {}
     }
+    match args.creasing {
+        Some(CreasingName::Uniform) => shape.crease_method = Creasing::Uniform,
+        Some(CreasingName::Chaikin) => shape.crease_method = Creasing::Chaikin,
+        None => {}
+    }
     Ok(shape)
 }
 
@@ -113,18 +131,28 @@ fn subdivide(shape: &SubdivShape, scheme: Scheme, levels: usize) -> Result<Surfa
             refiner.surface(levels, m.positions())
         }
         Scheme::Centroid => {
-            if shape.tags != Tags::default()
-                || shape.boundary != Boundary::EdgeOnly
-                || shape.triangles != TriangleRule::Catmark
-            {
-                return Err(Error::invalid(
-                    "the centroid scheme takes no creases, corners, holes, boundary or triangle \
-                     options (its boundaries are edge-only cubic B-splines)",
-                ));
-            }
+            untagged(shape, "the centroid scheme")?;
             subdivide_centroid(m, levels)
         }
+        Scheme::Butterfly => {
+            untagged(shape, "the butterfly scheme")?;
+            butterfly(m, levels)
+        }
     }
+}
+
+/// Refuses tags and non-default options for a scheme that has none.
+fn untagged(shape: &SubdivShape, scheme: &str) -> Result<()> {
+    if shape.tags != Tags::default()
+        || shape.boundary != Boundary::EdgeOnly
+        || shape.triangles != TriangleRule::Catmark
+        || shape.crease_method != Creasing::Uniform
+    {
+        return Err(Error::invalid(format!(
+            "{scheme} takes no creases, corners, holes, boundary, triangle or creasing options"
+        )));
+    }
+    Ok(())
 }
 
 /// Runs `tessera subdivide`.
