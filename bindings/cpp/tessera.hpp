@@ -1636,8 +1636,8 @@ struct SubdivTags {
 };
 
 /// A Catmull–Clark refinement of a base mesh's topology (move-only owner
-/// of a tsr_subdiv_refiner): every level and the stencils between them, so
-/// that any number of per-vertex attributes are interpolated cheaply. Const
+/// of a tsr_subdiv_refiner): every level's topology and sharpness, so that
+/// any number of per-vertex attributes are interpolated cheaply. Const
 /// member functions may be called concurrently.
 class SubdivRefiner {
 public:
