@@ -606,6 +606,11 @@ fn first_faces(refiner: &Refiner, l: usize) -> Vec<u32> {
 /// refiner, exactly as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
 /// computes them at that level (semi-sharp features count as sharp).
 pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+    if refiner.is_loop() {
+        return Err(Error::invalid(
+            "Catmull-Clark limit of a Loop refiner: use limit_stencils_loop",
+        ));
+    }
     if l > refiner.max_level() {
         return Err(Error::invalid(format!(
             "level {l}: refined to {} levels",

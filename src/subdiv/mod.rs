@@ -10,7 +10,8 @@
 //! infinitely sharp and semi-sharp creases with uniform or Chaikin decay,
 //! sharp corners, darts, non-manifold edges and vertices made sharp, holes,
 //! and both triangle rules; vertices and faces are numbered as OpenSubdiv
-//! numbers them.
+//! numbers them. Loop follows OpenSubdiv's Loop rules with the same
+//! sharpness, boundary and hole support, on triangle meshes.
 
 mod butterfly;
 mod catmark;
@@ -19,9 +20,11 @@ mod crease;
 mod curve;
 mod features;
 mod limit;
+mod loop_scheme;
 mod quad_split;
 mod shape;
 mod topology;
+mod tri_split;
 
 pub use butterfly::butterfly;
 pub use catmark::TriangleRule;
@@ -31,6 +34,7 @@ pub use curve::{
     bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
 };
 pub use features::tag_features;
+pub use loop_scheme::LoopWeights;
 pub use limit::{
     limit_catmark, limit_loop, limit_stencils_catmark, limit_stencils_loop, Limit, LimitEvaluator,
     LimitSample, LimitSamples, LimitStencils,
@@ -67,6 +71,22 @@ pub struct CatmarkOptions {
     pub creasing: Creasing,
 }
 
+/// Loop options; the defaults are OpenSubdiv's regression defaults
+/// (edge-only boundaries, uniform creasing) with Loop's original weights.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LoopOptions {
+    pub boundary: Boundary,
+    pub creasing: Creasing,
+    pub weights: LoopWeights,
+}
+
+/// The scheme of a refiner, with the options interpolation needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scheme {
+    Catmark(TriangleRule),
+    Loop(LoopWeights),
+}
+
 /// Sharpness tags of a base mesh: edges given by their two vertices
 /// (sharpness ≥ 0, [`INFINITELY_SHARP`] and above infinitely sharp,
 /// fractional values allowed), vertices (corners), and hole faces.
@@ -94,7 +114,9 @@ pub struct Refiner {
     /// vertex sharpness, no sharp edge): the common case, whose mask needs
     /// no rule.
     smooth: Vec<Vec<bool>>,
-    options: CatmarkOptions,
+    scheme: Scheme,
+    boundary: Boundary,
+    creasing: Creasing,
 }
 
 impl Refiner {
@@ -112,21 +134,7 @@ impl Refiner {
         options: &CatmarkOptions,
         levels: usize,
     ) -> Result<Self> {
-        let mut base = Level::new(
-            num_vertices,
-            offsets,
-            indices,
-            &tags.creases,
-            &tags.corners,
-            &tags.holes,
-        )?;
-        if options.boundary == Boundary::EdgeAndCorner {
-            for v in 0..base.num_vertices() {
-                if base.vertex_faces.row(v).len() == 1 && base.vertex_edges.row(v).len() == 2 {
-                    base.vertex_sharpness[v] = INFINITELY_SHARP;
-                }
-            }
-        }
+        let base = base_level(num_vertices, offsets, indices, tags, options.boundary)?;
         // Every level multiplies the face-vertex count by 4 at most (a
         // quad per face corner), after the first.
         let mut size = indices.len() as u128;
@@ -136,30 +144,102 @@ impl Refiner {
             base.num_edges() as u128,
         );
         for _ in 0..levels {
-            let (v, f, e) = (nv + nf + ne, size, 2 * ne + size);
+            (nv, nf, ne) = (nv + nf + ne, size, 2 * ne + size);
             size *= 4;
-            (nv, nf, ne) = (v, f, e);
-            if nv >= u128::from(u32::MAX) || size >= u128::from(u32::MAX) {
-                return Err(Error::invalid(format!(
-                    "{levels} levels would make {nv} vertices and {size} face indices, more than 2^32 - 1"
-                )));
-            }
+            check_size(levels, nv, size)?;
         }
+        Ok(Self::refine(
+            base,
+            Scheme::Catmark(options.triangles),
+            options.boundary,
+            options.creasing,
+            levels,
+        ))
+    }
+
+    /// Refines a triangle mesh (faces as `offsets` into `indices` over
+    /// `num_vertices` vertices) `levels` times by Loop. Errors
+    /// (`InvalidArgument`): as for [`Refiner::catmark`], and a face that is
+    /// not a triangle.
+    pub fn loop_(
+        num_vertices: usize,
+        offsets: &[usize],
+        indices: &[u32],
+        tags: &Tags,
+        options: &LoopOptions,
+        levels: usize,
+    ) -> Result<Self> {
+        let base = base_level(num_vertices, offsets, indices, tags, options.boundary)?;
+        if let Some(f) = (0..base.num_faces()).find(|&f| base.face(f).len() != 3) {
+            return Err(Error::invalid(format!(
+                "Loop subdivision needs triangles: face {f} has {} vertices",
+                base.face(f).len()
+            )));
+        }
+        // Each level splits every triangle into four.
+        let (mut nv, mut nf, mut ne) = (
+            num_vertices as u128,
+            base.num_faces() as u128,
+            base.num_edges() as u128,
+        );
+        for _ in 0..levels {
+            (nv, nf, ne) = (nv + ne, 4 * nf, 2 * ne + 3 * nf);
+            check_size(levels, nv, 3 * nf)?;
+        }
+        Ok(Self::refine(
+            base,
+            Scheme::Loop(options.weights),
+            options.boundary,
+            options.creasing,
+            levels,
+        ))
+    }
+
+    /// Refines `base` `levels` times by `scheme`, the last level faces
+    /// only.
+    fn refine(
+        base: Level,
+        scheme: Scheme,
+        boundary: Boundary,
+        creasing: Creasing,
+        levels: usize,
+    ) -> Self {
         let mut refined = vec![base];
         for _ in 1..levels {
-            let child = quad_split::split(refined.last().expect("base"), options.creasing);
+            let parent = refined.last().expect("base");
+            let child = match scheme {
+                Scheme::Catmark(_) => quad_split::split(parent, creasing),
+                Scheme::Loop(_) => tri_split::split(parent, creasing),
+            };
             refined.push(child);
         }
-        let last = (levels > 0)
-            .then(|| quad_split::split_faces(refined.last().expect("base"), options.creasing));
+        let last = (levels > 0).then(|| {
+            let parent = refined.last().expect("base");
+            match scheme {
+                Scheme::Catmark(_) => quad_split::split_faces(parent, creasing),
+                Scheme::Loop(_) => tri_split::split_faces(parent, creasing),
+            }
+        });
         let smooth = refined.iter().map(Level::smooth_vertices).collect();
-        Ok(Refiner {
+        Refiner {
             levels: refined,
             last,
             last_full: OnceLock::new(),
             smooth,
-            options: *options,
-        })
+            scheme,
+            boundary,
+            creasing,
+        }
+    }
+
+    /// Whether this refiner applies Loop's scheme (else Catmull–Clark).
+    pub fn is_loop(&self) -> bool {
+        matches!(self.scheme, Scheme::Loop(_))
+    }
+
+    /// The boundary interpolation this refiner was made with.
+    pub fn boundary(&self) -> Boundary {
+        self.boundary
     }
 
     /// The number of refinements (the last level's index).
@@ -172,7 +252,11 @@ impl Refiner {
     pub fn level(&self, l: usize) -> &Level {
         match &self.last {
             Some(_) if l == self.levels.len() => self.last_full.get_or_init(|| {
-                quad_split::split(self.levels.last().expect("base"), self.options.creasing)
+                let parent = self.levels.last().expect("base");
+                match self.scheme {
+                    Scheme::Catmark(_) => quad_split::split(parent, self.creasing),
+                    Scheme::Loop(_) => tri_split::split(parent, self.creasing),
+                }
             }),
             _ => &self.levels[l],
         }
@@ -269,14 +353,29 @@ impl Refiner {
                     &self.levels[k].vertex_sharpness[..],
                 ),
             };
-            let step = catmark::Step {
-                parent: &self.levels[k - 1],
-                smooth: &self.smooth[k - 1],
-                child_edge_sharpness,
-                child_vertex_sharpness,
-                triangles: self.options.triangles,
-            };
-            catmark::interpolate(&step, src, dst, components);
+            let (parent, smooth) = (&self.levels[k - 1], &self.smooth[k - 1][..]);
+            match self.scheme {
+                Scheme::Catmark(triangles) => {
+                    let step = catmark::Step {
+                        parent,
+                        smooth,
+                        child_edge_sharpness,
+                        child_vertex_sharpness,
+                        triangles,
+                    };
+                    catmark::interpolate(&step, src, dst, components);
+                }
+                Scheme::Loop(weights) => {
+                    let step = loop_scheme::Step {
+                        parent,
+                        smooth,
+                        child_edge_sharpness,
+                        child_vertex_sharpness,
+                        weights,
+                    };
+                    loop_scheme::interpolate(&step, src, dst, components);
+                }
+            }
         }
         Ok(())
     }
@@ -294,4 +393,42 @@ impl Refiner {
             indices,
         )
     }
+}
+
+/// The base level of a refinement, with valence-2 corners made infinitely
+/// sharp under [`Boundary::EdgeAndCorner`].
+fn base_level(
+    num_vertices: usize,
+    offsets: &[usize],
+    indices: &[u32],
+    tags: &Tags,
+    boundary: Boundary,
+) -> Result<Level> {
+    let mut base = Level::new(
+        num_vertices,
+        offsets,
+        indices,
+        &tags.creases,
+        &tags.corners,
+        &tags.holes,
+    )?;
+    if boundary == Boundary::EdgeAndCorner {
+        for v in 0..base.num_vertices() {
+            if base.vertex_faces.row(v).len() == 1 && base.vertex_edges.row(v).len() == 2 {
+                base.vertex_sharpness[v] = INFINITELY_SHARP;
+            }
+        }
+    }
+    Ok(base)
+}
+
+/// An error when `levels` levels would make `nv` vertices or `size` face
+/// indices, more than 32-bit indices can number.
+fn check_size(levels: usize, nv: u128, size: u128) -> Result<()> {
+    if nv >= u128::from(u32::MAX) || size >= u128::from(u32::MAX) {
+        return Err(Error::invalid(format!(
+            "{levels} levels would make {nv} vertices and {size} face indices, more than 2^32 - 1"
+        )));
+    }
+    Ok(())
 }

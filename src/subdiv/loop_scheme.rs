@@ -1,0 +1,215 @@
+//! Loop values of one level from the previous level's, with OpenSubdiv's
+//! Loop rules (`Sdc::Scheme<SCHEME_LOOP>`, docs/opensubdiv-rules.md §2):
+//! smooth / sharp / semi-sharp edge points (3/8 on the ends and 1/8 on the
+//! vertex opposite the edge in each of its two triangles), smooth (dart) /
+//! crease / corner vertex points with the transitional blend when
+//! sharpness runs out. The rules for sharpness are Catmark's (shared in
+//! `crease.rs`); the masks are applied straight from the parent's
+//! topology, in parallel, in OpenSubdiv's order of accumulation.
+
+use rayon::prelude::*;
+
+use super::catmark::add;
+use super::crease::{rule, vertex_rules, Rule, VertexRules};
+use super::topology::{Level, INFINITELY_SHARP};
+
+/// The smooth vertex weights β(n) of Loop's scheme: the weight of each of
+/// the n neighbours of an interior vertex (the vertex keeps 1 − n·β).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LoopWeights {
+    /// Loop's original β(n) = (5/8 − (3/8 + ¼ cos 2π/n)²)/n, as OpenSubdiv,
+    /// CGAL and VTK use it (1/16 at n = 6).
+    #[default]
+    Loop,
+    /// Warren's simpler β(n) = 3/(8n) for n > 3 and 3/16 for n ≤ 3 (equal
+    /// to Loop's at n = 3 and 6).
+    Warren,
+}
+
+impl LoopWeights {
+    /// The (neighbour, vertex) weights of the smooth mask at valence `n`,
+    /// computed as OpenSubdiv computes them for [`LoopWeights::Loop`].
+    pub(crate) fn smooth(self, n: usize) -> (f64, f64) {
+        if n == 6 {
+            return (0.0625, 0.625);
+        }
+        let dn = n as f64;
+        let e = match self {
+            LoopWeights::Loop => {
+                let inv = 1.0 / dn;
+                let beta = 0.25 * (std::f64::consts::PI * 2.0 * inv).cos() + 0.375;
+                (0.625 - beta * beta) * inv
+            }
+            LoopWeights::Warren if n <= 3 => 0.1875,
+            LoopWeights::Warren => 3.0 / (8.0 * dn),
+        };
+        (e, 1.0 - e * dn)
+    }
+}
+
+/// One Loop step as interpolation sees it: the parent level, its
+/// smooth-vertex flags, and the child level's edge and vertex sharpness.
+pub(crate) struct Step<'a> {
+    pub parent: &'a Level,
+    pub smooth: &'a [bool],
+    pub child_edge_sharpness: &'a [f32],
+    pub child_vertex_sharpness: &'a [f32],
+    pub weights: LoopWeights,
+}
+
+/// Makes the child values `dst` (one group of `c` values per child vertex:
+/// vertex children, then edge points) of one Loop step from the parent
+/// values `src`.
+pub(crate) fn interpolate(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
+    match c {
+        1 => interpolate_n::<1>(step, src, dst, c),
+        2 => interpolate_n::<2>(step, src, dst, c),
+        3 => interpolate_n::<3>(step, src, dst, c),
+        4 => interpolate_n::<4>(step, src, dst, c),
+        _ => interpolate_n::<0>(step, src, dst, c),
+    }
+}
+
+/// Smooth masks up to this valence are computed once per step.
+const TABLE: usize = 32;
+
+/// [`interpolate`] for `C` components (`C = 0`: `c` components).
+fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
+    let &Step {
+        parent,
+        smooth,
+        child_edge_sharpness,
+        child_vertex_sharpness,
+        weights,
+    } = step;
+    let c = if C == 0 { c } else { C };
+    let nv = parent.num_vertices();
+    let interior = parent.faces.items.len();
+    let at = |v: u32| &src[v as usize * c..][..c];
+    let (vdst, edst) = dst.split_at_mut(nv * c);
+    const MIN: usize = 512;
+    // The sharpness of the child of parent edge `e` next to its end `v`.
+    let half = |e: u32, v: u32| {
+        let i = usize::from(parent.edges[e as usize][0] != v);
+        child_edge_sharpness[interior + 2 * e as usize + i]
+    };
+    let table: Vec<(f64, f64)> = (0..TABLE).map(|n| weights.smooth(n)).collect();
+    let smooth_weights = |n: usize| match table.get(n) {
+        Some(&w) => w,
+        None => weights.smooth(n),
+    };
+
+    edst.par_chunks_mut(c)
+        .enumerate()
+        .with_min_len(MIN)
+        .for_each(|(e, o)| {
+            let [a, b] = parent.edges[e];
+            let faces = parent.edge_faces.row(e);
+            let s = parent.edge_sharpness[e];
+            o.fill(0.0);
+            // As in Catmark: a crease when the edge's child vertex is a
+            // crease vertex on the child level, else the blend with weight s.
+            let child_crease = s > 0.0
+                && (s >= INFINITELY_SHARP
+                    || rule(
+                        child_vertex_sharpness[nv + e],
+                        usize::from(half(e as u32, a) > 0.0) + usize::from(half(e as u32, b) > 0.0),
+                    ) == Rule::Crease);
+            if child_crease {
+                add::<C>(o, 0.5, at(a));
+                add::<C>(o, 0.5, at(b));
+                return;
+            }
+            let mut vw = 0.375;
+            let mut fw = match faces.len() {
+                2 => 0.125,
+                n => 0.125 * 2.0 / n as f64,
+            };
+            if s > 0.0 {
+                let p = f64::from(s);
+                vw = p * 0.5 + (1.0 - p) * vw;
+                fw *= 1.0 - p;
+            }
+            add::<C>(o, vw, at(a));
+            add::<C>(o, vw, at(b));
+            for &f in faces {
+                let t = parent.face(f as usize);
+                let opposite = t.iter().copied().find(|&x| x != a && x != b);
+                add::<C>(o, fw, at(opposite.expect("a triangle has a third vertex")));
+            }
+        });
+
+    vdst.par_chunks_mut(c)
+        .enumerate()
+        .with_min_len(MIN)
+        .for_each(|(v, o)| {
+            let edges = parent.vertex_edges.row(v);
+            let nfaces = parent.vertex_faces.row(v).len();
+            if nfaces == 0 {
+                o.copy_from_slice(at(v as u32));
+                return;
+            }
+            let far = |e: u32| {
+                let [a, b] = parent.edges[e as usize];
+                if a as usize == v {
+                    b
+                } else {
+                    a
+                }
+            };
+            o.fill(0.0);
+            let rules = match smooth[v] {
+                true => VertexRules {
+                    parent: Rule::Smooth,
+                    child: Rule::Smooth,
+                    parent_weight: 1.0,
+                },
+                false => vertex_rules(parent, child_vertex_sharpness[v], v, |e| half(e, v as u32)),
+            };
+            let mut apply = |r: Rule, w: f64, sharp: &dyn Fn(u32) -> bool| match r {
+                Rule::Smooth => {
+                    // OpenSubdiv takes the valence from the face count.
+                    let (ew, vw) = smooth_weights(nfaces);
+                    for &e in edges {
+                        add::<C>(o, w * ew, at(far(e)));
+                    }
+                    add::<C>(o, w * vw, at(v as u32));
+                }
+                Rule::Crease => {
+                    for &e in edges.iter().filter(|&&e| sharp(e)) {
+                        add::<C>(o, w * 0.125, at(far(e)));
+                    }
+                    add::<C>(o, w * 0.75, at(v as u32));
+                }
+                Rule::Corner => add::<C>(o, w, at(v as u32)),
+            };
+            let parent_sharp = |e: u32| parent.edge_sharpness[e as usize] > 0.0;
+            if rules.parent_weight == 1.0 {
+                apply(rules.parent, 1.0, &parent_sharp);
+            } else {
+                let child_sharp = |e: u32| half(e, v as u32) > 0.0;
+                apply(rules.child, 1.0 - rules.parent_weight, &child_sharp);
+                apply(rules.parent, rules.parent_weight, &parent_sharp);
+            }
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// β(n) by hand: 3/16 at n = 3 under both; Loop's at n = 4 is
+    /// (5/8 − (3/8)²)/4 = 31/256, Warren's 3/32; 1/16 at n = 6 under both.
+    #[test]
+    fn smooth_weights_by_hand() {
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-15;
+        for w in [LoopWeights::Loop, LoopWeights::Warren] {
+            let (e, v) = w.smooth(3);
+            assert!(close(e, 3.0 / 16.0) && close(v, 7.0 / 16.0), "{w:?}");
+            assert_eq!(w.smooth(6), (1.0 / 16.0, 5.0 / 8.0));
+        }
+        assert!(close(LoopWeights::Loop.smooth(4).0, 31.0 / 256.0));
+        assert!(close(LoopWeights::Warren.smooth(4).0, 3.0 / 32.0));
+        assert!(close(LoopWeights::Warren.smooth(7).0, 3.0 / 56.0));
+    }
+}

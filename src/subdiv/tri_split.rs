@@ -1,0 +1,362 @@
+//! The topology of one Loop step (each triangle into four), derived from
+//! the parent's incidences in parallel, without hashing or searching the
+//! mesh, numbered as OpenSubdiv's `Vtr::TriRefinement` numbers it.
+//!
+//! Child vertices: the children of the parent's vertices first (same
+//! numbers), then one per edge (Loop has no face points). Triangle f with
+//! vertices v0 v1 v2 and edges e0 = v0v1, e1 = v1v2, e2 = v2v0 gives child
+//! faces 4f … 4f + 3: [V0, E0, E2], [E0, V1, E1], [E2, E1, V2] at its
+//! corners and the middle one [E1, E2, E0]. Child edges: the middle
+//! triangle's edges by face (3f + j runs from E(e_j) to E(e_{j−1})), then
+//! both halves of each edge (towards its first, then its second vertex).
+//! Incidence lists are ordered by index, as [`Level::from_edges`] orders
+//! them.
+
+use rayon::prelude::*;
+
+use super::crease::{child_edge_sharpness, decay, Creasing};
+use super::quad_split::ChildFaces;
+use super::topology::{par_rows_mut, Level, Rows, INFINITELY_SHARP};
+
+/// The child level of one Loop step of `parent` (all faces triangles).
+pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
+    let (nv, nf, ne) = (
+        parent.num_vertices(),
+        parent.num_faces(),
+        parent.num_edges(),
+    );
+    let interior = 3 * nf;
+    let efo = &parent.edge_faces.offsets;
+    // The child of edge `e` next to its end `v`.
+    let half = |e: u32, v: u32| {
+        (interior + 2 * e as usize + usize::from(parent.edges[e as usize][0] != v)) as u32
+    };
+    // The place of `v` in triangle `f`.
+    let corner = |f: u32, v: u32| {
+        parent
+            .face(f as usize)
+            .iter()
+            .position(|&x| x == v)
+            .expect("vertex of face") as u32
+    };
+    // The place of edge `e` in triangle `f`.
+    let place = |f: u32, e: u32| {
+        parent
+            .face_edge_row(f as usize)
+            .iter()
+            .position(|&x| x == e)
+            .expect("edge of face") as u32
+    };
+
+    let mut face_edges = vec![0u32; 12 * nf];
+    face_edges
+        .par_chunks_mut(12)
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, out)| {
+            let t = parent.face(f);
+            let fe = parent.face_edge_row(f);
+            let i = (3 * f) as u32;
+            out.copy_from_slice(&[
+                half(fe[0], t[0]),
+                i,
+                half(fe[2], t[0]),
+                half(fe[0], t[1]),
+                half(fe[1], t[1]),
+                i + 1,
+                i + 2,
+                half(fe[1], t[2]),
+                half(fe[2], t[2]),
+                i + 2,
+                i,
+                i + 1,
+            ]);
+        });
+    let ChildFaces {
+        faces,
+        holes,
+        edge_sharpness,
+        vertex_sharpness,
+    } = split_faces(parent, creasing);
+
+    // Edges: the middle triangles' by face, then halves by edge.
+    let edge_child = |e: u32| nv as u32 + e;
+    let mut edges = vec![[0u32; 2]; interior + 2 * ne];
+    let (inner, halves) = edges.split_at_mut(interior);
+    inner
+        .par_chunks_mut(3)
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, out)| {
+            let fe = parent.face_edge_row(f);
+            for (j, x) in out.iter_mut().enumerate() {
+                *x = [edge_child(fe[j]), edge_child(fe[(j + 2) % 3])];
+            }
+        });
+    halves
+        .par_chunks_mut(2)
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, out)| {
+            let [a, b] = parent.edges[e];
+            let c = edge_child(e as u32);
+            out.copy_from_slice(&[[c, a], [c, b]]);
+        });
+
+    // Edge faces: a middle edge has its corner child and the middle child;
+    // each half the corner child of each of its parent edge's faces.
+    let half_base = 2 * interior as u32;
+    let mut ef_offsets: Vec<u32> = (0..=interior as u32)
+        .into_par_iter()
+        .map(|k| 2 * k)
+        .collect();
+    ef_offsets.par_extend((0..2 * ne).into_par_iter().map(|h| {
+        let (e, i) = (h / 2, h % 2);
+        let n = efo[e + 1] - efo[e];
+        half_base + 2 * efo[e] + n * (i as u32 + 1)
+    }));
+    let mut ef = vec![0u32; ef_offsets[interior + 2 * ne] as usize];
+    let (ef_inner, ef_halves) = ef.split_at_mut(2 * interior);
+    ef_inner
+        .par_chunks_mut(6)
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, out)| {
+            let c = (4 * f) as u32;
+            out.copy_from_slice(&[c, c + 3, c + 1, c + 3, c + 2, c + 3]);
+        });
+    par_rows_mut(ef_halves, efo, 2, |e, out| {
+        let faces = parent.edge_faces.row(e);
+        let (ea, eb) = out.split_at_mut(faces.len());
+        let [a, b] = parent.edges[e];
+        for ((x, y), &f) in ea.iter_mut().zip(eb.iter_mut()).zip(faces) {
+            *x = 4 * f + corner(f, a);
+            *y = 4 * f + corner(f, b);
+        }
+    });
+    let edge_faces = Rows {
+        offsets: ef_offsets,
+        items: ef,
+    };
+
+    // Vertex faces: each vertex child has the corner children of its
+    // parent's faces; each edge child three per face (the corner children
+    // at both ends of the edge, then the middle one).
+    let vfo = &parent.vertex_faces.offsets;
+    let vf_total = vfo[nv];
+    let mut vf_offsets = vfo.clone();
+    vf_offsets.par_extend(efo[1..].par_iter().map(|&o| vf_total + 3 * o));
+    let mut vf = vec![0u32; vf_offsets[nv + ne] as usize];
+    let (vf_v, vf_e) = vf.split_at_mut(vf_total as usize);
+    par_rows_mut(vf_v, vfo, 1, |v, out| {
+        for (x, &f) in out.iter_mut().zip(parent.vertex_faces.row(v)) {
+            *x = 4 * f + corner(f, v as u32);
+        }
+    });
+    par_rows_mut(vf_e, efo, 3, |e, out| {
+        for (three, &f) in out.chunks_exact_mut(3).zip(parent.edge_faces.row(e)) {
+            let j = place(f, e as u32);
+            let k = (j + 1) % 3;
+            three.copy_from_slice(&[4 * f + j.min(k), 4 * f + j.max(k), 4 * f + 3]);
+        }
+    });
+    let vertex_faces = Rows {
+        offsets: vf_offsets,
+        items: vf,
+    };
+
+    // Vertex edges: each vertex child has its edges' halves; each edge
+    // child the two middle edges of each face at it, then its two halves.
+    let veo = &parent.vertex_edges.offsets;
+    let ve_total = veo[nv];
+    let edge_rows: Vec<u32> = (0..=ne)
+        .into_par_iter()
+        .map(|e| 2 * efo[e] + 2 * e as u32)
+        .collect();
+    let mut ve_offsets = veo.clone();
+    ve_offsets.par_extend(edge_rows[1..].par_iter().map(|&o| ve_total + o));
+    let mut ve = vec![0u32; ve_offsets[nv + ne] as usize];
+    let (ve_v, ve_e) = ve.split_at_mut(ve_total as usize);
+    par_rows_mut(ve_v, veo, 1, |v, out| {
+        for (x, &e) in out.iter_mut().zip(parent.vertex_edges.row(v)) {
+            *x = half(e, v as u32);
+        }
+    });
+    par_rows_mut(ve_e, &edge_rows, 1, |e, out| {
+        let faces = parent.edge_faces.row(e);
+        for (pair, &f) in out.chunks_exact_mut(2).zip(faces) {
+            let j = place(f, e as u32);
+            let k = (j + 1) % 3;
+            pair.copy_from_slice(&[3 * f + j.min(k), 3 * f + j.max(k)]);
+        }
+        let n = 2 * faces.len();
+        out[n] = (interior + 2 * e) as u32;
+        out[n + 1] = (interior + 2 * e + 1) as u32;
+    });
+    let vertex_edges = Rows {
+        offsets: ve_offsets,
+        items: ve,
+    };
+
+    Level {
+        num_vertices: nv + ne,
+        faces,
+        face_edges,
+        edges,
+        edge_faces,
+        vertex_edges,
+        vertex_faces,
+        edge_sharpness,
+        vertex_sharpness,
+        holes,
+    }
+}
+
+/// The faces and sharpness of one Loop step of `parent`: all that
+/// interpolation and output need of a refinement's last level.
+pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
+    let (nv, nf, ne) = (
+        parent.num_vertices(),
+        parent.num_faces(),
+        parent.num_edges(),
+    );
+    let edge_child = |e: u32| nv as u32 + e;
+    let mut items = vec![0u32; 12 * nf];
+    items
+        .par_chunks_mut(12)
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, out)| {
+            let t = parent.face(f);
+            let fe = parent.face_edge_row(f);
+            let [e0, e1, e2] = [edge_child(fe[0]), edge_child(fe[1]), edge_child(fe[2])];
+            out.copy_from_slice(&[t[0], e0, e2, e0, t[1], e1, e2, e1, t[2], e1, e2, e0]);
+        });
+    let faces = Rows {
+        offsets: (0..=4 * nf as u32)
+            .into_par_iter()
+            .map(|k| 3 * k)
+            .collect(),
+        items,
+    };
+    let mut holes = vec![false; 4 * nf];
+    holes
+        .par_chunks_mut(4)
+        .zip(&parent.holes)
+        .with_min_len(1024)
+        .for_each(|(out, &h)| out.fill(h));
+
+    // Sharpness: middle edges smooth, halves decayed; vertex children
+    // decayed, and the child of an edge whose two faces run along it the
+    // same way non-manifold (infinitely sharp).
+    let mut edge_sharpness = vec![0.0f32; 3 * nf + 2 * ne];
+    edge_sharpness[3 * nf..]
+        .par_chunks_mut(2)
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, out)| {
+            if parent.edge_sharpness[e] > 0.0 {
+                let [a, b] = parent.edges[e];
+                out.copy_from_slice(&[
+                    child_edge_sharpness(parent, creasing, e as u32, a),
+                    child_edge_sharpness(parent, creasing, e as u32, b),
+                ]);
+            }
+        });
+    let mut vertex_sharpness = vec![0.0f32; nv + ne];
+    vertex_sharpness[..nv]
+        .par_iter_mut()
+        .zip(&parent.vertex_sharpness)
+        .with_min_len(1024)
+        .for_each(|(c, &s)| *c = decay(s));
+    vertex_sharpness[nv..]
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, c)| {
+            if parent.edge_faces.row(e).len() == 2
+                && parent.edge_sharpness[e] >= INFINITELY_SHARP
+                && !parent.is_manifold_interior_edge(e)
+            {
+                *c = INFINITELY_SHARP;
+            }
+        });
+
+    ChildFaces {
+        faces,
+        holes,
+        edge_sharpness,
+        vertex_sharpness,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The derived child level equals the one built from its faces and
+    /// edges by the general (searching) constructor, incidence for
+    /// incidence, with the parent's sharpness decayed onto it.
+    #[test]
+    fn derived_topology_matches_the_general_construction() {
+        // Triangles with a boundary, a fin (an edge with three faces), two
+        // faces along one edge the same way, a hole and semi-sharp creases.
+        let offsets = [0, 3, 6, 9, 12, 15, 18, 21];
+        let indices = [
+            0, 1, 2, 2, 1, 3, 1, 4, 3, 1, 3, 5, 6, 7, 8, 7, 9, 6, 7, 8, 10,
+        ];
+        let creases = [([0, 1], 2.5), ([1, 2], 0.5), ([1, 4], 10.0)];
+        let parent = Level::new(11, &offsets, &indices, &creases, &[(0, 1.5)], &[2]).unwrap();
+        for creasing in [Creasing::Uniform, Creasing::Chaikin] {
+            let mut level = parent.clone();
+            for _ in 0..3 {
+                let child = split(&level, creasing);
+                let mut general = Level::from_edges(
+                    child.num_vertices(),
+                    child.faces.clone(),
+                    child.face_edges.clone(),
+                    child.edges.clone(),
+                    child.holes.clone(),
+                );
+                for (s, &c) in general.edge_sharpness.iter_mut().zip(&child.edge_sharpness) {
+                    *s = s.max(c);
+                }
+                for (s, &p) in general
+                    .vertex_sharpness
+                    .iter_mut()
+                    .zip(&level.vertex_sharpness)
+                {
+                    *s = s.max(decay(p));
+                }
+                assert_eq!(child, general, "{creasing:?}");
+                // Each child triangle's edges run between its vertices.
+                for f in 0..child.num_faces() {
+                    let t = child.face(f);
+                    for (j, &e) in child.face_edge_row(f).iter().enumerate() {
+                        let [a, b] = child.edge(e as usize);
+                        let (x, y) = (t[j], t[(j + 1) % 3]);
+                        assert!((a, b) == (x, y) || (a, b) == (y, x), "face {f} edge {j}");
+                    }
+                }
+                level = child;
+            }
+        }
+    }
+
+    /// The last level's faces and sharpness equal the full split's.
+    #[test]
+    fn split_faces_matches_split() {
+        let offsets = [0, 3, 6, 9, 12];
+        let indices = [0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2];
+        let level = Level::new(4, &offsets, &indices, &[([0, 1], 1.5)], &[], &[1]).unwrap();
+        let full = split(&level, Creasing::Uniform);
+        let last = split_faces(&level, Creasing::Uniform);
+        assert_eq!(last.faces, full.faces);
+        assert_eq!(last.holes, full.holes);
+        assert_eq!(last.edge_sharpness, full.edge_sharpness);
+        assert_eq!(last.vertex_sharpness, full.vertex_sharpness);
+        assert_eq!(full.num_vertices(), 4 + 6);
+        assert_eq!(full.num_edges(), 2 * 6 + 3 * 4);
+        assert_eq!(full.face(3), &[5, 6, 4]);
+    }
+}
