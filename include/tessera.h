@@ -72,6 +72,16 @@
 #define TSR_CREASING_CHAIKIN 1
 
 /**
+ * `tsr_subdiv_options.loop_weights`: β(n) = (5/8 − (3/8 + ¼ cos 2π/n)²)/n.
+ */
+#define TSR_LOOP_WEIGHTS_LOOP 0
+
+/**
+ * `tsr_subdiv_options.loop_weights`: Warren's β(n) = 3/(8n) (3/16 at n = 3).
+ */
+#define TSR_LOOP_WEIGHTS_WARREN 1
+
+/**
  * Crease and corner sharpness at or above which an edge or vertex is
  * infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
  */
@@ -528,7 +538,7 @@ typedef struct tsr_sampler_options {
 typedef uint32_t tsr_preset;
 
 /**
- * Options for `tsr_subdivide_catmark`. Fill with
+ * Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
  * `tsr_subdiv_options_default()`.
  */
 typedef struct tsr_subdiv_options {
@@ -551,6 +561,11 @@ typedef struct tsr_subdiv_options {
      * (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
      */
     uint32_t creasing;
+    /**
+     * Loop only: `TSR_LOOP_WEIGHTS_LOOP` (default, Loop's original β(n),
+     * as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
+     */
+    uint32_t loop_weights;
 } tsr_subdiv_options;
 
 /**
@@ -1834,6 +1849,48 @@ tsr_status tsr_subdivide_catmark(const double *positions,
                                  struct tsr_surface **out);
 
 /**
+ * Loop subdivision of a triangle mesh, `levels` times, with OpenSubdiv's
+ * Loop rules. Arguments as for `tsr_subdivide_catmark`; every face must
+ * be a triangle; `options.triangles` is ignored and `options.loop_weights`
+ * picks β(n).
+ *
+ * On success `*out` receives the last level as a surface (release with
+ * `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+ * `Far::TopologyRefiner` numbers them (children of vertices, then of
+ * edges; a base vertex keeps its number), and its triangles in
+ * OpenSubdiv's order (four per parent: the three corners, then the
+ * middle) with those of hole faces left out. Errors as for
+ * `tsr_subdivide_catmark`, and `TSR_ERROR_INVALID_ARGUMENT` for a face
+ * that is not a triangle. `*out` is untouched on error.
+ */
+tsr_status tsr_subdivide_loop(const double *positions,
+                              size_t n_vertices,
+                              const size_t *offsets,
+                              size_t n_faces,
+                              const uint32_t *indices,
+                              const struct tsr_subdiv_tags *tags,
+                              const struct tsr_subdiv_options *options,
+                              uint32_t levels,
+                              struct tsr_surface **out);
+
+/**
+ * Refines a triangle mesh's topology `levels` times by Loop (OpenSubdiv's
+ * Loop rules), keeping every level and the masks between them, as
+ * `tsr_subdiv_refine_catmark` does; the refiner works with
+ * `tsr_subdiv_level_counts`, `tsr_subdiv_interpolate`, `tsr_subdiv_limit`
+ * and `tsr_subdiv_refiner_free`. Arguments and errors as for
+ * `tsr_subdivide_loop` (without positions); `*out` is untouched on error.
+ */
+tsr_status tsr_subdiv_refine_loop(size_t n_vertices,
+                                  const size_t *offsets,
+                                  size_t n_faces,
+                                  const uint32_t *indices,
+                                  const struct tsr_subdiv_tags *tags,
+                                  const struct tsr_subdiv_options *options,
+                                  uint32_t levels,
+                                  struct tsr_subdiv_refiner **out);
+
+/**
  * Subdivides a polyline `levels` times.
  *
  * - `points`: `n_points` points of `components` doubles each (any
@@ -1946,7 +2003,9 @@ tsr_status tsr_subdiv_tag_features(const double *positions,
 /**
  * Catmull–Clark limit positions and tangents at the vertices of level
  * `level` of a refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
- * computes them there: `base` (n_vertices·components doubles of the base
+ * computes them there (for a refiner from `tsr_subdiv_refine_loop`, Loop's:
+ * positions as OpenSubdiv's, tangents with each vertex's ring starting at
+ * its lowest-numbered face): `base` (n_vertices·components doubles of the base
  * mesh) is interpolated to the level and the limit masks applied. Writes
  * level-vertices·components doubles to each of `out_positions`,
  * `out_tangents1`, `out_tangents2`. Errors: `TSR_ERROR_NULL_ARGUMENT`,

@@ -16,7 +16,11 @@ fn tetrahedron() -> (Vec<[f64; 3]>, Vec<usize>, Vec<u32>) {
         [-1.0, 1.0, -1.0],
         [-1.0, -1.0, 1.0],
     ];
-    (p, vec![0, 3, 6, 9, 12], vec![0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2])
+    (
+        p,
+        vec![0, 3, 6, 9, 12],
+        vec![0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2],
+    )
 }
 
 /// The regular octahedron (valence 4 everywhere).
@@ -58,7 +62,11 @@ fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
 }
 
 fn mid(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])]
+    [
+        0.5 * (a[0] + b[0]),
+        0.5 * (a[1] + b[1]),
+        0.5 * (a[2] + b[2]),
+    ]
 }
 
 #[test]
@@ -100,7 +108,10 @@ fn counts_grow_by_the_loop_rule() {
             (lv.num_vertices(), lv.num_faces(), lv.num_edges())
         })
         .collect();
-    assert_eq!(counts, [(4, 4, 6), (10, 16, 24), (34, 64, 96), (130, 256, 384)]);
+    assert_eq!(
+        counts,
+        [(4, 4, 6), (10, 16, 24), (34, 64, 96), (130, 256, 384)]
+    );
 }
 
 #[test]
@@ -109,7 +120,14 @@ fn limit_of_the_tetrahedron_by_hand() {
     // of vertex v is v/5, at every level.
     let (p, o, i) = tetrahedron();
     for levels in [1, 2] {
-        let (r, q) = refine(&p, &o, &i, &Tags::default(), &LoopOptions::default(), levels);
+        let (r, q) = refine(
+            &p,
+            &o,
+            &i,
+            &Tags::default(),
+            &LoopOptions::default(),
+            levels,
+        );
         let flat: Vec<f64> = q.iter().flatten().copied().collect();
         let lim = limit_loop(r.level(levels), Boundary::EdgeOnly, &flat, 3).unwrap();
         for v in 0..4 {
@@ -118,7 +136,10 @@ fn limit_of_the_tetrahedron_by_hand() {
                 lim.positions[3 * v + 1],
                 lim.positions[3 * v + 2],
             ];
-            assert!(close(got, scale(p[v], 0.2)), "level {levels} vertex {v}: {got:?}");
+            assert!(
+                close(got, scale(p[v], 0.2)),
+                "level {levels} vertex {v}: {got:?}"
+            );
         }
     }
 }

@@ -318,3 +318,81 @@ fn chaikin_creasing_from_obj_tags() {
     assert_eq!(got, reference_with(&creases, &chaikin, 2));
     assert_ne!(got, reference(&creases, 2));
 }
+
+#[test]
+fn the_loop_scheme_matches_the_library_and_refuses_quads() {
+    use tessera::subdiv::{LoopOptions, LoopWeights};
+    let dir = scratch("loop");
+    // The octahedron, with a crease from an OBJ tag.
+    let mut obj = String::new();
+    for p in [
+        [1, 0, 0],
+        [-1, 0, 0],
+        [0, 1, 0],
+        [0, -1, 0],
+        [0, 0, 1],
+        [0, 0, -1],
+    ] {
+        obj += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    let faces = [
+        [0, 2, 4],
+        [2, 1, 4],
+        [1, 3, 4],
+        [3, 0, 4],
+        [2, 0, 5],
+        [1, 2, 5],
+        [3, 1, 5],
+        [0, 3, 5],
+    ];
+    for f in faces {
+        obj += &format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    obj += "t crease 2/1/0 0 2 1.5\n";
+    let input = dir.join("octahedron.obj");
+    std::fs::write(&input, obj).unwrap();
+    let base = read_shape(&input).unwrap();
+    for (name, weights) in [("loop", LoopWeights::Loop), ("warren", LoopWeights::Warren)] {
+        let out = dir.join(format!("{name}.obj"));
+        let text = stdout(&tessera(&[
+            "subdivide",
+            input.to_str().unwrap(),
+            "--scheme",
+            "loop",
+            "--loop-weights",
+            name,
+            "--levels",
+            "2",
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        assert!(text.contains("1 creases"), "{text}");
+        let options = LoopOptions {
+            weights,
+            ..LoopOptions::default()
+        };
+        let m = &base.mesh;
+        let want = Refiner::loop_(
+            m.num_vertices(),
+            m.offsets(),
+            m.indices(),
+            &base.tags,
+            &options,
+            2,
+        )
+        .unwrap()
+        .surface(2, m.positions())
+        .unwrap();
+        assert_eq!(read_surface(&out).unwrap(), want, "{name}");
+    }
+    let cube = cube_obj(&dir, "cube.obj", "");
+    let message = failure(&tessera(&[
+        "subdivide",
+        &cube,
+        "--scheme",
+        "loop",
+        "-o",
+        dir.join("x.obj").to_str().unwrap(),
+    ]));
+    assert!(message.contains("needs triangles"), "{message}");
+}

@@ -1563,9 +1563,9 @@ private:
 };
 
 
-// --- Subdivision surfaces (tsr_subdivide_catmark, tsr_subdiv_*) -------------
+// --- Subdivision surfaces (tsr_subdivide_catmark, tsr_subdivide_loop, tsr_subdiv_*)
 
-/// Catmull–Clark options (tsr_subdiv_options); the defaults are OpenSubdiv's
+/// Catmull–Clark and Loop options (tsr_subdiv_options); the defaults are OpenSubdiv's
 /// regression defaults. Passes wherever the C struct is expected.
 struct SubdivOptions : tsr_subdiv_options {
     SubdivOptions() : tsr_subdiv_options(tsr_subdiv_options_default()) {}
@@ -1582,6 +1582,11 @@ struct SubdivOptions : tsr_subdiv_options {
     /// TSR_CREASING_UNIFORM (default) or TSR_CREASING_CHAIKIN.
     SubdivOptions& with_creasing(uint32_t method) {
         creasing = method;
+        return *this;
+    }
+    /// Loop only: TSR_LOOP_WEIGHTS_LOOP (default) or TSR_LOOP_WEIGHTS_WARREN.
+    SubdivOptions& with_loop_weights(uint32_t weights) {
+        loop_weights = weights;
         return *this;
     }
 };
@@ -1672,6 +1677,17 @@ public:
                                         base.indices(), &t, &options, levels, &r));
         return SubdivRefiner(r, levels);
     }
+    /// Refines the topology of the triangle mesh `base` `levels` times with
+    /// OpenSubdiv's Loop rules (options.triangles is ignored).
+    static SubdivRefiner loop(const Surface& base, uint32_t levels,
+                              const SubdivTags& tags = SubdivTags(),
+                              const SubdivOptions& options = SubdivOptions()) {
+        const tsr_subdiv_tags t = tags.view();
+        tsr_subdiv_refiner* r = nullptr;
+        check(tsr_subdiv_refine_loop(base.num_vertices(), base.offsets(), base.num_faces(),
+                                     base.indices(), &t, &options, levels, &r));
+        return SubdivRefiner(r, levels);
+    }
 
     /// The number of refinements (the last level's index).
     uint32_t max_level() const noexcept { return levels_; }
@@ -1723,6 +1739,19 @@ inline Surface subdivide_catmark(const Surface& base, uint32_t levels,
     const double* p = base.num_vertices() == 0 ? nullptr : base.positions()->data();
     check(tsr_subdivide_catmark(p, base.num_vertices(), base.offsets(),
                                 base.num_faces(), base.indices(), &t, &options, levels, &s));
+    return Surface(s);
+}
+
+/// Loop subdivision of the triangle mesh `base`, `levels` times (OpenSubdiv's
+/// Loop rules and vertex numbering; faces of holes left out).
+inline Surface subdivide_loop(const Surface& base, uint32_t levels,
+                              const SubdivTags& tags = SubdivTags(),
+                              const SubdivOptions& options = SubdivOptions()) {
+    const tsr_subdiv_tags t = tags.view();
+    tsr_surface* s = nullptr;
+    const double* p = base.num_vertices() == 0 ? nullptr : base.positions()->data();
+    check(tsr_subdivide_loop(p, base.num_vertices(), base.offsets(), base.num_faces(),
+                             base.indices(), &t, &options, levels, &s));
     return Surface(s);
 }
 

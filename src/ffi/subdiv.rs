@@ -1,14 +1,16 @@
-//! C functions for subdivision surfaces: Catmull–Clark with OpenSubdiv's
-//! Catmark rules.
+//! C functions for subdivision surfaces: Catmull–Clark and Loop with
+//! OpenSubdiv's Catmark and Loop rules.
 
 use super::surface::{give_surface, tsr_surface};
 use super::{
     arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status,
 };
-use crate::subdiv::{Boundary, CatmarkOptions, Creasing, Refiner, Tags, TriangleRule};
+use crate::subdiv::{
+    Boundary, CatmarkOptions, Creasing, LoopOptions, LoopWeights, Refiner, Tags, TriangleRule,
+};
 use crate::{Error, Result};
 
-/// Options for `tsr_subdivide_catmark`. Fill with
+/// Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
 /// `tsr_subdiv_options_default()`.
 #[allow(non_camel_case_types)]
 #[repr(C)]
@@ -25,6 +27,9 @@ pub struct tsr_subdiv_options {
     /// `TSR_CREASING_UNIFORM` (default) or `TSR_CREASING_CHAIKIN`
     /// (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
     pub creasing: u32,
+    /// Loop only: `TSR_LOOP_WEIGHTS_LOOP` (default, Loop's original β(n),
+    /// as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
+    pub loop_weights: u32,
 }
 
 /// `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
@@ -43,6 +48,11 @@ pub const TSR_CREASING_UNIFORM: u32 = 0;
 /// crease chains.
 pub const TSR_CREASING_CHAIKIN: u32 = 1;
 
+/// `tsr_subdiv_options.loop_weights`: β(n) = (5/8 − (3/8 + ¼ cos 2π/n)²)/n.
+pub const TSR_LOOP_WEIGHTS_LOOP: u32 = 0;
+/// `tsr_subdiv_options.loop_weights`: Warren's β(n) = 3/(8n) (3/16 at n = 3).
+pub const TSR_LOOP_WEIGHTS_WARREN: u32 = 1;
+
 /// Crease and corner sharpness at or above which an edge or vertex is
 /// infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
 pub const TSR_SHARPNESS_INFINITE: f32 = 10.0;
@@ -56,6 +66,7 @@ pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
         boundary: TSR_BOUNDARY_EDGE_ONLY,
         triangles: TSR_TRIANGLES_CATMARK,
         creasing: TSR_CREASING_UNIFORM,
+        loop_weights: TSR_LOOP_WEIGHTS_LOOP,
     }
 }
 
@@ -113,6 +124,11 @@ fn tags_from_c(p: *const tsr_subdiv_tags) -> Result<Tags> {
 
 fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
     let o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    catmark_options(&o)
+}
+
+/// The Catmull–Clark options of a checked options struct.
+fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
     let boundary = match o.boundary {
         TSR_BOUNDARY_EDGE_ONLY => Boundary::EdgeOnly,
         TSR_BOUNDARY_EDGE_AND_CORNER => Boundary::EdgeAndCorner,
@@ -144,6 +160,29 @@ fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
         boundary,
         triangles,
         creasing,
+    })
+}
+
+/// The Loop options of a C call (`triangles` is ignored, but must still
+/// be valid).
+fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
+    let o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    let CatmarkOptions {
+        boundary, creasing, ..
+    } = catmark_options(&o)?;
+    let weights = match o.loop_weights {
+        TSR_LOOP_WEIGHTS_LOOP => LoopWeights::Loop,
+        TSR_LOOP_WEIGHTS_WARREN => LoopWeights::Warren,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.loop_weights is {v}, expected 0 or 1"
+            )))
+        }
+    };
+    Ok(LoopOptions {
+        boundary,
+        creasing,
+        weights,
     })
 }
 
@@ -357,6 +396,105 @@ pub unsafe extern "C" fn tsr_subdivide_catmark(
             .surface(levels as usize, &positions)
         })??;
         give_surface(out, mesh);
+        Ok(())
+    })
+}
+
+/// Loop subdivision of a triangle mesh, `levels` times, with OpenSubdiv's
+/// Loop rules. Arguments as for `tsr_subdivide_catmark`; every face must
+/// be a triangle; `options.triangles` is ignored and `options.loop_weights`
+/// picks β(n).
+///
+/// On success `*out` receives the last level as a surface (release with
+/// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+/// `Far::TopologyRefiner` numbers them (children of vertices, then of
+/// edges; a base vertex keeps its number), and its triangles in
+/// OpenSubdiv's order (four per parent: the three corners, then the
+/// middle) with those of hole faces left out. Errors as for
+/// `tsr_subdivide_catmark`, and `TSR_ERROR_INVALID_ARGUMENT` for a face
+/// that is not a triangle. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdivide_loop(
+    positions: *const f64,
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        let flat = arg_slice(
+            positions,
+            n_vertices
+                .checked_mul(3)
+                .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
+            "positions",
+        )?;
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+        let tags = tags_from_c(tags)?;
+        let options = loop_options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        if let Some(v) = positions
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        {
+            return Err(Error::invalid(format!("position {v} is not finite")));
+        }
+        let mesh = crate::parallel::install(|| {
+            Refiner::loop_(
+                base.n_vertices,
+                base.offsets,
+                base.indices,
+                &tags,
+                &options,
+                levels as usize,
+            )?
+            .surface(levels as usize, &positions)
+        })??;
+        give_surface(out, mesh);
+        Ok(())
+    })
+}
+
+/// Refines a triangle mesh's topology `levels` times by Loop (OpenSubdiv's
+/// Loop rules), keeping every level and the masks between them, as
+/// `tsr_subdiv_refine_catmark` does; the refiner works with
+/// `tsr_subdiv_level_counts`, `tsr_subdiv_interpolate`, `tsr_subdiv_limit`
+/// and `tsr_subdiv_refiner_free`. Arguments and errors as for
+/// `tsr_subdivide_loop` (without positions); `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_refine_loop(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_subdiv_refiner,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+        let tags = tags_from_c(tags)?;
+        let options = loop_options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let refiner = crate::parallel::install(|| {
+            Refiner::loop_(
+                base.n_vertices,
+                base.offsets,
+                base.indices,
+                &tags,
+                &options,
+                levels as usize,
+            )
+        })??;
+        *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
         Ok(())
     })
 }

@@ -5,7 +5,7 @@
 
 use super::subdiv::{mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags};
 use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
-use crate::subdiv::{limit_stencils_catmark, LimitEvaluator};
+use crate::subdiv::{limit_stencils_catmark, limit_stencils_loop, LimitEvaluator};
 use crate::{Error, Result};
 
 fn count(n: usize, components: usize, what: &str) -> Result<usize> {
@@ -15,7 +15,9 @@ fn count(n: usize, components: usize, what: &str) -> Result<usize> {
 
 /// Catmull–Clark limit positions and tangents at the vertices of level
 /// `level` of a refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
-/// computes them there: `base` (n_vertices·components doubles of the base
+/// computes them there (for a refiner from `tsr_subdiv_refine_loop`, Loop's:
+/// positions as OpenSubdiv's, tangents with each vertex's ring starting at
+/// its lowest-numbered face): `base` (n_vertices·components doubles of the base
 /// mesh) is interpolated to the level and the limit masks applied. Writes
 /// level-vertices·components doubles to each of `out_positions`,
 /// `out_tangents1`, `out_tangents2`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
@@ -53,7 +55,11 @@ pub unsafe extern "C" fn tsr_subdiv_limit(
         let t1 = arg_slice_mut(out_tangents1, n, "out_tangents1")?;
         let t2 = arg_slice_mut(out_tangents2, n, "out_tangents2")?;
         let limit = crate::parallel::install(|| {
-            limit_stencils_catmark(r, l)?.apply(&r.interpolate(base, components, l)?, components)
+            let stencils = match r.is_loop() {
+                true => limit_stencils_loop(r.level(l), r.boundary())?,
+                false => limit_stencils_catmark(r, l)?,
+            };
+            stencils.apply(&r.interpolate(base, components, l)?, components)
         })??;
         p.copy_from_slice(&limit.positions);
         t1.copy_from_slice(&limit.tangents1);

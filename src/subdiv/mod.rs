@@ -34,11 +34,11 @@ pub use curve::{
     bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
 };
 pub use features::tag_features;
-pub use loop_scheme::LoopWeights;
 pub use limit::{
     limit_catmark, limit_loop, limit_stencils_catmark, limit_stencils_loop, Limit, LimitEvaluator,
     LimitSample, LimitSamples, LimitStencils,
 };
+pub use loop_scheme::LoopWeights;
 use quad_split::ChildFaces;
 pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
 use topology::Rows;

@@ -233,10 +233,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
             out.copy_from_slice(&[t[0], e0, e2, e0, t[1], e1, e2, e1, t[2], e1, e2, e0]);
         });
     let faces = Rows {
-        offsets: (0..=4 * nf as u32)
-            .into_par_iter()
-            .map(|k| 3 * k)
-            .collect(),
+        offsets: (0..=4 * nf as u32).into_par_iter().map(|k| 3 * k).collect(),
         items,
     };
     let mut holes = vec![false; 4 * nf];

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::ValueEnum;
 use tessera::io;
 use tessera::subdiv::{
-    read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary, Refiner,
-    SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
+    read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary, LoopOptions,
+    LoopWeights, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
 };
 use tessera::surface::{shapes, SurfaceMesh};
 use tessera::{Error, Result};
@@ -22,6 +22,18 @@ pub enum Scheme {
     /// Catmull–Clark as bilinear subdivision and centroid averaging: equal
     /// to catmark where every vertex has valence 4; no tags.
     Centroid,
+    /// Loop with OpenSubdiv's Loop rules, for triangle meshes (creases,
+    /// corners, holes, boundary options; the triangle rule is ignored).
+    Loop,
+}
+
+/// `--loop-weights`.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LoopWeightsName {
+    /// Loop's original β(n) (OpenSubdiv, CGAL, VTK).
+    Loop,
+    /// Warren's β(n) = 3/(8n).
+    Warren,
 }
 
 /// `--boundary`.
@@ -57,6 +69,9 @@ pub struct SubdivideArgs {
     /// Triangle rule (default: the OBJ tag, else catmark).
     #[arg(long, value_enum)]
     triangles: Option<TrianglesName>,
+    /// Loop's smooth vertex weights.
+    #[arg(long, value_enum, default_value = "loop")]
+    loop_weights: LoopWeightsName,
     /// Also make infinitely sharp every edge whose faces meet at more than
     /// this dihedral angle (degrees), with corners where such edges meet.
     #[arg(long)]
@@ -97,10 +112,31 @@ fn shape(args: &SubdivideArgs) -> Result<SubdivShape> {
     Ok(shape)
 }
 
-/// Subdivides `shape` by `scheme`.
-fn subdivide(shape: &SubdivShape, scheme: Scheme, levels: usize) -> Result<SurfaceMesh> {
+/// Subdivides `shape` by `scheme` (`weights`: Loop's β).
+fn subdivide(
+    shape: &SubdivShape,
+    scheme: Scheme,
+    weights: LoopWeights,
+    levels: usize,
+) -> Result<SurfaceMesh> {
     let m = &shape.mesh;
     match scheme {
+        Scheme::Loop => {
+            let options = LoopOptions {
+                boundary: shape.boundary,
+                creasing: shape.crease_method,
+                weights,
+            };
+            let refiner = Refiner::loop_(
+                m.num_vertices(),
+                m.offsets(),
+                m.indices(),
+                &shape.tags,
+                &options,
+                levels,
+            )?;
+            refiner.surface(levels, m.positions())
+        }
         Scheme::Catmark => {
             let refiner = Refiner::catmark(
                 m.num_vertices(),
@@ -130,7 +166,16 @@ fn subdivide(shape: &SubdivShape, scheme: Scheme, levels: usize) -> Result<Surfa
 /// Runs `tessera subdivide`.
 pub fn run(args: &SubdivideArgs) -> Result<()> {
     let shape = shape(args)?;
-    let out = subdivide(&shape, args.scheme, args.levels)?;
+    let weights = match args.loop_weights {
+        LoopWeightsName::Loop => LoopWeights::Loop,
+        LoopWeightsName::Warren => LoopWeights::Warren,
+    };
+    if weights != LoopWeights::Loop && args.scheme != Scheme::Loop {
+        return Err(Error::invalid(
+            "--loop-weights applies to --scheme loop only",
+        ));
+    }
+    let out = subdivide(&shape, args.scheme, weights, args.levels)?;
     io::write_surface(&out, &args.output)?;
     let tags = &shape.tags;
     println!(
@@ -171,7 +216,7 @@ pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
         "the unit cube with creases of sharpness 1, 2.5, ∞ and a corner (OBJ t tags)".into(),
     ));
     let levels = 3;
-    let surface = subdivide(&cube, Scheme::Catmark, levels)?;
+    let surface = subdivide(&cube, Scheme::Catmark, LoopWeights::Loop, levels)?;
     let path = out.join("creased_cube_catmark3.obj");
     io::write_surface(&surface, &path)?;
     wrote.push((
@@ -182,7 +227,7 @@ pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
         ),
     ));
     let torus = SubdivShape::new(shapes::torus(1.0, 0.4, 16, 8)?);
-    let surface = subdivide(&torus, Scheme::Catmark, levels)?;
+    let surface = subdivide(&torus, Scheme::Catmark, LoopWeights::Loop, levels)?;
     let path = out.join("torus_catmark3.obj");
     io::write_surface(&surface, &path)?;
     wrote.push((
