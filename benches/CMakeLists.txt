@@ -95,6 +95,21 @@ else()
   message(STATUS "OpenSubdiv not found: benches/subdiv.cpp is not built")
 endif()
 
+# Loop subdivision against OpenSubdiv's Far, CGAL's Loop_subdivision and
+# vtkLoopSubdivisionFilter.
+find_package(VTK 9 REQUIRED COMPONENTS FiltersModeling)
+find_package(CGAL QUIET)
+if(OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY AND CGAL_FOUND)
+  add_executable(subdiv_loop subdiv_loop.cpp)
+  target_include_directories(subdiv_loop PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(subdiv_loop PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY} CGAL::CGAL
+    VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling)
+  set_target_properties(subdiv_loop PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(subdiv_loop PRIVATE -Wall -Wextra -pedantic)
+else()
+  message(STATUS "OpenSubdiv or CGAL not found: benches/subdiv_loop.cpp is not built")
+endif()
+
 # Modified butterfly against vtkButterflySubdivisionFilter (VTK 9.1).
 find_package(VTK 9 REQUIRED COMPONENTS FiltersModeling)
 add_executable(butterfly butterfly.cpp)

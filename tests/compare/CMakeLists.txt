@@ -406,3 +406,36 @@ target_compile_options(subdiv_limit_wrapper PRIVATE -Werror -Wshadow -Wconversio
   -Wold-style-cast -Wnon-virtual-dtor)
 add_test(NAME subdiv_limit_wrapper COMMAND subdiv_limit_wrapper)
 set_tests_properties(subdiv_limit_wrapper PROPERTIES TIMEOUT 30)
+# (q) Loop subdivision: tsr_subdivide_loop and tsr_subdiv_limit on a Loop
+# refiner against OpenSubdiv's Far (SCHEME_LOOP) and Limit, levels 1-4, to
+# 1e-12 of the diagonal, same vertex and face order; Loop and Catmull-Clark
+# against CGAL's Subdivision_method_3 on closed meshes to 1e-12 (points
+# matched order-independently); Loop against vtkLoopSubdivisionFilter to
+# 1e-6 (VTK writes float). Skipped (exit 77) without OpenSubdiv or CGAL.
+if(OPENSUBDIV_FOUND)
+  tessera_cxx_test(compare_osd_loop compare_osd_loop.cpp)
+  target_include_directories(compare_osd_loop PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(compare_osd_loop PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY})
+  add_test(NAME compare_osd_loop COMMAND compare_osd_loop)
+else()
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
+  add_test(NAME compare_osd_loop COMMAND skip_missing "compare_osd_loop needs OpenSubdiv")
+endif()
+if(CGAL_FOUND)
+  tessera_cxx_test(compare_cgal_subdiv compare_cgal_subdiv.cpp)
+  target_link_libraries(compare_cgal_subdiv PRIVATE Tessera::tessera CGAL::CGAL)
+  add_test(NAME compare_cgal_subdiv COMMAND compare_cgal_subdiv)
+else()
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
+  add_test(NAME compare_cgal_subdiv COMMAND skip_missing "compare_cgal_subdiv needs CGAL")
+endif()
+tessera_cxx_test(compare_vtk_loop compare_vtk_loop.cpp)
+target_link_libraries(compare_vtk_loop PRIVATE Tessera::tessera
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling)
+add_test(NAME compare_vtk_loop COMMAND compare_vtk_loop)
+set_tests_properties(compare_osd_loop compare_cgal_subdiv compare_vtk_loop PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -6,7 +6,9 @@
  * edges, negative or NaN sharpness, corners and holes out of range, bad
  * options, non-finite positions, levels whose output would overflow 32-bit
  * indices (refused before allocating) -- and the successful calls give the
- * counts Catmull-Clark implies. Plain C11.
+ * counts Catmull-Clark implies; the same for tsr_subdivide_loop and
+ * tsr_subdiv_refine_loop, which also refuse faces that are not triangles and
+ * bad loop_weights. Plain C11.
  */
 #include <math.h>
 #include <stdint.h>
@@ -144,6 +146,68 @@ int main(void)
     EXPECT(i == 98);
     tsr_subdiv_refiner_free(refiner);
     tsr_subdiv_refiner_free(NULL);
+
+    /* Loop: a tetrahedron (the cube's vertices 0, 3, 5, 6). */
+    {
+        const size_t t_offsets[5] = {0, 3, 6, 9, 12};
+        const uint32_t tet[12] = {0, 3, 5, 0, 6, 3, 0, 5, 6, 3, 6, 5};
+        const uint32_t hole = 0;
+        double limit[3 * 34], t1[3 * 34], t2[3 * 34];
+        tsr_subdiv_tags loop_tags = {0};
+
+        EXPECT_ERROR(tsr_subdivide_loop(p, 8, offsets, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                     "triangles");
+        EXPECT_ERROR(tsr_subdiv_refine_loop(8, offsets, 6, cube, NULL, NULL, 1, &refiner),
+                     TSR_ERROR_INVALID_ARGUMENT, "triangles");
+        EXPECT_ERROR(tsr_subdivide_loop(NULL, 8, t_offsets, 4, tet, NULL, NULL, 1, &out), TSR_ERROR_NULL_ARGUMENT,
+                     "positions");
+        EXPECT_ERROR(tsr_subdiv_refine_loop(8, t_offsets, 4, tet, NULL, NULL, 1, NULL), TSR_ERROR_NULL_ARGUMENT,
+                     "out");
+        options = tsr_subdiv_options_default();
+        options.loop_weights = 2;
+        EXPECT_ERROR(tsr_subdivide_loop(p, 8, t_offsets, 4, tet, NULL, &options, 1, &out),
+                     TSR_ERROR_INVALID_ARGUMENT, "loop_weights");
+        options = tsr_subdiv_options_default();
+        options.creasing = 3;
+        EXPECT_ERROR(tsr_subdiv_refine_loop(8, t_offsets, 4, tet, NULL, &options, 1, &refiner),
+                     TSR_ERROR_INVALID_ARGUMENT, "creasing");
+        options = tsr_subdiv_options_default();
+        pair[0] = 0;
+        pair[1] = 1;
+        loop_tags.n_creases = 1;
+        loop_tags.crease_vertices = pair;
+        loop_tags.crease_sharpness = &sharp;
+        EXPECT_ERROR(tsr_subdivide_loop(p, 8, t_offsets, 4, tet, &loop_tags, NULL, 1, &out),
+                     TSR_ERROR_INVALID_ARGUMENT, "not an edge");
+        p[0] = INFINITY;
+        EXPECT_ERROR(tsr_subdivide_loop(p, 8, t_offsets, 4, tet, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
+                     "not finite");
+        p[0] = 0.0;
+        EXPECT_ERROR(tsr_subdivide_loop(p, 8, t_offsets, 4, tet, NULL, NULL, 15, &out), TSR_ERROR_INVALID_ARGUMENT,
+                     "2^32");
+        EXPECT_ERROR(tsr_subdiv_refine_loop(8, t_offsets, 4, tet, NULL, NULL, 16, &refiner),
+                     TSR_ERROR_INVALID_ARGUMENT, "2^32");
+        EXPECT(out == SENTINEL && refiner == REFINER_SENTINEL);
+
+        /* Success: level 2 has 8 + 6 + 24 = 38 vertices (the 4 cube vertices
+         * the tetrahedron does not use are kept) and 64 faces, 16 of them the
+         * hole's. */
+        options.triangles = 7; /* ignored by Loop */
+        loop_tags.n_creases = 0;
+        loop_tags.n_holes = 1;
+        loop_tags.holes = &hole;
+        EXPECT(tsr_subdivide_loop(p, 8, t_offsets, 4, tet, &loop_tags, &options, 2, &out) == TSR_OK);
+        EXPECT(tsr_surface_counts(out, &nv, &nf, NULL) == TSR_OK && nv == 38 && nf == 48);
+        tsr_surface_free(out);
+        out = SENTINEL;
+        EXPECT(tsr_subdiv_refine_loop(8, t_offsets, 4, tet, &loop_tags, NULL, 1, &refiner) == TSR_OK);
+        EXPECT(tsr_subdiv_level_counts(refiner, 1, &nv, &nf) == TSR_OK && nv == 14 && nf == 16);
+        EXPECT_ERROR(tsr_subdiv_level_counts(refiner, 2, &nv, &nf), TSR_ERROR_INVALID_ARGUMENT, "level 2");
+        EXPECT(tsr_subdiv_interpolate(refiner, values, 1, refined) == TSR_OK);
+        EXPECT(tsr_subdiv_limit(refiner, 1, p, 3, limit, t1, t2) == TSR_OK);
+        tsr_subdiv_refiner_free(refiner);
+        refiner = REFINER_SENTINEL;
+    }
 
     printf("%d checks, %d failed\n", checks, failures);
     return failures ? 1 : 0;

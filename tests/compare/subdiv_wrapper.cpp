@@ -6,7 +6,11 @@
 // exactly; subdivide_catmark equals the refiner's interpolation bit for bit),
 // feature tagging of the cube at 30 degrees (12 creases, 8 corners; the
 // tagged cube subdivides to the quarter grid on its faces, exactly), RAII and
-// moves, and exceptions carrying the C status and message.
+// moves, and exceptions carrying the C status and message. Loop: a
+// tetrahedron centred on the origin refines to level 1 with its vertices at a
+// quarter of their distance (v' = 7/16 v + 3/16 * sum of the others) and edge
+// points at (a + b)/4; subdivide_loop equals SubdivRefiner::loop's
+// interpolation bit for bit; Warren's weights; quads refused.
 #include <tessera.hpp>
 
 #include <array>
@@ -178,6 +182,45 @@ void errors() {
     }
 }
 
+// A regular tetrahedron centred on the origin.
+tessera::Surface tetrahedron() {
+    return tessera::Surface::create({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}},
+                                    {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}});
+}
+
+void loop() {
+    const tessera::Surface base = tetrahedron();
+    tessera::SubdivRefiner r = tessera::SubdivRefiner::loop(base, 2);
+    CHECK(r && r.max_level() == 2);
+    CHECK(r.num_vertices(1) == 10 && r.num_faces(1) == 16);
+    CHECK(r.num_vertices(2) == 34 && r.num_faces(2) == 64);
+    std::vector<double> flat;
+    for (size_t v = 0; v < 4; v++) {
+        flat.insert(flat.end(), base.positions()[v].begin(), base.positions()[v].end());
+    }
+    const std::vector<double> refined = r.interpolate(flat, 3);
+    const tessera::Surface s = tessera::subdivide_loop(base, 2);
+    bool equal = s.num_vertices() == 34 && s.num_faces() == 64;
+    for (size_t v = 0; equal && v < 34; v++) {
+        equal = same(s.positions()[v], {refined[3 * v], refined[3 * v + 1], refined[3 * v + 2]});
+    }
+    CHECK(equal);
+    const tessera::Surface l1 = tessera::subdivide_loop(base, 1);
+    auto near = [](const P& a, const P& b) {
+        return std::fabs(a[0] - b[0]) + std::fabs(a[1] - b[1]) + std::fabs(a[2] - b[2]) < 1e-15;
+    };
+    CHECK(near(l1.positions()[0], {0.25, 0.25, 0.25}));
+    // Edge 0 is (0, 1): (a + b)/4.
+    CHECK(near(l1.positions()[4], {0.5, 0.0, 0.0}));
+    // Warren and Loop agree at valence 3.
+    const tessera::Surface w =
+        tessera::subdivide_loop(base, 1, {}, tessera::SubdivOptions().with_loop_weights(TSR_LOOP_WEIGHTS_WARREN));
+    CHECK(near(w.positions()[0], l1.positions()[0]));
+    EXPECT_THROW(tessera::subdivide_loop(cube(), 1), TSR_ERROR_INVALID_ARGUMENT, "needs triangles");
+    EXPECT_THROW(tessera::SubdivRefiner::loop(base, 1, {}, tessera::SubdivOptions().with_loop_weights(9)),
+                 TSR_ERROR_INVALID_ARGUMENT, "options.loop_weights is 9");
+}
+
 } // namespace
 
 int main() {
@@ -185,6 +228,7 @@ int main() {
     creased_cube();
     features();
     errors();
+    loop();
     std::printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }
