@@ -128,6 +128,9 @@ fn ring(level: &Level, inc: &Incidence, v: u32, first: Option<u32>) -> Ring {
     let sharp = |w: u32| inc.sharpness_between(level, v, w);
     let ordered = || -> Option<Ring> {
         let n = fs.len();
+        if n == 0 {
+            return None;
+        }
         let starts: Vec<usize> = (0..n).filter(|&i| !prev.contains(&next[i])).collect();
         let interior = match (starts.len(), ne) {
             (0, e) if e == n => true,

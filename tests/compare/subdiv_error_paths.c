@@ -155,6 +155,9 @@ int main(void)
         double limit[3 * 34], t1[3 * 34], t2[3 * 34];
         tsr_subdiv_tags loop_tags = {0};
 
+        out = SENTINEL;
+        refiner = REFINER_SENTINEL;
+
         EXPECT_ERROR(tsr_subdivide_loop(p, 8, offsets, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
                      "triangles");
         EXPECT_ERROR(tsr_subdiv_refine_loop(8, offsets, 6, cube, NULL, NULL, 1, &refiner),
