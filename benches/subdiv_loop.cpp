@@ -43,8 +43,8 @@ struct Point {
     }
 };
 
-using Kernel = CGAL::Simple_cartesian<double>;
-using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using CgalKernel = CGAL::Simple_cartesian<double>;
+using CgalMesh = CGAL::Surface_mesh<CgalKernel::Point_3>;
 
 }  // namespace
 
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
         std::vector<CgalMesh::Vertex_index> vi;
         vi.reserve(nv);
         for (size_t v = 0; v < nv; ++v)
-            vi.push_back(m.add_vertex(Kernel::Point_3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2])));
+            vi.push_back(m.add_vertex(CgalKernel::Point_3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2])));
         for (size_t f = 0; f < nf; ++f)
             m.add_face(vi[idx[3 * f]], vi[idx[3 * f + 1]], vi[idx[3 * f + 2]]);
         CGAL::Subdivision_method_3::Loop_subdivision(m, CGAL::parameters::number_of_iterations(static_cast<int>(levels)));

@@ -130,14 +130,14 @@ fn limit_of_the_tetrahedron_by_hand() {
         );
         let flat: Vec<f64> = q.iter().flatten().copied().collect();
         let lim = limit_loop(r.level(levels), Boundary::EdgeOnly, &flat, 3).unwrap();
-        for v in 0..4 {
+        for (v, &base) in p.iter().enumerate() {
             let got = [
                 lim.positions[3 * v],
                 lim.positions[3 * v + 1],
                 lim.positions[3 * v + 2],
             ];
             assert!(
-                close(got, scale(p[v], 0.2)),
+                close(got, scale(base, 0.2)),
                 "level {levels} vertex {v}: {got:?}"
             );
         }
