@@ -128,6 +128,9 @@ fn ring(level: &Level, inc: &Incidence, v: u32, first: Option<u32>) -> Ring {
     let sharp = |w: u32| inc.sharpness_between(level, v, w);
     let ordered = || -> Option<Ring> {
         let n = fs.len();
+        if n == 0 {
+            return None;
+        }
         let starts: Vec<usize> = (0..n).filter(|&i| !prev.contains(&next[i])).collect();
         let interior = match (starts.len(), ne) {
             (0, e) if e == n => true,
@@ -606,6 +609,11 @@ fn first_faces(refiner: &Refiner, l: usize) -> Vec<u32> {
 /// refiner, exactly as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
 /// computes them at that level (semi-sharp features count as sharp).
 pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+    if refiner.is_loop() {
+        return Err(Error::invalid(
+            "Catmull-Clark limit of a Loop refiner: use limit_stencils_loop",
+        ));
+    }
     if l > refiner.max_level() {
         return Err(Error::invalid(format!(
             "level {l}: refined to {} levels",

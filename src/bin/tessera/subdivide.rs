@@ -6,7 +6,7 @@ use clap::ValueEnum;
 use tessera::io;
 use tessera::subdiv::{
     butterfly, read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary,
-    Creasing, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
+    Creasing, LoopOptions, LoopWeights, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
 };
 use tessera::surface::{shapes, SurfaceMesh};
 use tessera::{Error, Result};
@@ -25,6 +25,18 @@ pub enum Scheme {
     /// The interpolating modified butterfly (Zorin et al.) on triangles; no
     /// tags.
     Butterfly,
+    /// Loop with OpenSubdiv's Loop rules, for triangle meshes (creases,
+    /// corners, holes, boundary options; the triangle rule is ignored).
+    Loop,
+}
+
+/// `--loop-weights`.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LoopWeightsName {
+    /// Loop's original β(n) (OpenSubdiv, CGAL, VTK).
+    Loop,
+    /// Warren's β(n) = 3/(8n).
+    Warren,
 }
 
 /// `--boundary`.
@@ -70,6 +82,9 @@ pub struct SubdivideArgs {
     /// Semi-sharp crease decay (default: the OBJ tag, else uniform).
     #[arg(long, value_enum)]
     creasing: Option<CreasingName>,
+    /// Loop's smooth vertex weights.
+    #[arg(long, value_enum, default_value = "loop")]
+    loop_weights: LoopWeightsName,
     /// Also make infinitely sharp every edge whose faces meet at more than
     /// this dihedral angle (degrees), with corners where such edges meet.
     #[arg(long)]
@@ -115,10 +130,31 @@ fn shape(args: &SubdivideArgs) -> Result<SubdivShape> {
     Ok(shape)
 }
 
-/// Subdivides `shape` by `scheme`.
-fn subdivide(shape: &SubdivShape, scheme: Scheme, levels: usize) -> Result<SurfaceMesh> {
+/// Subdivides `shape` by `scheme` (`weights`: Loop's β).
+fn subdivide(
+    shape: &SubdivShape,
+    scheme: Scheme,
+    weights: LoopWeights,
+    levels: usize,
+) -> Result<SurfaceMesh> {
     let m = &shape.mesh;
     match scheme {
+        Scheme::Loop => {
+            let options = LoopOptions {
+                boundary: shape.boundary,
+                creasing: shape.crease_method,
+                weights,
+            };
+            let refiner = Refiner::loop_(
+                m.num_vertices(),
+                m.offsets(),
+                m.indices(),
+                &shape.tags,
+                &options,
+                levels,
+            )?;
+            refiner.surface(levels, m.positions())
+        }
         Scheme::Catmark => {
             let refiner = Refiner::catmark(
                 m.num_vertices(),
@@ -158,7 +194,16 @@ fn untagged(shape: &SubdivShape, scheme: &str) -> Result<()> {
 /// Runs `tessera subdivide`.
 pub fn run(args: &SubdivideArgs) -> Result<()> {
     let shape = shape(args)?;
-    let out = subdivide(&shape, args.scheme, args.levels)?;
+    let weights = match args.loop_weights {
+        LoopWeightsName::Loop => LoopWeights::Loop,
+        LoopWeightsName::Warren => LoopWeights::Warren,
+    };
+    if weights != LoopWeights::Loop && args.scheme != Scheme::Loop {
+        return Err(Error::invalid(
+            "--loop-weights applies to --scheme loop only",
+        ));
+    }
+    let out = subdivide(&shape, args.scheme, weights, args.levels)?;
     io::write_surface(&out, &args.output)?;
     let tags = &shape.tags;
     println!(
@@ -199,7 +244,7 @@ pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
         "the unit cube with creases of sharpness 1, 2.5, ∞ and a corner (OBJ t tags)".into(),
     ));
     let levels = 3;
-    let surface = subdivide(&cube, Scheme::Catmark, levels)?;
+    let surface = subdivide(&cube, Scheme::Catmark, LoopWeights::Loop, levels)?;
     let path = out.join("creased_cube_catmark3.obj");
     io::write_surface(&surface, &path)?;
     wrote.push((
@@ -210,7 +255,7 @@ pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
         ),
     ));
     let torus = SubdivShape::new(shapes::torus(1.0, 0.4, 16, 8)?);
-    let surface = subdivide(&torus, Scheme::Catmark, levels)?;
+    let surface = subdivide(&torus, Scheme::Catmark, LoopWeights::Loop, levels)?;
     let path = out.join("torus_catmark3.obj");
     io::write_surface(&surface, &path)?;
     wrote.push((
