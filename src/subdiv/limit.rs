@@ -22,8 +22,11 @@ use std::collections::HashMap;
 use rayon::prelude::*;
 
 use super::{
-    Boundary, CatmarkOptions, Creasing, Level, Refiner, Tags, TriangleRule, INFINITELY_SHARP,
+    Boundary, CatmarkOptions, Creasing, Level, LoopOptions, LoopWeights, Refiner, Tags,
+    TriangleRule, INFINITELY_SHARP,
 };
+
+mod loop_patch;
 use crate::{Error, Result};
 
 /// Vertex–face (face, position of the vertex in it) and vertex–edge
@@ -310,7 +313,7 @@ fn catmark_masks(ring: &Ring, rule: Rule) -> Masks {
 }
 
 /// OpenSubdiv's Loop limit masks (Sdc/loopScheme.h); no face weights.
-fn loop_masks(ring: &Ring, rule: Rule) -> Masks {
+fn loop_masks(ring: &Ring, rule: Rule, weights: LoopWeights) -> Masks {
     let ne = ring.edges.len();
     let mut m = Masks::zero(ne, 0);
     const ROOT3: f64 = 1.732_050_807_568_877_2;
@@ -328,8 +331,13 @@ fn loop_masks(ring: &Ring, rule: Rule) -> Masks {
                 }
             } else {
                 let inv = 1.0 / n;
-                let beta = 0.25 * (std::f64::consts::PI * 2.0 * inv).cos() + 0.375;
-                let gamma = (0.625 - beta * beta) * inv;
+                let gamma = match weights {
+                    LoopWeights::Loop => {
+                        let beta = 0.25 * (std::f64::consts::PI * 2.0 * inv).cos() + 0.375;
+                        (0.625 - beta * beta) * inv
+                    }
+                    LoopWeights::Warren => weights.smooth(nf).0,
+                };
                 let e = 1.0 / (n + 3.0 / (8.0 * gamma));
                 m.v[0] = 1.0 - e * n;
                 let alpha = 2.0 * std::f64::consts::PI / n;
@@ -424,7 +432,7 @@ impl LimitStencils {
                 let m = if catmark {
                     catmark_masks(&r, rule)
                 } else {
-                    loop_masks(&r, rule)
+                    loop_masks(&r, rule, LoopWeights::Loop)
                 };
                 let mut idx = Vec::with_capacity(1 + m.e.len() + m.f.len());
                 let mut w = Vec::with_capacity(idx.capacity());
@@ -680,21 +688,34 @@ pub struct LimitSample {
     pub dv: Vec<f64>,
 }
 
-/// Exact evaluation of the Catmull–Clark limit surface of an attribute at
-/// ptex coordinates (see the module documentation and
+/// The subdivision scheme of a [`LimitEvaluator`] and its options (the
+/// crease method is shared).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum EvalScheme {
+    Catmark(TriangleRule),
+    Loop(LoopWeights),
+}
+
+/// Exact evaluation of the Catmull–Clark or Loop limit surface of an
+/// attribute at ptex coordinates (see the module documentation and
 /// `docs/subdiv-limit.md`). Ptex faces are numbered as OpenSubdiv's
-/// `Far::PtexIndices` numbers them: base faces in order, one per quad
-/// ((0, 0) at its vertex 0, u towards vertex 1, v towards vertex 3), n per
-/// n-gon (sub-face j at corner j: (0, 0) at vertex j, u towards the
-/// midpoint of edge j, v towards that of edge j − 1, (1, 1) at the
-/// centre). As in OpenSubdiv's patch evaluation, derivatives on an n-gon's
-/// sub-faces are taken as if the sub-face were a quadrant of a unit
-/// domain: twice the derivatives along its ptex (u, v).
+/// `Far::PtexIndices` numbers them: base faces in order.
+///
+/// Catmull–Clark: one ptex face per quad ((0, 0) at its vertex 0, u
+/// towards vertex 1, v towards vertex 3), n per n-gon (sub-face j at
+/// corner j: (0, 0) at vertex j, u towards the midpoint of edge j, v
+/// towards that of edge j − 1, (1, 1) at the centre). As in OpenSubdiv's
+/// patch evaluation, derivatives on an n-gon's sub-faces are taken as if
+/// the sub-face were a quadrant of a unit domain: twice the derivatives
+/// along its ptex (u, v).
+///
+/// Loop: one ptex face per triangle, u, v ≥ 0, u + v ≤ 1, with (0, 0) at
+/// vertex 0, (1, 0) at vertex 1 and (0, 1) at vertex 2.
 #[derive(Debug)]
 pub struct LimitEvaluator {
     base: Refiner,
     incidence: Incidence,
-    triangles: TriangleRule,
+    scheme: EvalScheme,
     creasing: Creasing,
     values: Vec<f64>,
     components: usize,
@@ -707,9 +728,30 @@ impl std::fmt::Debug for Incidence {
     }
 }
 
+/// Checks an attribute of `components` finite values per vertex.
+fn check_values(num_vertices: usize, values: &[f64], components: usize) -> Result<()> {
+    if components == 0 || values.len() != components * num_vertices {
+        return Err(Error::invalid(format!(
+            "{} values for {num_vertices} vertices of {components} components",
+            values.len()
+        )));
+    }
+    if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+        return Err(Error::invalid(format!(
+            "value {i} (vertex {}) is not finite",
+            i / components
+        )));
+    }
+    Ok(())
+}
+
+/// Where the descent is: `None` on the base mesh, else a local refiner
+/// whose level 1 holds the current face, with its values and incidences.
+type Local = Option<(Refiner, Vec<f64>, Incidence)>;
+
 impl LimitEvaluator {
-    /// An evaluator for the mesh (as for [`Refiner::catmark`]) and an
-    /// attribute of `components` finite values per base vertex.
+    /// A Catmull–Clark evaluator for the mesh (as for [`Refiner::catmark`])
+    /// and an attribute of `components` finite values per base vertex.
     pub fn new(
         num_vertices: usize,
         offsets: &[usize],
@@ -719,25 +761,56 @@ impl LimitEvaluator {
         values: &[f64],
         components: usize,
     ) -> Result<Self> {
-        if components == 0 || values.len() != components * num_vertices {
-            return Err(Error::invalid(format!(
-                "{} values for {num_vertices} vertices of {components} components",
-                values.len()
-            )));
-        }
-        if let Some(i) = values.iter().position(|x| !x.is_finite()) {
-            return Err(Error::invalid(format!(
-                "value {i} (vertex {}) is not finite",
-                i / components
-            )));
-        }
+        check_values(num_vertices, values, components)?;
         let base = Refiner::catmark(num_vertices, offsets, indices, tags, options, 0)?;
+        Self::build(
+            base,
+            EvalScheme::Catmark(options.triangles),
+            options.creasing,
+            values,
+            components,
+        )
+    }
+
+    /// A Loop evaluator for the triangle mesh (as for [`Refiner::loop_`])
+    /// and an attribute of `components` finite values per base vertex.
+    pub fn loop_(
+        num_vertices: usize,
+        offsets: &[usize],
+        indices: &[u32],
+        tags: &Tags,
+        options: &LoopOptions,
+        values: &[f64],
+        components: usize,
+    ) -> Result<Self> {
+        check_values(num_vertices, values, components)?;
+        let base = Refiner::loop_(num_vertices, offsets, indices, tags, options, 0)?;
+        Self::build(
+            base,
+            EvalScheme::Loop(options.weights),
+            options.creasing,
+            values,
+            components,
+        )
+    }
+
+    fn build(
+        base: Refiner,
+        scheme: EvalScheme,
+        creasing: Creasing,
+        values: &[f64],
+        components: usize,
+    ) -> Result<Self> {
         let level = base.level(0);
         let mut ptex_offsets = Vec::with_capacity(level.num_faces() + 1);
         ptex_offsets.push(0u32);
         for f in 0..level.num_faces() {
             let n = level.face(f).len();
-            let last = ptex_offsets[f] as u64 + if n == 4 { 1 } else { n as u64 };
+            let per_face = match scheme {
+                EvalScheme::Catmark(_) if n != 4 => n as u64,
+                _ => 1,
+            };
+            let last = ptex_offsets[f] as u64 + per_face;
             if last >= u64::from(u32::MAX) {
                 return Err(Error::invalid("more than 2^32 - 1 ptex faces"));
             }
@@ -746,8 +819,8 @@ impl LimitEvaluator {
         Ok(LimitEvaluator {
             incidence: Incidence::new(level),
             base,
-            triangles: options.triangles,
-            creasing: options.creasing,
+            scheme,
+            creasing,
             values: values.to_vec(),
             components,
             ptex_offsets,
@@ -758,12 +831,19 @@ impl LimitEvaluator {
         self.components
     }
 
+    /// Whether this evaluator evaluates Loop's limit surface (else
+    /// Catmull–Clark's).
+    pub fn is_loop(&self) -> bool {
+        matches!(self.scheme, EvalScheme::Loop(_))
+    }
+
     /// The number of ptex faces.
     pub fn num_ptex_faces(&self) -> usize {
         *self.ptex_offsets.last().expect("offsets") as usize
     }
 
-    /// The first ptex face of base face `f` (a quad has one, an n-gon n).
+    /// The first ptex face of base face `f` (a quad or a Loop triangle has
+    /// one, a Catmull–Clark n-gon n).
     pub fn ptex_face(&self, f: usize) -> Result<usize> {
         if f + 1 >= self.ptex_offsets.len() {
             return Err(Error::invalid(format!(
@@ -786,6 +866,11 @@ impl LimitEvaluator {
                 "(u, v) = ({u}, {v}) is not in [0, 1]²"
             )));
         }
+        if self.is_loop() && u + v > 1.0 {
+            return Err(Error::invalid(format!(
+                "(u, v) = ({u}, {v}): u + v > 1 on a Loop triangle"
+            )));
+        }
         let f = self.ptex_offsets.partition_point(|&o| o as usize <= ptex) - 1;
         if self.base.level(0).is_hole(f) {
             return Err(Error::invalid(format!(
@@ -796,8 +881,8 @@ impl LimitEvaluator {
     }
 
     /// The limit value and its u and v derivatives at ptex face `ptex`,
-    /// (u, v) ∈ [0, 1]². Errors: ptex face out of range or in a hole, u or
-    /// v outside [0, 1] or NaN.
+    /// (u, v) ∈ [0, 1]² (Loop: also u + v ≤ 1). Errors: ptex face out of
+    /// range or in a hole, (u, v) outside the domain or NaN.
     pub fn evaluate(&self, ptex: usize, u: f64, v: f64) -> Result<LimitSample> {
         let c = self.components;
         let mut out = vec![0.0; 3 * c];
@@ -846,66 +931,164 @@ impl LimitEvaluator {
         let (f, sub) = self.check(ptex, u, v)?;
         let base = self.base.level(0);
         let base_inc = &self.incidence;
+        // `scale` turns derivatives along the current face's (s, t) into
+        // derivatives along the ptex (u, v); its sign records Loop's
+        // rotated middle children.
         let (mut s, mut t, mut scale) = (u, v, 1.0);
-        let mut local: Option<(Refiner, Vec<f64>, Incidence)> = None;
+        let mut local: Local = None;
         let mut face = f;
-        if base.face(f).len() != 4 {
+        if matches!(self.scheme, EvalScheme::Catmark(_)) && base.face(f).len() != 4 {
             let (r, vals, lf) = self.one_ring(base, base_inc, &self.values, f)?;
-            face = child_offset(r.level(0), lf) + sub;
+            face = self.child_offset(r.level(0), lf) + sub;
             // OpenSubdiv scales an n-gon sub-face's derivatives as a
             // quadrant of its base face (twice the ptex-coordinate ones).
             scale = 2.0;
             let inc = Incidence::new(r.level(1));
             local = Some((r, vals, inc));
         }
+        let c = self.components;
         let mut depth = 0;
         loop {
             let (level, vals, inc) = match &local {
                 None => (base, &self.values[..], base_inc),
                 Some((r, vals, inc)) => (r.level(1), &vals[..], inc),
             };
-            if let Some(grid) = regular_patch(level, inc, face) {
-                bspline(&grid, vals, self.components, s, t, scale, out);
-                return Ok(());
+            match self.scheme {
+                EvalScheme::Catmark(_) => {
+                    if let Some(grid) = regular_patch(level, inc, face) {
+                        bspline(&grid, vals, c, s, t, scale, out);
+                        return Ok(());
+                    }
+                }
+                EvalScheme::Loop(_) => {
+                    if let Some(points) = loop_patch::regular(level, inc, face) {
+                        loop_patch::box_spline(&points, vals, c, s, t, scale, out);
+                        return Ok(());
+                    }
+                }
             }
-            let corner = match (s, t) {
-                (a, b) if a == 0.0 && b == 0.0 => Some(0),
-                (a, b) if a == 1.0 && b == 0.0 => Some(1),
-                (a, b) if a == 1.0 && b == 1.0 => Some(2),
-                (a, b) if a == 0.0 && b == 1.0 => Some(3),
-                _ => None,
-            };
+            let corner = self.corner_at(s, t);
             if depth >= MAX_DEPTH {
-                let k = match (s >= 0.5, t >= 0.5) {
-                    (false, false) => 0,
-                    (true, false) => 1,
-                    (true, true) => 2,
-                    (false, true) => 3,
-                };
-                corner_limit(level, inc, vals, self.components, face, k, scale, out);
+                let k = self.nearest_corner(s, t);
+                self.corner_limit(level, inc, vals, face, k, scale, out);
                 return Ok(());
             }
             if let Some(k) = corner {
                 let p = level.face(face)[k];
-                if limit_mask_is_exact(level, inc, p) {
-                    corner_limit(level, inc, vals, self.components, face, k, scale, out);
+                if limit_mask_is_exact(level, inc, p, self.face_size()) {
+                    self.corner_limit(level, inc, vals, face, k, scale, out);
                     return Ok(());
                 }
             }
             let (r, nvals, lf) = self.one_ring(level, inc, vals, face)?;
-            let (a, b, q) = match (s >= 0.5, t >= 0.5) {
-                (false, false) => (0.0, 0.0, 0),
-                (true, false) => (1.0, 0.0, 1),
-                (true, true) => (1.0, 1.0, 2),
-                (false, true) => (0.0, 1.0, 3),
-            };
-            face = child_offset(r.level(0), lf) + q;
-            s = 2.0 * s - a;
-            t = 2.0 * t - b;
-            scale *= 2.0;
+            let (q, a, b, sign) = self.child_at(s, t);
+            face = self.child_offset(r.level(0), lf) + q;
+            s = sign * (2.0 * s - a);
+            t = sign * (2.0 * t - b);
+            scale *= 2.0 * sign;
             let ninc = Incidence::new(r.level(1));
             local = Some((r, nvals, ninc));
             depth += 1;
+        }
+    }
+
+    /// The number of vertices of the scheme's faces below the base.
+    fn face_size(&self) -> usize {
+        match self.scheme {
+            EvalScheme::Catmark(_) => 4,
+            EvalScheme::Loop(_) => 3,
+        }
+    }
+
+    /// The corner of the current face at exactly (s, t), if any.
+    fn corner_at(&self, s: f64, t: f64) -> Option<usize> {
+        match (self.scheme, s, t) {
+            (_, a, b) if a == 0.0 && b == 0.0 => Some(0),
+            (_, a, b) if a == 1.0 && b == 0.0 => Some(1),
+            (EvalScheme::Catmark(_), a, b) if a == 1.0 && b == 1.0 => Some(2),
+            (EvalScheme::Catmark(_), a, b) if a == 0.0 && b == 1.0 => Some(3),
+            (EvalScheme::Loop(_), a, b) if a == 0.0 && b == 1.0 => Some(2),
+            _ => None,
+        }
+    }
+
+    /// The corner of the current face nearest (s, t).
+    fn nearest_corner(&self, s: f64, t: f64) -> usize {
+        match self.scheme {
+            EvalScheme::Catmark(_) => match (s >= 0.5, t >= 0.5) {
+                (false, false) => 0,
+                (true, false) => 1,
+                (true, true) => 2,
+                (false, true) => 3,
+            },
+            EvalScheme::Loop(_) => {
+                let w = 1.0 - s - t;
+                if w >= s && w >= t {
+                    0
+                } else if s >= t {
+                    1
+                } else {
+                    2
+                }
+            }
+        }
+    }
+
+    /// The child of the current face holding (s, t): its number among the
+    /// face's children, and (a, b, σ) with the child's coordinates
+    /// σ (2s − a, 2t − b). Catmull–Clark child q covers quadrant q. Loop
+    /// (OpenSubdiv's triangle parameterisation) has children 0, 1, 2 at
+    /// corners 0, 1, 2 and child 3 in the middle, rotated by 180° in
+    /// parameter space: (0, 0) at the midpoint of edge 1, σ = −1.
+    fn child_at(&self, s: f64, t: f64) -> (usize, f64, f64, f64) {
+        match self.scheme {
+            EvalScheme::Catmark(_) => match (s >= 0.5, t >= 0.5) {
+                (false, false) => (0, 0.0, 0.0, 1.0),
+                (true, false) => (1, 1.0, 0.0, 1.0),
+                (true, true) => (2, 1.0, 1.0, 1.0),
+                (false, true) => (3, 0.0, 1.0, 1.0),
+            },
+            EvalScheme::Loop(_) => {
+                if s >= 0.5 {
+                    (1, 1.0, 0.0, 1.0)
+                } else if t >= 0.5 {
+                    (2, 0.0, 1.0, 1.0)
+                } else if s + t <= 0.5 {
+                    (0, 0.0, 0.0, 1.0)
+                } else {
+                    (3, 1.0, 1.0, -1.0)
+                }
+            }
+        }
+    }
+
+    /// The number of face `f`'s first child in the next level.
+    fn child_offset(&self, level: &Level, f: usize) -> usize {
+        match self.scheme {
+            EvalScheme::Catmark(_) => (0..f).map(|g| level.face(g).len()).sum(),
+            EvalScheme::Loop(_) => 4 * f,
+        }
+    }
+
+    /// The limit masks at corner k of `face`, with derivatives along the
+    /// ptex u and v (times `scale`).
+    #[allow(clippy::too_many_arguments)]
+    fn corner_limit(
+        &self,
+        level: &Level,
+        inc: &Incidence,
+        vals: &[f64],
+        face: usize,
+        k: usize,
+        scale: f64,
+        out: &mut [f64],
+    ) {
+        let c = self.components;
+        match self.scheme {
+            EvalScheme::Catmark(_) => corner_limit(level, inc, vals, c, face, k, scale, out),
+            EvalScheme::Loop(w) => {
+                loop_patch::corner_limit(level, inc, vals, c, face, k, w, scale, out)
+            }
         }
     }
 
@@ -964,12 +1147,25 @@ impl LimitEvaluator {
         for &p in &verts {
             local.extend_from_slice(&values[p as usize * c..][..c]);
         }
-        let options = CatmarkOptions {
-            boundary: Boundary::EdgeOnly,
-            triangles: self.triangles,
-            creasing: self.creasing,
+        let n = verts.len();
+        let r = match self.scheme {
+            EvalScheme::Catmark(triangles) => {
+                let options = CatmarkOptions {
+                    boundary: Boundary::EdgeOnly,
+                    triangles,
+                    creasing: self.creasing,
+                };
+                Refiner::catmark(n, &offsets, &indices, &tags, &options, 1)?
+            }
+            EvalScheme::Loop(weights) => {
+                let options = LoopOptions {
+                    boundary: Boundary::EdgeOnly,
+                    creasing: self.creasing,
+                    weights,
+                };
+                Refiner::loop_(n, &offsets, &indices, &tags, &options, 1)?
+            }
         };
-        let r = Refiner::catmark(verts.len(), &offsets, &indices, &tags, &options, 1)?;
         let refined = r.interpolate(&local, c, 1)?;
         let lf = faces
             .iter()
@@ -979,14 +1175,14 @@ impl LimitEvaluator {
     }
 }
 
-/// Whether the limit masks give vertex `p`'s exact limit: its faces are
-/// quads (the masks assume them), no semi-sharp
+/// Whether the limit masks give vertex `p`'s exact limit: its faces have
+/// the scheme's `size` (the masks assume it), no semi-sharp
 /// edge or vertex sharpness is left to decay, and `p` is not a dart (one
 /// sharp edge: OpenSubdiv applies the smooth mask there, but the sharp
 /// edge's midpoint rule changes the neighbourhood's eigenvectors; the
 /// smooth mask's error shrinks by about half per level, so the descent
 /// goes on to `MAX_DEPTH`).
-fn limit_mask_is_exact(level: &Level, inc: &Incidence, p: u32) -> bool {
+fn limit_mask_is_exact(level: &Level, inc: &Incidence, p: u32, size: usize) -> bool {
     let semi = |x: f32| x > 0.0 && x < INFINITELY_SHARP;
     let vs = level.vertex_sharpness(p as usize);
     let sharp: Vec<f32> = inc
@@ -997,7 +1193,7 @@ fn limit_mask_is_exact(level: &Level, inc: &Incidence, p: u32) -> bool {
         .collect();
     inc.faces(p)
         .iter()
-        .all(|&(f, _)| level.face(f as usize).len() == 4)
+        .all(|&(f, _)| level.face(f as usize).len() == size)
         && !semi(vs)
         && !sharp.iter().any(|&x| semi(x))
         && (vs > 0.0 || sharp.len() != 1)
@@ -1011,12 +1207,6 @@ pub struct LimitSamples {
     pub du: Vec<f64>,
     pub dv: Vec<f64>,
 }
-
-/// The number of face `f`'s first child in the next level.
-fn child_offset(level: &Level, f: usize) -> usize {
-    (0..f).map(|g| level.face(g).len()).sum()
-}
-
 /// A 4×4 B-spline control grid over a face, `[i][j]` with i along u and j
 /// along v (the face spans i, j ∈ {1, 2}): a vertex, or a phantom point
 /// mirrored across an infinitely sharp edge of the face.
