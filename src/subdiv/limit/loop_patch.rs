@@ -98,7 +98,13 @@ pub(super) fn box_spline(
         for j in 0..5 - k {
             let i = 4 - j - k;
             let m = (24 / [1, 1, 2, 6, 24][i] / [1, 1, 2, 6, 24][j] / [1, 1, 2, 6, 24][k]) as f64;
-            let d = |e: usize, x: f64| if e == 0 { 0.0 } else { e as f64 * pow(x, e - 1) };
+            let d = |e: usize, x: f64| {
+                if e == 0 {
+                    0.0
+                } else {
+                    e as f64 * pow(x, e - 1)
+                }
+            };
             let (wi, uj, vk) = (pow(w, i), pow(s, j), pow(t, k));
             let (dwi, duj, dvk) = (d(i, w), d(j, s), d(k, t));
             basis[n] = [
@@ -132,7 +138,8 @@ pub(super) fn box_spline(
 /// (cos φ T1 + sin φ T2) / 3, φ the edge's angle in the masks' frame: 2πe/n
 /// at a smooth vertex; at a crease, π spread evenly over the sector holding
 /// the face (from the crease's first sharp edge, or down to it from −π in
-/// the other sector of an interior crease). This is the patch derivative
+/// the other sector of an interior crease; the trailing edge of a one-face
+/// sector at a right angle to the leading one). This is the patch derivative
 /// at valence-6 and regular crease vertices; at irregular ones it is a
 /// convention that spans the tangent plane with du × dv on the face's
 /// side. Corners take one-sided differences along the face's edges.
@@ -200,7 +207,14 @@ pub(super) fn corner_limit(
                     -pi + pi * ((e + ne - c1) % ne) as f64 / other as f64
                 }
             };
-            (along(angle(i)), along(angle((i + 1) % ne)))
+            let sector = if main { c1 - c0 } else { ne - (c1 - c0) };
+            // A one-face sector spans π: its edges are collinear in the
+            // frame, so the trailing direction is taken a right angle on.
+            let trail = match sector {
+                1 => angle(i) + pi / 2.0,
+                _ => angle((i + 1) % ne),
+            };
+            (along(angle(i)), along(trail))
         }
     };
     let (du, dv): (Vec<f64>, Vec<f64>) = match k {
