@@ -221,7 +221,8 @@ typedef struct tsr_polygon_stack tsr_polygon_stack;
 typedef struct tsr_sampler tsr_sampler;
 
 /**
- * An evaluator of the Catmull–Clark limit surface of one attribute.
+ * An evaluator of the Catmull–Clark or Loop limit surface of one
+ * attribute.
  */
 typedef struct tsr_subdiv_evaluator tsr_subdiv_evaluator;
 
@@ -2043,13 +2044,37 @@ tsr_status tsr_subdiv_evaluator_create(size_t n_vertices,
                                        size_t *n_ptex_faces);
 
 /**
+ * Builds an evaluator of the Loop limit surface of a triangle mesh
+ * (arguments as for `tsr_subdiv_refine_loop`) and an attribute of
+ * `components` finite doubles per vertex (`values`: n_vertices·components).
+ * On success `*out` receives the evaluator (release with
+ * `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
+ * number of ptex faces (one per triangle, in face order; (u, v) with
+ * u, v ≥ 0, u + v ≤ 1, (0, 0) at the triangle's vertex 0, (1, 0) at
+ * vertex 1, (0, 1) at vertex 2, as OpenSubdiv parameterises Loop patches).
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (as for
+ * `tsr_subdiv_refine_loop`, e.g. a face that is not a triangle;
+ * `components` 0; non-finite values); the outputs are untouched on error.
+ */
+tsr_status tsr_subdiv_evaluator_create_loop(size_t n_vertices,
+                                            const size_t *offsets,
+                                            size_t n_faces,
+                                            const uint32_t *indices,
+                                            const struct tsr_subdiv_tags *tags,
+                                            const struct tsr_subdiv_options *options,
+                                            const double *values,
+                                            size_t components,
+                                            struct tsr_subdiv_evaluator **out,
+                                            size_t *n_ptex_faces);
+
+/**
  * Evaluates the limit surface at `n_points` points, in parallel: point i
  * is ptex face `ptex_faces[i]` at (u, v) = (`uv[2i]`, `uv[2i+1]`) in
- * [0, 1]². Writes components doubles per point to `out_values`, and the
- * derivatives along u and v to `out_du` and `out_dv` (either may be NULL).
+ * [0, 1]² (for a Loop evaluator also u + v ≤ 1). Writes components
+ * doubles per point to `out_values`, and the derivatives along u and v to `out_du` and `out_dv` (either may be NULL).
  * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (ptex
- * face out of range or in a hole, u or v outside [0, 1] or NaN); the
- * outputs are untouched on error.
+ * face out of range or in a hole, u or v outside [0, 1] or NaN, Loop:
+ * u + v > 1); the outputs are untouched on error.
  */
 tsr_status tsr_subdiv_evaluate(const struct tsr_subdiv_evaluator *evaluator,
                                size_t n_points,

@@ -1859,6 +1859,12 @@ public:
         check(tsr_subdiv_evaluator_create(n_vertices, offsets.data(), offsets.size() - 1, indices.data(), tags,
                                           options, values.data(), components, &handle_, &n_ptex_));
     }
+    /// Tag for adopting a handle made by a tsr_subdiv_evaluator_create* call.
+    struct Adopt {};
+    static constexpr Adopt adopt{};
+    /// Takes ownership of `handle` (from tsr_subdiv_evaluator_create_loop).
+    SubdivEvaluator(Adopt, tsr_subdiv_evaluator* handle, size_t components, size_t n_ptex) noexcept
+        : handle_(handle), components_(components), n_ptex_(n_ptex) {}
     SubdivEvaluator(const SubdivEvaluator&) = delete;
     SubdivEvaluator& operator=(const SubdivEvaluator&) = delete;
     SubdivEvaluator(SubdivEvaluator&& o) noexcept
@@ -1897,6 +1903,23 @@ private:
     size_t components_ = 0;
     size_t n_ptex_ = 0;
 };
+
+/// A Loop evaluator (tsr_subdiv_evaluator_create_loop): the limit surface
+/// of a triangle mesh, one ptex face per triangle, (u, v) with u + v <= 1.
+/// Mesh and values as for SubdivEvaluator; tags/options may be NULL.
+inline SubdivEvaluator subdiv_evaluator_loop(size_t n_vertices, const std::vector<size_t>& offsets,
+                                             const std::vector<uint32_t>& indices, const std::vector<double>& values,
+                                             size_t components, const tsr_subdiv_tags* tags = nullptr,
+                                             const tsr_subdiv_options* options = nullptr) {
+    if (offsets.empty()) throw Error(TSR_ERROR_INVALID_ARGUMENT, "offsets is empty");
+    if (values.size() != n_vertices * components)
+        throw Error(TSR_ERROR_INVALID_ARGUMENT, "values must hold n_vertices * components doubles");
+    tsr_subdiv_evaluator* handle = nullptr;
+    size_t n_ptex = 0;
+    check(tsr_subdiv_evaluator_create_loop(n_vertices, offsets.data(), offsets.size() - 1, indices.data(), tags,
+                                           options, values.data(), components, &handle, &n_ptex));
+    return SubdivEvaluator(SubdivEvaluator::adopt, handle, components, n_ptex);
+}
 
 } // namespace tessera
 

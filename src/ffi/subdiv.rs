@@ -164,7 +164,7 @@ fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
 }
 
 /// The Loop options of a C call (`triangles` is ignored).
-fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
+pub(crate) fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
     let mut o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
     o.triangles = TSR_TRIANGLES_CATMARK;
     let CatmarkOptions {

@@ -1,9 +1,11 @@
 //! C functions for limit evaluation of subdivision surfaces: limit
 //! positions and tangents at the vertices of a refined level (OpenSubdiv's
-//! `Limit`), and an evaluator of the Catmull–Clark limit surface with
-//! derivatives at ptex (face, u, v).
+//! `Limit`), and an evaluator of the Catmull–Clark or Loop limit surface
+//! with derivatives at ptex (face, u, v).
 
-use super::subdiv::{mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags};
+use super::subdiv::{
+    loop_options_from_c, mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags,
+};
 use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
 use crate::subdiv::{limit_stencils_catmark, limit_stencils_loop, LimitEvaluator};
 use crate::{Error, Result};
@@ -68,7 +70,8 @@ pub unsafe extern "C" fn tsr_subdiv_limit(
     })
 }
 
-/// An evaluator of the Catmull–Clark limit surface of one attribute.
+/// An evaluator of the Catmull–Clark or Loop limit surface of one
+/// attribute.
 #[allow(non_camel_case_types)]
 pub struct tsr_subdiv_evaluator(LimitEvaluator);
 
@@ -116,13 +119,68 @@ pub unsafe extern "C" fn tsr_subdiv_evaluator_create(
     })
 }
 
+/// Builds an evaluator of the Loop limit surface of a triangle mesh
+/// (arguments as for `tsr_subdiv_refine_loop`) and an attribute of
+/// `components` finite doubles per vertex (`values`: n_vertices·components).
+/// On success `*out` receives the evaluator (release with
+/// `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
+/// number of ptex faces (one per triangle, in face order; (u, v) with
+/// u, v ≥ 0, u + v ≤ 1, (0, 0) at the triangle's vertex 0, (1, 0) at
+/// vertex 1, (0, 1) at vertex 2, as OpenSubdiv parameterises Loop patches).
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (as for
+/// `tsr_subdiv_refine_loop`, e.g. a face that is not a triangle;
+/// `components` 0; non-finite values); the outputs are untouched on error.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn tsr_subdiv_evaluator_create_loop(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    values: *const f64,
+    components: usize,
+    out: *mut *mut tsr_subdiv_evaluator,
+    n_ptex_faces: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        let (offsets, indices, tags, _) = unsafe {
+            mesh_from_c(
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                std::ptr::null(),
+            )
+        }?;
+        let options = loop_options_from_c(options)?;
+        if components == 0 {
+            return Err(Error::invalid("components is 0"));
+        }
+        let values = arg_slice(values, count(n_vertices, components, "values")?, "values")?;
+        let out = arg_mut(out, "out")?;
+        let n_ptex = super::arg_opt_mut(n_ptex_faces, "n_ptex_faces")?;
+        let ev = LimitEvaluator::loop_(
+            n_vertices, offsets, indices, &tags, &options, values, components,
+        )?;
+        if let Some(n) = n_ptex {
+            *n = ev.num_ptex_faces();
+        }
+        *out = Box::into_raw(Box::new(tsr_subdiv_evaluator(ev)));
+        Ok(())
+    })
+}
+
 /// Evaluates the limit surface at `n_points` points, in parallel: point i
 /// is ptex face `ptex_faces[i]` at (u, v) = (`uv[2i]`, `uv[2i+1]`) in
-/// [0, 1]². Writes components doubles per point to `out_values`, and the
-/// derivatives along u and v to `out_du` and `out_dv` (either may be NULL).
+/// [0, 1]² (for a Loop evaluator also u + v ≤ 1). Writes components
+/// doubles per point to `out_values`, and the derivatives along u and v to `out_du` and `out_dv` (either may be NULL).
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (ptex
-/// face out of range or in a hole, u or v outside [0, 1] or NaN); the
-/// outputs are untouched on error.
+/// face out of range or in a hole, u or v outside [0, 1] or NaN, Loop:
+/// u + v > 1); the outputs are untouched on error.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_subdiv_evaluate(
     evaluator: *const tsr_subdiv_evaluator,

@@ -78,6 +78,41 @@ int main(void)
 
     EXPECT_ERROR(tsr_subdiv_limit_loop(8, offsets, 6, cube, NULL, NULL, p, 3, pos, t1, t2),
                  TSR_ERROR_INVALID_ARGUMENT, "not 3");
+
+    {
+        /* Loop evaluator on a tetrahedron: valence 3 gives each vertex the
+           limit 2/5 v + 1/5 (sum of the others) = v / 5 here. */
+        const double tp[12] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+        const size_t toff[5] = {0, 3, 6, 9, 12};
+        const uint32_t tet[12] = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+        uint32_t tptex[2] = {0, 3};
+        double tuv[4] = {0.0, 0.0, 0.25, 0.25};
+        ev = EVAL_SENTINEL;
+        n_ptex = 99;
+        EXPECT_ERROR(tsr_subdiv_evaluator_create_loop(8, offsets, 6, cube, NULL, NULL, p, 3, &ev, &n_ptex),
+                     TSR_ERROR_INVALID_ARGUMENT, "triangles");
+        EXPECT_ERROR(tsr_subdiv_evaluator_create_loop(4, toff, 4, tet, NULL, NULL, tp, 0, &ev, &n_ptex),
+                     TSR_ERROR_INVALID_ARGUMENT, "components");
+        EXPECT_ERROR(tsr_subdiv_evaluator_create_loop(4, toff, 4, tet, NULL, NULL, NULL, 3, &ev, &n_ptex),
+                     TSR_ERROR_NULL_ARGUMENT, "values");
+        EXPECT_ERROR(tsr_subdiv_evaluator_create_loop(4, toff, 4, NULL, NULL, NULL, tp, 3, &ev, &n_ptex),
+                     TSR_ERROR_NULL_ARGUMENT, "indices");
+        EXPECT_ERROR(tsr_subdiv_evaluator_create_loop(4, toff, 4, tet, NULL, NULL, tp, 3, NULL, &n_ptex),
+                     TSR_ERROR_NULL_ARGUMENT, "out");
+        EXPECT(ev == EVAL_SENTINEL && n_ptex == 99);
+        EXPECT_OK(tsr_subdiv_evaluator_create_loop(4, toff, 4, tet, NULL, NULL, tp, 3, &ev, &n_ptex));
+        EXPECT(n_ptex == 4);
+        tuv[2] = 0.75;
+        EXPECT_ERROR(tsr_subdiv_evaluate(ev, 2, tptex, tuv, val, du, dv), TSR_ERROR_INVALID_ARGUMENT, "u + v > 1");
+        tptex[1] = 4;
+        tuv[2] = 0.25;
+        EXPECT_ERROR(tsr_subdiv_evaluate(ev, 2, tptex, tuv, val, du, dv), TSR_ERROR_INVALID_ARGUMENT, "ptex face 4");
+        EXPECT(val[0] == 7 && val[5] == 7);
+        tptex[1] = 3;
+        EXPECT_OK(tsr_subdiv_evaluate(ev, 2, tptex, tuv, val, du, dv));
+        for (i = 0; i < 3; ++i) EXPECT(fabs(val[i] - 0.2) < 1e-15);
+        tsr_subdiv_evaluator_free(ev);
+    }
     printf("%d checks, %d failed\n", checks, failures);
     return failures ? 1 : 0;
 }

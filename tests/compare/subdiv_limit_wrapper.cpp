@@ -33,6 +33,21 @@ int main() {
     expect(threw, "bad ptex face throws INVALID_ARGUMENT");
     tessera::SubdivEvaluator moved(std::move(ev));
     expect(moved.handle() != nullptr && ev.handle() == nullptr, "move transfers the handle");
+
+    // Loop on a regular tetrahedron: each vertex's limit is v / 5.
+    const std::vector<double> tp{1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+    tessera::SubdivEvaluator loop = tessera::subdiv_evaluator_loop(4, {0, 3, 6, 9, 12},
+                                                                   {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3}, tp, 3);
+    expect(loop.num_ptex_faces() == 4, "4 Loop ptex faces");
+    const tessera::LimitSamples ls = loop.evaluate({1}, {0.0, 0.0});
+    expect(std::fabs(ls.values[0] - 0.2) < 1e-15 && std::fabs(ls.values[1] - 0.2) < 1e-15, "Loop vertex limit");
+    threw = false;
+    try {
+        (void)loop.evaluate({0}, {0.75, 0.5});
+    } catch (const tessera::Error& e) {
+        threw = e.status() == TSR_ERROR_INVALID_ARGUMENT;
+    }
+    expect(threw, "u + v > 1 throws INVALID_ARGUMENT");
     std::printf("%s\n", failures ? "failed" : "ok");
     return failures ? 1 : 0;
 }
