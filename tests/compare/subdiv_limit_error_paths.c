@@ -103,6 +103,7 @@ int main(void)
         EXPECT_OK(tsr_subdiv_evaluator_create_loop(4, toff, 4, tet, NULL, NULL, tp, 3, &ev, &n_ptex));
         EXPECT(n_ptex == 4);
         tuv[2] = 0.8;
+        val[0] = val[5] = 7;
         EXPECT_ERROR(tsr_subdiv_evaluate(ev, 2, tptex, tuv, val, du, dv), TSR_ERROR_INVALID_ARGUMENT, "u + v > 1");
         tptex[1] = 4;
         tuv[2] = 0.25;
