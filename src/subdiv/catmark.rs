@@ -25,6 +25,23 @@ pub enum TriangleRule {
 use super::crease::{rule, vertex_rules, Rule, VertexRules};
 use super::topology::INFINITELY_SHARP;
 
+/// How many items ahead the passes prefetch the values they will gather:
+/// interpolation is bound by the latency of these scattered reads.
+pub(crate) const AHEAD: usize = 16;
+
+/// Asks the CPU to bring `x`'s cache line in (a no-op off x86-64).
+#[inline(always)]
+pub(crate) fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: prefetching is a hint; it never faults, even on bad addresses.
+    #[allow(unused_unsafe)]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            (x as *const T).cast::<i8>(),
+        );
+    }
+}
+
 /// `o += w · p`, component by component; `C` components (`C = 0`: as
 /// many as `o` has), so that common counts compile to straight-line code.
 #[inline(always)]
@@ -77,7 +94,11 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         triangles,
     } = step;
     let c = if C == 0 { c } else { C };
-    let (nv, nf) = (parent.num_vertices(), parent.num_faces());
+    let (nv, nf, ne) = (
+        parent.num_vertices(),
+        parent.num_faces(),
+        parent.num_edges(),
+    );
     let corners = parent.faces.items.len();
     let at = |v: u32| &src[v as usize * c..][..c];
     let (vdst, rest) = dst.split_at_mut(nv * c);
@@ -88,6 +109,11 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .enumerate()
         .with_min_len(MIN)
         .for_each(|(f, o)| {
+            if let Some(ahead) = (f + AHEAD < nf).then(|| parent.face(f + AHEAD)) {
+                for &v in ahead {
+                    prefetch(&src[v as usize * c]);
+                }
+            }
             let face = parent.face(f);
             let w = 1.0 / face.len() as f64;
             o.fill(0.0);
@@ -107,6 +133,14 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .enumerate()
         .with_min_len(MIN)
         .for_each(|(e, o)| {
+            if e + AHEAD < ne {
+                let [a, b] = parent.edges[e + AHEAD];
+                prefetch(&src[a as usize * c]);
+                prefetch(&src[b as usize * c]);
+                for &f in parent.edge_faces.row(e + AHEAD) {
+                    prefetch(&fdst[f as usize * c]);
+                }
+            }
             let [a, b] = parent.edges[e];
             let faces = parent.edge_faces.row(e);
             let s = parent.edge_sharpness[e];
@@ -156,6 +190,15 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .enumerate()
         .with_min_len(MIN)
         .for_each(|(v, o)| {
+            if v + AHEAD < nv {
+                let vo = &parent.vertex_edges.offsets;
+                for &x in &rings.far[vo[v + AHEAD] as usize..vo[v + AHEAD + 1] as usize] {
+                    prefetch(&src[x as usize * c]);
+                }
+                for &f in parent.vertex_faces.row(v + AHEAD) {
+                    prefetch(&fdst[f as usize * c]);
+                }
+            }
             let edges = parent.vertex_edges.row(v);
             let faces = parent.vertex_faces.row(v);
             if faces.is_empty() {
