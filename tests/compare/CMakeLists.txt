@@ -439,3 +439,20 @@ target_link_libraries(compare_vtk_loop PRIVATE Tessera::tessera
 add_test(NAME compare_vtk_loop COMMAND compare_vtk_loop)
 set_tests_properties(compare_osd_loop compare_cgal_subdiv compare_vtk_loop PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 120)
+# (r) Loop limit evaluation: tsr_subdiv_evaluator_create_loop + tsr_subdiv_evaluate
+# against OpenSubdiv's Far::PatchTable for SCHEME_LOOP (isolation level 10,
+# Gregory-triangle end caps): values within 1e-12 and derivatives within 1e-10
+# of the diagonal on LOOP patches, values within 1e-3 on end caps.
+# Skipped (exit 77) without OpenSubdiv (libosd-dev).
+if(OPENSUBDIV_FOUND)
+  tessera_cxx_test(compare_osd_limit_loop compare_osd_limit_loop.cpp)
+  target_include_directories(compare_osd_limit_loop PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(compare_osd_limit_loop PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY})
+  add_test(NAME compare_osd_limit_loop COMMAND compare_osd_limit_loop)
+else()
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
+  add_test(NAME compare_osd_limit_loop COMMAND skip_missing "compare_osd_limit_loop needs OpenSubdiv")
+endif()
+set_tests_properties(compare_osd_limit_loop PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
