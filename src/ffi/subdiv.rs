@@ -224,6 +224,108 @@ unsafe fn base_from_c<'a>(
     })
 }
 
+/// The scheme a C call asked for.
+#[derive(Clone, Copy)]
+enum Scheme {
+    Catmark,
+    Loop,
+}
+
+/// The options of a C call, read for its scheme.
+enum SchemeOptions {
+    Catmark(CatmarkOptions),
+    Loop(LoopOptions),
+}
+
+/// A refinement's arguments, read and checked.
+struct RefineCall<'a> {
+    base: BaseMesh<'a>,
+    tags: Tags,
+    options: SchemeOptions,
+}
+
+impl RefineCall<'_> {
+    /// # Safety
+    /// As for `tsr_subdiv_refine_catmark`'s arguments.
+    unsafe fn from_c(
+        scheme: Scheme,
+        n_vertices: usize,
+        offsets: *const usize,
+        n_faces: usize,
+        indices: *const u32,
+        tags: *const tsr_subdiv_tags,
+        options: *const tsr_subdiv_options,
+    ) -> Result<Self> {
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+        let tags = tags_from_c(tags)?;
+        let options = match scheme {
+            Scheme::Catmark => SchemeOptions::Catmark(options_from_c(options)?),
+            Scheme::Loop => SchemeOptions::Loop(loop_options_from_c(options)?),
+        };
+        Ok(RefineCall {
+            base,
+            tags,
+            options,
+        })
+    }
+
+    fn refine(&self, levels: u32) -> Result<Refiner> {
+        let b = &self.base;
+        let levels = levels as usize;
+        match &self.options {
+            SchemeOptions::Catmark(o) => {
+                Refiner::catmark(b.n_vertices, b.offsets, b.indices, &self.tags, o, levels)
+            }
+            SchemeOptions::Loop(o) => {
+                Refiner::loop_(b.n_vertices, b.offsets, b.indices, &self.tags, o, levels)
+            }
+        }
+    }
+}
+
+/// `tsr_subdivide_catmark` and `tsr_subdivide_loop`.
+///
+/// # Safety
+/// As for `tsr_subdivide_catmark`'s arguments.
+#[allow(clippy::too_many_arguments)]
+unsafe fn subdivide_c(
+    scheme: Scheme,
+    positions: *const f64,
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_surface,
+) -> Result<()> {
+    let flat = arg_slice(
+        positions,
+        n_vertices
+            .checked_mul(3)
+            .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
+        "positions",
+    )?;
+    // SAFETY: the caller's arguments, as documented.
+    let call = unsafe {
+        RefineCall::from_c(scheme, n_vertices, offsets, n_faces, indices, tags, options)
+    }?;
+    let out = arg_mut(out, "out")?;
+    let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    if let Some(v) = positions
+        .iter()
+        .position(|p| p.iter().any(|c| !c.is_finite()))
+    {
+        return Err(Error::invalid(format!("position {v} is not finite")));
+    }
+    let mesh =
+        crate::parallel::install(|| call.refine(levels)?.surface(levels as usize, &positions))??;
+    give_surface(out, mesh);
+    Ok(())
+}
+
 /// Refines a polygon mesh's topology `levels` times by Catmull–Clark
 /// (OpenSubdiv's Catmark rules), keeping every level and the masks
 /// between them; attributes are then interpolated with
@@ -244,20 +346,19 @@ pub unsafe extern "C" fn tsr_subdiv_refine_catmark(
 ) -> tsr_status {
     guard(|| {
         // SAFETY: the caller's arguments, as documented.
-        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
-        let tags = tags_from_c(tags)?;
-        let options = options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let refiner = crate::parallel::install(|| {
-            Refiner::catmark(
-                base.n_vertices,
-                base.offsets,
-                base.indices,
-                &tags,
-                &options,
-                levels as usize,
+        let call = unsafe {
+            RefineCall::from_c(
+                Scheme::Catmark,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
             )
-        })??;
+        }?;
+        let out = arg_mut(out, "out")?;
+        let refiner = crate::parallel::install(|| call.refine(levels))??;
         *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
         Ok(())
     })
@@ -365,38 +466,21 @@ pub unsafe extern "C" fn tsr_subdivide_catmark(
     out: *mut *mut tsr_surface,
 ) -> tsr_status {
     guard(|| {
-        let flat = arg_slice(
-            positions,
-            n_vertices
-                .checked_mul(3)
-                .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
-            "positions",
-        )?;
         // SAFETY: the caller's arguments, as documented.
-        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
-        let tags = tags_from_c(tags)?;
-        let options = options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        if let Some(v) = positions
-            .iter()
-            .position(|p| p.iter().any(|c| !c.is_finite()))
-        {
-            return Err(Error::invalid(format!("position {v} is not finite")));
+        unsafe {
+            subdivide_c(
+                Scheme::Catmark,
+                positions,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
+                levels,
+                out,
+            )
         }
-        let mesh = crate::parallel::install(|| {
-            Refiner::catmark(
-                base.n_vertices,
-                base.offsets,
-                base.indices,
-                &tags,
-                &options,
-                levels as usize,
-            )?
-            .surface(levels as usize, &positions)
-        })??;
-        give_surface(out, mesh);
-        Ok(())
     })
 }
 
@@ -426,38 +510,21 @@ pub unsafe extern "C" fn tsr_subdivide_loop(
     out: *mut *mut tsr_surface,
 ) -> tsr_status {
     guard(|| {
-        let flat = arg_slice(
-            positions,
-            n_vertices
-                .checked_mul(3)
-                .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
-            "positions",
-        )?;
         // SAFETY: the caller's arguments, as documented.
-        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
-        let tags = tags_from_c(tags)?;
-        let options = loop_options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        if let Some(v) = positions
-            .iter()
-            .position(|p| p.iter().any(|c| !c.is_finite()))
-        {
-            return Err(Error::invalid(format!("position {v} is not finite")));
+        unsafe {
+            subdivide_c(
+                Scheme::Loop,
+                positions,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
+                levels,
+                out,
+            )
         }
-        let mesh = crate::parallel::install(|| {
-            Refiner::loop_(
-                base.n_vertices,
-                base.offsets,
-                base.indices,
-                &tags,
-                &options,
-                levels as usize,
-            )?
-            .surface(levels as usize, &positions)
-        })??;
-        give_surface(out, mesh);
-        Ok(())
     })
 }
 
@@ -480,20 +547,19 @@ pub unsafe extern "C" fn tsr_subdiv_refine_loop(
 ) -> tsr_status {
     guard(|| {
         // SAFETY: the caller's arguments, as documented.
-        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
-        let tags = tags_from_c(tags)?;
-        let options = loop_options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let refiner = crate::parallel::install(|| {
-            Refiner::loop_(
-                base.n_vertices,
-                base.offsets,
-                base.indices,
-                &tags,
-                &options,
-                levels as usize,
+        let call = unsafe {
+            RefineCall::from_c(
+                Scheme::Loop,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
             )
-        })??;
+        }?;
+        let out = arg_mut(out, "out")?;
+        let refiner = crate::parallel::install(|| call.refine(levels))??;
         *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
         Ok(())
     })
