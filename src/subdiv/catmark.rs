@@ -22,8 +22,7 @@ pub enum TriangleRule {
     Smooth,
 }
 
-use super::crease::{rule, vertex_rules, Rule, VertexRules};
-use super::topology::INFINITELY_SHARP;
+use super::vertex_point::{edge_is_crease, vertex_point, Star};
 
 /// How many items ahead the passes prefetch the values they will gather:
 /// interpolation is bound by the latency of these scattered reads.
@@ -145,16 +144,12 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             let faces = parent.edge_faces.row(e);
             let s = parent.edge_sharpness[e];
             o.fill(0.0);
-            // OpenSubdiv's edge rule: a crease when the edge's child vertex
-            // is a crease vertex on the child level (both child edges still
-            // sharp), else the blend with weight s, which for Chaikin
-            // creasing may exceed 1 and extrapolate, as there.
-            let child_crease = s > 0.0
-                && (s >= INFINITELY_SHARP
-                    || rule(
-                        child_vertex_sharpness[nv + nf + e],
-                        usize::from(half(e as u32, a) > 0.0) + usize::from(half(e as u32, b) > 0.0),
-                    ) == Rule::Crease);
+            let child_crease = edge_is_crease(
+                s,
+                child_vertex_sharpness[nv + nf + e],
+                half(e as u32, a),
+                half(e as u32, b),
+            );
             if child_crease {
                 add::<C>(o, 0.5, at(a));
                 add::<C>(o, 0.5, at(b));
@@ -205,44 +200,28 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
                 o.copy_from_slice(at(v as u32));
                 return;
             }
-            let vo = &parent.vertex_edges.offsets;
-            let far = &rings.far[vo[v] as usize..vo[v + 1] as usize];
+            let star = Star::new(parent, rings, v);
             o.fill(0.0);
-            let rules = match rings.smooth[v] {
-                true => VertexRules {
-                    parent: Rule::Smooth,
-                    child: Rule::Smooth,
-                    parent_weight: 1.0,
-                },
-                false => vertex_rules(parent, child_vertex_sharpness[v], v, |e| half(e, v as u32)),
-            };
-            let mut apply = |r: Rule, w: f64, sharp: &dyn Fn(u32) -> bool| match r {
-                Rule::Smooth => {
+            let half = |e: u32| half(e, v as u32);
+            vertex_point::<C>(
+                o,
+                parent,
+                rings.smooth[v],
+                &star,
+                child_vertex_sharpness[v],
+                half,
+                at,
+                |o, w| {
                     let n = edges.len() as f64;
                     let (ew, vw) = (w / (n * n), w * (n - 2.0) / n);
                     for &f in faces {
                         add::<C>(o, ew, face_point(f));
                     }
-                    for &x in far {
+                    for &x in star.far {
                         add::<C>(o, ew, at(x));
                     }
                     add::<C>(o, vw, at(v as u32));
-                }
-                Rule::Crease => {
-                    for (_, &x) in edges.iter().zip(far).filter(|(&e, _)| sharp(e)) {
-                        add::<C>(o, w * 0.125, at(x));
-                    }
-                    add::<C>(o, w * 0.75, at(v as u32));
-                }
-                Rule::Corner => add::<C>(o, w, at(v as u32)),
-            };
-            let parent_sharp = |e: u32| parent.edge_sharpness[e as usize] > 0.0;
-            if rules.parent_weight == 1.0 {
-                apply(rules.parent, 1.0, &parent_sharp);
-            } else {
-                let child_sharp = |e: u32| half(e, v as u32) > 0.0;
-                apply(rules.child, 1.0 - rules.parent_weight, &child_sharp);
-                apply(rules.parent, rules.parent_weight, &parent_sharp);
-            }
+                },
+            );
         });
 }

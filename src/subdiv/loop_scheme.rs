@@ -10,8 +10,8 @@
 use rayon::prelude::*;
 
 use super::catmark::add;
-use super::crease::{rule, vertex_rules, Rule, VertexRules};
-use super::topology::{Level, VertexRings, INFINITELY_SHARP};
+use super::topology::{Level, VertexRings};
+use super::vertex_point::{edge_is_crease, vertex_point, Star};
 
 /// The smooth vertex weights β(n) of Loop's scheme: the weight of each of
 /// the n neighbours of an interior vertex (the vertex keeps 1 − n·β).
@@ -107,14 +107,12 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             let faces = parent.edge_faces.row(e);
             let s = parent.edge_sharpness[e];
             o.fill(0.0);
-            // As in Catmark: a crease when the edge's child vertex is a
-            // crease vertex on the child level, else the blend with weight s.
-            let child_crease = s > 0.0
-                && (s >= INFINITELY_SHARP
-                    || rule(
-                        child_vertex_sharpness[nv + e],
-                        usize::from(half(e as u32, a) > 0.0) + usize::from(half(e as u32, b) > 0.0),
-                    ) == Rule::Crease);
+            let child_crease = edge_is_crease(
+                s,
+                child_vertex_sharpness[nv + e],
+                half(e as u32, a),
+                half(e as u32, b),
+            );
             if child_crease {
                 add::<C>(o, 0.5, at(a));
                 add::<C>(o, 0.5, at(b));
@@ -143,48 +141,31 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .enumerate()
         .with_min_len(MIN)
         .for_each(|(v, o)| {
-            let edges = parent.vertex_edges.row(v);
             let nfaces = parent.vertex_faces.row(v).len();
             if nfaces == 0 {
                 o.copy_from_slice(at(v as u32));
                 return;
             }
-            let vo = &parent.vertex_edges.offsets;
-            let far = &rings.far[vo[v] as usize..vo[v + 1] as usize];
+            let star = Star::new(parent, rings, v);
             o.fill(0.0);
-            let rules = match rings.smooth[v] {
-                true => VertexRules {
-                    parent: Rule::Smooth,
-                    child: Rule::Smooth,
-                    parent_weight: 1.0,
-                },
-                false => vertex_rules(parent, child_vertex_sharpness[v], v, |e| half(e, v as u32)),
-            };
-            let mut apply = |r: Rule, w: f64, sharp: &dyn Fn(u32) -> bool| match r {
-                Rule::Smooth => {
+            let half = |e: u32| half(e, v as u32);
+            vertex_point::<C>(
+                o,
+                parent,
+                rings.smooth[v],
+                &star,
+                child_vertex_sharpness[v],
+                half,
+                at,
+                |o, w| {
                     // OpenSubdiv takes the valence from the face count.
                     let (ew, vw) = smooth_weights(nfaces);
-                    for &x in far {
+                    for &x in star.far {
                         add::<C>(o, w * ew, at(x));
                     }
                     add::<C>(o, w * vw, at(v as u32));
-                }
-                Rule::Crease => {
-                    for (_, &x) in edges.iter().zip(far).filter(|(&e, _)| sharp(e)) {
-                        add::<C>(o, w * 0.125, at(x));
-                    }
-                    add::<C>(o, w * 0.75, at(v as u32));
-                }
-                Rule::Corner => add::<C>(o, w, at(v as u32)),
-            };
-            let parent_sharp = |e: u32| parent.edge_sharpness[e as usize] > 0.0;
-            if rules.parent_weight == 1.0 {
-                apply(rules.parent, 1.0, &parent_sharp);
-            } else {
-                let child_sharp = |e: u32| half(e, v as u32) > 0.0;
-                apply(rules.child, 1.0 - rules.parent_weight, &child_sharp);
-                apply(rules.parent, rules.parent_weight, &parent_sharp);
-            }
+                },
+            );
         });
 }
 

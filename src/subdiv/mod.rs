@@ -25,6 +25,7 @@ mod quad_split;
 mod shape;
 mod topology;
 mod tri_split;
+mod vertex_point;
 
 pub use butterfly::butterfly;
 pub use catmark::TriangleRule;
