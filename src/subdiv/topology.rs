@@ -429,3 +429,31 @@ impl VertexRings {
         VertexRings { smooth, far }
     }
 }
+
+#[cfg(test)]
+impl Level {
+    /// This child level rebuilt from its faces and edges by the general
+    /// (searching) constructor, with its edge sharpness and `parent`'s
+    /// decayed vertex sharpness put back: what a level derived by a split
+    /// must equal, incidence for incidence.
+    pub(crate) fn rebuilt(&self, parent: &Level) -> Level {
+        let mut general = Level::from_edges(
+            self.num_vertices,
+            self.faces.clone(),
+            self.face_edges.clone(),
+            self.edges.clone(),
+            self.holes.clone(),
+        );
+        for (s, &c) in general.edge_sharpness.iter_mut().zip(&self.edge_sharpness) {
+            *s = s.max(c);
+        }
+        for (s, &p) in general
+            .vertex_sharpness
+            .iter_mut()
+            .zip(&parent.vertex_sharpness)
+        {
+            *s = s.max(super::crease::decay(p));
+        }
+        general
+    }
+}

@@ -308,24 +308,7 @@ mod tests {
             let mut level = parent.clone();
             for _ in 0..3 {
                 let child = split(&level, creasing);
-                let mut general = Level::from_edges(
-                    child.num_vertices(),
-                    child.faces.clone(),
-                    child.face_edges.clone(),
-                    child.edges.clone(),
-                    child.holes.clone(),
-                );
-                for (s, &c) in general.edge_sharpness.iter_mut().zip(&child.edge_sharpness) {
-                    *s = s.max(c);
-                }
-                for (s, &p) in general
-                    .vertex_sharpness
-                    .iter_mut()
-                    .zip(&level.vertex_sharpness)
-                {
-                    *s = s.max(decay(p));
-                }
-                assert_eq!(child, general, "{creasing:?}");
+                assert_eq!(child, child.rebuilt(&level), "{creasing:?}");
                 // Each child triangle's edges run between its vertices.
                 for f in 0..child.num_faces() {
                     let t = child.face(f);
