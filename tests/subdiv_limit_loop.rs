@@ -8,7 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use tessera::subdiv::{
-    limit_loop, Boundary, Level, LimitEvaluator, LoopOptions, LoopWeights, Refiner, Tags,
+    limit_loop, Boundary, Creasing, Level, LimitEvaluator, LoopOptions, LoopWeights, Refiner, Tags,
     INFINITELY_SHARP,
 };
 
@@ -448,4 +448,99 @@ fn evaluator_errors() {
     let one = ev.evaluate(3, 0.0, 1.0).unwrap();
     assert_eq!(&many.values[3..6], &one.value[..]);
     assert!(ev.evaluate_many(&[0], &[[0.7, 0.7]]).is_err());
+}
+
+/// Regression: exactly on an infinitely sharp edge the derivatives are
+/// those of the face's own surface (the crease box-spline patch), checked
+/// against one-sided second-order differences stepping into the face, on
+/// edges at v = 0, u = 0 and u + v = 1.
+#[test]
+fn derivatives_on_sharp_edges_are_one_sided() {
+    let m = creased_tetrahedron();
+    let ev = evaluator(&m);
+    let diag = diagonal(&m.p);
+    let h = 1e-4;
+    let sharp = |a: u32, b: u32| {
+        m.tags
+            .creases
+            .iter()
+            .any(|&([x, y], s)| s >= INFINITELY_SHARP && ((x, y) == (a, b) || (x, y) == (b, a)))
+    };
+    let mut checked = 0;
+    for f in 0..m.offsets.len() - 1 {
+        let fv = &m.indices[m.offsets[f]..m.offsets[f + 1]];
+        for e in 0..3 {
+            if !sharp(fv[e], fv[(e + 1) % 3]) {
+                continue;
+            }
+            for a in [0.3, 0.55, 0.8] {
+                // The point, the direction along the edge and the one into
+                // the face, in (u, v).
+                let (p, along, inward): ([f64; 2], [f64; 2], [f64; 2]) = match e {
+                    0 => ([a, 0.0], [1.0, 0.0], [0.0, 1.0]),
+                    1 => ([1.0 - a, a], [-1.0, 1.0], [-1.0, 0.0]),
+                    _ => ([0.0, 1.0 - a], [0.0, -1.0], [1.0, 0.0]),
+                };
+                let at = |d: [f64; 2], x: f64| {
+                    ev.evaluate(f, p[0] + x * d[0], p[1] + x * d[1])
+                        .unwrap()
+                        .value
+                };
+                let s = ev.evaluate(f, p[0], p[1]).unwrap();
+                let (fa, fb) = (at(along, h), at(along, -h));
+                let (f1, f2) = (at(inward, h), at(inward, 2.0 * h));
+                for d in 0..3 {
+                    let da = (fa[d] - fb[d]) / (2.0 * h);
+                    let di = (-3.0 * s.value[d] + 4.0 * f1[d] - f2[d]) / (2.0 * h);
+                    let ga = along[0] * s.du[d] + along[1] * s.dv[d];
+                    let gi = inward[0] * s.du[d] + inward[1] * s.dv[d];
+                    assert!(
+                        (da - ga).abs() < 1e-6 * diag && (di - gi).abs() < 1e-6 * diag,
+                        "face {f} edge {e} at {p:?}: along {da} vs {ga}, inward {di} vs {gi}"
+                    );
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 18);
+}
+
+/// Regression: with Chaikin creasing a ring of semi-sharp edges of varying
+/// sharpness on a regular torus; the evaluator's values at the level-2
+/// dyadic points agree with the exact vertex limits of the globally
+/// refined level 5, where all sharpness has decayed.
+#[test]
+fn chaikin_crease_ring_matches_refined_limits() {
+    let mut m = torus(8, 6);
+    let sharpness = [0.5, 1.5, 3.0, 2.2, 0.8, 4.0, 1.2, 2.7];
+    m.tags.creases = (0..8)
+        .map(|i| ([i, (i + 1) % 8], sharpness[i as usize]))
+        .collect();
+    m.options.creasing = Creasing::Chaikin;
+    let ev = evaluator(&m);
+    let diag = diagonal(&m.p);
+    let nv = m.p.len() / 3;
+    let k = 5;
+    let r = Refiner::loop_(nv, &m.offsets, &m.indices, &m.tags, &m.options, k).unwrap();
+    let level = r.level(k);
+    assert!((0..level.num_edges()).all(|e| level.edge_sharpness(e) <= 0.0));
+    let vals = r.interpolate(&m.p, 3, k).unwrap();
+    let lim = limit_loop(level, m.options.boundary, &vals, 3).unwrap();
+    let mut checked = 0;
+    for (g, (f, uv)) in dyadic_faces(m.offsets.len() - 1, k).iter().enumerate() {
+        for (j, &[u, v]) in uv.iter().enumerate() {
+            if (4.0 * u).fract() != 0.0 || (4.0 * v).fract() != 0.0 {
+                continue;
+            }
+            let p = level.face(g)[j] as usize;
+            let s = ev.evaluate(*f, u, v).unwrap();
+            for d in 0..3 {
+                let err = (s.value[d] - lim.positions[3 * p + d]).abs();
+                assert!(err < 1e-12 * diag, "face {f} ({u}, {v}): {err}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 0);
 }

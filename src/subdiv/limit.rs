@@ -964,8 +964,8 @@ impl LimitEvaluator {
                     }
                 }
                 EvalScheme::Loop(_) => {
-                    if let Some(points) = loop_patch::regular(level, inc, face) {
-                        loop_patch::box_spline(&points, vals, c, s, t, scale, out);
+                    if let Some(patch) = loop_patch::regular(level, inc, face) {
+                        loop_patch::box_spline(&patch, vals, c, s, t, scale, out);
                         return Ok(());
                     }
                 }
@@ -1095,7 +1095,8 @@ impl LimitEvaluator {
         }
     }
 
-    /// The faces of `level` sharing a vertex with `face`, with their tags
+    /// The faces of `level` sharing a vertex with `face` (with Chaikin
+    /// creasing, also those sharing a vertex with these), with their tags
     /// and values, refined once: the refiner, the values at its level 1,
     /// and `face`'s number in it. The limit surface over `face` and over
     /// its children's one-rings depends only on these faces.
@@ -1113,6 +1114,18 @@ impl LimitEvaluator {
             .collect();
         faces.sort_unstable();
         faces.dedup();
+        if matches!(self.creasing, Creasing::Chaikin) {
+            // Chaikin's child sharpness at a vertex averages all of its
+            // semi-sharp edges, and the children's one-rings hold child
+            // edges at every vertex of this one-ring: take their full stars.
+            faces = faces
+                .iter()
+                .flat_map(|&g| level.face(g as usize))
+                .flat_map(|&p| inc.faces(p).iter().map(|x| x.0))
+                .collect();
+            faces.sort_unstable();
+            faces.dedup();
+        }
         let mut map: HashMap<u32, u32> = HashMap::new();
         let mut verts = Vec::new();
         let mut offsets = vec![0usize];

@@ -91,7 +91,6 @@ Mesh creased_tetrahedron() {
     m.crease_sharpness = {1.0f, 2.5f, 10.0f, 0.5f};
     m.corners = {1};
     m.corner_sharpness = {10.0f};
-    m.known = "du, dv exactly on the infinitely sharp edge 2-3 differ from the face's one-sided derivatives";
     return m;
 }
 
@@ -104,7 +103,6 @@ Mesh crease_ring(bool chaikin) {
         m.crease_pairs.insert(m.crease_pairs.end(), {i, (i + 1) % 8});
         m.crease_sharpness.push_back(sharpness[i]);
     }
-    if (chaikin) m.known = "Chaikin creasing: Tessera's values differ from OpenSubdiv's uniform and adaptive limit";
     return m;
 }
 

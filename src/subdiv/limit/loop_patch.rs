@@ -2,7 +2,9 @@
 //! quartic three-direction box spline of 12 control points) and the limit
 //! masks at a triangle's corner with derivatives along its ptex (u, v).
 
-use super::{face_with, loop_masks, ring, rule_of, Incidence, Level, LoopWeights, Rule};
+use super::{
+    face_with, loop_masks, ring, rule_of, Incidence, Level, LoopWeights, Rule, INFINITELY_SHARP,
+};
 
 /// Bernstein–Bézier ordinates (×24) over the patch triangle of the box
 /// spline of each of the 12 control points of a regular patch. With the
@@ -31,58 +33,116 @@ const BEZIER: [[u8; 15]; 12] = [
     [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 2],
 ];
 
-/// The control points of `face` if its limit surface is one box-spline
-/// patch: each of its three vertices interior, smooth (no sharp edge, no
-/// vertex sharpness) and of valence 6. Faces next to boundaries or sharp
-/// edges are refined further instead (no phantom points).
-pub(super) fn regular(level: &Level, inc: &Incidence, face: usize) -> Option<[u32; 12]> {
+/// A control point of a patch: a vertex (weights 1, 0, 0) or a phantom
+/// point, the combination a + b − c of three vertices.
+pub(super) type Cv = [(u32, f64); 3];
+
+/// A box-spline patch over a triangle: its 12 control points for the
+/// triangle's vertices taken from `rotation` on (the patch's vertex i is
+/// the face's vertex (i + rotation) mod 3).
+pub(super) struct Patch {
+    points: [Cv; 12],
+    rotation: usize,
+}
+
+/// The patch of `face` if its limit surface is one box-spline patch:
+/// each of its three vertices interior, smooth (no sharp edge, no vertex
+/// sharpness) and of valence 6; or one edge of the face infinitely sharp,
+/// its two ends regular crease vertices (no vertex sharpness, exactly two
+/// sharp edges, both infinitely sharp, three faces on the face's side)
+/// and the third vertex smooth of valence 6. Beyond the sharp edge the
+/// points are phantoms mirrored through it (p = a + b − c, the lattice
+/// reflection), as OpenSubdiv's boundary triangle patches fold them.
+pub(super) fn regular(level: &Level, inc: &Incidence, face: usize) -> Option<Patch> {
     let p = level.face(face);
     if p.len() != 3 {
         return None;
     }
-    for &v in p {
-        let faces = inc.faces(v).len();
+    let inf = |x: f32| x >= INFINITELY_SHARP;
+    let sharp: Vec<f32> = (0..3)
+        .map(|k| inc.sharpness_between(level, p[k], p[(k + 1) % 3]))
+        .collect();
+    let rotation = match sharp.iter().filter(|&&x| x > 0.0).count() {
+        0 => 0,
+        1 => (0..3).find(|&k| inf(sharp[k]))?,
+        _ => return None,
+    };
+    let crease = sharp[rotation] > 0.0;
+    let q = [p[rotation], p[(rotation + 1) % 3], p[(rotation + 2) % 3]];
+    let smooth = |v: u32| {
         let edges = inc.edges(v);
-        if faces != 6
-            || edges.len() != 6
-            || level.vertex_sharpness(v as usize) > 0.0
-            || edges
+        inc.faces(v).len() == 6
+            && edges.len() == 6
+            && level.vertex_sharpness(v as usize) <= 0.0
+            && edges
                 .iter()
-                .any(|&e| level.edge_sharpness(e as usize) > 0.0)
-        {
-            return None;
-        }
-    }
+                .all(|&e| level.edge_sharpness(e as usize) <= 0.0)
+    };
+    // A regular crease vertex of the sharp edge v–along whose other sharp
+    // edge goes to `other`, three faces from `along`'s (other ≠ along: a
+    // smaller sector wraps the walk round to the sharp edge itself).
+    let crease_vertex = |v: u32, along: u32, other: u32| {
+        let sharp: Vec<f32> = inc
+            .edges(v)
+            .iter()
+            .map(|&e| level.edge_sharpness(e as usize))
+            .filter(|&x| x > 0.0)
+            .collect();
+        other != along
+            && level.vertex_sharpness(v as usize) <= 0.0
+            && sharp.len() == 2
+            && sharp.iter().all(|&x| inf(x))
+            && inf(inc.sharpness_between(level, v, other))
+    };
     // The vertex across directed edge a → b of a counter-clockwise
     // triangle [a, b, c]: at lattice a + b − c.
     let across = |a: u32, b: u32| -> Option<u32> {
         let (f, j) = face_with(level, inc, b, a)?;
         Some(level.face(f as usize)[(j as usize + 2) % 3])
     };
-    let (p0, p1, p2) = (p[0], p[1], p[2]);
-    let q = across(p0, p1)?; // (1, −1)
-    let r = across(p1, p2)?; // (1, 1)
-    let s = across(p2, p0)?; // (−1, 1)
-    Some([
-        across(p0, q)?,
-        q,
-        across(q, p1)?,
-        across(s, p0)?,
-        p0,
-        p1,
-        across(p1, r)?,
-        s,
-        p2,
-        r,
-        across(p2, s)?,
-        across(r, p2)?,
-    ])
+    let real = |v: u32| -> Cv { [(v, 1.0), (v, 0.0), (v, 0.0)] };
+    let phantom = |a: u32, b: u32, c: u32| -> Cv { [(a, 1.0), (b, 1.0), (c, -1.0)] };
+    let (q0, q1, q2) = (q[0], q[1], q[2]);
+    let r = across(q1, q2)?; // (1, 1)
+    let s = across(q2, q0)?; // (−1, 1)
+    let w = across(s, q0)?; // (−1, 0)
+    let e = across(q1, r)?; // (2, 0)
+    let bottom = if crease {
+        if !smooth(q2) || !crease_vertex(q0, q1, w) || !crease_vertex(q1, q0, e) {
+            return None;
+        }
+        [phantom(q0, w, s), phantom(q0, q1, q2), phantom(q1, e, r)]
+    } else {
+        if !q.iter().all(|&v| smooth(v)) {
+            return None;
+        }
+        let b = across(q0, q1)?; // (1, −1)
+        [real(across(q0, b)?), real(b), real(across(b, q1)?)]
+    };
+    Some(Patch {
+        points: [
+            bottom[0],
+            bottom[1],
+            bottom[2],
+            real(w),
+            real(q0),
+            real(q1),
+            real(e),
+            real(s),
+            real(q2),
+            real(r),
+            real(across(q2, s)?),
+            real(across(r, q2)?),
+        ],
+        rotation,
+    })
 }
 
-/// Evaluates the box-spline patch of `points` at (s, t): value, and the
-/// derivatives times `scale`, into `out` (`c` components each).
+/// Evaluates `patch` at the face's (s, t): value, and the derivatives
+/// along the face's (s, t) times `scale`, into `out` (`c` components
+/// each).
 pub(super) fn box_spline(
-    points: &[u32; 12],
+    patch: &Patch,
     values: &[f64],
     c: usize,
     s: f64,
@@ -90,6 +150,47 @@ pub(super) fn box_spline(
     scale: f64,
     out: &mut [f64],
 ) {
+    // The patch's own coordinates: its (s, t) are the barycentric weights
+    // of its vertices 1 and 2.
+    let w = 1.0 - s - t;
+    let (ps, pt) = match patch.rotation {
+        0 => (s, t),
+        1 => (t, w),
+        _ => (w, s),
+    };
+    let weights = basis_weights(ps, pt);
+    out.iter_mut().for_each(|x| *x = 0.0);
+    let mut acc = vec![0.0; 3 * c];
+    for (cv, wt) in patch.points.iter().zip(&weights) {
+        for &(v, f) in cv {
+            if f == 0.0 {
+                continue;
+            }
+            let src = &values[v as usize * c..][..c];
+            for x in 0..c {
+                for q in 0..3 {
+                    acc[q * c + x] += f * wt[q] * src[x];
+                }
+            }
+        }
+    }
+    // Chain rule from the patch's (s', t') to the face's (s, t).
+    for x in 0..c {
+        let (a, b) = (acc[c + x], acc[2 * c + x]);
+        let (ds, dt) = match patch.rotation {
+            0 => (a, b),
+            1 => (-b, a - b),
+            _ => (b - a, -a),
+        };
+        out[x] = acc[x];
+        out[c + x] = ds * scale;
+        out[2 * c + x] = dt * scale;
+    }
+}
+
+/// The 12 box-spline basis functions at (s, t) with their s and t
+/// derivatives.
+fn basis_weights(s: f64, t: f64) -> [[f64; 3]; 12] {
     let w = 1.0 - s - t;
     let pow = |x: f64, n: usize| -> f64 { (0..n).fold(1.0, |a, _| a * x) };
     let mut basis = [[0.0f64; 3]; 15];
@@ -115,21 +216,15 @@ pub(super) fn box_spline(
             n += 1;
         }
     }
-    out.iter_mut().for_each(|x| *x = 0.0);
-    for (p, row) in points.iter().zip(&BEZIER) {
-        let mut wt = [0.0; 3];
-        for (b, &o) in basis.iter().zip(row) {
+    let mut out = [[0.0; 3]; 12];
+    for (o, row) in out.iter_mut().zip(&BEZIER) {
+        for (b, &x) in basis.iter().zip(row) {
             for q in 0..3 {
-                wt[q] += b[q] * f64::from(o);
+                o[q] += b[q] * f64::from(x) / 24.0;
             }
         }
-        let src = &values[*p as usize * c..][..c];
-        for x in 0..c {
-            out[x] += wt[0] / 24.0 * src[x];
-            out[c + x] += wt[1] / 24.0 * scale * src[x];
-            out[2 * c + x] += wt[2] / 24.0 * scale * src[x];
-        }
     }
+    out
 }
 
 /// The limit value at corner k of triangle `face` with derivatives along
