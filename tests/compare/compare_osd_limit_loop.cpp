@@ -25,8 +25,7 @@
 // valence 6), an icosahedron (all valence 5), an open fan under both
 // boundary rules, a tetrahedron with creases of sharpness 1, 2.5, infinity
 // and 0.5 and a sharp corner, the torus with a ring of semi-sharp creases
-// (Chaikin), and the same ring with uniform creasing. Two known Tessera
-// mismatches are printed, not counted (Mesh::known). Skipped (exit 77 through skip_missing) without OpenSubdiv.
+// (Chaikin), and the same ring with uniform creasing. Skipped (exit 77 through skip_missing) without OpenSubdiv.
 #include <tessera.h>
 
 #include "compare_common.hpp"
@@ -59,9 +58,6 @@ struct Mesh {
     bool edge_and_corner = false;
     bool chaikin = false;
     std::string label;
-    // A known Tessera mismatch on LOOP patches (reported, docs/subdiv-limit.md
-    // §4): its strict checks are printed but not counted as failures.
-    const char* known = nullptr;
 };
 
 struct Point {
@@ -260,13 +256,8 @@ void compare(const Mesh& m) {
                 "level: value %.2e, derivatives %.2e (of the diagonal)\n",
                 m.label.c_str(), faces.size(), reg.n, reg.value / diag, reg.deriv / diag, cap.n, cap.value / diag,
                 cap.deriv / diag);
-    if (m.known) {
-        std::printf("  [known mismatch, not counted: %s] LOOP patches: values %s 1e-12, du, dv %s 1e-10\n", m.known,
-                    reg.value <= 1e-12 * diag ? "within" : "NOT within", reg.deriv <= 1e-10 * diag ? "within" : "NOT within");
-    } else {
-        expect(reg.value <= 1e-12 * diag, "LOOP patches: values within 1e-12 of the diagonal");
-        expect(reg.deriv <= 1e-10 * diag, "LOOP patches: du, dv within 1e-10 of the diagonal");
-    }
+    expect(reg.value <= 1e-12 * diag, "LOOP patches: values within 1e-12 of the diagonal");
+    expect(reg.deriv <= 1e-10 * diag, "LOOP patches: du, dv within 1e-10 of the diagonal");
     expect(cap.value <= 1e-3 * diag, "end caps: values within 1e-3 of the diagonal");
     tsr_subdiv_evaluator_free(ev);
     delete pt;
