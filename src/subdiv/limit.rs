@@ -978,18 +978,7 @@ impl LimitEvaluator {
             }
             if let Some(k) = corner {
                 let p = level.face(face)[k];
-                // Loop crease vertices: the masks' cross derivative is a
-                // convention; the child at the corner is a crease patch
-                // where the vertex is regular.
-                let crease = self.is_loop()
-                    && level.vertex_sharpness(p as usize) <= 0.0
-                    && inc
-                        .edges(p)
-                        .iter()
-                        .filter(|&&e| level.edge_sharpness(e as usize) > 0.0)
-                        .count()
-                        == 2;
-                if !crease && limit_mask_is_exact(level, inc, p, self.face_size()) {
+                if limit_mask_is_exact(level, inc, p, self.face_size()) {
                     self.corner_limit(level, inc, vals, face, k, scale, out);
                     return Ok(());
                 }
