@@ -38,48 +38,6 @@ fn torus(n: usize, m: usize) -> SurfaceMesh {
     SurfaceMesh::from_faces(p, t).unwrap()
 }
 
-/// The icosahedron (every vertex of valence 5), outward.
-fn icosahedron() -> SurfaceMesh {
-    let g = (1.0 + 5f64.sqrt()) / 2.0;
-    let p = vec![
-        [-1.0, g, 0.0],
-        [1.0, g, 0.0],
-        [-1.0, -g, 0.0],
-        [1.0, -g, 0.0],
-        [0.0, -1.0, g],
-        [0.0, 1.0, g],
-        [0.0, -1.0, -g],
-        [0.0, 1.0, -g],
-        [g, 0.0, -1.0],
-        [g, 0.0, 1.0],
-        [-g, 0.0, -1.0],
-        [-g, 0.0, 1.0],
-    ];
-    let t: [[u32; 3]; 20] = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    SurfaceMesh::from_faces(p, t).unwrap()
-}
-
 /// A grid of (n+1) × (n+1) vertices at (i, j, f(i, j)), quads split along
 /// the (i, j)–(i+1, j+1) diagonal: interior vertices have valence 6.
 fn grid(n: usize, f: impl Fn(f64, f64) -> f64) -> SurfaceMesh {
@@ -109,7 +67,7 @@ fn num_edges(m: &SurfaceMesh) -> usize {
 fn counts_and_old_vertices_kept_exactly() {
     for mesh in [
         torus(8, 6),
-        icosahedron(),
+        shapes::icosahedron(),
         shapes::octahedron(),
         grid(4, |_, _| 0.0),
     ] {
@@ -184,7 +142,7 @@ fn tetrahedron_uses_the_valence_3_stencils() {
 
 #[test]
 fn icosahedron_uses_the_valence_5_stencil() {
-    let m = icosahedron();
+    let m = shapes::icosahedron();
     let out = butterfly(&m, 1).unwrap();
     let p = m.positions();
     // First edge met: (c, a) of triangle 0 = (5, 0); both ends valence 5,
@@ -235,7 +193,11 @@ fn affine_invariance() {
     let map = |p: &[f64; 3]| -> [f64; 3] {
         [0, 1, 2].map(|i| a[i][0] * p[0] + a[i][1] * p[1] + a[i][2] * p[2] + t[i])
     };
-    for m in [icosahedron(), grid(4, |x, y| (x * y).sin()), torus(6, 5)] {
+    for m in [
+        shapes::icosahedron(),
+        grid(4, |x, y| (x * y).sin()),
+        torus(6, 5),
+    ] {
         let moved =
             SurfaceMesh::from_faces(m.positions().iter().map(map).collect(), m.faces()).unwrap();
         let (r1, r2) = (butterfly(&m, 2).unwrap(), butterfly(&moved, 2).unwrap());
@@ -283,7 +245,7 @@ fn cubic_height_fields_are_reproduced_on_the_regular_grid() {
 
 #[test]
 fn attributes_follow_the_positions() {
-    let mut m = icosahedron();
+    let mut m = shapes::icosahedron();
     let x: Vec<f64> = m.positions().iter().map(|p| 2.0 * p[0] - 1.0).collect();
     m.add_attribute(NamedArray {
         name: "x".into(),
@@ -342,8 +304,8 @@ fn bad_input() {
     let m = SurfaceMesh::from_faces(p.clone(), [[0u32, 1, 2], [0, 2, 1]]).unwrap();
     assert!(e(&m, 1).contains("valence 2"));
     // Output beyond 32-bit indices, refused before refining.
-    assert!(e(&icosahedron(), 15).contains("32-bit"));
+    assert!(e(&shapes::icosahedron(), 15).contains("32-bit"));
     // Level 0 is the mesh itself (normals dropped).
-    let ico = icosahedron();
+    let ico = shapes::icosahedron();
     assert_eq!(butterfly(&ico, 0).unwrap(), ico);
 }

@@ -551,48 +551,16 @@ fn evaluator_errors() {
     assert!(eh.evaluate(1, 0.5, 0.5).is_ok());
 }
 
+/// The icosahedron scaled onto the unit sphere, as flat arrays.
 fn icosahedron() -> (Vec<f64>, Vec<usize>, Vec<u32>) {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let raw = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ];
-    let faces: [[u32; 3]; 20] = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    let r = (1.0 + t * t).sqrt();
-    let p = raw.iter().flat_map(|q| q.map(|x| x / r)).collect();
-    let offsets = (0..=20).map(|i| 3 * i).collect();
-    (p, offsets, faces.iter().flatten().copied().collect())
+    let m = tessera::surface::shapes::icosahedron();
+    let r = m.positions()[0].iter().map(|x| x * x).sum::<f64>().sqrt();
+    let p = m
+        .positions()
+        .iter()
+        .flat_map(|q| q.map(|x| x / r))
+        .collect();
+    (p, m.offsets().to_vec(), m.indices().to_vec())
 }
 
 #[test]

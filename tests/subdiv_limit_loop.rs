@@ -31,46 +31,14 @@ fn mesh(p: Vec<[f64; 3]>, faces: &[[u32; 3]]) -> Mesh {
 }
 
 fn icosahedron() -> Mesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let p = vec![
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ];
-    mesh(
-        p,
-        &[
-            [0, 11, 5],
-            [0, 5, 1],
-            [0, 1, 7],
-            [0, 7, 10],
-            [0, 10, 11],
-            [1, 5, 9],
-            [5, 11, 4],
-            [11, 10, 2],
-            [10, 7, 6],
-            [7, 1, 8],
-            [3, 9, 4],
-            [3, 4, 2],
-            [3, 2, 6],
-            [3, 6, 8],
-            [3, 8, 9],
-            [4, 9, 5],
-            [2, 4, 11],
-            [6, 2, 10],
-            [8, 6, 7],
-            [9, 8, 1],
-        ],
-    )
+    let m = tessera::surface::shapes::icosahedron();
+    Mesh {
+        p: m.positions().iter().flatten().copied().collect(),
+        offsets: m.offsets().to_vec(),
+        indices: m.indices().to_vec(),
+        tags: Tags::default(),
+        options: LoopOptions::default(),
+    }
 }
 
 /// An open fan of 5 triangles around a raised centre.

@@ -42,6 +42,50 @@ pub fn octahedron() -> SurfaceMesh {
     SurfaceMesh::from_faces(positions, faces).expect("a valid mesh")
 }
 
+/// The regular icosahedron with vertices at the cyclic permutations of
+/// (0, ±1, ±φ), φ the golden ratio (circumradius √(1 + φ²); every vertex of
+/// valence 5), as 20 outward triangles.
+pub fn icosahedron() -> SurfaceMesh {
+    let g = (1.0 + 5f64.sqrt()) / 2.0;
+    let positions = vec![
+        [-1.0, g, 0.0],
+        [1.0, g, 0.0],
+        [-1.0, -g, 0.0],
+        [1.0, -g, 0.0],
+        [0.0, -1.0, g],
+        [0.0, 1.0, g],
+        [0.0, -1.0, -g],
+        [0.0, 1.0, -g],
+        [g, 0.0, -1.0],
+        [g, 0.0, 1.0],
+        [-g, 0.0, -1.0],
+        [-g, 0.0, 1.0],
+    ];
+    let faces = [
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    SurfaceMesh::from_faces(positions, faces).expect("a valid mesh")
+}
+
 /// A torus about the z axis of major radius `major` and tube radius
 /// `minor`, as `around × tube` outward quads (every vertex of valence 4);
 /// vertex `i·tube + j` is at angle 2πi/around about z and 2πj/tube about
