@@ -145,8 +145,11 @@ pub(crate) fn output_buffer<T>(count: usize) -> Result<Vec<T>> {
     Ok(v)
 }
 
+/// Advises the kernel to back the 2 MiB-aligned part of `[addr, addr +
+/// len)`, which the caller owns, with transparent huge pages from its next
+/// page faults on.
 #[cfg(target_os = "linux")]
-fn advise_huge_pages(addr: usize, len: usize) {
+pub(crate) fn advise_huge_pages(addr: usize, len: usize) {
     const HUGE: usize = 1 << 21;
     let start = addr.next_multiple_of(HUGE);
     let end = (addr + len) & !(HUGE - 1);

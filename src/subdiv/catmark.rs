@@ -59,6 +59,56 @@ pub(crate) fn add<const C: usize>(o: &mut [f64], w: f64, p: &[f64]) {
     }
 }
 
+/// Per-vertex values, `c` components each, with the count a constant when
+/// `C > 0`: the passes run in closures that rayon calls out of line, and a
+/// count read from their captures would make every index a multiply and
+/// every clear a `memset` call.
+#[derive(Clone, Copy)]
+pub(crate) struct Values<'a, const C: usize> {
+    data: &'a [f64],
+    c: usize,
+}
+
+impl<'a, const C: usize> Values<'a, C> {
+    pub(crate) fn new(data: &'a [f64], c: usize) -> Self {
+        Values { data, c }
+    }
+
+    /// The number of components.
+    #[inline(always)]
+    pub(crate) fn width(&self) -> usize {
+        if C == 0 {
+            self.c
+        } else {
+            C
+        }
+    }
+
+    /// The values of vertex `v`.
+    #[inline(always)]
+    pub(crate) fn at(&self, v: u32) -> &'a [f64] {
+        let c = self.width();
+        &self.data[v as usize * c..][..c]
+    }
+
+    /// Asks for vertex `v`'s values ahead of their use.
+    #[inline(always)]
+    pub(crate) fn prefetch(&self, v: u32) {
+        if let Some(x) = self.data.get(v as usize * self.width()) {
+            prefetch(x);
+        }
+    }
+}
+
+/// One output group as a slice of constant length when `C > 0`.
+#[inline(always)]
+pub(crate) fn group<const C: usize>(o: &mut [f64]) -> &mut [f64] {
+    match C {
+        0 => o,
+        _ => &mut o[..C],
+    }
+}
+
 /// One Catmull–Clark step as interpolation sees it: the parent level, its
 /// vertex rings, and the child level's edge and vertex sharpness.
 pub(crate) struct Step<'a> {
@@ -99,7 +149,8 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         parent.num_edges(),
     );
     let corners = parent.faces.items.len();
-    let at = |v: u32| &src[v as usize * c..][..c];
+    let src = Values::<C>::new(src, c);
+    let at = |v: u32| src.at(v);
     let (vdst, rest) = dst.split_at_mut(nv * c);
     let (fdst, edst) = rest.split_at_mut(nf * c);
     const MIN: usize = 512;
@@ -110,9 +161,10 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .for_each(|(f, o)| {
             if let Some(ahead) = (f + AHEAD < nf).then(|| parent.face(f + AHEAD)) {
                 for &v in ahead {
-                    prefetch(&src[v as usize * c]);
+                    src.prefetch(v);
                 }
             }
+            let o = group::<C>(o);
             let face = parent.face(f);
             let w = 1.0 / face.len() as f64;
             o.fill(0.0);
@@ -120,8 +172,8 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
                 add::<C>(o, w, at(v));
             }
         });
-    let fdst: &[f64] = fdst;
-    let face_point = |f: u32| &fdst[f as usize * c..][..c];
+    let fdst = Values::<C>::new(fdst, c);
+    let face_point = |f: u32| fdst.at(f);
     // The sharpness of the child of parent edge `e` next to its end `v`.
     let half = |e: u32, v: u32| {
         let i = usize::from(parent.edges[e as usize][0] != v);
@@ -134,22 +186,24 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .for_each(|(e, o)| {
             if e + AHEAD < ne {
                 let [a, b] = parent.edges[e + AHEAD];
-                prefetch(&src[a as usize * c]);
-                prefetch(&src[b as usize * c]);
+                src.prefetch(a);
+                src.prefetch(b);
                 for &f in parent.edge_faces.row(e + AHEAD) {
-                    prefetch(&fdst[f as usize * c]);
+                    fdst.prefetch(f);
                 }
             }
+            let o = group::<C>(o);
             let [a, b] = parent.edges[e];
             let faces = parent.edge_faces.row(e);
             let s = parent.edge_sharpness[e];
             o.fill(0.0);
-            let child_crease = edge_is_crease(
-                s,
-                child_vertex_sharpness[nv + nf + e],
-                half(e as u32, a),
-                half(e as u32, b),
-            );
+            let child_crease = edge_is_crease(s, || {
+                (
+                    child_vertex_sharpness[nv + nf + e],
+                    half(e as u32, a),
+                    half(e as u32, b),
+                )
+            });
             if child_crease {
                 add::<C>(o, 0.5, at(a));
                 add::<C>(o, 0.5, at(b));
@@ -188,12 +242,13 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             if v + AHEAD < nv {
                 let vo = &parent.vertex_edges.offsets;
                 for &x in &rings.far[vo[v + AHEAD] as usize..vo[v + AHEAD + 1] as usize] {
-                    prefetch(&src[x as usize * c]);
+                    src.prefetch(x);
                 }
                 for &f in parent.vertex_faces.row(v + AHEAD) {
-                    prefetch(&fdst[f as usize * c]);
+                    fdst.prefetch(f);
                 }
             }
+            let o = group::<C>(o);
             let edges = parent.vertex_edges.row(v);
             let faces = parent.vertex_faces.row(v);
             if faces.is_empty() {

@@ -9,7 +9,7 @@
 
 use rayon::prelude::*;
 
-use super::catmark::add;
+use super::catmark::{add, group, Values};
 use super::topology::{Level, VertexRings};
 use super::vertex_point::{edge_is_crease, vertex_point, Star};
 
@@ -85,7 +85,8 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
     let c = if C == 0 { c } else { C };
     let nv = parent.num_vertices();
     let interior = parent.faces.items.len();
-    let at = |v: u32| &src[v as usize * c..][..c];
+    let src = Values::<C>::new(src, c);
+    let at = |v: u32| src.at(v);
     let (vdst, edst) = dst.split_at_mut(nv * c);
     const MIN: usize = 512;
     // The sharpness of the child of parent edge `e` next to its end `v`.
@@ -106,13 +107,15 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             let [a, b] = parent.edges[e];
             let faces = parent.edge_faces.row(e);
             let s = parent.edge_sharpness[e];
+            let o = group::<C>(o);
             o.fill(0.0);
-            let child_crease = edge_is_crease(
-                s,
-                child_vertex_sharpness[nv + e],
-                half(e as u32, a),
-                half(e as u32, b),
-            );
+            let child_crease = edge_is_crease(s, || {
+                (
+                    child_vertex_sharpness[nv + e],
+                    half(e as u32, a),
+                    half(e as u32, b),
+                )
+            });
             if child_crease {
                 add::<C>(o, 0.5, at(a));
                 add::<C>(o, 0.5, at(b));
@@ -141,6 +144,7 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         .enumerate()
         .with_min_len(MIN)
         .for_each(|(v, o)| {
+            let o = group::<C>(o);
             let nfaces = parent.vertex_faces.row(v).len();
             if nfaces == 0 {
                 o.copy_from_slice(at(v as u32));

@@ -45,7 +45,7 @@ pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape}
 pub use topology::{Level, INFINITELY_SHARP};
 use topology::{Rows, VertexRings};
 
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
@@ -116,6 +116,27 @@ pub struct Refiner {
     scheme: Scheme,
     boundary: Boundary,
     creasing: Creasing,
+    /// The intermediate levels' buffer of the last interpolation, kept so
+    /// that interpolating again (the next attribute, the next frame)
+    /// neither allocates nor faults pages in.
+    scratch: Scratch,
+}
+
+/// A reusable buffer; not part of a refiner's value (clones start empty,
+/// and it never makes two refiners unequal).
+#[derive(Debug, Default)]
+struct Scratch(Mutex<Vec<f64>>);
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch::default()
+    }
+}
+
+impl PartialEq for Scratch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Refiner {
@@ -228,6 +249,7 @@ impl Refiner {
             scheme,
             boundary,
             creasing,
+            scratch: Scratch::default(),
         }
     }
 
@@ -328,10 +350,20 @@ impl Refiner {
         }
         // Levels alternate between `out` and one scratch buffer so that
         // level l lands in `out`.
-        let mut scratch = match l {
-            1 => Vec::new(),
-            _ => vec![0.0; components * self.num_vertices(l - 1)],
-        };
+        // The cached buffer, unless another thread is using it.
+        let mut cached = self.scratch.0.try_lock().ok();
+        let mut scratch = cached
+            .as_deref_mut()
+            .map(std::mem::take)
+            .unwrap_or_default();
+        if l > 1 {
+            // Read at scattered places: 2 MiB pages spare most TLB misses.
+            let n = components * self.num_vertices(l - 1);
+            if scratch.capacity() < n {
+                scratch = crate::grid::output_buffer(n)?;
+            }
+            scratch.resize(n, 0.0);
+        }
         for k in 1..=l {
             let (n, np) = (
                 components * self.num_vertices(k),
@@ -375,6 +407,9 @@ impl Refiner {
                     loop_scheme::interpolate(&step, src, dst, components);
                 }
             }
+        }
+        if let Some(cached) = cached.as_deref_mut() {
+            *cached = scratch;
         }
         Ok(())
     }

@@ -14,7 +14,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{par_rows_mut, Level, Rows, INFINITELY_SHARP};
+use super::topology::{collected, filled, par_rows_mut, Level, Rows, INFINITELY_SHARP};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -47,7 +47,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         [a.min(b), a.max(b)]
     };
 
-    let mut face_edges = vec![0u32; 4 * corners];
+    let mut face_edges = filled(4 * corners, 0u32);
     par_rows_mut(&mut face_edges, fo, 4, |f, out| {
         let face = parent.face(f);
         let fe = parent.face_edge_row(f);
@@ -75,7 +75,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     } = split_faces(parent, creasing);
 
     // Edges: interior ones by face, then halves by edge.
-    let mut edges = vec![[0u32; 2]; corners + 2 * ne];
+    let mut edges = filled(corners + 2 * ne, [0u32; 2]);
     let (interior, halves) = edges.split_at_mut(corners);
     par_rows_mut(interior, fo, 1, |f, out| {
         for (x, &e) in out.iter_mut().zip(parent.face_edge_row(f)) {
@@ -95,16 +95,18 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     // Edge faces: two per interior edge, then each half has its parent
     // edge's face count.
     let half_base = 2 * corners as u32;
-    let mut ef_offsets: Vec<u32> = (0..=corners as u32)
-        .into_par_iter()
-        .map(|k| 2 * k)
-        .collect();
-    ef_offsets.par_extend((0..2 * ne).into_par_iter().map(|h| {
-        let (e, i) = (h / 2, h % 2);
-        let n = efo[e + 1] - efo[e];
-        half_base + 2 * efo[e] + n * (i as u32 + 1)
-    }));
-    let mut ef = vec![0u32; ef_offsets[corners + 2 * ne] as usize];
+    let ef_offsets = collected(
+        &[],
+        (0..corners + 1)
+            .into_par_iter()
+            .map(|k| 2 * k as u32)
+            .chain((0..2 * ne).into_par_iter().map(|h| {
+                let (e, i) = (h / 2, h % 2);
+                let n = efo[e + 1] - efo[e];
+                half_base + 2 * efo[e] + n * (i as u32 + 1)
+            })),
+    );
+    let mut ef = filled(ef_offsets[corners + 2 * ne] as usize, 0u32);
     let (ef_interior, ef_halves) = ef.split_at_mut(2 * corners);
     par_rows_mut(ef_interior, fo, 2, |f, out| {
         for (pair, &e) in out.chunks_exact_mut(2).zip(parent.face_edge_row(f)) {
@@ -134,7 +136,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         fo.par_iter().map(|&o| vf_total + o),
         efo.par_iter().map(|&o| vf_total + corners as u32 + 2 * o),
     );
-    let mut vf = vec![0u32; vf_offsets[nv + nf + ne] as usize];
+    let mut vf = filled(vf_offsets[nv + nf + ne] as usize, 0u32);
     let (vf_v, rest) = vf.split_at_mut(vf_total as usize);
     let (vf_f, vf_e) = rest.split_at_mut(corners);
     par_rows_mut(vf_v, vfo, 1, |v, out| {
@@ -171,7 +173,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         fo.par_iter().map(|&o| ve_total + o),
         edge_rows.par_iter().map(|&o| ve_total + corners as u32 + o),
     );
-    let mut ve = vec![0u32; ve_offsets[nv + nf + ne] as usize];
+    let mut ve = filled(ve_offsets[nv + nf + ne] as usize, 0u32);
     let (ve_v, rest) = ve.split_at_mut(ve_total as usize);
     let (ve_f, ve_e) = rest.split_at_mut(corners);
     par_rows_mut(ve_v, veo, 1, |v, out| {
@@ -236,7 +238,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
     let edge_child = |e: u32| (nv + nf) as u32 + e;
 
     // One quad per parent corner.
-    let mut items = vec![0u32; 4 * corners];
+    let mut items = filled(4 * corners, 0u32);
     par_rows_mut(&mut items, fo, 4, |f, out| {
         let face = parent.face(f);
         let fe = parent.face_edge_row(f);
@@ -255,19 +257,16 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         }
     });
     let faces = Rows {
-        offsets: (0..=corners as u32)
-            .into_par_iter()
-            .map(|k| 4 * k)
-            .collect(),
+        offsets: collected(&[], (0..corners + 1).into_par_iter().map(|k| 4 * k as u32)),
         items,
     };
-    let mut holes = vec![false; corners];
+    let mut holes = filled(corners, false);
     par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
 
     // Sharpness: interior edges smooth, halves decayed; vertex children
     // decayed, face children smooth, and the child of an edge whose two
     // faces run along it the same way non-manifold (infinitely sharp).
-    let mut edge_sharpness = vec![0.0f32; corners + 2 * ne];
+    let mut edge_sharpness = filled(corners + 2 * ne, 0.0f32);
     edge_sharpness[corners..]
         .par_chunks_mut(2)
         .enumerate()
@@ -282,7 +281,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
                 ]);
             }
         });
-    let mut vertex_sharpness = vec![0.0f32; nv + nf + ne];
+    let mut vertex_sharpness = filled(nv + nf + ne, 0.0f32);
     vertex_sharpness[..nv]
         .par_iter_mut()
         .zip(&parent.vertex_sharpness)
@@ -318,10 +317,7 @@ fn section_offsets(
     face: impl IndexedParallelIterator<Item = u32>,
     edge: impl IndexedParallelIterator<Item = u32>,
 ) -> Vec<u32> {
-    let mut offsets = vertex.to_vec();
-    offsets.par_extend(face.skip(1));
-    offsets.par_extend(edge.skip(1));
-    offsets
+    collected(vertex, face.skip(1).chain(edge.skip(1)))
 }
 
 #[cfg(test)]

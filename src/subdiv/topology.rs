@@ -56,6 +56,30 @@ pub(crate) fn par_rows_mut<T: Send>(
     });
 }
 
+/// `n` copies of `x` in memory advised (on Linux) to be transparent huge
+/// pages: a refined level's arrays are large and freshly allocated, and
+/// faulting them in 4 KiB at a time costs about as much as filling them.
+/// For a zero `x` the allocator hands out pages the kernel has not yet
+/// faulted in (zeroed as they are), so the advice comes before any write.
+pub(crate) fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
+    let v = vec![x; n];
+    #[cfg(target_os = "linux")]
+    crate::grid::advise_huge_pages(v.as_ptr() as usize, n * std::mem::size_of::<T>());
+    v
+}
+
+/// `head` followed by the items of `tail`, in memory advised to be huge
+/// pages as for [`filled`].
+pub(crate) fn collected<T: Copy + Send>(
+    head: &[T],
+    tail: impl IndexedParallelIterator<Item = T>,
+) -> Vec<T> {
+    let mut v = crate::grid::output_buffer(head.len() + tail.len()).unwrap_or_default();
+    v.extend_from_slice(head);
+    v.par_extend(tail);
+    v
+}
+
 impl Rows {
     /// Rows of `n` lists from (row, item) pairs, items in pair order.
     fn from_pairs(n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> Self {
@@ -419,7 +443,7 @@ impl VertexRings {
                         .all(|&e| level.edge_sharpness[e as usize] <= 0.0)
             })
             .collect();
-        let mut far = vec![0u32; level.vertex_edges.items.len()];
+        let mut far = filled(level.vertex_edges.items.len(), 0u32);
         par_rows_mut(&mut far, &level.vertex_edges.offsets, 1, |v, out| {
             for (x, &e) in out.iter_mut().zip(level.vertex_edges.row(v)) {
                 let [a, b] = level.edges[e as usize];

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
 use super::quad_split::ChildFaces;
-use super::topology::{par_rows_mut, Level, Rows, INFINITELY_SHARP};
+use super::topology::{collected, filled, par_rows_mut, Level, Rows, INFINITELY_SHARP};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -48,7 +48,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             .expect("edge of face") as u32
     };
 
-    let mut face_edges = vec![0u32; 12 * nf];
+    let mut face_edges = filled(12 * nf, 0u32);
     face_edges
         .par_chunks_mut(12)
         .enumerate()
@@ -81,7 +81,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
 
     // Edges: the middle triangles' by face, then halves by edge.
     let edge_child = |e: u32| nv as u32 + e;
-    let mut edges = vec![[0u32; 2]; interior + 2 * ne];
+    let mut edges = filled(interior + 2 * ne, [0u32; 2]);
     let (inner, halves) = edges.split_at_mut(interior);
     inner
         .par_chunks_mut(3)
@@ -106,16 +106,18 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     // Edge faces: a middle edge has its corner child and the middle child;
     // each half the corner child of each of its parent edge's faces.
     let half_base = 2 * interior as u32;
-    let mut ef_offsets: Vec<u32> = (0..=interior as u32)
-        .into_par_iter()
-        .map(|k| 2 * k)
-        .collect();
-    ef_offsets.par_extend((0..2 * ne).into_par_iter().map(|h| {
-        let (e, i) = (h / 2, h % 2);
-        let n = efo[e + 1] - efo[e];
-        half_base + 2 * efo[e] + n * (i as u32 + 1)
-    }));
-    let mut ef = vec![0u32; ef_offsets[interior + 2 * ne] as usize];
+    let ef_offsets = collected(
+        &[],
+        (0..interior + 1)
+            .into_par_iter()
+            .map(|k| 2 * k as u32)
+            .chain((0..2 * ne).into_par_iter().map(|h| {
+                let (e, i) = (h / 2, h % 2);
+                let n = efo[e + 1] - efo[e];
+                half_base + 2 * efo[e] + n * (i as u32 + 1)
+            })),
+    );
+    let mut ef = filled(ef_offsets[interior + 2 * ne] as usize, 0u32);
     let (ef_inner, ef_halves) = ef.split_at_mut(2 * interior);
     ef_inner
         .par_chunks_mut(6)
@@ -144,9 +146,8 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     // at both ends of the edge, then the middle one).
     let vfo = &parent.vertex_faces.offsets;
     let vf_total = vfo[nv];
-    let mut vf_offsets = vfo.clone();
-    vf_offsets.par_extend(efo[1..].par_iter().map(|&o| vf_total + 3 * o));
-    let mut vf = vec![0u32; vf_offsets[nv + ne] as usize];
+    let vf_offsets = collected(vfo, efo[1..].par_iter().map(|&o| vf_total + 3 * o));
+    let mut vf = filled(vf_offsets[nv + ne] as usize, 0u32);
     let (vf_v, vf_e) = vf.split_at_mut(vf_total as usize);
     par_rows_mut(vf_v, vfo, 1, |v, out| {
         for (x, &f) in out.iter_mut().zip(parent.vertex_faces.row(v)) {
@@ -173,9 +174,8 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         .into_par_iter()
         .map(|e| 2 * efo[e] + 2 * e as u32)
         .collect();
-    let mut ve_offsets = veo.clone();
-    ve_offsets.par_extend(edge_rows[1..].par_iter().map(|&o| ve_total + o));
-    let mut ve = vec![0u32; ve_offsets[nv + ne] as usize];
+    let ve_offsets = collected(veo, edge_rows[1..].par_iter().map(|&o| ve_total + o));
+    let mut ve = filled(ve_offsets[nv + ne] as usize, 0u32);
     let (ve_v, ve_e) = ve.split_at_mut(ve_total as usize);
     par_rows_mut(ve_v, veo, 1, |v, out| {
         for (x, &e) in out.iter_mut().zip(parent.vertex_edges.row(v)) {
@@ -221,7 +221,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         parent.num_edges(),
     );
     let edge_child = |e: u32| nv as u32 + e;
-    let mut items = vec![0u32; 12 * nf];
+    let mut items = filled(12 * nf, 0u32);
     items
         .par_chunks_mut(12)
         .enumerate()
@@ -233,10 +233,10 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
             out.copy_from_slice(&[t[0], e0, e2, e0, t[1], e1, e2, e1, t[2], e1, e2, e0]);
         });
     let faces = Rows {
-        offsets: (0..=4 * nf as u32).into_par_iter().map(|k| 3 * k).collect(),
+        offsets: collected(&[], (0..4 * nf + 1).into_par_iter().map(|k| 3 * k as u32)),
         items,
     };
-    let mut holes = vec![false; 4 * nf];
+    let mut holes = filled(4 * nf, false);
     holes
         .par_chunks_mut(4)
         .zip(&parent.holes)
@@ -246,7 +246,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
     // Sharpness: middle edges smooth, halves decayed; vertex children
     // decayed, and the child of an edge whose two faces run along it the
     // same way non-manifold (infinitely sharp).
-    let mut edge_sharpness = vec![0.0f32; 3 * nf + 2 * ne];
+    let mut edge_sharpness = filled(3 * nf + 2 * ne, 0.0f32);
     edge_sharpness[3 * nf..]
         .par_chunks_mut(2)
         .enumerate()
@@ -260,7 +260,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
                 ]);
             }
         });
-    let mut vertex_sharpness = vec![0.0f32; nv + ne];
+    let mut vertex_sharpness = filled(nv + ne, 0.0f32);
     vertex_sharpness[..nv]
         .par_iter_mut()
         .zip(&parent.vertex_sharpness)

@@ -9,13 +9,17 @@ use super::crease::{rule, vertex_rules, Rule, VertexRules};
 use super::topology::{Level, VertexRings, INFINITELY_SHARP};
 
 /// Whether the point of an edge of sharpness `s` takes the crease mask:
-/// its child vertex (sharpness `cvs`, child edges `h0`, `h1`) is a crease
-/// vertex on the child level (Far's edge rule); otherwise it blends the
-/// smooth mask with weight s, which for Chaikin creasing may exceed 1.
-pub(crate) fn edge_is_crease(s: f32, cvs: f32, h0: f32, h1: f32) -> bool {
+/// its child vertex is a crease vertex on the child level (Far's edge
+/// rule); otherwise it blends the smooth mask with weight s, which for
+/// Chaikin creasing may exceed 1. `child()` gives the child vertex's
+/// sharpness and its two child edges' sharpness; it is read only for a
+/// semi-sharp edge, so smooth edges touch no child-level tags.
+pub(crate) fn edge_is_crease(s: f32, child: impl FnOnce() -> (f32, f32, f32)) -> bool {
     s > 0.0
-        && (s >= INFINITELY_SHARP
-            || rule(cvs, usize::from(h0 > 0.0) + usize::from(h1 > 0.0)) == Rule::Crease)
+        && (s >= INFINITELY_SHARP || {
+            let (cvs, h0, h1) = child();
+            rule(cvs, usize::from(h0 > 0.0) + usize::from(h1 > 0.0)) == Rule::Crease
+        })
 }
 
 /// A parent vertex as its masks see it.
