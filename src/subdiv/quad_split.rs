@@ -94,18 +94,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
 
     // Edge faces: two per interior edge, then each half has its parent
     // edge's face count.
-    let half_base = 2 * corners as u32;
-    let ef_offsets = collected(
-        &[],
-        (0..corners + 1)
-            .into_par_iter()
-            .map(|k| 2 * k as u32)
-            .chain((0..2 * ne).into_par_iter().map(|h| {
-                let (e, i) = (h / 2, h % 2);
-                let n = efo[e + 1] - efo[e];
-                half_base + 2 * efo[e] + n * (i as u32 + 1)
-            })),
-    );
+    let ef_offsets = child_edge_face_offsets(parent, corners);
     let mut ef = filled(ef_offsets[corners + 2 * ne] as usize, 0u32);
     let (ef_interior, ef_halves) = ef.split_at_mut(2 * corners);
     par_rows_mut(ef_interior, fo, 2, |f, out| {
@@ -306,6 +295,26 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         edge_sharpness,
         vertex_sharpness,
     }
+}
+
+/// The edge-face offsets of a child level whose first `inner` edges (those
+/// inside the parent's faces) have two faces each and whose other edges
+/// are the two halves of each parent edge, each with that edge's faces.
+pub(crate) fn child_edge_face_offsets(parent: &Level, inner: usize) -> Vec<u32> {
+    let efo = &parent.edge_faces.offsets;
+    let half_base = 2 * inner as u32;
+    let halves = (0..2 * parent.num_edges()).into_par_iter().map(|h| {
+        let (e, i) = (h / 2, h % 2);
+        let n = efo[e + 1] - efo[e];
+        half_base + 2 * efo[e] + n * (i as u32 + 1)
+    });
+    collected(
+        &[],
+        (0..inner + 1)
+            .into_par_iter()
+            .map(|k| 2 * k as u32)
+            .chain(halves),
+    )
 }
 
 /// The offsets of the child rows of a split: the vertex children's rows

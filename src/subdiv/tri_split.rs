@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::quad_split::ChildFaces;
+use super::quad_split::{child_edge_face_offsets, ChildFaces};
 use super::topology::{collected, filled, par_rows_mut, Level, Rows, INFINITELY_SHARP};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
@@ -105,18 +105,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
 
     // Edge faces: a middle edge has its corner child and the middle child;
     // each half the corner child of each of its parent edge's faces.
-    let half_base = 2 * interior as u32;
-    let ef_offsets = collected(
-        &[],
-        (0..interior + 1)
-            .into_par_iter()
-            .map(|k| 2 * k as u32)
-            .chain((0..2 * ne).into_par_iter().map(|h| {
-                let (e, i) = (h / 2, h % 2);
-                let n = efo[e + 1] - efo[e];
-                half_base + 2 * efo[e] + n * (i as u32 + 1)
-            })),
-    );
+    let ef_offsets = child_edge_face_offsets(parent, interior);
     let mut ef = filled(ef_offsets[interior + 2 * ne] as usize, 0u32);
     let (ef_inner, ef_halves) = ef.split_at_mut(2 * interior);
     ef_inner
