@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <time.h>
 
 namespace {
 
@@ -48,20 +49,36 @@ inline size_t parse_size(const char* s, const char* flag) {
     return static_cast<size_t>(v);
 }
 
+// CPU time of the whole process in seconds: on a shared machine it leaves
+// out the time other tenants hold the cores (for one-thread comparisons).
+inline double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Best of `runs` wall-clock times of `body` in seconds, printing each after
-// `label` (padded to `width` columns) and then the best.
+// `label` (padded to `width` columns) and then the best; with `cpu_best`,
+// also the best process CPU time, stored there.
 inline double best_of(int runs, const char* label, const std::function<void()>& body,
-                      int width = 34) {
-    double best = 1e300;
+                      int width = 34, double* cpu_best = nullptr) {
+    double best = 1e300, cpu = 1e300;
     std::printf("  %-*s", width, label);
     for (int r = 0; r < runs; ++r) {
+        const double c0 = process_cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         body();
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cpu = std::min(cpu, process_cpu_seconds() - c0);
         std::printf(" %8.4f s", s);
         best = std::min(best, s);
     }
-    std::printf("   best %.4f s\n", best);
+    std::printf("   best %.4f s", best);
+    if (cpu_best) {
+        *cpu_best = cpu;
+        std::printf(" (CPU %.4f s)", cpu);
+    }
+    std::printf("\n");
     std::fflush(stdout);
     return best;
 }

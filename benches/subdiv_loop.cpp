@@ -134,18 +134,22 @@ int main(int argc, char** argv) {
     auto tsr_interpolate = [&] { check(tsr_subdiv_interpolate(r, positions.data(), 3, out.data()), "interpolate"); };
     auto tsr_topology = [&] { tsr_topology_at(levels); };
 
-    const double ot = best_of(runs, "OpenSubdiv Far topology (serial)", osd_topology);
-    const double oi = best_of(runs, "OpenSubdiv primvar interpolation", osd_interpolate);
+    double ot_cpu = 0, oi_cpu = 0, tt_cpu = 0, ti_cpu = 0;
+    const double ot = best_of(runs, "OpenSubdiv Far topology (serial)", osd_topology, 34, &ot_cpu);
+    const double oi = best_of(runs, "OpenSubdiv primvar interpolation", osd_interpolate, 34, &oi_cpu);
     std::printf("  %zu faces, %zu vertices at level %zu; OpenSubdiv topology+interpolation %.1f Mfaces/s\n",
                 out_faces, out_vertices, levels, out_faces / (ot + oi) * 1e-6);
     for (uint32_t threads : {1u, 2u}) {
         check(tsr_set_num_threads(threads), "tsr_set_num_threads");
         std::printf("%u thread(s)\n", threads);
-        const double tt = best_of(runs, "Tessera topology", tsr_topology);
-        const double ti = best_of(runs, "Tessera interpolation", tsr_interpolate);
+        const double tt = best_of(runs, "Tessera topology", tsr_topology, 34, &tt_cpu);
+        const double ti = best_of(runs, "Tessera interpolation", tsr_interpolate, 34, &ti_cpu);
         std::printf("  Tessera topology+interpolation %.1f Mfaces/s\n", out_faces / (tt + ti) * 1e-6);
         std::printf("  ratios (OpenSubdiv time / Tessera time): topology %.2fx, interpolation %.2fx, both %.2fx\n",
                     ot / tt, oi / ti, (ot + oi) / (tt + ti));
+        if (threads == 1)
+            std::printf("  CPU-time ratios (1 thread): topology %.2fx, interpolation %.2fx\n", ot_cpu / tt_cpu,
+                        oi_cpu / ti_cpu);
     }
 
     // Whole pipeline against CGAL (level `levels`) and VTK (level `vtk_levels`).
@@ -187,14 +191,19 @@ int main(int argc, char** argv) {
         });
         std::printf("  level %zu: CGAL %.2f Mfaces/s, Tessera %.2f Mfaces/s; ratio (CGAL / Tessera) %.1fx\n", levels,
                     out_faces / cg * 1e-6, out_faces / tl * 1e-6, cg / tl);
-        const double vt = best_of(runs, "vtkLoopSubdivisionFilter", vtk);
-        const double tv = best_of(runs, "Tessera topology+interpolation", [&] {
-            tsr_topology_at(vtk_levels);
-            tsr_interpolate();
-        });
+        double vt_cpu = 0, tv_cpu = 0;
+        const double vt = best_of(runs, "vtkLoopSubdivisionFilter", vtk, 34, &vt_cpu);
+        const double tv = best_of(
+            runs, "Tessera topology+interpolation",
+            [&] {
+                tsr_topology_at(vtk_levels);
+                tsr_interpolate();
+            },
+            34, &tv_cpu);
         const double vf = static_cast<double>(filter->GetOutput()->GetNumberOfPolys());
         std::printf("  level %zu: VTK %.2f Mfaces/s, Tessera %.2f Mfaces/s; ratio (VTK / Tessera) %.1fx\n", vtk_levels,
                     vf / vt * 1e-6, vf / tv * 1e-6, vt / tv);
+        if (threads == 1) std::printf("  CPU-time ratio (VTK / Tessera, 1 thread) %.1fx\n", vt_cpu / tv_cpu);
     }
     tsr_subdiv_refiner_free(r);
     delete osd;
