@@ -359,10 +359,10 @@ impl Refiner {
         if l > 1 {
             // Read at scattered places: 2 MiB pages spare most TLB misses.
             let n = components * self.num_vertices(l - 1);
-            if scratch.capacity() < n {
-                scratch = crate::grid::output_buffer(n)?;
+            match scratch.capacity() < n {
+                true => scratch = topology::filled(n, 0.0),
+                false => scratch.resize(n, 0.0),
             }
-            scratch.resize(n, 0.0);
         }
         for k in 1..=l {
             let (n, np) = (
