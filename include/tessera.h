@@ -51,6 +51,12 @@
 #define TSR_BOUNDARY_EDGE_AND_CORNER 1
 
 /**
+ * `tsr_subdiv_options.boundary`: no boundary surface; the faces at
+ * vertices on boundary edges not tagged infinitely sharp are holes.
+ */
+#define TSR_BOUNDARY_NONE 2
+
+/**
  * `tsr_subdiv_options.triangles`: the plain Catmark rules.
  */
 #define TSR_TRIANGLES_CATMARK 0
@@ -548,8 +554,9 @@ typedef struct tsr_subdiv_options {
      */
     uint32_t struct_size;
     /**
-     * `TSR_BOUNDARY_EDGE_ONLY` (default) or `TSR_BOUNDARY_EDGE_AND_CORNER`
-     * (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY / _EDGE_AND_CORNER).
+     * `TSR_BOUNDARY_EDGE_ONLY` (default), `TSR_BOUNDARY_EDGE_AND_CORNER` or
+     * `TSR_BOUNDARY_NONE` (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY /
+     * _EDGE_AND_CORNER / _NONE).
      */
     uint32_t boundary;
     /**

@@ -1,8 +1,8 @@
 //! Catmull–Clark refinement against values worked out by hand from the
 //! Catmark rules: a cube's first level, fully sharp meshes that refine
 //! bilinearly, the linear blend of semi-sharp edges, boundary corners
-//! under both boundary rules, affine invariance of the stencils, holes
-//! and the error paths.
+//! under both boundary rules, affine invariance of the stencils, holes,
+//! the faces `Boundary::None` leaves out, and the error paths.
 
 use tessera::subdiv::{Boundary, CatmarkOptions, Refiner, Tags, TriangleRule, INFINITELY_SHARP};
 use tessera::surface::shapes;
@@ -188,6 +188,64 @@ fn holes_are_refined_but_not_output() {
     let full =
         Refiner::catmark(8, &o, &i, &Tags::default(), &CatmarkOptions::default(), 2).unwrap();
     assert_eq!(s.positions(), full.surface(2, &p).unwrap().positions());
+}
+
+/// An n × n open grid of unit quads (vertices row by row), and the same
+/// grid with each quad split along a diagonal.
+fn grid(n: u32) -> (Vec<[f64; 3]>, Vec<u32>, Vec<u32>) {
+    let p = (0..=n)
+        .flat_map(|j| (0..=n).map(move |i| [f64::from(i), f64::from(j), 0.0]))
+        .collect();
+    let (mut quads, mut tris) = (Vec::new(), Vec::new());
+    for j in 0..n {
+        for i in 0..n {
+            let v = i + (n + 1) * j;
+            let [a, b, c, d] = [v, v + 1, v + n + 2, v + n + 1];
+            quads.extend([a, b, c, d]);
+            tris.extend([a, b, c, a, c, d]);
+        }
+    }
+    (p, quads, tris)
+}
+
+/// Under `Boundary::None` the faces at boundary vertices are holes: of a
+/// 4 × 4 grid only the inner 2 × 2 quads (8 triangles) are output, and
+/// tagging the bottom boundary infinitely sharp keeps its two middle
+/// quads as well (OpenSubdiv's VTX_BOUNDARY_NONE; compared with it in
+/// compare_osd_catmark).
+#[test]
+fn no_boundary_interpolation_makes_boundary_faces_holes() {
+    let (p, quads, tris) = grid(4);
+    let o4: Vec<usize> = (0..=16).map(|f| 4 * f).collect();
+    let o3: Vec<usize> = (0..=32).map(|f| 3 * f).collect();
+    let none = CatmarkOptions {
+        boundary: Boundary::None,
+        ..Default::default()
+    };
+    let r = Refiner::catmark(25, &o4, &quads, &Tags::default(), &none, 1).unwrap();
+    assert_eq!(r.surface(1, &p).unwrap().num_faces(), 4 * 4);
+    let bottom = Tags {
+        creases: (0..4).map(|i| ([i, i + 1], INFINITELY_SHARP)).collect(),
+        ..Default::default()
+    };
+    let r = Refiner::catmark(25, &o4, &quads, &bottom, &none, 1).unwrap();
+    assert_eq!(r.surface(1, &p).unwrap().num_faces(), 6 * 4);
+    let loop_none = tessera::subdiv::LoopOptions {
+        boundary: Boundary::None,
+        ..Default::default()
+    };
+    let r = Refiner::loop_(25, &o3, &tris, &Tags::default(), &loop_none, 1).unwrap();
+    assert_eq!(r.surface(1, &p).unwrap().num_faces(), 8 * 4);
+    // Edge-only keeps every face.
+    let r = Refiner::catmark(
+        25,
+        &o4,
+        &quads,
+        &Tags::default(),
+        &CatmarkOptions::default(),
+        1,
+    );
+    assert_eq!(r.unwrap().surface(1, &p).unwrap().num_faces(), 16 * 4);
 }
 
 #[test]

@@ -1569,7 +1569,7 @@ private:
 /// regression defaults. Passes wherever the C struct is expected.
 struct SubdivOptions : tsr_subdiv_options {
     SubdivOptions() : tsr_subdiv_options(tsr_subdiv_options_default()) {}
-    /// TSR_BOUNDARY_EDGE_ONLY (default) or TSR_BOUNDARY_EDGE_AND_CORNER.
+    /// TSR_BOUNDARY_EDGE_ONLY (default), TSR_BOUNDARY_EDGE_AND_CORNER or TSR_BOUNDARY_NONE.
     SubdivOptions& with_boundary(uint32_t rule) {
         boundary = rule;
         return *this;

@@ -18,8 +18,9 @@ use crate::{Error, Result};
 pub struct tsr_subdiv_options {
     /// `sizeof(tsr_subdiv_options)`.
     pub struct_size: u32,
-    /// `TSR_BOUNDARY_EDGE_ONLY` (default) or `TSR_BOUNDARY_EDGE_AND_CORNER`
-    /// (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY / _EDGE_AND_CORNER).
+    /// `TSR_BOUNDARY_EDGE_ONLY` (default), `TSR_BOUNDARY_EDGE_AND_CORNER` or
+    /// `TSR_BOUNDARY_NONE` (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY /
+    /// _EDGE_AND_CORNER / _NONE).
     pub boundary: u32,
     /// `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
     /// (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
@@ -37,6 +38,9 @@ pub struct tsr_subdiv_options {
 pub const TSR_BOUNDARY_EDGE_ONLY: u32 = 0;
 /// `tsr_subdiv_options.boundary`: valence-2 corners sharp as well.
 pub const TSR_BOUNDARY_EDGE_AND_CORNER: u32 = 1;
+/// `tsr_subdiv_options.boundary`: no boundary surface; the faces at
+/// vertices on boundary edges not tagged infinitely sharp are holes.
+pub const TSR_BOUNDARY_NONE: u32 = 2;
 /// `tsr_subdiv_options.triangles`: the plain Catmark rules.
 pub const TSR_TRIANGLES_CATMARK: u32 = 0;
 /// `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
@@ -132,9 +136,10 @@ fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
     let boundary = match o.boundary {
         TSR_BOUNDARY_EDGE_ONLY => Boundary::EdgeOnly,
         TSR_BOUNDARY_EDGE_AND_CORNER => Boundary::EdgeAndCorner,
+        TSR_BOUNDARY_NONE => Boundary::None,
         v => {
             return Err(Error::invalid(format!(
-                "options.boundary is {v}, expected 0 or 1"
+                "options.boundary is {v}, expected 0, 1 or 2"
             )))
         }
     };

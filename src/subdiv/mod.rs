@@ -52,7 +52,8 @@ use crate::{Error, Result};
 
 /// How boundaries are interpolated (OpenSubdiv's
 /// `VtxBoundaryInterpolation`). Boundary edges are infinitely sharp under
-/// both; the difference is a corner with one face and two edges.
+/// all three; edge-only and edge-and-corner differ at a corner with one
+/// face and two edges.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Boundary {
     /// A valence-2 corner follows the crease rule (1/8, 3/4, 1/8) and the
@@ -61,6 +62,10 @@ pub enum Boundary {
     EdgeOnly,
     /// A valence-2 corner is infinitely sharp: it stays where it is.
     EdgeAndCorner,
+    /// No boundary surface (`VTX_BOUNDARY_NONE`): every face at a vertex
+    /// on a boundary edge not tagged infinitely sharp becomes a hole, which
+    /// still shapes its neighbours but is not output.
+    None,
 }
 
 /// Catmull–Clark options; the defaults are OpenSubdiv's regression
@@ -430,7 +435,10 @@ impl Refiner {
 }
 
 /// The base level of a refinement, with valence-2 corners made infinitely
-/// sharp under [`Boundary::EdgeAndCorner`].
+/// sharp under [`Boundary::EdgeAndCorner`], and the faces at open
+/// boundaries made holes under [`Boundary::None`] (as OpenSubdiv does: a
+/// vertex counts when one of its boundary edges has no infinitely sharp
+/// tag of its own).
 fn base_level(
     num_vertices: usize,
     offsets: &[usize],
@@ -446,11 +454,36 @@ fn base_level(
         &tags.corners,
         &tags.holes,
     )?;
-    if boundary == Boundary::EdgeAndCorner {
-        for v in 0..base.num_vertices() {
-            if base.vertex_faces.row(v).len() == 1 && base.vertex_edges.row(v).len() == 2 {
-                base.vertex_sharpness[v] = INFINITELY_SHARP;
+    match boundary {
+        Boundary::EdgeOnly => {}
+        Boundary::EdgeAndCorner => {
+            for v in 0..base.num_vertices() {
+                if base.vertex_faces.row(v).len() == 1 && base.vertex_edges.row(v).len() == 2 {
+                    base.vertex_sharpness[v] = INFINITELY_SHARP;
+                }
             }
+        }
+        Boundary::None => {
+            let tagged: std::collections::HashSet<[u32; 2]> = tags
+                .creases
+                .iter()
+                .filter(|&&(_, s)| s >= INFINITELY_SHARP)
+                .map(|&([a, b], _)| [a.min(b), a.max(b)])
+                .collect();
+            let open = |e: u32| {
+                let [a, b] = base.edges[e as usize];
+                base.edge_faces.row(e as usize).len() == 1
+                    && !tagged.contains(&[a.min(b), a.max(b)])
+            };
+            let mut holes = base.holes.clone();
+            for v in 0..base.num_vertices() {
+                if base.vertex_edges.row(v).iter().any(|&e| open(e)) {
+                    for &f in base.vertex_faces.row(v) {
+                        holes[f as usize] = true;
+                    }
+                }
+            }
+            base.holes = holes;
         }
     }
     Ok(base)

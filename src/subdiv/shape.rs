@@ -12,8 +12,8 @@
 //!   pairs instead: the two agree on one-edge tags, `2/1/0 v0 v1 s`.
 //! * `corner n/1/0 v… s` or `n/n/0`: vertex sharpness.
 //! * `hole n/0/0 f…`: hole faces.
-//! * `interpolateboundary 1/0/0 k`: RenderMan numbering, 1 edge-and-corner,
-//!   2 edge-only (0, no boundary interpolation, is not supported).
+//! * `interpolateboundary 1/0/0 k`: RenderMan numbering, 0 none, 1
+//!   edge-and-corner, 2 edge-only.
 //! * `creasemethod 0/0/1 uniform|normal|chaikin`.
 //! * `smoothtriangles 0/0/1 catmark|smooth`, or `1/0/0 0|1`.
 //! * `facevaryinginterpolateboundary 1/0/0 k` is checked and ignored (there
@@ -239,14 +239,10 @@ fn apply_tag(
             shape.boundary = match a.ints[0] {
                 1 => Boundary::EdgeAndCorner,
                 2 => Boundary::EdgeOnly,
-                0 => {
-                    return Err(
-                        "interpolateboundary 0 (no boundary interpolation) is not supported".into(),
-                    )
-                }
+                0 => Boundary::None,
                 k => {
                     return Err(format!(
-                        "interpolateboundary {k}: expected 1 (edge and corner) or 2 (edge only)"
+                        "interpolateboundary {k}: expected 0 (none), 1 (edge and corner) or 2 (edge only)"
                     ))
                 }
             };
@@ -292,8 +288,10 @@ fn apply_tag(
 /// the order [`read_shape`] reads them back to the same shape.
 pub fn tag_records(shape: &SubdivShape) -> Vec<String> {
     let mut out = Vec::new();
-    if shape.boundary == Boundary::EdgeAndCorner {
-        out.push("interpolateboundary 1/0/0 1".to_owned());
+    match shape.boundary {
+        Boundary::EdgeOnly => {}
+        Boundary::EdgeAndCorner => out.push("interpolateboundary 1/0/0 1".to_owned()),
+        Boundary::None => out.push("interpolateboundary 1/0/0 0".to_owned()),
     }
     if shape.crease_method == Creasing::Chaikin {
         out.push("creasemethod 0/0/1 chaikin".to_owned());

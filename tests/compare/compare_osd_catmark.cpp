@@ -11,7 +11,8 @@
 // (both triangle rules); a torus of 8x6 quads; a cube with a hole; the
 // creased cube and a torus with a ring of creases of varying sharpness
 // under Chaikin creasing (and the ring under uniform creasing); a
-// non-manifold mesh (a fin, two faces along an edge the same way, a bowtie).
+// non-manifold mesh (a fin, two faces along an edge the same way, a bowtie);
+// an open 4x4 grid under VTX_BOUNDARY_NONE.
 #include <tessera.h>
 
 #include "compare_common.hpp"
@@ -39,6 +40,7 @@ struct Mesh {
     std::vector<float> corner_sharpness;
     std::vector<int> holes;
     bool edge_and_corner = false;
+    bool no_boundary = false;  // VTX_BOUNDARY_NONE
     bool smooth_triangles = false;
     bool chaikin = false;
 };
@@ -95,6 +97,28 @@ Mesh grid(bool edge_and_corner) {
             const int v = i + 4 * j;
             add_face(m, {v, v + 1, v + 5, v + 4});
         }
+    return m;
+}
+
+// A 4x4 open quad grid under VTX_BOUNDARY_NONE, its bottom boundary tagged
+// infinitely sharp: the faces at vertices on the other (open) boundary
+// edges become holes, the bottom middle faces and the inner 2x2 stay.
+Mesh grid_without_boundary() {
+    Mesh m;
+    m.name = "open 4x4 grid, VTX_BOUNDARY_NONE, bottom edge sharp";
+    m.no_boundary = true;
+    for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 5; ++i)
+            m.positions.insert(m.positions.end(), {double(i), double(j), 0.1 * ((i * 3 + j * 5) % 4)});
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const int v = i + 5 * j;
+            add_face(m, {v, v + 1, v + 6, v + 5});
+        }
+    for (int i = 0; i < 4; ++i) {
+        m.crease_pairs.insert(m.crease_pairs.end(), {i, i + 1});
+        m.crease_sharpness.push_back(10.0f);
+    }
     return m;
 }
 
@@ -205,8 +229,9 @@ void compare(const Mesh& m, int levels) {
     desc.numHoles = static_cast<int>(m.holes.size());
     desc.holeIndices = m.holes.data();
     Sdc::Options o;
-    o.SetVtxBoundaryInterpolation(m.edge_and_corner ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
-                                                    : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+    o.SetVtxBoundaryInterpolation(m.no_boundary       ? Sdc::Options::VTX_BOUNDARY_NONE
+                                  : m.edge_and_corner ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
+                                                      : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
     o.SetCreasingMethod(m.chaikin ? Sdc::Options::CREASE_CHAIKIN : Sdc::Options::CREASE_UNIFORM);
     o.SetTriangleSubdivision(m.smooth_triangles ? Sdc::Options::TRI_SUB_SMOOTH : Sdc::Options::TRI_SUB_CATMARK);
     using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
@@ -240,7 +265,9 @@ void compare(const Mesh& m, int levels) {
     tags.n_holes = holes.size();
     tags.holes = holes.data();
     tsr_subdiv_options opts = tsr_subdiv_options_default();
-    opts.boundary = m.edge_and_corner ? TSR_BOUNDARY_EDGE_AND_CORNER : TSR_BOUNDARY_EDGE_ONLY;
+    opts.boundary = m.no_boundary       ? TSR_BOUNDARY_NONE
+                    : m.edge_and_corner ? TSR_BOUNDARY_EDGE_AND_CORNER
+                                        : TSR_BOUNDARY_EDGE_ONLY;
     opts.triangles = m.smooth_triangles ? TSR_TRIANGLES_SMOOTH : TSR_TRIANGLES_CATMARK;
     opts.creasing = m.chaikin ? TSR_CREASING_CHAIKIN : TSR_CREASING_UNIFORM;
     tsr_surface* s = nullptr;
@@ -286,6 +313,8 @@ void compare(const Mesh& m, int levels) {
     expect(same_count, "same vertex count as OpenSubdiv");
     expect(same_count && worst <= 1e-12 * diag, "positions within 1e-12 of the bounding-box diagonal");
     expect(same_faces, "same faces in the same order (holes left out)");
+    if (m.no_boundary)  // 6 of the 16 base faces stay (see grid_without_boundary)
+        expect(n_faces == (size_t{6} << (2 * (levels - 1))) * 4, "VTX_BOUNDARY_NONE keeps 6 of 16 faces");
     tsr_surface_free(s);
     delete r;
 }
@@ -296,7 +325,8 @@ int main() {
     std::printf("OpenSubdiv %d.%d.%d\n", OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
     const Mesh meshes[] = {cube(),       creased_cube(), grid(false), grid(true),
                            mixed(false), mixed(true),    torus(),     holed_cube(),
-                           chaikin_cube(), crease_ring(false), crease_ring(true), non_manifold()};
+                           chaikin_cube(), crease_ring(false), crease_ring(true), non_manifold(),
+                           grid_without_boundary()};
     for (const Mesh& m : meshes)
         for (int levels = 1; levels <= 4; ++levels) compare(m, levels);
     return failures ? 1 : 0;

@@ -44,6 +44,7 @@ pub enum LoopWeightsName {
 pub enum BoundaryName {
     EdgeOnly,
     EdgeAndCorner,
+    None,
 }
 
 /// `--triangles`.
@@ -115,6 +116,7 @@ fn shape(args: &SubdivideArgs) -> Result<SubdivShape> {
     match args.boundary {
         Some(BoundaryName::EdgeOnly) => shape.boundary = Boundary::EdgeOnly,
         Some(BoundaryName::EdgeAndCorner) => shape.boundary = Boundary::EdgeAndCorner,
+        Some(BoundaryName::None) => shape.boundary = Boundary::None,
         None => {}
     }
     match args.triangles {

@@ -110,6 +110,9 @@ fn writes_shapes_that_read_back_bit_for_bit() {
     };
     assert_eq!(bits(&back.mesh), bits(&shape.mesh));
     assert_eq!(back, shape);
+    shape.boundary = Boundary::None;
+    write_shape(&shape, &path).unwrap();
+    assert_eq!(read_shape(&path).unwrap().boundary, Boundary::None);
     let e = write_shape(&shape, &dir.join("s.ply")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::InvalidArgument);
 }
@@ -148,12 +151,8 @@ fn bad_tags_are_parse_errors_naming_the_line() {
         ("t hole 1/0/0 6", "hole face 6 is out of range (there are 6"),
         ("t hole 1/0/0 1.5", "hole: \"1.5\" is not an integer"),
         (
-            "t interpolateboundary 1/0/0 0",
-            "interpolateboundary 0 (no boundary interpolation) is not supported",
-        ),
-        (
             "t interpolateboundary 1/0/0 3",
-            "interpolateboundary 3: expected 1",
+            "interpolateboundary 3: expected 0 (none)",
         ),
         (
             "t interpolateboundary 0/0/1 edge",
