@@ -421,7 +421,9 @@ fn evaluator_errors() {
 /// Regression: exactly on an infinitely sharp edge the derivatives are
 /// those of the face's own surface (the crease box-spline patch), checked
 /// against one-sided second-order differences stepping into the face, on
-/// edges at v = 0, u = 0 and u + v = 1.
+/// edges at v = 0, u = 0 and u + v = 1: inside sub-triangle edges, and at
+/// crease vertices of levels 1 and 2 (a = 1/4, 1/2, 3/4), where the crease
+/// masks of the face's own sector give them, on both sides of the crease.
 #[test]
 fn derivatives_on_sharp_edges_are_one_sided() {
     let m = creased_tetrahedron();
@@ -441,7 +443,7 @@ fn derivatives_on_sharp_edges_are_one_sided() {
             if !sharp(fv[e], fv[(e + 1) % 3]) {
                 continue;
             }
-            for a in [0.3, 0.55, 0.8] {
+            for a in [0.25, 0.3, 0.5, 0.55, 0.75, 0.8] {
                 // The point, the direction along the edge and the one into
                 // the face, in (u, v).
                 let (p, along, inward): ([f64; 2], [f64; 2], [f64; 2]) = match e {
@@ -471,7 +473,7 @@ fn derivatives_on_sharp_edges_are_one_sided() {
             }
         }
     }
-    assert_eq!(checked, 18);
+    assert_eq!(checked, 36);
 }
 
 /// Regression: with Chaikin creasing a ring of semi-sharp edges of varying

@@ -25,9 +25,8 @@
 // valence 6), an icosahedron (all valence 5), an open fan under both
 // boundary rules, a tetrahedron with creases of sharpness 1, 2.5, infinity
 // and 0.5 and a sharp corner, the torus with a ring of semi-sharp creases
-// (Chaikin), and the same ring with uniform creasing. One known Tessera
-// mismatch is printed, not counted (Mesh::known_derivatives). Skipped (exit
-// 77 through skip_missing) without OpenSubdiv.
+// (Chaikin), and the same ring with uniform creasing. Skipped (exit 77
+// through skip_missing) without OpenSubdiv.
 #include <tessera.h>
 
 #include "compare_common.hpp"
@@ -60,9 +59,6 @@ struct Mesh {
     bool edge_and_corner = false;
     bool chaikin = false;
     std::string label;
-    // A known Tessera mismatch of du, dv on LOOP patches (docs/subdiv-limit.md
-    // §4): printed but not counted; values are still checked.
-    const char* known_derivatives = nullptr;
 };
 
 struct Point {
@@ -92,8 +88,6 @@ Mesh creased_tetrahedron() {
     m.crease_sharpness = {1.0f, 2.5f, 10.0f, 0.5f};
     m.corners = {1};
     m.corner_sharpness = {10.0f};
-    m.known_derivatives = "du, dv at sub-triangle corners on the infinitely sharp edge 2-3 (crease vertices) "
-                          "use the crease masks' tangents, not the one-sided derivatives";
     return m;
 }
 
@@ -264,11 +258,7 @@ void compare(const Mesh& m) {
                 m.label.c_str(), faces.size(), reg.n, reg.value / diag, reg.deriv / diag, cap.n, cap.value / diag,
                 cap.deriv / diag);
     expect(reg.value <= 1e-12 * diag, "LOOP patches: values within 1e-12 of the diagonal");
-    if (m.known_derivatives)
-        std::printf("  [known mismatch, not counted: %s] LOOP patches: du, dv %s 1e-10\n", m.known_derivatives,
-                    reg.deriv <= 1e-10 * diag ? "within" : "NOT within");
-    else
-        expect(reg.deriv <= 1e-10 * diag, "LOOP patches: du, dv within 1e-10 of the diagonal");
+    expect(reg.deriv <= 1e-10 * diag, "LOOP patches: du, dv within 1e-10 of the diagonal");
     expect(cap.value <= 1e-3 * diag, "end caps: values within 1e-3 of the diagonal");
     tsr_subdiv_evaluator_free(ev);
     delete pt;

@@ -3,7 +3,8 @@
 //! masks at a triangle's corner with derivatives along its ptex (u, v).
 
 use super::{
-    face_with, loop_masks, ring, rule_of, Incidence, Level, LoopWeights, Rule, INFINITELY_SHARP,
+    face_with, loop_masks, ring, rule_of, Incidence, Level, LoopWeights, Ring, Rule,
+    INFINITELY_SHARP,
 };
 
 /// Bernstein–Bézier ordinates (×24) over the patch triangle of the box
@@ -232,12 +233,13 @@ fn basis_weights(s: f64, t: f64) -> [[f64; 3]; 12] {
 /// derivative along the face's edge e out of the corner is taken as
 /// (cos φ T1 + sin φ T2) / 3, φ the edge's angle in the masks' frame: 2πe/n
 /// at a smooth vertex; at a crease, π spread evenly over the sector holding
-/// the face (from the crease's first sharp edge, or down to it from −π in
-/// the other sector of an interior crease; the trailing edge of a one-face
-/// sector at a right angle to the leading one). This is the patch derivative
-/// at valence-6 and regular crease vertices; at irregular ones it is a
-/// convention that spans the tangent plane with du × dv on the face's
-/// side. Corners take one-sided differences along the face's edges.
+/// the face from the sharp edge that opens it, with the masks of that
+/// sector (the cross tangent T2 is one-sided; the trailing edge of a
+/// one-face sector at a right angle to the leading one). This is the patch
+/// derivative at valence-6 and regular crease vertices, on either side of
+/// an interior crease; at irregular ones it is a convention that spans the
+/// tangent plane with du × dv on the face's side. Corners take one-sided
+/// differences along the face's edges.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn corner_limit(
     level: &Level,
@@ -252,8 +254,25 @@ pub(super) fn corner_limit(
 ) {
     let fv = level.face(face);
     let p = fv[k];
-    let r = ring(level, inc, p, Some(face as u32));
-    let rule = rule_of(level.vertex_sharpness(p as usize), &r);
+    let mut r = ring(level, inc, p, Some(face as u32));
+    let mut rule = rule_of(level.vertex_sharpness(p as usize), &r);
+    let ne = r.edges.len();
+    let at = |r: &Ring| {
+        r.faces
+            .iter()
+            .position(|x| x.0 as usize == face)
+            .expect("face around its corner")
+    };
+    // The crease masks' T2 is the one-sided tangent into the sector from
+    // the first sharp edge to the last; a face in the other sector of an
+    // interior crease takes the masks of the ring started at the last one.
+    if let Rule::Crease(c0, c1) = rule {
+        if r.interior && !(c0..c1).contains(&at(&r)) {
+            r.faces.rotate_left(c1);
+            r.edges.rotate_left(c1);
+            rule = Rule::Crease(0, ne - (c1 - c0));
+        }
+    }
     let m = loop_masks(&r, rule, weights);
     let mut acc = vec![0.0; 3 * c];
     let mut add = |v: u32, w: [f64; 3]| {
@@ -278,12 +297,7 @@ pub(super) fn corner_limit(
             .map(|x| values[a as usize * c + x] - values[p as usize * c + x])
             .collect()
     };
-    let ne = r.edges.len();
-    let i = r
-        .faces
-        .iter()
-        .position(|x| x.0 as usize == face)
-        .expect("face around its corner");
+    let i = at(&r);
     let pi = std::f64::consts::PI;
     let (lead, trail) = match rule {
         Rule::Corner => (diff(fv[(k + 1) % 3]), diff(fv[(k + 2) % 3])),
@@ -293,21 +307,14 @@ pub(super) fn corner_limit(
             (along(angle(i)), along(angle(i + 1)))
         }
         Rule::Crease(c0, c1) => {
-            let main = c0 <= i && i < c1;
-            let angle = |e: usize| {
-                if main {
-                    pi * (e - c0) as f64 / (c1 - c0) as f64
-                } else {
-                    let other = ne - (c1 - c0);
-                    -pi + pi * ((e + ne - c1) % ne) as f64 / other as f64
-                }
-            };
-            let sector = if main { c1 - c0 } else { ne - (c1 - c0) };
+            // Modulo the ring: a crease along a non-manifold fin keeps its
+            // faces and edges in level order.
+            let angle = |e: usize| pi * ((e + ne - c0) % ne) as f64 / (c1 - c0) as f64;
             // A one-face sector spans π: its edges are collinear in the
             // frame, so the trailing direction is taken a right angle on.
-            let trail = match sector {
+            let trail = match c1 - c0 {
                 1 => angle(i) + pi / 2.0,
-                _ => angle((i + 1) % ne),
+                _ => angle(i + 1),
             };
             (along(angle(i)), along(trail))
         }
