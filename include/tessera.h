@@ -2004,9 +2004,9 @@ tsr_status tsr_subdiv_tag_features(const double *positions,
 /**
  * Catmull–Clark limit positions and tangents at the vertices of level
  * `level` of a refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
- * computes them there (for a refiner from `tsr_subdiv_refine_loop`, Loop's:
- * positions as OpenSubdiv's, tangents with each vertex's ring starting at
- * its lowest-numbered face): `base` (n_vertices·components doubles of the base
+ * computes them there (for a refiner from `tsr_subdiv_refine_loop`, Loop's,
+ * with each vertex's ring in OpenSubdiv's refined order): `base`
+ * (n_vertices·components doubles of the base
  * mesh) is interpolated to the level and the limit masks applied. Writes
  * level-vertices·components doubles to each of `out_positions`,
  * `out_tangents1`, `out_tangents2`. Errors: `TSR_ERROR_NULL_ARGUMENT`,

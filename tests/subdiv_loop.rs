@@ -2,10 +2,12 @@
 //! Loop rules: a tetrahedron's first level and its limit, fully sharp
 //! meshes that refine by midpoints, the linear blend of semi-sharp edges,
 //! boundary corners under both boundary rules, Warren's weights, affine
-//! invariance, holes and the error paths.
+//! invariance, holes, the ring order of refined limit stencils and the
+//! error paths.
 
 use tessera::subdiv::{
-    limit_loop, Boundary, LoopOptions, LoopWeights, Refiner, Tags, INFINITELY_SHARP,
+    limit_loop, limit_loop_refined, limit_stencils_loop_refined, Boundary, CatmarkOptions,
+    LoopOptions, LoopWeights, Refiner, Tags, INFINITELY_SHARP,
 };
 
 /// A regular tetrahedron centred on the origin (its vertices sum to 0).
@@ -142,6 +144,44 @@ fn limit_of_the_tetrahedron_by_hand() {
             );
         }
     }
+}
+
+#[test]
+fn refined_limit_rings_start_where_opensubdiv_refines_them() {
+    let (p, o, i) = tetrahedron();
+    let (r, _) = refine(&p, &o, &i, &Tags::default(), &LoopOptions::default(), 2);
+    for l in 0..=2 {
+        let flat: Vec<f64> = r.interpolate(&p.concat(), 3, l).unwrap();
+        let lone = limit_loop(r.level(l), Boundary::EdgeOnly, &flat, 3).unwrap();
+        let refined = limit_loop_refined(&r, l, &flat, 3).unwrap();
+        // The same position masks, summed in another order.
+        for (a, b) in lone.positions.iter().zip(&refined.positions) {
+            assert!((a - b).abs() < 1e-14, "level {l}: {a} vs {b}");
+        }
+        if l == 0 {
+            assert_eq!(lone, refined);
+        }
+    }
+    // Vertex 4 of level 1 is the child of edge 0 = (0, 1), whose first
+    // face is face 0 = (0, 1, 2): its ring starts at that face's child 1,
+    // [E0, V1, E1], so edge 0 of the valence-6 masks runs to vertex 1 and
+    // edge 3 to vertex 0 (T1 weights 1 and -1, no T2 weight).
+    let stencils = limit_stencils_loop_refined(&r, 1).unwrap();
+    let (idx, w) = stencils.stencil(4);
+    let weight = |v: u32| w[idx.iter().position(|&x| x == v).unwrap()];
+    assert_eq!(weight(1)[1..], [1.0, 0.0]);
+    assert_eq!(weight(0)[1..], [-1.0, 0.0]);
+    assert!(limit_stencils_loop_refined(&r, 3).is_err());
+    let quad = Refiner::catmark(
+        4,
+        &[0, 4],
+        &[0, 1, 2, 3],
+        &Tags::default(),
+        &CatmarkOptions::default(),
+        1,
+    )
+    .unwrap();
+    assert!(limit_stencils_loop_refined(&quad, 1).is_err());
 }
 
 #[test]

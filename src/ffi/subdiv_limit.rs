@@ -7,7 +7,7 @@ use super::subdiv::{
     loop_options_from_c, mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags,
 };
 use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
-use crate::subdiv::{limit_stencils_catmark, limit_stencils_loop, LimitEvaluator};
+use crate::subdiv::{limit_stencils_catmark, limit_stencils_loop_refined, LimitEvaluator};
 use crate::{Error, Result};
 
 fn count(n: usize, components: usize, what: &str) -> Result<usize> {
@@ -17,9 +17,9 @@ fn count(n: usize, components: usize, what: &str) -> Result<usize> {
 
 /// Catmull–Clark limit positions and tangents at the vertices of level
 /// `level` of a refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit`
-/// computes them there (for a refiner from `tsr_subdiv_refine_loop`, Loop's:
-/// positions as OpenSubdiv's, tangents with each vertex's ring starting at
-/// its lowest-numbered face): `base` (n_vertices·components doubles of the base
+/// computes them there (for a refiner from `tsr_subdiv_refine_loop`, Loop's,
+/// with each vertex's ring in OpenSubdiv's refined order): `base`
+/// (n_vertices·components doubles of the base
 /// mesh) is interpolated to the level and the limit masks applied. Writes
 /// level-vertices·components doubles to each of `out_positions`,
 /// `out_tangents1`, `out_tangents2`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
@@ -58,7 +58,7 @@ pub unsafe extern "C" fn tsr_subdiv_limit(
         let t2 = arg_slice_mut(out_tangents2, n, "out_tangents2")?;
         let limit = crate::parallel::install(|| {
             let stencils = match r.is_loop() {
-                true => limit_stencils_loop(r.level(l), r.boundary())?,
+                true => limit_stencils_loop_refined(r, l)?,
                 false => limit_stencils_catmark(r, l)?,
             };
             stencils.apply(&r.interpolate(base, components, l)?, components)

@@ -111,11 +111,15 @@ struct Ring {
     edges: Vec<(u32, f32)>,
     /// Faces and edges form one closed fan (so the ring may be rotated).
     interior: bool,
+    /// Faces and edges form one fan (open or closed); otherwise they are
+    /// in level order.
+    fan: bool,
 }
 
 /// The ring of `v`; an interior vertex starts at face `first` when given.
-/// A vertex whose faces do not form one fan (non-manifold, always a
-/// corner) keeps faces and edges in level order.
+/// A vertex whose faces do not form one fan (non-manifold: a corner, or a
+/// crease between the halves of a non-manifold edge) keeps faces and edges
+/// in level order.
 fn ring(level: &Level, inc: &Incidence, v: u32, first: Option<u32>) -> Ring {
     let fs = inc.faces(v);
     let neighbour = |&(f, j): &(u32, u32), step: usize| {
@@ -168,6 +172,7 @@ fn ring(level: &Level, inc: &Incidence, v: u32, first: Option<u32>) -> Ring {
             faces: order.iter().map(|&i| fs[i]).collect(),
             edges,
             interior,
+            fan: true,
         })
     };
     ordered().unwrap_or_else(|| Ring {
@@ -181,6 +186,7 @@ fn ring(level: &Level, inc: &Incidence, v: u32, first: Option<u32>) -> Ring {
             })
             .collect(),
         interior: false,
+        fan: false,
     })
 }
 
@@ -412,26 +418,35 @@ pub struct Limit {
 }
 
 impl LimitStencils {
+    /// `first`: the face each interior vertex's ring starts at;
+    /// `sharpness`: each vertex's sharpness; `unordered`: the edges, in
+    /// OpenSubdiv's order, of a vertex whose faces do not form one fan
+    /// (`None`: level order).
     fn build(
         level: &Level,
         first: &[u32],
-        corner: impl Fn(u32) -> bool + Sync,
+        sharpness: impl Fn(u32) -> f32 + Sync,
+        unordered: impl Fn(u32) -> Option<Vec<u32>> + Sync,
         catmark: bool,
     ) -> Self {
         let inc = Incidence::new(level);
         let rows: Vec<(Vec<u32>, Vec<[f64; 3]>)> = (0..level.num_vertices() as u32)
             .into_par_iter()
             .map(|v| {
-                let r = ring(level, &inc, v, first.get(v as usize).copied());
+                let mut r = ring(level, &inc, v, first.get(v as usize).copied());
+                if let Some(edges) = (!r.fan).then(|| unordered(v)).flatten() {
+                    r.edges = edges
+                        .iter()
+                        .map(|&e| {
+                            let [a, b] = level.edge(e as usize);
+                            (if a == v { b } else { a }, level.edge_sharpness(e as usize))
+                        })
+                        .collect();
+                }
                 if r.edges.is_empty() {
                     return (vec![v], vec![[1.0, 0.0, 0.0]]);
                 }
-                let sharpness = if corner(v) {
-                    INFINITELY_SHARP
-                } else {
-                    level.vertex_sharpness(v as usize)
-                };
-                let rule = rule_of(sharpness, &r);
+                let rule = rule_of(sharpness(v), &r);
                 let m = if catmark {
                     catmark_masks(&r, rule)
                 } else {
@@ -629,10 +644,12 @@ pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStenci
         )));
     }
     let first = first_faces(refiner, l);
+    let level = refiner.level(l);
     Ok(LimitStencils::build(
-        refiner.level(l),
+        level,
         &first,
-        |_| false,
+        |v| level.vertex_sharpness(v as usize),
+        |_| None,
         true,
     ))
 }
@@ -651,10 +668,61 @@ pub fn limit_catmark(
 
 /// Loop limit stencils for the vertices of a triangle level (as OpenSubdiv
 /// computes them at level 0: rings start at each interior vertex's
-/// lowest-numbered face). Under [`Boundary::EdgeAndCorner`] a vertex with
-/// one face and two edges is a corner. Errors: a face that is not a
-/// triangle.
+/// lowest-numbered face, a non-manifold vertex keeps its edges in level
+/// order). Under [`Boundary::EdgeAndCorner`] a vertex with one face and
+/// two edges is a corner. Errors: a face that is not a triangle.
 pub fn limit_stencils_loop(level: &Level, boundary: Boundary) -> Result<LimitStencils> {
+    loop_stencils(
+        level,
+        boundary,
+        &[],
+        |v| level.vertex_sharpness(v as usize),
+        |_| None,
+    )
+}
+
+/// Loop limit stencils for the vertices of level `l` of a Loop refiner,
+/// exactly as OpenSubdiv's `PrimvarRefinerReal<double>::Limit` computes
+/// them at that level: rings and tangent pairs start where
+/// `Vtr::TriRefinement` orders each vertex's faces and edges.
+pub fn limit_stencils_loop_refined(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+    if !refiner.is_loop() {
+        return Err(Error::invalid(
+            "Loop limit of a Catmull-Clark refiner: use limit_stencils_catmark",
+        ));
+    }
+    if l > refiner.max_level() {
+        return Err(Error::invalid(format!(
+            "level {l}: refined to {} levels",
+            refiner.max_level()
+        )));
+    }
+    let first = loop_first_faces(refiner, l);
+    let (level, base) = (refiner.level(l), refiner.level(0).num_vertices() as u32);
+    // OpenSubdiv gives the child of every edge vertex sharpness 0 (its rule
+    // follows from its edges), where the refiner makes the child of an edge
+    // whose two faces run along it the same way infinitely sharp; the
+    // vertices after the base's all descend from edges.
+    let sharpness = |v: u32| match v < base {
+        true => level.vertex_sharpness(v as usize),
+        false => 0.0,
+    };
+    loop_stencils(level, refiner.boundary(), &first, sharpness, |v| {
+        Some(loop_unordered_edges(refiner, l, v))
+    })
+}
+
+/// Loop stencils of `level` with rings starting at `first` (interior
+/// vertices), vertex sharpness `sharpness` (made infinite at
+/// [`Boundary::EdgeAndCorner`] corners) and the `unordered` edge orders of
+/// vertices whose faces do not form one fan.
+fn loop_stencils(
+    level: &Level,
+    boundary: Boundary,
+    first: &[u32],
+    sharpness: impl Fn(u32) -> f32 + Sync,
+    unordered: impl Fn(u32) -> Option<Vec<u32>> + Sync,
+) -> Result<LimitStencils> {
     if let Some(f) = (0..level.num_faces()).find(|&f| level.face(f).len() != 3) {
         return Err(Error::invalid(format!(
             "Loop limit: face {f} has {} vertices, not 3",
@@ -662,10 +730,19 @@ pub fn limit_stencils_loop(level: &Level, boundary: Boundary) -> Result<LimitSte
         )));
     }
     let inc = Incidence::new(level);
-    let corner = |v: u32| {
-        boundary == Boundary::EdgeAndCorner && inc.faces(v).len() == 1 && inc.edges(v).len() == 2
+    let sharpness = |v: u32| {
+        let corner = boundary == Boundary::EdgeAndCorner
+            && inc.faces(v).len() == 1
+            && inc.edges(v).len() == 2;
+        if corner {
+            INFINITELY_SHARP
+        } else {
+            sharpness(v)
+        }
     };
-    Ok(LimitStencils::build(level, &[], corner, false))
+    Ok(LimitStencils::build(
+        level, first, sharpness, unordered, false,
+    ))
 }
 
 /// Loop limit positions and tangents of an attribute on a triangle level.
@@ -676,6 +753,112 @@ pub fn limit_loop(
     components: usize,
 ) -> Result<Limit> {
     limit_stencils_loop(level, boundary)?.apply(values, components)
+}
+
+/// Loop limit positions and tangents of an attribute given at the vertices
+/// of level `l` of a Loop refiner (`values`: `components` per vertex, e.g.
+/// from [`Refiner::interpolate`]).
+pub fn limit_loop_refined(
+    refiner: &Refiner,
+    l: usize,
+    values: &[f64],
+    components: usize,
+) -> Result<Limit> {
+    limit_stencils_loop_refined(refiner, l)?.apply(values, components)
+}
+
+/// The place of `v` in triangle `f`.
+fn corner_of(level: &Level, f: u32, v: u32) -> u32 {
+    level
+        .face(f as usize)
+        .iter()
+        .position(|&x| x == v)
+        .expect("vertex of face") as u32
+}
+
+/// The place of edge `e` in triangle `f` (edge j runs from corner j to
+/// j + 1).
+fn place_of(level: &Level, f: u32, e: u32) -> u32 {
+    level
+        .face_edge_row(f as usize)
+        .iter()
+        .position(|&x| x == e)
+        .expect("edge of face") as u32
+}
+
+/// For every vertex of level `l` of a Loop refiner, the face
+/// `Vtr::TriRefinement` lists first around it (where the rings of interior
+/// vertices start): at the base its lowest-numbered face; a vertex's child
+/// starts at its first face's child at that corner; an edge's child at
+/// child j + 1 of the edge's lowest-numbered face (j: the edge's place in
+/// it). OpenSubdiv lists each edge's faces in index order at every level,
+/// as the children of a face are numbered together and in parent order.
+fn loop_first_faces(refiner: &Refiner, l: usize) -> Vec<u32> {
+    let base = refiner.level(0);
+    let mut first: Vec<u32> = (0..base.num_vertices())
+        .into_par_iter()
+        .map(|v| {
+            let faces = base.vertex_faces.row(v);
+            faces.iter().copied().min().unwrap_or(u32::MAX)
+        })
+        .collect();
+    for k in 1..=l {
+        let parent = refiner.level(k - 1);
+        let mut next = Vec::with_capacity(parent.num_vertices() + parent.num_edges());
+        next.par_extend(first.par_iter().enumerate().map(|(v, &f)| match f {
+            u32::MAX => f,
+            f => 4 * f + corner_of(parent, f, v as u32),
+        }));
+        next.par_extend((0..parent.num_edges() as u32).into_par_iter().map(|e| {
+            let faces = parent.edge_faces.row(e as usize);
+            match faces.iter().copied().min() {
+                Some(f) => 4 * f + (place_of(parent, f, e) + 1) % 3,
+                None => u32::MAX,
+            }
+        }));
+        first = next;
+    }
+    first
+}
+
+/// Vertex `w`'s edges at level `l` of a Loop refiner in OpenSubdiv's order,
+/// for a vertex whose faces do not form one fan (OpenSubdiv orders only
+/// fans, and at the base only): at the base in edge order; a vertex's child
+/// takes the halves of its parent's edges at it, in the parent's order; an
+/// edge's child takes, for each face of the edge in index order, the
+/// face's two middle edges at it (the one towards the face's next corner
+/// first), the first face's pair between the edge's halves (the half
+/// towards that next corner first).
+fn loop_unordered_edges(refiner: &Refiner, l: usize, w: u32) -> Vec<u32> {
+    if l == 0 {
+        let mut edges = refiner.level(0).vertex_edges.row(w as usize).to_vec();
+        edges.sort_unstable();
+        return edges;
+    }
+    let parent = refiner.level(l - 1);
+    let nv = parent.num_vertices() as u32;
+    let inner = 3 * parent.num_faces() as u32;
+    let half = |e: u32, v: u32| inner + 2 * e + u32::from(parent.edge(e as usize)[0] != v);
+    if w < nv {
+        let edges = loop_unordered_edges(refiner, l - 1, w);
+        return edges.into_iter().map(|e| half(e, w)).collect();
+    }
+    let e = w - nv;
+    let mut faces = parent.edge_faces.row(e as usize).to_vec();
+    faces.sort_unstable();
+    let mut edges = Vec::with_capacity(2 * faces.len() + 2);
+    for (i, &f) in faces.iter().enumerate() {
+        let j = place_of(parent, f, e);
+        let (t, lead) = (parent.face(f as usize), (j + 1) % 3);
+        if i == 0 {
+            edges.push(half(e, t[lead as usize]));
+        }
+        edges.extend([3 * f + lead, 3 * f + j]);
+        if i == 0 {
+            edges.push(half(e, t[j as usize]));
+        }
+    }
+    edges
 }
 
 /// Levels the evaluator descends at most: below 2⁻⁶⁰ of a ptex face from

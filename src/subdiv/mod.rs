@@ -36,8 +36,8 @@ pub use curve::{
 };
 pub use features::tag_features;
 pub use limit::{
-    limit_catmark, limit_loop, limit_stencils_catmark, limit_stencils_loop, Limit, LimitEvaluator,
-    LimitSample, LimitSamples, LimitStencils,
+    limit_catmark, limit_loop, limit_loop_refined, limit_stencils_catmark, limit_stencils_loop,
+    limit_stencils_loop_refined, Limit, LimitEvaluator, LimitSample, LimitSamples, LimitStencils,
 };
 pub use loop_scheme::LoopWeights;
 use quad_split::ChildFaces;

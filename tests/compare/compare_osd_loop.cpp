@@ -4,10 +4,10 @@
 // positions equal to 1e-12 of the bounding-box diagonal (both sides compute
 // in double; only the order of summation differs), and the same triangles
 // in the same order (hole faces left out of Tessera's output, skipped on
-// OpenSubdiv's side). Then limit positions (tsr_subdiv_limit on a Loop
-// refiner) against PrimvarRefinerReal<double>::Limit at levels 0-2, to
-// 1e-12 of the diagonal, and, on meshes without creases or corners, the
-// limit normals' directions to 1e-12.
+// OpenSubdiv's side). Then limit positions and both tangents, vertex by
+// vertex in OpenSubdiv's scaling (tsr_subdiv_limit on a Loop refiner),
+// against PrimvarRefinerReal<double>::Limit at levels 0-3, to 1e-12 of the
+// diagonal; any vertex off by more is printed.
 //
 // Meshes: an icosahedron; an open triangle fan (both boundary rules); a
 // tetrahedron with creases of sharpness 1, 2.5 and infinity, a semi-sharp
@@ -219,7 +219,7 @@ void compare(const Mesh& m, int levels) {
     delete r;
 }
 
-// Limit positions and normal directions at the vertices of level `levels`.
+// Limit positions and tangents at the vertices of level `levels`.
 void compare_limit(const Mesh& m, int levels) {
     const Tri& t = m.tri;
     Far::TopologyRefiner* r = osd_refiner(m, levels, true);
@@ -245,32 +245,28 @@ void compare_limit(const Mesh& m, int levels) {
                                   u.data(), w.data()),
                  "tsr_subdiv_limit");
     const double diag = loop_meshes::diagonal(t.positions);
-    double worst = 0.0, worst_normal = 0.0;
+    double worst = 0.0, worst_t1 = 0.0, worst_t2 = 0.0;
     const bool same_count = nv == n;
     if (same_count)
         for (size_t v = 0; v < n; ++v) {
-            double a[3], b[3];
-            for (int d = 0; d < 3; ++d) worst = std::max(worst, std::fabs(p[3 * v + d] - lim[v].p[d]));
-            auto cross = [](const double* x, const double* y, double* z) {
-                z[0] = x[1] * y[2] - x[2] * y[1];
-                z[1] = x[2] * y[0] - x[0] * y[2];
-                z[2] = x[0] * y[1] - x[1] * y[0];
-                const double l = std::sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-                for (int d = 0; d < 3; ++d) z[d] /= l > 0 ? l : 1.0;
-            };
-            cross(&u[3 * v], &w[3 * v], a);
-            cross(t1[v].p, t2[v].p, b);
-            for (int d = 0; d < 3; ++d) worst_normal = std::max(worst_normal, std::fabs(a[d] - b[d]));
+            double d1 = 0.0, d2 = 0.0;
+            for (int d = 0; d < 3; ++d) {
+                worst = std::max(worst, std::fabs(p[3 * v + d] - lim[v].p[d]));
+                d1 = std::max(d1, std::fabs(u[3 * v + d] - t1[v].p[d]));
+                d2 = std::max(d2, std::fabs(w[3 * v + d] - t2[v].p[d]));
+            }
+            if (std::max(d1, d2) > 1e-12 * diag)
+                std::printf("  vertex %zu: tangent 1 off by %.2e, tangent 2 by %.2e of the diagonal\n", v, d1 / diag,
+                            d2 / diag);
+            worst_t1 = std::max(worst_t1, d1);
+            worst_t2 = std::max(worst_t2, d2);
         }
-    std::printf("%s, limit at level %d: %zu vertices; positions %.2e of the diagonal, unit normals %.2e\n",
-                m.label.c_str(), levels, nv, worst / diag, worst_normal);
+    std::printf("%s, limit at level %d: %zu vertices; positions %.2e, tangent 1 %.2e, tangent 2 %.2e of the diagonal\n",
+                m.label.c_str(), levels, nv, worst / diag, worst_t1 / diag, worst_t2 / diag);
     expect(same_count, "same vertex count as OpenSubdiv");
     expect(same_count && worst <= 1e-12 * diag, "limit positions within 1e-12 of the bounding-box diagonal");
-    // Tangents: Tessera starts each ring at the vertex's lowest-numbered
-    // face, OpenSubdiv elsewhere at refined levels; the smooth masks span
-    // the same plane either way, the crease and corner masks do not.
-    if (m.crease_sharpness.empty() && m.corners.empty() && m.label.find("non-manifold") == std::string::npos)
-        expect(same_count && worst_normal <= 1e-12, "limit normal directions within 1e-12 (smooth vertices)");
+    expect(same_count && worst_t1 <= 1e-12 * diag && worst_t2 <= 1e-12 * diag,
+           "limit tangents (OpenSubdiv's scaling) within 1e-12 of the bounding-box diagonal");
     tsr_subdiv_refiner_free(refiner);
     delete r;
 }
@@ -295,6 +291,6 @@ int main() {
     for (const Mesh& m : meshes)
         for (int levels = 1; levels <= 4; ++levels) compare(m, levels);
     for (const Mesh& m : meshes)
-        for (int levels = 0; levels <= 2; ++levels) compare_limit(m, levels);
+        for (int levels = 0; levels <= 3; ++levels) compare_limit(m, levels);
     return failures ? 1 : 0;
 }
