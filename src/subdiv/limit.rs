@@ -698,18 +698,14 @@ pub fn limit_stencils_loop_refined(refiner: &Refiner, l: usize) -> Result<LimitS
         )));
     }
     let first = loop_first_faces(refiner, l);
-    let (level, base) = (refiner.level(l), refiner.level(0).num_vertices() as u32);
-    // OpenSubdiv gives the child of every edge vertex sharpness 0 (its rule
-    // follows from its edges), where the refiner makes the child of an edge
-    // whose two faces run along it the same way infinitely sharp; the
-    // vertices after the base's all descend from edges.
-    let sharpness = |v: u32| match v < base {
-        true => level.vertex_sharpness(v as usize),
-        false => 0.0,
-    };
-    loop_stencils(level, refiner.boundary(), &first, sharpness, |v| {
-        Some(loop_unordered_edges(refiner, l, v))
-    })
+    let level = refiner.level(l);
+    loop_stencils(
+        level,
+        refiner.boundary(),
+        &first,
+        |v| level.vertex_sharpness(v as usize),
+        |v| Some(loop_unordered_edges(refiner, l, v)),
+    )
 }
 
 /// Loop stencils of `level` with rings starting at `first` (interior

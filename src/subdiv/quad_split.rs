@@ -14,7 +14,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{collected, filled, par_rows_mut, Level, Rows, INFINITELY_SHARP};
+use super::topology::{collected, filled, par_rows_mut, Level, Rows};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -253,8 +253,9 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
     par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
 
     // Sharpness: interior edges smooth, halves decayed; vertex children
-    // decayed, face children smooth, and the child of an edge whose two
-    // faces run along it the same way non-manifold (infinitely sharp).
+    // decayed, face and edge children 0 (as in OpenSubdiv, which sharpens
+    // non-manifold vertices only at the base: the child of a non-manifold
+    // edge is a crease between its two infinitely sharp halves).
     let mut edge_sharpness = filled(corners + 2 * ne, 0.0f32);
     edge_sharpness[corners..]
         .par_chunks_mut(2)
@@ -276,18 +277,6 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         .zip(&parent.vertex_sharpness)
         .with_min_len(1024)
         .for_each(|(c, &s)| *c = decay(s));
-    vertex_sharpness[nv + nf..]
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, c)| {
-            if parent.edge_faces.row(e).len() == 2
-                && parent.edge_sharpness[e] >= INFINITELY_SHARP
-                && !parent.is_manifold_interior_edge(e)
-            {
-                *c = INFINITELY_SHARP;
-            }
-        });
 
     ChildFaces {
         faces,
@@ -332,6 +321,7 @@ fn section_offsets(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::subdiv::INFINITELY_SHARP;
 
     /// The derived child level equals the one built from its faces and
     /// edges by the general (searching) constructor, incidence for

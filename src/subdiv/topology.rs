@@ -471,12 +471,15 @@ impl Level {
         for (s, &c) in general.edge_sharpness.iter_mut().zip(&self.edge_sharpness) {
             *s = s.max(c);
         }
+        // Only the base sharpens non-manifold vertices: a vertex child has its
+        // parent's sharpness decayed, a new vertex 0.
+        general.vertex_sharpness.fill(0.0);
         for (s, &p) in general
             .vertex_sharpness
             .iter_mut()
             .zip(&parent.vertex_sharpness)
         {
-            *s = s.max(super::crease::decay(p));
+            *s = super::crease::decay(p);
         }
         general
     }

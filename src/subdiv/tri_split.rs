@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
 use super::quad_split::{child_edge_face_offsets, ChildFaces};
-use super::topology::{collected, filled, par_rows_mut, Level, Rows, INFINITELY_SHARP};
+use super::topology::{collected, filled, par_rows_mut, Level, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -233,8 +233,9 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         .for_each(|(out, &h)| out.fill(h));
 
     // Sharpness: middle edges smooth, halves decayed; vertex children
-    // decayed, and the child of an edge whose two faces run along it the
-    // same way non-manifold (infinitely sharp).
+    // decayed, edge children 0 (as in OpenSubdiv, which sharpens
+    // non-manifold vertices only at the base: the child of a non-manifold
+    // edge is a crease between its two infinitely sharp halves).
     let mut edge_sharpness = filled(3 * nf + 2 * ne, 0.0f32);
     edge_sharpness[3 * nf..]
         .par_chunks_mut(2)
@@ -255,18 +256,6 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         .zip(&parent.vertex_sharpness)
         .with_min_len(1024)
         .for_each(|(c, &s)| *c = decay(s));
-    vertex_sharpness[nv..]
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, c)| {
-            if parent.edge_faces.row(e).len() == 2
-                && parent.edge_sharpness[e] >= INFINITELY_SHARP
-                && !parent.is_manifold_interior_edge(e)
-            {
-                *c = INFINITELY_SHARP;
-            }
-        });
 
     ChildFaces {
         faces,
