@@ -102,15 +102,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             pair.copy_from_slice(&beside(f as u32, e));
         }
     });
-    par_rows_mut(ef_halves, efo, 2, |e, out| {
-        let faces = parent.edge_faces.row(e);
-        let (ea, eb) = out.split_at_mut(faces.len());
-        let [a, b] = parent.edges[e];
-        for ((x, y), &f) in ea.iter_mut().zip(eb.iter_mut()).zip(faces) {
-            *x = corner_of(f, a);
-            *y = corner_of(f, b);
-        }
-    });
+    half_edge_faces(parent, ef_halves, corner_of);
     let edge_faces = Rows {
         offsets: ef_offsets,
         items: ef,
@@ -304,6 +296,26 @@ pub(crate) fn child_edge_face_offsets(parent: &Level, inner: usize) -> Vec<u32> 
             .map(|k| 2 * k as u32)
             .chain(halves),
     )
+}
+
+/// Fills the edge faces of the halves of each parent edge (a, b) into
+/// `out` (after the inner edges' faces): for the half at a, the child at
+/// corner a of each of the edge's faces, then likewise at b; `child(f, v)`
+/// is face f's child at its corner v.
+pub(crate) fn half_edge_faces(
+    parent: &Level,
+    out: &mut [u32],
+    child: impl Fn(u32, u32) -> u32 + Sync,
+) {
+    par_rows_mut(out, &parent.edge_faces.offsets, 2, |e, out| {
+        let faces = parent.edge_faces.row(e);
+        let (ea, eb) = out.split_at_mut(faces.len());
+        let [a, b] = parent.edges[e];
+        for ((x, y), &f) in ea.iter_mut().zip(eb.iter_mut()).zip(faces) {
+            *x = child(f, a);
+            *y = child(f, b);
+        }
+    });
 }
 
 /// The offsets of the child rows of a split: the vertex children's rows

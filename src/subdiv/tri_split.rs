@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::quad_split::{child_edge_face_offsets, ChildFaces};
+use super::quad_split::{child_edge_face_offsets, half_edge_faces, ChildFaces};
 use super::topology::{collected, filled, par_rows_mut, Level, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
@@ -116,15 +116,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             let c = (4 * f) as u32;
             out.copy_from_slice(&[c, c + 3, c + 1, c + 3, c + 2, c + 3]);
         });
-    par_rows_mut(ef_halves, efo, 2, |e, out| {
-        let faces = parent.edge_faces.row(e);
-        let (ea, eb) = out.split_at_mut(faces.len());
-        let [a, b] = parent.edges[e];
-        for ((x, y), &f) in ea.iter_mut().zip(eb.iter_mut()).zip(faces) {
-            *x = 4 * f + corner(f, a);
-            *y = 4 * f + corner(f, b);
-        }
-    });
+    half_edge_faces(parent, ef_halves, |f, v| 4 * f + corner(f, v));
     let edge_faces = Rows {
         offsets: ef_offsets,
         items: ef,
