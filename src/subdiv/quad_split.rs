@@ -82,15 +82,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             *x = [face_child(f), edge_child(e)];
         }
     });
-    halves
-        .par_chunks_mut(2)
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, out)| {
-            let [a, b] = parent.edges[e];
-            let c = edge_child(e as u32);
-            out.copy_from_slice(&[[c, a], [c, b]]);
-        });
+    half_edges(parent, halves, edge_child(0));
 
     // Edge faces: two per interior edge, then each half has its parent
     // edge's face count.
@@ -296,6 +288,19 @@ pub(crate) fn child_edge_face_offsets(parent: &Level, inner: usize) -> Vec<u32> 
             .map(|k| 2 * k as u32)
             .chain(halves),
     )
+}
+
+/// Fills the halves of each parent edge (a, b) into `out`: from its child
+/// vertex (`first_edge_child` + the edge's index) to a, then to b.
+pub(crate) fn half_edges(parent: &Level, out: &mut [[u32; 2]], first_edge_child: u32) {
+    out.par_chunks_mut(2)
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, out)| {
+            let [a, b] = parent.edges[e];
+            let c = first_edge_child + e as u32;
+            out.copy_from_slice(&[[c, a], [c, b]]);
+        });
 }
 
 /// Fills the edge faces of the halves of each parent edge (a, b) into

@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::quad_split::{child_edge_face_offsets, half_edge_faces, ChildFaces};
+use super::quad_split::{child_edge_face_offsets, half_edge_faces, half_edges, ChildFaces};
 use super::topology::{collected, filled, par_rows_mut, Level, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
@@ -93,15 +93,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
                 *x = [edge_child(fe[j]), edge_child(fe[(j + 2) % 3])];
             }
         });
-    halves
-        .par_chunks_mut(2)
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, out)| {
-            let [a, b] = parent.edges[e];
-            let c = edge_child(e as u32);
-            out.copy_from_slice(&[[c, a], [c, b]]);
-        });
+    half_edges(parent, halves, nv as u32);
 
     // Edge faces: a middle edge has its corner child and the middle child;
     // each half the corner child of each of its parent edge's faces.

@@ -16,6 +16,7 @@
 #include <tessera.h>
 
 #include "compare_common.hpp"
+#include "quad_meshes.hpp"
 
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -26,79 +27,9 @@
 #include <string>
 
 using namespace OpenSubdiv;
+using namespace quad_meshes;
 
 namespace {
-
-struct Mesh {
-    std::string name;
-    std::vector<double> positions;  // 3 per vertex
-    std::vector<int> counts;        // vertices per face
-    std::vector<int> indices;
-    std::vector<int> crease_pairs;
-    std::vector<float> crease_sharpness;
-    std::vector<int> corners;
-    std::vector<float> corner_sharpness;
-    std::vector<int> holes;
-    bool edge_and_corner = false;
-    bool no_boundary = false;  // VTX_BOUNDARY_NONE
-    bool smooth_triangles = false;
-    bool chaikin = false;
-};
-
-struct Point {
-    double p[3];
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0.0; }
-    void AddWithWeight(Point const& s, double w) {
-        for (int d = 0; d < 3; ++d) p[d] += w * s.p[d];
-    }
-};
-
-void add_face(Mesh& m, std::initializer_list<int> f) {
-    m.counts.push_back(static_cast<int>(f.size()));
-    m.indices.insert(m.indices.end(), f);
-}
-
-Mesh cube() {
-    Mesh m;
-    m.name = "cube";
-    for (int i = 0; i < 8; ++i)
-        for (int b = 0; b < 3; ++b) m.positions.push_back((i >> b & 1) ? 1.0 : -1.0);
-    add_face(m, {0, 2, 3, 1});
-    add_face(m, {4, 5, 7, 6});
-    add_face(m, {0, 1, 5, 4});
-    add_face(m, {2, 6, 7, 3});
-    add_face(m, {0, 4, 6, 2});
-    add_face(m, {1, 3, 7, 5});
-    return m;
-}
-
-Mesh creased_cube() {
-    Mesh m = cube();
-    m.name = "creased cube";
-    m.crease_pairs = {0, 2, 2, 3, 4, 5, 5, 7, 1, 5};
-    m.crease_sharpness = {1.0f, 2.5f, 10.0f, 10.0f, 0.5f};
-    m.corners = {6};
-    m.corner_sharpness = {3.0f};
-    return m;
-}
-
-Mesh grid(bool edge_and_corner) {
-    Mesh m;
-    m.name = edge_and_corner ? "open grid, edge-and-corner" : "open grid, edge-only";
-    m.edge_and_corner = edge_and_corner;
-    for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 4; ++i) {
-            m.positions.push_back(i);
-            m.positions.push_back(j);
-            m.positions.push_back(0.1 * ((i * 3 + j * 5) % 4));
-        }
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i) {
-            const int v = i + 4 * j;
-            add_face(m, {v, v + 1, v + 5, v + 4});
-        }
-    return m;
-}
 
 // A 4x4 open quad grid under VTX_BOUNDARY_NONE, its bottom boundary tagged
 // infinitely sharp: the faces at vertices on the other (open) boundary
@@ -119,49 +50,6 @@ Mesh grid_without_boundary() {
         m.crease_pairs.insert(m.crease_pairs.end(), {i, i + 1});
         m.crease_sharpness.push_back(10.0f);
     }
-    return m;
-}
-
-Mesh mixed(bool smooth_triangles) {
-    Mesh m;
-    m.name = smooth_triangles ? "triangles and a pentagon, TRI_SUB_SMOOTH" : "triangles and a pentagon";
-    m.smooth_triangles = smooth_triangles;
-    // A pentagon 0-4 around the origin, a ring of vertices 5-9 outside it,
-    // triangles and one quad between them, and an apex 10 closing a cone.
-    for (int k = 0; k < 5; ++k) {
-        const double a = 2.0 * M_PI * k / 5.0;
-        m.positions.insert(m.positions.end(), {std::cos(a), std::sin(a), 0.0});
-    }
-    for (int k = 0; k < 5; ++k) {
-        const double a = 2.0 * M_PI * (k + 0.5) / 5.0;
-        m.positions.insert(m.positions.end(), {2.0 * std::cos(a), 2.0 * std::sin(a), -0.3});
-    }
-    add_face(m, {0, 1, 2, 3, 4});
-    for (int k = 0; k < 4; ++k) {
-        add_face(m, {k, 5 + k, (k + 1) % 5});
-        add_face(m, {(k + 1) % 5, 5 + k, 5 + (k + 1) % 5});
-    }
-    add_face(m, {4, 9, 5, 0});
-    return m;
-}
-
-Mesh torus() {
-    Mesh m;
-    m.name = "torus";
-    const int nu = 8, nv = 6;
-    for (int j = 0; j < nv; ++j)
-        for (int i = 0; i < nu; ++i) {
-            const double u = 2.0 * M_PI * i / nu, v = 2.0 * M_PI * j / nv;
-            m.positions.insert(m.positions.end(),
-                               {(2.0 + 0.7 * std::cos(v)) * std::cos(u), (2.0 + 0.7 * std::cos(v)) * std::sin(u),
-                                0.7 * std::sin(v)});
-        }
-    for (int j = 0; j < nv; ++j)
-        for (int i = 0; i < nu; ++i) {
-            const int a = i + nu * j, b = (i + 1) % nu + nu * j, c = (i + 1) % nu + nu * ((j + 1) % nv),
-                      d = i + nu * ((j + 1) % nv);
-            add_face(m, {a, b, c, d});
-        }
     return m;
 }
 

@@ -31,6 +31,7 @@
 
 #include "compare_common.hpp"
 #include "loop_meshes.hpp"
+#include "osd_point.hpp"
 
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTableFactory.h>
@@ -44,37 +45,13 @@
 #include <utility>
 
 using namespace OpenSubdiv;
+using loop_meshes::Mesh;
+using loop_meshes::plain;
 using loop_meshes::Tri;
 
 namespace {
 
 constexpr int kIsolation = 10;
-
-struct Mesh {
-    Tri tri;
-    std::vector<int> crease_pairs;
-    std::vector<float> crease_sharpness;
-    std::vector<int> corners;
-    std::vector<float> corner_sharpness;
-    bool edge_and_corner = false;
-    bool chaikin = false;
-    std::string label;
-};
-
-struct Point {
-    double p[3];
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0.0; }
-    void AddWithWeight(Point const& s, double w) {
-        for (int d = 0; d < 3; ++d) p[d] += w * s.p[d];
-    }
-};
-
-Mesh plain(Tri t, std::string label = "") {
-    Mesh m;
-    m.label = label.empty() ? t.name : label;
-    m.tri = std::move(t);
-    return m;
-}
 
 Mesh fan(bool edge_and_corner) {
     Mesh m = plain(loop_meshes::fan(), edge_and_corner ? "open fan, edge-and-corner" : "open fan, edge-only");

@@ -18,6 +18,7 @@
 
 #include "compare_common.hpp"
 #include "loop_meshes.hpp"
+#include "osd_point.hpp"
 
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -28,36 +29,11 @@
 #include <string>
 
 using namespace OpenSubdiv;
+using loop_meshes::Mesh;
+using loop_meshes::plain;
 using loop_meshes::Tri;
 
 namespace {
-
-struct Mesh {
-    Tri tri;
-    std::vector<int> crease_pairs;
-    std::vector<float> crease_sharpness;
-    std::vector<int> corners;
-    std::vector<float> corner_sharpness;
-    std::vector<int> holes;
-    bool edge_and_corner = false;
-    bool chaikin = false;
-    std::string label;
-};
-
-struct Point {
-    double p[3];
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0.0; }
-    void AddWithWeight(Point const& s, double w) {
-        for (int d = 0; d < 3; ++d) p[d] += w * s.p[d];
-    }
-};
-
-Mesh plain(Tri t, std::string label = "") {
-    Mesh m;
-    m.label = label.empty() ? t.name : label;
-    m.tri = std::move(t);
-    return m;
-}
 
 Mesh creased_tetrahedron(bool chaikin) {
     Mesh m = plain(loop_meshes::tetrahedron(),

@@ -1,6 +1,6 @@
 // Triangle meshes shared by the Loop comparison tests: an icosahedron, an
-// open fan, a tetrahedron, a triangulated torus, and a helper matching two
-// point sets order-independently.
+// open fan, a tetrahedron, a triangulated torus, a mesh with tags and
+// options, and a helper matching two point sets order-independently.
 #ifndef TESSERA_LOOP_MESHES_HPP
 #define TESSERA_LOOP_MESHES_HPP
 
@@ -8,6 +8,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace loop_meshes {
@@ -20,6 +21,28 @@ struct Tri {
     int num_vertices() const { return static_cast<int>(positions.size() / 3); }
     int num_faces() const { return static_cast<int>(indices.size() / 3); }
 };
+
+// A triangle mesh with OpenSubdiv tags and options, as the Loop
+// comparisons give it to both libraries.
+struct Mesh {
+    Tri tri;
+    std::vector<int> crease_pairs;
+    std::vector<float> crease_sharpness;
+    std::vector<int> corners;
+    std::vector<float> corner_sharpness;
+    std::vector<int> holes;
+    bool edge_and_corner = false;
+    bool chaikin = false;
+    std::string label;
+};
+
+// `t` untagged, labelled with its name unless `label` is given.
+inline Mesh plain(Tri t, std::string label = "") {
+    Mesh m;
+    m.label = label.empty() ? t.name : label;
+    m.tri = std::move(t);
+    return m;
+}
 
 // The regular icosahedron on the golden-ratio rectangles.
 inline Tri icosahedron() {
