@@ -26,6 +26,7 @@ pub mod io;
 pub mod parallel;
 pub mod progress;
 pub mod recon;
+pub mod render;
 pub mod subdiv;
 pub mod surface;
 pub mod tet;
