@@ -110,11 +110,14 @@ pub(crate) fn group<const C: usize>(o: &mut [f64]) -> &mut [f64] {
 }
 
 /// One Catmull–Clark step as interpolation sees it: the parent level, its
-/// vertex rings, and the child level's edge and vertex sharpness.
+/// vertex rings, and the child level's sharpness.
 pub(crate) struct Step<'a> {
     pub parent: &'a Level,
     pub rings: &'a VertexRings,
-    pub child_edge_sharpness: &'a [f32],
+    /// Of the halves of each parent edge (towards its first, then its
+    /// second vertex); the child edges inside the faces are smooth.
+    pub child_half_sharpness: &'a [f32],
+    /// Of the vertex children; the new vertices have none.
     pub child_vertex_sharpness: &'a [f32],
     pub triangles: TriangleRule,
 }
@@ -138,7 +141,7 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
     let &Step {
         parent,
         rings,
-        child_edge_sharpness,
+        child_half_sharpness,
         child_vertex_sharpness,
         triangles,
     } = step;
@@ -148,7 +151,6 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
         parent.num_faces(),
         parent.num_edges(),
     );
-    let corners = parent.faces.items.len();
     let src = Values::<C>::new(src, c);
     let at = |v: u32| src.at(v);
     let (vdst, rest) = dst.split_at_mut(nv * c);
@@ -177,7 +179,7 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
     // The sharpness of the child of parent edge `e` next to its end `v`.
     let half = |e: u32, v: u32| {
         let i = usize::from(parent.edges[e as usize][0] != v);
-        child_edge_sharpness[corners + 2 * e as usize + i]
+        child_half_sharpness[2 * e as usize + i]
     };
 
     edst.par_chunks_mut(c)
@@ -197,13 +199,7 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             let faces = parent.edge_faces.row(e);
             let s = parent.edge_sharpness[e];
             o.fill(0.0);
-            let child_crease = edge_is_crease(s, || {
-                (
-                    child_vertex_sharpness[nv + nf + e],
-                    half(e as u32, a),
-                    half(e as u32, b),
-                )
-            });
+            let child_crease = edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
             if child_crease {
                 add::<C>(o, 0.5, at(a));
                 add::<C>(o, 0.5, at(b));

@@ -48,11 +48,14 @@ impl LoopWeights {
 }
 
 /// One Loop step as interpolation sees it: the parent level, its
-/// vertex rings, and the child level's edge and vertex sharpness.
+/// vertex rings, and the child level's sharpness.
 pub(crate) struct Step<'a> {
     pub parent: &'a Level,
     pub rings: &'a VertexRings,
-    pub child_edge_sharpness: &'a [f32],
+    /// Of the halves of each parent edge (towards its first, then its
+    /// second vertex); the child edges inside the faces are smooth.
+    pub child_half_sharpness: &'a [f32],
+    /// Of the vertex children; the new vertices have none.
     pub child_vertex_sharpness: &'a [f32],
     pub weights: LoopWeights,
 }
@@ -78,13 +81,12 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
     let &Step {
         parent,
         rings,
-        child_edge_sharpness,
+        child_half_sharpness,
         child_vertex_sharpness,
         weights,
     } = step;
     let c = if C == 0 { c } else { C };
     let nv = parent.num_vertices();
-    let interior = parent.faces.items.len();
     let src = Values::<C>::new(src, c);
     let at = |v: u32| src.at(v);
     let (vdst, edst) = dst.split_at_mut(nv * c);
@@ -92,7 +94,7 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
     // The sharpness of the child of parent edge `e` next to its end `v`.
     let half = |e: u32, v: u32| {
         let i = usize::from(parent.edges[e as usize][0] != v);
-        child_edge_sharpness[interior + 2 * e as usize + i]
+        child_half_sharpness[2 * e as usize + i]
     };
     let table: Vec<(f64, f64)> = (0..TABLE).map(|n| weights.smooth(n)).collect();
     let smooth_weights = |n: usize| match table.get(n) {
@@ -109,13 +111,7 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             let s = parent.edge_sharpness[e];
             let o = group::<C>(o);
             o.fill(0.0);
-            let child_crease = edge_is_crease(s, || {
-                (
-                    child_vertex_sharpness[nv + e],
-                    half(e as u32, a),
-                    half(e as u32, b),
-                )
-            });
+            let child_crease = edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
             if child_crease {
                 add::<C>(o, 0.5, at(a));
                 add::<C>(o, 0.5, at(b));

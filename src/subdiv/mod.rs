@@ -291,7 +291,7 @@ impl Refiner {
     /// The number of vertices of level `l`.
     pub fn num_vertices(&self, l: usize) -> usize {
         match (l, &self.last) {
-            (l, Some(last)) if l == self.levels.len() => last.vertex_sharpness.len(),
+            (l, Some(last)) if l == self.levels.len() => last.num_vertices,
             _ => self.levels[l].num_vertices(),
         }
     }
@@ -380,22 +380,24 @@ impl Refiner {
                 (_, true) => (&scratch[..np], &mut out[..n]),
                 (_, false) => (&out[..np], &mut scratch[..n]),
             };
-            let (child_edge_sharpness, child_vertex_sharpness) = match &self.last {
-                Some(last) if k == self.levels.len() => {
-                    (&last.edge_sharpness[..], &last.vertex_sharpness[..])
-                }
-                _ => (
-                    &self.levels[k].edge_sharpness[..],
-                    &self.levels[k].vertex_sharpness[..],
-                ),
-            };
             let (parent, rings) = (&self.levels[k - 1], &self.rings[k - 1]);
+            let (child_half_sharpness, child_vertex_sharpness) = match &self.last {
+                Some(last) if k == self.levels.len() => {
+                    (&last.half_sharpness[..], &last.vertex_sharpness[..])
+                }
+                _ => {
+                    // The child edges inside the parent's faces come first.
+                    let child = &self.levels[k];
+                    let inner = parent.faces.items.len();
+                    (&child.edge_sharpness[inner..], &child.vertex_sharpness[..])
+                }
+            };
             match self.scheme {
                 Scheme::Catmark(triangles) => {
                     let step = catmark::Step {
                         parent,
                         rings,
-                        child_edge_sharpness,
+                        child_half_sharpness,
                         child_vertex_sharpness,
                         triangles,
                     };
@@ -405,7 +407,7 @@ impl Refiner {
                     let step = loop_scheme::Step {
                         parent,
                         rings,
-                        child_edge_sharpness,
+                        child_half_sharpness,
                         child_vertex_sharpness,
                         weights,
                     };

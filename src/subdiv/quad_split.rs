@@ -67,12 +67,9 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
         }
     });
-    let ChildFaces {
-        faces,
-        holes,
-        edge_sharpness,
-        vertex_sharpness,
-    } = split_faces(parent, creasing);
+    let child = split_faces(parent, creasing);
+    let (edge_sharpness, vertex_sharpness) = child.level_sharpness(corners);
+    let ChildFaces { faces, holes, .. } = child;
 
     // Edges: interior ones by face, then halves by edge.
     let mut edges = filled(corners + 2 * ne, [0u32; 2]);
@@ -190,12 +187,64 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
 
 /// The faces (with their hole flags) and the sharpness of the child level:
 /// all that interpolation and output need of a refinement's last level.
+/// Only the sharpness that can be non-zero is kept: the child edges inside
+/// the parent's faces are smooth, and so are the new (face and edge)
+/// vertices, since only the base sharpens non-manifold vertices.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct ChildFaces {
+    pub num_vertices: usize,
     pub faces: Rows,
     pub holes: Vec<bool>,
-    pub edge_sharpness: Vec<f32>,
+    /// Of the halves of each parent edge: towards its first, then its
+    /// second vertex.
+    pub half_sharpness: Vec<f32>,
+    /// Of the vertex children (the parent's vertices).
     pub vertex_sharpness: Vec<f32>,
+}
+
+impl ChildFaces {
+    /// The sharpness of every child edge (`inner` smooth interior edges,
+    /// then the halves) and of every child vertex, as a [`Level`] holds it.
+    pub(crate) fn level_sharpness(&self, inner: usize) -> (Vec<f32>, Vec<f32>) {
+        let padded = |head: usize, body: &[f32], len: usize| {
+            let mut v = filled(len, 0.0f32);
+            v[head..head + body.len()].copy_from_slice(body);
+            v
+        };
+        (
+            padded(
+                inner,
+                &self.half_sharpness,
+                inner + self.half_sharpness.len(),
+            ),
+            padded(0, &self.vertex_sharpness, self.num_vertices),
+        )
+    }
+}
+
+/// The sharpness of the halves of each edge of `parent` (towards its first,
+/// then its second vertex) and of its vertices' children: decayed, and
+/// for Chaikin creasing averaged over the vertex's semi-sharp edges.
+pub(crate) fn child_sharpness(parent: &Level, creasing: Creasing) -> (Vec<f32>, Vec<f32>) {
+    let sharp = parent.edge_sharpness.par_iter().any(|&s| s > 0.0);
+    let mut halves = filled(2 * parent.num_edges(), 0.0f32);
+    if sharp {
+        halves
+            .par_chunks_mut(2)
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(e, out)| {
+                if parent.edge_sharpness[e] > 0.0 {
+                    let [a, b] = parent.edges[e];
+                    out.copy_from_slice(&[
+                        child_edge_sharpness(parent, creasing, e as u32, a),
+                        child_edge_sharpness(parent, creasing, e as u32, b),
+                    ]);
+                }
+            });
+    }
+    let vertices = collected(&[], parent.vertex_sharpness.par_iter().map(|&s| decay(s)));
+    (halves, vertices)
 }
 
 /// The faces and sharpness of one Catmull–Clark step of `parent`.
@@ -234,38 +283,18 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         items,
     };
     let mut holes = filled(corners, false);
-    par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
-
-    // Sharpness: interior edges smooth, halves decayed; vertex children
-    // decayed, face and edge children 0 (as in OpenSubdiv, which sharpens
-    // non-manifold vertices only at the base: the child of a non-manifold
-    // edge is a crease between its two infinitely sharp halves).
-    let mut edge_sharpness = filled(corners + 2 * ne, 0.0f32);
-    edge_sharpness[corners..]
-        .par_chunks_mut(2)
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, out)| {
-            let s = parent.edge_sharpness[e];
-            if s > 0.0 {
-                let [a, b] = parent.edges[e];
-                out.copy_from_slice(&[
-                    child_edge_sharpness(parent, creasing, e as u32, a),
-                    child_edge_sharpness(parent, creasing, e as u32, b),
-                ]);
-            }
-        });
-    let mut vertex_sharpness = filled(nv + nf + ne, 0.0f32);
-    vertex_sharpness[..nv]
-        .par_iter_mut()
-        .zip(&parent.vertex_sharpness)
-        .with_min_len(1024)
-        .for_each(|(c, &s)| *c = decay(s));
-
+    if parent.holes.contains(&true) {
+        par_rows_mut(&mut holes, fo, 1, |f, out| out.fill(parent.holes[f]));
+    }
+    // The child of a non-manifold edge is a crease between its two
+    // infinitely sharp halves (OpenSubdiv sharpens non-manifold vertices
+    // only at the base).
+    let (half_sharpness, vertex_sharpness) = child_sharpness(parent, creasing);
     ChildFaces {
+        num_vertices: nv + nf + ne,
         faces,
         holes,
-        edge_sharpness,
+        half_sharpness,
         vertex_sharpness,
     }
 }

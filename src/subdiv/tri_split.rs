@@ -14,8 +14,10 @@
 
 use rayon::prelude::*;
 
-use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::quad_split::{child_edge_face_offsets, half_edge_faces, half_edges, ChildFaces};
+use super::crease::Creasing;
+use super::quad_split::{
+    child_edge_face_offsets, child_sharpness, half_edge_faces, half_edges, ChildFaces,
+};
 use super::topology::{collected, filled, par_rows_mut, Level, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
@@ -72,12 +74,9 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
                 i + 1,
             ]);
         });
-    let ChildFaces {
-        faces,
-        holes,
-        edge_sharpness,
-        vertex_sharpness,
-    } = split_faces(parent, creasing);
+    let child = split_faces(parent, creasing);
+    let (edge_sharpness, vertex_sharpness) = child.level_sharpness(interior);
+    let ChildFaces { faces, holes, .. } = child;
 
     // Edges: the middle triangles' by face, then halves by edge.
     let edge_child = |e: u32| nv as u32 + e;
@@ -210,41 +209,22 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         items,
     };
     let mut holes = filled(4 * nf, false);
-    holes
-        .par_chunks_mut(4)
-        .zip(&parent.holes)
-        .with_min_len(1024)
-        .for_each(|(out, &h)| out.fill(h));
-
-    // Sharpness: middle edges smooth, halves decayed; vertex children
-    // decayed, edge children 0 (as in OpenSubdiv, which sharpens
-    // non-manifold vertices only at the base: the child of a non-manifold
-    // edge is a crease between its two infinitely sharp halves).
-    let mut edge_sharpness = filled(3 * nf + 2 * ne, 0.0f32);
-    edge_sharpness[3 * nf..]
-        .par_chunks_mut(2)
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, out)| {
-            if parent.edge_sharpness[e] > 0.0 {
-                let [a, b] = parent.edges[e];
-                out.copy_from_slice(&[
-                    child_edge_sharpness(parent, creasing, e as u32, a),
-                    child_edge_sharpness(parent, creasing, e as u32, b),
-                ]);
-            }
-        });
-    let mut vertex_sharpness = filled(nv + ne, 0.0f32);
-    vertex_sharpness[..nv]
-        .par_iter_mut()
-        .zip(&parent.vertex_sharpness)
-        .with_min_len(1024)
-        .for_each(|(c, &s)| *c = decay(s));
-
+    if parent.holes.contains(&true) {
+        holes
+            .par_chunks_mut(4)
+            .zip(&parent.holes)
+            .with_min_len(1024)
+            .for_each(|(out, &h)| out.fill(h));
+    }
+    // The child of a non-manifold edge is a crease between its two
+    // infinitely sharp halves (OpenSubdiv sharpens non-manifold vertices
+    // only at the base).
+    let (half_sharpness, vertex_sharpness) = child_sharpness(parent, creasing);
     ChildFaces {
+        num_vertices: nv + ne,
         faces,
         holes,
-        edge_sharpness,
+        half_sharpness,
         vertex_sharpness,
     }
 }
@@ -295,8 +275,12 @@ mod tests {
         let last = split_faces(&level, Creasing::Uniform);
         assert_eq!(last.faces, full.faces);
         assert_eq!(last.holes, full.holes);
-        assert_eq!(last.edge_sharpness, full.edge_sharpness);
-        assert_eq!(last.vertex_sharpness, full.vertex_sharpness);
+        let inner = level.faces.items.len();
+        let (edges, vertices) = last.level_sharpness(inner);
+        assert_eq!(edges, full.edge_sharpness);
+        assert_eq!(vertices, full.vertex_sharpness);
+        assert_eq!(&full.edge_sharpness[inner..], &last.half_sharpness[..]);
+        assert!(full.edge_sharpness[inner..].iter().any(|&s| s > 0.0));
         assert_eq!(full.num_vertices(), 4 + 6);
         assert_eq!(full.num_edges(), 2 * 6 + 3 * 4);
         assert_eq!(full.face(3), &[5, 6, 4]);
