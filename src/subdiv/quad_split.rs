@@ -14,7 +14,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{collected, filled, par_rows_mut, Level, Rows};
+use super::topology::{collected, filled, par_rows_mut, written_rows, Level, RowWriter, Rows};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -47,13 +47,12 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         [a.min(b), a.max(b)]
     };
 
-    let mut face_edges = filled(4 * corners, 0u32);
-    par_rows_mut(&mut face_edges, fo, 4, |f, out| {
+    let face_edges = written_rows(fo, 4, |f, out| {
         let face = parent.face(f);
         let fe = parent.face_edge_row(f);
         let n = face.len();
         let first = fo[f] as usize;
-        for (j, q) in out.chunks_exact_mut(4).enumerate() {
+        for j in 0..n {
             let prev = (j + n - 1) % n;
             let quad = [
                 half(fe[j], face[j]),
@@ -62,8 +61,8 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
                 half(fe[prev], face[j]),
             ];
             let turn = if n == 4 { 4 - j } else { 0 };
-            for (p, x) in q.iter_mut().enumerate() {
-                *x = quad[(p + turn) % 4];
+            for p in 0..4 {
+                out.push(quad[(p + turn) % 4]);
             }
         }
     });
@@ -72,26 +71,30 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     let ChildFaces { faces, holes, .. } = child;
 
     // Edges: interior ones by face, then halves by edge.
-    let mut edges = filled(corners + 2 * ne, [0u32; 2]);
-    let (interior, halves) = edges.split_at_mut(corners);
-    par_rows_mut(interior, fo, 1, |f, out| {
-        for (x, &e) in out.iter_mut().zip(parent.face_edge_row(f)) {
-            *x = [face_child(f), edge_child(e)];
+    let mut edges = written_rows(fo, 1, |f, out| {
+        for &e in parent.face_edge_row(f) {
+            out.push([face_child(f), edge_child(e)]);
         }
     });
-    half_edges(parent, halves, edge_child(0));
+    edges.par_extend(
+        (0..2 * ne)
+            .into_par_iter()
+            .map(|h| half_edge(parent, h, edge_child(0))),
+    );
 
     // Edge faces: two per interior edge, then each half has its parent
     // edge's face count.
     let ef_offsets = child_edge_face_offsets(parent, corners);
-    let mut ef = filled(ef_offsets[corners + 2 * ne] as usize, 0u32);
-    let (ef_interior, ef_halves) = ef.split_at_mut(2 * corners);
-    par_rows_mut(ef_interior, fo, 2, |f, out| {
-        for (pair, &e) in out.chunks_exact_mut(2).zip(parent.face_edge_row(f)) {
-            pair.copy_from_slice(&beside(f as u32, e));
+    let mut ef = written_rows(fo, 2, |f, out| {
+        for &e in parent.face_edge_row(f) {
+            let [a, b] = beside(f as u32, e);
+            out.push(a);
+            out.push(b);
         }
     });
-    half_edge_faces(parent, ef_halves, corner_of);
+    ef.par_extend(written_rows(&ef_offsets[corners..], 1, |h, out| {
+        half_edge_faces(parent, h, out, corner_of)
+    }));
     let edge_faces = Rows {
         offsets: ef_offsets,
         items: ef,
@@ -106,22 +109,21 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         fo.par_iter().map(|&o| vf_total + o),
         efo.par_iter().map(|&o| vf_total + corners as u32 + 2 * o),
     );
-    let mut vf = filled(vf_offsets[nv + nf + ne] as usize, 0u32);
-    let (vf_v, rest) = vf.split_at_mut(vf_total as usize);
-    let (vf_f, vf_e) = rest.split_at_mut(corners);
-    par_rows_mut(vf_v, vfo, 1, |v, out| {
-        for (x, &f) in out.iter_mut().zip(parent.vertex_faces.row(v)) {
-            *x = corner_of(f, v as u32);
-        }
-    });
-    par_rows_mut(vf_f, fo, 1, |f, out| {
-        for (j, x) in out.iter_mut().enumerate() {
-            *x = fo[f] + j as u32;
-        }
-    });
-    par_rows_mut(vf_e, efo, 2, |e, out| {
-        for (pair, &f) in out.chunks_exact_mut(2).zip(parent.edge_faces.row(e)) {
-            pair.copy_from_slice(&beside(f, e as u32));
+    let vf = written_rows(&vf_offsets, 1, |r, out| {
+        if r < nv {
+            for &f in parent.vertex_faces.row(r) {
+                out.push(corner_of(f, r as u32));
+            }
+        } else if r < nv + nf {
+            let f = r - nv;
+            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
+        } else {
+            let e = r - nv - nf;
+            for &f in parent.edge_faces.row(e) {
+                let [a, b] = beside(f, e as u32);
+                out.push(a);
+                out.push(b);
+            }
         }
     });
     let vertex_faces = Rows {
@@ -134,37 +136,31 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     // per face and its two halves.
     let veo = &parent.vertex_edges.offsets;
     let ve_total = veo[nv];
-    let edge_rows: Vec<u32> = (0..=ne)
-        .into_par_iter()
-        .map(|e| efo[e] + 2 * e as u32)
-        .collect();
     let ve_offsets = section_offsets(
         veo,
         fo.par_iter().map(|&o| ve_total + o),
-        edge_rows.par_iter().map(|&o| ve_total + corners as u32 + o),
+        (0..ne + 1)
+            .into_par_iter()
+            .map(|e| ve_total + corners as u32 + efo[e] + 2 * e as u32),
     );
-    let mut ve = filled(ve_offsets[nv + nf + ne] as usize, 0u32);
-    let (ve_v, rest) = ve.split_at_mut(ve_total as usize);
-    let (ve_f, ve_e) = rest.split_at_mut(corners);
-    par_rows_mut(ve_v, veo, 1, |v, out| {
-        for (x, &e) in out.iter_mut().zip(parent.vertex_edges.row(v)) {
-            *x = half(e, v as u32);
+    let ve = written_rows(&ve_offsets, 1, |r, out| {
+        if r < nv {
+            for &e in parent.vertex_edges.row(r) {
+                out.push(half(e, r as u32));
+            }
+        } else if r < nv + nf {
+            let f = r - nv;
+            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
+        } else {
+            let e = r - nv - nf;
+            for &f in parent.edge_faces.row(e) {
+                let fe = parent.face_edge_row(f as usize);
+                let j = fe.iter().position(|&y| y == e as u32).expect("edge");
+                out.push(fo[f as usize] + j as u32);
+            }
+            out.push((corners + 2 * e) as u32);
+            out.push((corners + 2 * e + 1) as u32);
         }
-    });
-    par_rows_mut(ve_f, fo, 1, |f, out| {
-        for (j, x) in out.iter_mut().enumerate() {
-            *x = fo[f] + j as u32;
-        }
-    });
-    par_rows_mut(ve_e, &edge_rows, 1, |e, out| {
-        let faces = parent.edge_faces.row(e);
-        for (x, &f) in out.iter_mut().zip(faces) {
-            let fe = parent.face_edge_row(f as usize);
-            *x = fo[f as usize] + fe.iter().position(|&y| y == e as u32).expect("edge") as u32;
-        }
-        let k = faces.len();
-        out[k] = (corners + 2 * e) as u32;
-        out[k + 1] = (corners + 2 * e + 1) as u32;
     });
     let vertex_edges = Rows {
         offsets: ve_offsets,
@@ -260,12 +256,11 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
     let edge_child = |e: u32| (nv + nf) as u32 + e;
 
     // One quad per parent corner.
-    let mut items = filled(4 * corners, 0u32);
-    par_rows_mut(&mut items, fo, 4, |f, out| {
+    let items = written_rows(fo, 4, |f, out| {
         let face = parent.face(f);
         let fe = parent.face_edge_row(f);
         let n = face.len();
-        for (j, q) in out.chunks_exact_mut(4).enumerate() {
+        for j in 0..n {
             let quad = [
                 face[j],
                 edge_child(fe[j]),
@@ -273,8 +268,8 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
                 edge_child(fe[(j + n - 1) % n]),
             ];
             let turn = if n == 4 { 4 - j } else { 0 };
-            for (p, x) in q.iter_mut().enumerate() {
-                *x = quad[(p + turn) % 4];
+            for p in 0..4 {
+                out.push(quad[(p + turn) % 4]);
             }
         }
     });
@@ -319,37 +314,27 @@ pub(crate) fn child_edge_face_offsets(parent: &Level, inner: usize) -> Vec<u32> 
     )
 }
 
-/// Fills the halves of each parent edge (a, b) into `out`: from its child
-/// vertex (`first_edge_child` + the edge's index) to a, then to b.
-pub(crate) fn half_edges(parent: &Level, out: &mut [[u32; 2]], first_edge_child: u32) {
-    out.par_chunks_mut(2)
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, out)| {
-            let [a, b] = parent.edges[e];
-            let c = first_edge_child + e as u32;
-            out.copy_from_slice(&[[c, a], [c, b]]);
-        });
+/// Half `h` of the parent's edges (edge h / 2's half towards its end h %
+/// 2, as the child edges number them): from the edge's child vertex
+/// (`first_edge_child` + the edge's index) to that end.
+pub(crate) fn half_edge(parent: &Level, h: usize, first_edge_child: u32) -> [u32; 2] {
+    let e = h / 2;
+    [first_edge_child + e as u32, parent.edges[e][h % 2]]
 }
 
-/// Fills the edge faces of the halves of each parent edge (a, b) into
-/// `out` (after the inner edges' faces): for the half at a, the child at
-/// corner a of each of the edge's faces, then likewise at b; `child(f, v)`
-/// is face f's child at its corner v.
+/// Writes the faces of half `h` of the parent's edges (see [`half_edge`]):
+/// the child at that end of each of its parent edge's faces, `child(f, v)`
+/// being face f's child at its corner v.
 pub(crate) fn half_edge_faces(
     parent: &Level,
-    out: &mut [u32],
-    child: impl Fn(u32, u32) -> u32 + Sync,
+    h: usize,
+    out: &mut RowWriter<u32>,
+    child: impl Fn(u32, u32) -> u32,
 ) {
-    par_rows_mut(out, &parent.edge_faces.offsets, 2, |e, out| {
-        let faces = parent.edge_faces.row(e);
-        let (ea, eb) = out.split_at_mut(faces.len());
-        let [a, b] = parent.edges[e];
-        for ((x, y), &f) in ea.iter_mut().zip(eb.iter_mut()).zip(faces) {
-            *x = child(f, a);
-            *y = child(f, b);
-        }
-    });
+    let (e, v) = (h / 2, parent.edges[h / 2][h % 2]);
+    for &f in parent.edge_faces.row(e) {
+        out.push(child(f, v));
+    }
 }
 
 /// The offsets of the child rows of a split: the vertex children's rows

@@ -8,6 +8,7 @@
 //! sharp; so are non-manifold vertices (see [`Level::new`]).
 
 use std::collections::HashMap;
+use std::mem::MaybeUninit;
 
 use rayon::prelude::*;
 
@@ -77,6 +78,60 @@ pub(crate) fn collected<T: Copy + Send>(
     let mut v = crate::grid::output_buffer(head.len() + tail.len()).unwrap_or_default();
     v.extend_from_slice(head);
     v.par_extend(tail);
+    v
+}
+
+/// One value of type `[T; N]` per index below `n`, made in parallel and
+/// laid out flat, written straight into fresh memory (advised as for
+/// [`filled`]) with no zero-fill first.
+pub(crate) fn flat<T: Copy + Send, const N: usize>(
+    n: usize,
+    f: impl Fn(usize) -> [T; N] + Sync + Send,
+) -> Vec<T> {
+    collected(&[], (0..n).into_par_iter().with_min_len(256).map(f)).into_flattened()
+}
+
+/// Appends one row's items in order; [`written_rows`] checks that a row
+/// gets exactly its length.
+pub(crate) struct RowWriter<'a, T> {
+    out: &'a mut [MaybeUninit<T>],
+    n: usize,
+}
+
+impl<T> RowWriter<'_, T> {
+    #[inline(always)]
+    pub(crate) fn push(&mut self, x: T) {
+        self.out[self.n].write(x);
+        self.n += 1;
+    }
+}
+
+/// Rows laid out as for [`par_rows_mut`] (row r has `(offsets[r + 1] −
+/// offsets[r]) · scale` items), each written in parallel by `fill(r,
+/// writer)` straight into fresh memory with no zero-fill first: a refined
+/// level's incidence arrays are written once, and zeroing them before
+/// would cost about as much again.
+pub(crate) fn written_rows<T: Copy + Send>(
+    offsets: &[u32],
+    scale: usize,
+    fill: impl Fn(usize, &mut RowWriter<T>) + Sync,
+) -> Vec<T> {
+    let len = (offsets[offsets.len() - 1] - offsets[0]) as usize * scale;
+    let mut v = crate::grid::output_buffer(len).unwrap_or_default();
+    par_rows_mut(
+        &mut v.spare_capacity_mut()[..len],
+        offsets,
+        scale,
+        |r, out| {
+            let n = out.len();
+            let mut w = RowWriter { out, n: 0 };
+            fill(r, &mut w);
+            assert_eq!(w.n, n, "row {r} written in full");
+        },
+    );
+    // SAFETY: the rows tile the first `len` slots, and every row was
+    // written in full (checked above; a panic leaves `v` empty).
+    unsafe { v.set_len(len) };
     v
 }
 

@@ -16,9 +16,9 @@ use rayon::prelude::*;
 
 use super::crease::Creasing;
 use super::quad_split::{
-    child_edge_face_offsets, child_sharpness, half_edge_faces, half_edges, ChildFaces,
+    child_edge_face_offsets, child_sharpness, half_edge, half_edge_faces, ChildFaces,
 };
-use super::topology::{collected, filled, par_rows_mut, Level, Rows};
+use super::topology::{collected, filled, flat, written_rows, Level, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -35,79 +35,60 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     };
     // The place of `v` in triangle `f`.
     let corner = |f: u32, v: u32| {
-        parent
-            .face(f as usize)
-            .iter()
-            .position(|&x| x == v)
-            .expect("vertex of face") as u32
+        let t = triangle(parent, f as usize);
+        (1 + usize::from(t[2] == v) - usize::from(t[0] == v)) as u32
     };
     // The place of edge `e` in triangle `f`.
     let place = |f: u32, e: u32| {
-        parent
-            .face_edge_row(f as usize)
-            .iter()
-            .position(|&x| x == e)
-            .expect("edge of face") as u32
+        let t = triangle_edges(parent, f as usize);
+        (1 + usize::from(t[2] == e) - usize::from(t[0] == e)) as u32
     };
 
-    let mut face_edges = filled(12 * nf, 0u32);
-    face_edges
-        .par_chunks_mut(12)
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(f, out)| {
-            let t = parent.face(f);
-            let fe = parent.face_edge_row(f);
-            let i = (3 * f) as u32;
-            out.copy_from_slice(&[
-                half(fe[0], t[0]),
-                i,
-                half(fe[2], t[0]),
-                half(fe[0], t[1]),
-                half(fe[1], t[1]),
-                i + 1,
-                i + 2,
-                half(fe[1], t[2]),
-                half(fe[2], t[2]),
-                i + 2,
-                i,
-                i + 1,
-            ]);
-        });
+    let face_edges = flat(nf, |f| {
+        let t = triangle(parent, f);
+        let fe = triangle_edges(parent, f);
+        let i = (3 * f) as u32;
+        [
+            half(fe[0], t[0]),
+            i,
+            half(fe[2], t[0]),
+            half(fe[0], t[1]),
+            half(fe[1], t[1]),
+            i + 1,
+            i + 2,
+            half(fe[1], t[2]),
+            half(fe[2], t[2]),
+            i + 2,
+            i,
+            i + 1,
+        ]
+    });
     let child = split_faces(parent, creasing);
     let (edge_sharpness, vertex_sharpness) = child.level_sharpness(interior);
     let ChildFaces { faces, holes, .. } = child;
 
     // Edges: the middle triangles' by face, then halves by edge.
     let edge_child = |e: u32| nv as u32 + e;
-    let mut edges = filled(interior + 2 * ne, [0u32; 2]);
-    let (inner, halves) = edges.split_at_mut(interior);
-    inner
-        .par_chunks_mut(3)
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(f, out)| {
-            let fe = parent.face_edge_row(f);
-            for (j, x) in out.iter_mut().enumerate() {
-                *x = [edge_child(fe[j]), edge_child(fe[(j + 2) % 3])];
-            }
-        });
-    half_edges(parent, halves, nv as u32);
+    let inner = (0..interior).into_par_iter().map(|k| {
+        let fe = triangle_edges(parent, k / 3);
+        let j = k % 3;
+        [edge_child(fe[j]), edge_child(fe[(j + 2) % 3])]
+    });
+    let halves = (0..2 * ne)
+        .into_par_iter()
+        .map(|h| half_edge(parent, h, nv as u32));
+    let edges = collected(&[], inner.chain(halves));
 
     // Edge faces: a middle edge has its corner child and the middle child;
     // each half the corner child of each of its parent edge's faces.
     let ef_offsets = child_edge_face_offsets(parent, interior);
-    let mut ef = filled(ef_offsets[interior + 2 * ne] as usize, 0u32);
-    let (ef_inner, ef_halves) = ef.split_at_mut(2 * interior);
-    ef_inner
-        .par_chunks_mut(6)
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(f, out)| {
-            let c = (4 * f) as u32;
-            out.copy_from_slice(&[c, c + 3, c + 1, c + 3, c + 2, c + 3]);
-        });
-    half_edge_faces(parent, ef_halves, |f, v| 4 * f + corner(f, v));
+    let ef = written_rows(&ef_offsets, 1, |k, out| match k.checked_sub(interior) {
+        None => {
+            out.push((4 * (k / 3) + k % 3) as u32);
+            out.push((4 * (k / 3) + 3) as u32);
+        }
+        Some(h) => half_edge_faces(parent, h, out, |f, v| 4 * f + corner(f, v)),
+    });
     let edge_faces = Rows {
         offsets: ef_offsets,
         items: ef,
@@ -119,18 +100,20 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     let vfo = &parent.vertex_faces.offsets;
     let vf_total = vfo[nv];
     let vf_offsets = collected(vfo, efo[1..].par_iter().map(|&o| vf_total + 3 * o));
-    let mut vf = filled(vf_offsets[nv + ne] as usize, 0u32);
-    let (vf_v, vf_e) = vf.split_at_mut(vf_total as usize);
-    par_rows_mut(vf_v, vfo, 1, |v, out| {
-        for (x, &f) in out.iter_mut().zip(parent.vertex_faces.row(v)) {
-            *x = 4 * f + corner(f, v as u32);
+    let vf = written_rows(&vf_offsets, 1, |r, out| match r.checked_sub(nv) {
+        None => {
+            for &f in parent.vertex_faces.row(r) {
+                out.push(4 * f + corner(f, r as u32));
+            }
         }
-    });
-    par_rows_mut(vf_e, efo, 3, |e, out| {
-        for (three, &f) in out.chunks_exact_mut(3).zip(parent.edge_faces.row(e)) {
-            let j = place(f, e as u32);
-            let k = (j + 1) % 3;
-            three.copy_from_slice(&[4 * f + j.min(k), 4 * f + j.max(k), 4 * f + 3]);
+        Some(e) => {
+            for &f in parent.edge_faces.row(e) {
+                let j = place(f, e as u32);
+                let k = (j + 1) % 3;
+                out.push(4 * f + j.min(k));
+                out.push(4 * f + j.max(k));
+                out.push(4 * f + 3);
+            }
         }
     });
     let vertex_faces = Rows {
@@ -142,28 +125,28 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     // child the two middle edges of each face at it, then its two halves.
     let veo = &parent.vertex_edges.offsets;
     let ve_total = veo[nv];
-    let edge_rows: Vec<u32> = (0..=ne)
-        .into_par_iter()
-        .map(|e| 2 * efo[e] + 2 * e as u32)
-        .collect();
-    let ve_offsets = collected(veo, edge_rows[1..].par_iter().map(|&o| ve_total + o));
-    let mut ve = filled(ve_offsets[nv + ne] as usize, 0u32);
-    let (ve_v, ve_e) = ve.split_at_mut(ve_total as usize);
-    par_rows_mut(ve_v, veo, 1, |v, out| {
-        for (x, &e) in out.iter_mut().zip(parent.vertex_edges.row(v)) {
-            *x = half(e, v as u32);
+    let ve_offsets = collected(
+        veo,
+        (1..ne + 1)
+            .into_par_iter()
+            .map(|e| ve_total + 2 * efo[e] + 2 * e as u32),
+    );
+    let ve = written_rows(&ve_offsets, 1, |r, out| match r.checked_sub(nv) {
+        None => {
+            for &e in parent.vertex_edges.row(r) {
+                out.push(half(e, r as u32));
+            }
         }
-    });
-    par_rows_mut(ve_e, &edge_rows, 1, |e, out| {
-        let faces = parent.edge_faces.row(e);
-        for (pair, &f) in out.chunks_exact_mut(2).zip(faces) {
-            let j = place(f, e as u32);
-            let k = (j + 1) % 3;
-            pair.copy_from_slice(&[3 * f + j.min(k), 3 * f + j.max(k)]);
+        Some(e) => {
+            for &f in parent.edge_faces.row(e) {
+                let j = place(f, e as u32);
+                let k = (j + 1) % 3;
+                out.push(3 * f + j.min(k));
+                out.push(3 * f + j.max(k));
+            }
+            out.push((interior + 2 * e) as u32);
+            out.push((interior + 2 * e + 1) as u32);
         }
-        let n = 2 * faces.len();
-        out[n] = (interior + 2 * e) as u32;
-        out[n + 1] = (interior + 2 * e + 1) as u32;
     });
     let vertex_edges = Rows {
         offsets: ve_offsets,
@@ -184,6 +167,20 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     }
 }
 
+/// Triangle `f`'s vertices.
+fn triangle(level: &Level, f: usize) -> &[u32; 3] {
+    level.faces.items[3 * f..3 * f + 3]
+        .try_into()
+        .expect("a triangle")
+}
+
+/// Triangle `f`'s edges.
+fn triangle_edges(level: &Level, f: usize) -> &[u32; 3] {
+    level.face_edges[3 * f..3 * f + 3]
+        .try_into()
+        .expect("a triangle")
+}
+
 /// The faces and sharpness of one Loop step of `parent`: all that
 /// interpolation and output need of a refinement's last level.
 pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
@@ -193,17 +190,12 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
         parent.num_edges(),
     );
     let edge_child = |e: u32| nv as u32 + e;
-    let mut items = filled(12 * nf, 0u32);
-    items
-        .par_chunks_mut(12)
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(f, out)| {
-            let t = parent.face(f);
-            let fe = parent.face_edge_row(f);
-            let [e0, e1, e2] = [edge_child(fe[0]), edge_child(fe[1]), edge_child(fe[2])];
-            out.copy_from_slice(&[t[0], e0, e2, e0, t[1], e1, e2, e1, t[2], e1, e2, e0]);
-        });
+    let items = flat(nf, |f| {
+        let t = triangle(parent, f);
+        let fe = triangle_edges(parent, f);
+        let [e0, e1, e2] = [edge_child(fe[0]), edge_child(fe[1]), edge_child(fe[2])];
+        [t[0], e0, e2, e0, t[1], e1, e2, e1, t[2], e1, e2, e0]
+    });
     let faces = Rows {
         offsets: collected(&[], (0..4 * nf + 1).into_par_iter().map(|k| 3 * k as u32)),
         items,
