@@ -130,7 +130,8 @@ fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: u
             add::<C>(o, vw, at(a));
             add::<C>(o, vw, at(b));
             for &f in faces {
-                let t = parent.face(f as usize);
+                // All faces are triangles: face f's corners are 3f … 3f + 2.
+                let t = &parent.faces.items[3 * f as usize..][..3];
                 let opposite = t.iter().copied().find(|&x| x != a && x != b);
                 add::<C>(o, fw, at(opposite.expect("a triangle has a third vertex")));
             }
