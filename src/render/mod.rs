@@ -15,6 +15,8 @@
 //! - A transfer function's opacity is per voxel of length (`min(spacing)`);
 //!   a sample's opacity is corrected to `1 − (1 − α)^step`.
 
+pub mod gpu;
+
 use crate::grid::Grid;
 use crate::{Error, Result};
 

@@ -1,0 +1,212 @@
+//! The wgpu renderer (docs/render-gpu.md): a headless [`Gpu`], volumes
+//! uploaded as 3D textures ([`GpuVolume`]), ray casting in a WGSL compute
+//! shader ([`render_volume`]) and a depth-tested mesh pipeline
+//! ([`render_mesh`]) whose per-pixel ray distances stop the volume's rays.
+//!
+//! It follows the conventions of [`crate::render`] exactly, so that its
+//! images match the CPU reference renderer's.
+
+mod device;
+mod mesh;
+mod raycast;
+mod volume;
+
+pub use device::Gpu;
+pub use mesh::{render_mesh, MeshParams};
+pub use raycast::{render_volume, render_volume_over, PREINTEGRATION_N, PREINTEGRATION_SUB};
+pub use volume::GpuVolume;
+
+use crate::error::ErrorKind;
+use crate::{Error, Result};
+
+/// The f16 bits nearest to `x` (round to nearest even; overflow to ±inf).
+fn f16_bits(x: f32) -> u16 {
+    let b = x.to_bits();
+    let sign = ((b >> 16) & 0x8000) as u16;
+    let exp = ((b >> 23) & 0xff) as i32;
+    let man = b & 0x7f_ffff;
+    if exp == 0xff {
+        return sign | 0x7c00 | if man != 0 { 0x200 } else { 0 };
+    }
+    let e = exp - 127 + 15;
+    if e >= 0x1f {
+        return sign | 0x7c00;
+    }
+    // Mantissa with the implicit bit, shifted to 10 bits (more for subnormals).
+    let (m, shift) = if e <= 0 {
+        if e < -10 {
+            return sign;
+        }
+        (man | 0x80_0000, (14 - e) as u32)
+    } else {
+        (man, 13)
+    };
+    let half = 1u32 << (shift - 1);
+    let rest = m & ((1 << shift) - 1);
+    let mut out = m >> shift;
+    if rest > half || (rest == half && out & 1 == 1) {
+        out += 1;
+    }
+    let bits = if e <= 0 {
+        out
+    } else {
+        ((e as u32) << 10) + out
+    };
+    sign | bits as u16
+}
+
+/// A filterable float format for `channels` (1 or 4) components: 32-bit
+/// where the device filters it, else 16-bit.
+fn float_format(gpu: &Gpu, channels: usize) -> wgpu::TextureFormat {
+    match (channels, gpu.float32_filterable()) {
+        (1, true) => wgpu::TextureFormat::R32Float,
+        (1, false) => wgpu::TextureFormat::R16Float,
+        (_, true) => wgpu::TextureFormat::Rgba32Float,
+        (_, false) => wgpu::TextureFormat::Rgba16Float,
+    }
+}
+
+/// The bytes of f32 `values` in `format` (a 32- or 16-bit float format).
+fn float_bytes(values: &[f32], format: wgpu::TextureFormat) -> Vec<u8> {
+    match format {
+        wgpu::TextureFormat::R32Float | wgpu::TextureFormat::Rgba32Float => {
+            values.iter().flat_map(|v| v.to_le_bytes()).collect()
+        }
+        _ => values
+            .iter()
+            .flat_map(|&v| f16_bits(v).to_le_bytes())
+            .collect(),
+    }
+}
+
+/// Creates a texture of `size` in `format` holding `bytes` (rows of
+/// `size.width` texels, tightly packed).
+fn texture_with_data(
+    gpu: &Gpu,
+    label: &str,
+    dimension: wgpu::TextureDimension,
+    size: wgpu::Extent3d,
+    format: wgpu::TextureFormat,
+    bytes: &[u8],
+) -> wgpu::Texture {
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension,
+        format,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    let texel = format.block_copy_size(None).unwrap_or(4);
+    gpu.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(size.width * texel),
+            rows_per_image: Some(size.height),
+        },
+        size,
+    );
+    texture
+}
+
+/// Checks an image size against the device's 2D texture limit.
+fn check_image_size(gpu: &Gpu, width: usize, height: usize) -> Result<()> {
+    let max = gpu.limits().max_texture_dimension_2d as usize;
+    if width > max || height > max {
+        return Err(Error::invalid(format!(
+            "image of {width} x {height} pixels exceeds the device's 2D texture limit {max}"
+        )));
+    }
+    Ok(())
+}
+
+/// Encodes copies of the 2D textures (4-byte or 16-byte texels) into
+/// row-padded buffers (rows of a multiple of 256 bytes), submits `encoder`,
+/// waits, and returns each texture's texels as f32, rows packed.
+fn submit_and_read(
+    gpu: &Gpu,
+    mut encoder: wgpu::CommandEncoder,
+    textures: &[(&wgpu::Texture, u32)],
+    width: u32,
+    height: u32,
+) -> Result<Vec<Vec<f32>>> {
+    let buffers: Vec<(wgpu::Buffer, u32, u32)> = textures
+        .iter()
+        .map(|&(texture, channels)| {
+            let row = width * channels * 4;
+            let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+            let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: u64::from(padded) * u64::from(height),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            encoder.copy_texture_to_buffer(
+                texture.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(padded),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+            );
+            (buffer, row, padded)
+        })
+        .collect();
+    gpu.queue.submit([encoder.finish()]);
+    for (buffer, _, _) in &buffers {
+        buffer.slice(..).map_async(wgpu::MapMode::Read, |_| ());
+    }
+    gpu.wait()?;
+    buffers
+        .iter()
+        .map(|(buffer, row, padded)| {
+            let view = buffer.slice(..).get_mapped_range().map_err(|e| {
+                Error::new(ErrorKind::Internal, format!("reading the image back: {e}"))
+            })?;
+            let mut out = Vec::with_capacity((row / 4 * height) as usize);
+            for r in 0..height as usize {
+                let start = r * *padded as usize;
+                let bytes = &view[start..start + *row as usize];
+                out.extend(
+                    bytes
+                        .chunks_exact(4)
+                        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])),
+                );
+            }
+            Ok(out)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::f16_bits;
+
+    #[test]
+    fn half_precision_bits() {
+        assert_eq!(f16_bits(1.0), 0x3c00);
+        assert_eq!(f16_bits(-2.0), 0xc000);
+        assert_eq!(f16_bits(65504.0), 0x7bff);
+        assert_eq!(f16_bits(1e6), 0x7c00);
+        assert_eq!(f16_bits(2049.0), 0x6800); // ties to even: 2048
+        assert_eq!(f16_bits(5.960_464_5e-8), 0x0001); // smallest subnormal
+        assert_eq!(f16_bits(0.0), 0);
+    }
+}

@@ -1,0 +1,406 @@
+//! Volume ray casting in a compute shader (`shaders/raycast.wgsl`), one
+//! invocation per pixel in 8 × 8 workgroups.
+
+use super::{
+    check_image_size, float_bytes, float_format, submit_and_read, texture_with_data, Gpu, GpuVolume,
+};
+use crate::grid::Grid;
+use crate::render::{preintegrated, Filter, Gradients, Image, Mode, VolumeRender};
+use crate::{Error, Result};
+
+/// Entries per axis of the pre-integration table.
+pub const PREINTEGRATION_N: usize = 256;
+/// Sub-steps per segment the pre-integration table integrates.
+pub const PREINTEGRATION_SUB: usize = 64;
+
+/// Distances at or beyond this are "no geometry" in the shader.
+const NEVER: f32 = 3.0e38;
+
+/// The compute pipeline and its bind group layout, built once per [`Gpu`].
+pub(crate) struct RaycastPipeline {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+}
+
+fn texture_entry(
+    binding: u32,
+    dimension: wgpu::TextureViewDimension,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: dimension,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+fn output_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::StorageTexture {
+            access: wgpu::StorageTextureAccess::WriteOnly,
+            format,
+            view_dimension: wgpu::TextureViewDimension::D2,
+        },
+        count: None,
+    }
+}
+
+impl RaycastPipeline {
+    pub(crate) fn new(device: &wgpu::Device) -> RaycastPipeline {
+        use wgpu::TextureViewDimension as D;
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("raycast"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                texture_entry(1, D::D3),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+                texture_entry(3, D::D2),
+                texture_entry(4, D::D2),
+                texture_entry(5, D::D3),
+                storage_entry(6),
+                storage_entry(7),
+                output_entry(8, wgpu::TextureFormat::Rgba32Float),
+                output_entry(9, wgpu::TextureFormat::R32Float),
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("raycast.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/raycast.wgsl").into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("raycast"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("raycast"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        RaycastPipeline { layout, pipeline }
+    }
+}
+
+/// Renders `grid`, uploaded as `volume`, with `params` over the background.
+/// Errors: invalid parameters ([`VolumeRender::validate`]), a volume
+/// uploaded from another grid, for another filter or without the
+/// gradients `params` asks for, an image or table beyond the device's
+/// limits, or a device error.
+pub fn render_volume(
+    gpu: &Gpu,
+    volume: &GpuVolume,
+    grid: &Grid,
+    params: &VolumeRender,
+) -> Result<Image> {
+    render_volume_over(gpu, volume, grid, params, None).map(|(image, _)| image)
+}
+
+/// [`render_volume`] over opaque geometry: `backdrop` is an image (what is
+/// behind the volume, e.g. from [`super::render_mesh`]) and its per-pixel
+/// ray distances (infinite where nothing is); rays stop at that distance
+/// and the result is composited over the backdrop's colour instead of the
+/// background. Also returns each pixel's isosurface distance in
+/// [`Mode::Iso`] (infinite elsewhere and in the other modes).
+pub fn render_volume_over(
+    gpu: &Gpu,
+    volume: &GpuVolume,
+    grid: &Grid,
+    params: &VolumeRender,
+    backdrop: Option<(&Image, &[f32])>,
+) -> Result<(Image, Vec<f32>)> {
+    let frame = params.validate()?;
+    let (w, h) = (params.width, params.height);
+    check_image_size(gpu, w, h)?;
+    if volume.dims != grid.dims() {
+        return Err(Error::invalid(format!(
+            "the volume was uploaded from a {:?} grid, not this {:?} one",
+            volume.dims,
+            grid.dims()
+        )));
+    }
+    if volume.filter != params.filter {
+        return Err(Error::invalid(format!(
+            "the volume was uploaded for the {:?} filter, the render asks for {:?}",
+            volume.filter, params.filter
+        )));
+    }
+    let precomputed = params.gradients == Gradients::Precomputed && params.shading.is_some();
+    if precomputed && volume.gradients.is_none() {
+        return Err(Error::invalid(
+            "precomputed gradients asked for, but the volume was uploaded without them",
+        ));
+    }
+    if let Some((image, depth)) = backdrop {
+        if image.width != w || image.height != h || depth.len() != w * h {
+            return Err(Error::invalid(format!(
+                "the backdrop is {} x {} with {} distances, the render {w} x {h}",
+                image.width,
+                image.height,
+                depth.len()
+            )));
+        }
+    }
+    let max_2d = gpu.limits().max_texture_dimension_2d as usize;
+    if params.tf.rgba.len() > max_2d {
+        return Err(Error::invalid(format!(
+            "transfer function of {} entries exceeds the device's texture limit {max_2d}",
+            params.tf.rgba.len()
+        )));
+    }
+    let preint = params.preintegrated && params.mode == Mode::Dvr;
+
+    let f = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
+    let [lo, hi] = grid.bounds();
+    let spacing = grid.spacing();
+    let min_spacing = spacing.iter().cloned().fold(f64::INFINITY, f64::min);
+    let dims = grid.dims();
+    let phong = params.shading.unwrap_or_default();
+    let (mode, iso) = match params.mode {
+        Mode::Dvr if preint => (1u32, 0.0),
+        Mode::Dvr => (0, 0.0),
+        Mode::Mip => (2, 0.0),
+        Mode::Iso { value } => (3, value),
+    };
+    let filter = match params.filter {
+        Filter::Linear => 0u32,
+        Filter::CubicBSpline => 1,
+        Filter::CatmullRom => 2,
+    };
+    let bits = filter
+        | u32::from(params.shading.is_some()) << 2
+        | u32::from(precomputed) << 3
+        | u32::from(backdrop.is_some()) << 4;
+    let vectors: [[f32; 4]; 12] = [
+        f(frame.eye, if frame.perspective { 1.0 } else { 0.0 }),
+        f(frame.forward, frame.half_width),
+        f(frame.right, frame.half_height),
+        f(frame.up, f64::from(params.step) * min_spacing),
+        f(lo, f64::from(params.step)),
+        f(hi, f64::from(params.early_termination)),
+        f(spacing.map(|s| 1.0 / s), f64::from(volume.scale)),
+        f(dims.map(|d| d as f64), f64::from(iso)),
+        [
+            params.tf.range[0],
+            params.tf.range[1],
+            params.tf.rgba.len() as f32,
+            PREINTEGRATION_N as f32,
+        ],
+        [
+            phong.ambient,
+            phong.diffuse,
+            phong.specular,
+            phong.shininess,
+        ],
+        params.background,
+        [
+            params.iso_color[0],
+            params.iso_color[1],
+            params.iso_color[2],
+            1.0,
+        ],
+    ];
+    let mut uniform: Vec<u8> = vectors
+        .iter()
+        .flatten()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    for u in [w as u32, h as u32, mode, bits] {
+        uniform.extend(u.to_le_bytes());
+    }
+    let preint_table = preint.then(|| {
+        let table = preintegrated(
+            &params.tf,
+            params.step,
+            PREINTEGRATION_N,
+            PREINTEGRATION_SUB,
+        );
+        table.into_iter().flatten().collect::<Vec<f32>>()
+    });
+
+    gpu.scoped("rendering the volume", || {
+        use wgpu::util::DeviceExt;
+        let device = &gpu.device;
+        let rgba4 = float_format(gpu, 4);
+        let table_2d = |label: &str, width: usize, height: usize, values: &[f32]| {
+            texture_with_data(
+                gpu,
+                label,
+                wgpu::TextureDimension::D2,
+                wgpu::Extent3d {
+                    width: width as u32,
+                    height: height as u32,
+                    depth_or_array_layers: 1,
+                },
+                rgba4,
+                &float_bytes(values, rgba4),
+            )
+        };
+        let tf_values: Vec<f32> = params.tf.rgba.iter().flatten().copied().collect();
+        let tf = table_2d("tf", params.tf.rgba.len(), 1, &tf_values);
+        let pre = match &preint_table {
+            Some(t) => table_2d("preintegrated tf", PREINTEGRATION_N, PREINTEGRATION_N, t),
+            None => table_2d("unused", 1, 1, &[0.0; 4]),
+        };
+        let dummy_gradients;
+        let gradients = match &volume.gradients {
+            Some(g) => g,
+            None => {
+                dummy_gradients = texture_with_data(
+                    gpu,
+                    "unused",
+                    wgpu::TextureDimension::D3,
+                    wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: 1,
+                    },
+                    rgba4,
+                    &float_bytes(&[0.0; 4], rgba4),
+                );
+                &dummy_gradients
+            }
+        };
+        let (colors, depths): (Vec<f32>, Vec<f32>) = match backdrop {
+            Some((image, depth)) => (
+                image.rgba.clone(),
+                depth.iter().map(|&t| t.min(NEVER)).collect(),
+            ),
+            None => (vec![0.0; 4], vec![NEVER]),
+        };
+        let storage = |label: &str, values: &[f32]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: &values
+                    .iter()
+                    .flat_map(|x| x.to_le_bytes())
+                    .collect::<Vec<u8>>(),
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        };
+        let backdrop_colors = storage("backdrop colours", &colors);
+        let backdrop_depths = storage("backdrop distances", &depths);
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("raycast parameters"),
+            contents: &uniform,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let output = |format| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("raycast output"),
+                size: wgpu::Extent3d {
+                    width: w as u32,
+                    height: h as u32,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+        };
+        let out_color = output(wgpu::TextureFormat::Rgba32Float);
+        let out_depth = output(wgpu::TextureFormat::R32Float);
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("trilinear clamp"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            address_mode_w: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let views = [
+            view(&volume.texture),
+            view(&tf),
+            view(&pre),
+            view(gradients),
+            view(&out_color),
+            view(&out_depth),
+        ];
+        let entry = |binding, resource| wgpu::BindGroupEntry { binding, resource };
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("raycast"),
+            layout: &gpu.raycast.layout,
+            entries: &[
+                entry(0, uniform.as_entire_binding()),
+                entry(1, wgpu::BindingResource::TextureView(&views[0])),
+                entry(2, wgpu::BindingResource::Sampler(&sampler)),
+                entry(3, wgpu::BindingResource::TextureView(&views[1])),
+                entry(4, wgpu::BindingResource::TextureView(&views[2])),
+                entry(5, wgpu::BindingResource::TextureView(&views[3])),
+                entry(6, backdrop_colors.as_entire_binding()),
+                entry(7, backdrop_depths.as_entire_binding()),
+                entry(8, wgpu::BindingResource::TextureView(&views[4])),
+                entry(9, wgpu::BindingResource::TextureView(&views[5])),
+            ],
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&gpu.raycast.pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups((w as u32).div_ceil(8), (h as u32).div_ceil(8), 1);
+        }
+        let mut out = submit_and_read(
+            gpu,
+            encoder,
+            &[(&out_color, 4), (&out_depth, 1)],
+            w as u32,
+            h as u32,
+        )?;
+        let depth = out
+            .pop()
+            .unwrap_or_default()
+            .into_iter()
+            .map(|t| if t < 0.0 { f32::INFINITY } else { t })
+            .collect();
+        let rgba = out.pop().unwrap_or_default();
+        Ok((
+            Image {
+                width: w,
+                height: h,
+                rgba,
+            },
+            depth,
+        ))
+    })
+}
