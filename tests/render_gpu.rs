@@ -41,7 +41,8 @@ fn params(camera: Camera, grid: &Grid, size: usize) -> VolumeRender {
 }
 
 /// A constant slab 8 voxels thick, TF opacity α0 per voxel: every ray's
-/// opacity is 1 − (1 − α0)^8 whatever the step, for each filter.
+/// opacity is 1 − (1 − α0)^8 whatever the step, for each filter, point
+/// sampled and pre-integrated (a constant segment integrates exactly).
 #[test]
 fn slab_opacity_is_analytic() {
     let Some(gpu) = gpu() else { return };
@@ -59,18 +60,24 @@ fn slab_opacity_is_analytic() {
             p.step = step;
             p.early_termination = 1.0;
             p.background = [0.0; 4];
-            let image = render_volume(&gpu, &volume, &grid, &p).unwrap();
-            let worst = image
-                .rgba
-                .chunks(4)
-                .map(|c| {
-                    (f64::from(c[3]) - expected)
-                        .abs()
-                        .max((f64::from(c[0]) - expected).abs())
-                })
-                .fold(0.0, f64::max);
-            eprintln!("slab {filter:?} step {step}: worst opacity error {worst:.2e}");
-            assert!(worst < 1e-4, "{filter:?} step {step}: error {worst}");
+            for preintegrated in [false, true] {
+                p.preintegrated = preintegrated;
+                let image = render_volume(&gpu, &volume, &grid, &p).unwrap();
+                let worst = image
+                    .rgba
+                    .chunks(4)
+                    .map(|c| {
+                        (f64::from(c[3]) - expected)
+                            .abs()
+                            .max((f64::from(c[0]) - expected).abs())
+                    })
+                    .fold(0.0, f64::max);
+                eprintln!(
+                    "slab {filter:?} step {step} pre-integrated {preintegrated}: \
+                     worst opacity error {worst:.2e}"
+                );
+                assert!(worst < 1e-4, "{filter:?} step {step}: error {worst}");
+            }
         }
     }
 }
