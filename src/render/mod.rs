@@ -16,6 +16,7 @@
 //!   a sample's opacity is corrected to `1 − (1 − α)^step`.
 
 pub mod cpu;
+pub mod gpu;
 
 use crate::grid::Grid;
 use crate::{Error, Result};
