@@ -60,6 +60,18 @@ fn linear_derivative(t: texture_3d<f32>, v: vec3<f32>, axis: i32) -> vec4<f32> {
     return fetch(t, b) - fetch(t, a);
 }
 
+// Whether a function with values a and b at an interval's ends has a zero
+// in it (a sign change, or a zero at either end).
+fn crosses(a: f32, b: f32) -> bool {
+    return (a <= 0.0 && b >= 0.0) || (a >= 0.0 && b <= 0.0);
+}
+
+// Trilinear fetch at voxel coordinates v of a texture with one border
+// texel per side (the B-spline coefficients' mirrored border).
+fn fetch_bordered(t: texture_3d<f32>, v: vec3<f32>) -> vec4<f32> {
+    return textureSampleLevel(t, lin, (v + 1.5) / (P.dims.xyz + 2.0), 0.0);
+}
+
 // Per axis: the weights g0, g1 and positions h0, h1 of the two trilinear
 // fetches of the cubic B-spline (Sigg and Hadwiger), or of its derivative.
 struct Taps { g0: vec3<f32>, g1: vec3<f32>, h0: vec3<f32>, h1: vec3<f32> }
@@ -86,7 +98,8 @@ fn bspline_taps(v: vec3<f32>, axis: i32) -> Taps {
 }
 
 // The uniform cubic B-spline of the coefficients in t (axis < 0), or its
-// derivative along `axis` (voxel units): 8 trilinear fetches.
+// derivative along `axis` (voxel units): 8 trilinear fetches in the
+// bordered coefficient texture.
 fn bspline(t: texture_3d<f32>, v: vec3<f32>, axis: i32) -> vec4<f32> {
     let k = bspline_taps(v, axis);
     var r = vec4<f32>(0.0);
@@ -94,7 +107,7 @@ fn bspline(t: texture_3d<f32>, v: vec3<f32>, axis: i32) -> vec4<f32> {
         let hi = vec3<bool>((c & 1) != 0, (c & 2) != 0, (c & 4) != 0);
         let g = select(k.g0, k.g1, hi);
         let h = select(k.h0, k.h1, hi);
-        r += g.x * g.y * g.z * fetch(t, h);
+        r += g.x * g.y * g.z * fetch_bordered(t, h);
     }
     return r;
 }
@@ -297,20 +310,23 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         } else {
             let iso = P.dims.w;
             var t_prev = 0.0;
-            var below_prev = false;
+            var f_prev = 0.0;
             for (var k = 0u; ; k++) {
                 let t = t0 + (f32(k) + 0.5) * delta;
                 if (t >= t1) { break; }
                 let v = clamp((o + t * d - P.box_lo.xyz) * P.inv_spacing.xyz, vec3<f32>(0.0), top);
-                let below = scalar(v) < iso;
-                if (k > 0u && below != below_prev) {
-                    // Bisection, 10 halvings of [t_prev, t].
+                let f = scalar(v) - iso;
+                if (k > 0u && crosses(f_prev, f)) {
+                    // Bisection, 10 halvings of [t_prev, t], keeping the
+                    // half whose ends still cross (as the CPU renderer).
                     var a = t_prev;
+                    var fa = f_prev;
                     var b = t;
                     for (var m = 0; m < 10; m++) {
                         let mid = 0.5 * (a + b);
                         let vm = clamp((o + mid * d - P.box_lo.xyz) * P.inv_spacing.xyz, vec3<f32>(0.0), top);
-                        if ((scalar(vm) < iso) == below_prev) { a = mid; } else { b = mid; }
+                        let fm = scalar(vm) - iso;
+                        if (crosses(fa, fm)) { b = mid; } else { a = mid; fa = fm; }
                     }
                     let th = 0.5 * (a + b);
                     var rgb = P.iso_color.rgb;
@@ -324,7 +340,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     break;
                 }
                 t_prev = t;
-                below_prev = below;
+                f_prev = f;
             }
         }
     }

@@ -4,8 +4,9 @@
 
 use tessera::grid::{Grid, Scalars};
 use tessera::render::gpu::{
-    render_mesh, render_volume, render_volume_over, Gpu, GpuVolume, MeshParams,
+    render_mesh, render_volume, render_volume_over, Gpu, GpuVolume,
 };
+use tessera::render::cpu::MeshRender;
 use tessera::render::{
     Camera, Filter, Gradients, Mode, Phong, Projection, TransferFunction, VolumeRender,
 };
@@ -223,7 +224,7 @@ fn mesh_square_coverage_and_depth() {
         specular: 0.25,
         shininess: 8.0,
     };
-    let mut p = MeshParams {
+    let mut p = MeshRender {
         width: 8,
         height: 8,
         camera: ortho(0.0, 0.0, 5.0, 2.0),
@@ -282,7 +283,7 @@ fn mesh_stops_volume_rays() {
         [8.0, 8.0, 4.0],
         [0.0, 8.0, 4.0],
     ];
-    let mp = MeshParams {
+    let mp = MeshRender {
         width: 8,
         height: 8,
         camera,
@@ -359,7 +360,7 @@ fn errors_not_panics() {
         .err()
         .unwrap();
     assert!(e.message.contains("3D texture limit"), "{e}");
-    let mp = MeshParams {
+    let mp = MeshRender {
         width: 4,
         height: 4,
         camera: ortho(0.0, 0.0, 5.0, 2.0),

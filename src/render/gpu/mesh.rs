@@ -2,25 +2,13 @@
 //! pixel-centre coverage, so a pixel shows the triangle its ray hits first.
 
 use super::{check_image_size, submit_and_read, Gpu};
-use crate::render::{Camera, Image, Phong};
+use crate::render::cpu::MeshRender;
+use crate::render::Image;
 use crate::{Error, Result};
 
 const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 const DISTANCE: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// A mesh render: image size, camera, one flat colour shaded by a
-/// headlight, and the background (straight RGBA) where no triangle is.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MeshParams {
-    pub width: usize,
-    pub height: usize,
-    pub camera: Camera,
-    /// Surface colour in [0, 1].
-    pub color: [f32; 3],
-    pub phong: Phong,
-    pub background: [f32; 4],
-}
 
 /// The render pipeline and its bind group layout, built once per [`Gpu`].
 pub(crate) struct MeshPipeline {
@@ -113,7 +101,7 @@ pub fn render_mesh(
     positions: &[[f64; 3]],
     normals: &[[f64; 3]],
     triangles: &[[u32; 3]],
-    params: &MeshParams,
+    params: &MeshRender,
 ) -> Result<(Image, Vec<f32>)> {
     let (w, h) = (params.width, params.height);
     let frame = params.camera.frame(w, h)?;

@@ -12,8 +12,8 @@ mod raycast;
 mod volume;
 
 pub use device::Gpu;
-pub use mesh::{render_mesh, MeshParams};
-pub use raycast::{render_volume, render_volume_over, PREINTEGRATION_N, PREINTEGRATION_SUB};
+pub use mesh::render_mesh;
+pub use raycast::{render_volume, render_volume_over};
 pub use volume::GpuVolume;
 
 use crate::error::ErrorKind;

@@ -5,13 +5,9 @@ use super::{
     check_image_size, float_bytes, float_format, submit_and_read, texture_with_data, Gpu, GpuVolume,
 };
 use crate::grid::Grid;
+use crate::render::cpu::{PREINTEGRATION_SIZE, PREINTEGRATION_SUBSTEPS};
 use crate::render::{preintegrated, Filter, Gradients, Image, Mode, VolumeRender};
 use crate::{Error, Result};
-
-/// Entries per axis of the pre-integration table.
-pub const PREINTEGRATION_N: usize = 256;
-/// Sub-steps per segment the pre-integration table integrates.
-pub const PREINTEGRATION_SUB: usize = 64;
 
 /// Distances at or beyond this are "no geometry" in the shader.
 const NEVER: f32 = 3.0e38;
@@ -219,7 +215,7 @@ pub fn render_volume_over(
             params.tf.range[0],
             params.tf.range[1],
             params.tf.rgba.len() as f32,
-            PREINTEGRATION_N as f32,
+            PREINTEGRATION_SIZE as f32,
         ],
         [
             phong.ambient,
@@ -247,8 +243,8 @@ pub fn render_volume_over(
         let table = preintegrated(
             &params.tf,
             params.step,
-            PREINTEGRATION_N,
-            PREINTEGRATION_SUB,
+            PREINTEGRATION_SIZE,
+            PREINTEGRATION_SUBSTEPS,
         );
         table.into_iter().flatten().collect::<Vec<f32>>()
     });
@@ -274,7 +270,7 @@ pub fn render_volume_over(
         let tf_values: Vec<f32> = params.tf.rgba.iter().flatten().copied().collect();
         let tf = table_2d("tf", params.tf.rgba.len(), 1, &tf_values);
         let pre = match &preint_table {
-            Some(t) => table_2d("preintegrated tf", PREINTEGRATION_N, PREINTEGRATION_N, t),
+            Some(t) => table_2d("preintegrated tf", PREINTEGRATION_SIZE, PREINTEGRATION_SIZE, t),
             None => table_2d("unused", 1, 1, &[0.0; 4]),
         };
         let dummy_gradients;

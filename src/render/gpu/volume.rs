@@ -4,14 +4,14 @@
 use super::{float_bytes, float_format, texture_with_data, Gpu};
 use crate::filter::{gradient, Border, GradientOperator};
 use crate::grid::{Grid, ScalarType};
-use crate::recon::prefilter::bspline_coefficients;
+use crate::recon::prefilter::{bspline_coefficients, mirror_index};
 use crate::render::{Filter, Gradients};
 use crate::{Error, Result};
 
 /// A grid uploaded for ray casting with one filter.
 ///
 /// The texture holds the samples (or, for [`Filter::CubicBSpline`], their
-/// interpolating B-spline coefficients); the shader maps a texel `x`
+/// interpolating B-spline coefficients with a mirrored border); the shader maps a texel `x`
 /// back to the scalar `x · scale + offset`. The precomputed gradients
 /// (central differences, world units, clamped border) are uploaded only
 /// when asked for, reconstructed with the same filter.
@@ -46,14 +46,22 @@ impl GpuVolume {
                 dims[0], dims[1], dims[2]
             )));
         }
-        let (format, scale, bytes) = if filter == Filter::CubicBSpline {
+        let bspline = filter == Filter::CubicBSpline;
+        if bspline && dims.iter().any(|&d| d + 2 > max) {
+            return Err(Error::invalid(format!(
+                "volume {}x{}x{} with its B-spline border exceeds the device's 3D texture \
+                 limit of {max} per axis",
+                dims[0], dims[1], dims[2]
+            )));
+        }
+        let (format, scale, bytes) = if bspline {
             let c = bspline_coefficients(grid)?;
             let format = float_format(gpu, 1);
-            (format, 1.0, float_bytes(c.values(), format))
+            (format, 1.0, float_bytes(&mirror_padded(c.values(), dims, 1), format))
         } else {
             encode(gpu, grid)?
         };
-        let size = extent(dims);
+        let size = extent(texture_dims(dims, filter));
         let texture = gpu.scoped("uploading the volume", || {
             Ok(texture_with_data(
                 gpu,
@@ -92,6 +100,40 @@ impl GpuVolume {
     pub fn has_gradients(&self) -> bool {
         self.gradients.is_some()
     }
+}
+
+/// The texture's size for `filter`: B-spline coefficients carry a border
+/// of one mirrored texel per side, so that the 8-fetch evaluation sees the
+/// whole-sample mirror the prefilter assumes (c[−1] = c[1]) rather than a
+/// clamped edge.
+fn texture_dims(dims: [usize; 3], filter: Filter) -> [usize; 3] {
+    match filter {
+        Filter::CubicBSpline => dims.map(|d| d + 2),
+        _ => dims,
+    }
+}
+
+/// `values` (`channels` per voxel of a `dims` grid) with one mirrored
+/// voxel added on each side of each axis.
+fn mirror_padded(values: &[f32], dims: [usize; 3], channels: usize) -> Vec<f32> {
+    let [px, py, pz] = dims.map(|d| d + 2);
+    let source = |i: usize, n: usize| match n {
+        1 => 0,
+        _ => mirror_index(i as isize - 1, n),
+    };
+    let mut out = Vec::with_capacity(px * py * pz * channels);
+    for k in 0..pz {
+        let z = source(k, dims[2]);
+        for j in 0..py {
+            let y = source(j, dims[1]);
+            for i in 0..px {
+                let x = source(i, dims[0]);
+                let at = ((z * dims[1] + y) * dims[0] + x) * channels;
+                out.extend_from_slice(&values[at..at + channels]);
+            }
+        }
+    }
+    out
 }
 
 fn extent(dims: [usize; 3]) -> wgpu::Extent3d {
@@ -160,13 +202,17 @@ fn upload_gradients(gpu: &Gpu, grid: &Grid, filter: Filter) -> Result<wgpu::Text
         }
     }
     let format = float_format(gpu, 4);
+    let rgba = match filter {
+        Filter::CubicBSpline => mirror_padded(&rgba, grid.dims(), 4),
+        _ => rgba,
+    };
     let bytes = float_bytes(&rgba, format);
     gpu.scoped("uploading the gradients", || {
         Ok(texture_with_data(
             gpu,
             "gradients",
             wgpu::TextureDimension::D3,
-            extent(grid.dims()),
+            extent(texture_dims(grid.dims(), filter)),
             format,
             &bytes,
         ))
