@@ -220,6 +220,17 @@ typedef struct tsr_grid tsr_grid;
 typedef struct tsr_polygon_stack tsr_polygon_stack;
 
 /**
+ * Opaque handle to a renderer: one backend (GPU or CPU reference) that
+ * renders any number of images. Create with `tsr_renderer_create`, release
+ * with `tsr_renderer_free`.
+ *
+ * Thread safety: a renderer is immutable after creation; the functions
+ * taking a `const tsr_renderer *` may be called concurrently on one
+ * renderer (the CPU backend is re-entrant).
+ */
+typedef struct tsr_renderer tsr_renderer;
+
+/**
  * Opaque handle to a grid prepared for one kernel (it keeps the grid alive:
  * the grid handle may be freed first; for the interpolating B-spline it holds
  * the prefiltered coefficients). Immutable: safe to use from many threads.
@@ -543,6 +554,225 @@ typedef struct tsr_sampler_options {
  * Named kernels for `tsr_kernel_preset` (a 32-bit value).
  */
 typedef uint32_t tsr_preset;
+
+/**
+ * Which backend `tsr_renderer_create` picks (a 32-bit value).
+ */
+typedef uint32_t tsr_render_backend;
+
+/**
+ * Options for `tsr_renderer_create`. Fill with
+ * `tsr_render_device_options_default()`.
+ */
+typedef struct tsr_render_device_options {
+    /**
+     * `sizeof(tsr_render_device_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_RENDER_BACKEND_*`; default `TSR_RENDER_BACKEND_AUTO`.
+     */
+    tsr_render_backend backend;
+} tsr_render_device_options;
+
+/**
+ * How a camera projects (a 32-bit value).
+ */
+typedef uint32_t tsr_projection;
+
+/**
+ * A camera looking from `eye` at `target` (world units), `up` giving the
+ * image's vertical direction (not parallel to the view; it need not be
+ * orthogonal to it). Pixel (i, j), i left to right and j top to bottom, is
+ * the ray through its centre.
+ */
+typedef struct tsr_camera {
+    /**
+     * The eye position.
+     */
+    double eye[3];
+    /**
+     * The point the camera looks at (must differ from `eye`).
+     */
+    double target[3];
+    /**
+     * The up direction (non-zero, not parallel to target − eye).
+     */
+    double up[3];
+    /**
+     * `TSR_PROJECTION_*`.
+     */
+    tsr_projection projection;
+    /**
+     * Vertical field of view in degrees, in (0, 180) (perspective).
+     */
+    double fov_y_degrees;
+    /**
+     * World height the image spans, > 0 (orthographic).
+     */
+    double ortho_height;
+} tsr_camera;
+
+/**
+ * What a volume ray computes (a 32-bit value).
+ */
+typedef uint32_t tsr_render_mode;
+
+/**
+ * The volume's reconstruction filter (a 32-bit value).
+ */
+typedef uint32_t tsr_render_filter;
+
+/**
+ * Where shading gradients come from (a 32-bit value).
+ */
+typedef uint32_t tsr_render_gradients;
+
+/**
+ * Options of a volume render. Fill with
+ * `tsr_volume_render_options_default()`. Every float must be finite;
+ * colours are straight (not premultiplied) RGB(A) in [0, 1].
+ */
+typedef struct tsr_volume_render_options {
+    /**
+     * `sizeof(tsr_volume_render_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Image width in pixels, > 0; default 512.
+     */
+    size_t width;
+    /**
+     * Image height in pixels, > 0; default 512.
+     */
+    size_t height;
+    /**
+     * Default: `tsr_camera_fit_box` of [−1, 1]³.
+     */
+    struct tsr_camera camera;
+    /**
+     * `TSR_RENDER_MODE_*`; default DVR.
+     */
+    tsr_render_mode mode;
+    /**
+     * The isovalue of `TSR_RENDER_MODE_ISO`; default 0.5.
+     */
+    float isovalue;
+    /**
+     * `TSR_RENDER_FILTER_*`; default linear. Cubic filters need 4 samples
+     * on every axis that has more than one.
+     */
+    tsr_render_filter filter;
+    /**
+     * The transfer function: `tf_count` RGBA entries (4·tf_count floats,
+     * each in [0, 1]; opacity per voxel length) spread evenly over
+     * `tf_range`, interpolated linearly, clamped outside; copied during
+     * the call. NULL (default, with `tf_count` 0): a grey ramp from 0 to
+     * colour 1, opacity 0.5 over `tf_range`, or over the grid's value
+     * range when `tf_range[0] >= tf_range[1]`.
+     */
+    const float *tf_rgba;
+    /**
+     * Entries in `tf_rgba`: at least 2 (0 with NULL).
+     */
+    size_t tf_count;
+    /**
+     * Scalar range of the transfer function (lo < hi with a table);
+     * default {0, 0}.
+     */
+    float tf_range[2];
+    /**
+     * Sampling distance in voxels of the smallest spacing, > 0; default 0.5.
+     */
+    float step;
+    /**
+     * Rays stop once their opacity reaches this, in (0, 1]; default 0.99.
+     */
+    float early_termination;
+    /**
+     * Nonzero: headlight Blinn–Phong shading by the gradient; default 0.
+     * The isosurface is always shaded (with these coefficients).
+     */
+    uint32_t shading;
+    /**
+     * Ambient coefficient, >= 0; default 0.3.
+     */
+    float ambient;
+    /**
+     * Diffuse coefficient, >= 0; default 0.7.
+     */
+    float diffuse;
+    /**
+     * Specular coefficient, >= 0; default 0.3.
+     */
+    float specular;
+    /**
+     * Specular exponent, >= 0; default 32.
+     */
+    float shininess;
+    /**
+     * `TSR_RENDER_GRADIENTS_*`; default on the fly.
+     */
+    tsr_render_gradients gradients;
+    /**
+     * Nonzero: the pre-integrated transfer function (DVR only); default 0.
+     */
+    uint32_t preintegrated;
+    /**
+     * Straight RGBA behind the volume; default opaque black {0, 0, 0, 1}.
+     */
+    float background[4];
+    /**
+     * Colour of the isosurface; default white.
+     */
+    float iso_color[3];
+} tsr_volume_render_options;
+
+/**
+ * Options of a mesh render. Fill with `tsr_mesh_render_options_default()`.
+ */
+typedef struct tsr_mesh_render_options {
+    /**
+     * `sizeof(tsr_mesh_render_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Image width in pixels, > 0; default 512.
+     */
+    size_t width;
+    /**
+     * Image height in pixels, > 0; default 512.
+     */
+    size_t height;
+    /**
+     * Default: `tsr_camera_fit_box` of [−1, 1]³.
+     */
+    struct tsr_camera camera;
+    /**
+     * The surface's straight colour in [0, 1]; default light grey 0.8.
+     */
+    float color[3];
+    /**
+     * Two-sided headlight Blinn–Phong: ambient, >= 0; default 0.3.
+     */
+    float ambient;
+    /**
+     * Diffuse coefficient, >= 0; default 0.7.
+     */
+    float diffuse;
+    /**
+     * Specular coefficient, >= 0; default 0.3.
+     */
+    float specular;
+    /**
+     * Specular exponent, >= 0; default 32.
+     */
+    float shininess;
+    /**
+     * Straight RGBA behind the mesh; default opaque black.
+     */
+    float background[4];
+} tsr_mesh_render_options;
 
 /**
  * Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
@@ -952,6 +1182,74 @@ typedef struct tsr_tet_quality_stats {
  * hardware does: exact for B-spline and notch, wrong for Catmull-Rom/Mitchell.
  */
 #define TSR_EVAL_TWO_FETCHES_PER_AXIS 3
+
+/**
+ * The GPU backend when it is available and a device exists; otherwise the
+ * CPU reference renderer, with a notice (`tsr_renderer_notice`).
+ */
+#define TSR_RENDER_BACKEND_AUTO 1
+
+/**
+ * The GPU backend, or `TSR_ERROR_NO_DEVICE` when none is available.
+ */
+#define TSR_RENDER_BACKEND_GPU 2
+
+/**
+ * The CPU reference renderer (exact, deterministic, parallel on Tessera's
+ * pool).
+ */
+#define TSR_RENDER_BACKEND_CPU 3
+
+/**
+ * A pinhole at the eye with vertical field of view `fov_y_degrees`.
+ */
+#define TSR_PROJECTION_PERSPECTIVE 1
+
+/**
+ * Parallel rays; the image spans `ortho_height` world units vertically.
+ */
+#define TSR_PROJECTION_ORTHOGRAPHIC 2
+
+/**
+ * Direct volume rendering: front-to-back compositing of the transfer
+ * function's colours.
+ */
+#define TSR_RENDER_MODE_DVR 1
+
+/**
+ * Maximum-intensity projection: the transfer function at the largest sample.
+ */
+#define TSR_RENDER_MODE_MIP 2
+
+/**
+ * The first crossing of `isovalue`, refined by bisection, shaded, opaque.
+ */
+#define TSR_RENDER_MODE_ISO 3
+
+/**
+ * Trilinear.
+ */
+#define TSR_RENDER_FILTER_LINEAR 1
+
+/**
+ * Interpolating cubic B-spline (on prefiltered coefficients).
+ */
+#define TSR_RENDER_FILTER_CUBIC_BSPLINE 2
+
+/**
+ * Catmull–Rom (Keys, a = −½).
+ */
+#define TSR_RENDER_FILTER_CATMULL_ROM 3
+
+/**
+ * The reconstruction filter's derivative at each sample.
+ */
+#define TSR_RENDER_GRADIENTS_ON_THE_FLY 1
+
+/**
+ * Central differences on the grid, reconstructed with the filter.
+ */
+#define TSR_RENDER_GRADIENTS_PRECOMPUTED 2
 
 /**
  * 5 tets per cell: a central tet and 4 corners, mirrored in a checkerboard
@@ -1772,6 +2070,172 @@ tsr_status tsr_grid_resample(const struct tsr_grid *grid,
                              const double *spacing,
                              const struct tsr_sampler_options *options,
                              struct tsr_grid **out);
+
+/**
+ * Default device options: automatic backend choice.
+ */
+struct tsr_render_device_options tsr_render_device_options_default(void);
+
+/**
+ * Creates a renderer on the backend `options` asks for (NULL: automatic).
+ * With `TSR_RENDER_BACKEND_AUTO` the GPU backend is selected when
+ * available; otherwise the CPU reference renderer is used and
+ * `tsr_renderer_notice` says why.
+ *
+ * On success `*out` receives a renderer to release with
+ * `tsr_renderer_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`;
+ * `TSR_ERROR_INVALID_ARGUMENT` (bad `struct_size` or backend);
+ * `TSR_ERROR_NO_DEVICE` (`TSR_RENDER_BACKEND_GPU` without a GPU backend or
+ * device; the message says what is missing). `*out` is untouched on error.
+ */
+tsr_status tsr_renderer_create(const struct tsr_render_device_options *options,
+                               struct tsr_renderer **out);
+
+/**
+ * Releases a renderer. NULL is accepted and ignored.
+ */
+void tsr_renderer_free(struct tsr_renderer *renderer);
+
+/**
+ * The backend's name: "cpu reference", or the GPU adapter's name. Owned by
+ * the renderer (valid until it is freed); "" for NULL; never NULL.
+ */
+const char *tsr_renderer_backend_name(const struct tsr_renderer *renderer);
+
+/**
+ * 1 when the renderer runs on a GPU, 0 on the CPU reference (and for NULL).
+ */
+uint32_t tsr_renderer_is_gpu(const struct tsr_renderer *renderer);
+
+/**
+ * Why `TSR_RENDER_BACKEND_AUTO` fell back to the CPU reference renderer
+ * ("" when it did not, or for NULL). Owned by the renderer; never NULL.
+ */
+const char *tsr_renderer_notice(const struct tsr_renderer *renderer);
+
+/**
+ * Writes to `*camera` a perspective camera that sees the whole box from
+ * `lo` to `hi` (3 doubles each, world units): it looks at the box's centre
+ * from the direction (2, −3, 2) (in front, right, above), +z up, with a 30°
+ * field of view, far enough that the box's bounding sphere fills the
+ * view's height with a 5 % margin (a square image's corners show the
+ * background).
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
+ * non-finite corner, `hi < lo` on an axis). `*camera` is untouched on
+ * error.
+ */
+tsr_status tsr_camera_fit_box(const double *lo, const double *hi, struct tsr_camera *camera);
+
+/**
+ * The default volume render options (see each field).
+ */
+struct tsr_volume_render_options tsr_volume_render_options_default(void);
+
+/**
+ * The default mesh render options (see each field).
+ */
+struct tsr_mesh_render_options tsr_mesh_render_options_default(void);
+
+/**
+ * Renders `grid` as `options` asks (NULL: defaults) into `rgba_out`:
+ * width·height·4 floats, rows top to bottom, pixel (i, j) at
+ * `4·(j·width + i)`, RGBA composited over the background (colour
+ * premultiplied by coverage: what a display shows). `capacity_floats` is
+ * the number of floats `rgba_out` holds; only width·height·4 are written.
+ * Safe to call concurrently on one renderer and grid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (zero
+ * width or height, a camera looking nowhere (eye = target) or with `up`
+ * along the view, a bad field of view or height, non-finite values, a
+ * transfer function of fewer than 2 entries or with entries outside
+ * [0, 1] or NaN, a bad range, step <= 0, early termination outside (0, 1],
+ * unknown enum values, bad `struct_size`, width·height·4 overflowing, a
+ * `capacity_floats` below width·height·4 (the message names the size
+ * needed), a grid too small for a cubic filter); `TSR_ERROR_OUT_OF_MEMORY`.
+ * `rgba_out` is untouched on error.
+ */
+tsr_status tsr_render_volume(const struct tsr_renderer *renderer,
+                             const struct tsr_grid *grid,
+                             const struct tsr_volume_render_options *options,
+                             float *rgba_out,
+                             size_t capacity_floats);
+
+/**
+ * `tsr_render_volume` quantised to 8 bits per channel (round to nearest
+ * after clamping to [0, 1]) into `rgba_out`: width·height·4 bytes,
+ * `capacity` the bytes it holds. Errors as `tsr_render_volume`.
+ */
+tsr_status tsr_render_volume_rgba8(const struct tsr_renderer *renderer,
+                                   const struct tsr_grid *grid,
+                                   const struct tsr_volume_render_options *options,
+                                   uint8_t *rgba_out,
+                                   size_t capacity);
+
+/**
+ * Renders the triangles of `mesh` (polygons fan-triangulated) as `options`
+ * asks (NULL: defaults): per pixel the nearest surface its centre's ray
+ * meets, shaded by two-sided headlight Phong with the interpolated vertex
+ * normals (face normals without), alpha 1; the background elsewhere.
+ * `rgba_out` receives width·height·4 floats (layout as
+ * `tsr_render_volume`; `capacity_floats` it holds); `depth_out` (NULL, or
+ * `depth_capacity` >= width·height floats) the ray distance to the surface
+ * per pixel in world units, +infinity where uncovered.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * size, camera, colours or coefficients as for `tsr_render_volume`,
+ * capacities too small); `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on
+ * error.
+ */
+tsr_status tsr_render_mesh(const struct tsr_renderer *renderer,
+                           const struct tsr_surface *mesh,
+                           const struct tsr_mesh_render_options *options,
+                           float *rgba_out,
+                           size_t capacity_floats,
+                           float *depth_out,
+                           size_t depth_capacity);
+
+/**
+ * The volume in front of the opaque mesh: each pixel's ray stops where it
+ * meets the mesh and the volume is composited over the mesh's image
+ * (rgb = C + (1 − A)·mesh.rgb, a = A + (1 − A)·mesh.a). Image size, camera
+ * and background come from `volume_options` (NULL: defaults);
+ * `mesh_options` (NULL: defaults) gives the surface's colour and shading
+ * (its size, camera and background are ignored). `rgba_out` as for
+ * `tsr_render_volume`.
+ *
+ * Errors: as `tsr_render_volume` and `tsr_render_mesh`. `rgba_out` is
+ * untouched on error.
+ */
+tsr_status tsr_render_volume_over_mesh(const struct tsr_renderer *renderer,
+                                       const struct tsr_grid *grid,
+                                       const struct tsr_volume_render_options *volume_options,
+                                       const struct tsr_surface *mesh,
+                                       const struct tsr_mesh_render_options *mesh_options,
+                                       float *rgba_out,
+                                       size_t capacity_floats);
+
+/**
+ * The plane through `plane_point` with normal `plane_normal` (3 doubles
+ * each, world units; the normal of any non-zero length) through the
+ * volume, seen by `options`' camera (NULL: defaults): where a pixel's ray
+ * meets the plane inside the volume's box, the reconstructed value
+ * (`options.filter`) coloured by the transfer function without opacity
+ * correction, composited over the background; the background elsewhere.
+ * Mode, step, shading and pre-integration are ignored. `rgba_out` as for
+ * `tsr_render_volume`.
+ *
+ * Errors: as `tsr_render_volume`, and `TSR_ERROR_INVALID_ARGUMENT` for a
+ * non-finite point or a zero or non-finite normal. `rgba_out` is
+ * untouched on error.
+ */
+tsr_status tsr_render_slice(const struct tsr_renderer *renderer,
+                            const struct tsr_grid *grid,
+                            const struct tsr_volume_render_options *options,
+                            const double *plane_point,
+                            const double *plane_normal,
+                            float *rgba_out,
+                            size_t capacity_floats);
 
 /**
  * The default subdivision options (OpenSubdiv's regression defaults).

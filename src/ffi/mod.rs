@@ -17,6 +17,7 @@ pub mod grid;
 pub mod io;
 pub mod isosurface;
 pub mod recon;
+pub mod render;
 pub mod subdiv;
 pub mod subdiv_curve;
 pub mod subdiv_features;

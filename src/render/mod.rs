@@ -15,6 +15,7 @@
 //! - A transfer function's opacity is per voxel of length (`min(spacing)`);
 //!   a sample's opacity is corrected to `1 − (1 − α)^step`.
 
+pub mod backend;
 pub mod cpu;
 
 use crate::grid::Grid;
