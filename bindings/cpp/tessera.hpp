@@ -1921,6 +1921,232 @@ inline SubdivEvaluator subdiv_evaluator_loop(size_t n_vertices, const std::vecto
     return SubdivEvaluator(SubdivEvaluator::adopt, handle, components, n_ptex);
 }
 
+// --- Rendering (tsr_renderer, tsr_render_*) --------------------------------
+
+/// A camera (tsr_camera); the default views [-1, 1]^3 as tsr_camera_fit_box.
+struct Camera : tsr_camera {
+    /// The options' default camera.
+    Camera() : tsr_camera(tsr_volume_render_options_default().camera) {}
+
+    /// A copy of a C camera (validated when it is used).
+    explicit Camera(const tsr_camera& camera) : tsr_camera(camera) {}
+
+    /// A perspective camera that sees the whole box [lo, hi] from the fixed
+    /// direction (2, -3, 2), +z up, 30 degree field of view.
+    static Camera fit_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+        Camera c;
+        check(tsr_camera_fit_box(lo.data(), hi.data(), &c));
+        return c;
+    }
+};
+
+/// Volume render options, initialised from tsr_volume_render_options_default().
+/// A non-empty `transfer_function` (straight RGBA entries in [0, 1], at least
+/// 2, spread over tf_range) replaces tf_rgba/tf_count at each render.
+struct VolumeRenderOptions : tsr_volume_render_options {
+    /// RGBA table of the transfer function; empty: tf_rgba/tf_count as set
+    /// (by default the ramp over the grid's range).
+    std::vector<std::array<float, 4>> transfer_function;
+
+    VolumeRenderOptions() : tsr_volume_render_options(tsr_volume_render_options_default()) {}
+
+    /// Image size in pixels.
+    VolumeRenderOptions& with_size(size_t w, size_t h) {
+        width = w;
+        height = h;
+        return *this;
+    }
+    /// The camera.
+    VolumeRenderOptions& with_camera(const tsr_camera& c) {
+        camera = c;
+        return *this;
+    }
+    /// TSR_RENDER_MODE_* (and the isovalue for TSR_RENDER_MODE_ISO).
+    VolumeRenderOptions& with_mode(tsr_render_mode m, float iso = 0.5f) {
+        mode = m;
+        isovalue = iso;
+        return *this;
+    }
+    /// TSR_RENDER_FILTER_*.
+    VolumeRenderOptions& with_filter(tsr_render_filter f) {
+        filter = f;
+        return *this;
+    }
+    /// A transfer function table over [lo, hi].
+    VolumeRenderOptions& with_transfer_function(std::vector<std::array<float, 4>> table, float lo,
+                                                float hi) {
+        transfer_function = std::move(table);
+        tf_range[0] = lo;
+        tf_range[1] = hi;
+        return *this;
+    }
+    /// Straight RGBA behind the volume.
+    VolumeRenderOptions& with_background(const std::array<float, 4>& rgba) {
+        for (size_t k = 0; k < 4; ++k) background[k] = rgba[k];
+        return *this;
+    }
+
+    /// The C struct for one call, tf_rgba pointing into `transfer_function`
+    /// when it is not empty (valid while this object is unchanged).
+    tsr_volume_render_options c_options() const {
+        tsr_volume_render_options c = *this;
+        if (!transfer_function.empty()) {
+            c.tf_rgba = transfer_function.front().data();
+            c.tf_count = transfer_function.size();
+        }
+        return c;
+    }
+};
+
+/// Mesh render options, initialised from tsr_mesh_render_options_default().
+struct MeshRenderOptions : tsr_mesh_render_options {
+    MeshRenderOptions() : tsr_mesh_render_options(tsr_mesh_render_options_default()) {}
+
+    /// Image size in pixels.
+    MeshRenderOptions& with_size(size_t w, size_t h) {
+        width = w;
+        height = h;
+        return *this;
+    }
+    /// The camera.
+    MeshRenderOptions& with_camera(const tsr_camera& c) {
+        camera = c;
+        return *this;
+    }
+    /// The surface's straight colour.
+    MeshRenderOptions& with_color(const std::array<float, 3>& rgb) {
+        for (size_t k = 0; k < 3; ++k) color[k] = rgb[k];
+        return *this;
+    }
+};
+
+/// An RGBA float image, rows top to bottom: pixel (i, j) at rgba[4 (j width + i)].
+struct Image {
+    size_t width = 0;
+    size_t height = 0;
+    std::vector<float> rgba;
+
+    /// The RGBA of pixel (i, j) (i < width, j < height).
+    std::array<float, 4> pixel(size_t i, size_t j) const {
+        const size_t p = 4 * (j * width + i);
+        return {rgba[p], rgba[p + 1], rgba[p + 2], rgba[p + 3]};
+    }
+};
+
+namespace detail {
+/// width * height * per_pixel, or an Error when it overflows size_t.
+inline size_t image_len(size_t width, size_t height, size_t per_pixel) {
+    if (width != 0 && height > SIZE_MAX / per_pixel / width) {
+        throw Error(TSR_ERROR_INVALID_ARGUMENT, "the image size overflows size_t");
+    }
+    return width * height * per_pixel;
+}
+} // namespace detail
+
+/// A renderer (move-only owner of a tsr_renderer) on one backend: the GPU
+/// when available, else the CPU reference renderer. Const member functions
+/// may be called concurrently. Every failure throws tessera::Error.
+class Renderer {
+public:
+    /// A renderer on `backend` (TSR_RENDER_BACKEND_*); AUTO falls back to
+    /// the CPU reference (notice() says why), GPU throws
+    /// Error(TSR_ERROR_NO_DEVICE) when no GPU backend or device exists.
+    explicit Renderer(tsr_render_backend backend = TSR_RENDER_BACKEND_AUTO) {
+        tsr_render_device_options o = tsr_render_device_options_default();
+        o.backend = backend;
+        check(tsr_renderer_create(&o, &handle_));
+    }
+
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+    Renderer(Renderer&& other) noexcept : handle_(other.release()) {}
+    Renderer& operator=(Renderer&& other) noexcept {
+        if (this != &other) {
+            tsr_renderer_free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~Renderer() { tsr_renderer_free(handle_); }
+
+    /// "cpu reference" or the GPU adapter's name.
+    std::string name() const { return tsr_renderer_backend_name(handle_); }
+    /// Whether it renders on a GPU.
+    bool is_gpu() const noexcept { return tsr_renderer_is_gpu(handle_) != 0; }
+    /// Why AUTO fell back to the CPU ("" otherwise).
+    std::string notice() const { return tsr_renderer_notice(handle_); }
+
+    /// The volume image (RGBA floats composited over the background).
+    Image render_volume(const Grid& grid, const VolumeRenderOptions& options = {}) const {
+        Image im = blank(options.width, options.height);
+        const tsr_volume_render_options c = options.c_options();
+        check(tsr_render_volume(handle_, grid.handle(), &c, im.rgba.data(), im.rgba.size()));
+        return im;
+    }
+
+    /// The volume image quantised to 8-bit RGBA (width * height * 4 bytes).
+    std::vector<uint8_t> render_volume_rgba8(const Grid& grid,
+                                             const VolumeRenderOptions& options = {}) const {
+        std::vector<uint8_t> out(detail::image_len(options.width, options.height, 4));
+        const tsr_volume_render_options c = options.c_options();
+        check(tsr_render_volume_rgba8(handle_, grid.handle(), &c, out.data(), out.size()));
+        return out;
+    }
+
+    /// The mesh image; `depth`, when given, receives the ray distance per
+    /// pixel (+infinity where uncovered).
+    Image render_mesh(const Surface& mesh, const MeshRenderOptions& options = {},
+                      std::vector<float>* depth = nullptr) const {
+        Image im = blank(options.width, options.height);
+        std::vector<float> d(depth ? detail::image_len(options.width, options.height, 1) : 0);
+        check(tsr_render_mesh(handle_, mesh.handle(), &options, im.rgba.data(), im.rgba.size(),
+                              depth ? d.data() : nullptr, d.size()));
+        if (depth) *depth = std::move(d);
+        return im;
+    }
+
+    /// The volume in front of the opaque mesh (size, camera and background
+    /// from `volume`; colour and shading of the surface from `mesh_options`).
+    Image render_volume_over_mesh(const Grid& grid, const VolumeRenderOptions& volume,
+                                  const Surface& mesh,
+                                  const MeshRenderOptions& mesh_options = {}) const {
+        Image im = blank(volume.width, volume.height);
+        const tsr_volume_render_options c = volume.c_options();
+        check(tsr_render_volume_over_mesh(handle_, grid.handle(), &c, mesh.handle(), &mesh_options,
+                                          im.rgba.data(), im.rgba.size()));
+        return im;
+    }
+
+    /// The plane through `point` with normal `normal`, coloured by the
+    /// transfer function.
+    Image render_slice(const Grid& grid, const VolumeRenderOptions& options,
+                       const std::array<double, 3>& point,
+                       const std::array<double, 3>& normal) const {
+        Image im = blank(options.width, options.height);
+        const tsr_volume_render_options c = options.c_options();
+        check(tsr_render_slice(handle_, grid.handle(), &c, point.data(), normal.data(),
+                               im.rgba.data(), im.rgba.size()));
+        return im;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_renderer* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (free it with tsr_renderer_free).
+    tsr_renderer* release() noexcept { return std::exchange(handle_, nullptr); }
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    static Image blank(size_t width, size_t height) {
+        Image im;
+        im.width = width;
+        im.height = height;
+        im.rgba.resize(detail::image_len(width, height, 4));
+        return im;
+    }
+
+    tsr_renderer* handle_ = nullptr;
+};
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

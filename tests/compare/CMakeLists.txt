@@ -323,6 +323,21 @@ target_compile_options(isosurface_wrapper PRIVATE -Werror -Wshadow -Wconversion 
 add_test(NAME isosurface_wrapper COMMAND isosurface_wrapper)
 set_tests_properties(isosurface_error_paths isosurface_wrapper PROPERTIES TIMEOUT 30)
 
+# Rendering C ABI: every error path (NULL, zero size, eye = target, NaN
+# parameters, bad transfer functions, small capacities; the GPU backend
+# gives TSR_OK or TSR_ERROR_NO_DEVICE) in plain C11; the C++ wrapper
+# (tessera::Renderer) on Marschner–Lobb with known pixel properties.
+tessera_c_test(render_error_paths render_error_paths.c)
+target_link_libraries(render_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME render_error_paths COMMAND render_error_paths)
+tessera_cxx_test(render_wrapper render_wrapper.cpp)
+target_link_libraries(render_wrapper PRIVATE Tessera::tessera)
+set_target_properties(render_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(render_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME render_wrapper COMMAND render_wrapper)
+set_tests_properties(render_error_paths render_wrapper PROPERTIES TIMEOUT 60)
+
 # (m) Catmull-Clark subdivision: the C ABI's error paths (plain C11), and
 # tsr_subdivide_catmark against OpenSubdiv's
 # Far::TopologyRefiner and PrimvarRefinerReal<double>, levels 1-4: same
