@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod curve;
 mod delaunay;
+mod render;
 mod slices;
 mod subdivide;
 mod surface;
@@ -217,6 +218,9 @@ enum Command {
     /// Subdivides a polyline (uniform cubic B-spline or interpolating 4-point
     /// scheme, open or closed) from a text file of points.
     SubdivideCurve(curve::CurveArgs),
+    /// Renders a volume (DVR, MIP or an isosurface) or a surface mesh to a PNG,
+    /// with a camera viewing the whole bounding box; prints the backend used.
+    Render(render::RenderArgs),
     /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
     Convert {
         input: PathBuf,
@@ -501,6 +505,10 @@ fn run(command: Command) -> Result<()> {
             output,
         } => {
             print!("{}", slices::run(&volume, axis, iso, index, &output)?);
+            Ok(())
+        }
+        Command::Render(args) => {
+            print!("{}", render::run(&args)?);
             Ok(())
         }
         Command::Delaunay { points, output } => {
@@ -891,6 +899,7 @@ fn demo(out: &Path) -> Result<()> {
     wrote.extend(tet::demo(out, &g, &ml)?);
     wrote.extend(delaunay::demo(out, &ml)?);
     wrote.extend(subdivide::demo(out)?);
+    wrote.extend(render::demo(out, &g)?);
     let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None)?;
     let path = out.join("ml_slices_iso0.5.txt");
     io::polygon_stack::write(&path, &stack)?;

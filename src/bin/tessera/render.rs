@@ -1,0 +1,244 @@
+//! The `render` subcommand (volumes and surface meshes to PNG) and the
+//! demo's renderings of Marschner–Lobb.
+//!
+//! The camera is [`fit_camera`] of the volume's or mesh's bounding box: a
+//! perspective view of its centre from the direction (2, −3, 2) (in front,
+//! right, above), +z up, 30° field of view, far enough that the whole box
+//! shows.
+
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use tessera::grid::Grid;
+use tessera::io;
+use tessera::render::backend::{fit_camera, Preference, Renderer};
+use tessera::render::cpu::MeshRender;
+use tessera::render::{Filter, Image, Mode, Phong, TransferFunction, VolumeRender};
+use tessera::{Error, Result};
+
+/// Arguments of `tessera render`.
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    /// A volume (.nrrd, .nhdr, .vtk, .raw) or a surface mesh (.ply, .obj,
+    /// .off, .stl).
+    input: PathBuf,
+    /// Transfer function: `ramp` (grey, opacity 0.5 per voxel, over the
+    /// volume's range) or `ramp:LO:HI` (over [LO, HI]).
+    #[arg(long, default_value = "ramp")]
+    tf: String,
+    #[arg(long, value_enum, default_value_t = ModeName::Dvr)]
+    mode: ModeName,
+    /// The isovalue of --mode iso.
+    #[arg(long, allow_negative_numbers = true)]
+    iso: Option<f32>,
+    #[arg(long, value_enum, default_value_t = FilterName::Linear)]
+    filter: FilterName,
+    /// Headlight Blinn–Phong shading by the gradient (isosurfaces are
+    /// always shaded).
+    #[arg(long)]
+    shade: bool,
+    /// The pre-integrated transfer function (DVR).
+    #[arg(long)]
+    preintegrated: bool,
+    /// Sampling distance in voxels.
+    #[arg(long, default_value_t = 0.5)]
+    step: f32,
+    /// Image size in pixels, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "512x512")]
+    size: (usize, usize),
+    #[arg(long, value_enum, default_value_t = BackendName::Auto)]
+    backend: BackendName,
+    /// The PNG to write (8-bit RGBA).
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModeName {
+    Dvr,
+    Mip,
+    Iso,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FilterName {
+    Linear,
+    /// The interpolating cubic B-spline.
+    Cubic,
+    CatmullRom,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BackendName {
+    /// The GPU when available, else the CPU reference (with a notice).
+    Auto,
+    Gpu,
+    Cpu,
+}
+
+/// Parses "WxH".
+fn parse_size(s: &str) -> std::result::Result<(usize, usize), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WxH, got {s:?}"))?;
+    let n = |t: &str| {
+        t.trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|&v| v > 0)
+            .ok_or_else(|| format!("bad image size {s:?}: sides must be positive integers"))
+    };
+    Ok((n(w)?, n(h)?))
+}
+
+/// The transfer function named by `--tf` for `grid`.
+fn transfer_function(spec: &str, grid: &Grid) -> Result<TransferFunction> {
+    let parts: Vec<&str> = spec.split(':').collect();
+    match parts.as_slice() {
+        ["ramp"] => {
+            let [lo, hi] = grid.range();
+            TransferFunction::ramp(lo, if hi > lo { hi } else { lo + 1.0 }, 0.5, 256)
+        }
+        ["ramp", lo, hi] => {
+            let v = |t: &str| {
+                t.parse::<f32>()
+                    .map_err(|_| Error::invalid(format!("--tf {spec}: bad number {t:?}")))
+            };
+            TransferFunction::ramp(v(lo)?, v(hi)?, 0.5, 256)
+        }
+        _ => Err(Error::invalid(format!(
+            "--tf {spec}: expected `ramp` or `ramp:LO:HI`"
+        ))),
+    }
+}
+
+/// Whether `path` names a surface mesh (by extension) rather than a volume.
+fn is_mesh(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    matches!(ext.as_deref(), Some("ply" | "obj" | "off" | "stl"))
+}
+
+/// The renderer for `--backend`, with the lines saying which backend runs.
+fn renderer(backend: BackendName) -> Result<(Renderer, String)> {
+    let r = Renderer::new(match backend {
+        BackendName::Auto => Preference::Auto,
+        BackendName::Gpu => Preference::Gpu,
+        BackendName::Cpu => Preference::Cpu,
+    })?;
+    let mut text = format!("backend: {}\n", r.name());
+    if let Some(notice) = r.notice() {
+        text.push_str(&format!("notice: {notice}\n"));
+    }
+    Ok((r, text))
+}
+
+fn write_png(path: &Path, image: &Image) -> Result<()> {
+    io::png::write_rgb8(path, image.width, image.height, 4, &image.to_rgba8())
+}
+
+/// Runs `tessera render`; returns what to print.
+pub fn run(args: &RenderArgs) -> Result<String> {
+    let (w, h) = args.size;
+    if is_mesh(&args.input) {
+        let mesh = io::surface::read_surface(&args.input)?;
+        let [lo, hi] = mesh.bounding_box().ok_or_else(|| {
+            Error::invalid(format!(
+                "{}: the mesh has no vertices",
+                args.input.display()
+            ))
+        })?;
+        let (r, mut text) = renderer(args.backend)?;
+        let params = MeshRender {
+            width: w,
+            height: h,
+            ..MeshRender::new(fit_camera(lo, hi)?)
+        };
+        let (image, _) = r.render_mesh(&mesh, &params)?;
+        write_png(&args.output, &image)?;
+        text.push_str(&format!(
+            "wrote {} ({w}x{h}, {} faces)\n",
+            args.output.display(),
+            mesh.num_faces()
+        ));
+        return Ok(text);
+    }
+    let grid = io::read_grid(&args.input)?;
+    let [lo, hi] = grid.bounds();
+    let mut params = VolumeRender::new(fit_camera(lo, hi)?, &grid)?;
+    params.width = w;
+    params.height = h;
+    params.tf = transfer_function(&args.tf, &grid)?;
+    params.mode = match (args.mode, args.iso) {
+        (ModeName::Dvr, _) => Mode::Dvr,
+        (ModeName::Mip, _) => Mode::Mip,
+        (ModeName::Iso, Some(value)) => Mode::Iso { value },
+        (ModeName::Iso, None) => return Err(Error::invalid("--mode iso needs --iso VALUE")),
+    };
+    params.filter = match args.filter {
+        FilterName::Linear => Filter::Linear,
+        FilterName::Cubic => Filter::CubicBSpline,
+        FilterName::CatmullRom => Filter::CatmullRom,
+    };
+    params.shading = args.shade.then(Phong::default);
+    params.preintegrated = args.preintegrated;
+    params.step = args.step;
+    params.validate()?;
+    let (r, mut text) = renderer(args.backend)?;
+    let image = r.render_volume(&grid, &params)?;
+    write_png(&args.output, &image)?;
+    text.push_str(&format!(
+        "wrote {} ({w}x{h}, {:?}, {:?} filter, step {})\n",
+        args.output.display(),
+        params.mode,
+        params.filter,
+        params.step
+    ));
+    Ok(text)
+}
+
+/// The demo's renderings of `g` (Marschner–Lobb) at 256², on the automatic
+/// backend (printed): shaded DVR of a ramp over [0.3, 0.7] with trilinear
+/// and with cubic B-spline filtering, and the 0.5 isosurface.
+pub fn demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
+    let (r, text) = renderer(BackendName::Auto)?;
+    print!("render {text}");
+    let [lo, hi] = g.bounds();
+    let mut params = VolumeRender::new(fit_camera(lo, hi)?, g)?;
+    (params.width, params.height) = (256, 256);
+    params.tf = TransferFunction::ramp(0.3, 0.7, 0.5, 256)?;
+    params.shading = Some(Phong::default());
+    let n = g.dims()[0];
+    let mut wrote = Vec::new();
+    for (name, mode, filter, what) in [
+        (
+            "ml_dvr_linear.png",
+            Mode::Dvr,
+            Filter::Linear,
+            "DVR, trilinear",
+        ),
+        (
+            "ml_dvr_cubic.png",
+            Mode::Dvr,
+            Filter::CubicBSpline,
+            "DVR, interpolating cubic B-spline",
+        ),
+        (
+            "ml_iso.png",
+            Mode::Iso { value: 0.5 },
+            Filter::Linear,
+            "isosurface 0.5, trilinear",
+        ),
+    ] {
+        params.mode = mode;
+        params.filter = filter;
+        let path = out.join(name);
+        write_png(&path, &r.render_volume(g, &params)?)?;
+        wrote.push((
+            path,
+            format!("Marschner–Lobb {n}³ {what}, shaded, 256x256 ({})", r.name()),
+        ));
+    }
+    Ok(wrote)
+}
