@@ -33,7 +33,9 @@ fn camera() -> Camera {
         eye: [2.2, 1.6, 3.0],
         target: [0.0, 0.0, 0.0],
         up: [0.0, 1.0, 0.0],
-        projection: Projection::Perspective { fov_y_degrees: 40.0 },
+        projection: Projection::Perspective {
+            fov_y_degrees: 40.0,
+        },
     }
 }
 
@@ -161,14 +163,8 @@ fn gpu_mesh_matches_cpu_reference() {
         background: [0.1, 0.1, 0.2, 1.0],
     };
     let (reference, ref_depth) = cpu::render_mesh(&mesh, &params).unwrap();
-    let (image, depth) = gpu::render_mesh(
-        &gpu,
-        mesh.positions(),
-        &normals,
-        &mesh.triangles(),
-        &params,
-    )
-    .unwrap();
+    let (image, depth) =
+        gpu::render_mesh(&gpu, mesh.positions(), &normals, &mesh.triangles(), &params).unwrap();
     let psnr = image.psnr(&reference);
     eprintln!("mesh: PSNR {psnr:.1} dB");
     // Pixel-centre coverage agrees except where a centre lies on an edge.

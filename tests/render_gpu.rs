@@ -3,10 +3,8 @@
 //! lavapipe).
 
 use tessera::grid::{Grid, Scalars};
-use tessera::render::gpu::{
-    render_mesh, render_volume, render_volume_over, Gpu, GpuVolume,
-};
 use tessera::render::cpu::MeshRender;
+use tessera::render::gpu::{render_mesh, render_volume, render_volume_over, Gpu, GpuVolume};
 use tessera::render::{
     Camera, Filter, Gradients, Mode, Phong, Projection, TransferFunction, VolumeRender,
 };

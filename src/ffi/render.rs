@@ -836,14 +836,18 @@ mod tests {
         let mut r = null_mut();
         let mut o = tsr_render_device_options_default();
         unsafe {
+            // Automatic: the GPU where a device exists, else the CPU with a
+            // notice.
             assert_eq!(tsr_renderer_create(null(), &mut r), TSR_OK);
-            assert_eq!(tsr_renderer_is_gpu(r), 0);
+            let gpu = tsr_renderer_is_gpu(r) != 0;
             let name = CStr::from_ptr(tsr_renderer_backend_name(r));
-            assert_eq!(name.to_str().unwrap(), "cpu reference");
-            assert!(CStr::from_ptr(tsr_renderer_notice(r))
-                .to_str()
-                .unwrap()
-                .contains("CPU reference"));
+            let notice = CStr::from_ptr(tsr_renderer_notice(r)).to_str().unwrap();
+            if gpu {
+                assert!(name.to_bytes() != b"cpu reference" && notice.is_empty());
+            } else {
+                assert_eq!(name.to_str().unwrap(), "cpu reference");
+                assert!(notice.contains("CPU reference"));
+            }
             tsr_renderer_free(r);
             o.backend = TSR_RENDER_BACKEND_CPU;
             assert_eq!(tsr_renderer_create(&o, &mut r), TSR_OK);
@@ -858,11 +862,17 @@ mod tests {
             let sentinel = 0x40 as *mut tsr_renderer;
             let mut out = sentinel;
             o.backend = TSR_RENDER_BACKEND_GPU;
-            expect(
-                tsr_renderer_create(&o, &mut out),
-                TSR_ERROR_NO_DEVICE,
-                "GPU",
-            );
+            if gpu {
+                assert_eq!(tsr_renderer_create(&o, &mut r), TSR_OK);
+                assert_eq!(tsr_renderer_is_gpu(r), 1);
+                tsr_renderer_free(r);
+            } else {
+                expect(
+                    tsr_renderer_create(&o, &mut out),
+                    TSR_ERROR_NO_DEVICE,
+                    "GPU",
+                );
+            }
             o.backend = 9;
             expect(
                 tsr_renderer_create(&o, &mut out),

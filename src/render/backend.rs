@@ -1,19 +1,23 @@
 //! One renderer over the available backends, as the C API, the CLI and the
 //! demo use it: [`Renderer::new`] picks a backend from a [`Preference`] and
-//! forwards every render to it. Today the only backend is the CPU reference
-//! renderer ([`super::cpu`]); the GPU backend is selected when available,
-//! and until it is built in, [`Preference::Gpu`] is a
-//! [`ErrorKind::NoDevice`] error and [`Preference::Auto`] falls back to the
-//! CPU with a [`Renderer::notice`].
+//! forwards every render to it: the wgpu renderer ([`super::gpu`]) when a
+//! device exists, else the CPU reference renderer ([`super::cpu`]).
+//! [`Preference::Gpu`] without a device is an [`crate::ErrorKind::NoDevice`]
+//! error; [`Preference::Auto`] then falls back to the CPU with a
+//! [`Renderer::notice`]. The GPU backend uploads the volume for each render
+//! (it keeps no copy of the caller's grid); slice planes are drawn by the
+//! CPU reference on both backends.
 //!
 //! A `Renderer` is immutable: one value may render from several threads at
-//! once (the CPU backend is re-entrant).
+//! once (the CPU backend is re-entrant; GPU renders serialize on the
+//! device's queue).
 
 use super::cpu::{self, MeshRender};
-use super::{Camera, Image, Projection, VolumeRender};
+use super::gpu::{self, Gpu, GpuVolume};
+use super::{Camera, Gradients, Image, Mode, Projection, VolumeRender};
 use crate::grid::Grid;
 use crate::surface::SurfaceMesh;
-use crate::{Error, ErrorKind, Result};
+use crate::{Error, Result};
 
 /// Which backend a [`Renderer`] should use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -21,7 +25,7 @@ pub enum Preference {
     /// The GPU when a device exists, else the CPU reference (with a notice).
     #[default]
     Auto,
-    /// The GPU or a [`ErrorKind::NoDevice`] error.
+    /// The GPU or a [`crate::ErrorKind::NoDevice`] error.
     Gpu,
     /// The CPU reference renderer.
     Cpu,
@@ -32,6 +36,8 @@ pub enum Preference {
 pub enum Backend {
     /// [`super::cpu`]: exact, deterministic, parallel on Tessera's pool.
     Cpu,
+    /// [`super::gpu`]: a headless wgpu device.
+    Gpu(Box<Gpu>),
 }
 
 /// A backend with its selection notice.
@@ -41,26 +47,27 @@ pub struct Renderer {
     notice: Option<String>,
 }
 
-/// Why no GPU backend can be chosen (the message of the no-device error and
-/// of the automatic fallback's notice).
-const NO_GPU: &str = "no GPU renderer is available: this build of Tessera has no wgpu backend";
-
 impl Renderer {
-    /// A renderer for `preference`. Errors: [`ErrorKind::NoDevice`] for
-    /// [`Preference::Gpu`] when no GPU backend is available.
+    /// A renderer for `preference`. Errors: [`crate::ErrorKind::NoDevice`] for
+    /// [`Preference::Gpu`] when no GPU device exists (the message says
+    /// what to install).
     pub fn new(preference: Preference) -> Result<Self> {
+        let cpu = |notice| Renderer {
+            backend: Backend::Cpu,
+            notice,
+        };
         match preference {
-            Preference::Cpu => Ok(Renderer {
-                backend: Backend::Cpu,
+            Preference::Cpu => Ok(cpu(None)),
+            Preference::Gpu => Ok(Renderer {
+                backend: Backend::Gpu(Box::new(Gpu::new()?)),
                 notice: None,
             }),
-            Preference::Gpu => Err(Error::new(
-                ErrorKind::NoDevice,
-                format!("{NO_GPU}; use the CPU backend (TSR_RENDER_BACKEND_CPU, --backend cpu)"),
-            )),
-            Preference::Auto => Ok(Renderer {
-                backend: Backend::Cpu,
-                notice: Some(format!("{NO_GPU}; using the CPU reference renderer")),
+            Preference::Auto => Ok(match Gpu::new() {
+                Ok(g) => Renderer {
+                    backend: Backend::Gpu(Box::new(g)),
+                    notice: None,
+                },
+                Err(e) => cpu(Some(format!("{e}; using the CPU reference renderer"))),
             }),
         }
     }
@@ -74,14 +81,13 @@ impl Renderer {
     pub fn name(&self) -> &str {
         match &self.backend {
             Backend::Cpu => "cpu reference",
+            Backend::Gpu(g) => g.adapter_name(),
         }
     }
 
     /// Whether the renderer runs on a GPU.
     pub fn is_gpu(&self) -> bool {
-        match &self.backend {
-            Backend::Cpu => false,
-        }
+        matches!(self.backend, Backend::Gpu(_))
     }
 
     /// Why [`Preference::Auto`] fell back to the CPU; `None` otherwise.
@@ -93,6 +99,7 @@ impl Renderer {
     pub fn render_volume(&self, grid: &Grid, params: &VolumeRender) -> Result<Image> {
         match &self.backend {
             Backend::Cpu => cpu::render_volume(grid, params),
+            Backend::Gpu(g) => gpu::render_volume(g, &upload(g, grid, params)?, grid, params),
         }
     }
 
@@ -105,6 +112,10 @@ impl Renderer {
     ) -> Result<(Image, Vec<f32>)> {
         match &self.backend {
             Backend::Cpu => cpu::render_mesh(mesh, params),
+            Backend::Gpu(g) => {
+                let normals = mesh_normals(mesh);
+                gpu::render_mesh(g, mesh.positions(), &normals, &mesh.triangles(), params)
+            }
         }
     }
 
@@ -126,11 +137,14 @@ impl Renderer {
             background: volume.background,
             ..mesh_params.clone()
         };
+        volume.validate()?;
+        let (under, depth) = self.render_mesh(mesh, &surface)?;
         match &self.backend {
-            Backend::Cpu => {
-                volume.validate()?;
-                let (under, depth) = cpu::render_mesh(mesh, &surface)?;
-                cpu::render_volume_with_depth(grid, volume, Some(&depth), Some(&under))
+            Backend::Cpu => cpu::render_volume_with_depth(grid, volume, Some(&depth), Some(&under)),
+            Backend::Gpu(g) => {
+                let uploaded = upload(g, grid, volume)?;
+                let backdrop = Some((&under, &depth[..]));
+                gpu::render_volume_over(g, &uploaded, grid, volume, backdrop).map(|(i, _)| i)
             }
         }
     }
@@ -143,10 +157,46 @@ impl Renderer {
         plane_point: [f64; 3],
         plane_normal: [f64; 3],
     ) -> Result<Image> {
-        match &self.backend {
-            Backend::Cpu => cpu::render_slice(grid, params, plane_point, plane_normal),
+        cpu::render_slice(grid, params, plane_point, plane_normal)
+    }
+}
+
+/// `grid` uploaded for the filter and gradients `params` ask for.
+fn upload(g: &Gpu, grid: &Grid, params: &VolumeRender) -> Result<GpuVolume> {
+    let gradients = match params.shading.is_some() || matches!(params.mode, Mode::Iso { .. }) {
+        true => params.gradients,
+        false => Gradients::OnTheFly,
+    };
+    GpuVolume::new(g, grid, params.filter, gradients)
+}
+
+/// The mesh's vertex normals, or the area-weighted average of its
+/// triangles' normals where it has none (the CPU reference's face normals
+/// differ from these only inside curved faces).
+fn mesh_normals(mesh: &SurfaceMesh) -> Vec<[f64; 3]> {
+    if let Some(n) = mesh.normals() {
+        return n.to_vec();
+    }
+    let p = mesh.positions();
+    let mut n = vec![[0.0f64; 3]; p.len()];
+    for t in mesh.triangles() {
+        let [a, b, c] = t.map(|v| p[v as usize]);
+        let (u, w) = (
+            [0, 1, 2].map(|k| b[k] - a[k]),
+            [0, 1, 2].map(|k| c[k] - a[k]),
+        );
+        let f = [
+            u[1] * w[2] - u[2] * w[1],
+            u[2] * w[0] - u[0] * w[2],
+            u[0] * w[1] - u[1] * w[0],
+        ];
+        for v in t {
+            for k in 0..3 {
+                n[v as usize][k] += f[k];
+            }
         }
     }
+    n
 }
 
 /// The direction from a fitted camera's target to its eye, before
@@ -191,6 +241,7 @@ pub fn fit_camera(lo: [f64; 3], hi: [f64; 3]) -> Result<Camera> {
 mod tests {
     use super::*;
     use crate::grid::marschner_lobb;
+    use crate::ErrorKind;
 
     #[test]
     fn preferences() {
@@ -199,10 +250,19 @@ mod tests {
             (cpu.name(), cpu.is_gpu(), cpu.notice()),
             ("cpu reference", false, None)
         );
+        // Auto takes the GPU where one exists, else falls back with a notice;
+        // Gpu is the GPU or a no-device error.
         let auto = Renderer::new(Preference::Auto).unwrap();
-        assert!(!auto.is_gpu() && auto.notice().unwrap().contains("CPU reference"));
-        let e = Renderer::new(Preference::Gpu).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::NoDevice);
+        match Renderer::new(Preference::Gpu) {
+            Ok(g) => {
+                assert!(g.is_gpu() && auto.is_gpu() && auto.notice().is_none());
+                assert_eq!(g.name(), auto.name());
+            }
+            Err(e) => {
+                assert_eq!(e.kind, ErrorKind::NoDevice);
+                assert!(!auto.is_gpu() && auto.notice().unwrap().contains("CPU reference"));
+            }
+        }
     }
 
     /// The fitted camera's corner rays miss the box, its centre ray hits the

@@ -33,6 +33,12 @@ fn block_on<F: Future>(f: F) -> F::Output {
     pollster::block_on(f)
 }
 
+impl std::fmt::Debug for Gpu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Gpu({}, {})", self.adapter_name(), self.backend())
+    }
+}
+
 impl Gpu {
     /// Opens the first Vulkan adapter, else the first GL (EGL) adapter.
     /// Requests `FLOAT32_FILTERABLE` and `TEXTURE_FORMAT_16BIT_NORM` where

@@ -270,7 +270,12 @@ pub fn render_volume_over(
         let tf_values: Vec<f32> = params.tf.rgba.iter().flatten().copied().collect();
         let tf = table_2d("tf", params.tf.rgba.len(), 1, &tf_values);
         let pre = match &preint_table {
-            Some(t) => table_2d("preintegrated tf", PREINTEGRATION_SIZE, PREINTEGRATION_SIZE, t),
+            Some(t) => table_2d(
+                "preintegrated tf",
+                PREINTEGRATION_SIZE,
+                PREINTEGRATION_SIZE,
+                t,
+            ),
             None => table_2d("unused", 1, 1, &[0.0; 4]),
         };
         let dummy_gradients;

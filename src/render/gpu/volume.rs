@@ -57,7 +57,11 @@ impl GpuVolume {
         let (format, scale, bytes) = if bspline {
             let c = bspline_coefficients(grid)?;
             let format = float_format(gpu, 1);
-            (format, 1.0, float_bytes(&mirror_padded(c.values(), dims, 1), format))
+            (
+                format,
+                1.0,
+                float_bytes(&mirror_padded(c.values(), dims, 1), format),
+            )
         } else {
             encode(gpu, grid)?
         };
