@@ -14,7 +14,7 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{collected, filled, par_rows_mut, written_rows, Level, RowWriter, Rows};
+use super::topology::{collected, filled, par_rows_mut, written_rows, Level, Rows};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -71,30 +71,35 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     let ChildFaces { faces, holes, .. } = child;
 
     // Edges: interior ones by face, then halves by edge.
-    let mut edges = written_rows(fo, 1, |f, out| {
-        for &e in parent.face_edge_row(f) {
-            out.push([face_child(f), edge_child(e)]);
+    let mut edges = filled(corners + 2 * ne, [0u32; 2]);
+    let (interior, halves) = edges.split_at_mut(corners);
+    par_rows_mut(interior, fo, 1, |f, out| {
+        for (x, &e) in out.iter_mut().zip(parent.face_edge_row(f)) {
+            *x = [face_child(f), edge_child(e)];
         }
     });
-    edges.par_extend(
-        (0..2 * ne)
-            .into_par_iter()
-            .map(|h| half_edge(parent, h, edge_child(0))),
-    );
+    halves
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(h, x)| *x = half_edge(parent, h, edge_child(0)));
 
     // Edge faces: two per interior edge, then each half has its parent
     // edge's face count.
     let ef_offsets = child_edge_face_offsets(parent, corners);
-    let mut ef = written_rows(fo, 2, |f, out| {
-        for &e in parent.face_edge_row(f) {
-            let [a, b] = beside(f as u32, e);
-            out.push(a);
-            out.push(b);
+    let mut ef = filled(ef_offsets[corners + 2 * ne] as usize, 0u32);
+    let (ef_interior, ef_halves) = ef.split_at_mut(2 * corners);
+    par_rows_mut(ef_interior, fo, 2, |f, out| {
+        for (pair, &e) in out.chunks_exact_mut(2).zip(parent.face_edge_row(f)) {
+            pair.copy_from_slice(&beside(f as u32, e));
         }
     });
-    ef.par_extend(written_rows(&ef_offsets[corners..], 1, |h, out| {
-        half_edge_faces(parent, h, out, corner_of)
-    }));
+    par_rows_mut(ef_halves, &ef_offsets[corners..], 1, |h, out| {
+        let (e, v) = (h / 2, parent.edges[h / 2][h % 2]);
+        for (x, &f) in out.iter_mut().zip(parent.edge_faces.row(e)) {
+            *x = corner_of(f, v);
+        }
+    });
     let edge_faces = Rows {
         offsets: ef_offsets,
         items: ef,
@@ -320,21 +325,6 @@ pub(crate) fn child_edge_face_offsets(parent: &Level, inner: usize) -> Vec<u32> 
 pub(crate) fn half_edge(parent: &Level, h: usize, first_edge_child: u32) -> [u32; 2] {
     let e = h / 2;
     [first_edge_child + e as u32, parent.edges[e][h % 2]]
-}
-
-/// Writes the faces of half `h` of the parent's edges (see [`half_edge`]):
-/// the child at that end of each of its parent edge's faces, `child(f, v)`
-/// being face f's child at its corner v.
-pub(crate) fn half_edge_faces(
-    parent: &Level,
-    h: usize,
-    out: &mut RowWriter<u32>,
-    child: impl Fn(u32, u32) -> u32,
-) {
-    let (e, v) = (h / 2, parent.edges[h / 2][h % 2]);
-    for &f in parent.edge_faces.row(e) {
-        out.push(child(f, v));
-    }
 }
 
 /// The offsets of the child rows of a split: the vertex children's rows

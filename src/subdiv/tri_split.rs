@@ -15,10 +15,8 @@
 use rayon::prelude::*;
 
 use super::crease::Creasing;
-use super::quad_split::{
-    child_edge_face_offsets, child_sharpness, half_edge, half_edge_faces, ChildFaces,
-};
-use super::topology::{collected, filled, flat, written_rows, Level, Rows};
+use super::quad_split::{child_edge_face_offsets, child_sharpness, half_edge, ChildFaces};
+use super::topology::{collected, filled, flat, written_rows, Level, RowWriter, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -164,6 +162,21 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         edge_sharpness,
         vertex_sharpness,
         holes,
+    }
+}
+
+/// Writes the faces of half `h` of the parent's edges (see [`half_edge`]):
+/// the child at that end of each of its parent edge's faces, `child(f, v)`
+/// being face f's child at its corner v.
+fn half_edge_faces(
+    parent: &Level,
+    h: usize,
+    out: &mut RowWriter<u32>,
+    child: impl Fn(u32, u32) -> u32,
+) {
+    let (e, v) = (h / 2, parent.edges[h / 2][h % 2]);
+    for &f in parent.edge_faces.row(e) {
+        out.push(child(f, v));
     }
 }
 
