@@ -22,8 +22,7 @@
 //! (children of vertices, then of faces, then of edges), whose topology
 //! this scheme shares.
 
-use std::collections::HashMap;
-
+use super::dimension_rule::{self, Cells};
 use super::{CatmarkOptions, Refiner, Tags};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
@@ -52,7 +51,7 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
     let mut positions = mesh.positions().to_vec();
     for l in 1..=levels {
         let bilinear = bilinear(&refiner, l - 1, &positions);
-        positions = smooth(&refiner, l, &bilinear);
+        positions = crate::parallel::install(|| smooth(&refiner, l, &bilinear))??;
     }
     let (offsets, indices) = refiner.level(levels).surface_faces();
     SurfaceMesh::from_parts(positions, offsets, indices)
@@ -80,40 +79,40 @@ fn bilinear(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Vec<[f64; 3]> {
     out
 }
 
-/// Level `l`'s vertices moved to the average of their quads' centroids
-/// (boundary vertices: of their boundary edges' midpoints).
-fn smooth(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Vec<[f64; 3]> {
+/// Level `l`'s vertices moved by the dimension rule: a vertex on two
+/// boundary edges (dimension 1) to the average of their midpoints, one on
+/// none (dimension 2) to the average of its quads' centroids; one on more
+/// (or on a single one) is a corner and stays.
+fn smooth(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Result<Vec<[f64; 3]>> {
     let level = refiner.level(l);
-    let n = level.num_vertices();
-    let mut quads = vec![([0.0; 3], 0usize); n];
-    let mut uses: HashMap<[u32; 2], usize> = HashMap::with_capacity(2 * level.num_faces());
-    for f in 0..level.num_faces() {
-        let face = level.face(f);
-        let c = average(face.iter().map(|&v| p[v as usize]));
-        for (j, &v) in face.iter().enumerate() {
-            let q = &mut quads[v as usize];
-            q.0 = std::array::from_fn(|a| q.0[a] + c[a]);
-            q.1 += 1;
-            let w = face[(j + 1) % face.len()];
-            *uses.entry([v.min(w), v.max(w)]).or_default() += 1;
-        }
+    let mut on_boundary = vec![0u32; level.num_vertices()];
+    let mut boundary = Vec::new();
+    for e in (0..level.num_edges()).filter(|&e| level.edge_faces.row(e).len() == 1) {
+        let [a, b] = level.edge(e);
+        on_boundary[a as usize] += 1;
+        on_boundary[b as usize] += 1;
+        boundary.extend_from_slice(&[a, b]);
     }
-    let mut boundary = vec![([0.0; 3], 0usize); n];
-    for (&[a, b], _) in uses.iter().filter(|&(_, &k)| k == 1) {
-        let m = average([p[a as usize], p[b as usize]].into_iter());
-        for v in [a, b] {
-            let s = &mut boundary[v as usize];
-            s.0 = std::array::from_fn(|k| s.0[k] + m[k]);
-            s.1 += 1;
-        }
-    }
-    (0..n)
-        .map(|v| match (boundary[v], quads[v]) {
-            ((sum, 2), _) => sum.map(|c| c / 2.0),
-            ((_, 0), (sum, k)) if k > 0 => sum.map(|c| c / k as f64),
-            _ => p[v],
+    let dims: Vec<u8> = on_boundary
+        .iter()
+        .map(|&k| match k {
+            0 => 2,
+            2 => 1,
+            _ => 0,
         })
-        .collect()
+        .collect();
+    let quads = Cells {
+        dim: 2,
+        arity: 4,
+        vertices: &level.faces.items,
+    };
+    let edges = Cells {
+        dim: 1,
+        arity: 2,
+        vertices: &boundary,
+    };
+    let out = dimension_rule::smooth(p.as_flattened(), 3, &dims, &[quads, edges])?;
+    Ok(out.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect())
 }
 
 #[cfg(test)]

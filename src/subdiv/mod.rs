@@ -18,9 +18,12 @@ mod catmark;
 mod centroid;
 mod crease;
 mod curve;
+mod dimension_rule;
 mod features;
+mod hex;
 mod limit;
 mod loop_scheme;
+mod mlcs;
 mod quad_split;
 mod shape;
 mod topology;
@@ -35,11 +38,14 @@ pub use curve::{
     bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
 };
 pub use features::tag_features;
+pub use hex::shapes::{hex_block, hex_grid_block, hex_l_block, hex_ring};
+pub use hex::{corner_jacobians, HexMesh, CORNER_BITS, HEX_EDGES, HEX_FACES};
 pub use limit::{
     limit_catmark, limit_loop, limit_loop_refined, limit_stencils_catmark, limit_stencils_loop,
     limit_stencils_loop_refined, Limit, LimitEvaluator, LimitSample, LimitSamples, LimitStencils,
 };
 pub use loop_scheme::LoopWeights;
+pub use mlcs::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
 use quad_split::ChildFaces;
 pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
 pub use topology::{Level, INFINITELY_SHARP};

@@ -1,0 +1,97 @@
+//! Standard hex meshes for tests, benchmarks and the demo.
+
+use super::HexMesh;
+
+/// The hexes of an `n[0] × n[1] × n[2]` grid of unit cells kept by `keep(i,
+/// j, k)`, on the used grid points renumbered in grid order (x fastest),
+/// cell size `size`.
+pub fn hex_grid_block(
+    n: [usize; 3],
+    size: [f64; 3],
+    keep: impl Fn(usize, usize, usize) -> bool,
+) -> HexMesh {
+    let id = |x: usize, y: usize, z: usize| (x + (n[0] + 1) * (y + (n[1] + 1) * z)) as u32;
+    let mut hexes = Vec::new();
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                if keep(i, j, k) {
+                    hexes.push(
+                        super::CORNER_BITS
+                            .map(|b| id(i + b[0] as usize, j + b[1] as usize, k + b[2] as usize)),
+                    );
+                }
+            }
+        }
+    }
+    let total = (n[0] + 1) * (n[1] + 1) * (n[2] + 1);
+    let mut new_id = vec![u32::MAX; total];
+    for h in &hexes {
+        for &v in h {
+            new_id[v as usize] = 0;
+        }
+    }
+    let mut positions = Vec::new();
+    for (v, slot) in new_id.iter_mut().enumerate() {
+        if *slot == 0 {
+            *slot = positions.len() as u32;
+            let (x, y, z) = (
+                v % (n[0] + 1),
+                v / (n[0] + 1) % (n[1] + 1),
+                v / ((n[0] + 1) * (n[1] + 1)),
+            );
+            positions.push([x as f64 * size[0], y as f64 * size[1], z as f64 * size[2]]);
+        }
+    }
+    for h in &mut hexes {
+        *h = h.map(|v| new_id[v as usize]);
+    }
+    HexMesh::new(positions, hexes).expect("a grid block is valid")
+}
+
+/// An `n[0] × n[1] × n[2]` block of cells of size `size` from the origin.
+pub fn hex_block(n: [usize; 3], size: [f64; 3]) -> HexMesh {
+    hex_grid_block(n, size, |_, _, _| true)
+}
+
+/// An L-shaped block: an `n × n × layers` block of unit cells without its
+/// `m × m` corner quadrant at large x and y (m < n).
+pub fn hex_l_block(n: usize, m: usize, layers: usize) -> HexMesh {
+    hex_grid_block([n, n, layers], [1.0; 3], |i, j, _| i < n - m || j < n - m)
+}
+
+/// A ring of `sectors` hexes around the z axis, `layers` high (unit
+/// layers): every hex has the axis segment of its layer as an edge, so the
+/// axis is an extraordinary edge of valence `sectors` (3 or more). Each
+/// cross-section is a kite: centre, the unit circle at angle 2πi/n, the
+/// unit circle halfway to the next, the unit circle at 2π(i + 1)/n.
+pub fn hex_ring(sectors: usize, layers: usize) -> HexMesh {
+    let n = sectors;
+    let per_layer = 1 + 2 * n;
+    let mut positions = Vec::with_capacity(per_layer * (layers + 1));
+    for z in 0..=layers {
+        positions.push([0.0, 0.0, z as f64]);
+        for k in 0..2 * n {
+            let a = std::f64::consts::PI * k as f64 / n as f64;
+            positions.push([a.cos(), a.sin(), z as f64]);
+        }
+    }
+    let mut hexes = Vec::with_capacity(n * layers);
+    for z in 0..layers {
+        let at = |v: usize, up: usize| ((z + up) * per_layer + v) as u32;
+        for i in 0..n {
+            let (a, m, b) = (1 + 2 * i, 2 + 2 * i, 1 + (2 * i + 2) % (2 * n));
+            hexes.push([
+                at(0, 0),
+                at(a, 0),
+                at(m, 0),
+                at(b, 0),
+                at(0, 1),
+                at(a, 1),
+                at(m, 1),
+                at(b, 1),
+            ]);
+        }
+    }
+    HexMesh::new(positions, hexes).expect("a hex ring is valid")
+}

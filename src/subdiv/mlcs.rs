@@ -1,0 +1,489 @@
+//! MLCS, multi-linear cell subdivision with centroid smoothing (Bajaj,
+//! Schaefer, Warren & Xu, "A subdivision scheme for hexahedral meshes",
+//! The Visual Computer 18, 2002). One step is
+//!
+//! 1. a multi-linear split: every hex into eight, new vertices at edge
+//!    midpoints, face centroids and cell centroids;
+//! 2. centroid smoothing by the dimension rule ([`dimension_rule`]): each
+//!    vertex of dimension d moves to the average of the centroids of the
+//!    d-cells of dimension d containing it.
+//!
+//! Every element carries a dimension: hexes 3; faces 2 on the boundary or
+//! tagged as crease faces, else 3; edges 1 where tagged, where the number
+//! of dimension-2 faces on them is neither 0 nor 2 (the border of a crease
+//! sheet, a non-manifold boundary edge), or between two boundary faces
+//! meeting at more than the feature angle, else 2 with two such faces and
+//! 3 with none; vertices 0 where tagged or where the number of dimension-1
+//! edges on them is neither 0 nor 2 (crease ends and junctions) or where
+//! their dimension-2 faces form more than one fan, 1 with two such edges,
+//! 2 with dimension-2 faces, else 3. Children inherit the dimension of the
+//! parent element they lie in. So boundary surfaces follow the quad
+//! surface scheme, crease curves the cubic B-spline curve scheme, and
+//! corners stay put.
+//!
+//! [`dimension_rule`]: super::dimension_rule
+
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
+use super::dimension_rule::{push_centroids, smooth, Cells};
+use super::hex::{link, refine, Children, HexLevel, HexMesh, NONE};
+use crate::tet::NamedArray;
+use crate::{Error, ErrorKind, Result};
+
+/// Caller-given sharp features, by vertex indices of the input mesh.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct HexTags {
+    /// Corners: vertices that stay put (dimension 0).
+    pub corners: Vec<u32>,
+    /// Crease edges (dimension 1): vertex pairs that must be hex edges.
+    pub edges: Vec<[u32; 2]>,
+    /// Crease faces (dimension 2): vertex quadruples, in any order, that
+    /// must be hex faces.
+    pub faces: Vec<[u32; 4]>,
+}
+
+/// MLCS options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MlcsOptions {
+    /// Boundary edges whose two faces' normals differ by more than this
+    /// angle (degrees, in (0, 180)) become crease edges; `None`: none do.
+    pub feature_angle: Option<f64>,
+    /// Centroid smoothing after each split; `false` gives plain
+    /// multi-linear subdivision.
+    pub smooth: bool,
+}
+
+impl Default for MlcsOptions {
+    fn default() -> Self {
+        MlcsOptions {
+            feature_angle: None,
+            smooth: true,
+        }
+    }
+}
+
+/// Dimensions of a level's vertices, edges and faces.
+#[derive(Debug, Clone, Default)]
+struct Dims {
+    vertex: Vec<u8>,
+    edge: Vec<u8>,
+    face: Vec<u8>,
+}
+
+/// The dimensions (0–3) of the input mesh's vertices under `tags` and
+/// `options`, as MLCS assigns them (module documentation). Errors as
+/// [`subdivide_hex`] for tags.
+pub fn hex_vertex_dimensions(
+    mesh: &HexMesh,
+    tags: &HexTags,
+    options: &MlcsOptions,
+) -> Result<Vec<u8>> {
+    let (level, face_cells) = link(mesh.num_vertices(), mesh.hexes())?;
+    Ok(base_dims(mesh, &level, &face_cells, tags, options)?.vertex)
+}
+
+fn sorted<const N: usize>(mut k: [u32; N]) -> [u32; N] {
+    k.sort_unstable();
+    k
+}
+
+fn quad_normal(p: &[[f64; 3]], q: &[u32; 4]) -> [f64; 3] {
+    let d = |a: usize, b: usize| -> [f64; 3] {
+        std::array::from_fn(|k| p[q[b] as usize][k] - p[q[a] as usize][k])
+    };
+    let (u, v) = (d(0, 2), d(1, 3));
+    let n = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    let l = n.iter().map(|x| x * x).sum::<f64>().sqrt();
+    n.map(|x| x / l)
+}
+
+/// Level 0's dimensions from the boundary, the tags and the feature angle.
+fn base_dims(
+    mesh: &HexMesh,
+    level: &HexLevel,
+    face_cells: &[[u32; 2]],
+    tags: &HexTags,
+    options: &MlcsOptions,
+) -> Result<Dims> {
+    let nv = level.num_vertices;
+    if let Some(a) = options.feature_angle {
+        if !(a > 0.0 && a < 180.0) {
+            return Err(Error::invalid(format!(
+                "feature angle {a}° is not in (0°, 180°)"
+            )));
+        }
+    }
+    let mut face: Vec<u8> = face_cells
+        .iter()
+        .map(|c| if c[1] == NONE { 2 } else { 3 })
+        .collect();
+    if !tags.faces.is_empty() {
+        let index: HashMap<[u32; 4], usize> = level
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(f, q)| (sorted(*q), f))
+            .collect();
+        for q in &tags.faces {
+            let f = index.get(&sorted(*q)).ok_or_else(|| {
+                Error::invalid(format!(
+                    "tagged crease face {q:?} is not a face of the mesh"
+                ))
+            })?;
+            face[*f] = 2;
+        }
+    }
+    // Dimension-2 faces per edge, and the boundary ones' outward normals.
+    let mut on_edge = vec![0u32; level.edges.len()];
+    let mut normals: Vec<Vec<[f64; 3]>> = vec![Vec::new(); level.edges.len()];
+    for (f, fe) in level.face_edges.iter().enumerate() {
+        if face[f] == 2 {
+            let n =
+                (face_cells[f][1] == NONE).then(|| quad_normal(mesh.positions(), &level.faces[f]));
+            for &e in fe {
+                on_edge[e as usize] += 1;
+                if let Some(n) = n {
+                    normals[e as usize].push(n);
+                }
+            }
+        }
+    }
+    let cos_limit = options.feature_angle.map(|a| a.to_radians().cos());
+    let mut edge: Vec<u8> = (0..level.edges.len())
+        .map(|e| match on_edge[e] {
+            0 => 3,
+            2 => {
+                let sharp = match (cos_limit, normals[e].as_slice()) {
+                    (Some(c), [a, b]) if on_edge[e] == 2 => {
+                        a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() < c
+                    }
+                    _ => false,
+                };
+                if sharp {
+                    1
+                } else {
+                    2
+                }
+            }
+            _ => 1,
+        })
+        .collect();
+    if !tags.edges.is_empty() {
+        let index: HashMap<[u32; 2], usize> = level
+            .edges
+            .iter()
+            .enumerate()
+            .map(|(e, k)| (sorted(*k), e))
+            .collect();
+        for k in &tags.edges {
+            let e = index.get(&sorted(*k)).ok_or_else(|| {
+                Error::invalid(format!(
+                    "tagged crease edge {k:?} is not an edge of the mesh"
+                ))
+            })?;
+            edge[*e] = 1;
+        }
+    }
+    let mut creases = vec![0u32; nv];
+    for (e, k) in level.edges.iter().enumerate() {
+        if edge[e] == 1 {
+            creases[k[0] as usize] += 1;
+            creases[k[1] as usize] += 1;
+        }
+    }
+    let fans = surface_fans(level, &face, &edge);
+    let mut vertex: Vec<u8> = (0..nv)
+        .map(|v| match (creases[v], fans[v]) {
+            (0, 0) => 3,
+            (0, 1) => 2,
+            (2, _) => 1,
+            _ => 0,
+        })
+        .collect();
+    for &v in &tags.corners {
+        *vertex.get_mut(v as usize).ok_or_else(|| {
+            Error::invalid(format!(
+                "tagged corner {v} is not a vertex of the mesh ({nv} vertices)"
+            ))
+        })? = 0;
+    }
+    Ok(Dims { vertex, edge, face })
+}
+
+/// The number of fans the dimension-2 faces form around each vertex:
+/// components of its dimension-2 faces joined across its dimension-2 edges.
+fn surface_fans(level: &HexLevel, face: &[u8], edge: &[u8]) -> Vec<u32> {
+    let nv = level.num_vertices;
+    // Per vertex: its dimension-2 faces (as union-find nodes) and, per
+    // dimension-2 edge at it, the faces that edge joins.
+    let mut parent: Vec<usize> = (0..level.faces.len()).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    let mut first_face_of_edge = vec![usize::MAX; level.edges.len()];
+    for (f, fe) in level.face_edges.iter().enumerate() {
+        if face[f] != 2 {
+            continue;
+        }
+        for &e in fe {
+            let e = e as usize;
+            if edge[e] != 2 {
+                continue;
+            }
+            if first_face_of_edge[e] == usize::MAX {
+                first_face_of_edge[e] = f;
+            } else {
+                let (a, b) = (
+                    find(&mut parent, first_face_of_edge[e]),
+                    find(&mut parent, f),
+                );
+                parent[a] = b;
+            }
+        }
+    }
+    // Faces joined across an edge share both its vertices, so a vertex's
+    // fans are the distinct roots among its faces.
+    let mut roots: Vec<Vec<usize>> = vec![Vec::new(); nv];
+    for (f, q) in level.faces.iter().enumerate() {
+        if face[f] == 2 {
+            let r = find(&mut parent, f);
+            for &v in q {
+                roots[v as usize].push(r);
+            }
+        }
+    }
+    roots
+        .into_iter()
+        .map(|mut r| {
+            r.sort_unstable();
+            r.dedup();
+            r.len() as u32
+        })
+        .collect()
+}
+
+/// The child level's dimensions (children inherit their parent element's).
+fn child_dims(level: &HexLevel, dims: &Dims, full: bool) -> Dims {
+    let mut vertex = Vec::with_capacity(Children::of(level).vertices);
+    vertex.extend_from_slice(&dims.vertex);
+    vertex.extend_from_slice(&dims.edge);
+    vertex.extend_from_slice(&dims.face);
+    vertex.resize(vertex.len() + level.hexes.len(), 3);
+    if !full {
+        return Dims {
+            vertex,
+            ..Dims::default()
+        };
+    }
+    let mut edge: Vec<u8> = dims.edge.iter().flat_map(|&d| [d, d]).collect();
+    edge.extend(dims.face.iter().flat_map(|&d| [d; 4]));
+    edge.resize(edge.len() + 6 * level.hexes.len(), 3);
+    let mut face: Vec<u8> = dims.face.iter().flat_map(|&d| [d; 4]).collect();
+    face.resize(face.len() + 12 * level.hexes.len(), 3);
+    Dims { vertex, edge, face }
+}
+
+/// Values of the split: the parent's, then edge midpoints, face centroids
+/// and cell centroids.
+fn split_values(level: &HexLevel, values: &[f64], stride: usize) -> Vec<f64> {
+    let mut out = Vec::with_capacity(Children::of(level).vertices * stride);
+    out.extend_from_slice(values);
+    push_centroids(&mut out, stride, 2, level.edges.as_flattened());
+    push_centroids(&mut out, stride, 4, level.faces.as_flattened());
+    push_centroids(&mut out, stride, 8, level.hexes.as_flattened());
+    out
+}
+
+/// The child level's quads of dimension 2 and edges of dimension 1 (the
+/// children of the parent's), as the smoothing groups them.
+fn feature_cells(level: &HexLevel, dims: &Dims) -> (Vec<u32>, Vec<u32>) {
+    let ch = Children::of(level);
+    let mut quads = Vec::new();
+    for (f, q) in level.faces.iter().enumerate() {
+        if dims.face[f] == 2 {
+            let fe = &level.face_edges[f];
+            for k in 0..4 {
+                quads.extend_from_slice(&[
+                    q[k],
+                    ch.edge0 + fe[k],
+                    ch.face0 + f as u32,
+                    ch.edge0 + fe[(k + 3) % 4],
+                ]);
+            }
+        }
+    }
+    let mut segments = Vec::new();
+    for (e, &[a, b]) in level.edges.iter().enumerate() {
+        if dims.edge[e] == 1 {
+            let m = ch.edge0 + e as u32;
+            segments.extend_from_slice(&[a, m, m, b]);
+        }
+    }
+    (quads, segments)
+}
+
+/// Bytes the subdivision needs at its largest step (the last): split and
+/// smoothed values, the hexes, the dimensions and the smoothing sums of
+/// every worker, with the last full level beside them.
+fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
+    let (mut v, mut e, mut f, mut c) = (
+        mesh.num_vertices() as u128,
+        12 * mesh.num_hexes() as u128,
+        6 * mesh.num_hexes() as u128,
+        mesh.num_hexes() as u128,
+    );
+    let mut bytes = 0u128;
+    for l in 0..levels {
+        let (v2, e2, f2, c2) = (v + e + f + c, 2 * e + 4 * f + 6 * c, 4 * f + 12 * c, 8 * c);
+        if v2 >= u32::MAX as u128 || e2 >= u32::MAX as u128 || f2 >= u32::MAX as u128 {
+            return Err(Error::new(
+                ErrorKind::OutOfMemory,
+                format!(
+                    "{levels} levels of {} hexes make {v2} vertices, {e2} edges and {f2} faces \
+                     at level {}: more than 32-bit indices hold",
+                    mesh.num_hexes(),
+                    l + 1
+                ),
+            ));
+        }
+        let threads = crate::parallel::num_threads() as u128;
+        let step = v2 * (8 * stride as u128 * (2 + threads) + 4 * threads + 1)
+            + c2 * 32
+            + (v + e + f) * 16
+            + c * (32 + 48 + 24);
+        bytes = bytes.max(step);
+        (v, e, f, c) = (v2, e2, f2, c2);
+    }
+    let limit = physical_memory();
+    if bytes > limit {
+        return Err(Error::new(
+            ErrorKind::OutOfMemory,
+            format!(
+                "{levels} levels of {} hexes need about {} MiB, more than this machine's {} MiB",
+                mesh.num_hexes(),
+                bytes >> 20,
+                limit >> 20
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Physical memory in bytes (unbounded where unknown).
+fn physical_memory() -> u128 {
+    #[cfg(unix)]
+    {
+        // SAFETY: sysconf has no preconditions.
+        let (pages, size) = unsafe {
+            (
+                libc::sysconf(libc::_SC_PHYS_PAGES),
+                libc::sysconf(libc::_SC_PAGESIZE),
+            )
+        };
+        if pages > 0 && size > 0 {
+            return pages as u128 * size as u128;
+        }
+    }
+    u128::MAX
+}
+
+/// Subdivides `mesh` `levels` times by MLCS (module documentation), with
+/// crease corners, edges and faces from `tags`, boundary features from the
+/// mesh and `options`. Per-vertex attributes are subdivided with the same
+/// weights as positions. Vertices of the result are numbered level by
+/// level as the split numbers them: the previous level's vertices, then
+/// edge midpoints, face centres, cell centres; hex `8·h + c` of a level is
+/// the child of hex `h` at its corner `c`, oriented as its parent.
+///
+/// Errors: `InvalidArgument` for tags that name no vertex, edge or face of
+/// the mesh or a feature angle outside (0°, 180°); `OutOfMemory` when the
+/// result would exceed 32-bit indices or the machine's memory (checked
+/// before allocating).
+pub fn subdivide_hex(
+    mesh: &HexMesh,
+    levels: usize,
+    tags: &HexTags,
+    options: &MlcsOptions,
+) -> Result<HexMesh> {
+    let stride = 3 + mesh.attributes().len();
+    check_size(mesh, levels, stride)?;
+    crate::parallel::install(|| run(mesh, levels, tags, options, stride))?
+}
+
+fn run(
+    mesh: &HexMesh,
+    levels: usize,
+    tags: &HexTags,
+    options: &MlcsOptions,
+    stride: usize,
+) -> Result<HexMesh> {
+    let (mut level, face_cells) = link(mesh.num_vertices(), mesh.hexes())?;
+    let mut dims = base_dims(mesh, &level, &face_cells, tags, options)?;
+    let mut values: Vec<f64> = (0..mesh.num_vertices())
+        .into_par_iter()
+        .flat_map_iter(|v| {
+            let p = mesh.positions()[v];
+            p.into_iter()
+                .chain(mesh.attributes().iter().map(move |a| a.values[v]))
+        })
+        .collect();
+    for l in 0..levels {
+        let full = l + 1 < levels;
+        let split = split_values(&level, &values, stride);
+        let (quads, segments) = feature_cells(&level, &dims);
+        let child_dims = child_dims(&level, &dims, full);
+        let child = refine(&level, full);
+        values = if options.smooth {
+            let groups = [
+                Cells {
+                    dim: 3,
+                    arity: 8,
+                    vertices: child.hexes.as_flattened(),
+                },
+                Cells {
+                    dim: 2,
+                    arity: 4,
+                    vertices: &quads,
+                },
+                Cells {
+                    dim: 1,
+                    arity: 2,
+                    vertices: &segments,
+                },
+            ];
+            smooth(&split, stride, &child_dims.vertex, &groups)?
+        } else {
+            split
+        };
+        level = child;
+        dims = child_dims;
+    }
+    let positions: Vec<[f64; 3]> = values
+        .par_chunks_exact(stride)
+        .map(|r| [r[0], r[1], r[2]])
+        .collect();
+    let attributes = mesh
+        .attributes()
+        .iter()
+        .enumerate()
+        .map(|(k, a)| NamedArray {
+            name: a.name.clone(),
+            values: values.par_chunks_exact(stride).map(|r| r[3 + k]).collect(),
+        })
+        .collect();
+    Ok(HexMesh::from_parts_unchecked(
+        positions,
+        level.hexes,
+        attributes,
+    ))
+}
