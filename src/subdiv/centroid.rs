@@ -22,7 +22,7 @@
 //! (children of vertices, then of faces, then of edges), whose topology
 //! this scheme shares.
 
-use super::dimension_rule::{self, Cells};
+use super::dimension_rule::{cube_child_centroids, mean_of, polygon_child_centroids};
 use super::{CatmarkOptions, Refiner, Tags};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
@@ -49,70 +49,104 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
         levels,
     )?;
     let mut positions = mesh.positions().to_vec();
-    for l in 1..=levels {
-        let bilinear = bilinear(&refiner, l - 1, &positions);
-        positions = crate::parallel::install(|| smooth(&refiner, l, &bilinear))??;
+    for l in 0..levels {
+        positions = step(&refiner, l, &positions);
     }
     let (offsets, indices) = refiner.level(levels).surface_faces();
     SurfaceMesh::from_parts(positions, offsets, indices)
 }
 
-fn average(points: impl ExactSizeIterator<Item = [f64; 3]>) -> [f64; 3] {
-    let n = points.len() as f64;
-    let sum = points.fold([0.0; 3], |s, p| std::array::from_fn(|a| s[a] + p[a]));
-    sum.map(|c| c / n)
-}
-
-/// The positions of level `l + 1`'s vertices after bilinear subdivision of
-/// level `l` (positions `p`): old vertices, face centroids, edge midpoints.
-fn bilinear(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Vec<[f64; 3]> {
+/// One step from level `l` (positions `p`) to level `l + 1`: bilinear
+/// subdivision and centroid smoothing in one gather. Each new vertex takes
+/// the mean of the centroids of the child cells of its dimension around it
+/// (the dimension rule, as MLCS applies it): a vertex on two boundary
+/// edges (dimension 1) those of the boundary edges' halves, one on none
+/// (dimension 2) those of the child quads; a vertex on one or more than two
+/// boundary edges is a corner and stays. Face points are the face
+/// centroids, boundary edge points the midpoints.
+fn step(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let level = refiner.level(l);
-    let mut out = p.to_vec();
-    out.reserve(level.num_faces() + level.num_edges());
-    out.extend(
-        (0..level.num_faces()).map(|f| average(level.face(f).iter().map(|&v| p[v as usize]))),
-    );
-    out.extend((0..level.num_edges()).map(|e| {
-        let [a, b] = level.edge(e);
-        average([p[a as usize], p[b as usize]].into_iter())
-    }));
-    out
-}
-
-/// Level `l`'s vertices moved by the dimension rule: a vertex on two
-/// boundary edges (dimension 1) to the average of their midpoints, one on
-/// none (dimension 2) to the average of its quads' centroids; one on more
-/// (or on a single one) is a corner and stays.
-fn smooth(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Result<Vec<[f64; 3]>> {
-    let level = refiner.level(l);
-    let mut on_boundary = vec![0u32; level.num_vertices()];
-    let mut boundary = Vec::new();
-    for e in (0..level.num_edges()).filter(|&e| level.edge_faces.row(e).len() == 1) {
-        let [a, b] = level.edge(e);
-        on_boundary[a as usize] += 1;
-        on_boundary[b as usize] += 1;
-        boundary.extend_from_slice(&[a, b]);
+    let (nv, nf) = (level.num_vertices(), level.num_faces());
+    let values = p.as_flattened();
+    // Child quad centroids, in the faces' vertex order.
+    let mut quads = vec![0.0; level.faces.items.len() * 3];
+    for f in 0..nf {
+        let s = level.faces.offsets[f] as usize;
+        polygon_child_centroids(
+            values,
+            3,
+            level.face(f),
+            &mut quads[3 * s..3 * (s + level.face(f).len())],
+        );
     }
-    let dims: Vec<u8> = on_boundary
-        .iter()
-        .map(|&k| match k {
-            0 => 2,
-            2 => 1,
-            _ => 0,
+    let child = |f: usize, v: u32| -> &[f64] {
+        let s = level.faces.offsets[f] as usize;
+        let j = level.face(f).iter().position(|&x| x == v).unwrap_or(0);
+        &quads[3 * (s + j)..][..3]
+    };
+    let boundary = |e: usize| level.edge_faces.row(e).len() == 1;
+    let on_boundary: Vec<usize> = (0..nv)
+        .map(|v| {
+            level
+                .vertex_edges
+                .row(v)
+                .iter()
+                .filter(|&&e| boundary(e as usize))
+                .count()
         })
         .collect();
-    let quads = Cells {
-        dim: 2,
-        arity: 4,
-        vertices: &level.faces.items,
-    };
-    let edges = Cells {
-        dim: 1,
-        arity: 2,
-        vertices: &boundary,
-    };
-    let out = dimension_rule::smooth(p.as_flattened(), 3, &dims, &[quads, edges])?;
-    Ok(out.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect())
+    let mut out = vec![[0.0; 3]; nv + nf + level.num_edges()];
+    let rows = out.as_flattened_mut();
+    for (w, row) in rows.chunks_exact_mut(3).enumerate() {
+        let row_of = |v: u32| &values[3 * v as usize..][..3];
+        if w < nv {
+            match on_boundary[w] {
+                0 => {
+                    let quads = level.vertex_faces.row(w).iter();
+                    if mean_of(row, quads.map(|&f| child(f as usize, w as u32))) == 0 {
+                        row.copy_from_slice(row_of(w as u32));
+                    }
+                }
+                2 => {
+                    let halves: Vec<[f64; 6]> = level
+                        .vertex_edges
+                        .row(w)
+                        .iter()
+                        .filter(|&&e| boundary(e as usize))
+                        .map(|&e| {
+                            let [a, b] = level.edge(e as usize);
+                            let u = if a == w as u32 { b } else { a };
+                            let mut seg = [0.0; 6];
+                            seg[..3].copy_from_slice(row_of(w as u32));
+                            seg[3..].copy_from_slice(row_of(u));
+                            cube_child_centroids(&mut seg, 3, 1);
+                            seg
+                        })
+                        .collect();
+                    mean_of(row, halves.iter().map(|s| &s[..3]));
+                }
+                _ => row.copy_from_slice(row_of(w as u32)),
+            }
+        } else if w < nv + nf {
+            mean_of(row, level.face(w - nv).iter().map(|&v| row_of(v)));
+        } else {
+            let e = w - nv - nf;
+            let [a, b] = level.edge(e);
+            if boundary(e) {
+                mean_of(row, [a, b].into_iter().map(row_of));
+            } else {
+                mean_of(
+                    row,
+                    level
+                        .edge_faces
+                        .row(e)
+                        .iter()
+                        .flat_map(|&f| [child(f as usize, a), child(f as usize, b)]),
+                );
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ pub mod delaunay;
 mod fixed;
 pub mod grid_tets;
 mod interp;
-mod link;
+pub(crate) mod link;
 mod locate;
 mod mesh;
 pub mod predicates;

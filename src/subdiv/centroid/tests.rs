@@ -1,4 +1,10 @@
 use super::*;
+
+fn average(points: impl ExactSizeIterator<Item = [f64; 3]>) -> [f64; 3] {
+    let n = points.len() as f64;
+    let sum = points.fold([0.0; 3], |s, p| std::array::from_fn(|a| s[a] + p[a]));
+    sum.map(|c| c / n)
+}
 use crate::subdiv::Boundary;
 use crate::surface::shapes::{cube, torus};
 

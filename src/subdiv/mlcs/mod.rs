@@ -27,10 +27,15 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
-use super::dimension_rule::{push_centroids, smooth, Cells};
+use super::topology::filled;
+
+mod step;
+
+use super::dimension_rule::push_centroids;
 use super::hex::{link, refine, Children, HexLevel, HexMesh, NONE};
 use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
+use step::{smooth_step, Around};
 
 /// Caller-given sharp features, by vertex indices of the input mesh.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -293,43 +298,16 @@ fn child_dims(level: &HexLevel, dims: &Dims, full: bool) -> Dims {
     Dims { vertex, edge, face }
 }
 
-/// Values of the split: the parent's, then edge midpoints, face centroids
-/// and cell centroids.
+/// Values of the split (plain multi-linear subdivision): the parent's, then
+/// edge midpoints, face centroids and cell centroids.
 fn split_values(level: &HexLevel, values: &[f64], stride: usize) -> Vec<f64> {
-    let mut out = Vec::with_capacity(Children::of(level).vertices * stride);
+    let mut out =
+        crate::grid::output_buffer(Children::of(level).vertices * stride).unwrap_or_default();
     out.extend_from_slice(values);
     push_centroids(&mut out, stride, 2, level.edges.as_flattened());
     push_centroids(&mut out, stride, 4, level.faces.as_flattened());
     push_centroids(&mut out, stride, 8, level.hexes.as_flattened());
     out
-}
-
-/// The child level's quads of dimension 2 and edges of dimension 1 (the
-/// children of the parent's), as the smoothing groups them.
-fn feature_cells(level: &HexLevel, dims: &Dims) -> (Vec<u32>, Vec<u32>) {
-    let ch = Children::of(level);
-    let mut quads = Vec::new();
-    for (f, q) in level.faces.iter().enumerate() {
-        if dims.face[f] == 2 {
-            let fe = &level.face_edges[f];
-            for k in 0..4 {
-                quads.extend_from_slice(&[
-                    q[k],
-                    ch.edge0 + fe[k],
-                    ch.face0 + f as u32,
-                    ch.edge0 + fe[(k + 3) % 4],
-                ]);
-            }
-        }
-    }
-    let mut segments = Vec::new();
-    for (e, &[a, b]) in level.edges.iter().enumerate() {
-        if dims.edge[e] == 1 {
-            let m = ch.edge0 + e as u32;
-            segments.extend_from_slice(&[a, m, m, b]);
-        }
-    }
-    (quads, segments)
 }
 
 /// Bytes the subdivision needs at its largest step (the last): split and
@@ -439,34 +417,16 @@ fn run(
         .collect();
     for l in 0..levels {
         let full = l + 1 < levels;
-        let split = split_values(&level, &values, stride);
-        let (quads, segments) = feature_cells(&level, &dims);
-        let child_dims = child_dims(&level, &dims, full);
-        let child = refine(&level, full);
         values = if options.smooth {
-            let groups = [
-                Cells {
-                    dim: 3,
-                    arity: 8,
-                    vertices: child.hexes.as_flattened(),
-                },
-                Cells {
-                    dim: 2,
-                    arity: 4,
-                    vertices: &quads,
-                },
-                Cells {
-                    dim: 1,
-                    arity: 2,
-                    vertices: &segments,
-                },
-            ];
-            smooth(&split, stride, &child_dims.vertex, &groups)?
+            let around = Around::new(&level, &dims);
+            let mut out = filled(Children::of(&level).vertices * stride, 0.0);
+            smooth_step(&level, &dims, &around, &values, stride, &mut out);
+            out
         } else {
-            split
+            split_values(&level, &values, stride)
         };
-        level = child;
-        dims = child_dims;
+        dims = child_dims(&level, &dims, full);
+        level = refine(&level, full);
     }
     let positions: Vec<[f64; 3]> = values
         .par_chunks_exact(stride)
