@@ -99,6 +99,13 @@ else()
   message(STATUS "OpenSubdiv not found: benches/subdiv.cpp is not built")
 endif()
 
+# MLCS hexahedral subdivision beside the plain multi-linear split (no
+# reference library subdivides hex meshes).
+add_executable(hexsubdiv hexsubdiv.cpp)
+target_link_libraries(hexsubdiv PRIVATE Tessera::tessera)
+set_target_properties(hexsubdiv PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(hexsubdiv PRIVATE -Wall -Wextra -pedantic)
+
 # Loop subdivision against OpenSubdiv's Far, CGAL's Loop_subdivision and
 # vtkLoopSubdivisionFilter.
 find_package(VTK 9 REQUIRED COMPONENTS FiltersModeling)

@@ -122,6 +122,11 @@
 #define TSR_NO_TET UINT32_MAX
 
 /**
+ * No hex on this side of a face.
+ */
+#define NONE UINT32_MAX
+
+/**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
  * reused. On failure `tsr_last_error_message()` describes what went wrong.
  */
@@ -204,6 +209,20 @@ typedef struct tsr_curvilinear_grid tsr_curvilinear_grid;
  * grid concurrently.
  */
 typedef struct tsr_grid tsr_grid;
+
+/**
+ * Opaque handle to a validated hexahedral mesh: vertex positions (double
+ * x y z, world units), hexes as 8 vertex indices (`uint32_t`, 0-based) in
+ * VTK_HEXAHEDRON order (the bottom quad 0 1 2 3 counter-clockwise seen
+ * from above, then the top quad 4 5 6 7 above it), every corner Jacobian
+ * positive, every face shared by at most two hexes, and named per-vertex
+ * double attributes that subdivision carries along.
+ *
+ * Thread safety: functions taking a `const tsr_hexmesh *` may be called
+ * concurrently; `tsr_hexmesh_add_attribute` must not run concurrently with
+ * any other call on the same mesh.
+ */
+typedef struct tsr_hexmesh tsr_hexmesh;
 
 /**
  * Opaque handle to a polygon stack: contours on parallel slices normal to
@@ -408,6 +427,50 @@ typedef uint32_t tsr_gradient_operator;
  * Scalar type of grid samples (a 32-bit value).
  */
 typedef uint32_t tsr_scalar_type;
+
+/**
+ * Options for `tsr_hexmesh_subdivide`. Fill with
+ * `tsr_mlcs_options_default()`.
+ */
+typedef struct tsr_mlcs_options {
+    /**
+     * `sizeof(tsr_mlcs_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Nonzero (default): centroid smoothing after each split (MLCS); 0:
+     * plain multi-linear subdivision.
+     */
+    uint32_t smooth;
+    /**
+     * Boundary edges whose two faces' normals differ by more than this
+     * angle (degrees, in (0, 180)) become crease edges; 0 (default): none.
+     */
+    double feature_angle;
+} tsr_mlcs_options;
+
+/**
+ * Sharp features for MLCS, by vertex indices of the mesh to subdivide.
+ * Any array may be NULL when its count is 0.
+ */
+typedef struct tsr_hex_tags {
+    /**
+     * Corners: `n_corners` vertices that stay put (dimension 0).
+     */
+    size_t n_corners;
+    const uint32_t *corners;
+    /**
+     * Crease edges (dimension 1): `2·n_edges` indices, each pair a hex edge.
+     */
+    size_t n_edges;
+    const uint32_t *edges;
+    /**
+     * Crease faces (dimension 2): `4·n_faces` indices, each quadruple (in
+     * any order) a hex face.
+     */
+    size_t n_faces;
+    const uint32_t *faces;
+} tsr_hex_tags;
 
 /**
  * NRRD data encoding (a 32-bit value).
@@ -1282,6 +1345,22 @@ typedef struct tsr_tet_quality_stats {
 
 
 
+/**
+ * Parametric position of each corner, in {0, 1}³.
+ */
+#define CORNER_BITS { { 0, 0, 0, }, { 1, 0, 0, }, { 1, 1, 0, }, { 0, 1, 0, }, { 0, 0, 1, }, { 1, 0, 1, }, { 1, 1, 1, }, { 0, 1, 1, }, }
+
+/**
+ * The twelve edges as corner pairs, in VTK's order.
+ */
+#define HEX_EDGES { { 0, 1, }, { 1, 2, }, { 3, 2, }, { 0, 3, }, { 4, 5, }, { 5, 6, }, { 7, 6, }, { 4, 7, }, { 0, 4, }, { 1, 5, }, { 3, 7, }, { 2, 6, }, }
+
+/**
+ * The six faces as corner quadruples, in VTK's order, counter-clockwise
+ * seen from outside (outward normals).
+ */
+#define HEX_FACES { { 0, 4, 7, 3, }, { 1, 2, 6, 5, }, { 0, 1, 5, 4, }, { 3, 7, 6, 2, }, { 0, 3, 2, 1, }, { 4, 5, 6, 7, }, }
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -1815,6 +1894,231 @@ tsr_status tsr_grid_sample_batch(const struct tsr_grid *grid,
                                  float *gradients,
                                  uint8_t *inside,
                                  size_t *n_outside);
+
+/**
+ * Creates a mesh by copying `n_vertices` positions (3·n_vertices finite
+ * doubles) and `n_hexes` hexes (8·n_hexes vertex indices in VTK_HEXAHEDRON
+ * order), then validating and linking it in O(n_vertices + n_hexes).
+ *
+ * On success `*out` receives a mesh to release with `tsr_hexmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (no
+ * hexes, counts that overflow, 2³² − 1 vertices or more, a non-finite
+ * position, an index out of range, a hex repeating a vertex);
+ * `TSR_ERROR_DEGENERATE` (an inverted or degenerate hex, a face shared by
+ * three or more hexes or covered twice from the same side); the message
+ * names the first offending vertex or hex. `*out` is untouched on error.
+ */
+tsr_status tsr_hexmesh_create(const double *positions,
+                              size_t n_vertices,
+                              const uint32_t *hexes,
+                              size_t n_hexes,
+                              struct tsr_hexmesh **out);
+
+/**
+ * Releases a mesh. NULL is accepted and ignored.
+ */
+void tsr_hexmesh_free(struct tsr_hexmesh *mesh);
+
+/**
+ * Writes the vertex and hex counts; either out-pointer may be NULL.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+ */
+tsr_status tsr_hexmesh_counts(const struct tsr_hexmesh *mesh, size_t *n_vertices, size_t *n_hexes);
+
+/**
+ * Copies the positions into the caller's `positions` array of `capacity`
+ * vertices (3·capacity doubles); `*count` receives the vertex count. Pass
+ * `positions` = NULL to query the count.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, count),
+ * `TSR_ERROR_INVALID_ARGUMENT` (`capacity` too small; nothing is written).
+ */
+tsr_status tsr_hexmesh_positions(const struct tsr_hexmesh *mesh,
+                                 double *positions,
+                                 size_t capacity,
+                                 size_t *count);
+
+/**
+ * Copies the hexes (8 indices each, VTK_HEXAHEDRON order) into the
+ * caller's `hexes` array of `capacity` hexes (8·capacity `uint32_t`);
+ * `*count` receives the hex count. Pass `hexes` = NULL to query the count.
+ *
+ * Errors: as `tsr_hexmesh_positions`.
+ */
+tsr_status tsr_hexmesh_hexes(const struct tsr_hexmesh *mesh,
+                             uint32_t *hexes,
+                             size_t capacity,
+                             size_t *count);
+
+/**
+ * Adds a per-vertex attribute by copying `count` finite doubles (`count`
+ * must equal the vertex count) under `name` (UTF-8, NUL-terminated, not
+ * empty, not yet used); `*index` (may be NULL) receives its index.
+ * Subdivision interpolates it with the weights of the positions.
+ * Attribute arrays already borrowed stay valid.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, name, values with a nonzero
+ * count), `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a non-finite value,
+ * a name empty, used or not UTF-8). The mesh is unchanged on error.
+ */
+tsr_status tsr_hexmesh_add_attribute(struct tsr_hexmesh *mesh,
+                                     const char *name,
+                                     const double *values,
+                                     size_t count,
+                                     uint32_t *index);
+
+/**
+ * Writes the number of per-vertex attributes to `*count`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_hexmesh_num_attributes(const struct tsr_hexmesh *mesh, uint32_t *count);
+
+/**
+ * Borrows attribute `index` (in the order added or read): its
+ * NUL-terminated name (`name`, may be NULL) and its n_vertices values
+ * (`values`, may be NULL), owned by the mesh and valid until it is freed.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
+ * (index out of range).
+ */
+tsr_status tsr_hexmesh_attribute(const struct tsr_hexmesh *mesh,
+                                 uint32_t index,
+                                 const char **name,
+                                 const double **values);
+
+/**
+ * Finds the attribute called `name` and writes its index.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
+ * attribute; the message lists the names there are).
+ */
+tsr_status tsr_hexmesh_attribute_index(const struct tsr_hexmesh *mesh,
+                                       const char *name,
+                                       uint32_t *index);
+
+/**
+ * Writes the smallest corner Jacobian over all hexes to `*out`: the triple
+ * product of the three edges leaving a corner along the parametric +x, +y,
+ * +z directions (world units cubed; vtkMeshQuality's corner Jacobians,
+ * unnormalised). Positive for a valid mesh. Computed in parallel.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_hexmesh_min_jacobian(const struct tsr_hexmesh *mesh, double *out);
+
+/**
+ * The boundary as a quad surface: every face with one hex, once,
+ * counter-clockwise seen from outside, on the vertices the boundary uses,
+ * renumbered in increasing order of their mesh index (see
+ * `tsr_hexmesh_boundary_vertices`), with the attributes restricted to
+ * them. On success `*out` receives a surface to release with
+ * `tsr_surface_free`.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_hexmesh_boundary(const struct tsr_hexmesh *mesh, struct tsr_surface **out);
+
+/**
+ * The mesh index of each vertex of `tsr_hexmesh_boundary`'s surface
+ * (increasing) into the caller's `vertices` array of `capacity` entries;
+ * `*count` receives their number. Pass `vertices` = NULL to query it.
+ *
+ * Errors: as `tsr_hexmesh_positions`.
+ */
+tsr_status tsr_hexmesh_boundary_vertices(const struct tsr_hexmesh *mesh,
+                                         uint32_t *vertices,
+                                         size_t capacity,
+                                         size_t *count);
+
+/**
+ * The default MLCS options: smoothing on, no feature angle.
+ */
+struct tsr_mlcs_options tsr_mlcs_options_default(void);
+
+/**
+ * Subdivides `mesh` `levels` times by MLCS (Bajaj, Schaefer, Warren & Xu):
+ * each level splits every hex into 8 (new vertices at edge midpoints,
+ * face and cell centroids), then moves each vertex of dimension d to the
+ * average of the centroids of its incident d-cells of dimension d.
+ * Boundary faces have dimension 2; crease edges (tagged, or at more than
+ * `options.feature_angle` between boundary faces, or bordering crease
+ * sheets) 1; corners (tagged, or where crease edges end or meet) 0 and
+ * stay put. `tags` and `options` may be NULL (none; the defaults).
+ * Attributes are subdivided with the weights of the positions. Runs on
+ * Tessera's pool; the result is the same bit for bit whatever the thread
+ * count.
+ *
+ * The result numbers vertices level by level: the previous level's, then
+ * edge midpoints, face centres, cell centres; hex 8·h + c of a level is
+ * the child of hex h at its corner c. On success `*out` receives it
+ * (release with `tsr_hexmesh_free`); `levels` 0 gives a copy.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (tags
+ * naming a vertex, edge or face the mesh lacks, counts that overflow,
+ * a feature angle outside [0, 180) or NaN, a bad `struct_size`);
+ * `TSR_ERROR_OUT_OF_MEMORY` (the result would exceed 32-bit indices or the
+ * machine's memory, checked before allocating). `*out` is untouched on
+ * error.
+ */
+tsr_status tsr_hexmesh_subdivide(const struct tsr_hexmesh *mesh,
+                                 uint32_t levels,
+                                 const struct tsr_hex_tags *tags,
+                                 const struct tsr_mlcs_options *options,
+                                 struct tsr_hexmesh **out);
+
+/**
+ * The dimension MLCS gives each vertex of `mesh` under `tags` and
+ * `options` (either may be NULL, as for `tsr_hexmesh_subdivide`): 3
+ * interior, 2 on a boundary or crease surface, 1 on a crease edge, 0 a
+ * corner. `dimensions` receives n_vertices bytes.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (as
+ * `tsr_hexmesh_subdivide`). Nothing is written on error.
+ */
+tsr_status tsr_hexmesh_vertex_dimensions(const struct tsr_hexmesh *mesh,
+                                         const struct tsr_hex_tags *tags,
+                                         const struct tsr_mlcs_options *options,
+                                         uint8_t *dimensions);
+
+/**
+ * A block of `nx × ny × nz` hexes of size `sx × sy × sz` (world units,
+ * finite, > 0) from the origin, vertices in grid order (x fastest).
+ *
+ * On success `*out` receives a mesh to release with `tsr_hexmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a count
+ * of 0, more than 2²⁷ hexes, a size not finite and positive). `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_hexmesh_block(size_t nx,
+                             size_t ny,
+                             size_t nz,
+                             double sx,
+                             double sy,
+                             double sz,
+                             struct tsr_hexmesh **out);
+
+/**
+ * An L-shaped block of unit hexes: an `n × n × layers` block without its
+ * `m × m` corner at large x and y (1 ≤ m < n). Its re-entrant edge makes
+ * a crease with a 90° turn on the boundary.
+ *
+ * Errors and ownership as `tsr_hexmesh_block`, and
+ * `TSR_ERROR_INVALID_ARGUMENT` unless 1 ≤ m < n.
+ */
+tsr_status tsr_hexmesh_l_block(size_t n, size_t m, size_t layers, struct tsr_hexmesh **out);
+
+/**
+ * A ring of `sectors` (≥ 3) hexes around the z axis, `layers` unit
+ * layers high: every hex has the axis segment of its layer as an edge, an
+ * extraordinary edge of valence `sectors`; cross-sections are kites
+ * reaching the unit circle.
+ *
+ * Errors and ownership as `tsr_hexmesh_block`, and
+ * `TSR_ERROR_INVALID_ARGUMENT` for fewer than 3 sectors.
+ */
+tsr_status tsr_hexmesh_ring(size_t sectors, size_t layers, struct tsr_hexmesh **out);
 
 /**
  * Default NRRD options: raw encoding, attached header.

@@ -2149,6 +2149,216 @@ private:
     tsr_renderer* handle_ = nullptr;
 };
 
+// --- Hexahedral meshes and MLCS volumetric subdivision (tsr_hexmesh_*)
+
+/// MLCS options (tsr_mlcs_options): smoothing on, no feature angle by
+/// default. Passes wherever the C struct is expected.
+struct MlcsOptions : tsr_mlcs_options {
+    MlcsOptions() : tsr_mlcs_options(tsr_mlcs_options_default()) {}
+    /// Boundary edges sharper than this (degrees, in (0, 180)) become
+    /// creases; 0 turns the feature angle off.
+    MlcsOptions& with_feature_angle(double degrees) {
+        feature_angle = degrees;
+        return *this;
+    }
+    /// false: plain multi-linear subdivision (split only).
+    MlcsOptions& with_smooth(bool on) {
+        smooth = on ? 1u : 0u;
+        return *this;
+    }
+};
+
+/// Sharp features for MLCS, owning their arrays (0-based vertex indices of
+/// the mesh to subdivide): corners, crease edges and crease faces.
+struct HexTags {
+    std::vector<uint32_t> corners;
+    std::vector<std::array<uint32_t, 2>> edges;
+    std::vector<std::array<uint32_t, 4>> faces;
+
+    HexTags& corner(uint32_t v) {
+        corners.push_back(v);
+        return *this;
+    }
+    HexTags& edge(uint32_t a, uint32_t b) {
+        edges.push_back({a, b});
+        return *this;
+    }
+    HexTags& face(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        faces.push_back({a, b, c, d});
+        return *this;
+    }
+
+    /// A C view of the arrays, valid while this object is unchanged.
+    tsr_hex_tags view() const {
+        tsr_hex_tags t{};
+        t.n_corners = corners.size();
+        t.corners = corners.empty() ? nullptr : corners.data();
+        t.n_edges = edges.size();
+        t.edges = edges.empty() ? nullptr : edges.front().data();
+        t.n_faces = faces.size();
+        t.faces = faces.empty() ? nullptr : faces.front().data();
+        return t;
+    }
+};
+
+/// A validated hexahedral mesh (move-only owner of a tsr_hexmesh): hexes in
+/// VTK_HEXAHEDRON order, every corner Jacobian positive, named per-vertex
+/// attributes. Const member functions may be called concurrently.
+class HexMesh {
+public:
+    /// An empty object (no handle).
+    HexMesh() noexcept = default;
+    /// Takes ownership of `handle` (may be NULL).
+    explicit HexMesh(tsr_hexmesh* handle) noexcept : handle_(handle) {}
+    HexMesh(const HexMesh&) = delete;
+    HexMesh& operator=(const HexMesh&) = delete;
+    HexMesh(HexMesh&& other) noexcept : handle_(other.release()) {}
+    HexMesh& operator=(HexMesh&& other) noexcept {
+        if (this != &other) {
+            tsr_hexmesh_free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~HexMesh() { tsr_hexmesh_free(handle_); }
+
+    /// Copies and validates positions and hexes (throws TSR_ERROR_DEGENERATE
+    /// for inverted hexes or non-manifold faces).
+    static HexMesh create(const std::vector<std::array<double, 3>>& positions,
+                          const std::vector<std::array<uint32_t, 8>>& hexes) {
+        tsr_hexmesh* m = nullptr;
+        check(tsr_hexmesh_create(positions.empty() ? nullptr : positions.front().data(),
+                                 positions.size(), hexes.empty() ? nullptr : hexes.front().data(),
+                                 hexes.size(), &m));
+        return HexMesh(m);
+    }
+    /// An nx × ny × nz block of cells of size sx × sy × sz from the origin.
+    static HexMesh block(size_t nx, size_t ny, size_t nz, double sx = 1.0, double sy = 1.0,
+                         double sz = 1.0) {
+        tsr_hexmesh* m = nullptr;
+        check(tsr_hexmesh_block(nx, ny, nz, sx, sy, sz, &m));
+        return HexMesh(m);
+    }
+    /// An n × n × layers block of unit cells without its m × m corner.
+    static HexMesh l_block(size_t n, size_t m, size_t layers) {
+        tsr_hexmesh* h = nullptr;
+        check(tsr_hexmesh_l_block(n, m, layers, &h));
+        return HexMesh(h);
+    }
+    /// A ring of `sectors` hexes around the z axis, `layers` high.
+    static HexMesh ring(size_t sectors, size_t layers) {
+        tsr_hexmesh* m = nullptr;
+        check(tsr_hexmesh_ring(sectors, layers, &m));
+        return HexMesh(m);
+    }
+
+    size_t num_vertices() const {
+        size_t n = 0;
+        check(tsr_hexmesh_counts(handle_, &n, nullptr));
+        return n;
+    }
+    size_t num_hexes() const {
+        size_t n = 0;
+        check(tsr_hexmesh_counts(handle_, nullptr, &n));
+        return n;
+    }
+    /// The positions (copied).
+    std::vector<std::array<double, 3>> positions() const {
+        std::vector<std::array<double, 3>> p(num_vertices());
+        size_t n = 0;
+        check(tsr_hexmesh_positions(handle_, p.empty() ? nullptr : p.front().data(), p.size(),
+                                    &n));
+        return p;
+    }
+    /// The hexes, VTK_HEXAHEDRON order (copied).
+    std::vector<std::array<uint32_t, 8>> hexes() const {
+        std::vector<std::array<uint32_t, 8>> h(num_hexes());
+        size_t n = 0;
+        check(tsr_hexmesh_hexes(handle_, h.empty() ? nullptr : h.front().data(), h.size(), &n));
+        return h;
+    }
+
+    /// Adds a per-vertex attribute (finite values) under a new name; returns its index.
+    uint32_t add_attribute(const std::string& name, const std::vector<double>& values) {
+        uint32_t index = 0;
+        check(tsr_hexmesh_add_attribute(handle_, name.c_str(),
+                                        values.empty() ? nullptr : values.data(), values.size(),
+                                        &index));
+        return index;
+    }
+    /// Index of the attribute called `name` (throws if there is none).
+    uint32_t attribute_index(const std::string& name) const {
+        uint32_t index = 0;
+        check(tsr_hexmesh_attribute_index(handle_, name.c_str(), &index));
+        return index;
+    }
+    uint32_t num_attributes() const {
+        uint32_t n = 0;
+        check(tsr_hexmesh_num_attributes(handle_, &n));
+        return n;
+    }
+    std::string attribute_name(uint32_t index) const {
+        const char* name = nullptr;
+        check(tsr_hexmesh_attribute(handle_, index, &name, nullptr));
+        return name;
+    }
+    /// The attribute's values (copied).
+    std::vector<double> attribute(uint32_t index) const {
+        const double* v = nullptr;
+        check(tsr_hexmesh_attribute(handle_, index, nullptr, &v));
+        return std::vector<double>(v, v + num_vertices());
+    }
+
+    /// The smallest corner Jacobian (world units cubed; positive when valid).
+    double min_jacobian() const {
+        double j = 0.0;
+        check(tsr_hexmesh_min_jacobian(handle_, &j));
+        return j;
+    }
+    /// The boundary quads, outward, on the boundary vertices renumbered in
+    /// increasing order (see boundary_vertices()).
+    Surface boundary() const {
+        tsr_surface* s = nullptr;
+        check(tsr_hexmesh_boundary(handle_, &s));
+        return Surface(s);
+    }
+    /// The mesh index of each boundary() vertex.
+    std::vector<uint32_t> boundary_vertices() const {
+        size_t n = 0;
+        check(tsr_hexmesh_boundary_vertices(handle_, nullptr, 0, &n));
+        std::vector<uint32_t> v(n);
+        check(tsr_hexmesh_boundary_vertices(handle_, v.empty() ? nullptr : v.data(), v.size(),
+                                            &n));
+        return v;
+    }
+
+    /// MLCS subdivision, `levels` times (8^levels hexes per input hex).
+    HexMesh subdivide(uint32_t levels, const HexTags& tags = HexTags(),
+                      const MlcsOptions& options = MlcsOptions()) const {
+        const tsr_hex_tags t = tags.view();
+        tsr_hexmesh* m = nullptr;
+        check(tsr_hexmesh_subdivide(handle_, levels, &t, &options, &m));
+        return HexMesh(m);
+    }
+    /// Each vertex's MLCS dimension (3 interior, 2 surface, 1 crease, 0 corner).
+    std::vector<uint8_t> vertex_dimensions(const HexTags& tags = HexTags(),
+                                           const MlcsOptions& options = MlcsOptions()) const {
+        const tsr_hex_tags t = tags.view();
+        std::vector<uint8_t> d(num_vertices());
+        check(tsr_hexmesh_vertex_dimensions(handle_, &t, &options, d.empty() ? nullptr : d.data()));
+        return d;
+    }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    tsr_hexmesh* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (free it with tsr_hexmesh_free).
+    tsr_hexmesh* release() noexcept { return std::exchange(handle_, nullptr); }
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+private:
+    tsr_hexmesh* handle_ = nullptr;
+};
+
 } // namespace tessera
 
 #endif // TESSERA_HPP

@@ -14,6 +14,7 @@ pub mod contour;
 pub mod curvilinear;
 pub mod filter;
 pub mod grid;
+pub mod hexmesh;
 pub mod io;
 pub mod isosurface;
 pub mod recon;

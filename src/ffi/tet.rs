@@ -313,7 +313,7 @@ pub unsafe extern "C" fn tsr_tetmesh_attribute_index(
 
 /// Copies data to a caller array with a capacity and a size query: with
 /// `out` NULL only `*count` is written.
-fn write_counted<T: Copy>(
+pub(crate) fn write_counted<T: Copy>(
     data: &[T],
     out: *mut T,
     capacity: usize,

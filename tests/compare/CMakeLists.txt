@@ -471,3 +471,18 @@ else()
   add_test(NAME compare_osd_limit_loop COMMAND skip_missing "compare_osd_limit_loop needs OpenSubdiv")
 endif()
 set_tests_properties(compare_osd_limit_loop PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# (s) Hexahedral meshes and MLCS: the tsr_hexmesh C ABI's error paths (plain
+# C11: NULL and overflowing arguments, bad hexes, inverted and non-manifold
+# meshes, bad tags and options, levels overflowing 32-bit indices), and the
+# C++ wrapper (tessera::HexMesh) with exact values on a 2x2x2 block.
+tessera_c_test(hexmesh_error_paths hexmesh_error_paths.c)
+target_link_libraries(hexmesh_error_paths PRIVATE Tessera::tessera m)
+add_test(NAME hexmesh_error_paths COMMAND hexmesh_error_paths)
+# Same strict flags as cpp_wrapper: a warning in tessera.hpp fails the build.
+tessera_cxx_test(hexmesh_wrapper hexmesh_wrapper.cpp)
+target_link_libraries(hexmesh_wrapper PRIVATE Tessera::tessera)
+set_target_properties(hexmesh_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+target_compile_options(hexmesh_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
+  -Wold-style-cast -Wnon-virtual-dtor)
+add_test(NAME hexmesh_wrapper COMMAND hexmesh_wrapper)
+set_tests_properties(hexmesh_error_paths hexmesh_wrapper PROPERTIES TIMEOUT 60)
