@@ -6,12 +6,15 @@
 //! `.node`, `.xyz`/`.pts`/`.txt`, OBJ, PLY) by extension in [`read_points`] ([`points`]);
 //! surface meshes (OBJ, PLY, OFF, VTK legacy polydata, STL) by extension in
 //! [`read_surface`] and [`write_surface`] ([`surface`]); slice contours
-//! ([`crate::contour::PolygonStack`]) as line-based text ([`polygon_stack`]).
+//! ([`crate::contour::PolygonStack`]) as line-based text ([`polygon_stack`]);
+//! hexahedral meshes as VTK legacy unstructured grids, their boundary as OBJ
+//! and MLCS crease tags as text ([`hex`]).
 //!
 //! Readers never panic on malformed input: they return [`Error`] of kind
 //! `Parse` whose message names the file and the line or field at fault, or of
 //! kind `Io` when the operating system fails.
 
+pub mod hex;
 pub mod nrrd;
 pub mod png;
 pub mod points;
@@ -32,6 +35,7 @@ use crate::grid::Grid;
 use crate::tet::TetData;
 use crate::{Error, Result};
 
+pub use hex::{read_hex_tags, read_hex_vtk, write_hex_boundary_obj, write_hex_vtk};
 pub use points::read_points;
 pub use surface::{read_surface, write_surface};
 

@@ -1,5 +1,6 @@
-//! VTK legacy `DATASET UNSTRUCTURED_GRID` files of tetrahedra, ASCII or
-//! BINARY (big endian), in both cell layouts: up to version 4.2 `CELLS n size`
+//! VTK legacy `DATASET UNSTRUCTURED_GRID` files of one linear cell type
+//! (tetrahedra, VTK type 10, for [`TetData`]; hexahedra, type 12, for
+//! [`HexMesh`]), ASCII or BINARY (big endian), in both cell layouts: up to version 4.2 `CELLS n size`
 //! lists each cell's point count before its indices; from 5.0 (VTK 9 writes
 //! 5.1) `CELLS` holds `OFFSETS` and `CONNECTIVITY` arrays.
 //!
@@ -10,8 +11,9 @@
 //! their names (`%XX`-decoded, as VTK encodes them); `VECTORS`, `NORMALS`,
 //! `TENSORS`, `TEXTURE_COORDINATES`, `COLOR_SCALARS`, `LOOKUP_TABLE`, id
 //! arrays and multi-component arrays are read and dropped, as are the
-//! `METADATA` blocks VTK 9 writes after arrays. Only tetrahedra (cell type 10)
-//! are accepted. As VTK writes them, `POINTS` must precede `CELLS` and `CELLS`
+//! `METADATA` blocks VTK 9 writes after arrays. Every cell must be of the
+//! reader's type with its point count; the first that is not is reported
+//! with its type and line. As VTK writes them, `POINTS` must precede `CELLS` and `CELLS`
 //! precede `CELL_TYPES`.
 //!
 //! Errors name the file and the line. Lines count every newline byte, those
@@ -34,13 +36,74 @@ use self::num::Num;
 use super::{Preamble, Reader};
 use crate::io::tetdata::reserve;
 use crate::io::text::{at, Tokens};
-use crate::tet::TetData;
+use crate::subdiv::HexMesh;
+use crate::tet::{NamedArray, TetData};
 use crate::{Error, Result};
 
-pub use write::write_ugrid;
+pub use write::{write_hex_ugrid, write_ugrid};
 
 /// Reads a VTK legacy unstructured grid of tetrahedra; see the module doc.
 pub fn read_ugrid(path: &Path) -> Result<TetData> {
+    let g = read::<4>(path, TETRA)?;
+    Ok(TetData {
+        points: g.points,
+        tets: g.cells,
+        point_attributes: g.point_attributes,
+        tet_attributes: g.cell_attributes,
+        ..Default::default()
+    })
+}
+
+/// Reads a VTK legacy unstructured grid of hexahedra (VTK_HEXAHEDRON
+/// vertex order, as [`HexMesh`] uses); see the module doc. One-component
+/// point arrays become the mesh's attributes; cell arrays are dropped.
+/// The mesh is validated by [`HexMesh::new`]: its errors (inverted or
+/// degenerate hexes, non-manifold faces) keep their kind and are prefixed
+/// with the file name, as are those of attributes (a repeated name, a
+/// non-finite value in a binary file).
+pub fn read_hex_ugrid(path: &Path) -> Result<HexMesh> {
+    let g = read::<8>(path, HEXAHEDRON)?;
+    let in_file = |e: Error| Error::new(e.kind, format!("{}: {}", path.display(), e.message));
+    let mut mesh = HexMesh::new(g.points, g.cells).map_err(in_file)?;
+    for a in g.point_attributes {
+        mesh.add_attribute(a).map_err(in_file)?;
+    }
+    Ok(mesh)
+}
+
+/// A cell type the reader accepts; its point count is the `N` of the
+/// cells it reads.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CellKind {
+    /// VTK's cell type number.
+    vtk: i32,
+    name: &'static str,
+    plural: &'static str,
+}
+
+const TETRA: CellKind = CellKind {
+    vtk: 10,
+    name: "tetrahedron",
+    plural: "tetrahedra",
+};
+
+const HEXAHEDRON: CellKind = CellKind {
+    vtk: 12,
+    name: "hexahedron",
+    plural: "hexahedra",
+};
+
+/// What an unstructured grid of `N`-point cells holds.
+#[derive(Debug, Default)]
+struct Parsed<const N: usize> {
+    points: Vec<[f64; 3]>,
+    cells: Vec<[u32; N]>,
+    point_attributes: Vec<NamedArray>,
+    cell_attributes: Vec<NamedArray>,
+}
+
+/// Reads a file whose cells must all be `kind` with `N` points.
+fn read<const N: usize>(path: &Path, kind: CellKind) -> Result<Parsed<N>> {
     let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
     let mut r = Reader {
         path,
@@ -51,6 +114,7 @@ pub fn read_ugrid(path: &Path) -> Result<TetData> {
         r,
         binary,
         len: bytes.len(),
+        kind,
     };
     g.body(major >= 5)
 }
@@ -61,13 +125,15 @@ struct Ugrid<'a> {
     binary: bool,
     /// File size in bytes, which bounds reservations.
     len: usize,
+    /// The only cell type accepted.
+    kind: CellKind,
 }
 
 impl<'a> Ugrid<'a> {
     /// Everything after `DATASET UNSTRUCTURED_GRID`; `offsets` selects the
     /// 5.x cell layout.
-    fn body(&mut self, offsets: bool) -> Result<TetData> {
-        let mut data = TetData::default();
+    fn body<const N: usize>(&mut self, offsets: bool) -> Result<Parsed<N>> {
+        let mut data = Parsed::default();
         let mut points = false;
         let mut cells: Option<Cells> = None;
         // The attribute section being read: (point data?, tuple count).
@@ -85,21 +151,22 @@ impl<'a> Ugrid<'a> {
                     section = Some((false, n));
                 }
                 (_, Some((true, n))) => self.attribute(&k, line, n, &mut data.point_attributes)?,
-                (_, Some((false, n))) => self.attribute(&k, line, n, &mut data.tet_attributes)?,
+                (_, Some((false, n))) => self.attribute(&k, line, n, &mut data.cell_attributes)?,
                 ("field", None) => self.field(None, None)?,
                 ("points", None) if !points => {
                     data.points = self.points()?;
                     points = true;
                 }
                 ("cells", None) if points && cells.is_none() => {
-                    cells = Some(self.cells(line, offsets, &mut data)?);
+                    let np = data.points.len();
+                    cells = Some(self.cells(line, offsets, np, &mut data.cells)?);
                 }
                 ("cells", None) if !points => {
                     return Err(self.r.err(line, "CELLS before POINTS"));
                 }
                 ("cell_types", None) => match &mut cells {
                     Some(c) if !c.typed => {
-                        self.cell_types(line, c)?;
+                        self.cell_types::<N>(line, c)?;
                         c.typed = true;
                     }
                     Some(_) => return Err(self.r.err(line, "a second CELL_TYPES")),

@@ -1,40 +1,38 @@
-//! `CELLS` in both layouts and `CELL_TYPES`: only tetrahedra pass.
+//! `CELLS` in both layouts and `CELL_TYPES`: only cells of the reader's
+//! type pass.
 
 use super::num::{self, Num};
 use super::Ugrid;
 use crate::io::tetdata::reserve;
 use crate::io::text::at;
-use crate::tet::TetData;
 use crate::{Error, Result};
-
-/// VTK's cell type of a linear tetrahedron.
-const VTK_TETRA: f64 = 10.0;
 
 /// What `CELLS` said, for `CELL_TYPES` to check.
 pub(super) struct Cells {
     pub count: usize,
     pub line: usize,
-    /// The first cell without 4 points: (cell, points, line).
+    /// The first cell without the reader's point count: (cell, points, line).
     odd: Option<(usize, usize, usize)>,
     pub typed: bool,
 }
 
 impl Ugrid<'_> {
-    /// `CELLS` in either layout; pushes the 4-point cells onto `data.tets`
-    /// after checking their indices against `data.points`.
-    pub(super) fn cells(
+    /// `CELLS` in either layout; sets `out` to the `N`-point cells after
+    /// checking their indices against the `np` points.
+    pub(super) fn cells<const N: usize>(
         &mut self,
         line: usize,
         offsets: bool,
-        data: &mut TetData,
+        np: usize,
+        out: &mut Vec<[u32; N]>,
     ) -> Result<Cells> {
-        let (path, np) = (self.r.path, data.points.len());
+        let path = self.r.path;
         let outside = move |cell: usize, v: f64, line: usize| {
             let message = format!("cell {cell} refers to point {v}, outside the {np} points");
             at(path, line, message)
         };
         if !offsets {
-            return self.legacy_cells(line, data, outside);
+            return self.legacy_cells(line, np, out, outside);
         }
         let n_offsets = self.count("the number of offsets")?;
         let n_conn = self.count("the connectivity size")?;
@@ -61,7 +59,7 @@ impl Ugrid<'_> {
                 }
                 (Some(o), _) => {
                     let o = o as usize;
-                    if let Some(p) = prev.filter(|&p| o - p != 4 && cells.odd.is_none()) {
+                    if let Some(p) = prev.filter(|&p| o - p != N && cells.odd.is_none()) {
                         cells.odd = Some((k - 1, o - p, line));
                     }
                     starts.push(o);
@@ -93,10 +91,10 @@ impl Ugrid<'_> {
             },
         )?;
         self.r.skip_metadata();
-        data.tets = reserve(cells.count, self.len, 1, "tetrahedra")?;
+        *out = reserve(cells.count, self.len, 1, self.kind.plural)?;
         for w in starts.windows(2) {
-            if let Ok(tet) = <[u32; 4]>::try_from(&conn[w[0]..w[1]]) {
-                data.tets.push(tet);
+            if let Ok(cell) = <[u32; N]>::try_from(&conn[w[0]..w[1]]) {
+                out.push(cell);
             }
         }
         Ok(cells)
@@ -104,19 +102,21 @@ impl Ugrid<'_> {
 
     /// Version ≤ 4.2 `CELLS n size`: `size` int32 values, each cell's point
     /// count followed by its indices.
-    fn legacy_cells(
+    fn legacy_cells<const N: usize>(
         &mut self,
         line: usize,
-        data: &mut TetData,
+        np: usize,
+        out: &mut Vec<[u32; N]>,
         outside: impl Fn(usize, f64, usize) -> Error,
     ) -> Result<Cells> {
         let n = self.count("the number of cells")?;
         let size = self.count("the cell list size")?;
         let path = self.r.path;
-        let mut tets = reserve(n, self.len, 5 * self.min_bytes(Num::I32), "tetrahedra")?;
+        let min_bytes = (N + 1) * self.min_bytes(Num::I32);
+        let mut list = reserve(n, self.len, min_bytes, self.kind.plural)?;
         let mut odd = None;
-        // Cells begun, indices left in the current one, its point count, the tet so far.
-        let (mut cell, mut left, mut points, mut tet) = (0, 0, 0, [0u32; 4]);
+        // Cells begun, indices left in the current one, its point count, the cell so far.
+        let (mut cell, mut left, mut points, mut current) = (0, 0, 0, [0u32; N]);
         self.values(size, Num::I32, "cell list entries", |_, v, line| {
             if left == 0 {
                 if cell == n {
@@ -130,20 +130,20 @@ impl Ugrid<'_> {
                     return Err(at(path, line, format!("cell {cell} has {v} points")));
                 }
                 (points, left) = (v as usize, v as usize);
-                if points != 4 && odd.is_none() {
+                if points != N && odd.is_none() {
                     odd = Some((cell, points, line));
                 }
                 cell += 1;
                 return Ok(());
             }
-            let i = num::whole(v).filter(|&i| i < data.points.len() as u64);
+            let i = num::whole(v).filter(|&i| i < np as u64);
             let i = i.ok_or_else(|| outside(cell - 1, v, line))?;
-            if points == 4 {
-                tet[4 - left] = i as u32;
+            if points == N {
+                current[N - left] = i as u32;
             }
             left -= 1;
-            if left == 0 && points == 4 {
-                tets.push(tet);
+            if left == 0 && points == N {
+                list.push(current);
             }
             Ok(())
         })?;
@@ -151,7 +151,7 @@ impl Ugrid<'_> {
             let message = format!("CELLS {n} {size}: the list holds {cell} cells, the last with {left} indices missing");
             return Err(self.r.err(line, message));
         }
-        data.tets = tets;
+        *out = list;
         Ok(Cells {
             count: n,
             line,
@@ -160,9 +160,10 @@ impl Ugrid<'_> {
         })
     }
 
-    /// `CELL_TYPES n`: one per cell, all tetrahedra with 4 points. Reports the
-    /// first offending cell.
-    pub(super) fn cell_types(&mut self, line: usize, cells: &Cells) -> Result<()> {
+    /// `CELL_TYPES n`: one per cell, all of the reader's type with its
+    /// `N` points. Reports the first offending cell.
+    pub(super) fn cell_types<const N: usize>(&mut self, line: usize, cells: &Cells) -> Result<()> {
+        let kind = self.kind;
         let n = self.count("the number of cell types")?;
         if n != cells.count {
             let message = format!("CELL_TYPES {n} does not match the {} cells", cells.count);
@@ -170,7 +171,7 @@ impl Ugrid<'_> {
         }
         let mut other = None;
         self.values(n, Num::I32, "cell types", |k, v, line| {
-            if v != VTK_TETRA && other.is_none() {
+            if v != f64::from(kind.vtk) && other.is_none() {
                 other = Some((k, v, line));
             }
             Ok(())
@@ -178,12 +179,16 @@ impl Ugrid<'_> {
         match (other, cells.odd) {
             (Some((k, ty, line)), odd) if odd.is_none_or(|(c, ..)| k <= c) => Err(self.r.err(
                 line,
-                format!("cell {k} has VTK type {ty}: only tetrahedra (VTK type 10) are supported"),
+                format!(
+                    "cell {k} has VTK type {ty}: only {} (VTK type {}) are supported",
+                    kind.plural, kind.vtk
+                ),
             )),
             (_, Some((c, points, line))) => Err(self.r.err(
                 line,
                 format!(
-                    "cell {c} is a tetrahedron (VTK type 10) with {points} points instead of 4"
+                    "cell {c} is a {} (VTK type {}) with {points} points instead of {N}",
+                    kind.name, kind.vtk
                 ),
             )),
             _ => Ok(()),

@@ -1,4 +1,5 @@
-//! Writing tetrahedral meshes as VTK legacy unstructured grids.
+//! Writing tetrahedral and hexahedral meshes as VTK legacy unstructured
+//! grids.
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -7,6 +8,7 @@ use super::num::encode_name;
 use crate::io::samples::fmt_float;
 use crate::io::tetdata::check_writable;
 use crate::io::write_file;
+use crate::subdiv::HexMesh;
 use crate::tet::{NamedArray, TetData};
 use crate::{Error, Result};
 
@@ -22,32 +24,83 @@ use crate::{Error, Result};
 /// attribute names that are empty, repeated or longer than VTK's 255 bytes.
 pub fn write_ugrid(path: &Path, data: &TetData, binary: bool) -> Result<()> {
     check_writable(data, !binary)?;
-    if data.points.len() > 1 << 31 {
-        let n = data.points.len();
-        return Err(Error::invalid(format!(
-            "{n} points exceed the int32 indices of legacy VTK cells"
-        )));
+    let grid = Out {
+        title: "tessera tetrahedral mesh",
+        vtk_type: 10,
+        points: &data.points,
+        cells: &data.tets,
+        cell_word: "tet",
+        point_attributes: &data.point_attributes,
+        cell_attributes: &data.tet_attributes,
+    };
+    grid.write(path, binary)
+}
+
+/// Writes a hex mesh as [`write_ugrid`] writes tets: cell type 12 (its
+/// vertex order is VTK_HEXAHEDRON's), its per-vertex attributes in
+/// `POINT_DATA` (the first as `SCALARS`, the others in a `FIELD`), no
+/// `CELL_DATA`; reading it back gives the mesh bit for bit.
+/// `InvalidArgument` for more than 2³¹ vertices or attribute names longer
+/// than VTK's 255 bytes.
+pub fn write_hex_ugrid(path: &Path, mesh: &HexMesh, binary: bool) -> Result<()> {
+    let grid = Out {
+        title: "tessera hexahedral mesh",
+        vtk_type: 12,
+        points: mesh.positions(),
+        cells: mesh.hexes(),
+        cell_word: "hex",
+        point_attributes: mesh.attributes(),
+        cell_attributes: &[],
+    };
+    grid.write(path, binary)
+}
+
+/// An unstructured grid of `N`-point cells of one VTK type, checked
+/// consistent by the caller.
+struct Out<'a, const N: usize> {
+    title: &'a str,
+    vtk_type: i32,
+    points: &'a [[f64; 3]],
+    cells: &'a [[u32; N]],
+    /// What a cell is called in messages about its attributes.
+    cell_word: &'a str,
+    point_attributes: &'a [NamedArray],
+    cell_attributes: &'a [NamedArray],
+}
+
+impl<const N: usize> Out<'_, N> {
+    fn write(&self, path: &Path, binary: bool) -> Result<()> {
+        if self.points.len() > 1 << 31 {
+            let n = self.points.len();
+            return Err(Error::invalid(format!(
+                "{n} points exceed the int32 indices of legacy VTK cells"
+            )));
+        }
+        let point_names = names(self.point_attributes, "point")?;
+        let cell_names = names(self.cell_attributes, self.cell_word)?;
+        let (np, nc) = (self.points.len(), self.cells.len());
+        let format = if binary { "BINARY" } else { "ASCII" };
+        write_file(path, |w| {
+            write!(
+                w,
+                "# vtk DataFile Version 4.2\n{}\n{format}\n\
+                 DATASET UNSTRUCTURED_GRID\nPOINTS {np} double\n",
+                self.title
+            )?;
+            let mut out = Values { w, binary };
+            out.doubles(self.points.iter().flatten().copied(), 3)?;
+            writeln!(out.w, "CELLS {nc} {}", (N + 1) * nc)?;
+            let cells = self
+                .cells
+                .iter()
+                .flat_map(|c| std::iter::once(N as i32).chain(c.iter().map(|&v| v as i32)));
+            out.ints(cells, N + 1)?;
+            writeln!(out.w, "CELL_TYPES {nc}")?;
+            out.ints(std::iter::repeat_n(self.vtk_type, nc), 1)?;
+            out.section("CELL_DATA", nc, self.cell_attributes, &cell_names)?;
+            out.section("POINT_DATA", np, self.point_attributes, &point_names)
+        })
     }
-    let point_names = names(&data.point_attributes, "point")?;
-    let tet_names = names(&data.tet_attributes, "tet")?;
-    let (np, nt) = (data.points.len(), data.tets.len());
-    let format = if binary { "BINARY" } else { "ASCII" };
-    write_file(path, |w| {
-        write!(
-            w,
-            "# vtk DataFile Version 4.2\ntessera tetrahedral mesh\n{format}\n\
-             DATASET UNSTRUCTURED_GRID\nPOINTS {np} double\n"
-        )?;
-        let mut out = Values { w, binary };
-        out.doubles(data.points.iter().flatten().copied(), 3)?;
-        writeln!(out.w, "CELLS {nt} {}", 5 * nt)?;
-        let cells = data.tets.iter().flat_map(|t| [4, t[0], t[1], t[2], t[3]]);
-        out.ints(cells.map(|v| v as i32), 5)?;
-        writeln!(out.w, "CELL_TYPES {nt}")?;
-        out.ints(std::iter::repeat_n(10, nt), 1)?;
-        out.section("CELL_DATA", nt, &data.tet_attributes, &tet_names)?;
-        out.section("POINT_DATA", np, &data.point_attributes, &point_names)
-    })
 }
 
 /// The encoded names of `list`, checked.
