@@ -235,6 +235,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::needless_range_loop)] // corners and faces are indices into several tables
     fn tables_are_consistent() {
         let t = &*SPLIT;
         // Child c's corner c is the parent's corner c; its opposite corner
