@@ -122,11 +122,6 @@
 #define TSR_NO_TET UINT32_MAX
 
 /**
- * No hex on this side of a face.
- */
-#define NONE UINT32_MAX
-
-/**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
  * reused. On failure `tsr_last_error_message()` describes what went wrong.
  */
@@ -209,6 +204,13 @@ typedef struct tsr_curvilinear_grid tsr_curvilinear_grid;
  * grid concurrently.
  */
 typedef struct tsr_grid tsr_grid;
+
+/**
+ * Opaque handle to MLCS tags read from a file; `tsr_hex_tagset_view`
+ * lends them as a `tsr_hex_tags` to pass to `tsr_hexmesh_subdivide`.
+ * Immutable: may be used from several threads at once.
+ */
+typedef struct tsr_hex_tagset tsr_hex_tagset;
 
 /**
  * Opaque handle to a validated hexahedral mesh: vertex positions (double
@@ -1345,22 +1347,6 @@ typedef struct tsr_tet_quality_stats {
 
 
 
-/**
- * Parametric position of each corner, in {0, 1}³.
- */
-#define CORNER_BITS { { 0, 0, 0, }, { 1, 0, 0, }, { 1, 1, 0, }, { 0, 1, 0, }, { 0, 0, 1, }, { 1, 0, 1, }, { 1, 1, 1, }, { 0, 1, 1, }, }
-
-/**
- * The twelve edges as corner pairs, in VTK's order.
- */
-#define HEX_EDGES { { 0, 1, }, { 1, 2, }, { 3, 2, }, { 0, 3, }, { 4, 5, }, { 5, 6, }, { 7, 6, }, { 4, 7, }, { 0, 4, }, { 1, 5, }, { 3, 7, }, { 2, 6, }, }
-
-/**
- * The six faces as corner quadruples, in VTK's order, counter-clockwise
- * seen from outside (outward normals).
- */
-#define HEX_FACES { { 0, 4, 7, 3, }, { 1, 2, 6, 5, }, { 0, 1, 5, 4, }, { 3, 7, 6, 2, }, { 0, 3, 2, 1, }, { 4, 5, 6, 7, }, }
-
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -2119,6 +2105,65 @@ tsr_status tsr_hexmesh_l_block(size_t n, size_t m, size_t layers, struct tsr_hex
  * `TSR_ERROR_INVALID_ARGUMENT` for fewer than 3 sectors.
  */
 tsr_status tsr_hexmesh_ring(size_t sectors, size_t layers, struct tsr_hexmesh **out);
+
+/**
+ * Reads a VTK legacy unstructured grid of VTK_HEXAHEDRON cells (ASCII or
+ * BINARY, the ≤ 4.2 and 5.x cell layouts); one-component POINT_DATA arrays
+ * become attributes. The mesh is validated as by `tsr_hexmesh_create`.
+ *
+ * On success `*out` receives a mesh to release with `tsr_hexmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (empty or
+ * non-UTF-8 path), `TSR_ERROR_IO` (missing or unreadable file),
+ * `TSR_ERROR_PARSE` (malformed file, cells of another type; the message
+ * names the file and line), and the errors of `tsr_hexmesh_create` (e.g.
+ * `TSR_ERROR_DEGENERATE` for an inverted hex). `*out` is untouched on error.
+ */
+tsr_status tsr_hexmesh_read_vtk(const char *path, struct tsr_hexmesh **out);
+
+/**
+ * Writes the mesh as an ASCII VTK legacy (4.2) unstructured grid: double
+ * points in shortest round-trip form (read back bit for bit), cell type 12,
+ * attributes as POINT_DATA.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
+ * `TSR_ERROR_IO`.
+ */
+tsr_status tsr_hexmesh_write_vtk(const struct tsr_hexmesh *mesh, const char *path);
+
+/**
+ * Writes the boundary (as `tsr_hexmesh_boundary`: outward quads on the
+ * boundary vertices) as an OBJ file.
+ *
+ * Errors: as `tsr_hexmesh_write_vtk`.
+ */
+tsr_status tsr_hexmesh_write_boundary_obj(const struct tsr_hexmesh *mesh, const char *path);
+
+/**
+ * Reads a tags file: one record per line, 0-based vertex indices,
+ * `corner v`, `edge a b` or `face a b c d`; `#` starts a comment, blank
+ * lines are skipped. Only the syntax is checked here: whether the tags
+ * name vertices, edges and faces of a mesh is checked by
+ * `tsr_hexmesh_subdivide`.
+ *
+ * On success `*out` receives a tag set to release with
+ * `tsr_hex_tagset_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (path), `TSR_ERROR_IO`, `TSR_ERROR_PARSE`
+ * (the message names the file and line). `*out` is untouched on error.
+ */
+tsr_status tsr_hex_tags_read(const char *path, struct tsr_hex_tagset **out);
+
+/**
+ * Fills `*out` with a view of the tag set's arrays (in file order),
+ * owned by the set and valid until it is freed.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`.
+ */
+tsr_status tsr_hex_tagset_view(const struct tsr_hex_tagset *tags, struct tsr_hex_tags *out);
+
+/**
+ * Releases a tag set. NULL is accepted and ignored.
+ */
+void tsr_hex_tagset_free(struct tsr_hex_tagset *tags);
 
 /**
  * Default NRRD options: raw encoding, attached header.

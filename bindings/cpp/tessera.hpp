@@ -2188,6 +2188,28 @@ struct HexTags {
         return *this;
     }
 
+    /// Reads a tags file (corner v / edge a b / face a b c d per line).
+    static HexTags load(const std::string& path) {
+        tsr_hex_tagset* set = nullptr;
+        check(tsr_hex_tags_read(path.c_str(), &set));
+        tsr_hex_tags t{};
+        const tsr_status s = tsr_hex_tagset_view(set, &t);
+        HexTags tags;
+        if (s == TSR_OK) {
+            tags.corners.assign(t.corners, t.corners + t.n_corners);
+            for (size_t i = 0; i < t.n_edges; i++) {
+                tags.edge(t.edges[2 * i], t.edges[2 * i + 1]);
+            }
+            for (size_t i = 0; i < t.n_faces; i++) {
+                const uint32_t* f = t.faces + 4 * i;
+                tags.face(f[0], f[1], f[2], f[3]);
+            }
+        }
+        tsr_hex_tagset_free(set);
+        check(s);
+        return tags;
+    }
+
     /// A C view of the arrays, valid while this object is unchanged.
     tsr_hex_tags view() const {
         tsr_hex_tags t{};
@@ -2250,6 +2272,21 @@ public:
         tsr_hexmesh* m = nullptr;
         check(tsr_hexmesh_ring(sectors, layers, &m));
         return HexMesh(m);
+    }
+
+    /// Reads a VTK legacy unstructured grid of hexahedra (ASCII or BINARY).
+    static HexMesh load_vtk(const std::string& path) {
+        tsr_hexmesh* m = nullptr;
+        check(tsr_hexmesh_read_vtk(path.c_str(), &m));
+        return HexMesh(m);
+    }
+    /// Writes an ASCII VTK legacy unstructured grid (round-trip doubles).
+    void save_vtk(const std::string& path) const {
+        check(tsr_hexmesh_write_vtk(handle_, path.c_str()));
+    }
+    /// Writes the boundary quads as OBJ.
+    void save_boundary_obj(const std::string& path) const {
+        check(tsr_hexmesh_write_boundary_obj(handle_, path.c_str()));
     }
 
     size_t num_vertices() const {

@@ -7,8 +7,8 @@ use std::ffi::{c_char, CString};
 use super::surface::{give_surface, tsr_surface};
 use super::tet::{arg_name, c_name, write_counted};
 use super::{
-    arg_mut, arg_opt_mut, arg_options, arg_points, arg_ref, arg_slice, arg_slice_mut, copy, guard,
-    tsr_status,
+    arg_mut, arg_opt_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
+    copy, guard, tsr_status,
 };
 use crate::subdiv::{
     hex_block, hex_l_block, hex_ring, hex_vertex_dimensions, subdivide_hex, HexMesh, HexTags,
@@ -576,4 +576,128 @@ pub unsafe extern "C" fn tsr_hexmesh_ring(
         give_hexmesh(out, hex_ring(sectors, layers));
         Ok(())
     })
+}
+
+/// Reads a VTK legacy unstructured grid of VTK_HEXAHEDRON cells (ASCII or
+/// BINARY, the ≤ 4.2 and 5.x cell layouts); one-component POINT_DATA arrays
+/// become attributes. The mesh is validated as by `tsr_hexmesh_create`.
+///
+/// On success `*out` receives a mesh to release with `tsr_hexmesh_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (empty or
+/// non-UTF-8 path), `TSR_ERROR_IO` (missing or unreadable file),
+/// `TSR_ERROR_PARSE` (malformed file, cells of another type; the message
+/// names the file and line), and the errors of `tsr_hexmesh_create` (e.g.
+/// `TSR_ERROR_DEGENERATE` for an inverted hex). `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_hexmesh_read_vtk(
+    path: *const c_char,
+    out: *mut *mut tsr_hexmesh,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let out = arg_mut(out, "out")?;
+        give_hexmesh(out, crate::io::read_hex_vtk(path)?);
+        Ok(())
+    })
+}
+
+/// Writes the mesh as an ASCII VTK legacy (4.2) unstructured grid: double
+/// points in shortest round-trip form (read back bit for bit), cell type 12,
+/// attributes as POINT_DATA.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
+/// `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_hexmesh_write_vtk(
+    mesh: *const tsr_hexmesh,
+    path: *const c_char,
+) -> tsr_status {
+    guard(|| {
+        let m = hex_ref(mesh)?;
+        let path = arg_path(path, "path")?;
+        crate::io::write_hex_vtk(m, path)
+    })
+}
+
+/// Writes the boundary (as `tsr_hexmesh_boundary`: outward quads on the
+/// boundary vertices) as an OBJ file.
+///
+/// Errors: as `tsr_hexmesh_write_vtk`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_hexmesh_write_boundary_obj(
+    mesh: *const tsr_hexmesh,
+    path: *const c_char,
+) -> tsr_status {
+    guard(|| {
+        let m = hex_ref(mesh)?;
+        let path = arg_path(path, "path")?;
+        crate::io::write_hex_boundary_obj(m, path)
+    })
+}
+
+/// Opaque handle to MLCS tags read from a file; `tsr_hex_tagset_view`
+/// lends them as a `tsr_hex_tags` to pass to `tsr_hexmesh_subdivide`.
+/// Immutable: may be used from several threads at once.
+#[allow(non_camel_case_types)]
+pub struct tsr_hex_tagset(HexTags);
+
+/// Reads a tags file: one record per line, 0-based vertex indices,
+/// `corner v`, `edge a b` or `face a b c d`; `#` starts a comment, blank
+/// lines are skipped. Only the syntax is checked here: whether the tags
+/// name vertices, edges and faces of a mesh is checked by
+/// `tsr_hexmesh_subdivide`.
+///
+/// On success `*out` receives a tag set to release with
+/// `tsr_hex_tagset_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (path), `TSR_ERROR_IO`, `TSR_ERROR_PARSE`
+/// (the message names the file and line). `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_hex_tags_read(
+    path: *const c_char,
+    out: *mut *mut tsr_hex_tagset,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let out = arg_mut(out, "out")?;
+        let tags = crate::io::read_hex_tags(path)?;
+        *out = Box::into_raw(Box::new(tsr_hex_tagset(tags)));
+        Ok(())
+    })
+}
+
+/// Fills `*out` with a view of the tag set's arrays (in file order),
+/// owned by the set and valid until it is freed.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_hex_tagset_view(
+    tags: *const tsr_hex_tagset,
+    out: *mut tsr_hex_tags,
+) -> tsr_status {
+    guard(|| {
+        let t = &arg_ref(tags, "tags")?.0;
+        let out = arg_mut(out, "out")?;
+        let ptr = |empty: bool, p: *const u32| if empty { std::ptr::null() } else { p };
+        *out = tsr_hex_tags {
+            n_corners: t.corners.len(),
+            corners: ptr(t.corners.is_empty(), t.corners.as_ptr()),
+            n_edges: t.edges.len(),
+            edges: ptr(t.edges.is_empty(), t.edges.as_ptr().cast()),
+            n_faces: t.faces.len(),
+            faces: ptr(t.faces.is_empty(), t.faces.as_ptr().cast()),
+        };
+        Ok(())
+    })
+}
+
+/// Releases a tag set. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_hex_tagset_free(tags: *mut tsr_hex_tagset) {
+    let _ = guard(|| {
+        if !tags.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(tags) });
+        }
+        Ok(())
+    });
 }

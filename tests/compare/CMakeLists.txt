@@ -477,12 +477,22 @@ set_tests_properties(compare_osd_limit_loop PROPERTIES SKIP_RETURN_CODE 77 TIMEO
 # C++ wrapper (tessera::HexMesh) with exact values on a 2x2x2 block.
 tessera_c_test(hexmesh_error_paths hexmesh_error_paths.c)
 target_link_libraries(hexmesh_error_paths PRIVATE Tessera::tessera m)
-add_test(NAME hexmesh_error_paths COMMAND hexmesh_error_paths)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/hexmesh_error_paths")
+add_test(NAME hexmesh_error_paths COMMAND hexmesh_error_paths "${TESSERA_TEST_TMP}/hexmesh_error_paths")
 # Same strict flags as cpp_wrapper: a warning in tessera.hpp fails the build.
 tessera_cxx_test(hexmesh_wrapper hexmesh_wrapper.cpp)
 target_link_libraries(hexmesh_wrapper PRIVATE Tessera::tessera)
 set_target_properties(hexmesh_wrapper PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
 target_compile_options(hexmesh_wrapper PRIVATE -Werror -Wshadow -Wconversion -Wsign-conversion
   -Wold-style-cast -Wnon-virtual-dtor)
-add_test(NAME hexmesh_wrapper COMMAND hexmesh_wrapper)
-set_tests_properties(hexmesh_error_paths hexmesh_wrapper PROPERTIES TIMEOUT 60)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/hexmesh_wrapper")
+add_test(NAME hexmesh_wrapper COMMAND hexmesh_wrapper "${TESSERA_TEST_TMP}/hexmesh_wrapper")
+# MLCS results through VTK: vtkUnstructuredGridReader reads tsr_hexmesh_write_vtk's
+# files (8^k cells, all VTK_HEXAHEDRON), vtkMeshQuality's hex Jacobian is positive,
+# vtkDataSetSurfaceFilter's boundary equals Tessera's to 1e-12.
+tessera_cxx_test(compare_vtk_hex compare_vtk_hex.cpp)
+target_link_libraries(compare_vtk_hex PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel
+  VTK::IOLegacy VTK::FiltersGeometry VTK::FiltersVerdict)
+file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/compare_vtk_hex")
+add_test(NAME compare_vtk_hex COMMAND compare_vtk_hex "${TESSERA_TEST_TMP}/compare_vtk_hex")
+set_tests_properties(hexmesh_error_paths hexmesh_wrapper compare_vtk_hex PROPERTIES TIMEOUT 60)

@@ -32,7 +32,7 @@ static void unit_hex(double *p, double z0, double z1)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     double p[48];
     const uint32_t cube[8] = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -51,6 +51,9 @@ int main(void)
     size_t i, count = 12345, nv = 0, nh = 0;
     const char *name = NULL;
     const double *attr = NULL;
+    char path[1024], bad_tags[1024];
+    tsr_hex_tagset *tagset = NULL;
+    FILE *f;
 
     /* Vertices 0..7: the unit cube; 8..11 the top of the second hex (z = 2),
      * 12..15 of the third (z = 3). */
@@ -222,6 +225,34 @@ int main(void)
     EXPECT(jac > 0.0);
     EXPECT_OK(tsr_hexmesh_boundary_vertices(fine, NULL, 0, &count));
     EXPECT(count == 98); /* 5^3 - 3^3 */
+
+    /* Files. */
+    snprintf(path, sizeof path, "%s/missing.vtk", argc > 1 ? argv[1] : ".");
+    EXPECT_ERROR(tsr_hexmesh_read_vtk(NULL, &out), TSR_ERROR_NULL_ARGUMENT, "path");
+    EXPECT_ERROR(tsr_hexmesh_read_vtk("", &out), TSR_ERROR_INVALID_ARGUMENT, "empty path");
+    EXPECT_ERROR(tsr_hexmesh_read_vtk(path, &out), TSR_ERROR_IO, "missing.vtk");
+    EXPECT_ERROR(tsr_hexmesh_write_vtk(NULL, path), TSR_ERROR_NULL_ARGUMENT, "mesh");
+    EXPECT_ERROR(tsr_hexmesh_write_boundary_obj(fine, NULL), TSR_ERROR_NULL_ARGUMENT, "path");
+    snprintf(path, sizeof path, "%s/fine.vtk", argc > 1 ? argv[1] : ".");
+    EXPECT_OK(tsr_hexmesh_write_vtk(fine, path));
+    EXPECT_ERROR(tsr_hexmesh_read_vtk(path, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT(out == SENTINEL);
+    EXPECT_OK(tsr_hexmesh_read_vtk(path, &out));
+    EXPECT_OK(tsr_hexmesh_counts(out, &nv, &nh));
+    EXPECT(nv == 125 && nh == 64);
+    tsr_hexmesh_free(out);
+    out = SENTINEL;
+    snprintf(bad_tags, sizeof bad_tags, "%s/bad_tags.txt", argc > 1 ? argv[1] : ".");
+    f = fopen(bad_tags, "w");
+    if (f) {
+        fputs("corner 1\nedge 1\n", f);
+        fclose(f);
+    }
+    EXPECT_ERROR(tsr_hex_tags_read(bad_tags, &tagset), TSR_ERROR_PARSE, "line 2");
+    EXPECT_ERROR(tsr_hex_tags_read(path, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT(tagset == NULL);
+    EXPECT_ERROR(tsr_hex_tagset_view(NULL, &tags), TSR_ERROR_NULL_ARGUMENT, "tags");
+    tsr_hex_tagset_free(NULL);
 
     tsr_hexmesh_free(fine);
     tsr_hexmesh_free(block);

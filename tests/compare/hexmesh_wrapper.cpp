@@ -7,7 +7,8 @@
 // linear function of the positions (affine invariance, to 1e-12: sums of
 // values of size 10 in double); tags turn the centre into a corner; the
 // boundary has 24 quads on 26 vertices; RAII and moves; exceptions carry
-// the C status and message (an inverted hex, 12 levels of a 10^3 block).
+// the C status and message (an inverted hex, 12 levels of a 10^3 block);
+// files: VTK round trip bit for bit, OBJ boundary, tags files, missing files.
 #include <tessera.hpp>
 
 #include <algorithm>
@@ -161,12 +162,46 @@ void test_raii_and_errors() {
     EXPECT_THROW(tessera::HexMesh::ring(2, 1), TSR_ERROR_INVALID_ARGUMENT, "sectors");
 }
 
+// Files: the VTK round trip is bit for bit (positions, hexes, attribute);
+// a tags file read back gives its records; a missing file is TSR_ERROR_IO.
+void test_files(const std::string& dir) {
+    tessera::HexMesh ring = tessera::HexMesh::ring(5, 1);
+    std::vector<double> z;
+    for (const P& p : ring.positions()) {
+        z.push_back(p[2] / 3.0);
+    }
+    ring.add_attribute("z", z);
+    const tessera::HexMesh fine = ring.subdivide(1);
+    fine.save_vtk(dir + "/ring.vtk");
+    fine.save_boundary_obj(dir + "/ring_boundary.obj");
+    const tessera::HexMesh back = tessera::HexMesh::load_vtk(dir + "/ring.vtk");
+    CHECK(back.positions() == fine.positions() && back.hexes() == fine.hexes());
+    CHECK(back.num_attributes() == 1 && back.attribute(0) == fine.attribute(0));
+    {
+        std::FILE* f = std::fopen((dir + "/tags.txt").c_str(), "w");
+        std::fputs("# axis\nedge 0 11\ncorner 0\nface 0 1 2 3\n", f);
+        std::fclose(f);
+    }
+    const tessera::HexTags tags = tessera::HexTags::load(dir + "/tags.txt");
+    CHECK(tags.corners == std::vector<uint32_t>{0} && tags.edges.size() == 1 && tags.edges[0][1] == 11 &&
+          tags.faces.size() == 1 && tags.faces[0][3] == 3);
+    const auto dims = ring.vertex_dimensions(tags);
+    CHECK(dims[0] == 0 && dims[11] == 0);
+    EXPECT_THROW(tessera::HexMesh::load_vtk(dir + "/missing.vtk"), TSR_ERROR_IO, "missing.vtk");
+    EXPECT_THROW(tessera::HexTags::load(dir + "/missing.txt"), TSR_ERROR_IO, "missing.txt");
+}
+
 } // namespace
 
-int main() {
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: hexmesh_wrapper <scratch directory>\n");
+        return 2;
+    }
     test_block();
     test_mlcs();
     test_raii_and_errors();
+    test_files(argv[1]);
     std::printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }
