@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod curve;
 mod delaunay;
+mod hexsubdivide;
 mod render;
 mod slices;
 mod subdivide;
@@ -218,6 +219,10 @@ enum Command {
     /// Subdivides a polyline (uniform cubic B-spline or interpolating 4-point
     /// scheme, open or closed) from a text file of points.
     SubdivideCurve(curve::CurveArgs),
+    /// Subdivides a hexahedral mesh by MLCS (multi-linear split and centroid
+    /// smoothing; boundaries, creases and corners by the dimension rule) and
+    /// writes it as a VTK legacy unstructured grid.
+    Hexsubdivide(hexsubdivide::HexSubdivideArgs),
     /// Renders a volume (DVR, MIP or an isosurface) or a surface mesh to a PNG,
     /// with a camera viewing the whole bounding box; prints the backend used.
     Render(render::RenderArgs),
@@ -591,6 +596,7 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Subdivide(args) => subdivide::run(&args),
         Command::SubdivideCurve(args) => curve::run(&args),
+        Command::Hexsubdivide(args) => hexsubdivide::run(&args),
         Command::Convert {
             input,
             output,
@@ -899,6 +905,7 @@ fn demo(out: &Path) -> Result<()> {
     wrote.extend(tet::demo(out, &g, &ml)?);
     wrote.extend(delaunay::demo(out, &ml)?);
     wrote.extend(subdivide::demo(out)?);
+    wrote.extend(hexsubdivide::demo(out)?);
     wrote.extend(render::demo(out, &g)?);
     let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None)?;
     let path = out.join("ml_slices_iso0.5.txt");

@@ -1,0 +1,150 @@
+//! The `hexsubdivide` subcommand (MLCS on hexahedral meshes) and the demo's
+//! creased L-shaped block.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use tessera::io;
+use tessera::subdiv::{hex_block, hex_l_block, subdivide_hex, HexMesh, HexTags, MlcsOptions};
+use tessera::{Error, Result};
+
+#[derive(clap::Args)]
+pub struct HexSubdivideArgs {
+    /// The base mesh: a VTK legacy unstructured grid of hexahedra (.vtk), or
+    /// `block:NXxNYxNZ` for a generated block of NX × NY × NZ unit cells.
+    mesh: String,
+    /// Refinement levels.
+    #[arg(long, default_value_t = 1)]
+    levels: usize,
+    /// A tags file: lines `corner v`, `edge a b`, `face a b c d` (0-based
+    /// vertex indices; docs/mlcs-files.md).
+    #[arg(long)]
+    creases: Option<PathBuf>,
+    /// Also make crease edges of the boundary edges whose two faces' normals
+    /// differ by more than this angle (degrees, in (0, 180)).
+    #[arg(long)]
+    feature_angle: Option<f64>,
+    /// Plain multi-linear subdivision: split only, no centroid smoothing.
+    #[arg(long)]
+    split_only: bool,
+    /// The subdivided mesh (ASCII VTK legacy unstructured grid).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Also write the subdivided mesh's boundary quads as OBJ.
+    #[arg(long)]
+    boundary: Option<PathBuf>,
+}
+
+/// The mesh a `mesh` argument names: a file, or `block:NXxNYxNZ`.
+fn base_mesh(mesh: &str) -> Result<HexMesh> {
+    let Some(dims) = mesh.strip_prefix("block:") else {
+        return io::read_hex_vtk(Path::new(mesh));
+    };
+    let bad = || {
+        Error::invalid(format!(
+            "{mesh:?}: expected block:NXxNYxNZ with three positive cell counts, e.g. block:20x20x20"
+        ))
+    };
+    let n: Vec<usize> = dims
+        .split('x')
+        .map(|d| d.parse().ok().filter(|&d| d > 0))
+        .collect::<Option<_>>()
+        .ok_or_else(bad)?;
+    let n: [usize; 3] = n.try_into().map_err(|_| bad())?;
+    let vertices = n.iter().try_fold(1u64, |v, &d| v.checked_mul(d as u64 + 1));
+    if vertices.is_none_or(|v| v >= u32::MAX as u64) {
+        return Err(Error::invalid(format!(
+            "{mesh:?}: a block of {} × {} × {} cells has more vertices than 32-bit indices hold",
+            n[0], n[1], n[2]
+        )));
+    }
+    Ok(hex_block(n, [1.0; 3]))
+}
+
+/// Runs `tessera hexsubdivide`.
+pub fn run(args: &HexSubdivideArgs) -> Result<()> {
+    let mesh = base_mesh(&args.mesh)?;
+    let tags = match &args.creases {
+        Some(path) => io::read_hex_tags(path)?,
+        None => HexTags::default(),
+    };
+    let options = MlcsOptions {
+        feature_angle: args.feature_angle,
+        smooth: !args.split_only,
+    };
+    let start = Instant::now();
+    let out = subdivide_hex(&mesh, args.levels, &tags, &options)?;
+    let seconds = start.elapsed().as_secs_f64();
+    io::write_hex_vtk(&out, &args.output)?;
+    if let Some(path) = &args.boundary {
+        io::write_hex_boundary_obj(&out, path)?;
+    }
+    let scheme = if args.split_only {
+        "multi-linear split"
+    } else {
+        "MLCS"
+    };
+    println!(
+        "input: {} hexes, {} vertices ({} corner, {} edge, {} face tags)",
+        mesh.num_hexes(),
+        mesh.num_vertices(),
+        tags.corners.len(),
+        tags.edges.len(),
+        tags.faces.len()
+    );
+    println!(
+        "output: {} hexes, {} vertices after {} levels of {scheme}",
+        out.num_hexes(),
+        out.num_vertices(),
+        args.levels
+    );
+    println!("min Jacobian: {:e}", out.min_jacobian());
+    println!(
+        "time: {:.3} s ({:.1} million output hexes/s)",
+        seconds,
+        out.num_hexes() as f64 / seconds.max(1e-9) / 1e6
+    );
+    println!("wrote {}", args.output.display());
+    if let Some(path) = &args.boundary {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// The demo's L-shaped block (4 × 4 cells without a 2 × 2 quadrant, 2
+/// layers) and its MLCS level 2 with a 60° feature angle, so its sharp
+/// edges are creases and its corners stay put; the result's boundary as OBJ.
+pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
+    let mut wrote = Vec::new();
+    let base = hex_l_block(4, 2, 2);
+    let path = out.join("hex_lblock.vtk");
+    io::write_hex_vtk(&base, &path)?;
+    wrote.push((
+        path,
+        format!(
+            "L-shaped hex block: {} hexes, {} vertices",
+            base.num_hexes(),
+            base.num_vertices()
+        ),
+    ));
+    let levels = 2;
+    let options = MlcsOptions {
+        feature_angle: Some(60.0),
+        smooth: true,
+    };
+    let mesh = subdivide_hex(&base, levels, &HexTags::default(), &options)?;
+    let path = out.join("hex_lblock_mlcs.vtk");
+    io::write_hex_vtk(&mesh, &path)?;
+    wrote.push((
+        path,
+        format!(
+            "that block, MLCS level {levels}, 60° creases: {} hexes, min Jacobian {:.3e}",
+            mesh.num_hexes(),
+            mesh.min_jacobian()
+        ),
+    ));
+    let path = out.join("hex_lblock_mlcs_boundary.obj");
+    io::write_hex_boundary_obj(&mesh, &path)?;
+    wrote.push((path, "its boundary quads".into()));
+    Ok(wrote)
+}
