@@ -22,7 +22,7 @@
 //! (children of vertices, then of faces, then of edges), whose topology
 //! this scheme shares.
 
-use super::dimension_rule::{cube_child_centroids, mean_of, polygon_child_centroids};
+use super::dimension_rule::{centroid, cube_child_centroids, mean_of, polygon_child_centroids};
 use super::{CatmarkOptions, Refiner, Tags};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
@@ -67,81 +67,59 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
 fn step(refiner: &Refiner, l: usize, p: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let level = refiner.level(l);
     let (nv, nf) = (level.num_vertices(), level.num_faces());
-    let values = p.as_flattened();
     // Child quad centroids, in the faces' vertex order.
-    let mut quads = vec![0.0; level.faces.items.len() * 3];
+    let mut quads = vec![[0.0; 3]; level.faces.items.len()];
     for f in 0..nf {
         let s = level.faces.offsets[f] as usize;
-        polygon_child_centroids(
-            values,
-            3,
-            level.face(f),
-            &mut quads[3 * s..3 * (s + level.face(f).len())],
-        );
+        let face = level.face(f);
+        polygon_child_centroids(p, face, &mut quads[s..s + face.len()]);
     }
-    let child = |f: usize, v: u32| -> &[f64] {
+    let child = |f: usize, v: u32| -> &[f64; 3] {
         let s = level.faces.offsets[f] as usize;
-        let j = level.face(f).iter().position(|&x| x == v).unwrap_or(0);
-        &quads[3 * (s + j)..][..3]
+        &quads[s + level.face(f).iter().position(|&x| x == v).unwrap_or(0)]
     };
-    let boundary = |e: usize| level.edge_faces.row(e).len() == 1;
-    let on_boundary: Vec<usize> = (0..nv)
-        .map(|v| {
-            level
-                .vertex_edges
-                .row(v)
-                .iter()
-                .filter(|&&e| boundary(e as usize))
-                .count()
-        })
-        .collect();
+    let boundary = |e: u32| level.edge_faces.row(e as usize).len() == 1;
     let mut out = vec![[0.0; 3]; nv + nf + level.num_edges()];
-    let rows = out.as_flattened_mut();
-    for (w, row) in rows.chunks_exact_mut(3).enumerate() {
-        let row_of = |v: u32| &values[3 * v as usize..][..3];
+    for (w, row) in out.iter_mut().enumerate() {
         if w < nv {
-            match on_boundary[w] {
-                0 => {
-                    let quads = level.vertex_faces.row(w).iter();
-                    if mean_of(row, quads.map(|&f| child(f as usize, w as u32))) == 0 {
-                        row.copy_from_slice(row_of(w as u32));
-                    }
-                }
-                2 => {
-                    let halves: Vec<[f64; 6]> = level
-                        .vertex_edges
+            let edges = level.vertex_edges.row(w);
+            let halves: Vec<[f64; 3]> = edges
+                .iter()
+                .filter(|&&e| boundary(e))
+                .map(|&e| {
+                    let [a, b] = level.edge(e as usize);
+                    let mut seg = [p[w], p[(a ^ b ^ w as u32) as usize]];
+                    cube_child_centroids(&mut seg, 1);
+                    seg[0]
+                })
+                .collect();
+            let n = match halves.len() {
+                0 => mean_of(
+                    row,
+                    level
+                        .vertex_faces
                         .row(w)
                         .iter()
-                        .filter(|&&e| boundary(e as usize))
-                        .map(|&e| {
-                            let [a, b] = level.edge(e as usize);
-                            let u = if a == w as u32 { b } else { a };
-                            let mut seg = [0.0; 6];
-                            seg[..3].copy_from_slice(row_of(w as u32));
-                            seg[3..].copy_from_slice(row_of(u));
-                            cube_child_centroids(&mut seg, 3, 1);
-                            seg
-                        })
-                        .collect();
-                    mean_of(row, halves.iter().map(|s| &s[..3]));
-                }
-                _ => row.copy_from_slice(row_of(w as u32)),
+                        .map(|&f| child(f as usize, w as u32)),
+                ),
+                2 => mean_of(row, halves.iter()),
+                _ => 0,
+            };
+            if n == 0 {
+                *row = p[w];
             }
         } else if w < nv + nf {
-            mean_of(row, level.face(w - nv).iter().map(|&v| row_of(v)));
+            *row = centroid(p, level.face(w - nv));
         } else {
             let e = w - nv - nf;
             let [a, b] = level.edge(e);
-            if boundary(e) {
-                mean_of(row, [a, b].into_iter().map(row_of));
+            if boundary(e as u32) {
+                *row = centroid(p, &[a, b]);
             } else {
+                let faces = level.edge_faces.row(e).iter();
                 mean_of(
                     row,
-                    level
-                        .edge_faces
-                        .row(e)
-                        .iter()
-                        .flat_map(|&f| [child(f as usize, a), child(f as usize, b)]),
+                    faces.flat_map(|&f| [child(f as usize, a), child(f as usize, b)]),
                 );
             }
         }

@@ -25,17 +25,12 @@
 
 use std::collections::HashMap;
 
-use rayon::prelude::*;
-
-use super::topology::filled;
-
 mod step;
 
-use super::dimension_rule::push_centroids;
 use super::hex::{link, refine, Children, HexLevel, HexMesh, NONE};
 use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
-use step::{smooth_step, Around};
+use step::{smooth_plane, split_plane, Around};
 
 /// Caller-given sharp features, by vertex indices of the input mesh.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -298,21 +293,11 @@ fn child_dims(level: &HexLevel, dims: &Dims, full: bool) -> Dims {
     Dims { vertex, edge, face }
 }
 
-/// Values of the split (plain multi-linear subdivision): the parent's, then
-/// edge midpoints, face centroids and cell centroids.
-fn split_values(level: &HexLevel, values: &[f64], stride: usize) -> Vec<f64> {
-    let mut out =
-        crate::grid::output_buffer(Children::of(level).vertices * stride).unwrap_or_default();
-    out.extend_from_slice(values);
-    push_centroids(&mut out, stride, 2, level.edges.as_flattened());
-    push_centroids(&mut out, stride, 4, level.faces.as_flattened());
-    push_centroids(&mut out, stride, 8, level.hexes.as_flattened());
-    out
-}
-
-/// Bytes the subdivision needs at its largest step (the last): split and
-/// smoothed values, the hexes, the dimensions and the smoothing sums of
-/// every worker, with the last full level beside them.
+/// Checks 32-bit indices (vertices, edges, faces, incidence items `12 ·
+/// hex + local edge`) and the bytes the largest step (the last) needs: the
+/// parent level's topology and incidences, the child centroids of one
+/// plane, the parent's and the child's values, the child's hexes and
+/// dimensions.
 fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
     let (mut v, mut e, mut f, mut c) = (
         mesh.num_vertices() as u128,
@@ -323,7 +308,8 @@ fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
     let mut bytes = 0u128;
     for l in 0..levels {
         let (v2, e2, f2, c2) = (v + e + f + c, 2 * e + 4 * f + 6 * c, 4 * f + 12 * c, 8 * c);
-        if v2 >= u32::MAX as u128 || e2 >= u32::MAX as u128 || f2 >= u32::MAX as u128 {
+        let max = u32::MAX as u128;
+        if v2 >= max || e2 >= max || f2 >= max || 12 * c >= max {
             return Err(Error::new(
                 ErrorKind::OutOfMemory,
                 format!(
@@ -334,11 +320,13 @@ fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
                 ),
             ));
         }
-        let threads = crate::parallel::num_threads() as u128;
-        let step = v2 * (8 * stride as u128 * (2 + threads) + 4 * threads + 1)
+        let s = stride as u128;
+        let step = v2 * (8 * s + 1)
             + c2 * 32
-            + (v + e + f) * 16
-            + c * (32 + 48 + 24);
+            + v * 8 * s
+            + e * (8 + 4 * 4)
+            + f * (32 + 4 * 2)
+            + c * (32 + 48 + 24 + 4 * 26 + 8 * 8 * 3);
         bytes = bytes.max(step);
         (v, e, f, c) = (v2, e2, f2, c2);
     }
@@ -395,50 +383,44 @@ pub fn subdivide_hex(
 ) -> Result<HexMesh> {
     let stride = 3 + mesh.attributes().len();
     check_size(mesh, levels, stride)?;
-    crate::parallel::install(|| run(mesh, levels, tags, options, stride))?
+    crate::parallel::install(|| run(mesh, levels, tags, options))?
 }
 
-fn run(
-    mesh: &HexMesh,
-    levels: usize,
-    tags: &HexTags,
-    options: &MlcsOptions,
-    stride: usize,
-) -> Result<HexMesh> {
+fn run(mesh: &HexMesh, levels: usize, tags: &HexTags, options: &MlcsOptions) -> Result<HexMesh> {
     let (mut level, face_cells) = link(mesh.num_vertices(), mesh.hexes())?;
     let mut dims = base_dims(mesh, &level, &face_cells, tags, options)?;
-    let mut values: Vec<f64> = (0..mesh.num_vertices())
-        .into_par_iter()
-        .flat_map_iter(|v| {
-            let p = mesh.positions()[v];
-            p.into_iter()
-                .chain(mesh.attributes().iter().map(move |a| a.values[v]))
-        })
+    // Positions and each attribute are planes of rows, subdivided with the
+    // same incidences and weights.
+    let mut positions = mesh.positions().to_vec();
+    let mut attributes: Vec<Vec<[f64; 1]>> = mesh
+        .attributes()
+        .iter()
+        .map(|a| a.values.iter().map(|&x| [x]).collect())
         .collect();
     for l in 0..levels {
         let full = l + 1 < levels;
-        values = if options.smooth {
+        if options.smooth {
             let around = Around::new(&level, &dims);
-            let mut out = filled(Children::of(&level).vertices * stride, 0.0);
-            smooth_step(&level, &dims, &around, &values, stride, &mut out);
-            out
+            positions = smooth_plane(&level, &dims, &around, &positions);
+            for a in &mut attributes {
+                *a = smooth_plane(&level, &dims, &around, a);
+            }
         } else {
-            split_values(&level, &values, stride)
-        };
+            positions = split_plane(&level, &positions);
+            for a in &mut attributes {
+                *a = split_plane(&level, a);
+            }
+        }
         dims = child_dims(&level, &dims, full);
         level = refine(&level, full);
     }
-    let positions: Vec<[f64; 3]> = values
-        .par_chunks_exact(stride)
-        .map(|r| [r[0], r[1], r[2]])
-        .collect();
     let attributes = mesh
         .attributes()
         .iter()
-        .enumerate()
-        .map(|(k, a)| NamedArray {
+        .zip(attributes)
+        .map(|(a, values)| NamedArray {
             name: a.name.clone(),
-            values: values.par_chunks_exact(stride).map(|r| r[3 + k]).collect(),
+            values: values.into_flattened(),
         })
         .collect();
     Ok(HexMesh::from_parts_unchecked(

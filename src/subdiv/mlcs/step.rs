@@ -9,10 +9,10 @@
 use rayon::prelude::*;
 
 use super::Dims;
-use crate::subdiv::dimension_rule::{cube_child_centroids, mean_of};
+use crate::subdiv::dimension_rule::{centroid, cube_child_centroids, mean_of, Row};
 use crate::subdiv::hex::tables::{HEX_EDGES, HEX_FACES};
 use crate::subdiv::hex::{Children, HexLevel};
-use crate::subdiv::topology::filled;
+use crate::subdiv::topology::{collected, filled};
 use crate::tet::link::as_atomic;
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -114,148 +114,146 @@ impl Around {
     }
 }
 
-/// Child-cell centroids of `cells` (parent corner rows of `values` in
-/// `order`, `2^d` per cell), `2^d` rows per cell in bit order.
-fn centroids<const N: usize>(
-    values: &[f64],
-    stride: usize,
+/// Child-cell centroids of `cells` (2^d parent corner rows of `values`
+/// each, in bit order), `N = 2^d` rows per cell in bit order.
+fn centroids<const S: usize, const N: usize>(
+    values: &[Row<S>],
     d: usize,
     cells: impl IndexedParallelIterator<Item = [u32; N]>,
-) -> Vec<f64> {
-    let mut out = filled(cells.len() * N * stride, 0.0);
-    out.par_chunks_mut(N * stride)
-        .zip(cells)
-        .with_min_len(256)
-        .for_each(|(rows, corners)| {
-            for (slot, &v) in rows.chunks_exact_mut(stride).zip(&corners) {
-                slot.copy_from_slice(&values[v as usize * stride..][..stride]);
-            }
-            cube_child_centroids(rows, stride, d);
-        });
-    out
+) -> Vec<Row<S>> {
+    let per_cell = cells.map(|corners| {
+        let mut rows = corners.map(|v| values[v as usize]);
+        cube_child_centroids(&mut rows, d);
+        rows
+    });
+    collected(&[], per_cell).into_flattened()
 }
 
-/// One smoothing step: the child level's values from `level`'s (`values`,
-/// `stride` channels) and dimensions, written into `out` (the child
-/// level's rows).
-pub(super) fn smooth_step(
+/// One smoothing step of one plane of values (`S` channels per vertex):
+/// the child level's rows from `level`'s `values` and dimensions.
+pub(super) fn smooth_plane<const S: usize>(
     level: &HexLevel,
     dims: &Dims,
     around: &Around,
-    values: &[f64],
-    stride: usize,
-    out: &mut [f64],
-) {
+    values: &[Row<S>],
+) -> Vec<Row<S>> {
     let ch = Children::of(level);
-    // Hex children in bit order; quad children in face order (face corner
-    // k at bits of k along the cycle 0, 1, 3, 2); segment children in end
-    // order.
+    // Hex children in bit order; quad children in bit order of the face
+    // cycle (corners 0, 1, 3, 2); segment children in end order.
     let hexes = level.hexes.par_iter().map(|h| BIT_ORDER.map(|i| h[i]));
-    let hex_c = centroids(values, stride, 3, hexes);
+    let hex_c = centroids(values, 3, hexes);
     let quads = around.quads.par_iter().map(|&f| {
         let q = level.faces[f as usize];
         [q[0], q[1], q[3], q[2]]
     });
-    let quad_c = centroids(values, stride, 2, quads);
+    let quad_c = centroids(values, 2, quads);
     let segs = around.segments.par_iter().map(|&e| level.edges[e as usize]);
-    let seg_c = centroids(values, stride, 1, segs);
-    let hex_row =
-        |h: u32, corner: usize| &hex_c[(8 * h as usize + BIT_ORDER[corner]) * stride..][..stride];
+    let seg_c = centroids(values, 1, segs);
+    let hex_row = |h: u32, corner: usize| &hex_c[8 * h as usize + BIT_ORDER[corner]];
     const QUAD_BITS: [usize; 4] = [0, 1, 3, 2];
-    let quad_row = |q: u32, k: usize| &quad_c[(4 * q as usize + QUAD_BITS[k]) * stride..][..stride];
-    let seg_row = |s: u32, end: usize| &seg_c[(2 * s as usize + end) * stride..][..stride];
-    out.par_chunks_mut(stride)
+    let quad_row = |q: u32, k: usize| &quad_c[4 * q as usize + QUAD_BITS[k]];
+    let seg_row = |s: u32, end: usize| &seg_c[2 * s as usize + end];
+    let mut out = filled(ch.vertices, [0.0; S]);
+    let (old, rest) = out.split_at_mut(ch.edge0 as usize);
+    let (on_edges, rest) = rest.split_at_mut(level.edges.len());
+    let (on_faces, on_cells) = rest.split_at_mut(level.faces.len());
+    old.par_iter_mut()
         .enumerate()
         .with_min_len(1024)
-        .for_each(|(w, row)| {
-            let w32 = w as u32;
-            if w32 < ch.edge0 {
-                let v = w;
-                let n = match dims.vertex[v] {
-                    3 => mean_of(
+        .for_each(|(v, row)| {
+            let n = match dims.vertex[v] {
+                3 => mean_of(
+                    row,
+                    around
+                        .vertex_hexes
+                        .row(v)
+                        .iter()
+                        .map(|&i| hex_row(i / 8, (i % 8) as usize)),
+                ),
+                2 => mean_of(
+                    row,
+                    around
+                        .vertex_quads
+                        .row(v)
+                        .iter()
+                        .map(|&i| quad_row(i / 4, (i % 4) as usize)),
+                ),
+                1 => mean_of(
+                    row,
+                    around
+                        .vertex_segments
+                        .row(v)
+                        .iter()
+                        .map(|&i| seg_row(i / 2, (i % 2) as usize)),
+                ),
+                _ => 0,
+            };
+            if n == 0 {
+                // Corners, and vertices no cell of their dimension holds
+                // (unused by any hex), stay.
+                *row = values[v];
+            }
+        });
+    on_edges
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(e, row)| {
+            match dims.edge[e] {
+                3 => {
+                    let hexes = around.edge_hexes.row(e).iter();
+                    mean_of(
                         row,
-                        around
-                            .vertex_hexes
-                            .row(v)
-                            .iter()
-                            .map(|&i| hex_row(i / 8, (i % 8) as usize)),
-                    ),
-                    2 => mean_of(
-                        row,
-                        around
-                            .vertex_quads
-                            .row(v)
-                            .iter()
-                            .map(|&i| quad_row(i / 4, (i % 4) as usize)),
-                    ),
-                    1 => mean_of(
-                        row,
-                        around
-                            .vertex_segments
-                            .row(v)
-                            .iter()
-                            .map(|&i| seg_row(i / 2, (i % 2) as usize)),
-                    ),
-                    _ => 0,
-                };
-                if dims.vertex[v] == 0 || n == 0 {
-                    // Corners, and vertices no cell of their dimension
-                    // holds (unused by any hex), stay.
-                    row.copy_from_slice(&values[v * stride..][..stride]);
-                }
-            } else if w32 < ch.face0 {
-                let e = (w32 - ch.edge0) as usize;
-                let _ = match dims.edge[e] {
-                    3 => mean_of(
-                        row,
-                        around.edge_hexes.row(e).iter().flat_map(|&i| {
-                            let (h, le) = (i / 12, (i % 12) as usize);
-                            HEX_EDGES[le].map(|c| hex_row(h, c))
+                        hexes.flat_map(|&i| {
+                            HEX_EDGES[(i % 12) as usize].map(|c| hex_row(i / 12, c))
                         }),
-                    ),
-                    2 => mean_of(
+                    );
+                }
+                2 => {
+                    let quads = around.edge_quads.row(e).iter();
+                    mean_of(
                         row,
-                        around.edge_quads.row(e).iter().flat_map(|&i| {
+                        quads.flat_map(|&i| {
                             let (q, k) = (i / 4, (i % 4) as usize);
                             [quad_row(q, k), quad_row(q, (k + 1) % 4)]
                         }),
-                    ),
-                    _ => {
-                        let [a, b] = level.edges[e];
-                        mean_of(
-                            row,
-                            [a, b]
-                                .iter()
-                                .map(|&v| &values[v as usize * stride..][..stride]),
-                        )
-                    }
-                };
-            } else if w32 < ch.cell0 {
-                let f = (w32 - ch.face0) as usize;
-                let _ = if dims.face[f] == 3 {
-                    mean_of(
-                        row,
-                        around.face_hexes.row(f).iter().flat_map(|&i| {
-                            let (h, lf) = (i / 6, (i % 6) as usize);
-                            HEX_FACES[lf].map(|c| hex_row(h, c))
-                        }),
-                    )
-                } else {
-                    mean_of(
-                        row,
-                        level.faces[f]
-                            .iter()
-                            .map(|&v| &values[v as usize * stride..][..stride]),
-                    )
-                };
-            } else {
-                let h = (w32 - ch.cell0) as usize;
-                mean_of(
-                    row,
-                    level.hexes[h]
-                        .iter()
-                        .map(|&v| &values[v as usize * stride..][..stride]),
-                );
+                    );
+                }
+                // A crease edge's two halves: their centroids' mean is the midpoint.
+                _ => *row = centroid(values, &level.edges[e]),
             }
         });
+    on_faces
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(f, row)| {
+            if dims.face[f] == 3 {
+                let hexes = around.face_hexes.row(f).iter();
+                mean_of(
+                    row,
+                    hexes.flat_map(|&i| HEX_FACES[(i % 6) as usize].map(|c| hex_row(i / 6, c))),
+                );
+            } else {
+                // A dimension-2 face's four quarters: their centroids' mean is
+                // the face centroid.
+                *row = centroid(values, &level.faces[f]);
+            }
+        });
+    // A hex's eight children: their centroids' mean is its centroid.
+    on_cells
+        .par_iter_mut()
+        .zip(level.hexes.par_iter())
+        .with_min_len(1024)
+        .for_each(|(row, h)| *row = centroid(values, h));
+    out
+}
+
+/// One plain split (no smoothing) of one plane of values: the parent's
+/// rows, then edge midpoints, face centroids and cell centroids.
+pub(super) fn split_plane<const S: usize>(level: &HexLevel, values: &[Row<S>]) -> Vec<Row<S>> {
+    let edges = level.edges.par_iter().map(|e| centroid(values, e));
+    let faces = level.faces.par_iter().map(|f| centroid(values, f));
+    let cells = level.hexes.par_iter().map(|h| centroid(values, h));
+    collected(values, edges.chain(faces).chain(cells))
 }
