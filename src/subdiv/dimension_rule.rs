@@ -13,8 +13,8 @@
 //! centroids come straight from the parent cell's corners
 //! ([`cube_child_centroids`], [`polygon_child_centroids`]) and each new
 //! vertex takes their [`mean_of`], so no split mesh is built. Values are
-//! flat `f64` rows of `stride` channels (positions and any per-vertex
-//! attributes), all moved with the same weights.
+//! rows of `S` channels (positions, S = 3; each per-vertex attribute,
+//! S = 1), all moved with the same weights.
 
 /// One vertex's values: `S` channels.
 pub(crate) type Row<const S: usize> = [f64; S];
