@@ -70,6 +70,18 @@ pub(crate) fn arg_points<'a>(p: *const f64, n: usize, name: &str) -> Result<&'a 
     arg_slice(p.cast::<[f64; 3]>(), n, name)
 }
 
+/// `n` cells of `K` vertex indices each, `K`·n indices in a row; `name`
+/// (plural, e.g. "tets") also names them in the overflow message.
+pub(crate) fn arg_cells<'a, const K: usize>(
+    p: *const u32,
+    n: usize,
+    name: &str,
+) -> Result<&'a [[u32; K]]> {
+    n.checked_mul(K)
+        .ok_or_else(|| Error::invalid(format!("{n} {name} overflow")))?;
+    arg_slice(p.cast::<[u32; K]>(), n, name)
+}
+
 /// Three doubles (finiteness is checked by the caller where it matters).
 pub(crate) fn arg_vec3(p: *const f64, name: &str) -> Result<[f64; 3]> {
     let v: [f64; 3] = arg_slice(p, 3, name)?.try_into().expect("length 3");

@@ -4,11 +4,15 @@
 
 use std::ffi::{c_char, CString};
 
+use super::attributes::{
+    add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
+    write_num_attributes,
+};
 use super::surface::{give_surface, tsr_surface};
-use super::tet::{arg_name, c_name, write_counted};
+use super::tet::write_counted;
 use super::{
-    arg_mut, arg_opt_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
-    copy, guard, tsr_status,
+    arg_cells, arg_mut, arg_opt_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
+    arg_slice_mut, copy, guard, tsr_status,
 };
 use crate::subdiv::{
     hex_block, hex_l_block, hex_ring, hex_vertex_dimensions, subdivide_hex, HexMesh, HexTags,
@@ -35,7 +39,7 @@ pub struct tsr_hexmesh {
 
 impl tsr_hexmesh {
     fn new(mesh: HexMesh) -> Self {
-        let names = mesh.attributes().iter().map(|a| c_name(&a.name)).collect();
+        let names = c_names(mesh.attributes());
         tsr_hexmesh { mesh, names }
     }
 }
@@ -70,10 +74,7 @@ pub unsafe extern "C" fn tsr_hexmesh_create(
 ) -> tsr_status {
     guard(|| {
         let positions = arg_points(positions, n_vertices, "positions")?;
-        n_hexes
-            .checked_mul(8)
-            .ok_or_else(|| Error::invalid(format!("{n_hexes} hexes overflow")))?;
-        let hexes = arg_slice(hexes.cast::<[u32; 8]>(), n_hexes, "hexes")?;
+        let hexes = arg_cells::<8>(hexes, n_hexes, "hexes")?;
         let out = arg_mut(out, "out")?;
         if n_hexes == 0 {
             return Err(Error::invalid(
@@ -183,18 +184,12 @@ pub unsafe extern "C" fn tsr_hexmesh_add_attribute(
 ) -> tsr_status {
     guard(|| {
         let m = arg_mut(mesh, "mesh")?;
-        let name = arg_name(name)?;
-        let values = copy(arg_slice(values, count, "values")?, "values")?;
-        let index = arg_opt_mut(index, "index")?;
-        m.mesh.add_attribute(NamedArray {
-            name: name.to_owned(),
-            values,
-        })?;
-        m.names.push(c_name(name));
-        if let Some(out) = index {
-            *out = (m.names.len() - 1) as u32;
-        }
-        Ok(())
+        add_attribute(&mut m.names, name, values, count, index, |name, values| {
+            m.mesh.add_attribute(NamedArray {
+                name: name.to_owned(),
+                values,
+            })
+        })
     })
 }
 
@@ -206,11 +201,7 @@ pub unsafe extern "C" fn tsr_hexmesh_num_attributes(
     mesh: *const tsr_hexmesh,
     count: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let m = hex_ref(mesh)?;
-        *arg_mut(count, "count")? = m.attributes().len() as u32;
-        Ok(())
-    })
+    guard(|| write_num_attributes(hex_ref(mesh)?.attributes(), count))
 }
 
 /// Borrows attribute `index` (in the order added or read): its
@@ -228,22 +219,8 @@ pub unsafe extern "C" fn tsr_hexmesh_attribute(
 ) -> tsr_status {
     guard(|| {
         let m = arg_ref(mesh, "mesh")?;
-        let attributes = m.mesh.attributes();
-        let a = attributes.get(index as usize).ok_or_else(|| {
-            Error::invalid(format!(
-                "attribute index {index} is out of range (the mesh has {})",
-                attributes.len()
-            ))
-        })?;
-        let name = arg_opt_mut(name, "name")?;
-        let values = arg_opt_mut(values, "values")?;
-        if let Some(n) = name {
-            *n = m.names[index as usize].as_ptr();
-        }
-        if let Some(v) = values {
-            *v = a.values.as_ptr();
-        }
-        Ok(())
+        let a = attribute_at(m.mesh.attributes(), index)?;
+        lend_attribute(&m.names[index as usize], &a.values, name, values)
     })
 }
 
@@ -257,24 +234,7 @@ pub unsafe extern "C" fn tsr_hexmesh_attribute_index(
     name: *const c_char,
     index: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let m = hex_ref(mesh)?;
-        let name = arg_name(name)?;
-        let index = arg_mut(index, "index")?;
-        let attributes = m.attributes();
-        let i = attributes
-            .iter()
-            .position(|a| a.name == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = attributes.iter().map(|a| a.name.as_str()).collect();
-                Error::invalid(format!(
-                    "no attribute `{name}` (the mesh has: {})",
-                    names.join(", ")
-                ))
-            })?;
-        *index = i as u32;
-        Ok(())
-    })
+    guard(|| write_attribute_index(hex_ref(mesh)?.attributes(), name, index))
 }
 
 /// Writes the smallest corner Jacobian over all hexes to `*out`: the triple

@@ -4,9 +4,10 @@
 
 use std::ffi::c_char;
 
+use super::attributes::arg_name;
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, tsr_surface};
-use super::tet::{arg_name, mesh_ref, tsr_tetmesh};
+use super::tet::{mesh_ref, tsr_tetmesh};
 use super::{arg_mut, arg_options, arg_slice, arg_vec3, guard, tsr_status};
 use crate::contour::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
 use crate::grid::check_geometry;

@@ -9,6 +9,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 mod args;
+mod attributes;
 pub mod bilateral;
 pub mod contour;
 pub mod curvilinear;

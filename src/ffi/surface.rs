@@ -3,7 +3,10 @@
 
 use std::ffi::{c_char, CString};
 
-use super::tet::{arg_name, c_name};
+use super::attributes::{
+    add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
+    write_num_attributes,
+};
 use super::{
     arg_mut, arg_opt_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, copy, guard,
     tsr_status,
@@ -30,7 +33,7 @@ pub struct tsr_surface {
 
 impl tsr_surface {
     pub(crate) fn new(mesh: SurfaceMesh) -> Self {
-        let names = mesh.attributes().iter().map(|a| c_name(&a.name)).collect();
+        let names = c_names(mesh.attributes());
         tsr_surface { mesh, names }
     }
 }
@@ -318,18 +321,12 @@ pub unsafe extern "C" fn tsr_surface_add_attribute(
 ) -> tsr_status {
     guard(|| {
         let m = arg_mut(mesh, "mesh")?;
-        let name = arg_name(name)?;
-        let values = copy(arg_slice(values, count, "values")?, "values")?;
-        let index = arg_opt_mut(index, "index")?;
-        m.mesh.add_attribute(NamedArray {
-            name: name.to_owned(),
-            values,
-        })?;
-        m.names.push(c_name(name));
-        if let Some(out) = index {
-            *out = (m.names.len() - 1) as u32;
-        }
-        Ok(())
+        add_attribute(&mut m.names, name, values, count, index, |name, values| {
+            m.mesh.add_attribute(NamedArray {
+                name: name.to_owned(),
+                values,
+            })
+        })
     })
 }
 
@@ -341,11 +338,7 @@ pub unsafe extern "C" fn tsr_surface_num_attributes(
     mesh: *const tsr_surface,
     count: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        *arg_mut(count, "count")? = m.attributes().len() as u32;
-        Ok(())
-    })
+    guard(|| write_num_attributes(surface_ref(mesh)?.attributes(), count))
 }
 
 /// Borrows attribute `index` (in the order attributes were added or read):
@@ -363,22 +356,8 @@ pub unsafe extern "C" fn tsr_surface_attribute(
 ) -> tsr_status {
     guard(|| {
         let m = arg_ref(mesh, "mesh")?;
-        let attributes = m.mesh.attributes();
-        let a = attributes.get(index as usize).ok_or_else(|| {
-            Error::invalid(format!(
-                "attribute index {index} is out of range (the mesh has {})",
-                attributes.len()
-            ))
-        })?;
-        let name = arg_opt_mut(name, "name")?;
-        let values = arg_opt_mut(values, "values")?;
-        if let Some(n) = name {
-            *n = m.names[index as usize].as_ptr();
-        }
-        if let Some(v) = values {
-            *v = a.values.as_ptr();
-        }
-        Ok(())
+        let a = attribute_at(m.mesh.attributes(), index)?;
+        lend_attribute(&m.names[index as usize], &a.values, name, values)
     })
 }
 
@@ -392,24 +371,7 @@ pub unsafe extern "C" fn tsr_surface_attribute_index(
     name: *const c_char,
     index: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        let name = arg_name(name)?;
-        let index = arg_mut(index, "index")?;
-        let attributes = m.attributes();
-        let i = attributes
-            .iter()
-            .position(|a| a.name == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = attributes.iter().map(|a| a.name.as_str()).collect();
-                Error::invalid(format!(
-                    "no attribute `{name}` (the mesh has: {})",
-                    names.join(", ")
-                ))
-            })?;
-        *index = i as u32;
-        Ok(())
-    })
+    guard(|| write_attribute_index(surface_ref(mesh)?.attributes(), name, index))
 }
 
 /// Computes the mesh's topology (edge table: O(n log n) in the number of

@@ -1,14 +1,17 @@
 //! C functions for tetrahedral meshes: creation, arrays, attributes,
 //! boundary, point location, interpolation and gradients.
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CString};
 
 use rayon::prelude::*;
 
+use super::attributes::{
+    add_attribute, c_names, lend_attribute, write_attribute_index, write_num_attributes,
+};
 use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
+    arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref,
     arg_slice_mut, copy, guard, tsr_status,
 };
 use crate::grid::check_batch_finite;
@@ -39,17 +42,13 @@ pub struct tsr_tetmesh {
 
 impl tsr_tetmesh {
     pub(crate) fn new(mesh: TetMesh) -> Self {
-        let names = mesh.attributes().iter().map(|a| c_name(&a.name)).collect();
+        let names = c_names(mesh.attributes());
         tsr_tetmesh {
             mesh,
             names,
             duplicates: Vec::new(),
         }
     }
-}
-
-pub(crate) fn c_name(name: &str) -> CString {
-    CString::new(name.replace('\0', " ")).unwrap_or_default()
 }
 
 /// `opposite[h]` of a boundary half-face.
@@ -119,10 +118,7 @@ pub unsafe extern "C" fn tsr_tetmesh_create(
 ) -> tsr_status {
     guard(|| {
         let points = arg_points(points, n_points, "points")?;
-        n_tets
-            .checked_mul(4)
-            .ok_or_else(|| Error::invalid(format!("{n_tets} tets overflow")))?;
-        let tets = arg_slice(tets.cast::<[u32; 4]>(), n_tets, "tets")?;
+        let tets = arg_cells::<4>(tets, n_tets, "tets")?;
         let options = build_options(options)?;
         let out = arg_mut(out, "out")?;
         let mesh = TetMesh::new(copy(points, "points")?, copy(tets, "tets")?, options)?;
@@ -220,26 +216,10 @@ pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
 ) -> tsr_status {
     guard(|| {
         let m = arg_mut(mesh, "mesh")?;
-        let name = arg_name(name)?;
-        let values = copy(arg_slice(values, count, "values")?, "values")?;
-        let index = arg_opt_mut(index, "index")?;
-        let i = m.mesh.add_attribute(name, values)?;
-        m.names.push(c_name(name));
-        if let Some(out) = index {
-            *out = i as u32;
-        }
-        Ok(())
+        add_attribute(&mut m.names, name, values, count, index, |name, values| {
+            m.mesh.add_attribute(name, values).map(drop)
+        })
     })
-}
-
-pub(crate) fn arg_name<'a>(name: *const c_char) -> Result<&'a str> {
-    if name.is_null() {
-        return Err(Error::null("name"));
-    }
-    // SAFETY: non-NULL; the caller guarantees a NUL-terminated string.
-    unsafe { CStr::from_ptr(name) }
-        .to_str()
-        .map_err(|_| Error::invalid("`name` is not valid UTF-8"))
 }
 
 /// Writes the number of per-vertex attributes to `*count`.
@@ -250,11 +230,7 @@ pub unsafe extern "C" fn tsr_tetmesh_num_attributes(
     mesh: *const tsr_tetmesh,
     count: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let m = mesh_ref(mesh)?;
-        *arg_mut(count, "count")? = m.attributes().len() as u32;
-        Ok(())
-    })
+    guard(|| write_num_attributes(mesh_ref(mesh)?.attributes(), count))
 }
 
 /// Borrows attribute `index`: its NUL-terminated name (`name`, may be NULL)
@@ -273,15 +249,7 @@ pub unsafe extern "C" fn tsr_tetmesh_attribute(
     guard(|| {
         let m = arg_ref(mesh, "mesh")?;
         let v = m.mesh.attribute(index as usize)?;
-        let name = arg_opt_mut(name, "name")?;
-        let values = arg_opt_mut(values, "values")?;
-        if let Some(n) = name {
-            *n = m.names[index as usize].as_ptr();
-        }
-        if let Some(o) = values {
-            *o = v.as_ptr();
-        }
-        Ok(())
+        lend_attribute(&m.names[index as usize], v, name, values)
     })
 }
 
@@ -295,20 +263,7 @@ pub unsafe extern "C" fn tsr_tetmesh_attribute_index(
     name: *const c_char,
     index: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let m = mesh_ref(mesh)?;
-        let name = arg_name(name)?;
-        let index = arg_mut(index, "index")?;
-        let i = m.attribute_index(name).ok_or_else(|| {
-            let names: Vec<&str> = m.attributes().iter().map(|a| a.name.as_str()).collect();
-            Error::invalid(format!(
-                "no attribute `{name}` (the mesh has: {})",
-                names.join(", ")
-            ))
-        })?;
-        *index = i as u32;
-        Ok(())
-    })
+    guard(|| write_attribute_index(mesh_ref(mesh)?.attributes(), name, index))
 }
 
 /// Copies data to a caller array with a capacity and a size query: with
