@@ -11,6 +11,8 @@
 // files: VTK round trip bit for bit, OBJ boundary, tags files, missing files.
 #include <tessera.hpp>
 
+#include "wrapper_checks.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,39 +24,6 @@
 #include <vector>
 
 namespace {
-
-int checks = 0;
-int failures = 0;
-
-void report(bool ok, int line, const char* what, const std::string& detail = std::string()) {
-    ++checks;
-    if (!ok) {
-        ++failures;
-    }
-    std::printf("[%s] line %d: %s%s%s\n", ok ? "ok" : "FAIL", line, what, detail.empty() ? "" : " -- ",
-                detail.c_str());
-}
-
-#define CHECK(cond) report((cond), __LINE__, #cond)
-
-// Runs `body`, which must throw tessera::Error with status `want` and a
-// message containing `needle` that equals tsr_last_error_message().
-template <class F>
-void expect_throw(F body, tsr_status want, const char* needle, const char* what, int line) {
-    try {
-        body();
-        report(false, line, what, "did not throw");
-    } catch (const tessera::Error& e) {
-        const std::string msg = e.what();
-        const bool ok = e.status() == want && !msg.empty() && msg.find(needle) != std::string::npos &&
-                        msg == tsr_last_error_message();
-        report(ok, line, what, std::string(e.status_name()) + ": " + msg + " (must mention \"" + needle + "\")");
-    } catch (const std::exception& e) {
-        report(false, line, what, std::string("wrong exception type: ") + e.what());
-    }
-}
-
-#define EXPECT_THROW(stmt, want, needle) expect_throw([&]() { stmt; }, (want), (needle), #stmt, __LINE__)
 
 using P = std::array<double, 3>;
 
