@@ -4,43 +4,16 @@
 //! errors (the library's message, exit status 1).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use tessera::io::{read_hex_vtk, read_surface, write_hex_vtk};
 use tessera::subdiv::{hex_block, hex_l_block, subdivide_hex, HexMesh, HexTags, MlcsOptions};
 
+mod common;
+
+use common::{failure, stdout, tessera};
+
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("hexsubdivide-cli-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn tessera(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tessera"))
-        .args(args)
-        .output()
-        .expect("run tessera")
-}
-
-fn stdout(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn failure(out: &Output) -> String {
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    common::scratch("hexsubdivide-cli", name)
 }
 
 fn s(p: &Path) -> &str {

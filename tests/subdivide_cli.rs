@@ -4,7 +4,6 @@
 //! library's message, exit status 1).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use tessera::io::read_surface;
 use tessera::subdiv::{
@@ -13,38 +12,12 @@ use tessera::subdiv::{
 use tessera::surface::shapes::{cube, torus};
 use tessera::surface::SurfaceMesh;
 
+mod common;
+
+use common::{failure, stdout, tessera};
+
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("subdivide-cli-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn tessera(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tessera"))
-        .args(args)
-        .output()
-        .expect("run tessera")
-}
-
-fn stdout(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn failure(out: &Output) -> String {
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    common::scratch("subdivide-cli", name)
 }
 
 /// The unit cube (vertex x + 2y + 4z at (x, y, z)) as OBJ, corners with
