@@ -160,9 +160,7 @@ fn base_dims(
             0 => 3,
             2 => {
                 let sharp = match (cos_limit, normals[e].as_slice()) {
-                    (Some(c), [a, b]) if on_edge[e] == 2 => {
-                        a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() < c
-                    }
+                    (Some(c), [a, b]) => a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() < c,
                     _ => false,
                 };
                 if sharp {
@@ -216,58 +214,52 @@ fn base_dims(
     Ok(Dims { vertex, edge, face })
 }
 
-/// The number of fans the dimension-2 faces form around each vertex:
-/// components of its dimension-2 faces joined across its dimension-2 edges.
+/// The number of fans the dimension-2 faces form around each vertex: the
+/// components of its dimension-2 faces joined across the dimension-2 edges
+/// at that vertex (so a surface pinched at a vertex counts twice there).
 fn surface_fans(level: &HexLevel, face: &[u8], edge: &[u8]) -> Vec<u32> {
     let nv = level.num_vertices;
-    // Per vertex: its dimension-2 faces (as union-find nodes) and, per
-    // dimension-2 edge at it, the faces that edge joins.
-    let mut parent: Vec<usize> = (0..level.faces.len()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
-    let mut first_face_of_edge = vec![usize::MAX; level.edges.len()];
-    for (f, fe) in level.face_edges.iter().enumerate() {
-        if face[f] != 2 {
-            continue;
-        }
-        for &e in fe {
-            let e = e as usize;
-            if edge[e] != 2 {
-                continue;
-            }
-            if first_face_of_edge[e] == usize::MAX {
-                first_face_of_edge[e] = f;
-            } else {
-                let (a, b) = (
-                    find(&mut parent, first_face_of_edge[e]),
-                    find(&mut parent, f),
-                );
-                parent[a] = b;
-            }
-        }
-    }
-    // Faces joined across an edge share both its vertices, so a vertex's
-    // fans are the distinct roots among its faces.
-    let mut roots: Vec<Vec<usize>> = vec![Vec::new(); nv];
+    let mut faces_at: Vec<Vec<u32>> = vec![Vec::new(); nv];
+    let mut faces_on: Vec<Vec<u32>> = vec![Vec::new(); level.edges.len()];
     for (f, q) in level.faces.iter().enumerate() {
         if face[f] == 2 {
-            let r = find(&mut parent, f);
             for &v in q {
-                roots[v as usize].push(r);
+                faces_at[v as usize].push(f as u32);
+            }
+            for &e in &level.face_edges[f] {
+                faces_on[e as usize].push(f as u32);
             }
         }
     }
-    roots
-        .into_iter()
-        .map(|mut r| {
-            r.sort_unstable();
-            r.dedup();
-            r.len() as u32
+    let mut joins: Vec<Vec<[u32; 2]>> = vec![Vec::new(); nv];
+    for (e, k) in level.edges.iter().enumerate() {
+        if let ([a, b], 2) = (faces_on[e].as_slice(), edge[e]) {
+            for &v in k {
+                joins[v as usize].push([*a, *b]);
+            }
+        }
+    }
+    (0..nv)
+        .map(|v| {
+            // Union-find over the vertex's own faces (by position).
+            let fs = &faces_at[v];
+            let mut parent: Vec<usize> = (0..fs.len()).collect();
+            fn root(p: &mut [usize], mut x: usize) -> usize {
+                while p[x] != x {
+                    x = p[x];
+                }
+                x
+            }
+            let mut fans = fs.len() as u32;
+            for &[a, b] in &joins[v] {
+                let pos = |f: u32| fs.iter().position(|&g| g == f).expect("a face at v");
+                let (ra, rb) = (root(&mut parent, pos(a)), root(&mut parent, pos(b)));
+                if ra != rb {
+                    parent[ra] = rb;
+                    fans -= 1;
+                }
+            }
+            fans
         })
         .collect()
 }
