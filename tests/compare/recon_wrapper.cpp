@@ -8,6 +8,8 @@
 // through the plain B-spline, and resampling round trips.
 #include <tessera.hpp>
 
+#include "wrapper_checks.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -21,39 +23,7 @@
 
 namespace {
 
-int checks = 0;
-int failures = 0;
-
-void report(bool ok, int line, const char* what, const std::string& detail = std::string()) {
-    ++checks;
-    if (!ok) {
-        ++failures;
-    }
-    std::printf("[%s] line %d: %s%s%s\n", ok ? "ok" : "FAIL", line, what, detail.empty() ? "" : " -- ",
-                detail.c_str());
-}
-
-#define CHECK(cond) report((cond), __LINE__, #cond)
 #define CHECK_DETAIL(cond, detail) report((cond), __LINE__, #cond, (detail))
-
-// Runs `body`, which must throw tessera::Error with status `want` and a
-// message containing `needle` that equals tsr_last_error_message().
-template <class F>
-void expect_throw(F body, tsr_status want, const char* needle, const char* what, int line) {
-    try {
-        body();
-        report(false, line, what, "did not throw");
-    } catch (const tessera::Error& e) {
-        const std::string msg = e.what();
-        const bool ok = e.status() == want && !msg.empty() && msg.find(needle) != std::string::npos &&
-                        msg == tsr_last_error_message();
-        report(ok, line, what, std::string(e.status_name()) + ": " + msg + " (must mention \"" + needle + "\")");
-    } catch (const std::exception& e) {
-        report(false, line, what, std::string("wrong exception type: ") + e.what());
-    }
-}
-
-#define EXPECT_THROW(stmt, want, needle) expect_throw([&]() { stmt; }, (want), (needle), #stmt, __LINE__)
 
 std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
     char buf[256];
