@@ -93,6 +93,71 @@ pub(crate) fn polygon_child_centroids<const S: usize>(
     }
 }
 
+/// The dimension rule along one axis of a cube lattice of `m` points per
+/// axis (2: a cell's corners; 3: a cell split once), seen from an element:
+/// along its own axes (tangents) the `2m − 3` new points inside it, along
+/// the cube's other axes (normals) the one child layer at the element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AxisRule {
+    /// Weights of the two lattice layers nearest the element.
+    pub normal: [f64; 2],
+    /// Row `i`: weights of the `m` lattice points for new point `i + 1`.
+    pub tangent: [[f64; 3]; 3],
+    /// What one tangent axis adds to the count each value is divided by.
+    pub count: f64,
+}
+
+impl AxisRule {
+    /// Centroid smoothing: normals take the child centroid at the element
+    /// (¾, ¼); a tangent point sums the centroids of the two children on
+    /// either side of it along the axis, made by [`cube_child_centroids`]
+    /// from the split lattice segment each child lies in.
+    pub(crate) fn smoothing(m: usize) -> AxisRule {
+        let child = |lattice_point: usize, cell: usize| -> f64 {
+            // The centroid of child `cell % 2` of segment `cell / 2`, for
+            // the value 1 at one lattice point and 0 elsewhere.
+            let seg = cell / 2;
+            let mut rows = [
+                [f64::from(u8::from(seg == lattice_point))],
+                [f64::from(u8::from(seg + 1 == lattice_point))],
+            ];
+            cube_child_centroids(&mut rows, 1);
+            rows[cell % 2][0]
+        };
+        let mut tangent = [[0.0; 3]; 3];
+        for (i, row) in tangent.iter_mut().enumerate().take(2 * m - 3) {
+            for (p, w) in row.iter_mut().enumerate().take(m) {
+                *w = child(p, i) + child(p, i + 1);
+            }
+        }
+        AxisRule {
+            normal: [child(0, 0), child(1, 0)],
+            tangent,
+            count: 2.0,
+        }
+    }
+
+    /// The multi-linear split: a new point is a lattice point or the
+    /// midpoint of two; normals take the element's own layer.
+    pub(crate) fn split(m: usize) -> AxisRule {
+        let mut tangent = [[0.0; 3]; 3];
+        for (i, row) in tangent.iter_mut().enumerate().take(2 * m - 3) {
+            let p = i + 1;
+            if p % 2 == 0 {
+                row[p / 2] = 1.0;
+            } else {
+                row[p / 2] = 0.5;
+                row[p / 2 + 1] = 0.5;
+            }
+        }
+        AxisRule {
+            normal: [1.0, 0.0],
+            tangent,
+            count: 1.0,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +181,23 @@ mod tests {
                 assert!((polygon[j][k] - cube[b][k]).abs() < 1e-15);
             }
         }
+    }
+
+    #[test]
+    fn axis_rules() {
+        let s = AxisRule::smoothing(3);
+        assert_eq!(s.normal, [0.75, 0.25]);
+        assert_eq!(
+            s.tangent,
+            [[1.0, 1.0, 0.0], [0.25, 1.5, 0.25], [0.0, 1.0, 1.0]]
+        );
+        assert_eq!(AxisRule::smoothing(2).tangent[0], [1.0, 1.0, 0.0]);
+        let p = AxisRule::split(3);
+        assert_eq!(
+            p.tangent,
+            [[0.5, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.5, 0.5]]
+        );
+        assert_eq!(AxisRule::split(2).tangent[0], [0.5, 0.5, 0.0]);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! topology (linked in O(n)), boundary quad surface and per-vertex
 //! attributes. MLCS ([`subdivide_hex`](super::subdivide_hex)) refines them.
 
+pub(crate) mod frames;
 mod refine;
 pub mod shapes;
 pub(crate) mod tables;
@@ -15,7 +16,9 @@ use crate::surface::SurfaceMesh;
 use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
 
-pub(crate) use refine::{refine, Children};
+pub(crate) use refine::{
+    refine, refine_twice, Children, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER,
+};
 
 /// A validated hexahedral mesh. Positions are in world units; per-vertex
 /// attributes (scalar fields) travel with the vertices through subdivision.

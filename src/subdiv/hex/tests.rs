@@ -121,3 +121,48 @@ fn smoke_subdivide() {
     assert!(r.min_jacobian() > 0.0);
     HexMesh::new(r.positions().to_vec(), r.hexes().to_vec()).unwrap();
 }
+
+/// `mesh` with hex `h`'s corners relabelled by rotation `h mod 24` of
+/// the cube (orientation kept), so neighbours see their shared faces and
+/// edges from every corner and in both directions.
+pub(super) fn rotated(mesh: &HexMesh) -> HexMesh {
+    let corner = |b: [u8; 3]| CORNER_BITS.iter().position(|&c| c == b).unwrap();
+    // Quarter turns about z and x generate the 24 rotations.
+    let turns: [fn([u8; 3]) -> [u8; 3]; 2] = [|[x, y, z]| [1 - y, x, z], |[x, y, z]| [x, 1 - z, y]];
+    let mut rotations: Vec<[usize; 8]> = vec![std::array::from_fn(|i| i)];
+    let mut k = 0;
+    while k < rotations.len() {
+        for t in turns {
+            let r: [usize; 8] = std::array::from_fn(|i| corner(t(CORNER_BITS[rotations[k][i]])));
+            if !rotations.contains(&r) {
+                rotations.push(r);
+            }
+        }
+        k += 1;
+    }
+    assert_eq!(rotations.len(), 24);
+    let hexes = mesh
+        .hexes()
+        .iter()
+        .enumerate()
+        .map(|(h, q)| rotations[h % 24].map(|i| q[i]))
+        .collect();
+    HexMesh::new(mesh.positions().to_vec(), hexes).unwrap()
+}
+
+#[test]
+fn refining_twice_numbers_as_two_refines() {
+    // An extraordinary edge (ring), an L-shape and hexes seeing their
+    // neighbours in every orientation.
+    for m in [
+        shapes::hex_ring(5, 2),
+        shapes::hex_l_block(3, 2, 2),
+        rotated(&block([3, 3, 3], [1.0; 3])),
+    ] {
+        let (level, _) = link(m.num_vertices(), m.hexes()).unwrap();
+        let twice = refine::refine_twice(&level);
+        let child = refine(&level, true);
+        assert_eq!(twice, refine(&child, false).hexes);
+        assert_eq!(twice.len(), 64 * m.num_hexes());
+    }
+}

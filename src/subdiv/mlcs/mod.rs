@@ -27,10 +27,10 @@ use std::collections::HashMap;
 
 mod step;
 
-use super::hex::{link, refine, Children, HexLevel, HexMesh, NONE};
+use super::hex::{link, refine, refine_twice, Children, HexLevel, HexMesh, NONE};
 use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
-use step::{smooth_plane, split_plane, Around};
+use step::{step_plane, Around};
 
 /// Caller-given sharp features, by vertex indices of the input mesh.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -265,18 +265,12 @@ fn surface_fans(level: &HexLevel, face: &[u8], edge: &[u8]) -> Vec<u32> {
 }
 
 /// The child level's dimensions (children inherit their parent element's).
-fn child_dims(level: &HexLevel, dims: &Dims, full: bool) -> Dims {
+fn child_dims(level: &HexLevel, dims: &Dims) -> Dims {
     let mut vertex = Vec::with_capacity(Children::of(level).vertices);
     vertex.extend_from_slice(&dims.vertex);
     vertex.extend_from_slice(&dims.edge);
     vertex.extend_from_slice(&dims.face);
     vertex.resize(vertex.len() + level.hexes.len(), 3);
-    if !full {
-        return Dims {
-            vertex,
-            ..Dims::default()
-        };
-    }
     let mut edge: Vec<u8> = dims.edge.iter().flat_map(|&d| [d, d]).collect();
     edge.extend(dims.face.iter().flat_map(|&d| [d; 4]));
     edge.resize(edge.len() + 6 * level.hexes.len(), 3);
@@ -285,43 +279,46 @@ fn child_dims(level: &HexLevel, dims: &Dims, full: bool) -> Dims {
     Dims { vertex, edge, face }
 }
 
-/// Checks 32-bit indices (vertices, edges, faces, incidence items `12 ·
-/// hex + local edge`) and the bytes the largest step (the last) needs: the
-/// parent level's topology and incidences, the child centroids of one
-/// plane, the parent's and the child's values, the child's hexes and
-/// dimensions.
+/// Checks 32-bit indices (every level's vertices; the edges, faces and
+/// incidence items `12 · hex + local edge` of the levels built whole, all
+/// but the last two) and the bytes the largest step (the last) needs: the
+/// values of the last two levels in every plane, the last level's hexes,
+/// and the topology, incidences and dimensions of the level it reads.
 fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
-    let (mut v, mut e, mut f, mut c) = (
-        mesh.num_vertices() as u128,
-        12 * mesh.num_hexes() as u128,
-        6 * mesh.num_hexes() as u128,
-        mesh.num_hexes() as u128,
-    );
-    let mut bytes = 0u128;
-    for l in 0..levels {
-        let (v2, e2, f2, c2) = (v + e + f + c, 2 * e + 4 * f + 6 * c, 4 * f + 12 * c, 8 * c);
-        let max = u32::MAX as u128;
-        if v2 >= max || e2 >= max || f2 >= max || 12 * c >= max {
+    let c0 = mesh.num_hexes() as u128;
+    // Vertices, edges, faces and hexes per level (level 0's edges and
+    // faces bounded by 12 and 6 per hex).
+    let mut counts = vec![(mesh.num_vertices() as u128, 12 * c0, 6 * c0, c0)];
+    for _ in 0..levels {
+        let (v, e, f, c) = counts[counts.len() - 1];
+        counts.push((v + e + f + c, 2 * e + 4 * f + 6 * c, 4 * f + 12 * c, 8 * c));
+    }
+    let max = u32::MAX as u128;
+    for (l, &(v, e, f, c)) in counts.iter().enumerate().skip(1) {
+        let built = l + 2 <= levels;
+        if v >= max || (built && (e >= max || f >= max || 12 * c >= max)) {
             return Err(Error::new(
                 ErrorKind::OutOfMemory,
                 format!(
-                    "{levels} levels of {} hexes make {v2} vertices, {e2} edges and {f2} faces \
-                     at level {}: more than 32-bit indices hold",
+                    "{levels} levels of {} hexes make {v} vertices, {e} edges and {f} faces \
+                     at level {l}: more than 32-bit indices hold",
                     mesh.num_hexes(),
-                    l + 1
                 ),
             ));
         }
-        let s = stride as u128;
-        let step = v2 * (8 * s + 1)
-            + c2 * 32
-            + v * 8 * s
-            + e * (8 + 4 * 4)
-            + f * (32 + 4 * 2)
-            + c * (32 + 48 + 24 + 4 * 26 + 8 * 8 * 3);
-        bytes = bytes.max(step);
-        (v, e, f, c) = (v2, e2, f2, c2);
     }
+    if levels == 0 {
+        return Ok(());
+    }
+    let ((v, ..), (vl, _, _, cl)) = (counts[levels - 1], counts[levels]);
+    let (vg, eg, fg, cg) = counts[levels.saturating_sub(2)];
+    let s = stride as u128;
+    let bytes = (vl + v) * 8 * s
+        + cl * 32
+        + cg * (32 + 48 + 24 + 4 * 26)
+        + eg * (8 + 4 + 1)
+        + fg * (32 + 4 + 1)
+        + vg * (4 + 1);
     let limit = physical_memory();
     if bytes > limit {
         return Err(Error::new(
@@ -379,33 +376,42 @@ pub fn subdivide_hex(
 }
 
 fn run(mesh: &HexMesh, levels: usize, tags: &HexTags, options: &MlcsOptions) -> Result<HexMesh> {
-    let (mut level, face_cells) = link(mesh.num_vertices(), mesh.hexes())?;
-    let mut dims = base_dims(mesh, &level, &face_cells, tags, options)?;
-    // Positions and each attribute are planes of rows, subdivided with the
-    // same incidences and weights.
+    let (level0, face_cells) = link(mesh.num_vertices(), mesh.hexes())?;
+    let dims0 = base_dims(mesh, &level0, &face_cells, tags, options)?;
+    if levels == 0 {
+        return Ok(mesh.clone());
+    }
+    // Positions and each attribute are planes of rows, moved with the same
+    // weights. Step 0 reads level 0's cells' corners; step l ≥ 1 reads
+    // the lattices of level l − 1's cells split once (step::step_plane).
     let mut positions = mesh.positions().to_vec();
     let mut attributes: Vec<Vec<[f64; 1]>> = mesh
         .attributes()
         .iter()
         .map(|a| a.values.iter().map(|&x| [x]).collect())
         .collect();
-    for l in 0..levels {
-        let full = l + 1 < levels;
-        if options.smooth {
-            let around = Around::new(&level, &dims);
-            positions = smooth_plane(&level, &dims, &around, &positions);
-            for a in &mut attributes {
-                *a = smooth_plane(&level, &dims, &around, a);
-            }
-        } else {
-            positions = split_plane(&level, &positions);
-            for a in &mut attributes {
-                *a = split_plane(&level, a);
-            }
-        }
-        dims = child_dims(&level, &dims, full);
-        level = refine(&level, full);
+    let (mut g, mut dims) = (level0, dims0);
+    let mut around = options.smooth.then(|| Around::new(&g, &dims));
+    positions = step_plane::<3, 2>(&g, &dims, around.as_ref(), &positions);
+    for a in &mut attributes {
+        *a = step_plane::<1, 2>(&g, &dims, around.as_ref(), a);
     }
+    for l in 1..levels {
+        positions = step_plane::<3, 3>(&g, &dims, around.as_ref(), &positions);
+        for a in &mut attributes {
+            *a = step_plane::<1, 3>(&g, &dims, around.as_ref(), a);
+        }
+        if l + 1 < levels {
+            dims = child_dims(&g, &dims);
+            g = refine(&g, true);
+            around = options.smooth.then(|| Around::new(&g, &dims));
+        }
+    }
+    let hexes = if levels == 1 {
+        refine(&g, false).hexes
+    } else {
+        refine_twice(&g)
+    };
     let attributes = mesh
         .attributes()
         .iter()
@@ -415,9 +421,5 @@ fn run(mesh: &HexMesh, levels: usize, tags: &HexTags, options: &MlcsOptions) -> 
             values: values.into_flattened(),
         })
         .collect();
-    Ok(HexMesh::from_parts_unchecked(
-        positions,
-        level.hexes,
-        attributes,
-    ))
+    Ok(HexMesh::from_parts_unchecked(positions, hexes, attributes))
 }

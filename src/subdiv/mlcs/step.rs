@@ -1,23 +1,35 @@
-//! One MLCS step on values, written straight into the child level's rows
-//! by gathering: every child cell's centroid is made once from its parent's
-//! corners ([`cube_child_centroids`]), and every new vertex takes the mean
-//! of the centroids of the children of dimension-d parent cells around its
-//! parent element, d its dimension (the dimension rule), through the
-//! parent level's incidences. No split mesh is materialised: the children
-//! are known from the parent structurally.
+//! One MLCS step (or plain split) on values, gathered straight into the
+//! child level's rows from the grandparent level's structure: no split
+//! mesh, no child-cell centroids and no incidences of the parent level are
+//! made.
+//!
+//! Every new vertex lies inside exactly one element (vertex, edge, face,
+//! cell) of a coarser level G whose cells ("cubes") carry a lattice of the
+//! current values: G is the current level itself for the first step (the
+//! lattice is a cell's corners, `M = 2`) and the level before it for later
+//! steps (the lattice is a cell split once, `M = 3`). A vertex of
+//! dimension d (its G element's) averages the child-cell centroids of the
+//! dimension-d d-cells around it (the dimension rule); those cells are
+//! children of the dimension-d d-cubes of G around its element, so each
+//! cube contributes the separable [`AxisRule`] seen through the element's
+//! frame, and the sums over the cubes are divided by the cells counted.
+//! The split is the same machinery with each element seen only through
+//! itself and the split's [`AxisRule`].
 
 use rayon::prelude::*;
 
 use super::Dims;
-use crate::subdiv::dimension_rule::{centroid, cube_child_centroids, mean_of, Row};
-use crate::subdiv::hex::tables::{HEX_EDGES, HEX_FACES};
-use crate::subdiv::hex::{Children, HexLevel};
-use crate::subdiv::topology::{collected, filled};
+use crate::subdiv::dimension_rule::{AxisRule, Row};
+use crate::subdiv::hex::frames::Frame;
+use crate::subdiv::hex::tables::{Point, SPLIT};
+use crate::subdiv::hex::{HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER};
+use crate::subdiv::topology::filled;
 use crate::tet::link::as_atomic;
 use std::sync::atomic::Ordering::Relaxed;
 
-/// VTK corner index → bit order (x + 2y + 4z): corners 2, 3 and 6, 7 swap.
-const BIT_ORDER: [usize; 8] = [0, 1, 3, 2, 4, 5, 7, 6];
+/// Lattice index (x + 2y + 4z) of a cell's corners → VTK corner: 2, 3 and
+/// 6, 7 swap.
+const BIT_CORNER: [usize; 8] = [0, 1, 3, 2, 4, 5, 7, 6];
 
 /// Rows of a compressed incidence: row `r` is
 /// `items[offsets[r]..offsets[r + 1]]`, each item `K · cell + local`.
@@ -68,7 +80,7 @@ impl Incidence {
     }
 }
 
-/// The parent level's incidences the gather reads.
+/// The incidences of G the gather reads.
 pub(super) struct Around {
     /// Vertex → `8 · hex + corner`.
     vertex_hexes: Incidence,
@@ -114,146 +126,479 @@ impl Around {
     }
 }
 
-/// Child-cell centroids of `cells` (2^d parent corner rows of `values`
-/// each, in bit order), `N = 2^d` rows per cell in bit order.
-fn centroids<const S: usize, const N: usize>(
-    values: &[Row<S>],
-    d: usize,
-    cells: impl IndexedParallelIterator<Item = [u32; N]>,
-) -> Vec<Row<S>> {
-    let per_cell = cells.map(|corners| {
-        let mut rows = corners.map(|v| values[v as usize]);
-        cube_child_centroids(&mut rows, d);
-        rows
-    });
-    collected(&[], per_cell).into_flattened()
+/// The values of G's cubes' lattices: rows of the current level.
+struct Lattices<'a, const M: usize> {
+    g: &'a HexLevel,
+    /// The split tables' lattice points.
+    point: &'static [Point; 27],
+    /// The current level's first edge-midpoint, face-centre and
+    /// cell-centre vertex (M = 3).
+    e0: u32,
+    f0: u32,
+    c0: u32,
 }
 
-/// One smoothing step of one plane of values (`S` channels per vertex):
-/// the child level's rows from `level`'s `values` and dimensions.
-pub(super) fn smooth_plane<const S: usize>(
-    level: &HexLevel,
+impl<const M: usize> Lattices<'_, M> {
+    /// Hex `h`'s lattice point `p` (`x + M·y + M²·z`).
+    #[inline]
+    fn hex(&self, h: usize, p: usize) -> u32 {
+        let g = self.g;
+        if M == 2 {
+            return g.hexes[h][BIT_CORNER[p]];
+        }
+        match self.point[p] {
+            Point::Corner(i) => g.hexes[h][i as usize],
+            Point::Edge(e) => self.e0 + g.cell_edges[h][e as usize],
+            Point::Face(f) => self.f0 + g.cell_faces[h][f as usize],
+            Point::Cell => self.c0 + h as u32,
+        }
+    }
+
+    /// Face `f`'s lattice point `p` (`x + M·y`, corner k of the face at
+    /// quad bits k).
+    #[inline]
+    fn quad(&self, f: usize, p: usize) -> u32 {
+        let (q, fe) = (&self.g.faces[f], &self.g.face_edges[f]);
+        if M == 2 {
+            return q[[0, 1, 3, 2][p]];
+        }
+        match p {
+            0 => q[0],
+            2 => q[1],
+            8 => q[2],
+            6 => q[3],
+            1 => self.e0 + fe[0],
+            5 => self.e0 + fe[1],
+            7 => self.e0 + fe[2],
+            3 => self.e0 + fe[3],
+            _ => self.f0 + f as u32,
+        }
+    }
+
+    /// Edge `e`'s lattice point `p`, from its first vertex.
+    #[inline]
+    fn segment(&self, e: usize, p: usize) -> u32 {
+        let [a, b] = self.g.edges[e];
+        match (p, M) {
+            (0, _) => a,
+            (1, 3) => self.e0 + e as u32,
+            _ => b,
+        }
+    }
+}
+
+/// The normal layers of a visit: lattice offsets and weights (the layers
+/// of zero weight left out), `D − K` normals.
+#[inline(always)]
+fn layers<const K: usize, const D: usize>(
+    rule: &AxisRule,
+    strides: &[i32; 3],
+) -> ([(i32, f64); 8], usize) {
+    let mut out = [(0i32, 0.0f64); 8];
+    let mut n = 0;
+    for j in 0..1usize << (D - K) {
+        let mut off = 0;
+        let mut w = 1.0;
+        for b in 0..D - K {
+            let bit = (j >> b) & 1;
+            off += bit as i32 * strides[K + b];
+            w *= rule.normal[bit];
+        }
+        if w != 0.0 {
+            out[n] = (off, w);
+            n += 1;
+        }
+    }
+    (out, n)
+}
+
+/// The weighted sum of the layers at lattice index `base`.
+#[inline(always)]
+fn layered<const S: usize>(
+    base: i32,
+    layers: &[(i32, f64)],
+    id: &impl Fn(usize) -> u32,
+    values: &[Row<S>],
+) -> Row<S> {
+    let mut acc = [0.0; S];
+    for &(off, w) in layers {
+        let r = &values[id((base + off) as usize) as usize];
+        for c in 0..S {
+            acc[c] += w * r[c];
+        }
+    }
+    acc
+}
+
+/// What one cube's lattice (points `id(p)` of `values`) adds at a vertex
+/// of G seen through `frame` (no tangents, `D` normals) under `rule`.
+#[inline(always)]
+fn corner_visit<const S: usize, const M: usize, const D: usize>(
+    rule: &AxisRule,
+    frame: &Frame,
+    id: impl Fn(usize) -> u32,
+    values: &[Row<S>],
+) -> Row<S> {
+    let (origin, strides) = frame.strides(M as i32);
+    let (l, n) = layers::<0, D>(rule, &strides);
+    layered(origin, &l[..n], &id, values)
+}
+
+/// The sums one cube's lattice (points `id(p)` of `values`) adds at the
+/// new points inside an element of dimension `K ≥ 1` (`(2M − 3)^K` of
+/// them, frame order), the cube of dimension `D` seen through `frame`
+/// under `rule`; returns the number of child cells counted.
+#[inline(always)]
+fn visit<const S: usize, const M: usize, const K: usize, const D: usize>(
+    rule: &AxisRule,
+    frame: &Frame,
+    id: impl Fn(usize) -> u32,
+    values: &[Row<S>],
+    sum: &mut [Row<S>; 27],
+) -> f64 {
+    let (origin, strides) = frame.strides(M as i32);
+    let (l, nl) = layers::<K, D>(rule, &strides);
+    let layers = &l[..nl];
+    // Reduce the normals onto the element's M^K lattice points.
+    let points = M.pow(K as u32);
+    let mut grid = [[0.0; S]; 27];
+    for (i, cell) in grid.iter_mut().enumerate().take(points) {
+        let t = [i % M, i / M % M, i / (M * M)];
+        let mut base = origin;
+        for a in 0..K {
+            base += t[a] as i32 * strides[a];
+        }
+        *cell = layered(base, layers, &id, values);
+    }
+    if M == 2 {
+        // One new point: the tangent weights' product over all points.
+        for (i, cell) in grid.iter().enumerate().take(points) {
+            let mut w = 1.0;
+            for a in 0..K {
+                w *= rule.tangent[0][(i >> a) & 1];
+            }
+            for c in 0..S {
+                sum[0][c] += w * cell[c];
+            }
+        }
+    } else {
+        // Apply the tangent rows along each axis in turn (3 → 3 points).
+        for a in 0..K {
+            let st = 3usize.pow(a as u32);
+            for i in (0..points).filter(|i| (i / st).is_multiple_of(3)) {
+                let v = [grid[i], grid[i + st], grid[i + 2 * st]];
+                for (o, row) in rule.tangent.iter().enumerate() {
+                    for c in 0..S {
+                        grid[i + o * st][c] =
+                            row[0] * v[0][c] + row[1] * v[1][c] + row[2] * v[2][c];
+                    }
+                }
+            }
+        }
+        for (s, cell) in sum.iter_mut().zip(&grid).take(points) {
+            for c in 0..S {
+                s[c] += cell[c];
+            }
+        }
+    }
+    rule.count.powi(K as i32)
+}
+
+/// Divides the first `n` sums by `count`.
+#[inline]
+fn divide<const S: usize>(sum: &mut [Row<S>; 27], n: usize, count: f64) {
+    let w = 1.0 / count;
+    for r in &mut sum[..n] {
+        for x in r {
+            *x *= w;
+        }
+    }
+}
+
+/// One step's evaluation of G's elements.
+struct Step<'a, const S: usize, const M: usize> {
+    lat: Lattices<'a, M>,
+    dims: &'a Dims,
+    /// G's incidences when smoothing; none for the plain split.
+    around: Option<&'a Around>,
+    values: &'a [Row<S>],
+    rule: AxisRule,
+}
+
+impl<const S: usize, const M: usize> Step<'_, S, M> {
+    /// New points per tangent axis.
+    const NEW: usize = 2 * M - 3;
+
+    /// Vertex `v`'s new value.
+    fn vertex(&self, v: usize) -> Row<S> {
+        let (lat, rule, values) = (&self.lat, &self.rule, self.values);
+        let mut sum = [0.0; S];
+        let mut n = 0usize;
+        let mut add = |r: Row<S>| {
+            for c in 0..S {
+                sum[c] += r[c];
+            }
+            n += 1;
+        };
+        match self.around.map(|a| (a, self.dims.vertex[v])) {
+            Some((a, 3)) => {
+                for &i in a.vertex_hexes.row(v) {
+                    let (h, c) = ((i / 8) as usize, (i % 8) as usize);
+                    let f = Frame::hex_corner(c);
+                    add(corner_visit::<S, M, 3>(rule, &f, |p| lat.hex(h, p), values));
+                }
+            }
+            Some((a, 2)) => {
+                for &i in a.vertex_quads.row(v) {
+                    let q = a.quads[(i / 4) as usize] as usize;
+                    let f = Frame::quad_corner((i % 4) as usize);
+                    add(corner_visit::<S, M, 2>(
+                        rule,
+                        &f,
+                        |p| lat.quad(q, p),
+                        values,
+                    ));
+                }
+            }
+            Some((a, 1)) => {
+                for &i in a.vertex_segments.row(v) {
+                    let e = a.segments[(i / 2) as usize] as usize;
+                    let f = Frame::segment_end((i % 2) as usize);
+                    add(corner_visit::<S, M, 1>(
+                        rule,
+                        &f,
+                        |p| lat.segment(e, p),
+                        values,
+                    ));
+                }
+            }
+            _ => {}
+        }
+        if n == 0 {
+            // Corners, the split, and vertices no cell of their dimension
+            // holds stay.
+            return self.values[v];
+        }
+        let w = 1.0 / n as f64;
+        sum.map(|x| x * w)
+    }
+
+    /// Edge `e`'s new values, from its first vertex.
+    fn edge(&self, e: usize) -> [Row<S>; 27] {
+        let g = self.lat.g;
+        let first = g.edges[e][0];
+        let mut sum = [[0.0; S]; 27];
+        let mut n = 0.0;
+        match self.around.map(|a| (a, self.dims.edge[e])) {
+            Some((a, 3)) => {
+                for &i in a.edge_hexes.row(e) {
+                    let (h, le) = ((i / 12) as usize, (i % 12) as usize);
+                    let frame = Frame::hex_edge(&g.hexes[h], le, first);
+                    n += visit::<S, M, 1, 3>(
+                        &self.rule,
+                        &frame,
+                        |p| self.lat.hex(h, p),
+                        self.values,
+                        &mut sum,
+                    );
+                }
+            }
+            Some((a, 2)) => {
+                for &i in a.edge_quads.row(e) {
+                    let f = a.quads[(i / 4) as usize] as usize;
+                    let frame = Frame::quad_edge(&g.faces[f], (i % 4) as usize, first);
+                    n += visit::<S, M, 1, 2>(
+                        &self.rule,
+                        &frame,
+                        |p| self.lat.quad(f, p),
+                        self.values,
+                        &mut sum,
+                    );
+                }
+            }
+            // A crease edge, and the split: the edge's own lattice.
+            _ => {
+                n += visit::<S, M, 1, 1>(
+                    &self.rule,
+                    &Frame::cube(1),
+                    |p| self.lat.segment(e, p),
+                    self.values,
+                    &mut sum,
+                )
+            }
+        }
+        divide(&mut sum, Self::NEW, n);
+        sum
+    }
+
+    /// Face `f`'s new values, in its frame.
+    fn face(&self, f: usize) -> [Row<S>; 27] {
+        let g = self.lat.g;
+        let mut sum = [[0.0; S]; 27];
+        let mut n = 0.0;
+        match self.around.map(|a| (a, self.dims.face[f])) {
+            Some((a, 3)) => {
+                for &i in a.face_hexes.row(f) {
+                    let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
+                    let frame = Frame::hex_face(&g.hexes[h], lf, &g.faces[f]);
+                    n += visit::<S, M, 2, 3>(
+                        &self.rule,
+                        &frame,
+                        |p| self.lat.hex(h, p),
+                        self.values,
+                        &mut sum,
+                    );
+                }
+            }
+            // A boundary or crease face, and the split: its own lattice.
+            _ => {
+                n += visit::<S, M, 2, 2>(
+                    &self.rule,
+                    &Frame::cube(2),
+                    |p| self.lat.quad(f, p),
+                    self.values,
+                    &mut sum,
+                )
+            }
+        }
+        divide(&mut sum, Self::NEW * Self::NEW, n);
+        sum
+    }
+
+    /// Hex `h`'s new values, in its frame.
+    fn cell(&self, h: usize) -> [Row<S>; 27] {
+        let mut sum = [[0.0; S]; 27];
+        let n = visit::<S, M, 3, 3>(
+            &self.rule,
+            &Frame::cube(3),
+            |p| self.lat.hex(h, p),
+            self.values,
+            &mut sum,
+        );
+        divide(&mut sum, Self::NEW.pow(3), n);
+        sum
+    }
+}
+
+/// One step of one plane of values (`S` channels per vertex): the next
+/// level's rows from the current level's `values`, smoothed by G's `dims`
+/// and incidences `around` (none: the plain split). G is the current
+/// level for `M = 2` and its parent for `M = 3`. The rows are numbered as
+/// the split numbers the next level's vertices.
+pub(super) fn step_plane<const S: usize, const M: usize>(
+    g: &HexLevel,
     dims: &Dims,
-    around: &Around,
+    around: Option<&Around>,
     values: &[Row<S>],
 ) -> Vec<Row<S>> {
-    let ch = Children::of(level);
-    // Hex children in bit order; quad children in bit order of the face
-    // cycle (corners 0, 1, 3, 2); segment children in end order.
-    let hexes = level.hexes.par_iter().map(|h| BIT_ORDER.map(|i| h[i]));
-    let hex_c = centroids(values, 3, hexes);
-    let quads = around.quads.par_iter().map(|&f| {
-        let q = level.faces[f as usize];
-        [q[0], q[1], q[3], q[2]]
-    });
-    let quad_c = centroids(values, 2, quads);
-    let segs = around.segments.par_iter().map(|&e| level.edges[e as usize]);
-    let seg_c = centroids(values, 1, segs);
-    let hex_row = |h: u32, corner: usize| &hex_c[8 * h as usize + BIT_ORDER[corner]];
-    const QUAD_BITS: [usize; 4] = [0, 1, 3, 2];
-    let quad_row = |q: u32, k: usize| &quad_c[4 * q as usize + QUAD_BITS[k]];
-    let seg_row = |s: u32, end: usize| &seg_c[2 * s as usize + end];
-    let mut out = filled(ch.vertices, [0.0; S]);
-    let (old, rest) = out.split_at_mut(ch.edge0 as usize);
-    let (on_edges, rest) = rest.split_at_mut(level.edges.len());
-    let (on_faces, on_cells) = rest.split_at_mut(level.faces.len());
-    old.par_iter_mut()
+    let (nv, ne, nf, nh) = (g.num_vertices, g.edges.len(), g.faces.len(), g.hexes.len());
+    let rule = if around.is_some() {
+        AxisRule::smoothing(M)
+    } else {
+        AxisRule::split(M)
+    };
+    let e0 = nv as u32;
+    let step = Step::<S, M> {
+        lat: Lattices {
+            g,
+            point: &SPLIT.point,
+            e0,
+            f0: e0 + ne as u32,
+            c0: e0 + (ne + nf) as u32,
+        },
+        dims,
+        around,
+        values,
+        rule,
+    };
+    const MIN: usize = 256;
+    // The first four blocks: G's vertices, then one new vertex per edge,
+    // face and cell of G (M = 2), or the vertices of the current level
+    // (M = 3).
+    let mut out = filled(
+        if M == 2 {
+            nv + ne + nf + nh
+        } else {
+            let (v1, e1, f1) = (
+                nv + ne + nf + nh,
+                2 * ne + 4 * nf + 6 * nh,
+                4 * nf + 12 * nh,
+            );
+            v1 + e1 + f1 + 8 * nh
+        },
+        [0.0; S],
+    );
+    let (on_v, rest) = out.split_at_mut(nv);
+    let (on_e, rest) = rest.split_at_mut(ne);
+    let (on_f, rest) = rest.split_at_mut(nf);
+    let (on_c, rest) = rest.split_at_mut(nh);
+    on_v.par_iter_mut()
         .enumerate()
-        .with_min_len(1024)
-        .for_each(|(v, row)| {
-            let n = match dims.vertex[v] {
-                3 => mean_of(
-                    row,
-                    around
-                        .vertex_hexes
-                        .row(v)
-                        .iter()
-                        .map(|&i| hex_row(i / 8, (i % 8) as usize)),
-                ),
-                2 => mean_of(
-                    row,
-                    around
-                        .vertex_quads
-                        .row(v)
-                        .iter()
-                        .map(|&i| quad_row(i / 4, (i % 4) as usize)),
-                ),
-                1 => mean_of(
-                    row,
-                    around
-                        .vertex_segments
-                        .row(v)
-                        .iter()
-                        .map(|&i| seg_row(i / 2, (i % 2) as usize)),
-                ),
-                _ => 0,
-            };
-            if n == 0 {
-                // Corners, and vertices no cell of their dimension holds
-                // (unused by any hex), stay.
-                *row = values[v];
+        .with_min_len(MIN)
+        .for_each(|(v, row)| *row = step.vertex(v));
+    if M == 2 {
+        on_e.par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(e, row)| *row = step.edge(e)[0]);
+        on_f.par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(f, row)| *row = step.face(f)[0]);
+        on_c.par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(h, row)| *row = step.cell(h)[0]);
+        return out;
+    }
+    // M = 3: the current level's new vertices follow, in its numbering:
+    // edge halves, face-inner and cell-inner edges, face quarters,
+    // cell-inner faces, child cells.
+    let (halves, rest) = rest.split_at_mut(2 * ne);
+    let (face_edges, rest) = rest.split_at_mut(4 * nf);
+    let (cell_edges, rest) = rest.split_at_mut(6 * nh);
+    let (quarters, rest) = rest.split_at_mut(4 * nf);
+    let (cell_faces, children) = rest.split_at_mut(12 * nh);
+    on_e.par_iter_mut()
+        .zip(halves.par_chunks_mut(2))
+        .enumerate()
+        .with_min_len(MIN)
+        .for_each(|(e, (mid, half))| {
+            let r = step.edge(e);
+            (half[0], *mid, half[1]) = (r[0], r[1], r[2]);
+        });
+    on_f.par_iter_mut()
+        .zip(face_edges.par_chunks_mut(4))
+        .zip(quarters.par_chunks_mut(4))
+        .enumerate()
+        .with_min_len(MIN)
+        .for_each(|(f, ((centre, inner), quarter))| {
+            let r = step.face(f);
+            *centre = r[4];
+            for k in 0..4 {
+                inner[k] = r[FACE_INNER_EDGE[k]];
+                quarter[k] = r[FACE_QUARTER[k]];
             }
         });
-    on_edges
-        .par_iter_mut()
+    let cp = &*CELL_POINTS;
+    on_c.par_iter_mut()
+        .zip(cell_edges.par_chunks_mut(6))
+        .zip(cell_faces.par_chunks_mut(12))
+        .zip(children.par_chunks_mut(8))
         .enumerate()
-        .with_min_len(1024)
-        .for_each(|(e, row)| {
-            match dims.edge[e] {
-                3 => {
-                    let hexes = around.edge_hexes.row(e).iter();
-                    mean_of(
-                        row,
-                        hexes.flat_map(|&i| {
-                            HEX_EDGES[(i % 12) as usize].map(|c| hex_row(i / 12, c))
-                        }),
-                    );
-                }
-                2 => {
-                    let quads = around.edge_quads.row(e).iter();
-                    mean_of(
-                        row,
-                        quads.flat_map(|&i| {
-                            let (q, k) = (i / 4, (i % 4) as usize);
-                            [quad_row(q, k), quad_row(q, (k + 1) % 4)]
-                        }),
-                    );
-                }
-                // A crease edge's two halves: their centroids' mean is the midpoint.
-                _ => *row = centroid(values, &level.edges[e]),
+        .with_min_len(MIN)
+        .for_each(|(h, (((centre, edges), faces), kids))| {
+            let r = step.cell(h);
+            *centre = r[13];
+            for (o, &i) in edges.iter_mut().zip(&cp.inner_edge) {
+                *o = r[i];
+            }
+            for (o, &i) in faces.iter_mut().zip(&cp.inner_face) {
+                *o = r[i];
+            }
+            for (o, &i) in kids.iter_mut().zip(&cp.child) {
+                *o = r[i];
             }
         });
-    on_faces
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(f, row)| {
-            if dims.face[f] == 3 {
-                let hexes = around.face_hexes.row(f).iter();
-                mean_of(
-                    row,
-                    hexes.flat_map(|&i| HEX_FACES[(i % 6) as usize].map(|c| hex_row(i / 6, c))),
-                );
-            } else {
-                // A dimension-2 face's four quarters: their centroids' mean is
-                // the face centroid.
-                *row = centroid(values, &level.faces[f]);
-            }
-        });
-    // A hex's eight children: their centroids' mean is its centroid.
-    on_cells
-        .par_iter_mut()
-        .zip(level.hexes.par_iter())
-        .with_min_len(1024)
-        .for_each(|(row, h)| *row = centroid(values, h));
     out
-}
-
-/// One plain split (no smoothing) of one plane of values: the parent's
-/// rows, then edge midpoints, face centroids and cell centroids.
-pub(super) fn split_plane<const S: usize>(level: &HexLevel, values: &[Row<S>]) -> Vec<Row<S>> {
-    let edges = level.edges.par_iter().map(|e| centroid(values, e));
-    let faces = level.faces.par_iter().map(|f| centroid(values, f));
-    let cells = level.hexes.par_iter().map(|h| centroid(values, h));
-    collected(values, edges.chain(faces).chain(cells))
 }
