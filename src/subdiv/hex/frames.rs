@@ -8,6 +8,8 @@
 //! edge runs from its first vertex, a face from its vertex 0 toward its
 //! vertices 1 and 3.
 
+use std::sync::LazyLock;
+
 use super::tables::{CORNER_BITS, HEX_EDGES, HEX_FACES};
 
 /// A quad's corners in cycle order as cube corner bits.
@@ -15,17 +17,15 @@ const QUAD_BITS: [[u8; 3]; 4] = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]];
 
 /// An element's frame in a d-cube.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Frame {
+struct Frame {
     /// Corner bits of the origin.
     origin: [u8; 3],
     /// The cube axis of each frame axis, tangents first.
     axis: [u8; 3],
     /// +1 or −1: the direction along it.
     sign: [i8; 3],
-    /// How many frame axes are tangents (the element's dimension).
-    pub tangents: usize,
     /// The cube's dimension.
-    pub dims: usize,
+    dims: usize,
 }
 
 impl Frame {
@@ -36,7 +36,6 @@ impl Frame {
             origin,
             axis: [0; 3],
             sign: [1; 3],
-            tangents: toward.len(),
             dims: d,
         };
         let mut used = [false; 3];
@@ -57,30 +56,30 @@ impl Frame {
     }
 
     /// The d-cube's own frame: origin corner 0, tangents +x, +y, +z.
-    pub(crate) fn cube(d: usize) -> Frame {
+    fn cube(d: usize) -> Frame {
         const UNIT: [[u8; 3]; 3] = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
         Frame::new(d, [0; 3], &UNIT[..d])
     }
 
     /// The frame of hex corner `c`.
-    pub(crate) fn hex_corner(c: usize) -> Frame {
+    fn hex_corner(c: usize) -> Frame {
         Frame::new(3, CORNER_BITS[c], &[])
     }
 
-    /// The frame of local edge `le` of `hex`, running from vertex `first`.
-    pub(crate) fn hex_edge(hex: &[u32; 8], le: usize, first: u32) -> Frame {
-        let [a, b] = HEX_EDGES[le];
-        let (o, t) = if hex[a] == first { (a, b) } else { (b, a) };
-        Frame::new(3, CORNER_BITS[o], &[CORNER_BITS[t]])
+    /// The frame of local edge `le` running from its corner `end`
+    /// (0 or 1) of [`HEX_EDGES`].
+    fn hex_edge(le: usize, end: usize) -> Frame {
+        let e = HEX_EDGES[le];
+        Frame::new(3, CORNER_BITS[e[end]], &[CORNER_BITS[e[1 - end]]])
     }
 
-    /// The frame of local face `lf` of `hex`, whose vertices in the mesh's
-    /// order are `face`.
-    pub(crate) fn hex_face(hex: &[u32; 8], lf: usize, face: &[u32; 4]) -> Frame {
+    /// The frame of local face `lf` from its corner position `s` in
+    /// [`HEX_FACES`], tangent u toward position s + 1 (s − 1 if
+    /// `backward`), v the other way.
+    fn hex_face(lf: usize, s: usize, backward: usize) -> Frame {
         let c = HEX_FACES[lf];
-        let s = (0..4).find(|&s| hex[c[s]] == face[0]).unwrap_or(0);
         let (next, prev) = (c[(s + 1) % 4], c[(s + 3) % 4]);
-        let (u, v) = if hex[next] == face[1] {
+        let (u, v) = if backward == 0 {
             (next, prev)
         } else {
             (prev, next)
@@ -89,27 +88,25 @@ impl Frame {
     }
 
     /// The frame of corner `k` of a quad.
-    pub(crate) fn quad_corner(k: usize) -> Frame {
+    fn quad_corner(k: usize) -> Frame {
         Frame::new(2, QUAD_BITS[k], &[])
     }
 
-    /// The frame of edge `k` (from corner `k` to `k + 1`) of quad `face`,
-    /// running from vertex `first`.
-    pub(crate) fn quad_edge(face: &[u32; 4], k: usize, first: u32) -> Frame {
-        let (a, b) = (k, (k + 1) % 4);
-        let (o, t) = if face[a] == first { (a, b) } else { (b, a) };
-        Frame::new(2, QUAD_BITS[o], &[QUAD_BITS[t]])
+    /// The frame of quad edge `k` (corner k to k + 1) running from its
+    /// corner `end` (0: k, 1: k + 1).
+    fn quad_edge(k: usize, end: usize) -> Frame {
+        let c = [k, (k + 1) % 4];
+        Frame::new(2, QUAD_BITS[c[end]], &[QUAD_BITS[c[1 - end]]])
     }
 
     /// The frame of end `end` (0 or 1) of a segment.
-    pub(crate) fn segment_end(end: usize) -> Frame {
+    fn segment_end(end: usize) -> Frame {
         Frame::new(1, [end as u8, 0, 0], &[])
     }
 
     /// The origin's lattice index (`x + n·y + n²·z`) and the signed lattice
     /// strides of the frame axes, in a lattice of `n` points per axis.
-    #[inline]
-    pub(crate) fn strides(&self, n: i32) -> (i32, [i32; 3]) {
+    fn strides(&self, n: i32) -> Strides {
         let pow = [1, n, n * n];
         let origin = (0..self.dims)
             .map(|a| i32::from(self.origin[a]) * (n - 1) * pow[a])
@@ -123,20 +120,78 @@ impl Frame {
         });
         (origin, strides)
     }
+}
 
-    /// The frame coordinates of lattice point `p` (cube coordinates in
-    /// `0..n`).
-    #[inline]
-    pub(crate) fn coordinates(&self, n: i32, p: [i32; 3]) -> [i32; 3] {
-        std::array::from_fn(|t| {
-            if t >= self.dims {
-                return 0;
-            }
-            let a = self.axis[t] as usize;
-            let o = i32::from(self.origin[a]) * (n - 1);
-            i32::from(self.sign[t]) * (p[a] - o)
-        })
+/// A frame in a lattice: the origin's index and the signed strides of the
+/// frame axes (tangents, then normals; unused axes 0).
+pub(crate) type Strides = (i32, [i32; 3]);
+
+/// Every element frame of a hex, a quad and a segment in a lattice of `n`
+/// points per axis, indexed by orientation (see the `*_orientation`
+/// functions).
+pub(crate) struct FrameTable {
+    pub hex_corner: [Strides; 8],
+    /// By local edge and end it runs from.
+    pub hex_edge: [[Strides; 2]; 12],
+    /// By local face, origin position and direction.
+    pub hex_face: [[[Strides; 2]; 4]; 6],
+    pub quad_corner: [Strides; 4],
+    /// By quad edge and end it runs from.
+    pub quad_edge: [[Strides; 2]; 4],
+    pub segment_end: [Strides; 2],
+    /// The d-cube's own frame, by d (index 0 unused).
+    pub cube: [Strides; 4],
+}
+
+impl FrameTable {
+    fn new(n: i32) -> FrameTable {
+        use std::array::from_fn;
+        FrameTable {
+            hex_corner: from_fn(|c| Frame::hex_corner(c).strides(n)),
+            hex_edge: from_fn(|le| from_fn(|end| Frame::hex_edge(le, end).strides(n))),
+            hex_face: from_fn(|lf| {
+                from_fn(|s| from_fn(|back| Frame::hex_face(lf, s, back).strides(n)))
+            }),
+            quad_corner: from_fn(|k| Frame::quad_corner(k).strides(n)),
+            quad_edge: from_fn(|k| from_fn(|end| Frame::quad_edge(k, end).strides(n))),
+            segment_end: from_fn(|end| Frame::segment_end(end).strides(n)),
+            cube: from_fn(|d| Frame::cube(d).strides(n)),
+        }
     }
+
+    /// The table for `n` points per axis (2, 3 or 5).
+    pub(crate) fn of(n: usize) -> &'static FrameTable {
+        static TABLES: LazyLock<[FrameTable; 3]> = LazyLock::new(|| [2, 3, 5].map(FrameTable::new));
+        &TABLES[match n {
+            2 => 0,
+            3 => 1,
+            _ => 2,
+        }]
+    }
+}
+
+/// Which end of local edge `le` of `hex` (0 or 1 in [`HEX_EDGES`]) is
+/// vertex `first`.
+#[inline]
+pub(crate) fn hex_edge_orientation(hex: &[u32; 8], le: usize, first: u32) -> usize {
+    usize::from(hex[HEX_EDGES[le][0]] != first)
+}
+
+/// Local face `lf` of `hex` as the mesh lists it (`face`): the position of
+/// its vertex 0 among the local face's corners, and 1 if its vertex 1 comes
+/// before that position rather than after.
+#[inline]
+pub(crate) fn hex_face_orientation(hex: &[u32; 8], lf: usize, face: &[u32; 4]) -> (usize, usize) {
+    let c = HEX_FACES[lf];
+    let s = (0..4).find(|&s| hex[c[s]] == face[0]).unwrap_or(0);
+    (s, usize::from(hex[c[(s + 1) % 4]] != face[1]))
+}
+
+/// Which end of edge `k` of quad `face` (0: corner k, 1: corner k + 1) is
+/// vertex `first`.
+#[inline]
+pub(crate) fn quad_edge_orientation(face: &[u32; 4], k: usize, first: u32) -> usize {
+    usize::from(face[k] != first)
 }
 
 #[cfg(test)]
@@ -146,26 +201,24 @@ mod tests {
     #[test]
     fn frames_follow_the_mesh_orientation() {
         let hex = [10, 11, 12, 13, 14, 15, 16, 17];
-        // Edge 2 joins corners 3 and 2; seen from vertex 12 (corner 2) it
-        // runs along −x, its normals +y → −y (corner 2 has y = 1) and +z.
-        let f = Frame::hex_edge(&hex, 2, 12);
-        assert_eq!((f.tangents, f.dims), (1, 3));
-        let (o, s) = f.strides(3);
-        assert_eq!(o, 2 + 3 * 2);
-        assert_eq!(s, [-1, -3, 9]);
+        let t3 = FrameTable::of(3);
+        // Edge 2 joins corners 3 and 2; seen from vertex 12 (corner 2, at
+        // (1, 1, 0)) it runs along −x, its normals along −y and +z.
+        let o = hex_edge_orientation(&hex, 2, 12);
+        assert_eq!(t3.hex_edge[2][o], (2 + 3 * 2, [-1, -3, 9]));
         // Face 0 is [0, 4, 7, 3]; listed from vertex 17 toward 14 and 13 it
         // starts at corner 7 (0, 1, 1), u toward corner 4 (−y), v toward
         // corner 3 (−z), normal +x.
-        let f = Frame::hex_face(&hex, 0, &[17, 14, 10, 13]);
-        assert_eq!(f.strides(5), (4 * 5 + 4 * 25, [-5, -25, 1]));
-        assert_eq!(f.coordinates(5, [1, 3, 2]), [1, 2, 1]);
+        let (s, b) = hex_face_orientation(&hex, 0, &[17, 14, 10, 13]);
+        let t5 = FrameTable::of(5);
+        assert_eq!(t5.hex_face[0][s][b], (4 * 5 + 4 * 25, [-5, -25, 1]));
         // The same face listed the other way round swaps u and v.
-        let g = Frame::hex_face(&hex, 0, &[17, 13, 10, 14]);
-        assert_eq!(g.strides(5).1, [-25, -5, 1]);
-        assert_eq!(Frame::cube(3).strides(2), (0, [1, 2, 4]));
-        assert_eq!(Frame::quad_corner(2).strides(3), (8, [-1, -3, 0]));
-        let q = Frame::quad_edge(&[5, 6, 7, 8], 3, 5);
-        assert_eq!(q.strides(3), (0, [3, 1, 0]));
-        assert_eq!(Frame::segment_end(1).strides(3), (2, [-1, 0, 0]));
+        let (s, b) = hex_face_orientation(&hex, 0, &[17, 13, 10, 14]);
+        assert_eq!(t5.hex_face[0][s][b].1, [-25, -5, 1]);
+        assert_eq!(FrameTable::of(2).cube[3], (0, [1, 2, 4]));
+        assert_eq!(t3.quad_corner[2], (8, [-1, -3, 0]));
+        let o = quad_edge_orientation(&[5, 6, 7, 8], 3, 5);
+        assert_eq!(t3.quad_edge[3][o], (0, [3, 1, 0]));
+        assert_eq!(t3.segment_end[1], (2, [-1, 0, 0]));
     }
 }

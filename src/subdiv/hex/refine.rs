@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use std::sync::LazyLock;
 
-use super::frames::Frame;
+use super::frames::{hex_edge_orientation, hex_face_orientation, FrameTable};
 use super::tables::{ChildEdge, ChildFace, Point, CORNER_BITS, HEX_EDGES, HEX_FACES, SPLIT};
 use super::topology::HexLevel;
 use crate::subdiv::topology::{collected, flat};
@@ -224,62 +224,27 @@ pub(crate) static CELL_POINTS: LazyLock<CellPoints> = LazyLock::new(|| {
     }
 });
 
-/// Where a point of a hex's 5 × 5 × 5 lattice (two splits down) lies.
-#[derive(Clone, Copy)]
-enum Lattice5 {
-    Corner(usize),
-    Edge(usize),
-    Face(usize),
-    /// Inside the cell, at frame index `x + 3y + 9z`.
-    Cell(usize),
-}
-
 /// The lattice point (`x + 5y + 25z`) of corner k of grandchild c′ of
-/// child c, and where each lattice point lies.
-struct TwiceTables {
-    corner: [[[u8; 8]; 8]; 8],
-    place: [Lattice5; 125],
-}
-
-static TWICE: LazyLock<TwiceTables> = LazyLock::new(|| {
+/// child c of a hex, two splits down.
+static TWICE: LazyLock<[[[u8; 8]; 8]; 8]> = LazyLock::new(|| {
     let b = |c: usize| CORNER_BITS[c].map(usize::from);
-    let corner = std::array::from_fn(|c| {
+    std::array::from_fn(|c| {
         std::array::from_fn(|g| {
             std::array::from_fn(|k| {
                 let p: [usize; 3] = std::array::from_fn(|a| 2 * b(c)[a] + b(g)[a] + b(k)[a]);
                 (p[0] + 5 * p[1] + 25 * p[2]) as u8
             })
         })
-    });
-    let place = std::array::from_fn(|i| {
-        let p = [i % 5, i / 5 % 5, i / 25];
-        let end = |a: usize| p[a] % 4 == 0;
-        let on = (0..3).filter(|&a| end(a)).count();
-        let fits = |c: usize| (0..3).all(|a| !end(a) || 4 * b(c)[a] == p[a]);
-        match on {
-            3 => Lattice5::Corner((0..8).find(|&c| fits(c)).expect("a corner")),
-            2 => Lattice5::Edge(
-                (0..12)
-                    .find(|&e| HEX_EDGES[e].iter().all(|&c| fits(c)))
-                    .expect("an edge"),
-            ),
-            1 => Lattice5::Face(
-                (0..6)
-                    .find(|&f| HEX_FACES[f].iter().all(|&c| fits(c)))
-                    .expect("a face"),
-            ),
-            _ => Lattice5::Cell((p[0] - 1) + 3 * (p[1] - 1) + 9 * (p[2] - 1)),
-        }
-    });
-    TwiceTables { corner, place }
+    })
 });
 
 /// The hexes two splits below `level`, numbered as two [`refine`]s number
 /// them (hex `64h + 8c + c′` is child c′ of child c of hex h), made
-/// straight from `level` without the level between.
+/// straight from `level` without the level between: each hex's 5 × 5 × 5
+/// lattice of vertex ids is filled element by element through the
+/// element's frame.
 pub(crate) fn refine_twice(level: &HexLevel) -> Vec<[u32; 8]> {
-    let t = &*TWICE;
-    let cp = &*CELL_POINTS;
+    let (corners, cp, frames) = (&*TWICE, &*CELL_POINTS, FrameTable::of(5));
     let (nv, ne, nf, nh) = (
         level.num_vertices as u32,
         level.edges.len() as u32,
@@ -290,56 +255,56 @@ pub(crate) fn refine_twice(level: &HexLevel) -> Vec<[u32; 8]> {
     let e1 = nv + ne + nf + nh;
     let f1 = e1 + 2 * ne + 4 * nf + 6 * nh;
     let c1 = f1 + 4 * nf + 12 * nh;
-    let mut cell_ids = [0u32; 27];
-    cell_ids[13] = nv + ne + nf;
-    let cell = move |h: u32| -> [u32; 27] {
-        let mut ids = cell_ids;
-        ids[13] += h;
-        for (c, &i) in cp.child.iter().enumerate() {
-            ids[i] = c1 + 8 * h + c as u32;
-        }
-        for (le, &i) in cp.inner_face.iter().enumerate() {
-            ids[i] = f1 + 4 * nf + 12 * h + le as u32;
-        }
-        for (lf, &i) in cp.inner_edge.iter().enumerate() {
-            ids[i] = e1 + 2 * ne + 4 * nf + 6 * h + lf as u32;
-        }
-        ids
-    };
+    // The ids inside a cell, less the cell's index per class.
+    let mut cell0 = [0u32; 27];
+    cell0[13] = nv + ne + nf;
+    for (c, &i) in cp.child.iter().enumerate() {
+        cell0[i] = c1 + c as u32;
+    }
+    for (le, &i) in cp.inner_face.iter().enumerate() {
+        cell0[i] = f1 + 4 * nf + le as u32;
+    }
+    for (lf, &i) in cp.inner_edge.iter().enumerate() {
+        cell0[i] = e1 + 2 * ne + 4 * nf + lf as u32;
+    }
+    let mut cell_step = [12u32; 27];
+    cell_step[13] = 1;
+    for &i in &cp.child {
+        cell_step[i] = 8;
+    }
+    for &i in &cp.inner_edge {
+        cell_step[i] = 6;
+    }
     flat::<_, 64>(level.hexes.len(), |h| {
         let (hex, ce, cf) = (&level.hexes[h], &level.cell_edges[h], &level.cell_faces[h]);
-        let inside = cell(h as u32);
-        let edge_frames: [Frame; 12] =
-            std::array::from_fn(|le| Frame::hex_edge(hex, le, level.edges[ce[le] as usize][0]));
-        let face_frames: [Frame; 6] =
-            std::array::from_fn(|lf| Frame::hex_face(hex, lf, &level.faces[cf[lf] as usize]));
-        let ids: [u32; 125] = std::array::from_fn(|i| {
-            let p = [i % 5, i / 5 % 5, i / 25].map(|x| x as i32);
-            match t.place[i] {
-                Lattice5::Corner(c) => hex[c],
-                Lattice5::Edge(le) => {
-                    let e = ce[le];
-                    match edge_frames[le].coordinates(5, p)[0] {
-                        1 => e1 + 2 * e,
-                        2 => nv + e,
-                        _ => e1 + 2 * e + 1,
-                    }
-                }
-                Lattice5::Face(lf) => {
-                    let f = cf[lf];
-                    let [u, v, _] = face_frames[lf].coordinates(5, p);
-                    let idx = (u - 1 + 3 * (v - 1)) as usize;
-                    match FACE_QUARTER.iter().position(|&q| q == idx) {
-                        Some(k) => f1 + 4 * f + k as u32,
-                        None => match FACE_INNER_EDGE.iter().position(|&q| q == idx) {
-                            Some(k) => e1 + 2 * ne + 4 * f + k as u32,
-                            None => nv + ne + f,
-                        },
-                    }
-                }
-                Lattice5::Cell(idx) => inside[idx],
+        let mut ids = [0u32; 125];
+        for (c, &v) in hex.iter().enumerate() {
+            ids[frames.hex_corner[c].0 as usize] = v;
+        }
+        for (le, &e) in ce.iter().enumerate() {
+            let o = hex_edge_orientation(hex, le, level.edges[e as usize][0]);
+            let (origin, s) = frames.hex_edge[le][o];
+            for (t, id) in [e1 + 2 * e, nv + e, e1 + 2 * e + 1].into_iter().enumerate() {
+                ids[(origin + (t as i32 + 1) * s[0]) as usize] = id;
             }
-        });
-        std::array::from_fn(|j| t.corner[j / 8][j % 8].map(|p| ids[p as usize]))
+        }
+        for (lf, &f) in cf.iter().enumerate() {
+            let (o, b) = hex_face_orientation(hex, lf, &level.faces[f as usize]);
+            let (origin, s) = frames.hex_face[lf][o][b];
+            let mut face = [nv + ne + f; 9];
+            for k in 0..4 {
+                face[FACE_QUARTER[k]] = f1 + 4 * f + k as u32;
+                face[FACE_INNER_EDGE[k]] = e1 + 2 * ne + 4 * f + k as u32;
+            }
+            for (i, id) in face.into_iter().enumerate() {
+                let (u, v) = ((i % 3) as i32 + 1, (i / 3) as i32 + 1);
+                ids[(origin + u * s[0] + v * s[1]) as usize] = id;
+            }
+        }
+        for i in 0..27 {
+            let p = (i % 3 + 1) + 5 * (i / 3 % 3 + 1) + 25 * (i / 9 + 1);
+            ids[p] = cell0[i] + cell_step[i] * h as u32;
+        }
+        std::array::from_fn(|j| corners[j / 8][j % 8].map(|p| ids[p as usize]))
     })
 }

@@ -20,10 +20,12 @@ use rayon::prelude::*;
 
 use super::Dims;
 use crate::subdiv::dimension_rule::{AxisRule, Row};
-use crate::subdiv::hex::frames::Frame;
+use crate::subdiv::hex::frames::{
+    hex_edge_orientation, hex_face_orientation, quad_edge_orientation, FrameTable, Strides,
+};
 use crate::subdiv::hex::tables::{Point, SPLIT};
 use crate::subdiv::hex::{HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER};
-use crate::subdiv::topology::filled;
+use crate::subdiv::topology::{collected, filled};
 use crate::tet::link::as_atomic;
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -129,28 +131,22 @@ impl Around {
 /// The values of G's cubes' lattices: rows of the current level.
 struct Lattices<'a, const M: usize> {
     g: &'a HexLevel,
-    /// The split tables' lattice points.
-    point: &'static [Point; 27],
-    /// The current level's first edge-midpoint, face-centre and
-    /// cell-centre vertex (M = 3).
+    /// Each hex's 27 lattice points (M = 3), made once per step.
+    hexes: Vec<[u32; 27]>,
+    /// The current level's first edge-midpoint and face-centre vertex
+    /// (M = 3).
     e0: u32,
     f0: u32,
-    c0: u32,
 }
 
 impl<const M: usize> Lattices<'_, M> {
     /// Hex `h`'s lattice point `p` (`x + M·y + M²·z`).
     #[inline]
     fn hex(&self, h: usize, p: usize) -> u32 {
-        let g = self.g;
         if M == 2 {
-            return g.hexes[h][BIT_CORNER[p]];
-        }
-        match self.point[p] {
-            Point::Corner(i) => g.hexes[h][i as usize],
-            Point::Edge(e) => self.e0 + g.cell_edges[h][e as usize],
-            Point::Face(f) => self.f0 + g.cell_faces[h][f as usize],
-            Point::Cell => self.c0 + h as u32,
+            self.g.hexes[h][BIT_CORNER[p]]
+        } else {
+            self.hexes[h][p]
         }
     }
 
@@ -231,32 +227,56 @@ fn layered<const S: usize>(
 }
 
 /// What one cube's lattice (points `id(p)` of `values`) adds at a vertex
-/// of G seen through `frame` (no tangents, `D` normals) under `rule`.
+/// of G seen through frame `strides` (no tangents, `D` normals) under
+/// `rule`.
 #[inline(always)]
-fn corner_visit<const S: usize, const M: usize, const D: usize>(
+fn corner_visit<const S: usize, const D: usize>(
     rule: &AxisRule,
-    frame: &Frame,
+    &(origin, strides): &Strides,
     id: impl Fn(usize) -> u32,
     values: &[Row<S>],
 ) -> Row<S> {
-    let (origin, strides) = frame.strides(M as i32);
     let (l, n) = layers::<0, D>(rule, &strides);
     layered(origin, &l[..n], &id, values)
 }
 
+/// Each hex's lattice after one split (`x + 3y + 9z`): the ids of its
+/// corners, edge midpoints, face centres and centre on the next level.
+fn hex_lattices(g: &HexLevel) -> Vec<[u32; 27]> {
+    let (point, e0) = (&SPLIT.point, g.num_vertices as u32);
+    let (f0, c0) = (
+        e0 + g.edges.len() as u32,
+        e0 + (g.edges.len() + g.faces.len()) as u32,
+    );
+    let lattice = |h: usize| {
+        point.map(|p| match p {
+            Point::Corner(i) => g.hexes[h][i as usize],
+            Point::Edge(e) => e0 + g.cell_edges[h][e as usize],
+            Point::Face(f) => f0 + g.cell_faces[h][f as usize],
+            Point::Cell => c0 + h as u32,
+        })
+    };
+    collected(
+        &[],
+        (0..g.hexes.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(lattice),
+    )
+}
+
 /// The sums one cube's lattice (points `id(p)` of `values`) adds at the
 /// new points inside an element of dimension `K ≥ 1` (`(2M − 3)^K` of
-/// them, frame order), the cube of dimension `D` seen through `frame`
-/// under `rule`; returns the number of child cells counted.
+/// them, frame order), the cube of dimension `D` seen through frame
+/// `strides` under `rule`; returns the number of child cells counted.
 #[inline(always)]
 fn visit<const S: usize, const M: usize, const K: usize, const D: usize>(
     rule: &AxisRule,
-    frame: &Frame,
+    &(origin, strides): &Strides,
     id: impl Fn(usize) -> u32,
     values: &[Row<S>],
     sum: &mut [Row<S>; 27],
 ) -> f64 {
-    let (origin, strides) = frame.strides(M as i32);
     let (l, nl) = layers::<K, D>(rule, &strides);
     let layers = &l[..nl];
     // Reduce the normals onto the element's M^K lattice points.
@@ -323,6 +343,7 @@ struct Step<'a, const S: usize, const M: usize> {
     around: Option<&'a Around>,
     values: &'a [Row<S>],
     rule: AxisRule,
+    frames: &'static FrameTable,
 }
 
 impl<const S: usize, const M: usize> Step<'_, S, M> {
@@ -344,32 +365,22 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             Some((a, 3)) => {
                 for &i in a.vertex_hexes.row(v) {
                     let (h, c) = ((i / 8) as usize, (i % 8) as usize);
-                    let f = Frame::hex_corner(c);
-                    add(corner_visit::<S, M, 3>(rule, &f, |p| lat.hex(h, p), values));
+                    let f = &self.frames.hex_corner[c];
+                    add(corner_visit::<S, 3>(rule, f, |p| lat.hex(h, p), values));
                 }
             }
             Some((a, 2)) => {
                 for &i in a.vertex_quads.row(v) {
                     let q = a.quads[(i / 4) as usize] as usize;
-                    let f = Frame::quad_corner((i % 4) as usize);
-                    add(corner_visit::<S, M, 2>(
-                        rule,
-                        &f,
-                        |p| lat.quad(q, p),
-                        values,
-                    ));
+                    let f = &self.frames.quad_corner[(i % 4) as usize];
+                    add(corner_visit::<S, 2>(rule, f, |p| lat.quad(q, p), values));
                 }
             }
             Some((a, 1)) => {
                 for &i in a.vertex_segments.row(v) {
                     let e = a.segments[(i / 2) as usize] as usize;
-                    let f = Frame::segment_end((i % 2) as usize);
-                    add(corner_visit::<S, M, 1>(
-                        rule,
-                        &f,
-                        |p| lat.segment(e, p),
-                        values,
-                    ));
+                    let f = &self.frames.segment_end[(i % 2) as usize];
+                    add(corner_visit::<S, 1>(rule, f, |p| lat.segment(e, p), values));
                 }
             }
             _ => {}
@@ -393,10 +404,11 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             Some((a, 3)) => {
                 for &i in a.edge_hexes.row(e) {
                     let (h, le) = ((i / 12) as usize, (i % 12) as usize);
-                    let frame = Frame::hex_edge(&g.hexes[h], le, first);
+                    let frame =
+                        &self.frames.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
                     n += visit::<S, M, 1, 3>(
                         &self.rule,
-                        &frame,
+                        frame,
                         |p| self.lat.hex(h, p),
                         self.values,
                         &mut sum,
@@ -406,10 +418,12 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             Some((a, 2)) => {
                 for &i in a.edge_quads.row(e) {
                     let f = a.quads[(i / 4) as usize] as usize;
-                    let frame = Frame::quad_edge(&g.faces[f], (i % 4) as usize, first);
+                    let k = (i % 4) as usize;
+                    let frame =
+                        &self.frames.quad_edge[k][quad_edge_orientation(&g.faces[f], k, first)];
                     n += visit::<S, M, 1, 2>(
                         &self.rule,
-                        &frame,
+                        frame,
                         |p| self.lat.quad(f, p),
                         self.values,
                         &mut sum,
@@ -420,7 +434,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             _ => {
                 n += visit::<S, M, 1, 1>(
                     &self.rule,
-                    &Frame::cube(1),
+                    &self.frames.cube[1],
                     |p| self.lat.segment(e, p),
                     self.values,
                     &mut sum,
@@ -440,10 +454,11 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             Some((a, 3)) => {
                 for &i in a.face_hexes.row(f) {
                     let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
-                    let frame = Frame::hex_face(&g.hexes[h], lf, &g.faces[f]);
+                    let (o, b) = hex_face_orientation(&g.hexes[h], lf, &g.faces[f]);
+                    let frame = &self.frames.hex_face[lf][o][b];
                     n += visit::<S, M, 2, 3>(
                         &self.rule,
-                        &frame,
+                        frame,
                         |p| self.lat.hex(h, p),
                         self.values,
                         &mut sum,
@@ -454,7 +469,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             _ => {
                 n += visit::<S, M, 2, 2>(
                     &self.rule,
-                    &Frame::cube(2),
+                    &self.frames.cube[2],
                     |p| self.lat.quad(f, p),
                     self.values,
                     &mut sum,
@@ -470,7 +485,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
         let mut sum = [[0.0; S]; 27];
         let n = visit::<S, M, 3, 3>(
             &self.rule,
-            &Frame::cube(3),
+            &self.frames.cube[3],
             |p| self.lat.hex(h, p),
             self.values,
             &mut sum,
@@ -501,15 +516,15 @@ pub(super) fn step_plane<const S: usize, const M: usize>(
     let step = Step::<S, M> {
         lat: Lattices {
             g,
-            point: &SPLIT.point,
+            hexes: if M == 2 { Vec::new() } else { hex_lattices(g) },
             e0,
             f0: e0 + ne as u32,
-            c0: e0 + (ne + nf) as u32,
         },
         dims,
         around,
         values,
         rule,
+        frames: FrameTable::of(M),
     };
     const MIN: usize = 256;
     // The first four blocks: G's vertices, then one new vertex per edge,
