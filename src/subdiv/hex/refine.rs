@@ -15,7 +15,7 @@ use std::sync::LazyLock;
 use super::frames::{hex_edge_orientation, hex_face_orientation, FrameTable};
 use super::tables::{ChildEdge, ChildFace, Point, CORNER_BITS, HEX_EDGES, HEX_FACES, SPLIT};
 use super::topology::HexLevel;
-use crate::subdiv::topology::{collected, flat};
+use crate::subdiv::topology::{collected, filled, flat};
 
 /// The offsets of the child level's vertex classes.
 #[derive(Debug, Clone, Copy)]
@@ -275,36 +275,43 @@ pub(crate) fn refine_twice(level: &HexLevel) -> Vec<[u32; 8]> {
     for &i in &cp.inner_edge {
         cell_step[i] = 6;
     }
-    flat::<_, 64>(level.hexes.len(), |h| {
-        let (hex, ce, cf) = (&level.hexes[h], &level.cell_edges[h], &level.cell_faces[h]);
-        let mut ids = [0u32; 125];
-        for (c, &v) in hex.iter().enumerate() {
-            ids[frames.hex_corner[c].0 as usize] = v;
-        }
-        for (le, &e) in ce.iter().enumerate() {
-            let o = hex_edge_orientation(hex, le, level.edges[e as usize][0]);
-            let (origin, s) = frames.hex_edge[le][o];
-            for (t, id) in [e1 + 2 * e, nv + e, e1 + 2 * e + 1].into_iter().enumerate() {
-                ids[(origin + (t as i32 + 1) * s[0]) as usize] = id;
+    let mut out = filled(64 * level.hexes.len(), [0u32; 8]);
+    out.par_chunks_mut(64)
+        .enumerate()
+        .with_min_len(64)
+        .for_each(|(h, out)| {
+            let (hex, ce, cf) = (&level.hexes[h], &level.cell_edges[h], &level.cell_faces[h]);
+            let mut ids = [0u32; 125];
+            for (c, &v) in hex.iter().enumerate() {
+                ids[frames.hex_corner[c].0 as usize] = v;
             }
-        }
-        for (lf, &f) in cf.iter().enumerate() {
-            let (o, b) = hex_face_orientation(hex, lf, &level.faces[f as usize]);
-            let (origin, s) = frames.hex_face[lf][o][b];
-            let mut face = [nv + ne + f; 9];
-            for k in 0..4 {
-                face[FACE_QUARTER[k]] = f1 + 4 * f + k as u32;
-                face[FACE_INNER_EDGE[k]] = e1 + 2 * ne + 4 * f + k as u32;
+            for (le, &e) in ce.iter().enumerate() {
+                let o = hex_edge_orientation(hex, le, level.edges[e as usize][0]);
+                let (origin, s) = frames.hex_edge[le][o];
+                for (t, id) in [e1 + 2 * e, nv + e, e1 + 2 * e + 1].into_iter().enumerate() {
+                    ids[(origin + (t as i32 + 1) * s[0]) as usize] = id;
+                }
             }
-            for (i, id) in face.into_iter().enumerate() {
-                let (u, v) = ((i % 3) as i32 + 1, (i / 3) as i32 + 1);
-                ids[(origin + u * s[0] + v * s[1]) as usize] = id;
+            for (lf, &f) in cf.iter().enumerate() {
+                let (o, b) = hex_face_orientation(hex, lf, &level.faces[f as usize]);
+                let (origin, s) = frames.hex_face[lf][o][b];
+                let mut face = [nv + ne + f; 9];
+                for k in 0..4 {
+                    face[FACE_QUARTER[k]] = f1 + 4 * f + k as u32;
+                    face[FACE_INNER_EDGE[k]] = e1 + 2 * ne + 4 * f + k as u32;
+                }
+                for (i, id) in face.into_iter().enumerate() {
+                    let (u, v) = ((i % 3) as i32 + 1, (i / 3) as i32 + 1);
+                    ids[(origin + u * s[0] + v * s[1]) as usize] = id;
+                }
             }
-        }
-        for i in 0..27 {
-            let p = (i % 3 + 1) + 5 * (i / 3 % 3 + 1) + 25 * (i / 9 + 1);
-            ids[p] = cell0[i] + cell_step[i] * h as u32;
-        }
-        std::array::from_fn(|j| corners[j / 8][j % 8].map(|p| ids[p as usize]))
-    })
+            for i in 0..27 {
+                let p = (i % 3 + 1) + 5 * (i / 3 % 3 + 1) + 25 * (i / 9 + 1);
+                ids[p] = cell0[i] + cell_step[i] * h as u32;
+            }
+            for (o, c) in out.iter_mut().zip(corners.as_flattened()) {
+                *o = c.map(|p| ids[p as usize]);
+            }
+        });
+    out
 }

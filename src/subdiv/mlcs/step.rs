@@ -26,8 +26,6 @@ use crate::subdiv::hex::frames::{
 use crate::subdiv::hex::tables::{Point, SPLIT};
 use crate::subdiv::hex::{HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER};
 use crate::subdiv::topology::{collected, filled};
-use crate::tet::link::as_atomic;
-use std::sync::atomic::Ordering::Relaxed;
 
 /// Lattice index (x + 2y + 4z) of a cell's corners → VTK corner: 2, 3 and
 /// 6, 7 swap.
@@ -42,37 +40,28 @@ pub(super) struct Incidence {
 
 impl Incidence {
     /// Items `K · c + k` of every cell `c` and slot `k < K` in row
-    /// `row(c, k)`, sorted within rows (so sums are reproducible).
+    /// `row(c, k)`, in increasing order within rows (so sums are
+    /// reproducible): a counting sort, serial because its random
+    /// increments and stores gain nothing from atomics on a few cores.
     pub(super) fn new<const K: usize>(rows: usize, cells: &[[u32; K]]) -> Self {
         let mut offsets = filled(rows + 1, 0u32);
-        {
-            let counts = as_atomic(&mut offsets[1..]);
-            cells.par_iter().with_min_len(4096).for_each(|c| {
-                for &r in c {
-                    counts[r as usize].fetch_add(1, Relaxed);
-                }
-            });
+        for c in cells {
+            for &r in c {
+                offsets[r as usize + 1] += 1;
+            }
         }
         for r in 0..rows {
             offsets[r + 1] += offsets[r];
         }
         let mut items = filled(offsets[rows] as usize, 0u32);
-        {
-            let mut cursor = offsets[..rows].to_vec();
-            let cursor = as_atomic(&mut cursor);
-            let slots = as_atomic(&mut items);
-            cells
-                .par_iter()
-                .enumerate()
-                .with_min_len(4096)
-                .for_each(|(i, c)| {
-                    for (k, &r) in c.iter().enumerate() {
-                        let s = cursor[r as usize].fetch_add(1, Relaxed);
-                        slots[s as usize].store((K * i + k) as u32, Relaxed);
-                    }
-                });
+        let mut cursor = offsets[..rows].to_vec();
+        for (i, c) in cells.iter().enumerate() {
+            for (k, &r) in c.iter().enumerate() {
+                let s = &mut cursor[r as usize];
+                items[*s as usize] = (K * i + k) as u32;
+                *s += 1;
+            }
         }
-        crate::subdiv::topology::par_rows_mut(&mut items, &offsets, 1, |_, r| r.sort_unstable());
         Incidence { offsets, items }
     }
 
@@ -183,29 +172,76 @@ impl<const M: usize> Lattices<'_, M> {
     }
 }
 
-/// The normal layers of a visit: lattice offsets and weights (the layers
-/// of zero weight left out), `D − K` normals.
-#[inline(always)]
-fn layers<const K: usize, const D: usize>(
-    rule: &AxisRule,
-    strides: &[i32; 3],
-) -> ([(i32, f64); 8], usize) {
-    let mut out = [(0i32, 0.0f64); 8];
-    let mut n = 0;
-    for j in 0..1usize << (D - K) {
-        let mut off = 0;
-        let mut w = 1.0;
-        for b in 0..D - K {
-            let bit = (j >> b) & 1;
-            off += bit as i32 * strides[K + b];
-            w *= rule.normal[bit];
+/// A frame with its normal layers under a step's rule: the lattice
+/// origin, the tangent strides, and the offsets and weights of the layers
+/// along the normals (those of zero weight left out).
+#[derive(Debug, Clone, Copy)]
+struct View {
+    origin: i32,
+    strides: [i32; 3],
+    layers: [(i32, f64); 8],
+    n: usize,
+}
+
+impl View {
+    fn new(&(origin, strides): &Strides, tangents: usize, dims: usize, rule: &AxisRule) -> View {
+        let mut v = View {
+            origin,
+            strides,
+            layers: [(0, 0.0); 8],
+            n: 0,
+        };
+        let normals = dims - tangents;
+        for j in 0..1usize << normals {
+            let mut off = 0;
+            let mut w = 1.0;
+            for b in 0..normals {
+                let bit = (j >> b) & 1;
+                off += bit as i32 * strides[tangents + b];
+                w *= rule.normal[bit];
+            }
+            if w != 0.0 {
+                v.layers[v.n] = (off, w);
+                v.n += 1;
+            }
         }
-        if w != 0.0 {
-            out[n] = (off, w);
-            n += 1;
+        v
+    }
+}
+
+/// Every frame of [`FrameTable`] as a [`View`], made once per step.
+struct Views {
+    hex_corner: [View; 8],
+    hex_edge: [[View; 2]; 12],
+    hex_face: [[[View; 2]; 4]; 6],
+    quad_corner: [View; 4],
+    quad_edge: [[View; 2]; 4],
+    segment_end: [View; 2],
+    cube: [View; 4],
+}
+
+impl Views {
+    fn new(t: &FrameTable, rule: &AxisRule) -> Views {
+        let v = |s: &Strides, k: usize, d: usize| View::new(s, k, d, rule);
+        Views {
+            hex_corner: t.hex_corner.each_ref().map(|s| v(s, 0, 3)),
+            hex_edge: t
+                .hex_edge
+                .each_ref()
+                .map(|e| e.each_ref().map(|s| v(s, 1, 3))),
+            hex_face: t
+                .hex_face
+                .each_ref()
+                .map(|f| f.each_ref().map(|o| o.each_ref().map(|s| v(s, 2, 3)))),
+            quad_corner: t.quad_corner.each_ref().map(|s| v(s, 0, 2)),
+            quad_edge: t
+                .quad_edge
+                .each_ref()
+                .map(|e| e.each_ref().map(|s| v(s, 1, 2))),
+            segment_end: t.segment_end.each_ref().map(|s| v(s, 0, 1)),
+            cube: std::array::from_fn(|d| v(&t.cube[d], d, d)),
         }
     }
-    (out, n)
 }
 
 /// The weighted sum of the layers at lattice index `base`.
@@ -227,17 +263,14 @@ fn layered<const S: usize>(
 }
 
 /// What one cube's lattice (points `id(p)` of `values`) adds at a vertex
-/// of G seen through frame `strides` (no tangents, `D` normals) under
-/// `rule`.
+/// of G seen through `view` (no tangents).
 #[inline(always)]
-fn corner_visit<const S: usize, const D: usize>(
-    rule: &AxisRule,
-    &(origin, strides): &Strides,
+fn corner_visit<const S: usize>(
+    view: &View,
     id: impl Fn(usize) -> u32,
     values: &[Row<S>],
 ) -> Row<S> {
-    let (l, n) = layers::<0, D>(rule, &strides);
-    layered(origin, &l[..n], &id, values)
+    layered(view.origin, &view.layers[..view.n], &id, values)
 }
 
 /// Each hex's lattice after one split (`x + 3y + 9z`): the ids of its
@@ -267,18 +300,17 @@ fn hex_lattices(g: &HexLevel) -> Vec<[u32; 27]> {
 
 /// The sums one cube's lattice (points `id(p)` of `values`) adds at the
 /// new points inside an element of dimension `K ≥ 1` (`(2M − 3)^K` of
-/// them, frame order), the cube of dimension `D` seen through frame
-/// `strides` under `rule`; returns the number of child cells counted.
+/// them, frame order), the cube seen through `view` under `rule`; returns
+/// the number of child cells counted.
 #[inline(always)]
-fn visit<const S: usize, const M: usize, const K: usize, const D: usize>(
+fn visit<const S: usize, const M: usize, const K: usize>(
     rule: &AxisRule,
-    &(origin, strides): &Strides,
+    view: &View,
     id: impl Fn(usize) -> u32,
     values: &[Row<S>],
     sum: &mut [Row<S>; 27],
 ) -> f64 {
-    let (l, nl) = layers::<K, D>(rule, &strides);
-    let layers = &l[..nl];
+    let (origin, strides, layers) = (view.origin, view.strides, &view.layers[..view.n]);
     // Reduce the normals onto the element's M^K lattice points.
     let points = M.pow(K as u32);
     let mut grid = [[0.0; S]; 27];
@@ -343,7 +375,7 @@ struct Step<'a, const S: usize, const M: usize> {
     around: Option<&'a Around>,
     values: &'a [Row<S>],
     rule: AxisRule,
-    frames: &'static FrameTable,
+    views: Views,
 }
 
 impl<const S: usize, const M: usize> Step<'_, S, M> {
@@ -352,7 +384,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
 
     /// Vertex `v`'s new value.
     fn vertex(&self, v: usize) -> Row<S> {
-        let (lat, rule, values) = (&self.lat, &self.rule, self.values);
+        let (lat, values) = (&self.lat, self.values);
         let mut sum = [0.0; S];
         let mut n = 0usize;
         let mut add = |r: Row<S>| {
@@ -365,22 +397,22 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             Some((a, 3)) => {
                 for &i in a.vertex_hexes.row(v) {
                     let (h, c) = ((i / 8) as usize, (i % 8) as usize);
-                    let f = &self.frames.hex_corner[c];
-                    add(corner_visit::<S, 3>(rule, f, |p| lat.hex(h, p), values));
+                    let f = &self.views.hex_corner[c];
+                    add(corner_visit::<S>(f, |p| lat.hex(h, p), values));
                 }
             }
             Some((a, 2)) => {
                 for &i in a.vertex_quads.row(v) {
                     let q = a.quads[(i / 4) as usize] as usize;
-                    let f = &self.frames.quad_corner[(i % 4) as usize];
-                    add(corner_visit::<S, 2>(rule, f, |p| lat.quad(q, p), values));
+                    let f = &self.views.quad_corner[(i % 4) as usize];
+                    add(corner_visit::<S>(f, |p| lat.quad(q, p), values));
                 }
             }
             Some((a, 1)) => {
                 for &i in a.vertex_segments.row(v) {
                     let e = a.segments[(i / 2) as usize] as usize;
-                    let f = &self.frames.segment_end[(i % 2) as usize];
-                    add(corner_visit::<S, 1>(rule, f, |p| lat.segment(e, p), values));
+                    let f = &self.views.segment_end[(i % 2) as usize];
+                    add(corner_visit::<S>(f, |p| lat.segment(e, p), values));
                 }
             }
             _ => {}
@@ -405,8 +437,8 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                 for &i in a.edge_hexes.row(e) {
                     let (h, le) = ((i / 12) as usize, (i % 12) as usize);
                     let frame =
-                        &self.frames.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
-                    n += visit::<S, M, 1, 3>(
+                        &self.views.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
+                    n += visit::<S, M, 1>(
                         &self.rule,
                         frame,
                         |p| self.lat.hex(h, p),
@@ -420,8 +452,8 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let f = a.quads[(i / 4) as usize] as usize;
                     let k = (i % 4) as usize;
                     let frame =
-                        &self.frames.quad_edge[k][quad_edge_orientation(&g.faces[f], k, first)];
-                    n += visit::<S, M, 1, 2>(
+                        &self.views.quad_edge[k][quad_edge_orientation(&g.faces[f], k, first)];
+                    n += visit::<S, M, 1>(
                         &self.rule,
                         frame,
                         |p| self.lat.quad(f, p),
@@ -432,9 +464,9 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             }
             // A crease edge, and the split: the edge's own lattice.
             _ => {
-                n += visit::<S, M, 1, 1>(
+                n += visit::<S, M, 1>(
                     &self.rule,
-                    &self.frames.cube[1],
+                    &self.views.cube[1],
                     |p| self.lat.segment(e, p),
                     self.values,
                     &mut sum,
@@ -455,8 +487,8 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                 for &i in a.face_hexes.row(f) {
                     let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
                     let (o, b) = hex_face_orientation(&g.hexes[h], lf, &g.faces[f]);
-                    let frame = &self.frames.hex_face[lf][o][b];
-                    n += visit::<S, M, 2, 3>(
+                    let frame = &self.views.hex_face[lf][o][b];
+                    n += visit::<S, M, 2>(
                         &self.rule,
                         frame,
                         |p| self.lat.hex(h, p),
@@ -467,9 +499,9 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
             }
             // A boundary or crease face, and the split: its own lattice.
             _ => {
-                n += visit::<S, M, 2, 2>(
+                n += visit::<S, M, 2>(
                     &self.rule,
-                    &self.frames.cube[2],
+                    &self.views.cube[2],
                     |p| self.lat.quad(f, p),
                     self.values,
                     &mut sum,
@@ -483,9 +515,9 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
     /// Hex `h`'s new values, in its frame.
     fn cell(&self, h: usize) -> [Row<S>; 27] {
         let mut sum = [[0.0; S]; 27];
-        let n = visit::<S, M, 3, 3>(
+        let n = visit::<S, M, 3>(
             &self.rule,
-            &self.frames.cube[3],
+            &self.views.cube[3],
             |p| self.lat.hex(h, p),
             self.values,
             &mut sum,
@@ -524,7 +556,7 @@ pub(super) fn step_plane<const S: usize, const M: usize>(
         around,
         values,
         rule,
-        frames: FrameTable::of(M),
+        views: Views::new(FrameTable::of(M), &rule),
     };
     const MIN: usize = 256;
     // The first four blocks: G's vertices, then one new vertex per edge,
