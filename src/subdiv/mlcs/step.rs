@@ -382,6 +382,27 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
     /// New points per tangent axis.
     const NEW: usize = 2 * M - 3;
 
+    /// What hex `h` adds through `view` at an element of dimension `K`.
+    fn hex<const K: usize>(&self, h: usize, view: &View, sum: &mut [Row<S>; 27]) -> f64 {
+        visit::<S, M, K>(&self.rule, view, |p| self.lat.hex(h, p), self.values, sum)
+    }
+
+    /// What face `f`'s lattice adds through `view`.
+    fn quad<const K: usize>(&self, f: usize, view: &View, sum: &mut [Row<S>; 27]) -> f64 {
+        visit::<S, M, K>(&self.rule, view, |p| self.lat.quad(f, p), self.values, sum)
+    }
+
+    /// What edge `e`'s lattice adds through `view`.
+    fn segment<const K: usize>(&self, e: usize, view: &View, sum: &mut [Row<S>; 27]) -> f64 {
+        visit::<S, M, K>(
+            &self.rule,
+            view,
+            |p| self.lat.segment(e, p),
+            self.values,
+            sum,
+        )
+    }
+
     /// Vertex `v`'s new value.
     fn vertex(&self, v: usize) -> Row<S> {
         let (lat, values) = (&self.lat, self.values);
@@ -438,13 +459,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let (h, le) = ((i / 12) as usize, (i % 12) as usize);
                     let frame =
                         &self.views.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
-                    n += visit::<S, M, 1>(
-                        &self.rule,
-                        frame,
-                        |p| self.lat.hex(h, p),
-                        self.values,
-                        &mut sum,
-                    );
+                    n += self.hex::<1>(h, frame, &mut sum);
                 }
             }
             Some((a, 2)) => {
@@ -453,25 +468,11 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let k = (i % 4) as usize;
                     let frame =
                         &self.views.quad_edge[k][quad_edge_orientation(&g.faces[f], k, first)];
-                    n += visit::<S, M, 1>(
-                        &self.rule,
-                        frame,
-                        |p| self.lat.quad(f, p),
-                        self.values,
-                        &mut sum,
-                    );
+                    n += self.quad::<1>(f, frame, &mut sum);
                 }
             }
             // A crease edge, and the split: the edge's own lattice.
-            _ => {
-                n += visit::<S, M, 1>(
-                    &self.rule,
-                    &self.views.cube[1],
-                    |p| self.lat.segment(e, p),
-                    self.values,
-                    &mut sum,
-                )
-            }
+            _ => n += self.segment::<1>(e, &self.views.cube[1], &mut sum),
         }
         divide(&mut sum, Self::NEW, n);
         sum
@@ -488,25 +489,11 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
                     let (o, b) = hex_face_orientation(&g.hexes[h], lf, &g.faces[f]);
                     let frame = &self.views.hex_face[lf][o][b];
-                    n += visit::<S, M, 2>(
-                        &self.rule,
-                        frame,
-                        |p| self.lat.hex(h, p),
-                        self.values,
-                        &mut sum,
-                    );
+                    n += self.hex::<2>(h, frame, &mut sum);
                 }
             }
             // A boundary or crease face, and the split: its own lattice.
-            _ => {
-                n += visit::<S, M, 2>(
-                    &self.rule,
-                    &self.views.cube[2],
-                    |p| self.lat.quad(f, p),
-                    self.values,
-                    &mut sum,
-                )
-            }
+            _ => n += self.quad::<2>(f, &self.views.cube[2], &mut sum),
         }
         divide(&mut sum, Self::NEW * Self::NEW, n);
         sum
@@ -515,13 +502,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
     /// Hex `h`'s new values, in its frame.
     fn cell(&self, h: usize) -> [Row<S>; 27] {
         let mut sum = [[0.0; S]; 27];
-        let n = visit::<S, M, 3>(
-            &self.rule,
-            &self.views.cube[3],
-            |p| self.lat.hex(h, p),
-            self.values,
-            &mut sum,
-        );
+        let n = self.hex::<3>(h, &self.views.cube[3], &mut sum);
         divide(&mut sum, Self::NEW.pow(3), n);
         sum
     }
