@@ -303,17 +303,17 @@ fn hex_lattices(g: &HexLevel) -> Vec<[u32; 27]> {
 /// them, frame order), the cube seen through `view` under `rule`; returns
 /// the number of child cells counted.
 #[inline(always)]
-fn visit<const S: usize, const M: usize, const K: usize>(
+fn visit<const S: usize, const M: usize, const K: usize, const N: usize>(
     rule: &AxisRule,
     view: &View,
     id: impl Fn(usize) -> u32,
     values: &[Row<S>],
-    sum: &mut [Row<S>; 27],
+    sum: &mut [Row<S>; N],
 ) -> f64 {
     let (origin, strides, layers) = (view.origin, view.strides, &view.layers[..view.n]);
     // Reduce the normals onto the element's M^K lattice points.
     let points = M.pow(K as u32);
-    let mut grid = [[0.0; S]; 27];
+    let mut grid = [[0.0; S]; N];
     for (i, cell) in grid.iter_mut().enumerate().take(points) {
         let t = [i % M, i / M % M, i / (M * M)];
         let mut base = origin;
@@ -356,11 +356,11 @@ fn visit<const S: usize, const M: usize, const K: usize>(
     rule.count.powi(K as i32)
 }
 
-/// Divides the first `n` sums by `count`.
+/// Divides the sums by `count`.
 #[inline]
-fn divide<const S: usize>(sum: &mut [Row<S>; 27], n: usize, count: f64) {
+fn divide<const S: usize, const N: usize>(sum: &mut [Row<S>; N], count: f64) {
     let w = 1.0 / count;
-    for r in &mut sum[..n] {
+    for r in sum {
         for x in r {
             *x *= w;
         }
@@ -379,22 +379,34 @@ struct Step<'a, const S: usize, const M: usize> {
 }
 
 impl<const S: usize, const M: usize> Step<'_, S, M> {
-    /// New points per tangent axis.
-    const NEW: usize = 2 * M - 3;
-
     /// What hex `h` adds through `view` at an element of dimension `K`.
-    fn hex<const K: usize>(&self, h: usize, view: &View, sum: &mut [Row<S>; 27]) -> f64 {
-        visit::<S, M, K>(&self.rule, view, |p| self.lat.hex(h, p), self.values, sum)
+    fn hex<const K: usize, const N: usize>(
+        &self,
+        h: usize,
+        view: &View,
+        sum: &mut [Row<S>; N],
+    ) -> f64 {
+        visit::<S, M, K, N>(&self.rule, view, |p| self.lat.hex(h, p), self.values, sum)
     }
 
     /// What face `f`'s lattice adds through `view`.
-    fn quad<const K: usize>(&self, f: usize, view: &View, sum: &mut [Row<S>; 27]) -> f64 {
-        visit::<S, M, K>(&self.rule, view, |p| self.lat.quad(f, p), self.values, sum)
+    fn quad<const K: usize, const N: usize>(
+        &self,
+        f: usize,
+        view: &View,
+        sum: &mut [Row<S>; N],
+    ) -> f64 {
+        visit::<S, M, K, N>(&self.rule, view, |p| self.lat.quad(f, p), self.values, sum)
     }
 
     /// What edge `e`'s lattice adds through `view`.
-    fn segment<const K: usize>(&self, e: usize, view: &View, sum: &mut [Row<S>; 27]) -> f64 {
-        visit::<S, M, K>(
+    fn segment<const K: usize, const N: usize>(
+        &self,
+        e: usize,
+        view: &View,
+        sum: &mut [Row<S>; N],
+    ) -> f64 {
+        visit::<S, M, K, N>(
             &self.rule,
             view,
             |p| self.lat.segment(e, p),
@@ -448,10 +460,10 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
     }
 
     /// Edge `e`'s new values, from its first vertex.
-    fn edge(&self, e: usize) -> [Row<S>; 27] {
+    fn edge(&self, e: usize) -> [Row<S>; 3] {
         let g = self.lat.g;
         let first = g.edges[e][0];
-        let mut sum = [[0.0; S]; 27];
+        let mut sum = [[0.0; S]; 3];
         let mut n = 0.0;
         match self.around.map(|a| (a, self.dims.edge[e])) {
             Some((a, 3)) => {
@@ -459,7 +471,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let (h, le) = ((i / 12) as usize, (i % 12) as usize);
                     let frame =
                         &self.views.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
-                    n += self.hex::<1>(h, frame, &mut sum);
+                    n += self.hex::<1, _>(h, frame, &mut sum);
                 }
             }
             Some((a, 2)) => {
@@ -468,20 +480,20 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let k = (i % 4) as usize;
                     let frame =
                         &self.views.quad_edge[k][quad_edge_orientation(&g.faces[f], k, first)];
-                    n += self.quad::<1>(f, frame, &mut sum);
+                    n += self.quad::<1, _>(f, frame, &mut sum);
                 }
             }
             // A crease edge, and the split: the edge's own lattice.
-            _ => n += self.segment::<1>(e, &self.views.cube[1], &mut sum),
+            _ => n += self.segment::<1, _>(e, &self.views.cube[1], &mut sum),
         }
-        divide(&mut sum, Self::NEW, n);
+        divide(&mut sum, n);
         sum
     }
 
     /// Face `f`'s new values, in its frame.
-    fn face(&self, f: usize) -> [Row<S>; 27] {
+    fn face(&self, f: usize) -> [Row<S>; 9] {
         let g = self.lat.g;
-        let mut sum = [[0.0; S]; 27];
+        let mut sum = [[0.0; S]; 9];
         let mut n = 0.0;
         match self.around.map(|a| (a, self.dims.face[f])) {
             Some((a, 3)) => {
@@ -489,21 +501,21 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
                     let (o, b) = hex_face_orientation(&g.hexes[h], lf, &g.faces[f]);
                     let frame = &self.views.hex_face[lf][o][b];
-                    n += self.hex::<2>(h, frame, &mut sum);
+                    n += self.hex::<2, _>(h, frame, &mut sum);
                 }
             }
             // A boundary or crease face, and the split: its own lattice.
-            _ => n += self.quad::<2>(f, &self.views.cube[2], &mut sum),
+            _ => n += self.quad::<2, _>(f, &self.views.cube[2], &mut sum),
         }
-        divide(&mut sum, Self::NEW * Self::NEW, n);
+        divide(&mut sum, n);
         sum
     }
 
     /// Hex `h`'s new values, in its frame.
     fn cell(&self, h: usize) -> [Row<S>; 27] {
         let mut sum = [[0.0; S]; 27];
-        let n = self.hex::<3>(h, &self.views.cube[3], &mut sum);
-        divide(&mut sum, Self::NEW.pow(3), n);
+        let n = self.hex::<3, _>(h, &self.views.cube[3], &mut sum);
+        divide(&mut sum, n);
         sum
     }
 }
