@@ -17,7 +17,7 @@ use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
 
 pub(crate) use refine::{
-    refine, refine_twice, Children, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER,
+    mini_grid_ids, refine, refine_twice, Children, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER,
 };
 
 /// A validated hexahedral mesh. Positions are in world units; per-vertex

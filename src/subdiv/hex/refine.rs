@@ -55,23 +55,27 @@ fn position(row: &[u32; 4], x: u32) -> u32 {
     row.iter().position(|&y| y == x).unwrap_or(0) as u32
 }
 
+/// The child-level ids of hex `h`'s 3 × 3 × 3 mini-grid (`x + 3y + 9z`):
+/// its corners, edge midpoints, face centres and centre.
+#[inline]
+pub(crate) fn mini_grid_ids(level: &HexLevel, ch: &Children, h: usize) -> [u32; 27] {
+    let (hex, ce, cf) = (&level.hexes[h], &level.cell_edges[h], &level.cell_faces[h]);
+    SPLIT.point.map(|p| match p {
+        Point::Corner(i) => hex[i as usize],
+        Point::Edge(e) => ch.edge0 + ce[e as usize],
+        Point::Face(f) => ch.face0 + cf[f as usize],
+        Point::Cell => ch.cell0 + h as u32,
+    })
+}
+
 /// Splits `level`. With `full`, the child level has all its incidences;
 /// without, only its hexes and vertex count (a last level).
 pub(crate) fn refine(level: &HexLevel, full: bool) -> HexLevel {
     let t = &*SPLIT;
     let ch = Children::of(level);
     let (ne, nf) = (level.edges.len() as u32, level.faces.len() as u32);
-    let point_ids = |h: usize| -> [u32; 27] {
-        let (hex, ce, cf) = (&level.hexes[h], &level.cell_edges[h], &level.cell_faces[h]);
-        t.point.map(|p| match p {
-            Point::Corner(i) => hex[i as usize],
-            Point::Edge(e) => ch.edge0 + ce[e as usize],
-            Point::Face(f) => ch.face0 + cf[f as usize],
-            Point::Cell => ch.cell0 + h as u32,
-        })
-    };
     let hexes: Vec<[u32; 8]> = flat::<_, 8>(level.hexes.len(), |h| {
-        let ids = point_ids(h);
+        let ids = mini_grid_ids(level, &ch, h);
         std::array::from_fn(|c| t.child_corner[c].map(|g| ids[g as usize]))
     });
     if !full {

@@ -30,7 +30,7 @@ mod step;
 use super::hex::{link, refine, refine_twice, Children, HexLevel, HexMesh, NONE};
 use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
-use step::{step_plane, Around};
+use step::{step_plane, Around, Lattices};
 
 /// Caller-given sharp features, by vertex indices of the input mesh.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -392,14 +392,16 @@ fn run(mesh: &HexMesh, levels: usize, tags: &HexTags, options: &MlcsOptions) -> 
         .collect();
     let (mut g, mut dims) = (level0, dims0);
     let mut around = options.smooth.then(|| Around::new(&g, &dims));
-    positions = step_plane::<3, 2>(&g, &dims, around.as_ref(), &positions);
+    let lat = Lattices::<2>::new(&g);
+    positions = step_plane(&lat, &dims, around.as_ref(), &positions);
     for a in &mut attributes {
-        *a = step_plane::<1, 2>(&g, &dims, around.as_ref(), a);
+        *a = step_plane(&lat, &dims, around.as_ref(), a);
     }
     for l in 1..levels {
-        positions = step_plane::<3, 3>(&g, &dims, around.as_ref(), &positions);
+        let lat = Lattices::<3>::new(&g);
+        positions = step_plane(&lat, &dims, around.as_ref(), &positions);
         for a in &mut attributes {
-            *a = step_plane::<1, 3>(&g, &dims, around.as_ref(), a);
+            *a = step_plane(&lat, &dims, around.as_ref(), a);
         }
         if l + 1 < levels {
             dims = child_dims(&g, &dims);

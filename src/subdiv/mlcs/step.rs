@@ -23,8 +23,9 @@ use crate::subdiv::dimension_rule::{AxisRule, Row};
 use crate::subdiv::hex::frames::{
     hex_edge_orientation, hex_face_orientation, quad_edge_orientation, FrameTable, Strides,
 };
-use crate::subdiv::hex::tables::{Point, SPLIT};
-use crate::subdiv::hex::{HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER};
+use crate::subdiv::hex::{
+    mini_grid_ids, Children, HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER,
+};
 use crate::subdiv::topology::{collected, filled};
 
 /// Lattice index (x + 2y + 4z) of a cell's corners → VTK corner: 2, 3 and
@@ -117,8 +118,9 @@ impl Around {
     }
 }
 
-/// The values of G's cubes' lattices: rows of the current level.
-struct Lattices<'a, const M: usize> {
+/// Where G's cubes' lattices read the current level's rows: made once per
+/// step and used for every plane.
+pub(super) struct Lattices<'a, const M: usize> {
     g: &'a HexLevel,
     /// Each hex's 27 lattice points (M = 3), made once per step.
     hexes: Vec<[u32; 27]>,
@@ -128,7 +130,23 @@ struct Lattices<'a, const M: usize> {
     f0: u32,
 }
 
-impl<const M: usize> Lattices<'_, M> {
+impl<'a, const M: usize> Lattices<'a, M> {
+    pub(super) fn new(g: &'a HexLevel) -> Self {
+        let ch = Children::of(g);
+        let hexes = if M == 2 {
+            Vec::new()
+        } else {
+            let ids = (0..g.hexes.len()).into_par_iter().with_min_len(256);
+            collected(&[], ids.map(|h| mini_grid_ids(g, &ch, h)))
+        };
+        Lattices {
+            g,
+            hexes,
+            e0: ch.edge0,
+            f0: ch.face0,
+        }
+    }
+
     /// Hex `h`'s lattice point `p` (`x + M·y + M²·z`).
     #[inline]
     fn hex(&self, h: usize, p: usize) -> u32 {
@@ -273,31 +291,6 @@ fn corner_visit<const S: usize>(
     layered(view.origin, &view.layers[..view.n], &id, values)
 }
 
-/// Each hex's lattice after one split (`x + 3y + 9z`): the ids of its
-/// corners, edge midpoints, face centres and centre on the next level.
-fn hex_lattices(g: &HexLevel) -> Vec<[u32; 27]> {
-    let (point, e0) = (&SPLIT.point, g.num_vertices as u32);
-    let (f0, c0) = (
-        e0 + g.edges.len() as u32,
-        e0 + (g.edges.len() + g.faces.len()) as u32,
-    );
-    let lattice = |h: usize| {
-        point.map(|p| match p {
-            Point::Corner(i) => g.hexes[h][i as usize],
-            Point::Edge(e) => e0 + g.cell_edges[h][e as usize],
-            Point::Face(f) => f0 + g.cell_faces[h][f as usize],
-            Point::Cell => c0 + h as u32,
-        })
-    };
-    collected(
-        &[],
-        (0..g.hexes.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(lattice),
-    )
-}
-
 /// The sums one cube's lattice (points `id(p)` of `values`) adds at the
 /// new points inside an element of dimension `K ≥ 1` (`(2M − 3)^K` of
 /// them, frame order), the cube seen through `view` under `rule`; returns
@@ -369,7 +362,7 @@ fn divide<const S: usize, const N: usize>(sum: &mut [Row<S>; N], count: f64) {
 
 /// One step's evaluation of G's elements.
 struct Step<'a, const S: usize, const M: usize> {
-    lat: Lattices<'a, M>,
+    lat: &'a Lattices<'a, M>,
     dims: &'a Dims,
     /// G's incidences when smoothing; none for the plain split.
     around: Option<&'a Around>,
@@ -526,25 +519,20 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
 /// level for `M = 2` and its parent for `M = 3`. The rows are numbered as
 /// the split numbers the next level's vertices.
 pub(super) fn step_plane<const S: usize, const M: usize>(
-    g: &HexLevel,
+    lat: &Lattices<M>,
     dims: &Dims,
     around: Option<&Around>,
     values: &[Row<S>],
 ) -> Vec<Row<S>> {
+    let g = lat.g;
     let (nv, ne, nf, nh) = (g.num_vertices, g.edges.len(), g.faces.len(), g.hexes.len());
     let rule = if around.is_some() {
         AxisRule::smoothing(M)
     } else {
         AxisRule::split(M)
     };
-    let e0 = nv as u32;
     let step = Step::<S, M> {
-        lat: Lattices {
-            g,
-            hexes: if M == 2 { Vec::new() } else { hex_lattices(g) },
-            e0,
-            f0: e0 + ne as u32,
-        },
+        lat,
         dims,
         around,
         values,
