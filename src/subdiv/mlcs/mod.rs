@@ -103,6 +103,36 @@ fn quad_normal(p: &[[f64; 3]], q: &[u32; 4]) -> [f64; 3] {
     n.map(|x| x / l)
 }
 
+/// Gives dimension `d` to the element of `elements` each of `tags` names
+/// (its vertices in any order); an error names `what` (the element, and
+/// the element with its article) for a tag that names none.
+fn tag<const N: usize>(
+    elements: &[[u32; N]],
+    tags: &[[u32; N]],
+    dims: &mut [u8],
+    d: u8,
+    what: (&str, &str),
+) -> Result<()> {
+    if tags.is_empty() {
+        return Ok(());
+    }
+    let index: HashMap<[u32; N], usize> = elements
+        .iter()
+        .enumerate()
+        .map(|(i, k)| (sorted(*k), i))
+        .collect();
+    for t in tags {
+        let i = index.get(&sorted(*t)).ok_or_else(|| {
+            Error::invalid(format!(
+                "tagged crease {} {t:?} is not {} of the mesh",
+                what.0, what.1
+            ))
+        })?;
+        dims[*i] = d;
+    }
+    Ok(())
+}
+
 /// Level 0's dimensions from the boundary, the tags and the feature angle.
 fn base_dims(
     mesh: &HexMesh,
@@ -123,22 +153,7 @@ fn base_dims(
         .iter()
         .map(|c| if c[1] == NONE { 2 } else { 3 })
         .collect();
-    if !tags.faces.is_empty() {
-        let index: HashMap<[u32; 4], usize> = level
-            .faces
-            .iter()
-            .enumerate()
-            .map(|(f, q)| (sorted(*q), f))
-            .collect();
-        for q in &tags.faces {
-            let f = index.get(&sorted(*q)).ok_or_else(|| {
-                Error::invalid(format!(
-                    "tagged crease face {q:?} is not a face of the mesh"
-                ))
-            })?;
-            face[*f] = 2;
-        }
-    }
+    tag(&level.faces, &tags.faces, &mut face, 2, ("face", "a face"))?;
     // Dimension-2 faces per edge, and the boundary ones' outward normals.
     let mut on_edge = vec![0u32; level.edges.len()];
     let mut normals: Vec<Vec<[f64; 3]>> = vec![Vec::new(); level.edges.len()];
@@ -172,22 +187,7 @@ fn base_dims(
             _ => 1,
         })
         .collect();
-    if !tags.edges.is_empty() {
-        let index: HashMap<[u32; 2], usize> = level
-            .edges
-            .iter()
-            .enumerate()
-            .map(|(e, k)| (sorted(*k), e))
-            .collect();
-        for k in &tags.edges {
-            let e = index.get(&sorted(*k)).ok_or_else(|| {
-                Error::invalid(format!(
-                    "tagged crease edge {k:?} is not an edge of the mesh"
-                ))
-            })?;
-            edge[*e] = 1;
-        }
-    }
+    tag(&level.edges, &tags.edges, &mut edge, 1, ("edge", "an edge"))?;
     let mut creases = vec![0u32; nv];
     for (e, k) in level.edges.iter().enumerate() {
         if edge[e] == 1 {
