@@ -283,7 +283,8 @@ fn child_dims(level: &HexLevel, dims: &Dims) -> Dims {
 /// incidence items `12 · hex + local edge` of the levels built whole, all
 /// but the last two) and the bytes the largest step (the last) needs: the
 /// values of the last two levels in every plane, the last level's hexes,
-/// and the topology, incidences and dimensions of the level it reads.
+/// and the topology, incidences, dimensions and per-hex lattices (27 ids)
+/// of the level it reads.
 fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
     let c0 = mesh.num_hexes() as u128;
     // Vertices, edges, faces and hexes per level (level 0's edges and
@@ -315,7 +316,7 @@ fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
     let s = stride as u128;
     let bytes = (vl + v) * 8 * s
         + cl * 32
-        + cg * (32 + 48 + 24 + 4 * 26)
+        + cg * (32 + 48 + 24 + 4 * 26 + 4 * 27)
         + eg * (8 + 4 + 1)
         + fg * (32 + 4 + 1)
         + vg * (4 + 1);
