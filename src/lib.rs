@@ -23,6 +23,7 @@ pub mod ffi;
 pub mod filter;
 pub mod grid;
 pub mod io;
+pub mod memory;
 pub mod parallel;
 pub mod progress;
 pub mod recon;

@@ -65,6 +65,14 @@ fn pool() -> Result<Arc<ThreadPool>> {
 }
 
 /// Runs `f` inside Tessera's pool, so rayon iterators in it use that pool.
+/// A large allocation that fails inside (see [`crate::memory`]) comes back
+/// as an `OutOfMemory` error; any other panic continues to unwind.
 pub fn install<R: Send>(f: impl FnOnce() -> R + Send) -> Result<R> {
-    Ok(pool()?.install(f))
+    let pool = pool()?;
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| pool.install(f))).or_else(
+        |payload| match crate::memory::alloc_failure(payload) {
+            Ok(e) => Err(e),
+            Err(other) => std::panic::resume_unwind(other),
+        },
+    )
 }

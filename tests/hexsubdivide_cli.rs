@@ -42,7 +42,7 @@ fn block_input_gives_the_library_result_and_its_boundary() {
     let got = read_hex_vtk(&vtk).unwrap();
     assert_eq!(got.num_hexes(), 6 * 8usize.pow(2));
     let expected = subdivide_hex(
-        &hex_block([3, 2, 1], [1.0; 3]),
+        &hex_block([3, 2, 1], [1.0; 3]).unwrap(),
         2,
         &HexTags::default(),
         &MlcsOptions::default(),
@@ -74,7 +74,7 @@ fn block_input_gives_the_library_result_and_its_boundary() {
     // Splitting a grid of unit cells gives the grid of half cells.
     let mut p = split.positions().to_vec();
     p.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let mut q = hex_block([6, 4, 2], [0.5; 3]).positions().to_vec();
+    let mut q = hex_block([6, 4, 2], [0.5; 3]).unwrap().positions().to_vec();
     q.sort_by(|a, b| a.partial_cmp(b).unwrap());
     assert_eq!(p, q);
 }
@@ -84,7 +84,7 @@ fn vtk_input_with_tags_and_feature_angle() {
     let dir = scratch("tags");
     // The L block, gently warped so that smoothing moves every vertex that
     // is not a corner (a flat, regular block would stay a regular grid).
-    let l = hex_l_block(3, 1, 1);
+    let l = hex_l_block(3, 1, 1).unwrap();
     let warped = l
         .positions()
         .iter()

@@ -67,7 +67,7 @@ fn max_norm(a: [f64; 3], b: [f64; 3]) -> f64 {
 #[test]
 fn interior_converges_to_the_tricubic_bspline() {
     let n = 8;
-    let unit = hex_block([n; 3], [1.0; 3]);
+    let unit = hex_block([n; 3], [1.0; 3]).unwrap();
     let control = perturbed(&unit, 0.2, 7);
     // Control point of grid node (i, j, k): the block numbers nodes in
     // grid order, x fastest.
@@ -152,7 +152,7 @@ fn crease_curves_converge_to_the_end_interpolating_cubic_bspline() {
     // A 4 × 1 × 1 bar, perturbed, with its bottom front edge line tagged:
     // the crease polygon is the 5 vertices at y = z = 0, its ends become
     // corners (one crease edge each).
-    let unit = hex_block([4, 1, 1], [1.0; 3]);
+    let unit = hex_block([4, 1, 1], [1.0; 3]).unwrap();
     let mesh = perturbed(&unit, 0.2, 3);
     let crease: Vec<u32> = (0..5).collect();
     let tags = HexTags {
@@ -269,8 +269,8 @@ fn same_surface(
 #[test]
 fn boundary_follows_the_quad_surface_scheme() {
     for mesh in [
-        perturbed(&hex_block([3, 3, 3], [1.0; 3]), 0.2, 11),
-        perturbed(&hex_ring(5, 2), 0.1, 12),
+        perturbed(&hex_block([3, 3, 3], [1.0; 3]).unwrap(), 0.2, 11),
+        perturbed(&hex_ring(5, 2).unwrap(), 0.1, 12),
     ] {
         let (surface, _) = mesh.boundary().unwrap();
         for levels in 1..=2 {
@@ -286,7 +286,7 @@ fn boundary_follows_the_quad_surface_scheme() {
 
 #[test]
 fn commutes_with_affine_maps() {
-    let mesh = perturbed(&hex_ring(5, 2), 0.1, 5);
+    let mesh = perturbed(&hex_ring(5, 2).unwrap(), 0.1, 5);
     let a = [[1.2, 0.3, -0.4], [0.1, 0.9, 0.2], [-0.3, 0.5, 1.1]];
     let t = [3.0, -2.0, 0.5];
     let map = |p: [f64; 3]| -> [f64; 3] {
@@ -324,21 +324,21 @@ fn corners_stay_and_no_hex_inverts() {
     let cases: Vec<(&str, HexMesh, MlcsOptions, usize)> = vec![
         (
             "cube",
-            hex_block([1, 1, 1], [1.0; 3]),
+            hex_block([1, 1, 1], [1.0; 3]).unwrap(),
             MlcsOptions::default(),
             4,
         ),
-        ("creased cube", hex_block([1, 1, 1], [1.0; 3]), feature, 4),
+        ("creased cube", hex_block([1, 1, 1], [1.0; 3]).unwrap(), feature, 4),
         (
             "3×3×3 block",
-            hex_block([3, 3, 3], [1.0; 3]),
+            hex_block([3, 3, 3], [1.0; 3]).unwrap(),
             MlcsOptions::default(),
             3,
         ),
-        ("ring of 3", hex_ring(3, 2), MlcsOptions::default(), 3),
-        ("ring of 5", hex_ring(5, 2), MlcsOptions::default(), 3),
-        ("ring of 6, creased", hex_ring(6, 1), feature, 3),
-        ("L block", hex_l_block(4, 2, 2), feature, 3),
+        ("ring of 3", hex_ring(3, 2).unwrap(), MlcsOptions::default(), 3),
+        ("ring of 5", hex_ring(5, 2).unwrap(), MlcsOptions::default(), 3),
+        ("ring of 6, creased", hex_ring(6, 1).unwrap(), feature, 3),
+        ("L block", hex_l_block(4, 2, 2).unwrap(), feature, 3),
     ];
     for (name, mesh, options, levels) in cases {
         let dims = hex_vertex_dimensions(&mesh, &HexTags::default(), &options).unwrap();
@@ -359,14 +359,14 @@ fn corners_stay_and_no_hex_inverts() {
     }
     // The L block's corners: the six corners of its footprint, top and
     // bottom, each on three feature edges.
-    let l = hex_l_block(4, 2, 2);
+    let l = hex_l_block(4, 2, 2).unwrap();
     let dims = hex_vertex_dimensions(&l, &HexTags::default(), &feature).unwrap();
     assert_eq!(dims.iter().filter(|&&d| d == 0).count(), 12);
 }
 
 #[test]
 fn attributes_use_the_positions_weights() {
-    let mut mesh = perturbed(&hex_l_block(3, 1, 2), 0.15, 9);
+    let mut mesh = perturbed(&hex_l_block(3, 1, 2).unwrap(), 0.15, 9);
     let f = |p: [f64; 3]| 2.0 * p[0] - p[1] + 3.0 * p[2] + 1.0;
     let values = mesh.positions().iter().map(|&p| f(p)).collect();
     mesh.add_attribute(NamedArray {
@@ -396,7 +396,7 @@ fn attributes_use_the_positions_weights() {
 
 #[test]
 fn split_only_is_multilinear() {
-    let unit = hex_block([2, 3, 1], [1.0; 3]);
+    let unit = hex_block([2, 3, 1], [1.0; 3]).unwrap();
     let out = subdivide_hex(&unit, 2, &HexTags::default(), &split_only()).unwrap();
     assert_eq!(out.num_hexes(), 6 * 64);
     assert_eq!(out.num_vertices(), 9 * 13 * 5);
@@ -411,7 +411,7 @@ fn split_only_is_multilinear() {
 
 #[test]
 fn bad_tags_and_sizes_are_refused() {
-    let mesh = hex_block([2, 2, 2], [1.0; 3]);
+    let mesh = hex_block([2, 2, 2], [1.0; 3]).unwrap();
     let o = MlcsOptions::default();
     let bad_edge = HexTags {
         edges: vec![[0, 4]],

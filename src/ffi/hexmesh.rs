@@ -478,7 +478,7 @@ pub unsafe extern "C" fn tsr_hexmesh_block(
                 "block cell size ({sx}, {sy}, {sz}) must be finite and positive"
             )));
         }
-        give_hexmesh(out, hex_block([nx, ny, nz], [sx, sy, sz]));
+        give_hexmesh(out, hex_block([nx, ny, nz], [sx, sy, sz])?);
         Ok(())
     })
 }
@@ -507,7 +507,7 @@ pub unsafe extern "C" fn tsr_hexmesh_l_block(
             n.checked_mul(n).and_then(|c| c.checked_mul(layers)),
             "L-block",
         )?;
-        give_hexmesh(out, hex_l_block(n, m, layers));
+        give_hexmesh(out, hex_l_block(n, m, layers)?);
         Ok(())
     })
 }
@@ -533,7 +533,7 @@ pub unsafe extern "C" fn tsr_hexmesh_ring(
             )));
         }
         check_cells(sectors.checked_mul(layers), "ring")?;
-        give_hexmesh(out, hex_ring(sectors, layers));
+        give_hexmesh(out, hex_ring(sectors, layers)?);
         Ok(())
     })
 }

@@ -106,13 +106,19 @@ pub(crate) fn guard(f: impl FnOnce() -> Result<()>) -> tsr_status {
             set_last_error(&e.message);
             e.kind.into()
         }
-        Err(payload) => {
-            set_last_error(&format!(
-                "internal error (please report): {}",
-                panic_message(payload.as_ref())
-            ));
-            TSR_ERROR_INTERNAL
-        }
+        Err(payload) => match crate::memory::alloc_failure(payload) {
+            Ok(e) => {
+                set_last_error(&e.message);
+                TSR_ERROR_OUT_OF_MEMORY
+            }
+            Err(payload) => {
+                set_last_error(&format!(
+                    "internal error (please report): {}",
+                    panic_message(payload.as_ref())
+                ));
+                TSR_ERROR_INTERNAL
+            }
+        },
     }
 }
 

@@ -81,7 +81,13 @@ fn refine(
     for l in 0..levels {
         let topo = Topology::new(values.len() / width, &tris)?;
         if l == 0 {
-            check_size(values.len() / width, topo.num_edges(), tris.len(), levels)?;
+            check_size(
+                values.len() / width,
+                topo.num_edges(),
+                tris.len(),
+                width,
+                levels,
+            )?;
         }
         let refined = (
             topo.refine_values(&values, width),
@@ -92,10 +98,16 @@ fn refine(
     Ok((values, tris))
 }
 
-/// Refuses output beyond 32-bit vertex and half-edge indices.
-fn check_size(nv: usize, ne: usize, nf: usize, levels: usize) -> Result<()> {
+/// Refuses output beyond 32-bit vertex and half-edge indices
+/// (`InvalidArgument`) and beyond memory (`OutOfMemory`, see
+/// [`crate::memory`]): the last step holds the previous level's values,
+/// triangles and adjacency (28 bytes a triangle, 4 an edge, 12 a vertex)
+/// beside the new values and triangles, and the result copies them.
+fn check_size(nv: usize, ne: usize, nf: usize, width: usize, levels: usize) -> Result<()> {
     let (mut v, mut e, mut f) = (nv as u128, ne as u128, nf as u128);
+    let (mut pv, mut pe, mut pf) = (v, e, f);
     for _ in 0..levels {
+        (pv, pe, pf) = (v, e, f);
         (v, e, f) = (v + e, 2 * e + 3 * f, 4 * f);
         if v > u128::from(u32::MAX) || 3 * f >= u128::from(BAD) {
             return Err(Error::invalid(format!(
@@ -103,7 +115,14 @@ fn check_size(nv: usize, ne: usize, nf: usize, levels: usize) -> Result<()> {
             )));
         }
     }
-    Ok(())
+    let w = width as u128;
+    // Calibrated against the peak resident size of `tessera subdivide
+    // --scheme butterfly` (refine, write, report): 2.25 times this sum for
+    // 10 levels of a tetrahedron; three times covers it with room.
+    let bytes = 3 * (8 * w * (pv + 2 * v) + 12 * (pf + 2 * f) + 28 * pf + 4 * pe + 12 * pv);
+    crate::memory::check(bytes, || {
+        format!("{levels} levels of butterfly subdivision of {nf} triangles")
+    })
 }
 
 /// Half-edge adjacency of one level. Half-edge 3f + k of triangle

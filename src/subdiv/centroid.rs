@@ -23,7 +23,7 @@
 //! this scheme shares.
 
 use super::dimension_rule::{centroid, cube_child_centroids, mean_of, polygon_child_centroids};
-use super::{CatmarkOptions, Refiner, Tags};
+use super::{CatmarkOptions, Counts, Refiner, Tags};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
@@ -48,6 +48,25 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
         &CatmarkOptions::default(),
         levels,
     )?;
+    if levels > 0 {
+        // Beyond what the refiner checked: the last level built whole
+        // (its surface faces are read from it) and each step's child-quad
+        // centroids and positions. A quad level has 4 corners a face and
+        // at most v + f edges (Euler: v − e + f ≤ 2 per component).
+        let (v, f) = (
+            refiner.num_vertices(levels) as u128,
+            refiner.num_faces(levels) as u128,
+        );
+        let last = Counts {
+            v,
+            f,
+            e: v + f,
+            n: 4 * f,
+        };
+        crate::memory::check(last.level_bytes() + 24 * f + 48 * v, || {
+            format!("{levels} levels of centroid subdivision of {} faces", mesh.num_faces())
+        })?;
+    }
     let mut positions = mesh.positions().to_vec();
     for l in 0..levels {
         positions = step(&refiner, l, &positions);

@@ -166,19 +166,14 @@ impl Refiner {
         levels: usize,
     ) -> Result<Self> {
         let base = base_level(num_vertices, offsets, indices, tags, options.boundary)?;
-        // Every level multiplies the face-vertex count by 4 at most (a
-        // quad per face corner), after the first.
-        let mut size = indices.len() as u128;
-        let (mut nv, mut nf, mut ne) = (
-            num_vertices as u128,
-            base.num_faces() as u128,
-            base.num_edges() as u128,
-        );
-        for _ in 0..levels {
-            (nv, nf, ne) = (nv + nf + ne, size, 2 * ne + size);
-            size *= 4;
-            check_size(levels, nv, size)?;
-        }
+        // Each face corner becomes a quad; each edge two, and each face
+        // corner one more inside its face.
+        check_refinement("Catmull–Clark", levels, Counts::of(&base), |c| Counts {
+            v: c.v + c.f + c.e,
+            f: c.n,
+            e: 2 * c.e + c.n,
+            n: 4 * c.n,
+        })?;
         Ok(Self::refine(
             base,
             Scheme::Catmark(options.triangles),
@@ -208,15 +203,12 @@ impl Refiner {
             )));
         }
         // Each level splits every triangle into four.
-        let (mut nv, mut nf, mut ne) = (
-            num_vertices as u128,
-            base.num_faces() as u128,
-            base.num_edges() as u128,
-        );
-        for _ in 0..levels {
-            (nv, nf, ne) = (nv + ne, 4 * nf, 2 * ne + 3 * nf);
-            check_size(levels, nv, 3 * nf)?;
-        }
+        check_refinement("Loop", levels, Counts::of(&base), |c| Counts {
+            v: c.v + c.e,
+            f: 4 * c.f,
+            e: 2 * c.e + 3 * c.f,
+            n: 12 * c.f,
+        })?;
         Ok(Self::refine(
             base,
             Scheme::Loop(options.weights),
@@ -497,13 +489,72 @@ fn base_level(
     Ok(base)
 }
 
-/// An error when `levels` levels would make `nv` vertices or `size` face
-/// indices, more than 32-bit indices can number.
-fn check_size(levels: usize, nv: u128, size: u128) -> Result<()> {
-    if nv >= u128::from(u32::MAX) || size >= u128::from(u32::MAX) {
-        return Err(Error::invalid(format!(
-            "{levels} levels would make {nv} vertices and {size} face indices, more than 2^32 - 1"
-        )));
+/// Element counts of one level: vertices, faces, edges and face-vertex
+/// items.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Counts {
+    pub v: u128,
+    pub f: u128,
+    pub e: u128,
+    pub n: u128,
+}
+
+impl Counts {
+    fn of(level: &Level) -> Self {
+        Counts {
+            v: level.num_vertices() as u128,
+            f: level.num_faces() as u128,
+            e: level.num_edges() as u128,
+            n: level.faces.items.len() as u128,
+        }
     }
-    Ok(())
+
+    /// Bytes of a level built whole: faces and their edges (8 a face
+    /// corner), edges (8), edge–face, vertex–edge and vertex–face
+    /// incidences with their offsets, sharpness, holes, and the vertex
+    /// rings' far ends (8 an edge) and smooth flags.
+    pub(crate) fn level_bytes(self) -> u128 {
+        14 * self.v + 5 * self.f + 32 * self.e + 20 * self.n
+    }
+}
+
+/// Checks, before refining, that `levels` levels (each level's counts from
+/// the previous by `next`) stay within 32-bit indices (`InvalidArgument`)
+/// and that the refiner, with positions refined to its last level once,
+/// fits in memory (`OutOfMemory`, see [`crate::memory`]). The refiner
+/// holds every level but the last whole and the last as faces only;
+/// refining positions holds two levels' values and copies the last into
+/// its surface.
+fn check_refinement(
+    scheme: &str,
+    levels: usize,
+    base: Counts,
+    next: impl Fn(Counts) -> Counts,
+) -> Result<()> {
+    let (mut prev, mut c, mut bytes) = (base, base, 0u128);
+    for _ in 0..levels {
+        if c.f == 0 {
+            break;
+        }
+        bytes += c.level_bytes();
+        (prev, c) = (c, next(c));
+        if c.v >= u128::from(u32::MAX) || c.n >= u128::from(u32::MAX) {
+            return Err(Error::invalid(format!(
+                "{levels} levels would make {} vertices and {} face indices, more than 2^32 - 1",
+                c.v, c.n
+            )));
+        }
+    }
+    bytes += 8 * c.n + 5 * c.f + 4 * c.v + 48 * c.v + 24 * prev.v + 4 * c.n + 8 * c.f;
+    // Calibrated against the peak resident size of `tessera subdivide`
+    // (refine, write, report): 1.14 times the sum above for 10 levels of
+    // Catmull–Clark on a cube, 1.24 times for 11 levels of Loop on a
+    // tetrahedron; half as much again covers both with room.
+    bytes += bytes / 2;
+    crate::memory::check(bytes, || {
+        format!(
+            "{levels} levels of {scheme} subdivision of {} faces",
+            base.f
+        )
+    })
 }

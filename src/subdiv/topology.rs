@@ -60,10 +60,17 @@ pub(crate) fn par_rows_mut<T: Send>(
 /// `n` copies of `x` in memory advised (on Linux) to be transparent huge
 /// pages: a refined level's arrays are large and freshly allocated, and
 /// faulting them in 4 KiB at a time costs about as much as filling them.
-/// For a zero `x` the allocator hands out pages the kernel has not yet
-/// faulted in (zeroed as they are), so the advice comes before any write.
+/// The advice comes before any write. The arrays here are reserved with
+/// [`crate::memory::reserve_or_unwind`].
 pub(crate) fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
-    let v = vec![x; n];
+    let mut v = fresh(n);
+    v.resize(n, x);
+    v
+}
+
+/// An empty vector with room for `n` items, advised as for [`filled`].
+fn fresh<T>(n: usize) -> Vec<T> {
+    let v = crate::memory::reserve_or_unwind(n);
     #[cfg(target_os = "linux")]
     crate::grid::advise_huge_pages(v.as_ptr() as usize, n * std::mem::size_of::<T>());
     v
@@ -75,7 +82,7 @@ pub(crate) fn collected<T: Copy + Send>(
     head: &[T],
     tail: impl IndexedParallelIterator<Item = T>,
 ) -> Vec<T> {
-    let mut v = crate::grid::output_buffer(head.len() + tail.len()).unwrap_or_default();
+    let mut v = fresh(head.len() + tail.len());
     v.extend_from_slice(head);
     v.par_extend(tail);
     v
@@ -117,7 +124,7 @@ pub(crate) fn written_rows<T: Copy + Send>(
     fill: impl Fn(usize, &mut RowWriter<T>) + Sync,
 ) -> Vec<T> {
     let len = (offsets[offsets.len() - 1] - offsets[0]) as usize * scale;
-    let mut v = crate::grid::output_buffer(len).unwrap_or_default();
+    let mut v = fresh(len);
     par_rows_mut(
         &mut v.spare_capacity_mut()[..len],
         offsets,

@@ -51,14 +51,7 @@ fn base_mesh(mesh: &str) -> Result<HexMesh> {
         .collect::<Option<_>>()
         .ok_or_else(bad)?;
     let n: [usize; 3] = n.try_into().map_err(|_| bad())?;
-    let vertices = n.iter().try_fold(1u64, |v, &d| v.checked_mul(d as u64 + 1));
-    if vertices.is_none_or(|v| v >= u32::MAX as u64) {
-        return Err(Error::invalid(format!(
-            "{mesh:?}: a block of {} × {} × {} cells has more vertices than 32-bit indices hold",
-            n[0], n[1], n[2]
-        )));
-    }
-    Ok(hex_block(n, [1.0; 3]))
+    hex_block(n, [1.0; 3]).map_err(|e| Error::new(e.kind, format!("{mesh:?}: {}", e.message)))
 }
 
 /// Runs `tessera hexsubdivide`.
@@ -116,7 +109,7 @@ pub fn run(args: &HexSubdivideArgs) -> Result<()> {
 /// edges are creases and its corners stay put; the result's boundary as OBJ.
 pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
     let mut wrote = Vec::new();
-    let base = hex_l_block(4, 2, 2);
+    let base = hex_l_block(4, 2, 2)?;
     let path = out.join("hex_lblock.vtk");
     io::write_hex_vtk(&base, &path)?;
     wrote.push((

@@ -305,7 +305,11 @@ fn parse_triple<T: std::str::FromStr>(s: &str) -> std::result::Result<[T; 3], St
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = tessera::parallel::set_num_threads(cli.threads).and_then(|_| run(cli.command));
+    // Inside Tessera's pool, so that a large allocation that fails comes
+    // back as an error (see tessera::memory) rather than an abort.
+    let result = tessera::parallel::set_num_threads(cli.threads)
+        .and_then(|_| tessera::parallel::install(|| run(cli.command)))
+        .and_then(|r| r);
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

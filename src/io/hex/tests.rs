@@ -44,7 +44,7 @@ fn cube() -> HexMesh {
 /// An L block with perturbed positions whose decimal forms are long, and
 /// two attributes (one with a name VTK must escape).
 fn awkward() -> HexMesh {
-    let l = hex_l_block(3, 1, 2);
+    let l = hex_l_block(3, 1, 2).unwrap();
     let positions: Vec<[f64; 3]> = l
         .positions()
         .iter()
@@ -79,7 +79,7 @@ fn round_trips_bit_for_bit_in_ascii_and_binary() {
     ugrid::write_hex_ugrid(&b, &m, true).unwrap();
     assert_eq!(read_hex_vtk(&b).unwrap(), m);
     // Without attributes: no POINT_DATA at all.
-    let plain = hex_block([2, 1, 1], [0.5, 1.0, 2.0]);
+    let plain = hex_block([2, 1, 1], [0.5, 1.0, 2.0]).unwrap();
     write_hex_vtk(&plain, &p).unwrap();
     assert!(!std::fs::read_to_string(&p).unwrap().contains("POINT_DATA"));
     assert_eq!(read_hex_vtk(&p).unwrap(), plain);
@@ -215,7 +215,7 @@ fn mesh_validation_errors_name_the_file() {
 #[test]
 fn boundary_obj_holds_the_outward_quads() {
     let dir = scratch("hex-boundary");
-    let m = hex_l_block(3, 1, 1);
+    let m = hex_l_block(3, 1, 1).unwrap();
     let p = dir.join("b.obj");
     write_hex_boundary_obj(&m, &p).unwrap();
     let s = read_obj(&p).unwrap();

@@ -3,7 +3,7 @@ use super::*;
 
 #[test]
 fn block_topology_counts() {
-    let m = block([3, 2, 4], [1.0; 3]);
+    let m = block([3, 2, 4], [1.0; 3]).unwrap();
     let (level, face_cells) = link(m.num_vertices(), m.hexes()).unwrap();
     let [a, b, c] = [3usize, 2, 4];
     let edges = a * (b + 1) * (c + 1) + (a + 1) * b * (c + 1) + (a + 1) * (b + 1) * c;
@@ -25,7 +25,7 @@ fn block_topology_counts() {
 
 #[test]
 fn boundary_is_outward_and_closed() {
-    let m = block([2, 2, 2], [1.0, 2.0, 0.5]);
+    let m = block([2, 2, 2], [1.0, 2.0, 0.5]).unwrap();
     let (s, original) = m.boundary().unwrap();
     assert_eq!(s.num_faces(), 24);
     assert_eq!(original.len(), 27 - 1);
@@ -47,7 +47,7 @@ fn boundary_is_outward_and_closed() {
 
 #[test]
 fn bad_hexes_are_refused() {
-    let m = block([1, 1, 1], [1.0; 3]);
+    let m = block([1, 1, 1], [1.0; 3]).unwrap();
     let p = m.positions().to_vec();
     let h = m.hexes()[0];
     // Mirrored: every corner Jacobian negative.
@@ -75,7 +75,7 @@ fn bad_hexes_are_refused() {
     nan[3][1] = f64::NAN;
     assert!(HexMesh::new(nan, vec![h]).is_err());
     // Three hexes on one face: a 2 × 1 × 1 block and a third hex.
-    let two = block([2, 1, 1], [1.0; 3]);
+    let two = block([2, 1, 1], [1.0; 3]).unwrap();
     let mut p = two.positions().to_vec();
     let mut hexes = two.hexes().to_vec();
     let shared: Vec<u32> = (0..p.len() as u32)
@@ -106,7 +106,7 @@ fn bad_hexes_are_refused() {
 
 #[test]
 fn corner_jacobians_of_a_box_are_its_volume() {
-    let m = block([1, 1, 1], [2.0, 3.0, 0.5]);
+    let m = block([1, 1, 1], [2.0, 3.0, 0.5]).unwrap();
     let j = corner_jacobians(&m.corners(0));
     assert!(j.iter().all(|&x| (x - 3.0).abs() < 1e-12), "{j:?}");
     assert!((m.min_jacobian() - 3.0).abs() < 1e-12);
@@ -115,7 +115,7 @@ fn corner_jacobians_of_a_box_are_its_volume() {
 #[test]
 fn smoke_subdivide() {
     use crate::subdiv::{subdivide_hex, HexTags, MlcsOptions};
-    let m = block([2, 2, 2], [1.0; 3]);
+    let m = block([2, 2, 2], [1.0; 3]).unwrap();
     let r = subdivide_hex(&m, 2, &HexTags::default(), &MlcsOptions::default()).unwrap();
     assert_eq!(r.num_hexes(), 8 * 64);
     assert!(r.min_jacobian() > 0.0);
@@ -155,9 +155,9 @@ fn refining_twice_numbers_as_two_refines() {
     // An extraordinary edge (ring), an L-shape and hexes seeing their
     // neighbours in every orientation.
     for m in [
-        shapes::hex_ring(5, 2),
-        shapes::hex_l_block(3, 2, 2),
-        rotated(&block([3, 3, 3], [1.0; 3])),
+        shapes::hex_ring(5, 2).unwrap(),
+        shapes::hex_l_block(3, 2, 2).unwrap(),
+        rotated(&block([3, 3, 3], [1.0; 3]).unwrap()),
     ] {
         let (level, _) = link(m.num_vertices(), m.hexes()).unwrap();
         let twice = refine::refine_twice(&level);

@@ -82,6 +82,12 @@ fn group<const K: usize>(num_vertices: usize, uses: &[([u32; K], u32)]) -> Resul
     })
 }
 
+/// Peak bytes [`link`] holds per hex: its half-edges (12 × 12 bytes) and
+/// their groups (12 × 8), the cells' edges (48), half-faces (6 × 20) and
+/// their groups (6 × 8), and the faces, edges and incidences it returns
+/// (about 3 faces and 3 edges a hex, 40 and 8 bytes each).
+pub(crate) const LINK_BYTES_PER_HEX: u128 = 144 + 96 + 48 + 120 + 48 + 3 * 40 + 3 * 8;
+
 /// Links `hexes` (indices below `num_vertices`, eight distinct each):
 /// edges, faces and each face's hexes (`6·hex + local face`, [`NONE`]).
 ///
@@ -89,6 +95,9 @@ fn group<const K: usize>(num_vertices: usize, uses: &[([u32; K], u32)]) -> Resul
 /// on the same side of a shared face (overlapping or inconsistently
 /// oriented), two hexes with the same face set.
 pub(crate) fn link(num_vertices: usize, hexes: &[[u32; 8]]) -> Result<(HexLevel, Vec<[u32; 2]>)> {
+    crate::memory::check(hexes.len() as u128 * LINK_BYTES_PER_HEX, || {
+        format!("linking {} hexes", hexes.len())
+    })?;
     let mut half_edges: Vec<([u32; 2], u32)> = try_vec(hexes.len() * 12, "half-edges")?;
     for (h, hex) in hexes.iter().enumerate() {
         for (le, [a, b]) in HEX_EDGES.iter().enumerate() {

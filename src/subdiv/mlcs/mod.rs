@@ -287,15 +287,16 @@ fn child_dims(level: &HexLevel, dims: &Dims) -> Dims {
 /// of the level it reads.
 fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
     let c0 = mesh.num_hexes() as u128;
-    // Vertices, edges, faces and hexes per level (level 0's edges and
-    // faces bounded by 12 and 6 per hex).
-    let mut counts = vec![(mesh.num_vertices() as u128, 12 * c0, 6 * c0, c0)];
-    for _ in 0..levels {
-        let (v, e, f, c) = counts[counts.len() - 1];
-        counts.push((v + e + f + c, 2 * e + 4 * f + 6 * c, 4 * f + 12 * c, 8 * c));
-    }
     let max = u32::MAX as u128;
-    for (l, &(v, e, f, c)) in counts.iter().enumerate().skip(1) {
+    // Vertices, edges, faces and hexes per level (level 0's edges and
+    // faces bounded by 12 and 6 per hex); the hex count grows eightfold a
+    // level, so past 11 levels of one hex no level fits 32-bit indices and
+    // the loop stops at the first that does not.
+    let mut counts = vec![(mesh.num_vertices() as u128, 12 * c0, 6 * c0, c0)];
+    for l in 1..=levels {
+        let (v, e, f, c) = counts[counts.len() - 1];
+        let next = (v + e + f + c, 2 * e + 4 * f + 6 * c, 4 * f + 12 * c, 8 * c);
+        let (v, e, f, c) = next;
         let built = l + 2 <= levels;
         if v >= max || (built && (e >= max || f >= max || 12 * c >= max)) {
             return Err(Error::new(
@@ -307,6 +308,7 @@ fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
                 ),
             ));
         }
+        counts.push(next);
     }
     if levels == 0 {
         return Ok(());
@@ -320,37 +322,9 @@ fn check_size(mesh: &HexMesh, levels: usize, stride: usize) -> Result<()> {
         + eg * (8 + 4 + 1)
         + fg * (32 + 4 + 1)
         + vg * (4 + 1);
-    let limit = physical_memory();
-    if bytes > limit {
-        return Err(Error::new(
-            ErrorKind::OutOfMemory,
-            format!(
-                "{levels} levels of {} hexes need about {} MiB, more than this machine's {} MiB",
-                mesh.num_hexes(),
-                bytes >> 20,
-                limit >> 20
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// Physical memory in bytes (unbounded where unknown).
-fn physical_memory() -> u128 {
-    #[cfg(unix)]
-    {
-        // SAFETY: sysconf has no preconditions.
-        let (pages, size) = unsafe {
-            (
-                libc::sysconf(libc::_SC_PHYS_PAGES),
-                libc::sysconf(libc::_SC_PAGESIZE),
-            )
-        };
-        if pages > 0 && size > 0 {
-            return pages as u128 * size as u128;
-        }
-    }
-    u128::MAX
+    crate::memory::check(bytes, || {
+        format!("{levels} levels of MLCS of {} hexes", mesh.num_hexes())
+    })
 }
 
 /// Subdivides `mesh` `levels` times by MLCS (module documentation), with
