@@ -462,3 +462,137 @@ fn real_ct_heart_is_watertight_inside_the_grid() {
         }
     }
 }
+
+/// One cell whose corner c (numbered as in the case table: offset
+/// (c & 1 ^ c >> 1 & 1, c >> 1 & 1, c >> 2)) has the sample `values[c]`.
+fn cell(values: [f32; 8]) -> Grid {
+    let mut v = [0.0; 8];
+    for (c, &x) in values.iter().enumerate() {
+        v[(c & 1 ^ c >> 1 & 1) + 2 * (c >> 1 & 1) + 4 * (c >> 2)] = x;
+    }
+    Grid::new([2; 3], [0.0; 3], [1.0; 3], v.to_vec()).unwrap()
+}
+
+/// Cell edges as corner pairs, the case table's numbering.
+const CELL_EDGES: [(usize, usize); 12] = [
+    (0, 1),
+    (3, 2),
+    (4, 5),
+    (7, 6),
+    (0, 3),
+    (1, 2),
+    (4, 7),
+    (5, 6),
+    (0, 4),
+    (1, 5),
+    (3, 7),
+    (2, 6),
+];
+
+/// The midpoint of cell edge `e` of the unit cell.
+fn edge_midpoint(e: usize) -> [f64; 3] {
+    let corner = |c: usize| [c & 1 ^ c >> 1 & 1, c >> 1 & 1, c >> 2].map(|x| x as f64);
+    let (a, b) = CELL_EDGES[e];
+    let (p, q) = (corner(a), corner(b));
+    [0, 1, 2].map(|d| 0.5 * (p[d] + q[d]))
+}
+
+fn vtk_options() -> IsosurfaceOptions<'static> {
+    IsosurfaceOptions {
+        normals: false,
+        ambiguous_faces: tessera::contour::AmbiguousFaces::Vtk,
+        ..Default::default()
+    }
+}
+
+/// Single cells (corners above 1, below 0, iso 0.5) give the triangles
+/// vtkFlyingEdges3D gives for them, with its winding (listed as VTK 9.1
+/// emits them, cell edges per corner): cases with one, two and three
+/// ambiguous faces, their complements, and a tunnel (126).
+#[test]
+fn vtk_mode_gives_vtks_triangles_for_single_cells() {
+    let vtk: [(usize, &[[usize; 3]]); 10] = [
+        (1, &[[0, 4, 8]]),
+        (5, &[[0, 4, 8], [5, 11, 1]]),
+        (23, &[[1, 9, 11], [1, 6, 9], [1, 4, 6], [6, 2, 9]]),
+        (60, &[[9, 8, 7], [8, 6, 7], [11, 4, 5], [11, 10, 4]]),
+        (105, &[[0, 1, 8], [1, 10, 8], [2, 11, 9], [2, 3, 11]]),
+        (126, &[[6, 0, 8], [6, 3, 0], [4, 0, 10], [10, 0, 3]]),
+        (129, &[[4, 8, 0], [10, 3, 6]]),
+        (150, &[[2, 8, 10], [2, 10, 3], [0, 9, 1], [1, 9, 11]]),
+        (232, &[[1, 11, 9], [1, 9, 6], [1, 6, 4], [6, 9, 2]]),
+        (250, &[[1, 8, 4], [1, 11, 8], [0, 8, 5], [5, 8, 11]]),
+    ];
+    let mut differs = 0;
+    for (case, triangles) in vtk {
+        let g = cell(std::array::from_fn(|c| (case >> c & 1) as f32));
+        let s = marching_cubes(&g, 0.5, &vtk_options()).unwrap();
+        let n = triangles.len();
+        let expected = SurfaceMesh::from_parts(
+            triangles.iter().flatten().map(|&e| edge_midpoint(e)).collect(),
+            (0..=n).map(|t| 3 * t).collect(),
+            (0..3 * n as u32).collect(),
+        )
+        .unwrap();
+        assert_eq!(triangle_set(&s), triangle_set(&expected), "case {case}");
+        // The same loops as separating the above corners, some split by
+        // other diagonals.
+        let separate = IsosurfaceOptions {
+            ambiguous_faces: tessera::contour::AmbiguousFaces::SeparateAbove,
+            ..vtk_options()
+        };
+        let other = marching_cubes(&g, 0.5, &separate).unwrap();
+        assert_eq!(other.num_faces(), s.num_faces(), "case {case}");
+        differs += usize::from(triangle_set(&other) != triangle_set(&s));
+    }
+    assert!(differs > 0, "VTK's diagonals differ from Tessera's somewhere");
+}
+
+/// VTK counts a sample equal to iso as inside: a lone corner at iso gives
+/// vtkFlyingEdges3D's zero-area triangle at that corner, and a corner at
+/// iso among above corners gives nothing; the default rule (> iso) does
+/// the opposite.
+#[test]
+fn vtk_mode_counts_a_sample_at_iso_as_inside() {
+    let lone = cell([0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let among = cell([0.5, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]);
+    let vtk = marching_cubes(&lone, 0.5, &vtk_options()).unwrap();
+    assert_eq!(vtk.num_faces(), 1);
+    assert!(vtk.positions().iter().all(|p| *p == [0.0; 3]));
+    assert_eq!(marching_cubes(&among, 0.5, &vtk_options()).unwrap().num_faces(), 0);
+    let default = IsosurfaceOptions {
+        normals: false,
+        ..Default::default()
+    };
+    assert_eq!(marching_cubes(&lone, 0.5, &default).unwrap().num_faces(), 0);
+    let cut = marching_cubes(&among, 0.5, &default).unwrap();
+    assert_eq!(cut.num_faces(), 1);
+    assert!(cut.positions().iter().all(|p| *p == [0.0; 3]));
+}
+
+/// On random fields VTK's mode has the vertices of separating the above
+/// corners and the same loops: each loop of k crossings is k − 2 triangles,
+/// where Tessera's own triangulation fans a few loops around a centre
+/// vertex (k triangles). Its surface is closed (every edge has two
+/// triangles or more) but VTK's diagonals are not coordinated across
+/// faces, so it is not always edge-manifold.
+#[test]
+fn vtk_mode_has_the_loops_of_separate_above() {
+    let separate = IsosurfaceOptions {
+        ambiguous_faces: tessera::contour::AmbiguousFaces::SeparateAbove,
+        ..vtk_options()
+    };
+    let mut centres = 0;
+    for seed in 0..10 {
+        let g = random_grid(12, 500 + seed, None);
+        let v = marching_cubes(&g, 0.5, &vtk_options()).unwrap();
+        let s = marching_cubes(&g, 0.5, &separate).unwrap();
+        let extra = s.num_vertices() - v.num_vertices();
+        assert_eq!(&s.positions()[..v.num_vertices()], v.positions(), "seed {seed}");
+        assert_eq!(s.num_faces(), v.num_faces() + 2 * extra, "seed {seed}");
+        assert_eq!(v.topology().boundary_edges, 0, "seed {seed}");
+        assert_eq!(v.topology().inconsistent_edges, 0, "seed {seed}");
+        centres += extra;
+    }
+    assert!(centres > 0, "the fields exercise loops with centre vertices");
+}

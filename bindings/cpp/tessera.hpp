@@ -1377,8 +1377,9 @@ struct IsosurfaceOptions : tsr_isosurface_options {
         normals = on ? 1 : 0;
         return *this;
     }
-    /// TSR_AMBIGUOUS_DECIDER (default), TSR_AMBIGUOUS_JOIN_ABOVE (VTK's
-    /// connectivity) or TSR_AMBIGUOUS_SEPARATE_ABOVE.
+    /// TSR_AMBIGUOUS_DECIDER (default), TSR_AMBIGUOUS_JOIN_ABOVE,
+    /// TSR_AMBIGUOUS_SEPARATE_ABOVE (VTK's connectivity) or
+    /// TSR_AMBIGUOUS_VTK (VTK's triangles, samples >= iso inside).
     IsosurfaceOptions& with_ambiguous_faces(uint32_t rule) {
         ambiguous_faces = rule;
         return *this;

@@ -16,6 +16,8 @@
 
 use std::sync::OnceLock;
 
+use super::vtk_cube_cases::VTK_TRIANGLES;
+
 /// The twelve cell edges as (corner, corner), lower corner first, and the
 /// axis each runs along.
 pub(crate) const EDGES: [(usize, usize, usize); 12] = [
@@ -54,6 +56,9 @@ pub(crate) struct Case {
     /// the above corners of the b-th ambiguous face are joined) is at
     /// `first + s`.
     pub first: u16,
+    /// Index in `spans` of VTK's triangulation of the case (see
+    /// [`super::vtk_cube_cases`]).
+    pub vtk: u16,
 }
 
 /// One sub-case: its triangles and the loops that need a centre vertex.
@@ -117,6 +122,7 @@ fn build() -> CubeCases {
         cases[case] = Case {
             ambiguous: ambiguous.iter().map(|&f| 1u8 << f).sum(),
             first: spans.len() as u16,
+            vtk: 0,
         };
         crossed[case] = EDGES
             .iter()
@@ -147,6 +153,16 @@ fn build() -> CubeCases {
                 num_centres: (centres.len() - first_centre) as u8,
             });
         }
+    }
+    for (case, vtk) in cases.iter_mut().zip(VTK_TRIANGLES) {
+        case.vtk = spans.len() as u16;
+        spans.push(Span {
+            triangles: triangles.len() as u16,
+            num_triangles: vtk.len() as u8,
+            centres: centres.len() as u16,
+            num_centres: 0,
+        });
+        triangles.extend_from_slice(vtk);
     }
     CubeCases {
         cases,
@@ -283,6 +299,38 @@ mod tests {
                 }
                 assert_eq!(mask, cube_cases().crossed[case], "case {case}");
             }
+        }
+    }
+
+    /// VTK's measured triangulations are discs spanning exactly the loops
+    /// of separating every ambiguous face's above corners, wound the same
+    /// way: its connectivity is `SeparateAbove`, only the diagonals differ.
+    #[test]
+    fn vtk_triangles_span_the_separate_above_loops() {
+        for (case, vtk) in VTK_TRIANGLES.iter().enumerate() {
+            let mut sides: Vec<(u8, u8)> = vtk
+                .iter()
+                .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+                .collect();
+            let inner: Vec<(u8, u8)> = sides
+                .iter()
+                .copied()
+                .filter(|&(a, b)| sides.contains(&(b, a)))
+                .collect();
+            sides.retain(|s| !inner.contains(s));
+            sides.sort_unstable();
+            let rings = loops(case, &|_| false);
+            let mut expected: Vec<(u8, u8)> = rings
+                .iter()
+                .flat_map(|r| (0..r.len()).map(move |i| (r[i], r[(i + 1) % r.len()])))
+                .collect();
+            expected.sort_unstable();
+            assert_eq!(sides, expected, "case {case}: boundary of VTK's triangles");
+            let discs: usize = rings.iter().map(|r| r.len() - 2).sum();
+            assert_eq!(vtk.len(), discs, "case {case}: one disc per loop");
+            let span = cube_cases().spans[cube_cases().cases[case].vtk as usize];
+            let t = &cube_cases().triangles[span.triangles as usize..];
+            assert_eq!(&t[..span.num_triangles as usize], *vtk, "case {case}");
         }
     }
 

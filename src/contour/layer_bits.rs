@@ -23,6 +23,17 @@ impl Threshold {
         }
     }
 
+    /// The rule `v ≥ iso` (a sample at iso counts as above) in the same
+    /// form: `v ≥ t` where `t` did not round below iso, `v > t` where it
+    /// did.
+    pub(crate) fn at_least(iso: f64) -> Self {
+        let t = iso as f32;
+        Threshold {
+            t,
+            inclusive: f64::from(t) >= iso,
+        }
+    }
+
     /// The above and missing bits of up to 64 samples (bit n for `v[n]`);
     /// a missing sample is not above.
     fn word(self, v: &[f32]) -> (u64, u64) {
@@ -227,9 +238,11 @@ pub(crate) fn nonempty_cells(rows: [&[u64]; 4], n: usize, w: usize) -> u64 {
 mod tests {
     use super::*;
 
-    /// The SSE2, AVX2 and scalar classifications agree with `v > iso`,
-    /// NaN and infinities included, for both rounding directions of iso;
-    /// so do layers classified row by row with a partial last word.
+    /// The SSE2, AVX2 and scalar classifications agree with `v > iso`
+    /// ([`Threshold::new`]) and `v ≥ iso` ([`Threshold::at_least`]), NaN
+    /// and infinities included, for both rounding directions of iso and
+    /// for iso equal to samples; so do layers classified row by row with a
+    /// partial last word.
     #[test]
     fn words_agree_with_the_rule() {
         let finite: Vec<f32> = (0..64).map(|n| (n as f32 - 30.0) * 0.25).collect();
@@ -237,13 +250,23 @@ mod tests {
         special[3] = f32::NAN;
         special[10] = f32::INFINITY;
         special[50] = f32::NEG_INFINITY;
+        // f32 neighbours of inexact iso-values (0.1 rounds up, -0.1 down).
+        special[20] = 0.1;
+        special[21] = -0.1;
         for v in [&finite, &special] {
-            for iso in [0.5, 0.1, -2.0, 1e40] {
-                let t = Threshold::new(iso);
+            let rules: [(fn(f64) -> Threshold, fn(f64, f64) -> bool); 2] = [
+                (Threshold::new, |x, iso| x > iso),
+                (Threshold::at_least, |x, iso| x >= iso),
+            ];
+            for (iso, (rule, holds)) in [0.5, 0.1, -2.0, 1e40, 1.0, -0.1]
+                .into_iter()
+                .flat_map(|iso| rules.map(|r| (iso, r)))
+            {
+                let t = rule(iso);
                 let expected = (0..64).fold((0u64, 0u64), |(a, m), n| {
                     let x = v[n];
                     (
-                        a | u64::from(x.is_finite() && f64::from(x) > iso) << n,
+                        a | u64::from(x.is_finite() && holds(f64::from(x), iso)) << n,
                         m | u64::from(!x.is_finite()) << n,
                     )
                 });

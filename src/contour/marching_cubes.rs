@@ -72,8 +72,8 @@ pub struct IsosurfaceOptions<'a> {
 
 /// The rule for ambiguous faces (corners alternating above, below, above,
 /// below). Every rule depends on the face alone, so each keeps the surface
-/// crack-free and manifold; they differ in which corners the surface
-/// connects.
+/// crack-free; they differ in which corners the surface connects and, for
+/// [`AmbiguousFaces::Vtk`], in how loops are split into triangles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum AmbiguousFaces {
     /// The asymptotic decider: join the above corners when the bilinear
@@ -81,12 +81,22 @@ pub enum AmbiguousFaces {
     /// field on the face). The default.
     #[default]
     Decider,
-    /// Always join the two above corners: the connectivity of VTK's
-    /// marching-cubes case table (vtkMarchingCubes, vtkFlyingEdges3D), for
-    /// results comparable with VTK's.
+    /// Always join the two above corners.
     JoinAbove,
-    /// Always separate the two above corners.
+    /// Always separate the two above corners: the connectivity of VTK's
+    /// case table, triangulated Tessera's way (edge-manifold).
     SeparateAbove,
+    /// VTK's surface, triangle for triangle (vtkFlyingEdges3D,
+    /// vtkMarchingCubes and vtkSynchronizedTemplates3D share its case
+    /// table): a sample at or above iso is above (VTK's `>=`, where the
+    /// other rules use `>`), every ambiguous face separates the above
+    /// corners, and each case is triangulated as VTK 9.1 does, as measured
+    /// (see `vtk_cube_cases`). The triangles are VTK's up to their order;
+    /// where a sample equals iso some have zero area, as in
+    /// vtkFlyingEdges3D (vtkMarchingCubes drops those). VTK's diagonals
+    /// are not coordinated between neighbouring cells, so an edge may have
+    /// more than two triangles; no centre vertices are added.
+    Vtk,
 }
 
 impl Default for IsosurfaceOptions<'_> {
@@ -103,9 +113,10 @@ impl Default for IsosurfaceOptions<'_> {
 ///
 /// Conventions are the [module's](super): samples > iso are above and
 /// inside, triangles face out of that region; a sample equal to iso is
-/// below, so the surface passes through it (its crossings coincide there
-/// and the triangles around it may have zero area, but the mesh stays
-/// manifold). Vertices are numbered by grid row (k, then j) and within a
+/// below (above with [`AmbiguousFaces::Vtk`]), so the surface passes
+/// through it (its crossings coincide there and the triangles around it
+/// may have zero area, but the mesh stays manifold, except that
+/// `AmbiguousFaces::Vtk` gives VTK's triangles as they are). Vertices are numbered by grid row (k, then j) and within a
 /// row x-edges, y-edges, z-edges by i; triangles by cell. A loop through
 /// three ambiguous faces of a cell that cannot be triangulated without a
 /// chord its neighbour might share gets a centre vertex (the mean of the
@@ -141,7 +152,10 @@ pub fn marching_cubes<'a>(
     let c = Contour {
         volume,
         iso,
-        threshold: Threshold::new(iso),
+        threshold: match options.ambiguous_faces {
+            AmbiguousFaces::Vtk => Threshold::at_least(iso),
+            _ => Threshold::new(iso),
+        },
         ambiguous_faces: options.ambiguous_faces,
         half_inv_spacing: volume.spacing.map(|h| 0.5 / h),
     };
@@ -657,6 +671,7 @@ impl Contour<'_> {
     fn span(&self, case: usize, rows: [usize; 4], i: usize) -> usize {
         let c = cube_cases().cases[case];
         let sub = match self.ambiguous_faces {
+            AmbiguousFaces::Vtk => return usize::from(c.vtk),
             _ if c.ambiguous == 0 => 0,
             AmbiguousFaces::JoinAbove => (1 << c.ambiguous.count_ones()) - 1,
             AmbiguousFaces::SeparateAbove => 0,

@@ -26,9 +26,12 @@ pub struct tsr_isosurface_options {
     pub normals: u32,
     /// How faces whose corners alternate above and below iso are cut:
     /// `TSR_AMBIGUOUS_DECIDER` (default, the asymptotic decider),
-    /// `TSR_AMBIGUOUS_JOIN_ABOVE` (VTK's case-table connectivity) or
-    /// `TSR_AMBIGUOUS_SEPARATE_ABOVE`. Every rule gives crack-free,
-    /// manifold surfaces.
+    /// `TSR_AMBIGUOUS_JOIN_ABOVE`, `TSR_AMBIGUOUS_SEPARATE_ABOVE` (VTK's
+    /// connectivity, Tessera's triangulation) or `TSR_AMBIGUOUS_VTK`
+    /// (VTK's triangles). The first three give crack-free, manifold
+    /// surfaces; `TSR_AMBIGUOUS_VTK` gives vtkFlyingEdges3D's triangles up
+    /// to order (samples >= iso inside, zero-area triangles where samples
+    /// equal iso, edges with more than two triangles where VTK has them).
     pub ambiguous_faces: u32,
 }
 
@@ -36,8 +39,13 @@ pub struct tsr_isosurface_options {
 pub const TSR_AMBIGUOUS_DECIDER: u32 = 0;
 /// `tsr_isosurface_options.ambiguous_faces`: always join the above corners.
 pub const TSR_AMBIGUOUS_JOIN_ABOVE: u32 = 1;
-/// `tsr_isosurface_options.ambiguous_faces`: always separate them.
+/// `tsr_isosurface_options.ambiguous_faces`: always separate them (the
+/// connectivity of VTK's case table).
 pub const TSR_AMBIGUOUS_SEPARATE_ABOVE: u32 = 2;
+/// `tsr_isosurface_options.ambiguous_faces`: VTK's surface, triangle for
+/// triangle (its case table, as measured on VTK 9.1; a sample equal to iso
+/// is inside).
+pub const TSR_AMBIGUOUS_VTK: u32 = 3;
 
 /// The default isosurface options: with normals.
 #[no_mangle]
@@ -55,9 +63,10 @@ fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFa
         TSR_AMBIGUOUS_DECIDER => AmbiguousFaces::Decider,
         TSR_AMBIGUOUS_JOIN_ABOVE => AmbiguousFaces::JoinAbove,
         TSR_AMBIGUOUS_SEPARATE_ABOVE => AmbiguousFaces::SeparateAbove,
+        TSR_AMBIGUOUS_VTK => AmbiguousFaces::Vtk,
         v => {
             return Err(crate::Error::invalid(format!(
-                "options.ambiguous_faces is {v}, expected 0, 1 or 2"
+                "options.ambiguous_faces is {v}, expected 0, 1, 2 or 3"
             )))
         }
     };
@@ -66,11 +75,13 @@ fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFa
 
 /// The isosurface at `iso` of a grid by marching cubes, as a triangle mesh
 /// with one vertex per crossed grid edge (world units) and, by default,
-/// normals. Samples > iso are inside; triangles are counter-clockwise seen
-/// from outside (facing decreasing values). Faces shared by two cells are
-/// cut the same way on both sides (asymptotic decider), so a level set
-/// that stays inside the grid gives a closed, edge-manifold, consistently
-/// oriented mesh; a loop through three ambiguous faces of one cell may get
+/// normals. Samples > iso are inside (>= iso with `TSR_AMBIGUOUS_VTK`);
+/// triangles are counter-clockwise seen from outside (facing decreasing
+/// values). Faces shared by two cells are cut the same way on both sides
+/// (by default the asymptotic decider), so a level set that stays inside
+/// the grid gives a closed, edge-manifold, consistently oriented mesh
+/// (with `TSR_AMBIGUOUS_VTK`: VTK's triangles, which need not be
+/// edge-manifold); a loop through three ambiguous faces of one cell may get
 /// an extra centre vertex (numbered after the edge vertices). The result
 /// is the same for every thread count. An iso-value outside the range, or
 /// a grid with fewer than 2 samples on an axis, gives an empty mesh (not

@@ -203,8 +203,9 @@ enum Command {
         /// Leave out per-vertex normals.
         #[arg(long)]
         no_normals: bool,
-        /// How ambiguous faces are cut: the asymptotic decider, or VTK's
-        /// fixed rule (join-above) for results comparable with VTK.
+        /// How ambiguous faces are cut: the asymptotic decider, a fixed
+        /// rule (join-above, separate-above), or `vtk`: vtkFlyingEdges3D's
+        /// triangles (samples >= iso inside, VTK's case table).
         #[arg(long, value_enum, default_value = "decider")]
         ambiguous: AmbiguousName,
     },
@@ -566,6 +567,7 @@ fn run(command: Command) -> Result<()> {
                     AmbiguousName::Decider => AmbiguousFaces::Decider,
                     AmbiguousName::JoinAbove => AmbiguousFaces::JoinAbove,
                     AmbiguousName::SeparateAbove => AmbiguousFaces::SeparateAbove,
+                    AmbiguousName::Vtk => AmbiguousFaces::Vtk,
                 },
             };
             let m = tessera::contour::marching_cubes(&g, iso, &options)?;
@@ -616,6 +618,7 @@ enum AmbiguousName {
     Decider,
     JoinAbove,
     SeparateAbove,
+    Vtk,
 }
 
 fn parse_outside(s: &str) -> Result<Outside> {
