@@ -571,28 +571,28 @@ fn vtk_mode_counts_a_sample_at_iso_as_inside() {
 }
 
 /// On random fields VTK's mode has the vertices of separating the above
-/// corners and the same loops: each loop of k crossings is k − 2 triangles,
-/// where Tessera's own triangulation fans a few loops around a centre
-/// vertex (k triangles). Its surface is closed (every edge has two
-/// triangles or more) but VTK's diagonals are not coordinated across
-/// faces, so it is not always edge-manifold.
+/// corners and the same loops, each of k crossings split into k − 2
+/// triangles (separate-above needs no centre vertex there either); only the
+/// diagonals differ. On these fields VTK's diagonals never meet across a
+/// face, so its surface is closed, edge-manifold and oriented too (not a
+/// guarantee: the table does not coordinate diagonals between cells).
 #[test]
 fn vtk_mode_has_the_loops_of_separate_above() {
     let separate = IsosurfaceOptions {
         ambiguous_faces: tessera::contour::AmbiguousFaces::SeparateAbove,
         ..vtk_options()
     };
-    let mut centres = 0;
     for seed in 0..10 {
         let g = random_grid(12, 500 + seed, None);
         let v = marching_cubes(&g, 0.5, &vtk_options()).unwrap();
         let s = marching_cubes(&g, 0.5, &separate).unwrap();
-        let extra = s.num_vertices() - v.num_vertices();
-        assert_eq!(&s.positions()[..v.num_vertices()], v.positions(), "seed {seed}");
-        assert_eq!(s.num_faces(), v.num_faces() + 2 * extra, "seed {seed}");
-        assert_eq!(v.topology().boundary_edges, 0, "seed {seed}");
-        assert_eq!(v.topology().inconsistent_edges, 0, "seed {seed}");
-        centres += extra;
+        assert_eq!(s.positions(), v.positions(), "seed {seed}");
+        assert_eq!(s.num_faces(), v.num_faces(), "seed {seed}");
+        assert_ne!(triangle_set(&s), triangle_set(&v), "seed {seed}");
+        let t = v.topology();
+        assert!(
+            t.is_closed() && t.is_consistently_oriented(),
+            "seed {seed}: {t:?}"
+        );
     }
-    assert!(centres > 0, "the fields exercise loops with centre vertices");
 }

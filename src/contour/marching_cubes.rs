@@ -93,9 +93,10 @@ pub enum AmbiguousFaces {
     /// corners, and each case is triangulated as VTK 9.1 does, as measured
     /// (see `vtk_cube_cases`). The triangles are VTK's up to their order;
     /// where a sample equals iso some have zero area, as in
-    /// vtkFlyingEdges3D (vtkMarchingCubes drops those). VTK's diagonals
-    /// are not coordinated between neighbouring cells, so an edge may have
-    /// more than two triangles; no centre vertices are added.
+    /// vtkFlyingEdges3D (vtkMarchingCubes drops those). No centre vertices
+    /// are added. VTK's diagonals are not coordinated between neighbouring
+    /// cells, so edge-manifoldness is not promised, though no field tested
+    /// (random and real) has given an edge more than two triangles.
     Vtk,
 }
 
