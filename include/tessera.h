@@ -35,9 +35,17 @@
 #define TSR_AMBIGUOUS_JOIN_ABOVE 1
 
 /**
- * `tsr_isosurface_options.ambiguous_faces`: always separate them.
+ * `tsr_isosurface_options.ambiguous_faces`: always separate them (the
+ * connectivity of VTK's case table).
  */
 #define TSR_AMBIGUOUS_SEPARATE_ABOVE 2
+
+/**
+ * `tsr_isosurface_options.ambiguous_faces`: VTK's surface, triangle for
+ * triangle (its case table, as measured on VTK 9.1; a sample equal to iso
+ * is inside).
+ */
+#define TSR_AMBIGUOUS_VTK 3
 
 /**
  * `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
@@ -555,9 +563,12 @@ typedef struct tsr_isosurface_options {
     /**
      * How faces whose corners alternate above and below iso are cut:
      * `TSR_AMBIGUOUS_DECIDER` (default, the asymptotic decider),
-     * `TSR_AMBIGUOUS_JOIN_ABOVE` (VTK's case-table connectivity) or
-     * `TSR_AMBIGUOUS_SEPARATE_ABOVE`. Every rule gives crack-free,
-     * manifold surfaces.
+     * `TSR_AMBIGUOUS_JOIN_ABOVE`, `TSR_AMBIGUOUS_SEPARATE_ABOVE` (VTK's
+     * connectivity, Tessera's triangulation) or `TSR_AMBIGUOUS_VTK`
+     * (VTK's triangles). The first three give crack-free, manifold
+     * surfaces; `TSR_AMBIGUOUS_VTK` gives vtkFlyingEdges3D's triangles up
+     * to order (samples >= iso inside, zero-area triangles where samples
+     * equal iso, edges with more than two triangles where VTK has them).
      */
     uint32_t ambiguous_faces;
 } tsr_isosurface_options;
@@ -2244,11 +2255,13 @@ struct tsr_isosurface_options tsr_isosurface_options_default(void);
 /**
  * The isosurface at `iso` of a grid by marching cubes, as a triangle mesh
  * with one vertex per crossed grid edge (world units) and, by default,
- * normals. Samples > iso are inside; triangles are counter-clockwise seen
- * from outside (facing decreasing values). Faces shared by two cells are
- * cut the same way on both sides (asymptotic decider), so a level set
- * that stays inside the grid gives a closed, edge-manifold, consistently
- * oriented mesh; a loop through three ambiguous faces of one cell may get
+ * normals. Samples > iso are inside (>= iso with `TSR_AMBIGUOUS_VTK`);
+ * triangles are counter-clockwise seen from outside (facing decreasing
+ * values). Faces shared by two cells are cut the same way on both sides
+ * (by default the asymptotic decider), so a level set that stays inside
+ * the grid gives a closed, edge-manifold, consistently oriented mesh
+ * (with `TSR_AMBIGUOUS_VTK`: VTK's triangles, which need not be
+ * edge-manifold); a loop through three ambiguous faces of one cell may get
  * an extra centre vertex (numbered after the edge vertices). The result
  * is the same for every thread count. An iso-value outside the range, or
  * a grid with fewer than 2 samples on an axis, gives an empty mesh (not

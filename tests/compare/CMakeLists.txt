@@ -283,6 +283,27 @@ add_test(NAME compare_vtk_isosurface COMMAND compare_vtk_isosurface)
 add_test(NAME compare_vtk_isosurface_heart COMMAND compare_vtk_isosurface heart)
 set_tests_properties(compare_vtk_isosurface compare_vtk_isosurface_heart PROPERTIES TIMEOUT 120)
 set_tests_properties(compare_vtk_isosurface_heart PROPERTIES SKIP_RETURN_CODE 77)
+# VTK's marching-cubes table, measured: the probe rebuilds every case's
+# triangles from vtkFlyingEdges3D, vtkMarchingCubes and vtkContourFilter (which
+# must agree) and checks Tessera's copy (src/contour/vtk_cube_cases.rs) and
+# the tie rule (a sample at iso is inside). Run it without an argument to
+# print the rows.
+tessera_cxx_test(probe_vtk_cube_cases probe_vtk_cube_cases.cpp)
+target_link_libraries(probe_vtk_cube_cases PRIVATE VTK::CommonCore VTK::CommonDataModel
+  VTK::FiltersCore)
+add_test(NAME probe_vtk_cube_cases COMMAND probe_vtk_cube_cases
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../src/contour/vtk_cube_cases.rs")
+# TSR_AMBIGUOUS_VTK against vtkFlyingEdges3D: equal triangle sets (positions
+# and winding, up to order) on Marschner-Lobb, noise with and without ties,
+# and the real CT heart at integer and half-integer levels.
+tessera_cxx_test(compare_vtk_isosurface_triangles compare_vtk_isosurface_triangles.cpp)
+target_link_libraries(compare_vtk_isosurface_triangles PRIVATE Tessera::tessera VTK::CommonCore
+  VTK::CommonDataModel VTK::FiltersCore)
+add_test(NAME compare_vtk_isosurface_triangles COMMAND compare_vtk_isosurface_triangles)
+add_test(NAME compare_vtk_isosurface_triangles_heart COMMAND compare_vtk_isosurface_triangles heart)
+set_tests_properties(probe_vtk_cube_cases compare_vtk_isosurface_triangles
+  compare_vtk_isosurface_triangles_heart PROPERTIES TIMEOUT 60)
+set_tests_properties(compare_vtk_isosurface_triangles_heart PROPERTIES SKIP_RETURN_CODE 77)
 # (l) Slice contours (marching squares, tsr_polygon_stack): vertices and
 # segments against vtkMarchingSquares and vtkFlyingEdges2D on a sampled
 # circle, an annulus and every x-, y- and z-slice of Marschner-Lobb 41^3

@@ -7,11 +7,19 @@
 //    32x32x12 u8, Debian's mayavi2; exit 77 when absent, ./scripts/test
 //    fetches it and sets TSR_REAL_DATA_ROOT) at integer iso-values (ties
 //    with u8 samples) and half-integer ones.
-// A triangle is its three vertex positions as floats (VTK writes float
-// points; both sides compute i + t in double on a unit grid, so the floats
-// are the same), rotated to start at the smallest, orientation kept. The
-// other face rules are reported beside it: separate-above has VTK's loops
-// with Tessera's diagonals, join-above other loops.
+// A vertex is named by the Tessera vertex at its position (coincident ones,
+// where crossings meet at a sample, share a name), VTK's float points by the
+// nearest Tessera vertex, which must lie within 1e-5 voxel: VTK rounds its
+// points to float and its arithmetic differs from Tessera's double in the
+// last float bits (the largest distance is printed; coordinates stay below
+// 64 voxels, where a float ulp is 3.8e-6). Where a sample lies within about
+// 1e-5 of iso its crossings
+// are that close to each other and to the sample; those points are counted
+// as ambiguous and named by the nearest (a wrong choice could only make the
+// sets differ). A triangle is its three names rotated to start at the
+// smallest, winding kept. The other face rules are
+// reported beside it: separate-above has VTK's loops with Tessera's
+// diagonals, join-above other loops.
 #include "compare_common.hpp"
 
 #include <vtkCellArray.h>
@@ -24,12 +32,13 @@
 #include <vtkSMPTools.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace {
 
-using Key = std::array<float, 3>;
-using Triangle = std::array<Key, 3>;
+using Triangle = std::array<uint32_t, 3>;
+using Point = std::array<double, 3>;
 
 // A triangle with its smallest vertex first, winding kept.
 Triangle canonical(Triangle t) {
@@ -43,13 +52,79 @@ std::vector<Triangle> sorted(std::vector<Triangle> t) {
     return t;
 }
 
+// Names positions by Tessera's vertices: exact positions to names, and a
+// hash grid of 1e-4 voxel cells to find the name within `kTolerance`.
+class Names {
+  public:
+    static constexpr double kTolerance = 1e-5;
+    static constexpr double kCell = 1e-4;
+
+    // The name of one of Tessera's positions (exact).
+    uint32_t add(const Point& p) {
+        auto it = exact_.find(p);
+        if (it != exact_.end()) return it->second;
+        const uint32_t id = static_cast<uint32_t>(points_.size());
+        exact_.emplace(p, id);
+        points_.push_back(p);
+        grid_[cell(p)].push_back(id);
+        return id;
+    }
+
+    // The name of the Tessera position nearest to `p` within the
+    // tolerance; counts points with none (named UINT32_MAX) or several.
+    uint32_t find(const Point& p) {
+        const auto c = cell(p);
+        uint32_t best = UINT32_MAX;
+        double best_d = kTolerance;
+        int within = 0;
+        for (long long dx = -1; dx <= 1; ++dx) {
+            for (long long dy = -1; dy <= 1; ++dy) {
+                for (long long dz = -1; dz <= 1; ++dz) {
+                    auto it = grid_.find({c[0] + dx, c[1] + dy, c[2] + dz});
+                    if (it == grid_.end()) continue;
+                    for (uint32_t id : it->second) {
+                        double d = 0.0;
+                        for (size_t a = 0; a < 3; ++a) {
+                            d = std::max(d, std::fabs(points_[id][a] - p[a]));
+                        }
+                        if (d <= kTolerance) {
+                            ++within;
+                            if (d <= best_d) {
+                                best_d = d;
+                                best = id;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if (within > 0) farthest = std::max(farthest, best_d);
+        unmatched += within == 0;
+        ambiguous += within > 1;
+        return best;
+    }
+
+    size_t unmatched = 0, ambiguous = 0;
+    double farthest = 0.0;  // the largest distance to a match
+
+  private:
+    static std::array<long long, 3> cell(const Point& p) {
+        return {static_cast<long long>(std::floor(p[0] / kCell)),
+                static_cast<long long>(std::floor(p[1] / kCell)),
+                static_cast<long long>(std::floor(p[2] / kCell))};
+    }
+    std::map<Point, uint32_t> exact_;
+    std::vector<Point> points_;
+    std::map<std::array<long long, 3>, std::vector<uint32_t>> grid_;
+};
+
 // A volume's samples on the unit grid (origin 0, spacing 1).
 struct Samples {
     std::array<size_t, 3> dims{};
     std::vector<float> values;
 };
 
-std::vector<Triangle> vtk_triangles(const Samples& s, double iso) {
+std::vector<Triangle> vtk_triangles(const Samples& s, double iso, Names& names) {
     vtkNew<vtkImageData> img;
     img->SetDimensions(static_cast<int>(s.dims[0]), static_cast<int>(s.dims[1]),
                        static_cast<int>(s.dims[2]));
@@ -75,17 +150,18 @@ std::vector<Triangle> vtk_triangles(const Samples& s, double iso) {
             std::exit(1);
         }
         Triangle t{};
-        for (int k = 0; k < 3; ++k) {
-            double p[3];
-            pd->GetPoint(ids[k], p);
-            for (int d = 0; d < 3; ++d) t[k][d] = static_cast<float>(p[d]);
+        for (size_t k = 0; k < 3; ++k) {
+            Point p{};
+            pd->GetPoint(ids[k], p.data());
+            t[k] = names.find(p);
         }
         out.push_back(canonical(t));
     }
     return sorted(out);
 }
 
-std::vector<Triangle> tessera_triangles(const Samples& s, double iso, uint32_t rule) {
+std::vector<Triangle> tessera_triangles(const Samples& s, double iso, uint32_t rule,
+                                        Names& names) {
     tsr_isosurface_options options = tsr_isosurface_options_default();
     options.ambiguous_faces = rule;
     options.normals = 0;
@@ -104,7 +180,8 @@ std::vector<Triangle> tessera_triangles(const Samples& s, double iso, uint32_t r
     for (size_t f = 0; f < nf; ++f) {
         Triangle t{};
         for (size_t k = 0; k < 3; ++k) {
-            for (size_t d = 0; d < 3; ++d) t[k][d] = static_cast<float>(pos[3 * idx[3 * f + k] + d]);
+            const double* p = pos + 3 * idx[3 * f + k];
+            t[k] = names.add({p[0], p[1], p[2]});
         }
         out.push_back(canonical(t));
     }
@@ -130,20 +207,26 @@ size_t zero_area(const std::vector<Triangle>& t) {
 void compare(const char* label, const Samples& s, double iso) {
     size_t at_iso = 0;
     for (float v : s.values) at_iso += v == iso;
-    const auto vtk = vtk_triangles(s, iso);
-    const auto mine = tessera_triangles(s, iso, TSR_AMBIGUOUS_VTK);
+    Names names;
+    const auto mine = tessera_triangles(s, iso, TSR_AMBIGUOUS_VTK, names);
+    const auto vtk = vtk_triangles(s, iso, names);
     const size_t shared = common(vtk, mine);
     std::printf("%s, iso %g (%zu samples at iso): vtkFlyingEdges3D %zu triangles (%zu zero-area), "
-                "Tessera VTK mode %zu, %zu in common\n",
-                label, iso, at_iso, vtk.size(), zero_area(vtk), mine.size(), shared);
+                "Tessera VTK mode %zu, %zu in common; VTK points with no Tessera vertex within "
+                "%g: %zu, with several: %zu, farthest match %.3g\n",
+                label, iso, at_iso, vtk.size(), zero_area(vtk), mine.size(), shared,
+                Names::kTolerance, names.unmatched, names.ambiguous, names.farthest);
     for (uint32_t rule : {TSR_AMBIGUOUS_SEPARATE_ABOVE, TSR_AMBIGUOUS_JOIN_ABOVE}) {
-        const auto other = tessera_triangles(s, iso, rule);
+        Names other_names;
+        const auto other = tessera_triangles(s, iso, rule, other_names);
+        const auto vtk_named = vtk_triangles(s, iso, other_names);
         std::printf("  %s: %zu triangles, %.1f %% of VTK's in common\n",
                     rule == TSR_AMBIGUOUS_SEPARATE_ABOVE ? "separate-above" : "join-above",
-                    other.size(), 100.0 * static_cast<double>(common(vtk, other)) /
+                    other.size(), 100.0 * static_cast<double>(common(vtk_named, other)) /
                                       static_cast<double>(std::max<size_t>(vtk.size(), 1)));
     }
     expect(!vtk.empty(), "the level crosses the volume");
+    expect(names.unmatched == 0, "every VTK point is within 1e-5 voxel of a Tessera vertex");
     expect(mine == vtk, "the same triangle set as vtkFlyingEdges3D (positions and winding)");
 }
 
