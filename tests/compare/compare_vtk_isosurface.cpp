@@ -3,16 +3,19 @@
 //  - Marschner–Lobb 64³ at 0.5 and a sampled sphere: the same crossed edges
 //    (vertex counts equal, positions matched by grid edge equal up to 1e-6 of
 //    the bounding box, VTK writes float points), triangle counts within 1 %,
-//    total area within 0.1 %; Tessera's mesh is edge-manifold, consistently
-//    oriented and open only on the grid boundary, VTK's topology is reported
-//    (its case table does not resolve ambiguous faces consistently);
+//    total area within 0.1 % (Marschner–Lobb in Tessera's VTK mode, which
+//    gives VTK's triangles; the decider's difference is reported); Tessera's
+//    mesh is edge-manifold, consistently oriented and open only on the grid
+//    boundary, VTK's topology is reported (its table separates the above
+//    corners of every ambiguous face, so it is crack-free too);
 //  - the sphere's area and volume converge to 4πr² and 4πr³/3 at O(h²)
 //    (fitted log-log slope 2 ± 0.3 over four resolutions);
 //  - the orientation convention: Tessera's faces point out of the region
 //    above iso; VTK's signed volume is reported against it;
 //  - `compare_vtk_isosurface heart`: a real CT scan (heart.vtk, 32x32x12 u8,
 //    from Debian's mayavi2; exit 77 when absent, ./scripts/test fetches it
-//    and sets TSR_REAL_DATA_ROOT) at two levels, with both face rules.
+//    and sets TSR_REAL_DATA_ROOT) at two levels, in VTK's mode and with the
+//    decider.
 #include "compare_common.hpp"
 
 #include <vtkCellArray.h>
@@ -199,7 +202,9 @@ struct Result {
 
 Result contour(const Volume& v, double iso, const char* label, uint32_t faces) {
     std::printf("%s, iso %g, ambiguous faces: %s\n", label, iso,
-                faces == TSR_AMBIGUOUS_DECIDER ? "asymptotic decider" : "joined above (VTK's rule)");
+                faces == TSR_AMBIGUOUS_DECIDER ? "asymptotic decider"
+                : faces == TSR_AMBIGUOUS_VTK ? "VTK's (its case table, samples >= iso inside)"
+                                              : "other");
     size_t at_iso = 0;
     for (size_t i = 0; i < v.count; ++i) at_iso += v.values[i] == iso;
     std::printf("  %zu samples equal iso\n", at_iso);
@@ -357,15 +362,12 @@ int heart() {
     check_status(tsr_grid_origin(g, v.origin.data()), "origin");
     check_status(tsr_grid_spacing(g, v.spacing.data()), "spacing");
     check_status(tsr_grid_values(g, &v.values, &v.count), "values");
-    // Half-integer levels: no u8 sample equals iso (Tessera counts a sample
-    // equal to iso as below, VTK as above). The cells are 1 x 1 x 4, so how
-    // a loop of crossings is split into triangles (Tessera: a fan or the
-    // first split avoiding shared face chords; VTK: its case table) moves
-    // the area by up to ~0.8 %, and VTK's table does not join the above
-    // corners in every case: a few cells connect differently (0.1-0.3 % of
-    // the triangles). Hence 1 % here; the vertices must still agree.
+    // Half-integer levels (no u8 sample equals iso). TSR_AMBIGUOUS_VTK gives
+    // VTK's triangles (compare_vtk_isosurface_triangles checks the sets), so
+    // the areas agree to float rounding; the 0.1 % bound is the one the
+    // other volumes use.
     for (double iso : {60.5, 127.5}) {
-        compare_with_vtk(v, contour(v, iso, "CT heart 32x32x12", TSR_AMBIGUOUS_JOIN_ABOVE), 1e-2);
+        compare_with_vtk(v, contour(v, iso, "CT heart 32x32x12", TSR_AMBIGUOUS_VTK));
         const Result d = contour(v, iso, "CT heart 32x32x12", TSR_AMBIGUOUS_DECIDER);
         check_sound(v, d);
         std::printf("  decider vs VTK: triangles %zu vs %zu, area %+.3f %%\n", d.tessera.faces(),
@@ -387,10 +389,10 @@ int main(int argc, char** argv) {
     check_status(tsr_grid_origin(ml, v.origin.data()), "origin");
     check_status(tsr_grid_spacing(ml, v.spacing.data()), "spacing");
     check_status(tsr_grid_values(ml, &v.values, &v.count), "values");
-    // With VTK's face rule the surfaces agree; with the asymptotic decider
+    // With VTK's triangles (TSR_AMBIGUOUS_VTK) the surfaces agree; with the asymptotic decider
     // the connectivity differs on ambiguous faces (ML at 64³ is coarse for
     // its ripples, so there are many), which changes the area: reported.
-    compare_with_vtk(v, contour(v, 0.5, "Marschner-Lobb 64^3", TSR_AMBIGUOUS_JOIN_ABOVE));
+    compare_with_vtk(v, contour(v, 0.5, "Marschner-Lobb 64^3", TSR_AMBIGUOUS_VTK));
     {
         const Result d = contour(v, 0.5, "Marschner-Lobb 64^3", TSR_AMBIGUOUS_DECIDER);
         check_sound(v, d);

@@ -1,6 +1,6 @@
 // Tessera's VTK mode (TSR_AMBIGUOUS_VTK) gives vtkFlyingEdges3D's triangles:
 // the same set, up to order, on
-//  - Marschner–Lobb 64³ at 0.5, seeded uniform noise (40³, every case of
+//  - Marschner–Lobb 64³ at 0.5, seeded uniform noise (32³, every case of
 //    the table), and seeded integer noise (values 0..4, iso on sample
 //    values, so crossings meet at samples and zero-area triangles appear);
 //  - `compare_vtk_isosurface_triangles heart`: a real CT scan (heart.vtk,
@@ -32,8 +32,9 @@
 #include <vtkSMPTools.h>
 
 #include <cstdint>
-#include <map>
+#include <cstring>
 #include <string>
+#include <unordered_map>
 
 namespace {
 
@@ -113,9 +114,22 @@ class Names {
                 static_cast<long long>(std::floor(p[1] / kCell)),
                 static_cast<long long>(std::floor(p[2] / kCell))};
     }
-    std::map<Point, uint32_t> exact_;
+    // Hashes three 64-bit words (a position's bits or a cell's indices).
+    struct Hash {
+        template <class T>
+        size_t operator()(const std::array<T, 3>& a) const {
+            uint64_t h = 0;
+            for (const T& x : a) {
+                uint64_t w = 0;
+                std::memcpy(&w, &x, sizeof w);
+                h = (h ^ w) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
+            }
+            return static_cast<size_t>(h ^ (h >> 29));
+        }
+    };
+    std::unordered_map<Point, uint32_t, Hash> exact_;
     std::vector<Point> points_;
-    std::map<std::array<long long, 3>, std::vector<uint32_t>> grid_;
+    std::unordered_map<std::array<long long, 3>, std::vector<uint32_t>, Hash> grid_;
 };
 
 // A volume's samples on the unit grid (origin 0, spacing 1).
@@ -291,7 +305,7 @@ int main(int argc, char** argv) {
     check_status(tsr_grid_create_marschner_lobb(64, &ml), "tsr_grid_create_marschner_lobb");
     compare("Marschner-Lobb 64^3", from_grid(ml), 0.5);
     tsr_grid_free(ml);
-    for (uint64_t seed : {1, 2}) compare("uniform noise 40^3", noise(40, seed, 0), 0.5);
+    for (uint64_t seed : {1, 2}) compare("uniform noise 32^3", noise(32, seed, 0), 0.5);
     const Samples levels = noise(32, 3, 5);
     for (double iso : {1.0, 2.0, 3.5}) compare("integer noise 0..4, 32^3", levels, iso);
     return finish();

@@ -1,6 +1,6 @@
 // The C++ wrapper of the isosurface functions: tessera::isosurface on a Grid
 // (a closed sphere with outward unit normals; without normals on request;
-// VTK's face rule), on raw floats with a carried field and a NaN hole, and
+// VTK's triangles), on raw floats with a carried field and a NaN hole, and
 // failures as tessera::Error.
 #include <tessera.hpp>
 
@@ -55,8 +55,9 @@ int main() {
         tessera::isosurface(grid, -0.6, tessera::IsosurfaceOptions().with_normals(false));
     expect(bare.normals() == nullptr && bare.num_faces() == sphere.num_faces(), "normals off");
     const tessera::Surface vtk_rule = tessera::isosurface(
-        grid, -0.6, tessera::IsosurfaceOptions().with_ambiguous_faces(TSR_AMBIGUOUS_JOIN_ABOVE));
-    expect(vtk_rule.topology().closed, "VTK's face rule is watertight too");
+        grid, -0.6, tessera::IsosurfaceOptions().with_ambiguous_faces(TSR_AMBIGUOUS_VTK));
+    expect(vtk_rule.topology().closed && vtk_rule.num_faces() == sphere.num_faces(),
+           "VTK's triangles close the sphere too, as many as Tessera's");
 
     std::vector<float> holed = values;
     holed[3 + n * (10 + n * 10)] = std::numeric_limits<float>::quiet_NaN();
