@@ -1,7 +1,9 @@
 // isosurface: marching cubes on a float Marschner-Lobb volume (default 256^3)
 // at iso 0.5: Tessera's tsr_isosurface against VTK 9.1's vtkFlyingEdges3D,
 // vtkSynchronizedTemplates3D and vtkMarchingCubes, on 1 and 2 threads, in one
-// run on the same samples.
+// run on the same samples. Tessera runs twice: with its default face rule
+// (the asymptotic decider) and in VTK's mode (TSR_AMBIGUOUS_VTK: VTK's case
+// table, the same triangles as vtkFlyingEdges3D).
 //
 //   isosurface [--size N] [--runs N]
 //
@@ -89,9 +91,11 @@ int main(int argc, char** argv) {
     mc->ComputeNormalsOn();
     mc->ComputeScalarsOff();
 
-    auto tessera = [&] {
+    auto tessera = [&](uint32_t rule) {
+        tsr_isosurface_options options = tsr_isosurface_options_default();
+        options.ambiguous_faces = rule;
         tsr_surface* s = nullptr;
-        check(tsr_isosurface(grid, 0.5, nullptr, &s), "tsr_isosurface");
+        check(tsr_isosurface(grid, 0.5, &options, &s), "tsr_isosurface");
         size_t nf = 0;
         check(tsr_surface_counts(s, nullptr, &nf, nullptr), "counts");
         tsr_surface_free(s);
@@ -103,13 +107,14 @@ int main(int argc, char** argv) {
         std::printf("%u thread(s)\n", threads);
         check(tsr_set_num_threads(threads), "tsr_set_num_threads");
         vtkSMPTools::Initialize(static_cast<int>(threads));
-        const double t = timed(runs, "Tessera tsr_isosurface", tessera);
+        const double t = timed(runs, "Tessera tsr_isosurface", [&] { return tessera(TSR_AMBIGUOUS_DECIDER); });
+        const double v = timed(runs, "Tessera, VTK mode", [&] { return tessera(TSR_AMBIGUOUS_VTK); });
         const double f = timed(runs, "vtkFlyingEdges3D", [&] { return run_vtk(fe.Get()); });
         const double s = timed(runs, "vtkSynchronizedTemplates3D", [&] { return run_vtk(st.Get()); });
         if (threads == 1) serial_mc = timed(runs, "vtkMarchingCubes (serial)", [&] { return run_vtk(mc.Get()); });
         std::printf("  ratios (VTK time / Tessera time): FlyingEdges3D %.2fx, SynchronizedTemplates3D "
-                    "%.2fx, MarchingCubes %.2fx\n",
-                    f / t, s / t, serial_mc / t);
+                    "%.2fx, MarchingCubes %.2fx; FlyingEdges3D / Tessera VTK mode %.2fx\n",
+                    f / t, s / t, serial_mc / t, f / v);
     }
     tsr_grid_free(grid);
     return 0;

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use tessera::contour::{marching_cubes, IsosurfaceOptions};
+use tessera::contour::{marching_cubes, AmbiguousFaces, IsosurfaceOptions};
 use tessera::grid::marschner_lobb;
 use tessera::io::{self, nrrd};
 
@@ -49,19 +49,33 @@ fn writes_the_library_surface() {
     );
     assert!(stdout.contains("edge-manifold true"), "{stdout}");
 
-    // VTK's face rule and no normals; a negative iso-value parses.
-    let run = tessera(&[
-        v,
-        "--iso",
-        "0.5",
-        "-o",
-        o,
-        "--no-normals",
-        "--ambiguous",
-        "join-above",
-    ]);
-    assert!(run.status.success());
-    assert!(io::read_surface(&out).unwrap().normals().is_none());
+    // Each face rule by name, without normals; a negative iso-value parses.
+    for (name, rule) in [
+        ("join-above", AmbiguousFaces::JoinAbove),
+        ("separate-above", AmbiguousFaces::SeparateAbove),
+        ("vtk", AmbiguousFaces::Vtk),
+    ] {
+        let run = tessera(&[
+            v,
+            "--iso",
+            "0.5",
+            "-o",
+            o,
+            "--no-normals",
+            "--ambiguous",
+            name,
+        ]);
+        assert!(run.status.success(), "{name}");
+        let options = IsosurfaceOptions {
+            normals: false,
+            ambiguous_faces: rule,
+            ..Default::default()
+        };
+        let expected = marching_cubes(&g, 0.5, &options).unwrap();
+        let written = io::read_surface(&out).unwrap();
+        assert!(written.normals().is_none());
+        assert_eq!(written.indices(), expected.indices(), "{name}");
+    }
     let run = tessera(&[v, "--iso", "-3", "-o", o]);
     assert!(run.status.success());
     assert_eq!(io::read_surface(&out).unwrap().num_faces(), 0);
