@@ -529,7 +529,11 @@ fn vtk_mode_gives_vtks_triangles_for_single_cells() {
         let s = marching_cubes(&g, 0.5, &vtk_options()).unwrap();
         let n = triangles.len();
         let expected = SurfaceMesh::from_parts(
-            triangles.iter().flatten().map(|&e| edge_midpoint(e)).collect(),
+            triangles
+                .iter()
+                .flatten()
+                .map(|&e| edge_midpoint(e))
+                .collect(),
             (0..=n).map(|t| 3 * t).collect(),
             (0..3 * n as u32).collect(),
         )
@@ -545,7 +549,10 @@ fn vtk_mode_gives_vtks_triangles_for_single_cells() {
         assert_eq!(other.num_faces(), s.num_faces(), "case {case}");
         differs += usize::from(triangle_set(&other) != triangle_set(&s));
     }
-    assert!(differs > 0, "VTK's diagonals differ from Tessera's somewhere");
+    assert!(
+        differs > 0,
+        "VTK's diagonals differ from Tessera's somewhere"
+    );
 }
 
 /// VTK counts a sample equal to iso as inside: a lone corner at iso gives
@@ -559,7 +566,12 @@ fn vtk_mode_counts_a_sample_at_iso_as_inside() {
     let vtk = marching_cubes(&lone, 0.5, &vtk_options()).unwrap();
     assert_eq!(vtk.num_faces(), 1);
     assert!(vtk.positions().iter().all(|p| *p == [0.0; 3]));
-    assert_eq!(marching_cubes(&among, 0.5, &vtk_options()).unwrap().num_faces(), 0);
+    assert_eq!(
+        marching_cubes(&among, 0.5, &vtk_options())
+            .unwrap()
+            .num_faces(),
+        0
+    );
     let default = IsosurfaceOptions {
         normals: false,
         ..Default::default()

@@ -346,6 +346,10 @@ mod tests {
         // Case 1 faces away from corner 0: edges x (0), y (4), z (8) of
         // corner 0 in the order x, y, z.
         assert_eq!(t.triangles[span(1).triangles as usize], [0, 4, 8]);
+        // Offsets fit the u16 fields, and span u16::MAX stays free (it
+        // marks cells with a missing corner).
+        assert!(t.triangles.len() <= usize::from(u16::MAX), "{}", t.triangles.len());
+        assert!(t.spans.len() < usize::from(u16::MAX), "{}", t.spans.len());
         // Centre vertices are rare: count the sub-cases needing one.
         let with_centre = t.spans.iter().filter(|s| s.num_centres > 0).count();
         assert!(
