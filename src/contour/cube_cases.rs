@@ -348,7 +348,11 @@ mod tests {
         assert_eq!(t.triangles[span(1).triangles as usize], [0, 4, 8]);
         // Offsets fit the u16 fields, and span u16::MAX stays free (it
         // marks cells with a missing corner).
-        assert!(t.triangles.len() <= usize::from(u16::MAX), "{}", t.triangles.len());
+        assert!(
+            t.triangles.len() <= usize::from(u16::MAX),
+            "{}",
+            t.triangles.len()
+        );
         assert!(t.spans.len() < usize::from(u16::MAX), "{}", t.spans.len());
         // Centre vertices are rare: count the sub-cases needing one.
         let with_centre = t.spans.iter().filter(|s| s.num_centres > 0).count();

@@ -254,7 +254,9 @@ mod tests {
         special[20] = 0.1;
         special[21] = -0.1;
         for v in [&finite, &special] {
-            let rules: [(fn(f64) -> Threshold, fn(f64, f64) -> bool); 2] = [
+            // A threshold constructor and the comparison it stands for.
+            type Rule = (fn(f64) -> Threshold, fn(f64, f64) -> bool);
+            let rules: [Rule; 2] = [
                 (Threshold::new, |x, iso| x > iso),
                 (Threshold::at_least, |x, iso| x >= iso),
             ];
