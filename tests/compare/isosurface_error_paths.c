@@ -70,6 +70,10 @@ int main(void)
     options.ambiguous_faces = 7;
     EXPECT_ERROR(tsr_isosurface(grid, -0.5, &options, &out), TSR_ERROR_INVALID_ARGUMENT,
                  "ambiguous_faces");
+    /* The first value after the last rule (TSR_AMBIGUOUS_VTK) is refused. */
+    options.ambiguous_faces = TSR_AMBIGUOUS_VTK + 1;
+    EXPECT_ERROR(tsr_isosurface(grid, -0.5, &options, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "ambiguous_faces");
     options = tsr_isosurface_options_default();
     {
         const size_t zero[3] = {0, N, N};
