@@ -74,14 +74,16 @@ class Names {
     // The name of the Tessera position nearest to `p` within the
     // tolerance; counts points with none (named UINT32_MAX) or several.
     uint32_t find(const Point& p) {
-        const auto c = cell(p);
+        // The cells the tolerance box around p touches (usually one).
+        const auto lo = cell({p[0] - kTolerance, p[1] - kTolerance, p[2] - kTolerance});
+        const auto hi = cell({p[0] + kTolerance, p[1] + kTolerance, p[2] + kTolerance});
         uint32_t best = UINT32_MAX;
         double best_d = kTolerance;
         int within = 0;
-        for (long long dx = -1; dx <= 1; ++dx) {
-            for (long long dy = -1; dy <= 1; ++dy) {
-                for (long long dz = -1; dz <= 1; ++dz) {
-                    auto it = grid_.find({c[0] + dx, c[1] + dy, c[2] + dz});
+        for (long long x = lo[0]; x <= hi[0]; ++x) {
+            for (long long y = lo[1]; y <= hi[1]; ++y) {
+                for (long long z = lo[2]; z <= hi[2]; ++z) {
+                    auto it = grid_.find({x, y, z});
                     if (it == grid_.end()) continue;
                     for (uint32_t id : it->second) {
                         double d = 0.0;
@@ -122,9 +124,11 @@ class Names {
             for (const T& x : a) {
                 uint64_t w = 0;
                 std::memcpy(&w, &x, sizeof w);
-                h = (h ^ w) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
+                h = (h ^ w) * 0x9e3779b97f4a7c15ull;
+                h ^= h >> 32;
             }
-            return static_cast<size_t>(h ^ (h >> 29));
+            h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+            return static_cast<size_t>(h ^ (h >> 31));
         }
     };
     std::unordered_map<Point, uint32_t, Hash> exact_;
@@ -138,7 +142,8 @@ struct Samples {
     std::vector<float> values;
 };
 
-std::vector<Triangle> vtk_triangles(const Samples& s, double iso, Names& names) {
+// vtkFlyingEdges3D's triangles as corner positions, in its order.
+std::vector<std::array<Point, 3>> vtk_triangles(const Samples& s, double iso) {
     vtkNew<vtkImageData> img;
     img->SetDimensions(static_cast<int>(s.dims[0]), static_cast<int>(s.dims[1]),
                        static_cast<int>(s.dims[2]));
@@ -153,7 +158,7 @@ std::vector<Triangle> vtk_triangles(const Samples& s, double iso, Names& names) 
     fe->ComputeScalarsOff();
     fe->Update();
     vtkPolyData* pd = fe->GetOutput();
-    std::vector<Triangle> out;
+    std::vector<std::array<Point, 3>> out;
     vtkCellArray* polys = pd->GetPolys();
     polys->InitTraversal();
     vtkIdType n = 0;
@@ -163,13 +168,18 @@ std::vector<Triangle> vtk_triangles(const Samples& s, double iso, Names& names) 
             std::fprintf(stderr, "vtkFlyingEdges3D produced a %lld-gon\n", static_cast<long long>(n));
             std::exit(1);
         }
-        Triangle t{};
-        for (size_t k = 0; k < 3; ++k) {
-            Point p{};
-            pd->GetPoint(ids[k], p.data());
-            t[k] = names.find(p);
-        }
-        out.push_back(canonical(t));
+        std::array<Point, 3> t{};
+        for (size_t k = 0; k < 3; ++k) pd->GetPoint(ids[k], t[k].data());
+        out.push_back(t);
+    }
+    return out;
+}
+
+// Triangles given by positions, named by `names`.
+std::vector<Triangle> named(const std::vector<std::array<Point, 3>>& triangles, Names& names) {
+    std::vector<Triangle> out;
+    for (const auto& t : triangles) {
+        out.push_back(canonical({names.find(t[0]), names.find(t[1]), names.find(t[2])}));
     }
     return sorted(out);
 }
@@ -223,7 +233,8 @@ void compare(const char* label, const Samples& s, double iso) {
     for (float v : s.values) at_iso += v == iso;
     Names names;
     const auto mine = tessera_triangles(s, iso, TSR_AMBIGUOUS_VTK, names);
-    const auto vtk = vtk_triangles(s, iso, names);
+    const auto vtk_points = vtk_triangles(s, iso);
+    const auto vtk = named(vtk_points, names);
     const size_t shared = common(vtk, mine);
     std::printf("%s, iso %g (%zu samples at iso): vtkFlyingEdges3D %zu triangles (%zu zero-area), "
                 "Tessera VTK mode %zu, %zu in common; VTK points with no Tessera vertex within "
@@ -233,7 +244,7 @@ void compare(const char* label, const Samples& s, double iso) {
     for (uint32_t rule : {TSR_AMBIGUOUS_SEPARATE_ABOVE, TSR_AMBIGUOUS_JOIN_ABOVE}) {
         Names other_names;
         const auto other = tessera_triangles(s, iso, rule, other_names);
-        const auto vtk_named = vtk_triangles(s, iso, other_names);
+        const auto vtk_named = named(vtk_points, other_names);
         std::printf("  %s: %zu triangles, %.1f %% of VTK's in common\n",
                     rule == TSR_AMBIGUOUS_SEPARATE_ABOVE ? "separate-above" : "join-above",
                     other.size(), 100.0 * static_cast<double>(common(vtk_named, other)) /
