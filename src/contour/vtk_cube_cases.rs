@@ -10,10 +10,11 @@
 //! What the measurement shows (checked by the tests in `cube_cases`):
 //! every ambiguous face separates the two corners at or above iso, so the
 //! loops are those of [`super::AmbiguousFaces::SeparateAbove`], and VTK
-//! triangulates each loop without a centre vertex. Which diagonals it
-//! draws comes from its hand-built table (the base cases of Lorensen and
-//! Cline, turned into place) and is kept here as measured rather than
-//! re-derived.
+//! triangulates each loop without a centre vertex. Its diagonals are
+//! neither Tessera's (separate-above shares 29-72 % of VTK's triangles on
+//! the compared volumes) nor always fans (40 of its 214 loops with more
+//! than one triangle are not, e.g. case 23's four triangles share no
+//! vertex), so they are kept here as measured rather than re-derived.
 
 /// Per case, VTK's triangles as triples of cell edges.
 #[rustfmt::skip]
