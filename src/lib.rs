@@ -30,6 +30,7 @@ pub mod render;
 pub mod subdiv;
 pub mod surface;
 pub mod tet;
+mod pow2;
 mod vec3;
 
 pub use error::{Error, ErrorKind, Result};

@@ -72,14 +72,19 @@ pub fn marching_tetrahedra(mesh: &TetMesh, attr: usize, iso: f64) -> Result<Surf
             lerp3(points[a], points[b], t)
         })
         .collect();
-    let gradients = mesh.vertex_gradients(attr)?;
+    // Directions only: the gradients in mesh units, which neither overflow
+    // on a mesh of subnormal size nor underflow on one 1e300 across, each
+    // rescaled by a power of two before it is normalised.
+    let (gradients, _) = mesh.scaled_vertex_gradients(attr)?;
     let normals = edges
         .iter()
         .map(|&e| {
             let (a, b, t) = crossing(e);
             let g = lerp3(gradients[a], gradients[b], t);
-            let len = crate::vec3::dot(g, g).sqrt();
-            if len > 0.0 {
+            let largest = crate::vec3::norm_inf(g);
+            if largest > 0.0 {
+                let g = crate::pow2::ldexp3(g, crate::pow2::normalising(largest));
+                let len = crate::vec3::dot(g, g).sqrt();
                 g.map(|x| -x / len)
             } else {
                 [0.0; 3]

@@ -336,6 +336,10 @@ pub struct tsr_volume_render_options {
     /// default {0, 0}.
     pub tf_range: [f32; 2],
     /// Sampling distance in voxels of the smallest spacing, > 0; default 0.5.
+    /// At most 131072 (2¹⁷) samples per ray are taken: a step below
+    /// diagonal / 131072, with diagonal = |(dims − 1)·spacing| / min(spacing)
+    /// the box diagonal in voxels, is `TSR_ERROR_INVALID_ARGUMENT` (the
+    /// message names the smallest step accepted for the grid).
     pub step: f32,
     /// Rays stop once their opacity reaches this, in (0, 1]; default 0.99.
     pub early_termination: f32,
@@ -612,7 +616,8 @@ fn copy_image(image: &Image, out: &mut [f32]) {
 /// width or height, a camera looking nowhere (eye = target) or with `up`
 /// along the view, a bad field of view or height, non-finite values, a
 /// transfer function of fewer than 2 entries or with entries outside
-/// [0, 1] or NaN, a bad range, step <= 0, early termination outside (0, 1],
+/// [0, 1] or NaN, a bad range, step <= 0 or so small that a ray through
+/// the grid would take more than 131072 samples, early termination outside (0, 1],
 /// unknown enum values, bad `struct_size`, width·height·4 overflowing, a
 /// `capacity_floats` below width·height·4 (the message names the size
 /// needed), a grid too small for a cubic filter); `TSR_ERROR_OUT_OF_MEMORY`.

@@ -95,14 +95,16 @@ pub(crate) fn give_mesh(out: &mut *mut tsr_tetmesh, mesh: TetMesh) {
 }
 
 /// Creates a mesh by copying `n_points` positions (3·n_points finite
-/// doubles) and `n_tets` tets (4·n_tets vertex indices, 0-based), then
+/// doubles, |x| ≤ 1e307, no lower limit: location, interpolation, gradients
+/// and quality work on coordinates rescaled by powers of two and give the
+/// same answers from subnormal sizes to 1e307) and `n_tets` tets (4·n_tets vertex indices, 0-based), then
 /// validating and linking it in O(n_points + n_tets) on Tessera's pool.
 /// `options` may be NULL (defaults).
 ///
 /// On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (no tets,
-/// more than 2³⁰ − 1 tets or 2³² − 1 vertices, a non-finite position, an
-/// index out of range); `TSR_ERROR_DEGENERATE` (a zero-volume tet, a
+/// more than 2³⁰ − 1 tets or 2³² − 1 vertices, a non-finite position or a
+/// coordinate beyond ±1e307, an index out of range); `TSR_ERROR_DEGENERATE` (a zero-volume tet, a
 /// negatively oriented tet without `fix_orientation`, a face shared by three
 /// or more tets, duplicate tets, two tets overlapping across a face); the
 /// message names the first offending vertex or tet. `*out` is untouched on
@@ -577,7 +579,11 @@ pub unsafe extern "C" fn tsr_tetmesh_from_curvilinear_grid(
 }
 
 /// Quality of one tet. Degenerate tets give volume 0, radius ratio 0,
-/// radius–edge ratio +inf and dihedral angles of 0° or 180°.
+/// radius–edge ratio +inf and dihedral angles of 0° or 180°. Every measure
+/// but the volume is scale-free; the volume is in world units at any scale:
+/// right to rounding where it is a normal double, +inf where it overflows
+/// doubles (edges beyond about 1e102), a subnormal or 0 where it underflows
+/// (edges below about 1e-102), never a value of another magnitude.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
@@ -628,7 +634,8 @@ pub struct tsr_tet_quality_stats {
     pub radius_edge_ratio: tsr_quality_range,
     pub min_dihedral: tsr_quality_range,
     pub max_dihedral: tsr_quality_range,
-    /// Sum of the tet volumes (the mesh volume), world units cubed.
+    /// Sum of the tet volumes (the mesh volume), world units cubed; +inf
+    /// when it overflows doubles, 0 when every volume underflows.
     pub total_volume: f64,
 }
 
@@ -728,7 +735,9 @@ pub unsafe extern "C" fn tsr_tetmesh_save(
 }
 
 /// Delaunay tetrahedralization of `n_points` points (3·n_points finite
-/// doubles, |x| ≤ 1e60) by incremental insertion in spatial (BRIO/Hilbert)
+/// doubles, |x| ≤ 1e307, no lower limit: the predicates see the points
+/// rescaled by a power of two, so scaling the input by a power of two does
+/// not change the tets) by incremental insertion in spatial (BRIO/Hilbert)
 /// order with exact predicates. Degenerate input is handled by a symbolic
 /// perturbation that depends on the points only: cospherical points (a
 /// regular grid) give a valid tetrahedralization without flat tets, the same

@@ -85,6 +85,7 @@ pub fn render_volume_with_depth(
             )));
         }
     }
+    params.check_samples_per_ray(grid)?;
     let shaded = params.shading.is_some() || matches!(params.mode, Mode::Iso { .. });
     let precomputed = shaded && params.gradients == Gradients::Precomputed;
     let volume = Volume::new(grid, params.filter, precomputed)?;

@@ -405,7 +405,41 @@ impl VolumeRender {
         }
         Ok(frame)
     }
+
+    /// Checks that the step keeps every ray through `grid`'s box within
+    /// [`MAX_SAMPLES_PER_RAY`] samples. A ray crosses at most the box's
+    /// diagonal |(dims − 1)·spacing|, which takes diagonal / Δ samples with
+    /// Δ = step·min(spacing); a smaller step is an `InvalidArgument` error that names the smallest step accepted for
+    /// this volume (rather than a render that runs for hours, or forever on
+    /// a GPU whose f32 ray parameter stops advancing).
+    pub fn check_samples_per_ray(&self, grid: &Grid) -> Result<()> {
+        let spacing = grid.spacing();
+        let min_spacing = spacing.iter().cloned().fold(f64::INFINITY, f64::min);
+        let diagonal = (0..3)
+            .map(|a| ((grid.dims()[a] - 1) as f64 * spacing[a] / min_spacing).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let samples = diagonal / f64::from(self.step);
+        if samples > MAX_SAMPLES_PER_RAY {
+            return Err(Error::invalid(format!(
+                "step {} voxels takes up to {samples:.3e} samples per ray through this {:?} volume \
+                 (diagonal {diagonal:.4} voxels); at most {MAX_SAMPLES_PER_RAY} are allowed: \
+                 use a step of at least {:.3e}",
+                self.step,
+                grid.dims(),
+                diagonal / MAX_SAMPLES_PER_RAY
+            )));
+        }
+        Ok(())
+    }
 }
+
+/// The most samples one ray may take through a volume: 2¹⁷, the box
+/// diagonal of a 1024³ volume at 1/74 voxel or of a 4096³ one at 1/18
+/// voxel, far finer than the image changes with (docs/render.md: the
+/// renders converge by step 1/32). It bounds a render's work to
+/// 2¹⁷ samples per pixel.
+pub const MAX_SAMPLES_PER_RAY: f64 = 131072.0;
 
 /// An RGBA image, f32 per channel, rows top to bottom: `rgba[(j · width +
 /// i) · 4 + c]`. Colours are composited over the background (so

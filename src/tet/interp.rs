@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::locate::OUTSIDE;
-use super::mesh::TetMesh;
+use super::mesh::{scaled_edges, scaled_volume, TetMesh};
 use crate::vec3::{cross, dot, sub};
 use crate::Result;
 
@@ -23,10 +23,13 @@ impl TetMesh {
     /// Barycentric coordinates of p in tet t: σ = X̃⁻¹ x̃ with X̃ the 4×4
     /// matrix of homogeneous corners, solved by Cramer's rule relative to
     /// corner 0 (σ₁..σ₃ from the 3×3 system, σ₀ = 1 − σ₁ − σ₂ − σ₃).
-    /// Components are negative outside the tet.
+    /// Components are negative outside the tet. Solved on the edges
+    /// rescaled by a power of two, so the result does not depend on the
+    /// mesh's scale (the same bits at 1e-300 as at 1).
     pub fn barycentric(&self, t: usize, p: [f64; 3]) -> [f64; 4] {
-        let [x0, x1, x2, x3] = self.corners(t);
-        let (e1, e2, e3, d) = (sub(x1, x0), sub(x2, x0), sub(x3, x0), sub(p, x0));
+        let c = self.corners(t);
+        let ([e1, e2, e3], k) = scaled_edges(&c);
+        let d = crate::pow2::ldexp3(sub(p, c[0]), k);
         let n1 = cross(e2, e3);
         let det = dot(e1, n1);
         let s1 = dot(d, n1) / det;
@@ -94,17 +97,29 @@ impl TetMesh {
         })
     }
 
-    /// Gradient of the linear interpolant of `values` in tet t (world units):
-    /// g = M⁻ᵀ (f₁−f₀, f₂−f₀, f₃−f₀) with M = [x₁−x₀, x₂−x₀, x₃−x₀], i.e. the
-    /// xyz rows of Sᵀ X̃⁻¹.
+    /// Gradient of the linear interpolant of `values` in tet t (values per
+    /// world unit): g = M⁻ᵀ (f₁−f₀, f₂−f₀, f₃−f₀) with
+    /// M = [x₁−x₀, x₂−x₀, x₃−x₀], i.e. the xyz rows of Sᵀ X̃⁻¹. Solved on
+    /// rescaled edges, so it is right at any scale where the gradient is a
+    /// normal double (±∞ where it overflows, as for a steep field on a mesh
+    /// of subnormal size).
     pub fn tet_gradient_of(&self, values: &[f64], t: usize) -> [f64; 3] {
-        let [x0, x1, x2, x3] = self.corners(t);
-        let (e1, e2, e3) = (sub(x1, x0), sub(x2, x0), sub(x3, x0));
+        let (g, k) = self.scaled_gradient(values, t);
+        crate::pow2::ldexp3(g, k)
+    }
+
+    /// The gradient of tet t in the units of its rescaled edges, and the
+    /// power k with world gradient = g·2^k (see [`scaled_edges`]).
+    fn scaled_gradient(&self, values: &[f64], t: usize) -> ([f64; 3], i32) {
+        let ([e1, e2, e3], k) = scaled_edges(&self.corners(t));
         let v = self.tets()[t].map(|i| values[i as usize]);
         let (c23, c31, c12) = (cross(e2, e3), cross(e3, e1), cross(e1, e2));
         let det = dot(e1, c23);
         let (d1, d2, d3) = (v[1] - v[0], v[2] - v[0], v[3] - v[0]);
-        [0, 1, 2].map(|a| (d1 * c23[a] + d2 * c31[a] + d3 * c12[a]) / det)
+        (
+            [0, 1, 2].map(|a| (d1 * c23[a] + d2 * c31[a] + d3 * c12[a]) / det),
+            k,
+        )
     }
 
     /// Constant gradient of attribute `attr` in every tet (parallel).
@@ -122,13 +137,35 @@ impl TetMesh {
     /// Per-vertex gradients of attribute `attr`: the volume-weighted mean of
     /// the gradients of the tets around each vertex (zero at unused
     /// vertices). Accumulated in tet order, so bit-for-bit deterministic.
+    /// Formed in the mesh's rescaled units (see
+    /// [`TetMesh::scaled_vertex_gradients`]), so right at any scale where
+    /// the result is a normal double.
     pub fn vertex_gradients(&self, attr: usize) -> Result<Vec<[f64; 3]>> {
+        let (g, k) = self.scaled_vertex_gradients(attr)?;
+        Ok(g.into_iter().map(|g| crate::pow2::ldexp3(g, k)).collect())
+    }
+
+    /// [`TetMesh::vertex_gradients`] in mesh units, x·2^K with K the power
+    /// that brings the mesh's largest bounding-box side into [1, 2), and K:
+    /// the world-unit gradient is `ldexp3(g, K)`. Directions (surface
+    /// normals) come from these without the overflow that world units meet
+    /// on meshes of subnormal size.
+    pub(crate) fn scaled_vertex_gradients(&self, attr: usize) -> Result<(Vec<[f64; 3]>, i32)> {
         let values = self.attribute(attr)?;
+        let mesh_k = self.extent_exponent();
         let per_tet: Vec<([f64; 3], f64)> = crate::parallel::install(|| {
             (0..self.num_tets())
                 .into_par_iter()
                 .with_min_len(4096)
-                .map(|t| (self.tet_gradient_of(values, t), self.volume(t)))
+                .map(|t| {
+                    // World gradient g = g_t·2^k_t, so in mesh units
+                    // g·2^−K = g_t·2^(k_t − K); the weight is the volume in
+                    // mesh units, V·2^(3K) = (det_t / 6)·2^(3(K − k_t)).
+                    let (g, k) = self.scaled_gradient(values, t);
+                    let (det6, kv) = scaled_volume(&self.corners(t));
+                    let weight = crate::pow2::ldexp(det6.abs(), 3 * (mesh_k - kv));
+                    (crate::pow2::ldexp3(g, k - mesh_k), weight)
+                })
                 .collect()
         })?;
         let mut sum = vec![[0.0f64; 4]; self.num_points()];
@@ -141,7 +178,7 @@ impl TetMesh {
                 s[3] += vol;
             }
         }
-        Ok(sum
+        let mean = sum
             .into_iter()
             .map(|s| {
                 if s[3] > 0.0 {
@@ -150,7 +187,8 @@ impl TetMesh {
                     [0.0; 3]
                 }
             })
-            .collect())
+            .collect();
+        Ok((mean, mesh_k))
     }
 
     /// A continuous gradient at p: the barycentric interpolation of

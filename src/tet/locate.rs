@@ -52,10 +52,10 @@ impl Locator {
                 }
             }
         }
-        let extent = [0, 1, 2].map(|a| (upper[a] - lower[a]).max(f64::MIN_POSITIVE));
+        // (A valid mesh has tets of positive volume, so every side is > 0.)
+        let extent = [0, 1, 2].map(|a| (upper[a] - lower[a]).max(f64::from_bits(1)));
         let cells = (mesh.num_tets() as f64 / CELL_TETS).max(1.0);
-        let h = (extent[0] * extent[1] * extent[2] / cells).cbrt();
-        let dims = extent.map(|e| ((e / h).round() as usize).clamp(1, 1 << 10));
+        let dims = grid_dims(extent, cells);
         let inv_size = [0, 1, 2].map(|a| dims[a] as f64 / extent[a]);
         let mut locator = Locator {
             lower,
@@ -189,6 +189,42 @@ impl Locator {
     }
 }
 
+/// Cells per axis for about `cells` cells as cubic as a box with sides
+/// `extent` allows: cell side h = (∏ extent / cells)^(1/3), formed in
+/// logarithms so that no product of sides can overflow or underflow (a mesh
+/// 1e-110 across has a volume that is 0 in doubles). A side shorter than h
+/// gets one cell and h is re-solved over the other sides, so the total stays
+/// within a small factor of `cells` (each rounded count is at most 1.5 times
+/// its share) whatever the box's proportions; at most 2¹⁰ cells per axis.
+fn grid_dims(extent: [f64; 3], cells: f64) -> [usize; 3] {
+    let mut free = [true; 3];
+    let mut log_h = 0.0;
+    loop {
+        let n = free.iter().filter(|&&f| f).count();
+        if n == 0 {
+            break;
+        }
+        let log_sides: f64 = (0..3).filter(|&a| free[a]).map(|a| extent[a].ln()).sum();
+        log_h = (log_sides - cells.ln()) / n as f64;
+        let short: Vec<usize> = (0..3)
+            .filter(|&a| free[a] && extent[a].ln() < log_h)
+            .collect();
+        if short.is_empty() {
+            break;
+        }
+        for a in short {
+            free[a] = false;
+        }
+    }
+    [0, 1, 2].map(|a| {
+        if free[a] {
+            ((extent[a].ln() - log_h).exp().round() as usize).clamp(1, 1 << 10)
+        } else {
+            1
+        }
+    })
+}
+
 /// Whether the closed tet t contains p (exact).
 fn contains(mesh: &TetMesh, t: usize, p: [f64; 3]) -> bool {
     (0..4).all(|f| {
@@ -305,5 +341,32 @@ impl TetMesh {
                     }
                 });
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cell count stays within 1.5³ of the target for any proportions
+    /// and scale (the 1e-110 mesh once got 2³⁰ cells: 4 GiB).
+    #[test]
+    fn grid_dims_are_bounded_at_any_scale_and_shape() {
+        for cells in [1.0, 3.0, 1e3, 1e6] {
+            for scale in [f64::from_bits(1), 1e-310, 1e-110, 1.0, 1e110, 1e300] {
+                for shape in [[1.0, 1.0, 1.0], [1.0, 1e-3, 1e-9], [1.0, 1.0, 1e-200], [7.0, 1e-5, 3.0]] {
+                    let extent = shape.map(|s| (s * scale).max(f64::from_bits(1)));
+                    let dims = grid_dims(extent, cells);
+                    let total = (dims[0] * dims[1] * dims[2]) as f64;
+                    assert!(
+                        total >= 1.0 && total <= 3.375 * cells.max(1.0),
+                        "{extent:?}, {cells} cells: {dims:?}"
+                    );
+                }
+            }
+        }
+        // A cube gets cubic cells.
+        assert_eq!(grid_dims([1e-110; 3], 1000.0), [10, 10, 10]);
+        assert_eq!(grid_dims([2e300, 1e300, 1e300], 2000.0), [20, 10, 10]);
     }
 }

@@ -21,6 +21,14 @@ pub const FACE_VERTICES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [1,
 /// The most tets a mesh may have: half-face ids 4·t + f stay below [`BOUNDARY`].
 pub const MAX_TETS: usize = (BOUNDARY as usize) / 4;
 
+/// Largest accepted coordinate magnitude of a tet mesh (and of Delaunay
+/// input): the differences of any two coordinates, which every geometric
+/// computation starts from, are then finite doubles. Below it there is no
+/// lower limit: predicates, location, interpolation, gradients and quality
+/// work on coordinates rescaled by powers of two, so they give the same
+/// answers from subnormal coordinates up to this bound (see `pow2`).
+pub const MAX_COORDINATE: f64 = 1e307;
+
 /// How [`TetMesh::new`] treats negatively oriented tets.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct BuildOptions {
@@ -55,7 +63,9 @@ pub struct BoundarySurface {
 }
 
 impl TetMesh {
-    /// Validates and links a mesh. Positions must be finite, indices below
+    /// Validates and links a mesh. Positions must be finite with
+    /// |x| ≤ [`MAX_COORDINATE`] (no lower limit: subnormal coordinates are
+    /// fine), indices below
     /// `points.len()` (≤ 2³² − 1 vertices), at least one and at most
     /// [`MAX_TETS`] tets, every tet positively oriented by the exact
     /// predicate (or negative with `fix_orientation`), and the tets must form
@@ -71,10 +81,15 @@ impl TetMesh {
         crate::parallel::install(|| -> Result<Self> {
             if let Some(i) = points
                 .par_iter()
-                .position_first(|p| !p.iter().all(|c| c.is_finite()))
+                .position_first(|p| !p.iter().all(|c| c.abs() <= MAX_COORDINATE))
             {
+                let what = if points[i].iter().all(|c| c.is_finite()) {
+                    format!("a coordinate beyond ±{MAX_COORDINATE:e}, the supported range")
+                } else {
+                    "a non-finite position".to_owned()
+                };
                 return Err(Error::invalid(format!(
-                    "vertex {i} has a non-finite position {:?}",
+                    "vertex {i} {:?} has {what}",
                     points[i]
                 )));
             }
@@ -183,10 +198,14 @@ impl TetMesh {
         self.tets[t].map(|v| self.points[v as usize])
     }
 
-    /// Volume of tet t (positive: its sign is exact), world units cubed.
+    /// Volume of tet t in world units cubed, positive. Computed on the
+    /// edges rescaled by a power of two and rescaled back, so it is right to
+    /// rounding at any scale where the volume is a normal double; +∞ when it
+    /// overflows doubles (edges beyond about 1e102), a subnormal or 0 when
+    /// it underflows (edges below about 1e-102), never a value of another
+    /// magnitude.
     pub fn volume(&self, t: usize) -> f64 {
-        let [a, b, c, d] = self.corners(t);
-        orient(a, b, c, d) / 6.0
+        signed_volume(&self.corners(t))
     }
 
     /// Per-vertex attributes in the order they were added.
@@ -335,4 +354,53 @@ fn orient_tets(points: &[[f64; 3]], tets: &mut [[u32; 4]], fix: bool) -> Result<
             }
         })
         .sum())
+}
+
+/// The edges x₁−x₀, x₂−x₀, x₃−x₀ of a tet times 2^k, with k the power that
+/// brings their largest component into [1, 2) (0 for a tet collapsed to a
+/// point). Ratios of quantities formed from them (barycentric coordinates)
+/// are those of the world-unit edges; a quantity of length dimension n
+/// converts back to world units with `ldexp(q, −n·k)`.
+pub(crate) fn scaled_edges(c: &[[f64; 3]; 4]) -> ([[f64; 3]; 3], i32) {
+    let e = [1, 2, 3].map(|i| crate::vec3::sub(c[i], c[0]));
+    let largest = e.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let k = crate::pow2::normalising(largest);
+    (e.map(|v| crate::pow2::ldexp3(v, k)), k)
+}
+
+/// The signed volume det[x₁−x₀, x₂−x₀, x₃−x₀] / 6 of a tet, world units
+/// cubed, with its sign from the exact predicate and its magnitude from the
+/// rescaled edges (see [`TetMesh::volume`] for the range).
+pub(crate) fn signed_volume(c: &[[f64; 3]; 4]) -> f64 {
+    let sign = orient(c[0], c[1], c[2], c[3]);
+    if sign == 0.0 {
+        return 0.0;
+    }
+    let (det6, k) = scaled_volume(c);
+    crate::pow2::ldexp(det6.abs(), -3 * k).copysign(sign)
+}
+
+/// The determinant of the rescaled edges over 6 and their power k (see
+/// [`scaled_edges`]): the volume is det6·2^(−3k). The sign is that of the
+/// rounded determinant; [`signed_volume`] takes the exact one.
+pub(crate) fn scaled_volume(c: &[[f64; 3]; 4]) -> (f64, i32) {
+    let ([a, b, d], k) = scaled_edges(c);
+    (crate::vec3::dot(a, crate::vec3::cross(b, d)) / 6.0, k)
+}
+
+impl TetMesh {
+    /// The power K that brings the largest side of the mesh's bounding box
+    /// into [1, 2): the scale of the mesh's "mesh units" x·2^K.
+    pub(crate) fn extent_exponent(&self) -> i32 {
+        let mut lower = [f64::INFINITY; 3];
+        let mut upper = [f64::NEG_INFINITY; 3];
+        for p in &self.points {
+            for a in 0..3 {
+                lower[a] = lower[a].min(p[a]);
+                upper[a] = upper[a].max(p[a]);
+            }
+        }
+        let side = (0..3).map(|a| upper[a] - lower[a]).fold(0.0, f64::max);
+        crate::pow2::normalising(side)
+    }
 }

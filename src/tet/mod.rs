@@ -25,5 +25,7 @@ pub use grid_tets::{tetrahedralize_curvilinear, tetrahedralize_grid, CellSplit};
 pub use interp::Interpolated;
 pub use link::link_half_faces;
 pub use locate::OUTSIDE;
-pub use mesh::{BoundarySurface, BuildOptions, TetMesh, BOUNDARY, FACE_VERTICES, MAX_TETS};
+pub use mesh::{
+    BoundarySurface, BuildOptions, TetMesh, BOUNDARY, FACE_VERTICES, MAX_COORDINATE, MAX_TETS,
+};
 pub use quality::{qualities, quality_stats, tet_quality, QualityStats, TetQuality};

@@ -17,9 +17,19 @@ fn coord(p: [f64; 3]) -> Coord3D<f64> {
 /// `orient3d` has the opposite sign, like the 4×4 homogeneous determinant.)
 ///
 /// The floating-point determinant is returned directly when it exceeds
-/// Shewchuk's stage-A error bound (inlined: the common case); otherwise
-/// fixed-point integer arithmetic decides (±1 or 0) where the coordinates
-/// allow it, else the adaptive exact evaluation.
+/// Shewchuk's stage-A error bound (inlined: the common case) plus a bound on
+/// what gradual underflow can add; otherwise fixed-point integer arithmetic
+/// decides (±1 or 0) where the coordinates allow it, else the adaptive exact
+/// evaluation on the coordinates rescaled by a power of two. Only the sign
+/// is meaningful: the magnitude is not a volume (see [`TetMesh::volume`]).
+///
+/// Exact for every finite input whose coordinate differences are finite
+/// (|x| ≤ [`MAX_COORDINATE`](super::MAX_COORDINATE)) at any scale, from
+/// subnormal to 1e307: the stage-A value is used only when overflow and
+/// underflow cannot have changed its sign, and the rescaling makes the
+/// adaptive stages' products normal doubles.
+///
+/// [`TetMesh::volume`]: super::TetMesh::volume
 #[inline]
 pub fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
     let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
@@ -32,14 +42,38 @@ pub fn orient(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
     let permanent = (bc.abs() + cb.abs()) * adz.abs()
         + (ca.abs() + ac.abs()) * bdz.abs()
         + (ab.abs() + ba.abs()) * cdz.abs();
-    if det.abs() > O3D_ERRBOUND_A * permanent {
+    // Gradual underflow adds at most 2^−1075 to each product and each of the
+    // three final products (scaled by |adz|, |bdz|, |cdz|); 2^−1070 covers
+    // that with a margin. An overflowed det or permanent (∞ or NaN) fails
+    // the comparison.
+    let underflow = UNDERFLOW * (1.0 + adz.abs() + bdz.abs() + cdz.abs());
+    if det.abs() > O3D_ERRBOUND_A * permanent + underflow {
         return -det;
     }
     if let Some(sign) = super::fixed::orient3d_sign(a, b, c, d) {
         return -sign;
     }
+    orient_rescaled(a, b, c, d)
+}
+
+/// Shewchuk's adaptive orientation on the points times the power of two
+/// that brings their largest coordinate into [1, 2): the sign is unchanged
+/// (scaling up is exact; scaling down rounds only coordinates below 2^−1022
+/// of the largest), and no product of differences overflows or, unless
+/// the coordinates span more than about 2^300, underflows.
+#[cold]
+fn orient_rescaled(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    let largest = [a, b, c, d]
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let k = crate::pow2::normalising(largest);
+    let [a, b, c, d] = [a, b, c, d].map(|p| crate::pow2::ldexp3(p, k));
     -orient3d(coord(a), coord(b), coord(c), coord(d))
 }
+
+/// 2^−1070: 32 times the largest rounding error of a product that underflows.
+const UNDERFLOW: f64 = f64::MIN_POSITIVE / (1u64 << 48) as f64;
 
 /// Machine epsilon as Shewchuk defines it (half an ulp of 1).
 pub(crate) const EPSILON: f64 = f64::EPSILON / 2.0;

@@ -37,7 +37,11 @@ fn norm(a: Vec3) -> f64 {
 /// measure is ever NaN for finite input.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TetQuality {
-    /// Signed volume det[x1−x0, x2−x0, x3−x0] / 6, world units cubed.
+    /// Signed volume det[x1−x0, x2−x0, x3−x0] / 6, world units cubed, its
+    /// sign exact. Right to rounding wherever it is a normal double; ±∞ when
+    /// it overflows doubles (tets with edges beyond about 1e102), a
+    /// subnormal or ±0 when it underflows (edges below about 1e-102): never
+    /// a number of another magnitude.
     pub volume: f64,
     /// 3·inradius / circumradius, in [0, 1]: 1 for the regular tet.
     pub radius_ratio: f64,
@@ -72,25 +76,15 @@ const EDGES: [[usize; 4]; 6] = [
     [2, 3, 0, 1],
 ];
 
-/// A power of two `s` such that `m·s` lies in [1, 2) (for normal `m` > 0).
-fn normalizing_scale(m: f64) -> f64 {
-    let biased = ((m.to_bits() >> 52) & 0x7ff) as i64;
-    f64::from_bits(((2046 - biased).clamp(1, 2046) as u64) << 52)
-}
-
 /// Quality of the tet with vertices `p` (finite positions, world units).
 pub fn tet_quality(p: &[Vec3; 4]) -> TetQuality {
-    // The exact predicate's value: right sign always (a plain determinant
-    // can come out ≤ 0 for a valid tet whose coordinates span many magnitudes).
-    let volume = crate::tet::predicates::orient(p[0], p[1], p[2], p[3]) / 6.0;
-    let m = p[1..]
-        .iter()
-        .flat_map(|q| sub(*q, p[0]))
-        .fold(0.0f64, |m, x| m.max(x.abs()));
-    let s = normalizing_scale(m);
-    // Vertices relative to p[0], rescaled: q[0] is the origin.
-    let q: [Vec3; 4] = std::array::from_fn(|i| sub(p[i], p[0]).map(|x| x * s));
-    let [a, b, c] = [q[1], q[2], q[3]];
+    // The exact predicate's sign (a plain determinant can come out ≤ 0 for
+    // a valid tet whose coordinates span many magnitudes) with the magnitude
+    // from rescaled edges, in world units at any scale.
+    let volume = crate::tet::mesh::signed_volume(p);
+    // Vertices relative to p[0], rescaled by a power of two: q[0] is the origin.
+    let ([a, b, c], _) = crate::tet::mesh::scaled_edges(p);
+    let q: [Vec3; 4] = [[0.0; 3], a, b, c];
     let det = dot(a, cross(b, c));
 
     let mut min_dihedral = f64::INFINITY;

@@ -165,16 +165,16 @@ static void failures_(void)
     p[3 * 6 + 0] = -INFINITY;
     EXPECT_ERROR(tsr_delaunay(p, 8, &out), TSR_ERROR_INVALID_ARGUMENT, "not finite");
     p[3 * 6 + 0] = 0.5;
-    p[3 * 7 + 2] = 1e300;
+    p[3 * 7 + 2] = 1.1e307;
     EXPECT_ERROR(tsr_delaunay(p, 8, &out), TSR_ERROR_INVALID_ARGUMENT, "point 7");
-    EXPECT_ERROR(tsr_delaunay(p, 8, &out), TSR_ERROR_INVALID_ARGUMENT, "exceeds 1e60");
-    p[3 * 7 + 2] = -1.0000001e60;
+    EXPECT_ERROR(tsr_delaunay(p, 8, &out), TSR_ERROR_INVALID_ARGUMENT, "exceeds 1e307");
+    p[3 * 7 + 2] = -1.0000001e307;
     EXPECT_ERROR(tsr_delaunay(p, 8, &out), TSR_ERROR_INVALID_ARGUMENT, "exceeds");
     EXPECT(out == SENTINEL_MESH);
     /* The limit itself is accepted. */
     {
-        static const double far[4 * 3] = {-1e60, -1e60, -1e60, 1e60, -1e60, -1e60,
-                                          -1e60, 1e60,  -1e60, -1e60, -1e60, 1e60};
+        static const double far[4 * 3] = {-1e307, -1e307, -1e307, 1e307, -1e307, -1e307,
+                                          -1e307, 1e307,  -1e307, -1e307, -1e307, 1e307};
         tsr_tetmesh *m = NULL;
         size_t nt = 0;
         EXPECT_OK(tsr_delaunay(far, 4, &m));

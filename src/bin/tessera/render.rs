@@ -40,7 +40,8 @@ pub struct RenderArgs {
     /// The pre-integrated transfer function (DVR).
     #[arg(long)]
     preintegrated: bool,
-    /// Sampling distance in voxels.
+    /// Sampling distance in voxels (a ray takes at most 131072 samples: a
+    /// smaller step is refused, naming the smallest one for the volume).
     #[arg(long, default_value_t = 0.5)]
     step: f32,
     /// Image size in pixels, WxH.

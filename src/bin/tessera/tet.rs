@@ -41,7 +41,7 @@ pub fn info(mesh: &TetMesh) -> Result<String> {
             names.join(", ")
         }
     );
-    let _ = writeln!(r, "total volume {:.9e}", s.volume.sum);
+    let _ = writeln!(r, "total volume {}", volume_text(s.volume.sum, 9));
     let _ = writeln!(
         r,
         "{:<22} {:>14} {:>14} {:>14}",
@@ -54,13 +54,36 @@ pub fn info(mesh: &TetMesh) -> Result<String> {
         ("min dihedral (deg)", s.min_dihedral),
         ("max dihedral (deg)", s.max_dihedral),
     ] {
+        let cell = |x: f64| {
+            if name == "volume" {
+                volume_text(x, 6)
+            } else {
+                format!("{x:.6e}")
+            }
+        };
         let _ = writeln!(
             r,
-            "{name:<22} {:>14.6e} {:>14.6e} {:>14.6e}",
-            m.min, m.mean, m.max
+            "{name:<22} {:>14} {:>14} {:>14}",
+            cell(m.min),
+            cell(m.mean),
+            cell(m.max)
         );
     }
     Ok(r)
+}
+
+/// A volume with `digits` decimals, or "overflow" / "underflow" where it is
+/// not representable in doubles (a tet of a valid mesh never has volume 0:
+/// the volumes are computed in world units and saturate, see
+/// `TetMesh::volume`).
+fn volume_text(v: f64, digits: usize) -> String {
+    if v.is_infinite() {
+        "overflow".to_owned()
+    } else if v == 0.0 {
+        "underflow".to_owned()
+    } else {
+        format!("{v:.digits$e}")
+    }
 }
 
 /// Locates points and interpolates one attribute: one line "tet value" per

@@ -200,6 +200,7 @@ pub fn render_volume_over(
     backdrop: Option<(&Image, &[f32])>,
 ) -> Result<(Image, Vec<f32>)> {
     let frame = params.validate()?;
+    params.check_samples_per_ray(grid)?;
     let (w, h) = (params.width, params.height);
     check_image_size(gpu, w, h)?;
     if volume.dims != grid.dims() {

@@ -17,9 +17,7 @@ use triangulation::{initial_tet, reset_store, Cell, Inserted, Store, Worker, INF
 use super::mesh::{TetMesh, BOUNDARY};
 use crate::{Error, ErrorKind, Result};
 
-/// Largest accepted coordinate magnitude: beyond it the in-sphere
-/// determinant (degree 5) could overflow doubles.
-pub const MAX_COORDINATE: f64 = 1e60;
+pub use super::mesh::MAX_COORDINATE;
 
 /// A Delaunay tetrahedralization: the mesh (all input points, duplicates
 /// unused) and the duplicates found.
@@ -31,7 +29,13 @@ pub struct Delaunay {
     pub duplicates: Vec<[u32; 2]>,
 }
 
-/// Tetrahedralizes `points` (finite, |x| ≤ [`MAX_COORDINATE`]). Errors:
+/// Tetrahedralizes `points` (finite, |x| ≤ [`MAX_COORDINATE`], no lower
+/// limit: subnormal coordinates are fine). The predicates see the points
+/// rescaled by one power of two when their largest coordinate is outside
+/// [2^−100, 2^100] (the in-sphere determinant is of degree 5), so the result
+/// is the same at any scale: scaling the input by a power of two leaves the
+/// tets unchanged. (Scaling down rounds coordinates below 2^−1022 of the
+/// scale, i.e. more than 300 decimal orders below the largest.) Errors:
 /// `InvalidArgument` for non-finite or too large coordinates or more than
 /// 2³² − 3 points, `Degenerate` when fewer than 4 distinct points or all
 /// points coplanar leave no tetrahedralization.
@@ -55,10 +59,12 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
             points[i]
         )));
     }
-    let (order, rounds) = crate::parallel::install(|| order::brio(&points))?;
+    let scaled = predicate_coordinates(&points);
+    let scaled: &[[f64; 3]] = scaled.as_deref().unwrap_or(&points);
+    let (order, rounds) = crate::parallel::install(|| order::brio(scaled))?;
     // Vertices are stored in insertion order: the points of neighbouring
     // tets were inserted close in time, so they are close in memory.
-    let sorted: Vec<[f64; 3]> = order.iter().map(|&i| points[i as usize]).collect();
+    let sorted: Vec<[f64; 3]> = order.iter().map(|&i| scaled[i as usize]).collect();
     let local: Vec<u32> = (0..sorted.len() as u32).collect();
     let Some(start) = initial_tet(&sorted, &local) else {
         let what = if points.len() < 4 {
@@ -86,6 +92,25 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
         mesh: TetMesh::from_linked(points, tets, opposite),
         duplicates,
     })
+}
+
+/// The points as the predicates see them: rescaled by the power of two that
+/// brings the largest coordinate into [1, 2) when it lies outside
+/// [2^−100, 2^100] (where products of degree 5 stay normal doubles), else
+/// `None` (the points themselves).
+fn predicate_coordinates(points: &[[f64; 3]]) -> Option<Vec<[f64; 3]>> {
+    let largest = points.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let e = crate::pow2::exponent(largest);
+    if largest == 0.0 || (-100..100).contains(&e) {
+        return None;
+    }
+    let k = crate::pow2::normalising(largest);
+    Some(
+        points
+            .iter()
+            .map(|&p| crate::pow2::ldexp3(p, k))
+            .collect(),
+    )
 }
 
 /// Rounds smaller than this are inserted on one thread: with few points
