@@ -24,13 +24,13 @@ pub mod filter;
 pub mod grid;
 pub mod io;
 pub mod parallel;
+mod pow2;
 pub mod progress;
 pub mod recon;
 pub mod render;
 pub mod subdiv;
 pub mod surface;
 pub mod tet;
-mod pow2;
 mod vec3;
 
 pub use error::{Error, ErrorKind, Result};

@@ -88,7 +88,10 @@ mod tests {
         assert_eq!(ldexp(x, 1023), x * 2f64.powi(1023));
         assert_eq!(ldexp(ldexp(x, -1022), 1022), x);
         // Two steps each way, back to the start bit for bit.
-        assert_eq!(ldexp(ldexp(f64::from_bits(1), 2000), -2000), f64::from_bits(1));
+        assert_eq!(
+            ldexp(ldexp(f64::from_bits(1), 2000), -2000),
+            f64::from_bits(1)
+        );
         assert_eq!(ldexp(ldexp(f64::MAX, -2000), 2000), f64::MAX);
         assert_eq!(ldexp(1.0, 1024), f64::INFINITY);
         assert_eq!(ldexp(-1.0, 5000), f64::NEG_INFINITY);

@@ -354,7 +354,12 @@ mod tests {
     fn grid_dims_are_bounded_at_any_scale_and_shape() {
         for cells in [1.0, 3.0, 1e3, 1e6] {
             for scale in [f64::from_bits(1), 1e-310, 1e-110, 1.0, 1e110, 1e300] {
-                for shape in [[1.0, 1.0, 1.0], [1.0, 1e-3, 1e-9], [1.0, 1.0, 1e-200], [7.0, 1e-5, 3.0]] {
+                for shape in [
+                    [1.0, 1.0, 1.0],
+                    [1.0, 1e-3, 1e-9],
+                    [1.0, 1.0, 1e-200],
+                    [7.0, 1e-5, 3.0],
+                ] {
                     let extent = shape.map(|s| (s * scale).max(f64::from_bits(1)));
                     let dims = grid_dims(extent, cells);
                     let total = (dims[0] * dims[1] * dims[2]) as f64;

@@ -105,12 +105,7 @@ fn predicate_coordinates(points: &[[f64; 3]]) -> Option<Vec<[f64; 3]>> {
         return None;
     }
     let k = crate::pow2::normalising(largest);
-    Some(
-        points
-            .iter()
-            .map(|&p| crate::pow2::ldexp3(p, k))
-            .collect(),
-    )
+    Some(points.iter().map(|&p| crate::pow2::ldexp3(p, k)).collect())
 }
 
 /// Rounds smaller than this are inserted on one thread: with few points
