@@ -6,7 +6,8 @@
  * fault and leaves every output untouched: NULL handles and buffers, zero
  * image sizes, a camera whose eye equals its target, NaN parameters,
  * transfer-function tables of fewer than 2 entries or with NaN entries,
- * capacities too small or sizes that overflow. Requesting the GPU backend
+ * capacities too small or sizes that overflow, steps that would take more
+ * than 2^17 samples per ray. Requesting the GPU backend
  * gives TSR_OK or TSR_ERROR_NO_DEVICE (with a message). Plain C11.
  */
 #include <math.h>
@@ -156,6 +157,24 @@ int main(void)
     o = small();
     o.step = NAN;
     EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT, "step");
+    /* Steps that would take more than 2^17 samples per ray (the 9^3 grid's
+     * diagonal is 8*sqrt(3) = 13.86 voxels: at least 1.057e-4) are refused
+     * at once, naming the smallest step; that step itself renders. */
+    o = small();
+    o.step = 1e-30f;
+    EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT,
+                 "at most 131072");
+    o.step = 1e-7f;
+    EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT,
+                 "at least 1.057e-4");
+    EXPECT_ERROR(tsr_render_volume_rgba8(renderer, grid, &o, bytes, FLOATS), TSR_ERROR_INVALID_ARGUMENT,
+                 "samples per ray");
+    EXPECT_ERROR(tsr_render_volume_over_mesh(renderer, grid, &o, mesh, NULL, rgba, FLOATS),
+                 TSR_ERROR_INVALID_ARGUMENT, "samples per ray");
+    EXPECT(untouched());
+    o.step = 1.06e-4f;
+    EXPECT_OK(tsr_render_volume(renderer, grid, &o, rgba, FLOATS));
+    fill();
     o = small();
     o.mode = TSR_RENDER_MODE_ISO;
     o.isovalue = NAN;

@@ -467,3 +467,38 @@ fn bad_input() {
     m.height = 0;
     assert!(render_mesh(&crate::surface::shapes::cube(), &m).is_err());
 }
+
+/// A step that would take more than 2¹⁷ samples along the box diagonal is
+/// refused before any work, naming the smallest step accepted; the smallest
+/// accepted step renders the slab right. (`--step 1e-7` on a 41³ volume
+/// once ran for minutes.)
+#[test]
+fn samples_per_ray_are_bounded() {
+    let alpha = 0.1f32;
+    let (grid, mut p) = constant_slab(alpha);
+    // Diagonal of the 4×4×9 box: √(3² + 3² + 8²) voxels.
+    let diagonal = (9.0f64 + 9.0 + 64.0).sqrt();
+    let smallest = diagonal / crate::render::MAX_SAMPLES_PER_RAY;
+    for step in [1e-30, 1e-7, 0.99 * smallest as f32] {
+        p.step = step;
+        let started = std::time::Instant::now();
+        let e = render_volume(&grid, &p).unwrap_err();
+        assert_eq!(e.kind, crate::ErrorKind::InvalidArgument);
+        let text = e.to_string();
+        assert!(
+            text.contains("at most 131072") && text.contains(&format!("{smallest:.3e}")),
+            "{text}"
+        );
+        assert!(started.elapsed().as_secs_f64() < 1.0, "refused before rendering");
+    }
+    // At the bound (about 1.16e5 samples on the one ray, 8 voxels long)
+    // the slab's opacity is 1 − (1 − α)⁸; f32 compositing over that many
+    // samples drifts by up to about 1e-3.
+    p.step = (1.001 * smallest) as f32;
+    (p.width, p.height) = (1, 1);
+    let expected = 1.0 - (1.0 - alpha as f64).powi(8);
+    let img = render_volume(&grid, &p).unwrap();
+    for px in img.rgba.chunks(4) {
+        assert!((px[3] as f64 - expected).abs() < 5e-3, "{} vs {expected}", px[3]);
+    }
+}
