@@ -122,6 +122,15 @@
 #define TSR_NO_TET UINT32_MAX
 
 /**
+ * The most samples one ray may take through a volume: 2¹⁷, the box
+ * diagonal of a 1024³ volume at 1/74 voxel or of a 4096³ one at 1/18
+ * voxel, far finer than the image changes with (docs/render.md: the
+ * renders converge by step 1/32). It bounds a render's work to
+ * 2¹⁷ samples per pixel.
+ */
+#define MAX_SAMPLES_PER_RAY 131072.0
+
+/**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
  * reused. On failure `tsr_last_error_message()` describes what went wrong.
  */
@@ -756,6 +765,10 @@ typedef struct tsr_volume_render_options {
     float tf_range[2];
     /**
      * Sampling distance in voxels of the smallest spacing, > 0; default 0.5.
+     * At most 131072 (2¹⁷) samples per ray are taken: a step below
+     * diagonal / 131072, with diagonal = |(dims − 1)·spacing| / min(spacing)
+     * the box diagonal in voxels, is `TSR_ERROR_INVALID_ARGUMENT` (the
+     * message names the smallest step accepted for the grid).
      */
     float step;
     /**
@@ -979,7 +992,11 @@ typedef uint32_t tsr_cell_split;
 
 /**
  * Quality of one tet. Degenerate tets give volume 0, radius ratio 0,
- * radius–edge ratio +inf and dihedral angles of 0° or 180°.
+ * radius–edge ratio +inf and dihedral angles of 0° or 180°. Every measure
+ * but the volume is scale-free; the volume is in world units at any scale:
+ * right to rounding where it is a normal double, +inf where it overflows
+ * doubles (edges beyond about 1e102), a subnormal or 0 where it underflows
+ * (edges below about 1e-102), never a value of another magnitude.
  */
 typedef struct tsr_tet_quality {
     /**
@@ -1025,7 +1042,8 @@ typedef struct tsr_tet_quality_stats {
     struct tsr_quality_range min_dihedral;
     struct tsr_quality_range max_dihedral;
     /**
-     * Sum of the tet volumes (the mesh volume), world units cubed.
+     * Sum of the tet volumes (the mesh volume), world units cubed; +inf
+     * when it overflows doubles, 0 when every volume underflows.
      */
     double total_volume;
 } tsr_tet_quality_stats;
@@ -2515,7 +2533,8 @@ struct tsr_mesh_render_options tsr_mesh_render_options_default(void);
  * width or height, a camera looking nowhere (eye = target) or with `up`
  * along the view, a bad field of view or height, non-finite values, a
  * transfer function of fewer than 2 entries or with entries outside
- * [0, 1] or NaN, a bad range, step <= 0, early termination outside (0, 1],
+ * [0, 1] or NaN, a bad range, step <= 0 or so small that a ray through
+ * the grid would take more than 131072 samples, early termination outside (0, 1],
  * unknown enum values, bad `struct_size`, width·height·4 overflowing, a
  * `capacity_floats` below width·height·4 (the message names the size
  * needed), a grid too small for a cubic filter); `TSR_ERROR_OUT_OF_MEMORY`.
@@ -3171,14 +3190,16 @@ struct tsr_tetmesh_options tsr_tetmesh_options_default(void);
 
 /**
  * Creates a mesh by copying `n_points` positions (3·n_points finite
- * doubles) and `n_tets` tets (4·n_tets vertex indices, 0-based), then
+ * doubles, |x| ≤ 1e307, no lower limit: location, interpolation, gradients
+ * and quality work on coordinates rescaled by powers of two and give the
+ * same answers from subnormal sizes to 1e307) and `n_tets` tets (4·n_tets vertex indices, 0-based), then
  * validating and linking it in O(n_points + n_tets) on Tessera's pool.
  * `options` may be NULL (defaults).
  *
  * On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
  * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (no tets,
- * more than 2³⁰ − 1 tets or 2³² − 1 vertices, a non-finite position, an
- * index out of range); `TSR_ERROR_DEGENERATE` (a zero-volume tet, a
+ * more than 2³⁰ − 1 tets or 2³² − 1 vertices, a non-finite position or a
+ * coordinate beyond ±1e307, an index out of range); `TSR_ERROR_DEGENERATE` (a zero-volume tet, a
  * negatively oriented tet without `fix_orientation`, a face shared by three
  * or more tets, duplicate tets, two tets overlapping across a face); the
  * message names the first offending vertex or tet. `*out` is untouched on
@@ -3446,7 +3467,9 @@ tsr_status tsr_tetmesh_save(const struct tsr_tetmesh *mesh, const char *path);
 
 /**
  * Delaunay tetrahedralization of `n_points` points (3·n_points finite
- * doubles, |x| ≤ 1e60) by incremental insertion in spatial (BRIO/Hilbert)
+ * doubles, |x| ≤ 1e307, no lower limit: the predicates see the points
+ * rescaled by a power of two, so scaling the input by a power of two does
+ * not change the tets) by incremental insertion in spatial (BRIO/Hilbert)
  * order with exact predicates. Degenerate input is handled by a symbolic
  * perturbation that depends on the points only: cospherical points (a
  * regular grid) give a valid tetrahedralization without flat tets, the same

@@ -207,6 +207,11 @@ tessera_c_test(delaunay_error_paths delaunay_error_paths.c)
 target_link_libraries(delaunay_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME delaunay_error_paths COMMAND delaunay_error_paths)
 
+# The tet-mesh and Delaunay C ABI at scales from subnormal to 1e300 (issue 22).
+tessera_c_test(coordinate_range coordinate_range.c)
+target_link_libraries(coordinate_range PRIVATE Tessera::tessera m)
+add_test(NAME coordinate_range COMMAND coordinate_range)
+
 # Quality measures against vtkMeshQuality (Verdict) on a Delaunay mesh and a
 # triangulated image.
 tessera_cxx_test(compare_vtk_quality compare_vtk_quality.cpp)
@@ -215,7 +220,7 @@ target_link_libraries(compare_vtk_quality PRIVATE Tessera::tessera VTK::CommonCo
 add_test(NAME compare_vtk_quality COMMAND compare_vtk_quality)
 
 set_tests_properties(compare_vtk_tet_grid compare_vtk_tet_fire tet_error_paths delaunay_error_paths
-  compare_vtk_quality PROPERTIES TIMEOUT 60)
+  coordinate_range compare_vtk_quality PROPERTIES TIMEOUT 60)
 
 # (i) Delaunay tetrahedralization (tsr_delaunay) against CGAL's
 # Delaunay_triangulation_3 and TetGen's tetrahedralize("Q"): identical tet sets
