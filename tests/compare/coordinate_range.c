@@ -48,6 +48,14 @@ static int world(double got, double want, double s, int n)
     return fabs(got - want) <= 1e-13 * fabs(want);
 }
 
+/* Agreement expected of scale-free results (weights, values) at scale s:
+ * 1e-13, plus the rounding of 0.25 s and 0.5 s where s is subnormal and
+ * has fewer than 53 bits (16 subnormal ulps relative to s). */
+static double tolerance(double s)
+{
+    return 1e-13 + 16 * DBL_TRUE_MIN / s;
+}
+
 static tsr_tetmesh *scaled_mesh(double s)
 {
     double p[5 * 3], f[5];
@@ -68,18 +76,18 @@ static void one_scale(double s, const tsr_tet_quality_stats *unit, double unit_a
     tsr_surface *surface = NULL;
     double c0[3] = {0.25 * s, 0.25 * s, 0.25 * s}, c1[3] = {0.5 * s, 0.5 * s, 0.5 * s};
     double pts[6] = {0.25 * s, 0.25 * s, 0.25 * s, 0.5 * s, 0.5 * s, 0.5 * s};
-    double w[4], values[2], g[2 * 3], area = 0;
+    double w[4], values[2], g[2 * 3], area = 0, tol = tolerance(s);
     uint32_t tet = 7, tets[2];
     int ok, i;
     printf("scale %g\n", s);
     if (!m) return;
     EXPECT_OK(tsr_tetmesh_locate_point(m, c0, TSR_NO_TET, &tet, w));
-    EXPECT(tet == 0 && fabs(w[0] - 0.25) < 1e-13 && fabs(w[1] - 0.25) < 1e-13 &&
-           fabs(w[2] - 0.25) < 1e-13 && fabs(w[3] - 0.25) < 1e-13);
+    EXPECT(tet == 0 && fabs(w[0] - 0.25) < tol && fabs(w[1] - 0.25) < tol && fabs(w[2] - 0.25) < tol &&
+           fabs(w[3] - 0.25) < tol);
     EXPECT_OK(tsr_tetmesh_locate_point(m, c1, TSR_NO_TET, &tet, w));
-    EXPECT(tet == 1 && !isnan(w[0]) && fabs(w[0] + w[1] + w[2] + w[3] - 1) < 1e-13);
+    EXPECT(tet == 1 && !isnan(w[0]) && fabs(w[0] + w[1] + w[2] + w[3] - 1) < tol);
     EXPECT_OK(tsr_tetmesh_interpolate(m, 0, pts, 2, NAN, tets, values));
-    EXPECT(tets[0] == 0 && tets[1] == 1 && fabs(values[0] - 1.5) < 1e-13 && fabs(values[1] - 3) < 1e-13);
+    EXPECT(tets[0] == 0 && tets[1] == 1 && fabs(values[0] - 1.5) < 3 * tol && fabs(values[1] - 3) < 6 * tol);
     EXPECT_OK(tsr_tetmesh_gradients(m, 0, 0, g));
     ok = 1;
     for (i = 0; i < 2; ++i) {
