@@ -141,6 +141,13 @@ fn errors() {
         (vec![v, "--tf", "ramp:1", "-o", o], "ramp:LO:HI"),
         (vec![v, "--tf", "ramp:0.7:0.3", "-o", o], "range"),
         (vec![v, "--step", "0", "-o", o], "step"),
+        // 7·10⁸ samples per ray once ran for minutes; the 9³ volume's
+        // diagonal (13.86 voxels) allows steps from 1.057e-4.
+        (vec![v, "--step", "1e-7", "-o", o], "at most 131072"),
+        (
+            vec![v, "--step", "1e-7", "--backend", "cpu", "-o", o],
+            "1.057e-4",
+        ),
         (vec![v, "--size", "0x4", "-o", o], "size"),
     ] {
         let run = tessera(&args);

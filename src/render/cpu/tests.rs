@@ -489,7 +489,10 @@ fn samples_per_ray_are_bounded() {
             text.contains("at most 131072") && text.contains(&format!("{smallest:.3e}")),
             "{text}"
         );
-        assert!(started.elapsed().as_secs_f64() < 1.0, "refused before rendering");
+        assert!(
+            started.elapsed().as_secs_f64() < 1.0,
+            "refused before rendering"
+        );
     }
     // At the bound (about 1.16e5 samples on the one ray, 8 voxels long)
     // the slab's opacity is 1 − (1 − α)⁸; f32 compositing over that many
@@ -499,6 +502,10 @@ fn samples_per_ray_are_bounded() {
     let expected = 1.0 - (1.0 - alpha as f64).powi(8);
     let img = render_volume(&grid, &p).unwrap();
     for px in img.rgba.chunks(4) {
-        assert!((px[3] as f64 - expected).abs() < 5e-3, "{} vs {expected}", px[3]);
+        assert!(
+            (px[3] as f64 - expected).abs() < 5e-3,
+            "{} vs {expected}",
+            px[3]
+        );
     }
 }
