@@ -134,7 +134,7 @@ fn errors_print_the_library_message_and_exit_1() {
     let bad = dir.join("bad.xyz");
     std::fs::write(&bad, "0 0 0\n1 1\n").unwrap();
     let far = dir.join("far.txt");
-    std::fs::write(&far, "0 0 0\n1 0 0\n0 1 0\n0 0 1e300\n").unwrap();
+    std::fs::write(&far, "0 0 0\n1 0 0\n0 1 0\n0 0 2e307\n").unwrap();
     let mesh = dir.join("m.ele");
     for (input, output, message) in [
         (
@@ -143,7 +143,7 @@ fn errors_print_the_library_message_and_exit_1() {
             "no tetrahedralization exists: all points are coplanar",
         ),
         (&bad, &mesh, "bad.xyz: line 2: expected x y z"),
-        (&far, &mesh, "point 3 [0.0, 0.0, 1e300]"),
+        (&far, &mesh, "point 3 [0.0, 0.0, 2e307]"),
         (&dir.join("none.ply"), &mesh, "none.ply"),
         (&flat, &dir.join("m.stl"), "m.stl: unknown output format"),
     ] {
