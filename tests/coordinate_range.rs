@@ -305,3 +305,75 @@ fn coordinates_beyond_1e307_are_refused() {
         "{e}"
     );
 }
+
+/// A grid of |x − c| (a sphere's distance field) with spacing s.
+fn sphere_grid(s: f64) -> tessera::grid::Grid {
+    let n = 8;
+    let mut v = Vec::new();
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let (x, y, z) = (i as f64 - 3.5, j as f64 - 3.7, k as f64 - 3.3);
+                v.push((x * x + y * y + z * z).sqrt() as f32);
+            }
+        }
+    }
+    tessera::grid::Grid::new([n; 3], [0.0; 3], [s; 3], v).unwrap()
+}
+
+/// Marching cubes on a grid of spacing s: positions are the scale-1 ones
+/// times s, normals the scale-1 ones to 1e-14 (the rescaled spacing
+/// differs from 1 by the rounding of s; the normals were NaN below spacing
+/// 1e-154 and above 1e154, where the squared gradient under- or
+/// overflowed), the area S² times the scale-1 area (or ±∞ / 0).
+#[test]
+fn marching_cubes_normals_and_area_at_every_scale() {
+    use tessera::contour::{marching_cubes, IsosurfaceOptions};
+    let options = IsosurfaceOptions::default();
+    let unit = marching_cubes(&sphere_grid(1.0), 2.5, &options).unwrap();
+    for s in SCALES {
+        let m = marching_cubes(&sphere_grid(s), 2.5, &options).unwrap();
+        for (n, u) in m.normals().unwrap().iter().zip(unit.normals().unwrap()) {
+            assert!(
+                (0..3).all(|a| (n[a] - u[a]).abs() <= 1e-14),
+                "scale {s:e}: {n:?} vs {u:?}"
+            );
+        }
+        for (p, q) in m.positions().iter().zip(unit.positions()) {
+            for a in 0..3 {
+                check_world(p[a], q[a], s, 1, tol(s), "position");
+            }
+        }
+        check_world(m.area(), unit.area(), s, 2, tol(s), "area");
+    }
+}
+
+/// The CPU renderer on a volume and camera scaled together gives the
+/// scale-1 image: rays, box and samples are all in world units, and the
+/// camera frame is formed from rescaled vectors (an eye 1e-300 or 1e300
+/// from its target once "looked nowhere"). PSNR ≥ 80 dB: only the rounding
+/// of the scaled coordinates differs.
+#[test]
+fn cpu_rendering_is_scale_free() {
+    use tessera::render::{cpu, Camera, Projection, VolumeRender};
+    let render = |s: f64| {
+        let g = sphere_grid(s);
+        let camera = Camera {
+            eye: [9.0 * s, 7.0 * s, 8.0 * s],
+            target: [3.5 * s; 3],
+            up: [0.0, 0.0, s],
+            projection: Projection::Perspective {
+                fov_y_degrees: 40.0,
+            },
+        };
+        let mut p = VolumeRender::new(camera, &g).unwrap();
+        (p.width, p.height) = (16, 16);
+        cpu::render_volume(&g, &p).unwrap_or_else(|e| panic!("scale {s:e}: {e}"))
+    };
+    let unit = render(1.0);
+    for s in [1e-300, 1e-150, 1e-110, 1e110, 1e150, 1e300] {
+        let img = render(s);
+        let psnr = img.psnr(&unit);
+        assert!(psnr >= 80.0, "scale {s:e}: {psnr} dB");
+    }
+}

@@ -143,7 +143,8 @@ pub fn marching_cubes<'a>(
         iso,
         threshold: Threshold::new(iso),
         ambiguous_faces: options.ambiguous_faces,
-        half_inv_spacing: volume.spacing.map(|h| 0.5 / h),
+        spacing: unit_spacing(volume.spacing),
+        half_inv_spacing: unit_spacing(volume.spacing).map(|h| 0.5 / h),
     };
     crate::parallel::install(|| c.run(options))?
 }
@@ -154,8 +155,20 @@ struct Contour<'a> {
     iso: f64,
     threshold: Threshold,
     ambiguous_faces: AmbiguousFaces,
+    /// The spacing times the power of two that brings its largest
+    /// component into [1, 2): gradients in these units have the world
+    /// gradient's direction (all the normals need) without overflowing for
+    /// a spacing of 1e-310 or underflowing for one of 1e300.
+    spacing: [f64; 3],
     /// 1 / (2 · spacing), for central differences.
     half_inv_spacing: [f64; 3],
+}
+
+/// `spacing` rescaled by the power of two that brings its largest
+/// component into [1, 2).
+fn unit_spacing(spacing: [f64; 3]) -> [f64; 3] {
+    let k = crate::pow2::normalising(crate::vec3::norm_inf(spacing));
+    crate::pow2::ldexp3(spacing, k)
 }
 
 /// Whether the edge between two corner classes (above 1, missing 2)
@@ -530,10 +543,13 @@ impl Contour<'_> {
             d[axis] += 1;
             let gq = self.gradient(q, d);
             let g: [f64; 3] = std::array::from_fn(|d| gp[d] + t * (gq[d] - gp[d]));
-            let len2 = crate::vec3::dot(g, g);
-            out.normals[at].write(match len2 > 0.0 {
+            // Rescaled so that the squared length can neither overflow
+            // nor underflow, whatever the anisotropy and the values.
+            let largest = crate::vec3::norm_inf(g);
+            out.normals[at].write(match largest > 0.0 {
                 true => {
-                    let scale = -1.0 / len2.sqrt();
+                    let g = crate::pow2::ldexp3(g, crate::pow2::normalising(largest));
+                    let scale = -1.0 / crate::vec3::dot(g, g).sqrt();
                     g.map(|c| c * scale)
                 }
                 false => [0.0; 3],
@@ -547,7 +563,8 @@ impl Contour<'_> {
     }
 
     /// The central-difference gradient at grid point `c` (sample index `p`,
-    /// per world unit), one-sided where a neighbour is outside the grid or
+    /// per unit of the rescaled `spacing`: the world gradient's direction),
+    /// one-sided where a neighbour is outside the grid or
     /// missing, zero along an axis with no usable neighbour.
     #[inline(always)]
     fn gradient(&self, p: usize, c: [usize; 3]) -> [f64; 3] {
@@ -582,7 +599,7 @@ impl Contour<'_> {
                 }
                 Some(at(n)).filter(|x| x.is_finite())
             };
-            let h = self.volume.spacing[a];
+            let h = self.spacing[a];
             match (sample(false), sample(true)) {
                 (Some(lo), Some(hi)) => (hi - lo) / (2.0 * h),
                 (Some(lo), None) => (here - lo) / h,

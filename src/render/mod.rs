@@ -69,9 +69,17 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// `a` as a unit vector, `None` for zero (or non-finite) `a`. Rescaled by
+/// a power of two first, so cameras work at any scale: an eye 1e-300 or
+/// 1e300 from its target (whose squared distance under- or overflows).
 fn normalized(a: [f64; 3]) -> Option<[f64; 3]> {
+    let largest = crate::vec3::norm_inf(a);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return None;
+    }
+    let a = crate::pow2::ldexp3(a, crate::pow2::normalising(largest));
     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    (n > 0.0 && n.is_finite()).then(|| [a[0] / n, a[1] / n, a[2] / n])
+    Some([a[0] / n, a[1] / n, a[2] / n])
 }
 
 impl Camera {
