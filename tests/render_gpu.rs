@@ -378,3 +378,34 @@ fn errors_not_panics() {
         "short backdrop"
     );
 }
+
+/// What f32 ray marching cannot do is refused, not hung or garbled: a step
+/// beyond the samples-per-ray bound, a volume of spacing 1e-300 or 1e300
+/// (outside f32), and a camera so far away that t + Δ rounds to t in f32.
+/// The same volume at scale 1 and a near camera renders.
+#[test]
+fn f32_ranges_are_refused() {
+    let Some(gpu) = common::gpu() else { return };
+    let grid = Grid::new([4; 3], [0.0; 3], [1.0; 3], vec![1.0; 64]).unwrap();
+    let volume = GpuVolume::new(&gpu, &grid, Filter::Linear, Gradients::OnTheFly).unwrap();
+    let mut p = params(ortho(1.5, 1.5, 10.0, 2.0), &grid, 4);
+    assert!(render_volume(&gpu, &volume, &grid, &p).is_ok());
+    p.step = 1e-7;
+    let e = render_volume(&gpu, &volume, &grid, &p).unwrap_err();
+    assert!(e.to_string().contains("samples per ray"), "{e}");
+    p.step = 0.5;
+    p.camera = ortho(1.5, 1.5, 1e9, 2.0);
+    let e = render_volume(&gpu, &volume, &grid, &p).unwrap_err();
+    assert!(e.to_string().contains("cannot advance"), "{e}");
+    for s in [1e-300, 1e300] {
+        let g = Grid::new([4; 3], [0.0; 3], [s; 3], vec![1.0; 64]).unwrap();
+        let v = GpuVolume::new(&gpu, &g, Filter::Linear, Gradients::OnTheFly).unwrap();
+        let mut q = params(ortho(1.5 * s, 1.5 * s, 10.0 * s, 2.0 * s), &g, 4);
+        q.step = 0.5;
+        let e = render_volume(&gpu, &v, &g, &q).unwrap_err();
+        assert!(
+            e.to_string().contains("f32") && e.to_string().contains("CPU"),
+            "{e}"
+        );
+    }
+}

@@ -85,7 +85,7 @@ pub fn render_volume_with_depth(
             )));
         }
     }
-    params.check_samples_per_ray(grid)?;
+    params.check_samples_per_ray(&frame, grid)?;
     let shaded = params.shading.is_some() || matches!(params.mode, Mode::Iso { .. });
     let precomputed = shaded && params.gradients == Gradients::Precomputed;
     let volume = Volume::new(grid, params.filter, precomputed)?;

@@ -82,6 +82,38 @@ fn normalized(a: [f64; 3]) -> Option<[f64; 3]> {
     Some([a[0] / n, a[1] / n, a[2] / n])
 }
 
+/// Euclidean length, rescaled by a power of two so that the squares can
+/// neither overflow nor underflow (+∞ only when the length does).
+fn length(a: [f64; 3]) -> f64 {
+    let largest = crate::vec3::norm_inf(a);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return largest;
+    }
+    let k = crate::pow2::normalising(largest);
+    let b = crate::pow2::ldexp3(a, k);
+    crate::pow2::ldexp((b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt(), -k)
+}
+
+impl Frame {
+    /// An upper bound on the ray parameter t of any sample in `grid`'s box,
+    /// world units: the farthest box corner from the eye, plus the image
+    /// half-diagonal for orthographic rays (which start off the eye).
+    pub fn reach(&self, grid: &Grid) -> f64 {
+        let [lo, hi] = grid.bounds();
+        let corners =
+            (0..8).map(|c| std::array::from_fn(|a| if c >> a & 1 == 1 { hi[a] } else { lo[a] }));
+        let farthest = corners
+            .map(|p: [f64; 3]| length(sub(p, self.eye)))
+            .fold(0.0, f64::max);
+        let offset = if self.perspective {
+            0.0
+        } else {
+            length([self.half_width, self.half_height, 0.0])
+        };
+        farthest + offset
+    }
+}
+
 impl Camera {
     /// The camera's frame for an image of `width` × `height` pixels.
     /// Errors: non-finite values, eye = target, `up` parallel to the view,
@@ -420,14 +452,20 @@ impl VolumeRender {
     /// Δ = step·min(spacing); a smaller step is an `InvalidArgument` error that names the smallest step accepted for
     /// this volume (rather than a render that runs for hours, or forever on
     /// a GPU whose f32 ray parameter stops advancing).
-    pub fn check_samples_per_ray(&self, grid: &Grid) -> Result<()> {
+    ///
+    /// The count includes the samples a ray parameter t = t_enter + (k + ½)Δ
+    /// in f64 can repeat before it advances: ulp(reach) / Δ, with reach the
+    /// farthest the box is from the camera (negligible unless the camera is
+    /// some 1e11 box diagonals away).
+    pub fn check_samples_per_ray(&self, frame: &Frame, grid: &Grid) -> Result<()> {
         let spacing = grid.spacing();
         let min_spacing = spacing.iter().cloned().fold(f64::INFINITY, f64::min);
         let diagonal = (0..3)
             .map(|a| ((grid.dims()[a] - 1) as f64 * spacing[a] / min_spacing).powi(2))
             .sum::<f64>()
             .sqrt();
-        let samples = diagonal / f64::from(self.step);
+        let delta = f64::from(self.step) * min_spacing;
+        let samples = diagonal / f64::from(self.step) + frame.reach(grid) * f64::EPSILON / delta;
         if samples > MAX_SAMPLES_PER_RAY {
             return Err(Error::invalid(format!(
                 "step {} voxels takes up to {samples:.3e} samples per ray through this {:?} volume \

@@ -9,7 +9,7 @@ use super::{
 };
 use crate::grid::Grid;
 use crate::render::cpu::{PREINTEGRATION_SIZE, PREINTEGRATION_SUBSTEPS};
-use crate::render::{preintegrated, Filter, Gradients, Image, Mode, VolumeRender};
+use crate::render::{preintegrated, Filter, Frame, Gradients, Image, Mode, VolumeRender};
 use crate::{Error, Result};
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -200,7 +200,8 @@ pub fn render_volume_over(
     backdrop: Option<(&Image, &[f32])>,
 ) -> Result<(Image, Vec<f32>)> {
     let frame = params.validate()?;
-    params.check_samples_per_ray(grid)?;
+    params.check_samples_per_ray(&frame, grid)?;
+    check_f32_rays(&frame, grid, params)?;
     let (w, h) = (params.width, params.height);
     check_image_size(gpu, w, h)?;
     if volume.dims != grid.dims() {
@@ -254,6 +255,7 @@ pub fn render_volume_over(
 
     let f = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
     let [lo, hi] = grid.bounds();
+
     let spacing = grid.spacing();
     let min_spacing = spacing.iter().cloned().fold(f64::INFINITY, f64::min);
     let dims = grid.dims();
@@ -495,4 +497,42 @@ pub fn render_volume_over(
         }
         read_image_and_distances(gpu, encoder, &out_color, &out_depth, w, h)
     })
+}
+
+/// The GPU marches rays in f32 (t = t_enter + (k + ½)Δ from the eye, voxel
+/// coordinates (p − origin)/spacing): every world quantity it is given must
+/// be a normal f32, and Δ at least 2⁻²² of the farthest sample's t, so that
+/// each step advances t (else a ray's loop never ends). Outside that range
+/// (coordinates beyond about 1e38 or below 1e-38, or a camera more than
+/// about 4·10⁶ steps from the far side of the box) the GPU refuses with
+/// `InvalidArgument`; the CPU renderer, in f64, has no such limit.
+fn check_f32_rays(frame: &Frame, grid: &Grid, params: &VolumeRender) -> Result<()> {
+    let spacing = grid.spacing();
+    let delta = f64::from(params.step) * spacing.iter().cloned().fold(f64::INFINITY, f64::min);
+    let [lo, hi] = grid.bounds();
+    let reach = frame.reach(grid);
+    let normal = |x: f64| {
+        x == 0.0 || (x.abs() >= f64::from(f32::MIN_POSITIVE) && x.abs() <= f64::from(f32::MAX))
+    };
+    let world = [frame.eye, lo, hi, spacing]
+        .iter()
+        .flatten()
+        .chain(&[delta, reach, frame.half_width, frame.half_height])
+        .chain(&spacing.map(|s| 1.0 / s))
+        .all(|&x| normal(x));
+    if !world || delta == 0.0 {
+        return Err(Error::invalid(format!(
+            "the GPU renderer computes in f32: the camera, the volume's box {lo:?}..{hi:?} \
+             and the sampling distance {delta:e} must be normal f32 values \
+             (magnitudes from 1.2e-38 to 3.4e38); use the CPU backend"
+        )));
+    }
+    if reach * f64::from(f32::EPSILON) * 2.0 > delta {
+        return Err(Error::invalid(format!(
+            "the GPU renderer's f32 ray parameter cannot advance by the sampling distance \
+             {delta:e}: the farthest sample is {reach:e} from the camera (at most 2^22 steps); \
+             move the camera closer, use a larger step, or use the CPU backend"
+        )));
+    }
+    Ok(())
 }
