@@ -122,15 +122,6 @@
 #define TSR_NO_TET UINT32_MAX
 
 /**
- * The most samples one ray may take through a volume: 2¹⁷, the box
- * diagonal of a 1024³ volume at 1/74 voxel or of a 4096³ one at 1/18
- * voxel, far finer than the image changes with (docs/render.md: the
- * renders converge by step 1/32). It bounds a render's work to
- * 2¹⁷ samples per pixel.
- */
-#define MAX_SAMPLES_PER_RAY 131072.0
-
-/**
  * Status returned by every fallible function. `TSR_OK` is 0; values are never
  * reused. On failure `tsr_last_error_message()` describes what went wrong.
  */
