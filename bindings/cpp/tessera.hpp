@@ -942,7 +942,7 @@ public:
         return TetMesh(m);
     }
 
-    /// Delaunay tetrahedralization of `points` (finite, |x| <= 1e60), exact
+    /// Delaunay tetrahedralization of `points` (finite, |x| <= 1e307, any scale), exact
     /// and deterministic; degenerate input (cospherical, coplanar subsets)
     /// gets a valid mesh without flat tets. The mesh keeps every point in
     /// input order and its boundary is the convex hull; equal points are
