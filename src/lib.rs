@@ -25,6 +25,7 @@ pub mod grid;
 pub mod io;
 pub mod memory;
 pub mod parallel;
+mod pow2;
 pub mod progress;
 pub mod recon;
 pub mod render;
