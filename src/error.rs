@@ -68,6 +68,40 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
+/// A number as messages print it: the shortest digits that read back to the
+/// same `f64`, in exponent form outside [1e-5, 1e16) — `1e300`, not the
+/// 301-digit decimal `{}` would print — and `NaN`, `inf`, `-inf` as such.
+/// Works for `f32` too, with `f32`'s own shortest digits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num<T = f64>(pub T);
+
+impl<T: fmt::Display + fmt::LowerExp + Into<f64> + Copy> fmt::Display for Num<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.into().abs();
+        if a.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
+/// Numbers printed as [`Num`], comma-separated in parentheses: `(1e300, 0, 2)`.
+pub struct Nums<'a>(pub &'a [f64]);
+
+impl fmt::Display for Nums<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("(")?;
+        for (i, &v) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            write!(f, "{}", Num(v))?;
+        }
+        f.write_str(")")
+    }
+}
+
 /// Allocates a zero-filled vector, reporting failure instead of aborting.
 pub fn try_vec<T: Clone + Default>(len: usize, what: &str) -> Result<Vec<T>> {
     let mut v = Vec::new();
@@ -79,4 +113,29 @@ pub fn try_vec<T: Clone + Default>(len: usize, what: &str) -> Result<Vec<T>> {
     })?;
     v.resize(len, T::default());
     Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_print_in_their_shortest_form() {
+        let shown = |v: f64| Num(v).to_string();
+        assert_eq!(shown(1e300), "1e300");
+        assert_eq!(shown(-1.5e-300), "-1.5e-300");
+        assert_eq!(shown(5e-324), "5e-324");
+        assert_eq!(shown(f64::MAX), "1.7976931348623157e308");
+        assert_eq!(shown(0.1), "0.1");
+        assert_eq!(shown(123456.0), "123456");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(f64::NAN), "NaN");
+        assert_eq!(shown(f64::NEG_INFINITY), "-inf");
+        assert_eq!(Nums(&[1e300, 2.0, -0.5]).to_string(), "(1e300, 2, -0.5)");
+        assert_eq!(Num(f32::MAX).to_string(), "3.4028235e38");
+        assert_eq!(Num(0.1f32).to_string(), "0.1");
+        for v in [1e300, 5e-324, 0.1, 1e16, 9.999e15, -3.0e-5] {
+            assert_eq!(shown(v).parse::<f64>().unwrap(), v, "{v} reads back");
+        }
+    }
 }

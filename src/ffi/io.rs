@@ -250,7 +250,9 @@ pub unsafe extern "C" fn tsr_image_write_png_gray(
         let pixels = arg_slice(pixels, count, "pixels")?;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
             return Err(Error::invalid(format!(
-                "PNG window [{lo}, {hi}] must be finite with lo < hi"
+                "PNG window [{}, {}] must be finite with lo < hi",
+                crate::error::Num(lo),
+                crate::error::Num(hi)
             )));
         }
         io::png::write_gray(path, width, height, pixels, lo, hi)

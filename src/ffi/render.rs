@@ -441,6 +441,28 @@ fn check_finite(values: &[f32], what: &str) -> Result<()> {
     }
 }
 
+/// The shading coefficients are ≥ 0, as the header documents, whether or not
+/// shading is on: a negative value is refused even where it would be unused.
+fn check_shading_coefficients(
+    ambient: f32,
+    diffuse: f32,
+    specular: f32,
+    shininess: f32,
+) -> Result<()> {
+    let named = [
+        ("ambient", ambient),
+        ("diffuse", diffuse),
+        ("specular", specular),
+        ("shininess", shininess),
+    ];
+    match named.iter().find(|(_, v)| *v < 0.0) {
+        Some((name, v)) => Err(Error::invalid(format!(
+            "options.{name} is {v}, must be >= 0"
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// The volume render `p` (NULL: defaults) describes for `grid`, validated.
 fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<VolumeRender> {
     let o = arg_options(
@@ -455,6 +477,7 @@ fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<Vol
         &[o.ambient, o.diffuse, o.specular, o.shininess],
         "options' shading coefficients",
     )?;
+    check_shading_coefficients(o.ambient, o.diffuse, o.specular, o.shininess)?;
     check_finite(&o.tf_range, "options.tf_range")?;
     let mode = match o.mode {
         TSR_RENDER_MODE_DVR => Mode::Dvr,
@@ -803,6 +826,29 @@ mod tests {
             "{:?} lacks {needle:?}",
             message()
         );
+    }
+
+    #[test]
+    fn negative_shading_coefficients_are_refused_even_with_shading_off() {
+        let g = Grid::with_type(
+            [2, 2, 2],
+            [0.0; 3],
+            [1.0; 3],
+            vec![0.0; 8],
+            crate::grid::ScalarType::F32,
+        )
+        .unwrap();
+        let mut o = tsr_volume_render_options_default();
+        assert_eq!(o.shading, 0);
+        assert!(volume_from_c(&o, &g).is_ok());
+        o.shininess = -1.0;
+        let e = volume_from_c(&o, &g).unwrap_err();
+        assert_eq!(e.kind, crate::ErrorKind::InvalidArgument);
+        assert_eq!(e.message, "options.shininess is -1, must be >= 0");
+        o.shininess = 0.0;
+        o.ambient = -0.5;
+        let e = volume_from_c(&o, &g).unwrap_err();
+        assert_eq!(e.message, "options.ambient is -0.5, must be >= 0");
     }
 
     struct Fixture {

@@ -18,6 +18,7 @@ pub use sample::{
     check_batch_finite, finite_point, Outside, Reconstruction, Sample, SampleOptions, NEAREST_TIE,
 };
 
+use crate::error::{Num, Nums};
 use crate::{Error, Result};
 
 /// The scalar type samples were supplied or stored in.
@@ -99,21 +100,23 @@ pub fn check_geometry(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3]) -> 
     for a in 0..3 {
         if !origin[a].is_finite() {
             return Err(Error::invalid(format!(
-                "grid origin must be finite, got {:?}",
-                origin
+                "grid origin must be finite, got {}",
+                Nums(&origin)
             )));
         }
         if !(spacing[a].is_finite() && spacing[a] > 0.0) {
             return Err(Error::invalid(format!(
-                "grid spacing must be finite and > 0, got {:?}",
-                spacing
+                "grid spacing must be finite and > 0, got {}",
+                Nums(&spacing)
             )));
         }
         let extent = origin[a] + spacing[a] * (dims[a] - 1) as f64;
         if !extent.is_finite() {
             return Err(Error::invalid(format!(
                 "grid extent on axis {a} is not finite (origin {}, spacing {}, {} samples)",
-                origin[a], spacing[a], dims[a]
+                Num(origin[a]),
+                Num(spacing[a]),
+                dims[a]
             )));
         }
     }

@@ -15,7 +15,7 @@ use super::surface::obj::write_obj;
 use super::text::at;
 use super::vtk::ugrid;
 use crate::subdiv::{HexMesh, HexTags};
-use crate::{Error, Result};
+use crate::Result;
 
 /// Reads a VTK legacy unstructured grid of hexahedra, ASCII or BINARY, in
 /// the ≤ 4.2 or 5.x cell layout ([`ugrid::read_hex_ugrid`]). One-component
@@ -43,7 +43,7 @@ pub fn write_hex_boundary_obj(mesh: &HexMesh, path: &Path) -> Result<()> {
 /// Reads a tags file (module documentation). `Parse` errors name the file
 /// and the line; `Io` when it cannot be read.
 pub fn read_hex_tags(path: &Path) -> Result<HexTags> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let text = String::from_utf8_lossy(&bytes);
     let mut tags = HexTags::default();
     for (k, line) in text.lines().enumerate() {

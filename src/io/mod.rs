@@ -24,6 +24,7 @@ pub mod surface;
 pub mod tetgen;
 pub mod vtk;
 
+mod bounded;
 mod samples;
 mod tetdata;
 mod text;

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use png::{BitDepth, ColorType, Encoder, EncodingError};
 
+use crate::error::Num;
 use crate::{Error, Result};
 
 /// 8-bit grayscale PNG of a width×height f32 image (row 0 = top row of the
@@ -21,7 +22,9 @@ pub fn write_gray(
     check_size(width, height, 1, pixels.len())?;
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err(Error::invalid(format!(
-            "gray range [{lo}, {hi}] must be finite with lo < hi"
+            "gray range [{}, {}] must be finite with lo < hi",
+            Num(lo),
+            Num(hi)
         )));
     }
     if let Some(i) = pixels.iter().position(|p| p.is_nan()) {

@@ -52,7 +52,7 @@ pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
             )))
         }
     };
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     match kind {
         Kind::Xyz => parse_xyz(path, &bytes, false),
         Kind::Pts => parse_xyz(path, &bytes, true),

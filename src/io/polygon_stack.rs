@@ -44,7 +44,7 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 /// Reads a polygon stack. A missing file is an `Io` error; malformed content
 /// a `Parse` error naming `path` and the line.
 pub fn read(path: &Path) -> Result<PolygonStack> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     parse(path, &bytes)
 }
 

@@ -12,8 +12,10 @@
 //! first may be left out (dimension 3, no attributes, no markers, 4 nodes),
 //! fields after the expected ones are ignored (TetGen's `-nn` appends
 //! neighbours to `.face` lines) and the first point's index (0 or 1) sets the
-//! numbering of every file. Unlike TetGen, a record missing a field is an
-//! error rather than a zero, and numbers must be finite. Coordinates are in
+//! numbering of every file. Unlike TetGen, which reads only the first
+//! record's number, records must be numbered consecutively (a gap or a
+//! repeated number is an error), a record missing a field is an error
+//! rather than a zero, and numbers must be finite. Coordinates are in
 //! world units, as written.
 
 use std::fmt::Display;
@@ -39,15 +41,17 @@ pub fn read_tetgen(path: &Path) -> Result<TetData> {
         suffixed(&base, "ele"),
         suffixed(&base, "face"),
     );
-    let node_bytes = std::fs::read(&node).map_err(|e| Error::io_at(&node, e))?;
-    let ele_bytes = std::fs::read(&ele).map_err(|e| Error::io_at(&ele, e))?;
+    let node_bytes = crate::io::bounded::read_whole(&node)?;
+    let ele_bytes = crate::io::bounded::read_whole(&ele)?;
     let mut data = TetData::default();
     let first = parse_node(&mut Records::new(&node, &node_bytes), &mut data)?;
     read_ele(&mut Records::new(&ele, &ele_bytes), first, &mut data)?;
-    match std::fs::read(&face) {
-        Ok(bytes) => read_face(&mut Records::new(&face, &bytes), first, &mut data)?,
+    match std::fs::metadata(&face) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => return Err(Error::io_at(&face, e)),
+        _ => {
+            let bytes = crate::io::bounded::read_whole(&face)?;
+            read_face(&mut Records::new(&face, &bytes), first, &mut data)?
+        }
     }
     Ok(data)
 }
@@ -61,7 +65,7 @@ pub fn read_node(path: &Path) -> Result<TetData> {
         Some(e) if e.eq_ignore_ascii_case("node") => path.to_path_buf(),
         _ => suffixed(&basename(path), "node"),
     };
-    let bytes = std::fs::read(&node).map_err(|e| Error::io_at(&node, e))?;
+    let bytes = crate::io::bounded::read_whole(&node)?;
     let mut data = TetData::default();
     parse_node(&mut Records::new(&node, &bytes), &mut data)?;
     Ok(data)
@@ -190,17 +194,7 @@ fn parse_node(r: &mut Records, data: &mut TetData) -> Result<usize> {
     let mut first = 0;
     for i in 0..n {
         let mut f = r.next(format_args!("point {i} of {n}"))?;
-        let index = f.int("the point index")?;
-        if i == 0 {
-            first = match index {
-                0 | 1 => index as usize,
-                _ => {
-                    return Err(f.err(format!(
-                        "the first point is numbered {index}; TetGen numbers from 0 or 1"
-                    )))
-                }
-            };
-        }
+        first = f.record_number("point", i, first)?;
         let [x, y, z] = [f.real("x")?, f.real("y")?, f.real("z")?];
         data.points.push([x, y, z]);
         for (a, attr) in data.point_attributes.iter_mut().enumerate() {
@@ -242,9 +236,10 @@ fn read_ele(r: &mut Records, first: usize, data: &mut TetData) -> Result<()> {
         })
         .collect::<Result<_>>()?;
     let points = data.points.len();
+    let mut numbered_from = 0;
     for i in 0..n {
         let mut f = r.next(format_args!("tetrahedron {i} of {n}"))?;
-        f.int("the tetrahedron index")?;
+        numbered_from = f.record_number("tetrahedron", i, numbered_from)?;
         let mut tet = [0; 4];
         for (k, v) in tet.iter_mut().enumerate() {
             *v = f.vertex(k, first, points)?;
@@ -274,9 +269,10 @@ fn read_face(r: &mut Records, first: usize, data: &mut TetData) -> Result<()> {
         None
     };
     let points = data.points.len();
+    let mut numbered_from = 0;
     for i in 0..n {
         let mut f = r.next(format_args!("face {i} of {n}"))?;
-        f.int("the face index")?;
+        numbered_from = f.record_number("face", i, numbered_from)?;
         data.faces.push([
             f.vertex(0, first, points)?,
             f.vertex(1, first, points)?,
@@ -390,6 +386,30 @@ impl<'a> Fields<'a> {
 
     fn int(&mut self, what: impl Display) -> Result<i64> {
         self.parse(what, "an integer", |f| f.parse().ok())
+    }
+
+    /// The number that starts record `i` of the file's `what`s: the first
+    /// must be 0 or 1 and each after it one more than the one before, so a
+    /// gap or a repeated number is an error rather than a silent renumbering.
+    /// `first` is the first record's number (read when `i` is 0); returns it.
+    fn record_number(&mut self, what: &str, i: usize, first: usize) -> Result<usize> {
+        let index = self.int(format_args!("the {what} index"))?;
+        if i == 0 {
+            return match index {
+                0 | 1 => Ok(index as usize),
+                _ => Err(self.err(format!(
+                    "the first {what} is numbered {index}; TetGen numbers from 0 or 1"
+                ))),
+            };
+        }
+        let expected = (first + i) as i64;
+        match index == expected {
+            true => Ok(first),
+            false => Err(self.err(format!(
+                "{what} {i} is numbered {index}, expected {expected} \
+                 ({what}s are numbered consecutively from {first})"
+            ))),
+        }
     }
 
     fn marker(&mut self) -> Result<i32> {

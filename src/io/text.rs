@@ -73,6 +73,29 @@ impl<'a> Tokens<'a> {
         Some(std::str::from_utf8(text).unwrap_or("\u{fffd}"))
     }
 
+    /// The rest of the current line as [`Tokens::rest_of_line`] gives it,
+    /// or a parse error naming `file` and the line when it is not UTF-8
+    /// text (binary data under a text format's name).
+    pub fn text_line(&mut self, file: &Path) -> Result<Option<&'a str>> {
+        let (line, start) = (self.line, self.pos);
+        let Some(text) = self.rest_of_line() else {
+            return Ok(None);
+        };
+        let raw = &self.bytes[start..];
+        let raw = &raw[..raw.iter().position(|&b| b == b'\n').unwrap_or(raw.len())];
+        match std::str::from_utf8(raw) {
+            Ok(_) => Ok(Some(text)),
+            Err(e) => Err(at(
+                file,
+                line,
+                format!(
+                    "not UTF-8 text (invalid byte at column {}; is this a binary file?)",
+                    e.valid_up_to() + 1
+                ),
+            )),
+        }
+    }
+
     /// The next token and its line, or `None` at the end of the buffer.
     /// A token that is not UTF-8 is returned as U+FFFD, which no caller accepts.
     pub fn next_token(&mut self) -> Option<(&'a str, usize)> {

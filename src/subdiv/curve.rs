@@ -97,7 +97,8 @@ fn check(points: &[f64], components: usize, closed: bool) -> Result<usize> {
 fn check_scheme(scheme: CurveScheme) -> Result<()> {
     match scheme {
         CurveScheme::FourPoint(w) if !(0.0..0.25).contains(&w) => Err(Error::invalid(format!(
-            "4-point tension {w}: expected 0 <= w < 1/4"
+            "4-point tension {}: expected 0 <= w < 1/4",
+            crate::error::Num(w)
         ))),
         _ => Ok(()),
     }

@@ -157,7 +157,10 @@ fn index(k: i64, n: usize, what: &str) -> std::result::Result<u32, String> {
 fn sharpness(s: f32, what: &str) -> std::result::Result<f32, String> {
     match s >= 0.0 {
         true => Ok(s.min(INFINITELY_SHARP)),
-        false => Err(format!("{what} sharpness {s} is not ≥ 0")),
+        false => Err(format!(
+            "{what} sharpness {} is not ≥ 0",
+            crate::error::Num(s)
+        )),
     }
 }
 

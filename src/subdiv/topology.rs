@@ -245,7 +245,8 @@ impl Level {
             })?;
             if s.is_nan() || s < 0.0 {
                 return Err(Error::invalid(format!(
-                    "crease ({a}, {b}) has sharpness {s}"
+                    "crease ({a}, {b}) has sharpness {}",
+                    crate::error::Num(s)
                 )));
             }
             let e = *e as usize;
@@ -254,7 +255,8 @@ impl Level {
         for &(v, s) in corners {
             if v as usize >= num_vertices || s.is_nan() || s < 0.0 {
                 return Err(Error::invalid(format!(
-                    "corner {v} with sharpness {s}: vertex out of range or sharpness not ≥ 0"
+                    "corner {v} with sharpness {}: vertex out of range or sharpness not ≥ 0",
+                    crate::error::Num(s)
                 )));
             }
             let v = v as usize;

@@ -164,6 +164,11 @@ int main(void)
     o.diffuse = NAN;
     EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT, "shading");
     o = small();
+    o.shading = 0;
+    o.shininess = -1.0f; /* documented >= 0: refused even with shading off */
+    EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT,
+                 "options.shininess is -1, must be >= 0");
+    o = small();
     o.early_termination = NAN;
     EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT,
                  "early termination");

@@ -4,24 +4,35 @@
 use std::io::Read;
 use std::path::Path;
 
-use flate2::read::GzDecoder;
+use flate2::bufread::GzDecoder;
 
 use super::header::Header;
 use super::NrrdEncoding;
+use crate::io::bounded::Source;
 use crate::io::samples::{self, DiskType};
 use crate::io::text::{at, Tokens};
 use crate::io::Endian;
 use crate::{Error, Result};
 
-/// Reads the samples of the NRRD file `file` (content `bytes`) per `h`.
-pub(super) fn read_values(file: &Path, h: &Header, bytes: &[u8]) -> Result<Vec<f32>> {
-    let detached;
-    let (data, source, first_line) = match (&h.data_file, h.attached) {
-        (Some(path), _) => {
-            detached = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
-            (&detached[..], path.as_path(), 1)
-        }
-        (None, Some((offset, line))) => (&bytes[offset..], file, line),
+/// Most bytes the `line skip` lines may hold together: 1 MiB, far more than
+/// the text headers of other formats that line skip exists to pass over.
+const LINE_SKIP_LIMIT: u64 = 1 << 20;
+
+/// Most bytes of ascii text read per sample (a double printed with 17
+/// significant digits and its separator takes 25), plus [`ASCII_SLACK`].
+const ASCII_BYTES_PER_SAMPLE: u64 = 64;
+/// Text allowed beyond [`ASCII_BYTES_PER_SAMPLE`] per sample: 1 MiB.
+const ASCII_SLACK: u64 = 1 << 20;
+
+/// Reads the samples of the NRRD file `file` per `h`. `rest` is the file
+/// after its header; detached data is read from the file the header names.
+/// No more than the bytes the header promises (plus one, to see excess) are
+/// read: a regular file's size is checked before reading, and a device or
+/// pipe stops at one byte past the samples.
+pub(super) fn read_values(file: &Path, h: &Header, rest: Source) -> Result<Vec<f32>> {
+    let (mut source, first_line) = match (&h.data_file, h.attached) {
+        (Some(path), _) => (Source::open(path)?, 1),
+        (None, Some(line)) => (rest, line),
         (None, None) => {
             return Err(Error::parse(format!(
                 "{}: no data: the header has no 'data file' field \
@@ -30,91 +41,172 @@ pub(super) fn read_values(file: &Path, h: &Header, bytes: &[u8]) -> Result<Vec<f
             )))
         }
     };
-    let mut lines = Tokens::new(data, first_line);
-    for skipped in 0..h.line_skip {
-        if lines.rest_of_line().is_none() {
-            return Err(Error::parse(format!(
-                "{}: line skip {} goes past the end of the data ({skipped} lines)",
-                source.display(),
-                h.line_skip
-            )));
-        }
-    }
+    let line = skip_lines(&mut source, h.line_skip)? + first_line;
     let count = h.dims.iter().product::<usize>();
     let data = Data {
-        source,
         count,
-        need: samples::byte_count(source, count, h.ty)?,
+        need: samples::byte_count(source.path(), count, h.ty)? as u64,
         ty: h.ty,
         endian: h.endian,
-        skip: usize::try_from(h.byte_skip).ok(),
+        skip: u64::try_from(h.byte_skip).ok(),
+        source,
     };
     match h.encoding {
-        NrrdEncoding::Raw => data.raw(lines.remaining()),
-        NrrdEncoding::Gzip => data.gzip(lines.remaining()),
-        NrrdEncoding::Ascii => data.ascii(lines.remaining(), lines.line()),
+        NrrdEncoding::Raw => data.raw(),
+        NrrdEncoding::Gzip => data.gzip(),
+        NrrdEncoding::Ascii => data.ascii(line),
     }
+}
+
+/// Passes over the `line skip` lines; returns how many lines that was.
+fn skip_lines(source: &mut Source, lines: usize) -> Result<usize> {
+    let mut budget = LINE_SKIP_LIMIT;
+    let mut line = Vec::new();
+    for skipped in 0..lines {
+        line.clear();
+        let n = source.read_line(&mut line, budget)? as u64;
+        let message = if n == 0 {
+            format!("line skip {lines} goes past the end of the data ({skipped} lines)")
+        } else if n == budget && !line.ends_with(b"\n") {
+            format!(
+                "line skip {lines}: the skipped lines hold more than {} MiB",
+                LINE_SKIP_LIMIT >> 20
+            )
+        } else {
+            budget -= n;
+            continue;
+        };
+        return Err(Error::parse(format!(
+            "{}: {message}",
+            source.path().display()
+        )));
+    }
+    Ok(lines)
 }
 
 /// The samples the header calls for and where they come from.
-struct Data<'a> {
-    /// The file holding the data, for messages.
-    source: &'a Path,
+struct Data {
+    /// The file holding the data, positioned after the skipped lines.
+    source: Source,
     count: usize,
     /// Bytes of binary samples.
-    need: usize,
+    need: u64,
     ty: DiskType,
     endian: Endian,
     /// The byte skip; `None` for -1 (raw data ends the file).
-    skip: Option<usize>,
+    skip: Option<u64>,
 }
 
-impl Data<'_> {
-    fn raw(&self, bytes: &[u8]) -> Result<Vec<f32>> {
-        let bytes = match self.skip {
-            None => &bytes[bytes.len().saturating_sub(self.need)..],
-            Some(skip) => self.skip(bytes, skip)?,
-        };
-        samples::decode(self.exact(bytes)?, self.ty, self.endian)
+impl Data {
+    fn raw(mut self) -> Result<Vec<f32>> {
+        match self.skip {
+            None => {
+                let Some(left) = self.source.remaining() else {
+                    return Err(self.error(
+                        "byte skip -1 (data at the end of the file) needs a regular file, \
+                         not a device or pipe"
+                            .into(),
+                    ));
+                };
+                if left < self.need {
+                    self.check_size(left, false)?;
+                }
+                self.source.skip(left - self.need)?;
+            }
+            Some(skip) => {
+                let skipped = self.source.skip(skip)?;
+                if skipped < skip {
+                    return Err(self.error(format!(
+                        "byte skip {skip} goes past the end of the {skipped} bytes of data"
+                    )));
+                }
+            }
+        }
+        if let Some(left) = self.source.remaining() {
+            self.check_size(left, false)?;
+        }
+        let bytes = self.source.read_up_to(self.need.saturating_add(1))?;
+        self.check_size(bytes.len() as u64, bytes.len() as u64 > self.need)?;
+        samples::decode(&bytes, self.ty, self.endian)
     }
 
-    /// Inflates at most one byte more than needed, so a stream that claims a
-    /// huge size costs no more memory than the header's samples.
-    fn gzip(&self, bytes: &[u8]) -> Result<Vec<f32>> {
+    /// Inflates the skipped bytes into nothing and then at most one byte
+    /// more than the samples, so a stream that claims a huge size costs no
+    /// more memory than the header's samples.
+    fn gzip(mut self) -> Result<Vec<f32>> {
         let skip = self.skip.unwrap_or(0);
-        let limit = self.need.saturating_add(skip).saturating_add(1);
-        let mut inflated = Vec::new();
-        GzDecoder::new(bytes)
-            .take(limit as u64)
-            .read_to_end(&mut inflated)
-            .map_err(|e| self.error(format!("gzip data cannot be decompressed: {e}")))?;
-        if inflated.len() == limit {
-            return Err(self.error(format!(
-                "too much data: gzip data decompresses to more than the {} bytes expected \
-                 ({skip} byte skip + {} {} samples)",
-                limit - 1,
-                self.count,
-                self.ty.name()
+        let (need, count, ty) = (self.need, self.count, self.ty);
+        let path = self.source.path().to_path_buf();
+        let fail = |e: std::io::Error| {
+            Error::parse(format!(
+                "{}: gzip data cannot be decompressed: {e}",
+                path.display()
+            ))
+        };
+        let mut inflate = GzDecoder::new(self.source.rest());
+        let skipped =
+            std::io::copy(&mut (&mut inflate).take(skip), &mut std::io::sink()).map_err(fail)?;
+        if skipped < skip {
+            return Err(Error::parse(format!(
+                "{}: byte skip {skip} goes past the end of the {skipped} bytes of data",
+                path.display()
             )));
         }
-        samples::decode(
-            self.exact(self.skip(&inflated, skip)?)?,
-            self.ty,
-            self.endian,
-        )
+        let mut inflated = Vec::new();
+        inflated
+            .try_reserve_exact(usize::try_from(need).unwrap_or(usize::MAX))
+            .map_err(|_| {
+                Error::out_of_memory(format!(
+                    "{}: cannot allocate {need} bytes for the samples",
+                    path.display()
+                ))
+            })?;
+        inflate
+            .take(need.saturating_add(1))
+            .read_to_end(&mut inflated)
+            .map_err(fail)?;
+        if inflated.len() as u64 > need {
+            return Err(Error::parse(format!(
+                "{}: too much data: gzip data decompresses to more than the {} bytes expected \
+                 ({skip} byte skip + {count} {} samples)",
+                path.display(),
+                need.saturating_add(skip),
+                ty.name()
+            )));
+        }
+        self.check_size(inflated.len() as u64, false)?;
+        samples::decode(&inflated, self.ty, self.endian)
     }
 
-    /// Text data starting on line `line` of the source.
-    fn ascii(&self, bytes: &[u8], line: usize) -> Result<Vec<f32>> {
+    /// Text data starting on line `line` of the source, read up to
+    /// [`ASCII_BYTES_PER_SAMPLE`] bytes per sample plus [`ASCII_SLACK`].
+    fn ascii(mut self, line: usize) -> Result<Vec<f32>> {
         let skip = self.skip.unwrap_or(0);
-        let text = self.skip(bytes, skip)?;
-        let line = line + bytes[..skip].iter().filter(|&&b| b == b'\n').count();
-        let mut tokens = Tokens::new(text, line);
-        let values = tokens.samples(self.source, self.count, self.ty)?;
+        let (skipped, newlines) = self.source.skip_counting_lines(skip)?;
+        if skipped < skip {
+            return Err(self.error(format!(
+                "byte skip {skip} goes past the end of the {skipped} bytes of data"
+            )));
+        }
+        let limit = (self.count as u64)
+            .saturating_mul(ASCII_BYTES_PER_SAMPLE)
+            .saturating_add(ASCII_SLACK);
+        let text = self.source.read_up_to(limit.saturating_add(1))?;
+        if text.len() as u64 > limit {
+            return Err(self.error(format!(
+                "more than {limit} bytes of ascii data for {} samples \
+                 ({ASCII_BYTES_PER_SAMPLE} per sample and {} MiB are read at most)",
+                self.count,
+                ASCII_SLACK >> 20
+            )));
+        }
+        let source = self.source.path();
+        let mut tokens = Tokens::new(&text, line + newlines);
+        let values = tokens.samples(source, self.count, self.ty)?;
         match tokens.next_token() {
             None => Ok(values),
             Some((extra, line)) => Err(at(
-                self.source,
+                source,
                 line,
                 format!(
                     "more data than the {} samples the header describes (next: {extra:?})",
@@ -125,30 +217,25 @@ impl Data<'_> {
     }
 
     fn error(&self, message: String) -> Error {
-        Error::parse(format!("{}: {message}", self.source.display()))
+        Error::parse(format!("{}: {message}", self.source.path().display()))
     }
 
-    /// `bytes` after the `byte skip`.
-    fn skip<'d>(&self, bytes: &'d [u8], skip: usize) -> Result<&'d [u8]> {
-        bytes.get(skip..).ok_or_else(|| {
-            let len = bytes.len();
-            self.error(format!(
-                "byte skip {skip} goes past the end of the {len} bytes of data"
-            ))
-        })
-    }
-
-    /// `bytes` when they hold exactly the samples, else an error saying how
-    /// many bytes were expected and found.
-    fn exact<'d>(&self, bytes: &'d [u8]) -> Result<&'d [u8]> {
-        let (need, found) = (self.need, bytes.len());
-        if found == need {
-            return Ok(bytes);
+    /// Ok when `found` bytes are exactly the samples; else an error saying
+    /// how many bytes were expected and found (`more`: at least `found`,
+    /// from a stream read no further).
+    fn check_size(&self, found: u64, more: bool) -> Result<()> {
+        let need = self.need;
+        if found == need && !more {
+            return Ok(());
         }
         let problem = if found < need {
             "truncated data"
         } else {
             "too much data"
+        };
+        let found = match more {
+            true => format!("more than {need}"),
+            false => found.to_string(),
         };
         Err(self.error(format!(
             "{problem}: expected {need} bytes ({} {} samples), found {found}",

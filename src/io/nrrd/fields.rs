@@ -6,8 +6,8 @@ use std::path::Path;
 use crate::io::text::at;
 use crate::{Error, Result};
 
-/// The fields the reader uses; every other field of the specification is
-/// accepted and ignored.
+/// The fields the reader uses or checks; every other field of the
+/// specification is accepted and ignored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Field {
     Dimension,
@@ -24,9 +24,13 @@ pub(super) enum Field {
     DataFile,
     LineSkip,
     ByteSkip,
+    Kinds,
+    Centers,
+    AxisMaxs,
+    Thicknesses,
 }
 
-const FIELDS: usize = 14;
+const FIELDS: usize = 18;
 
 impl Field {
     /// `Some(Some(field))` for a used field, `Some(None)` for a known field
@@ -47,10 +51,13 @@ impl Field {
             "data file" | "datafile" => Field::DataFile,
             "line skip" | "lineskip" => Field::LineSkip,
             "byte skip" | "byteskip" => Field::ByteSkip,
-            "content" | "min" | "max" | "old min" | "oldmin" | "old max" | "oldmax"
-            | "thicknesses" | "axis maxs" | "axismaxs" | "centers" | "centerings" | "labels"
-            | "units" | "kinds" | "space units" | "measurement frame" | "sample units"
-            | "sampleunits" | "number" | "block size" | "blocksize" => return Some(None),
+            "kinds" => Field::Kinds,
+            "centers" | "centerings" => Field::Centers,
+            "axis maxs" | "axismaxs" => Field::AxisMaxs,
+            "thicknesses" => Field::Thicknesses,
+            "content" | "min" | "max" | "old min" | "oldmin" | "old max" | "oldmax" | "labels"
+            | "units" | "space units" | "measurement frame" | "sample units" | "sampleunits"
+            | "number" | "block size" | "blocksize" => return Some(None),
             _ => return None,
         }))
     }
@@ -71,6 +78,10 @@ impl Field {
             Field::DataFile => "data file",
             Field::LineSkip => "line skip",
             Field::ByteSkip => "byte skip",
+            Field::Kinds => "kinds",
+            Field::Centers => "centers",
+            Field::AxisMaxs => "axis maxs",
+            Field::Thicknesses => "thicknesses",
         }
     }
 }

@@ -100,6 +100,16 @@ impl Fields<'_> {
                     }
                     v[a]
                 }
+                (None, s) if directions.is_some() && s.is_none_or(f64::is_nan) => {
+                    return Err(self.err(
+                        Field::SpaceDirections,
+                        format!(
+                            "axis {a} has direction 'none' and no spacing: 'none' marks a \
+                             non-spatial axis, yet every axis of a scalar grid is spatial \
+                             (give its vector, or its spacing in 'spacings')"
+                        ),
+                    ))
+                }
                 (None, Some(s)) if s.is_nan() => 1.0,
                 (None, Some(s)) if s.is_finite() && s != 0.0 => s,
                 (None, Some(s)) => {

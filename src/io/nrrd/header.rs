@@ -28,9 +28,9 @@ pub(super) struct Header {
     pub line_skip: usize,
     /// The detached data file, resolved against the header's directory.
     pub data_file: Option<PathBuf>,
-    /// Byte offset and line number where attached data starts; `None` when the
-    /// header ends at the end of the file.
-    pub attached: Option<(usize, usize)>,
+    /// The line where attached data starts (after the blank line); `None`
+    /// when the header ends at the end of the file.
+    pub attached: Option<usize>,
 }
 
 /// Spellings of the supported sample types (teem's list).
@@ -64,7 +64,42 @@ const TYPES: [(&[&str], DiskType); 5] = [
     (&["double"], DiskType::F64),
 ];
 
-/// Parses the header at the start of `bytes`, the content of `file`.
+/// Axis kinds of the NRRD specification that a scalar grid's axes may have
+/// (`stub` and `scalar` are axes of one sample).
+const DOMAIN_KINDS: [&str; 7] = ["domain", "space", "time", "???", "none", "stub", "scalar"];
+
+/// Axis kinds that make an axis a list of components of one value.
+const COMPONENT_KINDS: [&str; 26] = [
+    "list",
+    "point",
+    "vector",
+    "covariant-vector",
+    "normal",
+    "complex",
+    "2-vector",
+    "3-color",
+    "rgb-color",
+    "hsv-color",
+    "xyz-color",
+    "4-color",
+    "rgba-color",
+    "3-vector",
+    "3-gradient",
+    "3-normal",
+    "4-vector",
+    "quaternion",
+    "2d-symmetric-matrix",
+    "2d-masked-symmetric-matrix",
+    "2d-matrix",
+    "2d-masked-matrix",
+    "3d-symmetric-matrix",
+    "3d-masked-symmetric-matrix",
+    "3d-matrix",
+    "3d-masked-matrix",
+];
+
+/// Parses the header at the start of `bytes`, the start of `file`: its
+/// lines up to and including the blank line that ends it, if any.
 pub(super) fn parse(file: &Path, bytes: &[u8]) -> Result<Header> {
     let mut lines = Tokens::new(bytes, 1);
     let magic = lines.rest_of_line().unwrap_or("");
@@ -85,7 +120,7 @@ pub(super) fn parse(file: &Path, bytes: &[u8]) -> Result<Header> {
             break;
         };
         if text.is_empty() {
-            attached = Some((lines.pos(), lines.line()));
+            attached = Some(lines.line());
             break;
         }
         if !text.starts_with('#') {
@@ -96,7 +131,7 @@ pub(super) fn parse(file: &Path, bytes: &[u8]) -> Result<Header> {
 }
 
 impl Fields<'_> {
-    fn header(&self, attached: Option<(usize, usize)>) -> Result<Header> {
+    fn header(&self, attached: Option<usize>) -> Result<Header> {
         let dim = match self.required(Field::Dimension)?.parse::<usize>() {
             Ok(d @ 1..=3) => d,
             _ => {
@@ -132,6 +167,7 @@ impl Fields<'_> {
             ));
         }
         let (spacing, origin) = self.geometry(dim)?;
+        self.check_per_axis(dim)?;
         Ok(Header {
             ty,
             dims,
@@ -144,6 +180,44 @@ impl Fields<'_> {
             data_file: self.data_file()?,
             attached,
         })
+    }
+
+    /// Checks the per-axis fields the reader does not use: one entry per
+    /// axis, each of the kind the specification allows, and no axis whose
+    /// kind makes it a component (vector, colour, matrix) axis, which a
+    /// scalar grid cannot hold.
+    fn check_per_axis(&self, dim: usize) -> Result<()> {
+        let kind = |w: &str| {
+            let w = w.to_ascii_lowercase();
+            match (
+                DOMAIN_KINDS.contains(&w.as_str()),
+                COMPONENT_KINDS.contains(&w.as_str()),
+            ) {
+                (true, _) => Some(Ok(())),
+                (false, true) => Some(Err(w)),
+                _ => None,
+            }
+        };
+        let kinds = self.list(Field::Kinds, dim, "a NRRD axis kind", kind)?;
+        if let Some((a, Err(k))) = kinds.iter().flatten().enumerate().find(|(_, k)| k.is_err()) {
+            return Err(self.err(
+                Field::Kinds,
+                format!(
+                    "axis {a} is of kind {k:?}, a component axis; only grids of scalars \
+                     (axes of kind domain, space, time, ???, none, stub or scalar) can be read"
+                ),
+            ));
+        }
+        let center = |w: &str| {
+            ["cell", "node", "???", "none"]
+                .contains(&w.to_ascii_lowercase().as_str())
+                .then_some(())
+        };
+        self.list(Field::Centers, dim, "cell, node, ??? or none", center)?;
+        let number = |w: &str| w.parse::<f64>().ok();
+        self.list(Field::AxisMaxs, dim, "a number", number)?;
+        self.list(Field::Thicknesses, dim, "a number", number)?;
+        Ok(())
     }
 
     fn sample_type(&self) -> Result<DiskType> {

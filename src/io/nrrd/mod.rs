@@ -21,6 +21,7 @@ mod tests;
 use std::path::Path;
 
 use crate::grid::Grid;
+use crate::io::bounded::Source;
 use crate::{Error, Result};
 
 pub use write::write;
@@ -46,11 +47,18 @@ pub struct NrrdWriteOptions {
     pub detached: bool,
 }
 
-/// Reads a NRRD file (attached `.nrrd` or detached `.nhdr` header).
+/// Most bytes of a header, the blank line that ends it included: 1 MiB
+/// (teem's headers are a few hundred bytes; key/value comments can be long).
+const HEADER_LIMIT: u64 = 1 << 20;
+
+/// Reads a NRRD file (attached `.nrrd` or detached `.nhdr` header). The
+/// header is read line by line up to the blank line that ends it, then only
+/// the bytes it promises: see [`data::read_values`].
 pub fn read(path: &Path) -> Result<Grid> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let mut source = Source::open(path)?;
+    let bytes = read_header(&mut source)?;
     let header = header::parse(path, &bytes)?;
-    let values = data::read_values(path, &header, &bytes)?;
+    let values = data::read_values(path, &header, source)?;
     crate::io::samples::to_grid(
         path,
         header.dims,
@@ -59,4 +67,28 @@ pub fn read(path: &Path) -> Result<Grid> {
         values,
         header.ty,
     )
+}
+
+/// The header's lines, up to and including the blank line that ends it (or
+/// the end of the file); only the first line when it is not NRRD magic, so
+/// that the parser reports that without reading on.
+fn read_header(source: &mut Source) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    loop {
+        let start = bytes.len();
+        let budget = HEADER_LIMIT - start as u64;
+        let n = source.read_line(&mut bytes, budget)?;
+        let line = &bytes[start..];
+        let blank = line == b"\n" || line == b"\r\n";
+        if n == 0 || blank || (start == 0 && !line.starts_with(b"NRRD000")) {
+            return Ok(bytes);
+        }
+        if n as u64 == budget && !line.ends_with(b"\n") {
+            return Err(Error::parse(format!(
+                "{}: the header is longer than {} MiB without the blank line that ends it",
+                source.path().display(),
+                HEADER_LIMIT >> 20
+            )));
+        }
+    }
 }

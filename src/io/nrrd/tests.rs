@@ -173,6 +173,30 @@ fn header_errors_name_file_line_and_field() {
         ("NRRD0004\ntype: uchar\ndimension: 1\nsizes: 1\nencoding: raw\ndata file: s%03d.raw 1 9 1\n\n", "no LIST or numbered files"),
         ("NRRD0004\ntype: uchar\ndimension: 1\nsizes: 1\nencoding: raw\n", "no data: the header has no 'data file' field"),
         ("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 99999999999 99999999999 99999999999\nencoding: raw\n\n", "line 4: field 'sizes': [99999999999, 99999999999, 99999999999] samples overflow"),
+        (
+            "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace: RAS\nspace directions: (1,0,0) none (0,0,1)\n\n",
+            "line 7: field 'space directions': axis 1 has direction 'none' and no spacing",
+        ),
+        (
+            "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nkinds: domain domain\n\n",
+            "line 6: field 'kinds': expected 3 values (one per axis), found 2",
+        ),
+        (
+            "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 3 2 2\nencoding: raw\nkinds: RGB-color space space\n\n",
+            "line 6: field 'kinds': axis 0 is of kind \"rgb-color\", a component axis",
+        ),
+        (
+            "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\nencoding: raw\nkinds: space spaceship\n\n",
+            "line 6: field 'kinds': \"spaceship\" is not a NRRD axis kind",
+        ),
+        (
+            "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\nencoding: raw\ncenters: cell\n\n",
+            "line 6: field 'centers': expected 2 values (one per axis), found 1",
+        ),
+        (
+            "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\nencoding: raw\nthicknesses: 1 2 3\n\n",
+            "line 6: field 'thicknesses': expected 2 values (one per axis), found 3",
+        ),
     ];
     for (i, (header, expected)) in cases.iter().enumerate() {
         let m = parse_error(&file(&dir, &format!("h{i}.nrrd"), header, b""));
@@ -181,6 +205,123 @@ fn header_errors_name_file_line_and_field() {
             "case {i}: {m:?} should contain {expected:?}"
         );
     }
+}
+
+#[test]
+fn accepts_per_axis_fields_that_describe_a_scalar_grid() {
+    let dir = scratch("nrrd-kinds");
+    let h = format!(
+        "{U8_2X2}kinds: space Domain\ncenters: cell node\naxis maxs: 1 2\nthicknesses: nan 1\n\n"
+    );
+    let g = read(&file(&dir, "k.nrrd", &h, &[1, 2, 3, 4])).unwrap();
+    assert_eq!(g.values(), &[1.0, 2.0, 3.0, 4.0]);
+}
+
+/// The message of the parse error reading `p` gives, which names the data
+/// file the header points to.
+fn data_error(p: &Path) -> String {
+    let e = read(p).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Parse, "{}", e.message);
+    e.message
+}
+
+/// A header of 3 axes of 12 × 12 × 12 float samples (6,912 bytes), the
+/// reproducer of issue 22, reading `data file`.
+fn header_6912(data_file: &str, encoding: &str, extra: &str) -> String {
+    format!(
+        "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 12 12\nendian: little\n\
+         encoding: {encoding}\n{extra}data file: {data_file}\n"
+    )
+}
+
+#[test]
+fn a_sparse_data_file_is_refused_by_its_size_without_reading_it() {
+    let dir = scratch("nrrd-sparse");
+    let big = dir.join("big.raw");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(1_500_000_000).unwrap();
+    let start = std::time::Instant::now();
+    let m = data_error(&file(
+        &dir,
+        "s.nhdr",
+        &header_6912("big.raw", "raw", ""),
+        b"",
+    ));
+    assert!(
+        m.ends_with(
+            "big.raw: too much data: expected 6912 bytes (1728 float32 samples), found 1500000000"
+        ),
+        "{m}"
+    );
+    // The size comes from the file system, so this takes microseconds; the
+    // bound (generous for a loaded CI machine) fails where 1.5 GB are read.
+    assert!(start.elapsed().as_secs_f64() < 2.0, "{:?}", start.elapsed());
+    let m = data_error(&file(
+        &dir,
+        "t.nhdr",
+        &header_6912("big.raw", "raw", "byte skip: 1499999000\n"),
+        b"",
+    ));
+    assert!(
+        m.ends_with("truncated data: expected 6912 bytes (1728 float32 samples), found 1000"),
+        "{m}"
+    );
+    drop(f);
+    std::fs::remove_file(&big).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_devices_are_read_no_further_than_the_header_promises() {
+    let dir = scratch("nrrd-devices");
+    let zero = "/dev/zero";
+    let cases: Vec<(String, String)> = vec![
+        (
+            header_6912(zero, "raw", ""),
+            "/dev/zero: too much data: expected 6912 bytes (1728 float32 samples), found more than 6912".into(),
+        ),
+        (
+            header_6912("/dev/urandom", "raw", ""),
+            "/dev/urandom: too much data: expected 6912 bytes (1728 float32 samples), found more than 6912".into(),
+        ),
+        (
+            header_6912(zero, "raw", "byte skip: 100\n"),
+            "/dev/zero: too much data: expected 6912 bytes".into(),
+        ),
+        (
+            header_6912(zero, "raw", "byte skip: -1\n"),
+            "/dev/zero: byte skip -1 (data at the end of the file) needs a regular file".into(),
+        ),
+        (
+            header_6912(zero, "raw", "line skip: 1\n"),
+            "/dev/zero: line skip 1: the skipped lines hold more than 1 MiB".into(),
+        ),
+        (
+            header_6912(zero, "gzip", ""),
+            "/dev/zero: gzip data cannot be decompressed".into(),
+        ),
+        (
+            header_6912(zero, "ascii", ""),
+            "/dev/zero: more than 1159168 bytes of ascii data for 1728 samples".into(),
+        ),
+    ];
+    for (i, (header, expected)) in cases.iter().enumerate() {
+        let start = std::time::Instant::now();
+        let p = file(&dir, &format!("z{i}.nhdr"), header, b"");
+        let m = data_error(&p);
+        assert!(m.starts_with(expected.as_str()), "case {i}: {m}");
+        // Each case reads at most ~1 MiB; 2.1 GB (the old behaviour) takes
+        // seconds and /dev/urandom 12 to 18 s. Generous for a loaded machine.
+        assert!(
+            start.elapsed().as_secs_f64() < 2.0,
+            "case {i}: {:?}",
+            start.elapsed()
+        );
+    }
+    // The file itself an endless device: the magic line is read (at most
+    // the 1 MiB header bound) and refused.
+    let m = read(Path::new(zero)).unwrap_err().message;
+    assert!(m.starts_with("/dev/zero: line 1: not a NRRD file"), "{m}");
 }
 
 #[test]

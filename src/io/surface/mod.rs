@@ -70,12 +70,25 @@ fn unknown(path: &Path) -> Error {
 pub(crate) struct Faces {
     offsets: Vec<usize>,
     indices: Vec<u32>,
+    /// The number the file gives its first vertex (1 for OBJ, else 0):
+    /// messages show the file's own indices.
+    base: u64,
 }
 
 impl Faces {
-    /// Appends `face`, whose indices must be below `n`; `Err` says what is
-    /// wrong with it (too few vertices, an index out of range, a repeat).
+    /// Faces of a file that numbers its first vertex `base`.
+    pub fn numbered_from(base: u64) -> Self {
+        Faces {
+            base,
+            ..Faces::default()
+        }
+    }
+
+    /// Appends `face`, whose (0-based) indices must be below `n`; `Err` says
+    /// what is wrong with it (too few vertices, an index out of range, a
+    /// repeat), in the file's numbering.
     pub fn push(&mut self, face: &[u32], n: usize) -> std::result::Result<(), String> {
+        let shown = |v: u32| v as u64 + self.base;
         if face.len() < 3 {
             return Err(format!(
                 "a face of {} vertices, expected at least 3",
@@ -83,12 +96,17 @@ impl Faces {
             ));
         }
         if let Some(&v) = face.iter().find(|&&v| v as usize >= n) {
+            let numbered = match (self.base, n) {
+                (0, _) | (_, 0) => String::new(),
+                (b, n) => format!(", numbered {b} to {}", n as u64 - 1 + b),
+            };
             return Err(format!(
-                "vertex index {v} is out of range (there are {n} vertices)"
+                "vertex index {} is out of range (there are {n} vertices{numbered})",
+                shown(v)
             ));
         }
         if let Some(v) = repeated_vertex(face) {
-            return Err(format!("the face repeats vertex {v}"));
+            return Err(format!("the face repeats vertex {}", shown(v)));
         }
         if self.offsets.is_empty() {
             self.offsets.push(0);

@@ -3,8 +3,10 @@
 //! Reading: `v x y z [w …]` (w and appended colours ignored), `vt u [v [w]]`,
 //! `vn x y z` and `f` records whose corners are `v`, `v/vt`, `v//vn` or
 //! `v/vt/vn`, 1-based or negative (relative to the records read so far);
-//! `#` starts a comment and every other record (`g`, `o`, `s`, `l`,
-//! `usemtl` …) is skipped. Texture coordinates are checked (finite numbers,
+//! `#` starts a comment and every other record of the OBJ specification
+//! (`g`, `o`, `s`, `l`, `usemtl` …) is skipped; a line that is not UTF-8 or
+//! starts with a keyword the specification does not define is an error, so
+//! that a binary file named `.obj` is not read as an empty mesh. Texture coordinates are checked (finite numbers,
 //! corners naming defined ones) and then dropped: a [`SurfaceMesh`] has no
 //! place for them. OBJ normals belong to face corners; a [`SurfaceMesh`]
 //! has one per vertex, so normals are kept only when every vertex is used
@@ -24,7 +26,7 @@ use crate::io::samples::fmt_float;
 use crate::io::text::{at, Tokens};
 use crate::io::write_file;
 use crate::surface::SurfaceMesh;
-use crate::{Error, Result};
+use crate::Result;
 
 /// Reads an OBJ file; see the module documentation.
 pub fn read_obj(path: &Path) -> Result<SurfaceMesh> {
@@ -38,7 +40,7 @@ pub type TagRecord = (usize, Vec<String>);
 /// Reads an OBJ file as [`read_obj`] does, also returning its `t` records
 /// in file order, uninterpreted.
 pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let mut t = Tokens::new(&bytes, 1);
     let mut positions = Vec::new();
     let mut normals = Vec::new();
@@ -47,7 +49,9 @@ pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
     let mut faces: Vec<(usize, Vec<Corner>)> = Vec::new();
     loop {
         let line = t.line();
-        let Some(text) = t.rest_of_line() else { break };
+        let Some(text) = t.text_line(path)? else {
+            break;
+        };
         let text = text.split('#').next().unwrap_or("");
         let mut fields = text.split_ascii_whitespace();
         match fields.next() {
@@ -66,11 +70,20 @@ pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
                 }
                 faces.push((line, corners));
             }
-            _ => {}
+            Some(keyword) if OTHER_KEYWORDS.contains(&keyword) => {}
+            Some(keyword) => {
+                let shown: String = keyword.chars().take(32).collect();
+                return Err(at(
+                    path,
+                    line,
+                    format!("{shown:?} is not an OBJ record keyword"),
+                ));
+            }
+            None => {}
         }
     }
     let n = positions.len();
-    let mut out = Faces::default();
+    let mut out = Faces::numbered_from(1);
     let mut vertex_normals: Vec<Option<u32>> = vec![None; n];
     let mut keep_normals = true;
     let mut face = Vec::new();
@@ -103,6 +116,47 @@ pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
     Ok((mesh, tags))
 }
 
+/// The keywords of the OBJ specification (and OpenSubdiv's `t` tags, read
+/// above) whose records a surface mesh has no use for: skipped.
+const OTHER_KEYWORDS: [&str; 36] = [
+    "vp",
+    "g",
+    "o",
+    "s",
+    "mg",
+    "l",
+    "p",
+    "usemtl",
+    "mtllib",
+    "maplib",
+    "usemap",
+    "lod",
+    "shadow_obj",
+    "trace_obj",
+    "bevel",
+    "c_interp",
+    "d_interp",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "con",
+    "ctech",
+    "stech",
+    "call",
+    "csh",
+    "res",
+];
+
 /// Checks a `vt u [v [w]]` record: one to three finite numbers.
 fn texture<'a>(path: &Path, line: usize, fields: impl Iterator<Item = &'a str>) -> Result<()> {
     let mut count = 0;
@@ -130,7 +184,7 @@ type Corner = (u32, Option<u32>);
 fn corner(path: &Path, line: usize, field: &str, defined: [usize; 3]) -> Result<Corner> {
     let [vertices, textures, normals] = defined;
     let mut parts = field.split('/');
-    let resolve = |part: &str, what: &str, defined: usize| -> Result<u32> {
+    let resolve = |part: &str, (what, plural): (&str, &str), defined: usize| -> Result<u32> {
         let bad = |why: &str| {
             at(
                 path,
@@ -146,14 +200,18 @@ fn corner(path: &Path, line: usize, field: &str, defined: [usize; 3]) -> Result<
         };
         if zero_based < 0 {
             return Err(bad(&format!(
-                "reaches before the first of the {defined} {what}s so far"
+                "reaches before the first of the {defined} {plural} so far"
             )));
         }
         u32::try_from(zero_based).map_err(|_| bad("does not fit 32 bits"))
     };
-    let v = resolve(parts.next().unwrap_or(""), "vertex", vertices)?;
+    let v = resolve(parts.next().unwrap_or(""), ("vertex", "vertices"), vertices)?;
     if let Some(part) = parts.next().filter(|p| !p.is_empty()) {
-        let vt = resolve(part, "texture coordinate", textures)?;
+        let vt = resolve(
+            part,
+            ("texture coordinate", "texture coordinates"),
+            textures,
+        )?;
         if vt as usize >= textures {
             let message = format!(
                 "face corner {field:?}: texture coordinate {} is not defined (there are {textures} so far)",
@@ -165,7 +223,7 @@ fn corner(path: &Path, line: usize, field: &str, defined: [usize; 3]) -> Result<
     let vn = match parts.next() {
         None | Some("") => None,
         Some(part) => {
-            let vn = resolve(part, "normal", normals)?;
+            let vn = resolve(part, ("normal", "normals"), normals)?;
             if vn as usize >= normals {
                 let message = format!(
                     "face corner {field:?}: normal {} is not defined (there are {normals} so far)",

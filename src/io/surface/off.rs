@@ -14,11 +14,11 @@ use crate::io::tetdata::reserve;
 use crate::io::text::{at, Tokens};
 use crate::io::write_file;
 use crate::surface::SurfaceMesh;
-use crate::{Error, Result};
+use crate::Result;
 
 /// Reads an OFF file; see the module documentation.
 pub fn read_off(path: &Path) -> Result<SurfaceMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let mut t = Tokens::new(&bytes, 1);
     // Non-blank, comment-stripped lines with their numbers.
     let mut lines = std::iter::from_fn(move || loop {

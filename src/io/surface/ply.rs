@@ -30,7 +30,7 @@ use crate::{Error, Result};
 
 /// Reads a PLY file; see the module documentation.
 pub fn read_ply(path: &Path) -> Result<SurfaceMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let mut t = Tokens::new(&bytes, 1);
     let h = ply_header(path, &mut t)?;
     let mut src = match h.format {

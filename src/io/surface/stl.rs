@@ -3,8 +3,9 @@
 //! Reading accepts ASCII (`solid … facet normal … outer loop vertex x y z ×3
 //! endloop endfacet … endsolid`, keywords in any case) and binary (80-byte
 //! header, u32 count, 50 bytes per triangle: f32 normal, 3 × f32 corners, u16
-//! attribute). A file starting with `solid` is binary when its size is
-//! exactly 84 + 50 × count. Corners with bit-equal coordinates become one
+//! attribute); its size must be exactly 84 + 50 × count, so a count that
+//! disagrees with the data is an error. A file starting with `solid` is
+//! binary when its size is exactly 84 + 50 × count. Corners with bit-equal coordinates become one
 //! vertex, numbered in order of first appearance; facet normals and
 //! attribute words are ignored, and triangles with two equal corners dropped.
 //!
@@ -22,7 +23,7 @@ use crate::{Error, Result};
 
 /// Reads an ASCII or binary STL file; see the module documentation.
 pub fn read_stl(path: &Path) -> Result<SurfaceMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let count = bytes
         .get(80..84)
         .map(|b| u32::from_le_bytes(b.try_into().unwrap()));
@@ -80,9 +81,14 @@ fn read_binary(path: &Path, bytes: &[u8], merge: &mut Merge) -> Result<()> {
     };
     let count = u32::from_le_bytes(count.try_into().unwrap()) as usize;
     let data = &bytes[84..];
-    if data.len() / 50 < count {
+    if data.len() as u64 != count as u64 * 50 {
+        let problem = match data.len() as u64 > count as u64 * 50 {
+            true => "more than",
+            false => "fewer than",
+        };
         return Err(Error::parse(format!(
-            "{}: binary STL: the header promises {count} triangles ({} bytes), the file holds {} bytes after it",
+            "{}: binary STL: the header promises {count} triangles ({} bytes), \
+             the file holds {problem} that: {} bytes after it",
             path.display(),
             count as u64 * 50,
             data.len()

@@ -147,6 +147,33 @@ fn parse_error(dir: &Path, name: &str, text: &[u8]) -> String {
 }
 
 #[test]
+fn random_bytes_named_obj_are_an_error_not_an_empty_mesh() {
+    let dir = scratch("surface-random-obj");
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let bytes: Vec<u8> = (0..4096)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 56) as u8
+        })
+        .collect();
+    let message = parse_error(&dir, "noise.obj", &bytes);
+    assert!(message.contains(": line "), "{message}");
+    assert!(
+        message.contains("not UTF-8 text") || message.contains("is not an OBJ record keyword"),
+        "{message}"
+    );
+    let message = parse_error(&dir, "binary.obj", b"v 0 0 0\n\x8f\xff\x00 binary\n");
+    assert!(
+        message.ends_with(
+            "binary.obj: line 2: not UTF-8 text (invalid byte at column 1; is this a binary file?)"
+        ),
+        "{message}"
+    );
+}
+
+#[test]
 fn malformed_text_files_name_the_line_and_the_problem() {
     let dir = scratch("surface-malformed");
     let ply = |format: &str, body: &str| {
@@ -160,12 +187,15 @@ fn malformed_text_files_name_the_line_and_the_problem() {
     let cases: Vec<(&str, String, &str)> = vec![
         ("a.obj", "v 0 0 0\nv 1 0 x\n".into(), "line 2: v: z is \"x\", expected a finite number"),
         ("b.obj", "v 0 0 0\nf 1 2\n".into(), "line 2: a face of 2 vertices"),
-        ("c.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n".into(), "line 4: vertex index 3 is out of range (there are 3 vertices)"),
+        ("c.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n".into(), "line 4: vertex index 4 is out of range (there are 3 vertices, numbered 1 to 3)"),
         ("d.obj", "v 0 0 0\nf 1 0 1\n".into(), "line 2: face corner \"0\": vertex index \"0\" is 0"),
-        ("e.obj", "v 0 0 0\nf -2 1 1\n".into(), "reaches before the first of the 1 vertexs so far"),
-        ("f.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1\n".into(), "line 4: the face repeats vertex 0"),
+        ("e.obj", "v 0 0 0\nf -2 1 1\n".into(), "reaches before the first of the 1 vertices so far"),
+        ("f.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1\n".into(), "line 4: the face repeats vertex 1"),
         ("g.obj", "v 0 0 0\nvn 0 0 1\nf 1//a 1 1\n".into(), "line 3: face corner \"1//a\": normal index \"a\" is not an integer"),
         ("h.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n".into(), "normal 1 is not defined (there are 0 so far)"),
+        ("i.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999\n".into(), "line 4: vertex index 99999 is out of range (there are 3 vertices, numbered 1 to 3)"),
+        ("j.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 2 2\n".into(), "line 5: the face repeats vertex 2"),
+        ("k.obj", "v 0 0 0\nvertex 1 0 0\n".into(), "line 2: \"vertex\" is not an OBJ record keyword"),
         ("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n".into(), "the file ends after 2 of 3 vertices"),
         ("b.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n".into(), "line 6: face 0: vertex index 3 is out of range"),
         ("c.off", "OFF\nthree 1 0\n".into(), "line 2: the vertex count is \"three\""),
@@ -238,7 +268,19 @@ fn binary_files_fail_cleanly_when_truncated_or_inconsistent() {
     stl[80..84].copy_from_slice(&13u32.to_le_bytes());
     let message = parse_error(&dir, "count.stl", &stl);
     assert!(
-        message.contains("the header promises 13 triangles (650 bytes), the file holds 600 bytes"),
+        message.contains(
+            "the header promises 13 triangles (650 bytes), the file holds fewer than that: 600 bytes"
+        ),
+        "{message}"
+    );
+    // A count below the triangles the file holds is an error too, not a
+    // silent truncation to the first triangles.
+    stl[80..84].copy_from_slice(&3u32.to_le_bytes());
+    let message = parse_error(&dir, "count3.stl", &stl);
+    assert!(
+        message.contains(
+            "the header promises 3 triangles (150 bytes), the file holds more than that: 600 bytes"
+        ),
         "{message}"
     );
 }

@@ -293,6 +293,36 @@ fn parse_errors_name_file_and_line() {
             Some("2 0\n1 1 2 3\n"),
             "line 3: the file ends before face 1 of 2",
         ),
+        // Record numbers after the first: TetGen ignores them; a gap or a
+        // repeat would silently renumber the points the tets refer to.
+        (
+            "node",
+            "4 3 0 0\n1 0 0 0\n2 1 0 0\n4 0 1 0\n5 0 0 1\n",
+            ele,
+            None,
+            "line 4: point 2 is numbered 4, expected 3 (points are numbered consecutively from 1)",
+        ),
+        (
+            "node",
+            "4 3 0 0\n0 0 0 0\n1 1 0 0\n1 0 1 0\n2 0 0 1\n",
+            "1 4 0\n0 0 1 2 3\n",
+            None,
+            "line 4: point 2 is numbered 1, expected 2 (points are numbered consecutively from 0)",
+        ),
+        (
+            "ele",
+            node,
+            "2 4 0\n1 1 2 3 4\n1 1 2 3 4\n",
+            None,
+            "line 3: tetrahedron 1 is numbered 1, expected 2",
+        ),
+        (
+            "face",
+            node,
+            ele,
+            Some("2 0\n0 1 2 3\n5 1 2 4\n"),
+            "line 3: face 1 is numbered 5, expected 1 (faces are numbered consecutively from 0)",
+        ),
     ];
     for (i, (at_fault, node, ele, face, expected)) in cases.iter().enumerate() {
         let base = files(&dir, &format!("e{i}"), node, ele, *face);

@@ -28,7 +28,7 @@ pub use write::write;
 
 /// Reads a VTK legacy structured-points file.
 pub fn read(path: &Path) -> Result<Grid> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let mut r = Reader {
         path,
         t: Tokens::new(&bytes, 1),

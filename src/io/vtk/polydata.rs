@@ -54,7 +54,7 @@ const TYPES: [&str; 14] = [
 /// Reads an ASCII or BINARY VTK legacy polydata file; see the module
 /// documentation.
 pub fn read_polydata(path: &Path) -> Result<SurfaceMesh> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let mut r = Reader {
         path,
         t: Tokens::new(&bytes, 1),

@@ -104,7 +104,7 @@ struct Parsed<const N: usize> {
 
 /// Reads a file whose cells must all be `kind` with `N` points.
 fn read<const N: usize>(path: &Path, kind: CellKind) -> Result<Parsed<N>> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
+    let bytes = crate::io::bounded::read_whole(path)?;
     let mut r = Reader {
         path,
         t: Tokens::new(&bytes, 1),
