@@ -705,6 +705,7 @@ pub unsafe extern "C" fn tsr_tetmesh_load(
         let options = build_options(options)?;
         let out = arg_mut(out, "out")?;
         mesh_from_data(crate::io::read_tetmesh(path)?, options, out)
+            .map_err(|e| crate::io::naming(path, e))
     })
 }
 

@@ -43,8 +43,7 @@ pub fn write_hex_boundary_obj(mesh: &HexMesh, path: &Path) -> Result<()> {
 /// Reads a tags file (module documentation). `Parse` errors name the file
 /// and the line; `Io` when it cannot be read.
 pub fn read_hex_tags(path: &Path) -> Result<HexTags> {
-    let bytes = crate::io::bounded::read_whole(path)?;
-    let text = String::from_utf8_lossy(&bytes);
+    let text = crate::io::read_text(path)?;
     let mut tags = HexTags::default();
     for (k, line) in text.lines().enumerate() {
         let content = line.split('#').next().unwrap_or("");

@@ -39,6 +39,7 @@ use crate::{Error, Result};
 pub use hex::{read_hex_tags, read_hex_vtk, write_hex_boundary_obj, write_hex_vtk};
 pub use points::read_points;
 pub use surface::{read_surface, write_surface};
+pub use text::read_text;
 
 /// Byte order of multi-byte samples in a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,10 +61,22 @@ impl Endian {
 
 /// Reads a grid, choosing the format by extension (.nrrd/.nhdr → NRRD, .vtk →
 /// VTK legacy) or, failing that, by magic bytes ("NRRD000", "# vtk DataFile").
+/// A `.raw` file has no header to say its dims and type: it is refused with
+/// a message pointing to [`raw::read`], which takes them as a [`raw::RawLayout`].
 pub fn read_grid(path: &Path) -> Result<Grid> {
     match extension(path).as_deref() {
         Some("nrrd" | "nhdr") => return nrrd::read(path),
         Some("vtk") => return vtk::read(path),
+        Some("raw") => {
+            return Err(Error::invalid(format!(
+                "{}: a .raw file holds samples without dims or type, so it cannot be read \
+                 on its own: describe it with a detached NRRD header (.nhdr with \
+                 'data file: {}'), or read it with tessera::io::raw::read and a layout",
+                path.display(),
+                path.file_name()
+                    .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+            )))
+        }
         _ => {}
     }
     let mut magic = Vec::with_capacity(14);
@@ -112,6 +125,18 @@ fn is_vtk_mesh(path: &Path) -> Result<bool> {
             "{}: unknown tetrahedral mesh format (expected .ele, .node or .vtk)",
             path.display()
         ))),
+    }
+}
+
+/// `e` with its message prefixed by `path`, for an error found in what was
+/// read from that file after the reader accepted it (a mesh that fails
+/// validation, tags that name no element of the mesh): every error from
+/// reading a file names the file. A message that already names it is kept.
+pub fn naming(path: &Path, e: Error) -> Error {
+    let file = path.display().to_string();
+    match e.message.starts_with(&file) {
+        true => e,
+        false => Error::new(e.kind, format!("{file}: {}", e.message)),
     }
 }
 
@@ -188,6 +213,16 @@ mod tests {
         assert_eq!(e.kind, ErrorKind::Parse);
         assert!(
             e.message.contains("c.dat: unrecognised grid format"),
+            "{}",
+            e.message
+        );
+        raw::write(&g, &dir.join("d.raw"), Endian::Little).unwrap();
+        let e = read_grid(&dir.join("d.raw")).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::InvalidArgument);
+        assert!(
+            e.message
+                .contains("d.raw: a .raw file holds samples without dims or type")
+                && e.message.contains("'data file: d.raw'"),
             "{}",
             e.message
         );

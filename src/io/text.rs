@@ -6,6 +6,29 @@ use std::path::Path;
 use super::samples::{self, DiskType};
 use crate::{Error, Result};
 
+/// The content of the text file `path` (read as
+/// [`crate::io::bounded::read_whole`] reads), or a parse error naming the
+/// file, the line and the column of the first byte that is not UTF-8.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = super::bounded::read_whole(path)?;
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let bad = e.utf8_error().valid_up_to();
+        let line = 1 + bytes[..bad].iter().filter(|&&b| b == b'\n').count();
+        let column = bad
+            - bytes[..bad]
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |p| p + 1)
+            + 1;
+        at(
+            path,
+            line,
+            format!("not UTF-8 text (invalid byte at column {column}; is this a binary file?)"),
+        )
+    })
+}
+
 /// A parse error at `line` (1-based) of `file`.
 pub(crate) fn at(file: &Path, line: usize, message: impl std::fmt::Display) -> Error {
     Error::parse(format!("{}: line {line}: {message}", file.display()))
@@ -172,6 +195,24 @@ impl<'a> Tokens<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn text_files_that_are_not_utf8_name_line_and_column() {
+        let dir = crate::io::testutil::scratch("text-utf8");
+        let p = dir.join("t.txt");
+        std::fs::write(&p, b"0 1\n2 3\n4 \xff\n").unwrap();
+        let e = read_text(&p).unwrap_err();
+        assert_eq!(e.kind, crate::ErrorKind::Parse);
+        assert_eq!(
+            e.message,
+            format!(
+                "{}: line 3: not UTF-8 text (invalid byte at column 3; is this a binary file?)",
+                p.display()
+            )
+        );
+        std::fs::write(&p, "é 1\n").unwrap();
+        assert_eq!(read_text(&p).unwrap(), "é 1\n");
+    }
 
     #[test]
     fn tracks_lines() {

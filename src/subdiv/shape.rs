@@ -341,7 +341,7 @@ pub fn write_shape(shape: &SubdivShape, path: &Path) -> Result<()> {
 /// fields, malformed numbers, indices out of range, a crease that is not an
 /// edge, negative sharpness).
 pub fn read_creases(path: &Path, mesh: &SurfaceMesh) -> Result<Tags> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io_at(path, e))?;
+    let text = crate::io::read_text(path)?;
     let edges = mesh.edges();
     let mut tags = Tags::default();
     for (k, line) in text.lines().enumerate() {

@@ -42,7 +42,7 @@ pub struct CurveArgs {
 
 /// The points of `path` and their number of components.
 fn read_points(path: &Path) -> Result<(Vec<f64>, usize)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io_at(path, e))?;
+    let text = tessera::io::read_text(path)?;
     let (mut values, mut components) = (Vec::new(), 0);
     for (n, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -51,9 +51,17 @@ fn read_points(path: &Path) -> Result<(Vec<f64>, usize)> {
         }
         let row = line
             .split_whitespace()
-            .map(|t| t.parse::<f64>())
-            .collect::<std::result::Result<Vec<_>, _>>()
-            .map_err(|e| Error::parse(format!("{}: line {}: {e}", path.display(), n + 1)))?;
+            .enumerate()
+            .map(|(k, t)| match t.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(Error::parse(format!(
+                    "{}: line {}: value {} is {t:?}, expected a finite number",
+                    path.display(),
+                    n + 1,
+                    k + 1
+                ))),
+            })
+            .collect::<Result<Vec<_>>>()?;
         if components != 0 && row.len() != components {
             return Err(Error::parse(format!(
                 "{}: line {}: {} values, the first point has {components}",

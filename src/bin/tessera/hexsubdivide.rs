@@ -73,7 +73,14 @@ pub fn run(args: &HexSubdivideArgs) -> Result<()> {
         smooth: !args.split_only,
     };
     let start = Instant::now();
-    let out = subdivide_hex(&mesh, args.levels, &tags, &options)?;
+    // Tags that name no vertex, edge or face of the mesh are an error in
+    // the tags file: the message names it.
+    let out = subdivide_hex(&mesh, args.levels, &tags, &options).map_err(|e| {
+        match (&args.creases, e.message.starts_with("tagged ")) {
+            (Some(path), true) => io::naming(path, e),
+            _ => e,
+        }
+    })?;
     let seconds = start.elapsed().as_secs_f64();
     io::write_hex_vtk(&out, &args.output)?;
     if let Some(path) = &args.boundary {

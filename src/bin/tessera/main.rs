@@ -188,7 +188,7 @@ enum Command {
     /// or with --attribute of a tet mesh by marching tetrahedra, and writes it by
     /// extension (.ply, .obj, .off, .vtk, .stl).
     Isosurface {
-        /// A volume (.nrrd, .nhdr, .vtk, .raw), or a tet mesh with --attribute.
+        /// A volume (.nrrd, .nhdr, .vtk), or a tet mesh with --attribute.
         volume: PathBuf,
         /// Treat the input as a tet mesh (.ele, .vtk unstructured grid) and contour
         /// this vertex attribute.
@@ -226,7 +226,9 @@ enum Command {
     /// Renders a volume (DVR, MIP or an isosurface) or a surface mesh to a PNG,
     /// with a camera viewing the whole bounding box; prints the backend used.
     Render(render::RenderArgs),
-    /// Converts a volume between formats (by extension: .nrrd, .nhdr, .vtk, .raw).
+    /// Converts a volume between formats by extension: reads .nrrd, .nhdr or
+    /// .vtk; writes .nrrd, .nhdr, .vtk or .raw (samples only, little endian:
+    /// a .raw file has no header, so it is written, never read).
     Convert {
         input: PathBuf,
         output: PathBuf,
@@ -304,6 +306,7 @@ fn parse_triple<T: std::str::FromStr>(s: &str) -> std::result::Result<[T; 3], St
 }
 
 fn main() -> ExitCode {
+    render::quiet_device_probe();
     let cli = Cli::parse();
     let result = tessera::parallel::set_num_threads(cli.threads).and_then(|_| run(cli.command));
     match result {

@@ -16,10 +16,28 @@ use tessera::render::cpu::MeshRender;
 use tessera::render::{Filter, Image, Mode, Phong, TransferFunction, VolumeRender};
 use tessera::{Error, Result};
 
+/// Keeps the Vulkan device probe quiet on a machine without a Wayland
+/// session. Mesa's implicit layer `VK_LAYER_MESA_device_select` looks for
+/// the GPU that drives the display by connecting to Wayland, and libwayland
+/// prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment."
+/// when there is no session, though rendering then succeeds: users read it
+/// as a failure. Without a session there is no display GPU for the layer to
+/// put first, so it is turned off (its documented `NODEVICE_SELECT=1`)
+/// unless the user set that variable. Nothing else changes: wgpu still
+/// picks the adapter, and a device that fails still fails with its message.
+/// Runs first in `main`, before any thread exists, so setting the variable
+/// is sound.
+pub fn quiet_device_probe() {
+    let session = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| Path::new(&d).is_dir());
+    if !session && std::env::var_os("NODEVICE_SELECT").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
 /// Arguments of `tessera render`.
 #[derive(clap::Args)]
 pub struct RenderArgs {
-    /// A volume (.nrrd, .nhdr, .vtk, .raw) or a surface mesh (.ply, .obj,
+    /// A volume (.nrrd, .nhdr, .vtk) or a surface mesh (.ply, .obj,
     /// .off, .stl).
     input: PathBuf,
     /// Transfer function: `ramp` (grey, opacity 0.5 per voxel, over the

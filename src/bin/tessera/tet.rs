@@ -17,6 +17,7 @@ pub fn load(path: &Path) -> Result<TetMesh> {
             fix_orientation: true,
         },
     )
+    .map_err(|e| io::naming(path, e))
 }
 
 /// The `tetinfo` report: sizes, boundary, attributes and quality statistics.
