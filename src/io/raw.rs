@@ -1,10 +1,9 @@
 //! Raw sample files: nothing but samples (after an optional header of known
 //! size), x-fastest, in a type and byte order the caller states.
 
-use std::fs::File;
-use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
+use super::bounded::Source;
 use super::samples::{self, DiskType};
 use super::{write_file, Endian};
 use crate::grid::{check_geometry, Grid, ScalarType};
@@ -26,34 +25,42 @@ pub struct RawLayout {
 }
 
 /// Reads a raw file. Its size must be exactly `header_bytes` plus the
-/// samples; a larger file is rejected rather than silently truncated.
+/// samples; a larger file is rejected rather than silently truncated. A
+/// regular file's size is checked before reading; a device or pipe is read
+/// no further than one byte past the samples.
 pub fn read(path: &Path, layout: &RawLayout) -> Result<Grid> {
     let count = check_geometry(layout.dims, layout.origin, layout.spacing)?;
     let ty = DiskType::from(layout.scalar_type);
     let need = samples::byte_count(path, count, ty)?;
-    let mut file = File::open(path).map_err(|e| Error::io_at(path, e))?;
-    let size = file.metadata().map_err(|e| Error::io_at(path, e))?.len();
+    let mut source = Source::open(path)?;
     let expected = layout.header_bytes.checked_add(need as u64);
-    if expected != Some(size) {
+    let size_error = |size: u64| {
         let found = size.saturating_sub(layout.header_bytes);
         let problem = if found < need as u64 {
             "truncated"
         } else {
             "larger than the layout"
         };
-        return Err(Error::parse(format!(
+        Error::parse(format!(
             "{}: file is {problem}: {size} bytes, expected exactly {} header bytes + {need} bytes of samples \
              ({count} {} samples){}",
             path.display(),
             layout.header_bytes,
             ty.name(),
             if found > need as u64 { "; set header_bytes to skip a leading header" } else { "" }
-        )));
+        ))
+    };
+    // A regular file's size is known before reading; a stream's is what it
+    // gives, read up to one byte more than the samples.
+    if let Some(size) = source.remaining().filter(|&s| Some(s) != expected) {
+        return Err(size_error(size));
     }
-    let mut bytes = crate::error::try_vec::<u8>(need, "raw samples")?;
-    file.seek(SeekFrom::Start(layout.header_bytes))
-        .and_then(|_| file.read_exact(&mut bytes))
-        .map_err(|e| Error::io_at(path, e))?;
+    let skipped = source.skip(layout.header_bytes)?;
+    let bytes = source.read_up_to((need as u64).saturating_add(1))?;
+    let size = skipped + bytes.len() as u64;
+    if Some(size) != expected {
+        return Err(size_error(size));
+    }
     let values = samples::decode(&bytes, ty, layout.endian)?;
     samples::to_grid(path, layout.dims, layout.origin, layout.spacing, values, ty)
 }

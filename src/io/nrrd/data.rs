@@ -131,8 +131,9 @@ impl Data {
     }
 
     /// Inflates the skipped bytes into nothing and then at most one byte
-    /// more than the samples, so a stream that claims a huge size costs no
-    /// more memory than the header's samples.
+    /// more than the samples, so a stream that inflates to a huge size costs
+    /// no more memory than the header's samples (and a header that promises
+    /// more than the stream holds no more than the stream).
     fn gzip(mut self) -> Result<Vec<f32>> {
         let skip = self.skip.unwrap_or(0);
         let (need, count, ty) = (self.need, self.count, self.ty);
@@ -152,15 +153,10 @@ impl Data {
                 path.display()
             )));
         }
+        // Not reserved up front: the buffer grows with what the stream
+        // really inflates to, so a header promising more than the data
+        // holds costs nothing.
         let mut inflated = Vec::new();
-        inflated
-            .try_reserve_exact(usize::try_from(need).unwrap_or(usize::MAX))
-            .map_err(|_| {
-                Error::out_of_memory(format!(
-                    "{}: cannot allocate {need} bytes for the samples",
-                    path.display()
-                ))
-            })?;
         inflate
             .take(need.saturating_add(1))
             .read_to_end(&mut inflated)

@@ -6,8 +6,19 @@
 //! or ascii encoding, either byte order, `line skip` and `byte skip`. Geometry
 //! comes from `space directions` (axis-aligned only) and `space origin`, or
 //! else `spacings` and `axis mins`; spacing defaults to 1 and origin to 0.
-//! An axis with a negative direction is flipped so that every world position
-//! keeps its value. Writing produces NRRD0004 with little-endian data.
+//! A `none` direction (teem's mark of a non-spatial axis) is accepted only
+//! with that axis's spacing in `spacings`, since every axis of a scalar grid
+//! is spatial. `kinds`, `centers`, `axis maxs` and `thicknesses` must have one
+//! entry per axis, and no axis may be of a component kind (`vector`,
+//! `RGB-color` …). An axis with a negative direction is flipped so that
+//! every world position keeps its value. Writing produces NRRD0004 with
+//! little-endian data.
+//!
+//! Reads are bounded by what the header promises: the header up to its
+//! blank line (at most 1 MiB), then exactly the samples' bytes
+//! plus one to see excess; a regular data file's size is checked before any
+//! sample is read, and a device or pipe (`data file: /dev/zero`) is read no
+//! further.
 
 mod data;
 mod fields;
