@@ -205,7 +205,9 @@ fn bad_input_names_the_file_and_line() {
         o,
     ]));
     assert!(
-        message.contains("badface.obj: line 4: vertex index 4 is out of range"),
+        message.contains(
+            "badface.obj: line 4: vertex index 5 is out of range (there are 3 vertices, numbered 1 to 3)"
+        ),
         "{message}"
     );
     let good = cube_obj(&dir, "cube.obj", "");

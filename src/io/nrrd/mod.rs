@@ -87,11 +87,12 @@ fn read_header(source: &mut Source) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     loop {
         let start = bytes.len();
-        let budget = HEADER_LIMIT - start as u64;
+        let budget = HEADER_LIMIT.saturating_sub(start as u64);
         let n = source.read_line(&mut bytes, budget)?;
         let line = &bytes[start..];
         let blank = line == b"\n" || line == b"\r\n";
-        if n == 0 || blank || (start == 0 && !line.starts_with(b"NRRD000")) {
+        let at_end = n == 0 && budget > 0;
+        if at_end || blank || (start == 0 && !line.starts_with(b"NRRD000")) {
             return Ok(bytes);
         }
         if n as u64 == budget && !line.ends_with(b"\n") {

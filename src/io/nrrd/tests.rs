@@ -235,6 +235,28 @@ fn header_6912(data_file: &str, encoding: &str, extra: &str) -> String {
 }
 
 #[test]
+fn headers_are_read_up_to_one_mebibyte() {
+    let dir = scratch("nrrd-long-header");
+    let comments = format!("# {}\n", "c".repeat(97)).repeat(10_800);
+    let h = format!("{U8_2X2}{comments}\n");
+    assert!(h.len() > 1 << 20);
+    let m = parse_error(&file(&dir, "long.nrrd", &h, &[1, 2, 3, 4]));
+    assert!(
+        m.ends_with(
+            "long.nrrd: the header is longer than 1 MiB without the blank line that ends it"
+        ),
+        "{m}"
+    );
+    let h = format!("{U8_2X2}{}\n", &comments[..1000 * 100]);
+    assert_eq!(
+        read(&file(&dir, "ok.nrrd", &h, &[1, 2, 3, 4]))
+            .unwrap()
+            .values(),
+        &[1.0, 2.0, 3.0, 4.0]
+    );
+}
+
+#[test]
 fn a_sparse_data_file_is_refused_by_its_size_without_reading_it() {
     let dir = scratch("nrrd-sparse");
     let big = dir.join("big.raw");
