@@ -49,7 +49,7 @@ impl Source {
         Ok(Source {
             path: path.to_path_buf(),
             reader: BufReader::new(file),
-            left_in_file: meta.is_file().then(|| meta.len()),
+            left_in_file: meta.is_file().then_some(meta.len()),
             left_in_stream: STREAM_LIMIT,
         })
     }
