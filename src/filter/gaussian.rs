@@ -11,6 +11,7 @@
 //! ([`Border::Renormalize`]).
 
 use super::{convolve_separable, Border, Kernel1d};
+use crate::error::Num;
 use crate::grid::Grid;
 use crate::progress::Callback;
 use crate::{Error, Result};
@@ -52,8 +53,11 @@ pub fn gaussian_kernel(sigma: f64, radius_factor: f64, max_radius: usize) -> Res
     let reach = (sigma * radius_factor).floor();
     if reach > max_radius as f64 {
         return Err(Error::invalid(format!(
-            "Gaussian radius {reach} voxels (sigma {sigma} x factor {radius_factor}) exceeds \
-             the axis's {max_radius} samples"
+            "Gaussian radius {} voxels (sigma {} x factor {}) exceeds \
+             the axis's {max_radius} samples",
+            Num(reach),
+            Num(sigma),
+            Num(radius_factor)
         )));
     }
     let r = reach as i64;
@@ -67,7 +71,8 @@ pub fn gaussian_kernel(sigma: f64, radius_factor: f64, max_radius: usize) -> Res
 fn check_parameters(sigma: f64, radius_factor: f64) -> Result<()> {
     if !(sigma.is_finite() && sigma > 0.0) {
         return Err(Error::invalid(format!(
-            "Gaussian sigma must be finite and > 0, got {sigma}"
+            "Gaussian sigma must be finite and > 0, got {}",
+            Num(sigma)
         )));
     }
     if !(radius_factor.is_finite() && radius_factor > 0.0) {
@@ -116,6 +121,20 @@ pub fn gaussian(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn extreme_parameters_print_in_exponent_form() {
+        let e = gaussian_kernel(1e300, 3.0, 10).unwrap_err();
+        assert_eq!(
+            e.message,
+            "Gaussian radius 3e300 voxels (sigma 1e300 x factor 3) exceeds the axis's 10 samples"
+        );
+        let e = gaussian_kernel(-1e-300, 3.0, 10).unwrap_err();
+        assert_eq!(
+            e.message,
+            "Gaussian sigma must be finite and > 0, got -1e-300"
+        );
+    }
 
     #[test]
     fn vtk_kernel_size_and_normalisation() {

@@ -299,6 +299,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn geometry_errors_print_extreme_numbers_in_exponent_form() {
+        let e = check_geometry([2, 1, 1], [1e308, 0.0, 0.0], [1e308, 1.0, 1.0]).unwrap_err();
+        assert_eq!(
+            e.message,
+            "grid extent on axis 0 is not finite (origin 1e308, spacing 1e308, 2 samples)"
+        );
+        let e = check_geometry([1, 1, 1], [0.0; 3], [-1e300, 1.0, 1.0]).unwrap_err();
+        assert_eq!(
+            e.message,
+            "grid spacing must be finite and > 0, got (-1e300, 1, 1)"
+        );
+    }
+
+    #[test]
     fn rejects_bad_geometry() {
         let e = Grid::new([0, 2, 2], [0.0; 3], [1.0; 3], vec![]).unwrap_err();
         assert!(e.message.contains("axis 0 is 0"), "{}", e.message);

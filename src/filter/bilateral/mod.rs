@@ -97,9 +97,12 @@ fn voxel_sigma_and_radius(
         let max = dims[a].saturating_sub(1);
         if max > 0 && r > max as f64 {
             return Err(Error::invalid(format!(
-                "bilateral: radius too large for the volume: ceil({rf} x {} voxels) = {r} on axis {a}, \
+                "bilateral: radius too large for the volume: ceil({} x {} voxels) = {} on axis {a}, \
                  which has only {} samples (at most {max})",
-                s[a], dims[a]
+                crate::error::Num(rf),
+                crate::error::Num(s[a]),
+                crate::error::Num(r),
+                dims[a]
             )));
         }
         radius[a] = (r as usize).min(max);

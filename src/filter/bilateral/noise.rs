@@ -29,7 +29,8 @@ pub fn normal(seed: u64, index: u64) -> f64 {
 pub fn add_gaussian_noise(grid: &Grid, sigma: f64, seed: u64) -> Result<Grid> {
     if !(sigma.is_finite() && sigma >= 0.0) {
         return Err(Error::invalid(format!(
-            "noise sigma must be finite and >= 0, got {sigma}"
+            "noise sigma must be finite and >= 0, got {}",
+            crate::error::Num(sigma)
         )));
     }
     let v = grid.values();
