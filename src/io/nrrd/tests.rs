@@ -225,6 +225,28 @@ fn data_error(p: &Path) -> String {
     e.message
 }
 
+/// Bytes this process has read through `read` system calls so far
+/// (`rchar` of `/proc/self/io`); `None` where the kernel does not say.
+fn bytes_read() -> Option<u64> {
+    let io = std::fs::read_to_string("/proc/self/io").ok()?;
+    io.lines()
+        .find_map(|l| l.strip_prefix("rchar: "))
+        .and_then(|v| v.trim().parse().ok())
+}
+
+/// Asserts that `read` took less than 1 GiB of `read` calls: the process
+/// counter also counts tests running beside this one (the largest, of
+/// `io::bounded`, reads 256 MiB), while the unbounded reads this replaces
+/// took 1.5 GB (the sparse file) or 2.1 GB (`/dev/zero`).
+fn assert_reads_little<T>(what: &str, read: impl FnOnce() -> T) -> T {
+    let before = bytes_read();
+    let out = read();
+    if let (Some(a), Some(b)) = (before, bytes_read()) {
+        assert!(b - a < 1 << 30, "{what}: {} bytes read", b - a);
+    }
+    out
+}
+
 /// A header of 3 axes of 12 × 12 × 12 float samples (6,912 bytes), the
 /// reproducer of issue 22, reading `data file`.
 fn header_6912(data_file: &str, encoding: &str, extra: &str) -> String {
@@ -263,12 +285,8 @@ fn a_sparse_data_file_is_refused_by_its_size_without_reading_it() {
     let f = std::fs::File::create(&big).unwrap();
     f.set_len(1_500_000_000).unwrap();
     let start = std::time::Instant::now();
-    let m = data_error(&file(
-        &dir,
-        "s.nhdr",
-        &header_6912("big.raw", "raw", ""),
-        b"",
-    ));
+    let header = file(&dir, "s.nhdr", &header_6912("big.raw", "raw", ""), b"");
+    let m = assert_reads_little("sparse", || data_error(&header));
     assert!(
         m.ends_with(
             "big.raw: too much data: expected 6912 bytes (1728 float32 samples), found 1500000000"
@@ -330,7 +348,7 @@ fn endless_devices_are_read_no_further_than_the_header_promises() {
     for (i, (header, expected)) in cases.iter().enumerate() {
         let start = std::time::Instant::now();
         let p = file(&dir, &format!("z{i}.nhdr"), header, b"");
-        let m = data_error(&p);
+        let m = assert_reads_little(&format!("case {i}"), || data_error(&p));
         assert!(m.starts_with(expected.as_str()), "case {i}: {m}");
         // Each case reads at most ~1 MiB; 2.1 GB (the old behaviour) takes
         // seconds and /dev/urandom 12 to 18 s. Generous for a loaded machine.
