@@ -157,7 +157,10 @@ fn index(k: i64, n: usize, what: &str) -> std::result::Result<u32, String> {
 fn sharpness(s: f32, what: &str) -> std::result::Result<f32, String> {
     match s >= 0.0 {
         true => Ok(s.min(INFINITELY_SHARP)),
-        false => Err(format!("{what} sharpness {s} is not ≥ 0")),
+        false => Err(format!(
+            "{what} sharpness {} is not ≥ 0",
+            crate::error::Num(s)
+        )),
     }
 }
 
@@ -338,7 +341,7 @@ pub fn write_shape(shape: &SubdivShape, path: &Path) -> Result<()> {
 /// fields, malformed numbers, indices out of range, a crease that is not an
 /// edge, negative sharpness).
 pub fn read_creases(path: &Path, mesh: &SurfaceMesh) -> Result<Tags> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io_at(path, e))?;
+    let text = crate::io::read_text(path)?;
     let edges = mesh.edges();
     let mut tags = Tags::default();
     for (k, line) in text.lines().enumerate() {
