@@ -25,6 +25,8 @@ mod limit;
 mod loop_scheme;
 mod mlcs;
 mod quad_split;
+#[cfg(test)]
+mod repeated_vertex_tests;
 mod shape;
 mod topology;
 mod tri_split;
@@ -152,11 +154,13 @@ impl PartialEq for Scratch {
 
 impl Refiner {
     /// Refines a polygon mesh (faces as `offsets` into `indices` over
-    /// `num_vertices` vertices) `levels` times by Catmull–Clark. Errors
-    /// (`InvalidArgument`): faces with fewer than three or repeated
-    /// vertices, indices out of range, tags naming non-edges or bad
-    /// sharpness, and output too large to index with 32 bits (checked
-    /// before refining).
+    /// `num_vertices` vertices) `levels` times by Catmull–Clark. A face
+    /// may list a vertex more than once (a quad collapsed into a triangle
+    /// at a pole); it refines as OpenSubdiv refines it (see [`Level::new`]
+    /// and docs/opensubdiv-rules.md §9). Errors (`InvalidArgument`): faces
+    /// with fewer than three vertices, indices out of range, tags naming
+    /// non-edges or bad sharpness, and output too large to index with 32
+    /// bits (checked before refining).
     pub fn catmark(
         num_vertices: usize,
         offsets: &[usize],
@@ -472,16 +476,16 @@ fn base_level(
             }
         }
         Boundary::None => {
-            let tagged: std::collections::HashSet<[u32; 2]> = tags
+            // The edges tagged infinitely sharp (a pair joined by several
+            // edges tags the first).
+            let tagged: std::collections::HashSet<usize> = tags
                 .creases
                 .iter()
                 .filter(|&&(_, s)| s >= INFINITELY_SHARP)
-                .map(|&([a, b], _)| [a.min(b), a.max(b)])
+                .filter_map(|&([a, b], _)| base.find_edge(a, b))
                 .collect();
             let open = |e: u32| {
-                let [a, b] = base.edges[e as usize];
-                base.edge_faces.row(e as usize).len() == 1
-                    && !tagged.contains(&[a.min(b), a.max(b)])
+                base.edge_faces.row(e as usize).len() == 1 && !tagged.contains(&(e as usize))
             };
             let mut holes = base.holes.clone();
             for v in 0..base.num_vertices() {

@@ -10,6 +10,13 @@
 //! each quad's parameterisation). Child edges: each face's interior edges
 //! (face point to the children of its edges), then both halves of each
 //! edge (towards its first, then its second vertex).
+//!
+//! A base face may list a vertex twice, and then an edge may join a vertex
+//! to itself (see `topology`): a vertex's place in a face is then told by
+//! its occurrence (the k-th time the face is listed at the vertex, its
+//! k-th place there), and a degenerate edge's first half goes with the
+//! face corner it leaves, its second with the corner it enters, as in
+//! OpenSubdiv's `Vtr::QuadRefinement`.
 
 use rayon::prelude::*;
 
@@ -28,13 +35,10 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     let efo = &parent.edge_faces.offsets;
     let face_child = |f: usize| (nv + f) as u32;
     let edge_child = |e: u32| (nv + nf) as u32 + e;
-    let half = |e: u32, v: u32| {
-        (corners + 2 * e as usize + usize::from(parent.edges[e as usize][0] != v)) as u32
-    };
-    // The child face at the corner of parent face `f` where `v` is.
-    let corner_of = |f: u32, v: u32| {
-        let face = parent.face(f as usize);
-        fo[f as usize] + face.iter().position(|&x| x == v).expect("vertex of face") as u32
+    // The child of edge `e` next to its end `v`; `degenerate` (0 or 1):
+    // which half, should the edge join `v` to itself.
+    let half = |e: u32, v: u32, degenerate: usize| {
+        (corners + 2 * e as usize + half_towards(parent, e, v, degenerate)) as u32
     };
     // The two child faces of `f` on either side of its edge `e`.
     let beside = |f: u32, e: u32| {
@@ -54,11 +58,12 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         let first = fo[f] as usize;
         for j in 0..n {
             let prev = (j + n - 1) % n;
+            // Corner j leaves by edge j and enters by edge j − 1.
             let quad = [
-                half(fe[j], face[j]),
+                half(fe[j], face[j], 0),
                 (first + j) as u32,
                 (first + prev) as u32,
-                half(fe[prev], face[j]),
+                half(fe[prev], face[j], 1),
             ];
             let turn = if n == 4 { 4 - j } else { 0 };
             for p in 0..4 {
@@ -95,9 +100,9 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         }
     });
     par_rows_mut(ef_halves, &ef_offsets[corners..], 1, |h, out| {
-        let (e, v) = (h / 2, parent.edges[h / 2][h % 2]);
+        let e = h / 2;
         for (x, &f) in out.iter_mut().zip(parent.edge_faces.row(e)) {
-            *x = corner_of(f, v);
+            *x = fo[f as usize] + corner_of_half(parent, f, e as u32, h % 2) as u32;
         }
     });
     let edge_faces = Rows {
@@ -116,9 +121,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     );
     let vf = written_rows(&vf_offsets, 1, |r, out| {
         if r < nv {
-            for &f in parent.vertex_faces.row(r) {
-                out.push(corner_of(f, r as u32));
-            }
+            for_each_corner(parent, r, |f, j| out.push(fo[f as usize] + j as u32));
         } else if r < nv + nf {
             let f = r - nv;
             (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
@@ -150,9 +153,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     );
     let ve = written_rows(&ve_offsets, 1, |r, out| {
         if r < nv {
-            for &e in parent.vertex_edges.row(r) {
-                out.push(half(e, r as u32));
-            }
+            for_each_half(parent, r, |e, k| out.push(half(e, r as u32, k)));
         } else if r < nv + nf {
             let f = r - nv;
             (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
@@ -183,6 +184,67 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         edge_sharpness,
         vertex_sharpness,
         holes,
+    }
+}
+
+/// Which half of edge `e` (0: towards its first vertex, 1: its second)
+/// lies next to its end `v`; for an edge from `v` to itself, half
+/// `degenerate`.
+#[inline(always)]
+pub(crate) fn half_towards(parent: &Level, e: u32, v: u32, degenerate: usize) -> usize {
+    let [a, b] = parent.edges[e as usize];
+    match a == b {
+        true => degenerate,
+        false => usize::from(a != v),
+    }
+}
+
+/// The place in face `f` of the corner that half `i` of its edge `e`
+/// reaches: the corner the edge leaves or the one it enters, whichever
+/// holds the half's end vertex (for a degenerate edge, the corner it
+/// leaves for its first half and the one it enters for its second).
+pub(crate) fn corner_of_half(parent: &Level, f: u32, e: u32, i: usize) -> usize {
+    let fe = parent.face_edge_row(f as usize);
+    let j = fe.iter().position(|&x| x == e).expect("edge of its face");
+    let [a, b] = parent.edges[e as usize];
+    let step = match a == b {
+        true => i,
+        false => usize::from(parent.face(f as usize)[j] != [a, b][i]),
+    };
+    (j + step) % fe.len()
+}
+
+/// Calls `visit(f, j)` for each face `f` at vertex `v`, in its row's order,
+/// with the vertex's place j in the face: a face listed k times at `v`
+/// (consecutively, as rows are built) gives its k places in order.
+#[inline(always)]
+pub(crate) fn for_each_corner(parent: &Level, v: usize, mut visit: impl FnMut(u32, usize)) {
+    let mut last: Option<(u32, usize)> = None;
+    for &f in parent.vertex_faces.row(v) {
+        let face = parent.face(f as usize);
+        let from = match last {
+            Some((g, j)) if g == f => j + 1,
+            _ => 0,
+        };
+        let j = from
+            + face[from..]
+                .iter()
+                .position(|&x| x as usize == v)
+                .expect("vertex of its face");
+        visit(f, j);
+        last = Some((f, j));
+    }
+}
+
+/// Calls `visit(e, k)` for each edge `e` at vertex `v`, in its row's order,
+/// with k = 1 for the second listing of an edge from `v` to itself (which
+/// its row lists twice, consecutively) and 0 otherwise.
+#[inline(always)]
+pub(crate) fn for_each_half(parent: &Level, v: usize, mut visit: impl FnMut(u32, usize)) {
+    let mut last = None;
+    for &e in parent.vertex_edges.row(v) {
+        visit(e, usize::from(last == Some(e)));
+        last = Some(e);
     }
 }
 

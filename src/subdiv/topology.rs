@@ -6,6 +6,17 @@
 //! met. Boundary edges (one face) and non-manifold edges (more than two
 //! faces, or two faces running along them the same way) are infinitely
 //! sharp; so are non-manifold vertices (see [`Level::new`]).
+//!
+//! A base face may list a vertex more than once (a quad collapsed into a
+//! triangle, `4 3 5 5`, as modelling tools make at poles), as OpenSubdiv's
+//! `Vtr::Level` allows (docs/opensubdiv-rules.md §9): a step from a vertex
+//! to itself is a degenerate edge of its own, made anew at every such
+//! step, and a face that would run along one edge twice gets a second
+//! edge between the same vertices; both kinds are non-manifold. So within
+//! a face the edges are always distinct, and the refined faces never
+//! repeat a vertex: only the base level has such faces and degenerate
+//! edges, while refined levels may hold several edges between one pair of
+//! vertices (the two halves of a degenerate edge).
 
 use std::collections::HashMap;
 use std::mem::MaybeUninit;
@@ -183,15 +194,17 @@ pub struct Level {
 }
 
 impl Level {
-    /// A level from faces (`offsets` into `indices`, at least 3 distinct
-    /// vertices each, all below `num_vertices`) with sharpness tags: edge
-    /// sharpness for vertex pairs that must be edges of the mesh, vertex
-    /// sharpness, and hole faces. Boundary and non-manifold edges and
-    /// non-manifold vertices are made infinitely sharp. A vertex is
-    /// non-manifold when its faces do not form one fan through manifold
-    /// edges, except a vertex on exactly two non-manifold edges with no
-    /// boundary edge and more faces than edges (a crease along a fin),
-    /// which keeps its crease rule.
+    /// A level from faces (`offsets` into `indices`, at least 3 vertices
+    /// each, all below `num_vertices`, repeats allowed as the module
+    /// documentation describes) with sharpness tags: edge sharpness for
+    /// vertex pairs that must be edges of the mesh (a pair joined by
+    /// several edges tags the first, as OpenSubdiv's `findEdge` does),
+    /// vertex sharpness, and hole faces. Boundary and non-manifold edges
+    /// and non-manifold vertices are made infinitely sharp. A vertex is
+    /// non-manifold when it is on a non-manifold edge or its faces do not
+    /// form one fan (see [`Level::orders_fan`]), except a vertex on exactly
+    /// two non-manifold edges with no boundary edge and more faces than
+    /// edges (a crease along a fin), which keeps its crease rule.
     pub fn new(
         num_vertices: usize,
         offsets: &[usize],
@@ -224,23 +237,14 @@ impl Level {
                     "face {f} uses vertex {v}, but there are {num_vertices}"
                 )));
             }
-            for (a, &v) in face.iter().enumerate() {
-                if face[a + 1..].contains(&v) {
-                    return Err(Error::invalid(format!("face {f} repeats vertex {v}")));
-                }
-            }
         }
         let faces = Rows {
             offsets: offsets.iter().map(|&o| o as u32).collect(),
             items: indices.to_vec(),
         };
         let mut level = Self::from_faces(num_vertices, faces, vec![false; nf]);
-        let mut lookup: HashMap<[u32; 2], u32> = HashMap::with_capacity(level.edges.len());
-        for (e, &[a, b]) in level.edges.iter().enumerate() {
-            lookup.insert([a.min(b), a.max(b)], e as u32);
-        }
         for &([a, b], s) in creases {
-            let e = lookup.get(&[a.min(b), a.max(b)]).ok_or_else(|| {
+            let e = level.find_edge(a, b).ok_or_else(|| {
                 Error::invalid(format!("crease ({a}, {b}) is not an edge of the mesh"))
             })?;
             if s.is_nan() || s < 0.0 {
@@ -248,7 +252,6 @@ impl Level {
                     "crease ({a}, {b}) has sharpness {s}"
                 )));
             }
-            let e = *e as usize;
             level.edge_sharpness[e] = level.edge_sharpness[e].max(s.min(INFINITELY_SHARP));
         }
         for &(v, s) in corners {
@@ -273,32 +276,69 @@ impl Level {
     /// The level of `faces` (already validated), edges numbered in the
     /// order faces first use them, incidences derived, boundary and
     /// non-manifold components sharpened.
+    ///
+    /// Edges are made as OpenSubdiv's `Level::completeTopologyFromFaceVertices`
+    /// makes them: a step `(a, b)` of a face reuses the first edge made
+    /// between a and b, unless a = b (a degenerate edge, always new) or
+    /// that edge's last face is this face (then a new edge between the same
+    /// vertices is made, and both are non-manifold); an edge reused by a
+    /// third face, or by a second face running along it the same way, is
+    /// non-manifold.
     pub(crate) fn from_faces(num_vertices: usize, faces: Rows, holes: Vec<bool>) -> Self {
-        let mut lookup: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.items.len());
+        // The first edge made between each pair, and each edge's last face.
+        let mut first: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.items.len());
         let mut edges: Vec<[u32; 2]> = Vec::new();
+        let mut last_face: Vec<u32> = Vec::new();
+        let mut face_count: Vec<u32> = Vec::new();
+        let mut marked: Vec<bool> = Vec::new();
         let mut face_edges = Vec::with_capacity(faces.items.len());
         for f in 0..faces.len() {
             let face = faces.row(f);
             for j in 0..face.len() {
                 let (a, b) = (face[j], face[(j + 1) % face.len()]);
-                let e = *lookup.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                    edges.push([a, b]);
-                    (edges.len() - 1) as u32
-                });
-                face_edges.push(e);
+                let key = (a.min(b), a.max(b));
+                let found = (a != b).then(|| first.get(&key)).flatten();
+                let e = match found.map(|&e| e as usize) {
+                    Some(e) if last_face[e] != f as u32 => {
+                        if face_count[e] > 1 || edges[e][0] == a {
+                            marked[e] = true;
+                        }
+                        e
+                    }
+                    again => {
+                        // A new edge: degenerate, the pair's first, or the
+                        // pair's second in this face (then both are marked).
+                        if let Some(e) = again {
+                            marked[e] = true;
+                        }
+                        first.entry(key).or_insert(edges.len() as u32);
+                        edges.push([a, b]);
+                        last_face.push(f as u32);
+                        face_count.push(0);
+                        marked.push(a == b || again.is_some());
+                        edges.len() - 1
+                    }
+                };
+                last_face[e] = f as u32;
+                face_count[e] += 1;
+                face_edges.push(e as u32);
             }
         }
-        Self::from_edges(num_vertices, faces, face_edges, edges, holes)
+        Self::from_edges(num_vertices, faces, face_edges, edges, holes, &marked)
     }
 
     /// The level of `faces` whose edges are known: `face_edges[k]` is the
-    /// edge from face vertex k to the next.
+    /// edge from face vertex k to the next (never one edge twice in a
+    /// face). `marked[e]` (or nothing, when `marked` is empty): edge e was
+    /// found non-manifold while the edges were made (see
+    /// [`Level::from_faces`]).
     pub(crate) fn from_edges(
         num_vertices: usize,
         faces: Rows,
         face_edges: Vec<u32>,
         edges: Vec<[u32; 2]>,
         holes: Vec<bool>,
+        marked: &[bool],
     ) -> Self {
         let nf = faces.len();
         let edge_faces = Rows::from_pairs(
@@ -331,15 +371,22 @@ impl Level {
             vertex_sharpness: vec![0.0; num_vertices],
             holes,
         };
-        let manifold: Vec<bool> = (0..level.edges.len())
-            .map(|e| level.is_manifold_interior_edge(e))
+        let non_manifold: Vec<bool> = (0..level.edges.len())
+            .map(|e| {
+                marked.get(e) == Some(&true)
+                    || level.edge_faces.row(e).len() >= 2 && !level.is_manifold_interior_edge(e)
+            })
             .collect();
-        level.edge_sharpness = manifold
-            .iter()
-            .map(|&m| if m { 0.0 } else { INFINITELY_SHARP })
+        level.edge_sharpness = (0..level.edges.len())
+            .map(
+                |e| match non_manifold[e] || level.edge_faces.row(e).len() < 2 {
+                    true => INFINITELY_SHARP,
+                    false => 0.0,
+                },
+            )
             .collect();
         for v in 0..num_vertices {
-            if level.is_non_manifold_vertex(v, &manifold) {
+            if level.is_non_manifold_vertex(v, &non_manifold) {
                 level.vertex_sharpness[v] = INFINITELY_SHARP;
             }
         }
@@ -353,65 +400,125 @@ impl Level {
         if faces.len() != 2 {
             return false;
         }
-        let [a, b] = self.edges[e];
+        // The edge's place in a face (unique there) says which way the face
+        // runs along it, even where the face repeats a vertex.
         let forward = |f: u32| {
-            let face = self.faces.row(f as usize);
-            let j = face
+            let f = f as usize;
+            let j = self
+                .face_edge_row(f)
                 .iter()
-                .position(|&v| v == a)
-                .expect("edge vertex in face");
-            face[(j + 1) % face.len()] == b
+                .position(|&x| x as usize == e)
+                .expect("edge of its face");
+            self.faces.row(f)[j] == self.edges[e][0]
         };
         forward(faces[0]) != forward(faces[1])
     }
 
-    /// Whether the faces around vertex `v` fail to form one fan (see
-    /// [`Level::new`]).
-    /// `manifold[e]`: whether edge e is a manifold interior edge.
-    fn is_non_manifold_vertex(&self, v: usize, manifold: &[bool]) -> bool {
+    /// The first edge made between `a` and `b` (OpenSubdiv's
+    /// `Level::findEdge`), if any; `a = b` finds a degenerate edge.
+    pub(crate) fn find_edge(&self, a: u32, b: u32) -> Option<usize> {
+        if a as usize >= self.num_vertices || b as usize >= self.num_vertices {
+            return None;
+        }
+        self.vertex_edges
+            .row(a as usize)
+            .iter()
+            .map(|&e| e as usize)
+            .find(|&e| {
+                let [x, y] = self.edges[e];
+                (x, y) == (a, b) || (x, y) == (b, a)
+            })
+    }
+
+    /// Whether vertex `v` is non-manifold and made infinitely sharp (see
+    /// [`Level::new`]); `non_manifold[e]`: whether edge e is.
+    fn is_non_manifold_vertex(&self, v: usize, non_manifold: &[bool]) -> bool {
         let edges = self.vertex_edges.row(v);
         let faces = self.vertex_faces.row(v);
         if faces.is_empty() {
             return false;
         }
-        let non_manifold = edges
-            .iter()
-            .filter(|&&e| self.edge_faces.row(e as usize).len() >= 2 && !manifold[e as usize])
-            .count();
+        // Counted over the vertex's edge list, where a degenerate edge is
+        // listed twice (once per end).
+        let tagged = edges.iter().filter(|&&e| non_manifold[e as usize]).count();
         let boundary = edges
             .iter()
-            .filter(|&&e| self.edge_faces.row(e as usize).len() == 1)
+            .filter(|&&e| self.edge_faces.row(e as usize).len() < 2)
             .count();
-        if non_manifold > 0 {
-            return !(non_manifold == 2 && boundary == 0 && faces.len() > edges.len());
+        let fin = tagged == 2 && boundary == 0 && faces.len() > edges.len();
+        (tagged > 0 || !self.orders_fan(v)) && !fin
+    }
+
+    /// Whether the faces and edges around vertex `v` (on no non-manifold
+    /// edge) can be ordered as one fan, walked the way OpenSubdiv's
+    /// `Level::orderVertexFacesAndEdges` walks them: from the first face
+    /// (interior vertex) or from a boundary edge that leaves `v` in its
+    /// face (else the last boundary edge), across the edge that enters `v`
+    /// in the current face to its other face, until every edge is met; a
+    /// vertex listed twice by a face is found at its first place in the
+    /// face where the walk starts, and at the place of the edge crossed
+    /// elsewhere.
+    fn orders_fan(&self, v: usize) -> bool {
+        let edges = self.vertex_edges.row(v);
+        let faces = self.vertex_faces.row(v);
+        let (ne, nf) = (edges.len(), faces.len());
+        if nf == 0 || ne < 2 || ne > nf + 1 {
+            return false;
         }
-        if boundary != 0 && boundary != 2 {
-            return true;
-        }
-        // One fan: the faces are connected through the vertex's manifold
-        // edges.
-        let mut reached = vec![false; faces.len()];
-        let mut stack = vec![0usize];
-        reached[0] = true;
-        while let Some(i) = stack.pop() {
+        let place_of_vertex = |f: u32| {
+            self.faces
+                .row(f as usize)
+                .iter()
+                .position(|&x| x as usize == v)
+                .expect("vertex of its face")
+        };
+        let (mut face, mut place, mut edge) = if ne == nf {
+            let f = faces[0];
+            let j = place_of_vertex(f);
+            (f, j, self.face_edge_row(f as usize)[j])
+        } else {
+            let mut start = None;
             for &e in edges {
-                let around = self.edge_faces.row(e as usize);
-                if around.len() == 2 && around.contains(&faces[i]) {
-                    let other = if around[0] == faces[i] {
-                        around[1]
-                    } else {
-                        around[0]
-                    };
-                    if let Some(k) = faces.iter().position(|&f| f == other) {
-                        if !reached[k] {
-                            reached[k] = true;
-                            stack.push(k);
-                        }
+                if let &[f] = self.edge_faces.row(e as usize) {
+                    let j = place_of_vertex(f);
+                    start = Some((f, j, e));
+                    if self.face_edge_row(f as usize)[j] == e {
+                        break;
                     }
                 }
             }
+            match start {
+                Some(s) => s,
+                None => return false,
+            }
+        };
+        let first = edge;
+        let (mut edges_met, mut faces_met) = (1, 1);
+        while edges_met < ne {
+            let fe = self.face_edge_row(face as usize);
+            let next = fe[(place + fe.len() - 1) % fe.len()];
+            if next == edge || next == first {
+                return false;
+            }
+            edges_met += 1;
+            if faces_met < nf {
+                let around = self.edge_faces.row(next as usize);
+                match around {
+                    [] => return false,
+                    &[f] if f == face => return false,
+                    _ => {}
+                }
+                face = around[usize::from(around[0] == face)];
+                place = self
+                    .face_edge_row(face as usize)
+                    .iter()
+                    .position(|&x| x == next)
+                    .expect("edge of its face");
+                faces_met += 1;
+            }
+            edge = next;
         }
-        reached.iter().any(|&r| !r)
+        true
     }
 
     pub fn num_vertices(&self) -> usize {
@@ -538,6 +645,7 @@ impl Level {
             self.face_edges.clone(),
             self.edges.clone(),
             self.holes.clone(),
+            &[],
         );
         for (s, &c) in general.edge_sharpness.iter_mut().zip(&self.edge_sharpness) {
             *s = s.max(c);

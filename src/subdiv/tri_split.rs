@@ -10,13 +10,17 @@
 //! triangle's edges by face (3f + j runs from E(e_j) to E(e_{j−1})), then
 //! both halves of each edge (towards its first, then its second vertex).
 //! Incidence lists are ordered by index, as [`Level::from_edges`] orders
-//! them.
+//! them. A base triangle that lists a vertex twice is split as
+//! `quad_split` describes for such faces.
 
 use rayon::prelude::*;
 
 use super::crease::Creasing;
-use super::quad_split::{child_edge_face_offsets, child_sharpness, half_edge, ChildFaces};
-use super::topology::{collected, filled, flat, written_rows, Level, RowWriter, Rows};
+use super::quad_split::{
+    child_edge_face_offsets, child_sharpness, corner_of_half, for_each_half, half_edge,
+    half_towards, ChildFaces,
+};
+use super::topology::{collected, filled, flat, written_rows, Level, Rows};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
@@ -27,14 +31,11 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     );
     let interior = 3 * nf;
     let efo = &parent.edge_faces.offsets;
-    // The child of edge `e` next to its end `v`.
-    let half = |e: u32, v: u32| {
-        (interior + 2 * e as usize + usize::from(parent.edges[e as usize][0] != v)) as u32
-    };
-    // The place of `v` in triangle `f`.
-    let corner = |f: u32, v: u32| {
-        let t = triangle(parent, f as usize);
-        (1 + usize::from(t[2] == v) - usize::from(t[0] == v)) as u32
+    // The child of edge `e` next to its end `v`; `degenerate` (0 or 1):
+    // which half, should the edge join `v` to itself (0 at the corner it
+    // leaves, 1 at the one it enters).
+    let half = |e: u32, v: u32, degenerate: usize| {
+        (interior + 2 * e as usize + half_towards(parent, e, v, degenerate)) as u32
     };
     // The place of edge `e` in triangle `f`.
     let place = |f: u32, e: u32| {
@@ -47,15 +48,15 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         let fe = triangle_edges(parent, f);
         let i = (3 * f) as u32;
         [
-            half(fe[0], t[0]),
+            half(fe[0], t[0], 0),
             i,
-            half(fe[2], t[0]),
-            half(fe[0], t[1]),
-            half(fe[1], t[1]),
+            half(fe[2], t[0], 1),
+            half(fe[0], t[1], 1),
+            half(fe[1], t[1], 0),
             i + 1,
             i + 2,
-            half(fe[1], t[2]),
-            half(fe[2], t[2]),
+            half(fe[1], t[2], 1),
+            half(fe[2], t[2], 0),
             i + 2,
             i,
             i + 1,
@@ -85,7 +86,11 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             out.push((4 * (k / 3) + k % 3) as u32);
             out.push((4 * (k / 3) + 3) as u32);
         }
-        Some(h) => half_edge_faces(parent, h, out, |f, v| 4 * f + corner(f, v)),
+        Some(h) => {
+            for &f in parent.edge_faces.row(h / 2) {
+                out.push(4 * f + corner_of_half(parent, f, (h / 2) as u32, h % 2) as u32);
+            }
+        }
     });
     let edge_faces = Rows {
         offsets: ef_offsets,
@@ -103,11 +108,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             .map(|e| ve_total + 2 * efo[e] + 2 * e as u32),
     );
     let ve = written_rows(&ve_offsets, 1, |r, out| match r.checked_sub(nv) {
-        None => {
-            for &e in parent.vertex_edges.row(r) {
-                out.push(half(e, r as u32));
-            }
-        }
+        None => for_each_half(parent, r, |e, k| out.push(half(e, r as u32, k))),
         Some(e) => {
             for &f in parent.edge_faces.row(e) {
                 let j = place(f, e as u32);
@@ -136,21 +137,6 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         edge_sharpness,
         vertex_sharpness,
         holes,
-    }
-}
-
-/// Writes the faces of half `h` of the parent's edges (see [`half_edge`]):
-/// the child at that end of each of its parent edge's faces, `child(f, v)`
-/// being face f's child at its corner v.
-fn half_edge_faces(
-    parent: &Level,
-    h: usize,
-    out: &mut RowWriter<u32>,
-    child: impl Fn(u32, u32) -> u32,
-) {
-    let (e, v) = (h / 2, parent.edges[h / 2][h % 2]);
-    for &f in parent.edge_faces.row(e) {
-        out.push(child(f, v));
     }
 }
 
