@@ -37,7 +37,7 @@ use crate::{Error, Result};
 
 pub use hex::{read_hex_tags, read_hex_vtk, write_hex_boundary_obj, write_hex_vtk};
 pub use points::read_points;
-pub use surface::{read_surface, write_surface};
+pub use surface::{read_surface, read_surface_polygons, write_surface};
 
 /// Byte order of multi-byte samples in a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -28,12 +28,14 @@ const GRAIN: usize = 2048;
 /// scheme. Named per-vertex attributes are refined with the same weights;
 /// normals are dropped.
 ///
-/// Errors (`InvalidArgument`): a face that is not a triangle; an edge used
+/// Errors (`InvalidArgument`): a face that is not a triangle or lists a
+/// vertex twice; an edge used
 /// twice in one direction (inconsistent orientation) or by three faces or
 /// more; a vertex whose faces do not form one fan (non-manifold vertex);
 /// an interior vertex of valence below 3; more than 2³² − 1 vertices or
 /// half-edges in the result (checked before refining).
 pub fn butterfly(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
+    mesh.reject_repeated_vertices("the butterfly scheme")?;
     let mut tris = Vec::with_capacity(mesh.num_faces());
     for (f, face) in mesh.faces().enumerate() {
         match face {

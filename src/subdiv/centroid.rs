@@ -28,10 +28,12 @@ use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
 /// Subdivides `mesh` `levels` times by bilinear subdivision and centroid
-/// smoothing (module documentation). Errors (`InvalidArgument`): an edge
-/// used by more than two faces, and what [`Refiner::catmark`] rejects (more
+/// smoothing (module documentation). Errors (`InvalidArgument`): a face
+/// that lists a vertex twice, an edge used by more than two faces, and
+/// what [`Refiner::catmark`] rejects (more
 /// than 2³² − 1 vertices or indices).
 pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
+    mesh.reject_repeated_vertices("centroid subdivision")?;
     let edges = mesh.edges();
     if let Some(e) = (0..edges.len()).find(|&e| edges.uses(e).len() > 2) {
         let [a, b] = edges.edge(e);

@@ -25,13 +25,15 @@ use crate::{Error, Result};
 /// The feature creases and corners of `mesh` for a dihedral-angle
 /// threshold in degrees (module documentation), creases ordered by their
 /// (smaller, larger) vertex pair and corners by vertex. Errors
-/// (`InvalidArgument`): a threshold that is not a number in [0, 180].
+/// (`InvalidArgument`): a threshold that is not a number in [0, 180]; a
+/// face that lists a vertex twice.
 pub fn tag_features(mesh: &SurfaceMesh, angle_degrees: f64) -> Result<Tags> {
     if !(0.0..=180.0).contains(&angle_degrees) {
         return Err(Error::invalid(format!(
             "feature angle {angle_degrees} degrees: expected a number in [0, 180]"
         )));
     }
+    mesh.reject_repeated_vertices("feature tagging")?;
     let p = mesh.positions();
     let normals: Vec<[f64; 3]> = mesh.faces().map(|f| newell(f, p)).collect();
     let edges = mesh.edges();

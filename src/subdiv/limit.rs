@@ -649,6 +649,7 @@ fn first_faces(refiner: &Refiner, l: usize) -> Vec<u32> {
 /// OpenSubdiv 3.5 overruns its mask buffer: a crease vertex with more faces
 /// than the level's max valence gets the intended first tangent here.
 pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+    refiner.level(0).reject_repeated_vertices("the limit")?;
     if refiner.is_loop() {
         return Err(Error::invalid(
             "Catmull-Clark limit of a Loop refiner: use limit_stencils_loop",
@@ -777,6 +778,7 @@ pub fn limit_stencils_loop(level: &Level, boundary: Boundary) -> Result<LimitSte
 /// them at that level: rings and tangent pairs start where
 /// `Vtr::TriRefinement` orders each vertex's faces and edges.
 pub fn limit_stencils_loop_refined(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+    refiner.level(0).reject_repeated_vertices("the limit")?;
     if !refiner.is_loop() {
         return Err(Error::invalid(
             "Loop limit of a Catmull-Clark refiner: use limit_stencils_catmark",
@@ -815,6 +817,7 @@ fn loop_stencils(
     sharpness: impl Fn(u32) -> f32 + Sync,
     unordered: impl Fn(u32) -> Option<Unordered> + Sync,
 ) -> Result<LimitStencils> {
+    level.reject_repeated_vertices("the limit")?;
     if let Some(f) = (0..level.num_faces()).find(|&f| level.face(f).len() != 3) {
         return Err(Error::invalid(format!(
             "Loop limit: face {f} has {} vertices, not 3",
@@ -1080,6 +1083,7 @@ impl LimitEvaluator {
         components: usize,
     ) -> Result<Self> {
         let level = base.level(0);
+        level.reject_repeated_vertices("limit evaluation")?;
         let mut ptex_offsets = Vec::with_capacity(level.num_faces() + 1);
         ptex_offsets.push(0u32);
         for f in 0..level.num_faces() {

@@ -184,6 +184,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         edge_sharpness,
         vertex_sharpness,
         holes,
+        fan_ordered: Vec::new(),
     }
 }
 
@@ -215,22 +216,30 @@ pub(crate) fn corner_of_half(parent: &Level, f: u32, e: u32, i: usize) -> usize 
 }
 
 /// Calls `visit(f, j)` for each face `f` at vertex `v`, in its row's order,
-/// with the vertex's place j in the face: a face listed k times at `v`
-/// (consecutively, as rows are built) gives its k places in order.
+/// with the vertex's place j in the face, as OpenSubdiv's local indices
+/// give it: a face listed k times at `v` (consecutively, as rows are
+/// built) gives its k places in order, unless OpenSubdiv ordered the
+/// vertex's faces as a fan (see `Level::fan_ordered`), which parts the
+/// listings so that each finds the first place.
 #[inline(always)]
 pub(crate) fn for_each_corner(parent: &Level, v: usize, mut visit: impl FnMut(u32, usize)) {
     let mut last: Option<(u32, usize)> = None;
+    let first_only = || parent.fan_ordered.get(v) == Some(&true);
+    let place = |face: &[u32], from: usize| {
+        face[from..]
+            .iter()
+            .position(|&x| x as usize == v)
+            .map(|j| from + j)
+    };
     for &f in parent.vertex_faces.row(v) {
         let face = parent.face(f as usize);
-        let from = match last {
-            Some((g, j)) if g == f => j + 1,
-            _ => 0,
+        let again = match last {
+            Some((g, j)) if g == f && !first_only() => place(face, j + 1),
+            _ => None,
         };
-        let j = from
-            + face[from..]
-                .iter()
-                .position(|&x| x as usize == v)
-                .expect("vertex of its face");
+        let j = again
+            .or_else(|| place(face, 0))
+            .expect("vertex of its face");
         visit(f, j);
         last = Some((f, j));
     }

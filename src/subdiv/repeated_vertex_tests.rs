@@ -75,6 +75,11 @@ fn base_edges_and_tags_match_opensubdiv() {
     let l = base(5, &[&[0, 1, 2, 0, 3, 4]]);
     assert_eq!(l.num_edges(), 6);
     assert_eq!(sharp_vertices(&l), [0]);
+    // A closed pillow: that hexagon and two triangles filling its gaps make
+    // vertex 0's faces one fan, through the hexagon twice: 0 stays smooth.
+    let l = base(5, &[&[0, 1, 2, 0, 3, 4], &[0, 2, 1], &[0, 4, 3]]);
+    assert_eq!(sharp_edges(&l), [] as [usize; 0]);
+    assert_eq!(sharp_vertices(&l), [] as [usize; 0]);
     // A wrap-around repeat, f 3 0 1 3, and a face of one vertex.
     let l = base(4, &[&[3, 0, 1, 3]]);
     assert_eq!(edges(&l), [[3, 0], [0, 1], [1, 3], [3, 3]]);
@@ -293,4 +298,23 @@ fn derived_child_topology_matches_the_general_construction() {
 
 fn surface_repeat(face: &[u32]) -> Option<u32> {
     crate::surface::repeated_vertex(face)
+}
+
+/// The pillow (a hexagon listing its centre twice, two triangles filling
+/// its gaps): OpenSubdiv orders the centre's faces as a fan, the hexagon's
+/// two listings parted, so both find the centre's first place there; its
+/// child's faces are the hexagon's first corner twice (OpenSubdiv's
+/// `GetVertexFaces` at level 1: 0, 9, 0, 6), never its fourth (3).
+#[test]
+fn fan_through_one_face_twice_follows_opensubdiv() {
+    let (offsets, indices) = flat(&[&[0, 1, 2, 0, 3, 4], &[0, 2, 1], &[0, 4, 3]]);
+    let options = CatmarkOptions::default();
+    let r = Refiner::catmark(5, &offsets, &indices, &Tags::default(), &options, 2).unwrap();
+    assert_eq!(r.level(0).fan_ordered, [true; 5]);
+    assert_eq!(r.level(1).vertex_faces.row(0), [0, 0, 6, 9]);
+    // Where the face is not a fan (alone, vertex 0 on four boundary
+    // edges) its two listings give its two corners.
+    let (offsets, indices) = flat(&[&[0, 1, 2, 0, 3, 4]]);
+    let r = Refiner::catmark(5, &offsets, &indices, &Tags::default(), &options, 1).unwrap();
+    assert_eq!(r.level(1).vertex_faces.row(0), [0, 3]);
 }

@@ -26,7 +26,7 @@
 use std::path::Path;
 
 use super::{Boundary, CatmarkOptions, Creasing, Tags, TriangleRule, INFINITELY_SHARP};
-use crate::io::surface::obj::{read_obj_tagged, write_obj_tagged};
+use crate::io::surface::obj::{read_obj_polygons_tagged, write_obj_tagged};
 use crate::surface::{EdgeTable, SurfaceMesh};
 use crate::{Error, Result};
 
@@ -73,12 +73,14 @@ fn is_obj(path: &Path) -> bool {
 }
 
 /// Reads a shape: an OBJ file with its `t` tags (module documentation), or
-/// any other surface format `io::read_surface` reads, without tags.
+/// any other surface format `io::read_surface_polygons` reads, without
+/// tags. OBJ and OFF faces may list a vertex more than once (a quad
+/// collapsed into a triangle, `f 4 3 5 5`), as OpenSubdiv's shapes do.
 pub fn read_shape(path: &Path) -> Result<SubdivShape> {
     if !is_obj(path) {
-        return crate::io::read_surface(path).map(SubdivShape::new);
+        return crate::io::read_surface_polygons(path).map(SubdivShape::new);
     }
-    let (mesh, records) = read_obj_tagged(path)?;
+    let (mesh, records) = read_obj_polygons_tagged(path)?;
     let mut shape = SubdivShape::new(mesh);
     let edges = shape.mesh.edges();
     for (line, fields) in &records {

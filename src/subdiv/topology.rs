@@ -191,6 +191,14 @@ pub struct Level {
     pub(crate) edge_sharpness: Vec<f32>,
     pub(crate) vertex_sharpness: Vec<f32>,
     pub(crate) holes: Vec<bool>,
+    /// On a base level, per vertex: whether OpenSubdiv orders the vertex's
+    /// faces and edges as a fan (it is on no non-manifold edge and
+    /// [`Level::orders_fan`] holds). Such a vertex finds itself at its
+    /// first place in each of its faces, even in one that lists it twice
+    /// (OpenSubdiv's `populateLocalIndices` after the faces are reordered);
+    /// the split follows it. Empty on refined levels, whose faces never list
+    /// a vertex twice.
+    pub(crate) fan_ordered: Vec<bool>,
 }
 
 impl Level {
@@ -370,6 +378,7 @@ impl Level {
             edge_sharpness: Vec::new(),
             vertex_sharpness: vec![0.0; num_vertices],
             holes,
+            fan_ordered: Vec::new(),
         };
         let non_manifold: Vec<bool> = (0..level.edges.len())
             .map(|e| {
@@ -385,10 +394,17 @@ impl Level {
                 },
             )
             .collect();
-        for v in 0..num_vertices {
-            if level.is_non_manifold_vertex(v, &non_manifold) {
+        let mut fan_ordered = vec![false; num_vertices];
+        for (v, ordered) in fan_ordered.iter_mut().enumerate() {
+            let (tagged, sharpen) = level.non_manifold_vertex(v, &non_manifold);
+            if sharpen {
                 level.vertex_sharpness[v] = INFINITELY_SHARP;
             }
+            *ordered = !tagged;
+        }
+        // Only a base level (with marks from its construction) keeps them.
+        if !marked.is_empty() {
+            level.fan_ordered = fan_ordered;
         }
         level
     }
@@ -430,13 +446,14 @@ impl Level {
             })
     }
 
-    /// Whether vertex `v` is non-manifold and made infinitely sharp (see
-    /// [`Level::new`]); `non_manifold[e]`: whether edge e is.
-    fn is_non_manifold_vertex(&self, v: usize, non_manifold: &[bool]) -> bool {
+    /// Whether vertex `v` is non-manifold, and whether it is made
+    /// infinitely sharp (see [`Level::new`]); `non_manifold[e]`: whether
+    /// edge e is. A vertex without faces is neither.
+    fn non_manifold_vertex(&self, v: usize, non_manifold: &[bool]) -> (bool, bool) {
         let edges = self.vertex_edges.row(v);
         let faces = self.vertex_faces.row(v);
         if faces.is_empty() {
-            return false;
+            return (false, false);
         }
         // Counted over the vertex's edge list, where a degenerate edge is
         // listed twice (once per end).
@@ -446,7 +463,8 @@ impl Level {
             .filter(|&&e| self.edge_faces.row(e as usize).len() < 2)
             .count();
         let fin = tagged == 2 && boundary == 0 && faces.len() > edges.len();
-        (tagged > 0 || !self.orders_fan(v)) && !fin
+        let non_manifold = tagged > 0 || !self.orders_fan(v);
+        (non_manifold, non_manifold && !fin)
     }
 
     /// Whether the faces and edges around vertex `v` (on no non-manifold
@@ -564,6 +582,20 @@ impl Level {
 
     pub fn vertex_sharpness(&self, v: usize) -> f32 {
         self.vertex_sharpness[v]
+    }
+
+    /// An error naming the first face that lists a vertex more than once,
+    /// for an operation (`what`) that does not read such faces.
+    pub(crate) fn reject_repeated_vertices(&self, what: &str) -> Result<()> {
+        let found = (0..self.num_faces())
+            .find_map(|f| crate::surface::repeated_vertex(self.face(f)).map(|v| (f, v)));
+        match found {
+            Some((f, v)) => Err(Error::invalid(format!(
+                "face {f} {:?} repeats vertex {v}: {what} needs faces of distinct vertices",
+                self.face(f)
+            ))),
+            None => Ok(()),
+        }
     }
 
     /// The faces and their offsets with holes left out, for output.

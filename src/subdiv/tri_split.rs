@@ -137,6 +137,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         edge_sharpness,
         vertex_sharpness,
         holes,
+        fan_ordered: Vec::new(),
     }
 }
 

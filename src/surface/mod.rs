@@ -55,6 +55,55 @@ impl SurfaceMesh {
         offsets: Vec<usize>,
         indices: Vec<u32>,
     ) -> Result<Self> {
+        Self::checked(positions, offsets, indices, true)
+    }
+
+    /// A mesh as [`SurfaceMesh::from_parts`] makes it, except that a face
+    /// may list a vertex more than once: a quad collapsed into a triangle
+    /// (`4 3 5 5`) as modelling tools write them at poles and cone tips, a
+    /// face stepping back along an edge, or one of a single vertex. Only
+    /// Catmull–Clark and Loop refinement (`subdiv::Refiner`) give such faces
+    /// a meaning (OpenSubdiv's); the other subdivision schemes and
+    /// `subdiv::tag_features` reject them, and other operations read them
+    /// as the polygons they list. [`SurfaceMesh::repeated_vertex_face`]
+    /// finds them.
+    pub fn from_polygons(
+        positions: Vec<[f64; 3]>,
+        offsets: Vec<usize>,
+        indices: Vec<u32>,
+    ) -> Result<Self> {
+        Self::checked(positions, offsets, indices, false)
+    }
+
+    /// The first face that lists a vertex more than once, with that vertex
+    /// (only a mesh made by [`SurfaceMesh::from_polygons`] has one).
+    pub fn repeated_vertex_face(&self) -> Option<(usize, u32)> {
+        self.faces()
+            .enumerate()
+            .find_map(|(f, face)| repeated_vertex(face).map(|v| (f, v)))
+    }
+
+    /// An error naming the first face that lists a vertex more than once,
+    /// for an operation (`what`) that cannot read such faces.
+    pub fn reject_repeated_vertices(&self, what: &str) -> Result<()> {
+        match self.repeated_vertex_face() {
+            Some((f, v)) => Err(Error::invalid(format!(
+                "face {f} {:?} repeats vertex {v}: {what} needs faces of distinct vertices \
+                 (Catmull–Clark and Loop refine such faces)",
+                self.face(f)
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    /// [`SurfaceMesh::from_parts`], with repeated vertices in a face an
+    /// error when `distinct`.
+    fn checked(
+        positions: Vec<[f64; 3]>,
+        offsets: Vec<usize>,
+        indices: Vec<u32>,
+        distinct: bool,
+    ) -> Result<Self> {
         check_finite("vertex", "position", &positions)?;
         if offsets.first() != Some(&0) || offsets.last() != Some(&indices.len()) {
             return Err(Error::invalid(format!(
@@ -78,7 +127,7 @@ impl SurfaceMesh {
                     "face {i} {face:?} refers to vertex {v}, but the mesh has {n} vertices"
                 )));
             }
-            if let Some(v) = repeated_vertex(face) {
+            if let Some(v) = repeated_vertex(face).filter(|_| distinct) {
                 return Err(Error::invalid(format!(
                     "face {i} {face:?} repeats vertex {v}"
                 )));

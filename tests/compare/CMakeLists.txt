@@ -355,6 +355,24 @@ else()
   add_test(NAME compare_osd_catmark COMMAND skip_missing "compare_osd_catmark needs OpenSubdiv")
 endif()
 set_tests_properties(compare_osd_catmark PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+# (m2) Faces that list a vertex more than once (quads collapsed into
+# triangles at a pole, steps back along an edge, one-vertex faces):
+# tsr_subdivide_catmark and tsr_subdivide_loop against OpenSubdiv's Far
+# under all three boundary rules, levels 1-3: same vertex numbering,
+# positions within 1e-12 of the bounding-box diagonal, same faces.
+# Skipped (exit 77) without OpenSubdiv (libosd-dev).
+if(OPENSUBDIV_FOUND)
+  tessera_cxx_test(compare_osd_repeated compare_osd_repeated.cpp)
+  target_include_directories(compare_osd_repeated PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(compare_osd_repeated PRIVATE Tessera::tessera ${OPENSUBDIV_CPU_LIBRARY})
+  add_test(NAME compare_osd_repeated COMMAND compare_osd_repeated)
+else()
+  if(NOT TARGET skip_missing)
+    tessera_c_test(skip_missing skip_missing.c)
+  endif()
+  add_test(NAME compare_osd_repeated COMMAND skip_missing "compare_osd_repeated needs OpenSubdiv")
+endif()
+set_tests_properties(compare_osd_repeated PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 tessera_c_test(subdiv_error_paths subdiv_error_paths.c)
 target_link_libraries(subdiv_error_paths PRIVATE Tessera::tessera m)
 add_test(NAME subdiv_error_paths COMMAND subdiv_error_paths)

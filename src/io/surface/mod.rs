@@ -43,6 +43,18 @@ pub fn read_surface(path: &Path) -> Result<SurfaceMesh> {
     }
 }
 
+/// Reads a surface mesh as [`read_surface`] does, except that OBJ and OFF
+/// faces may list a vertex more than once (see
+/// [`SurfaceMesh::from_polygons`]); the other formats are read as by
+/// [`read_surface`].
+pub fn read_surface_polygons(path: &Path) -> Result<SurfaceMesh> {
+    match extension(path).as_deref() {
+        Some("obj") => obj::read_obj_polygons_tagged(path).map(|(mesh, _)| mesh),
+        Some("off") => off::read_off_polygons(path),
+        _ => read_surface(path),
+    }
+}
+
 /// Writes a surface mesh, choosing the format by extension: OBJ, binary
 /// PLY, OFF, ASCII VTK `POLYDATA` or binary STL. What each format drops
 /// (attributes, normals) is in its module documentation.
@@ -70,11 +82,23 @@ fn unknown(path: &Path) -> Error {
 pub(crate) struct Faces {
     offsets: Vec<usize>,
     indices: Vec<u32>,
+    /// Whether a face may list a vertex more than once (see
+    /// [`SurfaceMesh::from_polygons`]).
+    repeats: bool,
 }
 
 impl Faces {
+    /// Faces that may list a vertex more than once when `repeats`.
+    pub fn new(repeats: bool) -> Self {
+        Faces {
+            repeats,
+            ..Faces::default()
+        }
+    }
+
     /// Appends `face`, whose indices must be below `n`; `Err` says what is
-    /// wrong with it (too few vertices, an index out of range, a repeat).
+    /// wrong with it (too few vertices, an index out of range, a repeat
+    /// unless allowed).
     pub fn push(&mut self, face: &[u32], n: usize) -> std::result::Result<(), String> {
         if face.len() < 3 {
             return Err(format!(
@@ -87,7 +111,7 @@ impl Faces {
                 "vertex index {v} is out of range (there are {n} vertices)"
             ));
         }
-        if let Some(v) = repeated_vertex(face) {
+        if let Some(v) = repeated_vertex(face).filter(|_| !self.repeats) {
             return Err(format!("the face repeats vertex {v}"));
         }
         if self.offsets.is_empty() {
@@ -104,7 +128,11 @@ impl Faces {
         if self.offsets.is_empty() {
             self.offsets.push(0);
         }
-        SurfaceMesh::from_parts(positions, self.offsets, self.indices).map_err(|e| in_file(path, e))
+        match self.repeats {
+            true => SurfaceMesh::from_polygons(positions, self.offsets, self.indices),
+            false => SurfaceMesh::from_parts(positions, self.offsets, self.indices),
+        }
+        .map_err(|e| in_file(path, e))
     }
 }
 

@@ -38,6 +38,18 @@ pub type TagRecord = (usize, Vec<String>);
 /// Reads an OBJ file as [`read_obj`] does, also returning its `t` records
 /// in file order, uninterpreted.
 pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
+    read_obj_with(path, false)
+}
+
+/// Reads an OBJ file as [`read_obj_tagged`] does, except that a face may
+/// list a vertex more than once (see `SurfaceMesh::from_polygons`), as in
+/// the subdivision shapes OpenSubdiv refines.
+pub fn read_obj_polygons_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
+    read_obj_with(path, true)
+}
+
+/// [`read_obj_tagged`], faces listing a vertex twice allowed when `repeats`.
+fn read_obj_with(path: &Path, repeats: bool) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
     let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
     let mut t = Tokens::new(&bytes, 1);
     let mut positions = Vec::new();
@@ -70,7 +82,7 @@ pub fn read_obj_tagged(path: &Path) -> Result<(SurfaceMesh, Vec<TagRecord>)> {
         }
     }
     let n = positions.len();
-    let mut out = Faces::default();
+    let mut out = Faces::new(repeats);
     let mut vertex_normals: Vec<Option<u32>> = vec![None; n];
     let mut keep_normals = true;
     let mut face = Vec::new();

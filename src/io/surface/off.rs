@@ -18,6 +18,17 @@ use crate::{Error, Result};
 
 /// Reads an OFF file; see the module documentation.
 pub fn read_off(path: &Path) -> Result<SurfaceMesh> {
+    read_off_with(path, false)
+}
+
+/// Reads an OFF file as [`read_off`] does, except that a face may list a
+/// vertex more than once (see `SurfaceMesh::from_polygons`).
+pub fn read_off_polygons(path: &Path) -> Result<SurfaceMesh> {
+    read_off_with(path, true)
+}
+
+/// [`read_off`], faces listing a vertex twice allowed when `repeats`.
+fn read_off_with(path: &Path, repeats: bool) -> Result<SurfaceMesh> {
     let bytes = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
     let mut t = Tokens::new(&bytes, 1);
     // Non-blank, comment-stripped lines with their numbers.
@@ -94,7 +105,7 @@ pub fn read_off(path: &Path) -> Result<SurfaceMesh> {
         }
         positions.push(p);
     }
-    let mut faces = Faces::default();
+    let mut faces = Faces::new(repeats);
     let mut face = Vec::new();
     for i in 0..nf {
         let Some((line, text)) = lines.next() else {
