@@ -2661,8 +2661,12 @@ void tsr_subdiv_refiner_free(struct tsr_subdiv_refiner *refiner);
  *
  * - `positions`: 3·`n_vertices` doubles (finite).
  * - `offsets`: `n_faces + 1` entries from 0: face f is
- *   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 distinct
- *   vertices, counter-clockwise seen from outside).
+ *   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 vertices,
+ *   counter-clockwise seen from outside). A face may list a vertex more
+ *   than once (a quad collapsed into a triangle, 4 3 5 5): it is refined
+ *   as OpenSubdiv's Far refines it (a step from a vertex to itself is an
+ *   infinitely sharp edge of its own and the vertex a sharp corner;
+ *   docs/opensubdiv-rules.md §9).
  * - `tags`, `options`: may be NULL (no creases, corners or holes; the
  *   defaults).
  *

@@ -261,10 +261,10 @@ fn bad_input_is_refused() {
         Refiner::catmark(8, &[0, 2], &[0, 1], &none, &opts, 1).is_err(),
         "2-gon"
     );
-    assert!(
-        Refiner::catmark(8, &[0, 3], &[0, 1, 1], &none, &opts, 1).is_err(),
-        "repeated vertex"
-    );
+    // A face listing a vertex twice is refined (as OpenSubdiv refines it),
+    // not refused: one triangle 0 1 1 gives 3 + 1 + 3 vertices.
+    let r = Refiner::catmark(8, &[0, 3], &[0, 1, 1], &none, &opts, 1).unwrap();
+    assert_eq!((r.num_vertices(1), r.num_faces(1)), (8 + 1 + 3, 3));
     let not_edge = Tags {
         creases: vec![([0, 7], 1.0)],
         ..Default::default()

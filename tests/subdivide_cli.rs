@@ -465,3 +465,111 @@ fn the_loop_scheme_matches_the_library_and_refuses_quads() {
     ]));
     assert!(message.contains("needs triangles"), "{message}");
 }
+
+/// Faces that list a vertex twice (a pyramid whose sides are quads
+/// collapsed at the apex, `f 1 2 5 5`, as OpenSubdiv's quad-pole shapes
+/// have them) subdivide from OBJ and OFF as the library refines them (bit
+/// for bit), with the apex a fixed corner; Loop reads a triangle
+/// `3 0 3 3` from OFF; the schemes and options that cannot read such faces
+/// say which face; the plain surface reader still rejects them.
+#[test]
+fn faces_listing_a_vertex_twice_subdivide_as_the_library_does() {
+    let dir = scratch("repeated");
+    let o = dir.join("out.obj");
+    let positions = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.5, 0.5, 1.0],
+    ];
+    let faces: [&[u32]; 5] = [
+        &[0, 1, 4, 4],
+        &[1, 2, 4, 4],
+        &[2, 3, 4, 4],
+        &[3, 0, 4, 4],
+        &[3, 2, 1, 0],
+    ];
+    let mut obj = String::new();
+    let mut off = String::from("OFF\n5 5 0\n");
+    for p in positions {
+        obj += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+        off += &format!("{} {} {}\n", p[0], p[1], p[2]);
+    }
+    for f in faces {
+        obj += "f";
+        off += &format!("{}", f.len());
+        for &v in f {
+            obj += &format!(" {}", v + 1);
+            off += &format!(" {v}");
+        }
+        obj += "\n";
+        off += "\n";
+    }
+    let pole_obj = dir.join("pole.obj");
+    let pole_off = dir.join("pole.off");
+    std::fs::write(&pole_obj, obj).unwrap();
+    std::fs::write(&pole_off, off).unwrap();
+    let flat: Vec<u32> = faces.iter().flat_map(|f| f.iter().copied()).collect();
+    let offsets = [0, 4, 8, 12, 16, 20];
+    let want = Refiner::catmark(
+        5,
+        &offsets,
+        &flat,
+        &Tags::default(),
+        &CatmarkOptions::default(),
+        2,
+    )
+    .unwrap()
+    .surface(2, &positions)
+    .unwrap();
+    for input in [&pole_obj, &pole_off] {
+        let text = stdout(&tessera(&[
+            "subdivide",
+            input.to_str().unwrap(),
+            "--levels",
+            "2",
+            "-o",
+            o.to_str().unwrap(),
+        ]));
+        let got = read_surface(&o).unwrap();
+        assert_eq!((got.num_vertices(), got.num_faces()), (86, 80), "{text}");
+        assert_eq!(got.positions(), want.positions(), "{}", input.display());
+        assert_eq!(got.indices(), want.indices());
+        assert_eq!(got.positions()[4], [0.5, 0.5, 1.0]);
+    }
+    // Loop on a tetrahedron with the triangle 0 3 3 on its edge 3–0.
+    let tet = dir.join("tet.off");
+    std::fs::write(
+        &tet,
+        "OFF\n4 5 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 2 0 3\n3 0 3 3\n",
+    )
+    .unwrap();
+    let args = ["subdivide", tet.to_str().unwrap(), "--scheme", "loop", "-o"];
+    stdout(&tessera(&[&args[..], &[o.to_str().unwrap()]].concat()));
+    let got = read_surface(&o).unwrap();
+    assert_eq!((got.num_vertices(), got.num_faces()), (12, 20));
+    assert_eq!(got.positions()[1], [0.4375, 0.1875, 0.1875]);
+    // What cannot read such faces names the face.
+    for (extra, what) in [
+        (&["--scheme", "centroid"][..], "centroid subdivision"),
+        (&["--feature-angle", "30"][..], "feature tagging"),
+    ] {
+        let args = [
+            &["subdivide", pole_obj.to_str().unwrap()][..],
+            extra,
+            &["-o", o.to_str().unwrap()],
+        ];
+        let message = failure(&tessera(&args.concat()));
+        assert!(
+            message.contains(&format!("face 0 [0, 1, 4, 4] repeats vertex 4: {what}")),
+            "{message}"
+        );
+    }
+    let e = read_surface(&pole_obj).unwrap_err();
+    assert!(
+        e.message.contains("line 6: the face repeats vertex"),
+        "{}",
+        e.message
+    );
+}

@@ -318,3 +318,40 @@ fn fan_through_one_face_twice_follows_opensubdiv() {
     let r = Refiner::catmark(5, &offsets, &indices, &Tags::default(), &options, 1).unwrap();
     assert_eq!(r.level(1).vertex_faces.row(0), [0, 3]);
 }
+
+/// What does not read faces that list a vertex twice says which face:
+/// limits, the limit evaluator, centroid and butterfly subdivision and
+/// feature tagging; a surface mesh holds them only when made from polygons.
+#[test]
+fn operations_without_a_rule_for_repeats_name_the_face() {
+    let (offsets, indices) = flat(&[&[0, 1, 2, 2], &[0, 2, 1]]);
+    let options = CatmarkOptions::default();
+    let r = Refiner::catmark(3, &offsets, &indices, &Tags::default(), &options, 1).unwrap();
+    let needle = "face 0 [0, 1, 2, 2] repeats vertex 2";
+    let e = limit_stencils_catmark(&r, 1).unwrap_err();
+    assert!(e.message.contains(needle), "{}", e.message);
+    let values = [0.0; 9];
+    let e = LimitEvaluator::new(
+        3,
+        &offsets,
+        &indices,
+        &Tags::default(),
+        &options,
+        &values,
+        3,
+    )
+    .err()
+    .unwrap();
+    assert!(e.message.contains(needle), "{}", e.message);
+    let positions = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    assert!(SurfaceMesh::from_parts(positions.clone(), offsets.clone(), indices.clone()).is_err());
+    let mesh = SurfaceMesh::from_polygons(positions, offsets, indices).unwrap();
+    assert_eq!(mesh.repeated_vertex_face(), Some((0, 2)));
+    for e in [
+        subdivide_centroid(&mesh, 1).err().unwrap(),
+        butterfly(&mesh, 1).err().unwrap(),
+        tag_features(&mesh, 30.0).err().unwrap(),
+    ] {
+        assert!(e.message.contains(needle), "{}", e.message);
+    }
+}

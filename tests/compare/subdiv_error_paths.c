@@ -1,8 +1,9 @@
 /*
  * subdiv_error_paths: every documented failure of tsr_subdivide_catmark and
  * the refiner functions gives its exact status and a fresh message naming the
- * fault and leaves *out untouched -- faces with fewer than 3 or repeated
- * vertices, indices out of range, decreasing offsets, creases that are not
+ * fault and leaves *out untouched -- faces with fewer than 3 vertices
+ * (a face listing a vertex twice is refined, as OpenSubdiv does), indices
+ * out of range, decreasing offsets, creases that are not
  * edges, negative or NaN sharpness, corners and holes out of range, bad
  * options, non-finite positions, levels whose output would overflow 32-bit
  * indices (refused before allocating) -- and the successful calls give the
@@ -68,9 +69,14 @@ int main(void)
     bad[5] = 8;
     EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, bad, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
                  "vertex 8");
+    /* A face that lists a vertex twice (4 4 7 6) is refined as OpenSubdiv
+     * refines it, not refused: the step 4-4 is an edge of its own and 4-7 a
+     * new one, so level 1 has 8 + 6 + 14 vertices and 24 quads. */
     bad[5] = 4;
-    EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, bad, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
-                 "repeats");
+    EXPECT(tsr_subdivide_catmark(p, 8, offsets, 6, bad, NULL, NULL, 1, &out) == TSR_OK);
+    EXPECT(tsr_surface_counts(out, &nv, &nf, NULL) == TSR_OK && nv == 28 && nf == 24);
+    tsr_surface_free(out);
+    out = SENTINEL;
     EXPECT_ERROR(tsr_subdivide_catmark(p, 8, two_gon, 1, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,
                  "fewer than 3");
     EXPECT_ERROR(tsr_subdivide_catmark(p, 8, decreasing, 6, cube, NULL, NULL, 1, &out), TSR_ERROR_INVALID_ARGUMENT,

@@ -63,7 +63,9 @@ pub enum CreasingName {
 
 #[derive(clap::Args)]
 pub struct SubdivideArgs {
-    /// The base mesh: .obj (with OpenSubdiv `t` tags), .ply, .off, .vtk or .stl.
+    /// The base mesh: .obj (with OpenSubdiv `t` tags), .ply, .off, .vtk or
+    /// .stl. OBJ and OFF faces may list a vertex twice (`f 4 3 5 5`, a quad
+    /// collapsed at a pole); catmark and loop refine them as OpenSubdiv does.
     mesh: PathBuf,
     #[arg(long, value_enum, default_value = "catmark")]
     scheme: Scheme,
