@@ -8,8 +8,9 @@
 // left out of Tessera's output, skipped on OpenSubdiv's side).
 //
 // Meshes (made here, in the spirit of OpenSubdiv's catmark_nonman_quadpole
-// and catmark_nonman_edges shapes): a ball capped by a pole of 8 quads
-// collapsed into triangles (f b b' t t); an open grid with quads collapsed
+// and catmark_nonman_edges shapes): balls capped by a pole of 8 and of 64
+// quads collapsed into triangles (f b b' t t), the first also with
+// semi-sharp creases (Chaikin) and a tag on the pole's pair (t, t); an open grid with quads collapsed
 // at a corner, across a wrap-around (f d a b d) and into a single vertex
 // (f v v v v); quads that step back along an edge (f a b a c); a closed
 // "pillow" whose hexagon lists its centre twice yet is a manifold fan
@@ -42,18 +43,31 @@ void vertex(Mesh& m, double x, double y, double z) { m.positions.insert(m.positi
 
 // A ball: a ring of 8 vertices around a pole whose quads collapse into
 // triangles at the top vertex, a second ring below, and an octagon.
-Mesh quad_pole() {
+Mesh quad_pole(int n) {
     Mesh m;
-    m.name = "pole of 8 collapsed quads";
+    m.name = "pole of " + std::to_string(n) + " collapsed quads";
     for (int k = 0; k < 2; ++k)
-        for (int i = 0; i < 8; ++i) {
-            const double a = 0.785398 * i + 0.1 * k, r = 1.0 + 0.07 * ((i * 5) % 3);
-            vertex(m, r * std::cos(a), r * std::sin(a), k ? -0.6 : 0.2 + 0.03 * i);
+        for (int i = 0; i < n; ++i) {
+            const double a = 6.283185307 * i / n + 0.1 * k, r = 1.0 + 0.07 * ((i * 5) % 3);
+            vertex(m, r * std::cos(a), r * std::sin(a), k ? -0.6 : 0.2 + 0.03 * (i % 8));
         }
-    vertex(m, 0.05, -0.02, 1.1);  // the pole, 16
-    for (int i = 0; i < 8; ++i) add_face(m, {i, (i + 1) % 8, 16, 16});
-    for (int i = 0; i < 8; ++i) add_face(m, {8 + i, 8 + (i + 1) % 8, (i + 1) % 8, i});
-    add_face(m, {15, 14, 13, 12, 11, 10, 9, 8});
+    vertex(m, 0.05, -0.02, 1.1);  // the pole, 2n
+    for (int i = 0; i < n; ++i) add_face(m, {i, (i + 1) % n, 2 * n, 2 * n});
+    for (int i = 0; i < n; ++i) add_face(m, {n + i, n + (i + 1) % n, (i + 1) % n, i});
+    m.counts.push_back(n);
+    for (int i = 2 * n - 1; i >= n; --i) m.indices.push_back(i);
+    return m;
+}
+
+// The pole of 8 with semi-sharp creases up a side (2.5, and 1.5 along the
+// ring) under Chaikin creasing, and an infinitely sharp tag on the pair
+// (16, 16), which goes to the pole's first degenerate edge.
+Mesh creased_pole() {
+    Mesh m = quad_pole(8);
+    m.name = "pole of 8 with creases, CREASE_CHAIKIN";
+    m.chaikin = true;
+    m.crease_pairs = {0, 16, 0, 1, 1, 2, 16, 16};
+    m.crease_sharpness = {2.5f, 1.5f, 0.7f, 10.0f};
     return m;
 }
 
@@ -165,7 +179,11 @@ void compare(const Mesh& m, bool loop, Boundary boundary, int levels) {
     desc.numFaces = static_cast<int>(m.counts.size());
     desc.numVertsPerFace = m.counts.data();
     desc.vertIndicesPerFace = m.indices.data();
+    desc.numCreases = static_cast<int>(m.crease_sharpness.size());
+    desc.creaseVertexIndexPairs = m.crease_pairs.data();
+    desc.creaseWeights = m.crease_sharpness.data();
     Sdc::Options o;
+    o.SetCreasingMethod(m.chaikin ? Sdc::Options::CREASE_CHAIKIN : Sdc::Options::CREASE_UNIFORM);
     o.SetVtxBoundaryInterpolation(boundary == Boundary::None            ? Sdc::Options::VTX_BOUNDARY_NONE
                                   : boundary == Boundary::EdgeAndCorner ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
                                                                         : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
@@ -192,18 +210,24 @@ void compare(const Mesh& m, bool loop, Boundary boundary, int levels) {
     std::vector<size_t> offsets{0};
     for (int c : m.counts) offsets.push_back(offsets.back() + static_cast<size_t>(c));
     std::vector<uint32_t> idx(m.indices.begin(), m.indices.end());
+    std::vector<uint32_t> pairs(m.crease_pairs.begin(), m.crease_pairs.end());
+    tsr_subdiv_tags tags{};
+    tags.n_creases = m.crease_sharpness.size();
+    tags.crease_vertices = pairs.data();
+    tags.crease_sharpness = m.crease_sharpness.data();
     tsr_subdiv_options opts = tsr_subdiv_options_default();
+    opts.creasing = m.chaikin ? TSR_CREASING_CHAIKIN : TSR_CREASING_UNIFORM;
     opts.boundary = boundary == Boundary::None            ? TSR_BOUNDARY_NONE
                     : boundary == Boundary::EdgeAndCorner ? TSR_BOUNDARY_EDGE_AND_CORNER
                                                           : TSR_BOUNDARY_EDGE_ONLY;
     tsr_surface* s = nullptr;
     if (loop)
         check_status(tsr_subdivide_loop(m.positions.data(), static_cast<size_t>(nv), offsets.data(), m.counts.size(),
-                                        idx.data(), nullptr, &opts, static_cast<uint32_t>(levels), &s),
+                                        idx.data(), &tags, &opts, static_cast<uint32_t>(levels), &s),
                      "tsr_subdivide_loop");
     else
         check_status(tsr_subdivide_catmark(m.positions.data(), static_cast<size_t>(nv), offsets.data(),
-                                           m.counts.size(), idx.data(), nullptr, &opts, static_cast<uint32_t>(levels),
+                                           m.counts.size(), idx.data(), &tags, &opts, static_cast<uint32_t>(levels),
                                            &s),
                      "tsr_subdivide_catmark");
     size_t n_vertices = 0, n_faces = 0, n_indices = 0;
@@ -265,7 +289,7 @@ void compare(const Mesh& m, bool loop, Boundary boundary, int levels) {
 
 int main() {
     std::printf("OpenSubdiv %d.%d.%d\n", OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
-    const Mesh quads[] = {quad_pole(), collapsed_grid(), back_and_forth(), pillow()};
+    const Mesh quads[] = {quad_pole(8), quad_pole(64), creased_pole(), collapsed_grid(), back_and_forth(), pillow()};
     const Mesh triangles[] = {tetrahedron_with_degenerate_triangle(), fan_with_collapsed_triangle(),
                               octahedron_with_degenerate_triangles()};
     for (Boundary b : {Boundary::EdgeOnly, Boundary::EdgeAndCorner, Boundary::None})
