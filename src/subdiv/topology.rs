@@ -210,7 +210,7 @@ impl Level {
     /// vertex sharpness, and hole faces. Boundary and non-manifold edges
     /// and non-manifold vertices are made infinitely sharp. A vertex is
     /// non-manifold when it is on a non-manifold edge or its faces do not
-    /// form one fan (see [`Level::orders_fan`]), except a vertex on exactly
+    /// form one fan (as OpenSubdiv walks them), except a vertex on exactly
     /// two non-manifold edges with no boundary edge and more faces than
     /// edges (a crease along a fin), which keeps its crease rule.
     pub fn new(
