@@ -605,7 +605,7 @@ fn vtk_unstructured_grids_of_tets_and_hexes() {
             read: |p| io::read_tetmesh(p).map(drop),
         });
     }
-    let hexes = hex_block([2, 2, 1], [1.0; 3]);
+    let hexes = hex_block([2, 2, 1], [1.0; 3]).unwrap();
     let files = vec![bytes_of(written(), "hex.vtk", |p| {
         io::write_hex_vtk(&hexes, p).unwrap()
     })];

@@ -43,6 +43,18 @@ pub fn read_surface(path: &Path) -> Result<SurfaceMesh> {
     }
 }
 
+/// Reads a surface mesh as [`read_surface`] does, except that OBJ and OFF
+/// faces may list a vertex more than once (see
+/// [`SurfaceMesh::from_polygons`]); the other formats are read as by
+/// [`read_surface`].
+pub fn read_surface_polygons(path: &Path) -> Result<SurfaceMesh> {
+    match extension(path).as_deref() {
+        Some("obj") => obj::read_obj_polygons_tagged(path).map(|(mesh, _)| mesh),
+        Some("off") => off::read_off_polygons(path),
+        _ => read_surface(path),
+    }
+}
+
 /// Writes a surface mesh, choosing the format by extension: OBJ, binary
 /// PLY, OFF, ASCII VTK `POLYDATA` or binary STL. What each format drops
 /// (attributes, normals) is in its module documentation.
@@ -73,20 +85,25 @@ pub(crate) struct Faces {
     /// The number the file gives its first vertex (1 for OBJ, else 0):
     /// messages show the file's own indices.
     base: u64,
+    /// Whether a face may list a vertex more than once (see
+    /// [`SurfaceMesh::from_polygons`]).
+    repeats: bool,
 }
 
 impl Faces {
-    /// Faces of a file that numbers its first vertex `base`.
-    pub fn numbered_from(base: u64) -> Self {
+    /// Faces of a file that numbers its first vertex `base`, which may list
+    /// a vertex more than once when `repeats`.
+    pub fn new(base: u64, repeats: bool) -> Self {
         Faces {
             base,
+            repeats,
             ..Faces::default()
         }
     }
 
     /// Appends `face`, whose (0-based) indices must be below `n`; `Err` says
     /// what is wrong with it (too few vertices, an index out of range, a
-    /// repeat), in the file's numbering.
+    /// repeat unless allowed), in the file's numbering.
     pub fn push(&mut self, face: &[u32], n: usize) -> std::result::Result<(), String> {
         let shown = |v: u32| v as u64 + self.base;
         if face.len() < 3 {
@@ -105,7 +122,7 @@ impl Faces {
                 shown(v)
             ));
         }
-        if let Some(v) = repeated_vertex(face) {
+        if let Some(v) = repeated_vertex(face).filter(|_| !self.repeats) {
             return Err(format!("the face repeats vertex {}", shown(v)));
         }
         if self.offsets.is_empty() {
@@ -122,7 +139,11 @@ impl Faces {
         if self.offsets.is_empty() {
             self.offsets.push(0);
         }
-        SurfaceMesh::from_parts(positions, self.offsets, self.indices).map_err(|e| in_file(path, e))
+        match self.repeats {
+            true => SurfaceMesh::from_polygons(positions, self.offsets, self.indices),
+            false => SurfaceMesh::from_parts(positions, self.offsets, self.indices),
+        }
+        .map_err(|e| in_file(path, e))
     }
 }
 
