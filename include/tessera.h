@@ -2699,8 +2699,8 @@ void tsr_subdiv_refiner_free(struct tsr_subdiv_refiner *refiner);
  * faces, then of edges; a base vertex keeps its number), and its faces
  * in OpenSubdiv's order with those of hole faces left out. Errors:
  * `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
- * offsets, tags or options, non-finite positions, output beyond 2³² − 1
- * vertices or indices, checked before refining);
+ * offsets, tags or options, non-finite positions, more than 15 levels,
+ * output beyond 2³² − 1 vertices or indices, checked before refining);
  * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
  */
 tsr_status tsr_subdivide_catmark(const double *positions,
@@ -2821,7 +2821,8 @@ tsr_status tsr_curve_bspline_limit(const double *points,
  * `TSR_ERROR_INVALID_ARGUMENT` (indices out of range, repeated vertices,
  * non-finite positions, edges used twice in one direction or by three
  * triangles, non-manifold vertices, interior vertices of valence below 3,
- * output beyond 32-bit indices — checked before refining);
+ * more than 15 levels, output beyond 32-bit indices — checked before
+ * refining);
  * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
  */
 tsr_status tsr_subdivide_butterfly(const double *positions,

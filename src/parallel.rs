@@ -69,10 +69,10 @@ fn pool() -> Result<Arc<ThreadPool>> {
 /// as an `OutOfMemory` error; any other panic continues to unwind.
 pub fn install<R: Send>(f: impl FnOnce() -> R + Send) -> Result<R> {
     let pool = pool()?;
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| pool.install(f))).or_else(
-        |payload| match crate::memory::alloc_failure(payload) {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| pool.install(f))).or_else(|payload| {
+        match crate::memory::alloc_failure(payload) {
             Ok(e) => Err(e),
             Err(other) => std::panic::resume_unwind(other),
-        },
-    )
+        }
+    })
 }

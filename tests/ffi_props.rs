@@ -45,7 +45,12 @@ fn check(what: &str, status: tsr_status, untouched: bool) -> Result<(), TestCase
         message()
     );
     if status != tsr_status::TSR_OK {
-        prop_assert!(!message().is_empty(), "{}: {:?} without a message", what, status);
+        prop_assert!(
+            !message().is_empty(),
+            "{}: {:?} without a message",
+            what,
+            status
+        );
         prop_assert!(untouched, "{}: {:?} changed an output", what, status);
     }
     Ok(())
@@ -148,32 +153,44 @@ fn grid_creation() {
         prop::collection::vec(any_f64(), 0..80),
         any::<bool>(),
     );
-    run(1, 400, strategy, |(dims, origin, spacing, ty, data, null_data)| {
-        let bytes: Vec<u8> = data.iter().flat_map(|&x| (x as f32).to_ne_bytes()).collect();
-        let width = match ty {
-            1 => 1,
-            2 | 3 => 2,
-            _ => 4,
-        };
-        let count = bytes.len() / width;
-        let mut out = SENTINEL as *mut tsr_grid;
-        let s = unsafe {
-            tsr_grid_create(
-                dims.as_ptr(),
-                origin.as_ptr(),
-                spacing.as_ptr(),
-                ty,
-                if null_data { null() } else { bytes.as_ptr().cast() },
-                count,
-                &mut out,
-            )
-        };
-        check("tsr_grid_create", s, out as usize == SENTINEL)?;
-        if s == tsr_status::TSR_OK {
-            unsafe { tsr_grid_free(out) };
-        }
-        Ok(())
-    });
+    run(
+        1,
+        400,
+        strategy,
+        |(dims, origin, spacing, ty, data, null_data)| {
+            let bytes: Vec<u8> = data
+                .iter()
+                .flat_map(|&x| (x as f32).to_ne_bytes())
+                .collect();
+            let width = match ty {
+                1 => 1,
+                2 | 3 => 2,
+                _ => 4,
+            };
+            let count = bytes.len() / width;
+            let mut out = SENTINEL as *mut tsr_grid;
+            let s = unsafe {
+                tsr_grid_create(
+                    dims.as_ptr(),
+                    origin.as_ptr(),
+                    spacing.as_ptr(),
+                    ty,
+                    if null_data {
+                        null()
+                    } else {
+                        bytes.as_ptr().cast()
+                    },
+                    count,
+                    &mut out,
+                )
+            };
+            check("tsr_grid_create", s, out as usize == SENTINEL)?;
+            if s == tsr_status::TSR_OK {
+                unsafe { tsr_grid_free(out) };
+            }
+            Ok(())
+        },
+    );
 }
 
 #[test]
@@ -186,75 +203,80 @@ fn grid_operations() {
         [any_f64(), any_f64(), any_f64()],
         0..8u32,
     );
-    run(2, 200, strategy, |(dims, x, points, rdims, spacing, which)| {
-        let n = dims.iter().product::<usize>();
-        let values: Vec<f32> = (0..n).map(|i| (i as f32 * 0.37).sin()).collect();
-        let g = small_grid(dims, &values);
-        let result = (|| {
-            match which {
-                0..=2 => {
-                    let mut out = SENTINEL as *mut tsr_surface;
-                    let options = tsr_isosurface_options_default();
-                    let s = unsafe { tsr_isosurface(g, x, &options, &mut out) };
-                    check("tsr_isosurface", s, out as usize == SENTINEL)?;
-                    if s == tsr_status::TSR_OK {
-                        unsafe { tsr_surface_free(out) };
+    run(
+        2,
+        200,
+        strategy,
+        |(dims, x, points, rdims, spacing, which)| {
+            let n = dims.iter().product::<usize>();
+            let values: Vec<f32> = (0..n).map(|i| (i as f32 * 0.37).sin()).collect();
+            let g = small_grid(dims, &values);
+            let result = (|| {
+                match which {
+                    0..=2 => {
+                        let mut out = SENTINEL as *mut tsr_surface;
+                        let options = tsr_isosurface_options_default();
+                        let s = unsafe { tsr_isosurface(g, x, &options, &mut out) };
+                        check("tsr_isosurface", s, out as usize == SENTINEL)?;
+                        if s == tsr_status::TSR_OK {
+                            unsafe { tsr_surface_free(out) };
+                        }
+                    }
+                    3 | 4 => {
+                        let k = points.len() / 3;
+                        let mut values = vec![-7.0f32; k];
+                        let mut outside = SENTINEL;
+                        let options = tsr_sample_options_default();
+                        let s = unsafe {
+                            tsr_grid_sample_batch(
+                                g,
+                                &options,
+                                points.as_ptr(),
+                                k,
+                                values.as_mut_ptr(),
+                                null_mut(),
+                                null_mut(),
+                                &mut outside,
+                            )
+                        };
+                        let untouched = values.iter().all(|&v| v == -7.0) && outside == SENTINEL;
+                        check("tsr_grid_sample_batch", s, untouched)?;
+                    }
+                    5 | 6 => {
+                        let mut out = SENTINEL as *mut tsr_grid;
+                        let kernel = tsr_kernel_default();
+                        let options = tsr_sampler_options_default();
+                        let s = unsafe {
+                            tsr_grid_resample(
+                                g,
+                                &kernel,
+                                rdims.as_ptr(),
+                                [x, 0.0, 0.0].as_ptr(),
+                                spacing.as_ptr(),
+                                &options,
+                                &mut out,
+                            )
+                        };
+                        check("tsr_grid_resample", s, out as usize == SENTINEL)?;
+                        if s == tsr_status::TSR_OK {
+                            unsafe { tsr_grid_free(out) };
+                        }
+                    }
+                    _ => {
+                        let mut out = SENTINEL as *mut tsr_tetmesh;
+                        let s = unsafe { tsr_tetmesh_from_grid(g, rdims[0] as u32, &mut out) };
+                        check("tsr_tetmesh_from_grid", s, out as usize == SENTINEL)?;
+                        if s == tsr_status::TSR_OK {
+                            unsafe { tsr_tetmesh_free(out) };
+                        }
                     }
                 }
-                3 | 4 => {
-                    let k = points.len() / 3;
-                    let mut values = vec![-7.0f32; k];
-                    let mut outside = SENTINEL;
-                    let options = tsr_sample_options_default();
-                    let s = unsafe {
-                        tsr_grid_sample_batch(
-                            g,
-                            &options,
-                            points.as_ptr(),
-                            k,
-                            values.as_mut_ptr(),
-                            null_mut(),
-                            null_mut(),
-                            &mut outside,
-                        )
-                    };
-                    let untouched = values.iter().all(|&v| v == -7.0) && outside == SENTINEL;
-                    check("tsr_grid_sample_batch", s, untouched)?;
-                }
-                5 | 6 => {
-                    let mut out = SENTINEL as *mut tsr_grid;
-                    let kernel = tsr_kernel_default();
-                    let options = tsr_sampler_options_default();
-                    let s = unsafe {
-                        tsr_grid_resample(
-                            g,
-                            &kernel,
-                            rdims.as_ptr(),
-                            [x, 0.0, 0.0].as_ptr(),
-                            spacing.as_ptr(),
-                            &options,
-                            &mut out,
-                        )
-                    };
-                    check("tsr_grid_resample", s, out as usize == SENTINEL)?;
-                    if s == tsr_status::TSR_OK {
-                        unsafe { tsr_grid_free(out) };
-                    }
-                }
-                _ => {
-                    let mut out = SENTINEL as *mut tsr_tetmesh;
-                    let s = unsafe { tsr_tetmesh_from_grid(g, rdims[0] as u32, &mut out) };
-                    check("tsr_tetmesh_from_grid", s, out as usize == SENTINEL)?;
-                    if s == tsr_status::TSR_OK {
-                        unsafe { tsr_tetmesh_free(out) };
-                    }
-                }
-            }
-            Ok(())
-        })();
-        unsafe { tsr_grid_free(g) };
-        result
-    });
+                Ok(())
+            })();
+            unsafe { tsr_grid_free(g) };
+            result
+        },
+    );
 }
 
 #[test]
@@ -286,7 +308,9 @@ fn tet_meshes_and_delaunay() {
             return Ok(());
         }
         let (mut tet, mut w) = (SENTINEL as u32, [-7.0; 4]);
-        let s = unsafe { tsr_tetmesh_locate_point(mesh, query.as_ptr(), hint, &mut tet, w.as_mut_ptr()) };
+        let s = unsafe {
+            tsr_tetmesh_locate_point(mesh, query.as_ptr(), hint, &mut tet, w.as_mut_ptr())
+        };
         let r = check(
             "tsr_tetmesh_locate_point",
             s,
@@ -330,61 +354,73 @@ fn faces(nv: u32) -> impl Strategy<Value = (Vec<usize>, Vec<u32>)> {
 #[test]
 fn surfaces_and_subdivision() {
     let strategy = (coords(0..8), faces(8), any_levels(), 0..4u32);
-    run(4, 300, strategy, |(positions, (offsets, indices), levels, scheme)| {
-        let nv = positions.len() / 3;
-        let nf = offsets.len() - 1;
-        let mut out = SENTINEL as *mut tsr_surface;
-        let options = tsr_subdiv_options_default();
-        let (name, s) = match scheme {
-            0 => ("tsr_surface_create", unsafe {
-                tsr_surface_create(positions.as_ptr(), nv, offsets.as_ptr(), indices.as_ptr(), nf, &mut out)
-            }),
-            1 => ("tsr_subdivide_catmark", unsafe {
-                tsr_subdivide_catmark(
-                    positions.as_ptr(),
-                    nv,
-                    offsets.as_ptr(),
-                    nf,
-                    indices.as_ptr(),
-                    null(),
-                    &options,
-                    levels,
-                    &mut out,
-                )
-            }),
-            2 => ("tsr_subdivide_loop", unsafe {
-                tsr_subdivide_loop(
-                    positions.as_ptr(),
-                    nv,
-                    offsets.as_ptr(),
-                    nf,
-                    indices.as_ptr(),
-                    null(),
-                    &options,
-                    levels,
-                    &mut out,
-                )
-            }),
-            _ => ("tsr_subdivide_butterfly", unsafe {
-                tsr_subdivide_butterfly(
-                    positions.as_ptr(),
-                    nv,
-                    indices.as_ptr(),
-                    indices.len() / 3,
-                    levels,
-                    &mut out,
-                )
-            }),
-        };
-        check(name, s, out as usize == SENTINEL)?;
-        if s == tsr_status::TSR_OK {
-            let mut area = -7.0;
-            let sa = unsafe { tsr_surface_area(out, &mut area) };
-            check("tsr_surface_area", sa, area == -7.0)?;
-            unsafe { tsr_surface_free(out) };
-        }
-        Ok(())
-    });
+    run(
+        4,
+        300,
+        strategy,
+        |(positions, (offsets, indices), levels, scheme)| {
+            let nv = positions.len() / 3;
+            let nf = offsets.len() - 1;
+            let mut out = SENTINEL as *mut tsr_surface;
+            let options = tsr_subdiv_options_default();
+            let (name, s) = match scheme {
+                0 => ("tsr_surface_create", unsafe {
+                    tsr_surface_create(
+                        positions.as_ptr(),
+                        nv,
+                        offsets.as_ptr(),
+                        indices.as_ptr(),
+                        nf,
+                        &mut out,
+                    )
+                }),
+                1 => ("tsr_subdivide_catmark", unsafe {
+                    tsr_subdivide_catmark(
+                        positions.as_ptr(),
+                        nv,
+                        offsets.as_ptr(),
+                        nf,
+                        indices.as_ptr(),
+                        null(),
+                        &options,
+                        levels,
+                        &mut out,
+                    )
+                }),
+                2 => ("tsr_subdivide_loop", unsafe {
+                    tsr_subdivide_loop(
+                        positions.as_ptr(),
+                        nv,
+                        offsets.as_ptr(),
+                        nf,
+                        indices.as_ptr(),
+                        null(),
+                        &options,
+                        levels,
+                        &mut out,
+                    )
+                }),
+                _ => ("tsr_subdivide_butterfly", unsafe {
+                    tsr_subdivide_butterfly(
+                        positions.as_ptr(),
+                        nv,
+                        indices.as_ptr(),
+                        indices.len() / 3,
+                        levels,
+                        &mut out,
+                    )
+                }),
+            };
+            check(name, s, out as usize == SENTINEL)?;
+            if s == tsr_status::TSR_OK {
+                let mut area = -7.0;
+                let sa = unsafe { tsr_surface_area(out, &mut area) };
+                check("tsr_surface_area", sa, area == -7.0)?;
+                unsafe { tsr_surface_free(out) };
+            }
+            Ok(())
+        },
+    );
 }
 
 #[test]
@@ -398,34 +434,43 @@ fn curves() {
         any_levels(),
         prop_oneof![Just(0usize), 0..64usize, Just(4096usize)],
     );
-    run(5, 300, strategy, |(points, components, closed, scheme, tension, levels, capacity)| {
-        let n = if components == 0 || components == usize::MAX {
-            points.len()
-        } else {
-            points.len() / components
-        };
-        let mut out = vec![-7.0; capacity];
-        let mut n_out = SENTINEL;
-        let s = unsafe {
-            tsr_subdivide_curve(
-                points.as_ptr(),
-                n,
-                components,
-                closed,
-                scheme,
-                tension,
-                levels,
-                if capacity == 0 { null_mut() } else { out.as_mut_ptr() },
-                capacity,
-                &mut n_out,
-            )
-        };
-        // A size query (capacity too small) reports the size needed in
-        // `n_out` with its error; every other failure leaves it.
-        let untouched = out.iter().all(|&v| v == -7.0)
-            && (n_out == SENTINEL || s == tsr_status::TSR_ERROR_INVALID_ARGUMENT);
-        check("tsr_subdivide_curve", s, untouched)
-    });
+    run(
+        5,
+        300,
+        strategy,
+        |(points, components, closed, scheme, tension, levels, capacity)| {
+            let n = if components == 0 || components == usize::MAX {
+                points.len()
+            } else {
+                points.len() / components
+            };
+            let mut out = vec![-7.0; capacity];
+            let mut n_out = SENTINEL;
+            let s = unsafe {
+                tsr_subdivide_curve(
+                    points.as_ptr(),
+                    n,
+                    components,
+                    closed,
+                    scheme,
+                    tension,
+                    levels,
+                    if capacity == 0 {
+                        null_mut()
+                    } else {
+                        out.as_mut_ptr()
+                    },
+                    capacity,
+                    &mut n_out,
+                )
+            };
+            // A size query (capacity too small) reports the size needed in
+            // `n_out` with its error; every other failure leaves it.
+            let untouched = out.iter().all(|&v| v == -7.0)
+                && (n_out == SENTINEL || s == tsr_status::TSR_ERROR_INVALID_ARGUMENT);
+            check("tsr_subdivide_curve", s, untouched)
+        },
+    );
 }
 
 #[test]
@@ -437,7 +482,8 @@ fn hex_meshes() {
     );
     run(6, 200, strategy, |(n, size, levels)| {
         let mut mesh = SENTINEL as *mut tsr_hexmesh;
-        let s = unsafe { tsr_hexmesh_block(n[0], n[1], n[2], size[0], size[1], size[2], &mut mesh) };
+        let s =
+            unsafe { tsr_hexmesh_block(n[0], n[1], n[2], size[0], size[1], size[2], &mut mesh) };
         check("tsr_hexmesh_block", s, mesh as usize == SENTINEL)?;
         if s != tsr_status::TSR_OK {
             return Ok(());
@@ -446,7 +492,11 @@ fn hex_meshes() {
         let options = tsr_mlcs_options_default();
         // At most 3 levels on blocks of up to 5³ hexes (64 000 × 125):
         // larger level counts must be refused, not run.
-        let levels = if levels <= 3 && n.iter().product::<usize>() <= 8 { levels } else { levels.max(12) };
+        let levels = if levels <= 3 && n.iter().product::<usize>() <= 8 {
+            levels
+        } else {
+            levels.max(12)
+        };
         let s = unsafe { tsr_hexmesh_subdivide(mesh, levels, null(), &options, &mut out) };
         let r = check("tsr_hexmesh_subdivide", s, out as usize == SENTINEL);
         if s == tsr_status::TSR_OK {

@@ -284,3 +284,25 @@ fn bad_input_is_refused() {
     // before any allocation.
     assert!(Refiner::catmark(8, &o, &i, &none, &opts, 16).is_err());
 }
+
+/// A mesh without faces refines to itself, so nothing bounds the work by
+/// size: more than 15 levels (OpenSubdiv's limit too) are refused at once
+/// for it as for any mesh, and 15 levels of it are its vertices again.
+#[test]
+fn levels_are_bounded_for_meshes_without_faces() {
+    let opts = CatmarkOptions::default();
+    let none = Tags::default();
+    let start = std::time::Instant::now();
+    for levels in [16, 1_000_000, usize::MAX] {
+        let e = Refiner::catmark(3, &[0], &[], &none, &opts, levels)
+            .err()
+            .expect("refused");
+        assert!(e.to_string().contains("at most 15 levels"), "{e}");
+    }
+    assert!(
+        start.elapsed().as_secs_f64() < 1.0,
+        "refusals are immediate"
+    );
+    let r = Refiner::catmark(3, &[0], &[], &none, &opts, 15).expect("15 levels");
+    assert_eq!((r.num_vertices(15), r.num_faces(15)), (3, 0));
+}

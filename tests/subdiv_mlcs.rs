@@ -328,15 +328,30 @@ fn corners_stay_and_no_hex_inverts() {
             MlcsOptions::default(),
             4,
         ),
-        ("creased cube", hex_block([1, 1, 1], [1.0; 3]).unwrap(), feature, 4),
+        (
+            "creased cube",
+            hex_block([1, 1, 1], [1.0; 3]).unwrap(),
+            feature,
+            4,
+        ),
         (
             "3×3×3 block",
             hex_block([3, 3, 3], [1.0; 3]).unwrap(),
             MlcsOptions::default(),
             3,
         ),
-        ("ring of 3", hex_ring(3, 2).unwrap(), MlcsOptions::default(), 3),
-        ("ring of 5", hex_ring(5, 2).unwrap(), MlcsOptions::default(), 3),
+        (
+            "ring of 3",
+            hex_ring(3, 2).unwrap(),
+            MlcsOptions::default(),
+            3,
+        ),
+        (
+            "ring of 5",
+            hex_ring(5, 2).unwrap(),
+            MlcsOptions::default(),
+            3,
+        ),
         ("ring of 6, creased", hex_ring(6, 1).unwrap(), feature, 3),
         ("L block", hex_l_block(4, 2, 2).unwrap(), feature, 3),
     ];

@@ -459,8 +459,8 @@ pub unsafe extern "C" fn tsr_subdiv_refiner_free(refiner: *mut tsr_subdiv_refine
 /// faces, then of edges; a base vertex keeps its number), and its faces
 /// in OpenSubdiv's order with those of hole faces left out. Errors:
 /// `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
-/// offsets, tags or options, non-finite positions, output beyond 2³² − 1
-/// vertices or indices, checked before refining);
+/// offsets, tags or options, non-finite positions, more than 15 levels,
+/// output beyond 2³² − 1 vertices or indices, checked before refining);
 /// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_subdivide_catmark(

@@ -143,7 +143,8 @@ pub unsafe extern "C" fn tsr_curve_bspline_limit(
 /// `TSR_ERROR_INVALID_ARGUMENT` (indices out of range, repeated vertices,
 /// non-finite positions, edges used twice in one direction or by three
 /// triangles, non-manifold vertices, interior vertices of valence below 3,
-/// output beyond 32-bit indices — checked before refining);
+/// more than 15 levels, output beyond 32-bit indices — checked before
+/// refining);
 /// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_subdivide_butterfly(

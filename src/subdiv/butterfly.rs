@@ -106,6 +106,7 @@ fn refine(
 /// triangles and adjacency (28 bytes a triangle, 4 an edge, 12 a vertex)
 /// beside the new values and triangles, and the result copies them.
 fn check_size(nv: usize, ne: usize, nf: usize, width: usize, levels: usize) -> Result<()> {
+    super::check_levels("butterfly", levels)?;
     let (mut v, mut e, mut f) = (nv as u128, ne as u128, nf as u128);
     let (mut pv, mut pe, mut pf) = (v, e, f);
     for _ in 0..levels {

@@ -66,7 +66,10 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
             n: 4 * f,
         };
         crate::memory::check(last.level_bytes() + 24 * f + 48 * v, || {
-            format!("{levels} levels of centroid subdivision of {} faces", mesh.num_faces())
+            format!(
+                "{levels} levels of centroid subdivision of {} faces",
+                mesh.num_faces()
+            )
         })?;
     }
     let mut positions = mesh.positions().to_vec();

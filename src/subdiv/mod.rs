@@ -159,8 +159,9 @@ impl Refiner {
     /// at a pole); it refines as OpenSubdiv refines it (see [`Level::new`]
     /// and docs/opensubdiv-rules.md §9). Errors (`InvalidArgument`): faces
     /// with fewer than three vertices, indices out of range, tags naming
-    /// non-edges or bad sharpness, and output too large to index with 32
-    /// bits (checked before refining).
+    /// non-edges or bad sharpness, more than 15 levels, and output too
+    /// large to index with 32 bits (checked before refining);
+    /// `OutOfMemory` when the estimate exceeds [`crate::memory::budget`].
     pub fn catmark(
         num_vertices: usize,
         offsets: &[usize],
@@ -522,6 +523,22 @@ impl Counts {
     }
 }
 
+/// The most levels any refinement here takes: OpenSubdiv's uniform
+/// refinement stops at 15 too, and 16 levels of a single face would make
+/// at least 3·4^16 face indices, more than 32 bits hold.
+pub(crate) const MAX_LEVELS: usize = 15;
+
+/// Refuses more than [`MAX_LEVELS`] levels, so that a mesh with no faces
+/// (which refines to itself) cannot make the work grow with `levels`.
+pub(crate) fn check_levels(scheme: &str, levels: usize) -> Result<()> {
+    if levels > MAX_LEVELS {
+        return Err(Error::invalid(format!(
+            "{levels} levels of {scheme} subdivision would make more than 2^32 - 1 face indices from any face (at most {MAX_LEVELS} levels)"
+        )));
+    }
+    Ok(())
+}
+
 /// Checks, before refining, that `levels` levels (each level's counts from
 /// the previous by `next`) stay within 32-bit indices (`InvalidArgument`)
 /// and that the refiner, with positions refined to its last level once,
@@ -535,11 +552,9 @@ fn check_refinement(
     base: Counts,
     next: impl Fn(Counts) -> Counts,
 ) -> Result<()> {
+    check_levels(scheme, levels)?;
     let (mut prev, mut c, mut bytes) = (base, base, 0u128);
     for _ in 0..levels {
-        if c.f == 0 {
-            break;
-        }
         bytes += c.level_bytes();
         (prev, c) = (c, next(c));
         if c.v >= u128::from(u32::MAX) || c.n >= u128::from(u32::MAX) {

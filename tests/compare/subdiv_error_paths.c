@@ -129,6 +129,12 @@ int main(void)
                  "2^32");
     EXPECT_ERROR(tsr_subdiv_refine_catmark(8, offsets, 6, cube, NULL, NULL, 20, &refiner), TSR_ERROR_INVALID_ARGUMENT,
                  "2^32");
+    /* A mesh with no faces refines to itself: more than 15 levels are refused
+     * rather than repeated (a million levels once took minutes). */
+    EXPECT_ERROR(tsr_subdivide_catmark(p, 1, offsets, 0, cube, NULL, NULL, 1000000, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "at most 15 levels");
+    EXPECT_ERROR(tsr_subdivide_butterfly(p, 1, cube, 0, UINT32_MAX, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "at most 15 levels");
     EXPECT(out == SENTINEL && refiner == REFINER_SENTINEL);
 
     /* Success: the creased, cornered, holed cube at level 2 has 98 vertices
