@@ -9,3 +9,8 @@ endif()
 if(NOT "${out}${err}" MATCHES "${REGEX}")
   message(FATAL_ERROR "output does not match '${REGEX}'")
 endif()
+# Under ./scripts/test's ASan and UBSan build a sanitizer report fails the
+# test even though the program exits nonzero as expected.
+if("${out}${err}" MATCHES "Sanitizer|runtime error:")
+  message(FATAL_ERROR "a sanitizer reported an error")
+endif()

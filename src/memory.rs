@@ -62,9 +62,10 @@ pub struct AllocFailure(pub String);
 pub(crate) fn reserve_or_unwind<T>(len: usize) -> Vec<T> {
     let mut v = Vec::new();
     if v.try_reserve_exact(len).is_err() {
+        let size = std::mem::size_of::<T>();
         std::panic::resume_unwind(Box::new(AllocFailure(format!(
-            "cannot allocate {len} items of {} bytes",
-            std::mem::size_of::<T>()
+            "cannot allocate {len} items of {size} bytes ({} MiB)",
+            (len as u128 * size as u128) >> 20
         ))));
     }
     v

@@ -212,6 +212,12 @@ tessera_c_test(coordinate_range coordinate_range.c)
 target_link_libraries(coordinate_range PRIVATE Tessera::tessera m)
 add_test(NAME coordinate_range COMMAND coordinate_range)
 
+# Out of memory under a 4 GB address-space limit the test sets itself:
+# TSR_ERROR_OUT_OF_MEMORY, never an abort or TSR_ERROR_INTERNAL (issue 22).
+tessera_c_test(out_of_memory out_of_memory.c)
+target_link_libraries(out_of_memory PRIVATE Tessera::tessera)
+add_test(NAME out_of_memory COMMAND out_of_memory)
+
 # Quality measures against vtkMeshQuality (Verdict) on a Delaunay mesh and a
 # triangulated image.
 tessera_cxx_test(compare_vtk_quality compare_vtk_quality.cpp)
@@ -540,3 +546,16 @@ target_link_libraries(compare_vtk_hex PRIVATE Tessera::tessera VTK::CommonCore V
 file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/compare_vtk_hex")
 add_test(NAME compare_vtk_hex COMMAND compare_vtk_hex "${TESSERA_TEST_TMP}/compare_vtk_hex")
 set_tests_properties(hexmesh_error_paths hexmesh_wrapper compare_vtk_hex PROPERTIES TIMEOUT 60)
+
+# Slower runs scale every timeout (./scripts/test runs the ABI tests under
+# valgrind with -DTESSERA_TEST_TIMEOUT_SCALE=20).
+if(TESSERA_TEST_TIMEOUT_SCALE)
+  get_property(_tests DIRECTORY PROPERTY TESTS)
+  foreach(_test IN LISTS _tests)
+    get_test_property(${_test} TIMEOUT _timeout)
+    if(_timeout)
+      math(EXPR _timeout "${_timeout} * ${TESSERA_TEST_TIMEOUT_SCALE}")
+      set_tests_properties(${_test} PROPERTIES TIMEOUT ${_timeout})
+    endif()
+  endforeach()
+endif()
