@@ -533,7 +533,7 @@ pub(crate) const MAX_LEVELS: usize = 15;
 pub(crate) fn check_levels(scheme: &str, levels: usize) -> Result<()> {
     if levels > MAX_LEVELS {
         return Err(Error::invalid(format!(
-            "{levels} levels of {scheme} subdivision would make more than 2^32 - 1 face indices from any face (at most {MAX_LEVELS} levels)"
+            "{levels} levels of {scheme} subdivision would make more than 2^32 - 1 face indices from any face, beyond 32-bit indices (at most {MAX_LEVELS} levels)"
         )));
     }
     Ok(())
