@@ -290,11 +290,14 @@ public:
     }
 
     /// Borrows the samples as floats; valid while this grid holds its handle.
-    Values values() const {
+    Values values() const& {
         Values v;
         check(tsr_grid_values(handle_, &v.data, &v.size));
         return v;
     }
+    /// A temporary grid's samples would dangle before use (as in
+    /// `for (float v : resample(...).values())`): name the grid first.
+    Values values() && = delete;
 
     /// Locates a world point: its cell and fractional position when inside.
     Location locate(const std::array<double, 3>& p) const {

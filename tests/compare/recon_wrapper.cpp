@@ -18,10 +18,22 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace {
+
+// Grid::values() borrows: on a temporary grid it would dangle (ASan found
+// `for (float c : bspline_coefficients(fine).values())` reading freed
+// samples), so it is deleted for rvalues.
+template <class T, class = void>
+struct has_values : std::false_type {};
+template <class T>
+struct has_values<T, std::void_t<decltype(std::declval<T>().values())>> : std::true_type {};
+static_assert(has_values<tessera::Grid&>::value && has_values<const tessera::Grid&>::value &&
+                  !has_values<tessera::Grid>::value,
+              "Grid::values() must be callable on named grids only");
 
 #define CHECK_DETAIL(cond, detail) report((cond), __LINE__, #cond, (detail))
 
@@ -444,7 +456,8 @@ void coefficients_and_resampling() {
     CHECK(fine.dims() == fine_dims && fine.spacing() == fine_spacing && fine.origin() == origin);
     tessera::Grid back = tessera::resample(fine, ibk, dims, origin, spacing);
     double fine_cmax = 0.0;
-    for (float c : tessera::bspline_coefficients(fine).values()) fine_cmax = std::max(fine_cmax, std::fabs(static_cast<double>(c)));
+    const tessera::Grid fine_coefficients = tessera::bspline_coefficients(fine);
+    for (float c : fine_coefficients.values()) fine_cmax = std::max(fine_cmax, std::fabs(static_cast<double>(c)));
     double worst = 0.0;
     const tessera::Values bv = back.values();
     for (size_t i = 0; i < bv.size; ++i) worst = std::max(worst, std::fabs(static_cast<double>(bv[i] - src[i])));
