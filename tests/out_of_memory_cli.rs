@@ -10,6 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use tessera::contour::{marching_cubes, IsosurfaceOptions};
+use tessera::grid::marschner_lobb;
 use tessera::io::write_surface;
 use tessera::surface::shapes::{cube, icosahedron};
 
@@ -81,9 +83,22 @@ fn issue_reproducers_are_refused_cleanly() {
     let cube = written(&dir, "cube.off", &cube());
     let ico = written(&dir, "ico.off", &icosahedron());
     let (out, hex_out) = (dir.join("out.off"), dir.join("out.vtk"));
-    let (cube, ico) = (cube.to_str().unwrap(), ico.to_str().unwrap());
+    // The issue's iso.ply: an isosurface (of Marschner–Lobb 10³ here, small
+    // enough that 9 levels stay within 32-bit indices).
+    let iso = marching_cubes(
+        &marschner_lobb(10).unwrap(),
+        0.5,
+        &IsosurfaceOptions::default(),
+    )
+    .unwrap();
+    let iso = written(&dir, "iso.ply", &iso);
+    let (cube, ico, iso) = (
+        cube.to_str().unwrap(),
+        ico.to_str().unwrap(),
+        iso.to_str().unwrap(),
+    );
     let (o, h) = (out.to_str().unwrap(), hex_out.to_str().unwrap());
-    let cases: [&[&str]; 9] = [
+    let cases: [&[&str]; 10] = [
         &["subdivide", cube, "--levels", "11", "-o", o],
         &["subdivide", cube, "--levels", "12", "-o", o],
         &[
@@ -113,6 +128,16 @@ fn issue_reproducers_are_refused_cleanly() {
             "loop",
             "--levels",
             "12",
+            "-o",
+            o,
+        ],
+        &[
+            "subdivide",
+            iso,
+            "--scheme",
+            "loop",
+            "--levels",
+            "9",
             "-o",
             o,
         ],
