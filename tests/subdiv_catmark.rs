@@ -294,9 +294,9 @@ fn levels_are_bounded_for_meshes_without_faces() {
     let none = Tags::default();
     let start = std::time::Instant::now();
     for levels in [16, 1_000_000, usize::MAX] {
-        let e = Refiner::catmark(3, &[0], &[], &none, &opts, levels)
-            .err()
-            .expect("refused");
+        let Err(e) = Refiner::catmark(3, &[0], &[], &none, &opts, levels) else {
+            panic!("{levels} levels accepted");
+        };
         assert!(e.to_string().contains("at most 15 levels"), "{e}");
     }
     assert!(
