@@ -13,14 +13,17 @@ find_program(CARGO cargo HINTS $ENV{HOME}/.cargo/bin REQUIRED)
 set(TESSERA_CARGO_TARGET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/target" CACHE PATH "cargo target directory")
 set(_out "${TESSERA_CARGO_TARGET_DIR}/release")
 
+# The C ABI is the tessera-capi crate (crates/tessera-capi); cargo names its
+# libraries after the crate, the package installs them as libtessera.
 add_custom_target(tessera_cargo ALL
-  COMMAND ${CARGO} build --release --lib --target-dir "${TESSERA_CARGO_TARGET_DIR}"
+  COMMAND ${CARGO} build --release -p tessera-capi --lib --target-dir "${TESSERA_CARGO_TARGET_DIR}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
-  BYPRODUCTS "${_out}/libtessera.so" "${_out}/libtessera.a"
-  COMMENT "cargo build --release --lib"
+  BYPRODUCTS "${_out}/libtessera_capi.so" "${_out}/libtessera_capi.a"
+  COMMENT "cargo build --release -p tessera-capi --lib"
   USES_TERMINAL)
 
-install(FILES "${_out}/libtessera.so" "${_out}/libtessera.a" DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES "${_out}/libtessera_capi.so" DESTINATION ${CMAKE_INSTALL_LIBDIR} RENAME libtessera.so)
+install(FILES "${_out}/libtessera_capi.a" DESTINATION ${CMAKE_INSTALL_LIBDIR} RENAME libtessera.a)
 install(FILES include/tessera.h bindings/cpp/tessera.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 configure_package_config_file(cmake/TesseraConfig.cmake.in

@@ -1,6 +1,9 @@
-//! Tessera: scientific-visualization building blocks with a stable C ABI.
+//! Tessera: scientific-visualization building blocks, the Rust library.
+//! The C ABI (`crates/tessera-capi`, `include/tessera.h`) and the `tessera`
+//! command-line tool (`crates/tessera-cli`) are separate crates over it; this
+//! crate imports neither (docs/architecture.md).
 //!
-//! The crate is organised by capability (see `DESIGN.md` in the shared folder):
+//! The crate is organised by capability:
 //!
 //! * [`grid`]: regular grids of scalar samples, point location, nearest and
 //!   trilinear sampling, and the Marschner–Lobb test signal;
@@ -12,14 +15,12 @@
 //! * [`surface`]: polygon surface meshes, their edges, topology checks, area
 //!   and volume;
 //! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
-//! * [`ffi`]: the C ABI (`include/tessera.h`), a thin layer over the modules above.
 //!
 //! Parallel work runs on Tessera's own thread pool ([`parallel`]), whose size the
 //! host sets, so Tessera never competes with a host's own pool.
 
 pub mod contour;
 pub mod error;
-pub mod ffi;
 pub mod filter;
 pub mod grid;
 pub mod io;
@@ -38,6 +39,3 @@ pub use error::{Error, ErrorKind, Result};
 
 /// Crate version, e.g. `"0.1.0"`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
-
-/// Version of the C ABI (see `tsr_abi_version`).
-pub use ffi::TSR_ABI_VERSION as ABI_VERSION;

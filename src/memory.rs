@@ -73,7 +73,7 @@ pub(crate) fn reserve_or_unwind<T>(len: usize) -> Vec<T> {
 
 /// The `OutOfMemory` error an unwind from [`reserve_or_unwind`] carries,
 /// or the payload back for any other unwind.
-pub(crate) fn alloc_failure(
+pub fn alloc_failure(
     payload: Box<dyn std::any::Any + Send>,
 ) -> std::result::Result<Error, Box<dyn std::any::Any + Send>> {
     payload

@@ -1,0 +1,193 @@
+//! Checked conversions of raw C arguments into Rust references.
+
+use std::ffi::{c_char, CStr};
+use std::path::Path;
+
+use tessera::{Error, Result};
+
+/// A shared reference from a pointer that must not be NULL.
+pub(crate) fn arg_ref<'a, T>(p: *const T, name: &str) -> Result<&'a T> {
+    check_pointer(p, name)?;
+    // SAFETY: non-NULL and aligned; the caller guarantees it points to a T.
+    Ok(unsafe { &*p })
+}
+
+/// A mutable reference from an out-pointer that must not be NULL.
+pub(crate) fn arg_mut<'a, T>(p: *mut T, name: &str) -> Result<&'a mut T> {
+    check_pointer(p, name)?;
+    // SAFETY: as for `arg_ref`; the caller grants exclusive access.
+    Ok(unsafe { &mut *p })
+}
+
+/// An optional out-pointer: NULL gives `None`.
+pub(crate) fn arg_opt_mut<'a, T>(p: *mut T, name: &str) -> Result<Option<&'a mut T>> {
+    if p.is_null() {
+        Ok(None)
+    } else {
+        arg_mut(p, name).map(Some)
+    }
+}
+
+/// A slice of `len` elements; NULL is accepted only when `len` is 0.
+pub(crate) fn arg_slice<'a, T>(p: *const T, len: usize, name: &str) -> Result<&'a [T]> {
+    if len == 0 && p.is_null() {
+        return Ok(&[]);
+    }
+    check_pointer(p, name)?;
+    check_len::<T>(len, name)?;
+    // SAFETY: non-NULL, aligned, size checked; the caller guarantees `len` elements.
+    Ok(unsafe { std::slice::from_raw_parts(p, len) })
+}
+
+/// A mutable slice of `len` elements; NULL is accepted only when `len` is 0.
+pub(crate) fn arg_slice_mut<'a, T>(p: *mut T, len: usize, name: &str) -> Result<&'a mut [T]> {
+    if len == 0 && p.is_null() {
+        return Ok(&mut []);
+    }
+    check_pointer(p, name)?;
+    check_len::<T>(len, name)?;
+    // SAFETY: as for `arg_slice`, with exclusive access granted by the caller.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, len) })
+}
+
+/// An optional mutable slice: NULL gives `None`.
+pub(crate) fn arg_opt_slice_mut<'a, T>(
+    p: *mut T,
+    len: usize,
+    name: &str,
+) -> Result<Option<&'a mut [T]>> {
+    if p.is_null() {
+        Ok(None)
+    } else {
+        arg_slice_mut(p, len, name).map(Some)
+    }
+}
+
+/// `n` points of 3 doubles each, x y z interleaved.
+pub(crate) fn arg_points<'a>(p: *const f64, n: usize, name: &str) -> Result<&'a [[f64; 3]]> {
+    n.checked_mul(3)
+        .ok_or_else(|| Error::invalid(format!("`{name}`: {n} points overflow")))?;
+    arg_slice(p.cast::<[f64; 3]>(), n, name)
+}
+
+/// `n` cells of `K` vertex indices each, `K`·n indices in a row; `name`
+/// (plural, e.g. "tets") also names them in the overflow message.
+pub(crate) fn arg_cells<'a, const K: usize>(
+    p: *const u32,
+    n: usize,
+    name: &str,
+) -> Result<&'a [[u32; K]]> {
+    n.checked_mul(K)
+        .ok_or_else(|| Error::invalid(format!("{n} {name} overflow")))?;
+    arg_slice(p.cast::<[u32; K]>(), n, name)
+}
+
+/// Three doubles (finiteness is checked by the caller where it matters).
+pub(crate) fn arg_vec3(p: *const f64, name: &str) -> Result<[f64; 3]> {
+    let v: [f64; 3] = arg_slice(p, 3, name)?.try_into().expect("length 3");
+    Ok(v)
+}
+
+/// A NUL-terminated UTF-8 path.
+pub(crate) fn arg_path<'a>(p: *const c_char, name: &str) -> Result<&'a Path> {
+    check_pointer(p, name)?;
+    // SAFETY: non-NULL; the caller guarantees a NUL-terminated string.
+    let s = unsafe { CStr::from_ptr(p) };
+    let s = s
+        .to_str()
+        .map_err(|_| Error::invalid(format!("`{name}` is not valid UTF-8")))?;
+    if s.is_empty() {
+        return Err(Error::invalid(format!("`{name}` is an empty path")));
+    }
+    Ok(Path::new(s))
+}
+
+/// Reads an options struct whose first field is `uint32_t struct_size`; NULL
+/// gives the defaults. Callers built against an older, smaller struct are
+/// accepted as long as they cover `min_size` (the first released layout);
+/// fields beyond their `struct_size` take default values.
+pub(crate) fn arg_options<T: Copy>(
+    p: *const T,
+    defaults: T,
+    min_size: usize,
+    name: &str,
+) -> Result<T> {
+    if p.is_null() {
+        return Ok(defaults);
+    }
+    check_pointer(p, name)?;
+    // SAFETY: non-NULL and aligned; every options struct starts with a u32 size.
+    let size = unsafe { *p.cast::<u32>() } as usize;
+    if size < min_size || size > std::mem::size_of::<T>() {
+        return Err(Error::invalid(format!(
+            "`{name}`: struct_size is {size}, expected {} (fill it with the _default() function)",
+            std::mem::size_of::<T>()
+        )));
+    }
+    let mut out = defaults;
+    // SAFETY: copies the `size` bytes the caller declared, over a valid T.
+    unsafe {
+        std::ptr::copy_nonoverlapping(p.cast::<u8>(), (&mut out as *mut T).cast::<u8>(), size);
+    }
+    Ok(out)
+}
+
+fn check_pointer<T>(p: *const T, name: &str) -> Result<()> {
+    if p.is_null() {
+        return Err(crate::null_error(name));
+    }
+    if !(p as usize).is_multiple_of(std::mem::align_of::<T>()) {
+        return Err(Error::invalid(format!(
+            "`{name}` is not aligned to {} bytes",
+            std::mem::align_of::<T>()
+        )));
+    }
+    Ok(())
+}
+
+fn check_len<T>(len: usize, name: &str) -> Result<()> {
+    match len.checked_mul(std::mem::size_of::<T>()) {
+        Some(b) if b <= isize::MAX as usize => Ok(()),
+        _ => Err(Error::invalid(format!("`{name}`: length {len} overflows"))),
+    }
+}
+
+/// The arguments every batch-sampling entry point shares, checked: `n` points
+/// (3n doubles), `values` (n floats, required), `gradients` (3n floats or
+/// NULL), `inside` (n bytes or NULL) and `n_outside` (or NULL).
+pub(crate) struct BatchArgs<'a> {
+    pub points: &'a [[f64; 3]],
+    pub values: &'a mut [f32],
+    pub gradients: Option<&'a mut [[f32; 3]]>,
+    pub inside: Option<&'a mut [u8]>,
+    pub n_outside: Option<&'a mut usize>,
+}
+
+impl BatchArgs<'_> {
+    pub(crate) fn new(
+        points: *const f64,
+        n: usize,
+        values: *mut f32,
+        gradients: *mut f32,
+        inside: *mut u8,
+        n_outside: *mut usize,
+    ) -> Result<Self> {
+        Ok(BatchArgs {
+            points: arg_points(points, n, "points")?,
+            values: arg_slice_mut(values, n, "values")?,
+            gradients: arg_opt_slice_mut(gradients.cast::<[f32; 3]>(), n, "gradients")?,
+            inside: arg_opt_slice_mut(inside, n, "inside")?,
+            n_outside: arg_opt_mut(n_outside, "n_outside")?,
+        })
+    }
+}
+
+/// Copies a caller's array (`what` names it in the error), reporting an
+/// allocation failure instead of aborting.
+pub(crate) fn copy<T: Copy>(data: &[T], what: &str) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(data.len())
+        .map_err(|_| Error::out_of_memory(format!("cannot allocate {} {what}", data.len())))?;
+    v.extend_from_slice(data);
+    Ok(v)
+}

@@ -1,0 +1,119 @@
+//! C functions for the bilateral filter (brute force and permutohedral lattice).
+
+use std::ffi::c_void;
+
+use super::filter::{tsr_sigma_units, TSR_SIGMA_VOXELS, TSR_SIGMA_WORLD};
+use super::grid::{give_grid, grid_ref, tsr_grid};
+use super::{arg_mut, arg_options, arg_vec3, guard, tsr_progress_fn, tsr_status, CProgress};
+use tessera::filter::bilateral::{bilateral, BilateralMethod, BilateralOptions};
+use tessera::filter::SigmaUnits;
+use tessera::progress::Callback;
+use tessera::{Error, Result};
+
+/// How `tsr_grid_bilateral` evaluates the filter (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_bilateral_method = u32;
+/// The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
+/// clipped to the domain (only existing samples contribute), in double.
+pub const TSR_BILATERAL_BRUTE: tsr_bilateral_method = 1;
+/// The permutohedral lattice (Adams, Baek & Davis 2010) in the 4D space
+/// (x/σx, y/σy, z/σz, v/σr): a fast approximation of the untruncated filter.
+pub const TSR_BILATERAL_LATTICE: tsr_bilateral_method = 2;
+
+/// Options of `tsr_grid_bilateral`. Fill with `tsr_bilateral_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_bilateral_options {
+    /// `sizeof(tsr_bilateral_options)`.
+    pub struct_size: u32,
+    /// `TSR_BILATERAL_BRUTE` or `TSR_BILATERAL_LATTICE`; default lattice.
+    pub method: tsr_bilateral_method,
+    /// Range σ_r in sample units (weights e^{−Δv²/(2σ_r²)}); finite and > 0;
+    /// default 0.1 (data in [0, 1]).
+    pub sigma_range: f64,
+    /// Truncation radius r = ceil(radius_factor·σ) voxels per axis (ITK's
+    /// rounding); finite and > 0; default 3. The brute force sums over it;
+    /// both methods require r ≤ n − 1 on every axis with n > 1 samples.
+    pub radius_factor: f64,
+    /// `TSR_SIGMA_VOXELS` or `TSR_SIGMA_WORLD`; default voxels.
+    pub units: tsr_sigma_units,
+}
+
+/// Default bilateral options: lattice, σ_r 0.1, radius factor 3, voxels.
+#[no_mangle]
+pub extern "C" fn tsr_bilateral_options_default() -> tsr_bilateral_options {
+    tsr_bilateral_options {
+        struct_size: std::mem::size_of::<tsr_bilateral_options>() as u32,
+        method: TSR_BILATERAL_LATTICE,
+        sigma_range: 0.1,
+        radius_factor: 3.0,
+        units: TSR_SIGMA_VOXELS,
+    }
+}
+
+fn options_from_c(p: *const tsr_bilateral_options) -> Result<BilateralOptions> {
+    let o = arg_options(
+        p,
+        tsr_bilateral_options_default(),
+        std::mem::size_of::<tsr_bilateral_options>(),
+        "options",
+    )?;
+    let method = match o.method {
+        TSR_BILATERAL_BRUTE => BilateralMethod::Brute,
+        TSR_BILATERAL_LATTICE => BilateralMethod::Lattice,
+        m => {
+            return Err(Error::invalid(format!(
+            "unknown bilateral method {m} (expected TSR_BILATERAL_BRUTE or TSR_BILATERAL_LATTICE)"
+        )))
+        }
+    };
+    let units = match o.units {
+        TSR_SIGMA_VOXELS => SigmaUnits::Voxels,
+        TSR_SIGMA_WORLD => SigmaUnits::World,
+        u => {
+            return Err(Error::invalid(format!(
+                "unknown sigma units {u} (expected TSR_SIGMA_*)"
+            )))
+        }
+    };
+    Ok(BilateralOptions {
+        method,
+        sigma_range: o.sigma_range,
+        radius_factor: o.radius_factor,
+        units,
+    })
+}
+
+/// Bilateral-filters `grid`: weights e^{−Σ(Δx_a)²/(2σ_a²)}·e^{−Δv²/(2σ_r²)},
+/// normalised by their sum. `sigma_spatial` is 3 doubles (x, y, z, in
+/// `options->units`); `options` may be NULL (defaults). `*out` receives a new
+/// float grid with the input's geometry. Deterministic: bit-identical for any
+/// thread count. `progress` (may be NULL) is called with `user` from any of
+/// Tessera's threads, one call at a time; returning 0 cancels.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a σ ≤ 0 or
+/// not finite, a bad radius factor, a radius too large for the volume, bad
+/// options), `TSR_ERROR_CANCELLED`, `TSR_ERROR_OUT_OF_MEMORY`. Nothing is
+/// written on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_bilateral(
+    grid: *const tsr_grid,
+    sigma_spatial: *const f64,
+    options: *const tsr_bilateral_options,
+    progress: tsr_progress_fn,
+    user: *mut c_void,
+    out: *mut *mut tsr_grid,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let sigma = arg_vec3(sigma_spatial, "sigma_spatial")?;
+        let o = options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let cp = CProgress::new(progress, user);
+        let cb = cp.as_ref().map(|c| move |f: f64| c.call(f));
+        let filtered = bilateral(g, sigma, &o, cb.as_ref().map(|cb| cb as Callback<'_>))?;
+        give_grid(out, filtered);
+        Ok(())
+    })
+}

@@ -1,0 +1,323 @@
+//! C functions for slice contours: marching squares on grid slices and the
+//! polygon stack that holds them.
+
+use std::ffi::c_char;
+
+use super::grid::{grid_ref, tsr_grid};
+use super::{arg_mut, arg_opt_mut, arg_path, arg_ref, guard, tsr_status};
+use tessera::contour::{PolygonStack, Polyline, StackSlice};
+use tessera::{Error, Result};
+
+/// Opaque handle to a polygon stack: contours on parallel slices normal to
+/// one axis (0, 1, 2 = x, y, z). Each slice has a position along the axis
+/// (world units) and polylines of (u, v) points (world units) in the
+/// right-handed in-plane frame: axis z → (x, y), axis x → (y, z), axis y →
+/// (z, x). Contours run counter-clockwise around the region where the
+/// values are above (>) the iso-value (holes clockwise); a closed contour
+/// lists each point once, an open one starts and ends on the slice boundary.
+/// Created by `tsr_slice_contours`, `tsr_grid_slices` or
+/// `tsr_polygon_stack_load`; released with `tsr_polygon_stack_free`.
+/// Stacks are immutable: any number of threads may read one concurrently.
+#[allow(non_camel_case_types)]
+pub struct tsr_polygon_stack(pub(crate) PolygonStack);
+
+fn stack_ref<'a>(stack: *const tsr_polygon_stack) -> Result<&'a PolygonStack> {
+    arg_ref(stack, "stack").map(|s| &s.0)
+}
+
+fn give_stack(out: &mut *mut tsr_polygon_stack, stack: PolygonStack) {
+    *out = Box::into_raw(Box::new(tsr_polygon_stack(stack)));
+}
+
+fn slice_at(stack: &PolygonStack, slice: usize) -> Result<&StackSlice> {
+    stack.slices().get(slice).ok_or_else(|| {
+        Error::invalid(format!(
+            "slice {slice} is out of range: the stack has {} slices",
+            stack.slices().len()
+        ))
+    })
+}
+
+fn contour_at(stack: &PolygonStack, slice: usize, contour: usize) -> Result<&Polyline> {
+    let s = slice_at(stack, slice)?;
+    s.contours.get(contour).ok_or_else(|| {
+        Error::invalid(format!(
+            "contour {contour} is out of range: slice {slice} has {} contours",
+            s.contours.len()
+        ))
+    })
+}
+
+/// Contours grid slice `index` normal to `axis` (0 = x, 1 = y, 2 = z) at
+/// `iso` by marching squares: one vertex per crossed grid edge (linear
+/// interpolation), ambiguous squares resolved by the asymptotic decider (the
+/// same choice as Tessera's marching cubes), open polylines first (by the
+/// grid edge of their first point), then closed ones (each starting at, and
+/// ordered by, its lowest grid edge). An iso-value outside the grid's range,
+/// or a slice with fewer than 2 samples along u or v, gives a slice with no
+/// contours.
+///
+/// On success `*out` receives a stack of one slice, to release with
+/// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, `index` ≥ the grid's sample
+/// count along `axis`, non-finite `iso`). `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_slice_contours(
+    grid: *const tsr_grid,
+    axis: u32,
+    index: usize,
+    iso: f64,
+    out: *mut *mut tsr_polygon_stack,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let out = arg_mut(out, "out")?;
+        let stack = PolygonStack::from_slice(g, axis as usize, index, iso)?;
+        give_stack(out, stack);
+        Ok(())
+    })
+}
+
+/// Contours every slice of `grid` normal to `axis` at `iso`, as
+/// `tsr_slice_contours` does one, in parallel on Tessera's pool; slice i of
+/// the stack is grid slice i (slices the level set misses have no
+/// contours). The result is the same whatever the thread count.
+///
+/// On success `*out` receives a stack to release with
+/// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, non-finite `iso`),
+/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_slices(
+    grid: *const tsr_grid,
+    axis: u32,
+    iso: f64,
+    out: *mut *mut tsr_polygon_stack,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let out = arg_mut(out, "out")?;
+        let stack = PolygonStack::from_grid(g, axis as usize, iso)?;
+        give_stack(out, stack);
+        Ok(())
+    })
+}
+
+/// Releases a polygon stack. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_free(stack: *mut tsr_polygon_stack) {
+    let _ = guard(|| {
+        if !stack.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(stack) });
+        }
+        Ok(())
+    });
+}
+
+/// Writes the axis the slices are normal to (0 = x, 1 = y, 2 = z) to `*axis`.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_axis(
+    stack: *const tsr_polygon_stack,
+    axis: *mut u32,
+) -> tsr_status {
+    guard(|| {
+        let s = stack_ref(stack)?;
+        *arg_mut(axis, "axis")? = s.axis() as u32;
+        Ok(())
+    })
+}
+
+/// Writes the totals of the stack: slices, closed contours, open contours
+/// and points; any out-pointer may be NULL.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (stack).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_counts(
+    stack: *const tsr_polygon_stack,
+    n_slices: *mut usize,
+    n_closed: *mut usize,
+    n_open: *mut usize,
+    n_points: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let c = stack_ref(stack)?.counts();
+        let outs = [
+            (arg_opt_mut(n_slices, "n_slices")?, c.slices),
+            (arg_opt_mut(n_closed, "n_closed")?, c.closed),
+            (arg_opt_mut(n_open, "n_open")?, c.open),
+            (arg_opt_mut(n_points, "n_points")?, c.points),
+        ];
+        for (out, v) in outs {
+            if let Some(o) = out {
+                *o = v;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Slice `slice` of the stack: `*position` (may be NULL) receives its
+/// position along the axis (world units), `*n_contours` (may be NULL) its
+/// number of contours.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (stack), `TSR_ERROR_INVALID_ARGUMENT`
+/// (`slice` out of range; nothing is written).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_slice(
+    stack: *const tsr_polygon_stack,
+    slice: usize,
+    position: *mut f64,
+    n_contours: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let s = slice_at(stack_ref(stack)?, slice)?;
+        let position = arg_opt_mut(position, "position")?;
+        let n_contours = arg_opt_mut(n_contours, "n_contours")?;
+        if let Some(p) = position {
+            *p = s.position;
+        }
+        if let Some(n) = n_contours {
+            *n = s.contours.len();
+        }
+        Ok(())
+    })
+}
+
+/// Contour `contour` of slice `slice`: `*closed` (may be NULL) receives 1
+/// for a closed loop (the last point connects to the first) and 0 for an
+/// open polyline, `*n_points` (may be NULL) its point count and `*points`
+/// (may be NULL) its points, 2·n_points doubles u v interleaved, owned by
+/// the stack and valid until it is freed.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT` (stack), `TSR_ERROR_INVALID_ARGUMENT`
+/// (`slice` or `contour` out of range; nothing is written).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_contour(
+    stack: *const tsr_polygon_stack,
+    slice: usize,
+    contour: usize,
+    closed: *mut u32,
+    n_points: *mut usize,
+    points: *mut *const f64,
+) -> tsr_status {
+    guard(|| {
+        let c = contour_at(stack_ref(stack)?, slice, contour)?;
+        let closed = arg_opt_mut(closed, "closed")?;
+        let n_points = arg_opt_mut(n_points, "n_points")?;
+        let points = arg_opt_mut(points, "points")?;
+        if let Some(o) = closed {
+            *o = u32::from(c.closed);
+        }
+        if let Some(n) = n_points {
+            *n = c.points.len();
+        }
+        if let Some(p) = points {
+            *p = c.points.as_ptr().cast();
+        }
+        Ok(())
+    })
+}
+
+/// Reads a polygon stack from the text format `tessera-polygon-stack 1`
+/// (see README: header line, `axis x|y|z`, `slices <n>`, then per slice
+/// `slice <position> <n_contours>`, per contour `contour closed|open
+/// <n_points>` and one `u v` line per point). `path` is UTF-8,
+/// NUL-terminated.
+///
+/// On success `*out` receives a stack to release with
+/// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (path not UTF-8 or empty), `TSR_ERROR_IO`
+/// (the file cannot be read), `TSR_ERROR_PARSE` (malformed; the message
+/// names the file and line). `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_load(
+    path: *const c_char,
+    out: *mut *mut tsr_polygon_stack,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let out = arg_mut(out, "out")?;
+        let stack = tessera::io::polygon_stack::read(path)?;
+        give_stack(out, stack);
+        Ok(())
+    })
+}
+
+/// Writes the stack to `path` (UTF-8, NUL-terminated) in the text format
+/// read by `tsr_polygon_stack_load`, numbers in the shortest form that reads
+/// back to the same double (the round trip is exact).
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
+/// `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_save(
+    stack: *const tsr_polygon_stack,
+    path: *const c_char,
+) -> tsr_status {
+    guard(|| {
+        let s = stack_ref(stack)?;
+        let path = arg_path(path, "path")?;
+        tessera::io::polygon_stack::write(path, s)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tsr_status::*;
+
+    #[test]
+    fn handles_and_errors() {
+        let mut g = std::ptr::null_mut();
+        unsafe {
+            assert_eq!(
+                crate::grid::tsr_grid_create_marschner_lobb(21, &mut g),
+                TSR_OK
+            );
+            let sentinel = 0x10 as *mut tsr_polygon_stack;
+            let mut out = sentinel;
+            assert_eq!(
+                tsr_slice_contours(g, 3, 0, 0.5, &mut out),
+                TSR_ERROR_INVALID_ARGUMENT
+            );
+            assert_eq!(
+                tsr_slice_contours(g, 2, 21, 0.5, &mut out),
+                TSR_ERROR_INVALID_ARGUMENT
+            );
+            assert_eq!(
+                tsr_grid_slices(g, 2, f64::NAN, &mut out),
+                TSR_ERROR_INVALID_ARGUMENT
+            );
+            assert_eq!(
+                tsr_grid_slices(std::ptr::null(), 2, 0.5, &mut out),
+                TSR_ERROR_NULL_ARGUMENT
+            );
+            assert_eq!(out, sentinel);
+            assert_eq!(tsr_grid_slices(g, 2, 0.5, &mut out), TSR_OK);
+            let (mut ns, mut nc, mut no, mut np) = (0, 0, 0, 0);
+            assert_eq!(
+                tsr_polygon_stack_counts(out, &mut ns, &mut nc, &mut no, &mut np),
+                TSR_OK
+            );
+            assert_eq!(ns, 21);
+            assert!(nc + no > 0 && np > 0);
+            let mut pos = 7.0;
+            assert_eq!(
+                tsr_polygon_stack_slice(out, 21, &mut pos, std::ptr::null_mut()),
+                TSR_ERROR_INVALID_ARGUMENT
+            );
+            assert_eq!(pos, 7.0);
+            assert_eq!(
+                tsr_polygon_stack_slice(out, 20, &mut pos, std::ptr::null_mut()),
+                TSR_OK
+            );
+            assert_eq!(pos, 1.0);
+            tsr_polygon_stack_free(out);
+            tsr_polygon_stack_free(std::ptr::null_mut());
+            crate::grid::tsr_grid_free(g);
+        }
+    }
+}

@@ -1,0 +1,395 @@
+//! C functions for curvilinear grids: creation, getters, point location and
+//! sampling.
+
+use super::grid::{sample_options_from_c, tsr_sample_options};
+use super::{
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_ref, arg_slice, arg_slice_mut,
+    arg_vec3, copy, guard, tsr_status, BatchArgs,
+};
+use tessera::grid::{finite_point, CellLocation, CurvilinearGrid};
+use tessera::Result;
+
+/// Opaque handle to a curvilinear grid: the i, j, k topology of a regular
+/// grid with an arbitrary position (double x, y, z) and a float sample at
+/// every vertex, both stored x-fastest (`index = i + nx·(j + ny·k)`). Each
+/// cell is the trilinear image of the unit cube (VTK's hexahedron: corner
+/// (a, b, c) ∈ {0,1}³ is vertex (i + a, j + b, k + c)), and samples are
+/// interpolated trilinearly in its parametric coordinates ξ. Create with
+/// `tsr_curvilinear_grid_create`; release with `tsr_curvilinear_grid_free`.
+/// Grids are immutable: any number of threads may use one grid concurrently.
+#[allow(non_camel_case_types)]
+pub struct tsr_curvilinear_grid(pub(crate) CurvilinearGrid);
+
+fn grid_ref<'a>(grid: *const tsr_curvilinear_grid) -> Result<&'a CurvilinearGrid> {
+    arg_ref(grid, "grid").map(|g| &g.0)
+}
+
+/// Creates a curvilinear grid by copying `count` vertex positions and
+/// samples, x-fastest; `count` must equal dims[0]·dims[1]·dims[2].
+///
+/// - `dims`: 3 vertex counts, each ≥ 2 (a grid has volume on every axis).
+/// - `points`: 3·count finite doubles, x y z interleaved, world units.
+/// - `values`: count finite floats.
+///
+/// Every cell must be valid: its Jacobian determinant, checked at its 8
+/// corners and its centre, nonzero and of one sign for the whole grid (a grid
+/// with all cells negatively oriented, i.e. left-handed i, j, k, is accepted).
+/// Creation validates the cells and builds the location index in parallel on
+/// Tessera's pool; the result does not depend on the thread count.
+///
+/// On success `*out` receives a new grid to release with
+/// `tsr_curvilinear_grid_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (dims below 2, more than 2³² − 1 vertices,
+/// wrong count, non-finite positions or samples — the message names the first
+/// bad index), `TSR_ERROR_DEGENERATE` (a folded, flat or inverted cell; the
+/// message names its (i, j, k)), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+/// untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_create(
+    dims: *const usize,
+    points: *const f64,
+    values: *const f32,
+    count: usize,
+    out: *mut *mut tsr_curvilinear_grid,
+) -> tsr_status {
+    guard(|| {
+        let d = arg_slice(dims, 3, "dims")?;
+        let dims = [d[0], d[1], d[2]];
+        let points = copy(arg_points(points, count, "points")?, "points")?;
+        let values = copy(arg_slice(values, count, "values")?, "values")?;
+        let out = arg_mut(out, "out")?;
+        let grid = CurvilinearGrid::new(dims, points, values)?;
+        *out = Box::into_raw(Box::new(tsr_curvilinear_grid(grid)));
+        Ok(())
+    })
+}
+
+/// Releases a curvilinear grid. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_free(grid: *mut tsr_curvilinear_grid) {
+    let _ = guard(|| {
+        if !grid.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(grid) });
+        }
+        Ok(())
+    });
+}
+
+/// Writes the vertex counts (nx, ny, nz) to `dims` (3 size_t).
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_dims(
+    grid: *const tsr_curvilinear_grid,
+    dims: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        arg_slice_mut(dims, 3, "dims")?.copy_from_slice(&g.dims());
+        Ok(())
+    })
+}
+
+/// Writes the axis-aligned bounding box of the vertices: `lower` and `upper`
+/// (3 doubles each, world units).
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_bounds(
+    grid: *const tsr_curvilinear_grid,
+    lower: *mut f64,
+    upper: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let lower = arg_slice_mut(lower, 3, "lower")?;
+        let upper = arg_slice_mut(upper, 3, "upper")?;
+        let [lo, hi] = g.bounds();
+        lower.copy_from_slice(&lo);
+        upper.copy_from_slice(&hi);
+        Ok(())
+    })
+}
+
+/// Writes a location to the caller's arrays (when inside).
+fn write_location(
+    found: Option<CellLocation>,
+    cell: &mut [usize],
+    xi: &mut [f64],
+    inside: &mut u8,
+) {
+    match found {
+        Some(l) => {
+            cell.copy_from_slice(&l.cell);
+            xi.copy_from_slice(&l.alpha);
+            *inside = 1;
+        }
+        None => *inside = 0,
+    }
+}
+
+/// Locates `point` (3 doubles, world units): `cell` (3 size_t) receives the
+/// (i, j, k) of the cell containing it and `xi` (3 doubles) its parametric
+/// position there, in [0, 1]³, such that the cell's trilinear map gives back
+/// the point to about 1e-12 of the cell's size. A point lies in a cell when
+/// Newton's inversion of the cell's map (from the centre, with a subdivision
+/// search where that fails) finds ξ within [−1e-9, 1 + 1e-9]³; on a face shared
+/// by several cells the lowest linear cell index i + (nx−1)·(j + (ny−1)·k)
+/// wins. `*inside` receives 1 when the point lies in the grid; otherwise 0,
+/// and `cell`/`xi` are left untouched.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite point).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_locate(
+    grid: *const tsr_curvilinear_grid,
+    point: *const f64,
+    cell: *mut usize,
+    xi: *mut f64,
+    inside: *mut u8,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let p = finite_point(arg_vec3(point, "point")?)?;
+        let cell = arg_slice_mut(cell, 3, "cell")?;
+        let xi = arg_slice_mut(xi, 3, "xi")?;
+        let inside = arg_mut(inside, "inside")?;
+        write_location(g.locate(p), cell, xi, inside);
+        Ok(())
+    })
+}
+
+/// Like `tsr_curvilinear_grid_locate`, starting from the cell `hint` (3
+/// size_t, e.g. the previous answer along a streamline; clamped to the grid):
+/// walks from cell to cell towards the point and falls back to the full search
+/// when the walk leaves the grid or has not arrived after 16 cells. On a face
+/// shared by several cells it may return another of them than
+/// `tsr_curvilinear_grid_locate`; the sampled values agree.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite point).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_locate_from(
+    grid: *const tsr_curvilinear_grid,
+    hint: *const usize,
+    point: *const f64,
+    cell: *mut usize,
+    xi: *mut f64,
+    inside: *mut u8,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let h = arg_slice(hint, 3, "hint")?;
+        let p = finite_point(arg_vec3(point, "point")?)?;
+        let cell = arg_slice_mut(cell, 3, "cell")?;
+        let xi = arg_slice_mut(xi, 3, "xi")?;
+        let inside = arg_mut(inside, "inside")?;
+        write_location(g.locate_from([h[0], h[1], h[2]], p), cell, xi, inside);
+        Ok(())
+    })
+}
+
+/// Samples the grid at one `point` (3 doubles, world units). `*value`
+/// receives the value; `gradient` (3 floats, value per world unit, ∇f = J⁻ᵀ∇_ξf
+/// of the trilinear interpolant in the located cell) and `*inside` (1 inside
+/// the grid, else 0) are written when not NULL. `options` may be NULL for the
+/// defaults; its reconstruction must be `TSR_RECON_LINEAR` (trilinear in ξ) or
+/// `TSR_RECON_NEAREST` (the cell corner nearest in ξ, ties up; gradient 0).
+/// Outside the grid: `TSR_OUTSIDE_CLAMP` samples the nearest point of the
+/// grid's boundary surface (the bilinear faces of its boundary cells) and keeps
+/// only the gradient's components along the boundary there (tangential on a
+/// face, along the edge on an edge, none at a corner); `TSR_OUTSIDE_CONSTANT`
+/// and `TSR_OUTSIDE_REPORT` behave as for regular grids.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
+/// point, bad options or another reconstruction).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_sample(
+    grid: *const tsr_curvilinear_grid,
+    options: *const tsr_sample_options,
+    point: *const f64,
+    value: *mut f32,
+    gradient: *mut f32,
+    inside: *mut u8,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let o = sample_options_from_c(options)?;
+        let p = arg_vec3(point, "point")?;
+        let value = arg_mut(value, "value")?;
+        let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
+        let inside = arg_opt_mut(inside, "inside")?;
+        let s = g.sample(p, &o)?;
+        *value = s.value;
+        if let Some(gr) = gradient {
+            gr.copy_from_slice(&s.gradient);
+        }
+        if let Some(f) = inside {
+            *f = s.inside as u8;
+        }
+        Ok(())
+    })
+}
+
+/// Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
+/// as `tsr_curvilinear_grid_sample` does, in parallel on Tessera's pool; the
+/// result does not depend on the thread count. Caller-allocated outputs:
+/// `values` (n floats, required), `gradients` (3n floats, or NULL), `inside`
+/// (n bytes, 1 inside / 0 outside, or NULL); `*n_outside` (or NULL) receives
+/// the number of points outside the grid. `options` may be NULL for the
+/// defaults. Safe to call concurrently on the same grid.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+/// non-finite coordinate — the message names the first such point — bad
+/// options or another reconstruction). Nothing is written on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_curvilinear_grid_sample_batch(
+    grid: *const tsr_curvilinear_grid,
+    options: *const tsr_sample_options,
+    points: *const f64,
+    n: usize,
+    values: *mut f32,
+    gradients: *mut f32,
+    inside: *mut u8,
+    n_outside: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let o = sample_options_from_c(options)?;
+        let b = BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
+        let outside = g.sample_batch(b.points, &o, b.values, b.gradients, b.inside)?;
+        if let Some(c) = b.n_outside {
+            *c = outside;
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tsr_status::*;
+    use super::*;
+    use crate::grid::tsr_sample_options_default;
+
+    fn unit_cube_grid() -> *mut tsr_curvilinear_grid {
+        let pts: Vec<f64> = (0..8)
+            .flat_map(|n: usize| [n & 1, (n >> 1) & 1, n >> 2].map(|c| c as f64))
+            .collect();
+        let vals: Vec<f32> = (0..8).map(|n| n as f32).collect();
+        let mut g = std::ptr::null_mut();
+        let s = unsafe {
+            tsr_curvilinear_grid_create([2, 2, 2].as_ptr(), pts.as_ptr(), vals.as_ptr(), 8, &mut g)
+        };
+        assert_eq!(s, TSR_OK);
+        g
+    }
+
+    #[test]
+    fn create_locate_sample_free() {
+        let g = unit_cube_grid();
+        let (mut cell, mut xi, mut inside) = ([9usize; 3], [9.0; 3], 9u8);
+        let s = unsafe {
+            tsr_curvilinear_grid_locate(
+                g,
+                [0.25, 0.5, 1.0].as_ptr(),
+                cell.as_mut_ptr(),
+                xi.as_mut_ptr(),
+                &mut inside,
+            )
+        };
+        assert_eq!((s, cell, xi, inside), (TSR_OK, [0; 3], [0.25, 0.5, 1.0], 1));
+        let s = unsafe {
+            tsr_curvilinear_grid_locate_from(
+                g,
+                [5, 5, 5].as_ptr(),
+                [3.0, 0.5, 0.5].as_ptr(),
+                cell.as_mut_ptr(),
+                xi.as_mut_ptr(),
+                &mut inside,
+            )
+        };
+        assert_eq!((s, inside), (TSR_OK, 0));
+        // Value at ξ: 1·ξ0 + 2·ξ1 + 4·ξ2 (the corner index bits).
+        let (mut v, mut grad) = (0.0f32, [0.0f32; 3]);
+        let s = unsafe {
+            tsr_curvilinear_grid_sample(
+                g,
+                std::ptr::null(),
+                [0.25, 0.5, 0.75].as_ptr(),
+                &mut v,
+                grad.as_mut_ptr(),
+                std::ptr::null_mut(),
+            )
+        };
+        assert_eq!((s, v, grad), (TSR_OK, 4.25, [1.0, 2.0, 4.0]));
+        let (mut dims, mut lo, mut hi) = ([0usize; 3], [9.0; 3], [9.0; 3]);
+        unsafe {
+            assert_eq!(tsr_curvilinear_grid_dims(g, dims.as_mut_ptr()), TSR_OK);
+            assert_eq!(
+                tsr_curvilinear_grid_bounds(g, lo.as_mut_ptr(), hi.as_mut_ptr()),
+                TSR_OK
+            );
+            tsr_curvilinear_grid_free(g);
+            tsr_curvilinear_grid_free(std::ptr::null_mut());
+        }
+        assert_eq!((dims, lo, hi), ([2; 3], [0.0; 3], [1.0; 3]));
+    }
+
+    #[test]
+    fn errors_leave_outputs_untouched() {
+        let g = unit_cube_grid();
+        let mut out = std::ptr::null_mut();
+        let pts = [0.0f64; 24];
+        let vals = [0.0f32; 8];
+        let s = unsafe {
+            tsr_curvilinear_grid_create(
+                [2, 2, 2].as_ptr(),
+                pts.as_ptr(),
+                vals.as_ptr(),
+                8,
+                &mut out,
+            )
+        };
+        assert_eq!((s, out.is_null()), (TSR_ERROR_DEGENERATE, true));
+        let s = unsafe {
+            tsr_curvilinear_grid_create(
+                [2, 2, 1].as_ptr(),
+                pts.as_ptr(),
+                vals.as_ptr(),
+                4,
+                &mut out,
+            )
+        };
+        assert_eq!((s, out.is_null()), (TSR_ERROR_INVALID_ARGUMENT, true));
+        let mut opts = tsr_sample_options_default();
+        opts.reconstruction = 77;
+        let mut vals = [5.0f32; 2];
+        let pts = [0.5f64; 6];
+        let s = unsafe {
+            tsr_curvilinear_grid_sample_batch(
+                g,
+                &opts,
+                pts.as_ptr(),
+                2,
+                vals.as_mut_ptr(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+            )
+        };
+        assert_eq!((s, vals), (TSR_ERROR_INVALID_ARGUMENT, [5.0; 2]));
+        let s = unsafe {
+            tsr_curvilinear_grid_sample_batch(
+                g,
+                std::ptr::null(),
+                pts.as_ptr(),
+                2,
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+            )
+        };
+        assert_eq!(s, TSR_ERROR_NULL_ARGUMENT);
+        unsafe { tsr_curvilinear_grid_free(g) };
+    }
+}

@@ -1,0 +1,407 @@
+//! C functions for regular grids: creation, getters, point location and
+//! sampling, and the Marschner–Lobb signal.
+
+use std::ffi::c_void;
+use std::sync::Arc;
+
+use super::{
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
+    arg_vec3, guard, tsr_status, BatchArgs,
+};
+use tessera::grid::{
+    finite_point, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
+};
+use tessera::{Error, Result};
+
+/// Opaque handle to a regular grid: samples at `origin + (i, j, k)·spacing`,
+/// stored x-fastest, held as float. Create with `tsr_grid_create`,
+/// `tsr_grid_create_marschner_lobb` or `tsr_grid_load*`; release with
+/// `tsr_grid_free`. Grids are immutable: any number of threads may use one
+/// grid concurrently.
+#[allow(non_camel_case_types)]
+pub struct tsr_grid(pub(crate) Arc<Grid>);
+
+/// Scalar type of grid samples (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_scalar_type = u32;
+/// uint8_t samples.
+pub const TSR_SCALAR_U8: tsr_scalar_type = 1;
+/// uint16_t samples.
+pub const TSR_SCALAR_U16: tsr_scalar_type = 2;
+/// int16_t samples.
+pub const TSR_SCALAR_I16: tsr_scalar_type = 3;
+/// float samples.
+pub const TSR_SCALAR_F32: tsr_scalar_type = 4;
+
+/// Reconstruction used between samples (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_reconstruction = u32;
+/// The nearest sample (ties at α = ½ go to the higher index); gradient 0.
+pub const TSR_RECON_NEAREST: tsr_reconstruction = 1;
+/// Trilinear interpolation; the gradient is that of the trilinear interpolant.
+pub const TSR_RECON_LINEAR: tsr_reconstruction = 2;
+
+/// Behaviour at points outside the grid's closed domain (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_outside = u32;
+/// Clamp the point to the domain (border samples repeat outward); gradient
+/// components along clamped axes are 0.
+pub const TSR_OUTSIDE_CLAMP: tsr_outside = 1;
+/// Return `outside_value` with a zero gradient.
+pub const TSR_OUTSIDE_CONSTANT: tsr_outside = 2;
+/// Return NaN (value and gradient) and flag the point as outside.
+pub const TSR_OUTSIDE_REPORT: tsr_outside = 3;
+
+/// Options for sampling a grid. Fill with `tsr_sample_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_sample_options {
+    /// `sizeof(tsr_sample_options)`, set by `tsr_sample_options_default()`.
+    pub struct_size: u32,
+    /// `TSR_RECON_*`; default `TSR_RECON_LINEAR`.
+    pub reconstruction: tsr_reconstruction,
+    /// `TSR_OUTSIDE_*`; default `TSR_OUTSIDE_CLAMP`.
+    pub outside: tsr_outside,
+    /// Value returned outside the domain with `TSR_OUTSIDE_CONSTANT`; default 0.
+    pub outside_value: f32,
+}
+
+/// Default sampling options: trilinear, clamp to the border.
+#[no_mangle]
+pub extern "C" fn tsr_sample_options_default() -> tsr_sample_options {
+    tsr_sample_options {
+        struct_size: std::mem::size_of::<tsr_sample_options>() as u32,
+        reconstruction: TSR_RECON_LINEAR,
+        outside: TSR_OUTSIDE_CLAMP,
+        outside_value: 0.0,
+    }
+}
+
+pub(crate) fn scalar_type_from_c(t: tsr_scalar_type) -> Result<ScalarType> {
+    match t {
+        TSR_SCALAR_U8 => Ok(ScalarType::U8),
+        TSR_SCALAR_U16 => Ok(ScalarType::U16),
+        TSR_SCALAR_I16 => Ok(ScalarType::I16),
+        TSR_SCALAR_F32 => Ok(ScalarType::F32),
+        _ => Err(Error::invalid(format!(
+            "unknown scalar type {t} (expected TSR_SCALAR_*)"
+        ))),
+    }
+}
+
+fn scalar_type_to_c(t: ScalarType) -> tsr_scalar_type {
+    match t {
+        ScalarType::U8 => TSR_SCALAR_U8,
+        ScalarType::U16 => TSR_SCALAR_U16,
+        ScalarType::I16 => TSR_SCALAR_I16,
+        ScalarType::F32 => TSR_SCALAR_F32,
+    }
+}
+
+pub(crate) fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> {
+    let o = arg_options(
+        p,
+        tsr_sample_options_default(),
+        std::mem::size_of::<tsr_sample_options>(),
+        "options",
+    )?;
+    let reconstruction = match o.reconstruction {
+        TSR_RECON_NEAREST => Reconstruction::Nearest,
+        TSR_RECON_LINEAR => Reconstruction::Linear,
+        r => {
+            return Err(Error::invalid(format!(
+                "unknown reconstruction {r} (expected TSR_RECON_*)"
+            )))
+        }
+    };
+    let outside = outside_from_c(o.outside, o.outside_value)?;
+    Ok(SampleOptions {
+        reconstruction,
+        outside,
+    })
+}
+
+/// The outside-domain behaviour from a `TSR_OUTSIDE_*` value and its constant.
+pub(crate) fn outside_from_c(mode: tsr_outside, value: f32) -> Result<Outside> {
+    match mode {
+        TSR_OUTSIDE_CLAMP => Ok(Outside::Clamp),
+        TSR_OUTSIDE_CONSTANT => Ok(Outside::Constant(value)),
+        TSR_OUTSIDE_REPORT => Ok(Outside::Report),
+        m => Err(Error::invalid(format!(
+            "unknown outside mode {m} (expected TSR_OUTSIDE_*)"
+        ))),
+    }
+}
+
+pub(crate) fn grid_ref<'a>(grid: *const tsr_grid) -> Result<&'a Grid> {
+    arg_ref(grid, "grid").map(|g| &*g.0)
+}
+
+/// A shared reference-counted handle on the grid, for objects that keep it.
+pub(crate) fn grid_arc(grid: *const tsr_grid) -> Result<Arc<Grid>> {
+    arg_ref(grid, "grid").map(|g| g.0.clone())
+}
+
+/// Hands a new grid to the caller through `out`.
+pub(crate) fn give_grid(out: &mut *mut tsr_grid, grid: Grid) {
+    *out = Box::into_raw(Box::new(tsr_grid(Arc::new(grid))));
+}
+
+/// Creates a grid by copying `count` samples of type `type` from `data`
+/// (x-fastest, `count` must equal dims[0]·dims[1]·dims[2]).
+///
+/// - `dims`: 3 sample counts, each ≥ 1.
+/// - `origin`: 3 finite coordinates of sample (0,0,0), world units.
+/// - `spacing`: 3 finite distances > 0, world units.
+///
+/// On success `*out` receives a new grid to release with `tsr_grid_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (zero or
+/// overflowing dims, bad spacing or origin, wrong count, unknown type,
+/// non-finite samples), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_create(
+    dims: *const usize,
+    origin: *const f64,
+    spacing: *const f64,
+    r#type: tsr_scalar_type,
+    data: *const c_void,
+    count: usize,
+    out: *mut *mut tsr_grid,
+) -> tsr_status {
+    guard(|| {
+        let d = arg_slice(dims, 3, "dims")?;
+        let dims = [d[0], d[1], d[2]];
+        let origin = arg_vec3(origin, "origin")?;
+        let spacing = arg_vec3(spacing, "spacing")?;
+        let scalars = match scalar_type_from_c(r#type)? {
+            ScalarType::U8 => Scalars::U8(arg_slice(data.cast::<u8>(), count, "data")?),
+            ScalarType::U16 => Scalars::U16(arg_slice(data.cast::<u16>(), count, "data")?),
+            ScalarType::I16 => Scalars::I16(arg_slice(data.cast::<i16>(), count, "data")?),
+            ScalarType::F32 => Scalars::F32(arg_slice(data.cast::<f32>(), count, "data")?),
+        };
+        let out = arg_mut(out, "out")?;
+        let grid = Grid::from_scalars(dims, origin, spacing, scalars)?;
+        give_grid(out, grid);
+        Ok(())
+    })
+}
+
+/// Samples the Marschner–Lobb signal (f_M = 6, α = 0.25) on n³ vertices
+/// spanning [−1, 1]³ (origin −1, spacing 2/(n−1)), as float.
+///
+/// Errors: `TSR_ERROR_INVALID_ARGUMENT` for n < 2 or n³ overflowing,
+/// `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_create_marschner_lobb(
+    n: usize,
+    out: *mut *mut tsr_grid,
+) -> tsr_status {
+    guard(|| {
+        let out = arg_mut(out, "out")?;
+        let grid = MarschnerLobb::default().grid(n)?;
+        give_grid(out, grid);
+        Ok(())
+    })
+}
+
+/// The analytic Marschner–Lobb signal (f_M = 6, α = 0.25) at `point` (3
+/// doubles): `*value` receives ρ and, when `gradient` is not NULL, `gradient`
+/// receives ∇ρ (3 doubles).
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` for a
+/// non-finite point.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_marschner_lobb_eval(
+    point: *const f64,
+    value: *mut f64,
+    gradient: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let p = finite_point(arg_vec3(point, "point")?)?;
+        let value = arg_mut(value, "value")?;
+        let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
+        let ml = MarschnerLobb::default();
+        *value = ml.value(p);
+        if let Some(g) = gradient {
+            g.copy_from_slice(&ml.gradient(p));
+        }
+        Ok(())
+    })
+}
+
+/// Releases a grid. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_free(grid: *mut tsr_grid) {
+    let _ = guard(|| {
+        if !grid.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(grid) });
+        }
+        Ok(())
+    });
+}
+
+/// Writes the sample counts (nx, ny, nz) to `dims` (3 size_t).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_dims(grid: *const tsr_grid, dims: *mut usize) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        arg_slice_mut(dims, 3, "dims")?.copy_from_slice(&g.dims());
+        Ok(())
+    })
+}
+
+/// Writes the position of sample (0,0,0) to `origin` (3 doubles, world units).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_origin(grid: *const tsr_grid, origin: *mut f64) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        arg_slice_mut(origin, 3, "origin")?.copy_from_slice(&g.origin());
+        Ok(())
+    })
+}
+
+/// Writes the sample spacing to `spacing` (3 doubles, world units).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_spacing(grid: *const tsr_grid, spacing: *mut f64) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        arg_slice_mut(spacing, 3, "spacing")?.copy_from_slice(&g.spacing());
+        Ok(())
+    })
+}
+
+/// Writes the type the samples were created or read as (`TSR_SCALAR_*`) to
+/// `*type`; files are saved in this type.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_scalar_type(
+    grid: *const tsr_grid,
+    r#type: *mut tsr_scalar_type,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        *arg_mut(r#type, "type")? = scalar_type_to_c(g.scalar_type());
+        Ok(())
+    })
+}
+
+/// Borrows the samples: `*values` receives a pointer to `*count` floats
+/// (x-fastest), owned by the grid and valid until `tsr_grid_free(grid)`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_values(
+    grid: *const tsr_grid,
+    values: *mut *const f32,
+    count: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let values = arg_mut(values, "values")?;
+        let count = arg_mut(count, "count")?;
+        *values = g.values().as_ptr();
+        *count = g.len();
+        Ok(())
+    })
+}
+
+/// Locates `point` (3 doubles): `cell` (3 size_t) receives the index of the
+/// cell's lowest corner and `alpha` (3 doubles) the fractional position in it,
+/// per axis `i = floor((x − x_min)/Δx)`, `α = (x − x_min)/Δx − i`, with the
+/// last cell and α = 1 at x = x_max. `*inside` receives 1 when the point lies in
+/// the closed domain; otherwise 0, and `cell`/`alpha` are left untouched.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite point).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_locate(
+    grid: *const tsr_grid,
+    point: *const f64,
+    cell: *mut usize,
+    alpha: *mut f64,
+    inside: *mut u8,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let p = finite_point(arg_vec3(point, "point")?)?;
+        let cell = arg_slice_mut(cell, 3, "cell")?;
+        let alpha = arg_slice_mut(alpha, 3, "alpha")?;
+        let inside = arg_mut(inside, "inside")?;
+        match g.locate(p) {
+            Some(l) => {
+                cell.copy_from_slice(&l.cell);
+                alpha.copy_from_slice(&l.alpha);
+                *inside = 1;
+            }
+            None => *inside = 0,
+        }
+        Ok(())
+    })
+}
+
+/// Samples the grid at one `point` (3 doubles, world units). `*value`
+/// receives the value; `gradient` (3 floats, value per world unit) and
+/// `*inside` (1 inside the closed domain, else 0) are written when not NULL.
+/// `options` may be NULL for the defaults.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
+/// point, bad options).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_sample(
+    grid: *const tsr_grid,
+    options: *const tsr_sample_options,
+    point: *const f64,
+    value: *mut f32,
+    gradient: *mut f32,
+    inside: *mut u8,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let o = sample_options_from_c(options)?;
+        let p = arg_vec3(point, "point")?;
+        let value = arg_mut(value, "value")?;
+        let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
+        let inside = arg_opt_mut(inside, "inside")?;
+        let s = g.sample(p, &o)?;
+        *value = s.value;
+        if let Some(gr) = gradient {
+            gr.copy_from_slice(&s.gradient);
+        }
+        if let Some(f) = inside {
+            *f = s.inside as u8;
+        }
+        Ok(())
+    })
+}
+
+/// Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
+/// in parallel on Tessera's pool; the result does not depend on the thread
+/// count. Caller-allocated outputs: `values` (n floats, required), `gradients`
+/// (3n floats, or NULL), `inside` (n bytes, 1 inside / 0 outside, or NULL);
+/// `*n_outside` (or NULL) receives the number of points outside the domain.
+/// `options` may be NULL for the defaults. Safe to call concurrently on the
+/// same grid.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+/// non-finite coordinate — the message names the first such point — or bad
+/// options). Nothing is written on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_sample_batch(
+    grid: *const tsr_grid,
+    options: *const tsr_sample_options,
+    points: *const f64,
+    n: usize,
+    values: *mut f32,
+    gradients: *mut f32,
+    inside: *mut u8,
+    n_outside: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let o = sample_options_from_c(options)?;
+        let b = BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
+        let outside = g.sample_batch(b.points, &o, b.values, b.gradients, b.inside)?;
+        if let Some(c) = b.n_outside {
+            *c = outside;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,260 @@
+//! C functions to load and save grids (NRRD, raw, VTK legacy) and write PNG images.
+
+use std::ffi::c_char;
+
+use super::grid::{
+    give_grid, grid_ref, scalar_type_from_c, tsr_grid, tsr_scalar_type, TSR_SCALAR_F32,
+};
+use super::{arg_mut, arg_options, arg_path, arg_slice, guard, tsr_status};
+use tessera::io::nrrd::{NrrdEncoding, NrrdWriteOptions};
+use tessera::io::raw::RawLayout;
+use tessera::io::{self, Endian};
+use tessera::{Error, Result};
+
+/// Byte order of multi-byte samples in a file (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_endian = u32;
+/// Least significant byte first (x86, ARM).
+pub const TSR_ENDIAN_LITTLE: tsr_endian = 1;
+/// Most significant byte first.
+pub const TSR_ENDIAN_BIG: tsr_endian = 2;
+
+/// NRRD data encoding (a 32-bit value).
+#[allow(non_camel_case_types)]
+pub type tsr_nrrd_encoding = u32;
+/// Uncompressed binary samples.
+pub const TSR_NRRD_RAW: tsr_nrrd_encoding = 1;
+/// gzip-compressed binary samples.
+pub const TSR_NRRD_GZIP: tsr_nrrd_encoding = 2;
+/// Whitespace-separated decimal text.
+pub const TSR_NRRD_ASCII: tsr_nrrd_encoding = 3;
+
+/// Options for `tsr_grid_save_nrrd`. Fill with `tsr_nrrd_write_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_nrrd_write_options {
+    /// `sizeof(tsr_nrrd_write_options)`.
+    pub struct_size: u32,
+    /// `TSR_NRRD_*`; default `TSR_NRRD_RAW`.
+    pub encoding: tsr_nrrd_encoding,
+    /// Nonzero: write a detached header at `path` and the samples beside it
+    /// (same stem, extension .raw, .raw.gz or .txt); default 0 (attached).
+    pub detached: u32,
+}
+
+/// Default NRRD options: raw encoding, attached header.
+#[no_mangle]
+pub extern "C" fn tsr_nrrd_write_options_default() -> tsr_nrrd_write_options {
+    tsr_nrrd_write_options {
+        struct_size: std::mem::size_of::<tsr_nrrd_write_options>() as u32,
+        encoding: TSR_NRRD_RAW,
+        detached: 0,
+    }
+}
+
+/// Layout of a headerless raw volume for `tsr_grid_load_raw`. Fill with
+/// `tsr_raw_layout_default()`, then set at least `dims` and `scalar_type`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_raw_layout {
+    /// `sizeof(tsr_raw_layout)`.
+    pub struct_size: u32,
+    /// `TSR_SCALAR_*`; default `TSR_SCALAR_F32`.
+    pub scalar_type: tsr_scalar_type,
+    /// Samples per axis; default 0 (must be set).
+    pub dims: [usize; 3],
+    /// Position of sample (0,0,0); default 0.
+    pub origin: [f64; 3],
+    /// Sample spacing; default 1.
+    pub spacing: [f64; 3],
+    /// `TSR_ENDIAN_*`; default `TSR_ENDIAN_LITTLE`.
+    pub endian: tsr_endian,
+    /// Bytes to skip at the start of the file; default 0.
+    pub header_bytes: u64,
+}
+
+/// Default raw layout: float, little endian, no header, origin 0, spacing 1, dims 0.
+#[no_mangle]
+pub extern "C" fn tsr_raw_layout_default() -> tsr_raw_layout {
+    tsr_raw_layout {
+        struct_size: std::mem::size_of::<tsr_raw_layout>() as u32,
+        scalar_type: TSR_SCALAR_F32,
+        dims: [0; 3],
+        origin: [0.0; 3],
+        spacing: [1.0; 3],
+        endian: TSR_ENDIAN_LITTLE,
+        header_bytes: 0,
+    }
+}
+
+fn endian_from_c(e: tsr_endian) -> Result<Endian> {
+    match e {
+        TSR_ENDIAN_LITTLE => Ok(Endian::Little),
+        TSR_ENDIAN_BIG => Ok(Endian::Big),
+        _ => Err(Error::invalid(format!(
+            "unknown endianness {e} (expected TSR_ENDIAN_*)"
+        ))),
+    }
+}
+
+/// Loads a grid from `path` (UTF-8): NRRD (.nrrd attached, .nhdr detached;
+/// raw, gzip or ascii encoding) or VTK legacy STRUCTURED_POINTS (.vtk, ASCII
+/// or BINARY), chosen by extension, else by the file's magic bytes.
+/// On success `*out` receives a new grid to release with `tsr_grid_free`.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO` (missing or unreadable
+/// file), `TSR_ERROR_PARSE` (malformed file; the message names the line or
+/// field), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_load(path: *const c_char, out: *mut *mut tsr_grid) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let out = arg_mut(out, "out")?;
+        give_grid(out, io::read_grid(path)?);
+        Ok(())
+    })
+}
+
+/// Loads a headerless raw volume described by `layout`. The file must hold
+/// exactly `header_bytes` + dims[0]·dims[1]·dims[2]·sizeof(sample) bytes.
+///
+/// Errors: as `tsr_grid_load`, plus `TSR_ERROR_INVALID_ARGUMENT` for a bad layout.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_load_raw(
+    path: *const c_char,
+    layout: *const tsr_raw_layout,
+    out: *mut *mut tsr_grid,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        if layout.is_null() {
+            return Err(crate::null_error("layout"));
+        }
+        let l = arg_options(
+            layout,
+            tsr_raw_layout_default(),
+            std::mem::size_of::<tsr_raw_layout>(),
+            "layout",
+        )?;
+        let out = arg_mut(out, "out")?;
+        let layout = RawLayout {
+            dims: l.dims,
+            origin: l.origin,
+            spacing: l.spacing,
+            scalar_type: scalar_type_from_c(l.scalar_type)?,
+            endian: endian_from_c(l.endian)?,
+            header_bytes: l.header_bytes,
+        };
+        let grid = io::raw::read(path, &layout).map_err(|mut e| {
+            if e.kind == tessera::ErrorKind::InvalidArgument {
+                e.message = format!("layout: {}", e.message);
+            }
+            e
+        })?;
+        give_grid(out, grid);
+        Ok(())
+    })
+}
+
+/// Saves a grid as NRRD at `path`, in the grid's scalar type, little endian.
+/// `options` may be NULL (raw, attached).
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_save_nrrd(
+    grid: *const tsr_grid,
+    path: *const c_char,
+    options: *const tsr_nrrd_write_options,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let path = arg_path(path, "path")?;
+        let o = arg_options(
+            options,
+            tsr_nrrd_write_options_default(),
+            std::mem::size_of::<tsr_nrrd_write_options>(),
+            "options",
+        )?;
+        let encoding = match o.encoding {
+            TSR_NRRD_RAW => NrrdEncoding::Raw,
+            TSR_NRRD_GZIP => NrrdEncoding::Gzip,
+            TSR_NRRD_ASCII => NrrdEncoding::Ascii,
+            e => {
+                return Err(Error::invalid(format!(
+                    "unknown NRRD encoding {e} (expected TSR_NRRD_*)"
+                )))
+            }
+        };
+        let options = NrrdWriteOptions {
+            encoding,
+            detached: o.detached != 0,
+        };
+        io::nrrd::write(g, path, &options)
+    })
+}
+
+/// Saves a grid as VTK legacy STRUCTURED_POINTS (version 3.0) at `path`:
+/// BINARY (big endian, as the format requires) when `binary` is nonzero, else ASCII.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_save_vtk(
+    grid: *const tsr_grid,
+    path: *const c_char,
+    binary: u32,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let path = arg_path(path, "path")?;
+        io::vtk::write(g, path, binary != 0)
+    })
+}
+
+/// Saves the samples alone (no header), in the grid's scalar type and the given byte order.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_save_raw(
+    grid: *const tsr_grid,
+    path: *const c_char,
+    endian: tsr_endian,
+) -> tsr_status {
+    guard(|| {
+        let g = grid_ref(grid)?;
+        let path = arg_path(path, "path")?;
+        io::raw::write(g, path, endian_from_c(endian)?)
+    })
+}
+
+/// Writes a `width`×`height` float image (`pixels`, row-major, row 0 on top)
+/// as an 8-bit grayscale PNG, mapping [lo, hi] linearly onto 0..255 with clamping.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (zero size,
+/// overflowing size, lo ≥ hi or non-finite), `TSR_ERROR_IO`.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_image_write_png_gray(
+    path: *const c_char,
+    width: usize,
+    height: usize,
+    pixels: *const f32,
+    lo: f32,
+    hi: f32,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let count = width
+            .checked_mul(height)
+            .ok_or_else(|| Error::invalid(format!("image {width}x{height} overflows")))?;
+        let pixels = arg_slice(pixels, count, "pixels")?;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(Error::invalid(format!(
+                "PNG window [{}, {}] must be finite with lo < hi",
+                tessera::error::Num(lo),
+                tessera::error::Num(hi)
+            )));
+        }
+        io::png::write_gray(path, width, height, pixels, lo, hi)
+    })
+}

@@ -1,0 +1,218 @@
+//! C functions for isosurfaces: marching cubes on grids and on raw float
+//! volumes (which may hold NaN for missing samples), marching tetrahedra on
+//! tet meshes.
+
+use std::ffi::c_char;
+
+use super::attributes::arg_name;
+use super::grid::{grid_ref, tsr_grid};
+use super::surface::{give_surface, tsr_surface};
+use super::tet::{mesh_ref, tsr_tetmesh};
+use super::{arg_mut, arg_options, arg_slice, arg_vec3, guard, tsr_status};
+use tessera::contour::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
+use tessera::grid::check_geometry;
+use tessera::Result;
+
+/// Options for `tsr_isosurface`. Fill with `tsr_isosurface_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_isosurface_options {
+    /// `sizeof(tsr_isosurface_options)`.
+    pub struct_size: u32,
+    /// Nonzero (default 1): per-vertex unit normals, minus the
+    /// central-difference gradient interpolated along the edge (they point
+    /// the way the triangles face, out of the region above iso).
+    pub normals: u32,
+    /// How faces whose corners alternate above and below iso are cut:
+    /// `TSR_AMBIGUOUS_DECIDER` (default, the asymptotic decider),
+    /// `TSR_AMBIGUOUS_JOIN_ABOVE`, `TSR_AMBIGUOUS_SEPARATE_ABOVE` (VTK's
+    /// connectivity, Tessera's triangulation) or `TSR_AMBIGUOUS_VTK`
+    /// (VTK's triangles). The first three give crack-free, manifold
+    /// surfaces; `TSR_AMBIGUOUS_VTK` gives vtkFlyingEdges3D's triangles up
+    /// to order (samples >= iso inside, zero-area triangles where samples
+    /// equal iso, edges with more than two triangles where VTK has them).
+    pub ambiguous_faces: u32,
+}
+
+/// `tsr_isosurface_options.ambiguous_faces`: the asymptotic decider.
+pub const TSR_AMBIGUOUS_DECIDER: u32 = 0;
+/// `tsr_isosurface_options.ambiguous_faces`: always join the above corners.
+pub const TSR_AMBIGUOUS_JOIN_ABOVE: u32 = 1;
+/// `tsr_isosurface_options.ambiguous_faces`: always separate them (the
+/// connectivity of VTK's case table).
+pub const TSR_AMBIGUOUS_SEPARATE_ABOVE: u32 = 2;
+/// `tsr_isosurface_options.ambiguous_faces`: VTK's surface, triangle for
+/// triangle (its case table, as measured on VTK 9.1; a sample equal to iso
+/// is inside).
+pub const TSR_AMBIGUOUS_VTK: u32 = 3;
+
+/// The default isosurface options: with normals.
+#[no_mangle]
+pub extern "C" fn tsr_isosurface_options_default() -> tsr_isosurface_options {
+    tsr_isosurface_options {
+        struct_size: std::mem::size_of::<tsr_isosurface_options>() as u32,
+        normals: 1,
+        ambiguous_faces: TSR_AMBIGUOUS_DECIDER,
+    }
+}
+
+fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFaces)> {
+    let o = arg_options(p, tsr_isosurface_options_default(), 8, "options")?;
+    let faces = match o.ambiguous_faces {
+        TSR_AMBIGUOUS_DECIDER => AmbiguousFaces::Decider,
+        TSR_AMBIGUOUS_JOIN_ABOVE => AmbiguousFaces::JoinAbove,
+        TSR_AMBIGUOUS_SEPARATE_ABOVE => AmbiguousFaces::SeparateAbove,
+        TSR_AMBIGUOUS_VTK => AmbiguousFaces::Vtk,
+        v => {
+            return Err(tessera::Error::invalid(format!(
+                "options.ambiguous_faces is {v}, expected 0, 1, 2 or 3"
+            )))
+        }
+    };
+    Ok((o.normals != 0, faces))
+}
+
+/// The isosurface at `iso` of a grid by marching cubes, as a triangle mesh
+/// with one vertex per crossed grid edge (world units) and, by default,
+/// normals. Samples > iso are inside (>= iso with `TSR_AMBIGUOUS_VTK`);
+/// triangles are counter-clockwise seen from outside (facing decreasing
+/// values). Faces shared by two cells are cut the same way on both sides
+/// (by default the asymptotic decider), so a level set that stays inside
+/// the grid gives a closed, edge-manifold, consistently oriented mesh
+/// (with `TSR_AMBIGUOUS_VTK`: VTK's triangles, which need not be
+/// edge-manifold); a loop through three ambiguous faces of one cell may get
+/// an extra centre vertex (numbered after the edge vertices). The result
+/// is the same for every thread count. An iso-value outside the range, or
+/// a grid with fewer than 2 samples on an axis, gives an empty mesh (not
+/// an error). `options` may be NULL (defaults).
+///
+/// On success `*out` receives a surface to release with `tsr_surface_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
+/// non-finite `iso`, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1
+/// vertices); `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_isosurface(
+    grid: *const tsr_grid,
+    iso: f64,
+    options: *const tsr_isosurface_options,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        let grid = grid_ref(grid)?;
+        let (normals, ambiguous_faces) = options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let options = IsosurfaceOptions {
+            normals,
+            fields: &[],
+            ambiguous_faces,
+        };
+        give_surface(out, marching_cubes(grid, iso, &options)?);
+        Ok(())
+    })
+}
+
+/// The isosurface at `iso` of raw float samples, as `tsr_isosurface` does
+/// for a grid, carrying further float fields to the vertices.
+///
+/// - `dims`, `origin`, `spacing`: 3 values each, as for `tsr_grid_create`.
+/// - `values`: dims[0]·dims[1]·dims[2] floats, x fastest. NaN and ±inf
+///   mark missing samples: cells with such a corner are skipped, leaving a
+///   hole bounded by open edges.
+/// - `fields`, `names`: `n_fields` pointers each (may be NULL when
+///   `n_fields` is 0): arrays of as many floats as `values`, interpolated
+///   linearly along the crossed edges into per-vertex attributes under the
+///   given names (distinct, UTF-8).
+///
+/// On success `*out` receives a surface to release with `tsr_surface_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
+/// dims, origin or spacing, a non-finite `iso`, repeated or non-UTF-8
+/// names, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1 vertices);
+/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn tsr_isosurface_samples(
+    dims: *const usize,
+    origin: *const f64,
+    spacing: *const f64,
+    values: *const f32,
+    iso: f64,
+    n_fields: usize,
+    fields: *const *const f32,
+    names: *const *const c_char,
+    options: *const tsr_isosurface_options,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        let d = arg_slice(dims, 3, "dims")?;
+        let dims = [d[0], d[1], d[2]];
+        let origin = arg_vec3(origin, "origin")?;
+        let spacing = arg_vec3(spacing, "spacing")?;
+        let count = check_geometry(dims, origin, spacing)?;
+        let values = arg_slice(values, count, "values")?;
+        let (field_ptrs, name_ptrs) = match n_fields {
+            0 => (&[][..], &[][..]),
+            n => (
+                arg_slice(fields, n, "fields")?,
+                arg_slice(names, n, "names")?,
+            ),
+        };
+        let mut named = Vec::with_capacity(n_fields);
+        for (&f, &n) in field_ptrs.iter().zip(name_ptrs) {
+            named.push((arg_name(n)?, arg_slice(f, count, "fields[i]")?));
+        }
+        if let Some(i) =
+            (1..named.len()).find(|&i| named[..i].iter().any(|(n, _)| *n == named[i].0))
+        {
+            return Err(tessera::Error::invalid(format!(
+                "field name {:?} is given twice",
+                named[i].0
+            )));
+        }
+        let (normals, ambiguous_faces) = options_from_c(options)?;
+        let out = arg_mut(out, "out")?;
+        let options = IsosurfaceOptions {
+            normals,
+            fields: &named,
+            ambiguous_faces,
+        };
+        let volume = Volume {
+            dims,
+            origin,
+            spacing,
+            values,
+        };
+        give_surface(out, marching_cubes(volume, iso, &options)?);
+        Ok(())
+    })
+}
+
+/// The isosurface at `iso` of vertex attribute `attribute` of a tet mesh by
+/// marching tetrahedra (linear in each tet): one shared vertex per crossed
+/// edge, triangles facing out of the region above iso, unit normals from
+/// the volume-weighted vertex gradients, and every mesh attribute
+/// interpolated to the surface vertices. Closed wherever the level set does
+/// not reach the mesh boundary; the same result for every thread count. An
+/// iso-value outside the attribute's range gives an empty mesh.
+///
+/// On success `*out` receives a surface to release with `tsr_surface_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (an
+/// attribute index out of range, a non-finite `iso`). `*out` is untouched
+/// on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_isosurface(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    iso: f64,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        let mesh = mesh_ref(mesh)?;
+        let out = arg_mut(out, "out")?;
+        give_surface(
+            out,
+            tessera::contour::marching_tetrahedra(mesh, attribute as usize, iso)?,
+        );
+        Ok(())
+    })
+}

@@ -1,0 +1,605 @@
+//! C functions for subdivision surfaces: Catmull–Clark and Loop with
+//! OpenSubdiv's Catmark and Loop rules.
+
+use super::surface::{give_surface, tsr_surface};
+use super::{
+    arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status,
+};
+use tessera::subdiv::{
+    Boundary, CatmarkOptions, Creasing, LoopOptions, LoopWeights, Refiner, Tags, TriangleRule,
+};
+use tessera::{Error, Result};
+
+/// Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
+/// `tsr_subdiv_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_subdiv_options {
+    /// `sizeof(tsr_subdiv_options)`.
+    pub struct_size: u32,
+    /// `TSR_BOUNDARY_EDGE_ONLY` (default), `TSR_BOUNDARY_EDGE_AND_CORNER` or
+    /// `TSR_BOUNDARY_NONE` (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY /
+    /// _EDGE_AND_CORNER / _NONE).
+    pub boundary: u32,
+    /// `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
+    /// (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
+    pub triangles: u32,
+    /// `TSR_CREASING_UNIFORM` (default) or `TSR_CREASING_CHAIKIN`
+    /// (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
+    pub creasing: u32,
+    /// Loop only: `TSR_LOOP_WEIGHTS_LOOP` (default, Loop's original β(n),
+    /// as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
+    pub loop_weights: u32,
+}
+
+/// `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
+/// smooth along the boundary.
+pub const TSR_BOUNDARY_EDGE_ONLY: u32 = 0;
+/// `tsr_subdiv_options.boundary`: valence-2 corners sharp as well.
+pub const TSR_BOUNDARY_EDGE_AND_CORNER: u32 = 1;
+/// `tsr_subdiv_options.boundary`: no boundary surface; the faces at
+/// vertices on boundary edges not tagged infinitely sharp are holes.
+pub const TSR_BOUNDARY_NONE: u32 = 2;
+/// `tsr_subdiv_options.triangles`: the plain Catmark rules.
+pub const TSR_TRIANGLES_CATMARK: u32 = 0;
+/// `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
+pub const TSR_TRIANGLES_SMOOTH: u32 = 1;
+
+/// `tsr_subdiv_options.creasing`: semi-sharp creases lose one per level.
+pub const TSR_CREASING_UNIFORM: u32 = 0;
+/// `tsr_subdiv_options.creasing`: Chaikin's rule, sharpness averaged along
+/// crease chains.
+pub const TSR_CREASING_CHAIKIN: u32 = 1;
+
+/// `tsr_subdiv_options.loop_weights`: β(n) = (5/8 − (3/8 + ¼ cos 2π/n)²)/n.
+pub const TSR_LOOP_WEIGHTS_LOOP: u32 = 0;
+/// `tsr_subdiv_options.loop_weights`: Warren's β(n) = 3/(8n) (3/16 at n = 3).
+pub const TSR_LOOP_WEIGHTS_WARREN: u32 = 1;
+
+/// Crease and corner sharpness at or above which an edge or vertex is
+/// infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
+pub const TSR_SHARPNESS_INFINITE: f32 = 10.0;
+const _: () = assert!(TSR_SHARPNESS_INFINITE == tessera::subdiv::INFINITELY_SHARP);
+
+/// The default subdivision options (OpenSubdiv's regression defaults).
+#[no_mangle]
+pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
+    tsr_subdiv_options {
+        struct_size: std::mem::size_of::<tsr_subdiv_options>() as u32,
+        boundary: TSR_BOUNDARY_EDGE_ONLY,
+        triangles: TSR_TRIANGLES_CATMARK,
+        creasing: TSR_CREASING_UNIFORM,
+        loop_weights: TSR_LOOP_WEIGHTS_LOOP,
+    }
+}
+
+/// Sharpness tags of a base mesh. Any array may be NULL when its count is
+/// 0. Sharpness is ≥ 0; `TSR_SHARPNESS_INFINITE` (10) and above is
+/// infinitely sharp; fractional
+/// values blend, decreasing by one per level.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_subdiv_tags {
+    /// Creases: `2·n_creases` vertex indices (each pair an edge of the
+    /// mesh) and `n_creases` sharpness values.
+    pub n_creases: usize,
+    pub crease_vertices: *const u32,
+    pub crease_sharpness: *const f32,
+    /// Corners: `n_corners` vertex indices and sharpness values.
+    pub n_corners: usize,
+    pub corner_vertices: *const u32,
+    pub corner_sharpness: *const f32,
+    /// Hole faces: refined for their neighbours, left out of the output.
+    pub n_holes: usize,
+    pub holes: *const u32,
+}
+
+fn tags_from_c(p: *const tsr_subdiv_tags) -> Result<Tags> {
+    if p.is_null() {
+        return Ok(Tags::default());
+    }
+    let t = arg_ref(p, "tags")?;
+    let pairs = arg_slice(
+        t.crease_vertices,
+        t.n_creases
+            .checked_mul(2)
+            .ok_or_else(|| Error::invalid("tags.n_creases overflows"))?,
+        "tags.crease_vertices",
+    )?;
+    let sharp = arg_slice(t.crease_sharpness, t.n_creases, "tags.crease_sharpness")?;
+    let corners = arg_slice(t.corner_vertices, t.n_corners, "tags.corner_vertices")?;
+    let corner_sharp = arg_slice(t.corner_sharpness, t.n_corners, "tags.corner_sharpness")?;
+    Ok(Tags {
+        creases: pairs
+            .chunks_exact(2)
+            .zip(sharp)
+            .map(|(p, &s)| ([p[0], p[1]], s))
+            .collect(),
+        corners: corners
+            .iter()
+            .copied()
+            .zip(corner_sharp.iter().copied())
+            .collect(),
+        holes: arg_slice(t.holes, t.n_holes, "tags.holes")?.to_vec(),
+    })
+}
+
+fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
+    let o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    catmark_options(&o)
+}
+
+/// The Catmull–Clark options of a checked options struct.
+fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
+    let boundary = match o.boundary {
+        TSR_BOUNDARY_EDGE_ONLY => Boundary::EdgeOnly,
+        TSR_BOUNDARY_EDGE_AND_CORNER => Boundary::EdgeAndCorner,
+        TSR_BOUNDARY_NONE => Boundary::None,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.boundary is {v}, expected 0, 1 or 2"
+            )))
+        }
+    };
+    let triangles = match o.triangles {
+        TSR_TRIANGLES_CATMARK => TriangleRule::Catmark,
+        TSR_TRIANGLES_SMOOTH => TriangleRule::Smooth,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.triangles is {v}, expected 0 or 1"
+            )))
+        }
+    };
+    let creasing = match o.creasing {
+        TSR_CREASING_UNIFORM => Creasing::Uniform,
+        TSR_CREASING_CHAIKIN => Creasing::Chaikin,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.creasing is {v}, expected 0 or 1"
+            )))
+        }
+    };
+    Ok(CatmarkOptions {
+        boundary,
+        triangles,
+        creasing,
+    })
+}
+
+/// The Loop options of a C call (`triangles` is ignored).
+pub(crate) fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
+    let mut o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    o.triangles = TSR_TRIANGLES_CATMARK;
+    let CatmarkOptions {
+        boundary, creasing, ..
+    } = catmark_options(&o)?;
+    let weights = match o.loop_weights {
+        TSR_LOOP_WEIGHTS_LOOP => LoopWeights::Loop,
+        TSR_LOOP_WEIGHTS_WARREN => LoopWeights::Warren,
+        v => {
+            return Err(Error::invalid(format!(
+                "options.loop_weights is {v}, expected 0 or 1"
+            )))
+        }
+    };
+    Ok(LoopOptions {
+        boundary,
+        creasing,
+        weights,
+    })
+}
+
+/// A refined subdivision hierarchy: the topology of every level and the
+/// masks between them, for interpolating any number of attributes.
+#[allow(non_camel_case_types)]
+pub struct tsr_subdiv_refiner(Refiner);
+
+/// The base mesh of a C call, read and checked.
+struct BaseMesh<'a> {
+    n_vertices: usize,
+    offsets: &'a [usize],
+    indices: &'a [u32],
+}
+
+/// # Safety
+/// As for `tsr_subdivide_catmark`'s arguments.
+unsafe fn base_from_c<'a>(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+) -> Result<BaseMesh<'a>> {
+    let offsets = arg_slice(
+        offsets,
+        n_faces
+            .checked_add(1)
+            .ok_or_else(|| Error::invalid("n_faces overflows"))?,
+        "offsets",
+    )?;
+    if offsets.first() != Some(&0) || offsets.windows(2).any(|w| w[1] < w[0]) {
+        return Err(Error::invalid("offsets must start at 0 and never decrease"));
+    }
+    let n_indices = *offsets.last().expect("n_faces + 1 offsets");
+    Ok(BaseMesh {
+        n_vertices,
+        offsets,
+        indices: arg_slice(indices, n_indices, "indices")?,
+    })
+}
+
+/// The scheme a C call asked for.
+#[derive(Clone, Copy)]
+enum Scheme {
+    Catmark,
+    Loop,
+}
+
+/// The options of a C call, read for its scheme.
+enum SchemeOptions {
+    Catmark(CatmarkOptions),
+    Loop(LoopOptions),
+}
+
+/// A refinement's arguments, read and checked.
+struct RefineCall<'a> {
+    base: BaseMesh<'a>,
+    tags: Tags,
+    options: SchemeOptions,
+}
+
+impl RefineCall<'_> {
+    /// # Safety
+    /// As for `tsr_subdiv_refine_catmark`'s arguments.
+    unsafe fn from_c(
+        scheme: Scheme,
+        n_vertices: usize,
+        offsets: *const usize,
+        n_faces: usize,
+        indices: *const u32,
+        tags: *const tsr_subdiv_tags,
+        options: *const tsr_subdiv_options,
+    ) -> Result<Self> {
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+        let tags = tags_from_c(tags)?;
+        let options = match scheme {
+            Scheme::Catmark => SchemeOptions::Catmark(options_from_c(options)?),
+            Scheme::Loop => SchemeOptions::Loop(loop_options_from_c(options)?),
+        };
+        Ok(RefineCall {
+            base,
+            tags,
+            options,
+        })
+    }
+
+    fn refine(&self, levels: u32) -> Result<Refiner> {
+        let b = &self.base;
+        let levels = levels as usize;
+        match &self.options {
+            SchemeOptions::Catmark(o) => {
+                Refiner::catmark(b.n_vertices, b.offsets, b.indices, &self.tags, o, levels)
+            }
+            SchemeOptions::Loop(o) => {
+                Refiner::loop_(b.n_vertices, b.offsets, b.indices, &self.tags, o, levels)
+            }
+        }
+    }
+}
+
+/// `tsr_subdivide_catmark` and `tsr_subdivide_loop`.
+///
+/// # Safety
+/// As for `tsr_subdivide_catmark`'s arguments.
+#[allow(clippy::too_many_arguments)]
+unsafe fn subdivide_c(
+    scheme: Scheme,
+    positions: *const f64,
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_surface,
+) -> Result<()> {
+    let flat = arg_slice(
+        positions,
+        n_vertices
+            .checked_mul(3)
+            .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
+        "positions",
+    )?;
+    // SAFETY: the caller's arguments, as documented.
+    let call = unsafe {
+        RefineCall::from_c(scheme, n_vertices, offsets, n_faces, indices, tags, options)
+    }?;
+    let out = arg_mut(out, "out")?;
+    let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    if let Some(v) = positions
+        .iter()
+        .position(|p| p.iter().any(|c| !c.is_finite()))
+    {
+        return Err(Error::invalid(format!("position {v} is not finite")));
+    }
+    let mesh =
+        tessera::parallel::install(|| call.refine(levels)?.surface(levels as usize, &positions))??;
+    give_surface(out, mesh);
+    Ok(())
+}
+
+/// Refines a polygon mesh's topology `levels` times by Catmull–Clark
+/// (OpenSubdiv's Catmark rules), keeping every level and the masks
+/// between them; attributes are then interpolated with
+/// `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
+/// (without positions). On success `*out` receives a refiner to release
+/// with `tsr_subdiv_refiner_free`. Errors as for `tsr_subdivide_catmark`;
+/// `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_refine_catmark(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_subdiv_refiner,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        let call = unsafe {
+            RefineCall::from_c(
+                Scheme::Catmark,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
+            )
+        }?;
+        let out = arg_mut(out, "out")?;
+        let refiner = tessera::parallel::install(|| call.refine(levels))??;
+        *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
+        Ok(())
+    })
+}
+
+/// The vertex and face counts of level `level` of a refiner (0 is the base
+/// mesh; hole faces included). Any out-pointer may be NULL. Errors:
+/// `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (level beyond
+/// the refinement).
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_level_counts(
+    refiner: *const tsr_subdiv_refiner,
+    level: u32,
+    n_vertices: *mut usize,
+    n_faces: *mut usize,
+) -> tsr_status {
+    guard(|| {
+        let r = &arg_ref(refiner, "refiner")?.0;
+        if level as usize > r.max_level() {
+            return Err(Error::invalid(format!(
+                "level {level}: refined to {} levels",
+                r.max_level()
+            )));
+        }
+        let l = level as usize;
+        if let Some(n) = arg_opt_mut(n_vertices, "n_vertices")? {
+            *n = r.num_vertices(l);
+        }
+        if let Some(n) = arg_opt_mut(n_faces, "n_faces")? {
+            *n = r.num_faces(l);
+        }
+        Ok(())
+    })
+}
+
+/// Interpolates a per-vertex attribute of `components` doubles per base
+/// vertex (`base`: n_vertices·components values) to the last level,
+/// writing its vertices' values to `out` (last-level vertices·components
+/// doubles), in parallel. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (`components` 0); `out` is untouched on
+/// error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_interpolate(
+    refiner: *const tsr_subdiv_refiner,
+    base: *const f64,
+    components: usize,
+    out: *mut f64,
+) -> tsr_status {
+    guard(|| {
+        let r = &arg_ref(refiner, "refiner")?.0;
+        if components == 0 {
+            return Err(Error::invalid("components is 0"));
+        }
+        let count = |n: usize| {
+            n.checked_mul(components)
+                .ok_or_else(|| Error::invalid("components overflows"))
+        };
+        let base = arg_slice(base, count(r.num_vertices(0))?, "base")?;
+        let out = arg_slice_mut(out, count(r.num_vertices(r.max_level()))?, "out")?;
+        tessera::parallel::install(|| r.interpolate_into(base, components, r.max_level(), out))?
+    })
+}
+
+/// Releases a refiner. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_refiner_free(refiner: *mut tsr_subdiv_refiner) {
+    let _ = guard(|| {
+        if !refiner.is_null() {
+            // SAFETY: the pointer came from Box::into_raw in this library.
+            drop(unsafe { Box::from_raw(refiner) });
+        }
+        Ok(())
+    });
+}
+
+/// Catmull–Clark subdivision of a polygon mesh, `levels` times, with
+/// OpenSubdiv's Catmark rules.
+///
+/// - `positions`: 3·`n_vertices` doubles (finite).
+/// - `offsets`: `n_faces + 1` entries from 0: face f is
+///   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 vertices,
+///   counter-clockwise seen from outside). A face may list a vertex more
+///   than once (a quad collapsed into a triangle, 4 3 5 5): it is refined
+///   as OpenSubdiv's Far refines it (a step from a vertex to itself is an
+///   infinitely sharp edge of its own and the vertex a sharp corner;
+///   docs/opensubdiv-rules.md §9).
+/// - `tags`, `options`: may be NULL (no creases, corners or holes; the
+///   defaults).
+///
+/// On success `*out` receives the last level as a surface (release with
+/// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+/// `Far::TopologyRefiner` numbers them (children of vertices, then of
+/// faces, then of edges; a base vertex keeps its number), and its faces
+/// in OpenSubdiv's order with those of hole faces left out. Errors:
+/// `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
+/// offsets, tags or options, non-finite positions, more than 15 levels,
+/// output beyond 2³² − 1 vertices or indices, checked before refining);
+/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdivide_catmark(
+    positions: *const f64,
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        unsafe {
+            subdivide_c(
+                Scheme::Catmark,
+                positions,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
+                levels,
+                out,
+            )
+        }
+    })
+}
+
+/// Loop subdivision of a triangle mesh, `levels` times, with OpenSubdiv's
+/// Loop rules. Arguments as for `tsr_subdivide_catmark`; every face must
+/// be a triangle; `options.triangles` is ignored and `options.loop_weights`
+/// picks β(n).
+///
+/// On success `*out` receives the last level as a surface (release with
+/// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+/// `Far::TopologyRefiner` numbers them (children of vertices, then of
+/// edges; a base vertex keeps its number), and its triangles in
+/// OpenSubdiv's order (four per parent: the three corners, then the
+/// middle) with those of hole faces left out. Errors as for
+/// `tsr_subdivide_catmark`, and `TSR_ERROR_INVALID_ARGUMENT` for a face
+/// that is not a triangle. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdivide_loop(
+    positions: *const f64,
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        unsafe {
+            subdivide_c(
+                Scheme::Loop,
+                positions,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
+                levels,
+                out,
+            )
+        }
+    })
+}
+
+/// Refines a triangle mesh's topology `levels` times by Loop (OpenSubdiv's
+/// Loop rules), keeping every level and the masks between them, as
+/// `tsr_subdiv_refine_catmark` does; the refiner works with
+/// `tsr_subdiv_level_counts`, `tsr_subdiv_interpolate`, `tsr_subdiv_limit`
+/// and `tsr_subdiv_refiner_free`. Arguments and errors as for
+/// `tsr_subdivide_loop` (without positions); `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdiv_refine_loop(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_subdiv_refiner,
+) -> tsr_status {
+    guard(|| {
+        // SAFETY: the caller's arguments, as documented.
+        let call = unsafe {
+            RefineCall::from_c(
+                Scheme::Loop,
+                n_vertices,
+                offsets,
+                n_faces,
+                indices,
+                tags,
+                options,
+            )
+        }?;
+        let out = arg_mut(out, "out")?;
+        let refiner = tessera::parallel::install(|| call.refine(levels))??;
+        *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
+        Ok(())
+    })
+}
+
+impl tsr_subdiv_refiner {
+    /// The refiner inside the handle, for the other subdivision C modules.
+    pub(crate) fn inner(&self) -> &Refiner {
+        &self.0
+    }
+}
+
+/// Reads the base mesh, tags and options of a C call (as for
+/// `tsr_subdiv_refine_catmark`) for the other subdivision C modules.
+///
+/// # Safety
+/// As for `tsr_subdiv_refine_catmark`'s arguments.
+pub(crate) unsafe fn mesh_from_c<'a>(
+    n_vertices: usize,
+    offsets: *const usize,
+    n_faces: usize,
+    indices: *const u32,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+) -> Result<(&'a [usize], &'a [u32], Tags, CatmarkOptions)> {
+    // SAFETY: the caller's arguments, as documented.
+    let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
+    Ok((
+        base.offsets,
+        base.indices,
+        tags_from_c(tags)?,
+        options_from_c(options)?,
+    ))
+}
