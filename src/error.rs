@@ -102,19 +102,6 @@ impl fmt::Display for Nums<'_> {
     }
 }
 
-/// Allocates a zero-filled vector, reporting failure instead of aborting.
-pub fn try_vec<T: Clone + Default>(len: usize, what: &str) -> Result<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(len).map_err(|_| {
-        Error::out_of_memory(format!(
-            "cannot allocate {what}: {len} elements of {} bytes",
-            std::mem::size_of::<T>()
-        ))
-    })?;
-    v.resize(len, T::default());
-    Ok(v)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,3 +1,11 @@
+//! Allocation: the one module for buffers whose size comes from input.
+//! [`try_vec`], [`try_copy`] and [`buffer`] return `OutOfMemory` when a
+//! reservation fails; [`reserved`], [`filled`], [`collected`], [`flat`],
+//! [`zeroed`] and [`reserve_or_unwind`] are for buffers made inside parallel
+//! work, where a failure unwinds (see below); [`advise_huge_pages`] asks for
+//! 2 MiB pages for large, freshly allocated arrays; [`budget`] and [`check`]
+//! estimate before work starts.
+//!
 //! Memory budgets: operations whose output grows with a level count or an
 //! input size estimate their peak bytes up front and refuse, with an
 //! `OutOfMemory` error, work that cannot fit, instead of letting an
@@ -17,6 +25,8 @@
 //! [`crate::parallel::install`] and the C ABI's guard turn into an
 //! `OutOfMemory` error, instead of the abort an infallible allocation
 //! ends in.
+
+use rayon::prelude::*;
 
 use crate::{Error, Result};
 
@@ -125,6 +135,132 @@ fn address_space_left() -> u128 {
     }
     #[cfg(not(target_os = "linux"))]
     u128::MAX
+}
+
+// ---- Buffers sized from input: every one fallible ----
+
+/// Allocates a zero-filled vector, reporting failure instead of aborting.
+pub fn try_vec<T: Clone + Default>(len: usize, what: &str) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| {
+        Error::out_of_memory(format!(
+            "cannot allocate {what}: {len} elements of {} bytes",
+            std::mem::size_of::<T>()
+        ))
+    })?;
+    v.resize(len, T::default());
+    Ok(v)
+}
+
+/// A copy of `data` (`what` names it in the error), reporting an
+/// allocation failure instead of aborting.
+pub fn try_copy<T: Copy>(data: &[T], what: &str) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(data.len())
+        .map_err(|_| Error::out_of_memory(format!("cannot allocate {} {what}", data.len())))?;
+    v.extend_from_slice(data);
+    Ok(v)
+}
+
+/// An empty vector with room for `count` items, advised to be huge pages
+/// ([`advise_huge_pages`]) before it is first written: large outputs then
+/// fault in 2 MiB at a time. `OutOfMemory` names `what` when the
+/// reservation fails.
+pub fn buffer<T>(count: usize, what: &str) -> Result<Vec<T>> {
+    let mut v: Vec<T> = Vec::new();
+    v.try_reserve_exact(count)
+        .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} {what}")))?;
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(v.as_mut_ptr() as usize, count * std::mem::size_of::<T>());
+    Ok(v)
+}
+
+/// Advises the kernel to back the 2 MiB-aligned part of `[addr, addr +
+/// len)`, which the caller owns, with transparent huge pages from its next
+/// page faults on.
+#[cfg(target_os = "linux")]
+pub fn advise_huge_pages(addr: usize, len: usize) {
+    const HUGE: usize = 1 << 21;
+    let start = addr.next_multiple_of(HUGE);
+    let end = (addr + len) & !(HUGE - 1);
+    if end > start {
+        // SAFETY: the range lies inside an allocation we own; madvise only
+        // changes paging behaviour and its failure is harmless.
+        unsafe { libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE) };
+    }
+}
+
+// ---- Buffers inside parallel work: a failure unwinds to `parallel::install` ----
+
+/// `n` copies of `x` in memory advised (on Linux) to be transparent huge
+/// pages: a refined level's arrays are large and freshly allocated, and
+/// faulting them in 4 KiB at a time costs about as much as filling them.
+/// The advice comes before any write. The arrays here are reserved with
+/// [`reserve_or_unwind`].
+pub fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
+    let mut v = reserved(n);
+    v.resize(n, x);
+    v
+}
+
+/// An empty vector with room for `n` items, advised as for [`filled`].
+pub fn reserved<T>(n: usize) -> Vec<T> {
+    let v = reserve_or_unwind(n);
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(v.as_ptr() as usize, n * std::mem::size_of::<T>());
+    v
+}
+
+/// `head` followed by the items of `tail`, in memory advised to be huge
+/// pages as for [`filled`].
+pub fn collected<T: Copy + Send>(
+    head: &[T],
+    tail: impl IndexedParallelIterator<Item = T>,
+) -> Vec<T> {
+    let mut v = reserved(head.len() + tail.len());
+    v.extend_from_slice(head);
+    v.par_extend(tail);
+    v
+}
+
+/// One value of type `[T; N]` per index below `n`, made in parallel and
+/// laid out flat, written straight into fresh memory (advised as for
+/// [`filled`]) with no zero-fill first.
+pub fn flat<T: Copy + Send, const N: usize>(
+    n: usize,
+    f: impl Fn(usize) -> [T; N] + Sync + Send,
+) -> Vec<T> {
+    collected(&[], (0..n).into_par_iter().with_min_len(256).map(f)).into_flattened()
+}
+
+/// A vector of `n` zero bytes viewed as `T`s, from the allocator's zeroed
+/// pages (untouched pages cost nothing until used). A failed or oversized
+/// allocation unwinds as [`reserve_or_unwind`] does.
+///
+/// # Safety
+/// `T` must be valid when all its bytes are zero.
+pub unsafe fn zeroed<T>(n: usize) -> Vec<T> {
+    if n == 0 || std::mem::size_of::<T>() == 0 {
+        return Vec::new();
+    }
+    let unwind = || -> ! {
+        std::panic::resume_unwind(Box::new(AllocFailure(format!(
+            "cannot allocate {n} zeroed items of {} bytes",
+            std::mem::size_of::<T>()
+        ))))
+    };
+    let Ok(layout) = std::alloc::Layout::array::<T>(n) else {
+        unwind()
+    };
+    // SAFETY: the layout is nonzero; the caller promises that an all-zero T
+    // is valid; capacity and length match the layout the Vec frees with.
+    unsafe {
+        let p = std::alloc::alloc_zeroed(layout) as *mut T;
+        if p.is_null() {
+            unwind();
+        }
+        Vec::from_raw_parts(p, n, n)
+    }
 }
 
 #[cfg(test)]

@@ -27,7 +27,8 @@ use rayon::prelude::*;
 use super::cube_cases::{cube_cases, CENTRE, EDGES, FACES};
 use super::decider::above_joined;
 use super::layer_bits::{cuts_between, nonempty_cells, x_cuts, LayerBits, Threshold};
-use crate::grid::{check_geometry, output_buffer, Grid};
+use crate::grid::{check_geometry, Grid};
+use crate::memory::buffer;
 use crate::surface::{NamedArray, SurfaceMesh};
 use crate::{Error, Result};
 
@@ -252,13 +253,13 @@ impl Contour<'_> {
                 Some(*end)
             })
             .collect();
-        let mut positions = output_buffer(n)?;
-        let mut normals = output_buffer(if options.normals { n } else { 0 })?;
-        let mut indices = output_buffer(num_indices)?;
+        let mut positions = buffer(n, "isosurface values")?;
+        let mut normals = buffer(if options.normals { n } else { 0 }, "isosurface normals")?;
+        let mut indices = buffer(num_indices, "isosurface indices")?;
         let mut fields = options
             .fields
             .iter()
-            .map(|_| output_buffer(n))
+            .map(|_| buffer(n, "isosurface field values"))
             .collect::<Result<Vec<Vec<f64>>>>()?;
         let mut sinks: Vec<VertexSink> = split_spare(&mut positions, &ends)
             .into_iter()

@@ -123,44 +123,11 @@ pub fn check_geometry(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3]) -> 
     Ok(count)
 }
 
-/// An empty vector with capacity for `count` samples. On Linux the buffer is
-/// advised to use transparent huge pages: sampling at random points of a large
+/// An empty vector with capacity for `count` samples, advised to be huge
+/// pages ([`crate::memory::buffer`]): sampling at random points of a large
 /// volume is bound by TLB misses, and 2 MiB pages remove most of them.
 pub fn sample_buffer(count: usize) -> Result<Vec<f32>> {
-    let mut v: Vec<f32> = Vec::new();
-    v.try_reserve_exact(count)
-        .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} grid samples")))?;
-    #[cfg(target_os = "linux")]
-    advise_huge_pages(v.as_mut_ptr() as usize, count * std::mem::size_of::<f32>());
-    Ok(v)
-}
-
-/// An empty vector with capacity for `count` values whose pages (on
-/// Linux) are advised to be transparent huge pages before they are first
-/// written: large outputs (isosurface vertices) then fault in 2 MiB at a
-/// time.
-pub(crate) fn output_buffer<T>(count: usize) -> Result<Vec<T>> {
-    let mut v: Vec<T> = Vec::new();
-    v.try_reserve_exact(count)
-        .map_err(|_| Error::out_of_memory(format!("cannot allocate {count} output values")))?;
-    #[cfg(target_os = "linux")]
-    advise_huge_pages(v.as_mut_ptr() as usize, count * std::mem::size_of::<T>());
-    Ok(v)
-}
-
-/// Advises the kernel to back the 2 MiB-aligned part of `[addr, addr +
-/// len)`, which the caller owns, with transparent huge pages from its next
-/// page faults on.
-#[cfg(target_os = "linux")]
-pub(crate) fn advise_huge_pages(addr: usize, len: usize) {
-    const HUGE: usize = 1 << 21;
-    let start = addr.next_multiple_of(HUGE);
-    let end = (addr + len) & !(HUGE - 1);
-    if end > start {
-        // SAFETY: the range lies inside an allocation we own; madvise only
-        // changes paging behaviour and its failure is harmless.
-        unsafe { libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE) };
-    }
+    crate::memory::buffer(count, "grid samples")
 }
 
 impl Grid {

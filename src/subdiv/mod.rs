@@ -368,7 +368,7 @@ impl Refiner {
             // Read at scattered places: 2 MiB pages spare most TLB misses.
             let n = components * self.num_vertices(l - 1);
             match scratch.capacity() < n {
-                true => scratch = topology::filled(n, 0.0),
+                true => scratch = crate::memory::filled(n, 0.0),
                 false => scratch.resize(n, 0.0),
             }
         }

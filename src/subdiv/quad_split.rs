@@ -21,7 +21,8 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{collected, filled, par_rows_mut, written_rows, Level, Rows};
+use super::topology::{par_rows_mut, written_rows, Level, Rows};
+use crate::memory::{collected, filled};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {

@@ -68,47 +68,6 @@ pub(crate) fn par_rows_mut<T: Send>(
     });
 }
 
-/// `n` copies of `x` in memory advised (on Linux) to be transparent huge
-/// pages: a refined level's arrays are large and freshly allocated, and
-/// faulting them in 4 KiB at a time costs about as much as filling them.
-/// The advice comes before any write. The arrays here are reserved with
-/// [`crate::memory::reserve_or_unwind`].
-pub(crate) fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
-    let mut v = fresh(n);
-    v.resize(n, x);
-    v
-}
-
-/// An empty vector with room for `n` items, advised as for [`filled`].
-fn fresh<T>(n: usize) -> Vec<T> {
-    let v = crate::memory::reserve_or_unwind(n);
-    #[cfg(target_os = "linux")]
-    crate::grid::advise_huge_pages(v.as_ptr() as usize, n * std::mem::size_of::<T>());
-    v
-}
-
-/// `head` followed by the items of `tail`, in memory advised to be huge
-/// pages as for [`filled`].
-pub(crate) fn collected<T: Copy + Send>(
-    head: &[T],
-    tail: impl IndexedParallelIterator<Item = T>,
-) -> Vec<T> {
-    let mut v = fresh(head.len() + tail.len());
-    v.extend_from_slice(head);
-    v.par_extend(tail);
-    v
-}
-
-/// One value of type `[T; N]` per index below `n`, made in parallel and
-/// laid out flat, written straight into fresh memory (advised as for
-/// [`filled`]) with no zero-fill first.
-pub(crate) fn flat<T: Copy + Send, const N: usize>(
-    n: usize,
-    f: impl Fn(usize) -> [T; N] + Sync + Send,
-) -> Vec<T> {
-    collected(&[], (0..n).into_par_iter().with_min_len(256).map(f)).into_flattened()
-}
-
 /// Appends one row's items in order; [`written_rows`] checks that a row
 /// gets exactly its length.
 pub(crate) struct RowWriter<'a, T> {
@@ -135,7 +94,7 @@ pub(crate) fn written_rows<T: Copy + Send>(
     fill: impl Fn(usize, &mut RowWriter<T>) + Sync,
 ) -> Vec<T> {
     let len = (offsets[offsets.len() - 1] - offsets[0]) as usize * scale;
-    let mut v = fresh(len);
+    let mut v = crate::memory::reserved(len);
     par_rows_mut(
         &mut v.spare_capacity_mut()[..len],
         offsets,
@@ -660,9 +619,9 @@ impl VertexRings {
                 })
                 .collect()
         } else {
-            filled(level.num_vertices, true)
+            crate::memory::filled(level.num_vertices, true)
         };
-        let mut far = filled(level.vertex_edges.items.len(), 0u32);
+        let mut far = crate::memory::filled(level.vertex_edges.items.len(), 0u32);
         par_rows_mut(&mut far, &level.vertex_edges.offsets, 1, |v, out| {
             for (x, &e) in out.iter_mut().zip(level.vertex_edges.row(v)) {
                 let [a, b] = level.edges[e as usize];

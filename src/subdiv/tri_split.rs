@@ -20,7 +20,8 @@ use super::quad_split::{
     child_edge_face_offsets, child_sharpness, corner_of_half, for_each_half, half_edge,
     half_towards, ChildFaces,
 };
-use super::topology::{collected, filled, flat, written_rows, Level, Rows};
+use super::topology::{written_rows, Level, Rows};
+use crate::memory::{collected, filled, flat};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 use rayon::prelude::*;
 
 use super::mesh::{BOUNDARY, FACE_VERTICES};
-use crate::error::try_vec;
+use crate::memory::try_vec;
 use crate::{Error, ErrorKind, Result};
 
 /// Vertices of half-face `f` of `tet` in half-face order.

@@ -181,13 +181,3 @@ impl BatchArgs<'_> {
         })
     }
 }
-
-/// Copies a caller's array (`what` names it in the error), reporting an
-/// allocation failure instead of aborting.
-pub(crate) fn copy<T: Copy>(data: &[T], what: &str) -> Result<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(data.len())
-        .map_err(|_| Error::out_of_memory(format!("cannot allocate {} {what}", data.len())))?;
-    v.extend_from_slice(data);
-    Ok(v)
-}

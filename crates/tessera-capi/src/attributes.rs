@@ -4,8 +4,9 @@
 //! as the mesh.
 
 use std::ffi::{c_char, CStr, CString};
+use tessera::memory::try_copy;
 
-use super::{arg_mut, arg_opt_mut, arg_slice, copy};
+use super::{arg_mut, arg_opt_mut, arg_slice};
 use tessera::tet::NamedArray;
 use tessera::{Error, Result};
 
@@ -103,7 +104,7 @@ pub(crate) fn add_attribute(
     add: impl FnOnce(&str, Vec<f64>) -> Result<()>,
 ) -> Result<()> {
     let name = arg_name(name)?;
-    let values = copy(arg_slice(values, count, "values")?, "values")?;
+    let values = try_copy(arg_slice(values, count, "values")?, "values")?;
     let index = arg_opt_mut(index, "index")?;
     add(name, values)?;
     names.push(c_name(name));

@@ -4,9 +4,10 @@
 use super::grid::{sample_options_from_c, tsr_sample_options};
 use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_ref, arg_slice, arg_slice_mut,
-    arg_vec3, copy, guard, tsr_status, BatchArgs,
+    arg_vec3, guard, tsr_status, BatchArgs,
 };
 use tessera::grid::{finite_point, CellLocation, CurvilinearGrid};
+use tessera::memory::try_copy;
 use tessera::Result;
 
 /// Opaque handle to a curvilinear grid: the i, j, k topology of a regular
@@ -55,8 +56,8 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_create(
     guard(|| {
         let d = arg_slice(dims, 3, "dims")?;
         let dims = [d[0], d[1], d[2]];
-        let points = copy(arg_points(points, count, "points")?, "points")?;
-        let values = copy(arg_slice(values, count, "values")?, "values")?;
+        let points = try_copy(arg_points(points, count, "points")?, "points")?;
+        let values = try_copy(arg_slice(values, count, "values")?, "values")?;
         let out = arg_mut(out, "out")?;
         let grid = CurvilinearGrid::new(dims, points, values)?;
         *out = Box::into_raw(Box::new(tsr_curvilinear_grid(grid)));

@@ -3,6 +3,7 @@
 //! the standard shapes.
 
 use std::ffi::{c_char, CString};
+use tessera::memory::try_copy;
 
 use super::attributes::{
     add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
@@ -12,7 +13,7 @@ use super::surface::{give_surface, tsr_surface};
 use super::tet::write_counted;
 use super::{
     arg_cells, arg_mut, arg_opt_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
-    arg_slice_mut, copy, guard, tsr_status,
+    arg_slice_mut, guard, tsr_status,
 };
 use tessera::subdiv::{
     hex_block, hex_l_block, hex_ring, hex_vertex_dimensions, subdivide_hex, HexMesh, HexTags,
@@ -87,7 +88,7 @@ pub unsafe extern "C" fn tsr_hexmesh_create(
                 u32::MAX - 1
             )));
         }
-        let mesh = HexMesh::new(copy(positions, "positions")?, copy(hexes, "hexes")?)?;
+        let mesh = HexMesh::new(try_copy(positions, "positions")?, try_copy(hexes, "hexes")?)?;
         give_hexmesh(out, mesh);
         Ok(())
     })
@@ -363,9 +364,9 @@ fn hex_tags_from_c(p: *const tsr_hex_tags) -> Result<HexTags> {
     let edges = arg_slice(t.edges.cast::<[u32; 2]>(), t.n_edges, "tags.edges")?;
     let faces = arg_slice(t.faces.cast::<[u32; 4]>(), t.n_faces, "tags.faces")?;
     Ok(HexTags {
-        corners: copy(corners, "corner tags")?,
-        edges: copy(edges, "edge tags")?,
-        faces: copy(faces, "face tags")?,
+        corners: try_copy(corners, "corner tags")?,
+        edges: try_copy(edges, "edge tags")?,
+        faces: try_copy(faces, "face tags")?,
     })
 }
 

@@ -2,7 +2,8 @@
 //! modified butterfly scheme for triangle meshes.
 
 use super::surface::{give_surface, tsr_surface};
-use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, copy, guard, tsr_status};
+use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use tessera::memory::try_copy;
 use tessera::subdiv::{
     bspline_limit, butterfly, curve_output_points, subdivide_curve, CurveScheme,
 };
@@ -171,9 +172,9 @@ pub unsafe extern "C" fn tsr_subdivide_butterfly(
         let out = arg_mut(out, "out")?;
         let offsets = (0..=n_triangles).map(|t| 3 * t).collect();
         let mesh = SurfaceMesh::from_parts(
-            copy(positions, "positions")?,
+            try_copy(positions, "positions")?,
             offsets,
-            copy(indices, "triangles")?,
+            try_copy(indices, "triangles")?,
         )?;
         let refined = tessera::parallel::install(|| butterfly(&mesh, levels as usize))??;
         give_surface(out, refined);

@@ -2,13 +2,14 @@
 //! attributes, topology, area, volume, bounds, triangulation and files.
 
 use std::ffi::{c_char, CString};
+use tessera::memory::try_copy;
 
 use super::attributes::{
     add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
     write_num_attributes,
 };
 use super::{
-    arg_mut, arg_opt_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, copy, guard,
+    arg_mut, arg_opt_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
     tsr_status,
 };
 use tessera::surface::{NamedArray, SurfaceMesh};
@@ -119,9 +120,9 @@ pub unsafe extern "C" fn tsr_surface_create(
         let indices = arg_slice(indices, offsets[n_faces], "indices")?;
         let out = arg_mut(out, "out")?;
         let mesh = SurfaceMesh::from_parts(
-            copy(positions, "positions")?,
-            copy(offsets, "face offsets")?,
-            copy(indices, "indices")?,
+            try_copy(positions, "positions")?,
+            try_copy(offsets, "face offsets")?,
+            try_copy(indices, "indices")?,
         )?;
         give_surface(out, mesh);
         Ok(())
@@ -189,9 +190,9 @@ pub unsafe extern "C" fn tsr_surface_create_triangles(
             .map_err(|_| Error::out_of_memory("cannot allocate the face offsets"))?;
         offsets.extend((0..=n_triangles).map(|t| 3 * t));
         let mesh = SurfaceMesh::from_parts(
-            copy(positions, "positions")?,
+            try_copy(positions, "positions")?,
             offsets,
-            copy(indices, "triangles")?,
+            try_copy(indices, "triangles")?,
         )?;
         give_surface(out, mesh);
         Ok(())
@@ -297,7 +298,7 @@ pub unsafe extern "C" fn tsr_surface_set_normals(
         if normals.is_null() && count == 0 {
             return m.mesh.set_normals(None);
         }
-        let normals = copy(arg_points(normals, count, "normals")?, "normals")?;
+        let normals = try_copy(arg_points(normals, count, "normals")?, "normals")?;
         m.mesh.set_normals(Some(normals))
     })
 }

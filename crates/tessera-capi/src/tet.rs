@@ -2,6 +2,7 @@
 //! boundary, point location, interpolation and gradients.
 
 use std::ffi::{c_char, CString};
+use tessera::memory::try_copy;
 
 use rayon::prelude::*;
 
@@ -12,7 +13,7 @@ use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
     arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref,
-    arg_slice_mut, copy, guard, tsr_status,
+    arg_slice_mut, guard, tsr_status,
 };
 use tessera::grid::check_batch_finite;
 use tessera::tet::{
@@ -123,7 +124,11 @@ pub unsafe extern "C" fn tsr_tetmesh_create(
         let tets = arg_cells::<4>(tets, n_tets, "tets")?;
         let options = build_options(options)?;
         let out = arg_mut(out, "out")?;
-        let mesh = TetMesh::new(copy(points, "points")?, copy(tets, "tets")?, options)?;
+        let mesh = TetMesh::new(
+            try_copy(points, "points")?,
+            try_copy(tets, "tets")?,
+            options,
+        )?;
         give_mesh(out, mesh);
         Ok(())
     })
@@ -421,7 +426,7 @@ pub unsafe extern "C" fn tsr_tetmesh_interpolate(
         let tets = match tets {
             Some(t) => t,
             None => {
-                own = tessera::error::try_vec(count, "tet indices")?;
+                own = tessera::memory::try_vec(count, "tet indices")?;
                 &mut own
             }
         };
@@ -488,7 +493,7 @@ pub unsafe extern "C" fn tsr_tetmesh_interpolate_gradient(
         let out = arg_slice_mut(gradients.cast::<[f64; 3]>(), count, "gradients")?;
         let tets = arg_opt_slice_mut(tets, count, "tets")?;
         check_batch_finite(points)?;
-        let mut found: Vec<u32> = tessera::error::try_vec(count, "tet indices")?;
+        let mut found: Vec<u32> = tessera::memory::try_vec(count, "tet indices")?;
         m.locate_batch(points, &mut found)?;
         let vg = m.vertex_gradients(attribute as usize)?;
         tessera::parallel::install(|| {
@@ -762,7 +767,7 @@ pub unsafe extern "C" fn tsr_delaunay(
     out: *mut *mut tsr_tetmesh,
 ) -> tsr_status {
     guard(|| {
-        let points = copy(arg_points(points, n_points, "points")?, "points")?;
+        let points = try_copy(arg_points(points, n_points, "points")?, "points")?;
         let out = arg_mut(out, "out")?;
         let d = tessera::tet::delaunay(points)?;
         let mut handle = tsr_tetmesh::new(d.mesh);

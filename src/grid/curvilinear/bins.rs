@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::hex::INSIDE;
 use super::{cell_ijk, corner_ids, CurvilinearGrid};
-use crate::error::try_vec;
+use crate::memory::try_vec;
 use crate::vec3::{empty_box, union, Vec3};
 use crate::Result;
 

@@ -15,7 +15,7 @@ use std::sync::LazyLock;
 use super::frames::{hex_edge_orientation, hex_face_orientation, FrameTable};
 use super::tables::{ChildEdge, ChildFace, Point, CORNER_BITS, HEX_EDGES, HEX_FACES, SPLIT};
 use super::topology::HexLevel;
-use crate::subdiv::topology::{collected, filled, flat};
+use crate::memory::{collected, filled, flat};
 
 /// The offsets of the child level's vertex classes.
 #[derive(Debug, Clone, Copy)]

@@ -2,7 +2,7 @@
 
 use super::topology::LINK_BYTES_PER_HEX;
 use super::HexMesh;
-use crate::error::try_vec;
+use crate::memory::try_vec;
 use crate::{Error, Result};
 
 /// The hexes of an `n[0] × n[1] × n[2]` grid of unit cells kept by `keep(i,

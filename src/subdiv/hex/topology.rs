@@ -4,7 +4,7 @@
 //! vertices, so equal faces (edges) are neighbours.
 
 use super::tables::{HEX_EDGES, HEX_FACES, SPLIT};
-use crate::error::try_vec;
+use crate::memory::try_vec;
 use crate::{Error, ErrorKind, Result};
 
 /// No hex on this side of a face.

@@ -40,25 +40,6 @@ impl Cell {
 /// (low 32 bits) of a cell.
 type Meta = AtomicU64;
 
-/// A vector of `n` zero bytes viewed as `T`s, from the allocator's zeroed
-/// pages (untouched pages cost nothing until used).
-fn zeroed<T>(n: usize) -> Vec<T> {
-    if n == 0 || std::mem::size_of::<T>() == 0 {
-        return Vec::new();
-    }
-    let layout = std::alloc::Layout::array::<T>(n).expect("cell storage size");
-    // SAFETY: the layout is nonzero; every T used here (Cell, AtomicU64,
-    // UnsafeCell<Cell>) is valid when all-zero; capacity and length match
-    // the layout the Vec will free with.
-    unsafe {
-        let p = std::alloc::alloc_zeroed(layout) as *mut T;
-        if p.is_null() {
-            std::alloc::handle_alloc_error(layout);
-        }
-        Vec::from_raw_parts(p, n, n)
-    }
-}
-
 /// Preallocated cell storage; `used` slots have been handed out.
 pub struct Store {
     cells: Vec<UnsafeCell<Cell>>,
@@ -73,9 +54,10 @@ unsafe impl Sync for Store {}
 
 impl Store {
     pub fn with_capacity(capacity: usize) -> Self {
+        // SAFETY: Cell, AtomicU64 and UnsafeCell<Cell> are valid all-zero.
         Store {
-            cells: zeroed(capacity),
-            meta: zeroed(capacity),
+            cells: unsafe { crate::memory::zeroed(capacity) },
+            meta: unsafe { crate::memory::zeroed(capacity) },
             used: AtomicUsize::new(0),
         }
     }
