@@ -12,6 +12,9 @@
 //! * [`filter`]: separable convolution, Gaussian smoothing, gradient operators;
 //! * [`tet`]: tetrahedral meshes (half-faces, point location, interpolation,
 //!   gradients, quality, grid tetrahedralization);
+//! * [`hex`]: hexahedral meshes (VTK hex order, validated, face and edge
+//!   topology linked in O(n), boundary quads, attributes; block shapes), which
+//!   MLCS in [`subdiv`] refines;
 //! * [`surface`]: polygon surface meshes, their edges, topology checks, area
 //!   and volume;
 //! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
@@ -23,6 +26,7 @@ pub mod contour;
 pub mod error;
 pub mod filter;
 pub mod grid;
+pub mod hex;
 pub mod io;
 pub mod memory;
 pub mod parallel;

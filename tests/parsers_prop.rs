@@ -36,8 +36,9 @@ use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 
 use tessera::contour::PolygonStack;
 use tessera::grid::marschner_lobb;
+use tessera::hex::hex_block;
 use tessera::io::{self, nrrd, surface};
-use tessera::subdiv::{hex_block, read_creases, read_shape, write_shape, SubdivShape};
+use tessera::subdiv::{read_creases, read_shape, write_shape, SubdivShape};
 use tessera::surface::shapes::cube;
 use tessera::surface::SurfaceMesh;
 use tessera::tet::{tetrahedralize_grid, CellSplit, NamedArray};

@@ -6,9 +6,9 @@
 
 use std::collections::HashMap;
 
+use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{
-    hex_block, hex_l_block, hex_ring, hex_vertex_dimensions, subdivide_centroid, subdivide_hex,
-    HexMesh, HexTags, MlcsOptions,
+    hex_vertex_dimensions, subdivide_centroid, subdivide_hex, HexTags, MlcsOptions,
 };
 use tessera::tet::NamedArray;
 use tessera::ErrorKind;

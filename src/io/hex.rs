@@ -14,7 +14,8 @@ use std::path::Path;
 use super::surface::obj::write_obj;
 use super::text::at;
 use super::vtk::ugrid;
-use crate::subdiv::{HexMesh, HexTags};
+use crate::hex::HexMesh;
+use crate::subdiv::HexTags;
 use crate::Result;
 
 /// Reads a VTK legacy unstructured grid of hexahedra, ASCII or BINARY, in

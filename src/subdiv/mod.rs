@@ -20,7 +20,6 @@ mod crease;
 mod curve;
 mod dimension_rule;
 mod features;
-mod hex;
 mod limit;
 mod loop_scheme;
 mod mlcs;
@@ -40,8 +39,6 @@ pub use curve::{
     bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,
 };
 pub use features::tag_features;
-pub use hex::shapes::{hex_block, hex_grid_block, hex_l_block, hex_ring};
-pub use hex::{corner_jacobians, HexMesh, CORNER_BITS, HEX_EDGES, HEX_FACES};
 pub use limit::{
     limit_catmark, limit_loop, limit_loop_refined, limit_stencils_catmark, limit_stencils_loop,
     limit_stencils_loop_refined, Limit, LimitEvaluator, LimitSample, LimitSamples, LimitStencils,

@@ -15,10 +15,8 @@ use super::{
     arg_cells, arg_mut, arg_opt_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
     arg_slice_mut, guard, tsr_status,
 };
-use tessera::subdiv::{
-    hex_block, hex_l_block, hex_ring, hex_vertex_dimensions, subdivide_hex, HexMesh, HexTags,
-    MlcsOptions,
-};
+use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
+use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
 use tessera::tet::NamedArray;
 use tessera::{Error, Result};
 

@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use tessera::hex::{hex_block, hex_l_block, HexMesh};
 use tessera::io;
-use tessera::subdiv::{hex_block, hex_l_block, subdivide_hex, HexMesh, HexTags, MlcsOptions};
+use tessera::subdiv::{subdivide_hex, HexTags, MlcsOptions};
 use tessera::{Error, Result};
 
 #[derive(clap::Args)]

@@ -5,8 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
+use tessera::hex::{hex_block, hex_l_block, HexMesh};
 use tessera::io::{read_hex_vtk, read_surface, write_hex_vtk};
-use tessera::subdiv::{hex_block, hex_l_block, subdivide_hex, HexMesh, HexTags, MlcsOptions};
+use tessera::subdiv::{subdivide_hex, HexTags, MlcsOptions};
 
 mod cli;
 #[path = "../../../tests/common/mod.rs"]

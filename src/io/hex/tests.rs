@@ -2,9 +2,9 @@
 //! layouts and in binary, wrong cell types, inverted hexes, tags.
 
 use super::*;
+use crate::hex::{hex_block, hex_l_block};
 use crate::io::surface::obj::read_obj;
 use crate::io::testutil::scratch;
-use crate::subdiv::{hex_block, hex_l_block};
 use crate::tet::NamedArray;
 use crate::ErrorKind;
 

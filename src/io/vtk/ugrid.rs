@@ -34,9 +34,9 @@ use std::path::Path;
 use self::cells::Cells;
 use self::num::Num;
 use super::{Preamble, Reader};
+use crate::hex::HexMesh;
 use crate::io::tetdata::reserve;
 use crate::io::text::{at, Tokens};
-use crate::subdiv::HexMesh;
 use crate::tet::{NamedArray, TetData};
 use crate::{Error, Result};
 

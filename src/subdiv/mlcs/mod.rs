@@ -27,7 +27,7 @@ use std::collections::HashMap;
 
 mod step;
 
-use super::hex::{link, refine, refine_twice, Children, HexLevel, HexMesh, NONE};
+use crate::hex::{link, refine, refine_twice, Children, HexLevel, HexMesh, NONE};
 use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
 use step::{step_plane, Around, Lattices};

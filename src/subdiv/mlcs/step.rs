@@ -19,14 +19,12 @@
 use rayon::prelude::*;
 
 use super::Dims;
-use crate::memory::{collected, filled};
-use crate::subdiv::dimension_rule::{AxisRule, Row};
-use crate::subdiv::hex::frames::{
+use crate::hex::frames::{
     hex_edge_orientation, hex_face_orientation, quad_edge_orientation, FrameTable, Strides,
 };
-use crate::subdiv::hex::{
-    mini_grid_ids, Children, HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER,
-};
+use crate::hex::{mini_grid_ids, Children, HexLevel, CELL_POINTS, FACE_INNER_EDGE, FACE_QUARTER};
+use crate::memory::{collected, filled};
+use crate::subdiv::dimension_rule::{AxisRule, Row};
 
 /// Lattice index (x + 2y + 4z) of a cell's corners → VTK corner: 2, 3 and
 /// 6, 7 swap.

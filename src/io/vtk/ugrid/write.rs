@@ -5,10 +5,10 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use super::num::encode_name;
+use crate::hex::HexMesh;
 use crate::io::samples::fmt_float;
 use crate::io::tetdata::check_writable;
 use crate::io::write_file;
-use crate::subdiv::HexMesh;
 use crate::tet::{NamedArray, TetData};
 use crate::{Error, Result};
 

@@ -1,7 +1,9 @@
 //! Hexahedral meshes: vertex positions and hexes as eight vertex indices in
 //! VTK_HEXAHEDRON order, validated on construction, with their face and edge
 //! topology (linked in O(n)), boundary quad surface and per-vertex
-//! attributes. MLCS ([`subdivide_hex`](super::subdivide_hex)) refines them.
+//! attributes. MLCS ([`subdivide_hex`](crate::subdiv::subdivide_hex)) refines them;
+//! the multi-linear split it starts from is here ([`refine`]), as it is
+//! the hex mesh's own structure one level down.
 
 pub(crate) mod frames;
 mod refine;
@@ -9,6 +11,7 @@ pub mod shapes;
 pub(crate) mod tables;
 pub(crate) mod topology;
 
+pub use shapes::{hex_block, hex_grid_block, hex_l_block, hex_ring};
 pub use tables::{CORNER_BITS, HEX_EDGES, HEX_FACES};
 pub(crate) use topology::{link, HexLevel, NONE};
 
