@@ -5,6 +5,8 @@
 //!
 //! The crate is organised by capability:
 //!
+//! * [`attributes`]: named per-vertex (or per-cell) arrays shared by the mesh
+//!   types;
 //! * [`grid`]: regular grids of scalar samples, point location, nearest and
 //!   trilinear sampling, and the Marschner–Lobb test signal;
 //! * [`recon`]: reconstruction kernels (Keys, BC-splines, interpolating
@@ -22,6 +24,7 @@
 //! Parallel work runs on Tessera's own thread pool ([`parallel`]), whose size the
 //! host sets, so Tessera never competes with a host's own pool.
 
+pub mod attributes;
 pub mod contour;
 pub mod error;
 pub mod filter;

@@ -30,6 +30,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::sync::{Mutex, MutexGuard, OnceLock};
+use tessera::attributes::NamedArray;
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
@@ -41,7 +42,7 @@ use tessera::io::{self, nrrd, surface};
 use tessera::subdiv::{read_creases, read_shape, write_shape, SubdivShape};
 use tessera::surface::shapes::cube;
 use tessera::surface::SurfaceMesh;
-use tessera::tet::{tetrahedralize_grid, CellSplit, NamedArray};
+use tessera::tet::{tetrahedralize_grid, CellSplit};
 
 /// Cases per format.
 const CASES: u32 = 256;

@@ -5,8 +5,9 @@
 //! grid, Zorin's extraordinary stencils, the boundary rules, thread-count
 //! independence and the error paths.
 
+use tessera::attributes::NamedArray;
 use tessera::subdiv::butterfly;
-use tessera::surface::{shapes, NamedArray, SurfaceMesh};
+use tessera::surface::{shapes, SurfaceMesh};
 
 /// A torus of n × m vertices whose quads are split along one diagonal:
 /// every vertex has valence 6.

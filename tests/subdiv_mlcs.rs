@@ -5,12 +5,12 @@
 //! weights.
 
 use std::collections::HashMap;
+use tessera::attributes::NamedArray;
 
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{
     hex_vertex_dimensions, subdivide_centroid, subdivide_hex, HexTags, MlcsOptions,
 };
-use tessera::tet::NamedArray;
 use tessera::ErrorKind;
 
 /// A deterministic uniform value in [−1, 1).

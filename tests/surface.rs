@@ -1,8 +1,9 @@
 //! Surface meshes against analytic ground truth, and through every file format.
 
+use tessera::attributes::NamedArray;
 use tessera::io::{read_surface, write_surface};
 use tessera::surface::shapes::cube;
-use tessera::surface::{NamedArray, SurfaceMesh};
+use tessera::surface::SurfaceMesh;
 
 /// The icosahedron of edge 2 centred at the origin: vertices are the cyclic
 /// permutations of (0, ±1, ±φ), faces the triples at mutual distance 2,

@@ -4,11 +4,12 @@
 //! library itself is checked by the C++ tests in tests/compare.)
 
 use std::path::{Path, PathBuf};
+use tessera::attributes::NamedArray;
 
 use tessera::io::tetgen::{read_tetgen, write_tetgen};
 use tessera::io::vtk::ugrid::{read_ugrid, write_ugrid};
 use tessera::io::{read_tetmesh, write_tetmesh};
-use tessera::tet::{NamedArray, TetData};
+use tessera::tet::TetData;
 use tessera::ErrorKind;
 
 fn scratch(name: &str) -> PathBuf {

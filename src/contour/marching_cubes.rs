@@ -19,6 +19,7 @@
 //! counters per grid row, and the result is the same for every thread
 //! count.
 
+use crate::attributes::NamedArray;
 use std::mem::MaybeUninit;
 use std::ops::Range;
 
@@ -29,7 +30,7 @@ use super::decider::above_joined;
 use super::layer_bits::{cuts_between, nonempty_cells, x_cuts, LayerBits, Threshold};
 use crate::grid::{check_geometry, Grid};
 use crate::memory::buffer;
-use crate::surface::{NamedArray, SurfaceMesh};
+use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
 /// Samples to contour: `values[i + nx·(j + ny·k)]` at `origin + (i, j, k)

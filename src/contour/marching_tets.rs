@@ -9,9 +9,10 @@
 //! region above iso, towards decreasing values. A tet with one vertex on
 //! one side gives a triangle, two and two a quad (two triangles).
 
+use crate::attributes::NamedArray;
 use rayon::prelude::*;
 
-use crate::surface::{NamedArray, SurfaceMesh};
+use crate::surface::SurfaceMesh;
 use crate::tet::{TetMesh, FACE_VERTICES};
 use crate::Result;
 

@@ -15,8 +15,8 @@ pub use shapes::{hex_block, hex_grid_block, hex_l_block, hex_ring};
 pub use tables::{CORNER_BITS, HEX_EDGES, HEX_FACES};
 pub(crate) use topology::{link, HexLevel, NONE};
 
+use crate::attributes::NamedArray;
 use crate::surface::SurfaceMesh;
-use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
 
 pub(crate) use refine::{
@@ -161,7 +161,7 @@ impl HexMesh {
 
     /// The attribute called `name`, if any.
     pub fn attribute(&self, name: &str) -> Option<&NamedArray> {
-        self.attributes.iter().find(|a| a.name == name)
+        crate::attributes::find(&self.attributes, name).map(|(_, a)| a)
     }
 
     /// Adds a per-vertex attribute. Errors (`InvalidArgument`): a length

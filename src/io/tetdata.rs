@@ -98,7 +98,7 @@ pub(crate) fn reserve<T>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tet::NamedArray;
+    use crate::attributes::NamedArray;
     use crate::ErrorKind;
 
     fn tet() -> TetData {

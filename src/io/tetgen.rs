@@ -18,6 +18,7 @@
 //! rather than a zero, and numbers must be finite. Coordinates are in
 //! world units, as written.
 
+use crate::attributes::NamedArray;
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
 
@@ -25,7 +26,7 @@ use super::samples::fmt_float;
 use super::tetdata::{check_writable, reserve};
 use super::text::{at, Tokens};
 use super::write_file;
-use crate::tet::{NamedArray, TetData};
+use crate::tet::TetData;
 use crate::{Error, Result};
 
 /// Reads `base.node`, `base.ele` and, when it exists, `base.face`. `path` is

@@ -11,11 +11,12 @@
 //! (c, a), (a, b), (b, c). Triangle f makes triangles 4f … 4f + 3:
 //! (a, m_ab, m_ca), (m_ab, b, m_bc), (m_bc, c, m_ca), (m_ab, m_bc, m_ca).
 
+use crate::attributes::NamedArray;
 use std::f64::consts::PI;
 
 use rayon::prelude::*;
 
-use crate::surface::{NamedArray, SurfaceMesh};
+use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
 const NONE: u32 = u32::MAX;

@@ -10,9 +10,9 @@
 mod geometry;
 mod topology;
 
-pub use crate::tet::NamedArray;
 pub use topology::{EdgeTable, EdgeUse, Topology};
 
+use crate::attributes::NamedArray;
 use rayon::prelude::*;
 
 use crate::{Error, Result};
@@ -271,7 +271,7 @@ impl SurfaceMesh {
 
     /// The attribute called `name`, if any.
     pub fn attribute(&self, name: &str) -> Option<&NamedArray> {
-        self.attributes.iter().find(|a| a.name == name)
+        crate::attributes::find(&self.attributes, name).map(|(_, a)| a)
     }
 
     /// Whether every face is a triangle.

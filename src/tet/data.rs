@@ -1,12 +1,7 @@
 //! Unvalidated tetrahedral-mesh data as files and generators produce it; a
 //! [`TetMesh`](super::TetMesh) is built from it after validation.
 
-/// A named array of f64 values, one per vertex (or per tet).
-#[derive(Debug, Clone, PartialEq)]
-pub struct NamedArray {
-    pub name: String,
-    pub values: Vec<f64>,
-}
+use crate::attributes::NamedArray;
 
 /// Raw tetrahedral mesh: positions, 0-based vertex indices, optional
 /// attributes and markers. Nothing is checked here: indices may be out of

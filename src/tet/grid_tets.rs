@@ -6,10 +6,11 @@
 //! along (i, j, k). Tets are emitted cell by cell in x-fastest cell order,
 //! the tets of one cell consecutively, all positively oriented.
 
+use crate::attributes::NamedArray;
 use rayon::prelude::*;
 
 use super::quality::tet_quality;
-use super::{NamedArray, TetData};
+use super::TetData;
 use crate::grid::{CurvilinearGrid, Grid};
 use crate::{parallel, Error, Result};
 

@@ -1,6 +1,7 @@
 //! The half-face tetrahedral mesh: validated positions and tets, opposite
 //! half-face links, per-vertex attributes and the boundary surface.
 
+use crate::attributes::NamedArray;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
@@ -8,7 +9,7 @@ use rayon::prelude::*;
 use super::link::link_half_faces;
 use super::locate::Locator;
 use super::predicates::orient;
-use super::{NamedArray, TetData};
+use super::TetData;
 use crate::{Error, ErrorKind, Result};
 
 /// `opposite[h]` of a half-face on the boundary.
@@ -215,7 +216,7 @@ impl TetMesh {
 
     /// Index of the first attribute called `name`.
     pub fn attribute_index(&self, name: &str) -> Option<usize> {
-        self.attributes.iter().position(|a| a.name == name)
+        crate::attributes::find(&self.attributes, name).map(|(i, _)| i)
     }
 
     /// Adds a per-vertex attribute (one finite value per vertex) and returns

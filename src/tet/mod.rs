@@ -19,7 +19,7 @@ mod mesh;
 pub mod predicates;
 pub mod quality;
 
-pub use data::{NamedArray, TetData};
+pub use data::TetData;
 pub use delaunay::{delaunay, Delaunay};
 pub use grid_tets::{tetrahedralize_curvilinear, tetrahedralize_grid, CellSplit};
 pub use interp::Interpolated;

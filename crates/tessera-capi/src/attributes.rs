@@ -4,10 +4,10 @@
 //! as the mesh.
 
 use std::ffi::{c_char, CStr, CString};
+use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
 use super::{arg_mut, arg_opt_mut, arg_slice};
-use tessera::tet::NamedArray;
 use tessera::{Error, Result};
 
 /// A name as a C string (interior NULs become spaces).

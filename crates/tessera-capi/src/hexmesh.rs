@@ -3,6 +3,7 @@
 //! the standard shapes.
 
 use std::ffi::{c_char, CString};
+use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
 use super::attributes::{
@@ -17,7 +18,6 @@ use super::{
 };
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
-use tessera::tet::NamedArray;
 use tessera::{Error, Result};
 
 /// Opaque handle to a validated hexahedral mesh: vertex positions (double

@@ -2,6 +2,7 @@
 //! attributes, topology, area, volume, bounds, triangulation and files.
 
 use std::ffi::{c_char, CString};
+use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
 use super::attributes::{
@@ -12,7 +13,7 @@ use super::{
     arg_mut, arg_opt_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
     tsr_status,
 };
-use tessera::surface::{NamedArray, SurfaceMesh};
+use tessera::surface::SurfaceMesh;
 use tessera::{Error, Result};
 
 /// Opaque handle to a polygon surface mesh: vertex positions (double x y z,

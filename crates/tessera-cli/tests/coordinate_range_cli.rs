@@ -8,9 +8,9 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use tessera::attributes::NamedArray;
 
 use tessera::io::write_tetmesh;
-use tessera::surface::NamedArray;
 use tessera::tet::TetData;
 
 fn scratch(name: &str) -> PathBuf {

@@ -2,10 +2,10 @@
 //! layouts and in binary, wrong cell types, inverted hexes, tags.
 
 use super::*;
+use crate::attributes::NamedArray;
 use crate::hex::{hex_block, hex_l_block};
 use crate::io::surface::obj::read_obj;
 use crate::io::testutil::scratch;
-use crate::tet::NamedArray;
 use crate::ErrorKind;
 
 const HEAD: &str = "# vtk DataFile Version 4.2\nh\nASCII\nDATASET UNSTRUCTURED_GRID\n";

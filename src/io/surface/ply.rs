@@ -15,6 +15,7 @@
 //! a face has more than 255 vertices) and `int` indices (`uint` past 2³¹
 //! vertices). Both formats read back bit for bit.
 
+use crate::attributes::NamedArray;
 use std::path::Path;
 
 use super::{in_file, Faces};
@@ -25,7 +26,7 @@ use crate::io::samples::fmt_float;
 use crate::io::tetdata::reserve;
 use crate::io::text::{at, Tokens};
 use crate::io::write_file;
-use crate::surface::{NamedArray, SurfaceMesh};
+use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
 /// Reads a PLY file; see the module documentation.

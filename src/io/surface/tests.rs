@@ -1,7 +1,7 @@
 use super::*;
+use crate::attributes::NamedArray;
 use crate::io::testutil::scratch;
 use crate::surface::shapes::{cube, octahedron};
-use crate::surface::NamedArray;
 use crate::ErrorKind;
 
 /// A cube with positions whose decimal forms are long (1/3, 0.1 …), normals

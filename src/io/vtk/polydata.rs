@@ -21,6 +21,7 @@
 //! `POINT_DATA` with one `SCALARS … double 1` per attribute and `NORMALS`,
 //! all as text that reads back exactly.
 
+use crate::attributes::NamedArray;
 use std::path::Path;
 
 use super::ugrid::num::Num;
@@ -30,7 +31,7 @@ use crate::io::surface::{in_file, Faces};
 use crate::io::tetdata::reserve;
 use crate::io::text::Tokens;
 use crate::io::write_file;
-use crate::surface::{NamedArray, SurfaceMesh};
+use crate::surface::SurfaceMesh;
 use crate::{Error, ErrorKind, Result};
 
 /// The VTK data type names this reader accepts.

@@ -29,6 +29,7 @@ mod write;
 #[cfg(test)]
 mod tests;
 
+use crate::attributes::NamedArray;
 use std::path::Path;
 
 use self::cells::Cells;
@@ -37,7 +38,7 @@ use super::{Preamble, Reader};
 use crate::hex::HexMesh;
 use crate::io::tetdata::reserve;
 use crate::io::text::{at, Tokens};
-use crate::tet::{NamedArray, TetData};
+use crate::tet::TetData;
 use crate::{Error, Result};
 
 pub use write::{write_hex_ugrid, write_ugrid};

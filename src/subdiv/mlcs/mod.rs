@@ -23,12 +23,12 @@
 //!
 //! [`dimension_rule`]: super::dimension_rule
 
+use crate::attributes::NamedArray;
 use std::collections::HashMap;
 
 mod step;
 
 use crate::hex::{link, refine, refine_twice, Children, HexLevel, HexMesh, NONE};
-use crate::tet::NamedArray;
 use crate::{Error, ErrorKind, Result};
 use step::{step_plane, Around, Lattices};
 

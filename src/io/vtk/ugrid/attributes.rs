@@ -3,8 +3,8 @@
 
 use super::num::{self, Num};
 use super::Ugrid;
+use crate::attributes::NamedArray;
 use crate::io::tetdata::reserve;
-use crate::tet::NamedArray;
 use crate::Result;
 
 impl Ugrid<'_> {

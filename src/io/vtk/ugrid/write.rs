@@ -1,6 +1,7 @@
 //! Writing tetrahedral and hexahedral meshes as VTK legacy unstructured
 //! grids.
 
+use crate::attributes::NamedArray;
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -9,7 +10,7 @@ use crate::hex::HexMesh;
 use crate::io::samples::fmt_float;
 use crate::io::tetdata::check_writable;
 use crate::io::write_file;
-use crate::tet::{NamedArray, TetData};
+use crate::tet::TetData;
 use crate::{Error, Result};
 
 /// Writes `data` as a version 4.2 legacy file (read by VTK 9 and older
