@@ -8,7 +8,10 @@
 //! [`read_surface`] and [`write_surface`] ([`surface`]); slice contours
 //! ([`crate::contour::PolygonStack`]) as line-based text ([`polygon_stack`]);
 //! hexahedral meshes as VTK legacy unstructured grids, their boundary as OBJ
-//! and MLCS crease tags as text ([`hex`]).
+//! and MLCS crease tags as text ([`hex`]); subdivision shapes (OBJ with
+//! OpenSubdiv's `t` tags, crease files) in [`read_shape`], [`write_shape`] and
+//! [`read_creases`] ([`subdiv_shape`]). `io` imports the data types; no
+//! other module imports `io`.
 //!
 //! Readers never panic on malformed input: they return [`Error`] of kind
 //! `Parse` whose message names the file and the line or field at fault, or of
@@ -20,6 +23,7 @@ pub mod png;
 pub mod points;
 pub mod polygon_stack;
 pub mod raw;
+pub mod subdiv_shape;
 pub mod surface;
 pub mod tetgen;
 pub mod vtk;
@@ -38,6 +42,7 @@ use crate::{Error, Result};
 
 pub use hex::{read_hex_tags, read_hex_vtk, write_hex_boundary_obj, write_hex_vtk};
 pub use points::read_points;
+pub use subdiv_shape::{read_creases, read_shape, tag_records, write_shape};
 pub use surface::{read_surface, read_surface_polygons, write_surface};
 pub use text::read_text;
 

@@ -46,7 +46,7 @@ pub use limit::{
 pub use loop_scheme::LoopWeights;
 pub use mlcs::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
 use quad_split::ChildFaces;
-pub use shape::{read_creases, read_shape, tag_records, write_shape, SubdivShape};
+pub use shape::SubdivShape;
 pub use topology::{Level, INFINITELY_SHARP};
 use topology::{Rows, VertexRings};
 

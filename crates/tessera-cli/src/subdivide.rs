@@ -4,9 +4,10 @@ use std::path::{Path, PathBuf};
 
 use clap::ValueEnum;
 use tessera::io;
+use tessera::io::{read_creases, read_shape, write_shape};
 use tessera::subdiv::{
-    butterfly, read_creases, read_shape, subdivide_centroid, tag_features, write_shape, Boundary,
-    Creasing, LoopOptions, LoopWeights, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
+    butterfly, subdivide_centroid, tag_features, Boundary, Creasing, LoopOptions, LoopWeights,
+    Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
 };
 use tessera::surface::{shapes, SurfaceMesh};
 use tessera::{Error, Result};

@@ -5,9 +5,10 @@
 
 use std::path::{Path, PathBuf};
 
+use tessera::io::read_shape;
 use tessera::io::read_surface;
 use tessera::subdiv::{
-    read_shape, subdivide_centroid, CatmarkOptions, Creasing, Refiner, Tags, INFINITELY_SHARP,
+    subdivide_centroid, CatmarkOptions, Creasing, Refiner, Tags, INFINITELY_SHARP,
 };
 use tessera::surface::shapes::{cube, torus};
 use tessera::surface::SurfaceMesh;
