@@ -5,7 +5,9 @@
 //! masks. The points are dyadic fractions or short sums of them, so the
 //! tolerance is a few ulps of the unit coordinates (1e-15).
 
+use super::topology::Rows;
 use super::*;
+use crate::surface::SurfaceMesh;
 
 const EPS: f64 = 1e-15;
 
