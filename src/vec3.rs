@@ -56,3 +56,28 @@ pub(crate) fn box_dist2(b: &[Vec3; 2], p: Vec3) -> f64 {
         })
         .sum()
 }
+
+/// `a` as a unit vector, `None` for zero (or non-finite) `a`. Rescaled by
+/// a power of two first, so cameras work at any scale: an eye 1e-300 or
+/// 1e300 from its target (whose squared distance under- or overflows).
+pub(crate) fn unit(a: [f64; 3]) -> Option<[f64; 3]> {
+    let largest = norm_inf(a);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return None;
+    }
+    let a = crate::pow2::ldexp3(a, crate::pow2::normalising(largest));
+    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    Some([a[0] / n, a[1] / n, a[2] / n])
+}
+
+/// Euclidean length, rescaled by a power of two so that the squares can
+/// neither overflow nor underflow (+∞ only when the length does).
+pub(crate) fn length(a: [f64; 3]) -> f64 {
+    let largest = norm_inf(a);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return largest;
+    }
+    let k = crate::pow2::normalising(largest);
+    let b = crate::pow2::ldexp3(a, k);
+    crate::pow2::ldexp((b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt(), -k)
+}

@@ -24,6 +24,7 @@ mod volume;
 #[cfg(test)]
 mod tests;
 
+use crate::vec3::{dot, sub};
 use rayon::prelude::*;
 
 use super::{ray_box, Frame, Gradients, Image, Mode, Phong, TransferFunction, VolumeRender};
@@ -210,14 +211,6 @@ fn render_rows(
 /// A straight RGBA colour as the premultiplied pixel it contributes.
 fn premultiplied(c: [f32; 4]) -> [f32; 4] {
     [c[0] * c[3], c[1] * c[3], c[2] * c[3], c[3]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 /// Headlight Blinn–Phong ([`Phong`]) of straight colour `rgb` with gradient

@@ -20,6 +20,7 @@ pub mod cpu;
 pub mod gpu;
 
 use crate::grid::Grid;
+use crate::vec3::{cross, length, sub, unit};
 use crate::{Error, Result};
 
 /// How rays leave the camera.
@@ -57,43 +58,6 @@ pub struct Frame {
     pub perspective: bool,
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// `a` as a unit vector, `None` for zero (or non-finite) `a`. Rescaled by
-/// a power of two first, so cameras work at any scale: an eye 1e-300 or
-/// 1e300 from its target (whose squared distance under- or overflows).
-fn normalized(a: [f64; 3]) -> Option<[f64; 3]> {
-    let largest = crate::vec3::norm_inf(a);
-    if !(largest > 0.0 && largest.is_finite()) {
-        return None;
-    }
-    let a = crate::pow2::ldexp3(a, crate::pow2::normalising(largest));
-    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    Some([a[0] / n, a[1] / n, a[2] / n])
-}
-
-/// Euclidean length, rescaled by a power of two so that the squares can
-/// neither overflow nor underflow (+∞ only when the length does).
-fn length(a: [f64; 3]) -> f64 {
-    let largest = crate::vec3::norm_inf(a);
-    if !(largest > 0.0 && largest.is_finite()) {
-        return largest;
-    }
-    let k = crate::pow2::normalising(largest);
-    let b = crate::pow2::ldexp3(a, k);
-    crate::pow2::ldexp((b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt(), -k)
-}
-
 impl Frame {
     /// An upper bound on the ray parameter t of any sample in `grid`'s box,
     /// world units: the farthest box corner from the eye, plus the image
@@ -129,11 +93,11 @@ impl Camera {
         if !finite(self.eye) || !finite(self.target) || !finite(self.up) {
             return Err(Error::invalid("camera eye, target and up must be finite"));
         }
-        let forward = normalized(sub(self.target, self.eye))
+        let forward = unit(sub(self.target, self.eye))
             .ok_or_else(|| Error::invalid("camera eye equals its target: it looks nowhere"))?;
-        let right = normalized(cross(forward, self.up))
+        let right = unit(cross(forward, self.up))
             .filter(|_| {
-                let u = normalized(self.up).unwrap_or([0.0; 3]);
+                let u = unit(self.up).unwrap_or([0.0; 3]);
                 let c = cross(forward, u);
                 (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() > 1e-9
             })
@@ -178,7 +142,7 @@ impl Frame {
                 self.forward[1] + offset(1),
                 self.forward[2] + offset(2),
             ];
-            (self.eye, normalized(d).expect("a finite frame"))
+            (self.eye, unit(d).expect("a finite frame"))
         } else {
             (
                 [

@@ -3,9 +3,10 @@
 
 use rayon::prelude::*;
 
-use super::{dot, premultiplied, shade, sub};
+use super::{premultiplied, shade};
 use crate::render::{Camera, Frame, Image, Phong};
 use crate::surface::SurfaceMesh;
+use crate::vec3::{cross, dot, sub};
 use crate::{parallel, Error, Result};
 
 /// Everything a mesh render needs besides the mesh.
@@ -149,14 +150,6 @@ pub fn render_mesh(mesh: &SurfaceMesh, params: &MeshRender) -> Result<(Image, Ve
         },
         depth,
     ))
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// The ray parameter t > 0 and barycentrics (u, v) of vertices 1 and 2
