@@ -3,26 +3,44 @@
 //! command-line tool (`crates/tessera-cli`) are separate crates over it; this
 //! crate imports neither (docs/architecture.md).
 //!
-//! The crate is organised by capability:
+//! The modules, by floor (what may import what: docs/architecture.md):
 //!
-//! * [`attributes`]: named per-vertex (or per-cell) arrays shared by the mesh
-//!   types;
-//! * [`grid`]: regular grids of scalar samples, point location, nearest and
-//!   trilinear sampling, and the Marschner–Lobb test signal;
+//! Ground floor — imports nothing else from Tessera:
+//! * [`error`]: the error type, its kinds, and [`error::Num`] for numbers in
+//!   messages;
+//! * [`memory`]: every buffer sized from input (fallible or unwinding to an
+//!   error), huge-page advice, the memory budget and estimates;
+//! * [`parallel`]: Tessera's own thread pool, whose size the host sets, so
+//!   Tessera never competes with a host's pool;
+//! * [`progress`]: progress callbacks with cancellation;
+//! * [`attributes`]: named per-vertex (or per-cell) arrays of the mesh types;
+//! * `vec3`, `pow2` (private): small vector arithmetic; exact power-of-two
+//!   rescaling for scale-free geometry.
+//!
+//! Data types:
+//! * [`grid`]: regular and curvilinear grids of samples, point location,
+//!   nearest and trilinear sampling, the Marschner–Lobb test signal;
+//! * [`surface`]: polygon surface meshes, edges, topology checks, area,
+//!   volume, shapes;
+//! * [`tet`]: tetrahedral meshes (half-faces, location, interpolation,
+//!   gradients, quality, grid tetrahedralization, Delaunay);
+//! * [`hex`]: hexahedral meshes (VTK hex order, validated, faces and edges
+//!   linked in O(n), boundary quads, block shapes, the multi-linear split).
+//!
+//! Algorithms:
 //! * [`recon`]: reconstruction kernels (Keys, BC-splines, interpolating
 //!   B-splines) with derivatives, tensor-product sampling, resampling;
-//! * [`filter`]: separable convolution, Gaussian smoothing, gradient operators;
-//! * [`tet`]: tetrahedral meshes (half-faces, point location, interpolation,
-//!   gradients, quality, grid tetrahedralization);
-//! * [`hex`]: hexahedral meshes (VTK hex order, validated, face and edge
-//!   topology linked in O(n), boundary quads, attributes; block shapes), which
-//!   MLCS in [`subdiv`] refines;
-//! * [`surface`]: polygon surface meshes, their edges, topology checks, area
-//!   and volume;
-//! * [`io`]: NRRD, raw and VTK legacy volumes, PNG images;
+//! * [`filter`]: separable convolution, Gaussian smoothing, gradients,
+//!   bilateral filtering;
+//! * [`contour`]: marching cubes, tets and squares, polygon stacks;
+//! * [`subdiv`]: subdivision curves and surfaces (Catmull–Clark, Loop,
+//!   centroid, butterfly), limits, feature tagging, MLCS on hex meshes;
+//! * [`render`]: the wgpu renderer and the CPU reference renderer.
 //!
-//! Parallel work runs on Tessera's own thread pool ([`parallel`]), whose size the
-//! host sets, so Tessera never competes with a host's own pool.
+//! Files:
+//! * [`io`]: every file format over the types above (volumes, images, tet,
+//!   surface and hex meshes, point clouds, polygon stacks, subdivision
+//!   shapes).
 
 pub mod attributes;
 pub mod contour;
