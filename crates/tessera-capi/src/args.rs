@@ -181,3 +181,17 @@ impl BatchArgs<'_> {
         })
     }
 }
+
+/// Writes optional outputs: every out-pointer is checked first (NULL skips
+/// it), then each gets its value, so that a bad pointer leaves all of them
+/// unwritten. `write_optional!(n_vertices = m.num_vertices(), …)` for
+/// out-pointer arguments named as the values they receive.
+macro_rules! write_optional {
+    ($($out:ident = $value:expr),+ $(,)?) => {{
+        $(let $out = $crate::args::arg_opt_mut($out, stringify!($out))?;)+
+        $(if let Some(out) = $out {
+            *out = $value;
+        })+
+    }};
+}
+pub(crate) use write_optional;

@@ -1,10 +1,12 @@
 //! C functions for slice contours: marching squares on grid slices and the
 //! polygon stack that holds them.
 
+use crate::args::write_optional;
+use crate::handle::Handle;
 use std::ffi::c_char;
 
 use super::grid::{grid_ref, tsr_grid};
-use super::{arg_mut, arg_opt_mut, arg_path, arg_ref, guard, tsr_status};
+use super::{arg_mut, arg_opt_mut, arg_path, guard, tsr_status};
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::{Error, Result};
 
@@ -22,11 +24,11 @@ use tessera::{Error, Result};
 pub struct tsr_polygon_stack(pub(crate) PolygonStack);
 
 fn stack_ref<'a>(stack: *const tsr_polygon_stack) -> Result<&'a PolygonStack> {
-    arg_ref(stack, "stack").map(|s| &s.0)
+    tsr_polygon_stack::borrow(stack, "stack").map(|s| &s.0)
 }
 
 fn give_stack(out: &mut *mut tsr_polygon_stack, stack: PolygonStack) {
-    *out = Box::into_raw(Box::new(tsr_polygon_stack(stack)));
+    *out = Handle::into_raw(tsr_polygon_stack(stack));
 }
 
 fn slice_at(stack: &PolygonStack, slice: usize) -> Result<&StackSlice> {
@@ -106,13 +108,8 @@ pub unsafe extern "C" fn tsr_grid_slices(
 /// Releases a polygon stack. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_polygon_stack_free(stack: *mut tsr_polygon_stack) {
-    let _ = guard(|| {
-        if !stack.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(stack) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_polygon_stack::free(stack) }
 }
 
 /// Writes the axis the slices are normal to (0 = x, 1 = y, 2 = z) to `*axis`.
@@ -174,14 +171,7 @@ pub unsafe extern "C" fn tsr_polygon_stack_slice(
 ) -> tsr_status {
     guard(|| {
         let s = slice_at(stack_ref(stack)?, slice)?;
-        let position = arg_opt_mut(position, "position")?;
-        let n_contours = arg_opt_mut(n_contours, "n_contours")?;
-        if let Some(p) = position {
-            *p = s.position;
-        }
-        if let Some(n) = n_contours {
-            *n = s.contours.len();
-        }
+        write_optional!(position = s.position, n_contours = s.contours.len());
         Ok(())
     })
 }
@@ -205,18 +195,11 @@ pub unsafe extern "C" fn tsr_polygon_stack_contour(
 ) -> tsr_status {
     guard(|| {
         let c = contour_at(stack_ref(stack)?, slice, contour)?;
-        let closed = arg_opt_mut(closed, "closed")?;
-        let n_points = arg_opt_mut(n_points, "n_points")?;
-        let points = arg_opt_mut(points, "points")?;
-        if let Some(o) = closed {
-            *o = u32::from(c.closed);
-        }
-        if let Some(n) = n_points {
-            *n = c.points.len();
-        }
-        if let Some(p) = points {
-            *p = c.points.as_ptr().cast();
-        }
+        write_optional!(
+            closed = u32::from(c.closed),
+            n_points = c.points.len(),
+            points = c.points.as_ptr().cast()
+        );
         Ok(())
     })
 }

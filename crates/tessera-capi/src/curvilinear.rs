@@ -3,9 +3,10 @@
 
 use super::grid::{sample_options_from_c, tsr_sample_options};
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_ref, arg_slice, arg_slice_mut,
-    arg_vec3, guard, tsr_status, BatchArgs,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_slice, arg_slice_mut, arg_vec3, guard,
+    tsr_status, BatchArgs,
 };
+use crate::handle::Handle;
 use tessera::grid::{finite_point, CellLocation, CurvilinearGrid};
 use tessera::memory::try_copy;
 use tessera::Result;
@@ -22,7 +23,7 @@ use tessera::Result;
 pub struct tsr_curvilinear_grid(pub(crate) CurvilinearGrid);
 
 fn grid_ref<'a>(grid: *const tsr_curvilinear_grid) -> Result<&'a CurvilinearGrid> {
-    arg_ref(grid, "grid").map(|g| &g.0)
+    tsr_curvilinear_grid::borrow(grid, "grid").map(|g| &g.0)
 }
 
 /// Creates a curvilinear grid by copying `count` vertex positions and
@@ -60,7 +61,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_create(
         let values = try_copy(arg_slice(values, count, "values")?, "values")?;
         let out = arg_mut(out, "out")?;
         let grid = CurvilinearGrid::new(dims, points, values)?;
-        *out = Box::into_raw(Box::new(tsr_curvilinear_grid(grid)));
+        *out = Handle::into_raw(tsr_curvilinear_grid(grid));
         Ok(())
     })
 }
@@ -68,13 +69,8 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_create(
 /// Releases a curvilinear grid. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_curvilinear_grid_free(grid: *mut tsr_curvilinear_grid) {
-    let _ = guard(|| {
-        if !grid.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(grid) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_curvilinear_grid::free(grid) }
 }
 
 /// Writes the vertex counts (nx, ny, nz) to `dims` (3 size_t).

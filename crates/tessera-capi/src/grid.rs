@@ -1,12 +1,13 @@
 //! C functions for regular grids: creation, getters, point location and
 //! sampling, and the Marschner–Lobb signal.
 
+use crate::handle::Handle;
 use std::ffi::c_void;
 use std::sync::Arc;
 
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
-    arg_vec3, guard, tsr_status, BatchArgs,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_slice, arg_slice_mut, arg_vec3,
+    guard, tsr_status, BatchArgs,
 };
 use tessera::grid::{
     finite_point, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
@@ -135,17 +136,17 @@ pub(crate) fn outside_from_c(mode: tsr_outside, value: f32) -> Result<Outside> {
 }
 
 pub(crate) fn grid_ref<'a>(grid: *const tsr_grid) -> Result<&'a Grid> {
-    arg_ref(grid, "grid").map(|g| &*g.0)
+    tsr_grid::borrow(grid, "grid").map(|g| &*g.0)
 }
 
 /// A shared reference-counted handle on the grid, for objects that keep it.
 pub(crate) fn grid_arc(grid: *const tsr_grid) -> Result<Arc<Grid>> {
-    arg_ref(grid, "grid").map(|g| g.0.clone())
+    tsr_grid::borrow(grid, "grid").map(|g| g.0.clone())
 }
 
 /// Hands a new grid to the caller through `out`.
 pub(crate) fn give_grid(out: &mut *mut tsr_grid, grid: Grid) {
-    *out = Box::into_raw(Box::new(tsr_grid(Arc::new(grid))));
+    *out = Handle::into_raw(tsr_grid(Arc::new(grid)));
 }
 
 /// Creates a grid by copying `count` samples of type `type` from `data`
@@ -233,13 +234,8 @@ pub unsafe extern "C" fn tsr_marschner_lobb_eval(
 /// Releases a grid. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_grid_free(grid: *mut tsr_grid) {
-    let _ = guard(|| {
-        if !grid.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(grid) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_grid::free(grid) }
 }
 
 /// Writes the sample counts (nx, ny, nz) to `dims` (3 size_t).

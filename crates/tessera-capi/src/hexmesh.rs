@@ -2,6 +2,8 @@
 //! creation, arrays, attributes, Jacobians, boundary, tags, subdivision and
 //! the standard shapes.
 
+use crate::args::write_optional;
+use crate::handle::Handle;
 use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
@@ -13,8 +15,8 @@ use super::attributes::{
 use super::surface::{give_surface, tsr_surface};
 use super::tet::write_counted;
 use super::{
-    arg_cells, arg_mut, arg_opt_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice,
-    arg_slice_mut, guard, tsr_status,
+    arg_cells, arg_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
+    guard, tsr_status,
 };
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
@@ -44,12 +46,12 @@ impl tsr_hexmesh {
 }
 
 fn hex_ref<'a>(mesh: *const tsr_hexmesh) -> Result<&'a HexMesh> {
-    arg_ref(mesh, "mesh").map(|m| &m.mesh)
+    tsr_hexmesh::borrow(mesh, "mesh").map(|m| &m.mesh)
 }
 
 /// Hands a new mesh to the caller (release it with `tsr_hexmesh_free`).
 fn give_hexmesh(out: &mut *mut tsr_hexmesh, mesh: HexMesh) {
-    *out = Box::into_raw(Box::new(tsr_hexmesh::new(mesh)));
+    *out = Handle::into_raw(tsr_hexmesh::new(mesh));
 }
 
 /// Creates a mesh by copying `n_vertices` positions (3·n_vertices finite
@@ -95,13 +97,8 @@ pub unsafe extern "C" fn tsr_hexmesh_create(
 /// Releases a mesh. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_hexmesh_free(mesh: *mut tsr_hexmesh) {
-    let _ = guard(|| {
-        if !mesh.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(mesh) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_hexmesh::free(mesh) }
 }
 
 /// Writes the vertex and hex counts; either out-pointer may be NULL.
@@ -115,14 +112,7 @@ pub unsafe extern "C" fn tsr_hexmesh_counts(
 ) -> tsr_status {
     guard(|| {
         let m = hex_ref(mesh)?;
-        let n_vertices = arg_opt_mut(n_vertices, "n_vertices")?;
-        let n_hexes = arg_opt_mut(n_hexes, "n_hexes")?;
-        if let Some(v) = n_vertices {
-            *v = m.num_vertices();
-        }
-        if let Some(h) = n_hexes {
-            *h = m.num_hexes();
-        }
+        write_optional!(n_vertices = m.num_vertices(), n_hexes = m.num_hexes());
         Ok(())
     })
 }
@@ -182,7 +172,7 @@ pub unsafe extern "C" fn tsr_hexmesh_add_attribute(
     index: *mut u32,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_mut(mesh, "mesh")?;
+        let m = tsr_hexmesh::borrow_mut(mesh, "mesh")?;
         add_attribute(&mut m.names, name, values, count, index, |name, values| {
             m.mesh.add_attribute(NamedArray {
                 name: name.to_owned(),
@@ -217,7 +207,7 @@ pub unsafe extern "C" fn tsr_hexmesh_attribute(
     values: *mut *const f64,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_ref(mesh, "mesh")?;
+        let m = tsr_hexmesh::borrow(mesh, "mesh")?;
         let a = attribute_at(m.mesh.attributes(), index)?;
         lend_attribute(&m.names[index as usize], &a.values, name, values)
     })
@@ -619,7 +609,7 @@ pub unsafe extern "C" fn tsr_hex_tags_read(
         let path = arg_path(path, "path")?;
         let out = arg_mut(out, "out")?;
         let tags = tessera::io::read_hex_tags(path)?;
-        *out = Box::into_raw(Box::new(tsr_hex_tagset(tags)));
+        *out = Handle::into_raw(tsr_hex_tagset(tags));
         Ok(())
     })
 }
@@ -652,11 +642,6 @@ pub unsafe extern "C" fn tsr_hex_tagset_view(
 /// Releases a tag set. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_hex_tagset_free(tags: *mut tsr_hex_tagset) {
-    let _ = guard(|| {
-        if !tags.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(tags) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_hex_tagset::free(tags) }
 }

@@ -15,6 +15,7 @@ pub mod contour;
 pub mod curvilinear;
 pub mod filter;
 pub mod grid;
+mod handle;
 pub mod hexmesh;
 pub mod io;
 pub mod isosurface;

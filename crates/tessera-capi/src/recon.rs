@@ -8,6 +8,7 @@ use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
     arg_vec3, guard, tsr_status, BatchArgs,
 };
+use crate::handle::Handle;
 use tessera::grid::{check_geometry, finite_point, Outside};
 use tessera::recon::{prefilter, resample, Evaluation, Geometry, Kernel, Sampler, SamplerOptions};
 use tessera::{Error, Result};
@@ -267,7 +268,7 @@ pub unsafe extern "C" fn tsr_sampler_create(
         let k = kernel_from_c(kernel)?;
         let out = arg_mut(out, "out")?;
         let s = Sampler::new(g, k)?;
-        *out = Box::into_raw(Box::new(tsr_sampler(s)));
+        *out = Handle::into_raw(tsr_sampler(s));
         Ok(())
     })
 }
@@ -275,13 +276,8 @@ pub unsafe extern "C" fn tsr_sampler_create(
 /// Releases a sampler. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_sampler_free(sampler: *mut tsr_sampler) {
-    let _ = guard(|| {
-        if !sampler.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in tsr_sampler_create.
-            drop(unsafe { Box::from_raw(sampler) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_sampler::free(sampler) }
 }
 
 /// Samples at one `point` (3 doubles, world units): `*value`, and when not

@@ -3,6 +3,7 @@
 //! volumes (DVR, MIP, isosurfaces), meshes, volumes in front of meshes and
 //! slice planes, read back as RGBA floats or 8-bit RGBA.
 
+use crate::handle::Handle;
 use std::ffi::{c_char, CString};
 
 use super::grid::{grid_ref, tsr_grid};
@@ -107,11 +108,11 @@ pub unsafe extern "C" fn tsr_renderer_create(
         let out = arg_mut(out, "out")?;
         let renderer = Renderer::new(preference)?;
         let text = |s: &str| CString::new(s.replace('\0', " ")).unwrap_or_default();
-        *out = Box::into_raw(Box::new(tsr_renderer {
+        *out = Handle::into_raw(tsr_renderer {
             name: text(renderer.name()),
             notice: text(renderer.notice().unwrap_or("")),
             renderer,
-        }));
+        });
         Ok(())
     })
 }
@@ -119,13 +120,8 @@ pub unsafe extern "C" fn tsr_renderer_create(
 /// Releases a renderer. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_renderer_free(renderer: *mut tsr_renderer) {
-    let _ = guard(|| {
-        if !renderer.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in tsr_renderer_create.
-            drop(unsafe { Box::from_raw(renderer) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_renderer::free(renderer) }
 }
 
 /// The backend's name: "cpu reference", or the GPU adapter's name. Owned by

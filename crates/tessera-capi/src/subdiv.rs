@@ -5,6 +5,7 @@ use super::surface::{give_surface, tsr_surface};
 use super::{
     arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status,
 };
+use crate::handle::Handle;
 use tessera::subdiv::{
     Boundary, CatmarkOptions, Creasing, LoopOptions, LoopWeights, Refiner, Tags, TriangleRule,
 };
@@ -364,7 +365,7 @@ pub unsafe extern "C" fn tsr_subdiv_refine_catmark(
         }?;
         let out = arg_mut(out, "out")?;
         let refiner = tessera::parallel::install(|| call.refine(levels))??;
-        *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
+        *out = Handle::into_raw(tsr_subdiv_refiner(refiner));
         Ok(())
     })
 }
@@ -430,13 +431,8 @@ pub unsafe extern "C" fn tsr_subdiv_interpolate(
 /// Releases a refiner. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_subdiv_refiner_free(refiner: *mut tsr_subdiv_refiner) {
-    let _ = guard(|| {
-        if !refiner.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(refiner) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_subdiv_refiner::free(refiner) }
 }
 
 /// Catmull–Clark subdivision of a polygon mesh, `levels` times, with
@@ -569,7 +565,7 @@ pub unsafe extern "C" fn tsr_subdiv_refine_loop(
         }?;
         let out = arg_mut(out, "out")?;
         let refiner = tessera::parallel::install(|| call.refine(levels))??;
-        *out = Box::into_raw(Box::new(tsr_subdiv_refiner(refiner)));
+        *out = Handle::into_raw(tsr_subdiv_refiner(refiner));
         Ok(())
     })
 }

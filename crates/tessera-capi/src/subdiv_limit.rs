@@ -7,6 +7,7 @@ use super::subdiv::{
     loop_options_from_c, mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags,
 };
 use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
+use crate::handle::Handle;
 use tessera::subdiv::{limit_stencils_catmark, limit_stencils_loop_refined, LimitEvaluator};
 use tessera::{Error, Result};
 
@@ -114,7 +115,7 @@ pub unsafe extern "C" fn tsr_subdiv_evaluator_create(
         if let Some(n) = n_ptex {
             *n = ev.num_ptex_faces();
         }
-        *out = Box::into_raw(Box::new(tsr_subdiv_evaluator(ev)));
+        *out = Handle::into_raw(tsr_subdiv_evaluator(ev));
         Ok(())
     })
 }
@@ -169,7 +170,7 @@ pub unsafe extern "C" fn tsr_subdiv_evaluator_create_loop(
         if let Some(n) = n_ptex {
             *n = ev.num_ptex_faces();
         }
-        *out = Box::into_raw(Box::new(tsr_subdiv_evaluator(ev)));
+        *out = Handle::into_raw(tsr_subdiv_evaluator(ev));
         Ok(())
     })
 }
@@ -222,13 +223,8 @@ pub unsafe extern "C" fn tsr_subdiv_evaluate(
 /// Releases an evaluator. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_subdiv_evaluator_free(evaluator: *mut tsr_subdiv_evaluator) {
-    let _ = guard(|| {
-        if !evaluator.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(evaluator) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_subdiv_evaluator::free(evaluator) }
 }
 
 /// Loop limit positions and tangents at the vertices of a triangle mesh

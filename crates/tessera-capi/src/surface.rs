@@ -1,6 +1,8 @@
 //! C functions for polygon surface meshes: creation, arrays, normals,
 //! attributes, topology, area, volume, bounds, triangulation and files.
 
+use crate::args::write_optional;
+use crate::handle::Handle;
 use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
@@ -9,10 +11,7 @@ use super::attributes::{
     add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
     write_num_attributes,
 };
-use super::{
-    arg_mut, arg_opt_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
-    tsr_status,
-};
+use super::{arg_mut, arg_path, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
 use tessera::surface::SurfaceMesh;
 use tessera::{Error, Result};
 
@@ -42,12 +41,12 @@ impl tsr_surface {
 
 /// The mesh behind a handle argument named `mesh` (NULL is an error).
 pub(crate) fn surface_ref<'a>(mesh: *const tsr_surface) -> Result<&'a SurfaceMesh> {
-    arg_ref(mesh, "mesh").map(|m| &m.mesh)
+    tsr_surface::borrow(mesh, "mesh").map(|m| &m.mesh)
 }
 
 /// Hands a new surface to the caller (release it with `tsr_surface_free`).
 pub(crate) fn give_surface(out: &mut *mut tsr_surface, mesh: SurfaceMesh) {
-    *out = Box::into_raw(Box::new(tsr_surface::new(mesh)));
+    *out = Handle::into_raw(tsr_surface::new(mesh));
 }
 
 /// Counts and flags describing the topology of a surface (see
@@ -203,13 +202,8 @@ pub unsafe extern "C" fn tsr_surface_create_triangles(
 /// Releases a mesh. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_surface_free(mesh: *mut tsr_surface) {
-    let _ = guard(|| {
-        if !mesh.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(mesh) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_surface::free(mesh) }
 }
 
 /// Writes the vertex count, the face count and the number of vertex
@@ -226,18 +220,11 @@ pub unsafe extern "C" fn tsr_surface_counts(
 ) -> tsr_status {
     guard(|| {
         let m = surface_ref(mesh)?;
-        let n_vertices = arg_opt_mut(n_vertices, "n_vertices")?;
-        let n_faces = arg_opt_mut(n_faces, "n_faces")?;
-        let n_indices = arg_opt_mut(n_indices, "n_indices")?;
-        if let Some(v) = n_vertices {
-            *v = m.num_vertices();
-        }
-        if let Some(f) = n_faces {
-            *f = m.num_faces();
-        }
-        if let Some(i) = n_indices {
-            *i = m.indices().len();
-        }
+        write_optional!(
+            n_vertices = m.num_vertices(),
+            n_faces = m.num_faces(),
+            n_indices = m.indices().len()
+        );
         Ok(())
     })
 }
@@ -260,22 +247,12 @@ pub unsafe extern "C" fn tsr_surface_arrays(
 ) -> tsr_status {
     guard(|| {
         let m = surface_ref(mesh)?;
-        let positions = arg_opt_mut(positions, "positions")?;
-        let offsets = arg_opt_mut(offsets, "offsets")?;
-        let indices = arg_opt_mut(indices, "indices")?;
-        let normals = arg_opt_mut(normals, "normals")?;
-        if let Some(p) = positions {
-            *p = m.positions().as_ptr().cast();
-        }
-        if let Some(o) = offsets {
-            *o = m.offsets().as_ptr();
-        }
-        if let Some(i) = indices {
-            *i = m.indices().as_ptr();
-        }
-        if let Some(n) = normals {
-            *n = m.normals().map_or(std::ptr::null(), |n| n.as_ptr().cast());
-        }
+        write_optional!(
+            positions = m.positions().as_ptr().cast(),
+            offsets = m.offsets().as_ptr(),
+            indices = m.indices().as_ptr(),
+            normals = m.normals().map_or(std::ptr::null(), |n| n.as_ptr().cast())
+        );
         Ok(())
     })
 }
@@ -295,7 +272,7 @@ pub unsafe extern "C" fn tsr_surface_set_normals(
     count: usize,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_mut(mesh, "mesh")?;
+        let m = tsr_surface::borrow_mut(mesh, "mesh")?;
         if normals.is_null() && count == 0 {
             return m.mesh.set_normals(None);
         }
@@ -322,7 +299,7 @@ pub unsafe extern "C" fn tsr_surface_add_attribute(
     index: *mut u32,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_mut(mesh, "mesh")?;
+        let m = tsr_surface::borrow_mut(mesh, "mesh")?;
         add_attribute(&mut m.names, name, values, count, index, |name, values| {
             m.mesh.add_attribute(NamedArray {
                 name: name.to_owned(),
@@ -357,7 +334,7 @@ pub unsafe extern "C" fn tsr_surface_attribute(
     values: *mut *const f64,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_ref(mesh, "mesh")?;
+        let m = tsr_surface::borrow(mesh, "mesh")?;
         let a = attribute_at(m.mesh.attributes(), index)?;
         lend_attribute(&m.names[index as usize], &a.values, name, values)
     })

@@ -1,6 +1,8 @@
 //! C functions for tetrahedral meshes: creation, arrays, attributes,
 //! boundary, point location, interpolation and gradients.
 
+use crate::args::write_optional;
+use crate::handle::Handle;
 use std::ffi::{c_char, CString};
 use tessera::memory::try_copy;
 
@@ -12,7 +14,7 @@ use super::attributes::{
 use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
-    arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points, arg_ref,
+    arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points,
     arg_slice_mut, guard, tsr_status,
 };
 use tessera::grid::check_batch_finite;
@@ -87,12 +89,12 @@ pub(crate) fn build_options(options: *const tsr_tetmesh_options) -> Result<Build
 }
 
 pub(crate) fn mesh_ref<'a>(mesh: *const tsr_tetmesh) -> Result<&'a TetMesh> {
-    arg_ref(mesh, "mesh").map(|m| &m.mesh)
+    tsr_tetmesh::borrow(mesh, "mesh").map(|m| &m.mesh)
 }
 
 /// Hands a new mesh to the caller.
 pub(crate) fn give_mesh(out: &mut *mut tsr_tetmesh, mesh: TetMesh) {
-    *out = Box::into_raw(Box::new(tsr_tetmesh::new(mesh)));
+    *out = Handle::into_raw(tsr_tetmesh::new(mesh));
 }
 
 /// Creates a mesh by copying `n_points` positions (3·n_points finite
@@ -137,13 +139,8 @@ pub unsafe extern "C" fn tsr_tetmesh_create(
 /// Releases a mesh. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_tetmesh_free(mesh: *mut tsr_tetmesh) {
-    let _ = guard(|| {
-        if !mesh.is_null() {
-            // SAFETY: the pointer came from Box::into_raw in this library.
-            drop(unsafe { Box::from_raw(mesh) });
-        }
-        Ok(())
-    });
+    // SAFETY: the caller passes NULL or a handle of this library, once.
+    unsafe { tsr_tetmesh::free(mesh) }
 }
 
 /// Writes the vertex count, the tet count and how many input tets were
@@ -159,18 +156,11 @@ pub unsafe extern "C" fn tsr_tetmesh_counts(
 ) -> tsr_status {
     guard(|| {
         let m = mesh_ref(mesh)?;
-        let n_points = arg_opt_mut(n_points, "n_points")?;
-        let n_tets = arg_opt_mut(n_tets, "n_tets")?;
-        let n_flipped = arg_opt_mut(n_flipped, "n_flipped")?;
-        if let Some(p) = n_points {
-            *p = m.num_points();
-        }
-        if let Some(t) = n_tets {
-            *t = m.num_tets();
-        }
-        if let Some(f) = n_flipped {
-            *f = m.flipped();
-        }
+        write_optional!(
+            n_points = m.num_points(),
+            n_tets = m.num_tets(),
+            n_flipped = m.flipped()
+        );
         Ok(())
     })
 }
@@ -190,18 +180,11 @@ pub unsafe extern "C" fn tsr_tetmesh_arrays(
 ) -> tsr_status {
     guard(|| {
         let m = mesh_ref(mesh)?;
-        let points = arg_opt_mut(points, "points")?;
-        let tets = arg_opt_mut(tets, "tets")?;
-        let opposite = arg_opt_mut(opposite, "opposite")?;
-        if let Some(p) = points {
-            *p = m.points().as_ptr().cast();
-        }
-        if let Some(t) = tets {
-            *t = m.tets().as_ptr().cast();
-        }
-        if let Some(o) = opposite {
-            *o = m.opposite().as_ptr();
-        }
+        write_optional!(
+            points = m.points().as_ptr().cast(),
+            tets = m.tets().as_ptr().cast(),
+            opposite = m.opposite().as_ptr()
+        );
         Ok(())
     })
 }
@@ -222,7 +205,7 @@ pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
     index: *mut u32,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_mut(mesh, "mesh")?;
+        let m = tsr_tetmesh::borrow_mut(mesh, "mesh")?;
         add_attribute(&mut m.names, name, values, count, index, |name, values| {
             m.mesh.add_attribute(name, values).map(drop)
         })
@@ -254,7 +237,7 @@ pub unsafe extern "C" fn tsr_tetmesh_attribute(
     values: *mut *const f64,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_ref(mesh, "mesh")?;
+        let m = tsr_tetmesh::borrow(mesh, "mesh")?;
         let v = m.mesh.attribute(index as usize)?;
         lend_attribute(&m.names[index as usize], v, name, values)
     })
@@ -575,7 +558,7 @@ pub unsafe extern "C" fn tsr_tetmesh_from_curvilinear_grid(
     out: *mut *mut tsr_tetmesh,
 ) -> tsr_status {
     guard(|| {
-        let g = &arg_ref(grid, "grid")?.0;
+        let g = &crate::curvilinear::tsr_curvilinear_grid::borrow(grid, "grid")?.0;
         let split = cell_split(split)?;
         let out = arg_mut(out, "out")?;
         let data = tetrahedralize_curvilinear(g, split)?;
@@ -772,7 +755,7 @@ pub unsafe extern "C" fn tsr_delaunay(
         let d = tessera::tet::delaunay(points)?;
         let mut handle = tsr_tetmesh::new(d.mesh);
         handle.duplicates = d.duplicates;
-        *out = Box::into_raw(Box::new(handle));
+        *out = Handle::into_raw(handle);
         Ok(())
     })
 }
@@ -791,7 +774,7 @@ pub unsafe extern "C" fn tsr_tetmesh_duplicates(
     count: *mut usize,
 ) -> tsr_status {
     guard(|| {
-        let m = arg_ref(mesh, "mesh")?;
+        let m = tsr_tetmesh::borrow(mesh, "mesh")?;
         let pairs = arg_opt_mut(pairs, "pairs")?;
         *arg_mut(count, "count")? = m.duplicates.len();
         if let Some(p) = pairs {

@@ -1,0 +1,54 @@
+//! The one pattern of every opaque handle (in the way rustls-ffi's
+//! `Castable` ties each C type to how it is owned): a Rust value boxed and
+//! handed to C as `*mut` its `tsr_` type, borrowed back with a NULL check
+//! that names the argument, and released by its `tsr_<type>_free`, whose
+//! body is [`Handle::free`] (NULL ignored, nothing unwinds into C). A handle
+//! type opts in with `impl Handle for tsr_x {}`.
+
+use tessera::Result;
+
+use crate::{arg_mut, arg_ref, guard};
+
+pub(crate) trait Handle: Sized {
+    /// Moves `self` to the heap and hands it out; C owns it until its
+    /// `_free`.
+    fn into_raw(self) -> *mut Self {
+        Box::into_raw(Box::new(self))
+    }
+
+    /// The handle `p`, or `NullArgument` naming `name`.
+    fn borrow<'a>(p: *const Self, name: &str) -> Result<&'a Self> {
+        arg_ref(p, name)
+    }
+
+    /// The handle `p` for changing, or `NullArgument` naming `name`.
+    fn borrow_mut<'a>(p: *mut Self, name: &str) -> Result<&'a mut Self> {
+        arg_mut(p, name)
+    }
+
+    /// Releases `p`; NULL is ignored.
+    ///
+    /// # Safety
+    /// `p` is NULL or came from [`Handle::into_raw`] and is not used after.
+    unsafe fn free(p: *mut Self) {
+        let _ = guard(|| {
+            if !p.is_null() {
+                // SAFETY: the caller passes a pointer from into_raw, once.
+                drop(unsafe { Box::from_raw(p) });
+            }
+            Ok(())
+        });
+    }
+}
+
+impl Handle for crate::contour::tsr_polygon_stack {}
+impl Handle for crate::curvilinear::tsr_curvilinear_grid {}
+impl Handle for crate::grid::tsr_grid {}
+impl Handle for crate::hexmesh::tsr_hex_tagset {}
+impl Handle for crate::hexmesh::tsr_hexmesh {}
+impl Handle for crate::recon::tsr_sampler {}
+impl Handle for crate::render::tsr_renderer {}
+impl Handle for crate::subdiv::tsr_subdiv_refiner {}
+impl Handle for crate::subdiv_limit::tsr_subdiv_evaluator {}
+impl Handle for crate::surface::tsr_surface {}
+impl Handle for crate::tet::tsr_tetmesh {}
