@@ -21,6 +21,7 @@ pub struct CurveArgs {
     /// Points, one per line, each the same number of whitespace-separated
     /// values (any dimension); `#` starts a comment.
     input: PathBuf,
+    /// The curve scheme.
     #[arg(long, value_enum, default_value = "bspline")]
     scheme: CurveSchemeName,
     /// The 4-point scheme's tension w, 0 ≤ w < 1/4.

@@ -55,7 +55,7 @@ fn base_mesh(mesh: &str) -> Result<HexMesh> {
     hex_block(n, [1.0; 3]).map_err(|e| Error::new(e.kind, format!("{mesh:?}: {}", e.message)))
 }
 
-/// Runs `tessera hexsubdivide`.
+/// Runs `tessera hex-subdivide`.
 pub fn run(args: &HexSubdivideArgs) -> Result<()> {
     let mesh = base_mesh(&args.mesh)?;
     let tags = match &args.creases {

@@ -45,23 +45,35 @@ enum Command {
     /// Writes the built-in Marschner–Lobb volume and its renderings to a folder.
     Demo {
         /// Output folder.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        #[arg(short, long, alias = "out", default_value = "out")]
+        output: PathBuf,
     },
     /// Prints a volume's geometry, scalar type and value range.
-    Info { file: PathBuf },
+    Info {
+        /// The volume (.nrrd, .nhdr, .vtk).
+        file: PathBuf,
+    },
     /// Writes the Marschner–Lobb volume with n³ samples (.nrrd, .nhdr, .vtk or .raw).
     MarschnerLobb {
         /// Samples per axis.
         #[arg(short, default_value_t = 41)]
         n: usize,
+        /// The volume file to write.
+        #[arg(short, long)]
         output: PathBuf,
     },
     /// Samples a volume at a point and prints value, gradient and (C² kernels) Hessian.
     Sample {
+        /// The volume (.nrrd, .nhdr, .vtk).
         file: PathBuf,
+        /// The point's x (world units).
+        #[arg(allow_negative_numbers = true)]
         x: f64,
+        /// The point's y (world units).
+        #[arg(allow_negative_numbers = true)]
         y: f64,
+        /// The point's z (world units).
+        #[arg(allow_negative_numbers = true)]
         z: f64,
         #[command(flatten)]
         kernel: KernelArgs,
@@ -71,7 +83,10 @@ enum Command {
     },
     /// Resamples a volume onto a new lattice with any kernel (like vtkImageResize).
     Resample {
+        /// The volume to resample (.nrrd, .nhdr, .vtk).
         input: PathBuf,
+        /// The volume file to write.
+        #[arg(short, long)]
         output: PathBuf,
         /// New sample counts "nx,ny,nz" spanning the same bounds.
         #[arg(long, value_parser = parse_triple::<usize>, conflicts_with = "spacing")]
@@ -93,7 +108,10 @@ enum Command {
     },
     /// Edge-preserving bilateral filter, brute force or permutohedral lattice.
     Bilateral {
+        /// The volume to filter (.nrrd, .nhdr, .vtk).
         input: PathBuf,
+        /// The volume file to write.
+        #[arg(short, long)]
         output: PathBuf,
         /// Spatial σ: one value or "sx,sy,sz" (voxels; world units with --world).
         #[arg(long, value_parser = parse_sigma)]
@@ -101,6 +119,7 @@ enum Command {
         /// Range σ, in sample units.
         #[arg(long)]
         sigma_range: f64,
+        /// The permutohedral lattice (fast, approximate) or brute force (exact).
         #[arg(long, value_enum, default_value_t = BilateralMethodName::Lattice)]
         method: BilateralMethodName,
         /// Truncation radius ceil(factor·σ) voxels (brute force; also bounds σ).
@@ -112,7 +131,10 @@ enum Command {
     },
     /// Gaussian smoothing e^(−d²/2σ²) as vtkImageGaussianSmooth (renormalised at the border).
     Smooth {
+        /// The volume to smooth (.nrrd, .nhdr, .vtk).
         input: PathBuf,
+        /// The volume file to write.
+        #[arg(short, long)]
         output: PathBuf,
         /// σ: one value or "sx,sy,sz" (voxels; world units with --world).
         #[arg(long, value_parser = parse_sigma)]
@@ -126,8 +148,12 @@ enum Command {
     },
     /// Gradient (world units) written as OUT_x, OUT_y, OUT_z, or its magnitude as OUT.
     Gradient {
+        /// The volume (.nrrd, .nhdr, .vtk).
         input: PathBuf,
+        /// The volume file to write (OUT_x, OUT_y, OUT_z, or OUT with --magnitude).
+        #[arg(short, long)]
         output: PathBuf,
+        /// The derivative operator.
         #[arg(long, value_enum, default_value_t = GradientName::Sobel44)]
         operator: GradientName,
         /// Write |∇| to OUTPUT instead of the three components.
@@ -135,10 +161,16 @@ enum Command {
         magnitude: bool,
     },
     /// Prints a tet mesh's sizes, attributes and quality statistics (.ele, .node, .vtk).
-    Tetinfo { mesh: PathBuf },
+    #[command(name = "tet-info", alias = "tetinfo")]
+    TetInfo {
+        /// The tet mesh (.ele, .node, .vtk).
+        mesh: PathBuf,
+    },
     /// Locates points (.xyz/.txt/.pts, .obj, .ply, .node) in a tet mesh and interpolates an attribute.
     Locate {
+        /// The tet mesh (.ele, .node, .vtk).
         mesh: PathBuf,
+        /// The points (.xyz/.txt/.pts, .obj, .ply, .node).
         points: PathBuf,
         /// Output text file: one line "tet value" per point (tet −1 outside).
         #[arg(short, long)]
@@ -150,13 +182,16 @@ enum Command {
     /// Delaunay-tetrahedralizes points (.node, .xyz, .pts, .txt, .obj, .ply); writes
     /// TetGen .node/.ele/.face (the convex hull) or a .vtk unstructured grid.
     Delaunay {
+        /// The points (.node, .xyz, .pts, .txt, .obj, .ply).
         points: PathBuf,
+        /// The mesh to write (.ele with .node/.face beside it, or .vtk).
         #[arg(short, long)]
         output: PathBuf,
     },
     /// Marching-squares contours of a volume's slices at an iso-value, written
     /// as a polygon stack (text: `tessera-polygon-stack 1`).
     Slices {
+        /// The volume (.nrrd, .nhdr, .vtk).
         volume: PathBuf,
         /// The axis the slices are normal to.
         #[arg(long, value_enum, default_value_t = slices::AxisName::Z)]
@@ -167,12 +202,15 @@ enum Command {
         /// Only slice N (0-based) instead of every slice.
         #[arg(long, value_name = "N")]
         index: Option<usize>,
+        /// The polygon-stack file to write.
         #[arg(short, long)]
         output: PathBuf,
     },
     /// Splits every cell of a volume into 5 or 6 tets and writes the mesh (.vtk or .ele).
     TetrahedralizeGrid {
+        /// The volume (.nrrd, .nhdr, .vtk).
         input: PathBuf,
+        /// The tet mesh to write (.vtk or .ele).
         #[arg(short, long)]
         output: PathBuf,
         /// Tets per cell: 5 or 6.
@@ -182,7 +220,11 @@ enum Command {
     /// Prints a surface mesh's sizes, topology (manifold, closed, oriented, Euler
     /// characteristic, boundary edges), area, volume and bounding box
     /// (.obj, .ply, .off, .vtk, .stl).
-    Surfinfo { mesh: PathBuf },
+    #[command(name = "surf-info", alias = "surfinfo")]
+    SurfInfo {
+        /// The surface mesh (.obj, .ply, .off, .vtk, .stl).
+        mesh: PathBuf,
+    },
     /// Extracts the isosurface at --iso of a volume by marching cubes (closed and
     /// manifold wherever the level set stays inside the grid; samples > iso inside),
     /// or with --attribute of a tet mesh by marching tetrahedra, and writes it by
@@ -211,7 +253,14 @@ enum Command {
     },
     /// Converts a surface mesh between formats, by extension (.obj, .ply, .off, .vtk,
     /// .stl); what a format cannot hold (normals, attributes) is dropped.
-    Surfconvert { input: PathBuf, output: PathBuf },
+    #[command(name = "surf-convert", alias = "surfconvert")]
+    SurfConvert {
+        /// The surface mesh to read.
+        input: PathBuf,
+        /// The surface mesh to write.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Subdivides a surface mesh (Catmull–Clark, centroid averaging or
     /// butterfly; creases, corners and holes from
     /// OpenSubdiv-style OBJ `t` tags, a crease file or a feature angle) and writes
@@ -223,7 +272,8 @@ enum Command {
     /// Subdivides a hexahedral mesh by MLCS (multi-linear split and centroid
     /// smoothing; boundaries, creases and corners by the dimension rule) and
     /// writes it as a VTK legacy unstructured grid.
-    Hexsubdivide(hexsubdivide::HexSubdivideArgs),
+    #[command(name = "hex-subdivide", alias = "hexsubdivide")]
+    HexSubdivide(hexsubdivide::HexSubdivideArgs),
     /// Renders a volume (DVR, MIP or an isosurface) or a surface mesh to a PNG,
     /// with a camera viewing the whole bounding box; prints the backend used.
     Render(render::RenderArgs),
@@ -231,7 +281,10 @@ enum Command {
     /// .vtk; writes .nrrd, .nhdr, .vtk or .raw (samples only, little endian:
     /// a .raw file has no header, so it is written, never read).
     Convert {
+        /// The volume to read (.nrrd, .nhdr, .vtk).
         input: PathBuf,
+        /// The volume file to write (.nrrd, .nhdr, .vtk, .raw).
+        #[arg(short, long)]
         output: PathBuf,
         /// gzip-compress NRRD data.
         #[arg(long)]
@@ -325,7 +378,7 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> Result<()> {
     match command {
-        Command::Demo { out } => demo(&out),
+        Command::Demo { output } => demo(&output),
         Command::Info { file } => {
             let g = io::read_grid(&file)?;
             print_info(&file, &g);
@@ -493,7 +546,7 @@ fn run(command: Command) -> Result<()> {
             }
             Ok(())
         }
-        Command::Tetinfo { mesh } => {
+        Command::TetInfo { mesh } => {
             print!("{}", tet::info(&tet::load(&mesh)?)?);
             Ok(())
         }
@@ -588,11 +641,11 @@ fn run(command: Command) -> Result<()> {
             );
             Ok(())
         }
-        Command::Surfinfo { mesh } => {
+        Command::SurfInfo { mesh } => {
             print!("{}", surface::info(&io::read_surface(&mesh)?));
             Ok(())
         }
-        Command::Surfconvert { input, output } => {
+        Command::SurfConvert { input, output } => {
             let m = io::read_surface(&input)?;
             io::write_surface(&m, &output)?;
             println!(
@@ -605,7 +658,7 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Subdivide(args) => subdivide::run(&args),
         Command::SubdivideCurve(args) => curve::run(&args),
-        Command::Hexsubdivide(args) => hexsubdivide::run(&args),
+        Command::HexSubdivide(args) => hexsubdivide::run(&args),
         Command::Convert {
             input,
             output,

@@ -44,11 +44,13 @@ pub struct RenderArgs {
     /// volume's range) or `ramp:LO:HI` (over [LO, HI]).
     #[arg(long, default_value = "ramp")]
     tf: String,
+    /// Direct volume rendering, maximum intensity projection or an isosurface.
     #[arg(long, value_enum, default_value_t = ModeName::Dvr)]
     mode: ModeName,
     /// The isovalue of --mode iso.
     #[arg(long, allow_negative_numbers = true)]
     iso: Option<f32>,
+    /// Reconstruction filter of the volume samples.
     #[arg(long, value_enum, default_value_t = FilterName::Linear)]
     filter: FilterName,
     /// Headlight Blinn–Phong shading by the gradient (isosurfaces are
@@ -65,6 +67,8 @@ pub struct RenderArgs {
     /// Image size in pixels, WxH.
     #[arg(long, value_parser = parse_size, default_value = "512x512")]
     size: (usize, usize),
+    /// `gpu` (wgpu), `cpu` (the reference renderer), or `auto`: the GPU when
+    /// there is one, else the CPU.
     #[arg(long, value_enum, default_value_t = BackendName::Auto)]
     backend: BackendName,
     /// The PNG to write (8-bit RGBA).

@@ -68,6 +68,7 @@ pub struct SubdivideArgs {
     /// .stl. OBJ and OFF faces may list a vertex twice (`f 4 3 5 5`, a quad
     /// collapsed at a pole); catmark and loop refine them as OpenSubdiv does.
     mesh: PathBuf,
+    /// The subdivision scheme.
     #[arg(long, value_enum, default_value = "catmark")]
     scheme: Scheme,
     /// Refinement levels.

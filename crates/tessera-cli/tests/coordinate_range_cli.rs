@@ -1,4 +1,4 @@
-//! The issue-22 reproducers through the CLI: `tessera tetinfo` reports
+//! The issue-22 reproducers through the CLI: `tessera tet-info` reports
 //! volumes in world units (a number where that is a normal double,
 //! "overflow" / "underflow" where it is not, never 1/6 of a unit),
 //! `tessera locate` finds the tets and interpolates finite values on meshes
@@ -88,9 +88,9 @@ fn volume_cell(text: &str, want: f64, rel: f64) -> bool {
 
 #[test]
 fn tetinfo_reports_world_volumes_or_overflow_and_underflow() {
-    let dir = scratch("tetinfo");
+    let dir = scratch("tet-info");
     let unit = ok(&tessera(&[
-        "tetinfo",
+        "tet-info",
         two_tets(&dir, 1.0).to_str().unwrap(),
     ]));
     // (scale, s³ as the report must give it: ∞ for overflow, 0 for
@@ -108,7 +108,7 @@ fn tetinfo_reports_world_volumes_or_overflow_and_underflow() {
     ];
     for (s, cube, rel) in cases {
         let mesh = two_tets(&dir, s);
-        let report = ok(&tessera(&["tetinfo", mesh.to_str().unwrap()]));
+        let report = ok(&tessera(&["tet-info", mesh.to_str().unwrap()]));
         let total = field(&report, "total volume");
         assert!(
             total.len() == 1 && volume_cell(total[0], 0.5 * cube, rel),
@@ -228,7 +228,7 @@ fn coordinates_beyond_1e307_are_an_error() {
         "the VTK file spells coordinates as Rust does"
     );
     std::fs::write(&mesh, text).unwrap();
-    let run = tessera(&["tetinfo", mesh.to_str().unwrap()]);
+    let run = tessera(&["tet-info", mesh.to_str().unwrap()]);
     assert!(!run.status.success());
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(

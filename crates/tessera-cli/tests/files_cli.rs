@@ -65,7 +65,7 @@ fn random_bytes_named_obj_fail_with_the_line() {
         })
         .collect();
     std::fs::write(&path, bytes).unwrap();
-    error_naming(&["surfinfo", s(&path)], &path, ": line ");
+    error_naming(&["surf-info", s(&path)], &path, ": line ");
 }
 
 #[test]
@@ -74,7 +74,7 @@ fn obj_messages_use_the_files_own_indices() {
     let path = dir.join("t.obj");
     std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999\n").unwrap();
     error_naming(
-        &["surfinfo", s(&path)],
+        &["surf-info", s(&path)],
         &path,
         "line 4: vertex index 99999 is out of range (there are 3 vertices, numbered 1 to 3)",
     );
@@ -87,13 +87,13 @@ fn mesh_validation_errors_name_the_mesh_file() {
     std::fs::write(dir.join("flat.node"), node).unwrap();
     std::fs::write(dir.join("flat.ele"), "1 4 0\n1 1 2 3 4\n").unwrap();
     let ele = dir.join("flat.ele");
-    error_naming(&["tetinfo", s(&ele)], &ele, "tet 0");
-    let err = failure(&tessera(&["tetinfo", s(&ele)]));
+    error_naming(&["tet-info", s(&ele)], &ele, "tet 0");
+    let err = failure(&tessera(&["tet-info", s(&ele)]));
     assert!(err.contains("has zero volume"), "{err}");
     std::fs::write(dir.join("none.node"), node).unwrap();
     std::fs::write(dir.join("none.ele"), "0 4 0\n").unwrap();
     let ele = dir.join("none.ele");
-    error_naming(&["tetinfo", s(&ele)], &ele, "the mesh has no tets");
+    error_naming(&["tet-info", s(&ele)], &ele, "the mesh has no tets");
 }
 
 #[test]
@@ -104,7 +104,7 @@ fn tags_that_name_no_vertex_name_the_tags_file() {
     let out = dir.join("o.vtk");
     error_naming(
         &[
-            "hexsubdivide",
+            "hex-subdivide",
             "block:1x1x1",
             "--creases",
             s(&tags),
@@ -177,7 +177,7 @@ fn help_lists_raw_only_where_it_is_written() {
 fn render_without_a_wayland_session_prints_no_error() {
     let dir = scratch("render-quiet");
     let volume = dir.join("ml.nrrd");
-    stdout(&tessera(&["marschner-lobb", "-n", "8", s(&volume)]));
+    stdout(&tessera(&["marschner-lobb", "-n", "8", "-o", s(&volume)]));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_tessera"))
         .args(["render", s(&volume), "-o", s(&dir.join("ml.png"))])
         .env_remove("XDG_RUNTIME_DIR")
@@ -191,4 +191,39 @@ fn render_without_a_wayland_session_prints_no_error() {
         !stderr.contains("XDG_RUNTIME_DIR"),
         "the device probe printed: {stderr}"
     );
+}
+
+/// One CLI convention: hyphenated names (the old joined ones still work as
+/// hidden aliases) and outputs only through `-o/--output` (a second
+/// positional path is clap's usage error, exit status 2).
+#[test]
+fn command_names_and_outputs_follow_one_convention() {
+    let list = stdout(&tessera(&["--help"]));
+    for (old, new) in [
+        ("tetinfo", "tet-info"),
+        ("surfinfo", "surf-info"),
+        ("surfconvert", "surf-convert"),
+        ("hexsubdivide", "hex-subdivide"),
+    ] {
+        assert!(list.contains(&format!("  {new} ")), "{new} listed");
+        assert!(!list.contains(&format!("  {old} ")), "{old} hidden");
+        assert_eq!(
+            stdout(&tessera(&[old, "--help"])),
+            stdout(&tessera(&[new, "--help"]))
+        );
+    }
+    for command in [
+        "marschner-lobb",
+        "resample",
+        "bilateral",
+        "smooth",
+        "gradient",
+        "surf-convert",
+        "convert",
+    ] {
+        let help = stdout(&tessera(&[command, "--help"]));
+        assert!(help.contains("-o, --output <OUTPUT>"), "{command}: {help}");
+    }
+    let out = tessera(&["convert", "a.nrrd", "b.nrrd"]);
+    assert_eq!(out.status.code(), Some(2));
 }

@@ -1,4 +1,4 @@
-//! The `tessera hexsubdivide` command: a generated block and a VTK file
+//! The `tessera hex-subdivide` command: a generated block and a VTK file
 //! with a tags file, each giving the library's result bit for bit through
 //! the ASCII VTK file (8^k hexes per input hex), the boundary OBJ, and
 //! errors (the library's message, exit status 1).
@@ -28,7 +28,7 @@ fn block_input_gives_the_library_result_and_its_boundary() {
     let dir = scratch("block");
     let (vtk, obj) = (dir.join("a.vtk"), dir.join("a.obj"));
     let args = [
-        "hexsubdivide",
+        "hex-subdivide",
         "block:3x2x1",
         "--levels",
         "2",
@@ -62,7 +62,7 @@ fn block_input_gives_the_library_result_and_its_boundary() {
 
     let split = dir.join("split.vtk");
     let args = [
-        "hexsubdivide",
+        "hex-subdivide",
         "block:3x2x1",
         "--levels",
         "1",
@@ -109,7 +109,7 @@ fn vtk_input_with_tags_and_feature_angle() {
     std::fs::write(&tags_path, "# a crease and a corner\nedge 1 5\ncorner 20\n").unwrap();
     let output = dir.join("out.vtk");
     let args = [
-        "hexsubdivide",
+        "hex-subdivide",
         s(&input),
         "--levels",
         "2",
@@ -154,7 +154,7 @@ fn bad_input_fails_with_the_message() {
     // Vertices 0 and 5 of a 1 × 1 × 1 block are the ends of a face diagonal.
     std::fs::write(&tags, "edge 0 5\n").unwrap();
     let args = [
-        "hexsubdivide",
+        "hex-subdivide",
         "block:1x1x1",
         "--creases",
         s(&tags),
@@ -175,10 +175,10 @@ fn bad_input_fails_with_the_message() {
     std::fs::write(&tags, "corner 8\n").unwrap();
     let e = failure(&tessera(&args));
     assert!(e.contains("tagged corner 8 is not a vertex"), "{e}");
-    let e = failure(&tessera(&["hexsubdivide", "block:2x0x2", "-o", s(&out)]));
+    let e = failure(&tessera(&["hex-subdivide", "block:2x0x2", "-o", s(&out)]));
     assert!(e.contains("expected block:NXxNYxNZ"), "{e}");
     let args = [
-        "hexsubdivide",
+        "hex-subdivide",
         "block:2x2x2",
         "--feature-angle",
         "180",
@@ -188,7 +188,7 @@ fn bad_input_fails_with_the_message() {
     let e = failure(&tessera(&args));
     assert!(e.contains("feature angle 180° is not in"), "{e}");
     let e = failure(&tessera(&[
-        "hexsubdivide",
+        "hex-subdivide",
         s(&dir.join("absent.vtk")),
         "-o",
         s(&out),

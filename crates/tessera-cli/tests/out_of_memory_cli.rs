@@ -152,16 +152,16 @@ fn issue_reproducers_are_refused_cleanly() {
             "-o",
             o,
         ],
-        &["hexsubdivide", "block:2x2x2", "--levels", "8", "-o", h],
+        &["hex-subdivide", "block:2x2x2", "--levels", "8", "-o", h],
         &[
-            "hexsubdivide",
+            "hex-subdivide",
             "block:2x2x2",
             "--levels",
             "4294967295",
             "-o",
             h,
         ],
-        &["hexsubdivide", "block:300x300x300", "-o", h],
+        &["hex-subdivide", "block:300x300x300", "-o", h],
     ];
     for args in cases {
         let run = limited(FOUR_GB, &[("RUST_BACKTRACE", "1")], args, SECONDS);

@@ -1,4 +1,4 @@
-//! The `tessera surfinfo` and `tessera surfconvert` commands: the report of
+//! The `tessera surf-info` and `tessera surf-convert` commands: the report of
 //! a closed cube and of an open box, conversion between formats, and errors
 //! (the library's message, exit status 1).
 
@@ -38,7 +38,7 @@ fn surfinfo_reports_the_cube_and_an_open_box() {
     let dir = scratch("info");
     let path = dir.join("cube.ply");
     write_surface(&cube(), &path).unwrap();
-    let text = stdout(&tessera(&["surfinfo".as_ref(), path.as_os_str()]));
+    let text = stdout(&tessera(&["surf-info".as_ref(), path.as_os_str()]));
     for line in [
         "vertices 8, faces 6 (0 triangles, 6 quads, 0 other polygons), indices 24",
         "normals no, attributes: none",
@@ -57,7 +57,7 @@ fn surfinfo_reports_the_cube_and_an_open_box() {
     let open = SurfaceMesh::from_faces(c.positions().to_vec(), faces).unwrap();
     let path = dir.join("box.obj");
     write_surface(&open, &path).unwrap();
-    let text = stdout(&tessera(&["surfinfo".as_ref(), path.as_os_str()]));
+    let text = stdout(&tessera(&["surf-info".as_ref(), path.as_os_str()]));
     assert!(text.contains("boundary edges 4,"), "{text}");
     assert!(
         text.contains(
@@ -69,15 +69,16 @@ fn surfinfo_reports_the_cube_and_an_open_box() {
 }
 
 #[test]
-fn surfconvert_converts_by_extension_and_reports_errors() {
+fn surf_convert_converts_by_extension_and_reports_errors() {
     let dir = scratch("convert");
     let input = dir.join("cube.off");
     write_surface(&cube(), &input).unwrap();
     for ext in ["ply", "obj", "vtk", "stl"] {
         let output = dir.join(format!("cube.{ext}"));
         let text = stdout(&tessera(&[
-            "surfconvert".as_ref(),
+            "surf-convert".as_ref(),
             input.as_os_str(),
+            "-o".as_ref(),
             output.as_os_str(),
         ]));
         assert!(text.contains("wrote"), "{text}");
@@ -89,7 +90,7 @@ fn surfconvert_converts_by_extension_and_reports_errors() {
         }
     }
     // Errors: the library's message on stderr, exit status 1.
-    let out = tessera(&["surfinfo".as_ref(), dir.join("missing.ply").as_os_str()]);
+    let out = tessera(&["surf-info".as_ref(), dir.join("missing.ply").as_os_str()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -99,16 +100,18 @@ fn surfconvert_converts_by_extension_and_reports_errors() {
     let bad = dir.join("bad.off");
     std::fs::write(&bad, "COFF\n").unwrap();
     let out = tessera(&[
-        "surfconvert".as_ref(),
+        "surf-convert".as_ref(),
         bad.as_os_str(),
+        "-o".as_ref(),
         dir.join("x.ply").as_os_str(),
     ]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("\"COFF\" files are not supported"), "{err}");
     let out = tessera(&[
-        "surfconvert".as_ref(),
+        "surf-convert".as_ref(),
         input.as_os_str(),
+        "-o".as_ref(),
         dir.join("x.dxf").as_os_str(),
     ]);
     assert_eq!(out.status.code(), Some(1));
