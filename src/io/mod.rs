@@ -101,6 +101,38 @@ pub fn read_grid(path: &Path) -> Result<Grid> {
     }
 }
 
+/// What [`write_grid`] chooses where a format leaves it open.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GridWriteOptions {
+    /// gzip-compress NRRD data.
+    pub gzip: bool,
+    /// Write VTK legacy files as ASCII instead of BINARY.
+    pub ascii: bool,
+}
+
+/// Writes a grid, choosing the format by extension: `.nrrd` (attached) or
+/// `.nhdr` (detached data beside it) NRRD, `.vtk` legacy structured points,
+/// `.raw` samples only (little endian, no header). Errors: `InvalidArgument`
+/// for another extension, `Io` when writing fails.
+pub fn write_grid(g: &Grid, path: &Path, options: &GridWriteOptions) -> Result<()> {
+    match extension(path).as_deref() {
+        Some(e @ ("nrrd" | "nhdr")) => {
+            let encoding = match options.gzip {
+                true => nrrd::NrrdEncoding::Gzip,
+                false => nrrd::NrrdEncoding::Raw,
+            };
+            let detached = e == "nhdr";
+            nrrd::write(g, path, &nrrd::NrrdWriteOptions { encoding, detached })
+        }
+        Some("vtk") => vtk::write(g, path, !options.ascii),
+        Some("raw") => raw::write(g, path, Endian::Little),
+        _ => Err(Error::invalid(format!(
+            "{}: unknown output format (use .nrrd, .nhdr, .vtk or .raw)",
+            path.display()
+        ))),
+    }
+}
+
 /// Reads a tetrahedral mesh, choosing the format by extension: `.ele` or
 /// `.node` → TetGen ([`tetgen::read_tetgen`], which also reads the other
 /// files of the basename), `.vtk` → VTK legacy unstructured grid.
@@ -199,6 +231,45 @@ mod tests {
     fn native_endian_matches_target() {
         let little = 1u16.to_ne_bytes() == [1, 0];
         assert_eq!(Endian::native() == Endian::Little, little);
+    }
+
+    /// write_grid picks the format by extension (any case) and its options
+    /// reach the writer; what it writes reads back equal.
+    #[test]
+    fn write_grid_chooses_the_format_by_extension() {
+        let dir = testutil::scratch("write-grid");
+        let g = grid();
+        for (name, options) in [
+            ("a.nrrd", GridWriteOptions::default()),
+            ("b.NHDR", GridWriteOptions::default()),
+            (
+                "c.nrrd",
+                GridWriteOptions {
+                    gzip: true,
+                    ascii: false,
+                },
+            ),
+            ("d.vtk", GridWriteOptions::default()),
+            (
+                "e.vtk",
+                GridWriteOptions {
+                    gzip: false,
+                    ascii: true,
+                },
+            ),
+        ] {
+            write_grid(&g, &dir.join(name), &options).unwrap();
+            assert_eq!(read_grid(&dir.join(name)).unwrap(), g, "{name}");
+        }
+        let text = std::fs::read(dir.join("e.vtk")).unwrap();
+        assert!(text.windows(5).any(|w| w == b"ASCII"));
+        let gz = std::fs::read(dir.join("c.nrrd")).unwrap();
+        assert!(gz.windows(14).any(|w| w == b"encoding: gzip"));
+        write_grid(&g, &dir.join("f.raw"), &GridWriteOptions::default()).unwrap();
+        assert_eq!(std::fs::metadata(dir.join("f.raw")).unwrap().len(), 4);
+        let e = write_grid(&g, &dir.join("g.png"), &GridWriteOptions::default()).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::InvalidArgument);
+        assert!(e.message.contains("g.png"), "{e}");
     }
 
     #[test]

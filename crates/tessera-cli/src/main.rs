@@ -22,7 +22,7 @@ use tessera::filter::{
     gaussian, gradient, gradient_magnitude, Border, GaussianOptions, GradientOperator, SigmaUnits,
 };
 use tessera::grid::{marschner_lobb, CurvilinearGrid, Grid, MarschnerLobb, Outside, SampleOptions};
-use tessera::io::{self, nrrd, Endian};
+use tessera::io::{self, GridWriteOptions};
 use tessera::recon::{accuracy, resample, Geometry, Kernel, Sampler, SamplerOptions};
 use tessera::Result;
 
@@ -386,7 +386,7 @@ fn run(command: Command) -> Result<()> {
         }
         Command::MarschnerLobb { n, output } => {
             let g = marschner_lobb(n)?;
-            save(&g, &output, false, false)?;
+            io::write_grid(&g, &output, &GridWriteOptions::default())?;
             println!("wrote {} ({n}³ Marschner–Lobb samples)", output.display());
             Ok(())
         }
@@ -444,7 +444,7 @@ fn run(command: Command) -> Result<()> {
             };
             let sampler = Sampler::new(g, kernel.kernel())?;
             let out = resample(&sampler, &target, &SamplerOptions::default())?;
-            save(&out, &output, false, false)?;
+            io::write_grid(&out, &output, &GridWriteOptions::default())?;
             let d = out.dims();
             println!(
                 "wrote {} ({}x{}x{}, {})",
@@ -486,7 +486,7 @@ fn run(command: Command) -> Result<()> {
             let g = io::read_grid(&input)?;
             let bar = progress_bar("bilateral");
             let out = bilateral(&g, sigma, &options, Some(&bar))?;
-            save(&out, &output, false, false)?;
+            io::write_grid(&out, &output, &GridWriteOptions::default())?;
             println!("wrote {}", output.display());
             Ok(())
         }
@@ -509,7 +509,7 @@ fn run(command: Command) -> Result<()> {
             };
             let bar = progress_bar("smooth");
             let out = gaussian(&g, sigma, &options, Some(&bar))?;
-            save(&out, &output, false, false)?;
+            io::write_grid(&out, &output, &GridWriteOptions::default())?;
             println!("wrote {}", output.display());
             Ok(())
         }
@@ -524,7 +524,7 @@ fn run(command: Command) -> Result<()> {
             let bar = progress_bar("gradient");
             if magnitude {
                 let m = gradient_magnitude(&g, op, Border::Clamp, Some(&bar))?;
-                save(&m, &output, false, false)?;
+                io::write_grid(&m, &output, &GridWriteOptions::default())?;
                 println!("wrote {}", output.display());
                 return Ok(());
             }
@@ -541,7 +541,7 @@ fn run(command: Command) -> Result<()> {
                     d.iter().map(|v| v[a]).collect(),
                 )?;
                 let path = PathBuf::from(format!("{}_{axis}.{ext}", stem.display()));
-                save(&c, &path, false, false)?;
+                io::write_grid(&c, &path, &GridWriteOptions::default())?;
                 println!("wrote {}", path.display());
             }
             Ok(())
@@ -666,7 +666,7 @@ fn run(command: Command) -> Result<()> {
             ascii,
         } => {
             let g = io::read_grid(&input)?;
-            save(&g, &output, gzip, ascii)?;
+            io::write_grid(&g, &output, &GridWriteOptions { gzip, ascii })?;
             println!("wrote {}", output.display());
             Ok(())
         }
@@ -716,28 +716,6 @@ fn print_info(path: &Path, g: &Grid) {
 }
 
 /// Saves by extension: .nrrd (attached), .nhdr (detached), .vtk, .raw (little endian).
-fn save(g: &Grid, path: &Path, gzip: bool, ascii: bool) -> Result<()> {
-    let name = path.to_string_lossy().to_ascii_lowercase();
-    let encoding = if gzip {
-        nrrd::NrrdEncoding::Gzip
-    } else {
-        nrrd::NrrdEncoding::Raw
-    };
-    if name.ends_with(".nrrd") || name.ends_with(".nhdr") {
-        let detached = name.ends_with(".nhdr");
-        nrrd::write(g, path, &nrrd::NrrdWriteOptions { encoding, detached })
-    } else if name.ends_with(".vtk") {
-        io::vtk::write(g, path, !ascii)
-    } else if name.ends_with(".raw") {
-        io::raw::write(g, path, Endian::Little)
-    } else {
-        Err(tessera::Error::invalid(format!(
-            "{}: unknown output format (use .nrrd, .nhdr, .vtk or .raw)",
-            path.display()
-        )))
-    }
-}
-
 /// Renders the xy plane z = `z` of the sampler's grid at `scale`× the sample
 /// density, as a row-major image with +y up.
 fn slice_image(sampler: &Sampler, z: f64, scale: usize) -> Result<(usize, usize, Vec<f32>)> {
@@ -924,7 +902,7 @@ fn demo(out: &Path) -> Result<()> {
     let n = 41;
     let g = marschner_lobb(n)?;
     let volume = out.join("marschner_lobb_41.nrrd");
-    nrrd::write(&g, &volume, &nrrd::NrrdWriteOptions::default())?;
+    io::write_grid(&g, &volume, &GridWriteOptions::default())?;
     wrote.push((
         volume,
         format!("Marschner–Lobb volume, {n}³ float samples on [-1,1]³"),
