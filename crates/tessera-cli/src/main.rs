@@ -1,29 +1,23 @@
 //! The `tessera` command-line tool: the demo, and one subcommand per capability.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 mod curve;
 mod delaunay;
+mod demo;
 mod hexsubdivide;
 mod render;
 mod slices;
 mod subdivide;
 mod surface;
 mod tet;
+mod volume;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use std::sync::Arc;
 
 use tessera::contour::AmbiguousFaces;
-use tessera::filter::bilateral::noise::add_gaussian_noise;
-use tessera::filter::bilateral::{bilateral, BilateralMethod, BilateralOptions};
-use tessera::filter::{
-    gaussian, gradient, gradient_magnitude, Border, GaussianOptions, GradientOperator, SigmaUnits,
-};
-use tessera::grid::{marschner_lobb, CurvilinearGrid, Grid, MarschnerLobb, Outside, SampleOptions};
-use tessera::io::{self, GridWriteOptions};
-use tessera::recon::{accuracy, resample, Geometry, Kernel, Sampler, SamplerOptions};
+use tessera::io;
 use tessera::Result;
 
 #[derive(Parser)]
@@ -49,117 +43,21 @@ enum Command {
         output: PathBuf,
     },
     /// Prints a volume's geometry, scalar type and value range.
-    Info {
-        /// The volume (.nrrd, .nhdr, .vtk).
-        file: PathBuf,
-    },
+    Info(volume::InfoArgs),
     /// Writes the Marschner–Lobb volume with n³ samples (.nrrd, .nhdr, .vtk or .raw).
-    MarschnerLobb {
-        /// Samples per axis.
-        #[arg(short, default_value_t = 41)]
-        n: usize,
-        /// The volume file to write.
-        #[arg(short, long)]
-        output: PathBuf,
-    },
+    MarschnerLobb(volume::MarschnerLobbArgs),
     /// Samples a volume at a point and prints value, gradient and (C² kernels) Hessian.
-    Sample {
-        /// The volume (.nrrd, .nhdr, .vtk).
-        file: PathBuf,
-        /// The point's x (world units).
-        #[arg(allow_negative_numbers = true)]
-        x: f64,
-        /// The point's y (world units).
-        #[arg(allow_negative_numbers = true)]
-        y: f64,
-        /// The point's z (world units).
-        #[arg(allow_negative_numbers = true)]
-        z: f64,
-        #[command(flatten)]
-        kernel: KernelArgs,
-        /// Outside the domain: clamp, report, or a constant value.
-        #[arg(long, default_value = "clamp")]
-        outside: String,
-    },
+    Sample(volume::SampleArgs),
     /// Resamples a volume onto a new lattice with any kernel (like vtkImageResize).
-    Resample {
-        /// The volume to resample (.nrrd, .nhdr, .vtk).
-        input: PathBuf,
-        /// The volume file to write.
-        #[arg(short, long)]
-        output: PathBuf,
-        /// New sample counts "nx,ny,nz" spanning the same bounds.
-        #[arg(long, value_parser = parse_triple::<usize>, conflicts_with = "spacing")]
-        dims: Option<[usize; 3]>,
-        /// New spacing "sx,sy,sz" (world units) over the same bounds.
-        #[arg(long, value_parser = parse_triple::<f64>)]
-        spacing: Option<[f64; 3]>,
-        #[command(flatten)]
-        kernel: KernelArgs,
-    },
+    Resample(volume::ResampleArgs),
     /// Prints the Marschner–Lobb accuracy table of every reconstruction kernel.
-    Accuracy {
-        /// Samples per axis.
-        #[arg(short, default_value_t = 41)]
-        n: usize,
-        /// Random interior points to measure at.
-        #[arg(long, default_value_t = 100_000)]
-        points: usize,
-    },
+    Accuracy(volume::AccuracyArgs),
     /// Edge-preserving bilateral filter, brute force or permutohedral lattice.
-    Bilateral {
-        /// The volume to filter (.nrrd, .nhdr, .vtk).
-        input: PathBuf,
-        /// The volume file to write.
-        #[arg(short, long)]
-        output: PathBuf,
-        /// Spatial σ: one value or "sx,sy,sz" (voxels; world units with --world).
-        #[arg(long, value_parser = parse_sigma)]
-        sigma: [f64; 3],
-        /// Range σ, in sample units.
-        #[arg(long)]
-        sigma_range: f64,
-        /// The permutohedral lattice (fast, approximate) or brute force (exact).
-        #[arg(long, value_enum, default_value_t = BilateralMethodName::Lattice)]
-        method: BilateralMethodName,
-        /// Truncation radius ceil(factor·σ) voxels (brute force; also bounds σ).
-        #[arg(long, default_value_t = 3.0)]
-        radius_factor: f64,
-        /// σ in world units instead of voxels.
-        #[arg(long)]
-        world: bool,
-    },
+    Bilateral(volume::BilateralArgs),
     /// Gaussian smoothing e^(−d²/2σ²) as vtkImageGaussianSmooth (renormalised at the border).
-    Smooth {
-        /// The volume to smooth (.nrrd, .nhdr, .vtk).
-        input: PathBuf,
-        /// The volume file to write.
-        #[arg(short, long)]
-        output: PathBuf,
-        /// σ: one value or "sx,sy,sz" (voxels; world units with --world).
-        #[arg(long, value_parser = parse_sigma)]
-        sigma: [f64; 3],
-        /// Radius ⌊factor·σ⌋ voxels.
-        #[arg(long, default_value_t = 3.0)]
-        radius_factor: f64,
-        /// σ in world units instead of voxels.
-        #[arg(long)]
-        world: bool,
-    },
+    Smooth(volume::SmoothArgs),
     /// Gradient (world units) written as OUT_x, OUT_y, OUT_z, or its magnitude as OUT.
-    Gradient {
-        /// The volume (.nrrd, .nhdr, .vtk).
-        input: PathBuf,
-        /// The volume file to write (OUT_x, OUT_y, OUT_z, or OUT with --magnitude).
-        #[arg(short, long)]
-        output: PathBuf,
-        /// The derivative operator.
-        #[arg(long, value_enum, default_value_t = GradientName::Sobel44)]
-        operator: GradientName,
-        /// Write |∇| to OUTPUT instead of the three components.
-        #[arg(long)]
-        magnitude: bool,
-    },
+    Gradient(volume::GradientArgs),
     /// Prints a tet mesh's sizes, attributes and quality statistics (.ele, .node, .vtk).
     #[command(name = "tet-info", alias = "tetinfo")]
     TetInfo {
@@ -280,83 +178,7 @@ enum Command {
     /// Converts a volume between formats by extension: reads .nrrd, .nhdr or
     /// .vtk; writes .nrrd, .nhdr, .vtk or .raw (samples only, little endian:
     /// a .raw file has no header, so it is written, never read).
-    Convert {
-        /// The volume to read (.nrrd, .nhdr, .vtk).
-        input: PathBuf,
-        /// The volume file to write (.nrrd, .nhdr, .vtk, .raw).
-        #[arg(short, long)]
-        output: PathBuf,
-        /// gzip-compress NRRD data.
-        #[arg(long)]
-        gzip: bool,
-        /// Write VTK legacy files as ASCII instead of BINARY.
-        #[arg(long)]
-        ascii: bool,
-    },
-}
-
-/// A reconstruction kernel chosen on the command line.
-#[derive(clap::Args)]
-struct KernelArgs {
-    /// nearest, linear, catmull-rom, keys, bc, b-spline, notch, mitchell, interpolating-b-spline.
-    #[arg(long, value_enum, default_value_t = KernelName::Linear)]
-    kernel: KernelName,
-    /// Keys' parameter v (with --kernel keys).
-    #[arg(long, default_value_t = -0.5)]
-    v: f64,
-    /// BC-spline B (with --kernel bc).
-    #[arg(long, default_value_t = 1.0 / 3.0)]
-    b: f64,
-    /// BC-spline C (with --kernel bc).
-    #[arg(long, default_value_t = 1.0 / 3.0)]
-    c: f64,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum KernelName {
-    Nearest,
-    Linear,
-    CatmullRom,
-    Keys,
-    Bc,
-    BSpline,
-    Notch,
-    Mitchell,
-    InterpolatingBSpline,
-}
-
-impl KernelArgs {
-    fn kernel(&self) -> Kernel {
-        match self.kernel {
-            KernelName::Nearest => Kernel::Nearest,
-            KernelName::Linear => Kernel::Linear,
-            KernelName::CatmullRom => Kernel::CATMULL_ROM,
-            KernelName::Keys => Kernel::Keys { v: self.v },
-            KernelName::Bc => Kernel::Bc {
-                b: self.b,
-                c: self.c,
-            },
-            KernelName::BSpline => Kernel::B_SPLINE,
-            KernelName::Notch => Kernel::NOTCH,
-            KernelName::Mitchell => Kernel::MITCHELL,
-            KernelName::InterpolatingBSpline => Kernel::InterpolatingBSpline,
-        }
-    }
-}
-
-/// Parses "a,b,c".
-fn parse_triple<T: std::str::FromStr>(s: &str) -> std::result::Result<[T; 3], String> {
-    let parts: Vec<T> = s
-        .split(',')
-        .map(|p| {
-            p.trim()
-                .parse::<T>()
-                .map_err(|_| format!("bad number {p:?}"))
-        })
-        .collect::<std::result::Result<_, _>>()?;
-    parts
-        .try_into()
-        .map_err(|_| format!("expected 3 comma-separated numbers, got {s:?}"))
+    Convert(volume::ConvertArgs),
 }
 
 fn main() -> ExitCode {
@@ -378,174 +200,15 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> Result<()> {
     match command {
-        Command::Demo { output } => demo(&output),
-        Command::Info { file } => {
-            let g = io::read_grid(&file)?;
-            print_info(&file, &g);
-            Ok(())
-        }
-        Command::MarschnerLobb { n, output } => {
-            let g = marschner_lobb(n)?;
-            io::write_grid(&g, &output, &GridWriteOptions::default())?;
-            println!("wrote {} ({n}³ Marschner–Lobb samples)", output.display());
-            Ok(())
-        }
-        Command::Sample {
-            file,
-            x,
-            y,
-            z,
-            kernel,
-            outside,
-        } => {
-            let kernel = kernel.kernel();
-            let sampler = Sampler::new(Arc::new(io::read_grid(&file)?), kernel)?;
-            let options = SamplerOptions {
-                outside: parse_outside(&outside)?,
-                ..Default::default()
-            };
-            let s = sampler.sample([x, y, z], &options)?;
-            println!("kernel {}", kernel.name());
-            println!("value {}", s.value);
-            println!(
-                "gradient {} {} {}",
-                s.gradient[0], s.gradient[1], s.gradient[2]
-            );
-            if kernel.is_c2() {
-                let h = s.hessian;
-                println!(
-                    "hessian xx {} xy {} xz {} yy {} yz {} zz {}",
-                    h[0], h[1], h[2], h[3], h[4], h[5]
-                );
-            }
-            println!("inside {}", s.inside);
-            Ok(())
-        }
-        Command::Resample {
-            input,
-            output,
-            dims,
-            spacing,
-            kernel,
-        } => {
-            let g = Arc::new(io::read_grid(&input)?);
-            let target = match (dims, spacing) {
-                (Some(d), _) => Geometry::covering(&g, d),
-                (None, Some(s)) => {
-                    let [lo, hi] = g.bounds();
-                    let d = std::array::from_fn(|a| ((hi[a] - lo[a]) / s[a]).floor() as usize + 1);
-                    Geometry {
-                        dims: d,
-                        origin: lo,
-                        spacing: s,
-                    }
-                }
-                (None, None) => return Err(tessera::Error::invalid("give --dims or --spacing")),
-            };
-            let sampler = Sampler::new(g, kernel.kernel())?;
-            let out = resample(&sampler, &target, &SamplerOptions::default())?;
-            io::write_grid(&out, &output, &GridWriteOptions::default())?;
-            let d = out.dims();
-            println!(
-                "wrote {} ({}x{}x{}, {})",
-                output.display(),
-                d[0],
-                d[1],
-                d[2],
-                kernel.kernel().name()
-            );
-            Ok(())
-        }
-        Command::Accuracy { n, points } => {
-            let rows = accuracy::marschner_lobb_study(n, points)?;
-            print!("{}", accuracy::format_table(n, points, &rows));
-            Ok(())
-        }
-        Command::Bilateral {
-            input,
-            output,
-            sigma,
-            sigma_range,
-            method,
-            radius_factor,
-            world,
-        } => {
-            let options = BilateralOptions {
-                method: match method {
-                    BilateralMethodName::Lattice => BilateralMethod::Lattice,
-                    BilateralMethodName::Brute => BilateralMethod::Brute,
-                },
-                sigma_range,
-                radius_factor,
-                units: if world {
-                    SigmaUnits::World
-                } else {
-                    SigmaUnits::Voxels
-                },
-            };
-            let g = io::read_grid(&input)?;
-            let bar = progress_bar("bilateral");
-            let out = bilateral(&g, sigma, &options, Some(&bar))?;
-            io::write_grid(&out, &output, &GridWriteOptions::default())?;
-            println!("wrote {}", output.display());
-            Ok(())
-        }
-        Command::Smooth {
-            input,
-            output,
-            sigma,
-            radius_factor,
-            world,
-        } => {
-            let g = io::read_grid(&input)?;
-            let options = GaussianOptions {
-                units: if world {
-                    SigmaUnits::World
-                } else {
-                    SigmaUnits::Voxels
-                },
-                radius_factor,
-                ..Default::default()
-            };
-            let bar = progress_bar("smooth");
-            let out = gaussian(&g, sigma, &options, Some(&bar))?;
-            io::write_grid(&out, &output, &GridWriteOptions::default())?;
-            println!("wrote {}", output.display());
-            Ok(())
-        }
-        Command::Gradient {
-            input,
-            output,
-            operator,
-            magnitude,
-        } => {
-            let g = io::read_grid(&input)?;
-            let op = operator.operator();
-            let bar = progress_bar("gradient");
-            if magnitude {
-                let m = gradient_magnitude(&g, op, Border::Clamp, Some(&bar))?;
-                io::write_grid(&m, &output, &GridWriteOptions::default())?;
-                println!("wrote {}", output.display());
-                return Ok(());
-            }
-            let d = gradient(&g, op, Border::Clamp, Some(&bar))?;
-            let stem = output.with_extension("");
-            let ext = output
-                .extension()
-                .map_or("nrrd".into(), |e| e.to_string_lossy());
-            for (a, axis) in ["x", "y", "z"].iter().enumerate() {
-                let c = Grid::new(
-                    g.dims(),
-                    g.origin(),
-                    g.spacing(),
-                    d.iter().map(|v| v[a]).collect(),
-                )?;
-                let path = PathBuf::from(format!("{}_{axis}.{ext}", stem.display()));
-                io::write_grid(&c, &path, &GridWriteOptions::default())?;
-                println!("wrote {}", path.display());
-            }
-            Ok(())
-        }
+        Command::Demo { output } => demo::run(&output),
+        Command::Info(args) => volume::run_info(args),
+        Command::MarschnerLobb(args) => volume::run_marschner_lobb(args),
+        Command::Sample(args) => volume::run_sample(args),
+        Command::Resample(args) => volume::run_resample(args),
+        Command::Accuracy(args) => volume::run_accuracy(args),
+        Command::Bilateral(args) => volume::run_bilateral(args),
+        Command::Smooth(args) => volume::run_smooth(args),
+        Command::Gradient(args) => volume::run_gradient(args),
         Command::TetInfo { mesh } => {
             print!("{}", tet::info(&tet::load(&mesh)?)?);
             Ok(())
@@ -659,17 +322,7 @@ fn run(command: Command) -> Result<()> {
         Command::Subdivide(args) => subdivide::run(&args),
         Command::SubdivideCurve(args) => curve::run(&args),
         Command::HexSubdivide(args) => hexsubdivide::run(&args),
-        Command::Convert {
-            input,
-            output,
-            gzip,
-            ascii,
-        } => {
-            let g = io::read_grid(&input)?;
-            io::write_grid(&g, &output, &GridWriteOptions { gzip, ascii })?;
-            println!("wrote {}", output.display());
-            Ok(())
-        }
+        Command::Convert(args) => volume::run_convert(args),
     }
 }
 
@@ -679,169 +332,6 @@ enum AmbiguousName {
     JoinAbove,
     SeparateAbove,
     Vtk,
-}
-
-fn parse_outside(s: &str) -> Result<Outside> {
-    match s {
-        "clamp" => Ok(Outside::Clamp),
-        "report" => Ok(Outside::Report),
-        v => v
-            .parse::<f32>()
-            .ok()
-            .filter(|c| c.is_finite())
-            .map(Outside::Constant)
-            .ok_or_else(|| {
-                tessera::Error::invalid(format!(
-                    "--outside: expected clamp, report or a number, got {v:?}"
-                ))
-            }),
-    }
-}
-
-fn print_info(path: &Path, g: &Grid) {
-    let [lo, hi] = g.range();
-    let b = g.bounds();
-    println!("file     {}", path.display());
-    println!(
-        "dims     {} x {} x {}",
-        g.dims()[0],
-        g.dims()[1],
-        g.dims()[2]
-    );
-    println!("origin   {:?}", g.origin());
-    println!("spacing  {:?}", g.spacing());
-    println!("bounds   {:?} .. {:?}", b[0], b[1]);
-    println!("type     {:?}", g.scalar_type());
-    println!("range    {lo} .. {hi}");
-}
-
-/// Saves by extension: .nrrd (attached), .nhdr (detached), .vtk, .raw (little endian).
-/// Renders the xy plane z = `z` of the sampler's grid at `scale`× the sample
-/// density, as a row-major image with +y up.
-fn slice_image(sampler: &Sampler, z: f64, scale: usize) -> Result<(usize, usize, Vec<f32>)> {
-    let g = sampler.grid();
-    let [nx, ny, _] = g.dims();
-    let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
-    let (o, s) = (g.origin(), g.spacing());
-    let points: Vec<[f64; 3]> = (0..w * h)
-        .map(|p| {
-            let (col, row) = (p % w, h - 1 - p / w);
-            [
-                o[0] + col as f64 * s[0] / scale as f64,
-                o[1] + row as f64 * s[1] / scale as f64,
-                z,
-            ]
-        })
-        .collect();
-    let mut pixels = vec![0.0; points.len()];
-    sampler.sample_batch(
-        &points,
-        &SamplerOptions::default(),
-        &mut pixels,
-        None,
-        None,
-        None,
-    )?;
-    Ok((w, h, pixels))
-}
-
-/// A curvilinear grid: a cylindrical shell (r ∈ [0.3, 1], θ ∈ [0, 2π) minus a
-/// gap, z ∈ [−0.2, 0.2]) carrying the Marschner–Lobb signal at its vertices,
-/// rendered trilinearly on the plane z = 0 (white outside the shell).
-fn curvilinear_demo(out: &Path, ml: &MarschnerLobb) -> Result<(PathBuf, String)> {
-    let dims = [48, 180, 5];
-    let mut points = Vec::with_capacity(dims.iter().product());
-    for k in 0..dims[2] {
-        for j in 0..dims[1] {
-            for i in 0..dims[0] {
-                let r = 0.3 + 0.7 * i as f64 / (dims[0] - 1) as f64;
-                let t = 0.3 + 5.8 * j as f64 / (dims[1] - 1) as f64;
-                let z = -0.2 + 0.4 * k as f64 / (dims[2] - 1) as f64;
-                points.push([r * t.cos(), r * t.sin(), z]);
-            }
-        }
-    }
-    let values = points.iter().map(|&p| ml.value(p) as f32).collect();
-    let grid = CurvilinearGrid::new(dims, points, values)?;
-    let (w, h) = (241, 241);
-    let pixels = image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0);
-    let mut image = vec![0.0; pixels.len()];
-    let options = SampleOptions {
-        outside: Outside::Constant(1.0),
-        ..Default::default()
-    };
-    grid.sample_batch(&pixels, &options, &mut image, None, None)?;
-    let path = out.join("curvilinear_shell_z0.png");
-    io::png::write_gray(&path, w, h, &image, 0.0, 1.0)?;
-    let what =
-        format!("a 48x180x5 curvilinear cylindrical shell sampled trilinearly at z = 0, {w}x{h}");
-    Ok((path, what))
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum BilateralMethodName {
-    Lattice,
-    Brute,
-}
-
-/// Parses "s" (all axes) or "sx,sy,sz".
-fn parse_sigma(s: &str) -> std::result::Result<[f64; 3], String> {
-    match s.parse::<f64>() {
-        Ok(v) => Ok([v; 3]),
-        Err(_) => parse_triple(s),
-    }
-}
-
-/// Marschner–Lobb 41³ plus Gaussian noise (σ 0.05, seed 1) and its lattice
-/// bilateral (σ_d 1 voxel, σ_r 0.15): the central slices z = 0, 4× magnified.
-fn bilateral_demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
-    let noisy = add_gaussian_noise(g, 0.05, 1)?;
-    let options = BilateralOptions {
-        sigma_range: 0.15,
-        ..Default::default()
-    };
-    let filtered = bilateral(&noisy, [1.0; 3], &options, None)?;
-    let mut wrote = Vec::new();
-    for (grid, name, what) in [
-        (
-            noisy,
-            "ml41_noisy_z0.png",
-            "noisy Marschner–Lobb 41³ (noise σ 0.05)",
-        ),
-        (
-            filtered,
-            "ml41_bilateral_z0.png",
-            "its lattice bilateral (σ_d 1 voxel, σ_r 0.15)",
-        ),
-    ] {
-        let sampler = Sampler::new(Arc::new(grid), Kernel::Linear)?;
-        let (w, h, pixels) = slice_image(&sampler, 0.0, 4)?;
-        let path = out.join(name);
-        io::png::write_gray(&path, w, h, &pixels, 0.0, 1.0)?;
-        wrote.push((path, format!("{what}, slice z = 0, {w}x{h} (4x)")));
-    }
-    Ok(wrote)
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum GradientName {
-    Central,
-    Sobel44,
-    Sobel32,
-    VtkSobel,
-    BSpline,
-}
-
-impl GradientName {
-    fn operator(self) -> GradientOperator {
-        match self {
-            GradientName::Central => GradientOperator::CentralDifference,
-            GradientName::Sobel44 => GradientOperator::Sobel44,
-            GradientName::Sobel32 => GradientOperator::Sobel32,
-            GradientName::VtkSobel => GradientOperator::VtkSobel,
-            GradientName::BSpline => GradientOperator::BSpline,
-        }
-    }
 }
 
 /// The sample points of a w×h image of the rectangle [lo, hi] in the plane
@@ -880,98 +370,4 @@ fn progress_bar(label: &'static str) -> impl Fn(f64) -> bool + Sync {
         }
         true
     }
-}
-
-/// |∇| of the Marschner–Lobb volume (cubic B-spline derivative at the
-/// vertices), its central slice z = 0 magnified 4× trilinearly, window [0, max].
-fn gradient_demo(out: &Path, g: &Grid) -> Result<(PathBuf, String)> {
-    let m = gradient_magnitude(g, GradientOperator::BSpline, Border::Mirror, None)?;
-    let sampler = Sampler::new(Arc::new(m), Kernel::Linear)?;
-    let (w, h, pixels) = slice_image(&sampler, 0.0, 4)?;
-    let hi = pixels.iter().fold(0.0f32, |a, &v| a.max(v));
-    let path = out.join("ml41_gradient_magnitude_z0.png");
-    io::png::write_gray(&path, w, h, &pixels, 0.0, hi)?;
-    let what =
-        format!("|∇| (cubic B-spline derivative), slice z = 0, {w}x{h} (4x), window 0..{hi:.1}");
-    Ok((path, what))
-}
-
-fn demo(out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| tessera::Error::io_at(out, e))?;
-    let mut wrote = Vec::new();
-    let n = 41;
-    let g = marschner_lobb(n)?;
-    let volume = out.join("marschner_lobb_41.nrrd");
-    io::write_grid(&g, &volume, &GridWriteOptions::default())?;
-    wrote.push((
-        volume,
-        format!("Marschner–Lobb volume, {n}³ float samples on [-1,1]³"),
-    ));
-
-    // All three slice images share the analytic slice's value range as window.
-    let scale = 4;
-    let (w, h) = ((n - 1) * scale + 1, (n - 1) * scale + 1);
-    let ml = MarschnerLobb::default();
-    let exact: Vec<f32> = image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0)
-        .into_iter()
-        .map(|p| ml.value(p) as f32)
-        .collect();
-    let (lo, hi) = exact
-        .iter()
-        .fold((f32::MAX, f32::MIN), |(l, u), &v| (l.min(v), u.max(v)));
-    let shared = Arc::new(g.clone());
-    for kernel in accuracy::STUDY_KERNELS {
-        let sampler = Sampler::new(shared.clone(), kernel)?;
-        let (w, h, pixels) = slice_image(&sampler, 0.0, scale)?;
-        let name = kernel.name();
-        let path = out.join(format!("ml41_slice_z0_{name}_4x.png"));
-        io::png::write_gray(&path, w, h, &pixels, lo, hi)?;
-        wrote.push((
-            path,
-            format!("central slice z = 0, {name} reconstruction, {w}x{h} (4x)"),
-        ));
-    }
-    let path = out.join("ml_slice_z0_exact.png");
-    io::png::write_gray(&path, w, h, &exact, lo, hi)?;
-    wrote.push((
-        path,
-        format!("the analytic signal on the same slice, {w}x{h}"),
-    ));
-
-    let (path, what) = curvilinear_demo(out, &ml)?;
-    wrote.push((path, what));
-    wrote.extend(bilateral_demo(out, &g)?);
-    wrote.push(gradient_demo(out, &g)?);
-    wrote.extend(surface::demo(out, &g)?);
-    wrote.extend(tet::demo(out, &g, &ml)?);
-    wrote.extend(delaunay::demo(out, &ml)?);
-    wrote.extend(subdivide::demo(out)?);
-    wrote.extend(hexsubdivide::demo(out)?);
-    wrote.extend(render::demo(out, &g)?);
-    let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None)?;
-    let path = out.join("ml_slices_iso0.5.txt");
-    io::polygon_stack::write(&path, &stack)?;
-    wrote.push((
-        path,
-        format!(
-            "marching squares on every z-slice at 0.5: {}",
-            slices::summary(&stack)
-        ),
-    ));
-
-    let points = 100_000;
-    let rows = accuracy::marschner_lobb_study(n, points)?;
-    let path = out.join("recon_accuracy.md");
-    std::fs::write(&path, accuracy::format_table(n, points, &rows))
-        .map_err(|e| tessera::Error::io_at(&path, e))?;
-    wrote.push((
-        path,
-        "reconstruction accuracy on Marschner–Lobb 41³, every kernel".into(),
-    ));
-
-    println!("Tessera {} demo: wrote", tessera::VERSION);
-    for (path, what) in wrote {
-        println!("  {:<40} {what}", path.display());
-    }
-    Ok(())
 }
