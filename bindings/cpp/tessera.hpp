@@ -194,33 +194,51 @@ template <> struct scalar_type_of<int16_t> { static constexpr tsr_scalar_type va
 
 static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double), "array<double,3> must be packed");
 static_assert(sizeof(std::array<float, 3>) == 3 * sizeof(float), "array<float,3> must be packed");
+
+/// The move-only ownership of one C handle, shared by every wrapper class:
+/// `T` is the handle type, `Free` its `tsr_*_free`. Moving transfers the
+/// handle (the source becomes empty); the destructor releases it.
+template <class T, void (*Free)(T*)>
+class Handle {
+public:
+    /// Empty (no handle).
+    Handle() noexcept = default;
+    /// Takes ownership of `handle` (may be NULL).
+    explicit Handle(T* handle) noexcept : handle_(handle) {}
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    Handle(Handle&& other) noexcept : handle_(other.release()) {}
+    Handle& operator=(Handle&& other) noexcept {
+        if (this != &other) {
+            Free(handle_);
+            handle_ = other.release();
+        }
+        return *this;
+    }
+    ~Handle() { Free(handle_); }
+
+    /// The C handle, still owned by this object (NULL when empty).
+    T* handle() const noexcept { return handle_; }
+    /// Gives up ownership: returns the handle (release it with its tsr_*_free).
+    T* release() noexcept { return std::exchange(handle_, nullptr); }
+    /// Whether this object holds a handle.
+    explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+protected:
+    T* handle_ = nullptr;
+};
 } // namespace detail
 
 /// An owned, immutable regular grid (tsr_grid*). Move-only; the handle is
 /// released in the destructor. Const methods may be called concurrently.
 /// Methods on an empty (moved-from) Grid throw Error(TSR_ERROR_NULL_ARGUMENT).
-class Grid {
+class Grid : public detail::Handle<tsr_grid, tsr_grid_free> {
 public:
     /// An empty grid (no handle).
     Grid() noexcept = default;
 
     /// Takes ownership of `handle` (may be NULL).
-    explicit Grid(tsr_grid* handle) noexcept : handle_(handle) {}
-
-    Grid(const Grid&) = delete;
-    Grid& operator=(const Grid&) = delete;
-
-    Grid(Grid&& other) noexcept : handle_(other.release()) {}
-
-    Grid& operator=(Grid&& other) noexcept {
-        if (this != &other) {
-            tsr_grid_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-
-    ~Grid() { tsr_grid_free(handle_); }
+    explicit Grid(tsr_grid* handle) noexcept : Handle(handle) {}
 
     /// Copies `count` samples of type T (float, uint8_t, uint16_t or int16_t),
     /// x-fastest; `count` must equal dims[0]·dims[1]·dims[2].
@@ -363,17 +381,6 @@ public:
         check(tsr_grid_save_raw(handle_, path.c_str(), endian));
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_grid* handle() const noexcept { return handle_; }
-
-    /// Gives up ownership: returns the handle (free it with tsr_grid_free).
-    tsr_grid* release() noexcept { return std::exchange(handle_, nullptr); }
-
-    /// Whether this object holds a handle.
-    explicit operator bool() const noexcept { return handle_ != nullptr; }
-
-private:
-    tsr_grid* handle_ = nullptr;
 };
 
 // --- Reconstruction kernels and samplers (tsr_kernel, tsr_sampler) ---------
@@ -495,7 +502,7 @@ static_assert(sizeof(std::array<float, 6>) == 6 * sizeof(float), "array<float,6>
 /// released in the destructor. It shares the grid's samples, so the Grid may
 /// be destroyed first. Const methods may be called concurrently. Methods on an
 /// empty (moved-from) Sampler throw Error(TSR_ERROR_NULL_ARGUMENT).
-class Sampler {
+class Sampler : public detail::Handle<tsr_sampler, tsr_sampler_free> {
 public:
     /// An empty sampler (no handle).
     Sampler() noexcept = default;
@@ -506,22 +513,6 @@ public:
     explicit Sampler(const Grid& grid, const Kernel& kernel = Kernel()) : kernel_(kernel) {
         check(tsr_sampler_create(grid.handle(), &kernel_, &handle_));
     }
-
-    Sampler(const Sampler&) = delete;
-    Sampler& operator=(const Sampler&) = delete;
-
-    Sampler(Sampler&& other) noexcept : handle_(other.release()), kernel_(other.kernel_) {}
-
-    Sampler& operator=(Sampler&& other) noexcept {
-        if (this != &other) {
-            tsr_sampler_free(handle_);
-            handle_ = other.release();
-            kernel_ = other.kernel_;
-        }
-        return *this;
-    }
-
-    ~Sampler() { tsr_sampler_free(handle_); }
 
     /// The kernel this sampler was created with.
     const Kernel& kernel() const noexcept { return kernel_; }
@@ -576,17 +567,7 @@ public:
         return n_outside;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_sampler* handle() const noexcept { return handle_; }
-
-    /// Gives up ownership: returns the handle (free it with tsr_sampler_free).
-    tsr_sampler* release() noexcept { return std::exchange(handle_, nullptr); }
-
-    /// Whether this object holds a handle.
-    explicit operator bool() const noexcept { return handle_ != nullptr; }
-
 private:
-    tsr_sampler* handle_ = nullptr;
     Kernel kernel_;
 };
 
@@ -618,28 +599,13 @@ inline Grid resample(const Grid& grid, const Kernel& kernel, const std::array<si
 /// (moved-from) grid throw Error(TSR_ERROR_NULL_ARGUMENT). In the Location
 /// results, `cell` is the cell (i, j, k) and `alpha` the parametric position
 /// ξ ∈ [0, 1]³ in it.
-class CurvilinearGrid {
+class CurvilinearGrid : public detail::Handle<tsr_curvilinear_grid, tsr_curvilinear_grid_free> {
 public:
     /// An empty grid (no handle).
     CurvilinearGrid() noexcept = default;
 
     /// Takes ownership of `handle` (may be NULL).
-    explicit CurvilinearGrid(tsr_curvilinear_grid* handle) noexcept : handle_(handle) {}
-
-    CurvilinearGrid(const CurvilinearGrid&) = delete;
-    CurvilinearGrid& operator=(const CurvilinearGrid&) = delete;
-
-    CurvilinearGrid(CurvilinearGrid&& other) noexcept : handle_(other.release()) {}
-
-    CurvilinearGrid& operator=(CurvilinearGrid&& other) noexcept {
-        if (this != &other) {
-            tsr_curvilinear_grid_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-
-    ~CurvilinearGrid() { tsr_curvilinear_grid_free(handle_); }
+    explicit CurvilinearGrid(tsr_curvilinear_grid* handle) noexcept : Handle(handle) {}
 
     /// Copies `count` vertex positions (`points`: 3·count doubles, x y z
     /// interleaved, world units) and samples, x-fastest; `count` must equal
@@ -742,17 +708,6 @@ public:
         return n_outside;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_curvilinear_grid* handle() const noexcept { return handle_; }
-
-    /// Gives up ownership: returns the handle (free it with tsr_curvilinear_grid_free).
-    tsr_curvilinear_grid* release() noexcept { return std::exchange(handle_, nullptr); }
-
-    /// Whether this object holds a handle.
-    explicit operator bool() const noexcept { return handle_ != nullptr; }
-
-private:
-    tsr_curvilinear_grid* handle_ = nullptr;
 };
 
 // --- Volume filters (tsr_grid_gaussian, tsr_grid_gradient, ...) ------------
@@ -884,25 +839,13 @@ struct TetSamples {
 
 /// A tetrahedral mesh with half-face adjacency (move-only owner of a
 /// tsr_tetmesh). Const member functions may be called concurrently.
-class TetMesh {
+class TetMesh : public detail::Handle<tsr_tetmesh, tsr_tetmesh_free> {
 public:
     /// An empty mesh object (no handle).
     TetMesh() noexcept = default;
 
     /// Takes ownership of `handle` (may be NULL).
-    explicit TetMesh(tsr_tetmesh* handle) noexcept : handle_(handle) {}
-
-    TetMesh(const TetMesh&) = delete;
-    TetMesh& operator=(const TetMesh&) = delete;
-    TetMesh(TetMesh&& other) noexcept : handle_(other.release()) {}
-    TetMesh& operator=(TetMesh&& other) noexcept {
-        if (this != &other) {
-            tsr_tetmesh_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-    ~TetMesh() { tsr_tetmesh_free(handle_); }
+    explicit TetMesh(tsr_tetmesh* handle) noexcept : Handle(handle) {}
 
     /// Copies and validates positions and tets (0-based indices) and links
     /// the half-faces. With `fix_orientation`, negatively oriented tets are
@@ -1115,14 +1058,8 @@ public:
         return s;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_tetmesh* handle() const noexcept { return handle_; }
-    /// Gives up ownership: returns the handle (free it with tsr_tetmesh_free).
-    tsr_tetmesh* release() noexcept { return std::exchange(handle_, nullptr); }
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
-private:
-    tsr_tetmesh* handle_ = nullptr;
 };
 
 // --- Surface meshes (tsr_surface_*) -----------------------------------------
@@ -1146,25 +1083,13 @@ struct Bounds {
 /// indices()[offsets()[i] .. offsets()[i+1]]), optional per-vertex normals
 /// and named per-vertex attributes. Const member functions may be called
 /// concurrently. Every failure throws tessera::Error.
-class Surface {
+class Surface : public detail::Handle<tsr_surface, tsr_surface_free> {
 public:
     /// An empty object (no handle).
     Surface() noexcept = default;
 
     /// Takes ownership of `handle` (may be NULL).
-    explicit Surface(tsr_surface* handle) noexcept : handle_(handle) {}
-
-    Surface(const Surface&) = delete;
-    Surface& operator=(const Surface&) = delete;
-    Surface(Surface&& other) noexcept : handle_(other.release()) {}
-    Surface& operator=(Surface&& other) noexcept {
-        if (this != &other) {
-            tsr_surface_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-    ~Surface() { tsr_surface_free(handle_); }
+    explicit Surface(tsr_surface* handle) noexcept : Handle(handle) {}
 
     /// Copies and validates positions and polygons given one vector of
     /// 0-based vertex indices per face (each at least 3, no repeats).
@@ -1361,14 +1286,8 @@ public:
         return Surface(m);
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_surface* handle() const noexcept { return handle_; }
-    /// Gives up ownership: returns the handle (free it with tsr_surface_free).
-    tsr_surface* release() noexcept { return std::exchange(handle_, nullptr); }
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
-private:
-    tsr_surface* handle_ = nullptr;
 };
 
 // --- Isosurfaces (tsr_isosurface*) -----------------------------------------
@@ -1450,25 +1369,13 @@ struct Contour {
 /// tsr_polygon_stack). Points are (u, v) in the right-handed in-plane frame:
 /// axis z → (x, y), x → (y, z), y → (z, x). Const member functions may be
 /// called concurrently.
-class PolygonStack {
+class PolygonStack : public detail::Handle<tsr_polygon_stack, tsr_polygon_stack_free> {
 public:
     /// An empty stack object (no handle).
     PolygonStack() noexcept = default;
 
     /// Takes ownership of `handle` (may be NULL).
-    explicit PolygonStack(tsr_polygon_stack* handle) noexcept : handle_(handle) {}
-
-    PolygonStack(const PolygonStack&) = delete;
-    PolygonStack& operator=(const PolygonStack&) = delete;
-    PolygonStack(PolygonStack&& other) noexcept : handle_(other.release()) {}
-    PolygonStack& operator=(PolygonStack&& other) noexcept {
-        if (this != &other) {
-            tsr_polygon_stack_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-    ~PolygonStack() { tsr_polygon_stack_free(handle_); }
+    explicit PolygonStack(tsr_polygon_stack* handle) noexcept : Handle(handle) {}
 
     /// Marching squares on grid slice `index` normal to `axis` (0, 1, 2 =
     /// x, y, z) at `iso`: a stack of one slice (see tsr_slice_contours).
@@ -1556,14 +1463,8 @@ public:
         return out;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_polygon_stack* handle() const noexcept { return handle_; }
-    /// Gives up ownership: returns the handle (free it with tsr_polygon_stack_free).
-    tsr_polygon_stack* release() noexcept { return std::exchange(handle_, nullptr); }
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
-private:
-    tsr_polygon_stack* handle_ = nullptr;
 };
 
 
@@ -1648,27 +1549,12 @@ struct SubdivTags {
 /// of a tsr_subdiv_refiner): every level's topology and sharpness, so that
 /// any number of per-vertex attributes are interpolated cheaply. Const
 /// member functions may be called concurrently.
-class SubdivRefiner {
+class SubdivRefiner : public detail::Handle<tsr_subdiv_refiner, tsr_subdiv_refiner_free> {
 public:
     SubdivRefiner() noexcept = default;
     /// Takes ownership of `handle` (may be NULL); `levels` is its refinement depth.
     SubdivRefiner(tsr_subdiv_refiner* handle, uint32_t levels) noexcept
-        : handle_(handle), levels_(levels) {}
-    SubdivRefiner(const SubdivRefiner&) = delete;
-    SubdivRefiner& operator=(const SubdivRefiner&) = delete;
-    SubdivRefiner(SubdivRefiner&& other) noexcept
-        : levels_(other.levels_) {
-        handle_ = other.release();
-    }
-    SubdivRefiner& operator=(SubdivRefiner&& other) noexcept {
-        if (this != &other) {
-            tsr_subdiv_refiner_free(handle_);
-            levels_ = other.levels_;
-            handle_ = other.release();
-        }
-        return *this;
-    }
-    ~SubdivRefiner() { tsr_subdiv_refiner_free(handle_); }
+        : Handle(handle), levels_(levels) {}
 
     /// Refines the faces of `base` (its positions are not used) `levels`
     /// times with OpenSubdiv's Catmark rules.
@@ -1722,14 +1608,9 @@ public:
         return out;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_subdiv_refiner* handle() const noexcept { return handle_; }
-    /// Gives up ownership: returns the handle (free it with tsr_subdiv_refiner_free).
-    tsr_subdiv_refiner* release() noexcept { return std::exchange(handle_, nullptr); }
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
 private:
-    tsr_subdiv_refiner* handle_ = nullptr;
     uint32_t levels_ = 0;
 };
 
@@ -1849,7 +1730,7 @@ struct LimitSamples {
 
 /// Owns a tsr_subdiv_evaluator: exact evaluation of the Catmull-Clark limit
 /// surface of an attribute at ptex (face, u, v), with derivatives.
-class SubdivEvaluator {
+class SubdivEvaluator : public detail::Handle<tsr_subdiv_evaluator, tsr_subdiv_evaluator_free> {
 public:
     /// Mesh as for tsr_subdiv_refine_catmark (offsets: n_faces + 1 entries),
     /// values: components doubles per vertex. tags/options may be NULL.
@@ -1868,21 +1749,7 @@ public:
     static constexpr Adopt adopt{};
     /// Takes ownership of `handle` (from tsr_subdiv_evaluator_create_loop).
     SubdivEvaluator(Adopt, tsr_subdiv_evaluator* handle, size_t components, size_t n_ptex) noexcept
-        : handle_(handle), components_(components), n_ptex_(n_ptex) {}
-    SubdivEvaluator(const SubdivEvaluator&) = delete;
-    SubdivEvaluator& operator=(const SubdivEvaluator&) = delete;
-    SubdivEvaluator(SubdivEvaluator&& o) noexcept
-        : handle_(std::exchange(o.handle_, nullptr)), components_(o.components_), n_ptex_(o.n_ptex_) {}
-    SubdivEvaluator& operator=(SubdivEvaluator&& o) noexcept {
-        if (this != &o) {
-            tsr_subdiv_evaluator_free(handle_);
-            handle_ = std::exchange(o.handle_, nullptr);
-            components_ = o.components_;
-            n_ptex_ = o.n_ptex_;
-        }
-        return *this;
-    }
-    ~SubdivEvaluator() { tsr_subdiv_evaluator_free(handle_); }
+        : Handle(handle), components_(components), n_ptex_(n_ptex) {}
 
     size_t num_ptex_faces() const noexcept { return n_ptex_; }
     size_t components() const noexcept { return components_; }
@@ -1900,10 +1767,7 @@ public:
         return s;
     }
 
-    tsr_subdiv_evaluator* handle() const noexcept { return handle_; }
-
 private:
-    tsr_subdiv_evaluator* handle_ = nullptr;
     size_t components_ = 0;
     size_t n_ptex_ = 0;
 };
@@ -2050,7 +1914,7 @@ inline size_t image_len(size_t width, size_t height, size_t per_pixel) {
 /// A renderer (move-only owner of a tsr_renderer) on one backend: the GPU
 /// when available, else the CPU reference renderer. Const member functions
 /// may be called concurrently. Every failure throws tessera::Error.
-class Renderer {
+class Renderer : public detail::Handle<tsr_renderer, tsr_renderer_free> {
 public:
     /// A renderer on `backend` (TSR_RENDER_BACKEND_*); AUTO falls back to
     /// the CPU reference (notice() says why), GPU throws
@@ -2060,18 +1924,6 @@ public:
         o.backend = backend;
         check(tsr_renderer_create(&o, &handle_));
     }
-
-    Renderer(const Renderer&) = delete;
-    Renderer& operator=(const Renderer&) = delete;
-    Renderer(Renderer&& other) noexcept : handle_(other.release()) {}
-    Renderer& operator=(Renderer&& other) noexcept {
-        if (this != &other) {
-            tsr_renderer_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-    ~Renderer() { tsr_renderer_free(handle_); }
 
     /// "cpu reference" or the GPU adapter's name.
     std::string name() const { return tsr_renderer_backend_name(handle_); }
@@ -2135,10 +1987,6 @@ public:
         return im;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_renderer* handle() const noexcept { return handle_; }
-    /// Gives up ownership: returns the handle (free it with tsr_renderer_free).
-    tsr_renderer* release() noexcept { return std::exchange(handle_, nullptr); }
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
 private:
@@ -2150,7 +1998,6 @@ private:
         return im;
     }
 
-    tsr_renderer* handle_ = nullptr;
 };
 
 // --- Hexahedral meshes and MLCS volumetric subdivision (tsr_hexmesh_*)
@@ -2230,23 +2077,12 @@ struct HexTags {
 /// A validated hexahedral mesh (move-only owner of a tsr_hexmesh): hexes in
 /// VTK_HEXAHEDRON order, every corner Jacobian positive, named per-vertex
 /// attributes. Const member functions may be called concurrently.
-class HexMesh {
+class HexMesh : public detail::Handle<tsr_hexmesh, tsr_hexmesh_free> {
 public:
     /// An empty object (no handle).
     HexMesh() noexcept = default;
     /// Takes ownership of `handle` (may be NULL).
-    explicit HexMesh(tsr_hexmesh* handle) noexcept : handle_(handle) {}
-    HexMesh(const HexMesh&) = delete;
-    HexMesh& operator=(const HexMesh&) = delete;
-    HexMesh(HexMesh&& other) noexcept : handle_(other.release()) {}
-    HexMesh& operator=(HexMesh&& other) noexcept {
-        if (this != &other) {
-            tsr_hexmesh_free(handle_);
-            handle_ = other.release();
-        }
-        return *this;
-    }
-    ~HexMesh() { tsr_hexmesh_free(handle_); }
+    explicit HexMesh(tsr_hexmesh* handle) noexcept : Handle(handle) {}
 
     /// Copies and validates positions and hexes (throws TSR_ERROR_DEGENERATE
     /// for inverted hexes or non-manifold faces).
@@ -2390,14 +2226,8 @@ public:
         return d;
     }
 
-    /// The C handle, still owned by this object (NULL when empty).
-    tsr_hexmesh* handle() const noexcept { return handle_; }
-    /// Gives up ownership: returns the handle (free it with tsr_hexmesh_free).
-    tsr_hexmesh* release() noexcept { return std::exchange(handle_, nullptr); }
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
-private:
-    tsr_hexmesh* handle_ = nullptr;
 };
 
 } // namespace tessera
