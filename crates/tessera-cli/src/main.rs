@@ -1,5 +1,6 @@
 //! The `tessera` command-line tool: the demo, and one subcommand per capability.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -355,18 +356,24 @@ pub(crate) fn image_points(
         .collect()
 }
 
-/// A 40-column progress bar on stderr; never cancels.
+/// A 40-column progress bar on stderr when stderr is a terminal; never
+/// cancels.
 fn progress_bar(label: &'static str) -> impl Fn(f64) -> bool + Sync {
+    // Drawn only for a person watching: a bar written to a log or a pipe is
+    // noise (the command's summary line goes to stdout either way).
+    let drawn = std::io::stderr().is_terminal();
     move |f: f64| {
-        let n = (f * 40.0).round() as usize;
-        eprint!(
-            "\r{label} [{}{}] {:3.0}%",
-            "#".repeat(n),
-            ".".repeat(40 - n),
-            f * 100.0
-        );
-        if f >= 1.0 {
-            eprintln!();
+        if drawn {
+            let n = (f * 40.0).round() as usize;
+            eprint!(
+                "\r{label} [{}{}] {:3.0}%",
+                "#".repeat(n),
+                ".".repeat(40 - n),
+                f * 100.0
+            );
+            if f >= 1.0 {
+                eprintln!();
+            }
         }
         true
     }

@@ -227,3 +227,16 @@ fn command_names_and_outputs_follow_one_convention() {
     let out = tessera(&["convert", "a.nrrd", "b.nrrd"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A progress bar is drawn only on a terminal: with stderr captured (a log,
+/// a pipe) a long command prints its summary line and nothing else.
+#[test]
+fn progress_bars_stay_off_pipes() {
+    let dir = scratch("progress");
+    let volume = dir.join("ml.nrrd");
+    let smooth = dir.join("smooth.nrrd");
+    stdout(&tessera(&["marschner-lobb", "-n", "16", "-o", s(&volume)]));
+    let out = tessera(&["smooth", s(&volume), "-o", s(&smooth), "--sigma", "1"]);
+    assert!(stdout(&out).contains("wrote"));
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+}
