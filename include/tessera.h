@@ -887,6 +887,18 @@ typedef struct tsr_subdiv_options {
      * as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
      */
     uint32_t loop_weights;
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction of
+     * levels refined, from any thread, one call at a time; returning 0
+     * cancels: the call fails with `TSR_ERROR_CANCELLED` and writes
+     * nothing. Structs from before this field (a smaller `struct_size`)
+     * get no progress.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
 } tsr_subdiv_options;
 
 /**

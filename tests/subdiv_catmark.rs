@@ -306,3 +306,32 @@ fn levels_are_bounded_for_meshes_without_faces() {
     let r = Refiner::catmark(3, &[0], &[], &none, &opts, 15).expect("15 levels");
     assert_eq!((r.num_vertices(15), r.num_faces(15)), (3, 0));
 }
+
+/// Refinement reports one step per level, ending at 1, and stops with
+/// `Cancelled` when the callback asks.
+#[test]
+fn refinement_reports_levels_and_can_be_cancelled() {
+    let c = tessera::surface::shapes::cube();
+    let opts = CatmarkOptions::default();
+    let none = Tags::default();
+    let seen = std::sync::Mutex::new(Vec::new());
+    let record = |f: f64| {
+        seen.lock().unwrap().push(f);
+        true
+    };
+    let r =
+        Refiner::catmark_with_progress(8, c.offsets(), c.indices(), &none, &opts, 4, Some(&record))
+            .unwrap();
+    assert_eq!(*seen.lock().unwrap(), [0.25, 0.5, 0.75, 1.0]);
+    let plain = Refiner::catmark(8, c.offsets(), c.indices(), &none, &opts, 4).unwrap();
+    assert_eq!(
+        r.surface(4, c.positions()).unwrap(),
+        plain.surface(4, c.positions()).unwrap()
+    );
+    let stop = |_: f64| false;
+    let e =
+        Refiner::catmark_with_progress(8, c.offsets(), c.indices(), &none, &opts, 4, Some(&stop))
+            .err()
+            .map(|e| e.kind);
+    assert_eq!(e, Some(tessera::ErrorKind::Cancelled));
+}

@@ -4,6 +4,7 @@
 use super::quad_split::{self, ChildFaces};
 use super::topology::{self, Level, Rows, VertexRings, INFINITELY_SHARP};
 use super::{catmark, loop_scheme, tri_split, Creasing, LoopWeights, TriangleRule};
+use crate::progress::{Callback, Progress};
 use std::sync::{Mutex, OnceLock};
 
 use crate::surface::SurfaceMesh;
@@ -121,6 +122,21 @@ impl Refiner {
         options: &CatmarkOptions,
         levels: usize,
     ) -> Result<Self> {
+        Self::catmark_with_progress(num_vertices, offsets, indices, tags, options, levels, None)
+    }
+
+    /// [`Refiner::catmark`], reporting the fraction of levels refined to
+    /// `progress` (see [`crate::progress`]); when it asks to cancel, the
+    /// refinement stops at the next level with `Cancelled`.
+    pub fn catmark_with_progress(
+        num_vertices: usize,
+        offsets: &[usize],
+        indices: &[u32],
+        tags: &Tags,
+        options: &CatmarkOptions,
+        levels: usize,
+        progress: Option<Callback<'_>>,
+    ) -> Result<Self> {
         let base = base_level(num_vertices, offsets, indices, tags, options.boundary)?;
         // Each face corner becomes a quad; each edge two, and each face
         // corner one more inside its face.
@@ -130,13 +146,14 @@ impl Refiner {
             e: 2 * c.e + c.n,
             n: 4 * c.n,
         })?;
-        Ok(Self::refine(
+        Self::refine(
             base,
             Scheme::Catmark(options.triangles),
             options.boundary,
             options.creasing,
             levels,
-        ))
+            progress,
+        )
     }
 
     /// Refines a triangle mesh (faces as `offsets` into `indices` over
@@ -150,6 +167,20 @@ impl Refiner {
         tags: &Tags,
         options: &LoopOptions,
         levels: usize,
+    ) -> Result<Self> {
+        Self::loop_with_progress(num_vertices, offsets, indices, tags, options, levels, None)
+    }
+
+    /// [`Refiner::loop_`] with progress and cancellation, as
+    /// [`Refiner::catmark_with_progress`].
+    pub fn loop_with_progress(
+        num_vertices: usize,
+        offsets: &[usize],
+        indices: &[u32],
+        tags: &Tags,
+        options: &LoopOptions,
+        levels: usize,
+        progress: Option<Callback<'_>>,
     ) -> Result<Self> {
         let base = base_level(num_vertices, offsets, indices, tags, options.boundary)?;
         if let Some(f) = (0..base.num_faces()).find(|&f| base.face(f).len() != 3) {
@@ -165,24 +196,27 @@ impl Refiner {
             e: 2 * c.e + 3 * c.f,
             n: 12 * c.f,
         })?;
-        Ok(Self::refine(
+        Self::refine(
             base,
             Scheme::Loop(options.weights),
             options.boundary,
             options.creasing,
             levels,
-        ))
+            progress,
+        )
     }
 
     /// Refines `base` `levels` times by `scheme`, the last level faces
-    /// only.
+    /// only, one unit of `progress` per level.
     fn refine(
         base: Level,
         scheme: Scheme,
         boundary: Boundary,
         creasing: Creasing,
         levels: usize,
-    ) -> Self {
+        progress: Option<Callback<'_>>,
+    ) -> Result<Self> {
+        let progress = Progress::new(levels as u64, progress);
         let mut refined = vec![base];
         for _ in 1..levels {
             let parent = refined.last().expect("base");
@@ -191,6 +225,7 @@ impl Refiner {
                 Scheme::Loop(_) => tri_split::split(parent, creasing),
             };
             refined.push(child);
+            progress.advance(1)?;
         }
         let last = (levels > 0).then(|| {
             let parent = refined.last().expect("base");
@@ -199,8 +234,11 @@ impl Refiner {
                 Scheme::Loop(_) => tri_split::split_faces(parent, creasing),
             }
         });
+        if levels > 0 {
+            progress.advance(1)?;
+        }
         let rings = refined.iter().map(VertexRings::new).collect();
-        Refiner {
+        Ok(Refiner {
             levels: refined,
             last,
             last_full: OnceLock::new(),
@@ -209,7 +247,7 @@ impl Refiner {
             boundary,
             creasing,
             scratch: Scratch::default(),
-        }
+        })
     }
 
     /// Whether this refiner applies Loop's scheme (else Catmull–Clark).

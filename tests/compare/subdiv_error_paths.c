@@ -20,6 +20,25 @@
 #include "expect.h"
 
 #define SENTINEL ((tsr_surface *)(uintptr_t)0x5e47)
+
+/* Progress callbacks: one records the fractions it sees, one cancels. */
+static double seen[8];
+static int n_seen = 0;
+static int32_t record(void *user, double fraction)
+{
+    (void)user;
+    if (n_seen < 8) {
+        seen[n_seen] = fraction;
+    }
+    ++n_seen;
+    return 1;
+}
+static int32_t cancel(void *user, double fraction)
+{
+    (void)fraction;
+    ++*(int *)user;
+    return 0;
+}
 #define REFINER_SENTINEL ((tsr_subdiv_refiner *)(uintptr_t)0x5e48)
 
 int main(void)
@@ -135,6 +154,35 @@ int main(void)
                  "at most 15 levels");
     EXPECT_ERROR(tsr_subdivide_butterfly(p, 1, cube, 0, UINT32_MAX, &out), TSR_ERROR_INVALID_ARGUMENT,
                  "at most 15 levels");
+
+    /* Progress: one call per level, the last at 1; a callback returning 0
+     * cancels and nothing is written. A struct from before the progress
+     * fields (struct_size 20) still works, without progress. */
+    {
+        const size_t t_offsets_for_progress[5] = {0, 3, 6, 9, 12};
+        const uint32_t tet_for_progress[12] = {0, 3, 5, 0, 6, 3, 0, 5, 6, 3, 6, 5};
+        int calls = 0;
+        options = tsr_subdiv_options_default();
+        options.progress = record;
+        EXPECT_OK(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, &options, 3, &out));
+        EXPECT(n_seen == 3 && seen[0] > 0.3 && seen[0] < 0.34 && seen[2] == 1.0);
+        tsr_surface_free(out);
+        out = SENTINEL;
+        options.progress = cancel;
+        options.progress_user = &calls;
+        EXPECT_ERROR(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, &options, 3, &out),
+                     TSR_ERROR_CANCELLED, "cancelled");
+        EXPECT_ERROR(tsr_subdiv_refine_loop(8, t_offsets_for_progress, 4, tet_for_progress, NULL, &options, 2,
+                                            &refiner),
+                     TSR_ERROR_CANCELLED, "cancelled");
+        EXPECT(calls == 2 && out == SENTINEL && refiner == REFINER_SENTINEL);
+        options.struct_size = 20;
+        EXPECT_OK(tsr_subdivide_catmark(p, 8, offsets, 6, cube, NULL, &options, 1, &out));
+        EXPECT(calls == 2);
+        tsr_surface_free(out);
+        out = SENTINEL;
+        options = tsr_subdiv_options_default();
+    }
     EXPECT(out == SENTINEL && refiner == REFINER_SENTINEL);
 
     /* Success: the creased, cornered, holed cube at level 2 has 98 vertices

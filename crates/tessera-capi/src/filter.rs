@@ -2,8 +2,10 @@
 //! gradient operators and gradient magnitude.
 
 use super::grid::{give_grid, grid_ref, tsr_grid};
-use super::CProgress;
-use super::{arg_mut, arg_options, arg_slice, arg_slice_mut, guard, tsr_progress_fn, tsr_status};
+use super::{
+    arg_mut, arg_options, arg_slice, arg_slice_mut, guard, tsr_progress_fn, tsr_status,
+    with_progress,
+};
 use tessera::filter::{
     convolve_separable, gaussian, gradient_into, gradient_magnitude, Border, GaussianOptions,
     GradientOperator, Kernel1d, SigmaUnits,
@@ -126,17 +128,6 @@ fn operator_from_c(op: tsr_gradient_operator) -> Result<GradientOperator> {
             )))
         }
     })
-}
-
-/// Runs `f` with the C callback as a Rust progress callback (or none).
-fn with_progress<R>(
-    progress: tsr_progress_fn,
-    user: *mut std::ffi::c_void,
-    f: impl FnOnce(Option<tessera::progress::Callback<'_>>) -> R,
-) -> R {
-    let c = CProgress::new(progress, user);
-    let cb = c.as_ref().map(|c| move |fraction: f64| c.call(fraction));
-    f(cb.as_ref().map(|cb| cb as tessera::progress::Callback<'_>))
 }
 
 /// Smooths `grid` with a sampled, normalised Gaussian e^{−d²/(2σ²)} of

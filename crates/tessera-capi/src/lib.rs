@@ -214,10 +214,28 @@ impl CProgress {
     pub(crate) fn new(f: tsr_progress_fn, user: *mut std::ffi::c_void) -> Option<Self> {
         f.map(|f| CProgress { f, user })
     }
+    /// Runs `f` with `c` as a Rust progress callback (or none).
+    pub(crate) fn lend<R>(
+        c: Option<&CProgress>,
+        f: impl FnOnce(Option<tessera::progress::Callback<'_>>) -> R,
+    ) -> R {
+        let cb = c.map(|c| move |fraction: f64| c.call(fraction));
+        f(cb.as_ref().map(|cb| cb as tessera::progress::Callback<'_>))
+    }
+
     pub(crate) fn call(&self, fraction: f64) -> bool {
         // SAFETY: a valid C function pointer supplied by the caller.
         unsafe { (self.f)(self.user, fraction) != 0 }
     }
+}
+
+/// Runs `f` with the C callback as a Rust progress callback (or none).
+pub(crate) fn with_progress<R>(
+    progress: tsr_progress_fn,
+    user: *mut std::ffi::c_void,
+    f: impl FnOnce(Option<tessera::progress::Callback<'_>>) -> R,
+) -> R {
+    CProgress::lend(CProgress::new(progress, user).as_ref(), f)
 }
 
 /// The `NullArgument` error for the argument `name`.

@@ -3,7 +3,8 @@
 
 use super::surface::{give_surface, tsr_surface};
 use super::{
-    arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status,
+    arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_progress_fn,
+    tsr_status, CProgress,
 };
 use crate::handle::Handle;
 use tessera::subdiv::{
@@ -32,6 +33,14 @@ pub struct tsr_subdiv_options {
     /// Loop only: `TSR_LOOP_WEIGHTS_LOOP` (default, Loop's original β(n),
     /// as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
     pub loop_weights: u32,
+    /// Called (when not NULL) with `progress_user` and the fraction of
+    /// levels refined, from any thread, one call at a time; returning 0
+    /// cancels: the call fails with `TSR_ERROR_CANCELLED` and writes
+    /// nothing. Structs from before this field (a smaller `struct_size`)
+    /// get no progress.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
 }
 
 /// `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
@@ -72,6 +81,8 @@ pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
         triangles: TSR_TRIANGLES_CATMARK,
         creasing: TSR_CREASING_UNIFORM,
         loop_weights: TSR_LOOP_WEIGHTS_LOOP,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
     }
 }
 
@@ -248,6 +259,7 @@ struct RefineCall<'a> {
     base: BaseMesh<'a>,
     tags: Tags,
     options: SchemeOptions,
+    progress: Option<CProgress>,
 }
 
 impl RefineCall<'_> {
@@ -265,6 +277,7 @@ impl RefineCall<'_> {
         // SAFETY: the caller's arguments, as documented.
         let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
         let tags = tags_from_c(tags)?;
+        let raw = arg_options(options, tsr_subdiv_options_default(), 12, "options")?;
         let options = match scheme {
             Scheme::Catmark => SchemeOptions::Catmark(options_from_c(options)?),
             Scheme::Loop => SchemeOptions::Loop(loop_options_from_c(options)?),
@@ -273,20 +286,26 @@ impl RefineCall<'_> {
             base,
             tags,
             options,
+            progress: CProgress::new(raw.progress, raw.progress_user),
         })
     }
 
     fn refine(&self, levels: u32) -> Result<Refiner> {
-        let b = &self.base;
-        let levels = levels as usize;
-        match &self.options {
-            SchemeOptions::Catmark(o) => {
-                Refiner::catmark(b.n_vertices, b.offsets, b.indices, &self.tags, o, levels)
-            }
+        let (b, tags, levels) = (&self.base, &self.tags, levels as usize);
+        CProgress::lend(self.progress.as_ref(), |p| match &self.options {
+            SchemeOptions::Catmark(o) => Refiner::catmark_with_progress(
+                b.n_vertices,
+                b.offsets,
+                b.indices,
+                tags,
+                o,
+                levels,
+                p,
+            ),
             SchemeOptions::Loop(o) => {
-                Refiner::loop_(b.n_vertices, b.offsets, b.indices, &self.tags, o, levels)
+                Refiner::loop_with_progress(b.n_vertices, b.offsets, b.indices, tags, o, levels, p)
             }
-        }
+        })
     }
 }
 

@@ -358,7 +358,7 @@ pub(crate) fn image_points(
 
 /// A 40-column progress bar on stderr when stderr is a terminal; never
 /// cancels.
-fn progress_bar(label: &'static str) -> impl Fn(f64) -> bool + Sync {
+pub(crate) fn progress_bar(label: &'static str) -> impl Fn(f64) -> bool + Sync {
     // Drawn only for a person watching: a bar written to a log or a pipe is
     // noise (the command's summary line goes to stdout either way).
     let drawn = std::io::stderr().is_terminal();

@@ -1,5 +1,6 @@
 //! The `subdivide` subcommand and the demo's subdivision surfaces.
 
+use crate::progress_bar;
 use std::path::{Path, PathBuf};
 
 use clap::ValueEnum;
@@ -151,24 +152,26 @@ fn subdivide(
                 creasing: shape.crease_method,
                 weights,
             };
-            let refiner = Refiner::loop_(
+            let refiner = Refiner::loop_with_progress(
                 m.num_vertices(),
                 m.offsets(),
                 m.indices(),
                 &shape.tags,
                 &options,
                 levels,
+                Some(&progress_bar("refine")),
             )?;
             refiner.surface(levels, m.positions())
         }
         Scheme::Catmark => {
-            let refiner = Refiner::catmark(
+            let refiner = Refiner::catmark_with_progress(
                 m.num_vertices(),
                 m.offsets(),
                 m.indices(),
                 &shape.tags,
                 &shape.catmark_options(),
                 levels,
+                Some(&progress_bar("refine")),
             )?;
             refiner.surface(levels, m.positions())
         }
