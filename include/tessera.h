@@ -452,6 +452,17 @@ typedef struct tsr_mlcs_options {
      * angle (degrees, in (0, 180)) become crease edges; 0 (default): none.
      */
     double feature_angle;
+    /**
+     * `tsr_hexmesh_subdivide` only: called (when not NULL) with
+     * `progress_user` and the fraction of levels done, from any thread, one
+     * call at a time; returning 0 cancels (`TSR_ERROR_CANCELLED`, nothing
+     * written). Structs from before this field get no progress.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
 } tsr_mlcs_options;
 
 /**

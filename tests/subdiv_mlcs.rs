@@ -471,3 +471,27 @@ fn bad_tags_and_sizes_are_refused() {
     let out = subdivide_hex(&mesh, 2, &inner, &o).unwrap();
     assert!(out.min_jacobian() > 0.0);
 }
+
+/// MLCS reports one step per level, ending at 1, and stops with
+/// `Cancelled` when the callback asks; the result is the same with or
+/// without a callback.
+#[test]
+fn mlcs_reports_levels_and_can_be_cancelled() {
+    let block = hex_block([2, 2, 2], [1.0; 3]).unwrap();
+    let (tags, options) = (HexTags::default(), MlcsOptions::default());
+    let seen = std::sync::Mutex::new(Vec::new());
+    let record = |f: f64| {
+        seen.lock().unwrap().push(f);
+        true
+    };
+    let with =
+        tessera::subdiv::subdivide_hex_with_progress(&block, 2, &tags, &options, Some(&record))
+            .unwrap();
+    assert_eq!(*seen.lock().unwrap(), [0.5, 1.0]);
+    assert_eq!(with, subdivide_hex(&block, 2, &tags, &options).unwrap());
+    let stop = |_: f64| false;
+    let e = tessera::subdiv::subdivide_hex_with_progress(&block, 2, &tags, &options, Some(&stop))
+        .err()
+        .map(|e| e.kind);
+    assert_eq!(e, Some(ErrorKind::Cancelled));
+}

@@ -45,7 +45,9 @@ pub use limit::{
     limit_stencils_loop_refined, Limit, LimitEvaluator, LimitSample, LimitSamples, LimitStencils,
 };
 pub use loop_scheme::LoopWeights;
-pub use mlcs::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
+pub use mlcs::{
+    hex_vertex_dimensions, subdivide_hex, subdivide_hex_with_progress, HexTags, MlcsOptions,
+};
 use refiner::{check_levels, Counts};
 pub use refiner::{Boundary, CatmarkOptions, LoopOptions, Refiner, Tags};
 pub use shape::SubdivShape;

@@ -21,6 +21,14 @@
 #define SURFACE_SENTINEL ((tsr_surface *)(uintptr_t)0x5e48)
 
 /* Corner c of the VTK hexahedron [0,1]^2 x [z0, z1]. */
+/* A progress callback that counts its calls and cancels at the first. */
+static int32_t cancel_at_first(void *user, double fraction)
+{
+    (void)fraction;
+    ++*(int *)user;
+    return 0;
+}
+
 static void unit_hex(double *p, double z0, double z1)
 {
     static const int xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
@@ -195,6 +203,15 @@ int main(int argc, char **argv)
     EXPECT_OK(tsr_hexmesh_block(10, 10, 10, 1.0, 1.0, 1.0, &block));
     EXPECT_ERROR(tsr_hexmesh_subdivide(block, 12, NULL, NULL, &out), TSR_ERROR_OUT_OF_MEMORY, "32-bit indices");
     EXPECT(out == SENTINEL);
+    {
+        /* Progress: a callback returning 0 cancels after the first level. */
+        int calls = 0;
+        tsr_mlcs_options cancelling = tsr_mlcs_options_default();
+        cancelling.progress = cancel_at_first;
+        cancelling.progress_user = &calls;
+        EXPECT_ERROR(tsr_hexmesh_subdivide(block, 2, NULL, &cancelling, &out), TSR_ERROR_CANCELLED, "cancelled");
+        EXPECT(calls == 1 && out == SENTINEL);
+    }
     tsr_hexmesh_free(block);
     block = NULL;
 

@@ -16,10 +16,10 @@ use super::surface::{give_surface, tsr_surface};
 use super::tet::write_counted;
 use super::{
     arg_cells, arg_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
-    guard, tsr_status,
+    guard, tsr_progress_fn, tsr_status, CProgress,
 };
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
-use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex, HexTags, MlcsOptions};
+use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex_with_progress, HexTags, MlcsOptions};
 use tessera::{Error, Result};
 
 /// Opaque handle to a validated hexahedral mesh: vertex positions (double
@@ -317,6 +317,13 @@ pub struct tsr_mlcs_options {
     /// Boundary edges whose two faces' normals differ by more than this
     /// angle (degrees, in (0, 180)) become crease edges; 0 (default): none.
     pub feature_angle: f64,
+    /// `tsr_hexmesh_subdivide` only: called (when not NULL) with
+    /// `progress_user` and the fraction of levels done, from any thread, one
+    /// call at a time; returning 0 cancels (`TSR_ERROR_CANCELLED`, nothing
+    /// written). Structs from before this field get no progress.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
 }
 
 /// The default MLCS options: smoothing on, no feature angle.
@@ -326,6 +333,8 @@ pub extern "C" fn tsr_mlcs_options_default() -> tsr_mlcs_options {
         struct_size: std::mem::size_of::<tsr_mlcs_options>() as u32,
         smooth: 1,
         feature_angle: 0.0,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
     }
 }
 
@@ -391,9 +400,13 @@ pub unsafe extern "C" fn tsr_hexmesh_subdivide(
     guard(|| {
         let m = hex_ref(mesh)?;
         let tags = hex_tags_from_c(tags)?;
+        let raw = arg_options(options, tsr_mlcs_options_default(), 16, "options")?;
+        let progress = CProgress::new(raw.progress, raw.progress_user);
         let options = mlcs_options_from_c(options)?;
         let out = arg_mut(out, "out")?;
-        let result = subdivide_hex(m, levels as usize, &tags, &options)?;
+        let result = CProgress::lend(progress.as_ref(), |p| {
+            subdivide_hex_with_progress(m, levels as usize, &tags, &options, p)
+        })?;
         give_hexmesh(out, result);
         Ok(())
     })

@@ -6,8 +6,10 @@ use std::time::Instant;
 
 use tessera::hex::{hex_block, hex_l_block, HexMesh};
 use tessera::io;
-use tessera::subdiv::{subdivide_hex, HexTags, MlcsOptions};
+use tessera::subdiv::{subdivide_hex, subdivide_hex_with_progress, HexTags, MlcsOptions};
 use tessera::{Error, Result};
+
+use crate::progress_bar;
 
 #[derive(clap::Args)]
 pub struct HexSubdivideArgs {
@@ -69,12 +71,14 @@ pub fn run(args: &HexSubdivideArgs) -> Result<()> {
     let start = Instant::now();
     // Tags that name no vertex, edge or face of the mesh are an error in
     // the tags file: the message names it.
-    let out = subdivide_hex(&mesh, args.levels, &tags, &options).map_err(|e| {
-        match (&args.creases, e.message.starts_with("tagged ")) {
-            (Some(path), true) => io::naming(path, e),
-            _ => e,
-        }
-    })?;
+    let bar = progress_bar("MLCS");
+    let out = subdivide_hex_with_progress(&mesh, args.levels, &tags, &options, Some(&bar))
+        .map_err(
+            |e| match (&args.creases, e.message.starts_with("tagged ")) {
+                (Some(path), true) => io::naming(path, e),
+                _ => e,
+            },
+        )?;
     let seconds = start.elapsed().as_secs_f64();
     io::write_hex_vtk(&out, &args.output)?;
     if let Some(path) = &args.boundary {

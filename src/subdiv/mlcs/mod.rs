@@ -24,6 +24,7 @@
 //! [`dimension_rule`]: super::dimension_rule
 
 use crate::attributes::NamedArray;
+use crate::progress::{Callback, Progress};
 use std::collections::HashMap;
 
 mod step;
@@ -345,12 +346,32 @@ pub fn subdivide_hex(
     tags: &HexTags,
     options: &MlcsOptions,
 ) -> Result<HexMesh> {
-    let stride = 3 + mesh.attributes().len();
-    check_size(mesh, levels, stride)?;
-    crate::parallel::install(|| run(mesh, levels, tags, options))?
+    subdivide_hex_with_progress(mesh, levels, tags, options, None)
 }
 
-fn run(mesh: &HexMesh, levels: usize, tags: &HexTags, options: &MlcsOptions) -> Result<HexMesh> {
+/// [`subdivide_hex`], reporting the fraction of levels done to `progress`
+/// (see [`crate::progress`]); when it asks to cancel, the subdivision stops
+/// at the next level with `Cancelled`.
+pub fn subdivide_hex_with_progress(
+    mesh: &HexMesh,
+    levels: usize,
+    tags: &HexTags,
+    options: &MlcsOptions,
+    progress: Option<Callback<'_>>,
+) -> Result<HexMesh> {
+    let stride = 3 + mesh.attributes().len();
+    check_size(mesh, levels, stride)?;
+    let progress = Progress::new(levels as u64, progress);
+    crate::parallel::install(|| run(mesh, levels, tags, options, &progress))?
+}
+
+fn run(
+    mesh: &HexMesh,
+    levels: usize,
+    tags: &HexTags,
+    options: &MlcsOptions,
+    progress: &Progress,
+) -> Result<HexMesh> {
     let (level0, face_cells) = link(mesh.num_vertices(), mesh.hexes())?;
     let dims0 = base_dims(mesh, &level0, &face_cells, tags, options)?;
     if levels == 0 {
@@ -372,12 +393,14 @@ fn run(mesh: &HexMesh, levels: usize, tags: &HexTags, options: &MlcsOptions) -> 
     for a in &mut attributes {
         *a = step_plane(&lat, &dims, around.as_ref(), a);
     }
+    progress.advance(1)?;
     for l in 1..levels {
         let lat = Lattices::<3>::new(&g);
         positions = step_plane(&lat, &dims, around.as_ref(), &positions);
         for a in &mut attributes {
             *a = step_plane(&lat, &dims, around.as_ref(), a);
         }
+        progress.advance(1)?;
         if l + 1 < levels {
             dims = child_dims(&g, &dims);
             g = refine(&g, true);
