@@ -638,6 +638,17 @@ typedef struct tsr_sampler_options {
      * `TSR_EVAL_*`; default `TSR_EVAL_DIRECT`. Hessians need `TSR_EVAL_DIRECT`.
      */
     tsr_evaluation evaluation;
+    /**
+     * `tsr_grid_resample` only: called (when not NULL) with `progress_user`
+     * and the fraction of rows done, from any thread, one call at a time;
+     * returning 0 cancels (`TSR_ERROR_CANCELLED`, nothing written).
+     * Structs from before this field get no progress.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
 } tsr_sampler_options;
 
 /**

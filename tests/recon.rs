@@ -436,3 +436,26 @@ fn batches_are_bit_identical_for_any_thread_count() {
     assert!(one == run(3));
     tessera::parallel::set_num_threads(0).unwrap();
 }
+
+/// Resampling reports its rows (the last report is 1), gives the same grid
+/// with a callback as without, and stops with `Cancelled` when asked.
+#[test]
+fn resampling_reports_progress_and_can_be_cancelled() {
+    let sampler = Sampler::new(Arc::new(marschner_lobb(9).unwrap()), Kernel::CATMULL_ROM).unwrap();
+    let target = Geometry::covering(sampler.grid(), [12, 10, 8]);
+    let options = SamplerOptions::default();
+    let last = std::sync::Mutex::new(0.0);
+    let record = |f: f64| {
+        *last.lock().unwrap() = f;
+        true
+    };
+    let with =
+        tessera::recon::resample_with_progress(&sampler, &target, &options, Some(&record)).unwrap();
+    assert_eq!(*last.lock().unwrap(), 1.0);
+    assert_eq!(with, resample(&sampler, &target, &options).unwrap());
+    let stop = |_: f64| false;
+    let e = tessera::recon::resample_with_progress(&sampler, &target, &options, Some(&stop))
+        .err()
+        .map(|e| e.kind);
+    assert_eq!(e, Some(tessera::ErrorKind::Cancelled));
+}

@@ -13,5 +13,5 @@ mod taps;
 
 pub use kernel::{Kernel, Weights, NEAREST_TIE};
 pub use linear_fetch::Evaluation;
-pub use resample::{resample, Geometry};
+pub use resample::{resample, resample_with_progress, Geometry};
 pub use sampler::{KernelSample, Sampler, SamplerOptions};

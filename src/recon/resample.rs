@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use super::sampler::{Sampler, SamplerOptions};
 use crate::grid::{check_geometry, sample_buffer, Grid, Outside};
+use crate::progress::{Callback, Progress};
 use crate::{parallel, Error, Result};
 
 /// The lattice of a regular grid: sample counts, origin and spacing.
@@ -47,6 +48,18 @@ impl Geometry {
 /// scalar type only if that is f32 (values are reconstructed in f32).
 /// Deterministic; parallel over rows.
 pub fn resample(sampler: &Sampler, target: &Geometry, options: &SamplerOptions) -> Result<Grid> {
+    resample_with_progress(sampler, target, options, None)
+}
+
+/// [`resample`], reporting the fraction of rows done to `progress` (see
+/// [`crate::progress`]); when it asks to cancel, the work stops and the
+/// call fails with `Cancelled`.
+pub fn resample_with_progress(
+    sampler: &Sampler,
+    target: &Geometry,
+    options: &SamplerOptions,
+    progress: Option<Callback<'_>>,
+) -> Result<Grid> {
     if options.outside == Outside::Report {
         return Err(Error::invalid(
             "resampling needs a value everywhere: use the clamp or constant outside mode (TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT), not report",
@@ -55,12 +68,13 @@ pub fn resample(sampler: &Sampler, target: &Geometry, options: &SamplerOptions) 
     let count = check_geometry(target.dims, target.origin, target.spacing)?;
     let mut values = sample_buffer(count)?;
     values.resize(count, 0.0);
-    let [nx, ny, _] = target.dims;
+    let [nx, ny, nz] = target.dims;
+    let progress = Progress::new((ny * nz) as u64, progress);
     parallel::install(|| {
         values
             .par_chunks_mut(nx)
             .enumerate()
-            .for_each(|(row, out)| {
+            .try_for_each(|(row, out)| {
                 let (j, k) = (row % ny, row / ny);
                 for (i, v) in out.iter_mut().enumerate() {
                     let ijk = [i, j, k];
@@ -69,7 +83,8 @@ pub fn resample(sampler: &Sampler, target: &Geometry, options: &SamplerOptions) 
                     });
                     *v = sampler.sample_unchecked::<0>(p, options).value;
                 }
+                progress.advance(1)
             })
-    })?;
+    })??;
     Grid::new(target.dims, target.origin, target.spacing, values)
 }

@@ -417,6 +417,19 @@ static void batch(void)
     tsr_grid_free(g);
 }
 
+/* Progress callbacks for tsr_grid_resample: one counts and cancels at its
+ * third call, one counts and goes on. */
+static int32_t cancel_at_third(void *user, double fraction)
+{
+    (void)fraction;
+    return ++*(int *)user < 3;
+}
+static int32_t keep_going(void *user, double fraction)
+{
+    *(double *)user = fraction;
+    return 1;
+}
+
 static void coefficients_and_resample(void)
 {
     tsr_grid *g = make_grid(6, 5, 4), *out = SENTINEL_GRID, *small = make_grid(6, 3, 4);
@@ -459,6 +472,27 @@ static void coefficients_and_resample(void)
         EXPECT_ERROR(tsr_grid_resample(g, &k, dims, origin, bad_spacing, &o, &out), TSR_ERROR_INVALID_ARGUMENT, "spacing");
         EXPECT_ERROR(tsr_grid_resample(g, &k, dims, bad_origin, spacing, &o, &out), TSR_ERROR_INVALID_ARGUMENT, "origin");
         EXPECT_ERROR(tsr_grid_resample(g, &k, huge, origin, spacing, &o, &out), TSR_ERROR_INVALID_ARGUMENT, "overflow");
+    }
+    {
+        /* Progress: the last report is 1; a callback returning 0 cancels and
+         * nothing is written. */
+        int calls = 0;
+        double last = -1.0;
+        tsr_sampler_options p = o;
+        tsr_grid *r = NULL;
+        p.progress = keep_going;
+        p.progress_user = &last;
+        EXPECT_OK(tsr_grid_resample(g, &k, dims, origin, spacing, &p, &r));
+        EXPECT(r != NULL && last == 1.0);
+        tsr_grid_free(r);
+        p.progress = cancel_at_third;
+        p.progress_user = &calls;
+        EXPECT_ERROR(tsr_grid_resample(g, &k, dims, origin, spacing, &p, &out), TSR_ERROR_CANCELLED, "cancelled");
+        EXPECT(calls == 3 && out == SENTINEL_GRID);
+        p.struct_size = 16; /* before the progress fields: no progress */
+        EXPECT_OK(tsr_grid_resample(g, &k, dims, origin, spacing, &p, &r));
+        EXPECT(calls == 3);
+        tsr_grid_free(r);
     }
     EXPECT_ERROR(tsr_grid_resample(NULL, &k, dims, origin, spacing, &o, &out), TSR_ERROR_NULL_ARGUMENT, "`grid`");
     EXPECT_ERROR(tsr_grid_resample(g, &k, NULL, origin, spacing, &o, &out), TSR_ERROR_NULL_ARGUMENT, "`dims`");

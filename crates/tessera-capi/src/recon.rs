@@ -6,11 +6,13 @@ use super::grid::{
 };
 use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
-    arg_vec3, guard, tsr_status, BatchArgs,
+    arg_vec3, guard, tsr_progress_fn, tsr_status, BatchArgs, CProgress,
 };
 use crate::handle::Handle;
 use tessera::grid::{check_geometry, finite_point, Outside};
-use tessera::recon::{prefilter, resample, Evaluation, Geometry, Kernel, Sampler, SamplerOptions};
+use tessera::recon::{
+    prefilter, resample_with_progress, Evaluation, Geometry, Kernel, Sampler, SamplerOptions,
+};
 use tessera::{Error, Result};
 
 /// Kernel family (a 32-bit value).
@@ -90,6 +92,13 @@ pub struct tsr_sampler_options {
     pub outside_value: f32,
     /// `TSR_EVAL_*`; default `TSR_EVAL_DIRECT`. Hessians need `TSR_EVAL_DIRECT`.
     pub evaluation: tsr_evaluation,
+    /// `tsr_grid_resample` only: called (when not NULL) with `progress_user`
+    /// and the fraction of rows done, from any thread, one call at a time;
+    /// returning 0 cancels (`TSR_ERROR_CANCELLED`, nothing written).
+    /// Structs from before this field get no progress.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
 }
 
 /// Opaque handle to a grid prepared for one kernel (it keeps the grid alive:
@@ -118,6 +127,8 @@ pub extern "C" fn tsr_sampler_options_default() -> tsr_sampler_options {
         outside: TSR_OUTSIDE_CLAMP,
         outside_value: 0.0,
         evaluation: TSR_EVAL_DIRECT,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
     }
 }
 
@@ -187,12 +198,8 @@ fn kernel_from_c(p: *const tsr_kernel) -> Result<Kernel> {
 }
 
 fn sampler_options_from_c(p: *const tsr_sampler_options) -> Result<SamplerOptions> {
-    let o = arg_options(
-        p,
-        tsr_sampler_options_default(),
-        std::mem::size_of::<tsr_sampler_options>(),
-        "options",
-    )?;
+    // 16 bytes: the struct before its progress fields.
+    let o = arg_options(p, tsr_sampler_options_default(), 16, "options")?;
     let outside = outside_from_c(o.outside, o.outside_value)?;
     let evaluation = match o.evaluation {
         TSR_EVAL_DIRECT => Evaluation::Direct,
@@ -410,6 +417,8 @@ pub unsafe extern "C" fn tsr_grid_resample(
             spacing: arg_vec3(spacing, "spacing")?,
         };
         let o = sampler_options_from_c(options)?;
+        let raw = arg_options(options, tsr_sampler_options_default(), 16, "options")?;
+        let progress = CProgress::new(raw.progress, raw.progress_user);
         let out = arg_mut(out, "out")?;
         // Cheap checks first: the sampler may prefilter the whole volume.
         check_geometry(target.dims, target.origin, target.spacing)?;
@@ -419,7 +428,10 @@ pub unsafe extern "C" fn tsr_grid_resample(
             ));
         }
         let s = Sampler::new(g, k)?;
-        give_grid(out, resample(&s, &target, &o)?);
+        let resampled = CProgress::lend(progress.as_ref(), |p| {
+            resample_with_progress(&s, &target, &o, p)
+        })?;
+        give_grid(out, resampled);
         Ok(())
     })
 }

@@ -11,7 +11,7 @@ use tessera::filter::{
 };
 use tessera::grid::{marschner_lobb, Grid, Outside};
 use tessera::io::{self, GridWriteOptions};
-use tessera::recon::{accuracy, resample, Geometry, Kernel, Sampler, SamplerOptions};
+use tessera::recon::{accuracy, resample_with_progress, Geometry, Kernel, Sampler, SamplerOptions};
 use tessera::Result;
 
 use crate::progress_bar;
@@ -237,7 +237,8 @@ pub fn run_resample(args: ResampleArgs) -> Result<()> {
         (None, None) => return Err(tessera::Error::invalid("give --dims or --spacing")),
     };
     let sampler = Sampler::new(g, kernel.kernel())?;
-    let out = resample(&sampler, &target, &SamplerOptions::default())?;
+    let bar = progress_bar("resample");
+    let out = resample_with_progress(&sampler, &target, &SamplerOptions::default(), Some(&bar))?;
     io::write_grid(&out, &output, &GridWriteOptions::default())?;
     let d = out.dims();
     println!(
