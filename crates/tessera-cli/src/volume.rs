@@ -50,9 +50,21 @@ pub struct SampleArgs {
     pub z: f64,
     #[command(flatten)]
     pub kernel: KernelArgs,
-    /// Outside the domain: clamp, report, or a constant value.
-    #[arg(long, default_value = "clamp")]
-    pub outside: String,
+    /// Outside the domain: clamp to the border, report (NaN value and
+    /// gradient, "inside false"), or the constant --outside-value.
+    #[arg(long, value_enum, default_value_t = OutsideName::Clamp)]
+    pub outside: OutsideName,
+    /// The value outside with --outside constant.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub outside_value: f32,
+}
+
+/// `sample --outside`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum OutsideName {
+    Clamp,
+    Report,
+    Constant,
 }
 
 /// Resamples a volume onto a new lattice with any kernel (like vtkImageResize).
@@ -188,11 +200,16 @@ pub fn run_sample(args: SampleArgs) -> Result<()> {
         z,
         kernel,
         outside,
+        outside_value,
     } = args;
     let kernel = kernel.kernel();
     let sampler = Sampler::new(Arc::new(io::read_grid(&file)?), kernel)?;
     let options = SamplerOptions {
-        outside: parse_outside(&outside)?,
+        outside: match outside {
+            OutsideName::Clamp => Outside::Clamp,
+            OutsideName::Report => Outside::Report,
+            OutsideName::Constant => Outside::Constant(outside_value),
+        },
         ..Default::default()
     };
     let s = sampler.sample([x, y, z], &options)?;
@@ -430,23 +447,6 @@ pub(crate) fn parse_triple<T: std::str::FromStr>(s: &str) -> std::result::Result
     parts
         .try_into()
         .map_err(|_| format!("expected 3 comma-separated numbers, got {s:?}"))
-}
-
-pub(crate) fn parse_outside(s: &str) -> Result<Outside> {
-    match s {
-        "clamp" => Ok(Outside::Clamp),
-        "report" => Ok(Outside::Report),
-        v => v
-            .parse::<f32>()
-            .ok()
-            .filter(|c| c.is_finite())
-            .map(Outside::Constant)
-            .ok_or_else(|| {
-                tessera::Error::invalid(format!(
-                    "--outside: expected clamp, report or a number, got {v:?}"
-                ))
-            }),
-    }
 }
 
 pub(crate) fn print_info(path: &Path, g: &Grid) {

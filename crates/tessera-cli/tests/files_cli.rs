@@ -240,3 +240,21 @@ fn progress_bars_stay_off_pipes() {
     assert!(stdout(&out).contains("wrote"));
     assert_eq!(String::from_utf8_lossy(&out.stderr), "");
 }
+
+/// `sample --outside` is a choice (clamp, report, constant) with the
+/// constant in --outside-value; a number given to --outside is clap's usage
+/// error.
+#[test]
+fn sample_outside_is_a_choice() {
+    let dir = scratch("sample-outside");
+    let volume = dir.join("ml.nrrd");
+    stdout(&tessera(&["marschner-lobb", "-n", "8", "-o", s(&volume)]));
+    let far = ["sample", s(&volume), "5", "5", "5", "--kernel", "linear"];
+    let run = |extra: &[&str]| stdout(&tessera(&[&far[..], extra].concat()));
+    assert!(run(&[]).contains("inside false"));
+    assert!(run(&["--outside", "report"]).contains("value NaN"));
+    let constant = run(&["--outside", "constant", "--outside-value", "-2.5"]);
+    assert!(constant.contains("value -2.5"), "{constant}");
+    let out = tessera(&[&far[..], &["--outside", "7"]].concat());
+    assert_eq!(out.status.code(), Some(2));
+}
