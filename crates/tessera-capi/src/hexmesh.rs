@@ -339,11 +339,20 @@ pub extern "C" fn tsr_mlcs_options_default() -> tsr_mlcs_options {
 }
 
 fn mlcs_options_from_c(p: *const tsr_mlcs_options) -> Result<MlcsOptions> {
-    let o = arg_options(p, tsr_mlcs_options_default(), 16, "options")?;
-    Ok(MlcsOptions {
+    Ok(mlcs_options(&arg_options(
+        p,
+        tsr_mlcs_options_default(),
+        16,
+        "options",
+    )?))
+}
+
+/// The MLCS options of a checked options struct.
+fn mlcs_options(o: &tsr_mlcs_options) -> MlcsOptions {
+    MlcsOptions {
         feature_angle: (o.feature_angle != 0.0).then_some(o.feature_angle),
         smooth: o.smooth != 0,
-    })
+    }
 }
 
 fn hex_tags_from_c(p: *const tsr_hex_tags) -> Result<HexTags> {
@@ -402,7 +411,7 @@ pub unsafe extern "C" fn tsr_hexmesh_subdivide(
         let tags = hex_tags_from_c(tags)?;
         let raw = arg_options(options, tsr_mlcs_options_default(), 16, "options")?;
         let progress = CProgress::new(raw.progress, raw.progress_user);
-        let options = mlcs_options_from_c(options)?;
+        let options = mlcs_options(&raw);
         let out = arg_mut(out, "out")?;
         let result = CProgress::lend(progress.as_ref(), |p| {
             subdivide_hex_with_progress(m, levels as usize, &tags, &options, p)

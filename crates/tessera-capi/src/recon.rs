@@ -199,7 +199,16 @@ fn kernel_from_c(p: *const tsr_kernel) -> Result<Kernel> {
 
 fn sampler_options_from_c(p: *const tsr_sampler_options) -> Result<SamplerOptions> {
     // 16 bytes: the struct before its progress fields.
-    let o = arg_options(p, tsr_sampler_options_default(), 16, "options")?;
+    sampler_options(&arg_options(
+        p,
+        tsr_sampler_options_default(),
+        16,
+        "options",
+    )?)
+}
+
+/// The sampling options of a checked options struct.
+fn sampler_options(o: &tsr_sampler_options) -> Result<SamplerOptions> {
     let outside = outside_from_c(o.outside, o.outside_value)?;
     let evaluation = match o.evaluation {
         TSR_EVAL_DIRECT => Evaluation::Direct,
@@ -416,8 +425,8 @@ pub unsafe extern "C" fn tsr_grid_resample(
             origin: arg_vec3(origin, "origin")?,
             spacing: arg_vec3(spacing, "spacing")?,
         };
-        let o = sampler_options_from_c(options)?;
         let raw = arg_options(options, tsr_sampler_options_default(), 16, "options")?;
+        let o = sampler_options(&raw)?;
         let progress = CProgress::new(raw.progress, raw.progress_user);
         let out = arg_mut(out, "out")?;
         // Cheap checks first: the sampler may prefilter the whole volume.

@@ -182,7 +182,11 @@ fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
 
 /// The Loop options of a C call (`triangles` is ignored).
 pub(crate) fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
-    let mut o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    loop_options(arg_options(p, tsr_subdiv_options_default(), 12, "options")?)
+}
+
+/// The Loop options of a checked options struct (`triangles` ignored).
+fn loop_options(mut o: tsr_subdiv_options) -> Result<LoopOptions> {
     o.triangles = TSR_TRIANGLES_CATMARK;
     let CatmarkOptions {
         boundary, creasing, ..
@@ -279,8 +283,8 @@ impl RefineCall<'_> {
         let tags = tags_from_c(tags)?;
         let raw = arg_options(options, tsr_subdiv_options_default(), 12, "options")?;
         let options = match scheme {
-            Scheme::Catmark => SchemeOptions::Catmark(options_from_c(options)?),
-            Scheme::Loop => SchemeOptions::Loop(loop_options_from_c(options)?),
+            Scheme::Catmark => SchemeOptions::Catmark(catmark_options(&raw)?),
+            Scheme::Loop => SchemeOptions::Loop(loop_options(raw)?),
         };
         Ok(RefineCall {
             base,
