@@ -30,7 +30,8 @@
 #define TSR_AMBIGUOUS_DECIDER 0
 
 /**
- * `tsr_isosurface_options.ambiguous_faces`: always join the above corners.
+ * `tsr_isosurface_options.ambiguous_faces`: always join the above
+ * corners.
  */
 #define TSR_AMBIGUOUS_JOIN_ABOVE 1
 
@@ -41,15 +42,15 @@
 #define TSR_AMBIGUOUS_SEPARATE_ABOVE 2
 
 /**
- * `tsr_isosurface_options.ambiguous_faces`: VTK's surface, triangle for
- * triangle (its case table, as measured on VTK 9.1; a sample equal to iso
- * is inside).
+ * `tsr_isosurface_options.ambiguous_faces`: VTK's surface, triangle
+ * for triangle (its case table, as measured on VTK 9.1; a sample
+ * equal to iso is inside).
  */
 #define TSR_AMBIGUOUS_VTK 3
 
 /**
- * `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
- * smooth along the boundary.
+ * `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2
+ * corners smooth along the boundary.
  */
 #define TSR_BOUNDARY_EDGE_ONLY 0
 
@@ -70,28 +71,32 @@
 #define TSR_TRIANGLES_CATMARK 0
 
 /**
- * `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
+ * `tsr_subdiv_options.triangles`: smoother edge weights next to
+ * triangles.
  */
 #define TSR_TRIANGLES_SMOOTH 1
 
 /**
- * `tsr_subdiv_options.creasing`: semi-sharp creases lose one per level.
+ * `tsr_subdiv_options.creasing`: semi-sharp creases lose one per
+ * level.
  */
 #define TSR_CREASING_UNIFORM 0
 
 /**
- * `tsr_subdiv_options.creasing`: Chaikin's rule, sharpness averaged along
- * crease chains.
+ * `tsr_subdiv_options.creasing`: Chaikin's rule, sharpness averaged
+ * along crease chains.
  */
 #define TSR_CREASING_CHAIKIN 1
 
 /**
- * `tsr_subdiv_options.loop_weights`: β(n) = (5/8 − (3/8 + ¼ cos 2π/n)²)/n.
+ * `tsr_subdiv_options.loop_weights`: β(n) = (5/8 − (3/8 + ¼ cos
+ * 2π/n)²)/n.
  */
 #define TSR_LOOP_WEIGHTS_LOOP 0
 
 /**
- * `tsr_subdiv_options.loop_weights`: Warren's β(n) = 3/(8n) (3/16 at n = 3).
+ * `tsr_subdiv_options.loop_weights`: Warren's β(n) = 3/(8n) (3/16 at
+ * n = 3).
  */
 #define TSR_LOOP_WEIGHTS_WARREN 1
 
@@ -423,8 +428,8 @@ typedef struct tsr_filter_options {
 } tsr_filter_options;
 
 /**
- * Gradient operator (a 32-bit value). All give value units per world unit and
- * the exact slope on a linear ramp, except `TSR_GRADIENT_VTK_SOBEL`.
+ * Gradient operator (a 32-bit value). All give value units per world unit
+ * and the exact slope on a linear ramp, except `TSR_GRADIENT_VTK_SOBEL`.
  */
 typedef uint32_t tsr_gradient_operator;
 
@@ -1087,13 +1092,14 @@ typedef struct tsr_tet_quality_stats {
 
 /**
  * The permutohedral lattice (Adams, Baek & Davis 2010) in the 4D space
- * (x/σx, y/σy, z/σz, v/σr): a fast approximation of the untruncated filter.
+ * (x/σx, y/σy, z/σz, v/σr): a fast approximation of the untruncated
+ * filter.
  */
 #define TSR_BILATERAL_LATTICE 2
 
 /**
- * The filter's own default: `TSR_BORDER_RENORMALIZE` for the Gaussian (VTK's
- * behaviour), `TSR_BORDER_CLAMP` for convolution and gradients.
+ * The filter's own default: `TSR_BORDER_RENORMALIZE` for the Gaussian
+ * (VTK's behaviour), `TSR_BORDER_CLAMP` for convolution and gradients.
  */
 #define TSR_BORDER_DEFAULT 0
 
@@ -1113,9 +1119,9 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_BORDER_CONSTANT 3
 
 /**
- * Drop taps beyond the border and rescale the others to the kernel's sum
- * (vtkImageGaussianSmooth). Kernels with non-negative weights only; not for
- * gradients.
+ * Drop taps beyond the border and rescale the others to the kernel's
+ * sum (vtkImageGaussianSmooth). Kernels with non-negative weights
+ * only; not for gradients.
  */
 #define TSR_BORDER_RENORMALIZE 4
 
@@ -1136,7 +1142,8 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_GRADIENT_CENTRAL_DIFFERENCE 1
 
 /**
- * 3×3×3 Sobel: [−1 0 1] along the axis, [1 3 1; 3 6 3; 1 3 1] across, ÷ 44h.
+ * 3×3×3 Sobel: [−1 0 1] along the axis, [1 3 1; 3 6 3; 1 3 1] across,
+ * ÷ 44h.
  */
 #define TSR_GRADIENT_SOBEL44 2
 
@@ -1146,14 +1153,14 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_GRADIENT_SOBEL32 3
 
 /**
- * vtkImageSobel3D's weights: [−1 0 1] along, [0.586 1 0.586; 1 2 1; 0.586 1
- * 0.586] across, × 0.060445/h: 1.00871 × the slope of a ramp.
+ * vtkImageSobel3D's weights: [−1 0 1] along, [0.586 1 0.586; 1 2 1;
+ * 0.586 1 0.586] across, × 0.060445/h: 1.00871 × the slope of a ramp.
  */
 #define TSR_GRADIENT_VTK_SOBEL 4
 
 /**
- * Derivative of the interpolating cubic B-spline at the vertices (prefiltered
- * coefficients, mirror border whatever the option says).
+ * Derivative of the interpolating cubic B-spline at the vertices
+ * (prefiltered coefficients, mirror border whatever the option says).
  */
 #define TSR_GRADIENT_BSPLINE 5
 
@@ -1188,8 +1195,8 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_RECON_LINEAR 2
 
 /**
- * Clamp the point to the domain (border samples repeat outward); gradient
- * components along clamped axes are 0.
+ * Clamp the point to the domain (border samples repeat outward); gradient components along
+ * clamped axes are 0.
  */
 #define TSR_OUTSIDE_CLAMP 1
 
@@ -1239,7 +1246,8 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_KERNEL_LINEAR 2
 
 /**
- * Keys' interpolating cubic h(x; v), parameter `v` (−0.5: Catmull-Rom).
+ * Keys' interpolating cubic h(x; v), parameter `v` (−0.5:
+ * Catmull-Rom).
  */
 #define TSR_KERNEL_KEYS 3
 
@@ -1249,12 +1257,14 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_KERNEL_BC 4
 
 /**
- * Cubic B-spline on prefiltered coefficients: interpolates the samples; C².
+ * Cubic B-spline on prefiltered coefficients: interpolates the
+ * samples; C².
  */
 #define TSR_KERNEL_INTERPOLATING_BSPLINE 5
 
 /**
- * Keys v = −0.5, i.e. BC (0, 0.5): what VTK's cubic interpolation uses.
+ * Keys v = −0.5, i.e. BC (0, 0.5): what VTK's cubic interpolation
+ * uses.
  */
 #define TSR_PRESET_CATMULL_ROM 1
 
@@ -1294,20 +1304,22 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_EVAL_DIRECT 1
 
 /**
- * Weighted linear fetches (Sigg & Hadwiger; Ruijters et al.): 2 per axis
- * where both weight pairs keep one sign, else 3 or 4; always exact.
+ * Weighted linear fetches (Sigg & Hadwiger; Ruijters et al.): 2 per
+ * axis where both weight pairs keep one sign, else 3 or 4; always
+ * exact.
  */
 #define TSR_EVAL_LINEAR_FETCH 2
 
 /**
  * Always 2 fetches per axis with offsets clamped to [0, 1], as texture
- * hardware does: exact for B-spline and notch, wrong for Catmull-Rom/Mitchell.
+ * hardware does: exact for B-spline and notch, wrong for
+ * Catmull-Rom/Mitchell.
  */
 #define TSR_EVAL_TWO_FETCHES_PER_AXIS 3
 
 /**
- * The GPU backend when it is available and a device exists; otherwise the
- * CPU reference renderer, with a notice (`tsr_renderer_notice`).
+ * The GPU backend when it is available and a device exists; otherwise
+ * the CPU reference renderer, with a notice (`tsr_renderer_notice`).
  */
 #define TSR_RENDER_BACKEND_AUTO 1
 
@@ -1317,8 +1329,8 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_RENDER_BACKEND_GPU 2
 
 /**
- * The CPU reference renderer (exact, deterministic, parallel on Tessera's
- * pool).
+ * The CPU reference renderer (exact, deterministic, parallel on
+ * Tessera's pool).
  */
 #define TSR_RENDER_BACKEND_CPU 3
 
@@ -1328,7 +1340,8 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_PROJECTION_PERSPECTIVE 1
 
 /**
- * Parallel rays; the image spans `ortho_height` world units vertically.
+ * Parallel rays; the image spans `ortho_height` world units
+ * vertically.
  */
 #define TSR_PROJECTION_ORTHOGRAPHIC 2
 
@@ -1339,12 +1352,14 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_RENDER_MODE_DVR 1
 
 /**
- * Maximum-intensity projection: the transfer function at the largest sample.
+ * Maximum-intensity projection: the transfer function at the largest
+ * sample.
  */
 #define TSR_RENDER_MODE_MIP 2
 
 /**
- * The first crossing of `isovalue`, refined by bisection, shaded, opaque.
+ * The first crossing of `isovalue`, refined by bisection, shaded,
+ * opaque.
  */
 #define TSR_RENDER_MODE_ISO 3
 
@@ -1374,13 +1389,14 @@ typedef struct tsr_tet_quality_stats {
 #define TSR_RENDER_GRADIENTS_PRECOMPUTED 2
 
 /**
- * 5 tets per cell: a central tet and 4 corners, mirrored in a checkerboard
- * so neighbouring cells share face diagonals.
+ * 5 tets per cell: a central tet and 4 corners, mirrored in a
+ * checkerboard so neighbouring cells share face diagonals.
  */
 #define TSR_CELL_SPLIT_FIVE 5
 
 /**
- * 6 tets per cell around the diagonal from vertex (i,j,k) to (i+1,j+1,k+1).
+ * 6 tets per cell around the diagonal from vertex (i,j,k) to
+ * (i+1,j+1,k+1).
  */
 #define TSR_CELL_SPLIT_SIX 6
 
@@ -1999,9 +2015,10 @@ tsr_status tsr_hexmesh_add_attribute(struct tsr_hexmesh *mesh,
 tsr_status tsr_hexmesh_num_attributes(const struct tsr_hexmesh *mesh, uint32_t *count);
 
 /**
- * Borrows attribute `index` (in the order added or read): its
- * NUL-terminated name (`name`, may be NULL) and its n_vertices values
- * (`values`, may be NULL), owned by the mesh and valid until it is freed.
+ * Borrows attribute `index` (in the order attributes were added or
+ * read): its NUL-terminated name (`name`, may be NULL) and its values,
+ * one per vertex (`values`, may be NULL), owned by the mesh and valid
+ * until it is freed.
  *
  * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
  * (index out of range).
@@ -2012,10 +2029,10 @@ tsr_status tsr_hexmesh_attribute(const struct tsr_hexmesh *mesh,
                                  const double **values);
 
 /**
- * Finds the attribute called `name` and writes its index.
+ * Finds the first attribute called `name` and writes its index.
  *
- * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
- * attribute; the message lists the names there are).
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no
+ * such attribute; the message lists the names there are).
  */
 tsr_status tsr_hexmesh_attribute_index(const struct tsr_hexmesh *mesh,
                                        const char *name,
@@ -3105,9 +3122,10 @@ tsr_status tsr_surface_add_attribute(struct tsr_surface *mesh,
 tsr_status tsr_surface_num_attributes(const struct tsr_surface *mesh, uint32_t *count);
 
 /**
- * Borrows attribute `index` (in the order attributes were added or read):
- * its NUL-terminated name (`name`, may be NULL) and its n_vertices values
- * (`values`, may be NULL), owned by the mesh and valid until it is freed.
+ * Borrows attribute `index` (in the order attributes were added or
+ * read): its NUL-terminated name (`name`, may be NULL) and its values,
+ * one per vertex (`values`, may be NULL), owned by the mesh and valid
+ * until it is freed.
  *
  * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
  * (index out of range).
@@ -3118,10 +3136,10 @@ tsr_status tsr_surface_attribute(const struct tsr_surface *mesh,
                                  const double **values);
 
 /**
- * Finds the attribute called `name` and writes its index.
+ * Finds the first attribute called `name` and writes its index.
  *
- * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
- * attribute; the message lists the names there are).
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no
+ * such attribute; the message lists the names there are).
  */
 tsr_status tsr_surface_attribute_index(const struct tsr_surface *mesh,
                                        const char *name,
@@ -3290,9 +3308,10 @@ tsr_status tsr_tetmesh_add_attribute(struct tsr_tetmesh *mesh,
 tsr_status tsr_tetmesh_num_attributes(const struct tsr_tetmesh *mesh, uint32_t *count);
 
 /**
- * Borrows attribute `index`: its NUL-terminated name (`name`, may be NULL)
- * and its n_points values (`values`, may be NULL), owned by the mesh and
- * valid until it is freed.
+ * Borrows attribute `index` (in the order attributes were added or
+ * read): its NUL-terminated name (`name`, may be NULL) and its values,
+ * one per vertex (`values`, may be NULL), owned by the mesh and valid
+ * until it is freed.
  *
  * Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
  * (index out of range).
@@ -3305,8 +3324,8 @@ tsr_status tsr_tetmesh_attribute(const struct tsr_tetmesh *mesh,
 /**
  * Finds the first attribute called `name` and writes its index.
  *
- * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
- * attribute; the message lists the names there are).
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no
+ * such attribute; the message lists the names there are).
  */
 tsr_status tsr_tetmesh_attribute_index(const struct tsr_tetmesh *mesh,
                                        const char *name,

@@ -1,24 +1,16 @@
 //! C functions for the bilateral filter (brute force and permutohedral lattice).
 
+use crate::enums::{
+    method_from_c, sigma_units_from_c, tsr_bilateral_method, tsr_sigma_units,
+    TSR_BILATERAL_LATTICE, TSR_SIGMA_VOXELS,
+};
 use std::ffi::c_void;
 
-use super::filter::{tsr_sigma_units, TSR_SIGMA_VOXELS, TSR_SIGMA_WORLD};
 use super::grid::{give_grid, grid_ref, tsr_grid};
 use super::{arg_mut, arg_options, arg_vec3, guard, tsr_progress_fn, tsr_status, CProgress};
-use tessera::filter::bilateral::{bilateral, BilateralMethod, BilateralOptions};
-use tessera::filter::SigmaUnits;
+use tessera::filter::bilateral::{bilateral, BilateralOptions};
 use tessera::progress::Callback;
-use tessera::{Error, Result};
-
-/// How `tsr_grid_bilateral` evaluates the filter (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_bilateral_method = u32;
-/// The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
-/// clipped to the domain (only existing samples contribute), in double.
-pub const TSR_BILATERAL_BRUTE: tsr_bilateral_method = 1;
-/// The permutohedral lattice (Adams, Baek & Davis 2010) in the 4D space
-/// (x/σx, y/σy, z/σz, v/σr): a fast approximation of the untruncated filter.
-pub const TSR_BILATERAL_LATTICE: tsr_bilateral_method = 2;
+use tessera::Result;
 
 /// Options of `tsr_grid_bilateral`. Fill with `tsr_bilateral_options_default()`.
 #[allow(non_camel_case_types)]
@@ -59,24 +51,8 @@ fn options_from_c(p: *const tsr_bilateral_options) -> Result<BilateralOptions> {
         std::mem::size_of::<tsr_bilateral_options>(),
         "options",
     )?;
-    let method = match o.method {
-        TSR_BILATERAL_BRUTE => BilateralMethod::Brute,
-        TSR_BILATERAL_LATTICE => BilateralMethod::Lattice,
-        m => {
-            return Err(Error::invalid(format!(
-            "unknown bilateral method {m} (expected TSR_BILATERAL_BRUTE or TSR_BILATERAL_LATTICE)"
-        )))
-        }
-    };
-    let units = match o.units {
-        TSR_SIGMA_VOXELS => SigmaUnits::Voxels,
-        TSR_SIGMA_WORLD => SigmaUnits::World,
-        u => {
-            return Err(Error::invalid(format!(
-                "unknown sigma units {u} (expected TSR_SIGMA_*)"
-            )))
-        }
-    };
+    let method = method_from_c(o.method, "unknown bilateral method")?;
+    let units = sigma_units_from_c(o.units, "unknown sigma units")?;
     Ok(BilateralOptions {
         method,
         sigma_range: o.sigma_range,

@@ -6,54 +6,16 @@ use super::{
     arg_mut, arg_options, arg_slice, arg_slice_mut, guard, tsr_progress_fn, tsr_status,
     with_progress,
 };
+use crate::enums::{
+    operator_from_c, sigma_units_from_c, tsr_border, tsr_gradient_operator, tsr_sigma_units,
+    TSR_BORDER_CLAMP, TSR_BORDER_CONSTANT, TSR_BORDER_DEFAULT, TSR_BORDER_MIRROR,
+    TSR_BORDER_RENORMALIZE, TSR_SIGMA_VOXELS,
+};
 use tessera::filter::{
     convolve_separable, gaussian, gradient_into, gradient_magnitude, Border, GaussianOptions,
-    GradientOperator, Kernel1d, SigmaUnits,
+    Kernel1d,
 };
 use tessera::{Error, Result};
-
-/// Values beyond the border of the volume (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_border = u32;
-/// The filter's own default: `TSR_BORDER_RENORMALIZE` for the Gaussian (VTK's
-/// behaviour), `TSR_BORDER_CLAMP` for convolution and gradients.
-pub const TSR_BORDER_DEFAULT: tsr_border = 0;
-/// Repeat the edge sample (vtkImageGradient, vtkImageSobel3D).
-pub const TSR_BORDER_CLAMP: tsr_border = 1;
-/// Whole-sample mirror: s[−k] = s[k], s[n−1+k] = s[n−1−k].
-pub const TSR_BORDER_MIRROR: tsr_border = 2;
-/// The constant `border_value`.
-pub const TSR_BORDER_CONSTANT: tsr_border = 3;
-/// Drop taps beyond the border and rescale the others to the kernel's sum
-/// (vtkImageGaussianSmooth). Kernels with non-negative weights only; not for
-/// gradients.
-pub const TSR_BORDER_RENORMALIZE: tsr_border = 4;
-
-/// Units of Gaussian σ (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_sigma_units = u32;
-/// σ in samples (VTK's convention).
-pub const TSR_SIGMA_VOXELS: tsr_sigma_units = 1;
-/// σ in world units (divided by each axis's spacing).
-pub const TSR_SIGMA_WORLD: tsr_sigma_units = 2;
-
-/// Gradient operator (a 32-bit value). All give value units per world unit and
-/// the exact slope on a linear ramp, except `TSR_GRADIENT_VTK_SOBEL`.
-#[allow(non_camel_case_types)]
-pub type tsr_gradient_operator = u32;
-/// (s[i+1] − s[i−1]) / 2h; with `TSR_BORDER_CLAMP` identical to
-/// vtkImageGradient (HandleBoundaries on).
-pub const TSR_GRADIENT_CENTRAL_DIFFERENCE: tsr_gradient_operator = 1;
-/// 3×3×3 Sobel: [−1 0 1] along the axis, [1 3 1; 3 6 3; 1 3 1] across, ÷ 44h.
-pub const TSR_GRADIENT_SOBEL44: tsr_gradient_operator = 2;
-/// 3×3×3 Sobel: [−1 0 1] along the axis, [1 2 1]⊗[1 2 1] across, ÷ 32h.
-pub const TSR_GRADIENT_SOBEL32: tsr_gradient_operator = 3;
-/// vtkImageSobel3D's weights: [−1 0 1] along, [0.586 1 0.586; 1 2 1; 0.586 1
-/// 0.586] across, × 0.060445/h: 1.00871 × the slope of a ramp.
-pub const TSR_GRADIENT_VTK_SOBEL: tsr_gradient_operator = 4;
-/// Derivative of the interpolating cubic B-spline at the vertices (prefiltered
-/// coefficients, mirror border whatever the option says).
-pub const TSR_GRADIENT_BSPLINE: tsr_gradient_operator = 5;
 
 /// Options for the filters. Fill with `tsr_filter_options_default()`.
 #[allow(non_camel_case_types)]
@@ -115,21 +77,6 @@ fn border_from_c(o: &tsr_filter_options, default: Border) -> Result<Border> {
     })
 }
 
-fn operator_from_c(op: tsr_gradient_operator) -> Result<GradientOperator> {
-    Ok(match op {
-        TSR_GRADIENT_CENTRAL_DIFFERENCE => GradientOperator::CentralDifference,
-        TSR_GRADIENT_SOBEL44 => GradientOperator::Sobel44,
-        TSR_GRADIENT_SOBEL32 => GradientOperator::Sobel32,
-        TSR_GRADIENT_VTK_SOBEL => GradientOperator::VtkSobel,
-        TSR_GRADIENT_BSPLINE => GradientOperator::BSpline,
-        o => {
-            return Err(Error::invalid(format!(
-                "unknown gradient operator {o} (expected TSR_GRADIENT_*)"
-            )))
-        }
-    })
-}
-
 /// Smooths `grid` with a sampled, normalised Gaussian e^{−d²/(2σ²)} of
 /// standard deviation `sigma` (3 doubles: x, y, z, in `options->sigma_units`),
 /// exactly as vtkImageGaussianSmooth does with the same σ (voxels) and radius
@@ -156,15 +103,7 @@ pub unsafe extern "C" fn tsr_grid_gaussian(
         let g = grid_ref(grid)?;
         let s = arg_slice(sigma, 3, "sigma")?;
         let o = options_from_c(options)?;
-        let units = match o.sigma_units {
-            TSR_SIGMA_VOXELS => SigmaUnits::Voxels,
-            TSR_SIGMA_WORLD => SigmaUnits::World,
-            u => {
-                return Err(Error::invalid(format!(
-                    "unknown sigma units {u} (expected TSR_SIGMA_*)"
-                )))
-            }
-        };
+        let units = sigma_units_from_c(o.sigma_units, "unknown sigma units")?;
         let go = GaussianOptions {
             units,
             radius_factor: o.radius_factor,
@@ -252,7 +191,7 @@ pub unsafe extern "C" fn tsr_grid_gradient(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let op = operator_from_c(op)?;
+        let op = operator_from_c(op, "unknown gradient operator")?;
         let o = options_from_c(options)?;
         let border = border_from_c(&o, Border::Clamp)?;
         let need = g
@@ -296,7 +235,7 @@ pub unsafe extern "C" fn tsr_grid_gradient_magnitude(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let op = operator_from_c(op)?;
+        let op = operator_from_c(op, "unknown gradient operator")?;
         let o = options_from_c(options)?;
         let border = border_from_c(&o, Border::Clamp)?;
         let out = arg_mut(out, "out")?;

@@ -1,6 +1,11 @@
 //! C functions for regular grids: creation, getters, point location and
 //! sampling, and the Marschner–Lobb signal.
 
+use crate::enums::{
+    reconstruction_from_c, scalar_type_from_c, tsr_outside, tsr_reconstruction, tsr_scalar_type,
+    TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT, TSR_OUTSIDE_REPORT, TSR_RECON_LINEAR, TSR_SCALAR_F32,
+    TSR_SCALAR_I16, TSR_SCALAR_U16, TSR_SCALAR_U8,
+};
 use crate::handle::Handle;
 use std::ffi::c_void;
 use std::sync::Arc;
@@ -10,7 +15,7 @@ use super::{
     guard, tsr_status, BatchArgs,
 };
 use tessera::grid::{
-    finite_point, Grid, MarschnerLobb, Outside, Reconstruction, SampleOptions, ScalarType, Scalars,
+    finite_point, Grid, MarschnerLobb, Outside, SampleOptions, ScalarType, Scalars,
 };
 use tessera::{Error, Result};
 
@@ -21,37 +26,6 @@ use tessera::{Error, Result};
 /// grid concurrently.
 #[allow(non_camel_case_types)]
 pub struct tsr_grid(pub(crate) Arc<Grid>);
-
-/// Scalar type of grid samples (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_scalar_type = u32;
-/// uint8_t samples.
-pub const TSR_SCALAR_U8: tsr_scalar_type = 1;
-/// uint16_t samples.
-pub const TSR_SCALAR_U16: tsr_scalar_type = 2;
-/// int16_t samples.
-pub const TSR_SCALAR_I16: tsr_scalar_type = 3;
-/// float samples.
-pub const TSR_SCALAR_F32: tsr_scalar_type = 4;
-
-/// Reconstruction used between samples (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_reconstruction = u32;
-/// The nearest sample (ties at α = ½ go to the higher index); gradient 0.
-pub const TSR_RECON_NEAREST: tsr_reconstruction = 1;
-/// Trilinear interpolation; the gradient is that of the trilinear interpolant.
-pub const TSR_RECON_LINEAR: tsr_reconstruction = 2;
-
-/// Behaviour at points outside the grid's closed domain (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_outside = u32;
-/// Clamp the point to the domain (border samples repeat outward); gradient
-/// components along clamped axes are 0.
-pub const TSR_OUTSIDE_CLAMP: tsr_outside = 1;
-/// Return `outside_value` with a zero gradient.
-pub const TSR_OUTSIDE_CONSTANT: tsr_outside = 2;
-/// Return NaN (value and gradient) and flag the point as outside.
-pub const TSR_OUTSIDE_REPORT: tsr_outside = 3;
 
 /// Options for sampling a grid. Fill with `tsr_sample_options_default()`.
 #[allow(non_camel_case_types)]
@@ -79,18 +53,6 @@ pub extern "C" fn tsr_sample_options_default() -> tsr_sample_options {
     }
 }
 
-pub(crate) fn scalar_type_from_c(t: tsr_scalar_type) -> Result<ScalarType> {
-    match t {
-        TSR_SCALAR_U8 => Ok(ScalarType::U8),
-        TSR_SCALAR_U16 => Ok(ScalarType::U16),
-        TSR_SCALAR_I16 => Ok(ScalarType::I16),
-        TSR_SCALAR_F32 => Ok(ScalarType::F32),
-        _ => Err(Error::invalid(format!(
-            "unknown scalar type {t} (expected TSR_SCALAR_*)"
-        ))),
-    }
-}
-
 fn scalar_type_to_c(t: ScalarType) -> tsr_scalar_type {
     match t {
         ScalarType::U8 => TSR_SCALAR_U8,
@@ -107,15 +69,7 @@ pub(crate) fn sample_options_from_c(p: *const tsr_sample_options) -> Result<Samp
         std::mem::size_of::<tsr_sample_options>(),
         "options",
     )?;
-    let reconstruction = match o.reconstruction {
-        TSR_RECON_NEAREST => Reconstruction::Nearest,
-        TSR_RECON_LINEAR => Reconstruction::Linear,
-        r => {
-            return Err(Error::invalid(format!(
-                "unknown reconstruction {r} (expected TSR_RECON_*)"
-            )))
-        }
-    };
+    let reconstruction = reconstruction_from_c(o.reconstruction, "unknown reconstruction")?;
     let outside = outside_from_c(o.outside, o.outside_value)?;
     Ok(SampleOptions {
         reconstruction,
@@ -175,7 +129,7 @@ pub unsafe extern "C" fn tsr_grid_create(
         let dims = [d[0], d[1], d[2]];
         let origin = arg_vec3(origin, "origin")?;
         let spacing = arg_vec3(spacing, "spacing")?;
-        let scalars = match scalar_type_from_c(r#type)? {
+        let scalars = match scalar_type_from_c(r#type, "unknown scalar type")? {
             ScalarType::U8 => Scalars::U8(arg_slice(data.cast::<u8>(), count, "data")?),
             ScalarType::U16 => Scalars::U16(arg_slice(data.cast::<u16>(), count, "data")?),
             ScalarType::I16 => Scalars::I16(arg_slice(data.cast::<i16>(), count, "data")?),

@@ -8,16 +8,13 @@ use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
-use super::attributes::{
-    add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
-    write_num_attributes,
-};
 use super::surface::{give_surface, tsr_surface};
 use super::tet::write_counted;
 use super::{
     arg_cells, arg_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
     guard, tsr_progress_fn, tsr_status, CProgress,
 };
+use crate::attributes::{attribute_functions, c_names, AttributeHandle};
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex_with_progress, HexTags, MlcsOptions};
 use tessera::{Error, Result};
@@ -42,6 +39,27 @@ impl tsr_hexmesh {
     fn new(mesh: HexMesh) -> Self {
         let names = c_names(mesh.attributes());
         tsr_hexmesh { mesh, names }
+    }
+}
+
+impl AttributeHandle for tsr_hexmesh {
+    fn attributes(&self) -> &[NamedArray] {
+        self.mesh.attributes()
+    }
+
+    fn names(&self) -> &[CString] {
+        &self.names
+    }
+
+    fn names_mut(&mut self) -> &mut Vec<CString> {
+        &mut self.names
+    }
+
+    fn append(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
+        self.mesh.add_attribute(NamedArray {
+            name: name.to_owned(),
+            values,
+        })
     }
 }
 
@@ -154,77 +172,22 @@ pub unsafe extern "C" fn tsr_hexmesh_hexes(
     })
 }
 
-/// Adds a per-vertex attribute by copying `count` finite doubles (`count`
-/// must equal the vertex count) under `name` (UTF-8, NUL-terminated, not
-/// empty, not yet used); `*index` (may be NULL) receives its index.
-/// Subdivision interpolates it with the weights of the positions.
-/// Attribute arrays already borrowed stay valid.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, name, values with a nonzero
-/// count), `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a non-finite value,
-/// a name empty, used or not UTF-8). The mesh is unchanged on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_add_attribute(
-    mesh: *mut tsr_hexmesh,
-    name: *const c_char,
-    values: *const f64,
-    count: usize,
-    index: *mut u32,
-) -> tsr_status {
-    guard(|| {
-        let m = tsr_hexmesh::borrow_mut(mesh, "mesh")?;
-        add_attribute(&mut m.names, name, values, count, index, |name, values| {
-            m.mesh.add_attribute(NamedArray {
-                name: name.to_owned(),
-                values,
-            })
-        })
-    })
-}
-
-/// Writes the number of per-vertex attributes to `*count`.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_num_attributes(
-    mesh: *const tsr_hexmesh,
-    count: *mut u32,
-) -> tsr_status {
-    guard(|| write_num_attributes(hex_ref(mesh)?.attributes(), count))
-}
-
-/// Borrows attribute `index` (in the order added or read): its
-/// NUL-terminated name (`name`, may be NULL) and its n_vertices values
-/// (`values`, may be NULL), owned by the mesh and valid until it is freed.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
-/// (index out of range).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_attribute(
-    mesh: *const tsr_hexmesh,
-    index: u32,
-    name: *mut *const c_char,
-    values: *mut *const f64,
-) -> tsr_status {
-    guard(|| {
-        let m = tsr_hexmesh::borrow(mesh, "mesh")?;
-        let a = attribute_at(m.mesh.attributes(), index)?;
-        lend_attribute(&m.names[index as usize], &a.values, name, values)
-    })
-}
-
-/// Finds the attribute called `name` and writes its index.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
-/// attribute; the message lists the names there are).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_attribute_index(
-    mesh: *const tsr_hexmesh,
-    name: *const c_char,
-    index: *mut u32,
-) -> tsr_status {
-    guard(|| write_attribute_index(hex_ref(mesh)?.attributes(), name, index))
-}
+attribute_functions!(
+    tsr_hexmesh,
+    /// Adds a per-vertex attribute by copying `count` finite doubles (`count`
+    /// must equal the vertex count) under `name` (UTF-8, NUL-terminated, not
+    /// empty, not yet used); `*index` (may be NULL) receives its index.
+    /// Subdivision interpolates it with the weights of the positions.
+    /// Attribute arrays already borrowed stay valid.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, name, values with a nonzero
+    /// count), `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a non-finite value,
+    /// a name empty, used or not UTF-8). The mesh is unchanged on error.
+    tsr_hexmesh_add_attribute,
+    tsr_hexmesh_num_attributes,
+    tsr_hexmesh_attribute,
+    tsr_hexmesh_attribute_index,
+);
 
 /// Writes the smallest corner Jacobian over all hexes to `*out`: the triple
 /// product of the three edges leaving a corner along the parametric +x, +y,

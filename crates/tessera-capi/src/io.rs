@@ -1,33 +1,17 @@
 //! C functions to load and save grids (NRRD, raw, VTK legacy) and write PNG images.
 
+use crate::enums::{
+    encoding_from_c, endian_from_c, scalar_type_from_c, tsr_endian, tsr_nrrd_encoding,
+    tsr_scalar_type, TSR_ENDIAN_LITTLE, TSR_NRRD_RAW, TSR_SCALAR_F32,
+};
 use std::ffi::c_char;
 
-use super::grid::{
-    give_grid, grid_ref, scalar_type_from_c, tsr_grid, tsr_scalar_type, TSR_SCALAR_F32,
-};
+use super::grid::{give_grid, grid_ref, tsr_grid};
 use super::{arg_mut, arg_options, arg_path, arg_slice, guard, tsr_status};
-use tessera::io::nrrd::{NrrdEncoding, NrrdWriteOptions};
+use tessera::io::nrrd::NrrdWriteOptions;
 use tessera::io::raw::RawLayout;
-use tessera::io::{self, Endian};
-use tessera::{Error, Result};
-
-/// Byte order of multi-byte samples in a file (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_endian = u32;
-/// Least significant byte first (x86, ARM).
-pub const TSR_ENDIAN_LITTLE: tsr_endian = 1;
-/// Most significant byte first.
-pub const TSR_ENDIAN_BIG: tsr_endian = 2;
-
-/// NRRD data encoding (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_nrrd_encoding = u32;
-/// Uncompressed binary samples.
-pub const TSR_NRRD_RAW: tsr_nrrd_encoding = 1;
-/// gzip-compressed binary samples.
-pub const TSR_NRRD_GZIP: tsr_nrrd_encoding = 2;
-/// Whitespace-separated decimal text.
-pub const TSR_NRRD_ASCII: tsr_nrrd_encoding = 3;
+use tessera::io::{self};
+use tessera::Error;
 
 /// Options for `tsr_grid_save_nrrd`. Fill with `tsr_nrrd_write_options_default()`.
 #[allow(non_camel_case_types)]
@@ -89,16 +73,6 @@ pub extern "C" fn tsr_raw_layout_default() -> tsr_raw_layout {
     }
 }
 
-fn endian_from_c(e: tsr_endian) -> Result<Endian> {
-    match e {
-        TSR_ENDIAN_LITTLE => Ok(Endian::Little),
-        TSR_ENDIAN_BIG => Ok(Endian::Big),
-        _ => Err(Error::invalid(format!(
-            "unknown endianness {e} (expected TSR_ENDIAN_*)"
-        ))),
-    }
-}
-
 /// Loads a grid from `path` (UTF-8): NRRD (.nrrd attached, .nhdr detached;
 /// raw, gzip or ascii encoding) or VTK legacy STRUCTURED_POINTS (.vtk, ASCII
 /// or BINARY), chosen by extension, else by the file's magic bytes.
@@ -143,8 +117,8 @@ pub unsafe extern "C" fn tsr_grid_load_raw(
             dims: l.dims,
             origin: l.origin,
             spacing: l.spacing,
-            scalar_type: scalar_type_from_c(l.scalar_type)?,
-            endian: endian_from_c(l.endian)?,
+            scalar_type: scalar_type_from_c(l.scalar_type, "unknown scalar type")?,
+            endian: endian_from_c(l.endian, "unknown endianness")?,
             header_bytes: l.header_bytes,
         };
         let grid = io::raw::read(path, &layout).map_err(|mut e| {
@@ -177,16 +151,7 @@ pub unsafe extern "C" fn tsr_grid_save_nrrd(
             std::mem::size_of::<tsr_nrrd_write_options>(),
             "options",
         )?;
-        let encoding = match o.encoding {
-            TSR_NRRD_RAW => NrrdEncoding::Raw,
-            TSR_NRRD_GZIP => NrrdEncoding::Gzip,
-            TSR_NRRD_ASCII => NrrdEncoding::Ascii,
-            e => {
-                return Err(Error::invalid(format!(
-                    "unknown NRRD encoding {e} (expected TSR_NRRD_*)"
-                )))
-            }
-        };
+        let encoding = encoding_from_c(o.encoding, "unknown NRRD encoding")?;
         let options = NrrdWriteOptions {
             encoding,
             detached: o.detached != 0,
@@ -224,7 +189,7 @@ pub unsafe extern "C" fn tsr_grid_save_raw(
     guard(|| {
         let g = grid_ref(grid)?;
         let path = arg_path(path, "path")?;
-        io::raw::write(g, path, endian_from_c(endian)?)
+        io::raw::write(g, path, endian_from_c(endian, "unknown endianness")?)
     })
 }
 

@@ -2,6 +2,7 @@
 //! volumes (which may hold NaN for missing samples), marching tetrahedra on
 //! tet meshes.
 
+use crate::enums::{ambiguous_faces_from_c, TSR_AMBIGUOUS_DECIDER};
 use std::ffi::c_char;
 
 use super::attributes::arg_name;
@@ -35,18 +36,6 @@ pub struct tsr_isosurface_options {
     pub ambiguous_faces: u32,
 }
 
-/// `tsr_isosurface_options.ambiguous_faces`: the asymptotic decider.
-pub const TSR_AMBIGUOUS_DECIDER: u32 = 0;
-/// `tsr_isosurface_options.ambiguous_faces`: always join the above corners.
-pub const TSR_AMBIGUOUS_JOIN_ABOVE: u32 = 1;
-/// `tsr_isosurface_options.ambiguous_faces`: always separate them (the
-/// connectivity of VTK's case table).
-pub const TSR_AMBIGUOUS_SEPARATE_ABOVE: u32 = 2;
-/// `tsr_isosurface_options.ambiguous_faces`: VTK's surface, triangle for
-/// triangle (its case table, as measured on VTK 9.1; a sample equal to iso
-/// is inside).
-pub const TSR_AMBIGUOUS_VTK: u32 = 3;
-
 /// The default isosurface options: with normals.
 #[no_mangle]
 pub extern "C" fn tsr_isosurface_options_default() -> tsr_isosurface_options {
@@ -59,17 +48,7 @@ pub extern "C" fn tsr_isosurface_options_default() -> tsr_isosurface_options {
 
 fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFaces)> {
     let o = arg_options(p, tsr_isosurface_options_default(), 8, "options")?;
-    let faces = match o.ambiguous_faces {
-        TSR_AMBIGUOUS_DECIDER => AmbiguousFaces::Decider,
-        TSR_AMBIGUOUS_JOIN_ABOVE => AmbiguousFaces::JoinAbove,
-        TSR_AMBIGUOUS_SEPARATE_ABOVE => AmbiguousFaces::SeparateAbove,
-        TSR_AMBIGUOUS_VTK => AmbiguousFaces::Vtk,
-        v => {
-            return Err(tessera::Error::invalid(format!(
-                "options.ambiguous_faces is {v}, expected 0, 1, 2 or 3"
-            )))
-        }
-    };
+    let faces = ambiguous_faces_from_c(o.ambiguous_faces, "options.ambiguous_faces is")?;
     Ok((o.normals != 0, faces))
 }
 

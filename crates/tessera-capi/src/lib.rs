@@ -13,6 +13,7 @@ mod attributes;
 pub mod bilateral;
 pub mod contour;
 pub mod curvilinear;
+pub mod enums;
 pub mod filter;
 pub mod grid;
 mod handle;

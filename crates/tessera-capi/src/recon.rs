@@ -1,33 +1,22 @@
 //! C functions for reconstruction kernels: samplers with value, gradient and
 //! Hessian, B-spline coefficients, resampling, and kernel weights.
 
-use super::grid::{
-    give_grid, grid_arc, grid_ref, outside_from_c, tsr_grid, tsr_outside, TSR_OUTSIDE_CLAMP,
-};
+use super::grid::{give_grid, grid_arc, grid_ref, outside_from_c, tsr_grid};
 use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
     arg_vec3, guard, tsr_progress_fn, tsr_status, BatchArgs, CProgress,
 };
+use crate::enums::{
+    evaluation_from_c, preset_from_c, tsr_evaluation, tsr_kernel_type, tsr_outside, tsr_preset,
+    TSR_EVAL_DIRECT, TSR_KERNEL_BC, TSR_KERNEL_INTERPOLATING_BSPLINE, TSR_KERNEL_KEYS,
+    TSR_KERNEL_LINEAR, TSR_KERNEL_NEAREST, TSR_OUTSIDE_CLAMP,
+};
 use crate::handle::Handle;
 use tessera::grid::{check_geometry, finite_point, Outside};
 use tessera::recon::{
-    prefilter, resample_with_progress, Evaluation, Geometry, Kernel, Sampler, SamplerOptions,
+    prefilter, resample_with_progress, Geometry, Kernel, Sampler, SamplerOptions,
 };
 use tessera::{Error, Result};
-
-/// Kernel family (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_kernel_type = u32;
-/// Nearest sample (ties go up); derivatives 0.
-pub const TSR_KERNEL_NEAREST: tsr_kernel_type = 1;
-/// Linear (tent); trilinear in 3D.
-pub const TSR_KERNEL_LINEAR: tsr_kernel_type = 2;
-/// Keys' interpolating cubic h(x; v), parameter `v` (−0.5: Catmull-Rom).
-pub const TSR_KERNEL_KEYS: tsr_kernel_type = 3;
-/// Mitchell–Netravali BC-spline, parameters `b`, `c`.
-pub const TSR_KERNEL_BC: tsr_kernel_type = 4;
-/// Cubic B-spline on prefiltered coefficients: interpolates the samples; C².
-pub const TSR_KERNEL_INTERPOLATING_BSPLINE: tsr_kernel_type = 5;
 
 /// A reconstruction kernel. Fill with `tsr_kernel_default()` or
 /// `tsr_kernel_preset()`.
@@ -46,36 +35,6 @@ pub struct tsr_kernel {
     /// BC-spline C (`TSR_KERNEL_BC`); finite.
     pub c: f64,
 }
-
-/// Named kernels for `tsr_kernel_preset` (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_preset = u32;
-/// Keys v = −0.5, i.e. BC (0, 0.5): what VTK's cubic interpolation uses.
-pub const TSR_PRESET_CATMULL_ROM: tsr_preset = 1;
-/// The approximating cubic B-spline, BC (1, 0).
-pub const TSR_PRESET_B_SPLINE: tsr_preset = 2;
-/// The notch filter, BC (1.5, −0.25).
-pub const TSR_PRESET_NOTCH: tsr_preset = 3;
-/// Mitchell–Netravali's BC (1/3, 1/3).
-pub const TSR_PRESET_MITCHELL: tsr_preset = 4;
-/// The interpolating cubic B-spline.
-pub const TSR_PRESET_INTERPOLATING_BSPLINE: tsr_preset = 5;
-/// Trilinear.
-pub const TSR_PRESET_LINEAR: tsr_preset = 6;
-/// Nearest.
-pub const TSR_PRESET_NEAREST: tsr_preset = 7;
-
-/// How cubic sums are evaluated (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_evaluation = u32;
-/// The direct sum over all 4ⁿ taps.
-pub const TSR_EVAL_DIRECT: tsr_evaluation = 1;
-/// Weighted linear fetches (Sigg & Hadwiger; Ruijters et al.): 2 per axis
-/// where both weight pairs keep one sign, else 3 or 4; always exact.
-pub const TSR_EVAL_LINEAR_FETCH: tsr_evaluation = 2;
-/// Always 2 fetches per axis with offsets clamped to [0, 1], as texture
-/// hardware does: exact for B-spline and notch, wrong for Catmull-Rom/Mitchell.
-pub const TSR_EVAL_TWO_FETCHES_PER_AXIS: tsr_evaluation = 3;
 
 /// Options for sampler queries. Fill with `tsr_sampler_options_default()`.
 #[allow(non_camel_case_types)]
@@ -139,20 +98,7 @@ pub extern "C" fn tsr_sampler_options_default() -> tsr_sampler_options {
 pub unsafe extern "C" fn tsr_kernel_preset(preset: tsr_preset, out: *mut tsr_kernel) -> tsr_status {
     guard(|| {
         let out = arg_mut(out, "out")?;
-        let k = match preset {
-            TSR_PRESET_CATMULL_ROM => Kernel::CATMULL_ROM,
-            TSR_PRESET_B_SPLINE => Kernel::B_SPLINE,
-            TSR_PRESET_NOTCH => Kernel::NOTCH,
-            TSR_PRESET_MITCHELL => Kernel::MITCHELL,
-            TSR_PRESET_INTERPOLATING_BSPLINE => Kernel::InterpolatingBSpline,
-            TSR_PRESET_LINEAR => Kernel::Linear,
-            TSR_PRESET_NEAREST => Kernel::Nearest,
-            p => {
-                return Err(Error::invalid(format!(
-                    "unknown kernel preset {p} (expected TSR_PRESET_*)"
-                )))
-            }
-        };
+        let k = preset_from_c(preset, "unknown kernel preset")?;
         *out = kernel_to_c(k);
         Ok(())
     })
@@ -210,16 +156,7 @@ fn sampler_options_from_c(p: *const tsr_sampler_options) -> Result<SamplerOption
 /// The sampling options of a checked options struct.
 fn sampler_options(o: &tsr_sampler_options) -> Result<SamplerOptions> {
     let outside = outside_from_c(o.outside, o.outside_value)?;
-    let evaluation = match o.evaluation {
-        TSR_EVAL_DIRECT => Evaluation::Direct,
-        TSR_EVAL_LINEAR_FETCH => Evaluation::LinearFetch,
-        TSR_EVAL_TWO_FETCHES_PER_AXIS => Evaluation::TwoFetchesPerAxis,
-        e => {
-            return Err(Error::invalid(format!(
-                "unknown evaluation {e} (expected TSR_EVAL_*)"
-            )))
-        }
-    };
+    let evaluation = evaluation_from_c(o.evaluation, "unknown evaluation")?;
     Ok(SamplerOptions {
         outside,
         evaluation,

@@ -3,6 +3,12 @@
 //! volumes (DVR, MIP, isosurfaces), meshes, volumes in front of meshes and
 //! slice planes, read back as RGBA floats or 8-bit RGBA.
 
+use crate::enums::{
+    backend_from_c, filter_from_c, gradients_from_c, tsr_projection, tsr_render_backend,
+    tsr_render_filter, tsr_render_gradients, tsr_render_mode, TSR_PROJECTION_ORTHOGRAPHIC,
+    TSR_PROJECTION_PERSPECTIVE, TSR_RENDER_BACKEND_AUTO, TSR_RENDER_FILTER_LINEAR,
+    TSR_RENDER_GRADIENTS_ON_THE_FLY, TSR_RENDER_MODE_DVR, TSR_RENDER_MODE_ISO, TSR_RENDER_MODE_MIP,
+};
 use crate::handle::Handle;
 use std::ffi::{c_char, CString};
 
@@ -11,24 +17,10 @@ use super::surface::{surface_ref, tsr_surface};
 use super::{arg_mut, arg_options, arg_ref, arg_slice, arg_slice_mut};
 use super::{arg_vec3, guard, guard_value, tsr_status};
 use tessera::grid::Grid;
-use tessera::render::backend::{fit_camera, Backend, Preference, Renderer};
+use tessera::render::backend::{fit_camera, Backend, Renderer};
 use tessera::render::cpu::MeshRender;
-use tessera::render::{
-    Camera, Filter, Gradients, Image, Mode, Phong, Projection, TransferFunction, VolumeRender,
-};
+use tessera::render::{Camera, Image, Mode, Phong, Projection, TransferFunction, VolumeRender};
 use tessera::{Error, Result};
-
-/// Which backend `tsr_renderer_create` picks (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_render_backend = u32;
-/// The GPU backend when it is available and a device exists; otherwise the
-/// CPU reference renderer, with a notice (`tsr_renderer_notice`).
-pub const TSR_RENDER_BACKEND_AUTO: tsr_render_backend = 1;
-/// The GPU backend, or `TSR_ERROR_NO_DEVICE` when none is available.
-pub const TSR_RENDER_BACKEND_GPU: tsr_render_backend = 2;
-/// The CPU reference renderer (exact, deterministic, parallel on Tessera's
-/// pool).
-pub const TSR_RENDER_BACKEND_CPU: tsr_render_backend = 3;
 
 /// Options for `tsr_renderer_create`. Fill with
 /// `tsr_render_device_options_default()`.
@@ -95,16 +87,7 @@ pub unsafe extern "C" fn tsr_renderer_create(
             std::mem::size_of::<tsr_render_device_options>(),
             "options",
         )?;
-        let preference = match o.backend {
-            TSR_RENDER_BACKEND_AUTO => Preference::Auto,
-            TSR_RENDER_BACKEND_GPU => Preference::Gpu,
-            TSR_RENDER_BACKEND_CPU => Preference::Cpu,
-            b => {
-                return Err(Error::invalid(format!(
-                    "unknown backend {b} (expected TSR_RENDER_BACKEND_*)"
-                )))
-            }
-        };
+        let preference = backend_from_c(o.backend, "unknown backend")?;
         let out = arg_mut(out, "out")?;
         let renderer = Renderer::new(preference)?;
         let text = |s: &str| CString::new(s.replace('\0', " ")).unwrap_or_default();
@@ -168,14 +151,6 @@ pub unsafe extern "C" fn tsr_renderer_notice(renderer: *const tsr_renderer) -> *
         arg_ref(renderer, "renderer").map_or(c"".as_ptr(), |r| r.notice.as_ptr())
     })
 }
-
-/// How a camera projects (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_projection = u32;
-/// A pinhole at the eye with vertical field of view `fov_y_degrees`.
-pub const TSR_PROJECTION_PERSPECTIVE: tsr_projection = 1;
-/// Parallel rays; the image spans `ortho_height` world units vertically.
-pub const TSR_PROJECTION_ORTHOGRAPHIC: tsr_projection = 2;
 
 /// A camera looking from `eye` at `target` (world units), `up` giving the
 /// image's vertical direction (not parallel to the view; it need not be
@@ -267,35 +242,6 @@ pub unsafe extern "C" fn tsr_camera_fit_box(
         Ok(())
     })
 }
-
-/// What a volume ray computes (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_render_mode = u32;
-/// Direct volume rendering: front-to-back compositing of the transfer
-/// function's colours.
-pub const TSR_RENDER_MODE_DVR: tsr_render_mode = 1;
-/// Maximum-intensity projection: the transfer function at the largest sample.
-pub const TSR_RENDER_MODE_MIP: tsr_render_mode = 2;
-/// The first crossing of `isovalue`, refined by bisection, shaded, opaque.
-pub const TSR_RENDER_MODE_ISO: tsr_render_mode = 3;
-
-/// The volume's reconstruction filter (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_render_filter = u32;
-/// Trilinear.
-pub const TSR_RENDER_FILTER_LINEAR: tsr_render_filter = 1;
-/// Interpolating cubic B-spline (on prefiltered coefficients).
-pub const TSR_RENDER_FILTER_CUBIC_BSPLINE: tsr_render_filter = 2;
-/// Catmull–Rom (Keys, a = −½).
-pub const TSR_RENDER_FILTER_CATMULL_ROM: tsr_render_filter = 3;
-
-/// Where shading gradients come from (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_render_gradients = u32;
-/// The reconstruction filter's derivative at each sample.
-pub const TSR_RENDER_GRADIENTS_ON_THE_FLY: tsr_render_gradients = 1;
-/// Central differences on the grid, reconstructed with the filter.
-pub const TSR_RENDER_GRADIENTS_PRECOMPUTED: tsr_render_gradients = 2;
 
 /// Options of a volume render. Fill with
 /// `tsr_volume_render_options_default()`. Every float must be finite;
@@ -489,25 +435,8 @@ fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<Vol
             )))
         }
     };
-    let filter = match o.filter {
-        TSR_RENDER_FILTER_LINEAR => Filter::Linear,
-        TSR_RENDER_FILTER_CUBIC_BSPLINE => Filter::CubicBSpline,
-        TSR_RENDER_FILTER_CATMULL_ROM => Filter::CatmullRom,
-        f => {
-            return Err(Error::invalid(format!(
-                "options.filter is {f} (expected TSR_RENDER_FILTER_*)"
-            )))
-        }
-    };
-    let gradients = match o.gradients {
-        TSR_RENDER_GRADIENTS_ON_THE_FLY => Gradients::OnTheFly,
-        TSR_RENDER_GRADIENTS_PRECOMPUTED => Gradients::Precomputed,
-        g => {
-            return Err(Error::invalid(format!(
-                "options.gradients is {g} (expected TSR_RENDER_GRADIENTS_*)"
-            )))
-        }
-    };
+    let filter = filter_from_c(o.filter, "options.filter is")?;
+    let gradients = gradients_from_c(o.gradients, "options.gradients is")?;
     let mut params = VolumeRender::new(camera_from_c(&o.camera)?, grid)?;
     if o.tf_rgba.is_null() {
         if o.tf_count != 0 {
@@ -805,6 +734,7 @@ pub unsafe extern "C" fn tsr_render_slice(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::enums::{TSR_RENDER_BACKEND_CPU, TSR_RENDER_BACKEND_GPU};
     use crate::grid::{tsr_grid_create_marschner_lobb, tsr_grid_free};
     use crate::surface::{tsr_surface_create_triangles, tsr_surface_free};
     use crate::tsr_last_error_message;

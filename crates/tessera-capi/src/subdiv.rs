@@ -6,10 +6,12 @@ use super::{
     arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_progress_fn,
     tsr_status, CProgress,
 };
-use crate::handle::Handle;
-use tessera::subdiv::{
-    Boundary, CatmarkOptions, Creasing, LoopOptions, LoopWeights, Refiner, Tags, TriangleRule,
+use crate::enums::{
+    boundary_from_c, creasing_from_c, loop_weights_from_c, triangles_from_c,
+    TSR_BOUNDARY_EDGE_ONLY, TSR_CREASING_UNIFORM, TSR_LOOP_WEIGHTS_LOOP, TSR_TRIANGLES_CATMARK,
 };
+use crate::handle::Handle;
+use tessera::subdiv::{CatmarkOptions, LoopOptions, Refiner, Tags};
 use tessera::{Error, Result};
 
 /// Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
@@ -42,30 +44,6 @@ pub struct tsr_subdiv_options {
     /// Passed to `progress`.
     pub progress_user: *mut std::ffi::c_void,
 }
-
-/// `tsr_subdiv_options.boundary`: boundary edges sharp, valence-2 corners
-/// smooth along the boundary.
-pub const TSR_BOUNDARY_EDGE_ONLY: u32 = 0;
-/// `tsr_subdiv_options.boundary`: valence-2 corners sharp as well.
-pub const TSR_BOUNDARY_EDGE_AND_CORNER: u32 = 1;
-/// `tsr_subdiv_options.boundary`: no boundary surface; the faces at
-/// vertices on boundary edges not tagged infinitely sharp are holes.
-pub const TSR_BOUNDARY_NONE: u32 = 2;
-/// `tsr_subdiv_options.triangles`: the plain Catmark rules.
-pub const TSR_TRIANGLES_CATMARK: u32 = 0;
-/// `tsr_subdiv_options.triangles`: smoother edge weights next to triangles.
-pub const TSR_TRIANGLES_SMOOTH: u32 = 1;
-
-/// `tsr_subdiv_options.creasing`: semi-sharp creases lose one per level.
-pub const TSR_CREASING_UNIFORM: u32 = 0;
-/// `tsr_subdiv_options.creasing`: Chaikin's rule, sharpness averaged along
-/// crease chains.
-pub const TSR_CREASING_CHAIKIN: u32 = 1;
-
-/// `tsr_subdiv_options.loop_weights`: β(n) = (5/8 − (3/8 + ¼ cos 2π/n)²)/n.
-pub const TSR_LOOP_WEIGHTS_LOOP: u32 = 0;
-/// `tsr_subdiv_options.loop_weights`: Warren's β(n) = 3/(8n) (3/16 at n = 3).
-pub const TSR_LOOP_WEIGHTS_WARREN: u32 = 1;
 
 /// Crease and corner sharpness at or above which an edge or vertex is
 /// infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
@@ -145,34 +123,9 @@ fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
 
 /// The Catmull–Clark options of a checked options struct.
 fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
-    let boundary = match o.boundary {
-        TSR_BOUNDARY_EDGE_ONLY => Boundary::EdgeOnly,
-        TSR_BOUNDARY_EDGE_AND_CORNER => Boundary::EdgeAndCorner,
-        TSR_BOUNDARY_NONE => Boundary::None,
-        v => {
-            return Err(Error::invalid(format!(
-                "options.boundary is {v}, expected 0, 1 or 2"
-            )))
-        }
-    };
-    let triangles = match o.triangles {
-        TSR_TRIANGLES_CATMARK => TriangleRule::Catmark,
-        TSR_TRIANGLES_SMOOTH => TriangleRule::Smooth,
-        v => {
-            return Err(Error::invalid(format!(
-                "options.triangles is {v}, expected 0 or 1"
-            )))
-        }
-    };
-    let creasing = match o.creasing {
-        TSR_CREASING_UNIFORM => Creasing::Uniform,
-        TSR_CREASING_CHAIKIN => Creasing::Chaikin,
-        v => {
-            return Err(Error::invalid(format!(
-                "options.creasing is {v}, expected 0 or 1"
-            )))
-        }
-    };
+    let boundary = boundary_from_c(o.boundary, "options.boundary is")?;
+    let triangles = triangles_from_c(o.triangles, "options.triangles is")?;
+    let creasing = creasing_from_c(o.creasing, "options.creasing is")?;
     Ok(CatmarkOptions {
         boundary,
         triangles,
@@ -191,15 +144,7 @@ fn loop_options(mut o: tsr_subdiv_options) -> Result<LoopOptions> {
     let CatmarkOptions {
         boundary, creasing, ..
     } = catmark_options(&o)?;
-    let weights = match o.loop_weights {
-        TSR_LOOP_WEIGHTS_LOOP => LoopWeights::Loop,
-        TSR_LOOP_WEIGHTS_WARREN => LoopWeights::Warren,
-        v => {
-            return Err(Error::invalid(format!(
-                "options.loop_weights is {v}, expected 0 or 1"
-            )))
-        }
-    };
+    let weights = loop_weights_from_c(o.loop_weights, "options.loop_weights is")?;
     Ok(LoopOptions {
         boundary,
         creasing,

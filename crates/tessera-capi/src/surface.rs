@@ -7,11 +7,8 @@ use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
-use super::attributes::{
-    add_attribute, attribute_at, c_names, lend_attribute, write_attribute_index,
-    write_num_attributes,
-};
 use super::{arg_mut, arg_path, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use crate::attributes::{attribute_functions, c_names, AttributeHandle};
 use tessera::surface::SurfaceMesh;
 use tessera::{Error, Result};
 
@@ -36,6 +33,27 @@ impl tsr_surface {
     pub(crate) fn new(mesh: SurfaceMesh) -> Self {
         let names = c_names(mesh.attributes());
         tsr_surface { mesh, names }
+    }
+}
+
+impl AttributeHandle for tsr_surface {
+    fn attributes(&self) -> &[NamedArray] {
+        self.mesh.attributes()
+    }
+
+    fn names(&self) -> &[CString] {
+        &self.names
+    }
+
+    fn names_mut(&mut self) -> &mut Vec<CString> {
+        &mut self.names
+    }
+
+    fn append(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
+        self.mesh.add_attribute(NamedArray {
+            name: name.to_owned(),
+            values,
+        })
     }
 }
 
@@ -281,77 +299,22 @@ pub unsafe extern "C" fn tsr_surface_set_normals(
     })
 }
 
-/// Adds a per-vertex attribute by copying `count` doubles (`count` must
-/// equal the vertex count; any values, NaN included, though VTK files carry
-/// finite ones only) under `name` (UTF-8, NUL-terminated, not yet used by
-/// the mesh); `*index` (may be NULL) receives its index. Attribute arrays
-/// already borrowed stay valid.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, name, values with a nonzero
-/// count), `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a name already used or
-/// not UTF-8). The mesh is unchanged on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_add_attribute(
-    mesh: *mut tsr_surface,
-    name: *const c_char,
-    values: *const f64,
-    count: usize,
-    index: *mut u32,
-) -> tsr_status {
-    guard(|| {
-        let m = tsr_surface::borrow_mut(mesh, "mesh")?;
-        add_attribute(&mut m.names, name, values, count, index, |name, values| {
-            m.mesh.add_attribute(NamedArray {
-                name: name.to_owned(),
-                values,
-            })
-        })
-    })
-}
-
-/// Writes the number of per-vertex attributes to `*count`.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_num_attributes(
-    mesh: *const tsr_surface,
-    count: *mut u32,
-) -> tsr_status {
-    guard(|| write_num_attributes(surface_ref(mesh)?.attributes(), count))
-}
-
-/// Borrows attribute `index` (in the order attributes were added or read):
-/// its NUL-terminated name (`name`, may be NULL) and its n_vertices values
-/// (`values`, may be NULL), owned by the mesh and valid until it is freed.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
-/// (index out of range).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_attribute(
-    mesh: *const tsr_surface,
-    index: u32,
-    name: *mut *const c_char,
-    values: *mut *const f64,
-) -> tsr_status {
-    guard(|| {
-        let m = tsr_surface::borrow(mesh, "mesh")?;
-        let a = attribute_at(m.mesh.attributes(), index)?;
-        lend_attribute(&m.names[index as usize], &a.values, name, values)
-    })
-}
-
-/// Finds the attribute called `name` and writes its index.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
-/// attribute; the message lists the names there are).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_attribute_index(
-    mesh: *const tsr_surface,
-    name: *const c_char,
-    index: *mut u32,
-) -> tsr_status {
-    guard(|| write_attribute_index(surface_ref(mesh)?.attributes(), name, index))
-}
+attribute_functions!(
+    tsr_surface,
+    /// Adds a per-vertex attribute by copying `count` doubles (`count` must
+    /// equal the vertex count; any values, NaN included, though VTK files carry
+    /// finite ones only) under `name` (UTF-8, NUL-terminated, not yet used by
+    /// the mesh); `*index` (may be NULL) receives its index. Attribute arrays
+    /// already borrowed stay valid.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh, name, values with a nonzero
+    /// count), `TSR_ERROR_INVALID_ARGUMENT` (wrong count, a name already used or
+    /// not UTF-8). The mesh is unchanged on error.
+    tsr_surface_add_attribute,
+    tsr_surface_num_attributes,
+    tsr_surface_attribute,
+    tsr_surface_attribute_index,
+);
 
 /// Computes the mesh's topology (edge table: O(n log n) in the number of
 /// face corners) into `*out`.

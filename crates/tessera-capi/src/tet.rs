@@ -2,25 +2,25 @@
 //! boundary, point location, interpolation and gradients.
 
 use crate::args::write_optional;
+use crate::enums::{cell_split_from_c, tsr_cell_split};
 use crate::handle::Handle;
 use std::ffi::{c_char, CString};
 use tessera::memory::try_copy;
 
 use rayon::prelude::*;
 
-use super::attributes::{
-    add_attribute, c_names, lend_attribute, write_attribute_index, write_num_attributes,
-};
 use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
     arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points,
     arg_slice_mut, guard, tsr_status,
 };
+use crate::attributes::{attribute_functions, c_names, AttributeHandle};
+use tessera::attributes::NamedArray;
 use tessera::grid::check_batch_finite;
 use tessera::tet::{
     qualities, quality_stats, tetrahedralize_curvilinear, tetrahedralize_grid, BuildOptions,
-    CellSplit, TetData, TetMesh, TetQuality,
+    TetData, TetMesh, TetQuality,
 };
 use tessera::{Error, Result};
 
@@ -51,6 +51,24 @@ impl tsr_tetmesh {
             names,
             duplicates: Vec::new(),
         }
+    }
+}
+
+impl AttributeHandle for tsr_tetmesh {
+    fn attributes(&self) -> &[NamedArray] {
+        self.mesh.attributes()
+    }
+
+    fn names(&self) -> &[CString] {
+        &self.names
+    }
+
+    fn names_mut(&mut self) -> &mut Vec<CString> {
+        &mut self.names
+    }
+
+    fn append(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
+        self.mesh.add_attribute(name, values).map(drop)
     }
 }
 
@@ -189,72 +207,20 @@ pub unsafe extern "C" fn tsr_tetmesh_arrays(
     })
 }
 
-/// Adds a per-vertex attribute by copying `count` finite doubles (`count`
-/// must equal the vertex count) under `name` (UTF-8, NUL-terminated);
-/// `*index` (may be NULL) receives its index. Attribute arrays already
-/// borrowed stay valid.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (wrong
-/// count, a non-finite value, a name that is not UTF-8).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_add_attribute(
-    mesh: *mut tsr_tetmesh,
-    name: *const c_char,
-    values: *const f64,
-    count: usize,
-    index: *mut u32,
-) -> tsr_status {
-    guard(|| {
-        let m = tsr_tetmesh::borrow_mut(mesh, "mesh")?;
-        add_attribute(&mut m.names, name, values, count, index, |name, values| {
-            m.mesh.add_attribute(name, values).map(drop)
-        })
-    })
-}
-
-/// Writes the number of per-vertex attributes to `*count`.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_num_attributes(
-    mesh: *const tsr_tetmesh,
-    count: *mut u32,
-) -> tsr_status {
-    guard(|| write_num_attributes(mesh_ref(mesh)?.attributes(), count))
-}
-
-/// Borrows attribute `index`: its NUL-terminated name (`name`, may be NULL)
-/// and its n_points values (`values`, may be NULL), owned by the mesh and
-/// valid until it is freed.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh), `TSR_ERROR_INVALID_ARGUMENT`
-/// (index out of range).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_attribute(
-    mesh: *const tsr_tetmesh,
-    index: u32,
-    name: *mut *const c_char,
-    values: *mut *const f64,
-) -> tsr_status {
-    guard(|| {
-        let m = tsr_tetmesh::borrow(mesh, "mesh")?;
-        let v = m.mesh.attribute(index as usize)?;
-        lend_attribute(&m.names[index as usize], v, name, values)
-    })
-}
-
-/// Finds the first attribute called `name` and writes its index.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (no such
-/// attribute; the message lists the names there are).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_attribute_index(
-    mesh: *const tsr_tetmesh,
-    name: *const c_char,
-    index: *mut u32,
-) -> tsr_status {
-    guard(|| write_attribute_index(mesh_ref(mesh)?.attributes(), name, index))
-}
+attribute_functions!(
+    tsr_tetmesh,
+    /// Adds a per-vertex attribute by copying `count` finite doubles (`count`
+    /// must equal the vertex count) under `name` (UTF-8, NUL-terminated);
+    /// `*index` (may be NULL) receives its index. Attribute arrays already
+    /// borrowed stay valid.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (wrong
+    /// count, a non-finite value, a name that is not UTF-8).
+    tsr_tetmesh_add_attribute,
+    tsr_tetmesh_num_attributes,
+    tsr_tetmesh_attribute,
+    tsr_tetmesh_attribute_index,
+);
 
 /// Copies data to a caller array with a capacity and a size query: with
 /// `out` NULL only `*count` is written.
@@ -498,25 +464,6 @@ pub unsafe extern "C" fn tsr_tetmesh_interpolate_gradient(
     })
 }
 
-/// How grid cells are split into tets (a 32-bit value).
-#[allow(non_camel_case_types)]
-pub type tsr_cell_split = u32;
-/// 5 tets per cell: a central tet and 4 corners, mirrored in a checkerboard
-/// so neighbouring cells share face diagonals.
-pub const TSR_CELL_SPLIT_FIVE: tsr_cell_split = 5;
-/// 6 tets per cell around the diagonal from vertex (i,j,k) to (i+1,j+1,k+1).
-pub const TSR_CELL_SPLIT_SIX: tsr_cell_split = 6;
-
-fn cell_split(split: tsr_cell_split) -> Result<CellSplit> {
-    match split {
-        TSR_CELL_SPLIT_FIVE => Ok(CellSplit::Five),
-        TSR_CELL_SPLIT_SIX => Ok(CellSplit::Six),
-        _ => Err(Error::invalid(format!(
-            "cell split {split} is neither TSR_CELL_SPLIT_FIVE (5) nor TSR_CELL_SPLIT_SIX (6)"
-        ))),
-    }
-}
-
 /// Builds a mesh from raw data (used by the loaders and the grid splitters).
 fn mesh_from_data(data: TetData, options: BuildOptions, out: &mut *mut tsr_tetmesh) -> Result<()> {
     let mesh = TetMesh::from_data(data, options)?;
@@ -539,7 +486,7 @@ pub unsafe extern "C" fn tsr_tetmesh_from_grid(
 ) -> tsr_status {
     guard(|| {
         let g = grid_arc(grid)?;
-        let split = cell_split(split)?;
+        let split = cell_split_from_c(split, "unknown cell split")?;
         let out = arg_mut(out, "out")?;
         let data = tetrahedralize_grid(&g, split)?;
         mesh_from_data(data, BuildOptions::default(), out)
@@ -559,7 +506,7 @@ pub unsafe extern "C" fn tsr_tetmesh_from_curvilinear_grid(
 ) -> tsr_status {
     guard(|| {
         let g = &crate::curvilinear::tsr_curvilinear_grid::borrow(grid, "grid")?.0;
-        let split = cell_split(split)?;
+        let split = cell_split_from_c(split, "unknown cell split")?;
         let out = arg_mut(out, "out")?;
         let data = tetrahedralize_curvilinear(g, split)?;
         mesh_from_data(data, BuildOptions::default(), out)

@@ -13,6 +13,7 @@ use std::ptr::{null, null_mut};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use tessera_capi::enums::*;
 use tessera_capi::grid::*;
 use tessera_capi::hexmesh::*;
 use tessera_capi::isosurface::*;
