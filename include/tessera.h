@@ -2666,53 +2666,6 @@ tsr_status tsr_render_slice(const struct tsr_renderer *renderer,
 struct tsr_subdiv_options tsr_subdiv_options_default(void);
 
 /**
- * Refines a polygon mesh's topology `levels` times by Catmull–Clark
- * (OpenSubdiv's Catmark rules), keeping every level and the masks
- * between them; attributes are then interpolated with
- * `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
- * (without positions). On success `*out` receives a refiner to release
- * with `tsr_subdiv_refiner_free`. Errors as for `tsr_subdivide_catmark`;
- * `*out` is untouched on error.
- */
-tsr_status tsr_subdiv_refine_catmark(size_t n_vertices,
-                                     const size_t *offsets,
-                                     size_t n_faces,
-                                     const uint32_t *indices,
-                                     const struct tsr_subdiv_tags *tags,
-                                     const struct tsr_subdiv_options *options,
-                                     uint32_t levels,
-                                     struct tsr_subdiv_refiner **out);
-
-/**
- * The vertex and face counts of level `level` of a refiner (0 is the base
- * mesh; hole faces included). Any out-pointer may be NULL. Errors:
- * `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (level beyond
- * the refinement).
- */
-tsr_status tsr_subdiv_level_counts(const struct tsr_subdiv_refiner *refiner,
-                                   uint32_t level,
-                                   size_t *n_vertices,
-                                   size_t *n_faces);
-
-/**
- * Interpolates a per-vertex attribute of `components` doubles per base
- * vertex (`base`: n_vertices·components values) to the last level,
- * writing its vertices' values to `out` (last-level vertices·components
- * doubles), in parallel. Errors: `TSR_ERROR_NULL_ARGUMENT`,
- * `TSR_ERROR_INVALID_ARGUMENT` (`components` 0); `out` is untouched on
- * error.
- */
-tsr_status tsr_subdiv_interpolate(const struct tsr_subdiv_refiner *refiner,
-                                  const double *base,
-                                  size_t components,
-                                  double *out);
-
-/**
- * Releases a refiner. NULL is accepted and ignored.
- */
-void tsr_subdiv_refiner_free(struct tsr_subdiv_refiner *refiner);
-
-/**
  * Catmull–Clark subdivision of a polygon mesh, `levels` times, with
  * OpenSubdiv's Catmark rules.
  *
@@ -2746,6 +2699,24 @@ tsr_status tsr_subdivide_catmark(const double *positions,
                                  const struct tsr_subdiv_options *options,
                                  uint32_t levels,
                                  struct tsr_surface **out);
+
+/**
+ * Refines a polygon mesh's topology `levels` times by Catmull–Clark
+ * (OpenSubdiv's Catmark rules), keeping every level and the masks
+ * between them; attributes are then interpolated with
+ * `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
+ * (without positions). On success `*out` receives a refiner to release
+ * with `tsr_subdiv_refiner_free`. Errors as for `tsr_subdivide_catmark`;
+ * `*out` is untouched on error.
+ */
+tsr_status tsr_subdiv_refine_catmark(size_t n_vertices,
+                                     const size_t *offsets,
+                                     size_t n_faces,
+                                     const uint32_t *indices,
+                                     const struct tsr_subdiv_tags *tags,
+                                     const struct tsr_subdiv_options *options,
+                                     uint32_t levels,
+                                     struct tsr_subdiv_refiner **out);
 
 /**
  * Loop subdivision of a triangle mesh, `levels` times, with OpenSubdiv's
@@ -2788,6 +2759,35 @@ tsr_status tsr_subdiv_refine_loop(size_t n_vertices,
                                   const struct tsr_subdiv_options *options,
                                   uint32_t levels,
                                   struct tsr_subdiv_refiner **out);
+
+/**
+ * The vertex and face counts of level `level` of a refiner (0 is the base
+ * mesh; hole faces included). Any out-pointer may be NULL. Errors:
+ * `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (level beyond
+ * the refinement).
+ */
+tsr_status tsr_subdiv_level_counts(const struct tsr_subdiv_refiner *refiner,
+                                   uint32_t level,
+                                   size_t *n_vertices,
+                                   size_t *n_faces);
+
+/**
+ * Interpolates a per-vertex attribute of `components` doubles per base
+ * vertex (`base`: n_vertices·components values) to the last level,
+ * writing its vertices' values to `out` (last-level vertices·components
+ * doubles), in parallel. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (`components` 0); `out` is untouched on
+ * error.
+ */
+tsr_status tsr_subdiv_interpolate(const struct tsr_subdiv_refiner *refiner,
+                                  const double *base,
+                                  size_t components,
+                                  double *out);
+
+/**
+ * Releases a refiner. NULL is accepted and ignored.
+ */
+void tsr_subdiv_refiner_free(struct tsr_subdiv_refiner *refiner);
 
 /**
  * Subdivides a polyline `levels` times.

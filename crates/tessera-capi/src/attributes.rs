@@ -137,15 +137,36 @@ pub(crate) fn find<H: AttributeHandle>(
 
 /// The C functions of a mesh handle's attributes, one pattern for every mesh
 /// type: `$add` (documented by the caller: what the mesh accepts), `$num`,
-/// `$get` and `$find`. The handle implements [`AttributeHandle`].
+/// `$get` and `$find`, and the handle's [`AttributeHandle`] impl over its
+/// fields `mesh` and `names`, `append` adding to the mesh.
 macro_rules! attribute_functions {
     (
         $handle:ident,
+        append($mesh:ident, $name:ident, $values:ident) => $append:expr,
         $(#[$add_doc:meta])* $add:ident,
         $num:ident,
         $get:ident,
         $find:ident $(,)?
     ) => {
+        impl $crate::attributes::AttributeHandle for $handle {
+            fn attributes(&self) -> &[tessera::attributes::NamedArray] {
+                self.mesh.attributes()
+            }
+
+            fn names(&self) -> &[::std::ffi::CString] {
+                &self.names
+            }
+
+            fn names_mut(&mut self) -> &mut Vec<::std::ffi::CString> {
+                &mut self.names
+            }
+
+            fn append(&mut self, $name: &str, $values: Vec<f64>) -> tessera::Result<()> {
+                let $mesh = &mut self.mesh;
+                $append
+            }
+        }
+
         $(#[$add_doc])*
         #[no_mangle]
         pub unsafe extern "C" fn $add(

@@ -2,7 +2,7 @@
 //! polygon stack that holds them.
 
 use crate::args::write_optional;
-use crate::handle::Handle;
+use crate::handle::{free_function, Handle};
 use std::ffi::c_char;
 
 use super::grid::{grid_ref, tsr_grid};
@@ -105,11 +105,9 @@ pub unsafe extern "C" fn tsr_grid_slices(
     })
 }
 
-/// Releases a polygon stack. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_polygon_stack_free(stack: *mut tsr_polygon_stack) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_polygon_stack::free(stack) }
+free_function! {
+    /// Releases a polygon stack. NULL is accepted and ignored.
+    fn tsr_polygon_stack_free(stack: tsr_polygon_stack)
 }
 
 /// Writes the axis the slices are normal to (0 = x, 1 = y, 2 = z) to `*axis`.

@@ -1,12 +1,9 @@
 //! C functions for curvilinear grids: creation, getters, point location and
 //! sampling.
 
-use super::grid::{sample_options_from_c, tsr_sample_options};
-use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_points, arg_slice, arg_slice_mut, arg_vec3, guard,
-    tsr_status, BatchArgs,
-};
-use crate::handle::Handle;
+use super::grid::sample_functions;
+use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, arg_vec3, guard, tsr_status};
+use crate::handle::{free_function, Handle};
 use tessera::grid::{finite_point, CellLocation, CurvilinearGrid};
 use tessera::memory::try_copy;
 use tessera::Result;
@@ -66,11 +63,9 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_create(
     })
 }
 
-/// Releases a curvilinear grid. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_curvilinear_grid_free(grid: *mut tsr_curvilinear_grid) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_curvilinear_grid::free(grid) }
+free_function! {
+    /// Releases a curvilinear grid. NULL is accepted and ignored.
+    fn tsr_curvilinear_grid_free(grid: tsr_curvilinear_grid)
 }
 
 /// Writes the vertex counts (nx, ny, nz) to `dims` (3 size_t).
@@ -185,80 +180,35 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_locate_from(
     })
 }
 
-/// Samples the grid at one `point` (3 doubles, world units). `*value`
-/// receives the value; `gradient` (3 floats, value per world unit, ∇f = J⁻ᵀ∇_ξf
-/// of the trilinear interpolant in the located cell) and `*inside` (1 inside
-/// the grid, else 0) are written when not NULL. `options` may be NULL for the
-/// defaults; its reconstruction must be `TSR_RECON_LINEAR` (trilinear in ξ) or
-/// `TSR_RECON_NEAREST` (the cell corner nearest in ξ, ties up; gradient 0).
-/// Outside the grid: `TSR_OUTSIDE_CLAMP` samples the nearest point of the
-/// grid's boundary surface (the bilinear faces of its boundary cells) and keeps
-/// only the gradient's components along the boundary there (tangential on a
-/// face, along the edge on an edge, none at a corner); `TSR_OUTSIDE_CONSTANT`
-/// and `TSR_OUTSIDE_REPORT` behave as for regular grids.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
-/// point, bad options or another reconstruction).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_curvilinear_grid_sample(
-    grid: *const tsr_curvilinear_grid,
-    options: *const tsr_sample_options,
-    point: *const f64,
-    value: *mut f32,
-    gradient: *mut f32,
-    inside: *mut u8,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let o = sample_options_from_c(options)?;
-        let p = arg_vec3(point, "point")?;
-        let value = arg_mut(value, "value")?;
-        let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
-        let inside = arg_opt_mut(inside, "inside")?;
-        let s = g.sample(p, &o)?;
-        *value = s.value;
-        if let Some(gr) = gradient {
-            gr.copy_from_slice(&s.gradient);
-        }
-        if let Some(f) = inside {
-            *f = s.inside as u8;
-        }
-        Ok(())
-    })
-}
-
-/// Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
-/// as `tsr_curvilinear_grid_sample` does, in parallel on Tessera's pool; the
-/// result does not depend on the thread count. Caller-allocated outputs:
-/// `values` (n floats, required), `gradients` (3n floats, or NULL), `inside`
-/// (n bytes, 1 inside / 0 outside, or NULL); `*n_outside` (or NULL) receives
-/// the number of points outside the grid. `options` may be NULL for the
-/// defaults. Safe to call concurrently on the same grid.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
-/// non-finite coordinate — the message names the first such point — bad
-/// options or another reconstruction). Nothing is written on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_curvilinear_grid_sample_batch(
-    grid: *const tsr_curvilinear_grid,
-    options: *const tsr_sample_options,
-    points: *const f64,
-    n: usize,
-    values: *mut f32,
-    gradients: *mut f32,
-    inside: *mut u8,
-    n_outside: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let o = sample_options_from_c(options)?;
-        let b = BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
-        let outside = g.sample_batch(b.points, &o, b.values, b.gradients, b.inside)?;
-        if let Some(c) = b.n_outside {
-            *c = outside;
-        }
-        Ok(())
-    })
+sample_functions! {
+    tsr_curvilinear_grid,
+    /// Samples the grid at one `point` (3 doubles, world units). `*value`
+    /// receives the value; `gradient` (3 floats, value per world unit, ∇f = J⁻ᵀ∇_ξf
+    /// of the trilinear interpolant in the located cell) and `*inside` (1 inside
+    /// the grid, else 0) are written when not NULL. `options` may be NULL for the
+    /// defaults; its reconstruction must be `TSR_RECON_LINEAR` (trilinear in ξ) or
+    /// `TSR_RECON_NEAREST` (the cell corner nearest in ξ, ties up; gradient 0).
+    /// Outside the grid: `TSR_OUTSIDE_CLAMP` samples the nearest point of the
+    /// grid's boundary surface (the bilinear faces of its boundary cells) and keeps
+    /// only the gradient's components along the boundary there (tangential on a
+    /// face, along the edge on an edge, none at a corner); `TSR_OUTSIDE_CONSTANT`
+    /// and `TSR_OUTSIDE_REPORT` behave as for regular grids.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
+    /// point, bad options or another reconstruction).
+    tsr_curvilinear_grid_sample,
+    /// Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
+    /// as `tsr_curvilinear_grid_sample` does, in parallel on Tessera's pool; the
+    /// result does not depend on the thread count. Caller-allocated outputs:
+    /// `values` (n floats, required), `gradients` (3n floats, or NULL), `inside`
+    /// (n bytes, 1 inside / 0 outside, or NULL); `*n_outside` (or NULL) receives
+    /// the number of points outside the grid. `options` may be NULL for the
+    /// defaults. Safe to call concurrently on the same grid.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+    /// non-finite coordinate — the message names the first such point — bad
+    /// options or another reconstruction). Nothing is written on error.
+    tsr_curvilinear_grid_sample_batch,
 }
 
 #[cfg(test)]

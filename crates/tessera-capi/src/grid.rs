@@ -6,13 +6,12 @@ use crate::enums::{
     TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT, TSR_OUTSIDE_REPORT, TSR_RECON_LINEAR, TSR_SCALAR_F32,
     TSR_SCALAR_I16, TSR_SCALAR_U16, TSR_SCALAR_U8,
 };
-use crate::handle::Handle;
+use crate::handle::{free_function, Handle};
 use std::ffi::c_void;
 use std::sync::Arc;
 
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_slice, arg_slice_mut, arg_vec3,
-    guard, tsr_status, BatchArgs,
+    arg_mut, arg_opt_slice_mut, arg_options, arg_slice, arg_slice_mut, arg_vec3, guard, tsr_status,
 };
 use tessera::grid::{
     finite_point, Grid, MarschnerLobb, Outside, SampleOptions, ScalarType, Scalars,
@@ -185,11 +184,9 @@ pub unsafe extern "C" fn tsr_marschner_lobb_eval(
     })
 }
 
-/// Releases a grid. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_free(grid: *mut tsr_grid) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_grid::free(grid) }
+free_function! {
+    /// Releases a grid. NULL is accepted and ignored.
+    fn tsr_grid_free(grid: tsr_grid)
 }
 
 /// Writes the sample counts (nx, ny, nz) to `dims` (3 size_t).
@@ -287,71 +284,92 @@ pub unsafe extern "C" fn tsr_grid_locate(
     })
 }
 
-/// Samples the grid at one `point` (3 doubles, world units). `*value`
-/// receives the value; `gradient` (3 floats, value per world unit) and
-/// `*inside` (1 inside the closed domain, else 0) are written when not NULL.
-/// `options` may be NULL for the defaults.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
-/// point, bad options).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_sample(
-    grid: *const tsr_grid,
-    options: *const tsr_sample_options,
-    point: *const f64,
-    value: *mut f32,
-    gradient: *mut f32,
-    inside: *mut u8,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let o = sample_options_from_c(options)?;
-        let p = arg_vec3(point, "point")?;
-        let value = arg_mut(value, "value")?;
-        let gradient = arg_opt_slice_mut(gradient, 3, "gradient")?;
-        let inside = arg_opt_mut(inside, "inside")?;
-        let s = g.sample(p, &o)?;
-        *value = s.value;
-        if let Some(gr) = gradient {
-            gr.copy_from_slice(&s.gradient);
+/// The point and batch sampling entry points of a grid handle type, one
+/// pattern for regular and curvilinear grids: `$one` samples one point,
+/// `$batch` many (see `BatchArgs`); `grid_ref` in the invoking module
+/// borrows the grid.
+macro_rules! sample_functions {
+    (
+        $handle:ident,
+        $(#[$one_doc:meta])* $one:ident,
+        $(#[$batch_doc:meta])* $batch:ident $(,)?
+    ) => {
+        $(#[$one_doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $one(
+            grid: *const $handle,
+            options: *const $crate::grid::tsr_sample_options,
+            point: *const f64,
+            value: *mut f32,
+            gradient: *mut f32,
+            inside: *mut u8,
+        ) -> $crate::tsr_status {
+            $crate::guard(|| {
+                let g = grid_ref(grid)?;
+                let o = $crate::grid::sample_options_from_c(options)?;
+                let p = $crate::args::arg_vec3(point, "point")?;
+                let value = $crate::args::arg_mut(value, "value")?;
+                let gradient = $crate::args::arg_opt_slice_mut(gradient, 3, "gradient")?;
+                let inside = $crate::args::arg_opt_mut(inside, "inside")?;
+                let s = g.sample(p, &o)?;
+                *value = s.value;
+                if let Some(gr) = gradient {
+                    gr.copy_from_slice(&s.gradient);
+                }
+                if let Some(f) = inside {
+                    *f = s.inside as u8;
+                }
+                Ok(())
+            })
         }
-        if let Some(f) = inside {
-            *f = s.inside as u8;
-        }
-        Ok(())
-    })
-}
 
-/// Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
-/// in parallel on Tessera's pool; the result does not depend on the thread
-/// count. Caller-allocated outputs: `values` (n floats, required), `gradients`
-/// (3n floats, or NULL), `inside` (n bytes, 1 inside / 0 outside, or NULL);
-/// `*n_outside` (or NULL) receives the number of points outside the domain.
-/// `options` may be NULL for the defaults. Safe to call concurrently on the
-/// same grid.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
-/// non-finite coordinate — the message names the first such point — or bad
-/// options). Nothing is written on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_sample_batch(
-    grid: *const tsr_grid,
-    options: *const tsr_sample_options,
-    points: *const f64,
-    n: usize,
-    values: *mut f32,
-    gradients: *mut f32,
-    inside: *mut u8,
-    n_outside: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let o = sample_options_from_c(options)?;
-        let b = BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
-        let outside = g.sample_batch(b.points, &o, b.values, b.gradients, b.inside)?;
-        if let Some(c) = b.n_outside {
-            *c = outside;
+        $(#[$batch_doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $batch(
+            grid: *const $handle,
+            options: *const $crate::grid::tsr_sample_options,
+            points: *const f64,
+            n: usize,
+            values: *mut f32,
+            gradients: *mut f32,
+            inside: *mut u8,
+            n_outside: *mut usize,
+        ) -> $crate::tsr_status {
+            $crate::guard(|| {
+                let g = grid_ref(grid)?;
+                let o = $crate::grid::sample_options_from_c(options)?;
+                let b = $crate::args::BatchArgs::new(points, n, values, gradients, inside, n_outside)?;
+                let outside = g.sample_batch(b.points, &o, b.values, b.gradients, b.inside)?;
+                if let Some(c) = b.n_outside {
+                    *c = outside;
+                }
+                Ok(())
+            })
         }
-        Ok(())
-    })
+    };
+}
+pub(crate) use sample_functions;
+
+sample_functions! {
+    tsr_grid,
+    /// Samples the grid at one `point` (3 doubles, world units). `*value`
+    /// receives the value; `gradient` (3 floats, value per world unit) and
+    /// `*inside` (1 inside the closed domain, else 0) are written when not NULL.
+    /// `options` may be NULL for the defaults.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (non-finite
+    /// point, bad options).
+    tsr_grid_sample,
+    /// Samples the grid at `n` points (`points`: 3n doubles, x y z interleaved),
+    /// in parallel on Tessera's pool; the result does not depend on the thread
+    /// count. Caller-allocated outputs: `values` (n floats, required), `gradients`
+    /// (3n floats, or NULL), `inside` (n bytes, 1 inside / 0 outside, or NULL);
+    /// `*n_outside` (or NULL) receives the number of points outside the domain.
+    /// `options` may be NULL for the defaults. Safe to call concurrently on the
+    /// same grid.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (a
+    /// non-finite coordinate — the message names the first such point — or bad
+    /// options). Nothing is written on error.
+    tsr_grid_sample_batch,
 }

@@ -52,3 +52,43 @@ impl Handle for crate::subdiv::tsr_subdiv_refiner {}
 impl Handle for crate::subdiv_limit::tsr_subdiv_evaluator {}
 impl Handle for crate::surface::tsr_surface {}
 impl Handle for crate::tet::tsr_tetmesh {}
+
+/// A getter of a mesh handle: `$fn(mesh, out…)` writes each value, computed
+/// from the handle's `mesh`, to its out-pointer; any may be NULL, and all
+/// are checked before any is written. One pattern for the counts and array
+/// getters of every mesh type.
+macro_rules! mesh_getter {
+    (
+        $(#[$doc:meta])*
+        fn $fn:ident($mesh:ident: $handle:ident) {
+            $($out:ident: $ty:ty = $value:expr),+ $(,)?
+        }
+    ) => {
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $fn(
+            $mesh: *const $handle,
+            $($out: *mut $ty),+
+        ) -> $crate::tsr_status {
+            $crate::guard(|| {
+                let $mesh = &<$handle as $crate::handle::Handle>::borrow($mesh, "mesh")?.mesh;
+                $crate::args::write_optional!($($out = $value),+);
+                Ok(())
+            })
+        }
+    };
+}
+pub(crate) use mesh_getter;
+
+/// The `_free` function of a handle type: [`Handle::free`] behind the C name.
+macro_rules! free_function {
+    ($(#[$doc:meta])* fn $fn:ident($p:ident: $handle:ident)) => {
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $fn($p: *mut $handle) {
+            // SAFETY: the caller passes NULL or a handle of this library, once.
+            unsafe { <$handle as $crate::handle::Handle>::free($p) }
+        }
+    };
+}
+pub(crate) use free_function;

@@ -2,8 +2,8 @@
 //! creation, arrays, attributes, Jacobians, boundary, tags, subdivision and
 //! the standard shapes.
 
-use crate::args::write_optional;
 use crate::handle::Handle;
+use crate::handle::{free_function, mesh_getter};
 use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
@@ -14,7 +14,7 @@ use super::{
     arg_cells, arg_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
     guard, tsr_progress_fn, tsr_status, CProgress,
 };
-use crate::attributes::{attribute_functions, c_names, AttributeHandle};
+use crate::attributes::{attribute_functions, c_names};
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{hex_vertex_dimensions, subdivide_hex_with_progress, HexTags, MlcsOptions};
 use tessera::{Error, Result};
@@ -39,27 +39,6 @@ impl tsr_hexmesh {
     fn new(mesh: HexMesh) -> Self {
         let names = c_names(mesh.attributes());
         tsr_hexmesh { mesh, names }
-    }
-}
-
-impl AttributeHandle for tsr_hexmesh {
-    fn attributes(&self) -> &[NamedArray] {
-        self.mesh.attributes()
-    }
-
-    fn names(&self) -> &[CString] {
-        &self.names
-    }
-
-    fn names_mut(&mut self) -> &mut Vec<CString> {
-        &mut self.names
-    }
-
-    fn append(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
-        self.mesh.add_attribute(NamedArray {
-            name: name.to_owned(),
-            values,
-        })
     }
 }
 
@@ -112,27 +91,19 @@ pub unsafe extern "C" fn tsr_hexmesh_create(
     })
 }
 
-/// Releases a mesh. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_free(mesh: *mut tsr_hexmesh) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_hexmesh::free(mesh) }
+free_function! {
+    /// Releases a mesh. NULL is accepted and ignored.
+    fn tsr_hexmesh_free(mesh: tsr_hexmesh)
 }
 
-/// Writes the vertex and hex counts; either out-pointer may be NULL.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_counts(
-    mesh: *const tsr_hexmesh,
-    n_vertices: *mut usize,
-    n_hexes: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        let m = hex_ref(mesh)?;
-        write_optional!(n_vertices = m.num_vertices(), n_hexes = m.num_hexes());
-        Ok(())
-    })
+mesh_getter! {
+    /// Writes the vertex and hex counts; either out-pointer may be NULL.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+    fn tsr_hexmesh_counts(mesh: tsr_hexmesh) {
+        n_vertices: usize = mesh.num_vertices(),
+        n_hexes: usize = mesh.num_hexes(),
+    }
 }
 
 /// Copies the positions into the caller's `positions` array of `capacity`
@@ -174,6 +145,7 @@ pub unsafe extern "C" fn tsr_hexmesh_hexes(
 
 attribute_functions!(
     tsr_hexmesh,
+    append(mesh, name, values) => mesh.add_attribute(NamedArray { name: name.to_owned(), values }),
     /// Adds a per-vertex attribute by copying `count` finite doubles (`count`
     /// must equal the vertex count) under `name` (UTF-8, NUL-terminated, not
     /// empty, not yet used); `*index` (may be NULL) receives its index.
@@ -624,9 +596,7 @@ pub unsafe extern "C" fn tsr_hex_tagset_view(
     })
 }
 
-/// Releases a tag set. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hex_tagset_free(tags: *mut tsr_hex_tagset) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_hex_tagset::free(tags) }
+free_function! {
+    /// Releases a tag set. NULL is accepted and ignored.
+    fn tsr_hex_tagset_free(tags: tsr_hex_tagset)
 }

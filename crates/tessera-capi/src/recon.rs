@@ -11,7 +11,7 @@ use crate::enums::{
     TSR_EVAL_DIRECT, TSR_KERNEL_BC, TSR_KERNEL_INTERPOLATING_BSPLINE, TSR_KERNEL_KEYS,
     TSR_KERNEL_LINEAR, TSR_KERNEL_NEAREST, TSR_OUTSIDE_CLAMP,
 };
-use crate::handle::Handle;
+use crate::handle::{free_function, Handle};
 use tessera::grid::{check_geometry, finite_point, Outside};
 use tessera::recon::{
     prefilter, resample_with_progress, Geometry, Kernel, Sampler, SamplerOptions,
@@ -226,11 +226,9 @@ pub unsafe extern "C" fn tsr_sampler_create(
     })
 }
 
-/// Releases a sampler. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_sampler_free(sampler: *mut tsr_sampler) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_sampler::free(sampler) }
+free_function! {
+    /// Releases a sampler. NULL is accepted and ignored.
+    fn tsr_sampler_free(sampler: tsr_sampler)
 }
 
 /// Samples at one `point` (3 doubles, world units): `*value`, and when not

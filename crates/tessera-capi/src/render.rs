@@ -9,7 +9,7 @@ use crate::enums::{
     TSR_PROJECTION_PERSPECTIVE, TSR_RENDER_BACKEND_AUTO, TSR_RENDER_FILTER_LINEAR,
     TSR_RENDER_GRADIENTS_ON_THE_FLY, TSR_RENDER_MODE_DVR, TSR_RENDER_MODE_ISO, TSR_RENDER_MODE_MIP,
 };
-use crate::handle::Handle;
+use crate::handle::{free_function, Handle};
 use std::ffi::{c_char, CString};
 
 use super::grid::{grid_ref, tsr_grid};
@@ -100,11 +100,9 @@ pub unsafe extern "C" fn tsr_renderer_create(
     })
 }
 
-/// Releases a renderer. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_renderer_free(renderer: *mut tsr_renderer) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_renderer::free(renderer) }
+free_function! {
+    /// Releases a renderer. NULL is accepted and ignored.
+    fn tsr_renderer_free(renderer: tsr_renderer)
 }
 
 /// The backend's name: "cpu reference", or the GPU adapter's name. Owned by

@@ -10,7 +10,7 @@ use crate::enums::{
     boundary_from_c, creasing_from_c, loop_weights_from_c, triangles_from_c,
     TSR_BOUNDARY_EDGE_ONLY, TSR_CREASING_UNIFORM, TSR_LOOP_WEIGHTS_LOOP, TSR_TRIANGLES_CATMARK,
 };
-use crate::handle::Handle;
+use crate::handle::{free_function, Handle};
 use tessera::subdiv::{CatmarkOptions, LoopOptions, Refiner, Tags};
 use tessera::{Error, Result};
 
@@ -216,10 +216,7 @@ impl RefineCall<'_> {
     /// As for `tsr_subdiv_refine_catmark`'s arguments.
     unsafe fn from_c(
         scheme: Scheme,
-        n_vertices: usize,
-        offsets: *const usize,
-        n_faces: usize,
-        indices: *const u32,
+        (n_vertices, offsets, n_faces, indices): BaseArgs,
         tags: *const tsr_subdiv_tags,
         options: *const tsr_subdiv_options,
     ) -> Result<Self> {
@@ -258,18 +255,38 @@ impl RefineCall<'_> {
     }
 }
 
+/// The base mesh arguments of a C call: `n_vertices`, `offsets`, `n_faces`,
+/// `indices`.
+type BaseArgs = (usize, *const usize, usize, *const u32);
+
+/// `tsr_subdiv_refine_catmark` and `tsr_subdiv_refine_loop`.
+///
+/// # Safety
+/// As for `tsr_subdiv_refine_catmark`'s arguments.
+unsafe fn refine_c(
+    scheme: Scheme,
+    base: BaseArgs,
+    tags: *const tsr_subdiv_tags,
+    options: *const tsr_subdiv_options,
+    levels: u32,
+    out: *mut *mut tsr_subdiv_refiner,
+) -> Result<()> {
+    // SAFETY: the caller's arguments, as documented.
+    let call = unsafe { RefineCall::from_c(scheme, base, tags, options) }?;
+    let out = arg_mut(out, "out")?;
+    let refiner = tessera::parallel::install(|| call.refine(levels))??;
+    *out = Handle::into_raw(tsr_subdiv_refiner(refiner));
+    Ok(())
+}
+
 /// `tsr_subdivide_catmark` and `tsr_subdivide_loop`.
 ///
 /// # Safety
 /// As for `tsr_subdivide_catmark`'s arguments.
-#[allow(clippy::too_many_arguments)]
 unsafe fn subdivide_c(
     scheme: Scheme,
     positions: *const f64,
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
+    (n_vertices, offsets, n_faces, indices): BaseArgs,
     tags: *const tsr_subdiv_tags,
     options: *const tsr_subdiv_options,
     levels: u32,
@@ -282,10 +299,9 @@ unsafe fn subdivide_c(
             .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
         "positions",
     )?;
+    let base = (n_vertices, offsets, n_faces, indices);
     // SAFETY: the caller's arguments, as documented.
-    let call = unsafe {
-        RefineCall::from_c(scheme, n_vertices, offsets, n_faces, indices, tags, options)
-    }?;
+    let call = unsafe { RefineCall::from_c(scheme, base, tags, options) }?;
     let out = arg_mut(out, "out")?;
     let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     if let Some(v) = positions
@@ -300,42 +316,115 @@ unsafe fn subdivide_c(
     Ok(())
 }
 
-/// Refines a polygon mesh's topology `levels` times by Catmull–Clark
-/// (OpenSubdiv's Catmark rules), keeping every level and the masks
-/// between them; attributes are then interpolated with
-/// `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
-/// (without positions). On success `*out` receives a refiner to release
-/// with `tsr_subdiv_refiner_free`. Errors as for `tsr_subdivide_catmark`;
-/// `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_subdiv_refine_catmark(
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
-    tags: *const tsr_subdiv_tags,
-    options: *const tsr_subdiv_options,
-    levels: u32,
-    out: *mut *mut tsr_subdiv_refiner,
-) -> tsr_status {
-    guard(|| {
-        // SAFETY: the caller's arguments, as documented.
-        let call = unsafe {
-            RefineCall::from_c(
-                Scheme::Catmark,
-                n_vertices,
-                offsets,
-                n_faces,
-                indices,
-                tags,
-                options,
-            )
-        }?;
-        let out = arg_mut(out, "out")?;
-        let refiner = tessera::parallel::install(|| call.refine(levels))??;
-        *out = Handle::into_raw(tsr_subdiv_refiner(refiner));
-        Ok(())
-    })
+/// The two entry points of a scheme: `$subdivide` (positions in, the last
+/// level out as a surface) and `$refine` (topology in, a refiner out), one
+/// pattern for Catmull–Clark and Loop.
+macro_rules! scheme_functions {
+    (
+        $scheme:expr,
+        $(#[$subdivide_doc:meta])* $subdivide:ident,
+        $(#[$refine_doc:meta])* $refine:ident $(,)?
+    ) => {
+        $(#[$subdivide_doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $subdivide(
+            positions: *const f64,
+            n_vertices: usize,
+            offsets: *const usize,
+            n_faces: usize,
+            indices: *const u32,
+            tags: *const tsr_subdiv_tags,
+            options: *const tsr_subdiv_options,
+            levels: u32,
+            out: *mut *mut tsr_surface,
+        ) -> tsr_status {
+            guard(|| {
+                let base = (n_vertices, offsets, n_faces, indices);
+                // SAFETY: the caller's arguments, as documented.
+                unsafe { subdivide_c($scheme, positions, base, tags, options, levels, out) }
+            })
+        }
+
+        $(#[$refine_doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $refine(
+            n_vertices: usize,
+            offsets: *const usize,
+            n_faces: usize,
+            indices: *const u32,
+            tags: *const tsr_subdiv_tags,
+            options: *const tsr_subdiv_options,
+            levels: u32,
+            out: *mut *mut tsr_subdiv_refiner,
+        ) -> tsr_status {
+            guard(|| {
+                let base = (n_vertices, offsets, n_faces, indices);
+                // SAFETY: the caller's arguments, as documented.
+                unsafe { refine_c($scheme, base, tags, options, levels, out) }
+            })
+        }
+    };
+}
+
+scheme_functions! {
+    Scheme::Catmark,
+    /// Catmull–Clark subdivision of a polygon mesh, `levels` times, with
+    /// OpenSubdiv's Catmark rules.
+    ///
+    /// - `positions`: 3·`n_vertices` doubles (finite).
+    /// - `offsets`: `n_faces + 1` entries from 0: face f is
+    ///   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 vertices,
+    ///   counter-clockwise seen from outside). A face may list a vertex more
+    ///   than once (a quad collapsed into a triangle, 4 3 5 5): it is refined
+    ///   as OpenSubdiv's Far refines it (a step from a vertex to itself is an
+    ///   infinitely sharp edge of its own and the vertex a sharp corner;
+    ///   docs/opensubdiv-rules.md §9).
+    /// - `tags`, `options`: may be NULL (no creases, corners or holes; the
+    ///   defaults).
+    ///
+    /// On success `*out` receives the last level as a surface (release with
+    /// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+    /// `Far::TopologyRefiner` numbers them (children of vertices, then of
+    /// faces, then of edges; a base vertex keeps its number), and its faces
+    /// in OpenSubdiv's order with those of hole faces left out. Errors:
+    /// `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
+    /// offsets, tags or options, non-finite positions, more than 15 levels,
+    /// output beyond 2³² − 1 vertices or indices, checked before refining);
+    /// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+    tsr_subdivide_catmark,
+    /// Refines a polygon mesh's topology `levels` times by Catmull–Clark
+    /// (OpenSubdiv's Catmark rules), keeping every level and the masks
+    /// between them; attributes are then interpolated with
+    /// `tsr_subdiv_interpolate`. Arguments as for `tsr_subdivide_catmark`
+    /// (without positions). On success `*out` receives a refiner to release
+    /// with `tsr_subdiv_refiner_free`. Errors as for `tsr_subdivide_catmark`;
+    /// `*out` is untouched on error.
+    tsr_subdiv_refine_catmark,
+}
+
+scheme_functions! {
+    Scheme::Loop,
+    /// Loop subdivision of a triangle mesh, `levels` times, with OpenSubdiv's
+    /// Loop rules. Arguments as for `tsr_subdivide_catmark`; every face must
+    /// be a triangle; `options.triangles` is ignored and `options.loop_weights`
+    /// picks β(n).
+    ///
+    /// On success `*out` receives the last level as a surface (release with
+    /// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
+    /// `Far::TopologyRefiner` numbers them (children of vertices, then of
+    /// edges; a base vertex keeps its number), and its triangles in
+    /// OpenSubdiv's order (four per parent: the three corners, then the
+    /// middle) with those of hole faces left out. Errors as for
+    /// `tsr_subdivide_catmark`, and `TSR_ERROR_INVALID_ARGUMENT` for a face
+    /// that is not a triangle. `*out` is untouched on error.
+    tsr_subdivide_loop,
+    /// Refines a triangle mesh's topology `levels` times by Loop (OpenSubdiv's
+    /// Loop rules), keeping every level and the masks between them, as
+    /// `tsr_subdiv_refine_catmark` does; the refiner works with
+    /// `tsr_subdiv_level_counts`, `tsr_subdiv_interpolate`, `tsr_subdiv_limit`
+    /// and `tsr_subdiv_refiner_free`. Arguments and errors as for
+    /// `tsr_subdivide_loop` (without positions); `*out` is untouched on error.
+    tsr_subdiv_refine_loop,
 }
 
 /// The vertex and face counts of level `level` of a refiner (0 is the base
@@ -396,146 +485,9 @@ pub unsafe extern "C" fn tsr_subdiv_interpolate(
     })
 }
 
-/// Releases a refiner. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_subdiv_refiner_free(refiner: *mut tsr_subdiv_refiner) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_subdiv_refiner::free(refiner) }
-}
-
-/// Catmull–Clark subdivision of a polygon mesh, `levels` times, with
-/// OpenSubdiv's Catmark rules.
-///
-/// - `positions`: 3·`n_vertices` doubles (finite).
-/// - `offsets`: `n_faces + 1` entries from 0: face f is
-///   `indices[offsets[f] .. offsets[f + 1]]` (at least 3 vertices,
-///   counter-clockwise seen from outside). A face may list a vertex more
-///   than once (a quad collapsed into a triangle, 4 3 5 5): it is refined
-///   as OpenSubdiv's Far refines it (a step from a vertex to itself is an
-///   infinitely sharp edge of its own and the vertex a sharp corner;
-///   docs/opensubdiv-rules.md §9).
-/// - `tags`, `options`: may be NULL (no creases, corners or holes; the
-///   defaults).
-///
-/// On success `*out` receives the last level as a surface (release with
-/// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
-/// `Far::TopologyRefiner` numbers them (children of vertices, then of
-/// faces, then of edges; a base vertex keeps its number), and its faces
-/// in OpenSubdiv's order with those of hole faces left out. Errors:
-/// `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad faces,
-/// offsets, tags or options, non-finite positions, more than 15 levels,
-/// output beyond 2³² − 1 vertices or indices, checked before refining);
-/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_subdivide_catmark(
-    positions: *const f64,
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
-    tags: *const tsr_subdiv_tags,
-    options: *const tsr_subdiv_options,
-    levels: u32,
-    out: *mut *mut tsr_surface,
-) -> tsr_status {
-    guard(|| {
-        // SAFETY: the caller's arguments, as documented.
-        unsafe {
-            subdivide_c(
-                Scheme::Catmark,
-                positions,
-                n_vertices,
-                offsets,
-                n_faces,
-                indices,
-                tags,
-                options,
-                levels,
-                out,
-            )
-        }
-    })
-}
-
-/// Loop subdivision of a triangle mesh, `levels` times, with OpenSubdiv's
-/// Loop rules. Arguments as for `tsr_subdivide_catmark`; every face must
-/// be a triangle; `options.triangles` is ignored and `options.loop_weights`
-/// picks β(n).
-///
-/// On success `*out` receives the last level as a surface (release with
-/// `tsr_surface_free`): all its vertices, numbered as OpenSubdiv's
-/// `Far::TopologyRefiner` numbers them (children of vertices, then of
-/// edges; a base vertex keeps its number), and its triangles in
-/// OpenSubdiv's order (four per parent: the three corners, then the
-/// middle) with those of hole faces left out. Errors as for
-/// `tsr_subdivide_catmark`, and `TSR_ERROR_INVALID_ARGUMENT` for a face
-/// that is not a triangle. `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_subdivide_loop(
-    positions: *const f64,
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
-    tags: *const tsr_subdiv_tags,
-    options: *const tsr_subdiv_options,
-    levels: u32,
-    out: *mut *mut tsr_surface,
-) -> tsr_status {
-    guard(|| {
-        // SAFETY: the caller's arguments, as documented.
-        unsafe {
-            subdivide_c(
-                Scheme::Loop,
-                positions,
-                n_vertices,
-                offsets,
-                n_faces,
-                indices,
-                tags,
-                options,
-                levels,
-                out,
-            )
-        }
-    })
-}
-
-/// Refines a triangle mesh's topology `levels` times by Loop (OpenSubdiv's
-/// Loop rules), keeping every level and the masks between them, as
-/// `tsr_subdiv_refine_catmark` does; the refiner works with
-/// `tsr_subdiv_level_counts`, `tsr_subdiv_interpolate`, `tsr_subdiv_limit`
-/// and `tsr_subdiv_refiner_free`. Arguments and errors as for
-/// `tsr_subdivide_loop` (without positions); `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_subdiv_refine_loop(
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
-    tags: *const tsr_subdiv_tags,
-    options: *const tsr_subdiv_options,
-    levels: u32,
-    out: *mut *mut tsr_subdiv_refiner,
-) -> tsr_status {
-    guard(|| {
-        // SAFETY: the caller's arguments, as documented.
-        let call = unsafe {
-            RefineCall::from_c(
-                Scheme::Loop,
-                n_vertices,
-                offsets,
-                n_faces,
-                indices,
-                tags,
-                options,
-            )
-        }?;
-        let out = arg_mut(out, "out")?;
-        let refiner = tessera::parallel::install(|| call.refine(levels))??;
-        *out = Handle::into_raw(tsr_subdiv_refiner(refiner));
-        Ok(())
-    })
+free_function! {
+    /// Releases a refiner. NULL is accepted and ignored.
+    fn tsr_subdiv_refiner_free(refiner: tsr_subdiv_refiner)
 }
 
 impl tsr_subdiv_refiner {

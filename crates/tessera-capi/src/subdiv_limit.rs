@@ -7,7 +7,7 @@ use super::subdiv::{
     loop_options_from_c, mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags,
 };
 use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
-use crate::handle::Handle;
+use crate::handle::{free_function, Handle};
 use tessera::subdiv::{limit_stencils_catmark, limit_stencils_loop_refined, LimitEvaluator};
 use tessera::{Error, Result};
 
@@ -220,11 +220,9 @@ pub unsafe extern "C" fn tsr_subdiv_evaluate(
     })
 }
 
-/// Releases an evaluator. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_subdiv_evaluator_free(evaluator: *mut tsr_subdiv_evaluator) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_subdiv_evaluator::free(evaluator) }
+free_function! {
+    /// Releases an evaluator. NULL is accepted and ignored.
+    fn tsr_subdiv_evaluator_free(evaluator: tsr_subdiv_evaluator)
 }
 
 /// Loop limit positions and tangents at the vertices of a triangle mesh

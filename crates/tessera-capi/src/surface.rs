@@ -1,14 +1,14 @@
 //! C functions for polygon surface meshes: creation, arrays, normals,
 //! attributes, topology, area, volume, bounds, triangulation and files.
 
-use crate::args::write_optional;
 use crate::handle::Handle;
+use crate::handle::{free_function, mesh_getter};
 use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
 use super::{arg_mut, arg_path, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
-use crate::attributes::{attribute_functions, c_names, AttributeHandle};
+use crate::attributes::{attribute_functions, c_names};
 use tessera::surface::SurfaceMesh;
 use tessera::{Error, Result};
 
@@ -33,27 +33,6 @@ impl tsr_surface {
     pub(crate) fn new(mesh: SurfaceMesh) -> Self {
         let names = c_names(mesh.attributes());
         tsr_surface { mesh, names }
-    }
-}
-
-impl AttributeHandle for tsr_surface {
-    fn attributes(&self) -> &[NamedArray] {
-        self.mesh.attributes()
-    }
-
-    fn names(&self) -> &[CString] {
-        &self.names
-    }
-
-    fn names_mut(&mut self) -> &mut Vec<CString> {
-        &mut self.names
-    }
-
-    fn append(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
-        self.mesh.add_attribute(NamedArray {
-            name: name.to_owned(),
-            values,
-        })
     }
 }
 
@@ -217,62 +196,39 @@ pub unsafe extern "C" fn tsr_surface_create_triangles(
     })
 }
 
-/// Releases a mesh. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_free(mesh: *mut tsr_surface) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_surface::free(mesh) }
+free_function! {
+    /// Releases a mesh. NULL is accepted and ignored.
+    fn tsr_surface_free(mesh: tsr_surface)
 }
 
-/// Writes the vertex count, the face count and the number of vertex
-/// indices (`offsets[n_faces]`, the length of the index array); any of the
-/// three out-pointers may be NULL.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_counts(
-    mesh: *const tsr_surface,
-    n_vertices: *mut usize,
-    n_faces: *mut usize,
-    n_indices: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        write_optional!(
-            n_vertices = m.num_vertices(),
-            n_faces = m.num_faces(),
-            n_indices = m.indices().len()
-        );
-        Ok(())
-    })
+mesh_getter! {
+    /// Writes the vertex count, the face count and the number of vertex
+    /// indices (`offsets[n_faces]`, the length of the index array); any of the
+    /// three out-pointers may be NULL.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+    fn tsr_surface_counts(mesh: tsr_surface) {
+        n_vertices: usize = mesh.num_vertices(),
+        n_faces: usize = mesh.num_faces(),
+        n_indices: usize = mesh.indices().len(),
+    }
 }
 
-/// Borrows the mesh's arrays: `positions` (3·n_vertices doubles),
-/// `offsets` (n_faces + 1 `size_t`, from 0 to n_indices), `indices`
-/// (n_indices `uint32_t`) and `normals` (3·n_vertices doubles, or NULL when
-/// the mesh has none). Any out-pointer may be NULL. The arrays belong to the
-/// mesh and stay valid until it is freed; `normals` also until the next
-/// `tsr_surface_set_normals` on it.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_arrays(
-    mesh: *const tsr_surface,
-    positions: *mut *const f64,
-    offsets: *mut *const usize,
-    indices: *mut *const u32,
-    normals: *mut *const f64,
-) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        write_optional!(
-            positions = m.positions().as_ptr().cast(),
-            offsets = m.offsets().as_ptr(),
-            indices = m.indices().as_ptr(),
-            normals = m.normals().map_or(std::ptr::null(), |n| n.as_ptr().cast())
-        );
-        Ok(())
-    })
+mesh_getter! {
+    /// Borrows the mesh's arrays: `positions` (3·n_vertices doubles),
+    /// `offsets` (n_faces + 1 `size_t`, from 0 to n_indices), `indices`
+    /// (n_indices `uint32_t`) and `normals` (3·n_vertices doubles, or NULL when
+    /// the mesh has none). Any out-pointer may be NULL. The arrays belong to the
+    /// mesh and stay valid until it is freed; `normals` also until the next
+    /// `tsr_surface_set_normals` on it.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+    fn tsr_surface_arrays(mesh: tsr_surface) {
+        positions: *const f64 = mesh.positions().as_ptr().cast(),
+        offsets: *const usize = mesh.offsets().as_ptr(),
+        indices: *const u32 = mesh.indices().as_ptr(),
+        normals: *const f64 = mesh.normals().map_or(std::ptr::null(), |n| n.as_ptr().cast()),
+    }
 }
 
 /// Sets the per-vertex normals by copying `count` vectors (3·count finite
@@ -301,6 +257,7 @@ pub unsafe extern "C" fn tsr_surface_set_normals(
 
 attribute_functions!(
     tsr_surface,
+    append(mesh, name, values) => mesh.add_attribute(NamedArray { name: name.to_owned(), values }),
     /// Adds a per-vertex attribute by copying `count` doubles (`count` must
     /// equal the vertex count; any values, NaN included, though VTK files carry
     /// finite ones only) under `name` (UTF-8, NUL-terminated, not yet used by

@@ -1,9 +1,9 @@
 //! C functions for tetrahedral meshes: creation, arrays, attributes,
 //! boundary, point location, interpolation and gradients.
 
-use crate::args::write_optional;
 use crate::enums::{cell_split_from_c, tsr_cell_split};
 use crate::handle::Handle;
+use crate::handle::{free_function, mesh_getter};
 use std::ffi::{c_char, CString};
 use tessera::memory::try_copy;
 
@@ -15,8 +15,7 @@ use super::{
     arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points,
     arg_slice_mut, guard, tsr_status,
 };
-use crate::attributes::{attribute_functions, c_names, AttributeHandle};
-use tessera::attributes::NamedArray;
+use crate::attributes::{attribute_functions, c_names};
 use tessera::grid::check_batch_finite;
 use tessera::tet::{
     qualities, quality_stats, tetrahedralize_curvilinear, tetrahedralize_grid, BuildOptions,
@@ -51,24 +50,6 @@ impl tsr_tetmesh {
             names,
             duplicates: Vec::new(),
         }
-    }
-}
-
-impl AttributeHandle for tsr_tetmesh {
-    fn attributes(&self) -> &[NamedArray] {
-        self.mesh.attributes()
-    }
-
-    fn names(&self) -> &[CString] {
-        &self.names
-    }
-
-    fn names_mut(&mut self) -> &mut Vec<CString> {
-        &mut self.names
-    }
-
-    fn append(&mut self, name: &str, values: Vec<f64>) -> Result<()> {
-        self.mesh.add_attribute(name, values).map(drop)
     }
 }
 
@@ -154,61 +135,40 @@ pub unsafe extern "C" fn tsr_tetmesh_create(
     })
 }
 
-/// Releases a mesh. NULL is accepted and ignored.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_free(mesh: *mut tsr_tetmesh) {
-    // SAFETY: the caller passes NULL or a handle of this library, once.
-    unsafe { tsr_tetmesh::free(mesh) }
+free_function! {
+    /// Releases a mesh. NULL is accepted and ignored.
+    fn tsr_tetmesh_free(mesh: tsr_tetmesh)
 }
 
-/// Writes the vertex count, the tet count and how many input tets were
-/// flipped by `fix_orientation`; any of the three out-pointers may be NULL.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_counts(
-    mesh: *const tsr_tetmesh,
-    n_points: *mut usize,
-    n_tets: *mut usize,
-    n_flipped: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        let m = mesh_ref(mesh)?;
-        write_optional!(
-            n_points = m.num_points(),
-            n_tets = m.num_tets(),
-            n_flipped = m.flipped()
-        );
-        Ok(())
-    })
+mesh_getter! {
+    /// Writes the vertex count, the tet count and how many input tets were
+    /// flipped by `fix_orientation`; any of the three out-pointers may be NULL.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+    fn tsr_tetmesh_counts(mesh: tsr_tetmesh) {
+        n_points: usize = mesh.num_points(),
+        n_tets: usize = mesh.num_tets(),
+        n_flipped: usize = mesh.flipped(),
+    }
 }
 
-/// Borrows the mesh's arrays: `points` (3·n_points doubles), `tets`
-/// (4·n_tets indices, positively oriented, in input order) and `opposite`
-/// (4·n_tets half-face ids or `TSR_BOUNDARY`). Any out-pointer may be NULL.
-/// The arrays belong to the mesh and stay valid until it is freed.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_arrays(
-    mesh: *const tsr_tetmesh,
-    points: *mut *const f64,
-    tets: *mut *const u32,
-    opposite: *mut *const u32,
-) -> tsr_status {
-    guard(|| {
-        let m = mesh_ref(mesh)?;
-        write_optional!(
-            points = m.points().as_ptr().cast(),
-            tets = m.tets().as_ptr().cast(),
-            opposite = m.opposite().as_ptr()
-        );
-        Ok(())
-    })
+mesh_getter! {
+    /// Borrows the mesh's arrays: `points` (3·n_points doubles), `tets`
+    /// (4·n_tets indices, positively oriented, in input order) and `opposite`
+    /// (4·n_tets half-face ids or `TSR_BOUNDARY`). Any out-pointer may be NULL.
+    /// The arrays belong to the mesh and stay valid until it is freed.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT` (mesh).
+    fn tsr_tetmesh_arrays(mesh: tsr_tetmesh) {
+        points: *const f64 = mesh.points().as_ptr().cast(),
+        tets: *const u32 = mesh.tets().as_ptr().cast(),
+        opposite: *const u32 = mesh.opposite().as_ptr(),
+    }
 }
 
 attribute_functions!(
     tsr_tetmesh,
+    append(mesh, name, values) => mesh.add_attribute(name, values).map(drop),
     /// Adds a per-vertex attribute by copying `count` finite doubles (`count`
     /// must equal the vertex count) under `name` (UTF-8, NUL-terminated);
     /// `*index` (may be NULL) receives its index. Attribute arrays already
