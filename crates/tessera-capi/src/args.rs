@@ -77,9 +77,19 @@ pub(crate) fn arg_cells<'a, const K: usize>(
     n: usize,
     name: &str,
 ) -> Result<&'a [[u32; K]]> {
+    arg_groups(p, n, name)
+}
+
+/// `n` groups of `K` values each, `K`·n values in a row (cells, pairs,
+/// RGBA entries); `name` also names them in the overflow message.
+pub(crate) fn arg_groups<'a, T, const K: usize>(
+    p: *const T,
+    n: usize,
+    name: &str,
+) -> Result<&'a [[T; K]]> {
     n.checked_mul(K)
-        .ok_or_else(|| Error::invalid(format!("{n} {name} overflow")))?;
-    arg_slice(p.cast::<[u32; K]>(), n, name)
+        .ok_or_else(|| Error::invalid(format!("{n} {name} of {K} overflows")))?;
+    arg_slice(p.cast::<[T; K]>(), n, name)
 }
 
 /// Three doubles (finiteness is checked by the caller where it matters).
@@ -130,6 +140,32 @@ pub(crate) fn arg_options<T: Copy>(
         std::ptr::copy_nonoverlapping(p.cast::<u8>(), (&mut out as *mut T).cast::<u8>(), size);
     }
     Ok(out)
+}
+
+/// An options struct of the ABI: its defaults (its `_default()` function)
+/// and the size of its first released layout, the smallest `struct_size`
+/// accepted.
+pub(crate) trait COptions: Copy {
+    fn defaults() -> Self;
+    const FIRST_SIZE: usize = std::mem::size_of::<Self>();
+}
+
+/// Reads the options struct `p` (NULL: the defaults) with [`arg_options`].
+pub(crate) fn read_options<T: COptions>(p: *const T, name: &str) -> Result<T> {
+    arg_options(p, T::defaults(), T::FIRST_SIZE, name)
+}
+
+/// Every options struct, with its `_default()` and, for those that grew,
+/// the size before the fields appended since (older callers keep working).
+macro_rules! options_structs {
+    ($($m:ident::$ty:ident = $default:ident $(, first $first:literal)?;)+) => {
+        $(impl COptions for crate::$m::$ty {
+            fn defaults() -> Self {
+                crate::$m::$default()
+            }
+            $(const FIRST_SIZE: usize = $first;)?
+        })+
+    };
 }
 
 fn check_pointer<T>(p: *const T, name: &str) -> Result<()> {
@@ -195,3 +231,20 @@ macro_rules! write_optional {
     }};
 }
 pub(crate) use write_optional;
+
+options_structs! {
+    bilateral::tsr_bilateral_options = tsr_bilateral_options_default;
+    filter::tsr_filter_options = tsr_filter_options_default;
+    grid::tsr_sample_options = tsr_sample_options_default;
+    hexmesh::tsr_mlcs_options = tsr_mlcs_options_default, first 16;
+    io::tsr_nrrd_write_options = tsr_nrrd_write_options_default;
+    io::tsr_raw_layout = tsr_raw_layout_default;
+    isosurface::tsr_isosurface_options = tsr_isosurface_options_default, first 8;
+    recon::tsr_kernel = tsr_kernel_default;
+    recon::tsr_sampler_options = tsr_sampler_options_default, first 16;
+    render::tsr_mesh_render_options = tsr_mesh_render_options_default;
+    render::tsr_render_device_options = tsr_render_device_options_default;
+    render::tsr_volume_render_options = tsr_volume_render_options_default;
+    subdiv::tsr_subdiv_options = tsr_subdiv_options_default, first 12;
+    tet::tsr_tetmesh_options = tsr_tetmesh_options_default, first 8;
+}

@@ -7,7 +7,7 @@ use crate::enums::{
 use std::ffi::c_void;
 
 use super::grid::{give_grid, grid_ref, tsr_grid};
-use super::{arg_mut, arg_options, arg_vec3, guard, tsr_progress_fn, tsr_status, CProgress};
+use super::{arg_mut, arg_vec3, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
 use tessera::filter::bilateral::{bilateral, BilateralOptions};
 use tessera::progress::Callback;
 use tessera::Result;
@@ -45,12 +45,7 @@ pub extern "C" fn tsr_bilateral_options_default() -> tsr_bilateral_options {
 }
 
 fn options_from_c(p: *const tsr_bilateral_options) -> Result<BilateralOptions> {
-    let o = arg_options(
-        p,
-        tsr_bilateral_options_default(),
-        std::mem::size_of::<tsr_bilateral_options>(),
-        "options",
-    )?;
+    let o = read_options(p, "options")?;
     let method = method_from_c(o.method, "unknown bilateral method")?;
     let units = sigma_units_from_c(o.units, "unknown sigma units")?;
     Ok(BilateralOptions {

@@ -3,7 +3,7 @@
 
 use super::grid::{give_grid, grid_ref, tsr_grid};
 use super::{
-    arg_mut, arg_options, arg_slice, arg_slice_mut, guard, tsr_progress_fn, tsr_status,
+    arg_mut, arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn, tsr_status,
     with_progress,
 };
 use crate::enums::{
@@ -48,12 +48,7 @@ pub extern "C" fn tsr_filter_options_default() -> tsr_filter_options {
 }
 
 fn options_from_c(p: *const tsr_filter_options) -> Result<tsr_filter_options> {
-    arg_options(
-        p,
-        tsr_filter_options_default(),
-        std::mem::size_of::<tsr_filter_options>(),
-        "options",
-    )
+    read_options(p, "options")
 }
 
 fn border_from_c(o: &tsr_filter_options, default: Border) -> Result<Border> {

@@ -11,7 +11,7 @@ use std::ffi::c_void;
 use std::sync::Arc;
 
 use super::{
-    arg_mut, arg_opt_slice_mut, arg_options, arg_slice, arg_slice_mut, arg_vec3, guard, tsr_status,
+    arg_mut, arg_opt_slice_mut, arg_slice, arg_slice_mut, arg_vec3, guard, read_options, tsr_status,
 };
 use tessera::grid::{
     finite_point, Grid, MarschnerLobb, Outside, SampleOptions, ScalarType, Scalars,
@@ -62,12 +62,7 @@ fn scalar_type_to_c(t: ScalarType) -> tsr_scalar_type {
 }
 
 pub(crate) fn sample_options_from_c(p: *const tsr_sample_options) -> Result<SampleOptions> {
-    let o = arg_options(
-        p,
-        tsr_sample_options_default(),
-        std::mem::size_of::<tsr_sample_options>(),
-        "options",
-    )?;
+    let o = read_options(p, "options")?;
     let reconstruction = reconstruction_from_c(o.reconstruction, "unknown reconstruction")?;
     let outside = outside_from_c(o.outside, o.outside_value)?;
     Ok(SampleOptions {

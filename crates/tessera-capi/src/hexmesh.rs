@@ -11,8 +11,8 @@ use tessera::memory::try_copy;
 use super::surface::{give_surface, tsr_surface};
 use super::tet::write_counted;
 use super::{
-    arg_cells, arg_mut, arg_options, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut,
-    guard, tsr_progress_fn, tsr_status, CProgress,
+    arg_cells, arg_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
+    read_options, tsr_progress_fn, tsr_status, CProgress,
 };
 use crate::attributes::{attribute_functions, c_names};
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
@@ -274,12 +274,7 @@ pub extern "C" fn tsr_mlcs_options_default() -> tsr_mlcs_options {
 }
 
 fn mlcs_options_from_c(p: *const tsr_mlcs_options) -> Result<MlcsOptions> {
-    Ok(mlcs_options(&arg_options(
-        p,
-        tsr_mlcs_options_default(),
-        16,
-        "options",
-    )?))
+    Ok(mlcs_options(&read_options(p, "options")?))
 }
 
 /// The MLCS options of a checked options struct.
@@ -344,7 +339,7 @@ pub unsafe extern "C" fn tsr_hexmesh_subdivide(
     guard(|| {
         let m = hex_ref(mesh)?;
         let tags = hex_tags_from_c(tags)?;
-        let raw = arg_options(options, tsr_mlcs_options_default(), 16, "options")?;
+        let raw = read_options(options, "options")?;
         let progress = CProgress::new(raw.progress, raw.progress_user);
         let options = mlcs_options(&raw);
         let out = arg_mut(out, "out")?;

@@ -7,7 +7,7 @@ use crate::enums::{
 use std::ffi::c_char;
 
 use super::grid::{give_grid, grid_ref, tsr_grid};
-use super::{arg_mut, arg_options, arg_path, arg_slice, guard, tsr_status};
+use super::{arg_mut, arg_path, arg_slice, guard, read_options, tsr_status};
 use tessera::io::nrrd::NrrdWriteOptions;
 use tessera::io::raw::RawLayout;
 use tessera::io::{self};
@@ -106,12 +106,7 @@ pub unsafe extern "C" fn tsr_grid_load_raw(
         if layout.is_null() {
             return Err(crate::null_error("layout"));
         }
-        let l = arg_options(
-            layout,
-            tsr_raw_layout_default(),
-            std::mem::size_of::<tsr_raw_layout>(),
-            "layout",
-        )?;
+        let l = read_options(layout, "layout")?;
         let out = arg_mut(out, "out")?;
         let layout = RawLayout {
             dims: l.dims,
@@ -145,12 +140,7 @@ pub unsafe extern "C" fn tsr_grid_save_nrrd(
     guard(|| {
         let g = grid_ref(grid)?;
         let path = arg_path(path, "path")?;
-        let o = arg_options(
-            options,
-            tsr_nrrd_write_options_default(),
-            std::mem::size_of::<tsr_nrrd_write_options>(),
-            "options",
-        )?;
+        let o = read_options(options, "options")?;
         let encoding = encoding_from_c(o.encoding, "unknown NRRD encoding")?;
         let options = NrrdWriteOptions {
             encoding,

@@ -9,7 +9,7 @@ use super::attributes::arg_name;
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, tsr_surface};
 use super::tet::{mesh_ref, tsr_tetmesh};
-use super::{arg_mut, arg_options, arg_slice, arg_vec3, guard, tsr_status};
+use super::{arg_mut, arg_slice, arg_vec3, guard, read_options, tsr_status};
 use tessera::contour::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
 use tessera::grid::check_geometry;
 use tessera::Result;
@@ -47,7 +47,7 @@ pub extern "C" fn tsr_isosurface_options_default() -> tsr_isosurface_options {
 }
 
 fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFaces)> {
-    let o = arg_options(p, tsr_isosurface_options_default(), 8, "options")?;
+    let o = read_options(p, "options")?;
     let faces = ambiguous_faces_from_c(o.ambiguous_faces, "options.ambiguous_faces is")?;
     Ok((o.normals != 0, faces))
 }

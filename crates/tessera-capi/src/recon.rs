@@ -3,8 +3,8 @@
 
 use super::grid::{give_grid, grid_arc, grid_ref, outside_from_c, tsr_grid};
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_ref, arg_slice, arg_slice_mut,
-    arg_vec3, guard, tsr_progress_fn, tsr_status, BatchArgs, CProgress,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_ref, arg_slice, arg_slice_mut, arg_vec3, guard,
+    read_options, tsr_progress_fn, tsr_status, BatchArgs, CProgress,
 };
 use crate::enums::{
     evaluation_from_c, preset_from_c, tsr_evaluation, tsr_kernel_type, tsr_outside, tsr_preset,
@@ -121,12 +121,7 @@ fn kernel_to_c(k: Kernel) -> tsr_kernel {
 }
 
 fn kernel_from_c(p: *const tsr_kernel) -> Result<Kernel> {
-    let k = arg_options(
-        p,
-        tsr_kernel_default(),
-        std::mem::size_of::<tsr_kernel>(),
-        "kernel",
-    )?;
+    let k = read_options(p, "kernel")?;
     let kernel = match k.r#type {
         TSR_KERNEL_NEAREST => Kernel::Nearest,
         TSR_KERNEL_LINEAR => Kernel::Linear,
@@ -144,13 +139,7 @@ fn kernel_from_c(p: *const tsr_kernel) -> Result<Kernel> {
 }
 
 fn sampler_options_from_c(p: *const tsr_sampler_options) -> Result<SamplerOptions> {
-    // 16 bytes: the struct before its progress fields.
-    sampler_options(&arg_options(
-        p,
-        tsr_sampler_options_default(),
-        16,
-        "options",
-    )?)
+    sampler_options(&read_options(p, "options")?)
 }
 
 /// The sampling options of a checked options struct.
@@ -360,7 +349,7 @@ pub unsafe extern "C" fn tsr_grid_resample(
             origin: arg_vec3(origin, "origin")?,
             spacing: arg_vec3(spacing, "spacing")?,
         };
-        let raw = arg_options(options, tsr_sampler_options_default(), 16, "options")?;
+        let raw = read_options(options, "options")?;
         let o = sampler_options(&raw)?;
         let progress = CProgress::new(raw.progress, raw.progress_user);
         let out = arg_mut(out, "out")?;

@@ -3,6 +3,7 @@
 //! volumes (DVR, MIP, isosurfaces), meshes, volumes in front of meshes and
 //! slice planes, read back as RGBA floats or 8-bit RGBA.
 
+use crate::arg_groups;
 use crate::enums::{
     backend_from_c, filter_from_c, gradients_from_c, tsr_projection, tsr_render_backend,
     tsr_render_filter, tsr_render_gradients, tsr_render_mode, TSR_PROJECTION_ORTHOGRAPHIC,
@@ -14,7 +15,7 @@ use std::ffi::{c_char, CString};
 
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{surface_ref, tsr_surface};
-use super::{arg_mut, arg_options, arg_ref, arg_slice, arg_slice_mut};
+use super::{arg_mut, arg_ref, arg_slice_mut, read_options};
 use super::{arg_vec3, guard, guard_value, tsr_status};
 use tessera::grid::Grid;
 use tessera::render::backend::{fit_camera, Backend, Renderer};
@@ -81,12 +82,7 @@ pub unsafe extern "C" fn tsr_renderer_create(
     out: *mut *mut tsr_renderer,
 ) -> tsr_status {
     guard(|| {
-        let o = arg_options(
-            options,
-            tsr_render_device_options_default(),
-            std::mem::size_of::<tsr_render_device_options>(),
-            "options",
-        )?;
+        let o = read_options(options, "options")?;
         let preference = backend_from_c(o.backend, "unknown backend")?;
         let out = arg_mut(out, "out")?;
         let renderer = Renderer::new(preference)?;
@@ -409,12 +405,7 @@ fn check_shading_coefficients(
 
 /// The volume render `p` (NULL: defaults) describes for `grid`, validated.
 fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<VolumeRender> {
-    let o = arg_options(
-        p,
-        tsr_volume_render_options_default(),
-        std::mem::size_of::<tsr_volume_render_options>(),
-        "options",
-    )?;
+    let o = read_options(p, "options")?;
     check_image_size(o.width, o.height)?;
     check_finite(&[o.isovalue], "options.isovalue")?;
     check_finite(
@@ -451,15 +442,7 @@ fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<Vol
                 o.tf_count
             )));
         }
-        let floats = o
-            .tf_count
-            .checked_mul(4)
-            .ok_or_else(|| Error::invalid(format!("options.tf_count {} overflows", o.tf_count)))?;
-        let table = arg_slice(o.tf_rgba, floats, "options.tf_rgba")?;
-        let rgba = table
-            .chunks_exact(4)
-            .map(|c| [c[0], c[1], c[2], c[3]])
-            .collect();
+        let rgba = arg_groups::<f32, 4>(o.tf_rgba, o.tf_count, "options.tf_rgba")?.to_vec();
         params.tf = TransferFunction::new(rgba, o.tf_range)?;
     }
     params.width = o.width;
@@ -487,12 +470,7 @@ fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<Vol
 
 /// The mesh render `p` (NULL: defaults) describes, validated.
 fn mesh_from_c(p: *const tsr_mesh_render_options) -> Result<MeshRender> {
-    let o = arg_options(
-        p,
-        tsr_mesh_render_options_default(),
-        std::mem::size_of::<tsr_mesh_render_options>(),
-        "mesh_options",
-    )?;
+    let o = read_options(p, "mesh_options")?;
     check_image_size(o.width, o.height)?;
     let params = MeshRender {
         width: o.width,

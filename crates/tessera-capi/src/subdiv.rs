@@ -3,7 +3,7 @@
 
 use super::surface::{give_surface, tsr_surface};
 use super::{
-    arg_mut, arg_opt_mut, arg_options, arg_ref, arg_slice, arg_slice_mut, guard, tsr_progress_fn,
+    arg_mut, arg_opt_mut, arg_ref, arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn,
     tsr_status, CProgress,
 };
 use crate::enums::{
@@ -11,6 +11,7 @@ use crate::enums::{
     TSR_BOUNDARY_EDGE_ONLY, TSR_CREASING_UNIFORM, TSR_LOOP_WEIGHTS_LOOP, TSR_TRIANGLES_CATMARK,
 };
 use crate::handle::{free_function, Handle};
+use crate::{arg_groups, arg_points};
 use tessera::subdiv::{CatmarkOptions, LoopOptions, Refiner, Tags};
 use tessera::{Error, Result};
 
@@ -91,22 +92,12 @@ fn tags_from_c(p: *const tsr_subdiv_tags) -> Result<Tags> {
         return Ok(Tags::default());
     }
     let t = arg_ref(p, "tags")?;
-    let pairs = arg_slice(
-        t.crease_vertices,
-        t.n_creases
-            .checked_mul(2)
-            .ok_or_else(|| Error::invalid("tags.n_creases overflows"))?,
-        "tags.crease_vertices",
-    )?;
+    let pairs = arg_groups::<u32, 2>(t.crease_vertices, t.n_creases, "tags.crease_vertices")?;
     let sharp = arg_slice(t.crease_sharpness, t.n_creases, "tags.crease_sharpness")?;
     let corners = arg_slice(t.corner_vertices, t.n_corners, "tags.corner_vertices")?;
     let corner_sharp = arg_slice(t.corner_sharpness, t.n_corners, "tags.corner_sharpness")?;
     Ok(Tags {
-        creases: pairs
-            .chunks_exact(2)
-            .zip(sharp)
-            .map(|(p, &s)| ([p[0], p[1]], s))
-            .collect(),
+        creases: pairs.iter().copied().zip(sharp.iter().copied()).collect(),
         corners: corners
             .iter()
             .copied()
@@ -117,7 +108,7 @@ fn tags_from_c(p: *const tsr_subdiv_tags) -> Result<Tags> {
 }
 
 fn options_from_c(p: *const tsr_subdiv_options) -> Result<CatmarkOptions> {
-    let o = arg_options(p, tsr_subdiv_options_default(), 12, "options")?;
+    let o = read_options(p, "options")?;
     catmark_options(&o)
 }
 
@@ -135,7 +126,7 @@ fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
 
 /// The Loop options of a C call (`triangles` is ignored).
 pub(crate) fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
-    loop_options(arg_options(p, tsr_subdiv_options_default(), 12, "options")?)
+    loop_options(read_options(p, "options")?)
 }
 
 /// The Loop options of a checked options struct (`triangles` ignored).
@@ -158,15 +149,15 @@ fn loop_options(mut o: tsr_subdiv_options) -> Result<LoopOptions> {
 pub struct tsr_subdiv_refiner(Refiner);
 
 /// The base mesh of a C call, read and checked.
-struct BaseMesh<'a> {
-    n_vertices: usize,
-    offsets: &'a [usize],
-    indices: &'a [u32],
+pub(crate) struct BaseMesh<'a> {
+    pub n_vertices: usize,
+    pub offsets: &'a [usize],
+    pub indices: &'a [u32],
 }
 
 /// # Safety
 /// As for `tsr_subdivide_catmark`'s arguments.
-unsafe fn base_from_c<'a>(
+pub(crate) unsafe fn base_from_c<'a>(
     n_vertices: usize,
     offsets: *const usize,
     n_faces: usize,
@@ -223,7 +214,7 @@ impl RefineCall<'_> {
         // SAFETY: the caller's arguments, as documented.
         let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
         let tags = tags_from_c(tags)?;
-        let raw = arg_options(options, tsr_subdiv_options_default(), 12, "options")?;
+        let raw = read_options(options, "options")?;
         let options = match scheme {
             Scheme::Catmark => SchemeOptions::Catmark(catmark_options(&raw)?),
             Scheme::Loop => SchemeOptions::Loop(loop_options(raw)?),
@@ -292,18 +283,11 @@ unsafe fn subdivide_c(
     levels: u32,
     out: *mut *mut tsr_surface,
 ) -> Result<()> {
-    let flat = arg_slice(
-        positions,
-        n_vertices
-            .checked_mul(3)
-            .ok_or_else(|| Error::invalid("n_vertices overflows"))?,
-        "positions",
-    )?;
+    let positions = arg_points(positions, n_vertices, "positions")?;
     let base = (n_vertices, offsets, n_faces, indices);
     // SAFETY: the caller's arguments, as documented.
     let call = unsafe { RefineCall::from_c(scheme, base, tags, options) }?;
     let out = arg_mut(out, "out")?;
-    let positions: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     if let Some(v) = positions
         .iter()
         .position(|p| p.iter().any(|c| !c.is_finite()))
@@ -311,7 +295,7 @@ unsafe fn subdivide_c(
         return Err(Error::invalid(format!("position {v} is not finite")));
     }
     let mesh =
-        tessera::parallel::install(|| call.refine(levels)?.surface(levels as usize, &positions))??;
+        tessera::parallel::install(|| call.refine(levels)?.surface(levels as usize, positions))??;
     give_surface(out, mesh);
     Ok(())
 }

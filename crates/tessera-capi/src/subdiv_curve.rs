@@ -3,6 +3,7 @@
 
 use super::surface::{give_surface, tsr_surface};
 use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use crate::arg_cells;
 use tessera::memory::try_copy;
 use tessera::subdiv::{
     bspline_limit, butterfly, curve_output_points, subdivide_curve, CurveScheme,
@@ -165,10 +166,7 @@ pub unsafe extern "C" fn tsr_subdivide_butterfly(
                 "{n_vertices} vertices do not fit 32-bit indices"
             )));
         }
-        let n_indices = n_triangles
-            .checked_mul(3)
-            .ok_or_else(|| Error::invalid(format!("{n_triangles} triangles overflow")))?;
-        let indices = arg_slice(triangles, n_indices, "triangles")?;
+        let indices = arg_cells::<3>(triangles, n_triangles, "triangles")?.as_flattened();
         let out = arg_mut(out, "out")?;
         let offsets = (0..=n_triangles).map(|t| 3 * t).collect();
         let mesh = SurfaceMesh::from_parts(

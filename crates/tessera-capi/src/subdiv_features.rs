@@ -1,7 +1,8 @@
 //! C function for feature tagging: creases and corners from a
 //! dihedral-angle threshold, as input for `tsr_subdiv_tags`.
 
-use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use super::subdiv::base_from_c;
+use super::{arg_mut, arg_points, arg_slice_mut, guard, tsr_status};
 use tessera::subdiv::tag_features;
 use tessera::surface::SurfaceMesh;
 use tessera::Error;
@@ -43,17 +44,8 @@ pub unsafe extern "C" fn tsr_subdiv_tag_features(
 ) -> tsr_status {
     guard(|| {
         let positions = arg_points(positions, n_vertices, "positions")?;
-        let offsets = arg_slice(
-            offsets,
-            n_faces
-                .checked_add(1)
-                .ok_or_else(|| Error::invalid("n_faces overflows"))?,
-            "offsets",
-        )?;
-        if offsets.first() != Some(&0) || offsets.windows(2).any(|w| w[1] < w[0]) {
-            return Err(Error::invalid("offsets must start at 0 and never decrease"));
-        }
-        let indices = arg_slice(indices, *offsets.last().expect("n_faces + 1"), "indices")?;
+        // SAFETY: the caller's arguments, as documented.
+        let base = unsafe { base_from_c(n_vertices, offsets, n_faces, indices) }?;
         let n_creases = arg_mut(n_creases, "n_creases")?;
         let n_corners = arg_mut(n_corners, "n_corners")?;
         let query = match (crease_vertices.is_null(), corner_vertices.is_null()) {
@@ -65,7 +57,11 @@ pub unsafe extern "C" fn tsr_subdiv_tag_features(
                 ))
             }
         };
-        let mesh = SurfaceMesh::from_parts(positions.to_vec(), offsets.to_vec(), indices.to_vec())?;
+        let mesh = SurfaceMesh::from_parts(
+            positions.to_vec(),
+            base.offsets.to_vec(),
+            base.indices.to_vec(),
+        )?;
         let tags = tag_features(&mesh, angle_degrees)?;
         let (nc, nk) = (tags.creases.len(), tags.corners.len());
         if !query {

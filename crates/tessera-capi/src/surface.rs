@@ -1,6 +1,7 @@
 //! C functions for polygon surface meshes: creation, arrays, normals,
 //! attributes, topology, area, volume, bounds, triangulation and files.
 
+use crate::arg_cells;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use std::ffi::{c_char, CString};
@@ -176,10 +177,7 @@ pub unsafe extern "C" fn tsr_surface_create_triangles(
     guard(|| {
         let positions = arg_points(positions, n_vertices, "positions")?;
         check_vertex_count(n_vertices)?;
-        let n_indices = n_triangles
-            .checked_mul(3)
-            .ok_or_else(|| Error::invalid(format!("{n_triangles} triangles overflow")))?;
-        let indices = arg_slice(triangles, n_indices, "triangles")?;
+        let indices = arg_cells::<3>(triangles, n_triangles, "triangles")?.as_flattened();
         let out = arg_mut(out, "out")?;
         let mut offsets = Vec::new();
         offsets

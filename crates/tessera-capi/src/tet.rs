@@ -12,8 +12,8 @@ use rayon::prelude::*;
 use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
-    arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points,
-    arg_slice_mut, guard, tsr_status,
+    arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_path, arg_points, arg_slice_mut, guard,
+    read_options, tsr_status,
 };
 use crate::attributes::{attribute_functions, c_names};
 use tessera::grid::check_batch_finite;
@@ -81,7 +81,7 @@ pub extern "C" fn tsr_tetmesh_options_default() -> tsr_tetmesh_options {
 }
 
 pub(crate) fn build_options(options: *const tsr_tetmesh_options) -> Result<BuildOptions> {
-    let o = arg_options(options, tsr_tetmesh_options_default(), 8, "options")?;
+    let o = read_options(options, "options")?;
     Ok(BuildOptions {
         fix_orientation: o.fix_orientation != 0,
     })
