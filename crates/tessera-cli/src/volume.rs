@@ -279,82 +279,47 @@ pub fn run_accuracy(args: AccuracyArgs) -> Result<()> {
 
 /// `tessera bilateral`.
 pub fn run_bilateral(args: BilateralArgs) -> Result<()> {
-    let BilateralArgs {
-        input,
-        output,
-        sigma,
-        sigma_range,
-        method,
-        radius_factor,
-        world,
-    } = args;
     let options = BilateralOptions {
-        method: match method {
+        method: match args.method {
             BilateralMethodName::Lattice => BilateralMethod::Lattice,
             BilateralMethodName::Brute => BilateralMethod::Brute,
         },
-        sigma_range,
-        radius_factor,
-        units: if world {
-            SigmaUnits::World
-        } else {
-            SigmaUnits::Voxels
-        },
+        sigma_range: args.sigma_range,
+        radius_factor: args.radius_factor,
+        units: sigma_units(args.world),
     };
-    let g = io::read_grid(&input)?;
+    let g = io::read_grid(&args.input)?;
     let bar = progress_bar("bilateral");
-    let out = bilateral(&g, sigma, &options, Some(&bar))?;
-    io::write_grid(&out, &output, &GridWriteOptions::default())?;
-    println!("wrote {}", output.display());
-    Ok(())
+    let out = bilateral(&g, args.sigma, &options, Some(&bar))?;
+    write(&out, &args.output)
 }
 
 /// `tessera smooth`.
 pub fn run_smooth(args: SmoothArgs) -> Result<()> {
-    let SmoothArgs {
-        input,
-        output,
-        sigma,
-        radius_factor,
-        world,
-    } = args;
-    let g = io::read_grid(&input)?;
+    let g = io::read_grid(&args.input)?;
     let options = GaussianOptions {
-        units: if world {
-            SigmaUnits::World
-        } else {
-            SigmaUnits::Voxels
-        },
-        radius_factor,
+        units: sigma_units(args.world),
+        radius_factor: args.radius_factor,
         ..Default::default()
     };
     let bar = progress_bar("smooth");
-    let out = gaussian(&g, sigma, &options, Some(&bar))?;
-    io::write_grid(&out, &output, &GridWriteOptions::default())?;
-    println!("wrote {}", output.display());
-    Ok(())
+    let out = gaussian(&g, args.sigma, &options, Some(&bar))?;
+    write(&out, &args.output)
 }
 
 /// `tessera gradient`.
 pub fn run_gradient(args: GradientArgs) -> Result<()> {
-    let GradientArgs {
-        input,
-        output,
-        operator,
-        magnitude,
-    } = args;
-    let g = io::read_grid(&input)?;
-    let op = operator.operator();
+    let g = io::read_grid(&args.input)?;
+    let op = args.operator.operator();
     let bar = progress_bar("gradient");
-    if magnitude {
+    if args.magnitude {
         let m = gradient_magnitude(&g, op, Border::Clamp, Some(&bar))?;
-        io::write_grid(&m, &output, &GridWriteOptions::default())?;
-        println!("wrote {}", output.display());
-        return Ok(());
+        return write(&m, &args.output);
     }
     let d = gradient(&g, op, Border::Clamp, Some(&bar))?;
-    let stem = output.with_extension("");
-    let ext = output
+    let stem = args.output.with_extension("");
+    let ext = args
+        .output
         .extension()
         .map_or("nrrd".into(), |e| e.to_string_lossy());
     for (a, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -365,10 +330,25 @@ pub fn run_gradient(args: GradientArgs) -> Result<()> {
             d.iter().map(|v| v[a]).collect(),
         )?;
         let path = PathBuf::from(format!("{}_{axis}.{ext}", stem.display()));
-        io::write_grid(&c, &path, &GridWriteOptions::default())?;
-        println!("wrote {}", path.display());
+        write(&c, &path)?;
     }
     Ok(())
+}
+
+/// Writes a filter's result and says so.
+fn write(g: &Grid, path: &Path) -> Result<()> {
+    io::write_grid(g, path, &GridWriteOptions::default())?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// σ in world units with `--world`, else in voxels.
+fn sigma_units(world: bool) -> SigmaUnits {
+    if world {
+        SigmaUnits::World
+    } else {
+        SigmaUnits::Voxels
+    }
 }
 
 /// `tessera convert`.
