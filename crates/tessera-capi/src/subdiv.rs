@@ -124,11 +124,6 @@ fn catmark_options(o: &tsr_subdiv_options) -> Result<CatmarkOptions> {
     })
 }
 
-/// The Loop options of a C call (`triangles` is ignored).
-pub(crate) fn loop_options_from_c(p: *const tsr_subdiv_options) -> Result<LoopOptions> {
-    loop_options(read_options(p, "options")?)
-}
-
 /// The Loop options of a checked options struct (`triangles` ignored).
 fn loop_options(mut o: tsr_subdiv_options) -> Result<LoopOptions> {
     o.triangles = TSR_TRIANGLES_CATMARK;
@@ -183,29 +178,29 @@ pub(crate) unsafe fn base_from_c<'a>(
 
 /// The scheme a C call asked for.
 #[derive(Clone, Copy)]
-enum Scheme {
+pub(crate) enum Scheme {
     Catmark,
     Loop,
 }
 
 /// The options of a C call, read for its scheme.
-enum SchemeOptions {
+pub(crate) enum SchemeOptions {
     Catmark(CatmarkOptions),
     Loop(LoopOptions),
 }
 
 /// A refinement's arguments, read and checked.
-struct RefineCall<'a> {
-    base: BaseMesh<'a>,
-    tags: Tags,
-    options: SchemeOptions,
+pub(crate) struct RefineCall<'a> {
+    pub base: BaseMesh<'a>,
+    pub tags: Tags,
+    pub options: SchemeOptions,
     progress: Option<CProgress>,
 }
 
 impl RefineCall<'_> {
     /// # Safety
     /// As for `tsr_subdiv_refine_catmark`'s arguments.
-    unsafe fn from_c(
+    pub(crate) unsafe fn from_c(
         scheme: Scheme,
         (n_vertices, offsets, n_faces, indices): BaseArgs,
         tags: *const tsr_subdiv_tags,
@@ -248,7 +243,7 @@ impl RefineCall<'_> {
 
 /// The base mesh arguments of a C call: `n_vertices`, `offsets`, `n_faces`,
 /// `indices`.
-type BaseArgs = (usize, *const usize, usize, *const u32);
+pub(crate) type BaseArgs = (usize, *const usize, usize, *const u32);
 
 /// `tsr_subdiv_refine_catmark` and `tsr_subdiv_refine_loop`.
 ///

@@ -4,7 +4,8 @@
 //! with derivatives at ptex (face, u, v).
 
 use super::subdiv::{
-    loop_options_from_c, mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags,
+    mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags, BaseArgs, RefineCall,
+    Scheme, SchemeOptions,
 };
 use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
 use crate::handle::{free_function, Handle};
@@ -76,103 +77,104 @@ pub unsafe extern "C" fn tsr_subdiv_limit(
 #[allow(non_camel_case_types)]
 pub struct tsr_subdiv_evaluator(LimitEvaluator);
 
-/// Builds an evaluator for a polygon mesh (arguments as for
-/// `tsr_subdiv_refine_catmark`) and an attribute of `components` finite
-/// doubles per vertex (`values`: n_vertices·components). On success
-/// `*out` receives the evaluator (release with
-/// `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
-/// number of ptex faces (one per quad, n per n-gon, numbered as
-/// OpenSubdiv's `Far::PtexIndices`). Errors: `TSR_ERROR_NULL_ARGUMENT`,
-/// `TSR_ERROR_INVALID_ARGUMENT` (as for `tsr_subdiv_refine_catmark`;
-/// `components` 0; non-finite values); the outputs are untouched on error.
-#[no_mangle]
+/// `tsr_subdiv_evaluator_create` and `tsr_subdiv_evaluator_create_loop`.
+///
+/// # Safety
+/// As for `tsr_subdiv_evaluator_create`'s arguments.
 #[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn tsr_subdiv_evaluator_create(
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
+unsafe fn create_c(
+    scheme: Scheme,
+    base: BaseArgs,
     tags: *const tsr_subdiv_tags,
     options: *const tsr_subdiv_options,
     values: *const f64,
     components: usize,
     out: *mut *mut tsr_subdiv_evaluator,
     n_ptex_faces: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        // SAFETY: the caller's arguments, as documented.
-        let (offsets, indices, tags, options) =
-            unsafe { mesh_from_c(n_vertices, offsets, n_faces, indices, tags, options) }?;
-        if components == 0 {
-            return Err(Error::invalid("components is 0"));
+) -> Result<()> {
+    // SAFETY: the caller's arguments, as documented.
+    let call = unsafe { RefineCall::from_c(scheme, base, tags, options) }?;
+    if components == 0 {
+        return Err(Error::invalid("components is 0"));
+    }
+    let b = &call.base;
+    let values = arg_slice(values, count(b.n_vertices, components, "values")?, "values")?;
+    let out = arg_mut(out, "out")?;
+    let n_ptex = super::arg_opt_mut(n_ptex_faces, "n_ptex_faces")?;
+    let (n, offsets, indices, tags) = (b.n_vertices, b.offsets, b.indices, &call.tags);
+    let ev = match &call.options {
+        SchemeOptions::Catmark(o) => {
+            LimitEvaluator::new(n, offsets, indices, tags, o, values, components)
         }
-        let values = arg_slice(values, count(n_vertices, components, "values")?, "values")?;
-        let out = arg_mut(out, "out")?;
-        let n_ptex = super::arg_opt_mut(n_ptex_faces, "n_ptex_faces")?;
-        let ev = LimitEvaluator::new(
-            n_vertices, offsets, indices, &tags, &options, values, components,
-        )?;
-        if let Some(n) = n_ptex {
-            *n = ev.num_ptex_faces();
+        SchemeOptions::Loop(o) => {
+            LimitEvaluator::loop_(n, offsets, indices, tags, o, values, components)
         }
-        *out = Handle::into_raw(tsr_subdiv_evaluator(ev));
-        Ok(())
-    })
+    }?;
+    if let Some(n) = n_ptex {
+        *n = ev.num_ptex_faces();
+    }
+    *out = Handle::into_raw(tsr_subdiv_evaluator(ev));
+    Ok(())
 }
 
-/// Builds an evaluator of the Loop limit surface of a triangle mesh
-/// (arguments as for `tsr_subdiv_refine_loop`) and an attribute of
-/// `components` finite doubles per vertex (`values`: n_vertices·components).
-/// On success `*out` receives the evaluator (release with
-/// `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
-/// number of ptex faces (one per triangle, in face order; (u, v) with
-/// u, v ≥ 0, u + v ≤ 1, (0, 0) at the triangle's vertex 0, (1, 0) at
-/// vertex 1, (0, 1) at vertex 2, as OpenSubdiv parameterises Loop patches).
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (as for
-/// `tsr_subdiv_refine_loop`, e.g. a face that is not a triangle;
-/// `components` 0; non-finite values); the outputs are untouched on error.
-#[no_mangle]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn tsr_subdiv_evaluator_create_loop(
-    n_vertices: usize,
-    offsets: *const usize,
-    n_faces: usize,
-    indices: *const u32,
-    tags: *const tsr_subdiv_tags,
-    options: *const tsr_subdiv_options,
-    values: *const f64,
-    components: usize,
-    out: *mut *mut tsr_subdiv_evaluator,
-    n_ptex_faces: *mut usize,
-) -> tsr_status {
-    guard(|| {
-        // SAFETY: the caller's arguments, as documented.
-        let (offsets, indices, tags, _) = unsafe {
-            mesh_from_c(
-                n_vertices,
-                offsets,
-                n_faces,
-                indices,
-                tags,
-                std::ptr::null(),
-            )
-        }?;
-        let options = loop_options_from_c(options)?;
-        if components == 0 {
-            return Err(Error::invalid("components is 0"));
+/// The evaluator constructor of a scheme, one pattern for Catmull–Clark
+/// and Loop.
+macro_rules! evaluator_function {
+    ($scheme:expr, $(#[$doc:meta])* $name:ident $(,)?) => {
+        $(#[$doc])*
+        #[no_mangle]
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe extern "C" fn $name(
+            n_vertices: usize,
+            offsets: *const usize,
+            n_faces: usize,
+            indices: *const u32,
+            tags: *const tsr_subdiv_tags,
+            options: *const tsr_subdiv_options,
+            values: *const f64,
+            components: usize,
+            out: *mut *mut tsr_subdiv_evaluator,
+            n_ptex_faces: *mut usize,
+        ) -> tsr_status {
+            guard(|| {
+                let base = (n_vertices, offsets, n_faces, indices);
+                // SAFETY: the caller's arguments, as documented.
+                unsafe {
+                    create_c($scheme, base, tags, options, values, components, out, n_ptex_faces)
+                }
+            })
         }
-        let values = arg_slice(values, count(n_vertices, components, "values")?, "values")?;
-        let out = arg_mut(out, "out")?;
-        let n_ptex = super::arg_opt_mut(n_ptex_faces, "n_ptex_faces")?;
-        let ev = LimitEvaluator::loop_(
-            n_vertices, offsets, indices, &tags, &options, values, components,
-        )?;
-        if let Some(n) = n_ptex {
-            *n = ev.num_ptex_faces();
-        }
-        *out = Handle::into_raw(tsr_subdiv_evaluator(ev));
-        Ok(())
-    })
+    };
+}
+
+evaluator_function! {
+    Scheme::Catmark,
+    /// Builds an evaluator for a polygon mesh (arguments as for
+    /// `tsr_subdiv_refine_catmark`) and an attribute of `components` finite
+    /// doubles per vertex (`values`: n_vertices·components). On success
+    /// `*out` receives the evaluator (release with
+    /// `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
+    /// number of ptex faces (one per quad, n per n-gon, numbered as
+    /// OpenSubdiv's `Far::PtexIndices`). Errors: `TSR_ERROR_NULL_ARGUMENT`,
+    /// `TSR_ERROR_INVALID_ARGUMENT` (as for `tsr_subdiv_refine_catmark`;
+    /// `components` 0; non-finite values); the outputs are untouched on error.
+    tsr_subdiv_evaluator_create,
+}
+
+evaluator_function! {
+    Scheme::Loop,
+    /// Builds an evaluator of the Loop limit surface of a triangle mesh
+    /// (arguments as for `tsr_subdiv_refine_loop`) and an attribute of
+    /// `components` finite doubles per vertex (`values`: n_vertices·components).
+    /// On success `*out` receives the evaluator (release with
+    /// `tsr_subdiv_evaluator_free`) and `*n_ptex_faces`, if not NULL, the
+    /// number of ptex faces (one per triangle, in face order; (u, v) with
+    /// u, v ≥ 0, u + v ≤ 1, (0, 0) at the triangle's vertex 0, (1, 0) at
+    /// vertex 1, (0, 1) at vertex 2, as OpenSubdiv parameterises Loop patches).
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (as for
+    /// `tsr_subdiv_refine_loop`, e.g. a face that is not a triangle;
+    /// `components` 0; non-finite values); the outputs are untouched on error.
+    tsr_subdiv_evaluator_create_loop,
 }
 
 /// Evaluates the limit surface at `n_points` points, in parallel: point i
