@@ -7,7 +7,7 @@ use super::subdiv::{
     mesh_from_c, tsr_subdiv_options, tsr_subdiv_refiner, tsr_subdiv_tags, BaseArgs, RefineCall,
     Scheme, SchemeOptions,
 };
-use super::{arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
+use super::{arg_groups, arg_mut, arg_ref, arg_slice, arg_slice_mut, guard, tsr_status};
 use crate::handle::{free_function, Handle};
 use tessera::subdiv::{limit_stencils_catmark, limit_stencils_loop_refined, LimitEvaluator};
 use tessera::{Error, Result};
@@ -198,19 +198,12 @@ pub unsafe extern "C" fn tsr_subdiv_evaluate(
         let ev = &arg_ref(evaluator, "evaluator")?.0;
         let c = ev.components();
         let ptex = arg_slice(ptex_faces, n_points, "ptex_faces")?;
-        let uv = arg_slice(
-            uv,
-            n_points
-                .checked_mul(2)
-                .ok_or_else(|| Error::invalid("n_points overflows"))?,
-            "uv",
-        )?;
+        let uv = arg_groups::<f64, 2>(uv, n_points, "uv")?;
         let n = count(n_points, c, "out")?;
         let values = arg_slice_mut(out_values, n, "out_values")?;
         let du = super::arg_opt_slice_mut(out_du, n, "out_du")?;
         let dv = super::arg_opt_slice_mut(out_dv, n, "out_dv")?;
-        let pairs: Vec<[f64; 2]> = uv.chunks_exact(2).map(|p| [p[0], p[1]]).collect();
-        let s = tessera::parallel::install(|| ev.evaluate_many(ptex, &pairs))??;
+        let s = tessera::parallel::install(|| ev.evaluate_many(ptex, uv))??;
         values.copy_from_slice(&s.values);
         if let Some(du) = du {
             du.copy_from_slice(&s.du);
