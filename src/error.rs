@@ -102,6 +102,17 @@ impl fmt::Display for Nums<'_> {
     }
 }
 
+/// Test helper: asserts that `r` failed with `kind` and a message
+/// containing `part`; returns the error.
+#[cfg(test)]
+#[track_caller]
+pub(crate) fn expect_error<T: fmt::Debug>(r: Result<T>, kind: ErrorKind, part: &str) -> Error {
+    let e = r.unwrap_err();
+    assert_eq!(e.kind, kind, "{}", e.message);
+    assert!(e.message.contains(part), "{}", e.message);
+    e
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,5 +1,6 @@
 use super::shapes::hex_block as block;
 use super::*;
+use crate::error::expect_error;
 
 #[test]
 fn block_topology_counts() {
@@ -66,9 +67,11 @@ fn bad_hexes_are_refused() {
     }
     let e = HexMesh::new(flat, vec![h]).unwrap_err();
     assert!(e.message.contains("degenerate"), "{}", e.message);
-    let e = HexMesh::new(p.clone(), vec![[0, 1, 2, 3, 4, 5, 6, 8]]).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::InvalidArgument);
-    assert!(e.message.contains("vertex 8"), "{}", e.message);
+    expect_error(
+        HexMesh::new(p.clone(), vec![[0, 1, 2, 3, 4, 5, 6, 8]]),
+        ErrorKind::InvalidArgument,
+        "vertex 8",
+    );
     let e = HexMesh::new(p.clone(), vec![[0, 1, 2, 3, 4, 5, 6, 6]]).unwrap_err();
     assert!(e.message.contains("repeats vertex 6"), "{}", e.message);
     let mut nan = p.clone();
@@ -99,9 +102,11 @@ fn bad_hexes_are_refused() {
         }
     }
     hexes.push(third);
-    let e = HexMesh::new(p, hexes).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Degenerate);
-    assert!(e.message.contains("non-manifold face"), "{}", e.message);
+    expect_error(
+        HexMesh::new(p, hexes),
+        ErrorKind::Degenerate,
+        "non-manifold face",
+    );
 }
 
 #[test]

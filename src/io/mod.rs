@@ -201,6 +201,9 @@ pub(crate) fn write_file(
 pub(crate) mod testutil {
     use std::path::PathBuf;
 
+    use crate::surface::SurfaceMesh;
+    use crate::{Error, ErrorKind};
+
     /// A fresh, empty scratch directory for one test.
     pub fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("tessera-io-{}-{name}", std::process::id()));
@@ -208,11 +211,34 @@ pub(crate) mod testutil {
         std::fs::create_dir_all(&dir).expect("create scratch directory");
         dir
     }
+
+    /// The bits of every position coordinate, for bit-for-bit comparisons.
+    pub fn position_bits(m: &SurfaceMesh) -> Vec<u64> {
+        m.positions()
+            .iter()
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect()
+    }
+
+    /// Asserts that error case `i` is a parse error whose message starts
+    /// with `prefix` (the file) and contains `expected`.
+    #[track_caller]
+    pub fn assert_parse_case(i: usize, e: &Error, prefix: &str, expected: &str) {
+        assert_eq!(e.kind, ErrorKind::Parse, "case {i}: {}", e.message);
+        assert!(e.message.starts_with(prefix), "case {i}: {}", e.message);
+        assert!(
+            e.message.contains(expected),
+            "case {i}: {:?} should contain {expected:?}",
+            e.message
+        );
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::expect_error;
     use crate::grid::ScalarType;
     use crate::ErrorKind;
 
@@ -285,12 +311,10 @@ mod tests {
         assert_eq!(read_grid(&dir.join("a.dat")).unwrap(), g);
         assert_eq!(read_grid(&dir.join("b.dat")).unwrap(), g);
         std::fs::write(dir.join("c.dat"), b"P5 2 2 255\n").unwrap();
-        let e = read_grid(&dir.join("c.dat")).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Parse);
-        assert!(
-            e.message.contains("c.dat: unrecognised grid format"),
-            "{}",
-            e.message
+        expect_error(
+            read_grid(&dir.join("c.dat")),
+            ErrorKind::Parse,
+            "c.dat: unrecognised grid format",
         );
         raw::write(&g, &dir.join("d.raw"), Endian::Little).unwrap();
         let e = read_grid(&dir.join("d.raw")).unwrap_err();
@@ -302,8 +326,10 @@ mod tests {
             "{}",
             e.message
         );
-        let e = read_grid(&dir.join("missing.dat")).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Io);
-        assert!(e.message.contains("missing.dat"), "{}", e.message);
+        expect_error(
+            read_grid(&dir.join("missing.dat")),
+            ErrorKind::Io,
+            "missing.dat",
+        );
     }
 }

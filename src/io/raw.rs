@@ -77,6 +77,7 @@ pub fn write(grid: &Grid, path: &Path, endian: Endian) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::expect_error;
     use crate::io::testutil::scratch;
     use crate::ErrorKind;
 
@@ -132,13 +133,10 @@ mod tests {
         let dir = scratch("raw-errors");
         let p = dir.join("s.raw");
         std::fs::write(&p, [0u8; 11]).unwrap();
-        let e = read(&p, &layout(ScalarType::U16, Endian::Little, 0)).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Parse);
-        assert!(
-            e.message
-                .contains("truncated: 11 bytes, expected exactly 0 header bytes + 12 bytes"),
-            "{}",
-            e.message
+        expect_error(
+            read(&p, &layout(ScalarType::U16, Endian::Little, 0)),
+            ErrorKind::Parse,
+            "truncated: 11 bytes, expected exactly 0 header bytes + 12 bytes",
         );
         std::fs::write(&p, [0u8; 13]).unwrap();
         let e = read(&p, &layout(ScalarType::U16, Endian::Little, 0)).unwrap_err();
@@ -165,12 +163,10 @@ mod tests {
             .flat_map(|v| v.to_le_bytes())
             .collect();
         std::fs::write(&p, nan).unwrap();
-        let e = read(&p, &layout(ScalarType::F32, Endian::Little, 0)).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Parse);
-        assert!(
-            e.message.contains("s.raw: sample 2 is not finite"),
-            "{}",
-            e.message
+        expect_error(
+            read(&p, &layout(ScalarType::F32, Endian::Little, 0)),
+            ErrorKind::Parse,
+            "s.raw: sample 2 is not finite",
         );
     }
 

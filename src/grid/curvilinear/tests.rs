@@ -1,5 +1,6 @@
 use super::patch::closest;
 use super::*;
+use crate::error::expect_error;
 use crate::grid::{Grid, Outside, Reconstruction, SampleOptions};
 use crate::ErrorKind;
 
@@ -61,12 +62,10 @@ fn folded_flat_and_inverted_cells_are_named() {
         }
         p
     };
-    let e = make(dims, folded, |_| 0.0).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Degenerate);
-    assert!(
-        e.message.contains("cell (2, 0, 0) is folded"),
-        "{}",
-        e.message
+    expect_error(
+        make(dims, folded, |_| 0.0),
+        ErrorKind::Degenerate,
+        "cell (2, 0, 0) is folded",
     );
     // A zero-length edge makes its cells flat.
     let flat = |ijk: [usize; 3]| {
@@ -76,12 +75,10 @@ fn folded_flat_and_inverted_cells_are_named() {
             base(ijk)
         }
     };
-    let e = make(dims, flat, |_| 0.0).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Degenerate);
-    assert!(
-        e.message.contains("cell (2, 1, 1) is flat"),
-        "{}",
-        e.message
+    expect_error(
+        make(dims, flat, |_| 0.0),
+        ErrorKind::Degenerate,
+        "cell (2, 1, 1) is flat",
     );
     // The last layer of cells mirrored through the plane x = 2/3: each cell is
     // valid but negatively oriented, so the grid folds over itself.
@@ -92,12 +89,10 @@ fn folded_flat_and_inverted_cells_are_named() {
         }
         p
     };
-    let e = make(dims, mirrored, |_| 0.0).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Degenerate);
-    assert!(
-        e.message.contains("cell (2, 0, 0) is inverted: 4 of 12"),
-        "{}",
-        e.message
+    expect_error(
+        make(dims, mirrored, |_| 0.0),
+        ErrorKind::Degenerate,
+        "cell (2, 0, 0) is inverted: 4 of 12",
     );
 }
 

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use super::*;
+use crate::error::expect_error;
 use crate::grid::ScalarType;
 use crate::io::testutil::scratch;
 use crate::ErrorKind;
@@ -106,9 +107,11 @@ fn reads_detached_data_relative_to_the_header() {
     let g = read(&file(&dir, "h.nhdr", &h, b"")).unwrap();
     assert_eq!(g.values(), &[5.0, 6.0, 7.0, 8.0]);
     let h = format!("{U8_2X2}data file: missing.raw\n");
-    let e = read(&file(&dir, "m.nhdr", &h, b"")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("missing.raw"), "{}", e.message);
+    expect_error(
+        read(&file(&dir, "m.nhdr", &h, b"")),
+        ErrorKind::Io,
+        "missing.raw",
+    );
     let e = read(&dir.join("absent.nrrd")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);
 }

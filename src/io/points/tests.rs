@@ -2,6 +2,7 @@
 //! files on disk: tests/points_io.rs).
 
 use super::*;
+use crate::error::expect_error;
 use crate::io::testutil::scratch;
 use crate::ErrorKind;
 
@@ -355,15 +356,15 @@ fn absurd_counts_allocate_no_more_than_the_file_allows() {
 
 #[test]
 fn unknown_extensions_and_missing_files() {
-    let e = read_points(Path::new("cloud.las")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::InvalidArgument);
-    assert!(
-        e.message.contains("cloud.las: unknown point-cloud format"),
-        "{}",
-        e.message
+    expect_error(
+        read_points(Path::new("cloud.las")),
+        ErrorKind::InvalidArgument,
+        "cloud.las: unknown point-cloud format",
     );
     let dir = scratch("points-missing");
-    let e = read_points(&dir.join("none.XYZ")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("none.XYZ"), "{}", e.message);
+    expect_error(
+        read_points(&dir.join("none.XYZ")),
+        ErrorKind::Io,
+        "none.XYZ",
+    );
 }

@@ -1,5 +1,5 @@
 use super::*;
-use crate::io::testutil::scratch;
+use crate::io::testutil::{position_bits, scratch};
 use crate::surface::shapes::cube;
 use crate::ErrorKind;
 
@@ -101,14 +101,7 @@ fn writes_shapes_that_read_back_bit_for_bit() {
     let path = dir.join("s.obj");
     write_shape(&shape, &path).unwrap();
     let back = read_shape(&path).unwrap();
-    let bits = |m: &SurfaceMesh| -> Vec<u64> {
-        m.positions()
-            .iter()
-            .flatten()
-            .map(|x| x.to_bits())
-            .collect()
-    };
-    assert_eq!(bits(&back.mesh), bits(&shape.mesh));
+    assert_eq!(position_bits(&back.mesh), position_bits(&shape.mesh));
     assert_eq!(back, shape);
     shape.boundary = Boundary::None;
     write_shape(&shape, &path).unwrap();

@@ -1,6 +1,7 @@
 use super::*;
 use crate::attributes::NamedArray;
-use crate::io::testutil::scratch;
+use crate::error::expect_error;
+use crate::io::testutil::{position_bits, scratch};
 use crate::surface::shapes::{cube, octahedron};
 use crate::ErrorKind;
 
@@ -47,14 +48,7 @@ fn round_trips_keep_what_each_format_holds() {
         let path = dir.join(format!("m.{ext}"));
         write_surface(&m, &path).unwrap();
         let r = read_surface(&path).unwrap();
-        let bits = |m: &SurfaceMesh| -> Vec<u64> {
-            m.positions()
-                .iter()
-                .flatten()
-                .map(|x| x.to_bits())
-                .collect()
-        };
-        assert_eq!(bits(&r), bits(&m), "{ext}");
+        assert_eq!(position_bits(&r), position_bits(&m), "{ext}");
         assert_eq!(faces(&r), faces(&m), "{ext}");
         assert_eq!(
             r.normals(),
@@ -228,12 +222,10 @@ fn malformed_text_files_name_the_line_and_the_problem() {
         let message = parse_error(&dir, name, text.as_bytes());
         assert!(message.contains(expected), "{name}: {message}");
     }
-    let e = read_surface(&dir.join("m.xyz")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::InvalidArgument);
-    assert!(
-        e.message.contains("unknown surface mesh format"),
-        "{}",
-        e.message
+    expect_error(
+        read_surface(&dir.join("m.xyz")),
+        ErrorKind::InvalidArgument,
+        "unknown surface mesh format",
     );
     let e = read_surface(&dir.join("missing.obj")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);

@@ -1,7 +1,8 @@
 //! TetGen reader and writer tests on hand-written files.
 
 use super::*;
-use crate::io::testutil::scratch;
+use crate::error::expect_error;
+use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
 
 /// Writes `base.node`, `base.ele` and, if given, `base.face` in `dir`.
@@ -128,16 +129,16 @@ fn reads_a_node_file_alone() {
             [[0.5, 0.0, 0.0]]
         );
     }
-    let e = read_node(&dir.join("none.node")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("none.node"), "{}", e.message);
+    expect_error(
+        read_node(&dir.join("none.node")),
+        ErrorKind::Io,
+        "none.node",
+    );
     std::fs::write(dir.join("bad.node"), "2\n0 0 0 0\n1 1 1\n").unwrap();
-    let e = read_node(&dir.join("bad.node")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Parse);
-    assert!(
-        e.message.contains("bad.node: line 3: missing z"),
-        "{}",
-        e.message
+    expect_error(
+        read_node(&dir.join("bad.node")),
+        ErrorKind::Parse,
+        "bad.node: line 3: missing z",
     );
 }
 
@@ -145,12 +146,16 @@ fn reads_a_node_file_alone() {
 fn missing_files_are_io_errors_naming_them() {
     let dir = scratch("tetgen-missing");
     std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
-    let e = read_tetgen(&dir.join("only.node")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("only.ele"), "{}", e.message);
-    let e = read_tetgen(&dir.join("none.ele")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("none.node"), "{}", e.message);
+    expect_error(
+        read_tetgen(&dir.join("only.node")),
+        ErrorKind::Io,
+        "only.ele",
+    );
+    expect_error(
+        read_tetgen(&dir.join("none.ele")),
+        ErrorKind::Io,
+        "none.node",
+    );
 }
 
 #[test]
@@ -327,17 +332,7 @@ fn parse_errors_name_file_and_line() {
     for (i, (at_fault, node, ele, face, expected)) in cases.iter().enumerate() {
         let base = files(&dir, &format!("e{i}"), node, ele, *face);
         let e = read_tetgen(&base).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Parse, "case {i}: {}", e.message);
         let file = suffixed(&base, at_fault).display().to_string();
-        assert!(
-            e.message.starts_with(&format!("{file}: ")),
-            "case {i}: {}",
-            e.message
-        );
-        assert!(
-            e.message.contains(expected),
-            "case {i}: {:?} should contain {expected:?}",
-            e.message
-        );
+        assert_parse_case(i, &e, &format!("{file}: "), expected);
     }
 }

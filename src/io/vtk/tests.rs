@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::grid::{Grid, ScalarType};
-use crate::io::testutil::scratch;
+use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
 
 fn file(dir: &Path, name: &str, bytes: &[u8]) -> std::path::PathBuf {
@@ -165,17 +165,7 @@ fn errors_name_file_and_line() {
     for (i, (text, expected)) in cases.iter().enumerate() {
         let p = file(&dir, &format!("e{i}.vtk"), text.as_bytes());
         let e = read(&p).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Parse, "case {i}: {}", e.message);
-        assert!(
-            e.message.starts_with(&p.display().to_string()),
-            "case {i}: {}",
-            e.message
-        );
-        assert!(
-            e.message.contains(expected),
-            "case {i}: {:?} should contain {expected:?}",
-            e.message
-        );
+        assert_parse_case(i, &e, &p.display().to_string(), expected);
     }
     let e = read(&dir.join("absent.vtk")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);

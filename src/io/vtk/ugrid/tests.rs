@@ -1,7 +1,7 @@
 //! Unstructured-grid reader tests: parse errors name the file and the line.
 
 use super::*;
-use crate::io::testutil::scratch;
+use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
 
 const HEAD: &str = "# vtk DataFile Version 4.2\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n";
@@ -126,17 +126,7 @@ fn parse_errors_name_file_and_line() {
         let p = dir.join(format!("e{i}.vtk"));
         std::fs::write(&p, text).unwrap();
         let e = read_ugrid(&p).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Parse, "case {i}: {}", e.message);
-        assert!(
-            e.message.starts_with(&format!("{}: ", p.display())),
-            "case {i}: {}",
-            e.message
-        );
-        assert!(
-            e.message.contains(expected),
-            "case {i}: {:?} should contain {expected:?}",
-            e.message
-        );
+        assert_parse_case(i, &e, &format!("{}: ", p.display()), expected);
     }
     let mut nan = format!("{binary}POINTS 1 double\n").into_bytes();
     nan.extend([0.0, f64::NAN, 0.0].iter().flat_map(|v| v.to_be_bytes()));
