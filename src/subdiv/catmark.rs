@@ -109,8 +109,8 @@ pub(crate) fn group<const C: usize>(o: &mut [f64]) -> &mut [f64] {
     }
 }
 
-/// One Catmull–Clark step as interpolation sees it: the parent level, its
-/// vertex rings, and the child level's sharpness.
+/// One refinement step (Catmark or Loop) as interpolation sees it: the
+/// parent level, its vertex rings, and the child level's sharpness.
 pub(crate) struct Step<'a> {
     pub parent: &'a Level,
     pub rings: &'a VertexRings,
@@ -119,160 +119,172 @@ pub(crate) struct Step<'a> {
     pub child_half_sharpness: &'a [f32],
     /// Of the vertex children; the new vertices have none.
     pub child_vertex_sharpness: &'a [f32],
-    pub triangles: TriangleRule,
 }
 
-/// Makes the child values `dst` (one group of `c` values per child vertex:
-/// vertex children, face points, edge points) of one Catmull–Clark step
-/// from the parent values `src`.
-pub(crate) fn interpolate(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
-    // Common component counts get their own code with the count constant.
-    match c {
-        1 => interpolate_n::<1>(step, src, dst, c),
-        2 => interpolate_n::<2>(step, src, dst, c),
-        3 => interpolate_n::<3>(step, src, dst, c),
-        4 => interpolate_n::<4>(step, src, dst, c),
-        _ => interpolate_n::<0>(step, src, dst, c),
+/// A scheme's rule ([`TriangleRule`], [`LoopWeights`]) interpolating values
+/// from a parent level to its child.
+///
+/// [`LoopWeights`]: super::LoopWeights
+pub(crate) trait Interpolate: Copy {
+    /// [`Interpolate::interpolate`] for `C` components (`C = 0`: `c`
+    /// components).
+    fn interpolate_n<const C: usize>(self, step: &Step, src: &[f64], dst: &mut [f64], c: usize);
+
+    /// Makes the child values `dst` (one group of `c` values per child
+    /// vertex, in the child level's order) of one step from the parent
+    /// values `src`.
+    fn interpolate(self, step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
+        // Common component counts get their own code with the count constant.
+        match c {
+            1 => self.interpolate_n::<1>(step, src, dst, c),
+            2 => self.interpolate_n::<2>(step, src, dst, c),
+            3 => self.interpolate_n::<3>(step, src, dst, c),
+            4 => self.interpolate_n::<4>(step, src, dst, c),
+            _ => self.interpolate_n::<0>(step, src, dst, c),
+        }
     }
 }
 
-/// [`interpolate`] for `C` components (`C = 0`: `c` components).
-fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
-    let &Step {
-        parent,
-        rings,
-        child_half_sharpness,
-        child_vertex_sharpness,
-        triangles,
-    } = step;
-    let c = if C == 0 { c } else { C };
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
-    let src = Values::<C>::new(src, c);
-    let at = |v: u32| src.at(v);
-    let (vdst, rest) = dst.split_at_mut(nv * c);
-    let (fdst, edst) = rest.split_at_mut(nf * c);
-    const MIN: usize = 512;
+/// Catmull–Clark: vertex children, face points, edge points.
+impl Interpolate for TriangleRule {
+    fn interpolate_n<const C: usize>(self, step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
+        let triangles = self;
+        let &Step {
+            parent,
+            rings,
+            child_half_sharpness,
+            child_vertex_sharpness,
+        } = step;
+        let c = if C == 0 { c } else { C };
+        let (nv, nf, ne) = (
+            parent.num_vertices(),
+            parent.num_faces(),
+            parent.num_edges(),
+        );
+        let src = Values::<C>::new(src, c);
+        let at = |v: u32| src.at(v);
+        let (vdst, rest) = dst.split_at_mut(nv * c);
+        let (fdst, edst) = rest.split_at_mut(nf * c);
+        const MIN: usize = 512;
 
-    fdst.par_chunks_mut(c)
-        .enumerate()
-        .with_min_len(MIN)
-        .for_each(|(f, o)| {
-            if let Some(ahead) = (f + AHEAD < nf).then(|| parent.face(f + AHEAD)) {
-                for &v in ahead {
-                    src.prefetch(v);
-                }
-            }
-            let o = group::<C>(o);
-            let face = parent.face(f);
-            let w = 1.0 / face.len() as f64;
-            o.fill(0.0);
-            for &v in face {
-                add::<C>(o, w, at(v));
-            }
-        });
-    let fdst = Values::<C>::new(fdst, c);
-    let face_point = |f: u32| fdst.at(f);
-    // The sharpness of the child of parent edge `e` next to its end `v`.
-    let half = |e: u32, v: u32| {
-        let i = usize::from(parent.edges[e as usize][0] != v);
-        child_half_sharpness[2 * e as usize + i]
-    };
-
-    edst.par_chunks_mut(c)
-        .enumerate()
-        .with_min_len(MIN)
-        .for_each(|(e, o)| {
-            if e + AHEAD < ne {
-                let [a, b] = parent.edges[e + AHEAD];
-                src.prefetch(a);
-                src.prefetch(b);
-                for &f in parent.edge_faces.row(e + AHEAD) {
-                    fdst.prefetch(f);
-                }
-            }
-            let o = group::<C>(o);
-            let [a, b] = parent.edges[e];
-            let faces = parent.edge_faces.row(e);
-            let s = parent.edge_sharpness[e];
-            o.fill(0.0);
-            let child_crease = edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
-            if child_crease {
-                add::<C>(o, 0.5, at(a));
-                add::<C>(o, 0.5, at(b));
-                return;
-            }
-            let (mut vw, mut fw) = match (triangles, faces) {
-                (TriangleRule::Smooth, &[f0, f1])
-                    if parent.face(f0 as usize).len() == 3
-                        || parent.face(f1 as usize).len() == 3 =>
-                {
-                    let wf = |f: u32| match parent.face(f as usize).len() {
-                        3 => 0.470,
-                        _ => 0.25,
-                    };
-                    let fw = 0.5 * (wf(f0) + wf(f1));
-                    (0.5 * (1.0 - 2.0 * fw), fw)
-                }
-                _ => (0.25, 0.5 / faces.len().max(1) as f64),
-            };
-            if s > 0.0 {
-                let p = f64::from(s);
-                vw = p * 0.5 + (1.0 - p) * vw;
-                fw *= 1.0 - p;
-            }
-            add::<C>(o, vw, at(a));
-            add::<C>(o, vw, at(b));
-            for &f in faces {
-                add::<C>(o, fw, face_point(f));
-            }
-        });
-
-    vdst.par_chunks_mut(c)
-        .enumerate()
-        .with_min_len(MIN)
-        .for_each(|(v, o)| {
-            if v + AHEAD < nv {
-                let vo = &parent.vertex_edges.offsets;
-                for &x in &rings.far[vo[v + AHEAD] as usize..vo[v + AHEAD + 1] as usize] {
-                    src.prefetch(x);
-                }
-                for &f in parent.vertex_faces.row(v + AHEAD) {
-                    fdst.prefetch(f);
-                }
-            }
-            let o = group::<C>(o);
-            let edges = parent.vertex_edges.row(v);
-            let faces = parent.vertex_faces.row(v);
-            if faces.is_empty() {
-                o.copy_from_slice(at(v as u32));
-                return;
-            }
-            let star = Star::new(parent, rings, v);
-            o.fill(0.0);
-            let half = |e: u32| half(e, v as u32);
-            vertex_point::<C>(
-                o,
-                parent,
-                rings.smooth[v],
-                &star,
-                child_vertex_sharpness[v],
-                half,
-                at,
-                |o, w| {
-                    let n = edges.len() as f64;
-                    let (ew, vw) = (w / (n * n), w * (n - 2.0) / n);
-                    for &f in faces {
-                        add::<C>(o, ew, face_point(f));
+        fdst.par_chunks_mut(c)
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(f, o)| {
+                if let Some(ahead) = (f + AHEAD < nf).then(|| parent.face(f + AHEAD)) {
+                    for &v in ahead {
+                        src.prefetch(v);
                     }
-                    for &x in star.far {
-                        add::<C>(o, ew, at(x));
+                }
+                let o = group::<C>(o);
+                let face = parent.face(f);
+                let w = 1.0 / face.len() as f64;
+                o.fill(0.0);
+                for &v in face {
+                    add::<C>(o, w, at(v));
+                }
+            });
+        let fdst = Values::<C>::new(fdst, c);
+        let face_point = |f: u32| fdst.at(f);
+        // The sharpness of the child of parent edge `e` next to its end `v`.
+        let half = |e: u32, v: u32| {
+            let i = usize::from(parent.edges[e as usize][0] != v);
+            child_half_sharpness[2 * e as usize + i]
+        };
+
+        edst.par_chunks_mut(c)
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(e, o)| {
+                if e + AHEAD < ne {
+                    let [a, b] = parent.edges[e + AHEAD];
+                    src.prefetch(a);
+                    src.prefetch(b);
+                    for &f in parent.edge_faces.row(e + AHEAD) {
+                        fdst.prefetch(f);
                     }
-                    add::<C>(o, vw, at(v as u32));
-                },
-            );
-        });
+                }
+                let o = group::<C>(o);
+                let [a, b] = parent.edges[e];
+                let faces = parent.edge_faces.row(e);
+                let s = parent.edge_sharpness[e];
+                o.fill(0.0);
+                let child_crease =
+                    edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
+                if child_crease {
+                    add::<C>(o, 0.5, at(a));
+                    add::<C>(o, 0.5, at(b));
+                    return;
+                }
+                let (mut vw, mut fw) = match (triangles, faces) {
+                    (TriangleRule::Smooth, &[f0, f1])
+                        if parent.face(f0 as usize).len() == 3
+                            || parent.face(f1 as usize).len() == 3 =>
+                    {
+                        let wf = |f: u32| match parent.face(f as usize).len() {
+                            3 => 0.470,
+                            _ => 0.25,
+                        };
+                        let fw = 0.5 * (wf(f0) + wf(f1));
+                        (0.5 * (1.0 - 2.0 * fw), fw)
+                    }
+                    _ => (0.25, 0.5 / faces.len().max(1) as f64),
+                };
+                if s > 0.0 {
+                    let p = f64::from(s);
+                    vw = p * 0.5 + (1.0 - p) * vw;
+                    fw *= 1.0 - p;
+                }
+                add::<C>(o, vw, at(a));
+                add::<C>(o, vw, at(b));
+                for &f in faces {
+                    add::<C>(o, fw, face_point(f));
+                }
+            });
+
+        vdst.par_chunks_mut(c)
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(v, o)| {
+                if v + AHEAD < nv {
+                    let vo = &parent.vertex_edges.offsets;
+                    for &x in &rings.far[vo[v + AHEAD] as usize..vo[v + AHEAD + 1] as usize] {
+                        src.prefetch(x);
+                    }
+                    for &f in parent.vertex_faces.row(v + AHEAD) {
+                        fdst.prefetch(f);
+                    }
+                }
+                let o = group::<C>(o);
+                let edges = parent.vertex_edges.row(v);
+                let faces = parent.vertex_faces.row(v);
+                if faces.is_empty() {
+                    o.copy_from_slice(at(v as u32));
+                    return;
+                }
+                let star = Star::new(parent, rings, v);
+                o.fill(0.0);
+                let half = |e: u32| half(e, v as u32);
+                vertex_point::<C>(
+                    o,
+                    parent,
+                    rings.smooth[v],
+                    &star,
+                    child_vertex_sharpness[v],
+                    half,
+                    at,
+                    |o, w| {
+                        let n = edges.len() as f64;
+                        let (ew, vw) = (w / (n * n), w * (n - 2.0) / n);
+                        for &f in faces {
+                            add::<C>(o, ew, face_point(f));
+                        }
+                        for &x in star.far {
+                            add::<C>(o, ew, at(x));
+                        }
+                        add::<C>(o, vw, at(v as u32));
+                    },
+                );
+            });
+    }
 }

@@ -9,8 +9,8 @@
 
 use rayon::prelude::*;
 
-use super::catmark::{add, group, Values};
-use super::topology::{Level, VertexRings};
+use super::catmark::{add, group, Interpolate, Step, Values};
+
 use super::vertex_point::{edge_is_crease, vertex_point, Star};
 
 /// The smooth vertex weights β(n) of Loop's scheme: the weight of each of
@@ -47,151 +47,128 @@ impl LoopWeights {
     }
 }
 
-/// One Loop step as interpolation sees it: the parent level, its
-/// vertex rings, and the child level's sharpness.
-pub(crate) struct Step<'a> {
-    pub parent: &'a Level,
-    pub rings: &'a VertexRings,
-    /// Of the halves of each parent edge (towards its first, then its
-    /// second vertex); the child edges inside the faces are smooth.
-    pub child_half_sharpness: &'a [f32],
-    /// Of the vertex children; the new vertices have none.
-    pub child_vertex_sharpness: &'a [f32],
-    pub weights: LoopWeights,
-}
-
-/// Makes the child values `dst` (one group of `c` values per child vertex:
-/// vertex children, then edge points) of one Loop step from the parent
-/// values `src`.
-pub(crate) fn interpolate(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
-    match c {
-        1 => interpolate_n::<1>(step, src, dst, c),
-        2 => interpolate_n::<2>(step, src, dst, c),
-        3 => interpolate_n::<3>(step, src, dst, c),
-        4 => interpolate_n::<4>(step, src, dst, c),
-        _ => interpolate_n::<0>(step, src, dst, c),
-    }
-}
-
 /// Smooth masks up to this valence are computed once per step.
 const TABLE: usize = 32;
 
-/// [`interpolate`] for `C` components (`C = 0`: `c` components).
-fn interpolate_n<const C: usize>(step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
-    let &Step {
-        parent,
-        rings,
-        child_half_sharpness,
-        child_vertex_sharpness,
-        weights,
-    } = step;
-    let c = if C == 0 { c } else { C };
-    let nv = parent.num_vertices();
-    let src = Values::<C>::new(src, c);
-    let at = |v: u32| src.at(v);
-    let (vdst, edst) = dst.split_at_mut(nv * c);
-    const MIN: usize = 512;
-    // The sharpness of the child of parent edge `e` next to its end `v`.
-    let half = |e: u32, v: u32| {
-        let i = usize::from(parent.edges[e as usize][0] != v);
-        child_half_sharpness[2 * e as usize + i]
-    };
-    let table: Vec<(f64, f64)> = (0..TABLE).map(|n| weights.smooth(n)).collect();
-    let smooth_weights = |n: usize| match table.get(n) {
-        Some(&w) => w,
-        None => weights.smooth(n),
-    };
+/// Loop: vertex children, then edge points.
+impl Interpolate for LoopWeights {
+    fn interpolate_n<const C: usize>(self, step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
+        let weights = self;
+        let &Step {
+            parent,
+            rings,
+            child_half_sharpness,
+            child_vertex_sharpness,
+        } = step;
+        let c = if C == 0 { c } else { C };
+        let nv = parent.num_vertices();
+        let src = Values::<C>::new(src, c);
+        let at = |v: u32| src.at(v);
+        let (vdst, edst) = dst.split_at_mut(nv * c);
+        const MIN: usize = 512;
+        // The sharpness of the child of parent edge `e` next to its end `v`.
+        let half = |e: u32, v: u32| {
+            let i = usize::from(parent.edges[e as usize][0] != v);
+            child_half_sharpness[2 * e as usize + i]
+        };
+        let table: Vec<(f64, f64)> = (0..TABLE).map(|n| weights.smooth(n)).collect();
+        let smooth_weights = |n: usize| match table.get(n) {
+            Some(&w) => w,
+            None => weights.smooth(n),
+        };
 
-    // An edge point with weight vw on the ends and fw on each face's
-    // opposite corner, and a smooth vertex point with weight w, in
-    // OpenSubdiv's order of accumulation.
-    let edge_mask = |o: &mut [f64], a: u32, b: u32, faces: &[u32], vw: f64, fw: f64| {
-        add::<C>(o, vw, at(a));
-        add::<C>(o, vw, at(b));
-        for &f in faces {
-            // All faces are triangles: face f's corners are 3f … 3f + 2.
-            // The corner that is neither end: the corners' sum less the
-            // ends (no search, no branch to mispredict).
-            let t = &parent.faces.items[3 * f as usize..][..3];
-            let opposite = t[0]
-                .wrapping_add(t[1])
-                .wrapping_add(t[2])
-                .wrapping_sub(a)
-                .wrapping_sub(b);
-            add::<C>(o, fw, at(opposite));
-        }
-    };
-    let smooth_vertex = |o: &mut [f64], v: u32, far: &[u32], w: f64| {
-        // OpenSubdiv takes the valence from the face count, which under
-        // the smooth rule (an interior manifold vertex) is the edge count.
-        let (ew, vw) = smooth_weights(far.len());
-        for &x in far {
-            add::<C>(o, w * ew, at(x));
-        }
-        add::<C>(o, w * vw, at(v));
-    };
-    edst.par_chunks_mut(c)
-        .enumerate()
-        .with_min_len(MIN)
-        .for_each(|(e, o)| {
-            let o = group::<C>(o);
-            let [a, b] = parent.edges[e];
-            let faces = parent.edge_faces.row(e);
-            o.fill(0.0);
-            if !rings.sharp {
-                // No sharpness anywhere: two faces at every edge, and no
-                // tag to read.
-                edge_mask(o, a, b, faces, 0.375, 0.125);
-                return;
+        // An edge point with weight vw on the ends and fw on each face's
+        // opposite corner, and a smooth vertex point with weight w, in
+        // OpenSubdiv's order of accumulation.
+        let edge_mask = |o: &mut [f64], a: u32, b: u32, faces: &[u32], vw: f64, fw: f64| {
+            add::<C>(o, vw, at(a));
+            add::<C>(o, vw, at(b));
+            for &f in faces {
+                // All faces are triangles: face f's corners are 3f … 3f + 2.
+                // The corner that is neither end: the corners' sum less the
+                // ends (no search, no branch to mispredict).
+                let t = &parent.faces.items[3 * f as usize..][..3];
+                let opposite = t[0]
+                    .wrapping_add(t[1])
+                    .wrapping_add(t[2])
+                    .wrapping_sub(a)
+                    .wrapping_sub(b);
+                add::<C>(o, fw, at(opposite));
             }
-            let s = parent.edge_sharpness[e];
-            let child_crease = edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
-            if child_crease {
-                add::<C>(o, 0.5, at(a));
-                add::<C>(o, 0.5, at(b));
-                return;
+        };
+        let smooth_vertex = |o: &mut [f64], v: u32, far: &[u32], w: f64| {
+            // OpenSubdiv takes the valence from the face count, which under
+            // the smooth rule (an interior manifold vertex) is the edge count.
+            let (ew, vw) = smooth_weights(far.len());
+            for &x in far {
+                add::<C>(o, w * ew, at(x));
             }
-            let mut vw = 0.375;
-            let mut fw = match faces.len() {
-                2 => 0.125,
-                n => 0.125 * 2.0 / n as f64,
-            };
-            if s > 0.0 {
-                let p = f64::from(s);
-                vw = p * 0.5 + (1.0 - p) * vw;
-                fw *= 1.0 - p;
-            }
-            edge_mask(o, a, b, faces, vw, fw);
-        });
+            add::<C>(o, w * vw, at(v));
+        };
+        edst.par_chunks_mut(c)
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(e, o)| {
+                let o = group::<C>(o);
+                let [a, b] = parent.edges[e];
+                let faces = parent.edge_faces.row(e);
+                o.fill(0.0);
+                if !rings.sharp {
+                    // No sharpness anywhere: two faces at every edge, and no
+                    // tag to read.
+                    edge_mask(o, a, b, faces, 0.375, 0.125);
+                    return;
+                }
+                let s = parent.edge_sharpness[e];
+                let child_crease =
+                    edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
+                if child_crease {
+                    add::<C>(o, 0.5, at(a));
+                    add::<C>(o, 0.5, at(b));
+                    return;
+                }
+                let mut vw = 0.375;
+                let mut fw = match faces.len() {
+                    2 => 0.125,
+                    n => 0.125 * 2.0 / n as f64,
+                };
+                if s > 0.0 {
+                    let p = f64::from(s);
+                    vw = p * 0.5 + (1.0 - p) * vw;
+                    fw *= 1.0 - p;
+                }
+                edge_mask(o, a, b, faces, vw, fw);
+            });
 
-    vdst.par_chunks_mut(c)
-        .enumerate()
-        .with_min_len(MIN)
-        .for_each(|(v, o)| {
-            let o = group::<C>(o);
-            let star = Star::new(parent, rings, v);
-            if star.far.is_empty() {
-                o.copy_from_slice(at(v as u32));
-                return;
-            }
-            o.fill(0.0);
-            if !rings.sharp {
-                // No sharpness anywhere: every vertex takes the smooth rule.
-                smooth_vertex(o, v as u32, star.far, 1.0);
-                return;
-            }
-            let half = |e: u32| half(e, v as u32);
-            vertex_point::<C>(
-                o,
-                parent,
-                rings.smooth[v],
-                &star,
-                child_vertex_sharpness[v],
-                half,
-                at,
-                |o, w| smooth_vertex(o, v as u32, star.far, w),
-            );
-        });
+        vdst.par_chunks_mut(c)
+            .enumerate()
+            .with_min_len(MIN)
+            .for_each(|(v, o)| {
+                let o = group::<C>(o);
+                let star = Star::new(parent, rings, v);
+                if star.far.is_empty() {
+                    o.copy_from_slice(at(v as u32));
+                    return;
+                }
+                o.fill(0.0);
+                if !rings.sharp {
+                    // No sharpness anywhere: every vertex takes the smooth rule.
+                    smooth_vertex(o, v as u32, star.far, 1.0);
+                    return;
+                }
+                let half = |e: u32| half(e, v as u32);
+                vertex_point::<C>(
+                    o,
+                    parent,
+                    rings.smooth[v],
+                    &star,
+                    child_vertex_sharpness[v],
+                    half,
+                    at,
+                    |o, w| smooth_vertex(o, v as u32, star.far, w),
+                );
+            });
+    }
 }
 
 #[cfg(test)]

@@ -1,9 +1,10 @@
 //! The refiner: a base mesh's topology refined into levels, once, and the
 //! options, tags and checks (level count, 32-bit indices, memory) it takes.
 
+use super::catmark::{Interpolate, Step};
 use super::quad_split::{self, ChildFaces};
 use super::topology::{self, Level, Rows, VertexRings, INFINITELY_SHARP};
-use super::{catmark, loop_scheme, tri_split, Creasing, LoopWeights, TriangleRule};
+use super::{tri_split, Creasing, LoopWeights, TriangleRule};
 use crate::progress::{Callback, Progress};
 use std::sync::{Mutex, OnceLock};
 
@@ -384,27 +385,15 @@ impl Refiner {
                     (&child.edge_sharpness[inner..], &child.vertex_sharpness[..])
                 }
             };
+            let step = Step {
+                parent,
+                rings,
+                child_half_sharpness,
+                child_vertex_sharpness,
+            };
             match self.scheme {
-                Scheme::Catmark(triangles) => {
-                    let step = catmark::Step {
-                        parent,
-                        rings,
-                        child_half_sharpness,
-                        child_vertex_sharpness,
-                        triangles,
-                    };
-                    catmark::interpolate(&step, src, dst, components);
-                }
-                Scheme::Loop(weights) => {
-                    let step = loop_scheme::Step {
-                        parent,
-                        rings,
-                        child_half_sharpness,
-                        child_vertex_sharpness,
-                        weights,
-                    };
-                    loop_scheme::interpolate(&step, src, dst, components);
-                }
+                Scheme::Catmark(triangles) => triangles.interpolate(&step, src, dst, components),
+                Scheme::Loop(weights) => weights.interpolate(&step, src, dst, components),
             }
         }
         if let Some(cached) = cached.as_deref_mut() {
