@@ -121,6 +121,15 @@ pub(crate) struct Step<'a> {
     pub child_vertex_sharpness: &'a [f32],
 }
 
+impl Step<'_> {
+    /// The sharpness of the child of parent edge `e` next to its end `v`.
+    #[inline]
+    pub(crate) fn half_sharpness(&self, e: u32, v: u32) -> f32 {
+        let i = usize::from(self.parent.edges[e as usize][0] != v);
+        self.child_half_sharpness[2 * e as usize + i]
+    }
+}
+
 /// A scheme's rule ([`TriangleRule`], [`LoopWeights`]) interpolating values
 /// from a parent level to its child.
 ///
@@ -152,8 +161,8 @@ impl Interpolate for TriangleRule {
         let &Step {
             parent,
             rings,
-            child_half_sharpness,
             child_vertex_sharpness,
+            ..
         } = step;
         let c = if C == 0 { c } else { C };
         let (nv, nf, ne) = (
@@ -186,11 +195,7 @@ impl Interpolate for TriangleRule {
             });
         let fdst = Values::<C>::new(fdst, c);
         let face_point = |f: u32| fdst.at(f);
-        // The sharpness of the child of parent edge `e` next to its end `v`.
-        let half = |e: u32, v: u32| {
-            let i = usize::from(parent.edges[e as usize][0] != v);
-            child_half_sharpness[2 * e as usize + i]
-        };
+        let half = |e: u32, v: u32| step.half_sharpness(e, v);
 
         edst.par_chunks_mut(c)
             .enumerate()

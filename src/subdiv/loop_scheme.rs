@@ -57,8 +57,8 @@ impl Interpolate for LoopWeights {
         let &Step {
             parent,
             rings,
-            child_half_sharpness,
             child_vertex_sharpness,
+            ..
         } = step;
         let c = if C == 0 { c } else { C };
         let nv = parent.num_vertices();
@@ -66,11 +66,7 @@ impl Interpolate for LoopWeights {
         let at = |v: u32| src.at(v);
         let (vdst, edst) = dst.split_at_mut(nv * c);
         const MIN: usize = 512;
-        // The sharpness of the child of parent edge `e` next to its end `v`.
-        let half = |e: u32, v: u32| {
-            let i = usize::from(parent.edges[e as usize][0] != v);
-            child_half_sharpness[2 * e as usize + i]
-        };
+        let half = |e: u32, v: u32| step.half_sharpness(e, v);
         let table: Vec<(f64, f64)> = (0..TABLE).map(|n| weights.smooth(n)).collect();
         let smooth_weights = |n: usize| match table.get(n) {
             Some(&w) => w,

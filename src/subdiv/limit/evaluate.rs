@@ -527,12 +527,7 @@ impl LimitEvaluator {
 pub(super) fn limit_mask_is_exact(level: &Level, inc: &Incidence, p: u32, size: usize) -> bool {
     let semi = |x: f32| x > 0.0 && x < INFINITELY_SHARP;
     let vs = level.vertex_sharpness(p as usize);
-    let sharp: Vec<f32> = inc
-        .edges(p)
-        .iter()
-        .map(|&e| level.edge_sharpness(e as usize))
-        .filter(|&x| x > 0.0)
-        .collect();
+    let sharp = inc.sharp_edges(level, p);
     inc.faces(p)
         .iter()
         .all(|&(f, _)| level.face(f as usize).len() == size)

@@ -83,12 +83,7 @@ pub(super) fn regular(level: &Level, inc: &Incidence, face: usize) -> Option<Pat
     // edge goes to `other`, three faces from `along`'s (other ≠ along: a
     // smaller sector wraps the walk round to the sharp edge itself).
     let crease_vertex = |v: u32, along: u32, other: u32| {
-        let sharp: Vec<f32> = inc
-            .edges(v)
-            .iter()
-            .map(|&e| level.edge_sharpness(e as usize))
-            .filter(|&x| x > 0.0)
-            .collect();
+        let sharp = inc.sharp_edges(level, v);
         other != along
             && level.vertex_sharpness(v as usize) <= 0.0
             && sharp.len() == 2
@@ -273,20 +268,7 @@ pub(super) fn corner_limit(
             rule = Rule::Crease(0, ne - (c1 - c0));
         }
     }
-    let m = loop_masks(&r, rule, weights);
-    let mut acc = vec![0.0; 3 * c];
-    let mut add = |v: u32, w: [f64; 3]| {
-        for x in 0..c {
-            let val = values[v as usize * c + x];
-            for (q, wq) in w.iter().enumerate() {
-                acc[q * c + x] += wq * val;
-            }
-        }
-    };
-    for (&(e, _), &w) in r.edges.iter().zip(&m.e) {
-        add(e, w);
-    }
-    add(p, m.v);
+    let acc = loop_masks(&r, rule, weights).apply(level, &r, p, values, c);
     let (pos, t1, t2) = (&acc[..c], &acc[c..2 * c], &acc[2 * c..]);
     let along = |phi: f64| -> Vec<f64> {
         let (cs, sn) = (phi.cos(), phi.sin());

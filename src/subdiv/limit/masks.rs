@@ -42,6 +42,37 @@ impl Masks {
         }
     }
 
+    /// The position and the two tangents at vertex `p` with ring `r`
+    /// (`3 · c` values: position, T1, T2) from per-vertex `values` of `c`
+    /// components: faces' opposite corners, then ring edges, then `p`.
+    pub(super) fn apply(
+        &self,
+        level: &Level,
+        r: &Ring,
+        p: u32,
+        values: &[f64],
+        c: usize,
+    ) -> Vec<f64> {
+        let mut acc = vec![0.0; 3 * c];
+        let mut add = |v: u32, w: [f64; 3]| {
+            for x in 0..c {
+                let val = values[v as usize * c + x];
+                for (q, wq) in w.iter().enumerate() {
+                    acc[q * c + x] += wq * val;
+                }
+            }
+        };
+        for (&(f, j), &w) in r.faces.iter().zip(&self.f) {
+            let face = level.face(f as usize);
+            add(face[(j as usize + 2) % face.len()], w);
+        }
+        for (&(e, _), &w) in r.edges.iter().zip(&self.e) {
+            add(e, w);
+        }
+        add(p, self.v);
+        acc
+    }
+
     pub(super) fn corner(&mut self, scale: f64) {
         self.v = [1.0, -scale, -scale];
         if self.e.len() >= 2 {

@@ -232,24 +232,7 @@ pub(super) fn corner_limit(
         }
         other => other,
     };
-    let m = catmark_masks(&r, rule);
-    let mut acc = vec![0.0; 3 * c];
-    let mut add = |v: u32, w: [f64; 3]| {
-        for x in 0..c {
-            let val = values[v as usize * c + x];
-            for (q, wq) in w.iter().enumerate() {
-                acc[q * c + x] += wq * val;
-            }
-        }
-    };
-    for (&(f, j), &w) in r.faces.iter().zip(&m.f) {
-        let face = level.face(f as usize);
-        add(face[(j as usize + 2) % face.len()], w);
-    }
-    for (&(e, _), &w) in r.edges.iter().zip(&m.e) {
-        add(e, w);
-    }
-    add(p, m.v);
+    let acc = catmark_masks(&r, rule).apply(level, &r, p, values, c);
     let (pos, t1, t2) = (&acc[..c], &acc[c..2 * c], &acc[2 * c..]);
     let diff = |a: u32| -> Vec<f64> {
         (0..c)

@@ -75,6 +75,15 @@ impl Incidence {
         self.edge_between(level, a, b)
             .map_or(INFINITELY_SHARP, |e| level.edge_sharpness(e))
     }
+
+    /// The sharpness of `v`'s sharp (sharpness > 0) edges, in edge order.
+    pub(super) fn sharp_edges(&self, level: &Level, v: u32) -> Vec<f32> {
+        self.edges(v)
+            .iter()
+            .map(|&e| level.edge_sharpness(e as usize))
+            .filter(|&x| x > 0.0)
+            .collect()
+    }
 }
 
 /// A vertex's neighbourhood in OpenSubdiv's order: faces (face, position

@@ -248,17 +248,16 @@ pub(super) fn first_faces(refiner: &Refiner, l: usize) -> Vec<u32> {
     vertex_first
 }
 
-/// Catmull–Clark limit stencils for the vertices of level `l` of a
-/// refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit` computes
-/// them at that level (semi-sharp features count as sharp), except where
-/// OpenSubdiv 3.5 overruns its mask buffer: a crease vertex with more faces
-/// than the level's max valence gets the intended first tangent here.
-pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+/// Refuses a base mesh with repeated vertices, a refiner of the other
+/// scheme than the stencils' (Loop when `is_loop`) and a level `l` beyond
+/// the refined ones.
+fn check_refiner(refiner: &Refiner, l: usize, is_loop: bool) -> Result<()> {
     refiner.level(0).reject_repeated_vertices("the limit")?;
-    if refiner.is_loop() {
-        return Err(Error::invalid(
-            "Catmull-Clark limit of a Loop refiner: use limit_stencils_loop",
-        ));
+    if refiner.is_loop() != is_loop {
+        return Err(Error::invalid(match is_loop {
+            true => "Loop limit of a Catmull-Clark refiner: use limit_stencils_catmark",
+            false => "Catmull-Clark limit of a Loop refiner: use limit_stencils_loop",
+        }));
     }
     if l > refiner.max_level() {
         return Err(Error::invalid(format!(
@@ -266,6 +265,16 @@ pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStenci
             refiner.max_level()
         )));
     }
+    Ok(())
+}
+
+/// Catmull–Clark limit stencils for the vertices of level `l` of a
+/// refiner, as OpenSubdiv's `PrimvarRefinerReal<double>::Limit` computes
+/// them at that level (semi-sharp features count as sharp), except where
+/// OpenSubdiv 3.5 overruns its mask buffer: a crease vertex with more faces
+/// than the level's max valence gets the intended first tangent here.
+pub fn limit_stencils_catmark(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
+    check_refiner(refiner, l, false)?;
     let first = first_faces(refiner, l);
     let level = refiner.level(l);
     Ok(LimitStencils::build(
@@ -383,18 +392,7 @@ pub fn limit_stencils_loop(level: &Level, boundary: Boundary) -> Result<LimitSte
 /// them at that level: rings and tangent pairs start where
 /// `Vtr::TriRefinement` orders each vertex's faces and edges.
 pub fn limit_stencils_loop_refined(refiner: &Refiner, l: usize) -> Result<LimitStencils> {
-    refiner.level(0).reject_repeated_vertices("the limit")?;
-    if !refiner.is_loop() {
-        return Err(Error::invalid(
-            "Loop limit of a Catmull-Clark refiner: use limit_stencils_catmark",
-        ));
-    }
-    if l > refiner.max_level() {
-        return Err(Error::invalid(format!(
-            "level {l}: refined to {} levels",
-            refiner.max_level()
-        )));
-    }
+    check_refiner(refiner, l, true)?;
     let first = loop_first_faces(refiner, l);
     let level = refiner.level(l);
     loop_stencils(
