@@ -123,6 +123,24 @@ pub fn check_geometry(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3]) -> 
     Ok(count)
 }
 
+/// [`check_geometry`], and that `len` samples fill the grid; returns the
+/// sample count.
+fn check_sample_count(
+    dims: [usize; 3],
+    origin: [f64; 3],
+    spacing: [f64; 3],
+    len: usize,
+) -> Result<usize> {
+    let count = check_geometry(dims, origin, spacing)?;
+    if len != count {
+        return Err(Error::invalid(format!(
+            "grid {}x{}x{} needs {count} samples, got {len}",
+            dims[0], dims[1], dims[2]
+        )));
+    }
+    Ok(count)
+}
+
 /// An empty vector with capacity for `count` samples, advised to be huge
 /// pages ([`crate::memory::buffer`]): sampling at random points of a large
 /// volume is bound by TLB misses, and 2 MiB pages remove most of them.
@@ -149,16 +167,7 @@ impl Grid {
         values: Vec<f32>,
         scalar_type: ScalarType,
     ) -> Result<Self> {
-        let count = check_geometry(dims, origin, spacing)?;
-        if values.len() != count {
-            return Err(Error::invalid(format!(
-                "grid {}x{}x{} needs {count} samples, got {}",
-                dims[0],
-                dims[1],
-                dims[2],
-                values.len()
-            )));
-        }
+        check_sample_count(dims, origin, spacing, values.len())?;
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(Error::invalid(format!(
                 "sample {i} is not finite ({}); grids hold finite values only",
@@ -181,16 +190,7 @@ impl Grid {
         spacing: [f64; 3],
         data: Scalars<'_>,
     ) -> Result<Self> {
-        let count = check_geometry(dims, origin, spacing)?;
-        if data.len() != count {
-            return Err(Error::invalid(format!(
-                "grid {}x{}x{} needs {count} samples, got {}",
-                dims[0],
-                dims[1],
-                dims[2],
-                data.len()
-            )));
-        }
+        let count = check_sample_count(dims, origin, spacing, data.len())?;
         let mut values = sample_buffer(count)?;
         match data {
             Scalars::U8(s) => values.extend(s.iter().map(|&v| v as f32)),
