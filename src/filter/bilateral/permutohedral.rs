@@ -213,10 +213,10 @@ pub(super) fn filter(
     Ok(out)
 }
 
-/// The enclosing simplex of position `p` scaled by `scale` (Adams et al., §3).
-fn simplex(p: &[f64; D], scale: &[f64; D]) -> Simplex {
-    let d1 = D1 as f64;
-    // Elevate onto the hyperplane Σx = 0.
+/// Position `p` scaled by `scale`, elevated onto the hyperplane Σx = 0 of
+/// D + 1 dimensions (Adams et al., §3).
+#[inline]
+fn elevate(p: &[f64; D], scale: &[f64; D]) -> [f64; D1] {
     let mut el = [0.0; D1];
     let mut sum = 0.0;
     for i in (1..=D).rev() {
@@ -225,6 +225,13 @@ fn simplex(p: &[f64; D], scale: &[f64; D]) -> Simplex {
         sum += cf;
     }
     el[0] = sum;
+    el
+}
+
+/// The enclosing simplex of position `p` scaled by `scale` (Adams et al., §3).
+fn simplex(p: &[f64; D], scale: &[f64; D]) -> Simplex {
+    let d1 = D1 as f64;
+    let el = elevate(p, scale);
     // The closest remainder-0 point and the coordinate sum of that guess.
     let d1i = D1 as i64;
     let mut greedy = [0i64; D1];
@@ -394,15 +401,7 @@ mod tests {
             assert!((sum - 1.0).abs() < 1e-6, "{sum}");
             assert!(s.weights.iter().all(|&w| w >= -1e-7));
             // The weighted vertices reproduce the elevated point (first D coordinates).
-            let mut el = [0.0; D1];
-            let mut acc = 0.0;
-            for i in (1..=D).rev() {
-                let cf = p[i - 1] * scale[i - 1];
-                el[i] = acc - i as f64 * cf;
-                acc += cf;
-            }
-            el[0] = acc;
-            for (c, e) in el.iter().take(D).enumerate() {
+            for (c, e) in elevate(&p, &scale).iter().take(D).enumerate() {
                 let x: f64 = (0..D1)
                     .map(|r| s.weights[r] as f64 * s.keys[r][c] as f64)
                     .sum();
