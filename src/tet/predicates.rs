@@ -3,7 +3,8 @@
 
 use robust::{orient3d, Coord3D};
 
-fn coord(p: [f64; 3]) -> Coord3D<f64> {
+/// `p` as `robust`'s point type.
+pub(crate) fn coord(p: [f64; 3]) -> Coord3D<f64> {
     Coord3D {
         x: p[0],
         y: p[1],

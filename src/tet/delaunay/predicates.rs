@@ -11,17 +11,9 @@
 //! points — so the result depends on the points only, never on the
 //! insertion order.
 
-use robust::{insphere, orient2d, Coord, Coord3D};
+use robust::{insphere, orient2d, Coord};
 
-use crate::tet::predicates::{orient, EPSILON};
-
-fn c3(p: [f64; 3]) -> Coord3D<f64> {
-    Coord3D {
-        x: p[0],
-        y: p[1],
-        z: p[2],
-    }
-}
+use crate::tet::predicates::{coord, orient, EPSILON};
 
 /// Positive when e lies inside the circumsphere of the positive tet
 /// (a, b, c, d), negative outside, zero when cospherical. Exact.
@@ -74,7 +66,7 @@ pub fn in_sphere(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]
     if let Some(sign) = crate::tet::fixed::insphere_sign([a, b, c, d, e]) {
         return -sign;
     }
-    -insphere(c3(a), c3(b), c3(c), c3(d), c3(e))
+    -insphere(coord(a), coord(b), coord(c), coord(d), coord(e))
 }
 
 /// Stage-A relative error bound of the in-sphere determinant (Shewchuk),
@@ -238,7 +230,8 @@ mod tests {
                 let r = scale * (1.0 + (unit() - 0.5) * 1e-14);
                 std::array::from_fn(|i| centre[i] + r * dir[i])
             });
-            let exact = -insphere(c3(p[0]), c3(p[1]), c3(p[2]), c3(p[3]), c3(p[4]));
+            let [a, b, c, d, e] = p.map(coord);
+            let exact = -insphere(a, b, c, d, e);
             let fast = in_sphere(p[0], p[1], p[2], p[3], p[4]);
             assert_eq!(sign(fast), sign(exact), "{p:?}");
             decided += (exact != 0.0) as usize;
