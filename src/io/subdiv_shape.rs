@@ -65,6 +65,20 @@ struct TagArgs<'a> {
     strings: Vec<&'a str>,
 }
 
+/// Every argument of tag `name` as a `T`; else which is not `what`.
+fn parse_all<T: std::str::FromStr>(
+    name: &str,
+    args: &[String],
+    what: &str,
+) -> std::result::Result<Vec<T>, String> {
+    args.iter()
+        .map(|s| {
+            s.parse()
+                .map_err(|_| format!("{name}: {s:?} is not {what}"))
+        })
+        .collect()
+}
+
 fn tag_args(fields: &[String]) -> std::result::Result<TagArgs<'_>, String> {
     let name = fields.first().ok_or("expected a tag name")?.as_str();
     let counts = fields
@@ -96,20 +110,8 @@ fn tag_args(fields: &[String]) -> std::result::Result<TagArgs<'_>, String> {
     let (floats, strings) = rest.split_at(counts[1]);
     Ok(TagArgs {
         name,
-        ints: ints
-            .iter()
-            .map(|s| {
-                s.parse::<i64>()
-                    .map_err(|_| format!("{name}: {s:?} is not an integer"))
-            })
-            .collect::<std::result::Result<_, _>>()?,
-        floats: floats
-            .iter()
-            .map(|s| {
-                s.parse::<f32>()
-                    .map_err(|_| format!("{name}: {s:?} is not a number"))
-            })
-            .collect::<std::result::Result<_, _>>()?,
+        ints: parse_all(name, ints, "an integer")?,
+        floats: parse_all(name, floats, "a number")?,
         strings: strings.iter().map(String::as_str).collect(),
     })
 }

@@ -179,14 +179,7 @@ fn parse_node(r: &mut Records, data: &mut TetData) -> Result<usize> {
     }
     let per_record = 2 * (4 + n_attr + usize::from(markers));
     data.points = reserve(n, r.len, per_record, "points")?;
-    data.point_attributes = (0..n_attr)
-        .map(|a| {
-            Ok(NamedArray {
-                name: format!("attribute{a}"),
-                values: reserve(n, r.len, per_record, "attributes")?,
-            })
-        })
-        .collect::<Result<_>>()?;
+    data.point_attributes = attribute_arrays("attribute", n_attr, n, r.len, per_record)?;
     let mut point_markers = if markers {
         Some(reserve(n, r.len, per_record, "markers")?)
     } else {
@@ -209,6 +202,25 @@ fn parse_node(r: &mut Records, data: &mut TetData) -> Result<usize> {
     Ok(first)
 }
 
+/// `n_attr` empty arrays named `{prefix}0`, `{prefix}1`, … with room for the
+/// values of `n` records of at least `per_record` bytes in a file of `bytes`.
+fn attribute_arrays(
+    prefix: &str,
+    n_attr: usize,
+    n: usize,
+    bytes: usize,
+    per_record: usize,
+) -> Result<Vec<NamedArray>> {
+    (0..n_attr)
+        .map(|a| {
+            Ok(NamedArray {
+                name: format!("{prefix}{a}"),
+                values: reserve(n, bytes, per_record, "attributes")?,
+            })
+        })
+        .collect()
+}
+
 /// Reads the tets, whose vertex indices count from `first`.
 fn read_ele(r: &mut Records, first: usize, data: &mut TetData) -> Result<()> {
     let mut h = r.next("the header line")?;
@@ -228,14 +240,7 @@ fn read_ele(r: &mut Records, first: usize, data: &mut TetData) -> Result<()> {
     }
     let per_record = 2 * (1 + nodes + n_attr);
     data.tets = reserve(n, r.len, per_record, "tetrahedra")?;
-    data.tet_attributes = (0..n_attr)
-        .map(|a| {
-            Ok(NamedArray {
-                name: format!("region{a}"),
-                values: reserve(n, r.len, per_record, "attributes")?,
-            })
-        })
-        .collect::<Result<_>>()?;
+    data.tet_attributes = attribute_arrays("region", n_attr, n, r.len, per_record)?;
     let points = data.points.len();
     let mut numbered_from = 0;
     for i in 0..n {
