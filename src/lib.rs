@@ -44,6 +44,7 @@
 
 pub mod attributes;
 pub mod contour;
+mod cube;
 pub mod error;
 pub mod filter;
 pub mod grid;

@@ -17,6 +17,7 @@
 use std::sync::OnceLock;
 
 use super::vtk_cube_cases::VTK_TRIANGLES;
+use crate::cube::HEX_FACES;
 
 /// The twelve cell edges as (corner, corner), lower corner first, and the
 /// axis each runs along.
@@ -36,15 +37,19 @@ pub(crate) const EDGES: [(usize, usize, usize); 12] = [
 ];
 
 /// The six faces by their corners, counter-clockwise seen from inside the
-/// cell: x−, x+, y−, y+, z−, z+.
-pub(crate) const FACES: [[usize; 4]; 6] = [
-    [0, 3, 7, 4],
-    [1, 5, 6, 2],
-    [0, 4, 5, 1],
-    [3, 2, 6, 7],
-    [0, 1, 2, 3],
-    [4, 7, 6, 5],
-];
+/// cell: x−, x+, y−, y+, z−, z+ ([`HEX_FACES`] reversed).
+pub(crate) const FACES: [[usize; 4]; 6] = inward(HEX_FACES);
+
+const fn inward(faces: [[usize; 4]; 6]) -> [[usize; 4]; 6] {
+    let mut out = faces;
+    let mut f = 0;
+    while f < 6 {
+        let [a, b, c, d] = faces[f];
+        out[f] = [a, d, c, b];
+        f += 1;
+    }
+    out
+}
 
 /// One case: which faces are ambiguous (in decision-bit order) and where
 /// its sub-cases start in [`CubeCases::spans`].

@@ -1,5 +1,6 @@
-//! The hexahedron's local numbering (VTK_HEXAHEDRON) and the static tables
-//! of its split into eight children.
+//! The hexahedron's local numbering (VTK_HEXAHEDRON: corners and faces from
+//! `crate::cube`, edges here) and the static tables of its split into eight
+//! children.
 //!
 //! Corner `i` sits at parametric bits [`CORNER_BITS`]`[i]`: 0–3 the bottom
 //! quad counter-clockwise seen from above, 4–7 above them. Splitting puts
@@ -11,17 +12,7 @@
 
 use std::sync::LazyLock;
 
-/// Parametric position of each corner, in {0, 1}³.
-pub const CORNER_BITS: [[u8; 3]; 8] = [
-    [0, 0, 0],
-    [1, 0, 0],
-    [1, 1, 0],
-    [0, 1, 0],
-    [0, 0, 1],
-    [1, 0, 1],
-    [1, 1, 1],
-    [0, 1, 1],
-];
+pub use crate::cube::{CORNER_BITS, HEX_FACES};
 
 /// The twelve edges as corner pairs, in VTK's order.
 pub const HEX_EDGES: [[usize; 2]; 12] = [
@@ -37,17 +28,6 @@ pub const HEX_EDGES: [[usize; 2]; 12] = [
     [1, 5],
     [3, 7],
     [2, 6],
-];
-
-/// The six faces as corner quadruples, in VTK's order, counter-clockwise
-/// seen from outside (outward normals).
-pub const HEX_FACES: [[usize; 4]; 6] = [
-    [0, 4, 7, 3],
-    [1, 2, 6, 5],
-    [0, 1, 5, 4],
-    [3, 7, 6, 2],
-    [0, 3, 2, 1],
-    [4, 5, 6, 7],
 ];
 
 /// The parent element a mini-grid point (or a child's element) lies on.
