@@ -120,7 +120,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         fo.par_iter().map(|&o| vf_total + o),
         efo.par_iter().map(|&o| vf_total + corners as u32 + 2 * o),
     );
-    let vf = written_rows(&vf_offsets, 1, |r, out| {
+    let vertex_faces = Rows::written(vf_offsets, |r, out| {
         if r < nv {
             for_each_corner(parent, r, |f, j| out.push(fo[f as usize] + j as u32));
         } else if r < nv + nf {
@@ -135,10 +135,6 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
         }
     });
-    let vertex_faces = Rows {
-        offsets: vf_offsets,
-        items: vf,
-    };
 
     // Vertex edges: each vertex child has its edges' halves, each face
     // child its face's interior edges, each edge child one interior edge
@@ -152,7 +148,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             .into_par_iter()
             .map(|e| ve_total + corners as u32 + efo[e] + 2 * e as u32),
     );
-    let ve = written_rows(&ve_offsets, 1, |r, out| {
+    let vertex_edges = Rows::written(ve_offsets, |r, out| {
         if r < nv {
             for_each_half(parent, r, |e, k| out.push(half(e, r as u32, k)));
         } else if r < nv + nf {
@@ -169,10 +165,6 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             out.push((corners + 2 * e + 1) as u32);
         }
     });
-    let vertex_edges = Rows {
-        offsets: ve_offsets,
-        items: ve,
-    };
 
     Level {
         num_vertices: nv + nf + ne,

@@ -113,6 +113,16 @@ pub(crate) fn written_rows<T: Copy + Send>(
 }
 
 impl Rows {
+    /// The rows of `offsets`, each written in full by `fill(r, row)` in
+    /// parallel (as [`written_rows`]).
+    pub(crate) fn written(
+        offsets: Vec<u32>,
+        fill: impl Fn(usize, &mut RowWriter<u32>) + Sync,
+    ) -> Self {
+        let items = written_rows(&offsets, 1, fill);
+        Rows { offsets, items }
+    }
+
     /// Rows of `n` lists from (row, item) pairs, items in pair order.
     fn from_pairs(n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> Self {
         let mut offsets = vec![0u32; n + 1];

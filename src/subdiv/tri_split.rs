@@ -20,7 +20,7 @@ use super::quad_split::{
     child_edge_face_offsets, child_sharpness, corner_of_half, for_each_half, half_edge,
     half_towards, ChildFaces,
 };
-use super::topology::{written_rows, Level, Rows};
+use super::topology::{Level, Rows};
 use crate::memory::{collected, filled, flat};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
@@ -82,7 +82,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
     // Edge faces: a middle edge has its corner child and the middle child;
     // each half the corner child of each of its parent edge's faces.
     let ef_offsets = child_edge_face_offsets(parent, interior);
-    let ef = written_rows(&ef_offsets, 1, |k, out| match k.checked_sub(interior) {
+    let edge_faces = Rows::written(ef_offsets, |k, out| match k.checked_sub(interior) {
         None => {
             out.push((4 * (k / 3) + k % 3) as u32);
             out.push((4 * (k / 3) + 3) as u32);
@@ -93,10 +93,6 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
         }
     });
-    let edge_faces = Rows {
-        offsets: ef_offsets,
-        items: ef,
-    };
 
     // Vertex edges: each vertex child has its edges' halves; each edge
     // child the two middle edges of each face at it, then its two halves.
@@ -108,7 +104,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             .into_par_iter()
             .map(|e| ve_total + 2 * efo[e] + 2 * e as u32),
     );
-    let ve = written_rows(&ve_offsets, 1, |r, out| match r.checked_sub(nv) {
+    let vertex_edges = Rows::written(ve_offsets, |r, out| match r.checked_sub(nv) {
         None => for_each_half(parent, r, |e, k| out.push(half(e, r as u32, k))),
         Some(e) => {
             for &f in parent.edge_faces.row(e) {
@@ -121,10 +117,6 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             out.push((interior + 2 * e + 1) as u32);
         }
     });
-    let vertex_edges = Rows {
-        offsets: ve_offsets,
-        items: ve,
-    };
 
     Level {
         num_vertices: nv + ne,
