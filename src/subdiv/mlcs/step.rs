@@ -370,40 +370,15 @@ struct Step<'a, const S: usize, const M: usize> {
 }
 
 impl<const S: usize, const M: usize> Step<'_, S, M> {
-    /// What hex `h` adds through `view` at an element of dimension `K`.
-    fn hex<const K: usize, const N: usize>(
+    /// What the lattice `id` (lattice point → vertex) adds through `view`
+    /// at an element of dimension `K`.
+    fn through<const K: usize, const N: usize>(
         &self,
-        h: usize,
+        id: impl Fn(usize) -> u32,
         view: &View,
         sum: &mut [Row<S>; N],
     ) -> f64 {
-        visit::<S, M, K, N>(&self.rule, view, |p| self.lat.hex(h, p), self.values, sum)
-    }
-
-    /// What face `f`'s lattice adds through `view`.
-    fn quad<const K: usize, const N: usize>(
-        &self,
-        f: usize,
-        view: &View,
-        sum: &mut [Row<S>; N],
-    ) -> f64 {
-        visit::<S, M, K, N>(&self.rule, view, |p| self.lat.quad(f, p), self.values, sum)
-    }
-
-    /// What edge `e`'s lattice adds through `view`.
-    fn segment<const K: usize, const N: usize>(
-        &self,
-        e: usize,
-        view: &View,
-        sum: &mut [Row<S>; N],
-    ) -> f64 {
-        visit::<S, M, K, N>(
-            &self.rule,
-            view,
-            |p| self.lat.segment(e, p),
-            self.values,
-            sum,
-        )
+        visit::<S, M, K, N>(&self.rule, view, id, self.values, sum)
     }
 
     /// Vertex `v`'s new value.
@@ -462,7 +437,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let (h, le) = ((i / 12) as usize, (i % 12) as usize);
                     let frame =
                         &self.views.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
-                    n += self.hex::<1, _>(h, frame, &mut sum);
+                    n += self.through::<1, _>(|p| self.lat.hex(h, p), frame, &mut sum);
                 }
             }
             Some((a, 2)) => {
@@ -471,11 +446,13 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let k = (i % 4) as usize;
                     let frame =
                         &self.views.quad_edge[k][quad_edge_orientation(&g.faces[f], k, first)];
-                    n += self.quad::<1, _>(f, frame, &mut sum);
+                    n += self.through::<1, _>(|p| self.lat.quad(f, p), frame, &mut sum);
                 }
             }
             // A crease edge, and the split: the edge's own lattice.
-            _ => n += self.segment::<1, _>(e, &self.views.cube[1], &mut sum),
+            _ => {
+                n += self.through::<1, _>(|p| self.lat.segment(e, p), &self.views.cube[1], &mut sum)
+            }
         }
         divide(&mut sum, n);
         sum
@@ -492,11 +469,11 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
                     let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
                     let (o, b) = hex_face_orientation(&g.hexes[h], lf, &g.faces[f]);
                     let frame = &self.views.hex_face[lf][o][b];
-                    n += self.hex::<2, _>(h, frame, &mut sum);
+                    n += self.through::<2, _>(|p| self.lat.hex(h, p), frame, &mut sum);
                 }
             }
             // A boundary or crease face, and the split: its own lattice.
-            _ => n += self.quad::<2, _>(f, &self.views.cube[2], &mut sum),
+            _ => n += self.through::<2, _>(|p| self.lat.quad(f, p), &self.views.cube[2], &mut sum),
         }
         divide(&mut sum, n);
         sum
@@ -505,7 +482,7 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
     /// Hex `h`'s new values, in its frame.
     fn cell(&self, h: usize) -> [Row<S>; 27] {
         let mut sum = [[0.0; S]; 27];
-        let n = self.hex::<3, _>(h, &self.views.cube[3], &mut sum);
+        let n = self.through::<3, _>(|p| self.lat.hex(h, p), &self.views.cube[3], &mut sum);
         divide(&mut sum, n);
         sum
     }
