@@ -29,10 +29,7 @@ pub use write::write;
 /// Reads a VTK legacy structured-points file.
 pub fn read(path: &Path) -> Result<Grid> {
     let bytes = crate::io::bounded::read_whole(path)?;
-    let mut r = Reader {
-        path,
-        t: Tokens::new(&bytes, 1),
-    };
+    let mut r = Reader::new(path, &bytes);
     let binary = r.preamble("STRUCTURED_POINTS")?.binary;
     let Lattice {
         dims,
@@ -89,6 +86,14 @@ struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
+    /// A reader of the file at `path` holding `bytes`, at line 1.
+    fn new(path: &'a Path, bytes: &'a [u8]) -> Self {
+        Reader {
+            path,
+            t: Tokens::new(bytes, 1),
+        }
+    }
+
     /// The bytes of a BINARY block of `count` values of `size` bytes
     /// starting on the next line, and that line, for messages (an empty
     /// block reads nothing, not even the line ending, as VTK). `what` names

@@ -29,7 +29,6 @@ use super::{Preamble, Reader};
 use crate::io::samples::fmt_float;
 use crate::io::surface::{in_file, Faces};
 use crate::io::tetdata::reserve;
-use crate::io::text::Tokens;
 use crate::io::write_file;
 use crate::surface::SurfaceMesh;
 use crate::{Error, ErrorKind, Result};
@@ -56,10 +55,7 @@ const TYPES: [&str; 14] = [
 /// documentation.
 pub fn read_polydata(path: &Path) -> Result<SurfaceMesh> {
     let bytes = crate::io::bounded::read_whole(path)?;
-    let mut r = Reader {
-        path,
-        t: Tokens::new(&bytes, 1),
-    };
+    let mut r = Reader::new(path, &bytes);
     let Preamble { binary, major } = r.preamble("POLYDATA")?;
     let mut p = Polydata {
         r,

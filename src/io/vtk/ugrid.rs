@@ -37,7 +37,7 @@ use self::num::Num;
 use super::{Preamble, Reader};
 use crate::hex::HexMesh;
 use crate::io::tetdata::reserve;
-use crate::io::text::{at, Tokens};
+use crate::io::text::at;
 use crate::tet::TetData;
 use crate::{Error, Result};
 
@@ -106,10 +106,7 @@ struct Parsed<const N: usize> {
 /// Reads a file whose cells must all be `kind` with `N` points.
 fn read<const N: usize>(path: &Path, kind: CellKind) -> Result<Parsed<N>> {
     let bytes = crate::io::bounded::read_whole(path)?;
-    let mut r = Reader {
-        path,
-        t: Tokens::new(&bytes, 1),
-    };
+    let mut r = Reader::new(path, &bytes);
     let Preamble { binary, major } = r.preamble("UNSTRUCTURED_GRID")?;
     let mut g = Ugrid {
         r,
