@@ -3,8 +3,8 @@
 //! masks at a triangle's corner with derivatives along its ptex (u, v).
 
 use super::{
-    face_with, loop_masks, ring, rule_of, Incidence, Level, LoopWeights, Ring, Rule,
-    INFINITELY_SHARP,
+    difference, face_with, loop_masks, ring, rule_of, write_corner, Incidence, Level, LoopWeights,
+    Ring, Rule, INFINITELY_SHARP,
 };
 
 /// Bernstein–Bézier ordinates (×24) over the patch triangle of the box
@@ -274,11 +274,7 @@ pub(super) fn corner_limit(
         let (cs, sn) = (phi.cos(), phi.sin());
         (0..c).map(|x| (cs * t1[x] + sn * t2[x]) / 3.0).collect()
     };
-    let diff = |a: u32| -> Vec<f64> {
-        (0..c)
-            .map(|x| values[a as usize * c + x] - values[p as usize * c + x])
-            .collect()
-    };
+    let diff = |a: u32| difference(values, c, a, p);
     let i = at(&r);
     let pi = std::f64::consts::PI;
     let (lead, trail) = match rule {
@@ -312,9 +308,5 @@ pub(super) fn corner_limit(
             lead.iter().map(|x| -x).collect(),
         ),
     };
-    out[..c].copy_from_slice(pos);
-    for x in 0..c {
-        out[c + x] = du[x] * scale;
-        out[2 * c + x] = dv[x] * scale;
-    }
+    write_corner(out, pos, &du, &dv, scale);
 }

@@ -42,6 +42,22 @@ impl Masks {
         }
     }
 
+    /// The crease masks both schemes share, for crease edges `c0` < `c1`:
+    /// the position (1/6, 2/3, 1/6 along the crease), T1 along it (±`t1`
+    /// on the crease edges), and T2 when no edge lies between them.
+    fn crease(&mut self, c0: usize, c1: usize, t1: f64) {
+        self.v[0] = 2.0 / 3.0;
+        self.e[c0][0] = 1.0 / 6.0;
+        self.e[c1][0] = 1.0 / 6.0;
+        self.e[c0][1] = t1;
+        self.e[c1][1] = -t1;
+        if c1 == c0 + 1 {
+            self.v[2] = -6.0;
+            self.e[c0][2] = 3.0;
+            self.e[c1][2] = 3.0;
+        }
+    }
+
     /// The position and the two tangents at vertex `p` with ring `r`
     /// (`3 · c` values: position, T1, T2) from per-vertex `values` of `c`
     /// components: faces' opposite corners, then ring edges, then `p`.
@@ -123,17 +139,9 @@ pub(super) fn catmark_masks(ring: &Ring, rule: Rule) -> Masks {
         }
         Rule::Smooth | Rule::Corner => m.corner(1.0),
         Rule::Crease(c0, c1) => {
-            m.v[0] = 2.0 / 3.0;
-            m.e[c0][0] = 1.0 / 6.0;
-            m.e[c1][0] = 1.0 / 6.0;
-            m.e[c0][1] = 0.5;
-            m.e[c1][1] = -0.5;
+            m.crease(c0, c1, 0.5);
             match c1 - c0 - 1 {
-                0 => {
-                    m.v[2] = -6.0;
-                    m.e[c0][2] = 3.0;
-                    m.e[c1][2] = 3.0;
-                }
+                0 => {}
                 1 => {
                     m.v[2] = -4.0 / 6.0;
                     m.e[c0][2] = -1.0 / 6.0;
@@ -202,17 +210,9 @@ pub(super) fn loop_masks(ring: &Ring, rule: Rule, weights: LoopWeights) -> Masks
         }
         Rule::Corner => m.corner(3.0),
         Rule::Crease(c0, c1) => {
-            m.v[0] = 4.0 / 6.0;
-            m.e[c0][0] = 1.0 / 6.0;
-            m.e[c1][0] = 1.0 / 6.0;
-            m.e[c0][1] = 1.5;
-            m.e[c1][1] = -1.5;
+            m.crease(c0, c1, 1.5);
             match c1 - c0 - 1 {
-                0 => {
-                    m.v[2] = -6.0;
-                    m.e[c0][2] = 3.0;
-                    m.e[c1][2] = 3.0;
-                }
+                0 => {}
                 1 => {
                     m.v[2] = -3.0;
                     m.e[c0 + 1][2] = 3.0;

@@ -200,6 +200,24 @@ pub(super) fn bspline(
     }
 }
 
+/// The values of vertex `a` less those of vertex `p` (`c` per vertex).
+pub(super) fn difference(values: &[f64], c: usize, a: u32, p: u32) -> Vec<f64> {
+    (0..c)
+        .map(|x| values[a as usize * c + x] - values[p as usize * c + x])
+        .collect()
+}
+
+/// Writes a corner's limit value `pos` and its derivatives `du`, `dv`
+/// times `scale` to `out` (value, du, dv: `c` each).
+pub(super) fn write_corner(out: &mut [f64], pos: &[f64], du: &[f64], dv: &[f64], scale: f64) {
+    let c = pos.len();
+    out[..c].copy_from_slice(pos);
+    for x in 0..c {
+        out[c + x] = du[x] * scale;
+        out[2 * c + x] = dv[x] * scale;
+    }
+}
+
 /// The limit value at corner k of `face` with derivatives along the
 /// face's u and v (times `scale`): the vertex's limit masks, the tangents
 /// taken along the face's leading edge (from the corner to the next
@@ -234,11 +252,7 @@ pub(super) fn corner_limit(
     };
     let acc = catmark_masks(&r, rule).apply(level, &r, p, values, c);
     let (pos, t1, t2) = (&acc[..c], &acc[c..2 * c], &acc[2 * c..]);
-    let diff = |a: u32| -> Vec<f64> {
-        (0..c)
-            .map(|x| values[a as usize * c + x] - values[p as usize * c + x])
-            .collect()
-    };
+    let diff = |a: u32| difference(values, c, a, p);
     let (lead, trail): (Vec<f64>, Vec<f64>) = match rule {
         Rule::Smooth if r.faces.len() > 2 => (
             t1.iter().map(|x| x / 12.0).collect(),
@@ -266,9 +280,5 @@ pub(super) fn corner_limit(
         2 => (neg(&lead), neg(&trail)),
         _ => (trail, neg(&lead)),
     };
-    out[..c].copy_from_slice(pos);
-    for x in 0..c {
-        out[c + x] = du[x] * scale;
-        out[2 * c + x] = dv[x] * scale;
-    }
+    write_corner(out, pos, &du, &dv, scale);
 }
