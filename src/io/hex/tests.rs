@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::attributes::NamedArray;
+use crate::error::expect_error;
 use crate::hex::{hex_block, hex_l_block};
 use crate::io::surface::obj::read_obj;
 use crate::io::testutil::scratch;
@@ -27,6 +28,15 @@ fn write_read(dir: &Path, name: &str, bytes: &[u8]) -> Result<HexMesh> {
     let p = dir.join(name);
     std::fs::write(&p, bytes).unwrap();
     read_hex_vtk(&p)
+}
+
+/// `head` made BINARY, then [`CUBE`] as `POINTS 8 {ty}`, each coordinate
+/// written by `encode`.
+fn binary_points<const N: usize>(head: &str, ty: &str, encode: impl Fn(f64) -> [u8; N]) -> Vec<u8> {
+    let mut b = head.replace("ASCII", "BINARY").into_bytes();
+    b.extend(format!("POINTS 8 {ty}\n").into_bytes());
+    b.extend(CUBE.iter().flatten().flat_map(|&c| encode(c)));
+    b
 }
 
 /// The unit cube with one attribute `s` = 0..8.
@@ -99,13 +109,7 @@ fn reads_hand_written_files_in_both_layouts_and_binary() {
          POINT_DATA 8\nFIELD FieldData 1\ns 1 8 double\n0 1 2 3 4 5 6 7\n"
     );
     assert_eq!(write_read(&dir, "b.vtk", new.as_bytes()).unwrap(), cube());
-    let mut b = HEAD5.replace("ASCII", "BINARY").into_bytes();
-    b.extend(b"POINTS 8 float\n");
-    b.extend(
-        CUBE.iter()
-            .flatten()
-            .flat_map(|&c| (c as f32).to_be_bytes()),
-    );
+    let mut b = binary_points(HEAD5, "float", |c| (c as f32).to_be_bytes());
     b.extend(b"\nCELLS 2 8\nOFFSETS vtktypeint64\n");
     b.extend([0i64, 8].iter().flat_map(|o| o.to_be_bytes()));
     b.extend(b"\nCONNECTIVITY vtktypeint64\n");
@@ -189,13 +193,7 @@ fn mesh_validation_errors_name_the_file() {
     let e = write_read(&dir, "rep.vtk", repeated.as_bytes()).unwrap_err();
     assert_eq!(e.kind, ErrorKind::InvalidArgument, "{}", e.message);
     assert!(e.message.contains("rep.vtk: hex 0"), "{}", e.message);
-    let mut nan = HEAD.replace("ASCII", "BINARY").into_bytes();
-    nan.extend(b"POINTS 8 int\n");
-    nan.extend(
-        CUBE.iter()
-            .flatten()
-            .flat_map(|&c| (c as i32).to_be_bytes()),
-    );
+    let mut nan = binary_points(HEAD, "int", |c| (c as i32).to_be_bytes());
     nan.extend(b"\nCELLS 1 9\n");
     nan.extend((8..9).chain(0..8i32).flat_map(|i| i.to_be_bytes()));
     nan.extend(b"\nCELL_TYPES 1\n");
@@ -275,6 +273,9 @@ fn reads_tags_and_names_file_and_line_on_errors() {
             e.message
         );
     }
-    let e = read_hex_tags(&dir.join("absent.txt")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
+    expect_error(
+        read_hex_tags(&dir.join("absent.txt")),
+        ErrorKind::Io,
+        "absent.txt",
+    );
 }

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::*;
 use crate::error::expect_error;
 use crate::grid::ScalarType;
-use crate::io::testutil::scratch;
+use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
 
 /// Writes `header` followed by `data` as `dir/name`.
@@ -15,6 +15,12 @@ fn file(dir: &Path, name: &str, header: &str, data: &[u8]) -> PathBuf {
     bytes.extend_from_slice(data);
     std::fs::write(&p, bytes).unwrap();
     p
+}
+
+/// Asserts that reading `p` fails as parse-error case `i`, naming `p` and
+/// containing `expected`.
+fn assert_read_fails(i: usize, p: &Path, expected: &str) {
+    assert_parse_case(i, &read(p).unwrap_err(), &p.display().to_string(), expected);
 }
 
 /// The message of the parse error reading `p` gives.
@@ -112,8 +118,7 @@ fn reads_detached_data_relative_to_the_header() {
         ErrorKind::Io,
         "missing.raw",
     );
-    let e = read(&dir.join("absent.nrrd")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
+    expect_error(read(&dir.join("absent.nrrd")), ErrorKind::Io, "absent.nrrd");
 }
 
 #[test]
@@ -202,11 +207,7 @@ fn header_errors_name_file_line_and_field() {
         ),
     ];
     for (i, (header, expected)) in cases.iter().enumerate() {
-        let m = parse_error(&file(&dir, &format!("h{i}.nrrd"), header, b""));
-        assert!(
-            m.contains(expected),
-            "case {i}: {m:?} should contain {expected:?}"
-        );
+        assert_read_fails(i, &file(&dir, &format!("h{i}.nrrd"), header, b""), expected);
     }
 }
 
@@ -448,10 +449,10 @@ fn data_errors_say_what_was_expected() {
         ),
     ];
     for (i, (header, data, expected)) in cases.iter().enumerate() {
-        let m = parse_error(&file(&dir, &format!("d{i}.nrrd"), header, data));
-        assert!(
-            m.contains(expected),
-            "case {i}: {m:?} should contain {expected:?}"
+        assert_read_fails(
+            i,
+            &file(&dir, &format!("d{i}.nrrd"), header, data),
+            expected,
         );
     }
 }

@@ -1,4 +1,5 @@
 use super::*;
+use crate::error::expect_error;
 use crate::io::testutil::{position_bits, scratch};
 use crate::surface::shapes::cube;
 use crate::ErrorKind;
@@ -231,6 +232,9 @@ fn crease_files_give_tags_or_errors_naming_the_line() {
             e.message
         );
     }
-    let e = read_creases(&dir.join("missing.txt"), &cube()).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
+    expect_error(
+        read_creases(&dir.join("missing.txt"), &cube()),
+        ErrorKind::Io,
+        "missing.txt",
+    );
 }

@@ -227,8 +227,11 @@ fn malformed_text_files_name_the_line_and_the_problem() {
         ErrorKind::InvalidArgument,
         "unknown surface mesh format",
     );
-    let e = read_surface(&dir.join("missing.obj")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
+    expect_error(
+        read_surface(&dir.join("missing.obj")),
+        ErrorKind::Io,
+        "missing.obj",
+    );
 }
 
 #[test]

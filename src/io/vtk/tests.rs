@@ -1,6 +1,7 @@
 //! VTK legacy reader and writer tests on hand-written files.
 
 use super::*;
+use crate::error::expect_error;
 use crate::grid::{Grid, ScalarType};
 use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
@@ -167,9 +168,7 @@ fn errors_name_file_and_line() {
         let e = read(&p).unwrap_err();
         assert_parse_case(i, &e, &p.display().to_string(), expected);
     }
-    let e = read(&dir.join("absent.vtk")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("absent.vtk"));
+    expect_error(read(&dir.join("absent.vtk")), ErrorKind::Io, "absent.vtk");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Unstructured-grid reader tests: parse errors name the file and the line.
 
 use super::*;
+use crate::error::expect_error;
 use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
 
@@ -65,12 +66,10 @@ fn binary_values_and_metadata_after_them() {
     assert_eq!(d.points[3], [0.0, 0.0, 0.1f32 as f64]);
     assert_eq!(d.tets, [[0, 1, 2, 3]]);
     assert_eq!(d.tet_attributes[0].values, [10.0]);
-    let e = read_text(&dir, "b.vtk", &b).unwrap_err();
-    assert!(
-        e.message
-            .contains("truncated binary data: 1 values of \"r\" of 1 bytes each, 0 bytes left"),
-        "{}",
-        e.message
+    expect_error(
+        read_text(&dir, "b.vtk", &b),
+        ErrorKind::Parse,
+        "truncated binary data: 1 values of \"r\" of 1 bytes each, 0 bytes left",
     );
 }
 
@@ -130,13 +129,14 @@ fn parse_errors_name_file_and_line() {
     }
     let mut nan = format!("{binary}POINTS 1 double\n").into_bytes();
     nan.extend([0.0, f64::NAN, 0.0].iter().flat_map(|v| v.to_be_bytes()));
-    let e = read_text(&dir, "nan.vtk", &nan).unwrap_err();
-    assert!(
-        e.message
-            .contains("line 6: point 0 has the non-finite coordinate NaN"),
-        "{}",
-        e.message
+    expect_error(
+        read_text(&dir, "nan.vtk", &nan),
+        ErrorKind::Parse,
+        "line 6: point 0 has the non-finite coordinate NaN",
     );
-    let e = read_ugrid(&dir.join("absent.vtk")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
+    expect_error(
+        read_ugrid(&dir.join("absent.vtk")),
+        ErrorKind::Io,
+        "absent.vtk",
+    );
 }
