@@ -29,6 +29,7 @@ pub mod tetgen;
 pub mod vtk;
 
 mod bounded;
+mod num;
 mod samples;
 mod tetdata;
 mod text;

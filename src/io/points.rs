@@ -25,6 +25,7 @@
 use std::fmt::Display;
 use std::path::Path;
 
+use super::num::Num;
 use super::tetdata::reserve;
 use super::text::{at, Tokens};
 use super::{extension, tetgen};
@@ -152,80 +153,31 @@ fn parse_obj(path: &Path, bytes: &[u8]) -> Result<Vec<[f64; 3]>> {
     Ok(points)
 }
 
-/// A PLY scalar type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Scalar {
-    I8,
-    U8,
-    I16,
-    U16,
-    I32,
-    U32,
-    F32,
-    F64,
-}
-
-impl Scalar {
-    fn from_name(name: &str) -> Option<Self> {
+/// PLY's names of its scalar types (no 64-bit integers).
+impl Num {
+    fn from_ply_name(name: &str) -> Option<Self> {
         Some(match name {
-            "char" | "int8" => Scalar::I8,
-            "uchar" | "uint8" => Scalar::U8,
-            "short" | "int16" => Scalar::I16,
-            "ushort" | "uint16" => Scalar::U16,
-            "int" | "int32" => Scalar::I32,
-            "uint" | "uint32" => Scalar::U32,
-            "float" | "float32" => Scalar::F32,
-            "double" | "float64" => Scalar::F64,
+            "char" | "int8" => Num::I8,
+            "uchar" | "uint8" => Num::U8,
+            "short" | "int16" => Num::I16,
+            "ushort" | "uint16" => Num::U16,
+            "int" | "int32" => Num::I32,
+            "uint" | "uint32" => Num::U32,
+            "float" | "float32" => Num::F32,
+            "double" | "float64" => Num::F64,
             _ => return None,
         })
-    }
-
-    pub(super) fn size(self) -> usize {
-        match self {
-            Scalar::I8 | Scalar::U8 => 1,
-            Scalar::I16 | Scalar::U16 => 2,
-            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
-            Scalar::F64 => 8,
-        }
-    }
-
-    pub(super) fn is_integer(self) -> bool {
-        !matches!(self, Scalar::F32 | Scalar::F64)
-    }
-
-    /// The value of `b` (exactly `size()` bytes), exactly as f64.
-    fn decode(self, b: &[u8], big: bool) -> f64 {
-        macro_rules! num {
-            ($t:ty) => {{
-                let a = b.try_into().expect("size-checked bytes");
-                f64::from(if big {
-                    <$t>::from_be_bytes(a)
-                } else {
-                    <$t>::from_le_bytes(a)
-                })
-            }};
-        }
-        match self {
-            Scalar::I8 => num!(i8),
-            Scalar::U8 => num!(u8),
-            Scalar::I16 => num!(i16),
-            Scalar::U16 => num!(u16),
-            Scalar::I32 => num!(i32),
-            Scalar::U32 => num!(u32),
-            Scalar::F32 => num!(f32),
-            Scalar::F64 => num!(f64),
-        }
     }
 }
 
 /// A property of a PLY element.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum Property {
-    Scalar(Scalar),
+    Scalar(Num),
     /// A count of type `count`, then that many items of type `item`.
     List {
-        count: Scalar,
-        item: Scalar,
+        count: Num,
+        item: Num,
     },
 }
 
@@ -317,7 +269,7 @@ pub(super) fn ply_header(path: &Path, t: &mut Tokens) -> Result<Header> {
                     return Err(at(path, line, "a property before any element"));
                 };
                 let scalar = |name: &str| {
-                    Scalar::from_name(name).ok_or_else(|| {
+                    Num::from_ply_name(name).ok_or_else(|| {
                         at(
                             path,
                             line,
@@ -542,7 +494,7 @@ impl<'a> Cursor<'a> {
         }
     }
 
-    pub(super) fn scalar(&mut self, s: Scalar, what: &dyn Fn() -> String) -> Result<f64> {
+    pub(super) fn scalar(&mut self, s: Num, what: &dyn Fn() -> String) -> Result<f64> {
         let big = self.big;
         self.take(s.size(), what).map(|b| s.decode(b, big))
     }

@@ -91,35 +91,35 @@ fn obj_reads_only_vertex_records() {
 #[test]
 fn scalar_types_decode_exactly_in_both_byte_orders() {
     let names = [
-        ("char", "int8", Scalar::I8),
-        ("uchar", "uint8", Scalar::U8),
-        ("short", "int16", Scalar::I16),
-        ("ushort", "uint16", Scalar::U16),
-        ("int", "int32", Scalar::I32),
-        ("uint", "uint32", Scalar::U32),
-        ("float", "float32", Scalar::F32),
-        ("double", "float64", Scalar::F64),
+        ("char", "int8", Num::I8),
+        ("uchar", "uint8", Num::U8),
+        ("short", "int16", Num::I16),
+        ("ushort", "uint16", Num::U16),
+        ("int", "int32", Num::I32),
+        ("uint", "uint32", Num::U32),
+        ("float", "float32", Num::F32),
+        ("double", "float64", Num::F64),
     ];
     for (old, new, s) in names {
-        assert_eq!(Scalar::from_name(old), Some(s));
-        assert_eq!(Scalar::from_name(new), Some(s));
+        assert_eq!(Num::from_ply_name(old), Some(s));
+        assert_eq!(Num::from_ply_name(new), Some(s));
     }
-    assert_eq!(Scalar::from_name("int64"), None);
-    assert_eq!(Scalar::I8.decode(&[0xff], false), -1.0);
-    assert_eq!(Scalar::U8.decode(&[0xff], true), 255.0);
-    assert_eq!(Scalar::I16.decode(&[0xfe, 0xff], false), -2.0);
-    assert_eq!(Scalar::I16.decode(&[0xff, 0xfe], true), -2.0);
-    assert_eq!(Scalar::U16.decode(&[0x01, 0x02], true), 258.0);
-    assert_eq!(Scalar::I32.decode(&(-7i32).to_be_bytes(), true), -7.0);
+    assert_eq!(Num::from_ply_name("int64"), None);
+    assert_eq!(Num::I8.decode(&[0xff], false), -1.0);
+    assert_eq!(Num::U8.decode(&[0xff], true), 255.0);
+    assert_eq!(Num::I16.decode(&[0xfe, 0xff], false), -2.0);
+    assert_eq!(Num::I16.decode(&[0xff, 0xfe], true), -2.0);
+    assert_eq!(Num::U16.decode(&[0x01, 0x02], true), 258.0);
+    assert_eq!(Num::I32.decode(&(-7i32).to_be_bytes(), true), -7.0);
     assert_eq!(
-        Scalar::U32.decode(&u32::MAX.to_le_bytes(), false),
+        Num::U32.decode(&u32::MAX.to_le_bytes(), false),
         4294967295.0
     );
     assert_eq!(
-        Scalar::F32.decode(&0.1f32.to_be_bytes(), true),
+        Num::F32.decode(&0.1f32.to_be_bytes(), true),
         f64::from(0.1f32)
     );
-    assert_eq!(Scalar::F64.decode(&0.1f64.to_le_bytes(), false), 0.1);
+    assert_eq!(Num::F64.decode(&0.1f64.to_le_bytes(), false), 0.1);
 }
 
 /// A binary PLY: faces (list uchar int) before the vertices, each vertex

@@ -19,9 +19,8 @@ use crate::attributes::NamedArray;
 use std::path::Path;
 
 use super::{in_file, Faces};
-use crate::io::points::{
-    ascii_number, instance, ply_header, Cursor, Element, Format, Property, Scalar,
-};
+use crate::io::num::Num;
+use crate::io::points::{ascii_number, instance, ply_header, Cursor, Element, Format, Property};
 use crate::io::samples::fmt_float;
 use crate::io::tetdata::reserve;
 use crate::io::text::{at, Tokens};
@@ -89,7 +88,7 @@ impl Source<'_> {
     /// error says it was not `expected`.
     fn value(
         &mut self,
-        s: Scalar,
+        s: Num,
         what: &dyn Fn() -> String,
         ok: fn(f64) -> bool,
         expected: &str,
@@ -118,7 +117,7 @@ impl Source<'_> {
     }
 
     /// Reads and drops a list: its count, then that many items.
-    fn skip_list(&mut self, count: Scalar, item: Scalar, what: &dyn Fn() -> String) -> Result<()> {
+    fn skip_list(&mut self, count: Num, item: Num, what: &dyn Fn() -> String) -> Result<()> {
         let n = self.value(count, what, whole, "a list count")?;
         if let Source::Binary(c) = self {
             // n < 2³² and item sizes ≤ 8: no overflow on 64-bit targets.

@@ -203,7 +203,7 @@ impl Polydata<'_> {
         if !TYPES.contains(&w.as_str()) {
             return Err(self.r.err(line, format!("unknown data type {w:?}")));
         }
-        match Num::from_name(&w) {
+        match Num::from_vtk_name(&w) {
             Some(ty) => Ok(ty),
             None if !self.binary => Ok(Num::U8),
             None => Err(self.r.err(
@@ -242,7 +242,7 @@ impl Polydata<'_> {
         if self.binary {
             let (bytes, line) = self.r.binary_block(count, ty.size(), what)?;
             for (k, b) in bytes.chunks_exact(ty.size()).enumerate() {
-                each(k, ty.decode(b))
+                each(k, ty.decode(b, true))
                     .map_err(|m| self.r.err(line, format!("{what}: value {k}: {m}")))?;
             }
             return Ok(());

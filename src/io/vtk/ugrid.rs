@@ -223,7 +223,7 @@ impl<'a> Ugrid<'a> {
 
     fn num_type(&mut self) -> Result<Num> {
         let (w, line) = self.r.keyword("a data type")?;
-        Num::from_name(&w).ok_or_else(|| {
+        Num::from_vtk_name(&w).ok_or_else(|| {
             let names = num::NAMES;
             self.r.err(
                 line,
@@ -267,7 +267,7 @@ impl<'a> Ugrid<'a> {
         }
         let (bytes, line) = self.r.binary_block(count, ty.size(), what)?;
         for (k, b) in bytes.chunks_exact(ty.size()).enumerate() {
-            each(k, ty.decode(b), line)?;
+            each(k, ty.decode(b, true), line)?;
         }
         Ok(())
     }

@@ -1,29 +1,17 @@
 //! VTK's numeric array types as the legacy format names them, and its
 //! `%XX` encoding of array names.
 
-/// The type names [`Num::from_name`] accepts, for messages.
+/// The type names [`Num::from_vtk_name`] accepts, for messages.
 pub(super) const NAMES: &str = "char, signed_char, unsigned_char, short, unsigned_short, int, \
      unsigned_int, long, unsigned_long, vtkidtype, vtktypeint64, vtktypeuint64, float or double";
 
-/// A numeric array type. Sizes are those of VTK's legacy files on Linux
-/// (`long` is 64-bit; `vtkidtype` is written as a 32-bit int).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(in crate::io::vtk) enum Num {
-    I8,
-    U8,
-    I16,
-    U16,
-    I32,
-    U32,
-    I64,
-    U64,
-    F32,
-    F64,
-}
+pub(in crate::io::vtk) use crate::io::num::Num;
 
+/// VTK's names of the numeric array types. Sizes are those of VTK's legacy
+/// files on Linux (`long` is 64-bit; `vtkidtype` is written as a 32-bit int).
 impl Num {
     /// The type of a lower-case legacy type name.
-    pub fn from_name(name: &str) -> Option<Num> {
+    pub fn from_vtk_name(name: &str) -> Option<Num> {
         Some(match name {
             "char" | "signed_char" => Num::I8,
             "unsigned_char" => Num::U8,
@@ -39,16 +27,6 @@ impl Num {
         })
     }
 
-    /// Bytes per value in binary files.
-    pub fn size(self) -> usize {
-        match self {
-            Num::I8 | Num::U8 => 1,
-            Num::I16 | Num::U16 => 2,
-            Num::I32 | Num::U32 | Num::F32 => 4,
-            Num::I64 | Num::U64 | Num::F64 => 8,
-        }
-    }
-
     /// Smallest and largest value of an integer type up to 32 bits.
     fn range(self) -> Option<(i64, i64)> {
         match self {
@@ -59,27 +37,6 @@ impl Num {
             Num::I32 => Some((i32::MIN.into(), i32::MAX.into())),
             Num::U32 => Some((0, u32::MAX.into())),
             _ => None,
-        }
-    }
-
-    /// Decodes one big-endian value (`bytes` is `size()` long).
-    pub fn decode(self, bytes: &[u8]) -> f64 {
-        macro_rules! be {
-            ($t:ty, $n:literal) => {
-                <$t>::from_be_bytes(bytes.try_into().unwrap_or([0; $n])) as f64
-            };
-        }
-        match self {
-            Num::I8 => be!(i8, 1),
-            Num::U8 => be!(u8, 1),
-            Num::I16 => be!(i16, 2),
-            Num::U16 => be!(u16, 2),
-            Num::I32 => be!(i32, 4),
-            Num::U32 => be!(u32, 4),
-            Num::I64 => be!(i64, 8),
-            Num::U64 => be!(u64, 8),
-            Num::F32 => be!(f32, 4),
-            Num::F64 => be!(f64, 8),
         }
     }
 
@@ -200,11 +157,11 @@ mod tests {
         assert_eq!(Num::F32.parse("0.1"), Some(0.1f32 as f64));
         assert_eq!(Num::F32.parse("1e39"), None);
         assert_eq!(Num::F64.parse("nan"), None);
-        assert_eq!(Num::I16.decode(&[0xff, 0xfe]), -2.0);
-        assert_eq!(Num::U32.decode(&[0xff; 4]), u32::MAX as f64);
-        assert_eq!(Num::F64.decode(&1.5f64.to_be_bytes()), 1.5);
-        assert_eq!(Num::from_name("vtktypeint64"), Some(Num::I64));
-        assert_eq!(Num::from_name("bit"), None);
+        assert_eq!(Num::I16.decode(&[0xff, 0xfe], true), -2.0);
+        assert_eq!(Num::U32.decode(&[0xff; 4], true), u32::MAX as f64);
+        assert_eq!(Num::F64.decode(&1.5f64.to_be_bytes(), true), 1.5);
+        assert_eq!(Num::from_vtk_name("vtktypeint64"), Some(Num::I64));
+        assert_eq!(Num::from_vtk_name("bit"), None);
         assert_eq!(whole(3.0), Some(3));
         assert_eq!((whole(-1.0), whole(0.5)), (None, None));
     }
