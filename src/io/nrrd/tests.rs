@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use super::*;
+use crate::error::expect_error;
 use crate::grid::ScalarType;
-use crate::io::testutil::scratch;
+use crate::io::testutil::{assert_parse_case, scratch};
 use crate::ErrorKind;
 
 /// Writes `header` followed by `data` as `dir/name`.
@@ -14,6 +15,12 @@ fn file(dir: &Path, name: &str, header: &str, data: &[u8]) -> PathBuf {
     bytes.extend_from_slice(data);
     std::fs::write(&p, bytes).unwrap();
     p
+}
+
+/// Asserts that reading `p` fails as parse-error case `i`, naming `p` and
+/// containing `expected`.
+fn assert_read_fails(i: usize, p: &Path, expected: &str) {
+    assert_parse_case(i, &read(p).unwrap_err(), &p.display().to_string(), expected);
 }
 
 /// The message of the parse error reading `p` gives.
@@ -106,11 +113,12 @@ fn reads_detached_data_relative_to_the_header() {
     let g = read(&file(&dir, "h.nhdr", &h, b"")).unwrap();
     assert_eq!(g.values(), &[5.0, 6.0, 7.0, 8.0]);
     let h = format!("{U8_2X2}data file: missing.raw\n");
-    let e = read(&file(&dir, "m.nhdr", &h, b"")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
-    assert!(e.message.contains("missing.raw"), "{}", e.message);
-    let e = read(&dir.join("absent.nrrd")).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Io);
+    expect_error(
+        read(&file(&dir, "m.nhdr", &h, b"")),
+        ErrorKind::Io,
+        "missing.raw",
+    );
+    expect_error(read(&dir.join("absent.nrrd")), ErrorKind::Io, "absent.nrrd");
 }
 
 #[test]
@@ -199,11 +207,7 @@ fn header_errors_name_file_line_and_field() {
         ),
     ];
     for (i, (header, expected)) in cases.iter().enumerate() {
-        let m = parse_error(&file(&dir, &format!("h{i}.nrrd"), header, b""));
-        assert!(
-            m.contains(expected),
-            "case {i}: {m:?} should contain {expected:?}"
-        );
+        assert_read_fails(i, &file(&dir, &format!("h{i}.nrrd"), header, b""), expected);
     }
 }
 
@@ -445,10 +449,10 @@ fn data_errors_say_what_was_expected() {
         ),
     ];
     for (i, (header, data, expected)) in cases.iter().enumerate() {
-        let m = parse_error(&file(&dir, &format!("d{i}.nrrd"), header, data));
-        assert!(
-            m.contains(expected),
-            "case {i}: {m:?} should contain {expected:?}"
+        assert_read_fails(
+            i,
+            &file(&dir, &format!("d{i}.nrrd"), header, data),
+            expected,
         );
     }
 }

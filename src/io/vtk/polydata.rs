@@ -29,7 +29,6 @@ use super::{Preamble, Reader};
 use crate::io::samples::fmt_float;
 use crate::io::surface::{in_file, Faces};
 use crate::io::tetdata::reserve;
-use crate::io::text::Tokens;
 use crate::io::write_file;
 use crate::surface::SurfaceMesh;
 use crate::{Error, ErrorKind, Result};
@@ -56,10 +55,7 @@ const TYPES: [&str; 14] = [
 /// documentation.
 pub fn read_polydata(path: &Path) -> Result<SurfaceMesh> {
     let bytes = crate::io::bounded::read_whole(path)?;
-    let mut r = Reader {
-        path,
-        t: Tokens::new(&bytes, 1),
-    };
+    let mut r = Reader::new(path, &bytes);
     let Preamble { binary, major } = r.preamble("POLYDATA")?;
     let mut p = Polydata {
         r,
@@ -207,7 +203,7 @@ impl Polydata<'_> {
         if !TYPES.contains(&w.as_str()) {
             return Err(self.r.err(line, format!("unknown data type {w:?}")));
         }
-        match Num::from_name(&w) {
+        match Num::from_vtk_name(&w) {
             Some(ty) => Ok(ty),
             None if !self.binary => Ok(Num::U8),
             None => Err(self.r.err(
@@ -246,7 +242,7 @@ impl Polydata<'_> {
         if self.binary {
             let (bytes, line) = self.r.binary_block(count, ty.size(), what)?;
             for (k, b) in bytes.chunks_exact(ty.size()).enumerate() {
-                each(k, ty.decode(b))
+                each(k, ty.decode(b, true))
                     .map_err(|m| self.r.err(line, format!("{what}: value {k}: {m}")))?;
             }
             return Ok(());

@@ -37,7 +37,7 @@ use self::num::Num;
 use super::{Preamble, Reader};
 use crate::hex::HexMesh;
 use crate::io::tetdata::reserve;
-use crate::io::text::{at, Tokens};
+use crate::io::text::at;
 use crate::tet::TetData;
 use crate::{Error, Result};
 
@@ -106,10 +106,7 @@ struct Parsed<const N: usize> {
 /// Reads a file whose cells must all be `kind` with `N` points.
 fn read<const N: usize>(path: &Path, kind: CellKind) -> Result<Parsed<N>> {
     let bytes = crate::io::bounded::read_whole(path)?;
-    let mut r = Reader {
-        path,
-        t: Tokens::new(&bytes, 1),
-    };
+    let mut r = Reader::new(path, &bytes);
     let Preamble { binary, major } = r.preamble("UNSTRUCTURED_GRID")?;
     let mut g = Ugrid {
         r,
@@ -226,7 +223,7 @@ impl<'a> Ugrid<'a> {
 
     fn num_type(&mut self) -> Result<Num> {
         let (w, line) = self.r.keyword("a data type")?;
-        Num::from_name(&w).ok_or_else(|| {
+        Num::from_vtk_name(&w).ok_or_else(|| {
             let names = num::NAMES;
             self.r.err(
                 line,
@@ -270,7 +267,7 @@ impl<'a> Ugrid<'a> {
         }
         let (bytes, line) = self.r.binary_block(count, ty.size(), what)?;
         for (k, b) in bytes.chunks_exact(ty.size()).enumerate() {
-            each(k, ty.decode(b), line)?;
+            each(k, ty.decode(b, true), line)?;
         }
         Ok(())
     }
