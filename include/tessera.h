@@ -359,6 +359,26 @@ typedef struct tsr_bilateral_options {
 typedef int32_t (*tsr_progress_fn)(void *user, double fraction);
 
 /**
+ * Options for `tsr_grid_slices_ex`. Fill with `tsr_slice_options_default()`.
+ */
+typedef struct tsr_slice_options {
+    /**
+     * `sizeof(tsr_slice_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction of the
+     * slices contoured, from any thread, one call at a time; returning 0
+     * cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
+} tsr_slice_options;
+
+/**
  * Reconstruction used between samples (a 32-bit value).
  */
 typedef uint32_t tsr_reconstruction;
@@ -577,6 +597,17 @@ typedef struct tsr_isosurface_options {
      * equal iso, edges with more than two triangles where VTK has them).
      */
     uint32_t ambiguous_faces;
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction done,
+     * from any thread, one call at a time; returning 0 cancels
+     * (`TSR_ERROR_CANCELLED`, nothing written). Default NULL. Structs from
+     * before this field (`struct_size` 8) get no progress.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
 } tsr_isosurface_options;
 
 /**
@@ -831,6 +862,19 @@ typedef struct tsr_volume_render_options {
      * Colour of the isosurface; default white.
      */
     float iso_color[3];
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction done
+     * (image rows on the CPU; the end of the frame on a GPU), from any
+     * thread, one call at a time; returning 0 cancels
+     * (`TSR_ERROR_CANCELLED`, nothing written). Default NULL. Structs from
+     * before this field (`struct_size` = `offsetof(progress)`) get no
+     * progress.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
 } tsr_volume_render_options;
 
 /**
@@ -877,6 +921,18 @@ typedef struct tsr_mesh_render_options {
      * Straight RGBA behind the mesh; default opaque black.
      */
     float background[4];
+    /**
+     * `tsr_render_mesh` only (`tsr_render_volume_over_mesh` reports
+     * through its volume options): called (when not NULL) with
+     * `progress_user` and the fraction done, as in
+     * `tsr_volume_render_options`. Default NULL. Structs from before this
+     * field (`struct_size` = `offsetof(progress)`) get no progress.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
 } tsr_mesh_render_options;
 
 /**
@@ -1017,6 +1073,27 @@ typedef struct tsr_tetmesh_options {
 } tsr_tetmesh_options;
 
 /**
+ * Options for `tsr_tetmesh_locate_ex` and `tsr_tetmesh_interpolate_ex`.
+ * Fill with `tsr_locate_options_default()`.
+ */
+typedef struct tsr_locate_options {
+    /**
+     * `sizeof(tsr_locate_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction of the
+     * points located, from any thread, one call at a time; returning 0
+     * cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
+} tsr_locate_options;
+
+/**
  * How grid cells are split into tets (a 32-bit value).
  */
 typedef uint32_t tsr_cell_split;
@@ -1078,6 +1155,26 @@ typedef struct tsr_tet_quality_stats {
      */
     double total_volume;
 } tsr_tet_quality_stats;
+
+/**
+ * Options for `tsr_delaunay_ex`. Fill with `tsr_delaunay_options_default()`.
+ */
+typedef struct tsr_delaunay_options {
+    /**
+     * `sizeof(tsr_delaunay_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction of the
+     * points inserted, from any thread, one call at a time; returning 0
+     * cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
+} tsr_delaunay_options;
 
 /**
  * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
@@ -1489,6 +1586,25 @@ tsr_status tsr_grid_slices(const struct tsr_grid *grid,
                            uint32_t axis,
                            double iso,
                            struct tsr_polygon_stack **out);
+
+/**
+ * The default slice options: no progress callback.
+ */
+struct tsr_slice_options tsr_slice_options_default(void);
+
+/**
+ * `tsr_grid_slices` with options (may be NULL: the defaults): a progress
+ * callback, one unit per slice, that may cancel.
+ *
+ * Errors: as `tsr_grid_slices`, and `TSR_ERROR_INVALID_ARGUMENT` for a bad
+ * `options.struct_size`, `TSR_ERROR_CANCELLED`. `*out` is untouched on
+ * error.
+ */
+tsr_status tsr_grid_slices_ex(const struct tsr_grid *grid,
+                              uint32_t axis,
+                              double iso,
+                              const struct tsr_slice_options *options,
+                              struct tsr_polygon_stack **out);
 
 /**
  * Releases a polygon stack. NULL is accepted and ignored.
@@ -2291,12 +2407,14 @@ struct tsr_isosurface_options tsr_isosurface_options_default(void);
  * an extra centre vertex (numbered after the edge vertices). The result
  * is the same for every thread count. An iso-value outside the range, or
  * a grid with fewer than 2 samples on an axis, gives an empty mesh (not
- * an error). `options` may be NULL (defaults).
+ * an error). `options` may be NULL (defaults); its `progress` callback
+ * sees the fraction of the two passes over the grid done.
  *
  * On success `*out` receives a surface to release with `tsr_surface_free`.
  * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
  * non-finite `iso`, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1
- * vertices); `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ * vertices); `TSR_ERROR_CANCELLED`; `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+ * untouched on error.
  */
 tsr_status tsr_isosurface(const struct tsr_grid *grid,
                           double iso,
@@ -2320,7 +2438,8 @@ tsr_status tsr_isosurface(const struct tsr_grid *grid,
  * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
  * dims, origin or spacing, a non-finite `iso`, repeated or non-UTF-8
  * names, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1 vertices);
- * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ * `TSR_ERROR_CANCELLED`; `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on
+ * error.
  */
 tsr_status tsr_isosurface_samples(const size_t *dims,
                                   const double *origin,
@@ -2351,6 +2470,22 @@ tsr_status tsr_tetmesh_isosurface(const struct tsr_tetmesh *mesh,
                                   uint32_t attribute,
                                   double iso,
                                   struct tsr_surface **out);
+
+/**
+ * `tsr_tetmesh_isosurface` with options (may be NULL: the defaults): of a
+ * `tsr_isosurface_options` only `progress` and `progress_user` are read
+ * (the normals are always computed, and tets have no ambiguous faces); the
+ * callback sees the fraction of the passes over the tets done.
+ *
+ * Errors: as `tsr_tetmesh_isosurface`, and `TSR_ERROR_INVALID_ARGUMENT`
+ * for a bad `options.struct_size`, `TSR_ERROR_CANCELLED`. `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_tetmesh_isosurface_ex(const struct tsr_tetmesh *mesh,
+                                     uint32_t attribute,
+                                     double iso,
+                                     const struct tsr_isosurface_options *options,
+                                     struct tsr_surface **out);
 
 /**
  * The default kernel: Catmull-Rom (`TSR_KERNEL_KEYS`, v = −0.5).
@@ -2558,8 +2693,9 @@ struct tsr_mesh_render_options tsr_mesh_render_options_default(void);
  * the grid would take more than 131072 samples, early termination outside (0, 1],
  * unknown enum values, bad `struct_size`, width·height·4 overflowing, a
  * `capacity_floats` below width·height·4 (the message names the size
- * needed), a grid too small for a cubic filter); `TSR_ERROR_OUT_OF_MEMORY`.
- * `rgba_out` is untouched on error.
+ * needed), a grid too small for a cubic filter); `TSR_ERROR_CANCELLED`
+ * (by `options.progress`); `TSR_ERROR_OUT_OF_MEMORY`. `rgba_out` is
+ * untouched on error.
  */
 tsr_status tsr_render_volume(const struct tsr_renderer *renderer,
                              const struct tsr_grid *grid,
@@ -2590,8 +2726,8 @@ tsr_status tsr_render_volume_rgba8(const struct tsr_renderer *renderer,
  *
  * Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
  * size, camera, colours or coefficients as for `tsr_render_volume`,
- * capacities too small); `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on
- * error.
+ * capacities too small); `TSR_ERROR_CANCELLED` (by `options.progress`);
+ * `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
  */
 tsr_status tsr_render_mesh(const struct tsr_renderer *renderer,
                            const struct tsr_surface *mesh,
@@ -2608,7 +2744,8 @@ tsr_status tsr_render_mesh(const struct tsr_renderer *renderer,
  * and background come from `volume_options` (NULL: defaults);
  * `mesh_options` (NULL: defaults) gives the surface's colour and shading
  * (its size, camera and background are ignored). `rgba_out` as for
- * `tsr_render_volume`.
+ * `tsr_render_volume`. `volume_options.progress` sees the mesh frame, then
+ * the volume's (`mesh_options.progress` is not called).
  *
  * Errors: as `tsr_render_volume` and `tsr_render_mesh`. `rgba_out` is
  * untouched on error.
@@ -2629,7 +2766,7 @@ tsr_status tsr_render_volume_over_mesh(const struct tsr_renderer *renderer,
  * (`options.filter`) coloured by the transfer function without opacity
  * correction, composited over the background; the background elsewhere.
  * Mode, step, shading and pre-integration are ignored. `rgba_out` as for
- * `tsr_render_volume`.
+ * `tsr_render_volume`, and so is `options.progress`.
  *
  * Errors: as `tsr_render_volume`, and `TSR_ERROR_INVALID_ARGUMENT` for a
  * non-finite point or a zero or non-finite normal. `rgba_out` is
@@ -3371,6 +3508,26 @@ tsr_status tsr_tetmesh_locate(const struct tsr_tetmesh *mesh,
                               uint32_t *tets);
 
 /**
+ * The default location options: no progress callback.
+ */
+struct tsr_locate_options tsr_locate_options_default(void);
+
+/**
+ * `tsr_tetmesh_locate` with options (may be NULL: the defaults): a
+ * progress callback that may cancel.
+ *
+ * Errors: as `tsr_tetmesh_locate`, and `TSR_ERROR_INVALID_ARGUMENT` for a
+ * bad `options.struct_size`, `TSR_ERROR_CANCELLED`,
+ * `TSR_ERROR_OUT_OF_MEMORY` (with a callback the tets are located into a
+ * copy first). Nothing is written on error.
+ */
+tsr_status tsr_tetmesh_locate_ex(const struct tsr_tetmesh *mesh,
+                                 const double *points,
+                                 size_t count,
+                                 const struct tsr_locate_options *options,
+                                 uint32_t *tets);
+
+/**
  * Interpolates attribute `attribute` barycentrically at `count` points
  * (3·count doubles) in parallel: `values` (count doubles) receives the
  * values, `outside_value` for points outside the mesh; `tets` (count
@@ -3387,6 +3544,24 @@ tsr_status tsr_tetmesh_interpolate(const struct tsr_tetmesh *mesh,
                                    double outside_value,
                                    uint32_t *tets,
                                    double *values);
+
+/**
+ * `tsr_tetmesh_interpolate` with options (may be NULL: the defaults): a
+ * progress callback (the fraction of the points located) that may cancel.
+ *
+ * Errors: as `tsr_tetmesh_interpolate`, and `TSR_ERROR_INVALID_ARGUMENT`
+ * for a bad `options.struct_size`, `TSR_ERROR_CANCELLED`,
+ * `TSR_ERROR_OUT_OF_MEMORY` (with a callback the tets are located into a
+ * copy first). Nothing is written on error.
+ */
+tsr_status tsr_tetmesh_interpolate_ex(const struct tsr_tetmesh *mesh,
+                                      uint32_t attribute,
+                                      const double *points,
+                                      size_t count,
+                                      double outside_value,
+                                      const struct tsr_locate_options *options,
+                                      uint32_t *tets,
+                                      double *values);
 
 /**
  * Gradients of attribute `attribute` (world units): with `per_vertex` 0,
@@ -3514,6 +3689,24 @@ tsr_status tsr_tetmesh_save(const struct tsr_tetmesh *mesh, const char *path);
  * `*out` is untouched on error.
  */
 tsr_status tsr_delaunay(const double *points, size_t n_points, struct tsr_tetmesh **out);
+
+/**
+ * The default Delaunay options: no progress callback.
+ */
+struct tsr_delaunay_options tsr_delaunay_options_default(void);
+
+/**
+ * `tsr_delaunay` with options (may be NULL: the defaults): a progress
+ * callback that may cancel.
+ *
+ * Errors: as `tsr_delaunay`, and `TSR_ERROR_INVALID_ARGUMENT` for a bad
+ * `options.struct_size`, `TSR_ERROR_CANCELLED` when the callback asks to
+ * stop. `*out` is untouched on error.
+ */
+tsr_status tsr_delaunay_ex(const double *points,
+                           size_t n_points,
+                           const struct tsr_delaunay_options *options,
+                           struct tsr_tetmesh **out);
 
 /**
  * Borrows the duplicates a Delaunay tetrahedralization merged: `*pairs`

@@ -48,7 +48,9 @@ impl<'a> Progress<'a> {
         if let Some(cb) = self.callback {
             let step = (done.min(self.total) * 100) / self.total;
             let mut last = self.reported.lock().unwrap_or_else(|e| e.into_inner());
-            if step > *last {
+            // A callback that cancelled while this thread waited for the
+            // lock is not called again.
+            if step > *last && !self.cancelled.load(Ordering::Relaxed) {
                 *last = step;
                 if !cb(step as f64 / 100.0) {
                     self.cancelled.store(true, Ordering::Relaxed);

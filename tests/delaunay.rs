@@ -204,3 +204,44 @@ fn parallel_insertion_gives_the_sequential_tets() {
         assert_eq!(one.mesh.opposite(), again.mesh.opposite());
     }
 }
+
+/// Delaunay reports increasing fractions of the points inserted, ending at
+/// 1, gives the same tets with a callback as without, and stops with
+/// `Cancelled` when the callback asks (at the start or half way).
+#[test]
+fn delaunay_reports_progress_and_can_be_cancelled() {
+    let mut r = rng(5);
+    // 20,000 points: the last BRIO round is large enough for the workers.
+    let pts: Vec<[f64; 3]> = (0..20_000).map(|_| [r(), r(), r()]).collect();
+    let seen = std::sync::Mutex::new(Vec::new());
+    let record = |f: f64| {
+        seen.lock().unwrap().push(f);
+        true
+    };
+    let with = tessera::tet::delaunay_with_progress(pts.clone(), Some(&record)).unwrap();
+    let seen = seen.into_inner().unwrap();
+    assert!(seen.len() > 10, "{seen:?}");
+    assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+    assert_eq!(seen.last(), Some(&1.0));
+    // The same set of tets (the order may follow the schedule, and another
+    // test changes the thread count).
+    let set = |m: &TetMesh| {
+        let mut t: Vec<[u32; 4]> = m
+            .tets()
+            .iter()
+            .map(|t| {
+                let mut t = *t;
+                t.sort_unstable();
+                t
+            })
+            .collect();
+        t.sort_unstable();
+        t
+    };
+    assert_eq!(set(&with.mesh), set(&delaunay(pts.clone()).unwrap().mesh));
+    for stop_at in [0.0, 0.5] {
+        let stop = |f: f64| f < stop_at;
+        let e = tessera::tet::delaunay_with_progress(pts.clone(), Some(&stop)).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Cancelled);
+    }
+}

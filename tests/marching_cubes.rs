@@ -608,3 +608,23 @@ fn vtk_mode_has_the_loops_of_separate_above() {
         );
     }
 }
+
+/// Marching cubes reports its two passes (increasing fractions ending at 1),
+/// gives the same surface with a callback as without, and stops with
+/// `Cancelled` when asked.
+#[test]
+fn marching_cubes_reports_progress_and_can_be_cancelled() {
+    let g = sampled(40, |p| 0.7 - norm(p));
+    let options = IsosurfaceOptions::default();
+    let with = common::check_progress(|p| {
+        tessera::contour::marching_cubes_with_progress(&g, 0.0, &options, p)
+    });
+    let without = marching_cubes(&g, 0.0, &options).unwrap();
+    assert_eq!(with.positions(), without.positions());
+    assert_eq!(with.triangles(), without.triangles());
+    // A grid without cells reports its end too.
+    let flat = Grid::new([4, 4, 1], [0.0; 3], [1.0; 3], vec![0.0; 16]).unwrap();
+    common::check_progress(|p| {
+        tessera::contour::marching_cubes_with_progress(&flat, 0.0, &options, p)
+    });
+}

@@ -446,3 +446,16 @@ fn stacks_do_not_depend_on_the_thread_count() {
     tessera::parallel::set_num_threads(0).unwrap();
     assert!(one == four, "1 and 4 threads give different stacks");
 }
+
+/// A stack of slices reports one unit per slice (increasing fractions
+/// ending at 1), gives the same stack with a callback as without, and stops
+/// with `Cancelled` when asked.
+#[test]
+fn slices_report_progress_and_can_be_cancelled() {
+    let g = tessera::grid::marschner_lobb(24).unwrap();
+    for axis in 0..3 {
+        let with =
+            common::check_progress(|p| PolygonStack::from_grid_with_progress(&g, axis, 0.5, p));
+        assert_eq!(with, PolygonStack::from_grid(&g, axis, 0.5).unwrap());
+    }
+}

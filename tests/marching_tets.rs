@@ -129,3 +129,17 @@ fn empty_partial_and_bad_arguments() {
     let e = marching_tetrahedra(&mesh, a, f64::NAN).unwrap_err();
     assert!(e.message.contains("not finite"), "{}", e.message);
 }
+
+/// Marching tetrahedra reports its passes (increasing fractions ending at 1),
+/// gives the same surface with a callback as without, and stops with
+/// `Cancelled` when asked.
+#[test]
+fn marching_tets_report_progress_and_can_be_cancelled() {
+    let (mesh, a) = cube_mesh(16, CellSplit::Six, |p| 0.6 - norm(p));
+    let with = common::check_progress(|p| {
+        tessera::contour::marching_tetrahedra_with_progress(&mesh, a, 0.0, p)
+    });
+    let without = marching_tetrahedra(&mesh, a, 0.0).unwrap();
+    assert_eq!(with.positions(), without.positions());
+    assert_eq!(with.triangles(), without.triangles());
+}

@@ -205,3 +205,52 @@ fn gpu_slice_matches_cpu_reference() {
     )
     .is_err());
 }
+
+/// Every render reports progress (increasing fractions ending at 1: rows on
+/// the CPU, the end of the frame on a GPU), gives the image it gives without
+/// a callback (on the CPU: GPU frames are compared elsewhere), and stops
+/// with `Cancelled` when asked; on the CPU and, where one exists, the GPU.
+#[test]
+fn renders_report_progress_and_can_be_cancelled() {
+    use tessera::render::backend::{Preference, Renderer};
+    let grid = marschner_lobb(17).unwrap();
+    let mut volume = VolumeRender::new(common::diagonal_camera(), &grid).unwrap();
+    volume.width = 32;
+    volume.height = 24;
+    volume.tf = TransferFunction::ramp(0.3, 0.7, 0.6, 256).unwrap();
+    let mut surface = MeshRender::new(common::diagonal_camera());
+    surface.width = 32;
+    surface.height = 24;
+    let mesh = shapes::icosahedron();
+    let mut renderers = vec![Renderer::new(Preference::Cpu).unwrap()];
+    renderers.extend(Renderer::new(Preference::Gpu).ok());
+    for r in &renderers {
+        let image = common::check_progress(|p| r.render_volume_with_progress(&grid, &volume, p));
+        assert!(
+            r.is_gpu() || image == r.render_volume(&grid, &volume).unwrap(),
+            "{}",
+            r.name()
+        );
+        let (image, depth) =
+            common::check_progress(|p| r.render_mesh_with_progress(&mesh, &surface, p));
+        let (plain, plain_depth) = r.render_mesh(&mesh, &surface).unwrap();
+        assert!(
+            r.is_gpu() || image == plain && depth == plain_depth,
+            "{}",
+            r.name()
+        );
+        let image = common::check_progress(|p| {
+            r.render_volume_over_mesh_with_progress(&grid, &volume, &mesh, &surface, p)
+        });
+        let plain = r
+            .render_volume_over_mesh(&grid, &volume, &mesh, &surface)
+            .unwrap();
+        assert!(r.is_gpu() || image == plain, "{}", r.name());
+        let (point, normal) = ([0.0; 3], [0.0, 0.3, 1.0]);
+        let image = common::check_progress(|p| {
+            r.render_slice_with_progress(&grid, &volume, point, normal, p)
+        });
+        let plain = r.render_slice(&grid, &volume, point, normal).unwrap();
+        assert!(r.is_gpu() || image == plain, "{}", r.name());
+    }
+}

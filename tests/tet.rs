@@ -1,6 +1,8 @@
 //! Tetrahedral meshes: linking, boundary, location, interpolation and
 //! gradients against brute force and analytic ground truth.
 
+mod common;
+
 use tessera::tet::{BuildOptions, TetMesh, BOUNDARY, OUTSIDE};
 
 /// A jittered n³-cell grid of the unit cube split into 6 Kuhn tets per cell
@@ -277,4 +279,39 @@ fn tetrahedralized_grids_link_and_interpolate_like_trilinear_at_vertices() {
             );
         }
     }
+}
+
+/// Location and interpolation batches report one unit per block of points
+/// (increasing fractions ending at 1), give the same results with a
+/// callback as without, and stop with `Cancelled` when asked.
+#[test]
+fn batches_report_progress_and_can_be_cancelled() {
+    let mut mesh = kuhn_cube(4, 0.35, |_, _, _| true);
+    let values = mesh.points().iter().map(|p| p[0] + 2.0 * p[1]).collect();
+    let a = mesh.add_attribute("f", values).unwrap();
+    let pts: Vec<[f64; 3]> = (0..5000)
+        .map(|i| {
+            let s = i as f64 / 5000.0;
+            [s, (s * 7.3).fract(), (s * 13.1).fract() * 1.2]
+        })
+        .collect();
+    let located = common::check_progress(|p| {
+        let mut tets = vec![0; pts.len()];
+        mesh.locate_batch_with_progress(&pts, &mut tets, p)
+            .map(|()| tets)
+    });
+    let mut plain = vec![0; pts.len()];
+    mesh.locate_batch(&pts, &mut plain).unwrap();
+    assert_eq!(located, plain);
+    assert!(plain.contains(&OUTSIDE));
+    let (tets, vals) = common::check_progress(|p| {
+        let mut tets = vec![0; pts.len()];
+        let mut vals = vec![0.0; pts.len()];
+        mesh.interpolate_batch_with_progress(a, &pts, -1.0, &mut tets, &mut vals, p)
+            .map(|()| (tets, vals))
+    });
+    let mut plain_vals = vec![0.0; pts.len()];
+    mesh.interpolate_batch(a, &pts, -1.0, &mut plain, &mut plain_vals)
+        .unwrap();
+    assert_eq!((tets, vals), (plain, plain_vals));
 }

@@ -30,6 +30,7 @@ use super::decider::above_joined;
 use super::layer_bits::{cuts_between, nonempty_cells, x_cuts, LayerBits, Threshold};
 use crate::grid::{check_geometry, Grid};
 use crate::memory::buffer;
+use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
@@ -134,6 +135,18 @@ pub fn marching_cubes<'a>(
     iso: f64,
     options: &IsosurfaceOptions<'_>,
 ) -> Result<SurfaceMesh> {
+    marching_cubes_with_progress(volume, iso, options, None)
+}
+
+/// [`marching_cubes`], reporting to `progress` (see [`crate::progress`])
+/// the fraction of its two passes over chunks of layers done; when it asks
+/// to cancel, the work stops and the call fails with `Cancelled`.
+pub fn marching_cubes_with_progress<'a>(
+    volume: impl Into<Volume<'a>>,
+    iso: f64,
+    options: &IsosurfaceOptions<'_>,
+    progress: Option<Callback<'_>>,
+) -> Result<SurfaceMesh> {
     let volume = volume.into();
     let count = check_geometry(volume.dims, volume.origin, volume.spacing)?;
     if volume.values.len() != count {
@@ -163,7 +176,7 @@ pub fn marching_cubes<'a>(
         spacing: unit_spacing(volume.spacing),
         half_inv_spacing: unit_spacing(volume.spacing).map(|h| 0.5 / h),
     };
-    crate::parallel::install(|| c.run(options))?
+    crate::parallel::install(|| c.run(options, progress))?
 }
 
 /// The volume and level being contoured.
@@ -208,20 +221,30 @@ fn corner_bits(p: [u8; 4]) -> u8 {
 type RowBase = [u32; 3];
 
 impl Contour<'_> {
-    fn run(&self, options: &IsosurfaceOptions<'_>) -> Result<SurfaceMesh> {
+    fn run(
+        &self,
+        options: &IsosurfaceOptions<'_>,
+        progress: Option<Callback<'_>>,
+    ) -> Result<SurfaceMesh> {
         let [nx, ny, nz] = self.volume.dims;
         if nx < 2 || ny < 2 || nz < 2 {
             // No cells.
+            Progress::new(1, progress).advance(1)?;
             return SurfaceMesh::from_parts(Vec::new(), vec![0], Vec::new());
         }
         // Pass 1, in parallel over chunks of layers: the crossed edges of
         // every row and the non-empty cells, triangulated; then each row's
         // first vertex numbers.
         let chunks = layer_chunks(nz);
+        // One unit per chunk and pass.
+        let progress = Progress::new(2 * chunks.len() as u64, progress);
         let scans: Vec<ChunkScan> = chunks
             .par_iter()
-            .map(|range| self.scan_chunk(range))
-            .collect();
+            .map(|range| {
+                let scan = self.scan_chunk(range);
+                progress.advance(1).map(|()| scan)
+            })
+            .collect::<Result<_>>()?;
         let mut bases: Vec<RowBase> = Vec::with_capacity(ny * nz);
         let mut total = 0u64;
         for c in scans.iter().flat_map(|s| &s.row_counts) {
@@ -296,9 +319,9 @@ impl Contour<'_> {
                     sink.triangles.len(),
                     "triangles as counted"
                 );
-                rings
+                progress.advance(1).map(|()| rings)
             })
-            .collect();
+            .collect::<Result<_>>()?;
         // SAFETY: the chunks' parts partition the first n (num_indices)
         // spare slots of each buffer, and every chunk wrote all of its parts
         // (asserted).

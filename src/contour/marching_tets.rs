@@ -12,9 +12,13 @@
 use crate::attributes::NamedArray;
 use rayon::prelude::*;
 
+use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
 use crate::tet::{TetMesh, FACE_VERTICES};
 use crate::Result;
+
+/// Tets per unit of progress (and per parallel task).
+const TET_CHUNK: usize = 4096;
 
 /// The isosurface at `iso` of vertex attribute `attr` of `mesh`, with
 /// per-vertex normals (minus the normalised volume-weighted vertex
@@ -27,6 +31,19 @@ use crate::Result;
 /// the range gives an empty mesh. Errors: `InvalidArgument` for a bad
 /// attribute index or a non-finite `iso`.
 pub fn marching_tetrahedra(mesh: &TetMesh, attr: usize, iso: f64) -> Result<SurfaceMesh> {
+    marching_tetrahedra_with_progress(mesh, attr, iso, None)
+}
+
+/// [`marching_tetrahedra`], reporting to `progress` (see
+/// [`crate::progress`]) the fraction of its two passes over blocks of tets
+/// done (the last report, 1, follows the vertices); when it asks to cancel,
+/// the work stops and the call fails with `Cancelled`.
+pub fn marching_tetrahedra_with_progress(
+    mesh: &TetMesh,
+    attr: usize,
+    iso: f64,
+    progress: Option<Callback<'_>>,
+) -> Result<SurfaceMesh> {
     let values = mesh.attribute(attr)?;
     if !iso.is_finite() {
         return Err(crate::Error::invalid(format!(
@@ -41,8 +58,18 @@ pub fn marching_tetrahedra(mesh: &TetMesh, attr: usize, iso: f64) -> Result<Surf
             .filter(move |&&(i, j)| above(t[i]) != above(t[j]))
             .map(move |&(i, j)| key(t[i], t[j]))
     };
-    let (edges, triangles) = crate::parallel::install(|| {
-        let mut edges: Vec<u64> = mesh.tets().par_iter().flat_map_iter(crossed).collect();
+    let blocks = mesh.tets().len().div_ceil(TET_CHUNK) as u64;
+    let progress = Progress::new(2 * blocks + 1, progress);
+    let (edges, triangles) = crate::parallel::install(|| -> Result<_> {
+        let edges: Vec<Vec<u64>> = mesh
+            .tets()
+            .par_chunks(TET_CHUNK)
+            .map(|c| {
+                let e: Vec<u64> = c.iter().flat_map(&crossed).collect();
+                progress.advance(1).map(|()| e)
+            })
+            .collect::<Result<_>>()?;
+        let mut edges = edges.concat();
         edges.par_sort_unstable();
         edges.dedup();
         let id = |a: u32, b: u32| {
@@ -50,13 +77,19 @@ pub fn marching_tetrahedra(mesh: &TetMesh, attr: usize, iso: f64) -> Result<Surf
                 .binary_search(&key(a, b))
                 .expect("every crossed edge is listed") as u32
         };
-        let triangles: Vec<[u32; 3]> = mesh
+        let triangles: Vec<Vec<[u32; 3]>> = mesh
             .tets()
-            .par_iter()
-            .flat_map_iter(|t| tet_triangles(t, &above, &id))
-            .collect();
-        (edges, triangles)
-    })?;
+            .par_chunks(TET_CHUNK)
+            .map(|c| {
+                let t: Vec<[u32; 3]> = c
+                    .iter()
+                    .flat_map(|t| tet_triangles(t, &above, &id))
+                    .collect();
+                progress.advance(1).map(|()| t)
+            })
+            .collect::<Result<_>>()?;
+        Ok((edges, triangles.concat()))
+    })??;
     // Crossing points, from the lower vertex of each edge.
     let crossing = |e: u64| {
         let (a, b) = ((e >> 32) as usize, e as u32 as usize);
@@ -106,6 +139,7 @@ pub fn marching_tetrahedra(mesh: &TetMesh, attr: usize, iso: f64) -> Result<Surf
             values,
         })?;
     }
+    progress.advance(1)?;
     Ok(surface)
 }
 

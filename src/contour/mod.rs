@@ -25,7 +25,9 @@ mod marching_tets;
 mod polygon_stack;
 mod vtk_cube_cases;
 
-pub use marching_cubes::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
+pub use marching_cubes::{
+    marching_cubes, marching_cubes_with_progress, AmbiguousFaces, IsosurfaceOptions, Volume,
+};
 pub use marching_squares::{contour_slice, slice_frame, Polyline};
-pub use marching_tets::marching_tetrahedra;
+pub use marching_tets::{marching_tetrahedra, marching_tetrahedra_with_progress};
 pub use polygon_stack::{PolygonStack, StackCounts, StackSlice};

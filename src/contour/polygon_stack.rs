@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use super::marching_squares::slice_frame;
 use super::marching_squares::{check_args, contour_slice, contour_slice_with, Polyline, Scratch};
 use crate::grid::Grid;
+use crate::progress::{Callback, Progress};
 use crate::{Error, Result};
 
 /// One slice of a [`PolygonStack`].
@@ -81,17 +82,34 @@ impl PolygonStack {
     /// result is the same whatever the thread count. Errors:
     /// `InvalidArgument` for `axis > 2` or a non-finite `iso`.
     pub fn from_grid(grid: &Grid, axis: usize, iso: f64) -> Result<Self> {
+        Self::from_grid_with_progress(grid, axis, iso, None)
+    }
+
+    /// [`PolygonStack::from_grid`], reporting the fraction of slices
+    /// contoured to `progress` (see [`crate::progress`]); when it asks to
+    /// cancel, the work stops and the call fails with `Cancelled`.
+    pub fn from_grid_with_progress(
+        grid: &Grid,
+        axis: usize,
+        iso: f64,
+        progress: Option<Callback<'_>>,
+    ) -> Result<Self> {
         check_args(axis, iso)?;
         let n = grid.dims()[axis];
+        let progress = Progress::new(n as u64, progress);
         let slices = crate::parallel::install(|| {
             (0..n)
                 .into_par_iter()
-                .map_init(Scratch::default, |scratch, i| StackSlice {
-                    position: slice_position(grid, axis, i),
-                    contours: contour_slice_with(grid, axis, i, iso, scratch),
+                .map_init(Scratch::default, |scratch, i| {
+                    progress.check()?;
+                    let slice = StackSlice {
+                        position: slice_position(grid, axis, i),
+                        contours: contour_slice_with(grid, axis, i, iso, scratch),
+                    };
+                    progress.advance(1).map(|()| slice)
                 })
-                .collect()
-        })?;
+                .collect::<Result<_>>()
+        })??;
         Ok(PolygonStack { axis, slices })
     }
 

@@ -29,6 +29,7 @@ use super::cpu::{self, MeshRender};
 use super::gpu::{self, Gpu, GpuVolume};
 use super::{Camera, Filter, Gradients, Image, Mode, Projection, VolumeRender};
 use crate::grid::{Grid, ScalarType};
+use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
 use crate::{parallel, Error, Result};
 
@@ -211,10 +212,27 @@ impl Renderer {
 
     /// [`cpu::render_volume`] on this backend.
     pub fn render_volume(&self, grid: &Grid, params: &VolumeRender) -> Result<Image> {
+        self.render_volume_with_progress(grid, params, None)
+    }
+
+    /// [`Renderer::render_volume`], reporting to `progress` (see
+    /// [`crate::progress`]): the fraction of rows done on the CPU, the end
+    /// of the frame (1) on a GPU; when it asks to cancel, the call fails
+    /// with `Cancelled` (a GPU frame is cancelled after it is drawn, its
+    /// image dropped).
+    pub fn render_volume_with_progress(
+        &self,
+        grid: &Grid,
+        params: &VolumeRender,
+        progress: Option<Callback<'_>>,
+    ) -> Result<Image> {
         match &self.backend {
-            Backend::Cpu => cpu::render_volume(grid, params),
+            Backend::Cpu => cpu::render_volume_with_progress(grid, params, progress),
             Backend::Gpu(g) => {
-                gpu::render_volume(g, &*self.volume_for(g, grid, params)?, grid, params)
+                let image =
+                    gpu::render_volume(g, &*self.volume_for(g, grid, params)?, grid, params)?;
+                Progress::new(1, progress).advance(1)?;
+                Ok(image)
             }
         }
     }
@@ -226,11 +244,36 @@ impl Renderer {
         mesh: &SurfaceMesh,
         params: &MeshRender,
     ) -> Result<(Image, Vec<f32>)> {
+        self.render_mesh_with_progress(mesh, params, None)
+    }
+
+    /// [`Renderer::render_mesh`], reporting to `progress` as
+    /// [`Renderer::render_volume_with_progress`] does.
+    pub fn render_mesh_with_progress(
+        &self,
+        mesh: &SurfaceMesh,
+        params: &MeshRender,
+        progress: Option<Callback<'_>>,
+    ) -> Result<(Image, Vec<f32>)> {
+        self.mesh_frame(mesh, params, &Progress::new(params.height as u64, progress))
+    }
+
+    /// The mesh frame, one unit of `progress` per row (on a GPU all of
+    /// them at the end).
+    fn mesh_frame(
+        &self,
+        mesh: &SurfaceMesh,
+        params: &MeshRender,
+        progress: &Progress<'_>,
+    ) -> Result<(Image, Vec<f32>)> {
         match &self.backend {
-            Backend::Cpu => cpu::render_mesh(mesh, params),
+            Backend::Cpu => cpu::render_mesh_rows(mesh, params, progress),
             Backend::Gpu(g) => {
                 let normals = mesh_normals(mesh);
-                gpu::render_mesh(g, mesh.positions(), &normals, &mesh.triangles(), params)
+                let frame =
+                    gpu::render_mesh(g, mesh.positions(), &normals, &mesh.triangles(), params)?;
+                progress.advance(params.height as u64)?;
+                Ok(frame)
             }
         }
     }
@@ -246,6 +289,21 @@ impl Renderer {
         mesh: &SurfaceMesh,
         mesh_params: &MeshRender,
     ) -> Result<Image> {
+        self.render_volume_over_mesh_with_progress(grid, volume, mesh, mesh_params, None)
+    }
+
+    /// [`Renderer::render_volume_over_mesh`], reporting to `progress` (the
+    /// mesh frame's rows, then the volume's; on a GPU the end of each
+    /// frame) as [`Renderer::render_volume_with_progress`] does.
+    pub fn render_volume_over_mesh_with_progress(
+        &self,
+        grid: &Grid,
+        volume: &VolumeRender,
+        mesh: &SurfaceMesh,
+        mesh_params: &MeshRender,
+        progress: Option<Callback<'_>>,
+    ) -> Result<Image> {
+        let progress = Progress::new(2 * volume.height as u64, progress);
         let surface = MeshRender {
             width: volume.width,
             height: volume.height,
@@ -254,13 +312,15 @@ impl Renderer {
             ..mesh_params.clone()
         };
         volume.validate()?;
-        let (under, depth) = self.render_mesh(mesh, &surface)?;
+        let (under, depth) = self.mesh_frame(mesh, &surface, &progress)?;
         match &self.backend {
-            Backend::Cpu => cpu::render_volume_with_depth(grid, volume, Some(&depth), Some(&under)),
+            Backend::Cpu => cpu::volume_rows(grid, volume, Some(&depth), Some(&under), &progress),
             Backend::Gpu(g) => {
                 let uploaded = self.volume_for(g, grid, volume)?;
                 let backdrop = Some((&under, &depth[..]));
-                gpu::render_volume_over(g, &uploaded, grid, volume, backdrop).map(|(i, _)| i)
+                let (image, _) = gpu::render_volume_over(g, &uploaded, grid, volume, backdrop)?;
+                progress.advance(volume.height as u64)?;
+                Ok(image)
             }
         }
     }
@@ -273,11 +333,28 @@ impl Renderer {
         plane_point: [f64; 3],
         plane_normal: [f64; 3],
     ) -> Result<Image> {
+        self.render_slice_with_progress(grid, params, plane_point, plane_normal, None)
+    }
+
+    /// [`Renderer::render_slice`], reporting to `progress` as
+    /// [`Renderer::render_volume_with_progress`] does.
+    pub fn render_slice_with_progress(
+        &self,
+        grid: &Grid,
+        params: &VolumeRender,
+        plane_point: [f64; 3],
+        plane_normal: [f64; 3],
+        progress: Option<Callback<'_>>,
+    ) -> Result<Image> {
         match &self.backend {
-            Backend::Cpu => cpu::render_slice(grid, params, plane_point, plane_normal),
+            Backend::Cpu => {
+                cpu::render_slice_with_progress(grid, params, plane_point, plane_normal, progress)
+            }
             Backend::Gpu(g) => {
                 let volume = self.volume(g, grid, params.filter, Gradients::OnTheFly)?;
-                gpu::render_slice(g, &volume, grid, params, plane_point, plane_normal)
+                let image = gpu::render_slice(g, &volume, grid, params, plane_point, plane_normal)?;
+                Progress::new(1, progress).advance(1)?;
+                Ok(image)
             }
         }
     }

@@ -29,10 +29,12 @@ use rayon::prelude::*;
 
 use super::{ray_box, Frame, Gradients, Image, Mode, Phong, TransferFunction, VolumeRender};
 use crate::grid::Grid;
+use crate::progress::{Callback, Progress};
 use crate::{parallel, Error, Result};
 use volume::Volume;
 
-pub use mesh::{render_mesh, MeshRender};
+pub(crate) use mesh::render_mesh_rows;
+pub use mesh::{render_mesh, render_mesh_with_progress, MeshRender};
 
 /// Entries per axis of the pre-integration table (front × back scalar).
 pub const PREINTEGRATION_SIZE: usize = 256;
@@ -46,7 +48,19 @@ pub const PREINTEGRATION_SUBSTEPS: usize = 32;
 /// an invalid transfer function, or a grid too small for the filter (cubic
 /// filters need 4 samples on every axis that has more than one).
 pub fn render_volume(grid: &Grid, params: &VolumeRender) -> Result<Image> {
-    render_volume_with_depth(grid, params, None, None)
+    render_volume_with_progress(grid, params, None)
+}
+
+/// [`render_volume`], reporting the fraction of image rows done to
+/// `progress` (see [`crate::progress`]); when it asks to cancel, the work
+/// stops and the call fails with `Cancelled`.
+pub fn render_volume_with_progress(
+    grid: &Grid,
+    params: &VolumeRender,
+    progress: Option<Callback<'_>>,
+) -> Result<Image> {
+    let progress = Progress::new(params.height as u64, progress);
+    volume_rows(grid, params, None, None, &progress)
 }
 
 /// [`render_volume`] in front of opaque geometry: pixel p's ray stops at
@@ -62,6 +76,17 @@ pub fn render_volume_with_depth(
     params: &VolumeRender,
     depth: Option<&[f32]>,
     under: Option<&Image>,
+) -> Result<Image> {
+    volume_rows(grid, params, depth, under, &Progress::silent())
+}
+
+/// [`render_volume_with_depth`], one unit of `progress` per image row.
+pub(crate) fn volume_rows(
+    grid: &Grid,
+    params: &VolumeRender,
+    depth: Option<&[f32]>,
+    under: Option<&Image>,
+    progress: &Progress<'_>,
 ) -> Result<Image> {
     let frame = check(params)?;
     let pixels = params.width * params.height;
@@ -107,7 +132,7 @@ pub fn render_volume_with_depth(
         table: table.as_deref(),
     };
     let background = premultiplied(params.background);
-    render_rows(params.width, params.height, |i, j, p| {
+    render_rows(params.width, params.height, progress, |i, j, p| {
         let (o, d) = frame.ray(params.width, params.height, i, j);
         let t_max = depth.map_or(f64::INFINITY, |d| d[p] as f64);
         let [c0, c1, c2, a] = caster.trace(o, d, t_max);
@@ -135,6 +160,19 @@ pub fn render_slice(
     plane_point: [f64; 3],
     plane_normal: [f64; 3],
 ) -> Result<Image> {
+    render_slice_with_progress(grid, params, plane_point, plane_normal, None)
+}
+
+/// [`render_slice`], reporting the fraction of image rows done to
+/// `progress` (see [`crate::progress`]); when it asks to cancel, the work
+/// stops and the call fails with `Cancelled`.
+pub fn render_slice_with_progress(
+    grid: &Grid,
+    params: &VolumeRender,
+    plane_point: [f64; 3],
+    plane_normal: [f64; 3],
+    progress: Option<Callback<'_>>,
+) -> Result<Image> {
     let frame = check(params)?;
     let len = dot(plane_normal, plane_normal).sqrt();
     if !(len > 0.0 && len.is_finite()) || plane_point.iter().any(|x| !x.is_finite()) {
@@ -147,7 +185,8 @@ pub fn render_slice(
     // Points within this distance of a face count as inside (rounding).
     let tol: [f64; 3] = std::array::from_fn(|a| 1e-9 * (hi[a] - lo[a]).max(grid.spacing()[a]));
     let bg = premultiplied(params.background);
-    render_rows(params.width, params.height, |i, j, _| {
+    let progress = Progress::new(params.height as u64, progress);
+    render_rows(params.width, params.height, &progress, |i, j, _| {
         let (o, d) = frame.ray(params.width, params.height, i, j);
         let denom = dot(d, plane_normal);
         let t = dot(sub(plane_point, o), plane_normal) / denom;
@@ -178,10 +217,11 @@ fn check(params: &VolumeRender) -> Result<Frame> {
 }
 
 /// An image whose pixel (i, j), index p = j·width + i, is `pixel(i, j, p)`,
-/// rows in parallel.
+/// rows in parallel, one unit of `progress` each.
 fn render_rows(
     width: usize,
     height: usize,
+    progress: &Progress<'_>,
     pixel: impl Fn(usize, usize, usize) -> [f32; 4] + Sync,
 ) -> Result<Image> {
     let len = width
@@ -195,12 +235,14 @@ fn render_rows(
     parallel::install(|| {
         rgba.par_chunks_mut(4 * width)
             .enumerate()
-            .for_each(|(j, row)| {
+            .try_for_each(|(j, row)| {
+                progress.check()?;
                 for (i, px) in row.chunks_exact_mut(4).enumerate() {
                     px.copy_from_slice(&pixel(i, j, j * width + i));
                 }
+                progress.advance(1)
             })
-    })?;
+    })??;
     Ok(Image {
         width,
         height,

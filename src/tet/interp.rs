@@ -73,6 +73,22 @@ impl TetMesh {
         tets: &mut [u32],
         values: &mut [f64],
     ) -> Result<()> {
+        self.interpolate_batch_with_progress(attr, points, outside, tets, values, None)
+    }
+
+    /// [`TetMesh::interpolate_batch`], reporting the fraction of points
+    /// located to `progress` (see [`crate::progress`]); when it asks to
+    /// cancel, the work stops and the call fails with `Cancelled`, leaving
+    /// `tets` partly written and `values` untouched.
+    pub fn interpolate_batch_with_progress(
+        &self,
+        attr: usize,
+        points: &[[f64; 3]],
+        outside: f64,
+        tets: &mut [u32],
+        values: &mut [f64],
+        progress: Option<crate::progress::Callback<'_>>,
+    ) -> Result<()> {
         let a = self.attribute(attr)?;
         if values.len() != points.len() {
             return Err(crate::Error::invalid(format!(
@@ -81,7 +97,7 @@ impl TetMesh {
                 values.len()
             )));
         }
-        self.locate_batch(points, tets)?;
+        self.locate_batch_with_progress(points, tets, progress)?;
         crate::parallel::install(|| {
             values
                 .par_iter_mut()

@@ -314,6 +314,19 @@ impl TetMesh {
     /// within two grid cells, so coherent queries (along rays, slices) walk
     /// a step or two; the blocks do not depend on the thread count.
     pub fn locate_batch(&self, points: &[[f64; 3]], out: &mut [u32]) -> crate::Result<()> {
+        self.locate_batch_with_progress(points, out, None)
+    }
+
+    /// [`TetMesh::locate_batch`], reporting the fraction of points located
+    /// to `progress` (see [`crate::progress`]); when it asks to cancel, the
+    /// work stops and the call fails with `Cancelled`, leaving `out` partly
+    /// written (callers that promise untouched output locate into a copy).
+    pub fn locate_batch_with_progress(
+        &self,
+        points: &[[f64; 3]],
+        out: &mut [u32],
+        progress: Option<crate::progress::Callback<'_>>,
+    ) -> crate::Result<()> {
         if points.len() != out.len() {
             return Err(crate::Error::invalid(format!(
                 "{} points but room for {} results",
@@ -323,11 +336,14 @@ impl TetMesh {
         }
         let loc = self.locator();
         let near = 2.0 * loc.cell_size();
+        let progress =
+            crate::progress::Progress::new(points.len().div_ceil(BATCH_BLOCK) as u64, progress);
         crate::parallel::install(|| {
             points
-                .par_chunks(256)
-                .zip(out.par_chunks_mut(256))
-                .for_each(|(ps, os)| {
+                .par_chunks(BATCH_BLOCK)
+                .zip(out.par_chunks_mut(BATCH_BLOCK))
+                .try_for_each(|(ps, os)| {
+                    progress.check()?;
                     let mut prev: Option<([f64; 3], usize)> = None;
                     for (p, o) in ps.iter().zip(os) {
                         let hint = prev
@@ -339,10 +355,15 @@ impl TetMesh {
                             prev = Some((*p, t));
                         }
                     }
-                });
-        })
+                    progress.advance(1)
+                })
+        })?
     }
 }
+
+/// Points per block of [`TetMesh::locate_batch`] (walks within a block
+/// start from the previous point's tet) and per unit of its progress.
+const BATCH_BLOCK: usize = 256;
 
 #[cfg(test)]
 mod tests {

@@ -20,7 +20,7 @@ pub mod predicates;
 pub mod quality;
 
 pub use data::TetData;
-pub use delaunay::{delaunay, Delaunay};
+pub use delaunay::{delaunay, delaunay_with_progress, Delaunay};
 pub use grid_tets::{tetrahedralize_curvilinear, tetrahedralize_grid, CellSplit};
 pub use interp::Interpolated;
 pub use link::link_half_faces;

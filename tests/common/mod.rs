@@ -74,3 +74,33 @@ pub fn scratch(prefix: &str, name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// Runs `op` with a progress callback that records every fraction, checks
+/// that they increase and end at 1, then with callbacks that cancel at the
+/// first report and half way, which must fail with `Cancelled`. Returns the
+/// result of the run that went through.
+pub fn check_progress<T>(
+    op: impl Fn(Option<tessera::progress::Callback<'_>>) -> tessera::Result<T>,
+) -> T {
+    let seen = std::sync::Mutex::new(Vec::new());
+    let record = |f: f64| {
+        seen.lock().unwrap().push(f);
+        true
+    };
+    let out = op(Some(&record)).expect("the run with progress succeeds");
+    let seen = seen.into_inner().unwrap();
+    assert!(!seen.is_empty(), "no progress reported");
+    assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+    assert!(seen.iter().all(|f| (0.0..=1.0).contains(f)), "{seen:?}");
+    assert_eq!(seen.last(), Some(&1.0), "{seen:?}");
+    for stop_at in [0.0, 0.5] {
+        let stop = |f: f64| f < stop_at;
+        let e = op(Some(&stop)).err().map(|e| e.kind);
+        assert_eq!(
+            e,
+            Some(tessera::ErrorKind::Cancelled),
+            "cancel at {stop_at}"
+        );
+    }
+    out
+}

@@ -160,6 +160,54 @@ static void files(const tsr_grid *g)
     tsr_polygon_stack_free(s);
 }
 
+/* Progress callbacks: one counts and cancels at its third call, one records
+ * the last fraction (and whether they increased). */
+static int32_t cancel_at_third(void *user, double fraction)
+{
+    (void)fraction;
+    return ++*(int *)user < 3;
+}
+static int increasing = 1;
+static int32_t keep_going(void *user, double fraction)
+{
+    if (fraction <= *(double *)user) {
+        increasing = 0;
+    }
+    *(double *)user = fraction;
+    return 1;
+}
+
+/* tsr_grid_slices_ex: one unit per slice, reported up to 1; a callback
+ * returning 0 cancels with *out untouched; NULL options are the defaults. */
+static void progress(const tsr_grid *g)
+{
+    tsr_slice_options o = tsr_slice_options_default();
+    tsr_polygon_stack *out = SENTINEL_STACK, *s = NULL, *plain = NULL;
+    double last = -1.0;
+    int calls = 0;
+    printf("\n-- tsr_grid_slices_ex: progress and cancellation\n");
+    EXPECT(o.struct_size == sizeof o && o.progress == NULL && o.progress_user == NULL);
+    o.progress = keep_going;
+    o.progress_user = &last;
+    EXPECT_OK(tsr_grid_slices_ex(g, 2, 0.5, &o, &s));
+    EXPECT(s != NULL && last == 1.0 && increasing);
+    EXPECT_OK(tsr_grid_slices(g, 2, 0.5, &plain));
+    EXPECT(same_stack(s, plain));
+    tsr_polygon_stack_free(s);
+    EXPECT_OK(tsr_grid_slices_ex(g, 2, 0.5, NULL, &s));
+    EXPECT(same_stack(s, plain));
+    tsr_polygon_stack_free(s);
+    tsr_polygon_stack_free(plain);
+    o.progress = cancel_at_third;
+    o.progress_user = &calls;
+    EXPECT_ERROR(tsr_grid_slices_ex(g, 2, 0.5, &o, &out), TSR_ERROR_CANCELLED, "cancelled");
+    EXPECT(calls == 3 && out == SENTINEL_STACK);
+    o.struct_size = 4;
+    EXPECT_ERROR(tsr_grid_slices_ex(g, 2, 0.5, &o, &out), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
+    EXPECT_ERROR(tsr_grid_slices_ex(NULL, 2, 0.5, NULL, &out), TSR_ERROR_NULL_ARGUMENT, "grid");
+    EXPECT(calls == 3 && out == SENTINEL_STACK);
+}
+
 int main(int argc, char **argv)
 {
     tsr_grid *g = NULL;
@@ -172,6 +220,7 @@ int main(int argc, char **argv)
     contouring(g);
     accessors(g);
     files(g);
+    progress(g);
     tsr_grid_free(g);
     printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;

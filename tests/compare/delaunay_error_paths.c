@@ -352,12 +352,69 @@ static void duplicates(void)
     tsr_tetmesh_free(m);
 }
 
+/* Progress callbacks: one counts and cancels at its third call, one records
+ * the last fraction and checks they increase. */
+static int32_t cancel_at_third(void *user, double fraction)
+{
+    (void)fraction;
+    return ++*(int *)user < 3;
+}
+static int increasing = 1;
+static int32_t keep_going(void *user, double fraction)
+{
+    if (fraction <= *(double *)user) {
+        increasing = 0;
+    }
+    *(double *)user = fraction;
+    return 1;
+}
+
+static void progress(void)
+{
+    enum { N = 20000 };
+    static double p[N * 3];
+    tsr_delaunay_options o = tsr_delaunay_options_default();
+    tsr_tetmesh *out = SENTINEL_MESH, *m = NULL;
+    double last = -1.0;
+    int calls = 0, i;
+
+    printf("\n-- tsr_delaunay_ex: progress and cancellation\n");
+    for (i = 0; i < N * 3; ++i) {
+        p[i] = rnd();
+    }
+    EXPECT(o.struct_size == sizeof o && o.progress == NULL && o.progress_user == NULL);
+    o.progress = keep_going;
+    o.progress_user = &last;
+    EXPECT_OK(tsr_delaunay_ex(p, N, &o, &m));
+    EXPECT(m != NULL && last == 1.0 && increasing);
+    if (m != NULL) {
+        size_t np = 0, nt = 0, nt0 = 0;
+        tsr_tetmesh *plain = NULL;
+        EXPECT_OK(tsr_tetmesh_counts(m, &np, &nt, NULL));
+        EXPECT_OK(tsr_delaunay_ex(p, N, NULL, &plain));
+        EXPECT_OK(tsr_tetmesh_counts(plain, &np, &nt0, NULL));
+        EXPECT(nt == nt0 && nt > 5 * N);
+        tsr_tetmesh_free(plain);
+    }
+    tsr_tetmesh_free(m);
+    o.progress = cancel_at_third;
+    o.progress_user = &calls;
+    EXPECT_ERROR(tsr_delaunay_ex(p, N, &o, &out), TSR_ERROR_CANCELLED, "cancelled");
+    EXPECT(calls == 3 && out == SENTINEL_MESH);
+    o.struct_size = 4;
+    EXPECT_ERROR(tsr_delaunay_ex(p, N, &o, &out), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
+    EXPECT(calls == 3 && out == SENTINEL_MESH);
+    EXPECT_ERROR(tsr_delaunay_ex(NULL, N, NULL, &out), TSR_ERROR_NULL_ARGUMENT, "points");
+    EXPECT(out == SENTINEL_MESH);
+}
+
 int main(void)
 {
     printf("delaunay_error_paths: Tessera %s\n", tsr_version_string());
     failures_();
     wide_range();
     duplicates();
+    progress();
     printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }

@@ -25,6 +25,88 @@ static size_t faces_of(const tsr_surface *s)
     return nf;
 }
 
+/* Progress callbacks: one counts and cancels at its third call, one records
+ * the last fraction (and whether they increased). */
+static int32_t cancel_at_third(void *user, double fraction)
+{
+    (void)fraction;
+    return ++*(int *)user < 3;
+}
+static int increasing = 1;
+static int32_t keep_going(void *user, double fraction)
+{
+    if (fraction <= *(double *)user) {
+        increasing = 0;
+    }
+    *(double *)user = fraction;
+    return 1;
+}
+
+/* The progress fields of tsr_isosurface_options: reported up to 1 by
+ * tsr_isosurface, tsr_isosurface_samples and tsr_tetmesh_isosurface_ex; a
+ * callback returning 0 cancels with *out untouched; a struct from before
+ * the fields (struct_size 8) still works, without progress. */
+static void progress(const tsr_grid *grid, const size_t *dims, const double *origin,
+                     const double *spacing, const float *values)
+{
+    tsr_isosurface_options o = tsr_isosurface_options_default();
+    tsr_surface *out = SENTINEL, *s = NULL;
+    tsr_tetmesh *mesh = NULL;
+    double last = -1.0;
+    int calls = 0;
+
+    printf("\n-- progress and cancellation\n");
+    EXPECT(o.progress == NULL && o.progress_user == NULL);
+    o.progress = keep_going;
+    o.progress_user = &last;
+    EXPECT_OK(tsr_isosurface(grid, -0.7, &o, &s));
+    EXPECT(s != NULL && faces_of(s) > 0 && last == 1.0 && increasing);
+    tsr_surface_free(s);
+    last = -1.0;
+    EXPECT_OK(tsr_isosurface_samples(dims, origin, spacing, values, -0.7, 0, NULL, NULL, &o, &s));
+    EXPECT(s != NULL && last == 1.0 && increasing);
+    tsr_surface_free(s);
+    o.progress = cancel_at_third;
+    o.progress_user = &calls;
+    EXPECT_ERROR(tsr_isosurface(grid, -0.7, &o, &out), TSR_ERROR_CANCELLED, "cancelled");
+    EXPECT(calls == 3 && out == SENTINEL);
+    calls = 0;
+    EXPECT_ERROR(tsr_isosurface_samples(dims, origin, spacing, values, -0.7, 0, NULL, NULL, &o, &out),
+                 TSR_ERROR_CANCELLED, "cancelled");
+    EXPECT(calls == 3 && out == SENTINEL);
+    o.struct_size = 8; /* before the progress fields: no progress */
+    EXPECT_OK(tsr_isosurface(grid, -0.7, &o, &s));
+    EXPECT(calls == 3 && faces_of(s) > 0);
+    tsr_surface_free(s);
+
+    EXPECT_OK(tsr_tetmesh_from_grid(grid, TSR_CELL_SPLIT_SIX, &mesh));
+    o = tsr_isosurface_options_default();
+    o.progress = keep_going;
+    o.progress_user = &last;
+    last = -1.0;
+    EXPECT_OK(tsr_tetmesh_isosurface_ex(mesh, 0, -0.7, &o, &s));
+    EXPECT(s != NULL && faces_of(s) > 0 && last == 1.0 && increasing);
+    tsr_surface_free(s);
+    o.progress = cancel_at_third;
+    o.progress_user = &calls;
+    calls = 0;
+    EXPECT_ERROR(tsr_tetmesh_isosurface_ex(mesh, 0, -0.7, &o, &out), TSR_ERROR_CANCELLED, "cancelled");
+    EXPECT(calls == 3 && out == SENTINEL);
+    o.struct_size = 8;
+    EXPECT_OK(tsr_tetmesh_isosurface_ex(mesh, 0, -0.7, &o, &s));
+    EXPECT(calls == 3 && faces_of(s) > 0);
+    tsr_surface_free(s);
+    EXPECT_OK(tsr_tetmesh_isosurface_ex(mesh, 0, -0.7, NULL, &s));
+    EXPECT(faces_of(s) > 0);
+    tsr_surface_free(s);
+    o.struct_size = 4;
+    EXPECT_ERROR(tsr_tetmesh_isosurface_ex(mesh, 0, -0.7, &o, &out), TSR_ERROR_INVALID_ARGUMENT,
+                 "struct_size");
+    EXPECT_ERROR(tsr_tetmesh_isosurface_ex(NULL, 0, -0.7, NULL, &out), TSR_ERROR_NULL_ARGUMENT, "mesh");
+    EXPECT(out == SENTINEL);
+    tsr_tetmesh_free(mesh);
+}
+
 int main(void)
 {
     enum { N = 12 };
@@ -149,6 +231,7 @@ int main(void)
         tsr_surface_free(out);
     }
 
+    progress(grid, dims, origin, spacing, values);
     tsr_grid_free(grid);
     printf("%d checks, %d failures\n", checks, failures);
     return failures ? 1 : 0;

@@ -11,6 +11,7 @@
  * gives TSR_OK or TSR_ERROR_NO_DEVICE (with a message). Plain C11.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -49,6 +50,94 @@ static tsr_volume_render_options small(void)
     o.height = H;
     o.background[3] = 0.0f;
     return o;
+}
+
+/* Progress callbacks: one counts and cancels at its `at`-th call, one
+ * records the last fraction (and whether they increased). */
+struct cancel {
+    int calls, at;
+};
+static int32_t cancel_at(void *user, double fraction)
+{
+    struct cancel *c = (struct cancel *)user;
+    (void)fraction;
+    return ++c->calls < c->at;
+}
+static int increasing = 1;
+static int32_t keep_going(void *user, double fraction)
+{
+    if (fraction <= *(double *)user) {
+        increasing = 0;
+    }
+    *(double *)user = fraction;
+    return 1;
+}
+
+/* The progress fields of the render options on `renderer` (the CPU reports
+ * rows, a GPU the end of the frame): reported up to 1, cancelled with
+ * every output untouched, ignored in structs from before the fields. */
+static void progress(tsr_renderer *renderer, const tsr_grid *grid, const tsr_surface *mesh)
+{
+    const double point[3] = {0, 0, 0}, normal[3] = {0, 0, 1};
+    const int cpu = !tsr_renderer_is_gpu(renderer);
+    tsr_volume_render_options o = small();
+    tsr_mesh_render_options m = tsr_mesh_render_options_default();
+    struct cancel c = {0, cpu ? 3 : 1};
+    double last = -1.0;
+
+    printf("\n-- progress and cancellation on %s\n", tsr_renderer_backend_name(renderer));
+    m.width = W;
+    m.height = H;
+    EXPECT(o.progress == NULL && o.progress_user == NULL && m.progress == NULL && m.progress_user == NULL);
+    o.progress = m.progress = keep_going;
+    o.progress_user = m.progress_user = &last;
+#define REPORTS_TO_ONE(call)                                                                       \
+    do {                                                                                           \
+        last = -1.0;                                                                               \
+        EXPECT_OK(call);                                                                           \
+        EXPECT(last == 1.0 && increasing);                                                         \
+    } while (0)
+    REPORTS_TO_ONE(tsr_render_volume(renderer, grid, &o, rgba, FLOATS));
+    REPORTS_TO_ONE(tsr_render_volume_rgba8(renderer, grid, &o, bytes, FLOATS));
+    REPORTS_TO_ONE(tsr_render_mesh(renderer, mesh, &m, rgba, FLOATS, depth, W * H));
+    REPORTS_TO_ONE(tsr_render_volume_over_mesh(renderer, grid, &o, mesh, NULL, rgba, FLOATS));
+    REPORTS_TO_ONE(tsr_render_slice(renderer, grid, &o, point, normal, rgba, FLOATS));
+#undef REPORTS_TO_ONE
+
+    fill();
+    o.progress = m.progress = cancel_at;
+    o.progress_user = m.progress_user = &c;
+#define CANCELS(call)                                                                              \
+    do {                                                                                           \
+        c.calls = 0;                                                                               \
+        EXPECT_ERROR(call, TSR_ERROR_CANCELLED, "cancelled");                                      \
+        EXPECT(c.calls == c.at && untouched());                                                    \
+    } while (0)
+    CANCELS(tsr_render_volume(renderer, grid, &o, rgba, FLOATS));
+    CANCELS(tsr_render_volume_rgba8(renderer, grid, &o, bytes, FLOATS));
+    c.at = 1; /* a mesh frame of fewer than 8 rows is one band: one report */
+    CANCELS(tsr_render_mesh(renderer, mesh, &m, rgba, FLOATS, depth, W * H));
+    c.at = cpu ? 3 : 1;
+    CANCELS(tsr_render_volume_over_mesh(renderer, grid, &o, mesh, NULL, rgba, FLOATS));
+    CANCELS(tsr_render_slice(renderer, grid, &o, point, normal, rgba, FLOATS));
+#undef CANCELS
+    /* The mesh options' callback is not the one a volume over a mesh calls. */
+    o.progress = NULL;
+    c.calls = 0;
+    EXPECT_OK(tsr_render_volume_over_mesh(renderer, grid, &o, mesh, &m, rgba, FLOATS));
+    EXPECT(c.calls == 0);
+
+    /* Structs from before the progress fields: no progress. */
+    fill();
+    o.progress = cancel_at;
+    o.struct_size = (uint32_t)offsetof(tsr_volume_render_options, progress);
+    m.struct_size = (uint32_t)offsetof(tsr_mesh_render_options, progress);
+    EXPECT_OK(tsr_render_volume(renderer, grid, &o, rgba, FLOATS));
+    EXPECT_OK(tsr_render_mesh(renderer, mesh, &m, rgba, FLOATS, depth, W * H));
+    EXPECT_OK(tsr_render_slice(renderer, grid, &o, point, normal, rgba, FLOATS));
+    EXPECT(c.calls == 0);
+    o.struct_size = (uint32_t)offsetof(tsr_volume_render_options, progress) - 4;
+    EXPECT_ERROR(tsr_render_volume(renderer, grid, &o, rgba, FLOATS), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
 }
 
 int main(void)
@@ -245,6 +334,16 @@ int main(void)
     EXPECT(isinf(depth[0]) && depth[3 * W + 4] > 0.0f && rgba[4 * (3 * W + 4) + 3] == 1.0f);
     EXPECT_OK(tsr_render_volume_over_mesh(renderer, grid, &o, mesh, NULL, rgba, FLOATS));
     EXPECT_OK(tsr_render_slice(renderer, grid, &o, point, normal, rgba, FLOATS));
+
+    progress(renderer, grid, mesh);
+    if (tsr_renderer_is_gpu(renderer)) {
+        tsr_renderer *cpu = NULL;
+        tsr_render_device_options d = tsr_render_device_options_default();
+        d.backend = TSR_RENDER_BACKEND_CPU;
+        EXPECT_OK(tsr_renderer_create(&d, &cpu));
+        progress(cpu, grid, mesh);
+        tsr_renderer_free(cpu);
+    }
 
     tsr_renderer_free(renderer);
     tsr_surface_free(mesh);

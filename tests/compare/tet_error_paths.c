@@ -267,11 +267,89 @@ static void queries(void)
     tsr_tetmesh_free(NULL); /* harmless */
 }
 
+/* Progress callbacks: one counts and cancels at its third call, one records
+ * the last fraction (and whether they increased). */
+static int32_t cancel_at_third(void *user, double fraction)
+{
+    (void)fraction;
+    return ++*(int *)user < 3;
+}
+static int increasing = 1;
+static int32_t keep_going(void *user, double fraction)
+{
+    if (fraction <= *(double *)user) {
+        increasing = 0;
+    }
+    *(double *)user = fraction;
+    return 1;
+}
+
+/* tsr_tetmesh_locate_ex and tsr_tetmesh_interpolate_ex: progress up to 1,
+ * the results of the plain calls, cancellation with nothing written. */
+static void progress(void)
+{
+    enum { N = 5000 };
+    static double q[N * 3], values[N], plain_values[N];
+    static uint32_t tets[N], plain[N];
+    tsr_grid *g = NULL;
+    tsr_tetmesh *m = NULL;
+    tsr_locate_options o = tsr_locate_options_default();
+    double last = -1.0;
+    int calls = 0, i;
+
+    printf("\n-- tsr_tetmesh_locate_ex, tsr_tetmesh_interpolate_ex: progress and cancellation\n");
+    EXPECT_OK(tsr_grid_create_marschner_lobb(9, &g));
+    EXPECT_OK(tsr_tetmesh_from_grid(g, TSR_CELL_SPLIT_FIVE, &m));
+    for (i = 0; i < N; ++i) {
+        const double s = (double)i / N;
+        q[3 * i] = 2.4 * s - 1.2;
+        q[3 * i + 1] = 2.0 * fmod(7.3 * s, 1.0) - 1.0;
+        q[3 * i + 2] = 2.0 * fmod(13.1 * s, 1.0) - 1.0;
+    }
+    EXPECT(o.struct_size == sizeof o && o.progress == NULL && o.progress_user == NULL);
+    EXPECT_OK(tsr_tetmesh_locate(m, q, N, plain));
+    EXPECT_OK(tsr_tetmesh_interpolate(m, 0, q, N, -1.0, NULL, plain_values));
+    o.progress = keep_going;
+    o.progress_user = &last;
+    EXPECT_OK(tsr_tetmesh_locate_ex(m, q, N, &o, tets));
+    EXPECT(last == 1.0 && increasing && memcmp(tets, plain, sizeof tets) == 0);
+    last = -1.0;
+    EXPECT_OK(tsr_tetmesh_interpolate_ex(m, 0, q, N, -1.0, &o, tets, values));
+    EXPECT(last == 1.0 && increasing && memcmp(values, plain_values, sizeof values) == 0);
+    EXPECT_OK(tsr_tetmesh_locate_ex(m, q, N, NULL, tets));
+    EXPECT(memcmp(tets, plain, sizeof tets) == 0);
+
+    for (i = 0; i < N; ++i) {
+        tets[i] = SENTINEL_U32;
+        values[i] = SENTINEL_F64;
+    }
+    o.progress = cancel_at_third;
+    o.progress_user = &calls;
+    EXPECT_ERROR(tsr_tetmesh_locate_ex(m, q, N, &o, tets), TSR_ERROR_CANCELLED, "cancelled");
+    EXPECT(calls == 3 && all_u32(tets, N, SENTINEL_U32));
+    calls = 0;
+    EXPECT_ERROR(tsr_tetmesh_interpolate_ex(m, 0, q, N, -1.0, &o, tets, values), TSR_ERROR_CANCELLED,
+                 "cancelled");
+    EXPECT(calls == 3 && all_u32(tets, N, SENTINEL_U32) && all_f64(values, N, SENTINEL_F64));
+    calls = 0;
+    EXPECT_ERROR(tsr_tetmesh_interpolate_ex(m, 0, q, N, -1.0, &o, NULL, values), TSR_ERROR_CANCELLED,
+                 "cancelled");
+    EXPECT(calls == 3 && all_f64(values, N, SENTINEL_F64));
+    o.struct_size = 4;
+    EXPECT_ERROR(tsr_tetmesh_locate_ex(m, q, N, &o, tets), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
+    EXPECT_ERROR(tsr_tetmesh_interpolate_ex(m, 0, q, N, -1.0, &o, tets, values), TSR_ERROR_INVALID_ARGUMENT,
+                 "struct_size");
+    EXPECT(calls == 3 && all_u32(tets, N, SENTINEL_U32) && all_f64(values, N, SENTINEL_F64));
+    tsr_tetmesh_free(m);
+    tsr_grid_free(g);
+}
+
 int main(void)
 {
     printf("tet_error_paths: Tessera %s\n", tsr_version_string());
     creation();
     queries();
+    progress();
     printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }

@@ -6,7 +6,9 @@ use crate::handle::Handle;
 use std::ffi::c_char;
 
 use super::grid::{grid_ref, tsr_grid};
-use super::{arg_mut, arg_opt_mut, arg_path, guard, tsr_status};
+use super::{
+    arg_mut, arg_opt_mut, arg_options, arg_path, guard, tsr_progress_fn, tsr_status, CProgress,
+};
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::{Error, Result};
 
@@ -96,10 +98,61 @@ pub unsafe extern "C" fn tsr_grid_slices(
     iso: f64,
     out: *mut *mut tsr_polygon_stack,
 ) -> tsr_status {
+    tsr_grid_slices_ex(grid, axis, iso, std::ptr::null(), out)
+}
+
+/// Options for `tsr_grid_slices_ex`. Fill with `tsr_slice_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_slice_options {
+    /// `sizeof(tsr_slice_options)`.
+    pub struct_size: u32,
+    /// Called (when not NULL) with `progress_user` and the fraction of the
+    /// slices contoured, from any thread, one call at a time; returning 0
+    /// cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
+}
+
+/// The default slice options: no progress callback.
+#[no_mangle]
+pub extern "C" fn tsr_slice_options_default() -> tsr_slice_options {
+    tsr_slice_options {
+        struct_size: std::mem::size_of::<tsr_slice_options>() as u32,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
+    }
+}
+
+/// `tsr_grid_slices` with options (may be NULL: the defaults): a progress
+/// callback, one unit per slice, that may cancel.
+///
+/// Errors: as `tsr_grid_slices`, and `TSR_ERROR_INVALID_ARGUMENT` for a bad
+/// `options.struct_size`, `TSR_ERROR_CANCELLED`. `*out` is untouched on
+/// error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_grid_slices_ex(
+    grid: *const tsr_grid,
+    axis: u32,
+    iso: f64,
+    options: *const tsr_slice_options,
+    out: *mut *mut tsr_polygon_stack,
+) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
+        let o = arg_options(
+            options,
+            tsr_slice_options_default(),
+            std::mem::size_of::<tsr_slice_options>(),
+            "options",
+        )?;
+        let progress = CProgress::new(o.progress, o.progress_user);
         let out = arg_mut(out, "out")?;
-        let stack = PolygonStack::from_grid(g, axis as usize, iso)?;
+        let stack = CProgress::lend(progress.as_ref(), |p| {
+            PolygonStack::from_grid_with_progress(g, axis as usize, iso, p)
+        })?;
         give_stack(out, stack);
         Ok(())
     })

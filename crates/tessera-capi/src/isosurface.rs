@@ -8,8 +8,13 @@ use super::attributes::arg_name;
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, tsr_surface};
 use super::tet::{mesh_ref, tsr_tetmesh};
-use super::{arg_mut, arg_options, arg_slice, arg_vec3, guard, tsr_status};
-use tessera::contour::{marching_cubes, AmbiguousFaces, IsosurfaceOptions, Volume};
+use super::{
+    arg_mut, arg_options, arg_slice, arg_vec3, guard, tsr_progress_fn, tsr_status, CProgress,
+};
+use tessera::contour::{
+    marching_cubes_with_progress, marching_tetrahedra_with_progress, AmbiguousFaces,
+    IsosurfaceOptions, Volume,
+};
 use tessera::grid::check_geometry;
 use tessera::Result;
 
@@ -33,6 +38,13 @@ pub struct tsr_isosurface_options {
     /// to order (samples >= iso inside, zero-area triangles where samples
     /// equal iso, edges with more than two triangles where VTK has them).
     pub ambiguous_faces: u32,
+    /// Called (when not NULL) with `progress_user` and the fraction done,
+    /// from any thread, one call at a time; returning 0 cancels
+    /// (`TSR_ERROR_CANCELLED`, nothing written). Default NULL. Structs from
+    /// before this field (`struct_size` 8) get no progress.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
 }
 
 /// `tsr_isosurface_options.ambiguous_faces`: the asymptotic decider.
@@ -54,10 +66,16 @@ pub extern "C" fn tsr_isosurface_options_default() -> tsr_isosurface_options {
         struct_size: std::mem::size_of::<tsr_isosurface_options>() as u32,
         normals: 1,
         ambiguous_faces: TSR_AMBIGUOUS_DECIDER,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
     }
 }
 
-fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFaces)> {
+/// The checked options struct (8 bytes: the struct before its progress
+/// fields), its normals and face rule, and its progress callback.
+fn options_from_c(
+    p: *const tsr_isosurface_options,
+) -> Result<(bool, AmbiguousFaces, Option<CProgress>)> {
     let o = arg_options(p, tsr_isosurface_options_default(), 8, "options")?;
     let faces = match o.ambiguous_faces {
         TSR_AMBIGUOUS_DECIDER => AmbiguousFaces::Decider,
@@ -70,7 +88,11 @@ fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFa
             )))
         }
     };
-    Ok((o.normals != 0, faces))
+    Ok((
+        o.normals != 0,
+        faces,
+        CProgress::new(o.progress, o.progress_user),
+    ))
 }
 
 /// The isosurface at `iso` of a grid by marching cubes, as a triangle mesh
@@ -85,12 +107,14 @@ fn options_from_c(p: *const tsr_isosurface_options) -> Result<(bool, AmbiguousFa
 /// an extra centre vertex (numbered after the edge vertices). The result
 /// is the same for every thread count. An iso-value outside the range, or
 /// a grid with fewer than 2 samples on an axis, gives an empty mesh (not
-/// an error). `options` may be NULL (defaults).
+/// an error). `options` may be NULL (defaults); its `progress` callback
+/// sees the fraction of the two passes over the grid done.
 ///
 /// On success `*out` receives a surface to release with `tsr_surface_free`.
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (a
 /// non-finite `iso`, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1
-/// vertices); `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+/// vertices); `TSR_ERROR_CANCELLED`; `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+/// untouched on error.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_isosurface(
     grid: *const tsr_grid,
@@ -100,14 +124,17 @@ pub unsafe extern "C" fn tsr_isosurface(
 ) -> tsr_status {
     guard(|| {
         let grid = grid_ref(grid)?;
-        let (normals, ambiguous_faces) = options_from_c(options)?;
+        let (normals, ambiguous_faces, progress) = options_from_c(options)?;
         let out = arg_mut(out, "out")?;
         let options = IsosurfaceOptions {
             normals,
             fields: &[],
             ambiguous_faces,
         };
-        give_surface(out, marching_cubes(grid, iso, &options)?);
+        let surface = CProgress::lend(progress.as_ref(), |p| {
+            marching_cubes_with_progress(grid, iso, &options, p)
+        })?;
+        give_surface(out, surface);
         Ok(())
     })
 }
@@ -128,7 +155,8 @@ pub unsafe extern "C" fn tsr_isosurface(
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
 /// dims, origin or spacing, a non-finite `iso`, repeated or non-UTF-8
 /// names, bad `options.struct_size` or `ambiguous_faces`, more than 2³¹ − 1 vertices);
-/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+/// `TSR_ERROR_CANCELLED`; `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on
+/// error.
 #[no_mangle]
 #[allow(clippy::too_many_arguments)]
 pub unsafe extern "C" fn tsr_isosurface_samples(
@@ -169,7 +197,7 @@ pub unsafe extern "C" fn tsr_isosurface_samples(
                 named[i].0
             )));
         }
-        let (normals, ambiguous_faces) = options_from_c(options)?;
+        let (normals, ambiguous_faces, progress) = options_from_c(options)?;
         let out = arg_mut(out, "out")?;
         let options = IsosurfaceOptions {
             normals,
@@ -182,7 +210,10 @@ pub unsafe extern "C" fn tsr_isosurface_samples(
             spacing,
             values,
         };
-        give_surface(out, marching_cubes(volume, iso, &options)?);
+        let surface = CProgress::lend(progress.as_ref(), |p| {
+            marching_cubes_with_progress(volume, iso, &options, p)
+        })?;
+        give_surface(out, surface);
         Ok(())
     })
 }
@@ -206,13 +237,34 @@ pub unsafe extern "C" fn tsr_tetmesh_isosurface(
     iso: f64,
     out: *mut *mut tsr_surface,
 ) -> tsr_status {
+    tsr_tetmesh_isosurface_ex(mesh, attribute, iso, std::ptr::null(), out)
+}
+
+/// `tsr_tetmesh_isosurface` with options (may be NULL: the defaults): of a
+/// `tsr_isosurface_options` only `progress` and `progress_user` are read
+/// (the normals are always computed, and tets have no ambiguous faces); the
+/// callback sees the fraction of the passes over the tets done.
+///
+/// Errors: as `tsr_tetmesh_isosurface`, and `TSR_ERROR_INVALID_ARGUMENT`
+/// for a bad `options.struct_size`, `TSR_ERROR_CANCELLED`. `*out` is
+/// untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_isosurface_ex(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    iso: f64,
+    options: *const tsr_isosurface_options,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
     guard(|| {
         let mesh = mesh_ref(mesh)?;
+        let o = arg_options(options, tsr_isosurface_options_default(), 8, "options")?;
+        let progress = CProgress::new(o.progress, o.progress_user);
         let out = arg_mut(out, "out")?;
-        give_surface(
-            out,
-            tessera::contour::marching_tetrahedra(mesh, attribute as usize, iso)?,
-        );
+        let surface = CProgress::lend(progress.as_ref(), |p| {
+            marching_tetrahedra_with_progress(mesh, attribute as usize, iso, p)
+        })?;
+        give_surface(out, surface);
         Ok(())
     })
 }

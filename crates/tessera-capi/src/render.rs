@@ -9,7 +9,7 @@ use std::ffi::{c_char, CString};
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{surface_ref, tsr_surface};
 use super::{arg_mut, arg_options, arg_ref, arg_slice, arg_slice_mut};
-use super::{arg_vec3, guard, guard_value, tsr_status};
+use super::{arg_vec3, guard, guard_value, tsr_progress_fn, tsr_status, CProgress};
 use tessera::grid::Grid;
 use tessera::render::backend::{fit_camera, Backend, Preference, Renderer};
 use tessera::render::cpu::MeshRender;
@@ -358,6 +358,15 @@ pub struct tsr_volume_render_options {
     pub background: [f32; 4],
     /// Colour of the isosurface; default white.
     pub iso_color: [f32; 3],
+    /// Called (when not NULL) with `progress_user` and the fraction done
+    /// (image rows on the CPU; the end of the frame on a GPU), from any
+    /// thread, one call at a time; returning 0 cancels
+    /// (`TSR_ERROR_CANCELLED`, nothing written). Default NULL. Structs from
+    /// before this field (`struct_size` = `offsetof(progress)`) get no
+    /// progress.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
 }
 
 /// The default volume render options (see each field).
@@ -386,6 +395,8 @@ pub extern "C" fn tsr_volume_render_options_default() -> tsr_volume_render_optio
         preintegrated: 0,
         background: [0.0, 0.0, 0.0, 1.0],
         iso_color: [1.0, 1.0, 1.0],
+        progress: None,
+        progress_user: std::ptr::null_mut(),
     }
 }
 
@@ -414,6 +425,14 @@ pub struct tsr_mesh_render_options {
     pub shininess: f32,
     /// Straight RGBA behind the mesh; default opaque black.
     pub background: [f32; 4],
+    /// `tsr_render_mesh` only (`tsr_render_volume_over_mesh` reports
+    /// through its volume options): called (when not NULL) with
+    /// `progress_user` and the fraction done, as in
+    /// `tsr_volume_render_options`. Default NULL. Structs from before this
+    /// field (`struct_size` = `offsetof(progress)`) get no progress.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
 }
 
 /// The default mesh render options (see each field).
@@ -431,6 +450,8 @@ pub extern "C" fn tsr_mesh_render_options_default() -> tsr_mesh_render_options {
         specular: p.specular,
         shininess: p.shininess,
         background: [0.0, 0.0, 0.0, 1.0],
+        progress: None,
+        progress_user: std::ptr::null_mut(),
     }
 }
 
@@ -464,13 +485,27 @@ fn check_shading_coefficients(
 }
 
 /// The volume render `p` (NULL: defaults) describes for `grid`, validated.
+#[cfg(test)]
 fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<VolumeRender> {
-    let o = arg_options(
+    volume_params(&checked_volume_options(p)?, grid)
+}
+
+/// The checked volume options struct `p` (NULL: defaults); structs from
+/// before the progress fields are accepted.
+fn checked_volume_options(
+    p: *const tsr_volume_render_options,
+) -> Result<tsr_volume_render_options> {
+    arg_options(
         p,
         tsr_volume_render_options_default(),
-        std::mem::size_of::<tsr_volume_render_options>(),
+        std::mem::offset_of!(tsr_volume_render_options, progress),
         "options",
-    )?;
+    )
+}
+
+/// The volume render a checked options struct describes for `grid`,
+/// validated.
+fn volume_params(o: &tsr_volume_render_options, grid: &Grid) -> Result<VolumeRender> {
     check_image_size(o.width, o.height)?;
     check_finite(&[o.isovalue], "options.isovalue")?;
     check_finite(
@@ -560,12 +595,22 @@ fn volume_from_c(p: *const tsr_volume_render_options, grid: &Grid) -> Result<Vol
 
 /// The mesh render `p` (NULL: defaults) describes, validated.
 fn mesh_from_c(p: *const tsr_mesh_render_options) -> Result<MeshRender> {
-    let o = arg_options(
+    mesh_params(&checked_mesh_options(p)?)
+}
+
+/// The checked mesh options struct `p` (NULL: defaults); structs from
+/// before the progress fields are accepted.
+fn checked_mesh_options(p: *const tsr_mesh_render_options) -> Result<tsr_mesh_render_options> {
+    arg_options(
         p,
         tsr_mesh_render_options_default(),
-        std::mem::size_of::<tsr_mesh_render_options>(),
+        std::mem::offset_of!(tsr_mesh_render_options, progress),
         "mesh_options",
-    )?;
+    )
+}
+
+/// The mesh render a checked options struct describes, validated.
+fn mesh_params(o: &tsr_mesh_render_options) -> Result<MeshRender> {
     check_image_size(o.width, o.height)?;
     let params = MeshRender {
         width: o.width,
@@ -639,8 +684,9 @@ fn copy_image(image: &Image, out: &mut [f32]) {
 /// the grid would take more than 131072 samples, early termination outside (0, 1],
 /// unknown enum values, bad `struct_size`, width·height·4 overflowing, a
 /// `capacity_floats` below width·height·4 (the message names the size
-/// needed), a grid too small for a cubic filter); `TSR_ERROR_OUT_OF_MEMORY`.
-/// `rgba_out` is untouched on error.
+/// needed), a grid too small for a cubic filter); `TSR_ERROR_CANCELLED`
+/// (by `options.progress`); `TSR_ERROR_OUT_OF_MEMORY`. `rgba_out` is
+/// untouched on error.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_render_volume(
     renderer: *const tsr_renderer,
@@ -652,10 +698,15 @@ pub unsafe extern "C" fn tsr_render_volume(
     guard(|| {
         let r = &arg_ref(renderer, "renderer")?.renderer;
         let g = grid_ref(grid)?;
-        let params = volume_from_c(options, g)?;
+        let o = checked_volume_options(options)?;
+        let params = volume_params(&o, g)?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
-        copy_image(&r.render_volume(g, &params)?, out);
+        let progress = CProgress::new(o.progress, o.progress_user);
+        let image = CProgress::lend(progress.as_ref(), |p| {
+            r.render_volume_with_progress(g, &params, p)
+        })?;
+        copy_image(&image, out);
         Ok(())
     })
 }
@@ -674,10 +725,15 @@ pub unsafe extern "C" fn tsr_render_volume_rgba8(
     guard(|| {
         let r = &arg_ref(renderer, "renderer")?.renderer;
         let g = grid_ref(grid)?;
-        let params = volume_from_c(options, g)?;
+        let o = checked_volume_options(options)?;
+        let params = volume_params(&o, g)?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity, w, h, 4, "rgba_out", "bytes")?;
-        out.copy_from_slice(&r.render_volume(g, &params)?.to_rgba8());
+        let progress = CProgress::new(o.progress, o.progress_user);
+        let image = CProgress::lend(progress.as_ref(), |p| {
+            r.render_volume_with_progress(g, &params, p)
+        })?;
+        out.copy_from_slice(&image.to_rgba8());
         Ok(())
     })
 }
@@ -693,8 +749,8 @@ pub unsafe extern "C" fn tsr_render_volume_rgba8(
 ///
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`; `TSR_ERROR_INVALID_ARGUMENT` (bad
 /// size, camera, colours or coefficients as for `tsr_render_volume`,
-/// capacities too small); `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on
-/// error.
+/// capacities too small); `TSR_ERROR_CANCELLED` (by `options.progress`);
+/// `TSR_ERROR_OUT_OF_MEMORY`. Nothing is written on error.
 #[no_mangle]
 #[allow(clippy::too_many_arguments)]
 pub unsafe extern "C" fn tsr_render_mesh(
@@ -709,7 +765,8 @@ pub unsafe extern "C" fn tsr_render_mesh(
     guard(|| {
         let r = &arg_ref(renderer, "renderer")?.renderer;
         let m = surface_ref(mesh)?;
-        let params = mesh_from_c(options)?;
+        let o = checked_mesh_options(options)?;
+        let params = mesh_params(&o)?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
         let depth = match depth_out.is_null() {
@@ -724,7 +781,10 @@ pub unsafe extern "C" fn tsr_render_mesh(
                 "floats",
             )?),
         };
-        let (image, d) = r.render_mesh(m, &params)?;
+        let progress = CProgress::new(o.progress, o.progress_user);
+        let (image, d) = CProgress::lend(progress.as_ref(), |p| {
+            r.render_mesh_with_progress(m, &params, p)
+        })?;
         copy_image(&image, out);
         if let Some(depth) = depth {
             depth.copy_from_slice(&d);
@@ -739,7 +799,8 @@ pub unsafe extern "C" fn tsr_render_mesh(
 /// and background come from `volume_options` (NULL: defaults);
 /// `mesh_options` (NULL: defaults) gives the surface's colour and shading
 /// (its size, camera and background are ignored). `rgba_out` as for
-/// `tsr_render_volume`.
+/// `tsr_render_volume`. `volume_options.progress` sees the mesh frame, then
+/// the volume's (`mesh_options.progress` is not called).
 ///
 /// Errors: as `tsr_render_volume` and `tsr_render_mesh`. `rgba_out` is
 /// untouched on error.
@@ -757,11 +818,16 @@ pub unsafe extern "C" fn tsr_render_volume_over_mesh(
         let r = &arg_ref(renderer, "renderer")?.renderer;
         let g = grid_ref(grid)?;
         let m = surface_ref(mesh)?;
-        let volume = volume_from_c(volume_options, g)?;
+        let o = checked_volume_options(volume_options)?;
+        let volume = volume_params(&o, g)?;
         let surface = mesh_from_c(mesh_options)?;
         let (w, h) = (volume.width, volume.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
-        copy_image(&r.render_volume_over_mesh(g, &volume, m, &surface)?, out);
+        let progress = CProgress::new(o.progress, o.progress_user);
+        let image = CProgress::lend(progress.as_ref(), |p| {
+            r.render_volume_over_mesh_with_progress(g, &volume, m, &surface, p)
+        })?;
+        copy_image(&image, out);
         Ok(())
     })
 }
@@ -773,7 +839,7 @@ pub unsafe extern "C" fn tsr_render_volume_over_mesh(
 /// (`options.filter`) coloured by the transfer function without opacity
 /// correction, composited over the background; the background elsewhere.
 /// Mode, step, shading and pre-integration are ignored. `rgba_out` as for
-/// `tsr_render_volume`.
+/// `tsr_render_volume`, and so is `options.progress`.
 ///
 /// Errors: as `tsr_render_volume`, and `TSR_ERROR_INVALID_ARGUMENT` for a
 /// non-finite point or a zero or non-finite normal. `rgba_out` is
@@ -792,12 +858,17 @@ pub unsafe extern "C" fn tsr_render_slice(
     guard(|| {
         let r = &arg_ref(renderer, "renderer")?.renderer;
         let g = grid_ref(grid)?;
-        let params = volume_from_c(options, g)?;
+        let o = checked_volume_options(options)?;
+        let params = volume_params(&o, g)?;
         let point = arg_vec3(plane_point, "plane_point")?;
         let normal = arg_vec3(plane_normal, "plane_normal")?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
-        copy_image(&r.render_slice(g, &params, point, normal)?, out);
+        let progress = CProgress::new(o.progress, o.progress_user);
+        let image = CProgress::lend(progress.as_ref(), |p| {
+            r.render_slice_with_progress(g, &params, point, normal, p)
+        })?;
+        copy_image(&image, out);
         Ok(())
     })
 }

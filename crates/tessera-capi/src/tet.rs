@@ -15,7 +15,7 @@ use super::curvilinear::tsr_curvilinear_grid;
 use super::grid::{grid_arc, tsr_grid};
 use super::{
     arg_cells, arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_options, arg_path, arg_points,
-    arg_slice_mut, guard, tsr_status,
+    arg_slice_mut, guard, tsr_progress_fn, tsr_status, CProgress,
 };
 use tessera::grid::check_batch_finite;
 use tessera::tet::{
@@ -371,12 +371,77 @@ pub unsafe extern "C" fn tsr_tetmesh_locate(
     count: usize,
     tets: *mut u32,
 ) -> tsr_status {
+    tsr_tetmesh_locate_ex(mesh, points, count, std::ptr::null(), tets)
+}
+
+/// Options for `tsr_tetmesh_locate_ex` and `tsr_tetmesh_interpolate_ex`.
+/// Fill with `tsr_locate_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_locate_options {
+    /// `sizeof(tsr_locate_options)`.
+    pub struct_size: u32,
+    /// Called (when not NULL) with `progress_user` and the fraction of the
+    /// points located, from any thread, one call at a time; returning 0
+    /// cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
+}
+
+/// The default location options: no progress callback.
+#[no_mangle]
+pub extern "C" fn tsr_locate_options_default() -> tsr_locate_options {
+    tsr_locate_options {
+        struct_size: std::mem::size_of::<tsr_locate_options>() as u32,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
+    }
+}
+
+/// The progress callback of a location options struct (NULL: none).
+fn locate_progress(options: *const tsr_locate_options) -> Result<Option<CProgress>> {
+    let o = arg_options(
+        options,
+        tsr_locate_options_default(),
+        std::mem::size_of::<tsr_locate_options>(),
+        "options",
+    )?;
+    Ok(CProgress::new(o.progress, o.progress_user))
+}
+
+/// `tsr_tetmesh_locate` with options (may be NULL: the defaults): a
+/// progress callback that may cancel.
+///
+/// Errors: as `tsr_tetmesh_locate`, and `TSR_ERROR_INVALID_ARGUMENT` for a
+/// bad `options.struct_size`, `TSR_ERROR_CANCELLED`,
+/// `TSR_ERROR_OUT_OF_MEMORY` (with a callback the tets are located into a
+/// copy first). Nothing is written on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tetmesh_locate_ex(
+    mesh: *const tsr_tetmesh,
+    points: *const f64,
+    count: usize,
+    options: *const tsr_locate_options,
+    tets: *mut u32,
+) -> tsr_status {
     guard(|| {
         let m = mesh_ref(mesh)?;
         let points = arg_points(points, count, "points")?;
+        let progress = locate_progress(options)?;
         let tets = arg_slice_mut(tets, count, "tets")?;
         check_batch_finite(points)?;
-        m.locate_batch(points, tets)
+        let Some(progress) = progress else {
+            return m.locate_batch(points, tets);
+        };
+        // A cancelled batch is partly written: locate into a copy.
+        let mut found: Vec<u32> = tessera::memory::try_vec(count, "tet indices")?;
+        CProgress::lend(Some(&progress), |p| {
+            m.locate_batch_with_progress(points, &mut found, p)
+        })?;
+        tets.copy_from_slice(&found);
+        Ok(())
     })
 }
 
@@ -398,22 +463,69 @@ pub unsafe extern "C" fn tsr_tetmesh_interpolate(
     tets: *mut u32,
     values: *mut f64,
 ) -> tsr_status {
+    tsr_tetmesh_interpolate_ex(
+        mesh,
+        attribute,
+        points,
+        count,
+        outside_value,
+        std::ptr::null(),
+        tets,
+        values,
+    )
+}
+
+/// `tsr_tetmesh_interpolate` with options (may be NULL: the defaults): a
+/// progress callback (the fraction of the points located) that may cancel.
+///
+/// Errors: as `tsr_tetmesh_interpolate`, and `TSR_ERROR_INVALID_ARGUMENT`
+/// for a bad `options.struct_size`, `TSR_ERROR_CANCELLED`,
+/// `TSR_ERROR_OUT_OF_MEMORY` (with a callback the tets are located into a
+/// copy first). Nothing is written on error.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn tsr_tetmesh_interpolate_ex(
+    mesh: *const tsr_tetmesh,
+    attribute: u32,
+    points: *const f64,
+    count: usize,
+    outside_value: f64,
+    options: *const tsr_locate_options,
+    tets: *mut u32,
+    values: *mut f64,
+) -> tsr_status {
     guard(|| {
         let m = mesh_ref(mesh)?;
         m.attribute(attribute as usize)?;
         let points = arg_points(points, count, "points")?;
+        let progress = locate_progress(options)?;
         let values = arg_slice_mut(values, count, "values")?;
         let tets = arg_opt_slice_mut(tets, count, "tets")?;
         check_batch_finite(points)?;
         let mut own: Vec<u32>;
-        let tets = match tets {
-            Some(t) => t,
-            None => {
+        // A cancelled batch leaves its tets partly written: with a callback
+        // they go to a copy (the values are written only after the tets).
+        let (tets, copy_to) = match (tets, progress.is_some()) {
+            (Some(t), false) => (t, None),
+            (t, _) => {
                 own = tessera::memory::try_vec(count, "tet indices")?;
-                &mut own
+                (&mut own[..], t)
             }
         };
-        m.interpolate_batch(attribute as usize, points, outside_value, tets, values)
+        CProgress::lend(progress.as_ref(), |p| {
+            m.interpolate_batch_with_progress(
+                attribute as usize,
+                points,
+                outside_value,
+                tets,
+                values,
+                p,
+            )
+        })?;
+        if let Some(t) = copy_to {
+            t.copy_from_slice(tets);
+        }
+        Ok(())
     })
 }
 
@@ -749,10 +861,60 @@ pub unsafe extern "C" fn tsr_delaunay(
     n_points: usize,
     out: *mut *mut tsr_tetmesh,
 ) -> tsr_status {
+    tsr_delaunay_ex(points, n_points, std::ptr::null(), out)
+}
+
+/// Options for `tsr_delaunay_ex`. Fill with `tsr_delaunay_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_delaunay_options {
+    /// `sizeof(tsr_delaunay_options)`.
+    pub struct_size: u32,
+    /// Called (when not NULL) with `progress_user` and the fraction of the
+    /// points inserted, from any thread, one call at a time; returning 0
+    /// cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+    pub progress: tsr_progress_fn,
+    /// Passed to `progress`.
+    pub progress_user: *mut std::ffi::c_void,
+}
+
+/// The default Delaunay options: no progress callback.
+#[no_mangle]
+pub extern "C" fn tsr_delaunay_options_default() -> tsr_delaunay_options {
+    tsr_delaunay_options {
+        struct_size: std::mem::size_of::<tsr_delaunay_options>() as u32,
+        progress: None,
+        progress_user: std::ptr::null_mut(),
+    }
+}
+
+/// `tsr_delaunay` with options (may be NULL: the defaults): a progress
+/// callback that may cancel.
+///
+/// Errors: as `tsr_delaunay`, and `TSR_ERROR_INVALID_ARGUMENT` for a bad
+/// `options.struct_size`, `TSR_ERROR_CANCELLED` when the callback asks to
+/// stop. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_delaunay_ex(
+    points: *const f64,
+    n_points: usize,
+    options: *const tsr_delaunay_options,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
     guard(|| {
         let points = try_copy(arg_points(points, n_points, "points")?, "points")?;
+        let o = arg_options(
+            options,
+            tsr_delaunay_options_default(),
+            std::mem::size_of::<tsr_delaunay_options>(),
+            "options",
+        )?;
+        let progress = CProgress::new(o.progress, o.progress_user);
         let out = arg_mut(out, "out")?;
-        let d = tessera::tet::delaunay(points)?;
+        let d = CProgress::lend(progress.as_ref(), |p| {
+            tessera::tet::delaunay_with_progress(points, p)
+        })?;
         let mut handle = tsr_tetmesh::new(d.mesh);
         handle.duplicates = d.duplicates;
         *out = Handle::into_raw(handle);

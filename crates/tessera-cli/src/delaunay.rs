@@ -5,7 +5,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use tessera::io;
-use tessera::tet::{delaunay, TetData};
+use tessera::tet::{delaunay, delaunay_with_progress, TetData};
+
+use crate::progress_bar;
 use tessera::{Error, Result};
 
 /// How many merged duplicates the report lists.
@@ -35,7 +37,8 @@ pub fn run(input: &Path, output: &Path) -> Result<String> {
     let points = io::read_points(input)?;
     let read = start.elapsed();
     let start = Instant::now();
-    let d = delaunay(points)?;
+    let bar = progress_bar("delaunay");
+    let d = delaunay_with_progress(points, Some(&bar))?;
     let tetrahedralize = start.elapsed();
     let mesh = &d.mesh;
     let hull: Vec<[u32; 3]> = mesh

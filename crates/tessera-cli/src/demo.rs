@@ -173,7 +173,7 @@ pub fn run(out: &Path) -> Result<()> {
     wrote.extend(subdivide::demo(out)?);
     wrote.extend(hexsubdivide::demo(out)?);
     wrote.extend(render::demo(out, &g)?);
-    let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None)?;
+    let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None, None)?;
     let path = out.join("ml_slices_iso0.5.txt");
     io::polygon_stack::write(&path, &stack)?;
     wrote.push((

@@ -277,7 +277,13 @@ fn run(command: Command) -> Result<()> {
                 let index = mesh.attribute_index(&name).ok_or_else(|| {
                     tessera::Error::invalid(format!("{}: no attribute {name:?}", volume.display()))
                 })?;
-                let m = tessera::contour::marching_tetrahedra(&mesh, index, iso)?;
+                let bar = progress_bar("isosurface");
+                let m = tessera::contour::marching_tetrahedra_with_progress(
+                    &mesh,
+                    index,
+                    iso,
+                    Some(&bar),
+                )?;
                 io::write_surface(&m, &output)?;
                 println!("wrote {}: {}", output.display(), surface::summary(&m));
                 return Ok(());
@@ -294,7 +300,8 @@ fn run(command: Command) -> Result<()> {
                     AmbiguousName::Vtk => AmbiguousFaces::Vtk,
                 },
             };
-            let m = tessera::contour::marching_cubes(&g, iso, &options)?;
+            let bar = progress_bar("isosurface");
+            let m = tessera::contour::marching_cubes_with_progress(&g, iso, &options, Some(&bar))?;
             let seconds = start.elapsed().as_secs_f64();
             io::write_surface(&m, &output)?;
             println!(

@@ -181,7 +181,8 @@ pub fn run(args: &RenderArgs) -> Result<String> {
             height: h,
             ..MeshRender::new(fit_camera(lo, hi)?)
         };
-        let (image, _) = r.render_mesh(&mesh, &params)?;
+        let bar = crate::progress_bar("render");
+        let (image, _) = r.render_mesh_with_progress(&mesh, &params, Some(&bar))?;
         write_png(&args.output, &image)?;
         text.push_str(&format!(
             "wrote {} ({w}x{h}, {} faces)\n",
@@ -212,7 +213,8 @@ pub fn run(args: &RenderArgs) -> Result<String> {
     params.step = args.step;
     params.validate()?;
     let (r, mut text) = renderer(args.backend)?;
-    let image = r.render_volume(&grid, &params)?;
+    let bar = crate::progress_bar("render");
+    let image = r.render_volume_with_progress(&grid, &params, Some(&bar))?;
     write_png(&args.output, &image)?;
     text.push_str(&format!(
         "wrote {} ({w}x{h}, {:?}, {:?} filter, step {})\n",

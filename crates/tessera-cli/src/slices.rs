@@ -6,6 +6,7 @@ use clap::ValueEnum;
 use tessera::contour::PolygonStack;
 use tessera::grid::Grid;
 use tessera::io::{self, polygon_stack};
+use tessera::progress::Callback;
 use tessera::Result;
 
 /// A slice axis on the command line.
@@ -22,16 +23,18 @@ impl AxisName {
     }
 }
 
-/// Contours every slice of `grid` normal to `axis` (or only `index`) at `iso`.
+/// Contours every slice of `grid` normal to `axis` (or only `index`) at
+/// `iso`, reporting the slices of a whole stack to `progress`.
 pub fn contours(
     grid: &Grid,
     axis: AxisName,
     iso: f64,
     index: Option<usize>,
+    progress: Option<Callback<'_>>,
 ) -> Result<PolygonStack> {
     match index {
         Some(i) => PolygonStack::from_slice(grid, axis.index(), i, iso),
-        None => PolygonStack::from_grid(grid, axis.index(), iso),
+        None => PolygonStack::from_grid_with_progress(grid, axis.index(), iso, progress),
     }
 }
 
@@ -59,7 +62,8 @@ pub fn run(
     output: &Path,
 ) -> Result<String> {
     let grid = io::read_grid(input)?;
-    let stack = contours(&grid, axis, iso, index)?;
+    let bar = crate::progress_bar("slices");
+    let stack = contours(&grid, axis, iso, index, Some(&bar))?;
     polygon_stack::write(output, &stack)?;
     Ok(format!("wrote {}: {}\n", output.display(), summary(&stack)))
 }

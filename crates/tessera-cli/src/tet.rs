@@ -99,9 +99,17 @@ pub fn locate(mesh: &TetMesh, points: &[[f64; 3]], attribute: Option<&str>) -> R
     };
     let mut tets = vec![0u32; points.len()];
     let mut values = vec![f64::NAN; points.len()];
+    let bar = crate::progress_bar("locate");
     match attr {
-        Some(a) => mesh.interpolate_batch(a, points, f64::NAN, &mut tets, &mut values)?,
-        None => mesh.locate_batch(points, &mut tets)?,
+        Some(a) => mesh.interpolate_batch_with_progress(
+            a,
+            points,
+            f64::NAN,
+            &mut tets,
+            &mut values,
+            Some(&bar),
+        )?,
+        None => mesh.locate_batch_with_progress(points, &mut tets, Some(&bar))?,
     }
     let mut out = String::with_capacity(points.len() * 24);
     if let Some(a) = attr {

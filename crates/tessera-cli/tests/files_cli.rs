@@ -239,6 +239,56 @@ fn progress_bars_stay_off_pipes() {
     let out = tessera(&["smooth", s(&volume), "-o", s(&smooth), "--sigma", "1"]);
     assert!(stdout(&out).contains("wrote"));
     assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+    // The commands that report progress since issue 23: Delaunay,
+    // isosurfaces, slices, point location, rendering.
+    let points = dir.join("points.xyz");
+    let xyz: String = (0..200)
+        .map(|i| {
+            let f = |k: u64| ((i * k) % 97) as f64 / 97.0;
+            format!("{} {} {}\n", f(13), f(29), f(53))
+        })
+        .collect();
+    std::fs::write(&points, xyz).unwrap();
+    let (mesh, surf, stack, located, png) = (
+        dir.join("tets.vtk"),
+        dir.join("iso.ply"),
+        dir.join("stack.txt"),
+        dir.join("located.txt"),
+        dir.join("ml.png"),
+    );
+    let runs: [&[&str]; 7] = [
+        &["delaunay", s(&points), "-o", s(&mesh)],
+        &["isosurface", s(&volume), "--iso", "0.5", "-o", s(&surf)],
+        &["slices", s(&volume), "--iso", "0.5", "-o", s(&stack)],
+        &["tetrahedralize-grid", s(&volume), "-o", s(&mesh)],
+        &[
+            "isosurface",
+            s(&mesh),
+            "--attribute",
+            "scalars",
+            "--iso",
+            "0.5",
+            "-o",
+            s(&surf),
+        ],
+        &["locate", s(&mesh), s(&points), "-o", s(&located)],
+        &[
+            "render",
+            s(&volume),
+            "-o",
+            s(&png),
+            "--size",
+            "32x24",
+            "--backend",
+            "cpu",
+        ],
+    ];
+    for args in runs {
+        let out = tessera(args);
+        let text = stdout(&out);
+        assert!(!text.is_empty(), "{args:?}: no summary line");
+        assert_eq!(String::from_utf8_lossy(&out.stderr), "", "{args:?}");
+    }
 }
 
 /// `sample --outside` is a choice (clamp, report, constant) with the

@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::{premultiplied, shade};
+use crate::progress::{Callback, Progress};
 use crate::render::{Camera, Frame, Image, Phong};
 use crate::surface::SurfaceMesh;
 use crate::vec3::{cross, dot, sub};
@@ -69,6 +70,26 @@ const BAND: usize = 8;
 /// surface (world units; `f32::INFINITY` where uncovered), ready for
 /// [`super::render_volume_with_depth`]. Deterministic.
 pub fn render_mesh(mesh: &SurfaceMesh, params: &MeshRender) -> Result<(Image, Vec<f32>)> {
+    render_mesh_with_progress(mesh, params, None)
+}
+
+/// [`render_mesh`], reporting the fraction of image rows done to
+/// `progress` (see [`crate::progress`]); when it asks to cancel, the work
+/// stops and the call fails with `Cancelled`.
+pub fn render_mesh_with_progress(
+    mesh: &SurfaceMesh,
+    params: &MeshRender,
+    progress: Option<Callback<'_>>,
+) -> Result<(Image, Vec<f32>)> {
+    render_mesh_rows(mesh, params, &Progress::new(params.height as u64, progress))
+}
+
+/// [`render_mesh`], one unit of `progress` per image row.
+pub(crate) fn render_mesh_rows(
+    mesh: &SurfaceMesh,
+    params: &MeshRender,
+    progress: &Progress<'_>,
+) -> Result<(Image, Vec<f32>)> {
     let frame = params.validate()?;
     let (w, h) = (params.width, params.height);
     let pixels = w
@@ -98,7 +119,8 @@ pub fn render_mesh(mesh: &SurfaceMesh, params: &MeshRender) -> Result<(Image, Ve
             .zip(depth.par_chunks_mut(w * BAND))
             .zip(bands.par_iter())
             .enumerate()
-            .for_each(|(b, ((rgba, depth), band))| {
+            .try_for_each(|(b, ((rgba, depth), band))| {
+                progress.check()?;
                 let j_start = b * BAND;
                 let mut best: Vec<Option<(f64, u32, [f64; 2])>> = vec![None; depth.len()];
                 for &k in band {
@@ -140,8 +162,9 @@ pub fn render_mesh(mesh: &SurfaceMesh, params: &MeshRender) -> Result<(Image, Ve
                     px.copy_from_slice(&[r, g, bl, 1.0]);
                     depth[p] = t as f32;
                 }
+                progress.advance((depth.len() / w) as u64)
             })
-    })?;
+    })??;
     Ok((
         Image {
             width: w,

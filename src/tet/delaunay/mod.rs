@@ -15,6 +15,7 @@ use rayon::prelude::*;
 use triangulation::{initial_tet, reset_store, Cell, Inserted, Store, Worker, INF};
 
 use super::mesh::{TetMesh, BOUNDARY};
+use crate::progress::{Callback, Progress};
 use crate::{Error, ErrorKind, Result};
 
 pub use super::mesh::MAX_COORDINATE;
@@ -43,6 +44,17 @@ pub struct Delaunay {
 /// The set of tets depends on the points only (not on the thread count);
 /// the tets are in storage order, reproducible with one thread.
 pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
+    delaunay_with_progress(points, None)
+}
+
+/// [`delaunay`], reporting the fraction of points inserted to `progress`
+/// (see [`crate::progress`]; the last report, 1, follows the compaction of
+/// the result); when it asks to cancel, the insertion stops and the call
+/// fails with `Cancelled`.
+pub fn delaunay_with_progress(
+    points: Vec<[f64; 3]>,
+    progress: Option<Callback<'_>>,
+) -> Result<Delaunay> {
     if points.len() > (u32::MAX - 2) as usize {
         return Err(Error::invalid(format!(
             "{} points: at most {} are supported",
@@ -78,8 +90,11 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
         ));
     };
     let threads = crate::parallel::num_threads();
+    // One unit per point, and a last one for the compaction.
+    let total = sorted.len() as u64 + 1;
+    let progress = Progress::new(total, progress);
     let (mut store, mut duplicates) =
-        crate::parallel::install(|| insert_all(&sorted, start, &rounds, threads))?;
+        crate::parallel::install(|| insert_all(&sorted, start, &rounds, threads, &progress))??;
     drop(sorted);
     store.drop_meta();
     for d in &mut duplicates {
@@ -88,6 +103,7 @@ pub fn delaunay(points: Vec<[f64; 3]>) -> Result<Delaunay> {
     let (mut tets, opposite) = crate::parallel::install(|| compact_cells(&mut store, &order))?;
     drop(store);
     merge_to_lowest(&mut duplicates, &mut tets);
+    progress.advance(total)?;
     Ok(Delaunay {
         mesh: TetMesh::from_linked(points, tets, opposite),
         duplicates,
@@ -112,14 +128,20 @@ fn predicate_coordinates(points: &[[f64; 3]]) -> Option<Vec<[f64; 3]>> {
 /// in flight the workers would keep meeting each other.
 const PARALLEL_ROUND: usize = 1 << 13;
 
+/// Points inserted between two progress reports of one worker.
+const PROGRESS_POINTS: usize = 1024;
+
 /// Inserts every point (indices into `points`, in BRIO order) and returns
 /// the cell store and the (duplicate, kept) pairs found, in local indices.
+/// Each inserted point (or duplicate) is a unit of `progress`; fails with
+/// `Cancelled` when it asks to stop.
 fn insert_all(
     points: &[[f64; 3]],
     start: [u32; 4],
     rounds: &[usize],
     threads: usize,
-) -> (Store, Vec<[u32; 2]>) {
+    progress: &Progress<'_>,
+) -> Result<(Store, Vec<[u32; 2]>)> {
     let n = points.len();
     // Uniform points end with about 6.8 cells each; the slots are zero pages,
     // so capacity that is never used costs address space, not memory, and
@@ -134,6 +156,7 @@ fn insert_all(
         last = w.last;
         free.append(&mut w.into_free());
     }
+    progress.advance(4)?;
     let is_start = |i: u32| start.contains(&i);
     let mut begin = 0;
     for &end in rounds {
@@ -150,7 +173,8 @@ fn insert_all(
                 &mut free,
                 &mut last,
                 &mut duplicates,
-            )
+                progress,
+            )?
         } else {
             round
         };
@@ -161,9 +185,10 @@ fn insert_all(
             &mut free,
             &mut last,
             &mut duplicates,
-        );
+            progress,
+        )?;
     }
-    (store, duplicates)
+    Ok((store, duplicates))
 }
 
 /// Inserts `todo` on this thread, growing the store when it fills up.
@@ -174,12 +199,17 @@ fn sequential(
     free: &mut Vec<u32>,
     last: &mut u32,
     duplicates: &mut Vec<[u32; 2]>,
-) {
-    let mut k = 0;
+    progress: &Progress<'_>,
+) -> Result<()> {
+    let (mut k, mut reported) = (0, 0);
     while k < todo.len() {
         let mut w = Worker::<false>::new(store, points, 1, 1, *last);
         w.adopt_free(std::mem::take(free));
         while k < todo.len() && !w.stamps_exhausted() {
+            if k - reported >= PROGRESS_POINTS {
+                progress.advance((k - reported) as u64)?;
+                reported = k;
+            }
             match w.insert(todo[k]) {
                 Inserted::Yes => k += 1,
                 Inserted::Duplicate(v) => {
@@ -202,6 +232,7 @@ fn sequential(
         // The next worker counts its stamps from zero again.
         reset_store(store);
     }
+    progress.advance((todo.len() - reported) as u64)
 }
 
 /// What a worker of a parallel round leaves behind.
@@ -218,6 +249,9 @@ struct WorkerResult {
 /// Inserts a round on `threads` workers, each taking a contiguous stretch of
 /// the Hilbert-sorted round (so they work far apart); returns the points
 /// that met another worker's locks (or a full store), to insert afterwards.
+/// The points inserted are units of `progress`; fails with `Cancelled` when
+/// it asks to stop (the workers stop at their next report).
+#[allow(clippy::too_many_arguments)]
 fn parallel_round(
     store: &mut Store,
     points: &[[f64; 3]],
@@ -226,7 +260,8 @@ fn parallel_round(
     free: &mut Vec<u32>,
     last: &mut u32,
     duplicates: &mut Vec<[u32; 2]>,
-) -> Vec<u32> {
+    progress: &Progress<'_>,
+) -> Result<Vec<u32>> {
     // Room for 7 new cells per point of the round (about 6.8 are needed).
     store.reserve(7 * round.len() + 1024);
     reset_store(store);
@@ -252,17 +287,29 @@ fn parallel_round(
             w.adopt_free(share);
             let mut later = Vec::new();
             let mut dups = Vec::new();
+            let mut done = 0u64;
             for (j, &i) in todo.iter().enumerate() {
                 if w.stamps_exhausted() {
                     later.extend_from_slice(&todo[j..]);
                     break;
                 }
+                if j % PROGRESS_POINTS == 0 && j > 0 {
+                    if progress.advance(done).is_err() {
+                        break;
+                    }
+                    done = 0;
+                }
                 match w.insert(i) {
-                    Inserted::Yes => {}
-                    Inserted::Duplicate(v) => dups.push([i, v]),
+                    Inserted::Yes => done += 1,
+                    Inserted::Duplicate(v) => {
+                        dups.push([i, v]);
+                        done += 1;
+                    }
                     Inserted::Retry | Inserted::Full | Inserted::Stuck => later.push(i),
                 }
             }
+            // A cancelled worker's count no longer matters.
+            let _ = progress.advance(done);
             WorkerResult {
                 last: w.last,
                 free: w.into_free(),
@@ -279,7 +326,8 @@ fn parallel_round(
         *last = r.last;
     }
     reset_store(store);
-    pending
+    progress.check()?;
+    Ok(pending)
 }
 
 /// Makes the lowest index of each group of equal points the one the tets
