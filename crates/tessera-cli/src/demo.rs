@@ -12,7 +12,13 @@ use tessera::io::{self, GridWriteOptions};
 use tessera::recon::{accuracy, Kernel, Sampler, SamplerOptions};
 use tessera::Result;
 
-use crate::{delaunay, hexsubdivide, image_points, render, slices, subdivide, surface, tet};
+use crate::{
+    delaunay, hexsubdivide, image_points, progress_bar, render, slices, subdivide, surface, tet,
+};
+
+/// The demo's steps after the volume is written (the slice images, one per
+/// study kernel and the exact one, count as one): what the bar counts.
+const STEPS: usize = 12;
 
 /// Renders the xy plane z = `z` of the sampler's grid at `scale`× the sample
 /// density, as a row-major image with +y up.
@@ -122,7 +128,15 @@ fn gradient_demo(out: &Path, g: &Grid) -> Result<(PathBuf, String)> {
 }
 
 pub fn run(out: &Path) -> Result<()> {
+    let start = std::time::Instant::now();
     std::fs::create_dir_all(out).map_err(|e| tessera::Error::io_at(out, e))?;
+    // One bar over the steps, on a terminal only.
+    let bar = progress_bar("demo");
+    let mut done = 0;
+    let mut step = || {
+        done += 1;
+        bar(done as f64 / STEPS as f64);
+    };
     let mut wrote = Vec::new();
     let n = 41;
     let g = marschner_lobb(n)?;
@@ -162,17 +176,27 @@ pub fn run(out: &Path) -> Result<()> {
         path,
         format!("the analytic signal on the same slice, {w}x{h}"),
     ));
+    step();
 
     let (path, what) = curvilinear_demo(out, &ml)?;
     wrote.push((path, what));
+    step();
     wrote.extend(bilateral_demo(out, &g)?);
+    step();
     wrote.push(gradient_demo(out, &g)?);
+    step();
     wrote.extend(surface::demo(out, &g)?);
+    step();
     wrote.extend(tet::demo(out, &g, &ml)?);
+    step();
     wrote.extend(delaunay::demo(out, &ml)?);
+    step();
     wrote.extend(subdivide::demo(out)?);
+    step();
     wrote.extend(hexsubdivide::demo(out)?);
+    step();
     wrote.extend(render::demo(out, &g)?);
+    step();
     let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None, None)?;
     let path = out.join("ml_slices_iso0.5.txt");
     io::polygon_stack::write(&path, &stack)?;
@@ -183,6 +207,7 @@ pub fn run(out: &Path) -> Result<()> {
             slices::summary(&stack)
         ),
     ));
+    step();
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;
@@ -193,10 +218,17 @@ pub fn run(out: &Path) -> Result<()> {
         path,
         "reconstruction accuracy on Marschner–Lobb 41³, every kernel".into(),
     ));
+    step();
 
     println!("Tessera {} demo: wrote", tessera::VERSION);
-    for (path, what) in wrote {
+    for (path, what) in &wrote {
         println!("  {:<40} {what}", path.display());
     }
+    println!(
+        "demo: {} files in {} ({STEPS} steps, {:.1} s)",
+        wrote.len(),
+        out.display(),
+        start.elapsed().as_secs_f64()
+    );
     Ok(())
 }
