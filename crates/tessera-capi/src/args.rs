@@ -158,7 +158,7 @@ pub(crate) fn read_options<T: COptions>(p: *const T, name: &str) -> Result<T> {
 /// Every options struct, with its `_default()` and, for those that grew,
 /// the size before the fields appended since (older callers keep working).
 macro_rules! options_structs {
-    ($($m:ident::$ty:ident = $default:ident $(, first $first:literal)?;)+) => {
+    ($($m:ident::$ty:ident = $default:ident $(, first $first:expr)?;)+) => {
         $(impl COptions for crate::$m::$ty {
             fn defaults() -> Self {
                 crate::$m::$default()
@@ -234,6 +234,7 @@ pub(crate) use write_optional;
 
 options_structs! {
     bilateral::tsr_bilateral_options = tsr_bilateral_options_default;
+    contour::tsr_slice_options = tsr_slice_options_default;
     filter::tsr_filter_options = tsr_filter_options_default;
     grid::tsr_sample_options = tsr_sample_options_default;
     hexmesh::tsr_mlcs_options = tsr_mlcs_options_default, first 16;
@@ -242,9 +243,13 @@ options_structs! {
     isosurface::tsr_isosurface_options = tsr_isosurface_options_default, first 8;
     recon::tsr_kernel = tsr_kernel_default;
     recon::tsr_sampler_options = tsr_sampler_options_default, first 16;
-    render::tsr_mesh_render_options = tsr_mesh_render_options_default;
+    render::tsr_mesh_render_options = tsr_mesh_render_options_default,
+        first std::mem::offset_of!(crate::render::tsr_mesh_render_options, progress);
     render::tsr_render_device_options = tsr_render_device_options_default;
-    render::tsr_volume_render_options = tsr_volume_render_options_default;
+    render::tsr_volume_render_options = tsr_volume_render_options_default,
+        first std::mem::offset_of!(crate::render::tsr_volume_render_options, progress);
     subdiv::tsr_subdiv_options = tsr_subdiv_options_default, first 12;
+    tet::tsr_delaunay_options = tsr_delaunay_options_default;
+    tet::tsr_locate_options = tsr_locate_options_default;
     tet::tsr_tetmesh_options = tsr_tetmesh_options_default, first 8;
 }
