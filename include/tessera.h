@@ -3004,6 +3004,20 @@ tsr_status tsr_subdivide_butterfly(const double *positions,
                                    struct tsr_surface **out);
 
 /**
+ * `tsr_subdivide_butterfly` with `options` (may be NULL), of which only
+ * `progress` and `progress_user` are read (the butterfly has no other
+ * options): one step per level, from any thread, one call at a time;
+ * returning 0 cancels with `TSR_ERROR_CANCELLED`, `*out` untouched.
+ */
+tsr_status tsr_subdivide_butterfly_ex(const double *positions,
+                                      size_t n_vertices,
+                                      const uint32_t *triangles,
+                                      size_t n_triangles,
+                                      uint32_t levels,
+                                      const struct tsr_subdiv_options *options,
+                                      struct tsr_surface **out);
+
+/**
  * Tags the sharp features of a polygon mesh (positions, `offsets` and
  * `indices` as for `tsr_subdivide_catmark`): every interior edge whose two
  * face normals (Newell's method) are more than `angle_degrees` apart, and

@@ -5,8 +5,10 @@
 //! grid, Zorin's extraordinary stencils, the boundary rules, thread-count
 //! independence and the error paths.
 
+mod common;
+
 use tessera::attributes::NamedArray;
-use tessera::subdiv::butterfly;
+use tessera::subdiv::{butterfly, butterfly_with_progress};
 use tessera::surface::{shapes, SurfaceMesh};
 
 /// A torus of n × m vertices whose quads are split along one diagonal:
@@ -309,4 +311,11 @@ fn bad_input() {
     // Level 0 is the mesh itself (normals dropped).
     let ico = shapes::icosahedron();
     assert_eq!(butterfly(&ico, 0).unwrap(), ico);
+}
+
+#[test]
+fn progress_per_level_and_cancellation() {
+    let mesh = shapes::icosahedron();
+    let out = common::check_progress(|p| butterfly_with_progress(&mesh, 3, p));
+    assert_eq!(out, butterfly(&mesh, 3).unwrap());
 }

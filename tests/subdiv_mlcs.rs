@@ -4,12 +4,15 @@
 //! interpolated corners, no inverted hexes, attributes with the same
 //! weights.
 
+mod common;
+
 use std::collections::HashMap;
 use tessera::attributes::NamedArray;
 
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
 use tessera::subdiv::{
-    hex_vertex_dimensions, subdivide_centroid, subdivide_hex, HexTags, MlcsOptions,
+    hex_vertex_dimensions, subdivide_centroid, subdivide_centroid_with_progress, subdivide_hex,
+    HexTags, MlcsOptions,
 };
 use tessera::ErrorKind;
 
@@ -494,4 +497,11 @@ fn mlcs_reports_levels_and_can_be_cancelled() {
         .err()
         .map(|e| e.kind);
     assert_eq!(e, Some(ErrorKind::Cancelled));
+}
+
+#[test]
+fn centroid_progress_per_level_and_cancellation() {
+    let cube = tessera::surface::shapes::cube();
+    let out = common::check_progress(|p| subdivide_centroid_with_progress(&cube, 3, p));
+    assert_eq!(out, subdivide_centroid(&cube, 3).unwrap());
 }

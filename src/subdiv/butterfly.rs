@@ -16,6 +16,7 @@ use std::f64::consts::PI;
 
 use rayon::prelude::*;
 
+use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
@@ -36,6 +37,16 @@ const GRAIN: usize = 2048;
 /// an interior vertex of valence below 3; more than 2³² − 1 vertices or
 /// half-edges in the result (checked before refining).
 pub fn butterfly(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
+    butterfly_with_progress(mesh, levels, None)
+}
+
+/// [`butterfly`] reporting one unit of `progress` per level; cancelling
+/// fails with `Cancelled`.
+pub fn butterfly_with_progress(
+    mesh: &SurfaceMesh,
+    levels: usize,
+    progress: Option<Callback<'_>>,
+) -> Result<SurfaceMesh> {
     mesh.reject_repeated_vertices("the butterfly scheme")?;
     let mut tris = Vec::with_capacity(mesh.num_faces());
     for (f, face) in mesh.faces().enumerate() {
@@ -55,7 +66,7 @@ pub fn butterfly(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
         values.extend_from_slice(p);
         values.extend(mesh.attributes().iter().map(|a| a.values[v]));
     }
-    let (values, tris) = refine(values, width, tris, levels)?;
+    let (values, tris) = refine(values, width, tris, levels, progress)?;
     let positions = values
         .chunks_exact(width)
         .map(|c| [c[0], c[1], c[2]])
@@ -71,13 +82,16 @@ pub fn butterfly(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
     Ok(out)
 }
 
-/// Refines per-vertex values (`width` f64 per vertex) over triangles.
+/// Refines per-vertex values (`width` f64 per vertex) over triangles, one
+/// unit of `progress` per level.
 fn refine(
     mut values: Vec<f64>,
     width: usize,
     mut tris: Vec<[u32; 3]>,
     levels: usize,
+    progress: Option<Callback<'_>>,
 ) -> Result<(Vec<f64>, Vec<[u32; 3]>)> {
+    let progress = Progress::new(levels as u64, progress);
     if levels == 0 {
         Topology::new(values.len() / width, &tris)?;
     }
@@ -97,6 +111,7 @@ fn refine(
             topo.refine_triangles(&tris),
         );
         (values, tris) = refined;
+        progress.advance(1)?;
     }
     Ok((values, tris))
 }

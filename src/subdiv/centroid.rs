@@ -24,6 +24,7 @@
 
 use super::dimension_rule::{centroid, cube_child_centroids, mean_of, polygon_child_centroids};
 use super::{CatmarkOptions, Counts, Refiner, Tags};
+use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
@@ -33,6 +34,16 @@ use crate::{Error, Result};
 /// what [`Refiner::catmark`] rejects (more
 /// than 2³² − 1 vertices or indices).
 pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMesh> {
+    subdivide_centroid_with_progress(mesh, levels, None)
+}
+
+/// [`subdivide_centroid`] reporting one unit of `progress` per level (the
+/// topology, then the positions); cancelling fails with `Cancelled`.
+pub fn subdivide_centroid_with_progress(
+    mesh: &SurfaceMesh,
+    levels: usize,
+    progress: Option<Callback<'_>>,
+) -> Result<SurfaceMesh> {
     mesh.reject_repeated_vertices("centroid subdivision")?;
     let edges = mesh.edges();
     if let Some(e) = (0..edges.len()).find(|&e| edges.uses(e).len() > 2) {
@@ -42,6 +53,8 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
             edges.uses(e).len()
         )));
     }
+    // Half the work is the topology, half the positions.
+    let progress = Progress::new(2 * levels as u64, progress);
     let refiner = Refiner::catmark(
         mesh.num_vertices(),
         mesh.offsets(),
@@ -50,6 +63,7 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
         &CatmarkOptions::default(),
         levels,
     )?;
+    progress.advance(levels as u64)?;
     if levels > 0 {
         // Beyond what the refiner checked: the last level built whole
         // (its surface faces are read from it) and each step's child-quad
@@ -75,6 +89,7 @@ pub fn subdivide_centroid(mesh: &SurfaceMesh, levels: usize) -> Result<SurfaceMe
     let mut positions = mesh.positions().to_vec();
     for l in 0..levels {
         positions = step(&refiner, l, &positions);
+        progress.advance(1)?;
     }
     let (offsets, indices) = refiner.level(levels).surface_faces();
     SurfaceMesh::from_parts(positions, offsets, indices)

@@ -32,9 +32,9 @@ mod topology;
 mod tri_split;
 mod vertex_point;
 
-pub use butterfly::butterfly;
+pub use butterfly::{butterfly, butterfly_with_progress};
 pub use catmark::TriangleRule;
-pub use centroid::subdivide_centroid;
+pub use centroid::{subdivide_centroid, subdivide_centroid_with_progress};
 pub use crease::Creasing;
 pub use curve::{
     bspline_limit, curve_output_points, subdivide_curve, CurveScheme, FOUR_POINT_TENSION,

@@ -19,6 +19,26 @@
 
 #define SENTINEL ((tsr_surface *)(uintptr_t)0x5e47)
 
+static double seen[8];
+static int n_seen = 0;
+
+static int record(void *user, double fraction)
+{
+    (void)user;
+    if (n_seen < 8) {
+        seen[n_seen] = fraction;
+    }
+    ++n_seen;
+    return 1;
+}
+
+static int cancel(void *user, double fraction)
+{
+    (void)fraction;
+    ++*(int *)user;
+    return 0;
+}
+
 int main(void)
 {
     const double line[8] = {1.0, 0.0, 2.0, 0.0, 4.0, 0.0, 8.0, 0.0}; /* 4 points in 2D */
@@ -125,6 +145,30 @@ int main(void)
     EXPECT(tsr_surface_arrays(mesh, &pos, NULL, NULL, NULL) == TSR_OK && pos[9] == -2.0 && pos[10] == 9.0 &&
            pos[11] == 0.0);
     tsr_surface_free(mesh);
+
+    /* Progress: one call per level, the last at 1; a callback returning 0
+     * cancels and nothing is written; NULL options and a struct from before
+     * the progress fields (struct_size 12) work without progress. */
+    {
+        tsr_subdiv_options options = tsr_subdiv_options_default();
+        int calls = 0;
+        options.progress = record;
+        EXPECT_OK(tsr_subdivide_butterfly_ex(tri_p, 3, tri, 1, 2, &options, &mesh));
+        EXPECT(n_seen == 2 && seen[0] == 0.5 && seen[1] == 1.0);
+        tsr_surface_free(mesh);
+        mesh = SENTINEL;
+        options.progress = cancel;
+        options.progress_user = &calls;
+        EXPECT_ERROR(tsr_subdivide_butterfly_ex(tri_p, 3, tri, 1, 2, &options, &mesh), TSR_ERROR_CANCELLED,
+                     "cancelled");
+        EXPECT(calls == 1 && mesh == SENTINEL);
+        options.struct_size = 12;
+        EXPECT_OK(tsr_subdivide_butterfly_ex(tri_p, 3, tri, 1, 2, &options, &mesh));
+        EXPECT(calls == 1);
+        tsr_surface_free(mesh);
+        EXPECT_OK(tsr_subdivide_butterfly_ex(tri_p, 3, tri, 1, 2, NULL, &mesh));
+        tsr_surface_free(mesh);
+    }
 
     printf("%d checks, %d failed\n", checks, failures);
     return failures ? 1 : 0;

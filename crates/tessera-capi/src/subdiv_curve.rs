@@ -1,12 +1,15 @@
 //! C functions for curve subdivision (cubic B-spline, 4-point) and the
 //! modified butterfly scheme for triangle meshes.
 
+use super::subdiv::tsr_subdiv_options;
 use super::surface::{give_surface, tsr_surface};
-use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use super::{
+    arg_mut, arg_points, arg_slice, arg_slice_mut, guard, read_options, tsr_status, with_progress,
+};
 use crate::arg_cells;
 use tessera::memory::try_copy;
 use tessera::subdiv::{
-    bspline_limit, butterfly, curve_output_points, subdivide_curve, CurveScheme,
+    bspline_limit, butterfly_with_progress, curve_output_points, subdivide_curve, CurveScheme,
 };
 use tessera::surface::SurfaceMesh;
 use tessera::{Error, Result};
@@ -159,6 +162,34 @@ pub unsafe extern "C" fn tsr_subdivide_butterfly(
     levels: u32,
     out: *mut *mut tsr_surface,
 ) -> tsr_status {
+    // SAFETY: the caller's arguments, as documented.
+    unsafe {
+        tsr_subdivide_butterfly_ex(
+            positions,
+            n_vertices,
+            triangles,
+            n_triangles,
+            levels,
+            std::ptr::null(),
+            out,
+        )
+    }
+}
+
+/// `tsr_subdivide_butterfly` with `options` (may be NULL), of which only
+/// `progress` and `progress_user` are read (the butterfly has no other
+/// options): one step per level, from any thread, one call at a time;
+/// returning 0 cancels with `TSR_ERROR_CANCELLED`, `*out` untouched.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_subdivide_butterfly_ex(
+    positions: *const f64,
+    n_vertices: usize,
+    triangles: *const u32,
+    n_triangles: usize,
+    levels: u32,
+    options: *const tsr_subdiv_options,
+    out: *mut *mut tsr_surface,
+) -> tsr_status {
     guard(|| {
         let positions = arg_points(positions, n_vertices, "positions")?;
         if n_vertices as u64 > u64::from(u32::MAX) {
@@ -167,6 +198,7 @@ pub unsafe extern "C" fn tsr_subdivide_butterfly(
             )));
         }
         let indices = arg_cells::<3>(triangles, n_triangles, "triangles")?.as_flattened();
+        let o = read_options(options, "options")?;
         let out = arg_mut(out, "out")?;
         let offsets = (0..=n_triangles).map(|t| 3 * t).collect();
         let mesh = SurfaceMesh::from_parts(
@@ -174,7 +206,9 @@ pub unsafe extern "C" fn tsr_subdivide_butterfly(
             offsets,
             try_copy(indices, "triangles")?,
         )?;
-        let refined = tessera::parallel::install(|| butterfly(&mesh, levels as usize))??;
+        let refined = with_progress(o.progress, o.progress_user, |p| {
+            tessera::parallel::install(|| butterfly_with_progress(&mesh, levels as usize, p))
+        })??;
         give_surface(out, refined);
         Ok(())
     })

@@ -7,8 +7,8 @@ use clap::ValueEnum;
 use tessera::io;
 use tessera::io::{read_creases, read_shape, write_shape};
 use tessera::subdiv::{
-    butterfly, subdivide_centroid, tag_features, Boundary, Creasing, LoopOptions, LoopWeights,
-    Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
+    butterfly_with_progress, subdivide_centroid_with_progress, tag_features, Boundary, Creasing,
+    LoopOptions, LoopWeights, Refiner, SubdivShape, Tags, TriangleRule, INFINITELY_SHARP,
 };
 use tessera::surface::{shapes, SurfaceMesh};
 use tessera::{Error, Result};
@@ -177,11 +177,11 @@ fn subdivide(
         }
         Scheme::Centroid => {
             untagged(shape, "the centroid scheme")?;
-            subdivide_centroid(m, levels)
+            subdivide_centroid_with_progress(m, levels, Some(&progress_bar("centroid")))
         }
         Scheme::Butterfly => {
             untagged(shape, "the butterfly scheme")?;
-            butterfly(m, levels)
+            butterfly_with_progress(m, levels, Some(&progress_bar("butterfly")))
         }
     }
 }
