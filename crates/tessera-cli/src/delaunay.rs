@@ -5,6 +5,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use tessera::io;
+
+use crate::demo::{value_range, Wrote};
 use tessera::tet::{delaunay, delaunay_with_progress, TetData};
 
 use crate::progress_bar;
@@ -106,10 +108,7 @@ pub fn run(input: &Path, output: &Path) -> Result<String> {
 /// The demo's Delaunay section: 20,000 random points in [−1, 1]³,
 /// tetrahedralized, carrying the Marschner–Lobb signal, and
 /// the central slice interpolated through that irregular mesh.
-pub fn demo(
-    out: &Path,
-    ml: &tessera::grid::MarschnerLobb,
-) -> Result<Vec<(std::path::PathBuf, String)>> {
+pub fn demo(wrote: &mut Wrote, ml: &tessera::grid::MarschnerLobb) -> Result<()> {
     let mut s = 0x0005_DEEC_E66D_u64;
     let mut r = || {
         s ^= s << 13;
@@ -124,32 +123,26 @@ pub fn demo(
     let mut mesh = d.mesh;
     let values = mesh.points().iter().map(|&p| ml.value(p)).collect();
     let a = mesh.add_attribute("marschner_lobb", values)?;
-    let mut wrote = Vec::new();
-    let path = out.join("delaunay_20k_ml.vtk");
-    io::write_tetmesh(&path, &mesh.to_data())?;
-    wrote.push((
-        path,
+    wrote.file(
+        "delaunay_20k_ml.vtk",
+        |path| io::write_tetmesh(path, &mesh.to_data()),
         format!(
             "Delaunay tetrahedralization of 20,000 random points ({} tets) with the signal",
             mesh.num_tets()
         ),
-    ));
+    )?;
     let (w, h) = (161, 161);
     let grid = crate::image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0);
     let mut tets = vec![0u32; grid.len()];
     let mut slice = vec![0.0; grid.len()];
     mesh.interpolate_batch(a, &grid, 0.0, &mut tets, &mut slice)?;
-    let exact: Vec<f64> = grid.iter().map(|&p| ml.value(p)).collect();
-    let (lo, hi) = exact
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(l, u), &v| (l.min(v), u.max(v)));
+    let (lo, hi) = value_range(grid.iter().map(|&p| ml.value(p)));
     let pixels: Vec<f32> = slice.iter().map(|&v| v as f32).collect();
-    let path = out.join("delaunay_20k_slice_z0.png");
-    io::png::write_gray(&path, w, h, &pixels, lo as f32, hi as f32)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "delaunay_20k_slice_z0.png",
+        |path| io::png::write_gray(path, w, h, &pixels, lo as f32, hi as f32),
         format!("central slice through it, barycentric, {w}x{h}"),
-    ));
+    )?;
     let stats = tessera::tet::quality_stats(mesh.points(), mesh.tets())?;
     let mut report = String::new();
     let _ = writeln!(
@@ -167,8 +160,5 @@ pub fn demo(
         stats.max_dihedral.max,
         stats.volume.sum
     );
-    let path = out.join("delaunay_20k.md");
-    std::fs::write(&path, report).map_err(|e| Error::io_at(&path, e))?;
-    wrote.push((path, "its size, time and quality".into()));
-    Ok(wrote)
+    wrote.text("delaunay_20k.md", &report, "its size, time and quality")
 }

@@ -10,11 +10,54 @@ use tessera::filter::{gradient_magnitude, Border, GradientOperator};
 use tessera::grid::{marschner_lobb, CurvilinearGrid, Grid, MarschnerLobb, Outside, SampleOptions};
 use tessera::io::{self, GridWriteOptions};
 use tessera::recon::{accuracy, Kernel, Sampler, SamplerOptions};
-use tessera::Result;
+use tessera::{Error, Result};
 
 use crate::{
     delaunay, hexsubdivide, image_points, progress_bar, render, slices, subdivide, surface, tet,
 };
+
+/// The files the demo writes into its folder, each with a line on what it
+/// holds (printed at the end).
+pub struct Wrote {
+    folder: PathBuf,
+    files: Vec<(PathBuf, String)>,
+}
+
+impl Wrote {
+    fn new(folder: &Path) -> Self {
+        Self {
+            folder: folder.to_path_buf(),
+            files: Vec::new(),
+        }
+    }
+
+    /// Writes `name` in the folder with `write` and records it as `what`.
+    pub fn file(
+        &mut self,
+        name: impl AsRef<Path>,
+        write: impl FnOnce(&Path) -> Result<()>,
+        what: impl Into<String>,
+    ) -> Result<()> {
+        let path = self.folder.join(name);
+        write(&path)?;
+        self.files.push((path, what.into()));
+        Ok(())
+    }
+
+    /// Writes the text `contents` as `name` (see [`Wrote::file`]).
+    pub fn text(&mut self, name: &str, contents: &str, what: impl Into<String>) -> Result<()> {
+        let write = |path: &Path| std::fs::write(path, contents).map_err(|e| Error::io_at(path, e));
+        self.file(name, write, what)
+    }
+}
+
+/// The smallest and largest of `values` (a grey window).
+pub fn value_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    let range = (f64::INFINITY, f64::NEG_INFINITY);
+    values
+        .into_iter()
+        .fold(range, |(lo, hi), v| (lo.min(v), hi.max(v)))
+}
 
 /// The demo's steps after the volume is written (the slice images, one per
 /// study kernel and the exact one, count as one): what the bar counts.
@@ -52,7 +95,7 @@ fn slice_image(sampler: &Sampler, z: f64, scale: usize) -> Result<(usize, usize,
 /// A curvilinear grid: a cylindrical shell (r ∈ [0.3, 1], θ ∈ [0, 2π) minus a
 /// gap, z ∈ [−0.2, 0.2]) carrying the Marschner–Lobb signal at its vertices,
 /// rendered trilinearly on the plane z = 0 (white outside the shell).
-fn curvilinear_demo(out: &Path, ml: &MarschnerLobb) -> Result<(PathBuf, String)> {
+fn curvilinear_demo(wrote: &mut Wrote, ml: &MarschnerLobb) -> Result<()> {
     let dims = [48, 180, 5];
     let mut points = Vec::with_capacity(dims.iter().product());
     for k in 0..dims[2] {
@@ -75,23 +118,22 @@ fn curvilinear_demo(out: &Path, ml: &MarschnerLobb) -> Result<(PathBuf, String)>
         ..Default::default()
     };
     grid.sample_batch(&pixels, &options, &mut image, None, None)?;
-    let path = out.join("curvilinear_shell_z0.png");
-    io::png::write_gray(&path, w, h, &image, 0.0, 1.0)?;
-    let what =
-        format!("a 48x180x5 curvilinear cylindrical shell sampled trilinearly at z = 0, {w}x{h}");
-    Ok((path, what))
+    wrote.file(
+        "curvilinear_shell_z0.png",
+        |path| io::png::write_gray(path, w, h, &image, 0.0, 1.0),
+        format!("a 48x180x5 curvilinear cylindrical shell sampled trilinearly at z = 0, {w}x{h}"),
+    )
 }
 
 /// Marschner–Lobb 41³ plus Gaussian noise (σ 0.05, seed 1) and its lattice
 /// bilateral (σ_d 1 voxel, σ_r 0.15): the central slices z = 0, 4× magnified.
-fn bilateral_demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
+fn bilateral_demo(wrote: &mut Wrote, g: &Grid) -> Result<()> {
     let noisy = add_gaussian_noise(g, 0.05, 1)?;
     let options = BilateralOptions {
         sigma_range: 0.15,
         ..Default::default()
     };
     let filtered = bilateral(&noisy, [1.0; 3], &options, None)?;
-    let mut wrote = Vec::new();
     for (grid, name, what) in [
         (
             noisy,
@@ -106,30 +148,32 @@ fn bilateral_demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
     ] {
         let sampler = Sampler::new(Arc::new(grid), Kernel::Linear)?;
         let (w, h, pixels) = slice_image(&sampler, 0.0, 4)?;
-        let path = out.join(name);
-        io::png::write_gray(&path, w, h, &pixels, 0.0, 1.0)?;
-        wrote.push((path, format!("{what}, slice z = 0, {w}x{h} (4x)")));
+        wrote.file(
+            name,
+            |path| io::png::write_gray(path, w, h, &pixels, 0.0, 1.0),
+            format!("{what}, slice z = 0, {w}x{h} (4x)"),
+        )?;
     }
-    Ok(wrote)
+    Ok(())
 }
 
 /// |∇| of the Marschner–Lobb volume (cubic B-spline derivative at the
 /// vertices), its central slice z = 0 magnified 4× trilinearly, window [0, max].
-fn gradient_demo(out: &Path, g: &Grid) -> Result<(PathBuf, String)> {
+fn gradient_demo(wrote: &mut Wrote, g: &Grid) -> Result<()> {
     let m = gradient_magnitude(g, GradientOperator::BSpline, Border::Mirror, None)?;
     let sampler = Sampler::new(Arc::new(m), Kernel::Linear)?;
     let (w, h, pixels) = slice_image(&sampler, 0.0, 4)?;
     let hi = pixels.iter().fold(0.0f32, |a, &v| a.max(v));
-    let path = out.join("ml41_gradient_magnitude_z0.png");
-    io::png::write_gray(&path, w, h, &pixels, 0.0, hi)?;
-    let what =
-        format!("|∇| (cubic B-spline derivative), slice z = 0, {w}x{h} (4x), window 0..{hi:.1}");
-    Ok((path, what))
+    wrote.file(
+        "ml41_gradient_magnitude_z0.png",
+        |path| io::png::write_gray(path, w, h, &pixels, 0.0, hi),
+        format!("|∇| (cubic B-spline derivative), slice z = 0, {w}x{h} (4x), window 0..{hi:.1}"),
+    )
 }
 
 pub fn run(out: &Path) -> Result<()> {
     let start = std::time::Instant::now();
-    std::fs::create_dir_all(out).map_err(|e| tessera::Error::io_at(out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io_at(out, e))?;
     // One bar over the steps, on a terminal only.
     let bar = progress_bar("demo");
     let mut done = 0;
@@ -137,15 +181,14 @@ pub fn run(out: &Path) -> Result<()> {
         done += 1;
         bar(done as f64 / STEPS as f64);
     };
-    let mut wrote = Vec::new();
+    let mut wrote = Wrote::new(out);
     let n = 41;
     let g = marschner_lobb(n)?;
-    let volume = out.join("marschner_lobb_41.nrrd");
-    io::write_grid(&g, &volume, &GridWriteOptions::default())?;
-    wrote.push((
-        volume,
+    wrote.file(
+        "marschner_lobb_41.nrrd",
+        |path| io::write_grid(&g, path, &GridWriteOptions::default()),
         format!("Marschner–Lobb volume, {n}³ float samples on [-1,1]³"),
-    ));
+    )?;
 
     // All three slice images share the analytic slice's value range as window.
     let scale = 4;
@@ -155,78 +198,71 @@ pub fn run(out: &Path) -> Result<()> {
         .into_iter()
         .map(|p| ml.value(p) as f32)
         .collect();
-    let (lo, hi) = exact
-        .iter()
-        .fold((f32::MAX, f32::MIN), |(l, u), &v| (l.min(v), u.max(v)));
+    let (lo, hi) = value_range(exact.iter().map(|&v| f64::from(v)));
+    let (lo, hi) = (lo as f32, hi as f32);
     let shared = Arc::new(g.clone());
     for kernel in accuracy::STUDY_KERNELS {
         let sampler = Sampler::new(shared.clone(), kernel)?;
         let (w, h, pixels) = slice_image(&sampler, 0.0, scale)?;
         let name = kernel.name();
-        let path = out.join(format!("ml41_slice_z0_{name}_4x.png"));
-        io::png::write_gray(&path, w, h, &pixels, lo, hi)?;
-        wrote.push((
-            path,
+        wrote.file(
+            format!("ml41_slice_z0_{name}_4x.png"),
+            |path| io::png::write_gray(path, w, h, &pixels, lo, hi),
             format!("central slice z = 0, {name} reconstruction, {w}x{h} (4x)"),
-        ));
+        )?;
     }
-    let path = out.join("ml_slice_z0_exact.png");
-    io::png::write_gray(&path, w, h, &exact, lo, hi)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "ml_slice_z0_exact.png",
+        |path| io::png::write_gray(path, w, h, &exact, lo, hi),
         format!("the analytic signal on the same slice, {w}x{h}"),
-    ));
+    )?;
     step();
 
-    let (path, what) = curvilinear_demo(out, &ml)?;
-    wrote.push((path, what));
+    curvilinear_demo(&mut wrote, &ml)?;
     step();
-    wrote.extend(bilateral_demo(out, &g)?);
+    bilateral_demo(&mut wrote, &g)?;
     step();
-    wrote.push(gradient_demo(out, &g)?);
+    gradient_demo(&mut wrote, &g)?;
     step();
-    wrote.extend(surface::demo(out, &g)?);
+    surface::demo(&mut wrote, &g)?;
     step();
-    wrote.extend(tet::demo(out, &g, &ml)?);
+    tet::demo(&mut wrote, &g, &ml)?;
     step();
-    wrote.extend(delaunay::demo(out, &ml)?);
+    delaunay::demo(&mut wrote, &ml)?;
     step();
-    wrote.extend(subdivide::demo(out)?);
+    subdivide::demo(&mut wrote)?;
     step();
-    wrote.extend(hexsubdivide::demo(out)?);
+    hexsubdivide::demo(&mut wrote)?;
     step();
-    wrote.extend(render::demo(out, &g)?);
+    render::demo(&mut wrote, &g)?;
     step();
     let stack = slices::contours(&g, slices::AxisName::Z, 0.5, None, None)?;
-    let path = out.join("ml_slices_iso0.5.txt");
-    io::polygon_stack::write(&path, &stack)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "ml_slices_iso0.5.txt",
+        |path| io::polygon_stack::write(path, &stack),
         format!(
             "marching squares on every z-slice at 0.5: {}",
             slices::summary(&stack)
         ),
-    ));
+    )?;
     step();
 
     let points = 100_000;
     let rows = accuracy::marschner_lobb_study(n, points)?;
-    let path = out.join("recon_accuracy.md");
-    std::fs::write(&path, accuracy::format_table(n, points, &rows))
-        .map_err(|e| tessera::Error::io_at(&path, e))?;
-    wrote.push((
-        path,
-        "reconstruction accuracy on Marschner–Lobb 41³, every kernel".into(),
-    ));
+    wrote.text(
+        "recon_accuracy.md",
+        &accuracy::format_table(n, points, &rows),
+        "reconstruction accuracy on Marschner–Lobb 41³, every kernel",
+    )?;
     step();
 
     println!("Tessera {} demo: wrote", tessera::VERSION);
-    for (path, what) in &wrote {
+    for (path, what) in &wrote.files {
         println!("  {:<40} {what}", path.display());
     }
     println!(
         "demo: {} files in {} ({STEPS} steps, {:.1} s)",
-        wrote.len(),
+        wrote.files.len(),
         out.display(),
         start.elapsed().as_secs_f64()
     );

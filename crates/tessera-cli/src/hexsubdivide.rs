@@ -6,6 +6,8 @@ use std::time::Instant;
 
 use tessera::hex::{hex_block, hex_l_block, HexMesh};
 use tessera::io;
+
+use crate::demo::Wrote;
 use tessera::subdiv::{subdivide_hex, subdivide_hex_with_progress, HexTags, MlcsOptions};
 use tessera::{Error, Result};
 
@@ -119,37 +121,35 @@ pub fn run(args: &HexSubdivideArgs) -> Result<()> {
 /// The demo's L-shaped block (4 × 4 cells without a 2 × 2 quadrant, 2
 /// layers) and its MLCS level 2 with a 60° feature angle, so its sharp
 /// edges are creases and its corners stay put; the result's boundary as OBJ.
-pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
-    let mut wrote = Vec::new();
+pub fn demo(wrote: &mut Wrote) -> Result<()> {
     let base = hex_l_block(4, 2, 2)?;
-    let path = out.join("hex_lblock.vtk");
-    io::write_hex_vtk(&base, &path)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "hex_lblock.vtk",
+        |path| io::write_hex_vtk(&base, path),
         format!(
             "L-shaped hex block: {} hexes, {} vertices",
             base.num_hexes(),
             base.num_vertices()
         ),
-    ));
+    )?;
     let levels = 2;
     let options = MlcsOptions {
         feature_angle: Some(60.0),
         smooth: true,
     };
     let mesh = subdivide_hex(&base, levels, &HexTags::default(), &options)?;
-    let path = out.join("hex_lblock_mlcs.vtk");
-    io::write_hex_vtk(&mesh, &path)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "hex_lblock_mlcs.vtk",
+        |path| io::write_hex_vtk(&mesh, path),
         format!(
             "that block, MLCS level {levels}, 60° creases: {} hexes, min Jacobian {:.3e}",
             mesh.num_hexes(),
             mesh.min_jacobian()
         ),
-    ));
-    let path = out.join("hex_lblock_mlcs_boundary.obj");
-    io::write_hex_boundary_obj(&mesh, &path)?;
-    wrote.push((path, "its boundary quads".into()));
-    Ok(wrote)
+    )?;
+    wrote.file(
+        "hex_lblock_mlcs_boundary.obj",
+        |path| io::write_hex_boundary_obj(&mesh, path),
+        "its boundary quads",
+    )
 }

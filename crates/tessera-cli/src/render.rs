@@ -11,6 +11,8 @@ use std::path::{Path, PathBuf};
 use clap::ValueEnum;
 use tessera::grid::Grid;
 use tessera::io;
+
+use crate::demo::Wrote;
 use tessera::render::backend::{fit_camera, Backend, Preference, Renderer};
 use tessera::render::cpu::MeshRender;
 use tessera::render::{Filter, Image, Mode, Phong, TransferFunction, VolumeRender};
@@ -229,7 +231,7 @@ pub fn run(args: &RenderArgs) -> Result<String> {
 /// The demo's renderings of `g` (Marschner–Lobb) at 256², on the automatic
 /// backend (printed): shaded DVR of a ramp over [0.3, 0.7] with trilinear
 /// and with cubic B-spline filtering, and the 0.5 isosurface.
-pub fn demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
+pub fn demo(wrote: &mut Wrote, g: &Grid) -> Result<()> {
     let (r, text) = renderer(BackendName::Auto)?;
     print!("render {text}");
     let [lo, hi] = g.bounds();
@@ -238,7 +240,6 @@ pub fn demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
     params.tf = TransferFunction::ramp(0.3, 0.7, 0.5, 256)?;
     params.shading = Some(Phong::default());
     let n = g.dims()[0];
-    let mut wrote = Vec::new();
     for (name, mode, filter, what) in [
         (
             "ml_dvr_linear.png",
@@ -261,12 +262,12 @@ pub fn demo(out: &Path, g: &Grid) -> Result<Vec<(PathBuf, String)>> {
     ] {
         params.mode = mode;
         params.filter = filter;
-        let path = out.join(name);
-        write_png(&path, &r.render_volume(g, &params)?)?;
-        wrote.push((
-            path,
+        let image = r.render_volume(g, &params)?;
+        wrote.file(
+            name,
+            |path| write_png(path, &image),
             format!("Marschner–Lobb {n}³ {what}, shaded, 256x256 ({})", r.name()),
-        ));
+        )?;
     }
-    Ok(wrote)
+    Ok(())
 }

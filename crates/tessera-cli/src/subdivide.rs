@@ -1,10 +1,12 @@
 //! The `subdivide` subcommand and the demo's subdivision surfaces.
 
 use crate::progress_bar;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::ValueEnum;
 use tessera::io;
+
+use crate::demo::Wrote;
 use tessera::io::{read_creases, read_shape, write_shape};
 use tessera::subdiv::{
     butterfly_with_progress, subdivide_centroid_with_progress, tag_features, Boundary, Creasing,
@@ -243,36 +245,28 @@ pub fn creased_cube() -> SubdivShape {
 
 /// The demo's subdivision surfaces: the creased cube (its tagged base
 /// shape and Catmull–Clark level 3) and a 16 × 8 torus at level 3.
-pub fn demo(out: &Path) -> Result<Vec<(PathBuf, String)>> {
-    let mut wrote = Vec::new();
+pub fn demo(wrote: &mut Wrote) -> Result<()> {
     let cube = creased_cube();
-    let path = out.join("creased_cube_base.obj");
-    write_shape(&cube, &path)?;
-    wrote.push((
-        path,
-        "the unit cube with creases of sharpness 1, 2.5, ∞ and a corner (OBJ t tags)".into(),
-    ));
+    wrote.file(
+        "creased_cube_base.obj",
+        |path| write_shape(&cube, path),
+        "the unit cube with creases of sharpness 1, 2.5, ∞ and a corner (OBJ t tags)",
+    )?;
     let levels = 3;
-    let surface = subdivide(&cube, Scheme::Catmark, LoopWeights::Loop, levels)?;
-    let path = out.join("creased_cube_catmark3.obj");
-    io::write_surface(&surface, &path)?;
-    wrote.push((
-        path,
-        format!(
-            "that cube, Catmull–Clark level {levels}: {}",
-            summary(&surface)
-        ),
-    ));
     let torus = SubdivShape::new(shapes::torus(1.0, 0.4, 16, 8)?);
-    let surface = subdivide(&torus, Scheme::Catmark, LoopWeights::Loop, levels)?;
-    let path = out.join("torus_catmark3.obj");
-    io::write_surface(&surface, &path)?;
-    wrote.push((
-        path,
-        format!(
-            "16 × 8 quad torus, Catmull–Clark level {levels}: {}",
-            summary(&surface)
-        ),
-    ));
-    Ok(wrote)
+    for (shape, name, what) in [
+        (&cube, "creased_cube_catmark3.obj", "that cube"),
+        (&torus, "torus_catmark3.obj", "16 × 8 quad torus"),
+    ] {
+        let surface = subdivide(shape, Scheme::Catmark, LoopWeights::Loop, levels)?;
+        wrote.file(
+            name,
+            |path| io::write_surface(&surface, path),
+            format!(
+                "{what}, Catmull–Clark level {levels}: {}",
+                summary(&surface)
+            ),
+        )?;
+    }
+    Ok(())
 }

@@ -2,11 +2,12 @@
 //! the demo's isosurfaces.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use tessera::contour::{marching_cubes, IsosurfaceOptions};
 use tessera::grid::Grid;
 use tessera::io;
+
+use crate::demo::Wrote;
 
 use tessera::surface::SurfaceMesh;
 
@@ -103,17 +104,15 @@ pub fn summary(mesh: &SurfaceMesh) -> String {
 
 /// The demo's marching-cubes isosurfaces of the Marschner–Lobb volume at
 /// 0.5: the 41³ demo volume and a finer 128³ sampling.
-pub fn demo(out: &Path, g: &Grid) -> tessera::Result<Vec<(PathBuf, String)>> {
-    let mut wrote = Vec::new();
+pub fn demo(wrote: &mut Wrote, g: &Grid) -> tessera::Result<()> {
     let fine = tessera::grid::marschner_lobb(128)?;
     for (grid, n) in [(g, g.dims()[0]), (&fine, 128)] {
         let surface = marching_cubes(grid, 0.5, &IsosurfaceOptions::default())?;
-        let path = out.join(format!("ml{n}_iso0.5.ply"));
-        io::write_surface(&surface, &path)?;
-        wrote.push((
-            path,
+        wrote.file(
+            format!("ml{n}_iso0.5.ply"),
+            |path| io::write_surface(&surface, path),
             format!("isosurface 0.5 by marching cubes: {}", summary(&surface)),
-        ));
+        )?;
     }
-    Ok(wrote)
+    Ok(())
 }

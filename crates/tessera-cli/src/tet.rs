@@ -2,10 +2,12 @@
 //! and the demo's tet-mesh section.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use tessera::grid::{Grid, MarschnerLobb};
 use tessera::io;
+
+use crate::demo::{value_range, Wrote};
 use tessera::tet::{quality_stats, tetrahedralize_grid, BuildOptions, CellSplit, TetMesh, OUTSIDE};
 use tessera::{Error, Result};
 
@@ -138,8 +140,7 @@ pub fn tetrahedralize(input: &Path, output: &Path, split: CellSplit) -> Result<T
 /// interpolated on the central slice (compare with the trilinear slice) and
 /// its gradient magnitude from per-vertex gradients; the quality report;
 /// the isosurface at 0.5 by marching tetrahedra (PLY).
-pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, String)>> {
-    let mut wrote = Vec::new();
+pub fn demo(wrote: &mut Wrote, g: &Grid, ml: &MarschnerLobb) -> Result<()> {
     let data = tetrahedralize_grid(g, CellSplit::Five)?;
     let mesh = TetMesh::from_data(data, BuildOptions::default())?;
     let [lo, hi] = g.bounds();
@@ -151,16 +152,13 @@ pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, St
     let mut values = vec![0.0; points.len()];
     mesh.interpolate_batch(0, &points, 0.0, &mut tets, &mut values)?;
     let exact: Vec<f64> = points.iter().map(|&p| ml.value(p)).collect();
-    let (vlo, vhi) = exact
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(l, u), &v| (l.min(v), u.max(v)));
+    let (vlo, vhi) = value_range(exact.iter().copied());
     let pixels: Vec<f32> = values.iter().map(|&v| v as f32).collect();
-    let path = out.join("ml41_slice_z0_tets5_4x.png");
-    io::png::write_gray(&path, w, h, &pixels, vlo as f32, vhi as f32)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "ml41_slice_z0_tets5_4x.png",
+        |path| io::png::write_gray(path, w, h, &pixels, vlo as f32, vhi as f32),
         format!("central slice through the 5-tets-per-cell mesh, barycentric, {w}x{h}"),
-    ));
+    )?;
 
     let vg = mesh.vertex_gradients(0)?;
     let mag: Vec<f32> = points
@@ -172,12 +170,11 @@ pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, St
         })
         .collect();
     let top = mag.iter().fold(0.0f32, |m, &v| m.max(v));
-    let path = out.join("ml41_slice_z0_tets5_gradmag_4x.png");
-    io::png::write_gray(&path, w, h, &mag, 0.0, top)?;
-    wrote.push((
-        path,
-        "|∇f| from volume-weighted vertex gradients, interpolated".into(),
-    ));
+    wrote.file(
+        "ml41_slice_z0_tets5_gradmag_4x.png",
+        |path| io::png::write_gray(path, w, h, &mag, 0.0, top),
+        "|∇f| from volume-weighted vertex gradients, interpolated",
+    )?;
 
     let rms = (values
         .iter()
@@ -191,23 +188,17 @@ pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, St
         report,
         "central-slice RMS error against the analytic signal: {rms:.6e}"
     );
-    let path = out.join("tet_mesh_ml41.md");
-    std::fs::write(
-        &path,
-        format!("# Marschner–Lobb 41³, 5 tets per cell\n\n```\n{report}```\n"),
-    )
-    .map_err(|e| Error::io_at(&path, e))?;
-    wrote.push((
-        path,
-        "tet mesh of the volume: sizes and quality statistics".into(),
-    ));
+    wrote.text(
+        "tet_mesh_ml41.md",
+        &format!("# Marschner–Lobb 41³, 5 tets per cell\n\n```\n{report}```\n"),
+        "tet mesh of the volume: sizes and quality statistics",
+    )?;
 
     let surface = tessera::contour::marching_tetrahedra(&mesh, 0, 0.5)?;
     let t = surface.topology();
-    let path = out.join("ml41_tets5_iso0.5.ply");
-    io::write_surface(&surface, &path)?;
-    wrote.push((
-        path,
+    wrote.file(
+        "ml41_tets5_iso0.5.ply",
+        |path| io::write_surface(&surface, path),
         format!(
             "isosurface 0.5 by marching tetrahedra: {} vertices, {} triangles, closed: {}, area {:.4}",
             surface.num_vertices(),
@@ -215,14 +206,12 @@ pub fn demo(out: &Path, g: &Grid, ml: &MarschnerLobb) -> Result<Vec<(PathBuf, St
             t.is_closed(),
             surface.area()
         ),
-    ));
+    )?;
 
-    let coarse = tessera::grid::marschner_lobb(17)?;
-    let path = out.join("ml17_tets6.vtk");
-    io::write_tetmesh(&path, &tetrahedralize_grid(&coarse, CellSplit::Six)?)?;
-    wrote.push((
-        path,
-        "Marschner–Lobb 17³ as 6 tets per cell, VTK unstructured grid".into(),
-    ));
-    Ok(wrote)
+    let coarse = tetrahedralize_grid(&tessera::grid::marschner_lobb(17)?, CellSplit::Six)?;
+    wrote.file(
+        "ml17_tets6.vtk",
+        |path| io::write_tetmesh(path, &coarse),
+        "Marschner–Lobb 17³ as 6 tets per cell, VTK unstructured grid",
+    )
 }
