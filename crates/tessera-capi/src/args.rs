@@ -155,18 +155,59 @@ pub(crate) fn read_options<T: COptions>(p: *const T, name: &str) -> Result<T> {
     arg_options(p, T::defaults(), T::FIRST_SIZE, name)
 }
 
-/// Every options struct, with its `_default()` and, for those that grew,
-/// the size before the fields appended since (older callers keep working).
-macro_rules! options_structs {
-    ($($m:ident::$ty:ident = $default:ident $(, first $first:expr)?;)+) => {
-        $(impl COptions for crate::$m::$ty {
+/// Defines an options struct of the ABI and its `_default()` function
+/// from one list: the struct is `#[repr(C)]` with `struct_size` first, then
+/// the fields, each given with its default; `first N;` is the size of its
+/// first released layout for a struct that grew (older callers keep
+/// working); a trailing `progress;` (with that field's documentation)
+/// appends the progress callback and its `progress_user`.
+macro_rules! c_options {
+    (
+        $(#[$meta:meta])*
+        pub struct $ty:ident;
+        $(#[$default_meta:meta])*
+        fn $default:ident;
+        $(first $first:expr;)?
+        {
+            $($(#[$field_meta:meta])* $field:ident: $field_ty:ty = $value:expr),* $(,)?
+        }
+        $($(#[$progress_meta:meta])* $progress:ident;)?
+    ) => {
+        $(#[$meta])*
+        #[allow(non_camel_case_types)]
+        #[repr(C)]
+        #[derive(Debug, Clone, Copy)]
+        pub struct $ty {
+            #[doc = concat!(" `sizeof(", stringify!($ty), ")`.")]
+            pub struct_size: u32,
+            $($(#[$field_meta])* pub $field: $field_ty,)*
+            $(
+                $(#[$progress_meta])*
+                pub $progress: tsr_progress_fn,
+                /// Passed to `progress`.
+                pub progress_user: *mut std::ffi::c_void,
+            )?
+        }
+
+        $(#[$default_meta])*
+        #[no_mangle]
+        pub extern "C" fn $default() -> $ty {
+            $ty {
+                struct_size: std::mem::size_of::<$ty>() as u32,
+                $($field: $value,)*
+                $($progress: None, progress_user: std::ptr::null_mut(),)?
+            }
+        }
+
+        impl $crate::args::COptions for $ty {
             fn defaults() -> Self {
-                crate::$m::$default()
+                $default()
             }
             $(const FIRST_SIZE: usize = $first;)?
-        })+
+        }
     };
 }
+pub(crate) use c_options;
 
 fn check_pointer<T>(p: *const T, name: &str) -> Result<()> {
     if p.is_null() {
@@ -231,25 +272,3 @@ macro_rules! write_optional {
     }};
 }
 pub(crate) use write_optional;
-
-options_structs! {
-    bilateral::tsr_bilateral_options = tsr_bilateral_options_default;
-    contour::tsr_slice_options = tsr_slice_options_default;
-    filter::tsr_filter_options = tsr_filter_options_default;
-    grid::tsr_sample_options = tsr_sample_options_default;
-    hexmesh::tsr_mlcs_options = tsr_mlcs_options_default, first 16;
-    io::tsr_nrrd_write_options = tsr_nrrd_write_options_default;
-    io::tsr_raw_layout = tsr_raw_layout_default;
-    isosurface::tsr_isosurface_options = tsr_isosurface_options_default, first 8;
-    recon::tsr_kernel = tsr_kernel_default;
-    recon::tsr_sampler_options = tsr_sampler_options_default, first 16;
-    render::tsr_mesh_render_options = tsr_mesh_render_options_default,
-        first std::mem::offset_of!(crate::render::tsr_mesh_render_options, progress);
-    render::tsr_render_device_options = tsr_render_device_options_default;
-    render::tsr_volume_render_options = tsr_volume_render_options_default,
-        first std::mem::offset_of!(crate::render::tsr_volume_render_options, progress);
-    subdiv::tsr_subdiv_options = tsr_subdiv_options_default, first 12;
-    tet::tsr_delaunay_options = tsr_delaunay_options_default;
-    tet::tsr_locate_options = tsr_locate_options_default;
-    tet::tsr_tetmesh_options = tsr_tetmesh_options_default, first 8;
-}

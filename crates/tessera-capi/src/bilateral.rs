@@ -1,5 +1,6 @@
 //! C functions for the bilateral filter (brute force and permutohedral lattice).
 
+use crate::c_options;
 use crate::enums::{
     method_from_c, sigma_units_from_c, tsr_bilateral_method, tsr_sigma_units,
     TSR_BILATERAL_LATTICE, TSR_SIGMA_VOXELS,
@@ -12,35 +13,23 @@ use tessera::filter::bilateral::{bilateral, BilateralOptions};
 use tessera::progress::Callback;
 use tessera::Result;
 
-/// Options of `tsr_grid_bilateral`. Fill with `tsr_bilateral_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_bilateral_options {
-    /// `sizeof(tsr_bilateral_options)`.
-    pub struct_size: u32,
-    /// `TSR_BILATERAL_BRUTE` or `TSR_BILATERAL_LATTICE`; default lattice.
-    pub method: tsr_bilateral_method,
-    /// Range σ_r in sample units (weights e^{−Δv²/(2σ_r²)}); finite and > 0;
-    /// default 0.1 (data in [0, 1]).
-    pub sigma_range: f64,
-    /// Truncation radius r = ceil(radius_factor·σ) voxels per axis (ITK's
-    /// rounding); finite and > 0; default 3. The brute force sums over it;
-    /// both methods require r ≤ n − 1 on every axis with n > 1 samples.
-    pub radius_factor: f64,
-    /// `TSR_SIGMA_VOXELS` or `TSR_SIGMA_WORLD`; default voxels.
-    pub units: tsr_sigma_units,
-}
-
-/// Default bilateral options: lattice, σ_r 0.1, radius factor 3, voxels.
-#[no_mangle]
-pub extern "C" fn tsr_bilateral_options_default() -> tsr_bilateral_options {
-    tsr_bilateral_options {
-        struct_size: std::mem::size_of::<tsr_bilateral_options>() as u32,
-        method: TSR_BILATERAL_LATTICE,
-        sigma_range: 0.1,
-        radius_factor: 3.0,
-        units: TSR_SIGMA_VOXELS,
+c_options! {
+    /// Options of `tsr_grid_bilateral`. Fill with `tsr_bilateral_options_default()`.
+    pub struct tsr_bilateral_options;
+    /// Default bilateral options: lattice, σ_r 0.1, radius factor 3, voxels.
+    fn tsr_bilateral_options_default;
+    {
+        /// `TSR_BILATERAL_BRUTE` or `TSR_BILATERAL_LATTICE`; default lattice.
+        method: tsr_bilateral_method = TSR_BILATERAL_LATTICE,
+        /// Range σ_r in sample units (weights e^{−Δv²/(2σ_r²)}); finite and > 0;
+        /// default 0.1 (data in [0, 1]).
+        sigma_range: f64 = 0.1,
+        /// Truncation radius r = ceil(radius_factor·σ) voxels per axis (ITK's
+        /// rounding); finite and > 0; default 3. The brute force sums over it;
+        /// both methods require r ≤ n − 1 on every axis with n > 1 samples.
+        radius_factor: f64 = 3.0,
+        /// `TSR_SIGMA_VOXELS` or `TSR_SIGMA_WORLD`; default voxels.
+        units: tsr_sigma_units = TSR_SIGMA_VOXELS,
     }
 }
 

@@ -2,6 +2,7 @@
 //! polygon stack that holds them.
 
 use crate::args::write_optional;
+use crate::c_options;
 use crate::handle::{free_function, Handle};
 use std::ffi::c_char;
 
@@ -101,29 +102,16 @@ pub unsafe extern "C" fn tsr_grid_slices(
     tsr_grid_slices_ex(grid, axis, iso, std::ptr::null(), out)
 }
 
-/// Options for `tsr_grid_slices_ex`. Fill with `tsr_slice_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_slice_options {
-    /// `sizeof(tsr_slice_options)`.
-    pub struct_size: u32,
+c_options! {
+    /// Options for `tsr_grid_slices_ex`. Fill with `tsr_slice_options_default()`.
+    pub struct tsr_slice_options;
+    /// The default slice options: no progress callback.
+    fn tsr_slice_options_default;
+    {}
     /// Called (when not NULL) with `progress_user` and the fraction of the
     /// slices contoured, from any thread, one call at a time; returning 0
     /// cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
-}
-
-/// The default slice options: no progress callback.
-#[no_mangle]
-pub extern "C" fn tsr_slice_options_default() -> tsr_slice_options {
-    tsr_slice_options {
-        struct_size: std::mem::size_of::<tsr_slice_options>() as u32,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
+    progress;
 }
 
 /// `tsr_grid_slices` with options (may be NULL: the defaults): a progress

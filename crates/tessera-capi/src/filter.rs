@@ -6,6 +6,7 @@ use super::{
     arg_mut, arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn, tsr_status,
     with_progress,
 };
+use crate::c_options;
 use crate::enums::{
     operator_from_c, sigma_units_from_c, tsr_border, tsr_gradient_operator, tsr_sigma_units,
     TSR_BORDER_CLAMP, TSR_BORDER_CONSTANT, TSR_BORDER_DEFAULT, TSR_BORDER_MIRROR,
@@ -17,33 +18,21 @@ use tessera::filter::{
 };
 use tessera::{Error, Result};
 
-/// Options for the filters. Fill with `tsr_filter_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_filter_options {
-    /// `sizeof(tsr_filter_options)`.
-    pub struct_size: u32,
-    /// `TSR_BORDER_*`; default `TSR_BORDER_DEFAULT`.
-    pub border: tsr_border,
-    /// Value beyond the border with `TSR_BORDER_CONSTANT`; finite; default 0.
-    pub border_value: f32,
-    /// `TSR_SIGMA_*` for `tsr_grid_gaussian`; default `TSR_SIGMA_VOXELS`.
-    pub sigma_units: tsr_sigma_units,
-    /// Gaussian radius ⌊radius_factor·σ⌋ voxels per axis (VTK's rule: 13 taps
-    /// at σ = 2 with the default 3); finite, > 0.
-    pub radius_factor: f64,
-}
-
-/// Default filter options: the filter's default border, σ in voxels, radius factor 3.
-#[no_mangle]
-pub extern "C" fn tsr_filter_options_default() -> tsr_filter_options {
-    tsr_filter_options {
-        struct_size: std::mem::size_of::<tsr_filter_options>() as u32,
-        border: TSR_BORDER_DEFAULT,
-        border_value: 0.0,
-        sigma_units: TSR_SIGMA_VOXELS,
-        radius_factor: 3.0,
+c_options! {
+    /// Options for the filters. Fill with `tsr_filter_options_default()`.
+    pub struct tsr_filter_options;
+    /// Default filter options: the filter's default border, σ in voxels, radius factor 3.
+    fn tsr_filter_options_default;
+    {
+        /// `TSR_BORDER_*`; default `TSR_BORDER_DEFAULT`.
+        border: tsr_border = TSR_BORDER_DEFAULT,
+        /// Value beyond the border with `TSR_BORDER_CONSTANT`; finite; default 0.
+        border_value: f32 = 0.0,
+        /// `TSR_SIGMA_*` for `tsr_grid_gaussian`; default `TSR_SIGMA_VOXELS`.
+        sigma_units: tsr_sigma_units = TSR_SIGMA_VOXELS,
+        /// Gaussian radius ⌊radius_factor·σ⌋ voxels per axis (VTK's rule: 13 taps
+        /// at σ = 2 with the default 3); finite, > 0.
+        radius_factor: f64 = 3.0,
     }
 }
 

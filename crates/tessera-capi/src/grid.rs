@@ -1,6 +1,7 @@
 //! C functions for regular grids: creation, getters, point location and
 //! sampling, and the Marschner–Lobb signal.
 
+use crate::c_options;
 use crate::enums::{
     reconstruction_from_c, scalar_type_from_c, tsr_outside, tsr_reconstruction, tsr_scalar_type,
     TSR_OUTSIDE_CLAMP, TSR_OUTSIDE_CONSTANT, TSR_OUTSIDE_REPORT, TSR_RECON_LINEAR, TSR_SCALAR_F32,
@@ -26,29 +27,18 @@ use tessera::{Error, Result};
 #[allow(non_camel_case_types)]
 pub struct tsr_grid(pub(crate) Arc<Grid>);
 
-/// Options for sampling a grid. Fill with `tsr_sample_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_sample_options {
-    /// `sizeof(tsr_sample_options)`, set by `tsr_sample_options_default()`.
-    pub struct_size: u32,
-    /// `TSR_RECON_*`; default `TSR_RECON_LINEAR`.
-    pub reconstruction: tsr_reconstruction,
-    /// `TSR_OUTSIDE_*`; default `TSR_OUTSIDE_CLAMP`.
-    pub outside: tsr_outside,
-    /// Value returned outside the domain with `TSR_OUTSIDE_CONSTANT`; default 0.
-    pub outside_value: f32,
-}
-
-/// Default sampling options: trilinear, clamp to the border.
-#[no_mangle]
-pub extern "C" fn tsr_sample_options_default() -> tsr_sample_options {
-    tsr_sample_options {
-        struct_size: std::mem::size_of::<tsr_sample_options>() as u32,
-        reconstruction: TSR_RECON_LINEAR,
-        outside: TSR_OUTSIDE_CLAMP,
-        outside_value: 0.0,
+c_options! {
+    /// Options for sampling a grid. Fill with `tsr_sample_options_default()`.
+    pub struct tsr_sample_options;
+    /// Default sampling options: trilinear, clamp to the border.
+    fn tsr_sample_options_default;
+    {
+        /// `TSR_RECON_*`; default `TSR_RECON_LINEAR`.
+        reconstruction: tsr_reconstruction = TSR_RECON_LINEAR,
+        /// `TSR_OUTSIDE_*`; default `TSR_OUTSIDE_CLAMP`.
+        outside: tsr_outside = TSR_OUTSIDE_CLAMP,
+        /// Value returned outside the domain with `TSR_OUTSIDE_CONSTANT`; default 0.
+        outside_value: f32 = 0.0,
     }
 }
 

@@ -2,6 +2,7 @@
 //! creation, arrays, attributes, Jacobians, boundary, tags, subdivision and
 //! the standard shapes.
 
+use crate::c_options;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use std::ffi::{c_char, CString};
@@ -238,39 +239,26 @@ pub struct tsr_hex_tags {
     pub faces: *const u32,
 }
 
-/// Options for `tsr_hexmesh_subdivide`. Fill with
-/// `tsr_mlcs_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_mlcs_options {
-    /// `sizeof(tsr_mlcs_options)`.
-    pub struct_size: u32,
-    /// Nonzero (default): centroid smoothing after each split (MLCS); 0:
-    /// plain multi-linear subdivision.
-    pub smooth: u32,
-    /// Boundary edges whose two faces' normals differ by more than this
-    /// angle (degrees, in (0, 180)) become crease edges; 0 (default): none.
-    pub feature_angle: f64,
+c_options! {
+    /// Options for `tsr_hexmesh_subdivide`. Fill with
+    /// `tsr_mlcs_options_default()`.
+    pub struct tsr_mlcs_options;
+    /// The default MLCS options: smoothing on, no feature angle.
+    fn tsr_mlcs_options_default;
+    first 16;
+    {
+        /// Nonzero (default): centroid smoothing after each split (MLCS); 0:
+        /// plain multi-linear subdivision.
+        smooth: u32 = 1,
+        /// Boundary edges whose two faces' normals differ by more than this
+        /// angle (degrees, in (0, 180)) become crease edges; 0 (default): none.
+        feature_angle: f64 = 0.0,
+    }
     /// `tsr_hexmesh_subdivide` only: called (when not NULL) with
     /// `progress_user` and the fraction of levels done, from any thread, one
     /// call at a time; returning 0 cancels (`TSR_ERROR_CANCELLED`, nothing
     /// written). Structs from before this field get no progress.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
-}
-
-/// The default MLCS options: smoothing on, no feature angle.
-#[no_mangle]
-pub extern "C" fn tsr_mlcs_options_default() -> tsr_mlcs_options {
-    tsr_mlcs_options {
-        struct_size: std::mem::size_of::<tsr_mlcs_options>() as u32,
-        smooth: 1,
-        feature_angle: 0.0,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
+    progress;
 }
 
 fn mlcs_options_from_c(p: *const tsr_mlcs_options) -> Result<MlcsOptions> {

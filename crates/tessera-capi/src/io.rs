@@ -1,5 +1,6 @@
 //! C functions to load and save grids (NRRD, raw, VTK legacy) and write PNG images.
 
+use crate::c_options;
 use crate::enums::{
     encoding_from_c, endian_from_c, scalar_type_from_c, tsr_endian, tsr_nrrd_encoding,
     tsr_scalar_type, TSR_ENDIAN_LITTLE, TSR_NRRD_RAW, TSR_SCALAR_F32,
@@ -13,63 +14,39 @@ use tessera::io::raw::RawLayout;
 use tessera::io::{self};
 use tessera::Error;
 
-/// Options for `tsr_grid_save_nrrd`. Fill with `tsr_nrrd_write_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_nrrd_write_options {
-    /// `sizeof(tsr_nrrd_write_options)`.
-    pub struct_size: u32,
-    /// `TSR_NRRD_*`; default `TSR_NRRD_RAW`.
-    pub encoding: tsr_nrrd_encoding,
-    /// Nonzero: write a detached header at `path` and the samples beside it
-    /// (same stem, extension .raw, .raw.gz or .txt); default 0 (attached).
-    pub detached: u32,
-}
-
-/// Default NRRD options: raw encoding, attached header.
-#[no_mangle]
-pub extern "C" fn tsr_nrrd_write_options_default() -> tsr_nrrd_write_options {
-    tsr_nrrd_write_options {
-        struct_size: std::mem::size_of::<tsr_nrrd_write_options>() as u32,
-        encoding: TSR_NRRD_RAW,
-        detached: 0,
+c_options! {
+    /// Options for `tsr_grid_save_nrrd`. Fill with `tsr_nrrd_write_options_default()`.
+    pub struct tsr_nrrd_write_options;
+    /// Default NRRD options: raw encoding, attached header.
+    fn tsr_nrrd_write_options_default;
+    {
+        /// `TSR_NRRD_*`; default `TSR_NRRD_RAW`.
+        encoding: tsr_nrrd_encoding = TSR_NRRD_RAW,
+        /// Nonzero: write a detached header at `path` and the samples beside it
+        /// (same stem, extension .raw, .raw.gz or .txt); default 0 (attached).
+        detached: u32 = 0,
     }
 }
 
-/// Layout of a headerless raw volume for `tsr_grid_load_raw`. Fill with
-/// `tsr_raw_layout_default()`, then set at least `dims` and `scalar_type`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_raw_layout {
-    /// `sizeof(tsr_raw_layout)`.
-    pub struct_size: u32,
-    /// `TSR_SCALAR_*`; default `TSR_SCALAR_F32`.
-    pub scalar_type: tsr_scalar_type,
-    /// Samples per axis; default 0 (must be set).
-    pub dims: [usize; 3],
-    /// Position of sample (0,0,0); default 0.
-    pub origin: [f64; 3],
-    /// Sample spacing; default 1.
-    pub spacing: [f64; 3],
-    /// `TSR_ENDIAN_*`; default `TSR_ENDIAN_LITTLE`.
-    pub endian: tsr_endian,
-    /// Bytes to skip at the start of the file; default 0.
-    pub header_bytes: u64,
-}
-
-/// Default raw layout: float, little endian, no header, origin 0, spacing 1, dims 0.
-#[no_mangle]
-pub extern "C" fn tsr_raw_layout_default() -> tsr_raw_layout {
-    tsr_raw_layout {
-        struct_size: std::mem::size_of::<tsr_raw_layout>() as u32,
-        scalar_type: TSR_SCALAR_F32,
-        dims: [0; 3],
-        origin: [0.0; 3],
-        spacing: [1.0; 3],
-        endian: TSR_ENDIAN_LITTLE,
-        header_bytes: 0,
+c_options! {
+    /// Layout of a headerless raw volume for `tsr_grid_load_raw`. Fill with
+    /// `tsr_raw_layout_default()`, then set at least `dims` and `scalar_type`.
+    pub struct tsr_raw_layout;
+    /// Default raw layout: float, little endian, no header, origin 0, spacing 1, dims 0.
+    fn tsr_raw_layout_default;
+    {
+        /// `TSR_SCALAR_*`; default `TSR_SCALAR_F32`.
+        scalar_type: tsr_scalar_type = TSR_SCALAR_F32,
+        /// Samples per axis; default 0 (must be set).
+        dims: [usize; 3] = [0; 3],
+        /// Position of sample (0,0,0); default 0.
+        origin: [f64; 3] = [0.0; 3],
+        /// Sample spacing; default 1.
+        spacing: [f64; 3] = [1.0; 3],
+        /// `TSR_ENDIAN_*`; default `TSR_ENDIAN_LITTLE`.
+        endian: tsr_endian = TSR_ENDIAN_LITTLE,
+        /// Bytes to skip at the start of the file; default 0.
+        header_bytes: u64 = 0,
     }
 }
 

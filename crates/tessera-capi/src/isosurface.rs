@@ -2,6 +2,7 @@
 //! volumes (which may hold NaN for missing samples), marching tetrahedra on
 //! tet meshes.
 
+use crate::c_options;
 use crate::enums::{ambiguous_faces_from_c, TSR_AMBIGUOUS_DECIDER};
 use std::ffi::c_char;
 
@@ -19,45 +20,32 @@ use tessera::contour::{
 use tessera::grid::check_geometry;
 use tessera::Result;
 
-/// Options for `tsr_isosurface`. Fill with `tsr_isosurface_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_isosurface_options {
-    /// `sizeof(tsr_isosurface_options)`.
-    pub struct_size: u32,
-    /// Nonzero (default 1): per-vertex unit normals, minus the
-    /// central-difference gradient interpolated along the edge (they point
-    /// the way the triangles face, out of the region above iso).
-    pub normals: u32,
-    /// How faces whose corners alternate above and below iso are cut:
-    /// `TSR_AMBIGUOUS_DECIDER` (default, the asymptotic decider),
-    /// `TSR_AMBIGUOUS_JOIN_ABOVE`, `TSR_AMBIGUOUS_SEPARATE_ABOVE` (VTK's
-    /// connectivity, Tessera's triangulation) or `TSR_AMBIGUOUS_VTK`
-    /// (VTK's triangles). The first three give crack-free, manifold
-    /// surfaces; `TSR_AMBIGUOUS_VTK` gives vtkFlyingEdges3D's triangles up
-    /// to order (samples >= iso inside, zero-area triangles where samples
-    /// equal iso, edges with more than two triangles where VTK has them).
-    pub ambiguous_faces: u32,
+c_options! {
+    /// Options for `tsr_isosurface`. Fill with `tsr_isosurface_options_default()`.
+    pub struct tsr_isosurface_options;
+    /// The default isosurface options: with normals.
+    fn tsr_isosurface_options_default;
+    first 8;
+    {
+        /// Nonzero (default 1): per-vertex unit normals, minus the
+        /// central-difference gradient interpolated along the edge (they point
+        /// the way the triangles face, out of the region above iso).
+        normals: u32 = 1,
+        /// How faces whose corners alternate above and below iso are cut:
+        /// `TSR_AMBIGUOUS_DECIDER` (default, the asymptotic decider),
+        /// `TSR_AMBIGUOUS_JOIN_ABOVE`, `TSR_AMBIGUOUS_SEPARATE_ABOVE` (VTK's
+        /// connectivity, Tessera's triangulation) or `TSR_AMBIGUOUS_VTK`
+        /// (VTK's triangles). The first three give crack-free, manifold
+        /// surfaces; `TSR_AMBIGUOUS_VTK` gives vtkFlyingEdges3D's triangles up
+        /// to order (samples >= iso inside, zero-area triangles where samples
+        /// equal iso, edges with more than two triangles where VTK has them).
+        ambiguous_faces: u32 = TSR_AMBIGUOUS_DECIDER,
+    }
     /// Called (when not NULL) with `progress_user` and the fraction done,
     /// from any thread, one call at a time; returning 0 cancels
     /// (`TSR_ERROR_CANCELLED`, nothing written). Default NULL. Structs from
     /// before this field (`struct_size` 8) get no progress.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
-}
-
-/// The default isosurface options: with normals.
-#[no_mangle]
-pub extern "C" fn tsr_isosurface_options_default() -> tsr_isosurface_options {
-    tsr_isosurface_options {
-        struct_size: std::mem::size_of::<tsr_isosurface_options>() as u32,
-        normals: 1,
-        ambiguous_faces: TSR_AMBIGUOUS_DECIDER,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
+    progress;
 }
 
 /// The checked options struct, its normals and face rule, and its progress

@@ -6,6 +6,7 @@ use super::{
     arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_ref, arg_slice, arg_slice_mut, arg_vec3, guard,
     read_options, tsr_progress_fn, tsr_status, BatchArgs, CProgress,
 };
+use crate::c_options;
 use crate::enums::{
     evaluation_from_c, preset_from_c, tsr_evaluation, tsr_kernel_type, tsr_outside, tsr_preset,
     TSR_EVAL_DIRECT, TSR_KERNEL_BC, TSR_KERNEL_INTERPOLATING_BSPLINE, TSR_KERNEL_KEYS,
@@ -18,46 +19,45 @@ use tessera::recon::{
 };
 use tessera::{Error, Result};
 
-/// A reconstruction kernel. Fill with `tsr_kernel_default()` or
-/// `tsr_kernel_preset()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_kernel {
-    /// `sizeof(tsr_kernel)`.
-    pub struct_size: u32,
-    /// `TSR_KERNEL_*`.
-    pub r#type: tsr_kernel_type,
-    /// Keys' parameter v (`TSR_KERNEL_KEYS`); finite.
-    pub v: f64,
-    /// BC-spline B (`TSR_KERNEL_BC`); finite.
-    pub b: f64,
-    /// BC-spline C (`TSR_KERNEL_BC`); finite.
-    pub c: f64,
+c_options! {
+    /// A reconstruction kernel. Fill with `tsr_kernel_default()` or
+    /// `tsr_kernel_preset()`.
+    pub struct tsr_kernel;
+    /// The default kernel: Catmull-Rom (`TSR_KERNEL_KEYS`, v = −0.5).
+    fn tsr_kernel_default;
+    {
+        /// `TSR_KERNEL_*`.
+        r#type: tsr_kernel_type = TSR_KERNEL_KEYS,
+        /// Keys' parameter v (`TSR_KERNEL_KEYS`); finite.
+        v: f64 = -0.5,
+        /// BC-spline B (`TSR_KERNEL_BC`); finite.
+        b: f64 = 0.0,
+        /// BC-spline C (`TSR_KERNEL_BC`); finite.
+        c: f64 = 0.5,
+    }
 }
 
-/// Options for sampler queries. Fill with `tsr_sampler_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_sampler_options {
-    /// `sizeof(tsr_sampler_options)`.
-    pub struct_size: u32,
-    /// `TSR_OUTSIDE_*` for points outside the domain; default clamp. Taps beyond
-    /// the border of points inside repeat the edge sample (mirror the
-    /// coefficients for the interpolating B-spline).
-    pub outside: tsr_outside,
-    /// Value outside with `TSR_OUTSIDE_CONSTANT`; default 0.
-    pub outside_value: f32,
-    /// `TSR_EVAL_*`; default `TSR_EVAL_DIRECT`. Hessians need `TSR_EVAL_DIRECT`.
-    pub evaluation: tsr_evaluation,
+c_options! {
+    /// Options for sampler queries. Fill with `tsr_sampler_options_default()`.
+    pub struct tsr_sampler_options;
+    /// Default sampler options: clamp outside, direct evaluation.
+    fn tsr_sampler_options_default;
+    first 16;
+    {
+        /// `TSR_OUTSIDE_*` for points outside the domain; default clamp. Taps beyond
+        /// the border of points inside repeat the edge sample (mirror the
+        /// coefficients for the interpolating B-spline).
+        outside: tsr_outside = TSR_OUTSIDE_CLAMP,
+        /// Value outside with `TSR_OUTSIDE_CONSTANT`; default 0.
+        outside_value: f32 = 0.0,
+        /// `TSR_EVAL_*`; default `TSR_EVAL_DIRECT`. Hessians need `TSR_EVAL_DIRECT`.
+        evaluation: tsr_evaluation = TSR_EVAL_DIRECT,
+    }
     /// `tsr_grid_resample` only: called (when not NULL) with `progress_user`
     /// and the fraction of rows done, from any thread, one call at a time;
     /// returning 0 cancels (`TSR_ERROR_CANCELLED`, nothing written).
     /// Structs from before this field get no progress.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
+    progress;
 }
 
 /// Opaque handle to a grid prepared for one kernel (it keeps the grid alive:
@@ -65,31 +65,6 @@ pub struct tsr_sampler_options {
 /// the prefiltered coefficients). Immutable: safe to use from many threads.
 #[allow(non_camel_case_types)]
 pub struct tsr_sampler(Sampler);
-
-/// The default kernel: Catmull-Rom (`TSR_KERNEL_KEYS`, v = −0.5).
-#[no_mangle]
-pub extern "C" fn tsr_kernel_default() -> tsr_kernel {
-    tsr_kernel {
-        struct_size: std::mem::size_of::<tsr_kernel>() as u32,
-        r#type: TSR_KERNEL_KEYS,
-        v: -0.5,
-        b: 0.0,
-        c: 0.5,
-    }
-}
-
-/// Default sampler options: clamp outside, direct evaluation.
-#[no_mangle]
-pub extern "C" fn tsr_sampler_options_default() -> tsr_sampler_options {
-    tsr_sampler_options {
-        struct_size: std::mem::size_of::<tsr_sampler_options>() as u32,
-        outside: TSR_OUTSIDE_CLAMP,
-        outside_value: 0.0,
-        evaluation: TSR_EVAL_DIRECT,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
-}
 
 /// Writes the named kernel to `*out`.
 ///

@@ -4,6 +4,7 @@
 //! slice planes, read back as RGBA floats or 8-bit RGBA.
 
 use crate::arg_groups;
+use crate::c_options;
 use crate::enums::{
     backend_from_c, filter_from_c, gradients_from_c, tsr_projection, tsr_render_backend,
     tsr_render_filter, tsr_render_gradients, tsr_render_mode, TSR_PROJECTION_ORTHOGRAPHIC,
@@ -23,24 +24,15 @@ use tessera::render::cpu::MeshRender;
 use tessera::render::{Camera, Image, Mode, Phong, Projection, TransferFunction, VolumeRender};
 use tessera::{Error, Result};
 
-/// Options for `tsr_renderer_create`. Fill with
-/// `tsr_render_device_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_render_device_options {
-    /// `sizeof(tsr_render_device_options)`.
-    pub struct_size: u32,
-    /// `TSR_RENDER_BACKEND_*`; default `TSR_RENDER_BACKEND_AUTO`.
-    pub backend: tsr_render_backend,
-}
-
-/// Default device options: automatic backend choice.
-#[no_mangle]
-pub extern "C" fn tsr_render_device_options_default() -> tsr_render_device_options {
-    tsr_render_device_options {
-        struct_size: std::mem::size_of::<tsr_render_device_options>() as u32,
-        backend: TSR_RENDER_BACKEND_AUTO,
+c_options! {
+    /// Options for `tsr_renderer_create`. Fill with
+    /// `tsr_render_device_options_default()`.
+    pub struct tsr_render_device_options;
+    /// Default device options: automatic backend choice.
+    fn tsr_render_device_options_default;
+    {
+        /// `TSR_RENDER_BACKEND_*`; default `TSR_RENDER_BACKEND_AUTO`.
+        backend: tsr_render_backend = TSR_RENDER_BACKEND_AUTO,
     }
 }
 
@@ -237,162 +229,109 @@ pub unsafe extern "C" fn tsr_camera_fit_box(
     })
 }
 
-/// Options of a volume render. Fill with
-/// `tsr_volume_render_options_default()`. Every float must be finite;
-/// colours are straight (not premultiplied) RGB(A) in [0, 1].
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_volume_render_options {
-    /// `sizeof(tsr_volume_render_options)`.
-    pub struct_size: u32,
-    /// Image width in pixels, > 0; default 512.
-    pub width: usize,
-    /// Image height in pixels, > 0; default 512.
-    pub height: usize,
-    /// Default: `tsr_camera_fit_box` of [−1, 1]³.
-    pub camera: tsr_camera,
-    /// `TSR_RENDER_MODE_*`; default DVR.
-    pub mode: tsr_render_mode,
-    /// The isovalue of `TSR_RENDER_MODE_ISO`; default 0.5.
-    pub isovalue: f32,
-    /// `TSR_RENDER_FILTER_*`; default linear. Cubic filters need 4 samples
-    /// on every axis that has more than one.
-    pub filter: tsr_render_filter,
-    /// The transfer function: `tf_count` RGBA entries (4·tf_count floats,
-    /// each in [0, 1]; opacity per voxel length) spread evenly over
-    /// `tf_range`, interpolated linearly, clamped outside; copied during
-    /// the call. NULL (default, with `tf_count` 0): a grey ramp from 0 to
-    /// colour 1, opacity 0.5 over `tf_range`, or over the grid's value
-    /// range when `tf_range[0] >= tf_range[1]`.
-    pub tf_rgba: *const f32,
-    /// Entries in `tf_rgba`: at least 2 (0 with NULL).
-    pub tf_count: usize,
-    /// Scalar range of the transfer function (lo < hi with a table);
-    /// default {0, 0}.
-    pub tf_range: [f32; 2],
-    /// Sampling distance in voxels of the smallest spacing, > 0; default 0.5.
-    /// At most 131072 (2¹⁷) samples per ray are taken: a step below
-    /// diagonal / 131072, with diagonal = |(dims − 1)·spacing| / min(spacing)
-    /// the box diagonal in voxels, is `TSR_ERROR_INVALID_ARGUMENT` (the
-    /// message names the smallest step accepted for the grid).
-    pub step: f32,
-    /// Rays stop once their opacity reaches this, in (0, 1]; default 0.99.
-    pub early_termination: f32,
-    /// Nonzero: headlight Blinn–Phong shading by the gradient; default 0.
-    /// The isosurface is always shaded (with these coefficients).
-    pub shading: u32,
-    /// Ambient coefficient, >= 0; default 0.3.
-    pub ambient: f32,
-    /// Diffuse coefficient, >= 0; default 0.7.
-    pub diffuse: f32,
-    /// Specular coefficient, >= 0; default 0.3.
-    pub specular: f32,
-    /// Specular exponent, >= 0; default 32.
-    pub shininess: f32,
-    /// `TSR_RENDER_GRADIENTS_*`; default on the fly.
-    pub gradients: tsr_render_gradients,
-    /// Nonzero: the pre-integrated transfer function (DVR only); default 0.
-    pub preintegrated: u32,
-    /// Straight RGBA behind the volume; default opaque black {0, 0, 0, 1}.
-    pub background: [f32; 4],
-    /// Colour of the isosurface; default white.
-    pub iso_color: [f32; 3],
+c_options! {
+    /// Options of a volume render. Fill with
+    /// `tsr_volume_render_options_default()`. Every float must be finite;
+    /// colours are straight (not premultiplied) RGB(A) in [0, 1].
+    pub struct tsr_volume_render_options;
+    /// The default volume render options (see each field).
+    fn tsr_volume_render_options_default;
+    first std::mem::offset_of!(tsr_volume_render_options, progress);
+    {
+        /// Image width in pixels, > 0; default 512.
+        width: usize = 512,
+        /// Image height in pixels, > 0; default 512.
+        height: usize = 512,
+        /// Default: `tsr_camera_fit_box` of [−1, 1]³.
+        camera: tsr_camera = default_camera(),
+        /// `TSR_RENDER_MODE_*`; default DVR.
+        mode: tsr_render_mode = TSR_RENDER_MODE_DVR,
+        /// The isovalue of `TSR_RENDER_MODE_ISO`; default 0.5.
+        isovalue: f32 = 0.5,
+        /// `TSR_RENDER_FILTER_*`; default linear. Cubic filters need 4 samples
+        /// on every axis that has more than one.
+        filter: tsr_render_filter = TSR_RENDER_FILTER_LINEAR,
+        /// The transfer function: `tf_count` RGBA entries (4·tf_count floats,
+        /// each in [0, 1]; opacity per voxel length) spread evenly over
+        /// `tf_range`, interpolated linearly, clamped outside; copied during
+        /// the call. NULL (default, with `tf_count` 0): a grey ramp from 0 to
+        /// colour 1, opacity 0.5 over `tf_range`, or over the grid's value
+        /// range when `tf_range[0] >= tf_range[1]`.
+        tf_rgba: *const f32 = std::ptr::null(),
+        /// Entries in `tf_rgba`: at least 2 (0 with NULL).
+        tf_count: usize = 0,
+        /// Scalar range of the transfer function (lo < hi with a table);
+        /// default {0, 0}.
+        tf_range: [f32; 2] = [0.0, 0.0],
+        /// Sampling distance in voxels of the smallest spacing, > 0; default 0.5.
+        /// At most 131072 (2¹⁷) samples per ray are taken: a step below
+        /// diagonal / 131072, with diagonal = |(dims − 1)·spacing| / min(spacing)
+        /// the box diagonal in voxels, is `TSR_ERROR_INVALID_ARGUMENT` (the
+        /// message names the smallest step accepted for the grid).
+        step: f32 = 0.5,
+        /// Rays stop once their opacity reaches this, in (0, 1]; default 0.99.
+        early_termination: f32 = 0.99,
+        /// Nonzero: headlight Blinn–Phong shading by the gradient; default 0.
+        /// The isosurface is always shaded (with these coefficients).
+        shading: u32 = 0,
+        /// Ambient coefficient, >= 0; default 0.3.
+        ambient: f32 = Phong::default().ambient,
+        /// Diffuse coefficient, >= 0; default 0.7.
+        diffuse: f32 = Phong::default().diffuse,
+        /// Specular coefficient, >= 0; default 0.3.
+        specular: f32 = Phong::default().specular,
+        /// Specular exponent, >= 0; default 32.
+        shininess: f32 = Phong::default().shininess,
+        /// `TSR_RENDER_GRADIENTS_*`; default on the fly.
+        gradients: tsr_render_gradients = TSR_RENDER_GRADIENTS_ON_THE_FLY,
+        /// Nonzero: the pre-integrated transfer function (DVR only); default 0.
+        preintegrated: u32 = 0,
+        /// Straight RGBA behind the volume; default opaque black {0, 0, 0, 1}.
+        background: [f32; 4] = [0.0, 0.0, 0.0, 1.0],
+        /// Colour of the isosurface; default white.
+        iso_color: [f32; 3] = [1.0, 1.0, 1.0],
+    }
     /// Called (when not NULL) with `progress_user` and the fraction done
     /// (image rows on the CPU; the end of the frame on a GPU), from any
     /// thread, one call at a time; returning 0 cancels
     /// (`TSR_ERROR_CANCELLED`, nothing written). Default NULL. Structs from
     /// before this field (`struct_size` = `offsetof(progress)`) get no
     /// progress.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
+    progress;
 }
 
-/// The default volume render options (see each field).
-#[no_mangle]
-pub extern "C" fn tsr_volume_render_options_default() -> tsr_volume_render_options {
-    let p = Phong::default();
-    tsr_volume_render_options {
-        struct_size: std::mem::size_of::<tsr_volume_render_options>() as u32,
-        width: 512,
-        height: 512,
-        camera: default_camera(),
-        mode: TSR_RENDER_MODE_DVR,
-        isovalue: 0.5,
-        filter: TSR_RENDER_FILTER_LINEAR,
-        tf_rgba: std::ptr::null(),
-        tf_count: 0,
-        tf_range: [0.0, 0.0],
-        step: 0.5,
-        early_termination: 0.99,
-        shading: 0,
-        ambient: p.ambient,
-        diffuse: p.diffuse,
-        specular: p.specular,
-        shininess: p.shininess,
-        gradients: TSR_RENDER_GRADIENTS_ON_THE_FLY,
-        preintegrated: 0,
-        background: [0.0, 0.0, 0.0, 1.0],
-        iso_color: [1.0, 1.0, 1.0],
-        progress: None,
-        progress_user: std::ptr::null_mut(),
+c_options! {
+    /// Options of a mesh render. Fill with `tsr_mesh_render_options_default()`.
+    pub struct tsr_mesh_render_options;
+    /// The default mesh render options (see each field).
+    fn tsr_mesh_render_options_default;
+    first std::mem::offset_of!(tsr_mesh_render_options, progress);
+    {
+        /// Image width in pixels, > 0; default 512.
+        width: usize = 512,
+        /// Image height in pixels, > 0; default 512.
+        height: usize = 512,
+        /// Default: `tsr_camera_fit_box` of [−1, 1]³.
+        camera: tsr_camera = default_camera(),
+        /// The surface's straight colour in [0, 1]; default light grey 0.8.
+        color: [f32; 3] = [0.8, 0.8, 0.8],
+        /// Two-sided headlight Blinn–Phong: ambient, >= 0; default 0.3.
+        ambient: f32 = Phong::default().ambient,
+        /// Diffuse coefficient, >= 0; default 0.7.
+        diffuse: f32 = Phong::default().diffuse,
+        /// Specular coefficient, >= 0; default 0.3.
+        specular: f32 = Phong::default().specular,
+        /// Specular exponent, >= 0; default 32.
+        shininess: f32 = Phong::default().shininess,
+        /// Straight RGBA behind the mesh; default opaque black.
+        background: [f32; 4] = [0.0, 0.0, 0.0, 1.0],
     }
-}
-
-/// Options of a mesh render. Fill with `tsr_mesh_render_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_mesh_render_options {
-    /// `sizeof(tsr_mesh_render_options)`.
-    pub struct_size: u32,
-    /// Image width in pixels, > 0; default 512.
-    pub width: usize,
-    /// Image height in pixels, > 0; default 512.
-    pub height: usize,
-    /// Default: `tsr_camera_fit_box` of [−1, 1]³.
-    pub camera: tsr_camera,
-    /// The surface's straight colour in [0, 1]; default light grey 0.8.
-    pub color: [f32; 3],
-    /// Two-sided headlight Blinn–Phong: ambient, >= 0; default 0.3.
-    pub ambient: f32,
-    /// Diffuse coefficient, >= 0; default 0.7.
-    pub diffuse: f32,
-    /// Specular coefficient, >= 0; default 0.3.
-    pub specular: f32,
-    /// Specular exponent, >= 0; default 32.
-    pub shininess: f32,
-    /// Straight RGBA behind the mesh; default opaque black.
-    pub background: [f32; 4],
     /// `tsr_render_mesh` only (`tsr_render_volume_over_mesh` reports
     /// through its volume options): called (when not NULL) with
     /// `progress_user` and the fraction done, as in
     /// `tsr_volume_render_options`. Default NULL. Structs from before this
     /// field (`struct_size` = `offsetof(progress)`) get no progress.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
-}
-
-/// The default mesh render options (see each field).
-#[no_mangle]
-pub extern "C" fn tsr_mesh_render_options_default() -> tsr_mesh_render_options {
-    let p = Phong::default();
-    tsr_mesh_render_options {
-        struct_size: std::mem::size_of::<tsr_mesh_render_options>() as u32,
-        width: 512,
-        height: 512,
-        camera: default_camera(),
-        color: [0.8, 0.8, 0.8],
-        ambient: p.ambient,
-        diffuse: p.diffuse,
-        specular: p.specular,
-        shininess: p.shininess,
-        background: [0.0, 0.0, 0.0, 1.0],
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
+    progress;
 }
 
 fn check_finite(values: &[f32], what: &str) -> Result<()> {

@@ -6,6 +6,7 @@ use super::{
     arg_mut, arg_opt_mut, arg_ref, arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn,
     tsr_status, CProgress,
 };
+use crate::c_options;
 use crate::enums::{
     boundary_from_c, creasing_from_c, loop_weights_from_c, triangles_from_c,
     TSR_BOUNDARY_EDGE_ONLY, TSR_CREASING_UNIFORM, TSR_LOOP_WEIGHTS_LOOP, TSR_TRIANGLES_CATMARK,
@@ -15,55 +16,40 @@ use crate::{arg_groups, arg_points};
 use tessera::subdiv::{CatmarkOptions, LoopOptions, Refiner, Tags};
 use tessera::{Error, Result};
 
-/// Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
-/// `tsr_subdiv_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_subdiv_options {
-    /// `sizeof(tsr_subdiv_options)`.
-    pub struct_size: u32,
-    /// `TSR_BOUNDARY_EDGE_ONLY` (default), `TSR_BOUNDARY_EDGE_AND_CORNER` or
-    /// `TSR_BOUNDARY_NONE` (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY /
-    /// _EDGE_AND_CORNER / _NONE).
-    pub boundary: u32,
-    /// `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
-    /// (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
-    pub triangles: u32,
-    /// `TSR_CREASING_UNIFORM` (default) or `TSR_CREASING_CHAIKIN`
-    /// (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
-    pub creasing: u32,
-    /// Loop only: `TSR_LOOP_WEIGHTS_LOOP` (default, Loop's original β(n),
-    /// as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
-    pub loop_weights: u32,
+c_options! {
+    /// Options for `tsr_subdivide_catmark` and `tsr_subdivide_loop`. Fill with
+    /// `tsr_subdiv_options_default()`.
+    pub struct tsr_subdiv_options;
+    /// The default subdivision options (OpenSubdiv's regression defaults).
+    fn tsr_subdiv_options_default;
+    first 12;
+    {
+        /// `TSR_BOUNDARY_EDGE_ONLY` (default), `TSR_BOUNDARY_EDGE_AND_CORNER` or
+        /// `TSR_BOUNDARY_NONE` (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY /
+        /// _EDGE_AND_CORNER / _NONE).
+        boundary: u32 = TSR_BOUNDARY_EDGE_ONLY,
+        /// `TSR_TRIANGLES_CATMARK` (default) or `TSR_TRIANGLES_SMOOTH`
+        /// (OpenSubdiv's TRI_SUB_CATMARK / TRI_SUB_SMOOTH).
+        triangles: u32 = TSR_TRIANGLES_CATMARK,
+        /// `TSR_CREASING_UNIFORM` (default) or `TSR_CREASING_CHAIKIN`
+        /// (OpenSubdiv's CREASE_UNIFORM / CREASE_CHAIKIN).
+        creasing: u32 = TSR_CREASING_UNIFORM,
+        /// Loop only: `TSR_LOOP_WEIGHTS_LOOP` (default, Loop's original β(n),
+        /// as OpenSubdiv) or `TSR_LOOP_WEIGHTS_WARREN` (β = 3/(8n)).
+        loop_weights: u32 = TSR_LOOP_WEIGHTS_LOOP,
+    }
     /// Called (when not NULL) with `progress_user` and the fraction of
     /// levels refined, from any thread, one call at a time; returning 0
     /// cancels: the call fails with `TSR_ERROR_CANCELLED` and writes
     /// nothing. Structs from before this field (a smaller `struct_size`)
     /// get no progress.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
+    progress;
 }
 
 /// Crease and corner sharpness at or above which an edge or vertex is
 /// infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
 pub const TSR_SHARPNESS_INFINITE: f32 = 10.0;
 const _: () = assert!(TSR_SHARPNESS_INFINITE == tessera::subdiv::INFINITELY_SHARP);
-
-/// The default subdivision options (OpenSubdiv's regression defaults).
-#[no_mangle]
-pub extern "C" fn tsr_subdiv_options_default() -> tsr_subdiv_options {
-    tsr_subdiv_options {
-        struct_size: std::mem::size_of::<tsr_subdiv_options>() as u32,
-        boundary: TSR_BOUNDARY_EDGE_ONLY,
-        triangles: TSR_TRIANGLES_CATMARK,
-        creasing: TSR_CREASING_UNIFORM,
-        loop_weights: TSR_LOOP_WEIGHTS_LOOP,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
-}
 
 /// Sharpness tags of a base mesh. Any array may be NULL when its count is
 /// 0. Sharpness is ≥ 0; `TSR_SHARPNESS_INFINITE` (10) and above is

@@ -1,6 +1,7 @@
 //! C functions for tetrahedral meshes: creation, arrays, attributes,
 //! boundary, point location, interpolation and gradients.
 
+use crate::c_options;
 use crate::enums::{cell_split_from_c, tsr_cell_split};
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
@@ -58,25 +59,17 @@ pub const TSR_BOUNDARY: u32 = u32::MAX;
 /// The tet index reported for a point outside the mesh.
 pub const TSR_NO_TET: u32 = u32::MAX;
 
-/// Options for building a tetrahedral mesh. Fill with
-/// `tsr_tetmesh_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_tetmesh_options {
-    /// `sizeof(tsr_tetmesh_options)`.
-    pub struct_size: u32,
-    /// Nonzero: swap local vertices 2 and 3 of negatively oriented tets
-    /// instead of failing (default 0). Zero-volume tets fail either way.
-    pub fix_orientation: u32,
-}
-
-/// The default mesh options: reject negatively oriented tets.
-#[no_mangle]
-pub extern "C" fn tsr_tetmesh_options_default() -> tsr_tetmesh_options {
-    tsr_tetmesh_options {
-        struct_size: std::mem::size_of::<tsr_tetmesh_options>() as u32,
-        fix_orientation: 0,
+c_options! {
+    /// Options for building a tetrahedral mesh. Fill with
+    /// `tsr_tetmesh_options_default()`.
+    pub struct tsr_tetmesh_options;
+    /// The default mesh options: reject negatively oriented tets.
+    fn tsr_tetmesh_options_default;
+    first 8;
+    {
+        /// Nonzero: swap local vertices 2 and 3 of negatively oriented tets
+        /// instead of failing (default 0). Zero-volume tets fail either way.
+        fix_orientation: u32 = 0,
     }
 }
 
@@ -300,30 +293,17 @@ pub unsafe extern "C" fn tsr_tetmesh_locate(
     tsr_tetmesh_locate_ex(mesh, points, count, std::ptr::null(), tets)
 }
 
-/// Options for `tsr_tetmesh_locate_ex` and `tsr_tetmesh_interpolate_ex`.
-/// Fill with `tsr_locate_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_locate_options {
-    /// `sizeof(tsr_locate_options)`.
-    pub struct_size: u32,
+c_options! {
+    /// Options for `tsr_tetmesh_locate_ex` and `tsr_tetmesh_interpolate_ex`.
+    /// Fill with `tsr_locate_options_default()`.
+    pub struct tsr_locate_options;
+    /// The default location options: no progress callback.
+    fn tsr_locate_options_default;
+    {}
     /// Called (when not NULL) with `progress_user` and the fraction of the
     /// points located, from any thread, one call at a time; returning 0
     /// cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
-}
-
-/// The default location options: no progress callback.
-#[no_mangle]
-pub extern "C" fn tsr_locate_options_default() -> tsr_locate_options {
-    tsr_locate_options {
-        struct_size: std::mem::size_of::<tsr_locate_options>() as u32,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
+    progress;
 }
 
 /// The progress callback of a location options struct (NULL: none).
@@ -766,29 +746,16 @@ pub unsafe extern "C" fn tsr_delaunay(
     tsr_delaunay_ex(points, n_points, std::ptr::null(), out)
 }
 
-/// Options for `tsr_delaunay_ex`. Fill with `tsr_delaunay_options_default()`.
-#[allow(non_camel_case_types)]
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct tsr_delaunay_options {
-    /// `sizeof(tsr_delaunay_options)`.
-    pub struct_size: u32,
+c_options! {
+    /// Options for `tsr_delaunay_ex`. Fill with `tsr_delaunay_options_default()`.
+    pub struct tsr_delaunay_options;
+    /// The default Delaunay options: no progress callback.
+    fn tsr_delaunay_options_default;
+    {}
     /// Called (when not NULL) with `progress_user` and the fraction of the
     /// points inserted, from any thread, one call at a time; returning 0
     /// cancels (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
-    pub progress: tsr_progress_fn,
-    /// Passed to `progress`.
-    pub progress_user: *mut std::ffi::c_void,
-}
-
-/// The default Delaunay options: no progress callback.
-#[no_mangle]
-pub extern "C" fn tsr_delaunay_options_default() -> tsr_delaunay_options {
-    tsr_delaunay_options {
-        struct_size: std::mem::size_of::<tsr_delaunay_options>() as u32,
-        progress: None,
-        progress_user: std::ptr::null_mut(),
-    }
+    progress;
 }
 
 /// `tsr_delaunay` with options (may be NULL: the defaults): a progress
