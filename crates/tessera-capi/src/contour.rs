@@ -4,12 +4,10 @@
 use crate::args::write_optional;
 use crate::c_options;
 use crate::handle::{free_function, Handle};
-use std::ffi::c_char;
+use crate::handle::{load_function, save_function};
 
 use super::grid::{grid_ref, tsr_grid};
-use super::{
-    arg_mut, arg_opt_mut, arg_path, guard, read_options, tsr_progress_fn, tsr_status, CProgress,
-};
+use super::{arg_mut, arg_opt_mut, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::{Error, Result};
 
@@ -238,47 +236,30 @@ pub unsafe extern "C" fn tsr_polygon_stack_contour(
     })
 }
 
-/// Reads a polygon stack from the text format `tessera-polygon-stack 1`
-/// (see README: header line, `axis x|y|z`, `slices <n>`, then per slice
-/// `slice <position> <n_contours>`, per contour `contour closed|open
-/// <n_points>` and one `u v` line per point). `path` is UTF-8,
-/// NUL-terminated.
-///
-/// On success `*out` receives a stack to release with
-/// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
-/// `TSR_ERROR_INVALID_ARGUMENT` (path not UTF-8 or empty), `TSR_ERROR_IO`
-/// (the file cannot be read), `TSR_ERROR_PARSE` (malformed; the message
-/// names the file and line). `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_polygon_stack_load(
-    path: *const c_char,
-    out: *mut *mut tsr_polygon_stack,
-) -> tsr_status {
-    guard(|| {
-        let path = arg_path(path, "path")?;
-        let out = arg_mut(out, "out")?;
-        let stack = tessera::io::polygon_stack::read(path)?;
-        give_stack(out, stack);
-        Ok(())
-    })
+load_function! {
+    /// Reads a polygon stack from the text format `tessera-polygon-stack 1`
+    /// (see README: header line, `axis x|y|z`, `slices <n>`, then per slice
+    /// `slice <position> <n_contours>`, per contour `contour closed|open
+    /// <n_points>` and one `u v` line per point). `path` is UTF-8,
+    /// NUL-terminated.
+    ///
+    /// On success `*out` receives a stack to release with
+    /// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+    /// `TSR_ERROR_INVALID_ARGUMENT` (path not UTF-8 or empty), `TSR_ERROR_IO`
+    /// (the file cannot be read), `TSR_ERROR_PARSE` (malformed; the message
+    /// names the file and line). `*out` is untouched on error.
+    fn tsr_polygon_stack_load() -> tsr_polygon_stack = tessera::io::polygon_stack::read, give_stack;
 }
 
-/// Writes the stack to `path` (UTF-8, NUL-terminated) in the text format
-/// read by `tsr_polygon_stack_load`, numbers in the shortest form that reads
-/// back to the same double (the round trip is exact).
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
-/// `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_polygon_stack_save(
-    stack: *const tsr_polygon_stack,
-    path: *const c_char,
-) -> tsr_status {
-    guard(|| {
-        let s = stack_ref(stack)?;
-        let path = arg_path(path, "path")?;
-        tessera::io::polygon_stack::write(path, s)
-    })
+save_function! {
+    /// Writes the stack to `path` (UTF-8, NUL-terminated) in the text format
+    /// read by `tsr_polygon_stack_load`, numbers in the shortest form that reads
+    /// back to the same double (the round trip is exact).
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
+    /// `TSR_ERROR_IO`.
+    fn tsr_polygon_stack_save(stack: tsr_polygon_stack = stack_ref) =
+        |s: &PolygonStack, path| tessera::io::polygon_stack::write(path, s);
 }
 
 #[cfg(test)]

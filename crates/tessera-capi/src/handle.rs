@@ -92,3 +92,46 @@ macro_rules! free_function {
     };
 }
 pub(crate) use free_function;
+
+/// A C function that reads a new handle from the file `path` (UTF-8,
+/// NUL-terminated): `read(path)` gives the value, `give(out, value)` hands
+/// it to `*out`, which is untouched on error.
+macro_rules! load_function {
+    ($(#[$doc:meta])* fn $fn:ident() -> $handle:ident = $read:expr, $give:expr;) => {
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $fn(
+            path: *const std::ffi::c_char,
+            out: *mut *mut $handle,
+        ) -> $crate::tsr_status {
+            $crate::guard(|| {
+                let path = $crate::args::arg_path(path, "path")?;
+                let out = $crate::args::arg_mut(out, "out")?;
+                $give(out, $read(path)?);
+                Ok(())
+            })
+        }
+    };
+}
+pub(crate) use load_function;
+
+/// A C function that writes a handle to the file `path` (UTF-8,
+/// NUL-terminated): `borrow` checks the handle argument, `write(value,
+/// path)` writes it.
+macro_rules! save_function {
+    ($(#[$doc:meta])* fn $fn:ident($arg:ident: $handle:ident = $borrow:expr) = $write:expr;) => {
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $fn(
+            $arg: *const $handle,
+            path: *const std::ffi::c_char,
+        ) -> $crate::tsr_status {
+            $crate::guard(|| {
+                let $arg = $borrow($arg)?;
+                let path = $crate::args::arg_path(path, "path")?;
+                $write($arg, path)
+            })
+        }
+    };
+}
+pub(crate) use save_function;

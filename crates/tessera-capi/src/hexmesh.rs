@@ -5,15 +5,16 @@
 use crate::c_options;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
-use std::ffi::{c_char, CString};
+use crate::handle::{load_function, save_function};
+use std::ffi::CString;
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
 use super::surface::{give_surface, tsr_surface};
 use super::tet::write_counted;
 use super::{
-    arg_cells, arg_mut, arg_path, arg_points, arg_ref, arg_slice, arg_slice_mut, guard,
-    read_options, tsr_progress_fn, tsr_status, CProgress,
+    arg_cells, arg_mut, arg_points, arg_ref, arg_slice, arg_slice_mut, guard, read_options,
+    tsr_progress_fn, tsr_status, CProgress,
 };
 use crate::attributes::{attribute_functions, c_names};
 use tessera::hex::{hex_block, hex_l_block, hex_ring, HexMesh};
@@ -50,6 +51,10 @@ fn hex_ref<'a>(mesh: *const tsr_hexmesh) -> Result<&'a HexMesh> {
 /// Hands a new mesh to the caller (release it with `tsr_hexmesh_free`).
 fn give_hexmesh(out: &mut *mut tsr_hexmesh, mesh: HexMesh) {
     *out = Handle::into_raw(tsr_hexmesh::new(mesh));
+}
+
+fn give_tagset(out: &mut *mut tsr_hex_tagset, tags: HexTags) {
+    *out = Handle::into_raw(tsr_hex_tagset(tags));
 }
 
 /// Creates a mesh by copying `n_vertices` positions (3·n_vertices finite
@@ -467,61 +472,36 @@ pub unsafe extern "C" fn tsr_hexmesh_ring(
     })
 }
 
-/// Reads a VTK legacy unstructured grid of VTK_HEXAHEDRON cells (ASCII or
-/// BINARY, the ≤ 4.2 and 5.x cell layouts); one-component POINT_DATA arrays
-/// become attributes. The mesh is validated as by `tsr_hexmesh_create`.
-///
-/// On success `*out` receives a mesh to release with `tsr_hexmesh_free`.
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (empty or
-/// non-UTF-8 path), `TSR_ERROR_IO` (missing or unreadable file),
-/// `TSR_ERROR_PARSE` (malformed file, cells of another type; the message
-/// names the file and line), and the errors of `tsr_hexmesh_create` (e.g.
-/// `TSR_ERROR_DEGENERATE` for an inverted hex). `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_read_vtk(
-    path: *const c_char,
-    out: *mut *mut tsr_hexmesh,
-) -> tsr_status {
-    guard(|| {
-        let path = arg_path(path, "path")?;
-        let out = arg_mut(out, "out")?;
-        give_hexmesh(out, tessera::io::read_hex_vtk(path)?);
-        Ok(())
-    })
+load_function! {
+    /// Reads a VTK legacy unstructured grid of VTK_HEXAHEDRON cells (ASCII or
+    /// BINARY, the ≤ 4.2 and 5.x cell layouts); one-component POINT_DATA arrays
+    /// become attributes. The mesh is validated as by `tsr_hexmesh_create`.
+    ///
+    /// On success `*out` receives a mesh to release with `tsr_hexmesh_free`.
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (empty or
+    /// non-UTF-8 path), `TSR_ERROR_IO` (missing or unreadable file),
+    /// `TSR_ERROR_PARSE` (malformed file, cells of another type; the message
+    /// names the file and line), and the errors of `tsr_hexmesh_create` (e.g.
+    /// `TSR_ERROR_DEGENERATE` for an inverted hex). `*out` is untouched on error.
+    fn tsr_hexmesh_read_vtk() -> tsr_hexmesh = tessera::io::read_hex_vtk, give_hexmesh;
 }
 
-/// Writes the mesh as an ASCII VTK legacy (4.2) unstructured grid: double
-/// points in shortest round-trip form (read back bit for bit), cell type 12,
-/// attributes as POINT_DATA.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
-/// `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_write_vtk(
-    mesh: *const tsr_hexmesh,
-    path: *const c_char,
-) -> tsr_status {
-    guard(|| {
-        let m = hex_ref(mesh)?;
-        let path = arg_path(path, "path")?;
-        tessera::io::write_hex_vtk(m, path)
-    })
+save_function! {
+    /// Writes the mesh as an ASCII VTK legacy (4.2) unstructured grid: double
+    /// points in shortest round-trip form (read back bit for bit), cell type 12,
+    /// attributes as POINT_DATA.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (path),
+    /// `TSR_ERROR_IO`.
+    fn tsr_hexmesh_write_vtk(mesh: tsr_hexmesh = hex_ref) = tessera::io::write_hex_vtk;
 }
 
-/// Writes the boundary (as `tsr_hexmesh_boundary`: outward quads on the
-/// boundary vertices) as an OBJ file.
-///
-/// Errors: as `tsr_hexmesh_write_vtk`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hexmesh_write_boundary_obj(
-    mesh: *const tsr_hexmesh,
-    path: *const c_char,
-) -> tsr_status {
-    guard(|| {
-        let m = hex_ref(mesh)?;
-        let path = arg_path(path, "path")?;
-        tessera::io::write_hex_boundary_obj(m, path)
-    })
+save_function! {
+    /// Writes the boundary (as `tsr_hexmesh_boundary`: outward quads on the
+    /// boundary vertices) as an OBJ file.
+    ///
+    /// Errors: as `tsr_hexmesh_write_vtk`.
+    fn tsr_hexmesh_write_boundary_obj(mesh: tsr_hexmesh = hex_ref) = tessera::io::write_hex_boundary_obj;
 }
 
 /// Opaque handle to MLCS tags read from a file; `tsr_hex_tagset_view`
@@ -530,28 +510,18 @@ pub unsafe extern "C" fn tsr_hexmesh_write_boundary_obj(
 #[allow(non_camel_case_types)]
 pub struct tsr_hex_tagset(HexTags);
 
-/// Reads a tags file: one record per line, 0-based vertex indices,
-/// `corner v`, `edge a b` or `face a b c d`; `#` starts a comment, blank
-/// lines are skipped. Only the syntax is checked here: whether the tags
-/// name vertices, edges and faces of a mesh is checked by
-/// `tsr_hexmesh_subdivide`.
-///
-/// On success `*out` receives a tag set to release with
-/// `tsr_hex_tagset_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
-/// `TSR_ERROR_INVALID_ARGUMENT` (path), `TSR_ERROR_IO`, `TSR_ERROR_PARSE`
-/// (the message names the file and line). `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_hex_tags_read(
-    path: *const c_char,
-    out: *mut *mut tsr_hex_tagset,
-) -> tsr_status {
-    guard(|| {
-        let path = arg_path(path, "path")?;
-        let out = arg_mut(out, "out")?;
-        let tags = tessera::io::read_hex_tags(path)?;
-        *out = Handle::into_raw(tsr_hex_tagset(tags));
-        Ok(())
-    })
+load_function! {
+    /// Reads a tags file: one record per line, 0-based vertex indices,
+    /// `corner v`, `edge a b` or `face a b c d`; `#` starts a comment, blank
+    /// lines are skipped. Only the syntax is checked here: whether the tags
+    /// name vertices, edges and faces of a mesh is checked by
+    /// `tsr_hexmesh_subdivide`.
+    ///
+    /// On success `*out` receives a tag set to release with
+    /// `tsr_hex_tagset_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+    /// `TSR_ERROR_INVALID_ARGUMENT` (path), `TSR_ERROR_IO`, `TSR_ERROR_PARSE`
+    /// (the message names the file and line). `*out` is untouched on error.
+    fn tsr_hex_tags_read() -> tsr_hex_tagset = tessera::io::read_hex_tags, give_tagset;
 }
 
 /// Fills `*out` with a view of the tag set's arrays (in file order),

@@ -5,6 +5,7 @@ use crate::enums::{
     encoding_from_c, endian_from_c, scalar_type_from_c, tsr_endian, tsr_nrrd_encoding,
     tsr_scalar_type, TSR_ENDIAN_LITTLE, TSR_NRRD_RAW, TSR_SCALAR_F32,
 };
+use crate::handle::load_function;
 use std::ffi::c_char;
 
 use super::grid::{give_grid, grid_ref, tsr_grid};
@@ -50,22 +51,16 @@ c_options! {
     }
 }
 
-/// Loads a grid from `path` (UTF-8): NRRD (.nrrd attached, .nhdr detached;
-/// raw, gzip or ascii encoding) or VTK legacy STRUCTURED_POINTS (.vtk, ASCII
-/// or BINARY), chosen by extension, else by the file's magic bytes.
-/// On success `*out` receives a new grid to release with `tsr_grid_free`.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO` (missing or unreadable
-/// file), `TSR_ERROR_PARSE` (malformed file; the message names the line or
-/// field), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_load(path: *const c_char, out: *mut *mut tsr_grid) -> tsr_status {
-    guard(|| {
-        let path = arg_path(path, "path")?;
-        let out = arg_mut(out, "out")?;
-        give_grid(out, io::read_grid(path)?);
-        Ok(())
-    })
+load_function! {
+    /// Loads a grid from `path` (UTF-8): NRRD (.nrrd attached, .nhdr detached;
+    /// raw, gzip or ascii encoding) or VTK legacy STRUCTURED_POINTS (.vtk, ASCII
+    /// or BINARY), chosen by extension, else by the file's magic bytes.
+    /// On success `*out` receives a new grid to release with `tsr_grid_free`.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO` (missing or unreadable
+    /// file), `TSR_ERROR_PARSE` (malformed file; the message names the line or
+    /// field), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+    fn tsr_grid_load() -> tsr_grid = io::read_grid, give_grid;
 }
 
 /// Loads a headerless raw volume described by `layout`. The file must hold

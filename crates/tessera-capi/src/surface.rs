@@ -4,11 +4,12 @@
 use crate::arg_cells;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
-use std::ffi::{c_char, CString};
+use crate::handle::{load_function, save_function};
+use std::ffi::CString;
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
-use super::{arg_mut, arg_path, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
 use crate::attributes::{attribute_functions, c_names};
 use tessera::surface::SurfaceMesh;
 use tessera::{Error, Result};
@@ -377,56 +378,39 @@ pub unsafe extern "C" fn tsr_surface_triangulate(
     })
 }
 
-/// Loads a surface mesh, choosing the format by extension
-/// (case-insensitive): `.obj` (Wavefront; positions, per-vertex normals when
-/// consistent, polygons), `.ply` (ASCII, binary little or big endian;
-/// positions, `nx ny nz` normals, other vertex scalars as attributes,
-/// polygons), `.off` (plain `OFF` only; `COFF`, `NOFF`, `4OFF` … are refused),
-/// `.vtk` (VTK legacy `POLYDATA`, ASCII or BINARY, versions up to 4.2 and
-/// 5.x: `POLYGONS`, `TRIANGLE_STRIPS` split into triangles, point `SCALARS`
-/// as attributes, `NORMALS`) or `.stl` (ASCII or binary; corners with equal
-/// coordinates merged into shared vertices).
-///
-/// On success `*out` receives a mesh to release with `tsr_surface_free`.
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
-/// extension, a path that is not UTF-8), `TSR_ERROR_IO` (missing or
-/// unreadable file), `TSR_ERROR_PARSE` (malformed file, an index out of
-/// range, a non-finite coordinate; the message names the file and the line
-/// or byte offset). `*out` is untouched on error.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_load(
-    path: *const c_char,
-    out: *mut *mut tsr_surface,
-) -> tsr_status {
-    guard(|| {
-        let path = arg_path(path, "path")?;
-        let out = arg_mut(out, "out")?;
-        give_surface(out, tessera::io::surface::read_surface(path)?);
-        Ok(())
-    })
+load_function! {
+    /// Loads a surface mesh, choosing the format by extension
+    /// (case-insensitive): `.obj` (Wavefront; positions, per-vertex normals when
+    /// consistent, polygons), `.ply` (ASCII, binary little or big endian;
+    /// positions, `nx ny nz` normals, other vertex scalars as attributes,
+    /// polygons), `.off` (plain `OFF` only; `COFF`, `NOFF`, `4OFF` … are refused),
+    /// `.vtk` (VTK legacy `POLYDATA`, ASCII or BINARY, versions up to 4.2 and
+    /// 5.x: `POLYGONS`, `TRIANGLE_STRIPS` split into triangles, point `SCALARS`
+    /// as attributes, `NORMALS`) or `.stl` (ASCII or binary; corners with equal
+    /// coordinates merged into shared vertices).
+    ///
+    /// On success `*out` receives a mesh to release with `tsr_surface_free`.
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+    /// extension, a path that is not UTF-8), `TSR_ERROR_IO` (missing or
+    /// unreadable file), `TSR_ERROR_PARSE` (malformed file, an index out of
+    /// range, a non-finite coordinate; the message names the file and the line
+    /// or byte offset). `*out` is untouched on error.
+    fn tsr_surface_load() -> tsr_surface = tessera::io::surface::read_surface, give_surface;
 }
 
-/// Writes the mesh, choosing the format by extension (case-insensitive):
-/// `.ply` binary little endian (doubles: positions bit for bit, normals,
-/// attributes as `double` properties), `.obj` (positions and normals as
-/// round-trip text; no attributes), `.off` (positions and faces), `.vtk`
-/// (VTK legacy 4.2 ASCII `POLYDATA`, round-trip text: positions, polygons,
-/// attributes as `SCALARS`, `NORMALS`) or `.stl` (binary; faces
-/// fan-triangulated, positions rounded to float, no normals or attributes).
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
-/// extension; an attribute name the format cannot hold, e.g. with spaces
-/// for PLY and VTK; a non-finite attribute value for VTK), `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_surface_save(
-    mesh: *const tsr_surface,
-    path: *const c_char,
-) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        let path = arg_path(path, "path")?;
-        tessera::io::surface::write_surface(m, path)
-    })
+save_function! {
+    /// Writes the mesh, choosing the format by extension (case-insensitive):
+    /// `.ply` binary little endian (doubles: positions bit for bit, normals,
+    /// attributes as `double` properties), `.obj` (positions and normals as
+    /// round-trip text; no attributes), `.off` (positions and faces), `.vtk`
+    /// (VTK legacy 4.2 ASCII `POLYDATA`, round-trip text: positions, polygons,
+    /// attributes as `SCALARS`, `NORMALS`) or `.stl` (binary; faces
+    /// fan-triangulated, positions rounded to float, no normals or attributes).
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+    /// extension; an attribute name the format cannot hold, e.g. with spaces
+    /// for PLY and VTK; a non-finite attribute value for VTK), `TSR_ERROR_IO`.
+    fn tsr_surface_save(mesh: tsr_surface = surface_ref) = tessera::io::surface::write_surface;
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 
 use crate::c_options;
 use crate::enums::{cell_split_from_c, tsr_cell_split};
+use crate::handle::save_function;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use std::ffi::{c_char, CString};
@@ -698,23 +699,15 @@ pub unsafe extern "C" fn tsr_tetmesh_load(
     })
 }
 
-/// Writes the mesh and its attributes, by extension: `.vtk` (VTK legacy 4.2
-/// ASCII UNSTRUCTURED_GRID, attributes as POINT_DATA) or `.ele` / `.node`
-/// (TetGen base.node with attributes + base.ele, 0-based). Numbers are
-/// written with round-trip precision.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
-/// extension), `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_tetmesh_save(
-    mesh: *const tsr_tetmesh,
-    path: *const c_char,
-) -> tsr_status {
-    guard(|| {
-        let m = mesh_ref(mesh)?;
-        let path = arg_path(path, "path")?;
-        tessera::io::write_tetmesh(path, &m.to_data())
-    })
+save_function! {
+    /// Writes the mesh and its attributes, by extension: `.vtk` (VTK legacy 4.2
+    /// ASCII UNSTRUCTURED_GRID, attributes as POINT_DATA) or `.ele` / `.node`
+    /// (TetGen base.node with attributes + base.ele, 0-based). Numbers are
+    /// written with round-trip precision.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (unknown
+    /// extension), `TSR_ERROR_IO`.
+    fn tsr_tetmesh_save(mesh: tsr_tetmesh = mesh_ref) = |m: &TetMesh, path| tessera::io::write_tetmesh(path, &m.to_data());
 }
 
 /// Delaunay tetrahedralization of `n_points` points (3·n_points finite
