@@ -19,6 +19,23 @@ pub(crate) fn arg_mut<'a, T>(p: *mut T, name: &str) -> Result<&'a mut T> {
     Ok(unsafe { &mut *p })
 }
 
+/// Writes `value` to the out-pointer `p` (NULL: `NullArgument` naming `name`).
+pub(crate) fn write_out<T>(p: *mut T, value: T, name: &str) -> Result<()> {
+    *arg_mut(p, name)? = value;
+    Ok(())
+}
+
+/// Writes `values` to the out-array `p` of `N` elements (NULL:
+/// `NullArgument` naming `name`).
+pub(crate) fn write_array<T: Copy, const N: usize>(
+    p: *mut T,
+    values: [T; N],
+    name: &str,
+) -> Result<()> {
+    arg_slice_mut(p, N, name)?.copy_from_slice(&values);
+    Ok(())
+}
+
 /// An optional out-pointer: NULL gives `None`.
 pub(crate) fn arg_opt_mut<'a, T>(p: *mut T, name: &str) -> Result<Option<&'a mut T>> {
     if p.is_null() {

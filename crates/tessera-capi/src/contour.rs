@@ -5,6 +5,7 @@ use crate::args::write_optional;
 use crate::c_options;
 use crate::handle::{free_function, Handle};
 use crate::handle::{load_function, save_function};
+use crate::write_out;
 
 use super::grid::{grid_ref, tsr_grid};
 use super::{arg_mut, arg_opt_mut, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
@@ -152,11 +153,7 @@ pub unsafe extern "C" fn tsr_polygon_stack_axis(
     stack: *const tsr_polygon_stack,
     axis: *mut u32,
 ) -> tsr_status {
-    guard(|| {
-        let s = stack_ref(stack)?;
-        *arg_mut(axis, "axis")? = s.axis() as u32;
-        Ok(())
-    })
+    guard(|| write_out(axis, stack_ref(stack)?.axis() as u32, "axis"))
 }
 
 /// Writes the totals of the stack: slices, closed contours, open contours

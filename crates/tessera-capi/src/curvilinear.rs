@@ -4,6 +4,7 @@
 use super::grid::sample_functions;
 use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, arg_vec3, guard, tsr_status};
 use crate::handle::{free_function, Handle};
+use crate::write_array;
 use tessera::grid::{finite_point, CellLocation, CurvilinearGrid};
 use tessera::memory::try_copy;
 use tessera::Result;
@@ -76,11 +77,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_dims(
     grid: *const tsr_curvilinear_grid,
     dims: *mut usize,
 ) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        arg_slice_mut(dims, 3, "dims")?.copy_from_slice(&g.dims());
-        Ok(())
-    })
+    guard(|| write_array(dims, grid_ref(grid)?.dims(), "dims"))
 }
 
 /// Writes the axis-aligned bounding box of the vertices: `lower` and `upper`

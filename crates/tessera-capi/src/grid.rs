@@ -8,6 +8,7 @@ use crate::enums::{
     TSR_SCALAR_I16, TSR_SCALAR_U16, TSR_SCALAR_U8,
 };
 use crate::handle::{free_function, Handle};
+use crate::{write_array, write_out};
 use std::ffi::c_void;
 use std::sync::Arc;
 
@@ -177,31 +178,19 @@ free_function! {
 /// Writes the sample counts (nx, ny, nz) to `dims` (3 size_t).
 #[no_mangle]
 pub unsafe extern "C" fn tsr_grid_dims(grid: *const tsr_grid, dims: *mut usize) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        arg_slice_mut(dims, 3, "dims")?.copy_from_slice(&g.dims());
-        Ok(())
-    })
+    guard(|| write_array(dims, grid_ref(grid)?.dims(), "dims"))
 }
 
 /// Writes the position of sample (0,0,0) to `origin` (3 doubles, world units).
 #[no_mangle]
 pub unsafe extern "C" fn tsr_grid_origin(grid: *const tsr_grid, origin: *mut f64) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        arg_slice_mut(origin, 3, "origin")?.copy_from_slice(&g.origin());
-        Ok(())
-    })
+    guard(|| write_array(origin, grid_ref(grid)?.origin(), "origin"))
 }
 
 /// Writes the sample spacing to `spacing` (3 doubles, world units).
 #[no_mangle]
 pub unsafe extern "C" fn tsr_grid_spacing(grid: *const tsr_grid, spacing: *mut f64) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        arg_slice_mut(spacing, 3, "spacing")?.copy_from_slice(&g.spacing());
-        Ok(())
-    })
+    guard(|| write_array(spacing, grid_ref(grid)?.spacing(), "spacing"))
 }
 
 /// Writes the type the samples were created or read as (`TSR_SCALAR_*`) to
@@ -212,9 +201,11 @@ pub unsafe extern "C" fn tsr_grid_scalar_type(
     r#type: *mut tsr_scalar_type,
 ) -> tsr_status {
     guard(|| {
-        let g = grid_ref(grid)?;
-        *arg_mut(r#type, "type")? = scalar_type_to_c(g.scalar_type());
-        Ok(())
+        write_out(
+            r#type,
+            scalar_type_to_c(grid_ref(grid)?.scalar_type()),
+            "type",
+        )
     })
 }
 

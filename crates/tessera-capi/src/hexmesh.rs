@@ -6,6 +6,7 @@ use crate::c_options;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use crate::handle::{load_function, save_function};
+use crate::write_out;
 use std::ffi::CString;
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
@@ -178,11 +179,7 @@ pub unsafe extern "C" fn tsr_hexmesh_min_jacobian(
     mesh: *const tsr_hexmesh,
     out: *mut f64,
 ) -> tsr_status {
-    guard(|| {
-        let m = hex_ref(mesh)?;
-        *arg_mut(out, "out")? = m.min_jacobian();
-        Ok(())
-    })
+    guard(|| write_out(out, hex_ref(mesh)?.min_jacobian(), "out"))
 }
 
 /// The boundary as a quad surface: every face with one hex, once,

@@ -5,6 +5,7 @@ use crate::arg_cells;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use crate::handle::{load_function, save_function};
+use crate::write_out;
 use std::ffi::CString;
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
@@ -308,11 +309,7 @@ pub unsafe extern "C" fn tsr_surface_topology(
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_surface_area(mesh: *const tsr_surface, area: *mut f64) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        *arg_mut(area, "area")? = m.area();
-        Ok(())
-    })
+    guard(|| write_out(area, surface_ref(mesh)?.area(), "area"))
 }
 
 /// Writes the signed volume (cubic world units) the surface encloses, by
@@ -326,11 +323,7 @@ pub unsafe extern "C" fn tsr_surface_volume(
     mesh: *const tsr_surface,
     volume: *mut f64,
 ) -> tsr_status {
-    guard(|| {
-        let m = surface_ref(mesh)?;
-        *arg_mut(volume, "volume")? = m.volume();
-        Ok(())
-    })
+    guard(|| write_out(volume, surface_ref(mesh)?.volume(), "volume"))
 }
 
 /// Writes the axis-aligned bounding box of all vertices (faces' or not) to
