@@ -1,11 +1,11 @@
 //! C functions for curvilinear grids: creation, getters, point location and
 //! sampling.
 
-use super::grid::sample_functions;
-use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, arg_vec3, guard, tsr_status};
+use super::grid::{locate_c, sample_functions};
+use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
 use crate::handle::{free_function, Handle};
 use crate::write_array;
-use tessera::grid::{finite_point, CellLocation, CurvilinearGrid};
+use tessera::grid::CurvilinearGrid;
 use tessera::memory::try_copy;
 use tessera::Result;
 
@@ -101,23 +101,6 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_bounds(
     })
 }
 
-/// Writes a location to the caller's arrays (when inside).
-fn write_location(
-    found: Option<CellLocation>,
-    cell: &mut [usize],
-    xi: &mut [f64],
-    inside: &mut u8,
-) {
-    match found {
-        Some(l) => {
-            cell.copy_from_slice(&l.cell);
-            xi.copy_from_slice(&l.alpha);
-            *inside = 1;
-        }
-        None => *inside = 0,
-    }
-}
-
 /// Locates `point` (3 doubles, world units): `cell` (3 size_t) receives the
 /// (i, j, k) of the cell containing it and `xi` (3 doubles) its parametric
 /// position there, in [0, 1]³, such that the cell's trilinear map gives back
@@ -139,12 +122,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_locate(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let p = finite_point(arg_vec3(point, "point")?)?;
-        let cell = arg_slice_mut(cell, 3, "cell")?;
-        let xi = arg_slice_mut(xi, 3, "xi")?;
-        let inside = arg_mut(inside, "inside")?;
-        write_location(g.locate(p), cell, xi, inside);
-        Ok(())
+        locate_c(point, cell, (xi, "xi"), inside, |p| g.locate(p))
     })
 }
 
@@ -168,12 +146,8 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_locate_from(
     guard(|| {
         let g = grid_ref(grid)?;
         let h = arg_slice(hint, 3, "hint")?;
-        let p = finite_point(arg_vec3(point, "point")?)?;
-        let cell = arg_slice_mut(cell, 3, "cell")?;
-        let xi = arg_slice_mut(xi, 3, "xi")?;
-        let inside = arg_mut(inside, "inside")?;
-        write_location(g.locate_from([h[0], h[1], h[2]], p), cell, xi, inside);
-        Ok(())
+        let hint = [h[0], h[1], h[2]];
+        locate_c(point, cell, (xi, "xi"), inside, |p| g.locate_from(hint, p))
     })
 }
 
@@ -212,17 +186,49 @@ sample_functions! {
 mod tests {
     use super::super::tsr_status::*;
     use super::*;
-    use crate::grid::tsr_sample_options_default;
+    use crate::grid::{tsr_sample_options, tsr_sample_options_default};
+
+    /// `tsr_curvilinear_grid_create` of `dims` over `pts` with one value each.
+    fn create(
+        dims: [usize; 3],
+        pts: &[f64],
+        vals: &[f32],
+    ) -> (tsr_status, *mut tsr_curvilinear_grid) {
+        let mut g = std::ptr::null_mut();
+        let (d, p, v) = (dims.as_ptr(), pts.as_ptr(), vals.as_ptr());
+        let s = unsafe { tsr_curvilinear_grid_create(d, p, v, vals.len(), &mut g) };
+        (s, g)
+    }
+
+    /// `tsr_curvilinear_grid_sample_batch` of `n` points into `values`, no
+    /// optional outputs.
+    fn sample_batch(
+        g: *const tsr_curvilinear_grid,
+        options: *const tsr_sample_options,
+        pts: &[f64],
+        values: *mut f32,
+    ) -> tsr_status {
+        let none = std::ptr::null_mut();
+        unsafe {
+            tsr_curvilinear_grid_sample_batch(
+                g,
+                options,
+                pts.as_ptr(),
+                pts.len() / 3,
+                values,
+                none,
+                none.cast(),
+                none.cast(),
+            )
+        }
+    }
 
     fn unit_cube_grid() -> *mut tsr_curvilinear_grid {
         let pts: Vec<f64> = (0..8)
             .flat_map(|n: usize| [n & 1, (n >> 1) & 1, n >> 2].map(|c| c as f64))
             .collect();
         let vals: Vec<f32> = (0..8).map(|n| n as f32).collect();
-        let mut g = std::ptr::null_mut();
-        let s = unsafe {
-            tsr_curvilinear_grid_create([2, 2, 2].as_ptr(), pts.as_ptr(), vals.as_ptr(), 8, &mut g)
-        };
+        let (s, g) = create([2, 2, 2], &pts, &vals);
         assert_eq!(s, TSR_OK);
         g
     }
@@ -281,58 +287,19 @@ mod tests {
     #[test]
     fn errors_leave_outputs_untouched() {
         let g = unit_cube_grid();
-        let mut out = std::ptr::null_mut();
         let pts = [0.0f64; 24];
         let vals = [0.0f32; 8];
-        let s = unsafe {
-            tsr_curvilinear_grid_create(
-                [2, 2, 2].as_ptr(),
-                pts.as_ptr(),
-                vals.as_ptr(),
-                8,
-                &mut out,
-            )
-        };
+        let (s, out) = create([2, 2, 2], &pts, &vals);
         assert_eq!((s, out.is_null()), (TSR_ERROR_DEGENERATE, true));
-        let s = unsafe {
-            tsr_curvilinear_grid_create(
-                [2, 2, 1].as_ptr(),
-                pts.as_ptr(),
-                vals.as_ptr(),
-                4,
-                &mut out,
-            )
-        };
+        let (s, out) = create([2, 2, 1], &pts, &vals[..4]);
         assert_eq!((s, out.is_null()), (TSR_ERROR_INVALID_ARGUMENT, true));
         let mut opts = tsr_sample_options_default();
         opts.reconstruction = 77;
         let mut vals = [5.0f32; 2];
         let pts = [0.5f64; 6];
-        let s = unsafe {
-            tsr_curvilinear_grid_sample_batch(
-                g,
-                &opts,
-                pts.as_ptr(),
-                2,
-                vals.as_mut_ptr(),
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-            )
-        };
+        let s = sample_batch(g, &opts, &pts, vals.as_mut_ptr());
         assert_eq!((s, vals), (TSR_ERROR_INVALID_ARGUMENT, [5.0; 2]));
-        let s = unsafe {
-            tsr_curvilinear_grid_sample_batch(
-                g,
-                std::ptr::null(),
-                pts.as_ptr(),
-                2,
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-            )
-        };
+        let s = sample_batch(g, std::ptr::null(), &pts, std::ptr::null_mut());
         assert_eq!(s, TSR_ERROR_NULL_ARGUMENT);
         unsafe { tsr_curvilinear_grid_free(g) };
     }

@@ -16,7 +16,7 @@ use super::{
     arg_mut, arg_opt_slice_mut, arg_slice, arg_slice_mut, arg_vec3, guard, read_options, tsr_status,
 };
 use tessera::grid::{
-    finite_point, Grid, MarschnerLobb, Outside, SampleOptions, ScalarType, Scalars,
+    finite_point, CellLocation, Grid, MarschnerLobb, Outside, SampleOptions, ScalarType, Scalars,
 };
 use tessera::{Error, Result};
 
@@ -244,20 +244,34 @@ pub unsafe extern "C" fn tsr_grid_locate(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let p = finite_point(arg_vec3(point, "point")?)?;
-        let cell = arg_slice_mut(cell, 3, "cell")?;
-        let alpha = arg_slice_mut(alpha, 3, "alpha")?;
-        let inside = arg_mut(inside, "inside")?;
-        match g.locate(p) {
-            Some(l) => {
-                cell.copy_from_slice(&l.cell);
-                alpha.copy_from_slice(&l.alpha);
-                *inside = 1;
-            }
-            None => *inside = 0,
-        }
-        Ok(())
+        locate_c(point, cell, (alpha, "alpha"), inside, |p| g.locate(p))
     })
+}
+
+/// The body of a grid's `_locate`: checks the finite `point` and the out
+/// arrays `cell` (3), `fraction` (3, with its name) and `inside`, then
+/// writes the location `locate` finds (`*inside` = 0 and nothing else
+/// written when there is none).
+pub(crate) fn locate_c(
+    point: *const f64,
+    cell: *mut usize,
+    (fraction, fraction_name): (*mut f64, &str),
+    inside: *mut u8,
+    locate: impl FnOnce([f64; 3]) -> Option<CellLocation>,
+) -> Result<()> {
+    let p = finite_point(arg_vec3(point, "point")?)?;
+    let cell = arg_slice_mut(cell, 3, "cell")?;
+    let fraction = arg_slice_mut(fraction, 3, fraction_name)?;
+    let inside = arg_mut(inside, "inside")?;
+    match locate(p) {
+        Some(l) => {
+            cell.copy_from_slice(&l.cell);
+            fraction.copy_from_slice(&l.alpha);
+            *inside = 1;
+        }
+        None => *inside = 0,
+    }
+    Ok(())
 }
 
 /// The point and batch sampling entry points of a grid handle type, one
