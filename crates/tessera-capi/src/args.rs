@@ -109,10 +109,25 @@ pub(crate) fn arg_groups<'a, T, const K: usize>(
     arg_slice(p.cast::<[T; K]>(), n, name)
 }
 
-/// Three doubles (finiteness is checked by the caller where it matters).
-pub(crate) fn arg_vec3(p: *const f64, name: &str) -> Result<[f64; 3]> {
-    let v: [f64; 3] = arg_slice(p, 3, name)?.try_into().expect("length 3");
+/// Three values, e.g. a point or dims (finiteness is checked by the caller
+/// where it matters).
+pub(crate) fn arg_vec3<T: Copy>(p: *const T, name: &str) -> Result<[T; 3]> {
+    let v: [T; 3] = arg_slice(p, 3, name)?.try_into().expect("length 3");
     Ok(v)
+}
+
+/// The lattice of a regular grid: `dims` (3 size_t), `origin` and
+/// `spacing` (3 doubles each), checked for NULL in that order.
+pub(crate) fn arg_lattice(
+    dims: *const usize,
+    origin: *const f64,
+    spacing: *const f64,
+) -> Result<([usize; 3], [f64; 3], [f64; 3])> {
+    Ok((
+        arg_vec3(dims, "dims")?,
+        arg_vec3(origin, "origin")?,
+        arg_vec3(spacing, "spacing")?,
+    ))
 }
 
 /// A NUL-terminated UTF-8 path.

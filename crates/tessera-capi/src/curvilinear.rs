@@ -3,6 +3,7 @@
 
 use super::grid::{locate_c, sample_functions};
 use super::{arg_mut, arg_points, arg_slice, arg_slice_mut, guard, tsr_status};
+use crate::arg_vec3;
 use crate::handle::{free_function, Handle};
 use crate::write_array;
 use tessera::grid::CurvilinearGrid;
@@ -53,8 +54,7 @@ pub unsafe extern "C" fn tsr_curvilinear_grid_create(
     out: *mut *mut tsr_curvilinear_grid,
 ) -> tsr_status {
     guard(|| {
-        let d = arg_slice(dims, 3, "dims")?;
-        let dims = [d[0], d[1], d[2]];
+        let dims = arg_vec3(dims, "dims")?;
         let points = try_copy(arg_points(points, count, "points")?, "points")?;
         let values = try_copy(arg_slice(values, count, "values")?, "values")?;
         let out = arg_mut(out, "out")?;

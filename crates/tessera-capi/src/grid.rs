@@ -1,6 +1,7 @@
 //! C functions for regular grids: creation, getters, point location and
 //! sampling, and the Marschner–Lobb signal.
 
+use crate::arg_lattice;
 use crate::c_options;
 use crate::enums::{
     reconstruction_from_c, scalar_type_from_c, tsr_outside, tsr_reconstruction, tsr_scalar_type,
@@ -110,10 +111,7 @@ pub unsafe extern "C" fn tsr_grid_create(
     out: *mut *mut tsr_grid,
 ) -> tsr_status {
     guard(|| {
-        let d = arg_slice(dims, 3, "dims")?;
-        let dims = [d[0], d[1], d[2]];
-        let origin = arg_vec3(origin, "origin")?;
-        let spacing = arg_vec3(spacing, "spacing")?;
+        let (dims, origin, spacing) = arg_lattice(dims, origin, spacing)?;
         let scalars = match scalar_type_from_c(r#type, "unknown scalar type")? {
             ScalarType::U8 => Scalars::U8(arg_slice(data.cast::<u8>(), count, "data")?),
             ScalarType::U16 => Scalars::U16(arg_slice(data.cast::<u16>(), count, "data")?),

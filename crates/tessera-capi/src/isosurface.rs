@@ -2,6 +2,7 @@
 //! volumes (which may hold NaN for missing samples), marching tetrahedra on
 //! tet meshes.
 
+use crate::arg_lattice;
 use crate::c_options;
 use crate::enums::{ambiguous_faces_from_c, TSR_AMBIGUOUS_DECIDER};
 use std::ffi::c_char;
@@ -10,9 +11,7 @@ use super::attributes::arg_name;
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, tsr_surface};
 use super::tet::{mesh_ref, tsr_tetmesh};
-use super::{
-    arg_mut, arg_slice, arg_vec3, guard, read_options, tsr_progress_fn, tsr_status, CProgress,
-};
+use super::{arg_mut, arg_slice, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
 use tessera::contour::{
     marching_cubes_with_progress, marching_tetrahedra_with_progress, AmbiguousFaces,
     IsosurfaceOptions, Volume,
@@ -139,10 +138,7 @@ pub unsafe extern "C" fn tsr_isosurface_samples(
     out: *mut *mut tsr_surface,
 ) -> tsr_status {
     guard(|| {
-        let d = arg_slice(dims, 3, "dims")?;
-        let dims = [d[0], d[1], d[2]];
-        let origin = arg_vec3(origin, "origin")?;
-        let spacing = arg_vec3(spacing, "spacing")?;
+        let (dims, origin, spacing) = arg_lattice(dims, origin, spacing)?;
         let count = check_geometry(dims, origin, spacing)?;
         let values = arg_slice(values, count, "values")?;
         let (field_ptrs, name_ptrs) = match n_fields {

@@ -3,9 +3,10 @@
 
 use super::grid::{give_grid, grid_arc, grid_ref, outside_from_c, tsr_grid};
 use super::{
-    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_ref, arg_slice, arg_slice_mut, arg_vec3, guard,
-    read_options, tsr_progress_fn, tsr_status, BatchArgs, CProgress,
+    arg_mut, arg_opt_mut, arg_opt_slice_mut, arg_ref, arg_slice_mut, arg_vec3, guard, read_options,
+    tsr_progress_fn, tsr_status, BatchArgs, CProgress,
 };
+use crate::arg_lattice;
 use crate::c_options;
 use crate::enums::{
     evaluation_from_c, preset_from_c, tsr_evaluation, tsr_kernel_type, tsr_outside, tsr_preset,
@@ -318,11 +319,11 @@ pub unsafe extern "C" fn tsr_grid_resample(
     guard(|| {
         let g = grid_arc(grid)?;
         let k = kernel_from_c(kernel)?;
-        let d = arg_slice(dims, 3, "dims")?;
+        let (dims, origin, spacing) = arg_lattice(dims, origin, spacing)?;
         let target = Geometry {
-            dims: [d[0], d[1], d[2]],
-            origin: arg_vec3(origin, "origin")?,
-            spacing: arg_vec3(spacing, "spacing")?,
+            dims,
+            origin,
+            spacing,
         };
         let raw = read_options(options, "options")?;
         let o = sampler_options(&raw)?;
