@@ -88,21 +88,31 @@ pub unsafe extern "C" fn tsr_isosurface(
     options: *const tsr_isosurface_options,
     out: *mut *mut tsr_surface,
 ) -> tsr_status {
-    guard(|| {
-        let grid = grid_ref(grid)?;
-        let (normals, ambiguous_faces, progress) = options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let options = IsosurfaceOptions {
-            normals,
-            fields: &[],
-            ambiguous_faces,
-        };
-        let surface = CProgress::lend(progress.as_ref(), |p| {
-            marching_cubes_with_progress(grid, iso, &options, p)
-        })?;
-        give_surface(out, surface);
-        Ok(())
-    })
+    guard(|| marching_cubes_c(grid_ref(grid)?, iso, &[], options, out))
+}
+
+/// Marching cubes of `volume` at `iso` carrying `fields`, with the options
+/// struct `options`, into `*out`: the body the grid and raw-sample entry
+/// points share once their own arguments are checked.
+fn marching_cubes_c<'a>(
+    volume: impl Into<Volume<'a>>,
+    iso: f64,
+    fields: &[(&str, &[f32])],
+    options: *const tsr_isosurface_options,
+    out: *mut *mut tsr_surface,
+) -> Result<()> {
+    let (normals, ambiguous_faces, progress) = options_from_c(options)?;
+    let out = arg_mut(out, "out")?;
+    let options = IsosurfaceOptions {
+        normals,
+        fields,
+        ambiguous_faces,
+    };
+    let surface = CProgress::lend(progress.as_ref(), |p| {
+        marching_cubes_with_progress(volume, iso, &options, p)
+    })?;
+    give_surface(out, surface);
+    Ok(())
 }
 
 /// The isosurface at `iso` of raw float samples, as `tsr_isosurface` does
@@ -160,24 +170,13 @@ pub unsafe extern "C" fn tsr_isosurface_samples(
                 named[i].0
             )));
         }
-        let (normals, ambiguous_faces, progress) = options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let options = IsosurfaceOptions {
-            normals,
-            fields: &named,
-            ambiguous_faces,
-        };
         let volume = Volume {
             dims,
             origin,
             spacing,
             values,
         };
-        let surface = CProgress::lend(progress.as_ref(), |p| {
-            marching_cubes_with_progress(volume, iso, &options, p)
-        })?;
-        give_surface(out, surface);
-        Ok(())
+        marching_cubes_c(volume, iso, &named, options, out)
     })
 }
 
