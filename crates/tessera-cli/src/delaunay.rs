@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use tessera::io;
 
-use crate::demo::{value_range, Wrote};
+use crate::demo::{gray_png, value_range, Wrote};
 use tessera::tet::{delaunay, delaunay_with_progress, TetData};
 
 use crate::progress_bar;
@@ -133,14 +133,11 @@ pub fn demo(wrote: &mut Wrote, ml: &tessera::grid::MarschnerLobb) -> Result<()> 
     )?;
     let (w, h) = (161, 161);
     let grid = crate::image_points(w, h, [-1.0, -1.0], [1.0, 1.0], 0.0);
-    let mut tets = vec![0u32; grid.len()];
-    let mut slice = vec![0.0; grid.len()];
-    mesh.interpolate_batch(a, &grid, 0.0, &mut tets, &mut slice)?;
-    let (lo, hi) = value_range(grid.iter().map(|&p| ml.value(p)));
-    let pixels: Vec<f32> = slice.iter().map(|&v| v as f32).collect();
+    let (_, slice) = crate::tet::interpolate_at(&mesh, a, &grid)?;
+    let window = value_range(grid.iter().map(|&p| ml.value(p)));
     wrote.file(
         "delaunay_20k_slice_z0.png",
-        |path| io::png::write_gray(path, w, h, &pixels, lo as f32, hi as f32),
+        |path| gray_png(path, w, h, &slice, window),
         format!("central slice through it, barycentric, {w}x{h}"),
     )?;
     let stats = tessera::tet::quality_stats(mesh.points(), mesh.tets())?;

@@ -59,6 +59,12 @@ pub fn value_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
         .fold(range, |(lo, hi), v| (lo.min(v), hi.max(v)))
 }
 
+/// Writes `values` (row-major, `w`×`h`) as an 8-bit grey PNG over `window`.
+pub fn gray_png(path: &Path, w: usize, h: usize, values: &[f64], window: (f64, f64)) -> Result<()> {
+    let pixels: Vec<f32> = values.iter().map(|&v| v as f32).collect();
+    io::png::write_gray(path, w, h, &pixels, window.0 as f32, window.1 as f32)
+}
+
 /// The demo's steps after the volume is written (the slice images, one per
 /// study kernel and the exact one, count as one): what the bar counts.
 const STEPS: usize = 12;

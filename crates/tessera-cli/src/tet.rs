@@ -7,7 +7,7 @@ use std::path::Path;
 use tessera::grid::{Grid, MarschnerLobb};
 use tessera::io;
 
-use crate::demo::{value_range, Wrote};
+use crate::demo::{gray_png, value_range, Wrote};
 use tessera::tet::{quality_stats, tetrahedralize_grid, BuildOptions, CellSplit, TetMesh, OUTSIDE};
 use tessera::{Error, Result};
 
@@ -136,6 +136,19 @@ pub fn tetrahedralize(input: &Path, output: &Path, split: CellSplit) -> Result<T
     TetMesh::from_data(data, BuildOptions::default())
 }
 
+/// Attribute `attribute` of `mesh` interpolated at `points` (0 outside),
+/// and the tets that hold them.
+pub fn interpolate_at(
+    mesh: &TetMesh,
+    attribute: usize,
+    points: &[[f64; 3]],
+) -> Result<(Vec<u32>, Vec<f64>)> {
+    let mut tets = vec![0u32; points.len()];
+    let mut values = vec![0.0; points.len()];
+    mesh.interpolate_batch(attribute, points, 0.0, &mut tets, &mut values)?;
+    Ok((tets, values))
+}
+
 /// The demo's tet section: the Marschner–Lobb volume split into tets,
 /// interpolated on the central slice (compare with the trilinear slice) and
 /// its gradient magnitude from per-vertex gradients; the quality report;
@@ -148,15 +161,11 @@ pub fn demo(wrote: &mut Wrote, g: &Grid, ml: &MarschnerLobb) -> Result<()> {
     let [nx, ny, _] = g.dims();
     let (w, h) = ((nx - 1) * scale + 1, (ny - 1) * scale + 1);
     let points = crate::image_points(w, h, [lo[0], lo[1]], [hi[0], hi[1]], 0.5 * (lo[2] + hi[2]));
-    let mut tets = vec![0u32; points.len()];
-    let mut values = vec![0.0; points.len()];
-    mesh.interpolate_batch(0, &points, 0.0, &mut tets, &mut values)?;
+    let (tets, values) = interpolate_at(&mesh, 0, &points)?;
     let exact: Vec<f64> = points.iter().map(|&p| ml.value(p)).collect();
-    let (vlo, vhi) = value_range(exact.iter().copied());
-    let pixels: Vec<f32> = values.iter().map(|&v| v as f32).collect();
     wrote.file(
         "ml41_slice_z0_tets5_4x.png",
-        |path| io::png::write_gray(path, w, h, &pixels, vlo as f32, vhi as f32),
+        |path| gray_png(path, w, h, &values, value_range(exact.iter().copied())),
         format!("central slice through the 5-tets-per-cell mesh, barycentric, {w}x{h}"),
     )?;
 
