@@ -5,12 +5,12 @@ use crate::enums::{
     method_from_c, sigma_units_from_c, tsr_bilateral_method, tsr_sigma_units,
     TSR_BILATERAL_LATTICE, TSR_SIGMA_VOXELS,
 };
+use crate::grid::give_filtered;
 use std::ffi::c_void;
 
-use super::grid::{give_grid, grid_ref, tsr_grid};
-use super::{arg_mut, arg_vec3, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
+use super::grid::{grid_ref, tsr_grid};
+use super::{arg_vec3, guard, read_options, tsr_progress_fn, tsr_status};
 use tessera::filter::bilateral::{bilateral, BilateralOptions};
-use tessera::progress::Callback;
 use tessera::Result;
 
 c_options! {
@@ -69,11 +69,6 @@ pub unsafe extern "C" fn tsr_grid_bilateral(
         let g = grid_ref(grid)?;
         let sigma = arg_vec3(sigma_spatial, "sigma_spatial")?;
         let o = options_from_c(options)?;
-        let out = arg_mut(out, "out")?;
-        let cp = CProgress::new(progress, user);
-        let cb = cp.as_ref().map(|c| move |f: f64| c.call(f));
-        let filtered = bilateral(g, sigma, &o, cb.as_ref().map(|cb| cb as Callback<'_>))?;
-        give_grid(out, filtered);
-        Ok(())
+        give_filtered(out, progress, user, |p| bilateral(g, sigma, &o, p))
     })
 }

@@ -1,10 +1,9 @@
 //! C functions for volume filters: separable convolution, Gaussian smoothing,
 //! gradient operators and gradient magnitude.
 
-use super::grid::{give_grid, grid_ref, tsr_grid};
+use super::grid::{grid_ref, tsr_grid};
 use super::{
-    arg_mut, arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn, tsr_status,
-    with_progress,
+    arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn, tsr_status, with_progress,
 };
 use crate::c_options;
 use crate::enums::{
@@ -12,6 +11,7 @@ use crate::enums::{
     TSR_BORDER_CLAMP, TSR_BORDER_CONSTANT, TSR_BORDER_DEFAULT, TSR_BORDER_MIRROR,
     TSR_BORDER_RENORMALIZE, TSR_SIGMA_VOXELS,
 };
+use crate::grid::give_filtered;
 use tessera::filter::{
     convolve_separable, gaussian, gradient_into, gradient_magnitude, Border, GaussianOptions,
     Kernel1d,
@@ -93,10 +93,9 @@ pub unsafe extern "C" fn tsr_grid_gaussian(
             radius_factor: o.radius_factor,
             border: border_from_c(&o, Border::Renormalize)?,
         };
-        let out = arg_mut(out, "out")?;
-        let result = with_progress(progress, user, |p| gaussian(g, [s[0], s[1], s[2]], &go, p))?;
-        give_grid(out, result);
-        Ok(())
+        give_filtered(out, progress, user, |p| {
+            gaussian(g, [s[0], s[1], s[2]], &go, p)
+        })
     })
 }
 
@@ -143,12 +142,9 @@ pub unsafe extern "C" fn tsr_grid_convolve_separable(
         ];
         let o = options_from_c(options)?;
         let border = border_from_c(&o, Border::Clamp)?;
-        let out = arg_mut(out, "out")?;
-        let result = with_progress(progress, user, |p| {
+        give_filtered(out, progress, user, |p| {
             convolve_separable(g, &kernels, border, p)
-        })?;
-        give_grid(out, result);
-        Ok(())
+        })
     })
 }
 
@@ -222,9 +218,8 @@ pub unsafe extern "C" fn tsr_grid_gradient_magnitude(
         let op = operator_from_c(op, "unknown gradient operator")?;
         let o = options_from_c(options)?;
         let border = border_from_c(&o, Border::Clamp)?;
-        let out = arg_mut(out, "out")?;
-        let result = with_progress(progress, user, |p| gradient_magnitude(g, op, border, p))?;
-        give_grid(out, result);
-        Ok(())
+        give_filtered(out, progress, user, |p| {
+            gradient_magnitude(g, op, border, p)
+        })
     })
 }

@@ -9,6 +9,7 @@ use crate::enums::{
     TSR_SCALAR_I16, TSR_SCALAR_U16, TSR_SCALAR_U8,
 };
 use crate::handle::{free_function, Handle};
+use crate::tsr_progress_fn;
 use crate::{write_array, write_out};
 use std::ffi::c_void;
 use std::sync::Arc;
@@ -87,6 +88,20 @@ pub(crate) fn grid_arc(grid: *const tsr_grid) -> Result<Arc<Grid>> {
 /// Hands a new grid to the caller through `out`.
 pub(crate) fn give_grid(out: &mut *mut tsr_grid, grid: Grid) {
     *out = Handle::into_raw(tsr_grid(Arc::new(grid)));
+}
+
+/// Checks `out`, then runs `make` with the C progress callback (`progress`
+/// with `user`; NULL: none) and hands its grid to `*out`: the tail of every
+/// filter entry point.
+pub(crate) fn give_filtered(
+    out: *mut *mut tsr_grid,
+    progress: tsr_progress_fn,
+    user: *mut c_void,
+    make: impl FnOnce(Option<tessera::progress::Callback<'_>>) -> Result<Grid>,
+) -> Result<()> {
+    let out = arg_mut(out, "out")?;
+    give_grid(out, crate::with_progress(progress, user, make)?);
+    Ok(())
 }
 
 /// Creates a grid by copying `count` samples of type `type` from `data`
