@@ -331,7 +331,7 @@ typedef uint32_t tsr_sigma_units;
  */
 typedef struct tsr_bilateral_options {
     /**
-     *`sizeof(tsr_bilateral_options)`.
+     * `sizeof(tsr_bilateral_options)`.
      */
     uint32_t struct_size;
     /**
@@ -368,7 +368,7 @@ typedef int32_t (*tsr_progress_fn)(void *user, double fraction);
  */
 typedef struct tsr_slice_options {
     /**
-     *`sizeof(tsr_slice_options)`.
+     * `sizeof(tsr_slice_options)`.
      */
     uint32_t struct_size;
     /**
@@ -398,7 +398,7 @@ typedef uint32_t tsr_outside;
  */
 typedef struct tsr_sample_options {
     /**
-     *`sizeof(tsr_sample_options)`.
+     * `sizeof(tsr_sample_options)`.
      */
     uint32_t struct_size;
     /**
@@ -425,7 +425,7 @@ typedef uint32_t tsr_border;
  */
 typedef struct tsr_filter_options {
     /**
-     *`sizeof(tsr_filter_options)`.
+     * `sizeof(tsr_filter_options)`.
      */
     uint32_t struct_size;
     /**
@@ -464,7 +464,7 @@ typedef uint32_t tsr_scalar_type;
  */
 typedef struct tsr_mlcs_options {
     /**
-     *`sizeof(tsr_mlcs_options)`.
+     * `sizeof(tsr_mlcs_options)`.
      */
     uint32_t struct_size;
     /**
@@ -523,7 +523,7 @@ typedef uint32_t tsr_nrrd_encoding;
  */
 typedef struct tsr_nrrd_write_options {
     /**
-     *`sizeof(tsr_nrrd_write_options)`.
+     * `sizeof(tsr_nrrd_write_options)`.
      */
     uint32_t struct_size;
     /**
@@ -548,7 +548,7 @@ typedef uint32_t tsr_endian;
  */
 typedef struct tsr_raw_layout {
     /**
-     *`sizeof(tsr_raw_layout)`.
+     * `sizeof(tsr_raw_layout)`.
      */
     uint32_t struct_size;
     /**
@@ -582,7 +582,7 @@ typedef struct tsr_raw_layout {
  */
 typedef struct tsr_isosurface_options {
     /**
-     *`sizeof(tsr_isosurface_options)`.
+     * `sizeof(tsr_isosurface_options)`.
      */
     uint32_t struct_size;
     /**
@@ -626,7 +626,7 @@ typedef uint32_t tsr_kernel_type;
  */
 typedef struct tsr_kernel {
     /**
-     *`sizeof(tsr_kernel)`.
+     * `sizeof(tsr_kernel)`.
      */
     uint32_t struct_size;
     /**
@@ -657,7 +657,7 @@ typedef uint32_t tsr_evaluation;
  */
 typedef struct tsr_sampler_options {
     /**
-     *`sizeof(tsr_sampler_options)`.
+     * `sizeof(tsr_sampler_options)`.
      */
     uint32_t struct_size;
     /**
@@ -703,7 +703,7 @@ typedef uint32_t tsr_render_backend;
  */
 typedef struct tsr_render_device_options {
     /**
-     *`sizeof(tsr_render_device_options)`.
+     * `sizeof(tsr_render_device_options)`.
      */
     uint32_t struct_size;
     /**
@@ -772,7 +772,7 @@ typedef uint32_t tsr_render_gradients;
  */
 typedef struct tsr_volume_render_options {
     /**
-     *`sizeof(tsr_volume_render_options)`.
+     * `sizeof(tsr_volume_render_options)`.
      */
     uint32_t struct_size;
     /**
@@ -887,7 +887,7 @@ typedef struct tsr_volume_render_options {
  */
 typedef struct tsr_mesh_render_options {
     /**
-     *`sizeof(tsr_mesh_render_options)`.
+     * `sizeof(tsr_mesh_render_options)`.
      */
     uint32_t struct_size;
     /**
@@ -946,7 +946,7 @@ typedef struct tsr_mesh_render_options {
  */
 typedef struct tsr_subdiv_options {
     /**
-     *`sizeof(tsr_subdiv_options)`.
+     * `sizeof(tsr_subdiv_options)`.
      */
     uint32_t struct_size;
     /**
@@ -1067,7 +1067,7 @@ typedef struct tsr_topology {
  */
 typedef struct tsr_tetmesh_options {
     /**
-     *`sizeof(tsr_tetmesh_options)`.
+     * `sizeof(tsr_tetmesh_options)`.
      */
     uint32_t struct_size;
     /**
@@ -1083,7 +1083,7 @@ typedef struct tsr_tetmesh_options {
  */
 typedef struct tsr_locate_options {
     /**
-     *`sizeof(tsr_locate_options)`.
+     * `sizeof(tsr_locate_options)`.
      */
     uint32_t struct_size;
     /**
@@ -1166,7 +1166,7 @@ typedef struct tsr_tet_quality_stats {
  */
 typedef struct tsr_delaunay_options {
     /**
-     *`sizeof(tsr_delaunay_options)`.
+     * `sizeof(tsr_delaunay_options)`.
      */
     uint32_t struct_size;
     /**
