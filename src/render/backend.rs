@@ -31,6 +31,7 @@ use super::{Camera, Filter, Gradients, Image, Mode, Projection, VolumeRender};
 use crate::grid::{Grid, ScalarType};
 use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
+use crate::vec3::{cross, sub};
 use crate::{parallel, Error, Result};
 
 /// Which backend a [`Renderer`] should use.
@@ -371,15 +372,7 @@ fn mesh_normals(mesh: &SurfaceMesh) -> Vec<[f64; 3]> {
     let mut n = vec![[0.0f64; 3]; p.len()];
     for t in mesh.triangles() {
         let [a, b, c] = t.map(|v| p[v as usize]);
-        let (u, w) = (
-            [0, 1, 2].map(|k| b[k] - a[k]),
-            [0, 1, 2].map(|k| c[k] - a[k]),
-        );
-        let f = [
-            u[1] * w[2] - u[2] * w[1],
-            u[2] * w[0] - u[0] * w[2],
-            u[0] * w[1] - u[1] * w[0],
-        ];
+        let f = cross(sub(b, a), sub(c, a));
         for v in t {
             for k in 0..3 {
                 n[v as usize][k] += f[k];

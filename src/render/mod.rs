@@ -19,9 +19,22 @@ pub mod backend;
 pub mod cpu;
 pub mod gpu;
 
+use crate::filter::{gradient, Border, GradientOperator};
 use crate::grid::Grid;
 use crate::vec3::{cross, length, sub, unit};
 use crate::{Error, Result};
+
+/// The precomputed shading gradients of both renderers: central differences
+/// (world units, clamped border) of `grid`, one sample vector per component.
+fn gradient_components(grid: &Grid) -> Result<[Vec<f32>; 3]> {
+    let g = gradient(
+        grid,
+        GradientOperator::CentralDifference,
+        Border::Clamp,
+        None,
+    )?;
+    Ok(std::array::from_fn(|a| g.iter().map(|v| v[a]).collect()))
+}
 
 /// How rays leave the camera.
 #[derive(Debug, Clone, Copy, PartialEq)]

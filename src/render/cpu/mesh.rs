@@ -41,6 +41,12 @@ impl MeshRender {
     /// Checks the parameters; returns the camera frame.
     pub fn validate(&self) -> Result<Frame> {
         let frame = self.camera.frame(self.width, self.height)?;
+        self.check_shading()?;
+        Ok(frame)
+    }
+
+    /// Checks the colours and the Phong coefficients.
+    pub(crate) fn check_shading(&self) -> Result<()> {
         let unit = |c: &[f32]| c.iter().all(|x| (0.0..=1.0).contains(x));
         if !unit(&self.color) || !unit(&self.background) {
             return Err(Error::invalid("colours must be in [0, 1]"));
@@ -54,7 +60,7 @@ impl MeshRender {
                 "shading coefficients must be finite and >= 0",
             ));
         }
-        Ok(frame)
+        Ok(())
     }
 }
 

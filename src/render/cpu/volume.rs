@@ -3,10 +3,9 @@
 
 use std::sync::Arc;
 
-use crate::filter::{gradient, Border, GradientOperator};
 use crate::grid::Grid;
 use crate::recon::{Kernel, Sampler, SamplerOptions};
-use crate::render::Filter;
+use crate::render::{gradient_components, Filter};
 use crate::Result;
 
 /// The recon kernel of a render filter: trilinear, the interpolating cubic
@@ -39,18 +38,12 @@ impl Volume {
         let kernel = kernel(filter);
         let value = Sampler::new(Arc::new(grid.clone()), kernel)?;
         let gradients = if precomputed {
-            let g = gradient(
-                grid,
-                GradientOperator::CentralDifference,
-                Border::Clamp,
-                None,
-            )?;
-            let component = |a: usize| -> Result<Sampler> {
-                let values = g.iter().map(|v| v[a]).collect();
+            let component = |values: Vec<f32>| -> Result<Sampler> {
                 let c = Grid::new(grid.dims(), grid.origin(), grid.spacing(), values)?;
                 Sampler::new(Arc::new(c), kernel)
             };
-            Some([component(0)?, component(1)?, component(2)?])
+            let [x, y, z] = gradient_components(grid)?;
+            Some([component(x)?, component(y)?, component(z)?])
         } else {
             None
         };

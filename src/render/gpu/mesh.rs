@@ -173,19 +173,8 @@ pub fn render_mesh(
     if !finite(positions) || !finite(normals) {
         return Err(Error::invalid("mesh positions and normals must be finite"));
     }
-    let unit = |c: &[f32]| c.iter().all(|x| (0.0..=1.0).contains(x));
-    if !unit(&params.color) || !unit(&params.background) {
-        return Err(Error::invalid("colours must be in [0, 1]"));
-    }
+    params.check_shading()?;
     let p = params.phong;
-    if ![p.ambient, p.diffuse, p.specular, p.shininess]
-        .iter()
-        .all(|x| x.is_finite() && *x >= 0.0)
-    {
-        return Err(Error::invalid(
-            "shading coefficients must be finite and >= 0",
-        ));
-    }
     let limit = gpu.limits().max_storage_buffer_binding_size as usize;
     if positions.len().saturating_mul(16) > limit || triangles.len().saturating_mul(12) > limit {
         return Err(Error::invalid(format!(

@@ -3,10 +3,9 @@
 
 use super::bricks::Bricks;
 use super::{float_bytes, float_format, texture_with_data, Gpu};
-use crate::filter::{gradient, Border, GradientOperator};
 use crate::grid::{Grid, ScalarType};
 use crate::recon::prefilter::{bspline_coefficients, mirror_index};
-use crate::render::{Filter, Gradients};
+use crate::render::{gradient_components, Filter, Gradients};
 use crate::{Error, Result};
 
 /// A grid uploaded for ray casting with one filter.
@@ -219,15 +218,8 @@ fn encode(gpu: &Gpu, grid: &Grid) -> Result<(wgpu::TextureFormat, f32, Vec<u8>)>
 /// float texture, as B-spline coefficients per component for the cubic
 /// B-spline filter.
 fn upload_gradients(gpu: &Gpu, grid: &Grid, filter: Filter) -> Result<wgpu::Texture> {
-    let g = gradient(
-        grid,
-        GradientOperator::CentralDifference,
-        Border::Clamp,
-        None,
-    )?;
-    let mut rgba = vec![0.0f32; 4 * g.len()];
-    for a in 0..3 {
-        let component: Vec<f32> = g.iter().map(|v| v[a]).collect();
+    let mut rgba = vec![0.0f32; 4 * grid.len()];
+    for (a, component) in gradient_components(grid)?.into_iter().enumerate() {
         let component = if filter == Filter::CubicBSpline {
             let c = Grid::new(grid.dims(), grid.origin(), grid.spacing(), component)?;
             bspline_coefficients(&c)?.into_values()
