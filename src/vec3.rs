@@ -26,6 +26,12 @@ pub(crate) fn cross(a: Vec3, b: Vec3) -> Vec3 {
         a[0] * b[1] - a[1] * b[0],
     ]
 }
+
+/// Index of the first point (of any dimension) with a non-finite coordinate.
+pub(crate) fn first_non_finite<const N: usize>(points: &[[f64; N]]) -> Option<usize> {
+    points.iter().position(|p| !p.iter().all(|c| c.is_finite()))
+}
+
 #[inline]
 pub(crate) fn norm_inf(a: Vec3) -> f64 {
     a[0].abs().max(a[1].abs()).max(a[2].abs())

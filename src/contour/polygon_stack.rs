@@ -10,6 +10,7 @@ use super::marching_squares::slice_frame;
 use super::marching_squares::{check_args, contour_slice, contour_slice_with, Polyline, Scratch};
 use crate::grid::Grid;
 use crate::progress::{Callback, Progress};
+use crate::vec3::first_non_finite;
 use crate::{Error, Result};
 
 /// One slice of a [`PolygonStack`].
@@ -60,11 +61,7 @@ impl PolygonStack {
                         line.points.len()
                     )));
                 }
-                if let Some(p) = line
-                    .points
-                    .iter()
-                    .position(|p| !p.iter().all(|x| x.is_finite()))
-                {
+                if let Some(p) = first_non_finite(&line.points) {
                     return Err(Error::invalid(format!(
                         "slice {s} contour {c}: point {p} {:?} is not finite",
                         line.points[p]

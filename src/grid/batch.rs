@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use super::check_batch_finite;
+use super::{check_batch_finite, Sample};
 use crate::{parallel, Error, Result};
 
 /// One task's share of a batch: its points and output slices.
@@ -13,6 +13,22 @@ pub struct BatchChunk<'a> {
     pub values: &'a mut [f32],
     pub gradients: Option<&'a mut [[f32; 3]]>,
     pub inside: Option<&'a mut [u8]>,
+}
+
+impl BatchChunk<'_> {
+    /// Writes `s` as the outputs of point `k`; returns 1 if it lies outside,
+    /// else 0.
+    #[inline(always)]
+    pub(crate) fn store(&mut self, k: usize, s: Sample) -> usize {
+        self.values[k] = s.value;
+        if let Some(g) = self.gradients.as_deref_mut() {
+            g[k] = s.gradient;
+        }
+        if let Some(f) = self.inside.as_deref_mut() {
+            f[k] = s.inside as u8;
+        }
+        !s.inside as usize
+    }
 }
 
 /// Validates a batch and runs `run` on chunks of `chunk` points in parallel on

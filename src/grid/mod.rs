@@ -82,6 +82,13 @@ pub struct Grid {
     values: Vec<f32>,
 }
 
+/// The number of vertices of a `dims` grid, if it fits u32 mesh indices.
+pub(crate) fn vertex_count(dims: [usize; 3]) -> Option<usize> {
+    dims.iter()
+        .try_fold(1usize, |n, &d| n.checked_mul(d))
+        .filter(|&n| n <= u32::MAX as usize)
+}
+
 /// Checks dims, origin and spacing and returns the number of samples.
 pub fn check_geometry(dims: [usize; 3], origin: [f64; 3], spacing: [f64; 3]) -> Result<usize> {
     if let Some(a) = (0..3).find(|&a| dims[a] == 0) {

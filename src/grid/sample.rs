@@ -3,6 +3,7 @@
 
 use rayon::prelude::*;
 
+use super::batch::BatchChunk;
 use super::locate::{locate_axis, AxisLocation};
 use super::Grid;
 use crate::{parallel, Error, Result};
@@ -86,8 +87,7 @@ pub fn check_batch_finite(points: &[[f64; 3]]) -> Result<()> {
     if parallel::install(|| all_finite(points))? {
         return Ok(());
     }
-    let bad = points.iter().position(|p| !p.iter().all(|c| c.is_finite()));
-    let bad = bad.expect("a non-finite coordinate was found");
+    let bad = crate::vec3::first_non_finite(points).expect("a non-finite coordinate was found");
     Err(Error::invalid(format!(
         "point {bad} of the batch has a non-finite coordinate {:?}",
         points[bad]
@@ -124,8 +124,12 @@ impl Grid {
         gradients: Option<&mut [[f32; 3]]>,
         inside: Option<&mut [u8]>,
     ) -> Result<usize> {
-        super::batch::run_batch(points, values, gradients, inside, CHUNK, |c| {
-            self.sample_run(c.points, options, c.values, c.gradients, c.inside)
+        super::batch::run_batch(points, values, gradients, inside, CHUNK, |mut c| {
+            if c.gradients.is_some() {
+                self.sample_run::<true>(&mut c, options)
+            } else {
+                self.sample_run::<false>(&mut c, options)
+            }
         })
     }
 
@@ -181,35 +185,15 @@ impl Grid {
     /// Samples a run of points, locating and prefetching the cells of the next
     /// `BLOCK` points before evaluating the current ones, so that the memory
     /// latency of random cells overlaps with computation instead of adding up.
-    fn sample_run(
-        &self,
-        pts: &[[f64; 3]],
-        options: &SampleOptions,
-        vals: &mut [f32],
-        grads: Option<&mut [[f32; 3]]>,
-        flags: Option<&mut [u8]>,
-    ) -> usize {
-        match grads {
-            Some(g) => self.sample_run_with::<true>(pts, options, vals, Some(g), flags),
-            None => self.sample_run_with::<false>(pts, options, vals, None, flags),
-        }
-    }
-
+    /// `GRAD` says whether the chunk wants gradients.
     #[inline(always)]
-    fn sample_run_with<const GRAD: bool>(
-        &self,
-        pts: &[[f64; 3]],
-        options: &SampleOptions,
-        vals: &mut [f32],
-        mut grads: Option<&mut [[f32; 3]]>,
-        mut flags: Option<&mut [u8]>,
-    ) -> usize {
+    fn sample_run<const GRAD: bool>(&self, c: &mut BatchChunk<'_>, options: &SampleOptions) -> usize {
         let mut outside = 0;
         // Software pipeline: block b + 1 is located and prefetched before block b
         // is evaluated, so its cells arrive while block b computes.
         let mut current = [[AxisLocation::default(); 3]; BLOCK];
         let mut next = current;
-        let blocks: Vec<&[[f64; 3]]> = pts.chunks(BLOCK).collect();
+        let blocks: Vec<&[[f64; 3]]> = c.points.chunks(BLOCK).collect();
         let locate_block = |block: &[[f64; 3]], locs: &mut [[AxisLocation; 3]; BLOCK]| {
             for (k, p) in block.iter().enumerate() {
                 locs[k] = self.locate_point(*p);
@@ -224,16 +208,7 @@ impl Grid {
                 locate_block(following, &mut next);
             }
             for (k, l) in current[..block.len()].iter().enumerate() {
-                let s = self.evaluate::<GRAD>(l, options);
-                let idx = b * BLOCK + k;
-                vals[idx] = s.value;
-                if let Some(g) = grads.as_deref_mut() {
-                    g[idx] = s.gradient;
-                }
-                if let Some(f) = flags.as_deref_mut() {
-                    f[idx] = s.inside as u8;
-                }
-                outside += !s.inside as usize;
+                outside += c.store(b * BLOCK + k, self.evaluate::<GRAD>(l, options));
             }
             std::mem::swap(&mut current, &mut next);
         }

@@ -17,6 +17,7 @@ pub(crate) use topology::{link, HexLevel, NONE};
 
 use crate::attributes::NamedArray;
 use crate::surface::SurfaceMesh;
+use crate::vec3::first_non_finite;
 use crate::{Error, ErrorKind, Result};
 
 pub(crate) use refine::{
@@ -69,10 +70,7 @@ impl HexMesh {
                 u32::MAX - 1
             )));
         }
-        if let Some(v) = positions
-            .iter()
-            .position(|p| !p.iter().all(|x| x.is_finite()))
-        {
+        if let Some(v) = first_non_finite(&positions) {
             return Err(Error::invalid(format!(
                 "vertex {v} has a non-finite position {:?}",
                 positions[v]

@@ -330,7 +330,7 @@ pub(crate) fn repeated_vertex(face: &[u32]) -> Option<u32> {
 }
 
 fn check_finite(what: &str, field: &str, values: &[[f64; 3]]) -> Result<()> {
-    match values.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+    match crate::vec3::first_non_finite(values) {
         Some(i) => Err(Error::invalid(format!(
             "{what} {i} has a non-finite {field} {:?}",
             values[i]

@@ -78,16 +78,12 @@ const MAX_TETS: usize = 1 << 30;
 
 /// Checks the index limits; returns the number of vertices and of tets.
 fn mesh_sizes(dims: [usize; 3], split: CellSplit) -> Result<(usize, usize)> {
-    let vertices = dims
-        .iter()
-        .try_fold(1usize, |n, &d| n.checked_mul(d))
-        .filter(|&n| n <= u32::MAX as usize)
-        .ok_or_else(|| {
-            Error::invalid(format!(
-                "grid {dims:?} has more than {} vertices, the limit of u32 mesh indices",
-                u32::MAX
-            ))
-        })?;
+    let vertices = crate::grid::vertex_count(dims).ok_or_else(|| {
+        Error::invalid(format!(
+            "grid {dims:?} has more than {} vertices, the limit of u32 mesh indices",
+            u32::MAX
+        ))
+    })?;
     let tets = dims
         .iter()
         .try_fold(split.tets_per_cell(), |n, &d| {

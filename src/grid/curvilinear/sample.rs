@@ -40,25 +40,16 @@ impl CurvilinearGrid {
         gradients: Option<&mut [[f32; 3]]>,
         inside: Option<&mut [u8]>,
     ) -> Result<usize> {
-        crate::grid::batch::run_batch(points, values, gradients, inside, CHUNK, |c| {
+        crate::grid::batch::run_batch(points, values, gradients, inside, CHUNK, |mut c| {
             let mut outside = 0;
-            let mut out = c.gradients;
-            let mut flags = c.inside;
-            for (k, p) in c.points.iter().enumerate() {
+            let points = c.points;
+            for (k, p) in points.iter().enumerate() {
                 for stage in 0..4 {
-                    if let Some(q) = c.points.get(k + PREFETCH_AHEAD - stage) {
+                    if let Some(q) = points.get(k + PREFETCH_AHEAD - stage) {
                         self.prefetch(*q, stage);
                     }
                 }
-                let s = self.sample_finite(*p, options);
-                c.values[k] = s.value;
-                if let Some(g) = out.as_deref_mut() {
-                    g[k] = s.gradient;
-                }
-                if let Some(f) = flags.as_deref_mut() {
-                    f[k] = s.inside as u8;
-                }
-                outside += !s.inside as usize;
+                outside += c.store(k, self.sample_finite(*p, options));
             }
             outside
         })

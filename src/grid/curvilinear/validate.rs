@@ -17,15 +17,11 @@ pub(super) fn check_inputs(dims: [usize; 3], points: &[Vec3], values: &[f32]) ->
             "curvilinear grid dims must be at least 2 on every axis, got {dims:?} (axis {a})"
         )));
     }
-    let count = dims
-        .iter()
-        .try_fold(1usize, |acc, &d| acc.checked_mul(d))
-        .filter(|&n| n <= u32::MAX as usize)
-        .ok_or_else(|| {
-            Error::invalid(format!(
-                "curvilinear grid dims {dims:?} exceed the limit of 2^32 - 1 vertices"
-            ))
-        })?;
+    let count = crate::grid::vertex_count(dims).ok_or_else(|| {
+        Error::invalid(format!(
+            "curvilinear grid dims {dims:?} exceed the limit of 2^32 - 1 vertices"
+        ))
+    })?;
     if points.len() != count || values.len() != count {
         return Err(Error::invalid(format!(
             "curvilinear grid {}x{}x{} needs {count} points and values, got {} points and {} values",
