@@ -187,7 +187,11 @@ impl Grid {
     /// latency of random cells overlaps with computation instead of adding up.
     /// `GRAD` says whether the chunk wants gradients.
     #[inline(always)]
-    fn sample_run<const GRAD: bool>(&self, c: &mut BatchChunk<'_>, options: &SampleOptions) -> usize {
+    fn sample_run<const GRAD: bool>(
+        &self,
+        c: &mut BatchChunk<'_>,
+        options: &SampleOptions,
+    ) -> usize {
         let mut outside = 0;
         // Software pipeline: block b + 1 is located and prefetched before block b
         // is evaluated, so its cells arrive while block b computes.
