@@ -22,7 +22,7 @@ pub enum TriangleRule {
     Smooth,
 }
 
-use super::vertex_point::{edge_is_crease, vertex_point, Star};
+use super::vertex_point::{edge_is_crease, semi_sharp, vertex_point, Star};
 
 /// How many items ahead the passes prefetch the values they will gather:
 /// interpolation is bound by the latency of these scattered reads.
@@ -158,12 +158,7 @@ pub(crate) trait Interpolate: Copy {
 impl Interpolate for TriangleRule {
     fn interpolate_n<const C: usize>(self, step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
         let triangles = self;
-        let &Step {
-            parent,
-            rings,
-            child_vertex_sharpness,
-            ..
-        } = step;
+        let &Step { parent, rings, .. } = step;
         let c = if C == 0 { c } else { C };
         let (nv, nf, ne) = (
             parent.num_vertices(),
@@ -195,7 +190,6 @@ impl Interpolate for TriangleRule {
             });
         let fdst = Values::<C>::new(fdst, c);
         let face_point = |f: u32| fdst.at(f);
-        let half = |e: u32, v: u32| step.half_sharpness(e, v);
 
         edst.par_chunks_mut(c)
             .enumerate()
@@ -212,16 +206,13 @@ impl Interpolate for TriangleRule {
                 let o = group::<C>(o);
                 let [a, b] = parent.edges[e];
                 let faces = parent.edge_faces.row(e);
-                let s = parent.edge_sharpness[e];
                 o.fill(0.0);
-                let child_crease =
-                    edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
-                if child_crease {
+                if edge_is_crease(step, e) {
                     add::<C>(o, 0.5, at(a));
                     add::<C>(o, 0.5, at(b));
                     return;
                 }
-                let (mut vw, mut fw) = match (triangles, faces) {
+                let smooth = match (triangles, faces) {
                     (TriangleRule::Smooth, &[f0, f1])
                         if parent.face(f0 as usize).len() == 3
                             || parent.face(f1 as usize).len() == 3 =>
@@ -235,11 +226,7 @@ impl Interpolate for TriangleRule {
                     }
                     _ => (0.25, 0.5 / faces.len().max(1) as f64),
                 };
-                if s > 0.0 {
-                    let p = f64::from(s);
-                    vw = p * 0.5 + (1.0 - p) * vw;
-                    fw *= 1.0 - p;
-                }
+                let (vw, fw) = semi_sharp(parent.edge_sharpness[e], smooth);
                 add::<C>(o, vw, at(a));
                 add::<C>(o, vw, at(b));
                 for &f in faces {
@@ -269,27 +256,17 @@ impl Interpolate for TriangleRule {
                 }
                 let star = Star::new(parent, rings, v);
                 o.fill(0.0);
-                let half = |e: u32| half(e, v as u32);
-                vertex_point::<C>(
-                    o,
-                    parent,
-                    rings.smooth[v],
-                    &star,
-                    child_vertex_sharpness[v],
-                    half,
-                    at,
-                    |o, w| {
-                        let n = edges.len() as f64;
-                        let (ew, vw) = (w / (n * n), w * (n - 2.0) / n);
-                        for &f in faces {
-                            add::<C>(o, ew, face_point(f));
-                        }
-                        for &x in star.far {
-                            add::<C>(o, ew, at(x));
-                        }
-                        add::<C>(o, vw, at(v as u32));
-                    },
-                );
+                vertex_point::<C>(o, step, &star, at, |o, w| {
+                    let n = edges.len() as f64;
+                    let (ew, vw) = (w / (n * n), w * (n - 2.0) / n);
+                    for &f in faces {
+                        add::<C>(o, ew, face_point(f));
+                    }
+                    for &x in star.far {
+                        add::<C>(o, ew, at(x));
+                    }
+                    add::<C>(o, vw, at(v as u32));
+                });
             });
     }
 }

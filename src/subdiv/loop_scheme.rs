@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use super::catmark::{add, group, Interpolate, Step, Values};
 
-use super::vertex_point::{edge_is_crease, vertex_point, Star};
+use super::vertex_point::{edge_is_crease, semi_sharp, vertex_point, Star};
 
 /// The smooth vertex weights β(n) of Loop's scheme: the weight of each of
 /// the n neighbours of an interior vertex (the vertex keeps 1 − n·β).
@@ -54,19 +54,13 @@ const TABLE: usize = 32;
 impl Interpolate for LoopWeights {
     fn interpolate_n<const C: usize>(self, step: &Step, src: &[f64], dst: &mut [f64], c: usize) {
         let weights = self;
-        let &Step {
-            parent,
-            rings,
-            child_vertex_sharpness,
-            ..
-        } = step;
+        let &Step { parent, rings, .. } = step;
         let c = if C == 0 { c } else { C };
         let nv = parent.num_vertices();
         let src = Values::<C>::new(src, c);
         let at = |v: u32| src.at(v);
         let (vdst, edst) = dst.split_at_mut(nv * c);
         const MIN: usize = 512;
-        let half = |e: u32, v: u32| step.half_sharpness(e, v);
         let table: Vec<(f64, f64)> = (0..TABLE).map(|n| weights.smooth(n)).collect();
         let smooth_weights = |n: usize| match table.get(n) {
             Some(&w) => w,
@@ -115,24 +109,16 @@ impl Interpolate for LoopWeights {
                     edge_mask(o, a, b, faces, 0.375, 0.125);
                     return;
                 }
-                let s = parent.edge_sharpness[e];
-                let child_crease =
-                    edge_is_crease(s, || (0.0, half(e as u32, a), half(e as u32, b)));
-                if child_crease {
+                if edge_is_crease(step, e) {
                     add::<C>(o, 0.5, at(a));
                     add::<C>(o, 0.5, at(b));
                     return;
                 }
-                let mut vw = 0.375;
-                let mut fw = match faces.len() {
+                let fw = match faces.len() {
                     2 => 0.125,
                     n => 0.125 * 2.0 / n as f64,
                 };
-                if s > 0.0 {
-                    let p = f64::from(s);
-                    vw = p * 0.5 + (1.0 - p) * vw;
-                    fw *= 1.0 - p;
-                }
+                let (vw, fw) = semi_sharp(parent.edge_sharpness[e], (0.375, fw));
                 edge_mask(o, a, b, faces, vw, fw);
             });
 
@@ -152,17 +138,9 @@ impl Interpolate for LoopWeights {
                     smooth_vertex(o, v as u32, star.far, 1.0);
                     return;
                 }
-                let half = |e: u32| half(e, v as u32);
-                vertex_point::<C>(
-                    o,
-                    parent,
-                    rings.smooth[v],
-                    &star,
-                    child_vertex_sharpness[v],
-                    half,
-                    at,
-                    |o, w| smooth_vertex(o, v as u32, star.far, w),
-                );
+                vertex_point::<C>(o, step, &star, at, |o, w| {
+                    smooth_vertex(o, v as u32, star.far, w)
+                });
             });
     }
 }

@@ -4,22 +4,37 @@
 //! masks when the rule changes; only the smooth vertex mask is the
 //! scheme's own.
 
-use super::catmark::add;
+use super::catmark::{add, Step};
 use super::crease::{rule, vertex_rules, Rule, VertexRules};
 use super::topology::{Level, VertexRings, INFINITELY_SHARP};
 
-/// Whether the point of an edge of sharpness `s` takes the crease mask:
-/// its child vertex is a crease vertex on the child level (Far's edge
-/// rule); otherwise it blends the smooth mask with weight s, which for
-/// Chaikin creasing may exceed 1. `child()` gives the child vertex's
-/// sharpness and its two child edges' sharpness; it is read only for a
-/// semi-sharp edge, so smooth edges touch no child-level tags.
-pub(crate) fn edge_is_crease(s: f32, child: impl FnOnce() -> (f32, f32, f32)) -> bool {
+/// Whether the point of parent edge `e` of `step` takes the crease mask:
+/// its child vertex (new, so of sharpness 0) is a crease vertex on the
+/// child level (Far's edge rule); otherwise it blends the smooth mask by
+/// [`semi_sharp`]. The child edges' sharpness is read only for a semi-sharp
+/// edge, so smooth edges touch no child-level tags.
+#[inline(always)]
+pub(crate) fn edge_is_crease(step: &Step, e: usize) -> bool {
+    let s = step.parent.edge_sharpness[e];
     s > 0.0
         && (s >= INFINITELY_SHARP || {
-            let (cvs, h0, h1) = child();
-            rule(cvs, usize::from(h0 > 0.0) + usize::from(h1 > 0.0)) == Rule::Crease
+            let sharp = |v: u32| usize::from(step.half_sharpness(e as u32, v) > 0.0);
+            let [a, b] = step.parent.edges[e];
+            rule(0.0, sharp(a) + sharp(b)) == Rule::Crease
         })
+}
+
+/// The end and face weights `(vw, fw)` of a smooth edge mask blended with
+/// the crease mask (½ on each end) by the edge's sharpness `s`, which for
+/// Chaikin creasing may exceed 1.
+#[inline(always)]
+pub(crate) fn semi_sharp(s: f32, (vw, fw): (f64, f64)) -> (f64, f64) {
+    if s > 0.0 {
+        let p = f64::from(s);
+        (p * 0.5 + (1.0 - p) * vw, fw * (1.0 - p))
+    } else {
+        (vw, fw)
+    }
 }
 
 /// A parent vertex as its masks see it.
@@ -42,23 +57,21 @@ impl<'a> Star<'a> {
     }
 }
 
-/// Adds vertex `star.v`'s point to `o` (zeroed): `smooth(o, w)` adds the
-/// scheme's smooth mask with weight w; `half(e)` is the sharpness of the
-/// child of incident edge `e` next to the vertex, `cvs` the child vertex's
-/// sharpness; `at(x)` gives a parent vertex's values.
-#[allow(clippy::too_many_arguments)]
+/// Adds the point of `step`'s parent vertex `star.v` to `o` (zeroed):
+/// `smooth(o, w)` adds the scheme's smooth mask with weight w; `at(x)`
+/// gives a parent vertex's values.
 pub(crate) fn vertex_point<'s, const C: usize>(
     o: &mut [f64],
-    parent: &Level,
-    smooth_vertex: bool,
+    step: &Step,
     star: &Star,
-    cvs: f32,
-    half: impl Fn(u32) -> f32,
     at: impl Fn(u32) -> &'s [f64],
     mut smooth: impl FnMut(&mut [f64], f64),
 ) {
-    let v = star.v;
-    let rules = match smooth_vertex {
+    let (parent, v) = (step.parent, star.v);
+    // The sharpness of the child of incident edge `e` next to the vertex.
+    let half = |e: u32| step.half_sharpness(e, v as u32);
+    let cvs = step.child_vertex_sharpness[v];
+    let rules = match step.rings.smooth[v] {
         true => VertexRules {
             parent: Rule::Smooth,
             child: Rule::Smooth,
