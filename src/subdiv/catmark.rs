@@ -160,11 +160,7 @@ impl Interpolate for TriangleRule {
         let triangles = self;
         let &Step { parent, rings, .. } = step;
         let c = if C == 0 { c } else { C };
-        let (nv, nf, ne) = (
-            parent.num_vertices(),
-            parent.num_faces(),
-            parent.num_edges(),
-        );
+        let (nv, nf, ne) = parent.sizes();
         let src = Values::<C>::new(src, c);
         let at = |v: u32| src.at(v);
         let (vdst, rest) = dst.split_at_mut(nv * c);

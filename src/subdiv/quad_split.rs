@@ -21,16 +21,12 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{par_rows_mut, written_rows, Level, Rows};
+use super::topology::{par_rows_mut, written_rows, Level, RowWriter, Rows};
 use crate::memory::{collected, filled};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
+    let (nv, nf, ne) = parent.sizes();
     let corners = parent.faces.items.len();
     let fo = &parent.faces.offsets;
     let efo = &parent.edge_faces.offsets;
@@ -66,10 +62,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
                 (first + prev) as u32,
                 half(fe[prev], face[j], 1),
             ];
-            let turn = if n == 4 { 4 - j } else { 0 };
-            for p in 0..4 {
-                out.push(quad[(p + turn) % 4]);
-            }
+            push_child_quad(out, quad, j, n);
         }
     });
     let child = split_faces(parent, creasing);
@@ -312,13 +305,19 @@ pub(crate) fn child_sharpness(parent: &Level, creasing: Creasing) -> (Vec<f32>, 
     (halves, vertices)
 }
 
+/// Pushes `quad`, the child of corner `j` of an `n`-sided face; the
+/// children of a quad start at their vertex (4 − j) mod 4, as OpenSubdiv
+/// orders them.
+fn push_child_quad(out: &mut RowWriter<u32>, quad: [u32; 4], j: usize, n: usize) {
+    let turn = if n == 4 { 4 - j } else { 0 };
+    for p in 0..4 {
+        out.push(quad[(p + turn) % 4]);
+    }
+}
+
 /// The faces and sharpness of one Catmull–Clark step of `parent`.
 pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
+    let (nv, nf, ne) = parent.sizes();
     let corners = parent.faces.items.len();
     let fo = &parent.faces.offsets;
     let face_child = |f: usize| (nv + f) as u32;
@@ -336,10 +335,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
                 face_child(f),
                 edge_child(fe[(j + n - 1) % n]),
             ];
-            let turn = if n == 4 { 4 - j } else { 0 };
-            for p in 0..4 {
-                out.push(quad[(p + turn) % 4]);
-            }
+            push_child_quad(out, quad, j, n);
         }
     });
     let faces = Rows {
@@ -422,14 +418,9 @@ mod tests {
         ];
         let creases = [([0, 1], 2.5), ([1, 2], 0.5), ([4, 5], 10.0)];
         let parent = Level::new(13, &offsets, &indices, &creases, &[(3, 1.5)], &[2]).unwrap();
-        for creasing in [Creasing::Uniform, Creasing::Chaikin] {
-            let mut level = parent.clone();
-            for _ in 0..3 {
-                let child = split(&level, creasing);
-                assert_eq!(child, child.rebuilt(&level), "{creasing:?}");
-                level = child;
-            }
-        }
+        parent.split_thrice(split, |child, level, creasing| {
+            assert_eq!(*child, child.rebuilt(level), "{creasing:?}");
+        });
     }
 
     /// Chaikin's child sharpness, worked by hand: edges of sharpness 2 and 4

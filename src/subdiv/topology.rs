@@ -529,6 +529,11 @@ impl Level {
         self.edges.len()
     }
 
+    /// The numbers of vertices, faces and edges.
+    pub(crate) fn sizes(&self) -> (usize, usize, usize) {
+        (self.num_vertices(), self.num_faces(), self.num_edges())
+    }
+
     /// Face `f`'s vertices.
     pub fn face(&self, f: usize) -> &[u32] {
         self.faces.row(f)
@@ -643,6 +648,9 @@ impl VertexRings {
 }
 
 #[cfg(test)]
+use super::crease::Creasing;
+
+#[cfg(test)]
 impl Level {
     /// This child level rebuilt from its faces and edges by the general
     /// (searching) constructor, with its edge sharpness and `parent`'s
@@ -671,5 +679,22 @@ impl Level {
             *s = super::crease::decay(p);
         }
         general
+    }
+
+    /// Splits this level three times by `split` under each creasing rule,
+    /// calling `check(child, parent, creasing)` at every step.
+    pub(crate) fn split_thrice(
+        &self,
+        split: impl Fn(&Level, Creasing) -> Level,
+        mut check: impl FnMut(&Level, &Level, Creasing),
+    ) {
+        for creasing in [Creasing::Uniform, Creasing::Chaikin] {
+            let mut level = self.clone();
+            for _ in 0..3 {
+                let child = split(&level, creasing);
+                check(&child, &level, creasing);
+                level = child;
+            }
+        }
     }
 }

@@ -25,11 +25,7 @@ use crate::memory::{collected, filled, flat};
 
 /// The child level of one Loop step of `parent` (all faces triangles).
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
+    let (nv, nf, ne) = parent.sizes();
     let interior = 3 * nf;
     let efo = &parent.edge_faces.offsets;
     // The child of edge `e` next to its end `v`; `degenerate` (0 or 1):
@@ -151,11 +147,7 @@ fn triangle_edges(level: &Level, f: usize) -> &[u32; 3] {
 /// The faces and sharpness of one Loop step of `parent`: all that
 /// interpolation and output need of a refinement's last level.
 pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
+    let (nv, nf, ne) = parent.sizes();
     let edge_child = |e: u32| nv as u32 + e;
     let items = flat(nf, |f| {
         let t = triangle(parent, f);
@@ -205,25 +197,20 @@ mod tests {
         ];
         let creases = [([0, 1], 2.5), ([1, 2], 0.5), ([1, 4], 10.0)];
         let parent = Level::new(11, &offsets, &indices, &creases, &[(0, 1.5)], &[2]).unwrap();
-        for creasing in [Creasing::Uniform, Creasing::Chaikin] {
-            let mut level = parent.clone();
-            for _ in 0..3 {
-                let child = split(&level, creasing);
-                let mut general = child.rebuilt(&level);
-                general.vertex_faces = Rows::default();
-                assert_eq!(child, general, "{creasing:?}");
-                // Each child triangle's edges run between its vertices.
-                for f in 0..child.num_faces() {
-                    let t = child.face(f);
-                    for (j, &e) in child.face_edge_row(f).iter().enumerate() {
-                        let [a, b] = child.edge(e as usize);
-                        let (x, y) = (t[j], t[(j + 1) % 3]);
-                        assert!((a, b) == (x, y) || (a, b) == (y, x), "face {f} edge {j}");
-                    }
+        parent.split_thrice(split, |child, level, creasing| {
+            let mut general = child.rebuilt(level);
+            general.vertex_faces = Rows::default();
+            assert_eq!(*child, general, "{creasing:?}");
+            // Each child triangle's edges run between its vertices.
+            for f in 0..child.num_faces() {
+                let t = child.face(f);
+                for (j, &e) in child.face_edge_row(f).iter().enumerate() {
+                    let [a, b] = child.edge(e as usize);
+                    let (x, y) = (t[j], t[(j + 1) % 3]);
+                    assert!((a, b) == (x, y) || (a, b) == (y, x), "face {f} edge {j}");
                 }
-                level = child;
             }
-        }
+        });
     }
 
     /// The last level's faces and sharpness equal the full split's.
