@@ -160,20 +160,27 @@ fn collapsed_quad_refines_by_hand() {
     assert_eq!(r.surface(1, &positions).unwrap().num_faces(), 0);
 }
 
-/// A pyramid whose four sides are quads collapsed at the apex (a pole):
-/// OpenSubdiv's child faces; the apex is a fixed corner at every level;
+/// A pyramid on the base 3 2 1 0 whose four sides are quads collapsed at
+/// the apex 4 (a pole).
+const POLE: [&[u32]; 5] = [
+    &[0, 1, 4, 4],
+    &[1, 2, 4, 4],
+    &[2, 3, 4, 4],
+    &[3, 0, 4, 4],
+    &[3, 2, 1, 0],
+];
+
+/// A tetrahedron with the degenerate triangle 0 3 3 on its edge 3–0.
+const TET_WITH_DEGENERATE: [&[u32]; 5] =
+    [&[0, 2, 1], &[0, 1, 3], &[1, 2, 3], &[2, 0, 3], &[0, 3, 3]];
+
+/// The [`POLE`] pyramid: OpenSubdiv's child faces; the apex is a fixed corner at every level;
 /// a base vertex takes the smooth valence-3 mask with the side faces'
 /// points weighting the apex twice.
 #[test]
 fn pole_of_collapsed_quads_refines_by_hand() {
-    let faces: &[&[u32]] = &[
-        &[0, 1, 4, 4],
-        &[1, 2, 4, 4],
-        &[2, 3, 4, 4],
-        &[3, 0, 4, 4],
-        &[3, 2, 1, 0],
-    ];
-    let (offsets, indices) = flat(faces);
+    let faces = POLE;
+    let (offsets, indices) = flat(&faces);
     #[rustfmt::skip]
     let p = [0.0, 0.0, 0.0,  1.0, 0.0, 0.0,  1.0, 1.0, 0.0,  0.0, 1.0, 0.0,  0.5, 0.5, 1.0];
     let options = CatmarkOptions::default();
@@ -217,14 +224,12 @@ fn pole_of_collapsed_quads_refines_by_hand() {
     }
 }
 
-/// Loop on a tetrahedron with the degenerate triangle 0 3 3 on its edge
-/// 3–0: OpenSubdiv's child triangles; a smooth valence-3 vertex by hand
+/// Loop on [`TET_WITH_DEGENERATE`]: OpenSubdiv's child triangles; a smooth valence-3 vertex by hand
 /// (7/16 on itself, 3/16 on each neighbour), the non-manifold edge's point
 /// its midpoint, and the tagged vertices fixed.
 #[test]
 fn loop_with_a_degenerate_triangle_refines_by_hand() {
-    let tet: &[&[u32]] = &[&[0, 2, 1], &[0, 1, 3], &[1, 2, 3], &[2, 0, 3], &[0, 3, 3]];
-    let (offsets, indices) = flat(tet);
+    let (offsets, indices) = flat(&TET_WITH_DEGENERATE);
     #[rustfmt::skip]
     let p = [0.0, 0.0, 0.0,  1.0, 0.0, 0.0,  0.0, 1.0, 0.0,  0.0, 0.0, 1.0];
     let r = Refiner::loop_(
@@ -258,18 +263,14 @@ fn loop_with_a_degenerate_triangle_refines_by_hand() {
 /// both schemes and three levels.
 #[test]
 fn derived_child_topology_matches_the_general_construction() {
-    let quads: &[&[u32]] = &[
-        &[0, 1, 4, 4],
-        &[1, 2, 4, 4],
-        &[2, 3, 4, 4],
-        &[3, 0, 4, 4],
-        &[3, 2, 1, 0],
+    let more: [&[u32]; 4] = [
         &[5, 6, 5, 7],
         &[8, 9, 10, 8, 11, 12],
         &[13, 13, 13, 13],
         &[2, 14, 15, 2],
     ];
-    let (offsets, indices) = flat(quads);
+    let quads = [&POLE[..], &more].concat();
+    let (offsets, indices) = flat(&quads);
     let mut level = Level::new(16, &offsets, &indices, &[([0, 1], 1.5)], &[], &[]).unwrap();
     for _ in 0..3 {
         let child = quad_split::split(&level, Creasing::Chaikin);
@@ -279,15 +280,8 @@ fn derived_child_topology_matches_the_general_construction() {
         }
         level = child;
     }
-    let tris: &[&[u32]] = &[
-        &[0, 2, 1],
-        &[0, 1, 3],
-        &[1, 2, 3],
-        &[2, 0, 3],
-        &[0, 3, 3],
-        &[4, 5, 4],
-    ];
-    let (offsets, indices) = flat(tris);
+    let tris = [&TET_WITH_DEGENERATE[..], &[&[4, 5, 4]]].concat();
+    let (offsets, indices) = flat(&tris);
     let mut level = Level::new(6, &offsets, &indices, &[], &[], &[]).unwrap();
     for _ in 0..3 {
         let child = tri_split::split(&level, Creasing::Uniform);
