@@ -113,21 +113,18 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         fo.par_iter().map(|&o| vf_total + o),
         efo.par_iter().map(|&o| vf_total + corners as u32 + 2 * o),
     );
-    let vertex_faces = Rows::written(vf_offsets, |r, out| {
-        if r < nv {
-            for_each_corner(parent, r, |f, j| out.push(fo[f as usize] + j as u32));
-        } else if r < nv + nf {
-            let f = r - nv;
-            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
-        } else {
-            let e = r - nv - nf;
+    let vertex_faces = child_rows(
+        parent,
+        vf_offsets,
+        |v, out| for_each_corner(parent, v, |f, j| out.push(fo[f as usize] + j as u32)),
+        |e, out| {
             for &f in parent.edge_faces.row(e) {
                 let [a, b] = beside(f, e as u32);
                 out.push(a);
                 out.push(b);
             }
-        }
-    });
+        },
+    );
 
     // Vertex edges: each vertex child has its edges' halves, each face
     // child its face's interior edges, each edge child one interior edge
@@ -141,14 +138,11 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             .into_par_iter()
             .map(|e| ve_total + corners as u32 + efo[e] + 2 * e as u32),
     );
-    let vertex_edges = Rows::written(ve_offsets, |r, out| {
-        if r < nv {
-            for_each_half(parent, r, |e, k| out.push(half(e, r as u32, k)));
-        } else if r < nv + nf {
-            let f = r - nv;
-            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
-        } else {
-            let e = r - nv - nf;
+    let vertex_edges = child_rows(
+        parent,
+        ve_offsets,
+        |v, out| for_each_half(parent, v, |e, k| out.push(half(e, v as u32, k))),
+        |e, out| {
             for &f in parent.edge_faces.row(e) {
                 let fe = parent.face_edge_row(f as usize);
                 let j = fe.iter().position(|&y| y == e as u32).expect("edge");
@@ -156,8 +150,8 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
             out.push((corners + 2 * e) as u32);
             out.push((corners + 2 * e + 1) as u32);
-        }
-    });
+        },
+    );
 
     Level {
         num_vertices: nv + nf + ne,
@@ -397,6 +391,30 @@ fn section_offsets(
     edge: impl IndexedParallelIterator<Item = u32>,
 ) -> Vec<u32> {
     collected(vertex, face.skip(1).chain(edge.skip(1)))
+}
+
+/// Child rows of a split laid out by [`section_offsets`]: `vertex(v, out)`
+/// writes vertex child v's row and `edge(e, out)` edge child e's; a face
+/// child's row is its face's corners, which number both the face's child
+/// quads and its interior child edges.
+fn child_rows(
+    parent: &Level,
+    offsets: Vec<u32>,
+    vertex: impl Fn(usize, &mut RowWriter<u32>) + Sync,
+    edge: impl Fn(usize, &mut RowWriter<u32>) + Sync,
+) -> Rows {
+    let (nv, nf, _) = parent.sizes();
+    let fo = &parent.faces.offsets;
+    Rows::written(offsets, |r, out| {
+        if r < nv {
+            vertex(r, out);
+        } else if r < nv + nf {
+            let f = r - nv;
+            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
+        } else {
+            edge(r - nv - nf, out);
+        }
+    })
 }
 
 #[cfg(test)]
