@@ -222,16 +222,12 @@ fn malformed_text_files_name_the_line_and_the_problem() {
         let message = parse_error(&dir, name, text.as_bytes());
         assert!(message.contains(expected), "{name}: {message}");
     }
-    expect_error(
-        read_surface(&dir.join("m.xyz")),
-        ErrorKind::InvalidArgument,
-        "unknown surface mesh format",
-    );
-    expect_error(
-        read_surface(&dir.join("missing.obj")),
-        ErrorKind::Io,
-        "missing.obj",
-    );
+    for (name, kind, part) in [
+        ("m.xyz", ErrorKind::InvalidArgument, "unknown surface mesh format"),
+        ("missing.obj", ErrorKind::Io, "missing.obj"),
+    ] {
+        expect_error(read_surface(&dir.join(name)), kind, part);
+    }
 }
 
 #[test]
@@ -260,24 +256,16 @@ fn binary_files_fail_cleanly_when_truncated_or_inconsistent() {
     let message = parse_error(&dir, "index.ply", &bytes);
     assert!(message.contains(&format!("byte offset {n}: element face 5 of 6, property vertex_indices: vertex index 100 is out of range")), "{message}");
     let mut stl = std::fs::read(dir.join("m.stl")).unwrap();
-    stl[80..84].copy_from_slice(&13u32.to_le_bytes());
-    let message = parse_error(&dir, "count.stl", &stl);
-    assert!(
-        message.contains(
-            "the header promises 13 triangles (650 bytes), the file holds fewer than that: 600 bytes"
-        ),
-        "{message}"
-    );
     // A count below the triangles the file holds is an error too, not a
     // silent truncation to the first triangles.
-    stl[80..84].copy_from_slice(&3u32.to_le_bytes());
-    let message = parse_error(&dir, "count3.stl", &stl);
-    assert!(
-        message.contains(
-            "the header promises 3 triangles (150 bytes), the file holds more than that: 600 bytes"
-        ),
-        "{message}"
-    );
+    for (count, expected) in [
+        (13u32, "the header promises 13 triangles (650 bytes), the file holds fewer than that: 600 bytes"),
+        (3, "the header promises 3 triangles (150 bytes), the file holds more than that: 600 bytes"),
+    ] {
+        stl[80..84].copy_from_slice(&count.to_le_bytes());
+        let message = parse_error(&dir, &format!("count{count}.stl"), &stl);
+        assert!(message.contains(expected), "{message}");
+    }
 }
 
 #[test]

@@ -129,33 +129,22 @@ fn reads_a_node_file_alone() {
             [[0.5, 0.0, 0.0]]
         );
     }
-    expect_error(
-        read_node(&dir.join("none.node")),
-        ErrorKind::Io,
-        "none.node",
-    );
     std::fs::write(dir.join("bad.node"), "2\n0 0 0 0\n1 1 1\n").unwrap();
-    expect_error(
-        read_node(&dir.join("bad.node")),
-        ErrorKind::Parse,
-        "bad.node: line 3: missing z",
-    );
+    for (name, kind, part) in [
+        ("none.node", ErrorKind::Io, "none.node"),
+        ("bad.node", ErrorKind::Parse, "bad.node: line 3: missing z"),
+    ] {
+        expect_error(read_node(&dir.join(name)), kind, part);
+    }
 }
 
 #[test]
 fn missing_files_are_io_errors_naming_them() {
     let dir = scratch("tetgen-missing");
     std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
-    expect_error(
-        read_tetgen(&dir.join("only.node")),
-        ErrorKind::Io,
-        "only.ele",
-    );
-    expect_error(
-        read_tetgen(&dir.join("none.ele")),
-        ErrorKind::Io,
-        "none.node",
-    );
+    for (name, missing) in [("only.node", "only.ele"), ("none.ele", "none.node")] {
+        expect_error(read_tetgen(&dir.join(name)), ErrorKind::Io, missing);
+    }
 }
 
 #[test]
