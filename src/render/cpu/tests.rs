@@ -71,12 +71,24 @@ fn constant_slab(alpha: f32) -> (Grid, VolumeRender) {
     (grid, p)
 }
 
+/// Checks that every pixel of a render of [`constant_slab`]`(alpha)` has
+/// the slab's opacity 1 − (1 − α)⁸ within `tol`.
+fn assert_slab_opacity(img: &Image, alpha: f32, tol: f64, what: &str) {
+    let expected = 1.0 - (1.0 - alpha as f64).powi(8);
+    for px in img.rgba.chunks(4) {
+        assert!(
+            (px[3] as f64 - expected).abs() < tol,
+            "{what}: {} vs {expected}",
+            px[3]
+        );
+    }
+}
+
 /// A constant slab d = 8 voxels thick has opacity 1 − (1 − α₀)^d for every
 /// step, filter, pre-integration and shading choice (its gradient is zero).
 #[test]
 fn analytic_slab() {
     let alpha = 0.1f32;
-    let expected = 1.0 - (1.0 - alpha as f64).powi(8);
     let (grid, mut p) = constant_slab(alpha);
     for step in [0.25, 0.5, 1.0] {
         for filter in FILTERS {
@@ -87,12 +99,9 @@ fn analytic_slab() {
                 p.shading = shading;
                 p.gradients = Gradients::Precomputed;
                 let img = render_volume(&grid, &p).unwrap();
+                let what = format!("step {step} {filter:?} pre {pre}");
+                assert_slab_opacity(&img, alpha, 1e-4, &what);
                 for px in img.rgba.chunks(4) {
-                    assert!(
-                        (px[3] as f64 - expected).abs() < 1e-4,
-                        "step {step} {filter:?} pre {pre}: {} vs {expected}",
-                        px[3]
-                    );
                     assert!((px[0] - px[3]).abs() < 1e-5, "white premultiplied");
                 }
             }
@@ -499,13 +508,6 @@ fn samples_per_ray_are_bounded() {
     // samples drifts by up to about 1e-3.
     p.step = (1.001 * smallest) as f32;
     (p.width, p.height) = (1, 1);
-    let expected = 1.0 - (1.0 - alpha as f64).powi(8);
     let img = render_volume(&grid, &p).unwrap();
-    for px in img.rgba.chunks(4) {
-        assert!(
-            (px[3] as f64 - expected).abs() < 5e-3,
-            "{} vs {expected}",
-            px[3]
-        );
-    }
+    assert_slab_opacity(&img, alpha, 5e-3, "at the bound");
 }
