@@ -114,12 +114,14 @@ fn classify(g: [u8; 3]) -> Point {
     }
 }
 
-fn dimension(p: Point) -> u8 {
+/// The dimension of the parent element `p` lies on, and that element's
+/// number among those of its dimension (0 for the cell).
+fn element(p: Point) -> (u8, u8) {
     match p {
-        Point::Corner(_) => 0,
-        Point::Edge(_) => 1,
-        Point::Face(_) => 2,
-        Point::Cell => 3,
+        Point::Corner(k) => (0, k),
+        Point::Edge(k) => (1, k),
+        Point::Face(k) => (2, k),
+        Point::Cell => (3, 0),
     }
 }
 
@@ -153,7 +155,7 @@ fn build() -> SplitTables {
     let child_edge = std::array::from_fn(|c| {
         std::array::from_fn(|e| {
             let [a, b] = HEX_EDGES[e].map(|j| point[child_corner[c][j] as usize]);
-            let (lo, hi) = if dimension(a) < dimension(b) {
+            let (lo, hi) = if element(a).0 < element(b).0 {
                 (a, b)
             } else {
                 (b, a)
@@ -169,29 +171,19 @@ fn build() -> SplitTables {
     let child_face = std::array::from_fn(|c| {
         std::array::from_fn(|f| {
             let pts = HEX_FACES[f].map(|j| point[child_corner[c][j] as usize]);
-            let corner = pts.iter().find_map(|p| match p {
-                Point::Corner(k) => Some(*k),
-                _ => None,
-            });
-            match corner {
+            // The first parent element of dimension `d` the corners lie on.
+            let on = |d: u8| {
+                pts.iter()
+                    .map(|&p| element(p))
+                    .find_map(|(dim, k)| (dim == d).then_some(k))
+            };
+            match on(0) {
                 Some(corner) => {
-                    let face = pts
-                        .iter()
-                        .find_map(|p| match p {
-                            Point::Face(k) => Some(*k),
-                            _ => None,
-                        })
-                        .expect("a quarter face holds its face centre");
+                    let face = on(2).expect("a quarter face holds its face centre");
                     ChildFace::Quarter { face, corner }
                 }
                 None => {
-                    let edge = pts
-                        .iter()
-                        .find_map(|p| match p {
-                            Point::Edge(k) => Some(*k),
-                            _ => None,
-                        })
-                        .expect("an inner face holds an edge midpoint");
+                    let edge = on(1).expect("an inner face holds an edge midpoint");
                     ChildFace::InCell { edge }
                 }
             }
