@@ -200,10 +200,25 @@ pub(crate) fn write_file(
 
 #[cfg(test)]
 pub(crate) mod testutil {
-    use std::path::PathBuf;
+    use std::fmt::Debug;
+    use std::path::{Path, PathBuf};
 
+    use crate::error::expect_error;
     use crate::surface::SurfaceMesh;
-    use crate::{Error, ErrorKind};
+    use crate::{Error, ErrorKind, Result};
+
+    /// Asserts that `read` fails on each file `(name in dir, kind, part of
+    /// the message)`.
+    #[track_caller]
+    pub fn expect_read_errors<T: Debug>(
+        dir: &Path,
+        read: impl Fn(&Path) -> Result<T>,
+        cases: &[(&str, ErrorKind, &str)],
+    ) {
+        for &(name, kind, part) in cases {
+            expect_error(read(&dir.join(name)), kind, part);
+        }
+    }
 
     /// A fresh, empty scratch directory for one test.
     pub fn scratch(name: &str) -> PathBuf {

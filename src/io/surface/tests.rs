@@ -1,7 +1,6 @@
 use super::*;
 use crate::attributes::NamedArray;
-use crate::error::expect_error;
-use crate::io::testutil::{position_bits, scratch};
+use crate::io::testutil::{expect_read_errors, position_bits, scratch};
 use crate::surface::shapes::{cube, octahedron};
 use crate::ErrorKind;
 
@@ -222,12 +221,18 @@ fn malformed_text_files_name_the_line_and_the_problem() {
         let message = parse_error(&dir, name, text.as_bytes());
         assert!(message.contains(expected), "{name}: {message}");
     }
-    for (name, kind, part) in [
-        ("m.xyz", ErrorKind::InvalidArgument, "unknown surface mesh format"),
-        ("missing.obj", ErrorKind::Io, "missing.obj"),
-    ] {
-        expect_error(read_surface(&dir.join(name)), kind, part);
-    }
+    expect_read_errors(
+        &dir,
+        read_surface,
+        &[
+            (
+                "m.xyz",
+                ErrorKind::InvalidArgument,
+                "unknown surface mesh format",
+            ),
+            ("missing.obj", ErrorKind::Io, "missing.obj"),
+        ],
+    );
 }
 
 #[test]

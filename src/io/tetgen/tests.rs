@@ -1,8 +1,7 @@
 //! TetGen reader and writer tests on hand-written files.
 
 use super::*;
-use crate::error::expect_error;
-use crate::io::testutil::{assert_parse_case, scratch};
+use crate::io::testutil::{assert_parse_case, expect_read_errors, scratch};
 use crate::ErrorKind;
 
 /// Writes `base.node`, `base.ele` and, if given, `base.face` in `dir`.
@@ -130,21 +129,28 @@ fn reads_a_node_file_alone() {
         );
     }
     std::fs::write(dir.join("bad.node"), "2\n0 0 0 0\n1 1 1\n").unwrap();
-    for (name, kind, part) in [
-        ("none.node", ErrorKind::Io, "none.node"),
-        ("bad.node", ErrorKind::Parse, "bad.node: line 3: missing z"),
-    ] {
-        expect_error(read_node(&dir.join(name)), kind, part);
-    }
+    expect_read_errors(
+        &dir,
+        read_node,
+        &[
+            ("none.node", ErrorKind::Io, "none.node"),
+            ("bad.node", ErrorKind::Parse, "bad.node: line 3: missing z"),
+        ],
+    );
 }
 
 #[test]
 fn missing_files_are_io_errors_naming_them() {
     let dir = scratch("tetgen-missing");
     std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
-    for (name, missing) in [("only.node", "only.ele"), ("none.ele", "none.node")] {
-        expect_error(read_tetgen(&dir.join(name)), ErrorKind::Io, missing);
-    }
+    expect_read_errors(
+        &dir,
+        read_tetgen,
+        &[
+            ("only.node", ErrorKind::Io, "only.ele"),
+            ("none.ele", ErrorKind::Io, "none.node"),
+        ],
+    );
 }
 
 #[test]
