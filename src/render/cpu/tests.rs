@@ -61,6 +61,15 @@ fn spike() -> TransferFunction {
     TransferFunction::new(rgba, [0.0, 1.0]).unwrap()
 }
 
+/// A `size` × `size` render of `grid` through [`ml_camera`] with the
+/// [`spike`] transfer function and no early ray termination.
+fn spike_params(grid: &Grid, size: usize) -> VolumeRender {
+    let mut p = params(grid, ml_camera(), size);
+    p.tf = spike();
+    p.early_termination = 1.0;
+    p
+}
+
 fn constant_slab(alpha: f32) -> (Grid, VolumeRender) {
     // 8 voxels thick along z, the orthographic rays along −z.
     let grid = grid_from([4, 4, 9], |_| 0.5);
@@ -153,9 +162,7 @@ fn geometry_stops_rays() {
 #[test]
 fn preintegration_converges() {
     let grid = marschner_lobb(33).unwrap();
-    let mut p = params(&grid, ml_camera(), 48);
-    p.tf = spike();
-    p.early_termination = 1.0;
+    let p = spike_params(&grid, 48);
     let render = |step: f32, pre: bool| {
         let mut q = p.clone();
         (q.step, q.preintegrated) = (step, pre);
@@ -187,9 +194,7 @@ fn preintegration_converges() {
 #[test]
 fn preintegration_cost_by_filter() {
     let grid = marschner_lobb(25).unwrap();
-    let mut p = params(&grid, ml_camera(), 32);
-    p.tf = spike();
-    p.early_termination = 1.0;
+    let p = spike_params(&grid, 32);
     let mut gains = Vec::new();
     for filter in [Filter::Linear, Filter::CubicBSpline] {
         let render = |step: f32, pre: bool| {
