@@ -247,28 +247,12 @@ pub fn render_mesh(
         let positions = buffer("positions", &positions_bytes, storage);
         let normals = buffer("normals", &normals_bytes, storage);
         let indices = buffer("indices", &index_bytes, storage);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("mesh"),
-            layout: &gpu.mesh.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: positions.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: normals.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: indices.as_entire_binding(),
-                },
-            ],
-        });
+        let bind_group = super::bind_group(
+            device,
+            "mesh",
+            &gpu.mesh.layout,
+            [&uniform, &positions, &normals, &indices].map(|b| b.as_entire_binding()),
+        );
         let target = |format| {
             super::image_texture(
                 device,

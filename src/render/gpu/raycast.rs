@@ -4,7 +4,8 @@
 
 use super::bricks::BRICK;
 use super::{
-    check_image_size, float_bytes, float_format, read_image_and_distances, texture_with_data, Gpu,
+    bind_group, check_image_size, float_bytes, float_format, output_entry,
+    read_image_and_distances, storage_entry, texture_entry, texture_with_data, uniform_entry, Gpu,
     GpuVolume,
 };
 use crate::grid::Grid;
@@ -45,65 +46,13 @@ pub(crate) struct RaycastPipeline {
 /// The transfer function's texture row length (the shader's `TF_ROW`).
 const TF_ROW: usize = 256;
 
-fn texture_entry(
-    binding: u32,
-    dimension: wgpu::TextureViewDimension,
-    filterable: bool,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable },
-            view_dimension: dimension,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
-fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only: true },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-fn output_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::StorageTexture {
-            access: wgpu::StorageTextureAccess::WriteOnly,
-            format,
-            view_dimension: wgpu::TextureViewDimension::D2,
-        },
-        count: None,
-    }
-}
-
 impl RaycastPipeline {
     pub(crate) fn new(device: &wgpu::Device) -> RaycastPipeline {
         use wgpu::TextureViewDimension as D;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("raycast"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                uniform_entry(0),
                 texture_entry(1, D::D3, true),
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
@@ -469,25 +418,26 @@ pub fn render_volume_over(
             view(&out_depth),
             view(volume.texels.as_ref().unwrap_or(&volume.texture)),
         ];
-        let entry = |binding, resource| wgpu::BindGroupEntry { binding, resource };
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("raycast"),
-            layout: &gpu.raycast.layout,
-            entries: &[
-                entry(0, uniform.as_entire_binding()),
-                entry(1, wgpu::BindingResource::TextureView(&views[0])),
-                entry(2, wgpu::BindingResource::Sampler(&sampler)),
-                entry(3, wgpu::BindingResource::TextureView(&views[1])),
-                entry(4, wgpu::BindingResource::TextureView(&views[2])),
-                entry(5, wgpu::BindingResource::TextureView(&views[3])),
-                entry(6, backdrop_colors.as_entire_binding()),
-                entry(7, backdrop_depths.as_entire_binding()),
-                entry(8, wgpu::BindingResource::TextureView(&views[4])),
-                entry(9, wgpu::BindingResource::TextureView(&views[5])),
-                entry(10, empty.as_entire_binding()),
-                entry(11, wgpu::BindingResource::TextureView(&views[6])),
+        let texture = wgpu::BindingResource::TextureView;
+        let bind_group = bind_group(
+            device,
+            "raycast",
+            &gpu.raycast.layout,
+            [
+                uniform.as_entire_binding(),
+                texture(&views[0]),
+                wgpu::BindingResource::Sampler(&sampler),
+                texture(&views[1]),
+                texture(&views[2]),
+                texture(&views[3]),
+                backdrop_colors.as_entire_binding(),
+                backdrop_depths.as_entire_binding(),
+                texture(&views[4]),
+                texture(&views[5]),
+                empty.as_entire_binding(),
+                texture(&views[6]),
             ],
-        });
+        );
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());

@@ -2,7 +2,10 @@
 //! (`shaders/slice.wgsl`), one invocation per pixel in 8 × 8 workgroups,
 //! with the conventions of [`crate::render::cpu::render_slice`].
 
-use super::{check_image_size, submit_and_read, Gpu, GpuVolume};
+use super::{
+    bind_group, check_image_size, output_entry, storage_entry, submit_and_read, texture_entry,
+    uniform_entry, Gpu, GpuVolume,
+};
 use crate::grid::Grid;
 use crate::render::{Filter, Image, TransferFunction, VolumeRender};
 use crate::{Error, Result};
@@ -15,51 +18,14 @@ pub(crate) struct SlicePipeline {
 
 impl SlicePipeline {
     pub(crate) fn new(device: &wgpu::Device) -> SlicePipeline {
-        let compute = wgpu::ShaderStages::COMPUTE;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("slice"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: compute,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                uniform_entry(0),
                 // Texel loads only, so any float format binds.
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: compute,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D3,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: compute,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: compute,
-                    ty: wgpu::BindingType::StorageTexture {
-                        access: wgpu::StorageTextureAccess::WriteOnly,
-                        format: wgpu::TextureFormat::Rgba32Float,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                    },
-                    count: None,
-                },
+                texture_entry(1, wgpu::TextureViewDimension::D3, false),
+                storage_entry(2),
+                output_entry(3, wgpu::TextureFormat::Rgba32Float),
             ],
         });
         let (module, pipeline_layout) = super::shader(
@@ -174,17 +140,17 @@ pub fn render_slice(
             wgpu::TextureUsages::STORAGE_BINDING,
         );
         let views = [&volume.texture, &out_color].map(|t| t.create_view(&Default::default()));
-        let entry = |binding, resource| wgpu::BindGroupEntry { binding, resource };
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("slice"),
-            layout: &gpu.slice.layout,
-            entries: &[
-                entry(0, uniform.as_entire_binding()),
-                entry(1, wgpu::BindingResource::TextureView(&views[0])),
-                entry(2, tf.as_entire_binding()),
-                entry(3, wgpu::BindingResource::TextureView(&views[1])),
+        let bind_group = bind_group(
+            device,
+            "slice",
+            &gpu.slice.layout,
+            [
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&views[0]),
+                tf.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&views[1]),
             ],
-        });
+        );
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
