@@ -412,12 +412,10 @@ impl LimitEvaluator {
         scale: f64,
         out: &mut [f64],
     ) {
-        let c = self.components;
+        let (c, corner) = (self.components, Corner::new(level, inc, face, k));
         match self.scheme {
-            EvalScheme::Catmark(_) => corner_limit(level, inc, vals, c, face, k, scale, out),
-            EvalScheme::Loop(w) => {
-                loop_patch::corner_limit(level, inc, vals, c, face, k, w, scale, out)
-            }
+            EvalScheme::Catmark(_) => corner_limit(level, corner, vals, c, scale, out),
+            EvalScheme::Loop(w) => loop_patch::corner_limit(level, corner, vals, c, w, scale, out),
         }
     }
 

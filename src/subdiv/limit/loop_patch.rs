@@ -3,8 +3,8 @@
 //! masks at a triangle's corner with derivatives along its ptex (u, v).
 
 use super::{
-    difference, face_with, loop_masks, ring, rule_of, write_corner, Incidence, Level, LoopWeights,
-    Ring, Rule, INFINITELY_SHARP,
+    difference, face_with, loop_masks, write_corner, Corner, Incidence, Level, LoopWeights, Ring,
+    Rule, INFINITELY_SHARP,
 };
 
 /// Bernstein–Bézier ordinates (×24) over the patch triangle of the box
@@ -223,8 +223,8 @@ fn basis_weights(s: f64, t: f64) -> [[f64; 3]; 12] {
     out
 }
 
-/// The limit value at corner k of triangle `face` with derivatives along
-/// the ptex u and v (times `scale`), from Loop's limit masks. The
+/// The limit value at a triangle's corner with derivatives along the ptex
+/// u and v (times `scale`), from Loop's limit masks. The
 /// derivative along the face's edge e out of the corner is taken as
 /// (cos φ T1 + sin φ T2) / 3, φ the edge's angle in the masks' frame: 2πe/n
 /// at a smooth vertex; at a crease, π spread evenly over the sector holding
@@ -235,22 +235,23 @@ fn basis_weights(s: f64, t: f64) -> [[f64; 3]; 12] {
 /// an interior crease; at irregular ones it is a convention that spans the
 /// tangent plane with du × dv on the face's side. Corners take one-sided
 /// differences along the face's edges.
-#[allow(clippy::too_many_arguments)]
 pub(super) fn corner_limit(
     level: &Level,
-    inc: &Incidence,
+    corner: Corner,
     values: &[f64],
     c: usize,
-    face: usize,
-    k: usize,
     weights: LoopWeights,
     scale: f64,
     out: &mut [f64],
 ) {
-    let fv = level.face(face);
-    let p = fv[k];
-    let mut r = ring(level, inc, p, Some(face as u32));
-    let mut rule = rule_of(level.vertex_sharpness(p as usize), &r);
+    let Corner {
+        face,
+        k,
+        fv,
+        p,
+        ring: mut r,
+        mut rule,
+    } = corner;
     let ne = r.edges.len();
     let at = |r: &Ring| {
         r.faces

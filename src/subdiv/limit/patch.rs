@@ -218,28 +218,57 @@ pub(super) fn write_corner(out: &mut [f64], pos: &[f64], du: &[f64], dv: &[f64],
     }
 }
 
-/// The limit value at corner k of `face` with derivatives along the
-/// face's u and v (times `scale`): the vertex's limit masks, the tangents
+/// Corner `k` of `face` as its limit masks see it: the face's vertices
+/// `fv`, the corner's vertex `p`, its ring started at the face and its rule.
+pub(super) struct Corner<'a> {
+    pub(super) face: usize,
+    pub(super) k: usize,
+    pub(super) fv: &'a [u32],
+    pub(super) p: u32,
+    pub(super) ring: Ring,
+    pub(super) rule: Rule,
+}
+
+impl<'a> Corner<'a> {
+    pub(super) fn new(level: &'a Level, inc: &Incidence, face: usize, k: usize) -> Self {
+        let fv = level.face(face);
+        let p = fv[k];
+        let ring = ring(level, inc, p, Some(face as u32));
+        let rule = rule_of(level.vertex_sharpness(p as usize), &ring);
+        Corner {
+            face,
+            k,
+            fv,
+            p,
+            ring,
+            rule,
+        }
+    }
+}
+
+/// The limit value at a quad's corner with derivatives along the face's u
+/// and v (times `scale`): the vertex's limit masks, the tangents
 /// taken along the face's leading edge (from the corner to the next
 /// vertex) and trailing edge. The smooth tangent masks are divided by 12
 /// and the crease and corner ones kept, which makes them the patch
 /// derivatives at regular vertices; at irregular vertices they span the
 /// tangent plane (true parametric derivatives vanish or diverge there).
-#[allow(clippy::too_many_arguments)]
 pub(super) fn corner_limit(
     level: &Level,
-    inc: &Incidence,
+    corner: Corner,
     values: &[f64],
     c: usize,
-    face: usize,
-    k: usize,
     scale: f64,
     out: &mut [f64],
 ) {
-    let fv = level.face(face);
-    let p = fv[k];
-    let mut r = ring(level, inc, p, Some(face as u32));
-    let rule = rule_of(level.vertex_sharpness(p as usize), &r);
+    let Corner {
+        face,
+        k,
+        fv,
+        p,
+        ring: mut r,
+        rule,
+    } = corner;
     let rule = match rule {
         Rule::Crease(c0, c1) if r.interior && r.edges[0].1 <= 0.0 => {
             // Start the ring at the sharp edge that opens the face's sector.
