@@ -413,10 +413,11 @@ impl LimitEvaluator {
         out: &mut [f64],
     ) {
         let (c, corner) = (self.components, Corner::new(level, inc, face, k));
-        match self.scheme {
-            EvalScheme::Catmark(_) => corner_limit(level, corner, vals, c, scale, out),
-            EvalScheme::Loop(w) => loop_patch::corner_limit(level, corner, vals, c, w, scale, out),
-        }
+        let [pos, du, dv] = match self.scheme {
+            EvalScheme::Catmark(_) => corner_limit(level, corner, vals, c),
+            EvalScheme::Loop(w) => loop_patch::corner_limit(level, corner, vals, c, w),
+        };
+        write_corner(out, &pos, &du, &dv, scale);
     }
 
     /// The faces of `level` sharing a vertex with `face` (with Chaikin

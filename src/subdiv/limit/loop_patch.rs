@@ -3,7 +3,7 @@
 //! masks at a triangle's corner with derivatives along its ptex (u, v).
 
 use super::{
-    difference, face_with, loop_masks, write_corner, Corner, Incidence, Level, LoopWeights, Ring,
+    difference, face_with, loop_masks, sided_face, Corner, Incidence, Level, LoopWeights, Ring,
     Rule, INFINITELY_SHARP,
 };
 
@@ -55,14 +55,8 @@ pub(super) struct Patch {
 /// points are phantoms mirrored through it (p = a + b − c, the lattice
 /// reflection), as OpenSubdiv's boundary triangle patches fold them.
 pub(super) fn regular(level: &Level, inc: &Incidence, face: usize) -> Option<Patch> {
-    let p = level.face(face);
-    if p.len() != 3 {
-        return None;
-    }
+    let (p, sharp) = sided_face(level, inc, face, 3)?;
     let inf = |x: f32| x >= INFINITELY_SHARP;
-    let sharp: Vec<f32> = (0..3)
-        .map(|k| inc.sharpness_between(level, p[k], p[(k + 1) % 3]))
-        .collect();
     let rotation = match sharp.iter().filter(|&&x| x > 0.0).count() {
         0 => 0,
         1 => (0..3).find(|&k| inf(sharp[k]))?,
@@ -223,8 +217,8 @@ fn basis_weights(s: f64, t: f64) -> [[f64; 3]; 12] {
     out
 }
 
-/// The limit value at a triangle's corner with derivatives along the ptex
-/// u and v (times `scale`), from Loop's limit masks. The
+/// The limit value at a triangle's corner and its derivatives along the
+/// ptex u and v (`c` values each), from Loop's limit masks. The
 /// derivative along the face's edge e out of the corner is taken as
 /// (cos φ T1 + sin φ T2) / 3, φ the edge's angle in the masks' frame: 2πe/n
 /// at a smooth vertex; at a crease, π spread evenly over the sector holding
@@ -241,17 +235,9 @@ pub(super) fn corner_limit(
     values: &[f64],
     c: usize,
     weights: LoopWeights,
-    scale: f64,
-    out: &mut [f64],
-) {
-    let Corner {
-        face,
-        k,
-        fv,
-        p,
-        ring: mut r,
-        mut rule,
-    } = corner;
+) -> [Vec<f64>; 3] {
+    let (face, k, fv, p) = (corner.face, corner.k, corner.fv, corner.p);
+    let (mut r, mut rule) = (corner.ring, corner.rule);
     let ne = r.edges.len();
     let at = |r: &Ring| {
         r.faces
@@ -269,8 +255,8 @@ pub(super) fn corner_limit(
             rule = Rule::Crease(0, ne - (c1 - c0));
         }
     }
-    let acc = loop_masks(&r, rule, weights).apply(level, &r, p, values, c);
-    let (pos, t1, t2) = (&acc[..c], &acc[c..2 * c], &acc[2 * c..]);
+    let mut acc = loop_masks(&r, rule, weights).apply(level, &r, p, values, c);
+    let (t1, t2) = (&acc[c..2 * c], &acc[2 * c..]);
     let along = |phi: f64| -> Vec<f64> {
         let (cs, sn) = (phi.cos(), phi.sin());
         (0..c).map(|x| (cs * t1[x] + sn * t2[x]) / 3.0).collect()
@@ -309,5 +295,6 @@ pub(super) fn corner_limit(
             lead.iter().map(|x| -x).collect(),
         ),
     };
-    write_corner(out, pos, &du, &dv, scale);
+    acc.truncate(c);
+    [acc, du, dv]
 }

@@ -8,6 +8,22 @@ use super::*;
 /// mirrored across an infinitely sharp edge of the face.
 pub(super) type PatchGrid = [[Option<u32>; 4]; 4];
 
+/// The vertices of `face` if it has `n`, and the sharpness of its edge
+/// from each vertex to the next.
+pub(super) fn sided_face<'a>(
+    level: &'a Level,
+    inc: &Incidence,
+    face: usize,
+    n: usize,
+) -> Option<(&'a [u32], Vec<f32>)> {
+    let p = level.face(face);
+    if p.len() != n {
+        return None;
+    }
+    let sharpness = (0..n).map(|k| inc.sharpness_between(level, p[k], p[(k + 1) % n]));
+    Some((p, sharpness.collect()))
+}
+
 /// The face (if any) with the directed edge a → b.
 pub(super) fn face_with(level: &Level, inc: &Incidence, a: u32, b: u32) -> Option<(u32, u32)> {
     inc.faces(a).iter().copied().find(|&(f, j)| {
@@ -26,14 +42,9 @@ pub(super) fn face_with(level: &Level, inc: &Incidence, a: u32, b: u32) -> Optio
 /// phantom rows (p = 2 p_edge − p_inner), as OpenSubdiv's boundary
 /// patches do.
 pub(super) fn regular_patch(level: &Level, inc: &Incidence, face: usize) -> Option<PatchGrid> {
-    let p = level.face(face);
-    if p.len() != 4 {
-        return None;
-    }
+    let (p, sharpness) = sided_face(level, inc, face, 4)?;
     let inf = |x: f32| x >= INFINITELY_SHARP;
-    let sharp_edge: Vec<bool> = (0..4)
-        .map(|k| inf(inc.sharpness_between(level, p[k], p[(k + 1) % 4])))
-        .collect();
+    let sharp_edge: Vec<bool> = sharpness.into_iter().map(inf).collect();
     let mut g: PatchGrid = [[None; 4]; 4];
     // PatchGrid places (i, j) of the corners, of the outward neighbours a_k
     // (next to p_k) and b_k (next to p_{k+1}) across edge k, and of the
@@ -246,8 +257,8 @@ impl<'a> Corner<'a> {
     }
 }
 
-/// The limit value at a quad's corner with derivatives along the face's u
-/// and v (times `scale`): the vertex's limit masks, the tangents
+/// The limit value at a quad's corner and its derivatives along the face's
+/// u and v (`c` values each): the vertex's limit masks, the tangents
 /// taken along the face's leading edge (from the corner to the next
 /// vertex) and trailing edge. The smooth tangent masks are divided by 12
 /// and the crease and corner ones kept, which makes them the patch
@@ -258,18 +269,10 @@ pub(super) fn corner_limit(
     corner: Corner,
     values: &[f64],
     c: usize,
-    scale: f64,
-    out: &mut [f64],
-) {
-    let Corner {
-        face,
-        k,
-        fv,
-        p,
-        ring: mut r,
-        rule,
-    } = corner;
-    let rule = match rule {
+) -> [Vec<f64>; 3] {
+    let (face, k, fv, p) = (corner.face, corner.k, corner.fv, corner.p);
+    let mut r = corner.ring;
+    let rule = match corner.rule {
         Rule::Crease(c0, c1) if r.interior && r.edges[0].1 <= 0.0 => {
             // Start the ring at the sharp edge that opens the face's sector.
             let n = r.edges.len();
@@ -279,8 +282,8 @@ pub(super) fn corner_limit(
         }
         other => other,
     };
-    let acc = catmark_masks(&r, rule).apply(level, &r, p, values, c);
-    let (pos, t1, t2) = (&acc[..c], &acc[c..2 * c], &acc[2 * c..]);
+    let mut acc = catmark_masks(&r, rule).apply(level, &r, p, values, c);
+    let (t1, t2) = (&acc[c..2 * c], &acc[2 * c..]);
     let diff = |a: u32| difference(values, c, a, p);
     let (lead, trail): (Vec<f64>, Vec<f64>) = match rule {
         Rule::Smooth if r.faces.len() > 2 => (
@@ -309,5 +312,6 @@ pub(super) fn corner_limit(
         2 => (neg(&lead), neg(&trail)),
         _ => (trail, neg(&lead)),
     };
-    write_corner(out, pos, &du, &dv, scale);
+    acc.truncate(c);
+    [acc, du, dv]
 }
