@@ -1,21 +1,20 @@
 //! Small closed meshes with known area and volume (tests, examples).
 
 use super::SurfaceMesh;
+use crate::cube::{CORNER_BITS, HEX_FACES};
 
 /// The unit cube [0, 1]³ as 6 outward quads (area 6, volume 1); vertex
-/// x + 2y + 4z is at (x, y, z).
+/// x + 2y + 4z is at (x, y, z). The quads are [`HEX_FACES`] in that
+/// numbering, the faces z = 0 and z = 1 first, then y = 0, 1 and x = 0, 1.
 pub fn cube() -> SurfaceMesh {
     let positions = (0..8)
         .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64])
         .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
+    let vertex = |c: usize| {
+        let [x, y, z] = CORNER_BITS[c].map(u32::from);
+        x + 2 * y + 4 * z
+    };
+    let quads = [4, 5, 2, 3, 0, 1].map(|f| HEX_FACES[f].map(vertex));
     SurfaceMesh::from_faces(positions, quads).expect("a valid mesh")
 }
 
