@@ -1,6 +1,7 @@
 //! TetGen reader and writer tests on hand-written files.
 
 use super::*;
+use crate::error::expect_error;
 use crate::io::testutil::{assert_parse_case, expect_read_errors, scratch};
 use crate::ErrorKind;
 
@@ -129,13 +130,10 @@ fn reads_a_node_file_alone() {
         );
     }
     std::fs::write(dir.join("bad.node"), "2\n0 0 0 0\n1 1 1\n").unwrap();
-    expect_read_errors(
-        &dir,
-        read_node,
-        &[
-            ("none.node", ErrorKind::Io, "none.node"),
-            ("bad.node", ErrorKind::Parse, "bad.node: line 3: missing z"),
-        ],
+    expect_error(
+        read_node(&dir.join("bad.node")),
+        ErrorKind::Parse,
+        "bad.node: line 3: missing z",
     );
 }
 
@@ -150,6 +148,11 @@ fn missing_files_are_io_errors_naming_them() {
             ("only.node", ErrorKind::Io, "only.ele"),
             ("none.ele", ErrorKind::Io, "none.node"),
         ],
+    );
+    expect_error(
+        read_node(&dir.join("none.node")),
+        ErrorKind::Io,
+        "none.node",
     );
 }
 
