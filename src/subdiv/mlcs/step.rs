@@ -381,6 +381,24 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
         visit::<S, M, K, N>(&self.rule, view, id, self.values, sum)
     }
 
+    /// What the hexes around an element add, [`Self::through`] each: an
+    /// incidence `i` is the hex's local element `i % per_hex` of hex
+    /// `i / per_hex`, seen through `view(hex, local)`.
+    fn through_hexes<'v, const K: usize, const N: usize>(
+        &'v self,
+        incidences: &[u32],
+        per_hex: u32,
+        view: impl Fn(usize, usize) -> &'v View,
+        sum: &mut [Row<S>; N],
+    ) -> f64 {
+        let mut n = 0.0;
+        for &i in incidences {
+            let (h, local) = ((i / per_hex) as usize, (i % per_hex) as usize);
+            n += self.through::<K, N>(|p| self.lat.hex(h, p), view(h, local), sum);
+        }
+        n
+    }
+
     /// Vertex `v`'s new value.
     fn vertex(&self, v: usize) -> Row<S> {
         let (lat, values) = (&self.lat, self.values);
@@ -433,12 +451,10 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
         let mut n = 0.0;
         match self.around.map(|a| (a, self.dims.edge[e])) {
             Some((a, 3)) => {
-                for &i in a.edge_hexes.row(e) {
-                    let (h, le) = ((i / 12) as usize, (i % 12) as usize);
-                    let frame =
-                        &self.views.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)];
-                    n += self.through::<1, _>(|p| self.lat.hex(h, p), frame, &mut sum);
-                }
+                let view = |h: usize, le| {
+                    &self.views.hex_edge[le][hex_edge_orientation(&g.hexes[h], le, first)]
+                };
+                n += self.through_hexes::<1, 3>(a.edge_hexes.row(e), 12, view, &mut sum);
             }
             Some((a, 2)) => {
                 for &i in a.edge_quads.row(e) {
@@ -465,12 +481,11 @@ impl<const S: usize, const M: usize> Step<'_, S, M> {
         let mut n = 0.0;
         match self.around.map(|a| (a, self.dims.face[f])) {
             Some((a, 3)) => {
-                for &i in a.face_hexes.row(f) {
-                    let (h, lf) = ((i / 6) as usize, (i % 6) as usize);
+                let view = |h: usize, lf| {
                     let (o, b) = hex_face_orientation(&g.hexes[h], lf, &g.faces[f]);
-                    let frame = &self.views.hex_face[lf][o][b];
-                    n += self.through::<2, _>(|p| self.lat.hex(h, p), frame, &mut sum);
-                }
+                    &self.views.hex_face[lf][o][b]
+                };
+                n += self.through_hexes::<2, 9>(a.face_hexes.row(f), 6, view, &mut sum);
             }
             // A boundary or crease face, and the split: its own lattice.
             _ => n += self.through::<2, _>(|p| self.lat.quad(f, p), &self.views.cube[2], &mut sum),
