@@ -5,6 +5,7 @@ use std::fmt::{Display, LowerExp};
 use std::io::{self, Write};
 use std::path::Path;
 
+use super::num::Decode;
 use super::Endian;
 use crate::grid::{Grid, ScalarType};
 use crate::{Error, ErrorKind, Result};
@@ -99,24 +100,20 @@ pub(crate) fn decode(bytes: &[u8], ty: DiskType, endian: Endian) -> Result<Vec<f
     let n = bytes.len() / ty.size();
     let mut out = crate::grid::sample_buffer(n)?;
     let big = endian == Endian::Big;
-    macro_rules! run {
-        ($t:ty, $n:literal) => {
-            out.extend(bytes.chunks_exact($n).map(|c| {
-                let a: [u8; $n] = c.try_into().unwrap_or([0; $n]);
-                (if big {
-                    <$t>::from_be_bytes(a)
-                } else {
-                    <$t>::from_le_bytes(a)
-                }) as f32
-            }))
-        };
+    // Exact: every u16, i16 and f32 is an f64, and f64 → f32 rounds once.
+    fn run<T: Decode>(bytes: &[u8], big: bool, out: &mut Vec<f32>) {
+        out.extend(
+            bytes
+                .chunks_exact(T::SIZE)
+                .map(|c| T::decode(c, big) as f32),
+        );
     }
     match ty {
         DiskType::U8 => out.extend(bytes.iter().map(|&b| b as f32)),
-        DiskType::U16 => run!(u16, 2),
-        DiskType::I16 => run!(i16, 2),
-        DiskType::F32 => run!(f32, 4),
-        DiskType::F64 => run!(f64, 8),
+        DiskType::U16 => run::<u16>(bytes, big, &mut out),
+        DiskType::I16 => run::<i16>(bytes, big, &mut out),
+        DiskType::F32 => run::<f32>(bytes, big, &mut out),
+        DiskType::F64 => run::<f64>(bytes, big, &mut out),
     }
     Ok(out)
 }
