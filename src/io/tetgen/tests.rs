@@ -140,6 +140,11 @@ fn reads_a_node_file_alone() {
 #[test]
 fn missing_files_are_io_errors_naming_them() {
     let dir = scratch("tetgen-missing");
+    expect_error(
+        read_node(&dir.join("none.node")),
+        ErrorKind::Io,
+        "none.node",
+    );
     std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
     expect_read_errors(
         &dir,
@@ -148,11 +153,6 @@ fn missing_files_are_io_errors_naming_them() {
             ("only.node", ErrorKind::Io, "only.ele"),
             ("none.ele", ErrorKind::Io, "none.node"),
         ],
-    );
-    expect_error(
-        read_node(&dir.join("none.node")),
-        ErrorKind::Io,
-        "none.node",
     );
 }
 
