@@ -77,7 +77,7 @@ pub(crate) fn vertex_point<'s, const C: usize>(
             child: Rule::Smooth,
             parent_weight: 1.0,
         },
-        false => vertex_rules(parent, cvs, v, &half),
+        false => vertex_rules(parent, cvs, v, half),
     };
     let mut apply = |o: &mut [f64], r: Rule, w: f64, sharp: &dyn Fn(u32) -> bool| match r {
         Rule::Smooth => smooth(o, w),
