@@ -21,16 +21,12 @@
 use rayon::prelude::*;
 
 use super::crease::{child_edge_sharpness, decay, Creasing};
-use super::topology::{par_rows_mut, written_rows, Level, Rows};
+use super::topology::{par_rows_mut, written_rows, Level, RowWriter, Rows};
 use crate::memory::{collected, filled};
 
 /// The child level of one Catmull–Clark step of `parent`.
 pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
+    let (nv, nf, ne) = parent.sizes();
     let corners = parent.faces.items.len();
     let fo = &parent.faces.offsets;
     let efo = &parent.edge_faces.offsets;
@@ -66,10 +62,7 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
                 (first + prev) as u32,
                 half(fe[prev], face[j], 1),
             ];
-            let turn = if n == 4 { 4 - j } else { 0 };
-            for p in 0..4 {
-                out.push(quad[(p + turn) % 4]);
-            }
+            push_child_quad(out, quad, j, n);
         }
     });
     let child = split_faces(parent, creasing);
@@ -120,21 +113,18 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
         fo.par_iter().map(|&o| vf_total + o),
         efo.par_iter().map(|&o| vf_total + corners as u32 + 2 * o),
     );
-    let vertex_faces = Rows::written(vf_offsets, |r, out| {
-        if r < nv {
-            for_each_corner(parent, r, |f, j| out.push(fo[f as usize] + j as u32));
-        } else if r < nv + nf {
-            let f = r - nv;
-            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
-        } else {
-            let e = r - nv - nf;
+    let vertex_faces = child_rows(
+        parent,
+        vf_offsets,
+        |v, out| for_each_corner(parent, v, |f, j| out.push(fo[f as usize] + j as u32)),
+        |e, out| {
             for &f in parent.edge_faces.row(e) {
                 let [a, b] = beside(f, e as u32);
                 out.push(a);
                 out.push(b);
             }
-        }
-    });
+        },
+    );
 
     // Vertex edges: each vertex child has its edges' halves, each face
     // child its face's interior edges, each edge child one interior edge
@@ -148,14 +138,11 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             .into_par_iter()
             .map(|e| ve_total + corners as u32 + efo[e] + 2 * e as u32),
     );
-    let vertex_edges = Rows::written(ve_offsets, |r, out| {
-        if r < nv {
-            for_each_half(parent, r, |e, k| out.push(half(e, r as u32, k)));
-        } else if r < nv + nf {
-            let f = r - nv;
-            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
-        } else {
-            let e = r - nv - nf;
+    let vertex_edges = child_rows(
+        parent,
+        ve_offsets,
+        |v, out| for_each_half(parent, v, |e, k| out.push(half(e, v as u32, k))),
+        |e, out| {
             for &f in parent.edge_faces.row(e) {
                 let fe = parent.face_edge_row(f as usize);
                 let j = fe.iter().position(|&y| y == e as u32).expect("edge");
@@ -163,8 +150,8 @@ pub(crate) fn split(parent: &Level, creasing: Creasing) -> Level {
             }
             out.push((corners + 2 * e) as u32);
             out.push((corners + 2 * e + 1) as u32);
-        }
-    });
+        },
+    );
 
     Level {
         num_vertices: nv + nf + ne,
@@ -312,13 +299,19 @@ pub(crate) fn child_sharpness(parent: &Level, creasing: Creasing) -> (Vec<f32>, 
     (halves, vertices)
 }
 
+/// Pushes `quad`, the child of corner `j` of an `n`-sided face; the
+/// children of a quad start at their vertex (4 − j) mod 4, as OpenSubdiv
+/// orders them.
+fn push_child_quad(out: &mut RowWriter<u32>, quad: [u32; 4], j: usize, n: usize) {
+    let turn = if n == 4 { 4 - j } else { 0 };
+    for p in 0..4 {
+        out.push(quad[(p + turn) % 4]);
+    }
+}
+
 /// The faces and sharpness of one Catmull–Clark step of `parent`.
 pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
-    let (nv, nf, ne) = (
-        parent.num_vertices(),
-        parent.num_faces(),
-        parent.num_edges(),
-    );
+    let (nv, nf, ne) = parent.sizes();
     let corners = parent.faces.items.len();
     let fo = &parent.faces.offsets;
     let face_child = |f: usize| (nv + f) as u32;
@@ -336,10 +329,7 @@ pub(crate) fn split_faces(parent: &Level, creasing: Creasing) -> ChildFaces {
                 face_child(f),
                 edge_child(fe[(j + n - 1) % n]),
             ];
-            let turn = if n == 4 { 4 - j } else { 0 };
-            for p in 0..4 {
-                out.push(quad[(p + turn) % 4]);
-            }
+            push_child_quad(out, quad, j, n);
         }
     });
     let faces = Rows {
@@ -403,6 +393,30 @@ fn section_offsets(
     collected(vertex, face.skip(1).chain(edge.skip(1)))
 }
 
+/// Child rows of a split laid out by [`section_offsets`]: `vertex(v, out)`
+/// writes vertex child v's row and `edge(e, out)` edge child e's; a face
+/// child's row is its face's corners, which number both the face's child
+/// quads and its interior child edges.
+fn child_rows(
+    parent: &Level,
+    offsets: Vec<u32>,
+    vertex: impl Fn(usize, &mut RowWriter<u32>) + Sync,
+    edge: impl Fn(usize, &mut RowWriter<u32>) + Sync,
+) -> Rows {
+    let (nv, nf, _) = parent.sizes();
+    let fo = &parent.faces.offsets;
+    Rows::written(offsets, |r, out| {
+        if r < nv {
+            vertex(r, out);
+        } else if r < nv + nf {
+            let f = r - nv;
+            (fo[f]..fo[f + 1]).for_each(|c| out.push(c));
+        } else {
+            edge(r - nv - nf, out);
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -422,14 +436,9 @@ mod tests {
         ];
         let creases = [([0, 1], 2.5), ([1, 2], 0.5), ([4, 5], 10.0)];
         let parent = Level::new(13, &offsets, &indices, &creases, &[(3, 1.5)], &[2]).unwrap();
-        for creasing in [Creasing::Uniform, Creasing::Chaikin] {
-            let mut level = parent.clone();
-            for _ in 0..3 {
-                let child = split(&level, creasing);
-                assert_eq!(child, child.rebuilt(&level), "{creasing:?}");
-                level = child;
-            }
-        }
+        parent.split_thrice(split, |child, level, creasing| {
+            assert_eq!(*child, child.rebuilt(level), "{creasing:?}");
+        });
     }
 
     /// Chaikin's child sharpness, worked by hand: edges of sharpness 2 and 4

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::error::expect_error;
-use crate::io::testutil::{assert_parse_case, scratch};
+use crate::io::testutil::{assert_parse_case, expect_read_errors, scratch};
 use crate::ErrorKind;
 
 /// Writes `base.node`, `base.ele` and, if given, `base.face` in `dir`.
@@ -129,11 +129,6 @@ fn reads_a_node_file_alone() {
             [[0.5, 0.0, 0.0]]
         );
     }
-    expect_error(
-        read_node(&dir.join("none.node")),
-        ErrorKind::Io,
-        "none.node",
-    );
     std::fs::write(dir.join("bad.node"), "2\n0 0 0 0\n1 1 1\n").unwrap();
     expect_error(
         read_node(&dir.join("bad.node")),
@@ -145,16 +140,19 @@ fn reads_a_node_file_alone() {
 #[test]
 fn missing_files_are_io_errors_naming_them() {
     let dir = scratch("tetgen-missing");
-    std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
     expect_error(
-        read_tetgen(&dir.join("only.node")),
-        ErrorKind::Io,
-        "only.ele",
-    );
-    expect_error(
-        read_tetgen(&dir.join("none.ele")),
+        read_node(&dir.join("none.node")),
         ErrorKind::Io,
         "none.node",
+    );
+    std::fs::write(dir.join("only.node"), "1 3 0 0\n1 0 0 0\n").unwrap();
+    expect_read_errors(
+        &dir,
+        read_tetgen,
+        &[
+            ("only.node", ErrorKind::Io, "only.ele"),
+            ("none.ele", ErrorKind::Io, "none.node"),
+        ],
     );
 }
 

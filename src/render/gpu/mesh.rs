@@ -173,19 +173,8 @@ pub fn render_mesh(
     if !finite(positions) || !finite(normals) {
         return Err(Error::invalid("mesh positions and normals must be finite"));
     }
-    let unit = |c: &[f32]| c.iter().all(|x| (0.0..=1.0).contains(x));
-    if !unit(&params.color) || !unit(&params.background) {
-        return Err(Error::invalid("colours must be in [0, 1]"));
-    }
+    params.check_shading()?;
     let p = params.phong;
-    if ![p.ambient, p.diffuse, p.specular, p.shininess]
-        .iter()
-        .all(|x| x.is_finite() && *x >= 0.0)
-    {
-        return Err(Error::invalid(
-            "shading coefficients must be finite and >= 0",
-        ));
-    }
     let limit = gpu.limits().max_storage_buffer_binding_size as usize;
     if positions.len().saturating_mul(16) > limit || triangles.len().saturating_mul(12) > limit {
         return Err(Error::invalid(format!(
@@ -258,28 +247,12 @@ pub fn render_mesh(
         let positions = buffer("positions", &positions_bytes, storage);
         let normals = buffer("normals", &normals_bytes, storage);
         let indices = buffer("indices", &index_bytes, storage);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("mesh"),
-            layout: &gpu.mesh.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: positions.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: normals.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: indices.as_entire_binding(),
-                },
-            ],
-        });
+        let bind_group = super::bind_group(
+            device,
+            "mesh",
+            &gpu.mesh.layout,
+            [&uniform, &positions, &normals, &indices].map(|b| b.as_entire_binding()),
+        );
         let target = |format| {
             super::image_texture(
                 device,

@@ -412,13 +412,12 @@ impl LimitEvaluator {
         scale: f64,
         out: &mut [f64],
     ) {
-        let c = self.components;
-        match self.scheme {
-            EvalScheme::Catmark(_) => corner_limit(level, inc, vals, c, face, k, scale, out),
-            EvalScheme::Loop(w) => {
-                loop_patch::corner_limit(level, inc, vals, c, face, k, w, scale, out)
-            }
-        }
+        let (c, corner) = (self.components, Corner::new(level, inc, face, k));
+        let [pos, du, dv] = match self.scheme {
+            EvalScheme::Catmark(_) => corner_limit(level, corner, vals, c),
+            EvalScheme::Loop(w) => loop_patch::corner_limit(level, corner, vals, c, w),
+        };
+        write_corner(out, &pos, &du, &dv, scale);
     }
 
     /// The faces of `level` sharing a vertex with `face` (with Chaikin

@@ -8,6 +8,22 @@ use super::*;
 /// mirrored across an infinitely sharp edge of the face.
 pub(super) type PatchGrid = [[Option<u32>; 4]; 4];
 
+/// The vertices of `face` if it has `n`, and the sharpness of its edge
+/// from each vertex to the next.
+pub(super) fn sided_face<'a>(
+    level: &'a Level,
+    inc: &Incidence,
+    face: usize,
+    n: usize,
+) -> Option<(&'a [u32], Vec<f32>)> {
+    let p = level.face(face);
+    if p.len() != n {
+        return None;
+    }
+    let sharpness = (0..n).map(|k| inc.sharpness_between(level, p[k], p[(k + 1) % n]));
+    Some((p, sharpness.collect()))
+}
+
 /// The face (if any) with the directed edge a → b.
 pub(super) fn face_with(level: &Level, inc: &Incidence, a: u32, b: u32) -> Option<(u32, u32)> {
     inc.faces(a).iter().copied().find(|&(f, j)| {
@@ -26,14 +42,9 @@ pub(super) fn face_with(level: &Level, inc: &Incidence, a: u32, b: u32) -> Optio
 /// phantom rows (p = 2 p_edge − p_inner), as OpenSubdiv's boundary
 /// patches do.
 pub(super) fn regular_patch(level: &Level, inc: &Incidence, face: usize) -> Option<PatchGrid> {
-    let p = level.face(face);
-    if p.len() != 4 {
-        return None;
-    }
+    let (p, sharpness) = sided_face(level, inc, face, 4)?;
     let inf = |x: f32| x >= INFINITELY_SHARP;
-    let sharp_edge: Vec<bool> = (0..4)
-        .map(|k| inf(inc.sharpness_between(level, p[k], p[(k + 1) % 4])))
-        .collect();
+    let sharp_edge: Vec<bool> = sharpness.into_iter().map(inf).collect();
     let mut g: PatchGrid = [[None; 4]; 4];
     // PatchGrid places (i, j) of the corners, of the outward neighbours a_k
     // (next to p_k) and b_k (next to p_{k+1}) across edge k, and of the
@@ -218,29 +229,50 @@ pub(super) fn write_corner(out: &mut [f64], pos: &[f64], du: &[f64], dv: &[f64],
     }
 }
 
-/// The limit value at corner k of `face` with derivatives along the
-/// face's u and v (times `scale`): the vertex's limit masks, the tangents
+/// Corner `k` of `face` as its limit masks see it: the face's vertices
+/// `fv`, the corner's vertex `p`, its ring started at the face and its rule.
+pub(super) struct Corner<'a> {
+    pub(super) face: usize,
+    pub(super) k: usize,
+    pub(super) fv: &'a [u32],
+    pub(super) p: u32,
+    pub(super) ring: Ring,
+    pub(super) rule: Rule,
+}
+
+impl<'a> Corner<'a> {
+    pub(super) fn new(level: &'a Level, inc: &Incidence, face: usize, k: usize) -> Self {
+        let fv = level.face(face);
+        let p = fv[k];
+        let ring = ring(level, inc, p, Some(face as u32));
+        let rule = rule_of(level.vertex_sharpness(p as usize), &ring);
+        Corner {
+            face,
+            k,
+            fv,
+            p,
+            ring,
+            rule,
+        }
+    }
+}
+
+/// The limit value at a quad's corner and its derivatives along the face's
+/// u and v (`c` values each): the vertex's limit masks, the tangents
 /// taken along the face's leading edge (from the corner to the next
 /// vertex) and trailing edge. The smooth tangent masks are divided by 12
 /// and the crease and corner ones kept, which makes them the patch
 /// derivatives at regular vertices; at irregular vertices they span the
 /// tangent plane (true parametric derivatives vanish or diverge there).
-#[allow(clippy::too_many_arguments)]
 pub(super) fn corner_limit(
     level: &Level,
-    inc: &Incidence,
+    corner: Corner,
     values: &[f64],
     c: usize,
-    face: usize,
-    k: usize,
-    scale: f64,
-    out: &mut [f64],
-) {
-    let fv = level.face(face);
-    let p = fv[k];
-    let mut r = ring(level, inc, p, Some(face as u32));
-    let rule = rule_of(level.vertex_sharpness(p as usize), &r);
-    let rule = match rule {
+) -> [Vec<f64>; 3] {
+    let (face, k, fv, p) = (corner.face, corner.k, corner.fv, corner.p);
+    let mut r = corner.ring;
+    let rule = match corner.rule {
         Rule::Crease(c0, c1) if r.interior && r.edges[0].1 <= 0.0 => {
             // Start the ring at the sharp edge that opens the face's sector.
             let n = r.edges.len();
@@ -250,8 +282,8 @@ pub(super) fn corner_limit(
         }
         other => other,
     };
-    let acc = catmark_masks(&r, rule).apply(level, &r, p, values, c);
-    let (pos, t1, t2) = (&acc[..c], &acc[c..2 * c], &acc[2 * c..]);
+    let mut acc = catmark_masks(&r, rule).apply(level, &r, p, values, c);
+    let (t1, t2) = (&acc[c..2 * c], &acc[2 * c..]);
     let diff = |a: u32| difference(values, c, a, p);
     let (lead, trail): (Vec<f64>, Vec<f64>) = match rule {
         Rule::Smooth if r.faces.len() > 2 => (
@@ -280,5 +312,6 @@ pub(super) fn corner_limit(
         2 => (neg(&lead), neg(&trail)),
         _ => (trail, neg(&lead)),
     };
-    write_corner(out, pos, &du, &dv, scale);
+    acc.truncate(c);
+    [acc, du, dv]
 }
