@@ -116,20 +116,25 @@ macro_rules! load_function {
 pub(crate) use load_function;
 
 /// A C function that writes a handle to the file `path` (UTF-8,
-/// NUL-terminated): `borrow` checks the handle argument, `write(value,
-/// path)` writes it.
+/// NUL-terminated), with the format's own arguments after it: `borrow`
+/// checks the handle argument, `write(value, path, arguments…)` writes it.
 macro_rules! save_function {
-    ($(#[$doc:meta])* fn $fn:ident($arg:ident: $handle:ident = $borrow:expr) = $write:expr;) => {
+    (
+        $(#[$doc:meta])*
+        fn $fn:ident($arg:ident: $handle:ident = $borrow:expr $(, $extra:ident: $extra_ty:ty)*)
+            = $write:expr;
+    ) => {
         $(#[$doc])*
         #[no_mangle]
         pub unsafe extern "C" fn $fn(
             $arg: *const $handle,
             path: *const std::ffi::c_char,
+            $($extra: $extra_ty),*
         ) -> $crate::tsr_status {
             $crate::guard(|| {
                 let $arg = $borrow($arg)?;
                 let path = $crate::args::arg_path(path, "path")?;
-                $write($arg, path)
+                $write($arg, path $(, $extra)*)
             })
         }
     };

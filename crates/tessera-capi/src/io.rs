@@ -5,15 +5,17 @@ use crate::enums::{
     encoding_from_c, endian_from_c, scalar_type_from_c, tsr_endian, tsr_nrrd_encoding,
     tsr_scalar_type, TSR_ENDIAN_LITTLE, TSR_NRRD_RAW, TSR_SCALAR_F32,
 };
-use crate::handle::load_function;
+use crate::handle::{load_function, save_function};
 use std::ffi::c_char;
 
 use super::grid::{give_grid, grid_ref, tsr_grid};
 use super::{arg_mut, arg_path, arg_slice, guard, read_options, tsr_status};
+use std::path::Path;
+use tessera::grid::Grid;
 use tessera::io::nrrd::NrrdWriteOptions;
 use tessera::io::raw::RawLayout;
 use tessera::io::{self};
-use tessera::Error;
+use tessera::{Error, Result};
 
 c_options! {
     /// Options for `tsr_grid_save_nrrd`. Fill with `tsr_nrrd_write_options_default()`.
@@ -99,60 +101,44 @@ pub unsafe extern "C" fn tsr_grid_load_raw(
     })
 }
 
-/// Saves a grid as NRRD at `path`, in the grid's scalar type, little endian.
-/// `options` may be NULL (raw, attached).
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_save_nrrd(
-    grid: *const tsr_grid,
-    path: *const c_char,
-    options: *const tsr_nrrd_write_options,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let path = arg_path(path, "path")?;
-        let o = read_options(options, "options")?;
-        let encoding = encoding_from_c(o.encoding, "unknown NRRD encoding")?;
-        let options = NrrdWriteOptions {
-            encoding,
-            detached: o.detached != 0,
+/// The NRRD writer of `tsr_grid_save_nrrd`: its options struct read and
+/// checked.
+fn save_nrrd(g: &Grid, path: &Path, options: *const tsr_nrrd_write_options) -> Result<()> {
+    let o = read_options(options, "options")?;
+    let encoding = encoding_from_c(o.encoding, "unknown NRRD encoding")?;
+    let options = NrrdWriteOptions {
+        encoding,
+        detached: o.detached != 0,
+    };
+    io::nrrd::write(g, path, &options)
+}
+
+save_function! {
+    /// Saves a grid as NRRD at `path`, in the grid's scalar type, little endian.
+    /// `options` may be NULL (raw, attached).
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
+    fn tsr_grid_save_nrrd(grid: tsr_grid = grid_ref, options: *const tsr_nrrd_write_options)
+        = save_nrrd;
+}
+
+save_function! {
+    /// Saves a grid as VTK legacy STRUCTURED_POINTS (version 3.0) at `path`:
+    /// BINARY (big endian, as the format requires) when `binary` is nonzero, else ASCII.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO`.
+    fn tsr_grid_save_vtk(grid: tsr_grid = grid_ref, binary: u32)
+        = |g: &Grid, path: &Path, binary: u32| io::vtk::write(g, path, binary != 0);
+}
+
+save_function! {
+    /// Saves the samples alone (no header), in the grid's scalar type and the given byte order.
+    ///
+    /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
+    fn tsr_grid_save_raw(grid: tsr_grid = grid_ref, endian: tsr_endian)
+        = |g: &Grid, path: &Path, endian: tsr_endian| {
+            io::raw::write(g, path, endian_from_c(endian, "unknown endianness")?)
         };
-        io::nrrd::write(g, path, &options)
-    })
-}
-
-/// Saves a grid as VTK legacy STRUCTURED_POINTS (version 3.0) at `path`:
-/// BINARY (big endian, as the format requires) when `binary` is nonzero, else ASCII.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_save_vtk(
-    grid: *const tsr_grid,
-    path: *const c_char,
-    binary: u32,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let path = arg_path(path, "path")?;
-        io::vtk::write(g, path, binary != 0)
-    })
-}
-
-/// Saves the samples alone (no header), in the grid's scalar type and the given byte order.
-///
-/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT`, `TSR_ERROR_IO`.
-#[no_mangle]
-pub unsafe extern "C" fn tsr_grid_save_raw(
-    grid: *const tsr_grid,
-    path: *const c_char,
-    endian: tsr_endian,
-) -> tsr_status {
-    guard(|| {
-        let g = grid_ref(grid)?;
-        let path = arg_path(path, "path")?;
-        io::raw::write(g, path, endian_from_c(endian, "unknown endianness")?)
-    })
 }
 
 /// Writes a `width`×`height` float image (`pixels`, row-major, row 0 on top)
