@@ -14,8 +14,9 @@
 //!   Tessera never competes with a host's pool;
 //! * [`progress`]: progress callbacks with cancellation;
 //! * [`attributes`]: named per-vertex (or per-cell) arrays of the mesh types;
-//! * `vec3`, `pow2` (private): small vector arithmetic; exact power-of-two
-//!   rescaling for scale-free geometry.
+//! * `vec3`, `pow2`, `cube` (private): small vector arithmetic; exact
+//!   power-of-two rescaling for scale-free geometry; the unit cell's corner
+//!   and face numbering.
 //!
 //! Data types:
 //! * [`grid`]: regular and curvilinear grids of samples, point location,
