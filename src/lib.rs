@@ -36,7 +36,9 @@
 //! * [`contour`]: marching cubes, tets and squares, polygon stacks;
 //! * [`subdiv`]: subdivision curves and surfaces (Catmull–Clark, Loop,
 //!   centroid, butterfly), limits, feature tagging, MLCS on hex meshes;
-//! * [`render`]: the wgpu renderer and the CPU reference renderer.
+//! * [`render`]: the wgpu renderer and the CPU reference renderer;
+//! * [`tiling`]: surfaces from planar cross-sections (contour tiling; in
+//!   progress: checked, nested contours and their correspondence).
 //!
 //! Files:
 //! * [`io`]: every file format over the types above (volumes, images, tet,
@@ -60,6 +62,7 @@ pub mod render;
 pub mod subdiv;
 pub mod surface;
 pub mod tet;
+pub mod tiling;
 mod vec3;
 
 pub use error::{Error, ErrorKind, Result};
