@@ -110,6 +110,51 @@ impl PolygonStack {
         Ok(PolygonStack { axis, slices })
     }
 
+    /// The contours of one label of a label volume (a segmentation): on
+    /// every `every`-th slice of `grid` normal to `axis` (slices 0, every,
+    /// 2·every, …), marching squares at 0.5 of the label's indicator (1
+    /// where the sample equals `label`, else 0), with one background sample
+    /// added around the slice so that every contour closes, also where the
+    /// label touches the volume's border. Contours run counter-clockwise
+    /// around the label (holes clockwise), as [`contour_slice`] writes
+    /// them. Errors: `InvalidArgument` for `axis > 2`, `every` 0, a label
+    /// that is not an integer, or one no chosen slice holds (the message
+    /// says whether the volume holds it at all); `OutOfMemory`.
+    pub fn from_label(grid: &Grid, label: f64, axis: usize, every: usize) -> Result<Self> {
+        let (ua, va) = check_args(axis, 0.5)?;
+        if every == 0 {
+            return Err(Error::invalid(
+                "every must be at least 1 (every k-th slice)",
+            ));
+        }
+        if !(label.is_finite() && label.fract() == 0.0) {
+            return Err(Error::invalid(format!("label {label} is not an integer")));
+        }
+        let is_label = |v: f32| f64::from(v) == label;
+        let chosen: Vec<usize> = (0..grid.dims()[axis]).step_by(every).collect();
+        let slices = crate::parallel::install(|| {
+            chosen
+                .par_iter()
+                .map_init(Scratch::default, |scratch, &i| {
+                    let indicator = label_slice(grid, (ua, va, axis), i, &is_label)?;
+                    Ok(StackSlice {
+                        position: slice_position(grid, axis, i),
+                        contours: contour_slice_with(&indicator, axis, 0, 0.5, scratch),
+                    })
+                })
+                .collect::<Result<Vec<_>>>()
+        })??;
+        if slices.iter().all(|s| s.contours.is_empty()) {
+            let held = grid.values().iter().any(|&v| is_label(v));
+            return Err(Error::invalid(if held {
+                format!("label {label} is in none of the chosen slices (every {every})")
+            } else {
+                format!("label {label} is absent from the volume")
+            }));
+        }
+        Ok(PolygonStack { axis, slices })
+    }
+
     /// A stack of the one slice `index` of `grid` normal to `axis`; errors
     /// as [`contour_slice`].
     pub fn from_slice(grid: &Grid, axis: usize, index: usize, iso: f64) -> Result<Self> {
@@ -157,6 +202,46 @@ impl PolygonStack {
 }
 
 /// World position of slice `i` along `axis`.
+/// Slice `i` normal to `axis` of the indicator of a label (1 inside, 0
+/// outside), with a border of one background sample in-plane: a grid of
+/// one slice, `(ua, va, axis)` its frame, in the same world frame.
+fn label_slice(
+    grid: &Grid,
+    (ua, va, axis): (usize, usize, usize),
+    i: usize,
+    is_label: &(impl Fn(f32) -> bool + Sync),
+) -> Result<Grid> {
+    let d = grid.dims();
+    let (nu, nv) = (d[ua] + 2, d[va] + 2);
+    let mut values = crate::memory::try_vec(nu * nv, "label slice")?;
+    for b in 0..d[va] {
+        for a in 0..d[ua] {
+            let mut at = [0; 3];
+            (at[ua], at[va], at[axis]) = (a, b, i);
+            if is_label(grid.values()[grid.index(at[0], at[1], at[2])]) {
+                values[(b + 1) * nu + a + 1] = 1.0;
+            }
+        }
+    }
+    let (mut dims, mut origin, spacing) = ([1; 3], grid.origin(), grid.spacing());
+    (dims[ua], dims[va]) = (nu, nv);
+    origin[ua] -= spacing[ua];
+    origin[va] -= spacing[va];
+    // Laid out u-fastest within the slice: reorder to the grid's x-fastest.
+    let values = if ua < va {
+        values
+    } else {
+        let mut t = crate::memory::try_vec(nu * nv, "label slice")?;
+        for b in 0..nv {
+            for a in 0..nu {
+                t[a * nv + b] = values[b * nu + a];
+            }
+        }
+        t
+    };
+    Grid::new(dims, origin, spacing, values)
+}
+
 fn slice_position(grid: &Grid, axis: usize, i: usize) -> f64 {
     grid.origin()[axis] + i as f64 * grid.spacing()[axis]
 }

@@ -1,0 +1,143 @@
+//! Tiling input: stacks from label volumes, checked and nested sections,
+//! correspondence between adjacent slices.
+
+use tessera::contour::PolygonStack;
+use tessera::grid::Grid;
+use tessera::tiling::{correspondences, Orientation, Sections};
+
+/// A 40³ label volume (spacing 1, origin 0): label 3 is the ball of radius
+/// 10 about (20, 20, 20), label 5 the box x ≤ 5, y ≤ 9 (on the volume's
+/// border), label 8 the thick ring 4 ≤ ρ ≤ 8 about the axis x = y = 30.
+fn labels() -> Grid {
+    let n = 40;
+    let mut v = vec![0.0f32; n * n * n];
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let (x, y, z) = (i as f64, j as f64, k as f64);
+                let r2 = (x - 20.0).powi(2) + (y - 20.0).powi(2) + (z - 20.0).powi(2);
+                let rho = ((x - 30.0).powi(2) + (y - 30.0).powi(2)).sqrt();
+                v[i + n * (j + n * k)] = if r2 <= 100.0 {
+                    3.0
+                } else if i <= 5 && j <= 9 {
+                    5.0
+                } else if (4.0..=8.0).contains(&rho) && !(12..28).contains(&k) {
+                    8.0
+                } else {
+                    0.0
+                };
+            }
+        }
+    }
+    Grid::new([n; 3], [0.0; 3], [1.0; 3], v).unwrap()
+}
+
+fn twice_area(points: &[[f64; 2]]) -> f64 {
+    (0..points.len())
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % points.len()]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum()
+}
+
+#[test]
+fn a_ball_label_gives_one_closed_disc_per_slice_it_crosses() {
+    let g = labels();
+    let stack = PolygonStack::from_label(&g, 3.0, 2, 1).unwrap();
+    assert_eq!(stack.slices().len(), 40);
+    let sections = Sections::new(&stack, Orientation::Checked).unwrap();
+    for (k, s) in sections.slices().iter().enumerate() {
+        assert_eq!(s.position, k as f64);
+        let dz: f64 = k as f64 - 20.0;
+        if dz.abs() >= 10.0 {
+            // Only the poles' single voxels (|dz| = 10) are labelled there.
+            assert!(s.contours.len() <= 1, "slice {k}");
+            continue;
+        }
+        assert_eq!(s.contours.len(), 1, "slice {k}");
+        let c = &s.contours[0];
+        assert!(c.is_outer() && c.parent.is_none());
+        // The contour passes half-way between labelled and unlabelled
+        // samples: within a voxel of the circle ρ² = 100 − dz², so its area
+        // is within a perimeter's width of πρ².
+        let rho = (100.0 - dz * dz).sqrt();
+        let area = 0.5 * twice_area(&c.points);
+        let exact = std::f64::consts::PI * rho * rho;
+        assert!(
+            (area - exact).abs() <= 2.0 * std::f64::consts::PI * (rho + 1.0),
+            "slice {k}: area {area}, disc {exact}"
+        );
+    }
+    // Every slab between two discs pairs them.
+    for (s, pairs) in correspondences(&sections).iter().enumerate() {
+        let (a, b) = (&sections.slices()[s], &sections.slices()[s + 1]);
+        if !a.contours.is_empty() && !b.contours.is_empty() {
+            assert_eq!(pairs, &vec![(0, 0)], "slab {s}");
+        } else {
+            assert!(pairs.is_empty());
+        }
+    }
+}
+
+#[test]
+fn labels_on_the_border_close_and_rings_nest() {
+    let g = labels();
+    // Every 4th slice: 0, 4, …, 36.
+    let boxes = PolygonStack::from_label(&g, 5.0, 2, 4).unwrap();
+    assert_eq!(boxes.slices().len(), 10);
+    let sections = Sections::new(&boxes, Orientation::Checked).unwrap();
+    for s in sections.slices() {
+        assert_eq!(s.contours.len(), 1);
+        let b = s.contours[0].bounds;
+        // Half a voxel outside the labelled samples, through the border.
+        assert_eq!((b[0], b[1]), ([-0.5, -0.5], [5.5, 9.5]));
+    }
+    // The ring: an outer contour and its hole where present; the slabs
+    // across its gap in z pair nothing.
+    let rings = PolygonStack::from_label(&g, 8.0, 2, 2).unwrap();
+    let sections = Sections::new(&rings, Orientation::Checked).unwrap();
+    for (s, slice) in sections.slices().iter().enumerate() {
+        let k = 2 * s;
+        if (12..28).contains(&k) {
+            assert!(slice.contours.is_empty(), "slice {k}");
+            continue;
+        }
+        let c = &slice.contours;
+        assert_eq!(c.len(), 2, "slice {k}");
+        let (outer, hole) = if c[0].is_outer() { (0, 1) } else { (1, 0) };
+        assert_eq!((c[hole].depth, c[hole].parent), (1, Some(outer)));
+        assert!(c[outer].twice_area > 0.0 && c[hole].twice_area < 0.0);
+    }
+    let pairs = correspondences(&sections);
+    assert_eq!(pairs[0].len(), 2, "outer with outer, hole with hole");
+    assert!(pairs[5].is_empty() && pairs[6].is_empty());
+    // Along x the same ball is cut into discs too.
+    let across = PolygonStack::from_label(&g, 3.0, 0, 5).unwrap();
+    let sections = Sections::new(&across, Orientation::Checked).unwrap();
+    assert_eq!(sections.slices()[4].contours.len(), 1);
+}
+
+#[test]
+fn label_errors() {
+    let g = labels();
+    let message = |label: f64, axis: usize, every: usize| {
+        PolygonStack::from_label(&g, label, axis, every)
+            .unwrap_err()
+            .message
+    };
+    assert_eq!(message(7.0, 2, 1), "label 7 is absent from the volume");
+    assert_eq!(
+        message(3.0, 2, 40),
+        "label 3 is in none of the chosen slices (every 40)"
+    );
+    assert_eq!(
+        message(3.0, 2, 0),
+        "every must be at least 1 (every k-th slice)"
+    );
+    assert_eq!(message(2.5, 2, 1), "label 2.5 is not an integer");
+    assert_eq!(
+        message(3.0, 3, 1),
+        "slice axis 3 is out of range (0 = x, 1 = y, 2 = z)"
+    );
+}
