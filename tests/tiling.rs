@@ -141,3 +141,83 @@ fn label_errors() {
         "slice axis 3 is out of range (0 = x, 1 = y, 2 = z)"
     );
 }
+
+/// A stack of circles of radius `r(z)` (n points each) on the slices `z`.
+fn circles(z: &[f64], r: impl Fn(f64) -> f64, n: usize) -> PolygonStack {
+    use tessera::contour::{Polyline, StackSlice};
+    let slices = z
+        .iter()
+        .map(|&z| StackSlice {
+            position: z,
+            contours: vec![Polyline {
+                closed: true,
+                points: (0..n)
+                    .map(|k| {
+                        let t = std::f64::consts::TAU * k as f64 / n as f64;
+                        [r(z) * t.cos(), r(z) * t.sin()]
+                    })
+                    .collect(),
+            }],
+        })
+        .collect();
+    PolygonStack::new(2, slices).unwrap()
+}
+
+#[test]
+fn one_to_one_stacks_tile_into_closed_outward_surfaces() {
+    use tessera::tiling::tile;
+    // A cylinder of radius 1 and height 2 on 5 unequally spaced slices.
+    let z = [0.0, 0.3, 1.0, 1.1, 2.0];
+    let stack = circles(&z, |_| 1.0, 64);
+    let s = tile(&Sections::new(&stack, Orientation::Checked).unwrap()).unwrap();
+    let t = s.topology();
+    assert!(t.is_closed() && t.is_consistently_oriented(), "{t:?}");
+    assert_eq!(t.euler_characteristic(), 2);
+    // The inscribed 64-gon prism: volume 2·(64/2)·sin(2π/64), exactly up to
+    // rounding; positive, so the faces point out.
+    let exact = 2.0 * 32.0 * (std::f64::consts::TAU / 64.0).sin();
+    assert!(
+        (s.volume() - exact).abs() < 1e-12 * exact,
+        "{} vs {exact}",
+        s.volume()
+    );
+    // A sphere of radius 1 from 21 slices (poles excluded): the volume of the
+    // stacked frusta approaches 4π/3 minus the polar caps as slices refine.
+    let z: Vec<f64> = (1..20).map(|k| -1.0 + k as f64 / 10.0).collect();
+    let stack = circles(&z, |z| (1.0 - z * z).sqrt(), 128);
+    let s = tile(&Sections::new(&stack, Orientation::Checked).unwrap()).unwrap();
+    assert!(s.topology().is_closed() && s.topology().is_consistently_oriented());
+    // Between z = ±0.9 the sphere holds π(z − z³/3) |±0.9 = 2π·0.657.
+    let truncated = 2.0 * std::f64::consts::PI * (0.9 - 0.9f64.powi(3) / 3.0);
+    let v = s.volume();
+    assert!(v < truncated && v > 0.98 * truncated, "{v} vs {truncated}");
+    // The ring label: outer and hole bands, caps with a hole: a torus-like
+    // solid of Euler characteristic 0.
+    let g = labels();
+    let rings = PolygonStack::from_label(&g, 8.0, 2, 1).unwrap();
+    let lower: Vec<_> = rings.slices()[..12].to_vec();
+    let part = PolygonStack::new(2, lower).unwrap();
+    let s = tile(&Sections::new(&part, Orientation::Checked).unwrap()).unwrap();
+    let t = s.topology();
+    assert!(t.is_closed() && t.is_consistently_oriented(), "{t:?}");
+    assert_eq!(t.euler_characteristic(), 0);
+    assert!(s.volume() > 0.0);
+}
+
+#[test]
+fn tiling_refuses_what_it_does_not_build_yet() {
+    use tessera::tiling::tile;
+    let g = labels();
+    // The ring's two parts in z are separated by empty slices: the contours
+    // next to the gap have no partner.
+    let rings = PolygonStack::from_label(&g, 8.0, 2, 1).unwrap();
+    let e = tile(&Sections::new(&rings, Orientation::Checked).unwrap()).unwrap_err();
+    assert_eq!(
+        e.message,
+        "slice 11 contour 0 has 0 partners in slice 12: only one-to-one correspondence is \
+         tiled so far (branching and unpaired contours are not)"
+    );
+    let one = circles(&[0.0], |_| 1.0, 8);
+    let e = tile(&Sections::new(&one, Orientation::Checked).unwrap()).unwrap_err();
+    assert!(e.message.starts_with("only slice 0 has contours"));
+}

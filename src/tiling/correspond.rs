@@ -177,7 +177,10 @@ mod tests {
         // A shared edge or corner only: no overlap.
         assert!(!overlap(unit(), square([2.0, 0.0], 1.0)));
         assert!(!overlap(unit(), square([2.0, 2.0], 1.0)));
-        assert!(!overlap(unit(), square([2.0 + 2.0 * f64::EPSILON, 0.0], 1.0)));
+        assert!(!overlap(
+            unit(),
+            square([2.0 + 2.0 * f64::EPSILON, 0.0], 1.0)
+        ));
         // A hair of overlap counts.
         assert!(overlap(unit(), square([2.0 - f64::EPSILON, 0.0], 1.0)));
         // The same region with its vertices elsewhere on the boundary.

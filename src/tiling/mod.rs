@@ -2,18 +2,24 @@
 //! Coyle and Lin, *Arbitrary topology shape reconstruction from planar
 //! cross sections* (GMIP 58(6), 1996), following the seven steps of the
 //! course notes ("Meshing I"). Built so far: step 1, the checked and nested
-//! closed contours of every slice ([`Sections`]), and step 3, the
+//! closed contours of every slice ([`Sections`]); step 3, the
 //! correspondence between contours of adjacent slices
-//! ([`correspondences`]). Every topological decision uses exact planar
+//! ([`correspondences`]); and [`tile`] for stacks whose correspondence is
+//! one to one: least-area bands between partners and flat caps on the
+//! first and last slices. Every topological decision uses exact planar
 //! predicates.
 //!
 //! Floor: an algorithm module over `contour`'s polygon stacks; it never
 //! imports `io`.
 
+mod band;
+mod cap;
 mod correspond;
 mod planar;
 mod sections;
+mod tiler;
 
 pub use correspond::{correspondences, interiors_overlap};
 pub use planar::Point;
 pub use sections::{Contour, Orientation, Section, Sections};
+pub use tiler::tile;
