@@ -221,3 +221,38 @@ fn tiling_refuses_what_it_does_not_build_yet() {
     let e = tile(&Sections::new(&one, Orientation::Checked).unwrap()).unwrap_err();
     assert!(e.message.starts_with("only slice 0 has contours"));
 }
+
+#[test]
+fn a_twisted_star_prism_tiles_without_losing_volume() {
+    use tessera::contour::{Polyline, StackSlice};
+    use tessera::tiling::tile;
+    // A 5-pointed star (radii 1 and 0.5, 20 vertices), turned 9° a slice
+    // over 11 slices 0.1 apart: each slab joins a star to a turned copy.
+    let star = |turn: f64| Polyline {
+        closed: true,
+        points: (0..20)
+            .map(|k| {
+                let t = turn + std::f64::consts::TAU * k as f64 / 20.0;
+                let r = if k % 4 < 2 { 1.0 } else { 0.5 };
+                [r * t.cos(), r * t.sin()]
+            })
+            .collect(),
+    };
+    let slices = (0..11)
+        .map(|k| StackSlice {
+            position: 0.1 * k as f64,
+            contours: vec![star(k as f64 * 9f64.to_radians())],
+        })
+        .collect();
+    let stack = PolygonStack::new(2, slices).unwrap();
+    let sections = Sections::new(&stack, Orientation::Checked).unwrap();
+    let area = 0.5 * sections.slices()[0].contours[0].twice_area;
+    let s = tile(&sections).unwrap();
+    let t = s.topology();
+    assert!(t.is_closed() && t.is_consistently_oriented(), "{t:?}");
+    assert_eq!(t.euler_characteristic(), 2);
+    // Each slab of the swept star holds its area times the spacing, to the
+    // twist's second order; the tiling's bands cut corners a little.
+    let v = s.volume();
+    assert!((v - area).abs() < 0.03 * area, "{v} vs {area}");
+}
