@@ -101,6 +101,19 @@
 #define TSR_LOOP_WEIGHTS_WARREN 1
 
 /**
+ * `tsr_tile_options.orientation`: the contours' winding must agree
+ * with their nesting (outer boundaries counter-clockwise, holes
+ * clockwise), as marching squares writes them.
+ */
+#define TSR_TILE_ORIENTATION_CHECKED 0
+
+/**
+ * `tsr_tile_options.orientation`: the nesting alone decides; a
+ * contour whose winding disagrees is reversed (unoriented sources).
+ */
+#define TSR_TILE_ORIENTATION_FROM_NESTING 1
+
+/**
  * Crease and corner sharpness at or above which an edge or vertex is
  * infinitely sharp (OpenSubdiv's SHARPNESS_INFINITE).
  */
@@ -1180,6 +1193,30 @@ typedef struct tsr_delaunay_options {
      */
     void *progress_user;
 } tsr_delaunay_options;
+
+/**
+ * Options for `tsr_tile`. Fill with `tsr_tile_options_default()`.
+ */
+typedef struct tsr_tile_options {
+    /**
+     * `sizeof(tsr_tile_options)`.
+     */
+    uint32_t struct_size;
+    /**
+     * `TSR_TILE_ORIENTATION_*`; default `TSR_TILE_ORIENTATION_CHECKED`.
+     */
+    uint32_t orientation;
+    /**
+     * Called (when not NULL) with `progress_user` and the fraction of the
+     * slabs tiled, one call at a time; returning 0 cancels
+     * (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
+     */
+    tsr_progress_fn progress;
+    /**
+     * Passed to `progress`.
+     */
+    void *progress_user;
+} tsr_tile_options;
 
 /**
  * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
@@ -3753,6 +3790,57 @@ tsr_status tsr_delaunay_ex(const double *points,
 tsr_status tsr_tetmesh_duplicates(const struct tsr_tetmesh *mesh,
                                   const uint32_t **pairs,
                                   size_t *count);
+
+/**
+ * The default tiling options: orientation checked, no progress callback.
+ */
+struct tsr_tile_options tsr_tile_options_default(void);
+
+/**
+ * The contours of label `label` (an integer) of the label volume `grid`:
+ * on every `every`-th slice normal to `axis` (slices 0, every, 2·every …),
+ * marching squares at 0.5 of the label's indicator with a one-sample
+ * background border around each slice, so every contour closes (also where
+ * the label touches the volume's border). Contours run counter-clockwise
+ * around the label, holes clockwise.
+ *
+ * On success `*out` receives a stack to release with
+ * `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, `every` 0, a non-integer
+ * label, a label absent from the volume or from the chosen slices),
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_polygon_stack_from_label(const struct tsr_grid *grid,
+                                        double label,
+                                        uint32_t axis,
+                                        size_t every,
+                                        struct tsr_polygon_stack **out);
+
+/**
+ * The triangle surface through the closed contours of `stack` (contour
+ * tiling; `options` may be NULL). The contours are checked first: closed,
+ * simple, of nonzero area, not meeting others of their slice, slices in
+ * increasing position; nested contours alternate outer boundaries and
+ * holes. Contours of adjacent slices correspond when they bound the same
+ * kind of region and their interiors overlap; each pair is joined by the
+ * band of least area, and the regions of the first and last slices with
+ * contours are capped flat. The surface is closed, oriented outward, every
+ * contour edge is one of its edges and its triangles stay between adjacent
+ * slices.
+ *
+ * Built so far for one-to-one correspondence only: a contour with no
+ * partner or with several in an adjacent slice (branching) is refused.
+ *
+ * On success `*out` receives a surface to release with `tsr_surface_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * contours, naming the slice and contour; fewer than two slices with
+ * contours; correspondence that is not one to one; a bad
+ * `options.struct_size` or orientation), `TSR_ERROR_CANCELLED`,
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_tile(const struct tsr_polygon_stack *stack,
+                    const struct tsr_tile_options *options,
+                    struct tsr_surface **out);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -1392,6 +1392,15 @@ public:
         return PolygonStack(s);
     }
 
+    /// The contours of label `label` of a label volume on every `every`-th
+    /// slice normal to `axis`, closed at the volume border
+    /// (tsr_polygon_stack_from_label).
+    static PolygonStack from_label(const Grid& grid, double label, uint32_t axis, size_t every = 1) {
+        tsr_polygon_stack* s = nullptr;
+        check(tsr_polygon_stack_from_label(grid.handle(), label, axis, every, &s));
+        return PolygonStack(s);
+    }
+
     /// Reads the `tessera-polygon-stack 1` text format.
     static PolygonStack load(const std::string& path) {
         tsr_polygon_stack* s = nullptr;
@@ -1466,6 +1475,22 @@ public:
     explicit operator bool() const noexcept { return handle_ != nullptr; }
 
 };
+
+
+// --- Contour tiling (tsr_tile) ---------------------------------------------------
+
+/// Tiling options (tsr_tile_options); passes wherever the C struct is expected.
+struct TileOptions : tsr_tile_options {
+    TileOptions() : tsr_tile_options(tsr_tile_options_default()) {}
+};
+
+/// The closed, outward-oriented triangle surface through the contours of
+/// `stack` (tsr_tile: one-to-one correspondence so far).
+inline Surface tile(const PolygonStack& stack, const TileOptions& options = TileOptions()) {
+    tsr_surface* s = nullptr;
+    check(tsr_tile(stack.handle(), &options, &s));
+    return Surface(s);
+}
 
 
 // --- Subdivision surfaces (tsr_subdivide_catmark, tsr_subdivide_loop, tsr_subdiv_*)

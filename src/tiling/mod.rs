@@ -22,4 +22,4 @@ mod tiler;
 pub use correspond::{correspondences, interiors_overlap};
 pub use planar::Point;
 pub use sections::{Contour, Orientation, Section, Sections};
-pub use tiler::tile;
+pub use tiler::{tile, tile_with_progress};

@@ -11,6 +11,7 @@ use super::correspond::correspondences;
 use super::planar::Point;
 use super::sections::{Section, Sections};
 use crate::contour::slice_frame;
+use crate::progress::{Callback, Progress};
 use crate::surface::SurfaceMesh;
 use crate::{Error, Result};
 
@@ -24,6 +25,16 @@ use crate::{Error, Result};
 /// the message names the slice and contour), for a cap that cannot be
 /// triangulated; `OutOfMemory`.
 pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
+    tile_with_progress(sections, None)
+}
+
+/// [`tile`], reporting the fraction of slabs tiled to `progress` (see
+/// [`crate::progress`]); when it asks to cancel, tiling stops at the next
+/// slab with `Cancelled`.
+pub fn tile_with_progress(
+    sections: &Sections,
+    progress: Option<Callback<'_>>,
+) -> Result<SurfaceMesh> {
     // Slices without contours before the first and after the last one
     // with contours bound nothing.
     let all = sections.slices();
@@ -45,7 +56,17 @@ pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
     let axis = sections.axis();
     // Vertex numbering: slice after slice, contour after contour.
     let mut first = Vec::with_capacity(slices.len());
-    let mut positions = Vec::new();
+    let total: usize = slices
+        .iter()
+        .flat_map(|s| s.contours.iter().map(|c| c.points.len()))
+        .sum();
+    if total > u32::MAX as usize {
+        return Err(Error::invalid(format!(
+            "{total} contour points: at most {} can be surface vertices",
+            u32::MAX
+        )));
+    }
+    let mut positions = crate::memory::buffer(total, "surface vertices")?;
     for slice in slices {
         let mut starts = Vec::with_capacity(slice.contours.len());
         for c in &slice.contours {
@@ -58,7 +79,9 @@ pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
         }
         first.push(starts);
     }
-    let mut faces: Vec<[u32; 3]> = Vec::new();
+    // Bands hold each contour point twice at most, caps once.
+    let mut faces: Vec<[u32; 3]> = crate::memory::buffer(2 * total, "surface triangles")?;
+    let progress = Progress::new((hi - lo) as u64, progress);
     for (s, pairs) in correspondences(sections)[lo..hi].iter().enumerate() {
         check_one_to_one(lo + s, pairs, &slices[s], &slices[s + 1])?;
         for &(i, j) in pairs {
@@ -75,6 +98,7 @@ pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
                 })
             }));
         }
+        progress.advance(1)?;
     }
     let last = slices.len() - 1;
     for (s, downward) in [(0, true), (last, false)] {

@@ -208,6 +208,72 @@ static void progress(const tsr_grid *g)
     EXPECT(calls == 3 && out == SENTINEL_STACK);
 }
 
+static int stop_after_one(void *user, double fraction)
+{
+    (void)fraction;
+    return ++*(int *)user < 1;
+}
+
+/* tsr_polygon_stack_from_label and tsr_tile: a label cube of 4³ samples
+   in an 8³ u8 volume tiles into a closed box; bad arguments and branching
+   stacks give a status, and *out stays untouched. */
+static void tiling(const tsr_grid *ml)
+{
+    unsigned char labels[512] = {0};
+    for (int k = 2; k < 6; k++)
+        for (int j = 2; j < 6; j++)
+            for (int i = 2; i < 6; i++) labels[i + 8 * (j + 8 * k)] = 9;
+    const size_t dims[3] = {8, 8, 8};
+    const double origin[3] = {0, 0, 0}, spacing[3] = {1, 1, 1};
+    tsr_grid *g = NULL;
+    tsr_polygon_stack *stack = SENTINEL_STACK;
+    tsr_surface *surface = NULL, *kept = (tsr_surface *)0x10;
+    printf("\n-- tsr_polygon_stack_from_label, tsr_tile\n");
+    EXPECT_OK(tsr_grid_create(dims, origin, spacing, TSR_SCALAR_U8, labels, 512, &g));
+    EXPECT_ERROR(tsr_polygon_stack_from_label(NULL, 9, 2, 1, &stack), TSR_ERROR_NULL_ARGUMENT, "grid");
+    EXPECT_ERROR(tsr_polygon_stack_from_label(g, 9, 2, 1, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT_ERROR(tsr_polygon_stack_from_label(g, 4, 2, 1, &stack), TSR_ERROR_INVALID_ARGUMENT, "absent");
+    EXPECT_ERROR(tsr_polygon_stack_from_label(g, 9.5, 2, 1, &stack), TSR_ERROR_INVALID_ARGUMENT, "integer");
+    EXPECT_ERROR(tsr_polygon_stack_from_label(g, 9, 2, 0, &stack), TSR_ERROR_INVALID_ARGUMENT, "every");
+    EXPECT_ERROR(tsr_polygon_stack_from_label(g, 9, 3, 1, &stack), TSR_ERROR_INVALID_ARGUMENT, "axis");
+    EXPECT(stack == SENTINEL_STACK);
+    EXPECT_OK(tsr_polygon_stack_from_label(g, 9, 2, 1, &stack));
+    tsr_tile_options o = tsr_tile_options_default();
+    EXPECT(o.struct_size == sizeof o && o.orientation == TSR_TILE_ORIENTATION_CHECKED);
+    EXPECT_ERROR(tsr_tile(NULL, NULL, &kept), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_tile(stack, NULL, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    o.orientation = 5;
+    EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_INVALID_ARGUMENT, "orientation");
+    o = tsr_tile_options_default();
+    o.struct_size = 4;
+    EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
+    o = tsr_tile_options_default();
+    int calls = 0;
+    o.progress = stop_after_one;
+    o.progress_user = &calls;
+    EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_CANCELLED, "");
+    EXPECT(kept == (tsr_surface *)0x10 && calls == 1);
+    EXPECT_OK(tsr_tile(stack, NULL, &surface));
+    tsr_topology t;
+    double volume = 0;
+    EXPECT_OK(tsr_surface_topology(surface, &t));
+    EXPECT_OK(tsr_surface_volume(surface, &volume));
+    EXPECT(t.closed && t.oriented && t.euler_characteristic == 2);
+    /* The contours run half-way to the unlabelled samples with the corners
+       cut: 4 x 4 squares less 4 corner triangles of 1/8, the same on the 4
+       slices, so the tiles are a prism of height 3: 3 * 15.5. */
+    EXPECT(fabs(volume - 46.5) < 1e-12);
+    tsr_surface_free(surface);
+    tsr_polygon_stack_free(stack);
+    /* The Marschner-Lobb slices have open contours: refused. */
+    stack = NULL;
+    EXPECT_OK(tsr_grid_slices(ml, 2, 0.5, &stack));
+    EXPECT_ERROR(tsr_tile(stack, NULL, &kept), TSR_ERROR_INVALID_ARGUMENT, "open");
+    EXPECT(kept == (tsr_surface *)0x10);
+    tsr_polygon_stack_free(stack);
+    tsr_grid_free(g);
+}
+
 int main(int argc, char **argv)
 {
     tsr_grid *g = NULL;
@@ -221,6 +287,7 @@ int main(int argc, char **argv)
     accessors(g);
     files(g);
     progress(g);
+    tiling(g);
     tsr_grid_free(g);
     printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;

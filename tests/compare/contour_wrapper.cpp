@@ -6,6 +6,7 @@
 //   contour_wrapper <scratch directory>
 #include <tessera.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -82,5 +83,32 @@ int main(int argc, char** argv) {
     expect(!moved && target && target.num_slices() == 25, "move construction transfers the handle");
     expect(status_of([&] { moved.axis(); }) == TSR_ERROR_NULL_ARGUMENT,
            "a moved-from stack throws TSR_ERROR_NULL_ARGUMENT");
+
+    // Tiling a label volume: a u8 ball of label 3 (radius 6 about the centre
+    // of a 16³ volume) gives one disc per slice it crosses, tiled into a
+    // closed, outward surface whose volume is near the ball's.
+    std::vector<uint8_t> labels(16 * 16 * 16, 0);
+    for (size_t k = 0; k < 16; ++k)
+        for (size_t j = 0; j < 16; ++j)
+            for (size_t i = 0; i < 16; ++i) {
+                const double x = i - 7.5, y = j - 7.5, z = k - 7.5;
+                if (x * x + y * y + z * z <= 36.0) labels[i + 16 * (j + 16 * k)] = 3;
+            }
+    const tessera::Grid lg = tessera::Grid::create({16, 16, 16}, {0, 0, 0}, {1, 1, 1}, labels);
+    const tessera::PolygonStack discs = tessera::PolygonStack::from_label(lg, 3.0, 2);
+    const tessera::Surface ball = tessera::tile(discs);
+    const tessera::SurfaceTopology t = ball.topology();
+    expect(t.closed && t.oriented && t.euler_characteristic == 2, "tile: closed, oriented sphere");
+    const double v = ball.volume(), exact = 4.0 / 3.0 * 3.141592653589793 * 216.0;
+    expect(v > 0.7 * exact && v < 1.1 * exact, "tile: volume near the ball's");
+    expect(status_of([&] { tessera::PolygonStack::from_label(lg, 4.0, 2); }) == TSR_ERROR_INVALID_ARGUMENT,
+           "an absent label throws TSR_ERROR_INVALID_ARGUMENT");
+    // The Marschner–Lobb slices have open contours: refused with a status.
+    expect(status_of([&] { tessera::tile(all); }) == TSR_ERROR_INVALID_ARGUMENT,
+           "a branching stack throws TSR_ERROR_INVALID_ARGUMENT");
+    tessera::TileOptions bad;
+    bad.orientation = 7;
+    expect(status_of([&] { tessera::tile(discs, bad); }) == TSR_ERROR_INVALID_ARGUMENT,
+           "orientation 7 throws TSR_ERROR_INVALID_ARGUMENT");
     return failures == 0 ? 0 : 1;
 }

@@ -25,11 +25,11 @@ use tessera::{Error, Result};
 #[allow(non_camel_case_types)]
 pub struct tsr_polygon_stack(pub(crate) PolygonStack);
 
-fn stack_ref<'a>(stack: *const tsr_polygon_stack) -> Result<&'a PolygonStack> {
+pub(crate) fn stack_ref<'a>(stack: *const tsr_polygon_stack) -> Result<&'a PolygonStack> {
     tsr_polygon_stack::borrow(stack, "stack").map(|s| &s.0)
 }
 
-fn give_stack(out: &mut *mut tsr_polygon_stack, stack: PolygonStack) {
+pub(crate) fn give_stack(out: &mut *mut tsr_polygon_stack, stack: PolygonStack) {
     *out = Handle::into_raw(tsr_polygon_stack(stack));
 }
 

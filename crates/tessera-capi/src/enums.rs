@@ -14,6 +14,7 @@ use tessera::render::backend::Preference;
 use tessera::render::{Filter, Gradients};
 use tessera::subdiv::{Boundary, Creasing, LoopWeights, TriangleRule};
 use tessera::tet::CellSplit;
+use tessera::tiling::Orientation;
 
 /// Declares `pub type $name = u32` (with `u32` in its place: plain `u32`
 /// constants, for the older fields typed so), its constants, and with `=> $from_c` the
@@ -395,5 +396,17 @@ c_enum! {
         /// 6 tets per cell around the diagonal from vertex (i,j,k) to
         /// (i+1,j+1,k+1).
         TSR_CELL_SPLIT_SIX = 6 => CellSplit::Six,
+    }
+}
+
+c_enum! {
+    u32 => orientation_from_c -> Orientation {
+        /// `tsr_tile_options.orientation`: the contours' winding must agree
+        /// with their nesting (outer boundaries counter-clockwise, holes
+        /// clockwise), as marching squares writes them.
+        TSR_TILE_ORIENTATION_CHECKED = 0 => Orientation::Checked,
+        /// `tsr_tile_options.orientation`: the nesting alone decides; a
+        /// contour whose winding disagrees is reversed (unoriented sources).
+        TSR_TILE_ORIENTATION_FROM_NESTING = 1 => Orientation::FromNesting,
     }
 }

@@ -28,6 +28,7 @@ pub mod subdiv_features;
 pub mod subdiv_limit;
 pub mod surface;
 pub mod tet;
+pub mod tiling;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, CString};

@@ -13,6 +13,7 @@ mod slices;
 mod subdivide;
 mod surface;
 mod tet;
+mod tile;
 mod volume;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -173,6 +174,11 @@ enum Command {
     /// writes it as a VTK legacy unstructured grid.
     #[command(name = "hex-subdivide", alias = "hexsubdivide")]
     HexSubdivide(hexsubdivide::HexSubdivideArgs),
+    /// Tiles a stack of planar cross-sections (a polygon-stack file, or one
+    /// label of a label volume) into a closed triangle surface and writes it
+    /// by extension; prints the surface's checks (so far for stacks whose
+    /// contours correspond one to one).
+    Tile(tile::TileArgs),
     /// Renders a volume (DVR, MIP or an isosurface) or a surface mesh to a PNG,
     /// with a camera viewing the whole bounding box; prints the backend used.
     Render(render::RenderArgs),
@@ -330,6 +336,7 @@ fn run(command: Command) -> Result<()> {
         Command::Subdivide(args) => subdivide::run(&args),
         Command::SubdivideCurve(args) => curve::run(&args),
         Command::HexSubdivide(args) => hexsubdivide::run(&args),
+        Command::Tile(args) => tile::run(&args),
         Command::Convert(args) => volume::run_convert(args),
     }
 }

@@ -220,6 +220,7 @@ fn command_names_and_outputs_follow_one_convention() {
         "gradient",
         "surf-convert",
         "convert",
+        "tile",
     ] {
         let help = stdout(&tessera(&[command, "--help"]));
         assert!(help.contains("-o, --output <OUTPUT>"), "{command}: {help}");
