@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < 16; ++k)
         for (size_t j = 0; j < 16; ++j)
             for (size_t i = 0; i < 16; ++i) {
-                const double x = i - 7.5, y = j - 7.5, z = k - 7.5;
+                const double x = static_cast<double>(i) - 7.5, y = static_cast<double>(j) - 7.5,
+                             z = static_cast<double>(k) - 7.5;
                 if (x * x + y * y + z * z <= 36.0) labels[i + 16 * (j + 16 * k)] = 3;
             }
     const tessera::Grid lg = tessera::Grid::create({16, 16, 16}, {0, 0, 0}, {1, 1, 1}, labels);
