@@ -326,22 +326,24 @@ mod tests {
         PolygonStack::new(2, slices).unwrap()
     }
 
+    /// A stack of one slice at 0.
+    fn one_slice(contours: Vec<Polyline>) -> PolygonStack {
+        stack(vec![(0.0, contours)])
+    }
+
     fn error(s: &PolygonStack, o: Orientation) -> String {
         Sections::new(s, o).unwrap_err().message
     }
 
     #[test]
     fn nesting_to_depth_three() {
-        let s = stack(vec![(
-            0.0,
-            vec![
-                square([0.0, 0.0], 1.0, true),
-                square([0.0, 0.0], 4.0, true),
-                square([0.0, 0.0], 0.5, false),
-                square([0.0, 0.0], 2.0, false),
-                square([10.0, 0.0], 1.0, true),
-            ],
-        )]);
+        let s = one_slice(vec![
+            square([0.0, 0.0], 1.0, true),
+            square([0.0, 0.0], 4.0, true),
+            square([0.0, 0.0], 0.5, false),
+            square([0.0, 0.0], 2.0, false),
+            square([10.0, 0.0], 1.0, true),
+        ]);
         let sec = Sections::new(&s, Orientation::Checked).unwrap();
         let c = &sec.slices()[0].contours;
         let nest: Vec<_> = c.iter().map(|c| (c.depth, c.parent)).collect();
@@ -360,13 +362,10 @@ mod tests {
 
     #[test]
     fn orientation_from_nesting_reverses_what_disagrees() {
-        let s = stack(vec![(
-            0.0,
-            vec![
-                square([0.0, 0.0], 2.0, false),
-                square([0.0, 0.0], 1.0, true),
-            ],
-        )]);
+        let s = one_slice(vec![
+            square([0.0, 0.0], 2.0, false),
+            square([0.0, 0.0], 1.0, true),
+        ]);
         assert_eq!(
             error(&s, Orientation::Checked),
             "slice 0 contour 0: clockwise at nesting depth 0 (an outer boundary), which runs \
@@ -384,7 +383,7 @@ mod tests {
         let first = sq.points[0];
         sq.points.insert(1, sq.points[1]);
         sq.points.push(first);
-        let sec = Sections::new(&stack(vec![(0.0, vec![sq])]), Orientation::Checked).unwrap();
+        let sec = Sections::new(&one_slice(vec![sq]), Orientation::Checked).unwrap();
         assert_eq!(sec.slices()[0].contours[0].points.len(), 4);
     }
 
@@ -406,40 +405,33 @@ mod tests {
             closed: false,
             points: vec![[0.0, 0.0], [1.0, 1.0]],
         };
-        let s = stack(vec![(0.0, vec![square([0.0, 0.0], 1.0, true), open])]);
-        assert_eq!(
-            error(&s, Orientation::Checked),
-            "slice 0 contour 1: open (tiling needs closed contours)"
-        );
-        let s = stack(vec![(
-            0.0,
-            vec![square([0.0, 0.0], 1.0, true), square([1.5, 0.0], 1.0, true)],
-        )]);
-        assert_eq!(
-            error(&s, Orientation::Checked),
-            "slice 0 contour 1: meets contour 0 of the same slice"
-        );
-        // Touching at one corner is meeting too.
-        let s = stack(vec![(
-            0.0,
-            vec![square([0.0, 0.0], 1.0, true), square([2.0, 2.0], 1.0, true)],
-        )]);
-        assert!(error(&s, Orientation::Checked).contains("meets contour 0"));
-        let flat = Polyline {
-            closed: true,
-            points: vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]],
-        };
-        let s = stack(vec![(0.0, vec![flat])]);
-        assert!(error(&s, Orientation::Checked).starts_with("slice 0 contour 0: edges"));
         let two = Polyline {
             closed: true,
             points: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]],
         };
-        let s = stack(vec![(0.0, vec![two])]);
-        assert_eq!(
-            error(&s, Orientation::Checked),
-            "slice 0 contour 0: 2 distinct points, at least 3 needed"
-        );
+        let unit = || square([0.0, 0.0], 1.0, true);
+        let meets = "slice 0 contour 1: meets contour 0 of the same slice";
+        for (contours, want) in [
+            (
+                vec![unit(), open],
+                "slice 0 contour 1: open (tiling needs closed contours)",
+            ),
+            (vec![unit(), square([1.5, 0.0], 1.0, true)], meets),
+            // Touching at one corner is meeting too.
+            (vec![unit(), square([2.0, 2.0], 1.0, true)], meets),
+            (
+                vec![two],
+                "slice 0 contour 0: 2 distinct points, at least 3 needed",
+            ),
+        ] {
+            assert_eq!(error(&one_slice(contours), Orientation::Checked), want);
+        }
+        let flat = Polyline {
+            closed: true,
+            points: vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]],
+        };
+        let s = one_slice(vec![flat]);
+        assert!(error(&s, Orientation::Checked).starts_with("slice 0 contour 0: edges"));
         let s = stack(vec![(1.0, vec![]), (1.0, vec![])]);
         assert_eq!(
             error(&s, Orientation::Checked),

@@ -237,9 +237,34 @@ macro_rules! c_options {
             }
             $(const FIRST_SIZE: usize = $first;)?
         }
+
+        $(
+            impl $crate::args::WithProgress for $ty {
+                fn callback(&self) -> Option<$crate::CProgress> {
+                    $crate::CProgress::new(self.$progress, self.progress_user)
+                }
+            }
+        )?
     };
 }
 pub(crate) use c_options;
+
+/// An options struct that carries a progress callback (`progress` with
+/// `progress_user`).
+pub(crate) trait WithProgress: COptions {
+    /// The callback as a Rust one; `None` when it is NULL.
+    fn callback(&self) -> Option<crate::CProgress>;
+}
+
+/// Reads an options struct with [`read_options`], and its progress callback.
+pub(crate) fn read_progress_options<T: WithProgress>(
+    p: *const T,
+    name: &str,
+) -> Result<(T, Option<crate::CProgress>)> {
+    let o = read_options(p, name)?;
+    let callback = o.callback();
+    Ok((o, callback))
+}
 
 fn check_pointer<T>(p: *const T, name: &str) -> Result<()> {
     if p.is_null() {

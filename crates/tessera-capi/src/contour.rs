@@ -5,10 +5,11 @@ use crate::args::write_optional;
 use crate::c_options;
 use crate::handle::{free_function, Handle};
 use crate::handle::{load_function, save_function};
+use crate::read_progress_options;
 use crate::write_out;
 
 use super::grid::{grid_ref, tsr_grid};
-use super::{arg_mut, arg_opt_mut, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
+use super::{arg_mut, arg_opt_mut, guard, tsr_progress_fn, tsr_status, CProgress};
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::{Error, Result};
 
@@ -129,8 +130,7 @@ pub unsafe extern "C" fn tsr_grid_slices_ex(
 ) -> tsr_status {
     guard(|| {
         let g = grid_ref(grid)?;
-        let o = read_options(options, "options")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let (_, progress) = read_progress_options(options, "options")?;
         let out = arg_mut(out, "out")?;
         let stack = CProgress::lend(progress.as_ref(), |p| {
             PolygonStack::from_grid_with_progress(g, axis as usize, iso, p)

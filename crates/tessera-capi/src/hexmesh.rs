@@ -6,6 +6,7 @@ use crate::c_options;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use crate::handle::{load_function, save_function};
+use crate::read_progress_options;
 use crate::write_out;
 use std::ffi::CString;
 use tessera::attributes::NamedArray;
@@ -329,8 +330,7 @@ pub unsafe extern "C" fn tsr_hexmesh_subdivide(
     guard(|| {
         let m = hex_ref(mesh)?;
         let tags = hex_tags_from_c(tags)?;
-        let raw = read_options(options, "options")?;
-        let progress = CProgress::new(raw.progress, raw.progress_user);
+        let (raw, progress) = read_progress_options(options, "options")?;
         let options = mlcs_options(&raw);
         let out = arg_mut(out, "out")?;
         let result = CProgress::lend(progress.as_ref(), |p| {

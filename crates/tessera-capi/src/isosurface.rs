@@ -3,8 +3,10 @@
 //! tet meshes.
 
 use crate::arg_lattice;
+use crate::args::WithProgress;
 use crate::c_options;
 use crate::enums::{ambiguous_faces_from_c, TSR_AMBIGUOUS_DECIDER};
+use crate::read_progress_options;
 use std::ffi::c_char;
 
 use super::attributes::arg_name;
@@ -54,11 +56,7 @@ fn options_from_c(
 ) -> Result<(bool, AmbiguousFaces, Option<CProgress>)> {
     let o = read_options(p, "options")?;
     let faces = ambiguous_faces_from_c(o.ambiguous_faces, "options.ambiguous_faces is")?;
-    Ok((
-        o.normals != 0,
-        faces,
-        CProgress::new(o.progress, o.progress_user),
-    ))
+    Ok((o.normals != 0, faces, o.callback()))
 }
 
 /// The isosurface at `iso` of a grid by marching cubes, as a triangle mesh
@@ -220,8 +218,7 @@ pub unsafe extern "C" fn tsr_tetmesh_isosurface_ex(
 ) -> tsr_status {
     guard(|| {
         let mesh = mesh_ref(mesh)?;
-        let o = read_options(options, "options")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let (_, progress) = read_progress_options(options, "options")?;
         let out = arg_mut(out, "out")?;
         let surface = CProgress::lend(progress.as_ref(), |p| {
             marching_tetrahedra_with_progress(mesh, attribute as usize, iso, p)

@@ -14,6 +14,7 @@ use crate::enums::{
     TSR_KERNEL_LINEAR, TSR_KERNEL_NEAREST, TSR_OUTSIDE_CLAMP,
 };
 use crate::handle::{free_function, Handle};
+use crate::read_progress_options;
 use tessera::grid::{check_geometry, finite_point, Outside};
 use tessera::recon::{
     prefilter, resample_with_progress, Geometry, Kernel, Sampler, SamplerOptions,
@@ -325,9 +326,8 @@ pub unsafe extern "C" fn tsr_grid_resample(
             origin,
             spacing,
         };
-        let raw = read_options(options, "options")?;
+        let (raw, progress) = read_progress_options(options, "options")?;
         let o = sampler_options(&raw)?;
-        let progress = CProgress::new(raw.progress, raw.progress_user);
         let out = arg_mut(out, "out")?;
         // Cheap checks first: the sampler may prefilter the whole volume.
         check_geometry(target.dims, target.origin, target.spacing)?;

@@ -4,6 +4,7 @@
 //! slice planes, read back as RGBA floats or 8-bit RGBA.
 
 use crate::arg_groups;
+use crate::args::WithProgress;
 use crate::c_options;
 use crate::enums::{
     backend_from_c, filter_from_c, gradients_from_c, tsr_projection, tsr_render_backend,
@@ -532,7 +533,7 @@ pub unsafe extern "C" fn tsr_render_volume(
         let params = volume_params(&o, g)?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let progress = o.callback();
         let image = CProgress::lend(progress.as_ref(), |p| {
             r.render_volume_with_progress(g, &params, p)
         })?;
@@ -559,7 +560,7 @@ pub unsafe extern "C" fn tsr_render_volume_rgba8(
         let params = volume_params(&o, g)?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity, w, h, 4, "rgba_out", "bytes")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let progress = o.callback();
         let image = CProgress::lend(progress.as_ref(), |p| {
             r.render_volume_with_progress(g, &params, p)
         })?;
@@ -611,7 +612,7 @@ pub unsafe extern "C" fn tsr_render_mesh(
                 "floats",
             )?),
         };
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let progress = o.callback();
         let (image, d) = CProgress::lend(progress.as_ref(), |p| {
             r.render_mesh_with_progress(m, &params, p)
         })?;
@@ -653,7 +654,7 @@ pub unsafe extern "C" fn tsr_render_volume_over_mesh(
         let surface = mesh_from_c(mesh_options)?;
         let (w, h) = (volume.width, volume.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let progress = o.callback();
         let image = CProgress::lend(progress.as_ref(), |p| {
             r.render_volume_over_mesh_with_progress(g, &volume, m, &surface, p)
         })?;
@@ -694,7 +695,7 @@ pub unsafe extern "C" fn tsr_render_slice(
         let normal = arg_vec3(plane_normal, "plane_normal")?;
         let (w, h) = (params.width, params.height);
         let out = output(rgba_out, capacity_floats, w, h, 4, "rgba_out", "floats")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let progress = o.callback();
         let image = CProgress::lend(progress.as_ref(), |p| {
             r.render_slice_with_progress(g, &params, point, normal, p)
         })?;

@@ -6,6 +6,7 @@ use super::{
     arg_mut, arg_opt_mut, arg_ref, arg_slice, arg_slice_mut, guard, read_options, tsr_progress_fn,
     tsr_status, CProgress,
 };
+use crate::args::WithProgress;
 use crate::c_options;
 use crate::enums::{
     boundary_from_c, creasing_from_c, loop_weights_from_c, triangles_from_c,
@@ -204,7 +205,7 @@ impl RefineCall<'_> {
             base,
             tags,
             options,
-            progress: CProgress::new(raw.progress, raw.progress_user),
+            progress: raw.callback(),
         })
     }
 

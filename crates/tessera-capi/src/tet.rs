@@ -6,6 +6,7 @@ use crate::enums::{cell_split_from_c, tsr_cell_split};
 use crate::handle::save_function;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
+use crate::read_progress_options;
 use std::ffi::{c_char, CString};
 use tessera::memory::try_copy;
 
@@ -309,8 +310,7 @@ c_options! {
 
 /// The progress callback of a location options struct (NULL: none).
 fn locate_progress(options: *const tsr_locate_options) -> Result<Option<CProgress>> {
-    let o = read_options(options, "options")?;
-    Ok(CProgress::new(o.progress, o.progress_user))
+    Ok(read_progress_options(options, "options")?.1)
 }
 
 /// `tsr_tetmesh_locate` with options (may be NULL: the defaults): a
@@ -766,8 +766,7 @@ pub unsafe extern "C" fn tsr_delaunay_ex(
 ) -> tsr_status {
     guard(|| {
         let points = try_copy(arg_points(points, n_points, "points")?, "points")?;
-        let o = read_options(options, "options")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
+        let (_, progress) = read_progress_options(options, "options")?;
         let out = arg_mut(out, "out")?;
         let d = CProgress::lend(progress.as_ref(), |p| {
             tessera::tet::delaunay_with_progress(points, p)

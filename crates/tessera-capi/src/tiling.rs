@@ -3,11 +3,12 @@
 
 use crate::c_options;
 use crate::enums::{orientation_from_c, TSR_TILE_ORIENTATION_CHECKED};
+use crate::read_progress_options;
 
 use super::contour::{give_stack, stack_ref, tsr_polygon_stack};
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, tsr_surface};
-use super::{arg_mut, guard, read_options, tsr_progress_fn, tsr_status, CProgress};
+use super::{arg_mut, guard, tsr_progress_fn, tsr_status, CProgress};
 use tessera::contour::PolygonStack;
 use tessera::tiling::{tile_with_progress, Sections};
 
@@ -85,9 +86,8 @@ pub unsafe extern "C" fn tsr_tile(
 ) -> tsr_status {
     guard(|| {
         let s = stack_ref(stack)?;
-        let o = read_options(options, "options")?;
+        let (o, progress) = read_progress_options(options, "options")?;
         let orientation = orientation_from_c(o.orientation, "options.orientation is")?;
-        let progress = CProgress::new(o.progress, o.progress_user);
         let out = arg_mut(out, "out")?;
         let sections = Sections::new(s, orientation)?;
         let surface = CProgress::lend(progress.as_ref(), |p| tile_with_progress(&sections, p))?;
