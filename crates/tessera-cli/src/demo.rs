@@ -67,7 +67,7 @@ pub fn gray_png(path: &Path, w: usize, h: usize, values: &[f64], window: (f64, f
 
 /// The demo's steps after the volume is written (the slice images, one per
 /// study kernel and the exact one, count as one): what the bar counts.
-const STEPS: usize = 12;
+const STEPS: usize = 13;
 
 /// Renders the xy plane z = `z` of the sampler's grid at `scale`× the sample
 /// density, as a row-major image with +y up.
@@ -251,6 +251,9 @@ pub fn run(out: &Path) -> Result<()> {
             slices::summary(&stack)
         ),
     )?;
+    step();
+
+    crate::tile::demo(&mut wrote)?;
     step();
 
     let points = 100_000;

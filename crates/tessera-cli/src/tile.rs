@@ -75,3 +75,37 @@ pub fn run(args: &TileArgs) -> Result<()> {
     );
     Ok(())
 }
+
+/// The demo's tiling: a ring label (the annulus 6 ≤ ρ ≤ 12 voxels about
+/// the vertical axis of a 40³ volume, on slices 8 to 31), every 2nd slice
+/// contoured and tiled into a closed solid with a hole (PLY).
+pub fn demo(wrote: &mut crate::demo::Wrote) -> Result<()> {
+    let n = 40;
+    let mut labels = vec![0.0f32; n * n * n];
+    for k in 8..32 {
+        for j in 0..n {
+            for i in 0..n {
+                let rho = (i as f64 - 19.5).hypot(j as f64 - 19.5);
+                if (6.0..=12.0).contains(&rho) {
+                    labels[i + n * (j + n * k)] = 1.0;
+                }
+            }
+        }
+    }
+    let grid = tessera::grid::Grid::new([n; 3], [0.0; 3], [1.0; 3], labels)?;
+    let stack = PolygonStack::from_label(&grid, 1.0, 2, 2)?;
+    let surface = tessera::tiling::tile(&Sections::new(&stack, Orientation::Checked)?)?;
+    let t = surface.topology();
+    wrote.file(
+        "tiled_ring.ply",
+        |path| io::write_surface(&surface, path),
+        format!(
+            "contour tiling of a ring label (every 2nd slice): {}, Euler characteristic {}, \
+             volume {:.1} voxels (the annulus over 22 voxels: {:.1})",
+            crate::surface::summary(&surface),
+            t.euler_characteristic(),
+            surface.volume(),
+            std::f64::consts::PI * (144.0 - 36.0) * 22.0
+        ),
+    )
+}
