@@ -11,6 +11,8 @@
 //! subnormal S); a quantity formed in about 10 operations is compared at
 //! 1e-14 relative plus 16 times that rounding.
 
+mod common;
+
 use tessera::contour::marching_tetrahedra;
 use tessera::surface::{shapes, SurfaceMesh};
 use tessera::tet::predicates::orient;
@@ -219,26 +221,10 @@ fn cloud() -> Vec<[f64; 3]> {
     (0..300).map(|_| [next(), next(), next()]).collect()
 }
 
-/// The tets as sorted vertex quadruples, sorted (orientation and rotation
-/// aside, the combinatorial triangulation).
-fn tet_set(m: &TetMesh) -> Vec<[u32; 4]> {
-    let mut t: Vec<[u32; 4]> = m
-        .tets()
-        .iter()
-        .map(|t| {
-            let mut t = *t;
-            t.sort_unstable();
-            t
-        })
-        .collect();
-    t.sort_unstable();
-    t
-}
-
 #[test]
 fn delaunay_is_the_same_at_every_scale() {
     let unit = delaunay(cloud()).unwrap();
-    let want = tet_set(&unit.mesh);
+    let want = common::tet_set(&unit.mesh);
     // Powers of two: the points are scaled exactly, so the tets are the
     // same list, bit for bit (order included).
     for k in [-1070, -1000, -400, -101, -60, 99, 300, 1000] {
@@ -264,7 +250,7 @@ fn delaunay_is_the_same_at_every_scale() {
         let points: Vec<[f64; 3]> = cloud().iter().map(|p| p.map(|x| x * s)).collect();
         let d = delaunay(points.clone()).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));
         if s >= 1e-300 {
-            assert_eq!(tet_set(&d.mesh), want, "scale {s:e}");
+            assert_eq!(common::tet_set(&d.mesh), want, "scale {s:e}");
         }
         // The mesh is usable at its scale: every input point is located in
         // a tet that has it as a vertex or contains it, and the volumes sum

@@ -2,6 +2,8 @@
 //! sphere property with exact predicates, the convex hull) on random and on
 //! degenerate input, duplicates and errors.
 
+mod common;
+
 use tessera::tet::delaunay::in_sphere;
 use tessera::tet::predicates::orient;
 use tessera::tet::{delaunay, link_half_faces, TetMesh, BOUNDARY};
@@ -181,20 +183,7 @@ fn parallel_insertion_gives_the_sequential_tets() {
         tessera::parallel::set_num_threads(0).unwrap();
         // The same set of tets (each as its sorted vertices); the order and
         // each tet's rotation follow the schedule.
-        let set = |m: &TetMesh| {
-            let mut t: Vec<[u32; 4]> = m
-                .tets()
-                .iter()
-                .map(|t| {
-                    let mut t = *t;
-                    t.sort_unstable();
-                    t
-                })
-                .collect();
-            t.sort_unstable();
-            t
-        };
-        assert_eq!(set(&one.mesh), set(&three.mesh));
+        assert_eq!(common::tet_set(&one.mesh), common::tet_set(&three.mesh));
         check_valid(&input, &three.mesh, 0);
         // One thread is reproducible to the bit.
         tessera::parallel::set_num_threads(1).unwrap();
@@ -225,20 +214,10 @@ fn delaunay_reports_progress_and_can_be_cancelled() {
     assert_eq!(seen.last(), Some(&1.0));
     // The same set of tets (the order may follow the schedule, and another
     // test changes the thread count).
-    let set = |m: &TetMesh| {
-        let mut t: Vec<[u32; 4]> = m
-            .tets()
-            .iter()
-            .map(|t| {
-                let mut t = *t;
-                t.sort_unstable();
-                t
-            })
-            .collect();
-        t.sort_unstable();
-        t
-    };
-    assert_eq!(set(&with.mesh), set(&delaunay(pts.clone()).unwrap().mesh));
+    assert_eq!(
+        common::tet_set(&with.mesh),
+        common::tet_set(&delaunay(pts.clone()).unwrap().mesh)
+    );
     for stop_at in [0.0, 0.5] {
         let stop = |f: f64| f < stop_at;
         let e = tessera::tet::delaunay_with_progress(pts.clone(), Some(&stop)).unwrap_err();

@@ -59,7 +59,7 @@ pub fn band(lower: &[[f64; 3]], upper: &[[f64; 3]]) -> Result<Vec<[Corner; 3]>> 
             lower_step[i * w + j] = step;
         }
     }
-    let mut triangles = Vec::with_capacity(m + n);
+    let mut triangles = crate::memory::buffer(m + n, "band triangles")?;
     let (mut i, mut j) = (m, n);
     let up = |j: usize| Corner::Upper((start + j) % n);
     let low = |i: usize| Corner::Lower(i % m);

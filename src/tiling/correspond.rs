@@ -53,12 +53,18 @@ pub fn interiors_overlap(a: &Contour, b: &Contour) -> bool {
 }
 
 fn boundaries_cross(a: &Contour, b: &Contour) -> bool {
+    let b_boxes: Vec<[Point; 2]> = (0..b.points.len())
+        .map(|j| {
+            let (r, s) = b.edge(j);
+            bounds(&[r, s])
+        })
+        .collect();
     (0..a.points.len()).any(|i| {
         let (p, q) = a.edge(i);
         let bi = bounds(&[p, q]);
-        (0..b.points.len()).any(|j| {
+        b_boxes.iter().enumerate().any(|(j, bj)| {
             let (r, s) = b.edge(j);
-            boxes_meet(&bi, &bounds(&[r, s])) && contact(p, q, r, s) == Contact::Cross
+            boxes_meet(&bi, bj) && contact(p, q, r, s) == Contact::Cross
         })
     })
 }

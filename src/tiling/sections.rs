@@ -104,7 +104,8 @@ impl Sections {
                                 "slice {s} contour {c}: open (tiling needs closed contours)"
                             )));
                         }
-                        simple_ring(&line.points).map_err(|e| named(s, c, e))
+                        let ring = crate::memory::buffer(line.points.len(), "contour points")?;
+                        simple_ring(&line.points, ring).map_err(|e| named(s, c, e))
                     })
                     .collect::<Result<Vec<_>>>()?;
                 let contours = nest(rings, orientation).map_err(|(c, e)| named(s, c, e))?;
@@ -134,10 +135,10 @@ fn named(s: usize, c: usize, e: String) -> Error {
     Error::invalid(format!("slice {s} contour {c}: {e}"))
 }
 
-/// The ring of `points` without repeated consecutive points, checked to be
-/// a simple polygon of nonzero area.
-fn simple_ring(points: &[Point]) -> std::result::Result<Vec<Point>, String> {
-    let mut ring: Vec<Point> = Vec::with_capacity(points.len());
+/// The ring of `points` without repeated consecutive points, gathered in
+/// `ring` (empty, with room for them), checked to be a simple polygon of
+/// nonzero area.
+fn simple_ring(points: &[Point], mut ring: Vec<Point>) -> std::result::Result<Vec<Point>, String> {
     for &p in points {
         if ring.last() != Some(&p) {
             ring.push(p);

@@ -104,3 +104,19 @@ pub fn check_progress<T>(
     }
     out
 }
+
+/// The tets as sorted vertex quadruples, sorted (orientation and rotation
+/// aside, the combinatorial triangulation).
+pub fn tet_set(m: &tessera::tet::TetMesh) -> Vec<[u32; 4]> {
+    let mut t: Vec<[u32; 4]> = m
+        .tets()
+        .iter()
+        .map(|t| {
+            let mut t = *t;
+            t.sort_unstable();
+            t
+        })
+        .collect();
+    t.sort_unstable();
+    t
+}

@@ -16,6 +16,7 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 #define SENTINEL_STACK ((tsr_polygon_stack *)(uintptr_t)0x5e47)
 #define SENTINEL_U32 0xA5A5A5A5u
@@ -160,23 +161,6 @@ static void files(const tsr_grid *g)
     tsr_polygon_stack_free(s);
 }
 
-/* Progress callbacks: one counts and cancels at its third call, one records
- * the last fraction (and whether they increased). */
-static int32_t cancel_at_third(void *user, double fraction)
-{
-    (void)fraction;
-    return ++*(int *)user < 3;
-}
-static int increasing = 1;
-static int32_t keep_going(void *user, double fraction)
-{
-    if (fraction <= *(double *)user) {
-        increasing = 0;
-    }
-    *(double *)user = fraction;
-    return 1;
-}
-
 /* tsr_grid_slices_ex: one unit per slice, reported up to 1; a callback
  * returning 0 cancels with *out untouched; NULL options are the defaults. */
 static void progress(const tsr_grid *g)
@@ -206,12 +190,6 @@ static void progress(const tsr_grid *g)
     EXPECT_ERROR(tsr_grid_slices_ex(g, 2, 0.5, &o, &out), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
     EXPECT_ERROR(tsr_grid_slices_ex(NULL, 2, 0.5, NULL, &out), TSR_ERROR_NULL_ARGUMENT, "grid");
     EXPECT(calls == 3 && out == SENTINEL_STACK);
-}
-
-static int stop_after_one(void *user, double fraction)
-{
-    (void)fraction;
-    return ++*(int *)user < 1;
 }
 
 /* tsr_polygon_stack_from_label and tsr_tile: a label cube of 4³ samples
@@ -249,7 +227,7 @@ static void tiling(const tsr_grid *ml)
     EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
     o = tsr_tile_options_default();
     int calls = 0;
-    o.progress = stop_after_one;
+    o.progress = cancel_at_first;
     o.progress_user = &calls;
     EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_CANCELLED, "");
     EXPECT(kept == (tsr_surface *)0x10 && calls == 1);

@@ -18,6 +18,7 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 #define SENTINEL_MESH ((tsr_tetmesh *)(uintptr_t)0x5e47)
 #define SENTINEL_SIZE ((size_t)123456789)
@@ -350,23 +351,6 @@ static void duplicates(void)
         tsr_tetmesh_free(created);
     }
     tsr_tetmesh_free(m);
-}
-
-/* Progress callbacks: one counts and cancels at its third call, one records
- * the last fraction and checks they increase. */
-static int32_t cancel_at_third(void *user, double fraction)
-{
-    (void)fraction;
-    return ++*(int *)user < 3;
-}
-static int increasing = 1;
-static int32_t keep_going(void *user, double fraction)
-{
-    if (fraction <= *(double *)user) {
-        increasing = 0;
-    }
-    *(double *)user = fraction;
-    return 1;
 }
 
 static void progress(void)

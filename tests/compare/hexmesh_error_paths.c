@@ -16,19 +16,12 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 #define SENTINEL ((tsr_hexmesh *)(uintptr_t)0x5e47)
 #define SURFACE_SENTINEL ((tsr_surface *)(uintptr_t)0x5e48)
 
 /* Corner c of the VTK hexahedron [0,1]^2 x [z0, z1]. */
-/* A progress callback that counts its calls and cancels at the first. */
-static int32_t cancel_at_first(void *user, double fraction)
-{
-    (void)fraction;
-    ++*(int *)user;
-    return 0;
-}
-
 static void unit_hex(double *p, double z0, double z1)
 {
     static const int xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};

@@ -13,6 +13,7 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 #define SENTINEL ((tsr_surface *)(uintptr_t)0x5e47)
 
@@ -23,23 +24,6 @@ static size_t faces_of(const tsr_surface *s)
         return (size_t)-1;
     }
     return nf;
-}
-
-/* Progress callbacks: one counts and cancels at its third call, one records
- * the last fraction (and whether they increased). */
-static int32_t cancel_at_third(void *user, double fraction)
-{
-    (void)fraction;
-    return ++*(int *)user < 3;
-}
-static int increasing = 1;
-static int32_t keep_going(void *user, double fraction)
-{
-    if (fraction <= *(double *)user) {
-        increasing = 0;
-    }
-    *(double *)user = fraction;
-    return 1;
 }
 
 /* The progress fields of tsr_isosurface_options: reported up to 1 by

@@ -19,6 +19,7 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 static int sentinel_storage;
 #define SENTINEL_GRID ((tsr_grid *)(void *)&sentinel_storage)
@@ -415,19 +416,6 @@ static void batch(void)
     tsr_sampler_free(cr);
     tsr_sampler_free(ib);
     tsr_grid_free(g);
-}
-
-/* Progress callbacks for tsr_grid_resample: one counts and cancels at its
- * third call, one counts and goes on. */
-static int32_t cancel_at_third(void *user, double fraction)
-{
-    (void)fraction;
-    return ++*(int *)user < 3;
-}
-static int32_t keep_going(void *user, double fraction)
-{
-    *(double *)user = fraction;
-    return 1;
 }
 
 static void coefficients_and_resample(void)

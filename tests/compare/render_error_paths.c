@@ -19,6 +19,7 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 enum { W = 8, H = 6, FLOATS = W * H * 4 };
 
@@ -52,8 +53,8 @@ static tsr_volume_render_options small(void)
     return o;
 }
 
-/* Progress callbacks: one counts and cancels at its `at`-th call, one
- * records the last fraction (and whether they increased). */
+/* A progress callback that counts and cancels at its `at`-th call (the
+ * others are in progress_callbacks.h). */
 struct cancel {
     int calls, at;
 };
@@ -62,15 +63,6 @@ static int32_t cancel_at(void *user, double fraction)
     struct cancel *c = (struct cancel *)user;
     (void)fraction;
     return ++c->calls < c->at;
-}
-static int increasing = 1;
-static int32_t keep_going(void *user, double fraction)
-{
-    if (fraction <= *(double *)user) {
-        increasing = 0;
-    }
-    *(double *)user = fraction;
-    return 1;
 }
 
 /* The progress fields of the render options on `renderer` (the CPU reports

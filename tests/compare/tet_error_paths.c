@@ -18,6 +18,7 @@
 #include <tessera.h>
 
 #include "expect.h"
+#include "progress_callbacks.h"
 
 #define SENTINEL_MESH ((tsr_tetmesh *)(uintptr_t)0x5e47)
 #define SENTINEL_U32 0xA5A5A5A5u
@@ -265,23 +266,6 @@ static void queries(void)
     }
     tsr_tetmesh_free(m);
     tsr_tetmesh_free(NULL); /* harmless */
-}
-
-/* Progress callbacks: one counts and cancels at its third call, one records
- * the last fraction (and whether they increased). */
-static int32_t cancel_at_third(void *user, double fraction)
-{
-    (void)fraction;
-    return ++*(int *)user < 3;
-}
-static int increasing = 1;
-static int32_t keep_going(void *user, double fraction)
-{
-    if (fraction <= *(double *)user) {
-        increasing = 0;
-    }
-    *(double *)user = fraction;
-    return 1;
 }
 
 /* tsr_tetmesh_locate_ex and tsr_tetmesh_interpolate_ex: progress up to 1,
