@@ -113,9 +113,11 @@ fn labels_on_the_border_close_and_rings_nest() {
     assert_eq!(pairs[0].len(), 2, "outer with outer, hole with hole");
     assert!(pairs[5].is_empty() && pairs[6].is_empty());
     // Along x the same ball is cut into discs too.
-    let across = PolygonStack::from_label(&g, 3.0, 0, 5).unwrap();
-    let sections = Sections::new(&across, Orientation::Checked).unwrap();
-    assert_eq!(sections.slices()[4].contours.len(), 1);
+    for axis in [0, 1] {
+        let across = PolygonStack::from_label(&g, 3.0, axis, 5).unwrap();
+        let sections = Sections::new(&across, Orientation::Checked).unwrap();
+        assert_eq!(sections.slices()[4].contours.len(), 1, "axis {axis}");
+    }
 }
 
 #[test]

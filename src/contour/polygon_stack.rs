@@ -213,32 +213,22 @@ fn label_slice(
 ) -> Result<Grid> {
     let d = grid.dims();
     let (nu, nv) = (d[ua] + 2, d[va] + 2);
+    let (mut dims, mut origin, spacing) = ([1; 3], grid.origin(), grid.spacing());
+    (dims[ua], dims[va]) = (nu, nv);
+    origin[ua] -= spacing[ua];
+    origin[va] -= spacing[va];
+    // The slice grid's own x-fastest layout.
+    let stride = [1, dims[0], dims[0] * dims[1]];
     let mut values = crate::memory::try_vec(nu * nv, "label slice")?;
     for b in 0..d[va] {
         for a in 0..d[ua] {
             let mut at = [0; 3];
             (at[ua], at[va], at[axis]) = (a, b, i);
             if is_label(grid.values()[grid.index(at[0], at[1], at[2])]) {
-                values[(b + 1) * nu + a + 1] = 1.0;
+                values[(a + 1) * stride[ua] + (b + 1) * stride[va]] = 1.0;
             }
         }
     }
-    let (mut dims, mut origin, spacing) = ([1; 3], grid.origin(), grid.spacing());
-    (dims[ua], dims[va]) = (nu, nv);
-    origin[ua] -= spacing[ua];
-    origin[va] -= spacing[va];
-    // Laid out u-fastest within the slice: reorder to the grid's x-fastest.
-    let values = if ua < va {
-        values
-    } else {
-        let mut t = crate::memory::try_vec(nu * nv, "label slice")?;
-        for b in 0..nv {
-            for a in 0..nu {
-                t[a * nv + b] = values[b * nu + a];
-            }
-        }
-        t
-    };
     Grid::new(dims, origin, spacing, values)
 }
 
