@@ -207,18 +207,19 @@ fn one_to_one_stacks_tile_into_closed_outward_surfaces() {
 }
 
 #[test]
-fn tiling_refuses_what_it_does_not_build_yet() {
-    use tessera::tiling::tile;
+fn a_gap_in_the_stack_roofs_both_parts() {
+    use tessera::tiling::{check_surface, tile};
     let g = labels();
     // The ring's two parts in z are separated by empty slices: the contours
-    // next to the gap have no partner.
+    // next to the gap have no partner and are roofed at mid-slab, so the
+    // two tori-like parts are closed apart: χ = 0 + 0.
     let rings = PolygonStack::from_label(&g, 8.0, 2, 1).unwrap();
-    let e = tile(&Sections::new(&rings, Orientation::Checked).unwrap()).unwrap_err();
-    assert_eq!(
-        e.message,
-        "slice 11 contour 0 has 0 partners in slice 12: only one-to-one correspondence is \
-         tiled so far (branching and unpaired contours are not)"
-    );
+    let sections = Sections::new(&rings, Orientation::Checked).unwrap();
+    let s = tile(&sections).unwrap();
+    let c = check_surface(&s, &sections).unwrap();
+    assert!(c.passed(), "{c:?}");
+    assert_eq!(c.euler_characteristic, 0);
+    // A single slice has no thickness to tile.
     let one = circles(&[0.0], |_| 1.0, 8);
     let e = tile(&Sections::new(&one, Orientation::Checked).unwrap()).unwrap_err();
     assert!(e.message.starts_with("only slice 0 has contours"));

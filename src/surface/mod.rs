@@ -8,8 +8,10 @@
 //! triangulation of each face from its first vertex.
 
 mod geometry;
+mod intersections;
 mod topology;
 
+pub(crate) use intersections::intersecting_pairs;
 pub use topology::{EdgeTable, EdgeUse, Topology};
 
 use crate::attributes::NamedArray;

@@ -2,9 +2,13 @@
 //!
 //! The rule: a contour of slice s and a contour of slice s + 1 correspond
 //! when they bound the same kind of region (both outer boundaries of
-//! material, or both holes) and their interiors, projected along the stack's
-//! axis onto one plane, overlap (share an open set: touching boundaries do
-//! not count). A contour with no partner is capped in its slab; one with
+//! material, or both holes) and their own regions, projected along the
+//! stack's axis onto one plane, overlap (share an open set: touching
+//! boundaries do not count). A contour's own region is its interior less
+//! the contours directly inside it: the material an outer boundary bounds,
+//! the void a hole bounds. So an island inside a hole does not pair with the
+//! outer boundary around that hole, though it lies in that boundary's
+//! interior. A contour with no partner is roofed in its slab; one with
 //! several partners branches. The test is exact: boundary crossings and
 //! contacts are decided by exact orientation, so identical, nested and
 //! edge-sharing contours are classified as the geometry says.
@@ -23,7 +27,11 @@ pub fn correspondences(sections: &Sections) -> Vec<Vec<(usize, usize)>> {
             let mut pairs = Vec::new();
             for (i, a) in lower.iter().enumerate() {
                 for (j, b) in upper.iter().enumerate() {
-                    if a.is_outer() == b.is_outer() && interiors_overlap(a, b) {
+                    if a.is_outer() == b.is_outer()
+                        && interiors_overlap(a, b)
+                        && !in_a_child(lower, i, b)
+                        && !in_a_child(upper, j, a)
+                    {
                         pairs.push((i, j));
                     }
                 }
@@ -45,11 +53,27 @@ pub fn interiors_overlap(a: &Contour, b: &Contour) -> bool {
         return true;
     }
     let ab = pieces_inside(a, b);
-    if ab == Pieces::Inside {
+    if ab.inside {
         return true;
     }
     let ba = pieces_inside(b, a);
-    ba == Pieces::Inside || (ab == Pieces::AllOnBoundary && ba == Pieces::AllOnBoundary)
+    ba.inside || (ab.all_on() && ba.all_on())
+}
+
+/// Whether `other` lies in the closed interior of one of the contours
+/// directly inside `contours[c]` (so outside `c`'s own region).
+fn in_a_child(contours: &[Contour], c: usize, other: &Contour) -> bool {
+    contours
+        .iter()
+        .any(|h| h.parent == Some(c) && encloses(h, other))
+}
+
+/// Whether the closed interior of `outer` (a contour of any slice,
+/// projected) holds all of `inner`. Exact.
+pub fn encloses(outer: &Contour, inner: &Contour) -> bool {
+    boxes_meet(&outer.bounds, &inner.bounds)
+        && !boundaries_cross(inner, outer)
+        && !pieces_inside(inner, outer).outside
 }
 
 fn boundaries_cross(a: &Contour, b: &Contour) -> bool {
@@ -71,20 +95,28 @@ fn boundaries_cross(a: &Contour, b: &Contour) -> bool {
 
 /// Where the pieces of one boundary lie with respect to another contour.
 #[derive(Debug, PartialEq)]
-enum Pieces {
+struct Pieces {
     /// Some piece lies strictly inside.
-    Inside,
+    inside: bool,
+    /// Some piece lies strictly outside.
+    outside: bool,
+}
+
+impl Pieces {
     /// Every piece lies on the other's boundary.
-    AllOnBoundary,
-    /// None inside, some outside.
-    Outside,
+    fn all_on(&self) -> bool {
+        !self.inside && !self.outside
+    }
 }
 
 /// Splits the edges of `a` at the vertices of `b` on them and classifies
 /// each piece: on an edge of `b` (both ends on it), else by its midpoint
 /// (no piece crosses `b`'s boundary once the boundaries do not cross).
 fn pieces_inside(a: &Contour, b: &Contour) -> Pieces {
-    let mut all_on = true;
+    let mut found = Pieces {
+        inside: false,
+        outside: false,
+    };
     for i in 0..a.points.len() {
         let (p, q) = a.edge(i);
         let box_pq = bounds(&[p, q]);
@@ -110,18 +142,17 @@ fn pieces_inside(a: &Contour, b: &Contour) -> Pieces {
             if on {
                 continue;
             }
-            all_on = false;
             let mid = [0.5 * (s[0] + t[0]), 0.5 * (s[1] + t[1])];
-            if side(&b.points, mid) == Side::Inside {
-                return Pieces::Inside;
+            match side(&b.points, mid) {
+                Side::Inside => found.inside = true,
+                _ => found.outside = true,
+            }
+            if found.inside && found.outside {
+                return found;
             }
         }
     }
-    if all_on {
-        Pieces::AllOnBoundary
-    } else {
-        Pieces::Outside
-    }
+    found
 }
 
 fn in_box(b: &[Point; 2], p: Point) -> bool {
@@ -236,5 +267,29 @@ mod tests {
         // branches but corresponds only to holes: the hole above sits at
         // [1.5, 2.5] × [-0.5, 0.5], outside it.
         assert_eq!(correspondences(&s), vec![vec![(0, 0), (0, 1)]]);
+    }
+
+    #[test]
+    fn an_island_in_a_hole_pairs_only_with_islands() {
+        // Below: a frame (outer 4, hole 2) around an island of 1; above: the
+        // island alone, a little larger, still inside the hole below.
+        let hole = |r: f64| {
+            let mut h = square([0.0, 0.0], r);
+            h.points.reverse();
+            h
+        };
+        let s = sections(vec![
+            vec![square([0.0, 0.0], 4.0), hole(2.0), square([0.0, 0.0], 1.0)],
+            vec![square([0.0, 0.0], 1.5)],
+        ]);
+        assert_eq!(s.slices()[0].contours[2].depth, 2);
+        assert_eq!(correspondences(&s), vec![vec![(2, 0)]]);
+        // Reaching past the hole onto the frame's material, it pairs with
+        // both the frame and the island.
+        let s = sections(vec![
+            vec![square([0.0, 0.0], 4.0), hole(2.0), square([0.0, 0.0], 1.0)],
+            vec![square([0.0, 0.0], 2.5)],
+        ]);
+        assert_eq!(correspondences(&s), vec![vec![(0, 0), (2, 0)]]);
     }
 }

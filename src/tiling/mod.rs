@@ -4,21 +4,26 @@
 //! course notes ("Meshing I"). Built so far: step 1, the checked and nested
 //! closed contours of every slice ([`Sections`]); step 3, the
 //! correspondence between contours of adjacent slices
-//! ([`correspondences`]); and [`tile`] for stacks whose correspondence is
-//! one to one: least-area bands between partners and flat caps on the
-//! first and last slices. Every topological decision uses exact planar
-//! predicates.
+//! ([`correspondences`]); and [`tile`]: one least-area band per group of
+//! corresponding contours, through augmented contours where a group
+//! branches (step 2), roofs at mid-slab over regions with no partner, and
+//! flat caps on the first and last slices. Every topological decision uses
+//! exact planar predicates.
 //!
 //! Floor: an algorithm module over `contour`'s polygon stacks; it never
 //! imports `io`.
 
 mod band;
+mod bridge;
 mod cap;
+mod checks;
 mod correspond;
 mod planar;
+mod roof;
 mod sections;
 mod tiler;
 
+pub use checks::{check_surface, SurfaceChecks, INTERSECTION_LIMIT};
 pub use correspond::{correspondences, interiors_overlap};
 pub use planar::Point;
 pub use sections::{Contour, Orientation, Section, Sections};

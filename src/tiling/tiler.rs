@@ -1,29 +1,34 @@
-//! The surface from a stack of contours, as far as it is built: bands
-//! between contours that correspond one to one (step 5's first pass, by
-//! [`band`](super::band)) and flat caps on the first and last slices.
-//! Branching (a contour with several partners), contours with no partner
-//! inside the stack, and the untiled regions (steps 2, 4, 6 and 7) are
-//! refused with a message that says so.
+//! The surface from a stack of contours: for every slab, the contours of
+//! its two slices grouped by correspondence (step 3); each group joined by
+//! one least-area band (step 5), through an augmented contour where a side
+//! of the group has several contours (step 2, [`bridge`](super::bridge));
+//! each region with no partner across the slab roofed at mid-slab
+//! ([`roof`](super::roof)); flat caps on the first and last slices with
+//! contours. Not built yet: the tiling regions of vertices (step 4), the
+//! multi-pass tiling of dissimilar portions and the edge Voronoi diagram of
+//! untiled regions (steps 5–7 beyond one band per group), and stacks of a
+//! single slice.
 
 use super::band::{band, Corner};
-use super::cap::cap;
-use super::correspond::correspondences;
+use super::bridge::{self, join};
+use super::correspond::{correspondences, encloses};
 use super::planar::Point;
+use super::roof::{self, roof};
 use super::sections::{Section, Sections};
 use crate::contour::slice_frame;
+use crate::memory::buffer;
 use crate::progress::{Callback, Progress};
-use crate::surface::SurfaceMesh;
+use crate::surface::{intersecting_pairs, SurfaceMesh};
 use crate::{Error, Result};
 
 /// The closed, oriented (outward) triangle surface through the contours of
 /// `sections`, whose every contour edge is a surface edge and whose
-/// triangles stay between adjacent slice planes: one band per pair of
-/// corresponding contours and a cap over each region of the first and the
-/// last slice with contours. Errors: `InvalidArgument` for fewer than two
-/// slices with contours, for a
-/// contour with no partner or several in an adjacent slice (not tiled yet:
-/// the message names the slice and contour), for a cap that cannot be
-/// triangulated; `OutOfMemory`.
+/// triangles stay between adjacent slice planes (the caps excepted, which
+/// lie in the first and last of them): one band per group of corresponding
+/// contours, a roof over each region with no partner, a cap over each
+/// region of the first and the last slice with contours. Errors:
+/// `InvalidArgument` for fewer than two slices with contours and for a cap
+/// or bridge that cannot be built; `OutOfMemory`.
 pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
     tile_with_progress(sections, None)
 }
@@ -52,112 +57,310 @@ pub fn tile_with_progress(
         )));
     }
     let slices = &all[lo..=hi];
-    let (ua, va) = slice_frame(sections.axis())?;
-    let axis = sections.axis();
-    // Vertex numbering: slice after slice, contour after contour.
-    let mut first = Vec::with_capacity(slices.len());
-    let total: usize = slices
-        .iter()
-        .flat_map(|s| s.contours.iter().map(|c| c.points.len()))
-        .sum();
-    if total > u32::MAX as usize {
-        return Err(Error::invalid(format!(
-            "{total} contour points: at most {} can be surface vertices",
-            u32::MAX
-        )));
-    }
-    let mut positions = crate::memory::buffer(total, "surface vertices")?;
-    for slice in slices {
-        let mut starts = Vec::with_capacity(slice.contours.len());
-        for c in &slice.contours {
-            starts.push(positions.len());
-            positions.extend(c.points.iter().map(|p| {
-                let mut x = [0.0; 3];
-                (x[ua], x[va], x[axis]) = (p[0], p[1], slice.position);
-                x
-            }));
-        }
-        first.push(starts);
-    }
-    // Bands hold each contour point twice at most, caps once.
-    let mut faces: Vec<[u32; 3]> = crate::memory::buffer(2 * total, "surface triangles")?;
+    let mut b = Builder::new(sections.axis(), slices)?;
+    let pairs = correspondences(sections);
     let progress = Progress::new((hi - lo) as u64, progress);
-    for (s, pairs) in correspondences(sections)[lo..hi].iter().enumerate() {
-        check_one_to_one(lo + s, pairs, &slices[s], &slices[s + 1])?;
-        for &(i, j) in pairs {
-            let (li, uj) = (first[s][i], first[s + 1][j]);
-            let (nl, nu) = (
-                slices[s].contours[i].points.len(),
-                slices[s + 1].contours[j].points.len(),
-            );
-            let triangles = band(&positions[li..li + nl], &positions[uj..uj + nu])?;
-            faces.extend(triangles.iter().map(|t| {
-                t.map(|c| match c {
-                    Corner::Lower(k) => (li + k) as u32,
-                    Corner::Upper(k) => (uj + k) as u32,
-                })
-            }));
-        }
+    for (s, pairs) in pairs[lo..hi].iter().enumerate() {
+        b.slab(s, pairs)?;
         progress.advance(1)?;
     }
-    let last = slices.len() - 1;
-    for (s, downward) in [(0, true), (last, false)] {
-        for (region, ids) in regions(&slices[s], &first[s]) {
-            let rings: Vec<&[Point]> = region
-                .iter()
-                .map(|&c| &slices[s].contours[c].points[..])
-                .collect();
-            for t in cap(&rings)? {
-                let [a, b, c] = t.map(|k| ids[k] as u32);
-                faces.push(if downward { [a, c, b] } else { [a, b, c] });
-            }
-        }
+    for (s, up) in [(0, false), (slices.len() - 1, true)] {
+        let open = vec![true; slices[s].contours.len()];
+        b.roofs(s, &open, None, up)?;
     }
-    SurfaceMesh::from_faces(positions, &faces)
+    SurfaceMesh::from_faces(b.positions, &b.faces)
 }
 
-/// The regions of a slice: each outer contour with the holes directly in
-/// it, as contour indices, and the global vertex id of each of their
-/// vertices in ring order.
-fn regions(slice: &Section, first: &[usize]) -> Vec<(Vec<usize>, Vec<usize>)> {
-    let c = &slice.contours;
-    (0..c.len())
-        .filter(|&o| c[o].is_outer())
-        .map(|o| {
-            let mut region = vec![o];
-            region.extend((0..c.len()).filter(|&h| c[h].parent == Some(o)));
-            let ids = region
-                .iter()
-                .flat_map(|&k| (0..c[k].points.len()).map(move |v| first[k] + v))
-                .collect();
-            (region, ids)
-        })
-        .collect()
+/// The surface as it is built: every contour vertex first (slice after
+/// slice, contour after contour), then the points tiling adds.
+struct Builder<'a> {
+    slices: &'a [Section],
+    /// The world axes of a slice point's (u, v) and of the slice position.
+    frame: [usize; 3],
+    /// The id of the first vertex of every contour of every slice.
+    first: Vec<Vec<u32>>,
+    positions: Vec<[f64; 3]>,
+    faces: Vec<[u32; 3]>,
 }
 
-/// Refuses a slab whose correspondence is not one to one (what the tiler
-/// does not build yet).
-fn check_one_to_one(
-    s: usize,
-    pairs: &[(usize, usize)],
-    lower: &Section,
-    upper: &Section,
-) -> Result<()> {
-    for (slice, contours, side) in [
-        (s, lower.contours.len(), 0),
-        (s + 1, upper.contours.len(), 1),
-    ] {
-        for c in 0..contours {
-            let k = pairs.iter().filter(|p| [p.0, p.1][side] == c).count();
-            if k != 1 {
-                let other = if side == 0 { s + 1 } else { s };
-                return Err(Error::invalid(format!(
-                    "slice {slice} contour {c} has {k} partners in slice {other}: \
-                     only one-to-one correspondence is tiled so far \
-                     (branching and unpaired contours are not)"
-                )));
+impl<'a> Builder<'a> {
+    fn new(axis: usize, slices: &'a [Section]) -> Result<Self> {
+        let (u, v) = slice_frame(axis)?;
+        let total: usize = slices
+            .iter()
+            .flat_map(|s| s.contours.iter().map(|c| c.points.len()))
+            .sum();
+        if total > u32::MAX as usize {
+            return Err(too_many(total));
+        }
+        let mut b = Builder {
+            slices,
+            frame: [u, v, axis],
+            first: Vec::with_capacity(slices.len()),
+            // Bands hold each contour point twice at most, caps once; roofs
+            // and bridges add more as they need.
+            positions: buffer(total, "surface vertices")?,
+            faces: buffer(2 * total, "surface triangles")?,
+        };
+        for slice in slices {
+            let mut starts = Vec::with_capacity(slice.contours.len());
+            for c in &slice.contours {
+                starts.push(b.positions.len() as u32);
+                for &p in &c.points {
+                    let x = b.lift(p, slice.position);
+                    b.positions.push(x);
+                }
+            }
+            b.first.push(starts);
+        }
+        Ok(b)
+    }
+
+    /// The world point of slice point `p` at `height` along the axis.
+    fn lift(&self, p: Point, height: f64) -> [f64; 3] {
+        let mut x = [0.0; 3];
+        (x[self.frame[0]], x[self.frame[1]], x[self.frame[2]]) = (p[0], p[1], height);
+        x
+    }
+
+    fn add(&mut self, x: [f64; 3]) -> Result<u32> {
+        let id = self.positions.len();
+        if id >= u32::MAX as usize {
+            return Err(too_many(id + 1));
+        }
+        self.positions
+            .try_reserve(1)
+            .map_err(|_| Error::out_of_memory(format!("cannot allocate {} surface vertices", id + 1)))?;
+        self.positions.push(x);
+        Ok(id as u32)
+    }
+
+    fn face(&mut self, f: [u32; 3]) -> Result<()> {
+        self.faces.try_reserve(1).map_err(|_| {
+            Error::out_of_memory(format!("cannot allocate {} surface triangles", self.faces.len() + 1))
+        })?;
+        self.faces.push(f);
+        Ok(())
+    }
+
+    /// The ids of contour `c` of slice `s`, in ring order.
+    fn contour_ids(&self, s: usize, c: usize) -> impl Iterator<Item = u32> + '_ {
+        let f = self.first[s][c];
+        (0..self.slices[s].contours[c].points.len() as u32).map(move |k| f + k)
+    }
+
+    /// Tiles the slab between slices `s` and `s + 1` whose corresponding
+    /// contours are `pairs`: a band per group of contours connected by
+    /// correspondence, a roof over every region without a partner.
+    fn slab(&mut self, s: usize, pairs: &[(usize, usize)]) -> Result<()> {
+        let (lower, upper) = (&self.slices[s], &self.slices[s + 1]);
+        let (nl, nu) = (lower.contours.len(), upper.contours.len());
+        let mut parent: Vec<usize> = (0..nl + nu).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        for &(i, j) in pairs {
+            let (a, b) = (find(&mut parent, i), find(&mut parent, nl + j));
+            parent[a] = b;
+        }
+        let mut group_of = vec![usize::MAX; nl + nu];
+        let mut groups: Vec<(Vec<usize>, Vec<usize>)> = Vec::new();
+        for x in 0..nl + nu {
+            let r = find(&mut parent, x);
+            if group_of[r] == usize::MAX {
+                group_of[r] = groups.len();
+                groups.push((Vec::new(), Vec::new()));
+            }
+            let g = &mut groups[group_of[r]];
+            if x < nl {
+                g.0.push(x);
+            } else {
+                g.1.push(x - nl);
             }
         }
+        let mut open_lower: Vec<bool> = (0..nl).map(|i| !pairs.iter().any(|p| p.0 == i)).collect();
+        let mut open_upper: Vec<bool> = (0..nu).map(|j| !pairs.iter().any(|p| p.1 == j)).collect();
+        // A contour with no partner whose parent has partners either ends
+        // inside one of them (a cavity closing, an island ending: roofed) or
+        // reaches past them, where it joins its parent's group: the gap
+        // between branches that a hole opens into.
+        for g in &mut groups {
+            absorb(&mut g.0, &g.1, &mut open_lower, lower, upper);
+            absorb(&mut g.1, &g.0, &mut open_upper, upper, lower);
+        }
+        for (low, up) in &groups {
+            if !low.is_empty() && !up.is_empty() {
+                self.branch_untangled(s, low, up)?;
+            }
+        }
+        let middle = 0.5 * (lower.position + upper.position);
+        self.roofs(s, &open_lower, Some(middle), true)?;
+        self.roofs(s + 1, &open_upper, Some(middle), false)
     }
-    Ok(())
+
+    /// [`Builder::branch`], tried again with the bridges lifted to other
+    /// heights while its triangles intersect one another (exactly tested;
+    /// only where a side has several contours). When every height leaves
+    /// intersections, the first try stays: the checks report it.
+    fn branch_untangled(&mut self, s: usize, low: &[usize], up: &[usize]) -> Result<()> {
+        let both = low.len() > 1 && up.len() > 1;
+        // A side's bridges rise this share of the slab: half-way, or a third
+        // when both sides branch so the two sets of bridges stay apart.
+        let first = if both { 1.0 / 3.0 } else { 0.5 };
+        if low.len() == 1 && up.len() == 1 {
+            return self.branch(s, low, up, first);
+        }
+        let (faces, points) = (self.faces.len(), self.positions.len());
+        let tries = [first, 0.25, 0.125, 0.4].into_iter().flat_map(|share| {
+            (0..low.len().max(up.len())).map(move |turn| (share, turn))
+        });
+        for (share, turn) in tries {
+            let turned = |side: &[usize]| {
+                let mut v = side.to_vec();
+                v.rotate_left(turn % side.len());
+                v
+            };
+            self.branch(s, &turned(low), &turned(up), share)?;
+            let clean = intersecting_pairs(&self.positions, &self.faces[faces..], 1)?.is_empty();
+            if clean {
+                return Ok(());
+            }
+            self.faces.truncate(faces);
+            self.positions.truncate(points);
+        }
+        self.branch(s, low, up, first)
+    }
+
+    /// Joins the contours `low` of slice `s` to the contours `up` of slice
+    /// `s + 1` by one least-area band. A side of several contours is joined
+    /// into one augmented ring, its bridges lifted `share` of the slab's
+    /// height from its slice.
+    fn branch(&mut self, s: usize, low: &[usize], up: &[usize], share: f64) -> Result<()> {
+        let (z0, z1) = (self.slices[s].position, self.slices[s + 1].position);
+        let dip = share * (z1 - z0);
+        let lower = self.ring(s, low, z0 + dip, false)?;
+        let upper = self.ring(s + 1, up, z1 - dip, true)?;
+        let at = |ring: &[u32]| ring.iter().map(|&v| self.positions[v as usize]).collect::<Vec<_>>();
+        let triangles = band(&at(&lower), &at(&upper))?;
+        for t in triangles {
+            self.face(t.map(|c| match c {
+                Corner::Lower(k) => lower[k],
+                Corner::Upper(k) => upper[k],
+            }))?;
+        }
+        Ok(())
+    }
+
+    /// The vertex ids of the ring through the contours `members` of slice
+    /// `s`: the contour itself, or their augmented contour, whose bridge
+    /// midpoints are added at `height` and whose saddle patches are added
+    /// facing the slab (`upper`: the slice is the slab's upper one).
+    fn ring(&mut self, s: usize, members: &[usize], height: f64, upper: bool) -> Result<Vec<u32>> {
+        if let [c] = members {
+            let mut ids = buffer(self.slices[s].contours[*c].points.len(), "band ring")?;
+            ids.extend(self.contour_ids(s, *c));
+            return Ok(ids);
+        }
+        let contours = &self.slices[s].contours;
+        let joined = join(&members.iter().map(|&c| &contours[c]).collect::<Vec<_>>())?;
+        let mut mids = Vec::with_capacity(joined.mids.len());
+        for &m in &joined.mids {
+            mids.push(self.add(self.lift(m, height))?);
+        }
+        let node = |b: &Self, n: bridge::Node| match n {
+            bridge::Node::On(k, v) => b.first[s][members[k]] + v as u32,
+            bridge::Node::Mid(m) => mids[m],
+        };
+        for p in &joined.patches {
+            let [a, b, c] = p.map(|n| node(self, n));
+            self.face(if upper { [a, c, b] } else { [a, b, c] })?;
+        }
+        let mut ids = buffer(joined.ring.len(), "band ring")?;
+        ids.extend(joined.ring.iter().map(|&n| node(self, n)));
+        Ok(ids)
+    }
+
+    /// Roofs over the regions of slice `s` formed by the contours marked
+    /// `open` (those with no partner on the side being closed): each open
+    /// contour whose parent is not itself such a region's outline, less
+    /// its open children. The roofs rise to `height` in the slab above the
+    /// slice (`up`) or below it; with `height` None they are flat caps.
+    fn roofs(&mut self, s: usize, open: &[bool], height: Option<f64>, up: bool) -> Result<()> {
+        let slice = &self.slices[s];
+        let contours = &slice.contours;
+        let mut by_depth: Vec<usize> = (0..contours.len()).collect();
+        by_depth.sort_by_key(|&c| contours[c].depth);
+        let mut outline = vec![false; contours.len()];
+        for &c in &by_depth {
+            outline[c] = open[c] && !contours[c].parent.is_some_and(|p| outline[p]);
+        }
+        for c in (0..contours.len()).filter(|&c| outline[c]) {
+            let mut members = vec![c];
+            members.extend((0..contours.len()).filter(|&h| open[h] && contours[h].parent == Some(c)));
+            // The cap wants its outline counter-clockwise: a hole's region
+            // (a void, bounded clockwise) is walked reversed.
+            let hole = !contours[c].is_outer();
+            let mut rings = Vec::with_capacity(members.len());
+            let mut ids = Vec::new();
+            for &m in &members {
+                let mut ring = crate::memory::try_copy(&contours[m].points, "roof ring")?;
+                let mut ring_ids: Vec<u32> = self.contour_ids(s, m).collect();
+                if hole {
+                    ring.reverse();
+                    ring_ids.reverse();
+                }
+                rings.push(ring);
+                ids.extend(ring_ids);
+            }
+            let refs: Vec<&[Point]> = rings.iter().map(|r| &r[..]).collect();
+            let r = roof(&refs, height.is_some())?;
+            let mut new = buffer(r.points.len(), "roof vertices")?;
+            for &p in &r.points {
+                new.push(self.add(self.lift(p, height.unwrap_or(slice.position)))?);
+            }
+            // Contour edges run forward in the triangles of the slab above
+            // their slice and backward below; the cap's triangles run its
+            // outline forward.
+            let flip = hole == up;
+            for t in &r.triangles {
+                let [a, b, c] = t.map(|n| match n {
+                    roof::Node::Ring(k) => ids[k],
+                    roof::Node::New(k) => new[k],
+                });
+                self.face(if flip { [a, c, b] } else { [a, b, c] })?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Moves into `mine` (a group's contours of `slice`) each contour without
+/// a partner (`open`) whose parent is in `mine` and that no contour of
+/// `theirs` (the group's contours of the `other` slice) encloses.
+fn absorb(mine: &mut Vec<usize>, theirs: &[usize], open: &mut [bool], slice: &Section, other: &Section) {
+    if theirs.is_empty() {
+        return;
+    }
+    for (c, contour) in slice.contours.iter().enumerate() {
+        let reaches_out = open[c]
+            && contour.parent.is_some_and(|p| mine.contains(&p))
+            && !theirs
+                .iter()
+                .any(|&t| encloses(&other.contours[t], contour));
+        if reaches_out {
+            open[c] = false;
+            mine.push(c);
+        }
+    }
+}
+
+fn too_many(n: usize) -> Error {
+    Error::invalid(format!(
+        "{n} surface vertices: at most {} can be numbered",
+        u32::MAX
+    ))
 }
