@@ -1207,6 +1207,13 @@ typedef struct tsr_tile_options {
      */
     uint32_t orientation;
     /**
+     * How far beyond the first and last slice with contours their
+     * regions are roofed, world units: 0 (default) caps them flat in
+     * those slices; a positive distance roofs them like features that
+     * end between slices, and lets a single slice be tiled.
+     */
+    double end_roof;
+    /**
      * Called (when not NULL) with `progress_user` and the fraction of the
      * slabs tiled, one call at a time; returning 0 cancels
      * (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
@@ -1217,6 +1224,55 @@ typedef struct tsr_tile_options {
      */
     void *progress_user;
 } tsr_tile_options;
+
+/**
+ * What `tsr_tile_check` found. Flags are 1 (yes) or 0 (no).
+ */
+typedef struct tsr_tile_checks {
+    size_t vertices;
+    size_t triangles;
+    /**
+     * Every edge bounds exactly two triangles.
+     */
+    uint32_t closed;
+    /**
+     * No edge bounds more than two triangles.
+     */
+    uint32_t edge_manifold;
+    /**
+     * Every shared edge is run in opposite directions by its triangles.
+     */
+    uint32_t oriented;
+    /**
+     * 1 when all the checks pass and the volume is positive.
+     */
+    uint32_t passed;
+    /**
+     * V − E + F: 2 per sphere-like part, 0 per torus.
+     */
+    int64_t euler_characteristic;
+    /**
+     * Pairs of triangles that meet outside their shared vertices and edge,
+     * decided exactly (counted up to 1000).
+     */
+    size_t self_intersections;
+    /**
+     * Edges of the input contours that are not surface edges.
+     */
+    size_t missing_contour_edges;
+    /**
+     * Triangles with vertices strictly on both sides of a slice plane.
+     */
+    size_t crossing_triangles;
+    /**
+     * Enclosed volume, world units cubed (positive when facing out).
+     */
+    double volume;
+    /**
+     * Surface area, world units squared.
+     */
+    double area;
+} tsr_tile_checks;
 
 /**
  * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
@@ -3822,25 +3878,48 @@ tsr_status tsr_polygon_stack_from_label(const struct tsr_grid *grid,
  * simple, of nonzero area, not meeting others of their slice, slices in
  * increasing position; nested contours alternate outer boundaries and
  * holes. Contours of adjacent slices correspond when they bound the same
- * kind of region and their interiors overlap; each pair is joined by the
- * band of least area, and the regions of the first and last slices with
- * contours are capped flat. The surface is closed, oriented outward, every
- * contour edge is one of its edges and its triangles stay between adjacent
- * slices.
- *
- * Built so far for one-to-one correspondence only: a contour with no
- * partner or with several in an adjacent slice (branching) is refused.
+ * kind of region and their own regions (interior less the contours
+ * directly inside) overlap. Each group of corresponding contours is joined
+ * by one band of least area; where a group branches (one to many, many to
+ * many), the contours of a side are first joined into one ring by bridges
+ * lifted into the slab, with a saddle patch under each bridge. A region
+ * with no partner across a slab is roofed at mid-slab; the regions of the
+ * first and last slices with contours are capped flat (or roofed
+ * `options.end_roof` beyond them). The surface is
+ * closed, oriented outward, every contour edge is one of its edges and its
+ * triangles stay between adjacent slices; `tsr_tile_check` verifies that
+ * and that no two triangles intersect.
  *
  * On success `*out` receives a surface to release with `tsr_surface_free`.
  * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
  * contours, naming the slice and contour; fewer than two slices with
- * contours; correspondence that is not one to one; a bad
- * `options.struct_size` or orientation), `TSR_ERROR_CANCELLED`,
- * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ * contours and `end_roof` 0; a negative or non-finite `end_roof`; a bad
+ * `options.struct_size` or orientation),
+ * `TSR_ERROR_CANCELLED`, `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched
+ * on error.
  */
 tsr_status tsr_tile(const struct tsr_polygon_stack *stack,
                     const struct tsr_tile_options *options,
                     struct tsr_surface **out);
+
+/**
+ * Checks the surface `mesh` as a tiling of `stack` (whose
+ * contours are read as `tsr_tile` reads them, with `orientation`, a
+ * `TSR_TILE_ORIENTATION_*`): closed, edge-manifold, consistently
+ * oriented, free of self-intersections (exact predicates), every contour
+ * edge a surface edge (contour points matched to vertices by exact
+ * position) and no triangle across a slice plane. Any surface can be
+ * checked, a reference tiler's too; faces that are not triangles are
+ * fanned from their first vertex.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * contours as for `tsr_tile`, a bad orientation),
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_tile_check(const struct tsr_surface *mesh,
+                          const struct tsr_polygon_stack *stack,
+                          uint32_t orientation,
+                          struct tsr_tile_checks *out);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -209,7 +209,14 @@ fn tile_shape(name: &str, sdf: &dyn Fn(P) -> f64, z: &[f64], euler: i64, exact: 
 /// number from `n`) between `lo` and `hi`, and checks that the distance to
 /// the surface stays below `max_distance` spacings and that distance and
 /// volume error shrink as slices refine.
-fn converges(name: &str, sdf: &dyn Fn(P) -> f64, (lo, hi): (f64, f64), n: usize, euler: i64, max_distance: f64) {
+fn converges(
+    name: &str,
+    sdf: &dyn Fn(P) -> f64,
+    (lo, hi): (f64, f64),
+    n: usize,
+    euler: i64,
+    max_distance: f64,
+) {
     let mut last: Option<Outcome> = None;
     for level in 0..3 {
         let z = planes(lo, hi, n << level);
@@ -222,7 +229,10 @@ fn converges(name: &str, sdf: &dyn Fn(P) -> f64, (lo, hi): (f64, f64), n: usize,
             o.spacing
         );
         if let Some(prev) = last {
-            assert!(o.distance < prev.distance, "{name}: distance does not shrink");
+            assert!(
+                o.distance < prev.distance,
+                "{name}: distance does not shrink"
+            );
             assert!(
                 o.volume_error < prev.volume_error.max(3e-3),
                 "{name}: volume error does not shrink"
@@ -305,8 +315,11 @@ fn one_to_three_branching() {
     converges("1 → 3", &legs, (-1.2, 1.2), 12, 2, 0.7);
 }
 
-/// A stack of explicit contours: circles (centre, radius) per slice.
-fn circle_stack(slices: &[(f64, Vec<([f64; 2], f64)>)], n: usize) -> PolygonStack {
+/// A circle: centre and radius.
+type Circle = ([f64; 2], f64);
+
+/// A stack of explicit contours: circles per slice, `n` points each.
+fn circle_stack(slices: &[(f64, Vec<Circle>)], n: usize) -> PolygonStack {
     let slices = slices
         .iter()
         .map(|(z, circles)| StackSlice {
@@ -344,24 +357,31 @@ fn three_to_two_in_one_slab() {
         48,
     );
     let sections = Sections::new(&stack, Orientation::Checked).unwrap();
-    assert_eq!(correspondences(&sections)[1], vec![(0, 0), (1, 0), (1, 1), (2, 1)]);
+    assert_eq!(
+        correspondences(&sections)[1],
+        vec![(0, 0), (1, 0), (1, 1), (2, 1)]
+    );
     let s = tile(&sections).unwrap();
     let c = check_surface(&s, &sections).unwrap();
     assert!(c.passed(), "{c:?}");
     assert_eq!(c.euler_characteristic, 2);
     // The prisms below and above hold 0.5·(their areas) each; the branching
     // slab holds between the smaller and the larger of the two areas.
-    let area = |circles: &[([f64; 2], f64)]| -> f64 {
+    let area = |circles: &[Circle]| -> f64 {
         let n = 48.0;
-        circles.iter().map(|c| 0.5 * n * c.1 * c.1 * (std::f64::consts::TAU / n).sin()).sum()
+        circles
+            .iter()
+            .map(|c| 0.5 * n * c.1 * c.1 * (std::f64::consts::TAU / n).sin())
+            .sum()
     };
-    let (a, b) = (
-        area(&[([0.0; 2], 0.4); 3]),
-        area(&[([0.0; 2], 0.45); 2]),
-    );
+    let (a, b) = (area(&[([0.0; 2], 0.4); 3]), area(&[([0.0; 2], 0.45); 2]));
     let prisms = 0.5 * (a + b);
     let slab = c.volume - prisms;
-    assert!(slab > 0.3 * a.min(b) && slab < 0.5 * a.max(b), "{} vs {a}, {b}", slab);
+    assert!(
+        slab > 0.3 * a.min(b) && slab < 0.5 * a.max(b),
+        "{} vs {a}, {b}",
+        slab
+    );
 }
 
 #[test]
@@ -395,7 +415,11 @@ fn a_ring_closes_into_a_disc() {
     let gon = |r: f64| 32.0 * r * r * (std::f64::consts::TAU / 64.0).sin();
     let full = 2.0 * gon(1.0);
     let (least, most) = (full - 1.25 * gon(0.5), full - gon(0.5));
-    assert!(c.volume > least && c.volume < most, "{} not in ({least}, {most})", c.volume);
+    assert!(
+        c.volume > least && c.volume < most,
+        "{} not in ({least}, {most})",
+        c.volume
+    );
 }
 
 #[test]
@@ -419,7 +443,11 @@ fn partners_numbered_half_a_turn_apart_tile_as_a_prism() {
     let c = check_surface(&s, &sections).unwrap();
     assert!(c.passed(), "{c:?}");
     let exact = 2.0 * 20.0 * (std::f64::consts::TAU / 40.0).sin();
-    assert!((c.volume - exact).abs() < 1e-12 * exact, "{} vs {exact}", c.volume);
+    assert!(
+        (c.volume - exact).abs() < 1e-12 * exact,
+        "{} vs {exact}",
+        c.volume
+    );
     // Every band triangle is vertical: its normal has no z part.
     for t in s.triangles() {
         let p = t.map(|v| s.positions()[v as usize]);
@@ -433,7 +461,10 @@ fn partners_numbered_half_a_turn_apart_tile_as_a_prism() {
 #[test]
 fn checks_catch_what_is_wrong() {
     // A tiled cylinder with one triangle reversed, and with one removed.
-    let stack = circle_stack(&[(0.0, vec![([0.0; 2], 1.0)]), (1.0, vec![([0.0; 2], 1.0)])], 16);
+    let stack = circle_stack(
+        &[(0.0, vec![([0.0; 2], 1.0)]), (1.0, vec![([0.0; 2], 1.0)])],
+        16,
+    );
     let sections = Sections::new(&stack, Orientation::Checked).unwrap();
     let s = tile(&sections).unwrap();
     let mut tris = s.triangles();
@@ -448,7 +479,7 @@ fn checks_catch_what_is_wrong() {
     // lifted past the upper slice: a triangle crosses its plane.
     let mut p = s.positions().to_vec();
     p[0] = [-1.5, 0.0, 0.0];
-    let pierced = SurfaceMesh::from_faces(p, &s.triangles()).unwrap();
+    let pierced = SurfaceMesh::from_faces(p, s.triangles()).unwrap();
     let c = check_surface(&pierced, &sections).unwrap();
     assert!(c.self_intersections > 0 && !c.passed(), "{c:?}");
     assert_eq!(c.missing_contour_edges, 2, "the moved vertex's two edges");
@@ -467,3 +498,49 @@ fn checks_catch_what_is_wrong() {
     assert_eq!(c.missing_contour_edges, 16);
 }
 
+#[test]
+fn a_single_slice_tiles_into_a_lens_with_roofed_ends() {
+    use tessera::tiling::{tile_with_progress, TileOptions};
+    let roofed = TileOptions { end_roof: 0.25 };
+    // A disc, and an annulus (its hole reversed: clockwise).
+    let disc = circle_stack(&[(0.0, vec![([0.0; 2], 1.0)])], 64);
+    let mut ring = circle_stack(&[(0.0, vec![([0.0; 2], 1.0), ([0.0; 2], 0.5)])], 64).into_slices();
+    ring[0].contours[1].points.reverse();
+    let ring = PolygonStack::new(2, ring).unwrap();
+    for (stack, euler, area) in [
+        (disc, 2, 32.0 * (std::f64::consts::TAU / 64.0).sin()),
+        (ring, 0, 32.0 * 0.75 * (std::f64::consts::TAU / 64.0).sin()),
+    ] {
+        let sections = Sections::new(&stack, Orientation::Checked).unwrap();
+        let e = tile(&sections).unwrap_err();
+        assert!(e.message.contains("end_roof > 0"), "{}", e.message);
+        let s = tile_with_progress(&sections, &roofed, None).unwrap();
+        let c = check_surface(&s, &sections).unwrap();
+        assert!(c.passed(), "{c:?}");
+        assert_eq!(c.euler_characteristic, euler);
+        // Only the contours lie in the slice plane: every triangle has a
+        // vertex off it, and the lens is 0.25 thick on either side at most.
+        for t in s.triangles() {
+            assert!(t.iter().any(|&v| s.positions()[v as usize][2] != 0.0));
+        }
+        let [lo, hi] = s.bounding_box().unwrap();
+        assert_eq!((lo[2], hi[2]), (-0.25, 0.25));
+        // Each roof rises to 0.25 over all but a border: between a third
+        // and all of area × 0.25 on each side.
+        let (least, most) = (2.0 * area * 0.25 / 3.0, 2.0 * area * 0.25);
+        assert!(
+            c.volume > least && c.volume < most,
+            "{} not in ({least}, {most})",
+            c.volume
+        );
+    }
+    let bad = TileOptions { end_roof: -1.0 };
+    let stack = circle_stack(&[(0.0, vec![([0.0; 2], 1.0)])], 8);
+    let e = tile_with_progress(
+        &Sections::new(&stack, Orientation::Checked).unwrap(),
+        &bad,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(e.message, "end_roof -1 must be finite and at least 0");
+}

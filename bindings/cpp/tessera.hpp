@@ -1485,11 +1485,22 @@ struct TileOptions : tsr_tile_options {
 };
 
 /// The closed, outward-oriented triangle surface through the contours of
-/// `stack` (tsr_tile: one-to-one correspondence so far).
+/// `stack`, branching where contours have several partners and roofed where
+/// they have none (tsr_tile).
 inline Surface tile(const PolygonStack& stack, const TileOptions& options = TileOptions()) {
     tsr_surface* s = nullptr;
     check(tsr_tile(stack.handle(), &options, &s));
     return Surface(s);
+}
+
+/// What tsr_tile_check finds of `surface` as a tiling of `stack`: closed,
+/// manifold, oriented, free of self-intersections, consistent with the
+/// slice planes (`passed` when all hold and the volume is positive).
+inline tsr_tile_checks check_tiling(const Surface& surface, const PolygonStack& stack,
+                                    uint32_t orientation = TSR_TILE_ORIENTATION_CHECKED) {
+    tsr_tile_checks c{};
+    check(tsr_tile_check(surface.handle(), stack.handle(), orientation, &c));
+    return c;
 }
 
 

@@ -159,7 +159,11 @@ impl Cells {
                     if !boxes_meet(a, b) {
                         continue;
                     }
-                    let low = [a[0][0].max(b[0][0]), a[0][1].max(b[0][1]), a[0][2].max(b[0][2])];
+                    let low = [
+                        a[0][0].max(b[0][0]),
+                        a[0][1].max(b[0][1]),
+                        a[0][2].max(b[0][2]),
+                    ];
                     let mut home = 0;
                     self.each_cell(&[low, low], |h| home = h);
                     if home == c {
@@ -199,8 +203,12 @@ fn intersect(s: [u32; 3], t: [u32; 3], a: [P; 3], b: [P; 3]) -> bool {
         2 => {
             // Folded onto each other: the far vertices coplanar and on the
             // same side of the shared edge.
-            let far_a = (0..3).find(|&i| !shared.iter().any(|s| s.0 == i)).unwrap_or(0);
-            let far_b = (0..3).find(|&j| !shared.iter().any(|s| s.1 == j)).unwrap_or(0);
+            let far_a = (0..3)
+                .find(|&i| !shared.iter().any(|s| s.0 == i))
+                .unwrap_or(0);
+            let far_b = (0..3)
+                .find(|&j| !shared.iter().any(|s| s.1 == j))
+                .unwrap_or(0);
             let (e0, e1) = (a[shared[0].0], a[shared[1].0]);
             orient(a[0], a[1], a[2], b[far_b]) == 0.0 && {
                 let axis = drop_axis(a);

@@ -17,7 +17,7 @@ use crate::{Error, Result};
 
 /// A vertex of an augmented ring: vertex `k` of member contour `c`, or
 /// bridge midpoint `m`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Node {
     On(usize, usize),
     Mid(usize),
@@ -130,7 +130,10 @@ pub fn join(members: &[&Contour]) -> Result<Joined> {
         in_tree[c] = true;
         links.push((p, c));
     }
-    let mut taken: Vec<Vec<bool>> = members.iter().map(|c| vec![false; c.points.len()]).collect();
+    let mut taken: Vec<Vec<bool>> = members
+        .iter()
+        .map(|c| vec![false; c.points.len()])
+        .collect();
     let mut attached: Vec<Vec<Option<Attachment>>> =
         members.iter().map(|c| vec![None; c.points.len()]).collect();
     let mut mids = Vec::with_capacity(2 * links.len());
@@ -147,7 +150,8 @@ pub fn join(members: &[&Contour]) -> Result<Joined> {
         let (m1, m2) = (mids.len(), mids.len() + 1);
         mids.push(mid(pa0, pb1));
         mids.push(mid(pb0, pa1));
-        let [a0n, a1n, b0n, b1n] = [(p, a0), (p, a1), (c, b0), (c, b1)].map(|(k, v)| Node::On(k, v));
+        let [a0n, a1n, b0n, b1n] =
+            [(p, a0), (p, a1), (c, b0), (c, b1)].map(|(k, v)| Node::On(k, v));
         let (m1n, m2n) = (Node::Mid(m1), Node::Mid(m2));
         patches.extend([
             [a0n, a1n, m2n],
@@ -162,7 +166,8 @@ pub fn join(members: &[&Contour]) -> Result<Joined> {
             m2,
         });
     }
-    let mut ring = Vec::with_capacity(members.iter().map(|c| c.points.len()).sum::<usize>() + mids.len());
+    let mut ring =
+        Vec::with_capacity(members.iter().map(|c| c.points.len()).sum::<usize>() + mids.len());
     walk(0, 0, &attached, &mut ring);
     Ok(Joined {
         ring,

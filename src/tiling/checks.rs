@@ -55,8 +55,9 @@ impl SurfaceChecks {
     }
 }
 
-/// Checks the triangle surface `surface` as a tiling of `sections`.
-/// Contour vertices are matched to surface vertices by exact position.
+/// Checks `surface` as a tiling of `sections` (faces that are not triangles
+/// fanned from their first vertex). Contour vertices are matched to surface
+/// vertices by exact position.
 /// Errors: `OutOfMemory`; `InvalidArgument` for an axis out of range.
 pub fn check_surface(surface: &SurfaceMesh, sections: &Sections) -> Result<SurfaceChecks> {
     let t = surface.topology();

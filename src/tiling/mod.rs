@@ -27,4 +27,4 @@ pub use checks::{check_surface, SurfaceChecks, INTERSECTION_LIMIT};
 pub use correspond::{correspondences, interiors_overlap};
 pub use planar::Point;
 pub use sections::{Contour, Orientation, Section, Sections};
-pub use tiler::{tile, tile_with_progress};
+pub use tiler::{tile, tile_with_progress, TileOptions};

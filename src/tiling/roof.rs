@@ -75,7 +75,8 @@ pub fn roof(rings: &[&[Point]], lifted: bool) -> Result<Roof> {
                 continue;
             }
             let m = *split.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                out.points.push([0.5 * (all[a][0] + all[b][0]), 0.5 * (all[a][1] + all[b][1])]);
+                out.points
+                    .push([0.5 * (all[a][0] + all[b][0]), 0.5 * (all[a][1] + all[b][1])]);
                 out.points.len() - 1
             });
             out.triangles.extend([
@@ -100,7 +101,10 @@ mod tests {
         assert_eq!(r.points.len(), 3);
         assert_eq!(r.triangles.len(), 8);
         // Every triangle has a new point, and each contour edge is used once.
-        assert!(r.triangles.iter().all(|t| t.iter().any(|n| matches!(n, Node::New(_)))));
+        assert!(r
+            .triangles
+            .iter()
+            .all(|t| t.iter().any(|n| matches!(n, Node::New(_)))));
         for k in 0..4 {
             let edge = [Node::Ring(k), Node::Ring((k + 1) % 4)];
             let uses = r

@@ -21,25 +21,46 @@ use crate::progress::{Callback, Progress};
 use crate::surface::{intersecting_pairs, SurfaceMesh};
 use crate::{Error, Result};
 
-/// The closed, oriented (outward) triangle surface through the contours of
-/// `sections`, whose every contour edge is a surface edge and whose
-/// triangles stay between adjacent slice planes (the caps excepted, which
-/// lie in the first and last of them): one band per group of corresponding
-/// contours, a roof over each region with no partner, a cap over each
-/// region of the first and the last slice with contours. Errors:
-/// `InvalidArgument` for fewer than two slices with contours and for a cap
-/// or bridge that cannot be built; `OutOfMemory`.
-pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
-    tile_with_progress(sections, None)
+/// How [`tile_with_progress`] closes the ends of the stack.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TileOptions {
+    /// How far beyond the first and the last slice with contours their
+    /// regions are roofed, world units. 0 (the default) caps them flat in
+    /// those slices; a positive distance (half the slice spacing, say)
+    /// roofs them as features that end between slices do, and lets a single
+    /// slice be tiled (into a lens of that half-thickness).
+    pub end_roof: f64,
 }
 
-/// [`tile`], reporting the fraction of slabs tiled to `progress` (see
-/// [`crate::progress`]); when it asks to cancel, tiling stops at the next
-/// slab with `Cancelled`.
+/// The closed, oriented (outward) triangle surface through the contours of
+/// `sections`, whose every contour edge is a surface edge and whose
+/// triangles stay between adjacent slice planes (the flat end caps
+/// excepted, which lie in the first and last of them): one band per group
+/// of corresponding contours, a roof over each region with no partner, a
+/// cap over each region of the first and the last slice with contours.
+/// Errors: `InvalidArgument` for fewer than two slices with contours and
+/// for a cap or bridge that cannot be built; `OutOfMemory`.
+pub fn tile(sections: &Sections) -> Result<SurfaceMesh> {
+    tile_with_progress(sections, &TileOptions::default(), None)
+}
+
+/// [`tile`] with `options`, reporting the fraction of slabs tiled to
+/// `progress` (see [`crate::progress`]); when it asks to cancel, tiling
+/// stops at the next slab with `Cancelled`. A single slice with contours
+/// needs a positive `end_roof`. Errors as for [`tile`], and
+/// `InvalidArgument` for an `end_roof` that is negative or not finite.
 pub fn tile_with_progress(
     sections: &Sections,
+    options: &TileOptions,
     progress: Option<Callback<'_>>,
 ) -> Result<SurfaceMesh> {
+    let lift = options.end_roof;
+    if !(lift.is_finite() && lift >= 0.0) {
+        return Err(Error::invalid(format!(
+            "end_roof {} must be finite and at least 0",
+            crate::error::Num(lift)
+        )));
+    }
     // Slices without contours before the first and after the last one
     // with contours bound nothing.
     let all = sections.slices();
@@ -50,10 +71,10 @@ pub fn tile_with_progress(
         .iter()
         .rposition(|s| !s.contours.is_empty())
         .unwrap_or(lo);
-    if hi == lo {
+    if hi == lo && lift == 0.0 {
         return Err(Error::invalid(format!(
-            "only slice {lo} has contours: tiling needs at least two (a single slice is \
-             only its caps)"
+            "only slice {lo} has contours: a single slice has no thickness to tile unless its \
+             ends are roofed (end_roof > 0)"
         )));
     }
     let slices = &all[lo..=hi];
@@ -64,9 +85,12 @@ pub fn tile_with_progress(
         b.slab(s, pairs)?;
         progress.advance(1)?;
     }
-    for (s, up) in [(0, false), (slices.len() - 1, true)] {
+    let last = slices.len() - 1;
+    for (s, up) in [(0, false), (last, true)] {
         let open = vec![true; slices[s].contours.len()];
-        b.roofs(s, &open, None, up)?;
+        let z = slices[s].position;
+        let height = (lift > 0.0).then_some(if up { z + lift } else { z - lift });
+        b.roofs(s, &open, height, up)?;
     }
     SurfaceMesh::from_faces(b.positions, &b.faces)
 }
@@ -128,16 +152,19 @@ impl<'a> Builder<'a> {
         if id >= u32::MAX as usize {
             return Err(too_many(id + 1));
         }
-        self.positions
-            .try_reserve(1)
-            .map_err(|_| Error::out_of_memory(format!("cannot allocate {} surface vertices", id + 1)))?;
+        self.positions.try_reserve(1).map_err(|_| {
+            Error::out_of_memory(format!("cannot allocate {} surface vertices", id + 1))
+        })?;
         self.positions.push(x);
         Ok(id as u32)
     }
 
     fn face(&mut self, f: [u32; 3]) -> Result<()> {
         self.faces.try_reserve(1).map_err(|_| {
-            Error::out_of_memory(format!("cannot allocate {} surface triangles", self.faces.len() + 1))
+            Error::out_of_memory(format!(
+                "cannot allocate {} surface triangles",
+                self.faces.len() + 1
+            ))
         })?;
         self.faces.push(f);
         Ok(())
@@ -215,9 +242,9 @@ impl<'a> Builder<'a> {
             return self.branch(s, low, up, first);
         }
         let (faces, points) = (self.faces.len(), self.positions.len());
-        let tries = [first, 0.25, 0.125, 0.4].into_iter().flat_map(|share| {
-            (0..low.len().max(up.len())).map(move |turn| (share, turn))
-        });
+        let tries = [first, 0.25, 0.125, 0.4]
+            .into_iter()
+            .flat_map(|share| (0..low.len().max(up.len())).map(move |turn| (share, turn)));
         for (share, turn) in tries {
             let turned = |side: &[usize]| {
                 let mut v = side.to_vec();
@@ -244,7 +271,11 @@ impl<'a> Builder<'a> {
         let dip = share * (z1 - z0);
         let lower = self.ring(s, low, z0 + dip, false)?;
         let upper = self.ring(s + 1, up, z1 - dip, true)?;
-        let at = |ring: &[u32]| ring.iter().map(|&v| self.positions[v as usize]).collect::<Vec<_>>();
+        let at = |ring: &[u32]| {
+            ring.iter()
+                .map(|&v| self.positions[v as usize])
+                .collect::<Vec<_>>()
+        };
         let triangles = band(&at(&lower), &at(&upper))?;
         for t in triangles {
             self.face(t.map(|c| match c {
@@ -300,7 +331,8 @@ impl<'a> Builder<'a> {
         }
         for c in (0..contours.len()).filter(|&c| outline[c]) {
             let mut members = vec![c];
-            members.extend((0..contours.len()).filter(|&h| open[h] && contours[h].parent == Some(c)));
+            members
+                .extend((0..contours.len()).filter(|&h| open[h] && contours[h].parent == Some(c)));
             // The cap wants its outline counter-clockwise: a hole's region
             // (a void, bounded clockwise) is walked reversed.
             let hole = !contours[c].is_outer();
@@ -341,7 +373,13 @@ impl<'a> Builder<'a> {
 /// Moves into `mine` (a group's contours of `slice`) each contour without
 /// a partner (`open`) whose parent is in `mine` and that no contour of
 /// `theirs` (the group's contours of the `other` slice) encloses.
-fn absorb(mine: &mut Vec<usize>, theirs: &[usize], open: &mut [bool], slice: &Section, other: &Section) {
+fn absorb(
+    mine: &mut Vec<usize>,
+    theirs: &[usize],
+    open: &mut [bool],
+    slice: &Section,
+    other: &Section,
+) {
     if theirs.is_empty() {
         return;
     }

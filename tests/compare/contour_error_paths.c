@@ -192,9 +192,10 @@ static void progress(const tsr_grid *g)
     EXPECT(calls == 3 && out == SENTINEL_STACK);
 }
 
-/* tsr_polygon_stack_from_label and tsr_tile: a label cube of 4³ samples
-   in an 8³ u8 volume tiles into a closed box; bad arguments and branching
-   stacks give a status, and *out stays untouched. */
+/* tsr_polygon_stack_from_label, tsr_tile and tsr_tile_check: a label cube
+   of 4³ samples in an 8³ u8 volume tiles into a closed box, a label that
+   forks (one bar below, two above) into a closed branching solid; bad
+   arguments and open contours give a status, and *out stays untouched. */
 static void tiling(const tsr_grid *ml)
 {
     unsigned char labels[512] = {0};
@@ -226,6 +227,12 @@ static void tiling(const tsr_grid *ml)
     o.struct_size = 4;
     EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_INVALID_ARGUMENT, "struct_size");
     o = tsr_tile_options_default();
+    EXPECT(o.end_roof == 0.0);
+    o.end_roof = -1;
+    EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_INVALID_ARGUMENT, "end_roof");
+    o.end_roof = NAN;
+    EXPECT_ERROR(tsr_tile(stack, &o, &kept), TSR_ERROR_INVALID_ARGUMENT, "end_roof");
+    o = tsr_tile_options_default();
     int calls = 0;
     o.progress = cancel_at_first;
     o.progress_user = &calls;
@@ -241,6 +248,45 @@ static void tiling(const tsr_grid *ml)
        cut: 4 x 4 squares less 4 corner triangles of 1/8, the same on the 4
        slices, so the tiles are a prism of height 3: 3 * 15.5. */
     EXPECT(fabs(volume - 46.5) < 1e-12);
+    tsr_tile_checks c;
+    memset(&c, 0xff, sizeof c);
+    tsr_tile_checks unchanged = c;
+    EXPECT_ERROR(tsr_tile_check(NULL, stack, TSR_TILE_ORIENTATION_CHECKED, &c), TSR_ERROR_NULL_ARGUMENT, "mesh");
+    EXPECT_ERROR(tsr_tile_check(surface, NULL, TSR_TILE_ORIENTATION_CHECKED, &c), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_tile_check(surface, stack, TSR_TILE_ORIENTATION_CHECKED, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT_ERROR(tsr_tile_check(surface, stack, 9, &c), TSR_ERROR_INVALID_ARGUMENT, "orientation");
+    EXPECT(memcmp(&c, &unchanged, sizeof c) == 0);
+    EXPECT_OK(tsr_tile_check(surface, stack, TSR_TILE_ORIENTATION_CHECKED, &c));
+    EXPECT(c.passed == 1 && c.closed == 1 && c.oriented == 1 && c.self_intersections == 0);
+    EXPECT(c.missing_contour_edges == 0 && c.crossing_triangles == 0 && c.euler_characteristic == 2);
+    EXPECT(fabs(c.volume - 46.5) < 1e-12);
+    tsr_surface_free(surface);
+    tsr_polygon_stack_free(stack);
+    tsr_grid_free(g);
+
+    /* The fork: label 2 is the bar 2 <= i < 10, 2 <= j < 5 on slices 1..4
+       and the two bars 2 <= i < 5 and 7 <= i < 10 on slices 5..8 of a 12³
+       volume: each slab between slice 4 and 5 joins one contour to two. */
+    unsigned char fork[1728] = {0};
+    for (int k = 1; k < 9; k++)
+        for (int j = 2; j < 5; j++)
+            for (int i = 2; i < 10; i++)
+                if (k < 5 || i < 5 || i >= 7) fork[i + 12 * (j + 12 * k)] = 2;
+    const size_t fork_dims[3] = {12, 12, 12};
+    g = NULL;
+    stack = NULL;
+    surface = NULL;
+    EXPECT_OK(tsr_grid_create(fork_dims, origin, spacing, TSR_SCALAR_U8, fork, 1728, &g));
+    EXPECT_OK(tsr_polygon_stack_from_label(g, 2, 2, 1, &stack));
+    EXPECT_OK(tsr_tile(stack, NULL, &surface));
+    EXPECT_OK(tsr_tile_check(surface, stack, TSR_TILE_ORIENTATION_CHECKED, &c));
+    EXPECT(c.passed == 1 && c.euler_characteristic == 2 && c.self_intersections == 0);
+    printf("   fork: %zu triangles, volume %.3f\n", c.triangles, c.volume);
+    /* Below the fork 3 slabs of the bar (8 x 3 less corners), above 3
+       of the two bars (3 x 3 less corners, twice): the slab between
+       holds between the two. */
+    const double bar = 8.0 * 3.0 - 0.5, two = 2 * (3.0 * 3.0 - 0.5);
+    EXPECT(c.volume > 3 * bar + 3 * two + two && c.volume < 3 * bar + 3 * two + bar);
     tsr_surface_free(surface);
     tsr_polygon_stack_free(stack);
     /* The Marschner-Lobb slices have open contours: refused. */

@@ -102,11 +102,15 @@ int main(int argc, char** argv) {
     expect(t.closed && t.oriented && t.euler_characteristic == 2, "tile: closed, oriented sphere");
     const double v = ball.volume(), exact = 4.0 / 3.0 * 3.141592653589793 * 216.0;
     expect(v > 0.7 * exact && v < 1.1 * exact, "tile: volume near the ball's");
+    const tsr_tile_checks c = tessera::check_tiling(ball, discs);
+    expect(c.passed && c.self_intersections == 0 && c.missing_contour_edges == 0 &&
+               c.triangles == ball.num_faces(),
+           "check_tiling: the tiled ball passes every check");
     expect(status_of([&] { tessera::PolygonStack::from_label(lg, 4.0, 2); }) == TSR_ERROR_INVALID_ARGUMENT,
            "an absent label throws TSR_ERROR_INVALID_ARGUMENT");
     // The Marschner–Lobb slices have open contours: refused with a status.
     expect(status_of([&] { tessera::tile(all); }) == TSR_ERROR_INVALID_ARGUMENT,
-           "a branching stack throws TSR_ERROR_INVALID_ARGUMENT");
+           "open contours throw TSR_ERROR_INVALID_ARGUMENT");
     tessera::TileOptions bad;
     bad.orientation = 7;
     expect(status_of([&] { tessera::tile(discs, bad); }) == TSR_ERROR_INVALID_ARGUMENT,

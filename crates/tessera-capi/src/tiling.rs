@@ -7,10 +7,10 @@ use crate::read_progress_options;
 
 use super::contour::{give_stack, stack_ref, tsr_polygon_stack};
 use super::grid::{grid_ref, tsr_grid};
-use super::surface::{give_surface, tsr_surface};
+use super::surface::{give_surface, surface_ref, tsr_surface};
 use super::{arg_mut, guard, tsr_progress_fn, tsr_status, CProgress};
 use tessera::contour::PolygonStack;
-use tessera::tiling::{tile_with_progress, Sections};
+use tessera::tiling::{check_surface, tile_with_progress, Sections, TileOptions};
 
 c_options! {
     /// Options for `tsr_tile`. Fill with `tsr_tile_options_default()`.
@@ -20,6 +20,11 @@ c_options! {
     {
         /// `TSR_TILE_ORIENTATION_*`; default `TSR_TILE_ORIENTATION_CHECKED`.
         orientation: u32 = TSR_TILE_ORIENTATION_CHECKED,
+        /// How far beyond the first and last slice with contours their
+        /// regions are roofed, world units: 0 (default) caps them flat in
+        /// those slices; a positive distance roofs them like features that
+        /// end between slices, and lets a single slice be tiled.
+        end_roof: f64 = 0.0,
     }
     /// Called (when not NULL) with `progress_user` and the fraction of the
     /// slabs tiled, one call at a time; returning 0 cancels
@@ -63,21 +68,25 @@ pub unsafe extern "C" fn tsr_polygon_stack_from_label(
 /// simple, of nonzero area, not meeting others of their slice, slices in
 /// increasing position; nested contours alternate outer boundaries and
 /// holes. Contours of adjacent slices correspond when they bound the same
-/// kind of region and their interiors overlap; each pair is joined by the
-/// band of least area, and the regions of the first and last slices with
-/// contours are capped flat. The surface is closed, oriented outward, every
-/// contour edge is one of its edges and its triangles stay between adjacent
-/// slices.
-///
-/// Built so far for one-to-one correspondence only: a contour with no
-/// partner or with several in an adjacent slice (branching) is refused.
+/// kind of region and their own regions (interior less the contours
+/// directly inside) overlap. Each group of corresponding contours is joined
+/// by one band of least area; where a group branches (one to many, many to
+/// many), the contours of a side are first joined into one ring by bridges
+/// lifted into the slab, with a saddle patch under each bridge. A region
+/// with no partner across a slab is roofed at mid-slab; the regions of the
+/// first and last slices with contours are capped flat (or roofed
+/// `options.end_roof` beyond them). The surface is
+/// closed, oriented outward, every contour edge is one of its edges and its
+/// triangles stay between adjacent slices; `tsr_tile_check` verifies that
+/// and that no two triangles intersect.
 ///
 /// On success `*out` receives a surface to release with `tsr_surface_free`.
 /// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
 /// contours, naming the slice and contour; fewer than two slices with
-/// contours; correspondence that is not one to one; a bad
-/// `options.struct_size` or orientation), `TSR_ERROR_CANCELLED`,
-/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+/// contours and `end_roof` 0; a negative or non-finite `end_roof`; a bad
+/// `options.struct_size` or orientation),
+/// `TSR_ERROR_CANCELLED`, `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched
+/// on error.
 #[no_mangle]
 pub unsafe extern "C" fn tsr_tile(
     stack: *const tsr_polygon_stack,
@@ -90,8 +99,86 @@ pub unsafe extern "C" fn tsr_tile(
         let orientation = orientation_from_c(o.orientation, "options.orientation is")?;
         let out = arg_mut(out, "out")?;
         let sections = Sections::new(s, orientation)?;
-        let surface = CProgress::lend(progress.as_ref(), |p| tile_with_progress(&sections, p))?;
+        let options = TileOptions {
+            end_roof: o.end_roof,
+        };
+        let surface = CProgress::lend(progress.as_ref(), |p| {
+            tile_with_progress(&sections, &options, p)
+        })?;
         give_surface(out, surface);
+        Ok(())
+    })
+}
+
+/// What `tsr_tile_check` found. Flags are 1 (yes) or 0 (no).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_tile_checks {
+    pub vertices: usize,
+    pub triangles: usize,
+    /// Every edge bounds exactly two triangles.
+    pub closed: u32,
+    /// No edge bounds more than two triangles.
+    pub edge_manifold: u32,
+    /// Every shared edge is run in opposite directions by its triangles.
+    pub oriented: u32,
+    /// 1 when all the checks pass and the volume is positive.
+    pub passed: u32,
+    /// V − E + F: 2 per sphere-like part, 0 per torus.
+    pub euler_characteristic: i64,
+    /// Pairs of triangles that meet outside their shared vertices and edge,
+    /// decided exactly (counted up to 1000).
+    pub self_intersections: usize,
+    /// Edges of the input contours that are not surface edges.
+    pub missing_contour_edges: usize,
+    /// Triangles with vertices strictly on both sides of a slice plane.
+    pub crossing_triangles: usize,
+    /// Enclosed volume, world units cubed (positive when facing out).
+    pub volume: f64,
+    /// Surface area, world units squared.
+    pub area: f64,
+}
+
+/// Checks the surface `mesh` as a tiling of `stack` (whose
+/// contours are read as `tsr_tile` reads them, with `orientation`, a
+/// `TSR_TILE_ORIENTATION_*`): closed, edge-manifold, consistently
+/// oriented, free of self-intersections (exact predicates), every contour
+/// edge a surface edge (contour points matched to vertices by exact
+/// position) and no triangle across a slice plane. Any surface can be
+/// checked, a reference tiler's too; faces that are not triangles are
+/// fanned from their first vertex.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
+/// contours as for `tsr_tile`, a bad orientation),
+/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tile_check(
+    mesh: *const tsr_surface,
+    stack: *const tsr_polygon_stack,
+    orientation: u32,
+    out: *mut tsr_tile_checks,
+) -> tsr_status {
+    guard(|| {
+        let m = surface_ref(mesh)?;
+        let s = stack_ref(stack)?;
+        let orientation = orientation_from_c(orientation, "orientation is")?;
+        let out = arg_mut(out, "out")?;
+        let c = check_surface(m, &Sections::new(s, orientation)?)?;
+        *out = tsr_tile_checks {
+            vertices: c.vertices,
+            triangles: c.triangles,
+            closed: c.closed.into(),
+            edge_manifold: c.edge_manifold.into(),
+            oriented: c.oriented.into(),
+            passed: c.passed().into(),
+            euler_characteristic: c.euler_characteristic,
+            self_intersections: c.self_intersections,
+            missing_contour_edges: c.missing_contour_edges,
+            crossing_triangles: c.crossing_triangles,
+            volume: c.volume,
+            area: c.area,
+        };
         Ok(())
     })
 }

@@ -162,6 +162,27 @@ fn renderer(backend: BackendName) -> Result<(Renderer, String)> {
     Ok((r, text))
 }
 
+/// Renders `mesh` at `size` with `r` under the fitted camera and writes the
+/// PNG `path`.
+pub fn mesh_png(
+    r: &Renderer,
+    mesh: &tessera::surface::SurfaceMesh,
+    (width, height): (usize, usize),
+    path: &Path,
+) -> Result<()> {
+    let [lo, hi] = mesh
+        .bounding_box()
+        .ok_or_else(|| Error::invalid("the mesh has no vertices"))?;
+    let params = MeshRender {
+        width,
+        height,
+        ..MeshRender::new(fit_camera(lo, hi)?)
+    };
+    let bar = crate::progress_bar("render");
+    let (image, _) = r.render_mesh_with_progress(mesh, &params, Some(&bar))?;
+    write_png(path, &image)
+}
+
 fn write_png(path: &Path, image: &Image) -> Result<()> {
     io::png::write_rgb8(path, image.width, image.height, 4, &image.to_rgba8())
 }
@@ -171,21 +192,14 @@ pub fn run(args: &RenderArgs) -> Result<String> {
     let (w, h) = args.size;
     if is_mesh(&args.input) {
         let mesh = io::surface::read_surface(&args.input)?;
-        let [lo, hi] = mesh.bounding_box().ok_or_else(|| {
-            Error::invalid(format!(
+        if mesh.num_vertices() == 0 {
+            return Err(Error::invalid(format!(
                 "{}: the mesh has no vertices",
                 args.input.display()
-            ))
-        })?;
+            )));
+        }
         let (r, mut text) = renderer(args.backend)?;
-        let params = MeshRender {
-            width: w,
-            height: h,
-            ..MeshRender::new(fit_camera(lo, hi)?)
-        };
-        let bar = crate::progress_bar("render");
-        let (image, _) = r.render_mesh_with_progress(&mesh, &params, Some(&bar))?;
-        write_png(&args.output, &image)?;
+        mesh_png(&r, &mesh, (w, h), &args.output)?;
         text.push_str(&format!(
             "wrote {} ({w}x{h}, {} faces)\n",
             args.output.display(),

@@ -7,7 +7,9 @@ use std::time::Instant;
 use clap::Args;
 use tessera::contour::PolygonStack;
 use tessera::io::{self, polygon_stack};
-use tessera::tiling::{tile_with_progress, Orientation, Sections};
+use tessera::tiling::{
+    check_surface, tile_with_progress, Orientation, Sections, SurfaceChecks, TileOptions,
+};
 use tessera::Result;
 
 use crate::slices::AxisName;
@@ -34,6 +36,10 @@ pub struct TileArgs {
     /// counter-clockwise and holes clockwise).
     #[arg(long)]
     from_nesting: bool,
+    /// Roof the first and last slices' regions this far beyond them (world
+    /// units) instead of capping them flat; needed for a single slice.
+    #[arg(long, value_name = "D", default_value_t = 0.0)]
+    end_roof: f64,
 }
 
 /// Reads the stack (or contours the label), tiles it, writes the surface
@@ -54,39 +60,57 @@ pub fn run(args: &TileArgs) -> Result<()> {
     let start = Instant::now();
     let sections = Sections::new(&stack, orientation)?;
     let bar = crate::progress_bar("tile");
-    let surface = tile_with_progress(&sections, Some(&bar))?;
+    let options = TileOptions {
+        end_roof: args.end_roof,
+    };
+    let surface = tile_with_progress(&sections, &options, Some(&bar))?;
     let seconds = start.elapsed().as_secs_f64();
     io::write_surface(&surface, &args.output)?;
-    let t = surface.topology();
-    let yes = |b: bool| if b { "yes" } else { "no" };
     println!(
-        "wrote {}: {} from {}",
+        "wrote {}: {} from {}, in {seconds:.3} s",
         args.output.display(),
         crate::surface::summary(&surface),
         crate::slices::summary(&stack)
     );
-    println!(
-        "closed: {}, edge-manifold: {}, oriented: {}, Euler characteristic {}, volume {:.6}, {seconds:.3} s",
-        yes(t.is_closed()),
-        yes(t.is_edge_manifold()),
-        yes(t.is_consistently_oriented()),
-        t.euler_characteristic(),
-        surface.volume()
-    );
+    println!("{}", checks_line(&check_surface(&surface, &sections)?));
     Ok(())
 }
 
-/// The demo's tiling: a ring label (the annulus 6 ≤ ρ ≤ 12 voxels about
-/// the vertical axis of a 40³ volume, on slices 8 to 31), every 2nd slice
-/// contoured and tiled into a closed solid with a hole (PLY).
+/// The checks of a tiled surface, on one line.
+fn checks_line(c: &SurfaceChecks) -> String {
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    format!(
+        "checks {}: closed {}, edge-manifold {}, oriented {}, self-intersections {}, contour \
+         edges missing {}, triangles across slice planes {}; Euler characteristic {}, volume \
+         {:.6}, area {:.6}",
+        if c.passed() { "passed" } else { "FAILED" },
+        yes(c.closed),
+        yes(c.edge_manifold),
+        yes(c.oriented),
+        c.self_intersections,
+        c.missing_contour_edges,
+        c.crossing_triangles,
+        c.euler_characteristic,
+        c.volume,
+        c.area
+    )
+}
+
+/// The demo's tiling: a torus label (tube radius 7 voxels about a circle of
+/// radius 14 in the y-z plane of a 64³ volume), every 2nd slice along z
+/// contoured (one section where a slice cuts the ring's top or bottom, two
+/// where it cuts both sides: 1 → 2 → 1 branching) and tiled into a closed
+/// solid of genus 1; the surface (PLY), its checks and a CPU rendering.
 pub fn demo(wrote: &mut crate::demo::Wrote) -> Result<()> {
-    let n = 40;
+    let n = 64;
+    let c = 31.5;
+    let (major, minor) = (14.0, 7.0);
     let mut labels = vec![0.0f32; n * n * n];
-    for k in 8..32 {
+    for k in 0..n {
         for j in 0..n {
             for i in 0..n {
-                let rho = (i as f64 - 19.5).hypot(j as f64 - 19.5);
-                if (6.0..=12.0).contains(&rho) {
+                let (x, y, z) = (i as f64 - c, j as f64 - c, k as f64 - c);
+                if (y.hypot(z) - major).hypot(x) <= minor {
                     labels[i + n * (j + n * k)] = 1.0;
                 }
             }
@@ -94,18 +118,26 @@ pub fn demo(wrote: &mut crate::demo::Wrote) -> Result<()> {
     }
     let grid = tessera::grid::Grid::new([n; 3], [0.0; 3], [1.0; 3], labels)?;
     let stack = PolygonStack::from_label(&grid, 1.0, 2, 2)?;
-    let surface = tessera::tiling::tile(&Sections::new(&stack, Orientation::Checked)?)?;
-    let t = surface.topology();
+    let sections = Sections::new(&stack, Orientation::Checked)?;
+    let surface = tessera::tiling::tile(&sections)?;
+    let checks = check_surface(&surface, &sections)?;
+    let exact = 2.0 * std::f64::consts::PI.powi(2) * major * minor * minor;
     wrote.file(
-        "tiled_ring.ply",
+        "tiled_torus.ply",
         |path| io::write_surface(&surface, path),
         format!(
-            "contour tiling of a ring label (every 2nd slice): {}, Euler characteristic {}, \
-             volume {:.1} voxels (the annulus over 22 voxels: {:.1})",
-            crate::surface::summary(&surface),
-            t.euler_characteristic(),
-            surface.volume(),
-            std::f64::consts::PI * (144.0 - 36.0) * 22.0
+            "contour tiling of a torus label sliced across its axis (1 → 2 → 1 branching, \
+             every 2nd slice): {} vertices, {} triangles; {} (the analytic torus: {exact:.0} \
+             voxels)",
+            checks.vertices,
+            checks.triangles,
+            checks_line(&checks)
         ),
+    )?;
+    let r = tessera::render::backend::Renderer::new(tessera::render::backend::Preference::Cpu)?;
+    wrote.file(
+        "tiled_torus.png",
+        |path| crate::render::mesh_png(&r, &surface, (480, 360), path),
+        "the tiled torus, CPU rendering",
     )
 }

@@ -61,7 +61,10 @@ fn a_label_and_its_stack_tile_to_the_same_closed_surface() {
         String::from_utf8_lossy(&run.stderr)
     );
     assert!(
-        stdout.contains("closed: yes, edge-manifold: yes, oriented: yes, Euler characteristic 2"),
+        stdout.contains(
+            "checks passed: closed yes, edge-manifold yes, oriented yes, self-intersections 0, \
+             contour edges missing 0, triangles across slice planes 0; Euler characteristic 2"
+        ),
         "{stdout}"
     );
     let mesh = io::read_surface(&surface).unwrap();
@@ -87,6 +90,21 @@ fn a_label_and_its_stack_tile_to_the_same_closed_surface() {
     let same = io::read_surface(&again).unwrap();
     assert_eq!(same.positions(), mesh.positions());
     assert_eq!(same.indices(), mesh.indices());
+    // One slice alone tiles only with roofed ends.
+    let single = dir.join("single.txt");
+    let one = tessera::contour::PolygonStack::new(2, vec![stack.slices()[5].clone()]).unwrap();
+    polygon_stack::write(&single, &one).unwrap();
+    let lens = dir.join("lens.ply");
+    let (single, lens_path) = (single.to_str().unwrap(), lens.to_str().unwrap());
+    let run = tessera(&[single, "-o", lens_path]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("end_roof > 0"));
+    let run = tessera(&[single, "--end-roof", "0.5", "-o", lens_path]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success() && stdout.contains("checks passed"),
+        "{stdout}"
+    );
 }
 
 #[test]
