@@ -258,6 +258,14 @@ fn a_torus_across_its_axis_branches_one_two_one() {
     assert_eq!(counts, [1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 1, 1, 1, 1]);
     let branching = correspondences(&sections)[3].clone();
     assert_eq!(branching, vec![(0, 0), (0, 1)]);
+    // Slabs are tiled in parallel; the surface does not depend on how many
+    // threads share them.
+    tessera::parallel::set_num_threads(1).unwrap();
+    let one = tile(&sections).unwrap();
+    tessera::parallel::set_num_threads(3).unwrap();
+    let three = tile(&sections).unwrap();
+    tessera::parallel::set_num_threads(0).unwrap();
+    assert_eq!(one, three);
     converges("torus", &torus, (-1.4, 1.4), 14, 0, 0.5);
 }
 

@@ -1377,6 +1377,28 @@ public:
     /// Takes ownership of `handle` (may be NULL).
     explicit PolygonStack(tsr_polygon_stack* handle) noexcept : Handle(handle) {}
 
+    /// A stack copied from arrays (tsr_polygon_stack_create): slice `s` at
+    /// `positions[s]` holds contours `slice_offsets[s]` to
+    /// `slice_offsets[s + 1]`, contour `c` the points `point_offsets[c]` to
+    /// `point_offsets[c + 1]` of `points` (u v interleaved); all closed when
+    /// `closed` is empty, else contour `c` is closed when `closed[c]` != 0.
+    static PolygonStack create(uint32_t axis, const std::vector<double>& positions,
+                               const std::vector<size_t>& slice_offsets,
+                               const std::vector<size_t>& point_offsets, const std::vector<double>& points,
+                               const std::vector<uint32_t>& closed = {}) {
+        if (slice_offsets.size() != positions.size() + 1 || slice_offsets.back() + 1 != point_offsets.size() ||
+            points.size() != 2 * point_offsets.back() ||
+            (!closed.empty() && closed.size() + 1 != point_offsets.size()))
+            throw Error(TSR_ERROR_INVALID_ARGUMENT,
+                        "PolygonStack::create: array sizes do not match (n_slices + 1 slice offsets, "
+                        "n_contours + 1 point offsets, 2 doubles per point, a flag per contour)");
+        tsr_polygon_stack* s = nullptr;
+        check(tsr_polygon_stack_create(axis, positions.size(), positions.data(), slice_offsets.data(),
+                                       point_offsets.data(), closed.empty() ? nullptr : closed.data(),
+                                       points.data(), &s));
+        return PolygonStack(s);
+    }
+
     /// Marching squares on grid slice `index` normal to `axis` (0, 1, 2 =
     /// x, y, z) at `iso`: a stack of one slice (see tsr_slice_contours).
     static PolygonStack slice(const Grid& grid, uint32_t axis, size_t index, double iso) {

@@ -14,7 +14,7 @@
 //! edge-sharing contours are classified as the geometry says.
 
 use super::planar::{bounds, boxes_meet, contact, on_segment, side, Contact, Point, Side};
-use super::sections::{Contour, Sections};
+use super::sections::{Contour, Section, Sections};
 
 /// The corresponding pairs of every slab: entry `s` lists the pairs
 /// `(contour of slice s, contour of slice s + 1)`, in increasing order.
@@ -22,23 +22,27 @@ pub fn correspondences(sections: &Sections) -> Vec<Vec<(usize, usize)>> {
     sections
         .slices()
         .windows(2)
-        .map(|w| {
-            let (lower, upper) = (&w[0].contours, &w[1].contours);
-            let mut pairs = Vec::new();
-            for (i, a) in lower.iter().enumerate() {
-                for (j, b) in upper.iter().enumerate() {
-                    if a.is_outer() == b.is_outer()
-                        && interiors_overlap(a, b)
-                        && !in_a_child(lower, i, b)
-                        && !in_a_child(upper, j, a)
-                    {
-                        pairs.push((i, j));
-                    }
-                }
-            }
-            pairs
-        })
+        .map(|w| pairs(&w[0], &w[1]))
         .collect()
+}
+
+/// The corresponding pairs `(contour of lower, contour of upper)` of one
+/// slab, in increasing order.
+pub(crate) fn pairs(lower: &Section, upper: &Section) -> Vec<(usize, usize)> {
+    let (l, u) = (&lower.contours, &upper.contours);
+    let mut pairs = Vec::new();
+    for (i, a) in l.iter().enumerate() {
+        for (j, b) in u.iter().enumerate() {
+            if a.is_outer() == b.is_outer()
+                && interiors_overlap(a, b)
+                && !in_a_child(l, i, b)
+                && !in_a_child(u, j, a)
+            {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs
 }
 
 /// Whether the interiors of two contours (of any slices, projected onto one

@@ -11,7 +11,7 @@
 
 use super::band::{band, Corner};
 use super::bridge::{self, join};
-use super::correspond::{correspondences, encloses};
+use super::correspond::{encloses, pairs};
 use super::planar::Point;
 use super::roof::{self, roof};
 use super::sections::{Section, Sections};
@@ -20,6 +20,7 @@ use crate::memory::buffer;
 use crate::progress::{Callback, Progress};
 use crate::surface::{intersecting_pairs, SurfaceMesh};
 use crate::{Error, Result};
+use rayon::prelude::*;
 
 /// How [`tile_with_progress`] closes the ends of the stack.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -78,36 +79,76 @@ pub fn tile_with_progress(
         )));
     }
     let slices = &all[lo..=hi];
-    let mut b = Builder::new(sections.axis(), slices)?;
-    let pairs = correspondences(sections);
-    let progress = Progress::new((hi - lo) as u64, progress);
-    for (s, pairs) in pairs[lo..hi].iter().enumerate() {
-        b.slab(s, pairs)?;
-        progress.advance(1)?;
+    let layout = Layout::new(sections.axis(), slices)?;
+    // Every slab, and each end, is tiled on its own (in parallel): its new
+    // points are numbered after the contour vertices as if it came first,
+    // then moved behind those of the pieces before it.
+    let slabs = slices.len() - 1;
+    let progress = Progress::new(slabs as u64, progress);
+    let pieces: Vec<Piece> = crate::parallel::install(|| {
+        (0..slabs + 2)
+            .into_par_iter()
+            .map(|k| {
+                let mut b = Builder::new(&layout);
+                if k < slabs {
+                    progress.check()?;
+                    b.slab(k, &pairs(&slices[k], &slices[k + 1]))?;
+                    progress.advance(1)?;
+                } else {
+                    let (s, up) = if k == slabs { (0, false) } else { (slabs, true) };
+                    let open = vec![true; slices[s].contours.len()];
+                    let z = slices[s].position;
+                    let height = (lift > 0.0).then_some(if up { z + lift } else { z - lift });
+                    b.roofs(s, &open, height, up)?;
+                }
+                Ok(Piece {
+                    points: b.points,
+                    faces: b.faces,
+                })
+            })
+            .collect::<Result<_>>()
+    })??;
+    let added: usize = pieces.iter().map(|p| p.points.len()).sum();
+    let total = layout.positions.len() + added;
+    if total > u32::MAX as usize {
+        return Err(too_many(total));
     }
-    let last = slices.len() - 1;
-    for (s, up) in [(0, false), (last, true)] {
-        let open = vec![true; slices[s].contours.len()];
-        let z = slices[s].position;
-        let height = (lift > 0.0).then_some(if up { z + lift } else { z - lift });
-        b.roofs(s, &open, height, up)?;
+    let mut positions = buffer(total, "surface vertices")?;
+    positions.extend_from_slice(&layout.positions);
+    let mut faces = buffer(pieces.iter().map(|p| p.faces.len()).sum(), "surface triangles")?;
+    let base = layout.positions.len() as u32;
+    for piece in &pieces {
+        let shift = (positions.len() - layout.positions.len()) as u32;
+        faces.extend(
+            piece
+                .faces
+                .iter()
+                .map(|f| f.map(|v| if v >= base { v + shift } else { v })),
+        );
+        positions.extend_from_slice(&piece.points);
     }
-    SurfaceMesh::from_faces(b.positions, &b.faces)
+    SurfaceMesh::from_faces(positions, &faces)
 }
 
-/// The surface as it is built: every contour vertex first (slice after
-/// slice, contour after contour), then the points tiling adds.
-struct Builder<'a> {
+/// What one slab (or end) adds: its new points, numbered from the first id
+/// after the contour vertices, and its triangles.
+struct Piece {
+    points: Vec<[f64; 3]>,
+    faces: Vec<[u32; 3]>,
+}
+
+/// The contour vertices of the stack, numbered slice after slice, contour
+/// after contour, and where each contour's begin.
+struct Layout<'a> {
     slices: &'a [Section],
     /// The world axes of a slice point's (u, v) and of the slice position.
     frame: [usize; 3],
     /// The id of the first vertex of every contour of every slice.
     first: Vec<Vec<u32>>,
     positions: Vec<[f64; 3]>,
-    faces: Vec<[u32; 3]>,
 }
 
-impl<'a> Builder<'a> {
+impl<'a> Layout<'a> {
     fn new(axis: usize, slices: &'a [Section]) -> Result<Self> {
         let (u, v) = slice_frame(axis)?;
         let total: usize = slices
@@ -117,27 +158,24 @@ impl<'a> Builder<'a> {
         if total > u32::MAX as usize {
             return Err(too_many(total));
         }
-        let mut b = Builder {
+        let mut l = Layout {
             slices,
             frame: [u, v, axis],
             first: Vec::with_capacity(slices.len()),
-            // Bands hold each contour point twice at most, caps once; roofs
-            // and bridges add more as they need.
             positions: buffer(total, "surface vertices")?,
-            faces: buffer(2 * total, "surface triangles")?,
         };
         for slice in slices {
             let mut starts = Vec::with_capacity(slice.contours.len());
             for c in &slice.contours {
-                starts.push(b.positions.len() as u32);
+                starts.push(l.positions.len() as u32);
                 for &p in &c.points {
-                    let x = b.lift(p, slice.position);
-                    b.positions.push(x);
+                    let x = l.lift(p, slice.position);
+                    l.positions.push(x);
                 }
             }
-            b.first.push(starts);
+            l.first.push(starts);
         }
-        Ok(b)
+        Ok(l)
     }
 
     /// The world point of slice point `p` at `height` along the axis.
@@ -146,16 +184,51 @@ impl<'a> Builder<'a> {
         (x[self.frame[0]], x[self.frame[1]], x[self.frame[2]]) = (p[0], p[1], height);
         x
     }
+}
+
+/// One piece of the surface as it is built: triangles over the stack's
+/// contour vertices and the points it adds, numbered after them.
+struct Builder<'a> {
+    layout: &'a Layout<'a>,
+    slices: &'a [Section],
+    first: &'a [Vec<u32>],
+    points: Vec<[f64; 3]>,
+    faces: Vec<[u32; 3]>,
+}
+
+impl<'a> Builder<'a> {
+    fn new(layout: &'a Layout<'a>) -> Self {
+        Builder {
+            layout,
+            slices: layout.slices,
+            first: &layout.first,
+            points: Vec::new(),
+            faces: Vec::new(),
+        }
+    }
+
+    fn lift(&self, p: Point, height: f64) -> [f64; 3] {
+        self.layout.lift(p, height)
+    }
+
+    /// The position of vertex `id`: a contour vertex or a point added here.
+    fn position(&self, id: u32) -> [f64; 3] {
+        let n = self.layout.positions.len();
+        match (id as usize).checked_sub(n) {
+            Some(k) => self.points[k],
+            None => self.layout.positions[id as usize],
+        }
+    }
 
     fn add(&mut self, x: [f64; 3]) -> Result<u32> {
-        let id = self.positions.len();
+        let id = self.layout.positions.len() + self.points.len();
         if id >= u32::MAX as usize {
             return Err(too_many(id + 1));
         }
-        self.positions.try_reserve(1).map_err(|_| {
+        self.points.try_reserve(1).map_err(|_| {
             Error::out_of_memory(format!("cannot allocate {} surface vertices", id + 1))
         })?;
-        self.positions.push(x);
+        self.points.push(x);
         Ok(id as u32)
     }
 
@@ -168,6 +241,20 @@ impl<'a> Builder<'a> {
         })?;
         self.faces.push(f);
         Ok(())
+    }
+
+    /// Whether any two of the triangles from `from` on intersect.
+    fn tangled(&self, from: usize) -> Result<bool> {
+        let faces = &self.faces[from..];
+        let mut ids: Vec<u32> = faces.iter().flatten().copied().collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let at: Vec<[f64; 3]> = ids.iter().map(|&v| self.position(v)).collect();
+        let local: Vec<[u32; 3]> = faces
+            .iter()
+            .map(|f| f.map(|v| ids.binary_search(&v).unwrap_or(0) as u32))
+            .collect();
+        Ok(!intersecting_pairs(&at, &local, 1)?.is_empty())
     }
 
     /// The ids of contour `c` of slice `s`, in ring order.
@@ -241,7 +328,7 @@ impl<'a> Builder<'a> {
         if low.len() == 1 && up.len() == 1 {
             return self.branch(s, low, up, first);
         }
-        let (faces, points) = (self.faces.len(), self.positions.len());
+        let (faces, points) = (self.faces.len(), self.points.len());
         let tries = [first, 0.25, 0.125, 0.4]
             .into_iter()
             .flat_map(|share| (0..low.len().max(up.len())).map(move |turn| (share, turn)));
@@ -252,12 +339,11 @@ impl<'a> Builder<'a> {
                 v
             };
             self.branch(s, &turned(low), &turned(up), share)?;
-            let clean = intersecting_pairs(&self.positions, &self.faces[faces..], 1)?.is_empty();
-            if clean {
+            if !self.tangled(faces)? {
                 return Ok(());
             }
             self.faces.truncate(faces);
-            self.positions.truncate(points);
+            self.points.truncate(points);
         }
         self.branch(s, low, up, first)
     }
@@ -271,11 +357,7 @@ impl<'a> Builder<'a> {
         let dip = share * (z1 - z0);
         let lower = self.ring(s, low, z0 + dip, false)?;
         let upper = self.ring(s + 1, up, z1 - dip, true)?;
-        let at = |ring: &[u32]| {
-            ring.iter()
-                .map(|&v| self.positions[v as usize])
-                .collect::<Vec<_>>()
-        };
+        let at = |ring: &[u32]| ring.iter().map(|&v| self.position(v)).collect::<Vec<_>>();
         let triangles = band(&at(&lower), &at(&upper))?;
         for t in triangles {
             self.face(t.map(|c| match c {

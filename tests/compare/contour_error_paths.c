@@ -298,6 +298,63 @@ static void tiling(const tsr_grid *ml)
     tsr_grid_free(g);
 }
 
+/* tsr_polygon_stack_create: two unit squares at z = 0 and 2 (one closed,
+   counter-clockwise contour each) tile into a box of volume 2; bad arrays
+   give a status naming them, and *out stays untouched. */
+static void stack_create(void)
+{
+    const double positions[2] = {0, 2};
+    const size_t slice_offsets[3] = {0, 1, 2}, point_offsets[3] = {0, 4, 8};
+    const double points[16] = {0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 1, 0, 1, 1, 0, 1};
+    tsr_polygon_stack *stack = SENTINEL_STACK;
+    printf("\n-- tsr_polygon_stack_create\n");
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, positions, slice_offsets, point_offsets, NULL, points, NULL),
+                 TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, NULL, slice_offsets, point_offsets, NULL, points, &stack),
+                 TSR_ERROR_NULL_ARGUMENT, "positions");
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, positions, slice_offsets, point_offsets, NULL, NULL, &stack),
+                 TSR_ERROR_NULL_ARGUMENT, "points");
+    EXPECT_ERROR(tsr_polygon_stack_create(3, 2, positions, slice_offsets, point_offsets, NULL, points, &stack),
+                 TSR_ERROR_INVALID_ARGUMENT, "axis");
+    const size_t down[3] = {0, 2, 1}, late[3] = {1, 1, 2}, short_contour[3] = {0, 2, 8};
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, positions, down, point_offsets, NULL, points, &stack),
+                 TSR_ERROR_INVALID_ARGUMENT, "decrease");
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, positions, late, point_offsets, NULL, points, &stack),
+                 TSR_ERROR_INVALID_ARGUMENT, "expected 0");
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, positions, slice_offsets, short_contour, NULL, points, &stack),
+                 TSR_ERROR_INVALID_ARGUMENT, "slice 0 contour 0");
+    double nan_points[16];
+    memcpy(nan_points, points, sizeof points);
+    nan_points[5] = NAN;
+    EXPECT_ERROR(tsr_polygon_stack_create(2, 2, positions, slice_offsets, point_offsets, NULL, nan_points, &stack),
+                 TSR_ERROR_INVALID_ARGUMENT, "not finite");
+    EXPECT(stack == SENTINEL_STACK);
+    const uint32_t open_flags[2] = {1, 0};
+    EXPECT_OK(tsr_polygon_stack_create(2, 2, positions, slice_offsets, point_offsets, open_flags, points, &stack));
+    uint32_t closed = 1;
+    size_t n_points = 0;
+    const double *p = NULL;
+    EXPECT_OK(tsr_polygon_stack_contour(stack, 1, 0, &closed, &n_points, &p));
+    EXPECT(closed == 0 && n_points == 4 && p[2] == 1.0);
+    tsr_surface *kept = (tsr_surface *)0x10, *box = NULL;
+    EXPECT_ERROR(tsr_tile(stack, NULL, &kept), TSR_ERROR_INVALID_ARGUMENT, "open");
+    tsr_polygon_stack_free(stack);
+    stack = NULL;
+    EXPECT_OK(tsr_polygon_stack_create(2, 2, positions, slice_offsets, point_offsets, NULL, points, &stack));
+    EXPECT_OK(tsr_tile(stack, NULL, &box));
+    double volume = 0;
+    EXPECT_OK(tsr_surface_volume(box, &volume));
+    EXPECT(volume == 2.0);
+    tsr_surface_free(box);
+    tsr_polygon_stack_free(stack);
+    stack = NULL;
+    EXPECT_OK(tsr_polygon_stack_create(2, 0, NULL, NULL, NULL, NULL, NULL, &stack));
+    size_t n_slices = 9;
+    EXPECT_OK(tsr_polygon_stack_counts(stack, &n_slices, NULL, NULL, NULL));
+    EXPECT(n_slices == 0);
+    tsr_polygon_stack_free(stack);
+}
+
 int main(int argc, char **argv)
 {
     tsr_grid *g = NULL;
@@ -312,6 +369,7 @@ int main(int argc, char **argv)
     files(g);
     progress(g);
     tiling(g);
+    stack_create();
     tsr_grid_free(g);
     printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;

@@ -115,5 +115,12 @@ int main(int argc, char** argv) {
     bad.orientation = 7;
     expect(status_of([&] { tessera::tile(discs, bad); }) == TSR_ERROR_INVALID_ARGUMENT,
            "orientation 7 throws TSR_ERROR_INVALID_ARGUMENT");
+    // A stack from arrays: a unit square on z = 0 and z = 1, a box.
+    const tessera::PolygonStack squares = tessera::PolygonStack::create(
+        2, {0.0, 1.0}, {0, 1, 2}, {0, 4, 8}, {0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 1, 0, 1, 1, 0, 1});
+    expect(tessera::tile(squares).volume() == 1.0, "PolygonStack::create: two squares tile into a unit box");
+    expect(status_of([&] { tessera::PolygonStack::create(2, {0.0}, {0, 1}, {0, 4}, {0, 0, 1, 0}); }) ==
+               TSR_ERROR_INVALID_ARGUMENT,
+           "PolygonStack::create: too few points throw TSR_ERROR_INVALID_ARGUMENT");
     return failures == 0 ? 0 : 1;
 }

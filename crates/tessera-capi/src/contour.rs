@@ -9,7 +9,7 @@ use crate::read_progress_options;
 use crate::write_out;
 
 use super::grid::{grid_ref, tsr_grid};
-use super::{arg_mut, arg_opt_mut, guard, tsr_progress_fn, tsr_status, CProgress};
+use super::{arg_mut, arg_opt_mut, arg_slice, guard, tsr_progress_fn, tsr_status, CProgress};
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::{Error, Result};
 
@@ -20,7 +20,8 @@ use tessera::{Error, Result};
 /// (z, x). Contours run counter-clockwise around the region where the
 /// values are above (>) the iso-value (holes clockwise); a closed contour
 /// lists each point once, an open one starts and ends on the slice boundary.
-/// Created by `tsr_slice_contours`, `tsr_grid_slices` or
+/// Created by `tsr_slice_contours`, `tsr_grid_slices`,
+/// `tsr_polygon_stack_from_label`, `tsr_polygon_stack_create` or
 /// `tsr_polygon_stack_load`; released with `tsr_polygon_stack_free`.
 /// Stacks are immutable: any number of threads may read one concurrently.
 #[allow(non_camel_case_types)]
@@ -138,6 +139,94 @@ pub unsafe extern "C" fn tsr_grid_slices_ex(
         give_stack(out, stack);
         Ok(())
     })
+}
+
+/// Creates a stack of `n_slices` slices normal to `axis` (0 = x, 1 = y,
+/// 2 = z) from arrays, copied: slice `s` lies at `positions[s]` (world
+/// units) and holds contours `slice_offsets[s]` to `slice_offsets[s + 1]`
+/// (`slice_offsets`: n_slices + 1 entries from 0, non-decreasing; NULL
+/// when `n_slices` is 0); contour `c` has points `point_offsets[c]` to
+/// `point_offsets[c + 1]` (`point_offsets`: n_contours + 1 entries from 0,
+/// non-decreasing, where n_contours = `slice_offsets[n_slices]`) of
+/// `points` (2 doubles per point, u v interleaved in the slice's frame:
+/// axis z → (x, y), axis x → (y, z), axis y → (z, x)). Contour `c` is
+/// closed when `closed` is NULL or `closed[c]` is nonzero (list each point
+/// once), else an open polyline. Orientation is not checked here (see
+/// `tsr_tile`).
+///
+/// On success `*out` receives a stack to release with
+/// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, offsets that do not start at 0
+/// or decrease, a non-finite position or point, a closed contour of fewer
+/// than 3 points or an open one of fewer than 2; the message names the slice
+/// and contour), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn tsr_polygon_stack_create(
+    axis: u32,
+    n_slices: usize,
+    positions: *const f64,
+    slice_offsets: *const usize,
+    point_offsets: *const usize,
+    closed: *const u32,
+    points: *const f64,
+    out: *mut *mut tsr_polygon_stack,
+) -> tsr_status {
+    guard(|| {
+        let out = arg_mut(out, "out")?;
+        let positions = arg_slice(positions, n_slices, "positions")?;
+        let slice_offsets = offsets(slice_offsets, n_slices, "slice_offsets")?;
+        let n_contours = slice_offsets[n_slices];
+        let point_offsets = offsets(point_offsets, n_contours, "point_offsets")?;
+        let n_points = point_offsets[n_contours];
+        let closed = if closed.is_null() {
+            None
+        } else {
+            Some(arg_slice(closed, n_contours, "closed")?)
+        };
+        let points = arg_slice(points.cast::<[f64; 2]>(), n_points, "points")?;
+        let mut slices = tessera::memory::buffer(n_slices, "stack slices")?;
+        for (s, w) in slice_offsets.windows(2).enumerate() {
+            let mut contours = tessera::memory::buffer(w[1] - w[0], "slice contours")?;
+            for c in w[0]..w[1] {
+                let (a, b) = (point_offsets[c], point_offsets[c + 1]);
+                contours.push(Polyline {
+                    closed: closed.is_none_or(|k| k[c] != 0),
+                    points: tessera::memory::try_copy(&points[a..b], "contour points")?,
+                });
+            }
+            slices.push(StackSlice {
+                position: positions[s],
+                contours,
+            });
+        }
+        give_stack(out, PolygonStack::new(axis as usize, slices)?);
+        Ok(())
+    })
+}
+
+/// `n + 1` offsets from `p` (an empty list `[0]` for NULL with `n` 0),
+/// checked to start at 0 and not decrease.
+fn offsets<'a>(p: *const usize, n: usize, name: &str) -> Result<&'a [usize]> {
+    if n == 0 && p.is_null() {
+        return Ok(&[0]);
+    }
+    let len = n
+        .checked_add(1)
+        .ok_or_else(|| Error::invalid(format!("`{name}`: {n} entries overflow")))?;
+    let o = arg_slice(p, len, name)?;
+    if o[0] != 0 {
+        return Err(Error::invalid(format!("{name}[0] is {}, expected 0", o[0])));
+    }
+    if let Some(i) = (1..o.len()).find(|&i| o[i] < o[i - 1]) {
+        return Err(Error::invalid(format!(
+            "{name}[{i}] = {} is less than {name}[{}] = {}: offsets must not decrease",
+            o[i],
+            i - 1,
+            o[i - 1]
+        )));
+    }
+    Ok(o)
 }
 
 free_function! {
