@@ -144,3 +144,10 @@ if(VTK_FOUND)
 else()
   message(STATUS "VTK's rendering modules not found: benches/render.cpp is not built")
 endif()
+
+# Contour tiling against vtkVoxelContoursToSurfaceFilter (VTK 9.1).
+find_package(VTK 9 REQUIRED COMPONENTS FiltersGeneral)
+add_executable(tiling tiling.cpp)
+target_link_libraries(tiling PRIVATE Tessera::tessera VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral)
+set_target_properties(tiling PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(tiling PRIVATE -Wall -Wextra -pedantic)

@@ -255,7 +255,8 @@ typedef struct tsr_hexmesh tsr_hexmesh;
  * (z, x). Contours run counter-clockwise around the region where the
  * values are above (>) the iso-value (holes clockwise); a closed contour
  * lists each point once, an open one starts and ends on the slice boundary.
- * Created by `tsr_slice_contours`, `tsr_grid_slices` or
+ * Created by `tsr_slice_contours`, `tsr_grid_slices`,
+ * `tsr_polygon_stack_from_label`, `tsr_polygon_stack_create` or
  * `tsr_polygon_stack_load`; released with `tsr_polygon_stack_free`.
  * Stacks are immutable: any number of threads may read one concurrently.
  */
@@ -1714,6 +1715,36 @@ tsr_status tsr_grid_slices_ex(const struct tsr_grid *grid,
                               double iso,
                               const struct tsr_slice_options *options,
                               struct tsr_polygon_stack **out);
+
+/**
+ * Creates a stack of `n_slices` slices normal to `axis` (0 = x, 1 = y,
+ * 2 = z) from arrays, copied: slice `s` lies at `positions[s]` (world
+ * units) and holds contours `slice_offsets[s]` to `slice_offsets[s + 1]`
+ * (`slice_offsets`: n_slices + 1 entries from 0, non-decreasing; NULL
+ * when `n_slices` is 0); contour `c` has points `point_offsets[c]` to
+ * `point_offsets[c + 1]` (`point_offsets`: n_contours + 1 entries from 0,
+ * non-decreasing, where n_contours = `slice_offsets[n_slices]`) of
+ * `points` (2 doubles per point, u v interleaved in the slice's frame:
+ * axis z → (x, y), axis x → (y, z), axis y → (z, x)). Contour `c` is
+ * closed when `closed` is NULL or `closed[c]` is nonzero (list each point
+ * once), else an open polyline. Orientation is not checked here (see
+ * `tsr_tile`).
+ *
+ * On success `*out` receives a stack to release with
+ * `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_INVALID_ARGUMENT` (`axis` > 2, offsets that do not start at 0
+ * or decrease, a non-finite position or point, a closed contour of fewer
+ * than 3 points or an open one of fewer than 2; the message names the slice
+ * and contour), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_polygon_stack_create(uint32_t axis,
+                                    size_t n_slices,
+                                    const double *positions,
+                                    const size_t *slice_offsets,
+                                    const size_t *point_offsets,
+                                    const uint32_t *closed,
+                                    const double *points,
+                                    struct tsr_polygon_stack **out);
 
 /**
  * Releases a polygon stack. NULL is accepted and ignored.

@@ -552,3 +552,35 @@ fn a_single_slice_tiles_into_a_lens_with_roofed_ends() {
     .unwrap_err();
     assert_eq!(e.message, "end_roof -1 must be finite and at least 0");
 }
+
+#[test]
+fn four_tubes_merge_around_a_hole_and_part() {
+    // Discs of radius 0.5 about (±a, ±a) with a = 0.65 − 0.5 cos(πz): four
+    // sections near z = ±1, one with a hole in the middle while
+    // 0.5/√2 < a < 0.5, one solid section about z = 0: 4 → 1 with a hole
+    // (the void between the tubes, open below) → 1 → 1 with a hole → 4.
+    // The distance is in-plane (an upper bound of the 3D one).
+    let tubes = |p: P| {
+        let a = 0.65 - 0.5 * (std::f64::consts::PI * p[2]).cos();
+        let mut d = f64::NEG_INFINITY;
+        for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+            d = d.max(0.5 - (p[0] - sx * a).hypot(p[1] - sy * a));
+        }
+        d
+    };
+    let stack = implicit_stack(&tubes, &planes(-1.0, 1.0, 20), RES);
+    let sections = Sections::new(&stack, Orientation::Checked).unwrap();
+    let kinds: Vec<(usize, usize)> = sections
+        .slices()
+        .iter()
+        .map(|s| {
+            let holes = s.contours.iter().filter(|c| !c.is_outer()).count();
+            (s.contours.len() - holes, holes)
+        })
+        .collect();
+    assert!(
+        kinds.contains(&(4, 0)) && kinds.contains(&(1, 1)) && kinds.contains(&(1, 0)),
+        "{kinds:?}"
+    );
+    converges("four tubes", &tubes, (-1.0, 1.0), 10, 2, 1.0);
+}

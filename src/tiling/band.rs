@@ -1,24 +1,45 @@
-//! Step 5 for a pair of contours that correspond one to one: the band of
-//! triangles between them of least total area (Fuchs, Kedem and Uselton's
-//! optimal tiling, a shortest path through the toroidal graph of the two
-//! rings, from the closest pair of vertices). Each triangle has one edge on
-//! one contour and its third vertex on the other, so the band never crosses
-//! the slice planes and every contour edge is a band edge.
+//! Step 5 for a pair of rings: the band of triangles between them of
+//! least total area (Fuchs, Kedem and Uselton's optimal tiling, a shortest
+//! path through the toroidal graph of the two rings, from the closest pair
+//! of vertices). Each triangle has one edge on one ring and its third
+//! vertex on the other, so the band never crosses the slice planes and
+//! every ring edge is a band edge.
+//!
+//! Large rings are solved coarse to fine (as dynamic time warping is): the
+//! path of the rings with every other vertex, refined within a corridor of
+//! a few cells about it, so the work grows as (m + n)·corridor instead of
+//! m·n. The corridor holds the optimum wherever the coarse path is within
+//! its width of the fine one, which similar neighbouring contours give;
+//! elsewhere the band is the least-area one within the corridor.
 
 use crate::memory::try_vec;
-use crate::vec3::{cross, length, sub};
 use crate::Result;
 
-/// A vertex of the band: lower contour vertex `i`, or upper contour vertex
-/// `j`.
+/// A vertex of the band: lower ring vertex `i`, or upper ring vertex `j`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Corner {
     Lower(usize),
     Upper(usize),
 }
 
-fn area(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    0.5 * length(cross(sub(b, a), sub(c, a)))
+/// Rings of up to this many cell pairs are solved in full.
+const FULL: usize = 4096;
+/// Fine cells kept on either side of the refined coarse path.
+const CORRIDOR: usize = 3;
+
+type P = [f64; 3];
+
+fn area(a: P, b: P, c: P) -> f64 {
+    let (u, v) = (
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+        [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+    );
+    let n = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
 }
 
 /// The triangles of the least-area band between the closed rings `lower`
@@ -26,54 +47,179 @@ fn area(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
 /// `[a, b, c]` oriented as the rings are: outward for counter-clockwise
 /// outer boundaries below counter-clockwise ones above (seen from above),
 /// and so for clockwise holes too. `lower.len() + upper.len()` triangles.
-pub fn band(lower: &[[f64; 3]], upper: &[[f64; 3]]) -> Result<Vec<[Corner; 3]>> {
+pub fn band(lower: &[P], upper: &[P]) -> Result<Vec<[Corner; 3]>> {
     let (m, n) = (lower.len(), upper.len());
-    let d2 = |p: [f64; 3]| {
-        let d = sub(p, lower[0]);
-        d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+    // Areas are compared on coordinates moved to the first lower vertex and
+    // scaled by a power of two to magnitude about 1: exact scaling, so the
+    // choices do not depend on the units, and no square overflows.
+    let o = lower[0];
+    let far = lower
+        .iter()
+        .chain(upper)
+        .flat_map(|p| (0..3).map(move |k| (p[k] - o[k]).abs()))
+        .fold(0.0, f64::max);
+    let k = if far > 0.0 && far.is_finite() {
+        crate::pow2::normalising(far)
+    } else {
+        0
+    };
+    let scaled = |p: &P| p.map(|x| crate::pow2::ldexp(x, k));
+    let shift = scaled(&o);
+    let local = |p: &P| {
+        let q = scaled(p);
+        [q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]]
+    };
+    let d2 = |p: &P| {
+        let q = local(p);
+        q[0] * q[0] + q[1] * q[1] + q[2] * q[2]
     };
     let start = (0..n)
-        .min_by(|&a, &b| d2(upper[a]).total_cmp(&d2(upper[b])))
+        .min_by(|&a, &b| d2(&upper[a]).total_cmp(&d2(&upper[b])))
         .unwrap_or(0);
-    let a = |i: usize| lower[i % m];
-    let b = |j: usize| upper[(start + j) % n];
-    // cost[i·(n+1) + j]: least area of a band from (0, 0) to (i, j); from[…]:
-    // whether the last step advanced on the lower ring.
-    let w = n + 1;
-    let mut cost: Vec<f64> = try_vec((m + 1) * w, "tiling costs")?;
-    let mut lower_step: Vec<bool> = try_vec((m + 1) * w, "tiling steps")?;
+    // The rings unrolled from the start pair: m + 1 and n + 1 points.
+    let mut a = try_vec::<P>(m + 1, "band ring")?;
+    let mut b = try_vec::<P>(n + 1, "band ring")?;
     for i in 0..=m {
-        for j in 0..=n {
-            if i == 0 && j == 0 {
-                continue;
-            }
-            let via_lower = (i > 0).then(|| cost[(i - 1) * w + j] + area(a(i - 1), a(i), b(j)));
-            let via_upper = (j > 0).then(|| cost[i * w + j - 1] + area(a(i), b(j), b(j - 1)));
-            let (c, step) = match (via_lower, via_upper) {
-                (Some(l), Some(u)) if l <= u => (l, true),
-                (Some(l), None) => (l, true),
-                (_, Some(u)) => (u, false),
-                (None, None) => unreachable!("(0, 0) is skipped"),
-            };
-            cost[i * w + j] = c;
-            lower_step[i * w + j] = step;
-        }
+        a[i] = local(&lower[i % m]);
     }
+    for j in 0..=n {
+        b[j] = local(&upper[(start + j) % n]);
+    }
+    let path = least_path(&a, &b)?;
     let mut triangles = crate::memory::buffer(m + n, "band triangles")?;
-    let (mut i, mut j) = (m, n);
     let up = |j: usize| Corner::Upper((start + j) % n);
     let low = |i: usize| Corner::Lower(i % m);
-    while i > 0 || j > 0 {
-        if lower_step[i * w + j] {
-            triangles.push([low(i - 1), low(i), up(j)]);
-            i -= 1;
+    for w in path.windows(2) {
+        let ((i0, j0), (i1, j1)) = (w[0], w[1]);
+        triangles.push(if i1 > i0 {
+            [low(i0), low(i1), up(j0)]
         } else {
-            triangles.push([low(i), up(j), up(j - 1)]);
-            j -= 1;
+            [low(i0), up(j1), up(j0)]
+        });
+    }
+    Ok(triangles)
+}
+
+/// The cells (i, j) of the least-area monotone path from (0, 0) to
+/// (a.len() − 1, b.len() − 1): a step in i adds triangle (a[i−1], a[i],
+/// b[j]), a step in j adds (a[i], b[j], b[j−1]).
+fn least_path(a: &[P], b: &[P]) -> Result<Vec<(usize, usize)>> {
+    let (m, n) = (a.len() - 1, b.len() - 1);
+    if (m + 1) * (n + 1) > FULL && m >= 4 && n >= 4 {
+        if let Some(path) = path_within(a, b, &corridor(a, b)?)? {
+            return Ok(path);
         }
     }
-    triangles.reverse();
-    Ok(triangles)
+    let full = vec![(0, n); m + 1];
+    Ok(path_within(a, b, &full)?.expect("the full grid reaches every cell"))
+}
+
+/// [`least_path`] through the cells of `rows` (row i: j from `rows[i].0`
+/// to `rows[i].1`); None when they do not connect the corners.
+fn path_within(a: &[P], b: &[P], rows: &[(usize, usize)]) -> Result<Option<Vec<(usize, usize)>>> {
+    let (m, n) = (a.len() - 1, b.len() - 1);
+    // Cells of row i are j in rows[i].0 ..= rows[i].1, stored from at[i].
+    let mut at = try_vec::<usize>(m + 2, "band rows")?;
+    for i in 0..=m {
+        at[i + 1] = at[i] + rows[i].1 - rows[i].0 + 1;
+    }
+    let cells = at[m + 1];
+    let mut cost = try_vec::<f64>(cells, "tiling costs")?;
+    let mut from_lower = try_vec::<bool>(cells, "tiling steps")?;
+    let get = |cost: &[f64], i: usize, j: usize| {
+        let (lo, hi) = rows[i];
+        if j < lo || j > hi {
+            f64::INFINITY
+        } else {
+            cost[at[i] + j - lo]
+        }
+    };
+    for i in 0..=m {
+        let (lo, hi) = rows[i];
+        for j in lo..=hi {
+            let c = at[i] + j - lo;
+            if i == 0 && j == 0 {
+                cost[c] = 0.0;
+                continue;
+            }
+            let via_lower = if i > 0 {
+                get(&cost, i - 1, j) + area(a[i - 1], a[i], b[j])
+            } else {
+                f64::INFINITY
+            };
+            let via_upper = if j > lo {
+                cost[c - 1] + area(a[i], b[j], b[j - 1])
+            } else {
+                f64::INFINITY
+            };
+            (cost[c], from_lower[c]) = if via_lower <= via_upper {
+                (via_lower, true)
+            } else {
+                (via_upper, false)
+            };
+        }
+    }
+    if !get(&cost, m, n).is_finite() {
+        return Ok(None);
+    }
+    let mut path = crate::memory::buffer(m + n + 1, "band path")?;
+    let (mut i, mut j) = (m, n);
+    path.push((i, j));
+    while i > 0 || j > 0 {
+        if j == 0 || (i > 0 && from_lower[at[i] + j - rows[i].0]) {
+            i -= 1;
+        } else {
+            j -= 1;
+        }
+        path.push((i, j));
+    }
+    path.reverse();
+    Ok(Some(path))
+}
+
+/// The rows' j ranges about the path of the rings with every other vertex
+/// (the last kept), widened by [`CORRIDOR`] cells and made to chain.
+fn corridor(a: &[P], b: &[P]) -> Result<Vec<(usize, usize)>> {
+    let (m, n) = (a.len() - 1, b.len() - 1);
+    let keep = |len: usize| -> Vec<usize> {
+        let mut k: Vec<usize> = (0..=len).step_by(2).collect();
+        if k.last() != Some(&len) {
+            k.push(len);
+        }
+        k
+    };
+    let (ka, kb) = (keep(m), keep(n));
+    let ca: Vec<P> = ka.iter().map(|&i| a[i]).collect();
+    let cb: Vec<P> = kb.iter().map(|&j| b[j]).collect();
+    let coarse = least_path(&ca, &cb)?;
+    let mut rows = vec![(usize::MAX, 0usize); m + 1];
+    let mut widen = |i: usize, j0: usize, j1: usize| {
+        let near = i.saturating_sub(CORRIDOR)..=(i + CORRIDOR).min(m);
+        for (lo, hi) in &mut rows[near] {
+            *lo = (*lo).min(j0.saturating_sub(CORRIDOR));
+            *hi = (*hi).max((j1 + CORRIDOR).min(n));
+        }
+    };
+    for w in coarse.windows(2) {
+        let ((i0, j0), (i1, j1)) = (w[0], w[1]);
+        let (fi0, fi1, fj0, fj1) = (ka[i0], ka[i1], kb[j0], kb[j1]);
+        for i in fi0..=fi1 {
+            widen(i, fj0, fj1);
+        }
+    }
+    // Monotone bounds, so every row reaches the next.
+    for i in 1..=m {
+        rows[i].0 = rows[i].0.max(rows[i - 1].0);
+    }
+    for i in (0..m).rev() {
+        rows[i].1 = rows[i].1.min(rows[i + 1].1);
+    }
+    rows[0].0 = 0;
+    rows[m].1 = n;
+    for r in &mut rows {
+        r.0 = r.0.min(r.1);
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]
@@ -101,10 +247,10 @@ mod tests {
         let mut total = 0.0;
         for tri in &t {
             let [a, b, c] = tri.map(p);
-            let n = cross(sub(b, a), sub(c, a));
+            let n = crate::vec3::cross(crate::vec3::sub(b, a), crate::vec3::sub(c, a));
             let mid = [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0];
             assert!(n[0] * mid[0] + n[1] * mid[1] > 0.0, "{tri:?} faces in");
-            total += area(a, b, c);
+            total += 0.5 * area(a, b, c);
         }
         // Near the lateral area of the unit cylinder of height 1.
         assert!((total - std::f64::consts::TAU).abs() < 0.2, "{total}");
@@ -122,6 +268,48 @@ mod tests {
                     .count();
                 assert_eq!(uses, 1, "edge {from:?} → {to:?}");
             }
+        }
+    }
+
+    #[test]
+    fn the_corridor_finds_the_full_optimum_between_similar_rings() {
+        // A 300-gon and a turned, wobbly 280-gon: 84,000 cells, solved
+        // coarse to fine; the same least area as the full grid.
+        let lower = circle(300, 1.0, 0.0, 0.0);
+        let upper: Vec<P> = circle(280, 1.0, 0.3, 0.4)
+            .into_iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let r = 1.0 + 0.2 * (5.0 * k as f64 * std::f64::consts::TAU / 280.0).sin();
+                [p[0] * r, p[1] * r, p[2]]
+            })
+            .collect();
+        let (mut a, mut b) = (lower.clone(), upper.clone());
+        a.push(lower[0]);
+        let start = 0;
+        b.rotate_left(start);
+        b.push(b[0]);
+        let total = |path: &[(usize, usize)]| -> f64 {
+            path.windows(2)
+                .map(|w| {
+                    let ((i0, j0), (i1, j1)) = (w[0], w[1]);
+                    if i1 > i0 {
+                        area(a[i0], a[i1], b[j0])
+                    } else {
+                        area(a[i0], b[j1], b[j0])
+                    }
+                })
+                .sum()
+        };
+        let fast = least_path(&a, &b).unwrap();
+        let full = path_within(&a, &b, &vec![(0, 280); 301]).unwrap().unwrap();
+        assert_eq!(fast.len(), 301 + 280 - 1 + 1);
+        assert!((total(&fast) - total(&full)).abs() <= 1e-12 * total(&full));
+        // Scale does not change the choice: the same band at 1e-200 and 1e200.
+        let t = band(&lower, &upper).unwrap();
+        for s in [1e-200, 1e200] {
+            let scale = |v: &[P]| v.iter().map(|p| p.map(|x| x * s)).collect::<Vec<_>>();
+            assert_eq!(band(&scale(&lower), &scale(&upper)).unwrap(), t);
         }
     }
 }

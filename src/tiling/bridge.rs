@@ -23,11 +23,13 @@ pub enum Node {
     Mid(usize),
 }
 
-/// Several contours of one slice joined into one ring.
+/// Several contours of one slice joined by bridges into rings: one when
+/// the bridges form a tree, one more for every bridge that closes a cycle
+/// (the ring around the void the cycle encloses, turning the other way).
 #[derive(Debug)]
 pub struct Joined {
-    /// The ring, in the members' rotational sense.
-    pub ring: Vec<Node>,
+    /// The rings, each in the rotational sense of the region it bounds.
+    pub rings: Vec<Vec<Node>>,
     /// The bridge midpoints, in the slice's plane (the caller lifts them).
     pub mids: Vec<Point>,
     /// The saddle patches, oriented for a ring on the lower slice of its
@@ -35,14 +37,13 @@ pub struct Joined {
     pub patches: Vec<[Node; 3]>,
 }
 
-/// Where a bridge leaves a contour: its edge `k → k + 1` leads to member
-/// `child`, entered at vertex `enter`, through midpoints `m1` and `m2`.
+/// Where a ring leaves a contour at the start of one of its edges: through
+/// midpoint `mid` to vertex `vertex` of member `to`.
 #[derive(Clone, Copy)]
-struct Attachment {
-    child: usize,
-    enter: usize,
-    m1: usize,
-    m2: usize,
+struct Exit {
+    mid: usize,
+    to: usize,
+    vertex: usize,
 }
 
 fn d2(p: Point, q: Point) -> f64 {
@@ -105,9 +106,11 @@ fn attachment(
 }
 
 /// Joins `members` (contours of one slice, all outer boundaries or all
-/// holes) into one ring by bridges along the minimum spanning tree of their
-/// closest-vertex distances.
-pub fn join(members: &[&Contour]) -> Result<Joined> {
+/// holes) by bridges along the minimum spanning tree of their closest-vertex
+/// distances, plus up to `cycles` more bridges (the shortest pairs left
+/// whose bridges cross no other), each closing a cycle and so splitting off
+/// one more ring.
+pub fn join(members: &[&Contour], cycles: usize) -> Result<Joined> {
     let n = members.len();
     let mut near = vec![(f64::INFINITY, 0, 0); n * n];
     for a in 0..n {
@@ -120,7 +123,7 @@ pub fn join(members: &[&Contour]) -> Result<Joined> {
     // Prim's tree: each new member hangs from its closest member in the tree.
     let mut in_tree = vec![false; n];
     in_tree[0] = true;
-    let mut links = Vec::with_capacity(n - 1);
+    let mut links = Vec::with_capacity(n - 1 + cycles);
     for _ in 1..n {
         let (p, c) = (0..n)
             .filter(|&p| in_tree[p])
@@ -130,21 +133,49 @@ pub fn join(members: &[&Contour]) -> Result<Joined> {
         in_tree[c] = true;
         links.push((p, c));
     }
+    let tree = links.len();
+    let mut others: Vec<(usize, usize)> = (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+        .filter(|&(a, b)| !links.contains(&(a, b)) && !links.contains(&(b, a)))
+        .collect();
+    others.sort_by(|&(a, b), &(c, d)| near[a * n + b].0.total_cmp(&near[c * n + d].0));
     let mut taken: Vec<Vec<bool>> = members
         .iter()
         .map(|c| vec![false; c.points.len()])
         .collect();
-    let mut attached: Vec<Vec<Option<Attachment>>> =
+    let mut exits: Vec<Vec<Option<Exit>>> =
         members.iter().map(|c| vec![None; c.points.len()]).collect();
-    let mut mids = Vec::with_capacity(2 * links.len());
-    let mut patches = Vec::with_capacity(4 * links.len());
-    for (p, c) in links {
+    let mut mids = Vec::with_capacity(2 * (n - 1 + cycles));
+    let mut patches = Vec::with_capacity(4 * (n - 1 + cycles));
+    let mut segments: Vec<[Point; 2]> = Vec::new();
+    let mut closed = 0;
+    for (k, (p, c)) in links.into_iter().chain(others).enumerate() {
+        if k >= tree && closed == cycles {
+            break;
+        }
         let (_, i, j) = near[p * n + c];
-        let (a0, b0) = attachment(members[p], members[c], (i, j), [&taken[p], &taken[c]])?;
-        taken[p][a0] = true;
-        taken[c][b0] = true;
+        let found = attachment(members[p], members[c], (i, j), [&taken[p], &taken[c]]);
+        let (a0, b0) = match found {
+            Ok(e) => e,
+            Err(e) if k < tree => return Err(e),
+            Err(_) => continue,
+        };
         let (pa0, pa1) = members[p].edge(a0);
         let (pb0, pb1) = members[c].edge(b0);
+        let crosses = |s: &[Point; 2]| {
+            segments
+                .iter()
+                .any(|t| contact(s[0], s[1], t[0], t[1]) == Contact::Cross)
+        };
+        if k >= tree && (crosses(&[pa0, pb1]) || crosses(&[pb0, pa1])) {
+            continue;
+        }
+        segments.extend([[pa0, pb1], [pb0, pa1]]);
+        if k >= tree {
+            closed += 1;
+        }
+        taken[p][a0] = true;
+        taken[c][b0] = true;
         let a1 = (a0 + 1) % members[p].points.len();
         let b1 = (b0 + 1) % members[c].points.len();
         let (m1, m2) = (mids.len(), mids.len() + 1);
@@ -159,36 +190,51 @@ pub fn join(members: &[&Contour]) -> Result<Joined> {
             [m2n, b1n, m1n],
             [m2n, b0n, b1n],
         ]);
-        attached[p][a0] = Some(Attachment {
-            child: c,
-            enter: b1,
-            m1,
-            m2,
+        exits[p][a0] = Some(Exit {
+            mid: m1,
+            to: c,
+            vertex: b1,
+        });
+        exits[c][b0] = Some(Exit {
+            mid: m2,
+            to: p,
+            vertex: a1,
         });
     }
-    let mut ring =
-        Vec::with_capacity(members.iter().map(|c| c.points.len()).sum::<usize>() + mids.len());
-    walk(0, 0, &attached, &mut ring);
     Ok(Joined {
-        ring,
+        rings: walk(&exits),
         mids,
         patches,
     })
 }
 
-/// Appends member `c`'s vertices from `start` once around, descending into
-/// each member bridged from one of its edges.
-fn walk(c: usize, start: usize, attached: &[Vec<Option<Attachment>>], ring: &mut Vec<Node>) {
-    let len = attached[c].len();
-    for t in 0..len {
-        let k = (start + t) % len;
-        ring.push(Node::On(c, k));
-        if let Some(a) = attached[c][k] {
-            ring.push(Node::Mid(a.m1));
-            walk(a.child, a.enter, attached, ring);
-            ring.push(Node::Mid(a.m2));
+/// The rings: from each vertex to the next of its contour, or across the
+/// bridge that leaves from it, until back at the start.
+fn walk(exits: &[Vec<Option<Exit>>]) -> Vec<Vec<Node>> {
+    let mut seen: Vec<Vec<bool>> = exits.iter().map(|e| vec![false; e.len()]).collect();
+    let mut rings = Vec::new();
+    for c in 0..exits.len() {
+        for k in 0..exits[c].len() {
+            if seen[c][k] {
+                continue;
+            }
+            let mut ring = Vec::new();
+            let (mut at, mut v) = (c, k);
+            while !seen[at][v] {
+                seen[at][v] = true;
+                ring.push(Node::On(at, v));
+                match exits[at][v] {
+                    Some(e) => {
+                        ring.push(Node::Mid(e.mid));
+                        (at, v) = (e.to, e.vertex);
+                    }
+                    None => v = (v + 1) % exits[at].len(),
+                }
+            }
+            rings.push(ring);
         }
     }
+    rings
 }
 
 #[cfg(test)]
@@ -213,20 +259,62 @@ mod tests {
         .unwrap();
         let s = Sections::new(&stack, Orientation::Checked).unwrap();
         let c = &s.slices()[0].contours;
-        let j = join(&[&c[0], &c[1], &c[2]]).unwrap();
+        let j = join(&[&c[0], &c[1], &c[2]], 0).unwrap();
         // 12 vertices once each and two midpoints per bridge.
-        assert_eq!(j.ring.len(), 12 + 4);
+        assert_eq!(j.rings.len(), 1);
+        assert_eq!(j.rings[0].len(), 12 + 4);
         assert_eq!(j.mids.len(), 4);
         assert_eq!(j.patches.len(), 8);
         let mut seen = std::collections::HashSet::new();
-        assert!(j.ring.iter().all(|n| seen.insert(*n)), "no node repeats");
+        assert!(
+            j.rings[0].iter().all(|n| seen.insert(*n)),
+            "no node repeats"
+        );
         // The ring, midpoints flattened, is counter-clockwise and encloses
         // the three squares and the two bridge strips: area 3 + 2·1.
         let p = |n: &Node| match *n {
             Node::On(k, v) => c[k].points[v],
             Node::Mid(m) => j.mids[m],
         };
-        let ring: Vec<Point> = j.ring.iter().map(p).collect();
+        let ring: Vec<Point> = j.rings[0].iter().map(p).collect();
         assert_eq!(super::super::planar::twice_area(&ring), 2.0 * 5.0);
+    }
+
+    #[test]
+    fn four_squares_around_a_void_join_into_two_rings_with_a_cycle() {
+        let square = |x: f64, y: f64| Polyline {
+            closed: true,
+            points: vec![[x, y], [x + 1.0, y], [x + 1.0, y + 1.0], [x, y + 1.0]],
+        };
+        let stack = PolygonStack::new(
+            2,
+            vec![StackSlice {
+                position: 0.0,
+                contours: vec![
+                    square(0.0, 0.0),
+                    square(1.5, 0.0),
+                    square(1.5, 1.5),
+                    square(0.0, 1.5),
+                ],
+            }],
+        )
+        .unwrap();
+        let s = Sections::new(&stack, Orientation::Checked).unwrap();
+        let c: Vec<&Contour> = s.slices()[0].contours.iter().collect();
+        let j = join(&c, 1).unwrap();
+        assert_eq!((j.rings.len(), j.mids.len()), (2, 8));
+        let p = |n: &Node| match *n {
+            Node::On(k, v) => c[k].points[v],
+            Node::Mid(m) => j.mids[m],
+        };
+        let mut areas: Vec<f64> = j
+            .rings
+            .iter()
+            .map(|r| super::super::planar::twice_area(&r.iter().map(p).collect::<Vec<_>>()))
+            .collect();
+        areas.sort_by(f64::total_cmp);
+        // The void in the middle (0.5 × 0.5, clockwise) and everything
+        // around it: 4 squares, 4 bridge strips and the void.
+        assert_eq!(areas, [-2.0 * 0.25, 2.0 * (4.0 + 4.0 * 0.5 + 0.25)]);
     }
 }

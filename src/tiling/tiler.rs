@@ -95,7 +95,11 @@ pub fn tile_with_progress(
                     b.slab(k, &pairs(&slices[k], &slices[k + 1]))?;
                     progress.advance(1)?;
                 } else {
-                    let (s, up) = if k == slabs { (0, false) } else { (slabs, true) };
+                    let (s, up) = if k == slabs {
+                        (0, false)
+                    } else {
+                        (slabs, true)
+                    };
                     let open = vec![true; slices[s].contours.len()];
                     let z = slices[s].position;
                     let height = (lift > 0.0).then_some(if up { z + lift } else { z - lift });
@@ -115,7 +119,10 @@ pub fn tile_with_progress(
     }
     let mut positions = buffer(total, "surface vertices")?;
     positions.extend_from_slice(&layout.positions);
-    let mut faces = buffer(pieces.iter().map(|p| p.faces.len()).sum(), "surface triangles")?;
+    let mut faces = buffer(
+        pieces.iter().map(|p| p.faces.len()).sum(),
+        "surface triangles",
+    )?;
     let base = layout.positions.len() as u32;
     for piece in &pieces {
         let shift = (positions.len() - layout.positions.len()) as u32;
@@ -282,18 +289,18 @@ impl<'a> Builder<'a> {
             parent[a] = b;
         }
         let mut group_of = vec![usize::MAX; nl + nu];
-        let mut groups: Vec<(Vec<usize>, Vec<usize>)> = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         for x in 0..nl + nu {
             let r = find(&mut parent, x);
             if group_of[r] == usize::MAX {
                 group_of[r] = groups.len();
-                groups.push((Vec::new(), Vec::new()));
+                groups.push(Group::default());
             }
             let g = &mut groups[group_of[r]];
             if x < nl {
-                g.0.push(x);
+                g.sides[0].main.push(x);
             } else {
-                g.1.push(x - nl);
+                g.sides[1].main.push(x - nl);
             }
         }
         let mut open_lower: Vec<bool> = (0..nl).map(|i| !pairs.iter().any(|p| p.0 == i)).collect();
@@ -303,12 +310,13 @@ impl<'a> Builder<'a> {
         // reaches past them, where it joins its parent's group: the gap
         // between branches that a hole opens into.
         for g in &mut groups {
-            absorb(&mut g.0, &g.1, &mut open_lower, lower, upper);
-            absorb(&mut g.1, &g.0, &mut open_upper, upper, lower);
+            let [low, up] = &mut g.sides;
+            absorb(low, &up.main, &mut open_lower, lower, upper);
+            absorb(up, &low.main, &mut open_upper, upper, lower);
         }
-        for (low, up) in &groups {
-            if !low.is_empty() && !up.is_empty() {
-                self.branch_untangled(s, low, up)?;
+        for g in &groups {
+            if !g.sides[0].main.is_empty() && !g.sides[1].main.is_empty() {
+                self.branch_untangled(s, g)?;
             }
         }
         let middle = 0.5 * (lower.position + upper.position);
@@ -317,49 +325,105 @@ impl<'a> Builder<'a> {
     }
 
     /// [`Builder::branch`], tried again with the bridges lifted to other
-    /// heights while its triangles intersect one another (exactly tested;
-    /// only where a side has several contours). When every height leaves
-    /// intersections, the first try stays: the checks report it.
-    fn branch_untangled(&mut self, s: usize, low: &[usize], up: &[usize]) -> Result<()> {
+    /// heights and the members taken in other orders while its triangles
+    /// intersect one another (exactly tested; only where a side has several
+    /// contours). When every try leaves intersections, the first stays: the
+    /// checks report it.
+    fn branch_untangled(&mut self, s: usize, g: &Group) -> Result<()> {
+        let [low, up] = &g.sides;
         let both = low.len() > 1 && up.len() > 1;
         // A side's bridges rise this share of the slab: half-way, or a third
         // when both sides branch so the two sets of bridges stay apart.
         let first = if both { 1.0 / 3.0 } else { 0.5 };
         if low.len() == 1 && up.len() == 1 {
-            return self.branch(s, low, up, first);
+            return self.branch(s, g, first, 0);
         }
         let (faces, points) = (self.faces.len(), self.points.len());
+        let turns = low.len().max(up.len());
         let tries = [first, 0.25, 0.125, 0.4]
             .into_iter()
-            .flat_map(|share| (0..low.len().max(up.len())).map(move |turn| (share, turn)));
+            .flat_map(|share| (0..turns).map(move |turn| (share, turn)));
         for (share, turn) in tries {
-            let turned = |side: &[usize]| {
-                let mut v = side.to_vec();
-                v.rotate_left(turn % side.len());
-                v
-            };
-            self.branch(s, &turned(low), &turned(up), share)?;
+            self.branch(s, g, share, turn)?;
             if !self.tangled(faces)? {
                 return Ok(());
             }
             self.faces.truncate(faces);
             self.points.truncate(points);
         }
-        self.branch(s, low, up, first)
+        self.branch(s, g, first, 0)
     }
 
-    /// Joins the contours `low` of slice `s` to the contours `up` of slice
-    /// `s + 1` by one least-area band. A side of several contours is joined
-    /// into one augmented ring, its bridges lifted `share` of the slab's
-    /// height from its slice.
-    fn branch(&mut self, s: usize, low: &[usize], up: &[usize], share: f64) -> Result<()> {
+    /// Joins the group's contours of slice `s` to those of slice `s + 1`
+    /// by least-area bands, a side's bridges lifted `share` of the slab's
+    /// height from its slice. Where contours without a partner joined the
+    /// group (holes opening into the gaps between branches), each stays a
+    /// ring of its own and the other side gets as many more rings from
+    /// bridges that close cycles (the void between branches, ringed), so
+    /// that outer ring meets outer ring and hole meets hole; a side that
+    /// cannot close enough cycles falls back to one ring per side with every
+    /// contour bridged in. The bridges' tree grows from the contour `turn`
+    /// places into a side's list.
+    fn branch(&mut self, s: usize, g: &Group, share: f64, turn: usize) -> Result<()> {
         let (z0, z1) = (self.slices[s].position, self.slices[s + 1].position);
         let dip = share * (z1 - z0);
-        let lower = self.ring(s, low, z0 + dip, false)?;
-        let upper = self.ring(s + 1, up, z1 - dip, true)?;
+        let turned = |list: &[usize]| {
+            let mut v = list.to_vec();
+            if !v.is_empty() {
+                let n = v.len();
+                v.rotate_left(turn % n);
+            }
+            v
+        };
+        let [low, up] = &g.sides;
+        let (low_main, up_main) = (turned(&low.main), turned(&up.main));
+        let (faces, points) = (self.faces.len(), self.points.len());
+        if !low.absorbed.is_empty() || !up.absorbed.is_empty() {
+            let (nl, nu) = (low.absorbed.len(), up.absorbed.len());
+            let lower = self.rings(
+                s,
+                &low_main,
+                &low.absorbed,
+                nu.saturating_sub(nl),
+                z0 + dip,
+                false,
+            )?;
+            let upper = self.rings(
+                s + 1,
+                &up_main,
+                &up.absorbed,
+                nl.saturating_sub(nu),
+                z1 - dip,
+                true,
+            )?;
+            if let (Some(lower), Some(upper)) = (lower, upper) {
+                let outer = self.slices[s].contours[low.main[0]].is_outer();
+                if let Some(pairs) = self.match_rings(&lower, &upper, outer) {
+                    for (l, u) in pairs {
+                        self.band_between(&lower[l], &upper[u])?;
+                    }
+                    return Ok(());
+                }
+            }
+            self.faces.truncate(faces);
+            self.points.truncate(points);
+        }
+        let all = |side: &GroupSide| turned(&[&side.main[..], &side.absorbed[..]].concat());
+        let lower = self.rings(s, &all(low), &[], 0, z0 + dip, false)?;
+        let upper = self.rings(s + 1, &all(up), &[], 0, z1 - dip, true)?;
+        match (lower, upper) {
+            (Some(l), Some(u)) => self.band_between(&l[0], &u[0]),
+            _ => Err(Error::invalid(format!(
+                "slices {s} and {}: the branching contours cannot be bridged into one ring",
+                s + 1
+            ))),
+        }
+    }
+
+    /// The least-area band between two rings of vertex ids.
+    fn band_between(&mut self, lower: &[u32], upper: &[u32]) -> Result<()> {
         let at = |ring: &[u32]| ring.iter().map(|&v| self.position(v)).collect::<Vec<_>>();
-        let triangles = band(&at(&lower), &at(&upper))?;
-        for t in triangles {
+        for t in band(&at(lower), &at(upper))? {
             self.face(t.map(|c| match c {
                 Corner::Lower(k) => lower[k],
                 Corner::Upper(k) => upper[k],
@@ -368,33 +432,102 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
-    /// The vertex ids of the ring through the contours `members` of slice
-    /// `s`: the contour itself, or their augmented contour, whose bridge
-    /// midpoints are added at `height` and whose saddle patches are added
-    /// facing the slab (`upper`: the slice is the slab's upper one).
-    fn ring(&mut self, s: usize, members: &[usize], height: f64, upper: bool) -> Result<Vec<u32>> {
-        if let [c] = members {
+    /// Pairs the rings of the two sides: the one ring bounding the group's
+    /// kind of region (outer boundaries when `outer`) with its like, the
+    /// others (turning the other way) each with the nearest left by
+    /// centroid. None when the counts differ.
+    fn match_rings(
+        &self,
+        lower: &[Vec<u32>],
+        upper: &[Vec<u32>],
+        outer: bool,
+    ) -> Option<Vec<(usize, usize)>> {
+        let [u, v, _] = self.layout.frame;
+        let shape = |ring: &Vec<u32>| {
+            let p: Vec<[f64; 3]> = ring.iter().map(|&i| self.position(i)).collect();
+            let flat: Vec<Point> = p.iter().map(|x| [x[u], x[v]]).collect();
+            let n = flat.len() as f64;
+            let c = flat
+                .iter()
+                .fold([0.0, 0.0], |a, q| [a[0] + q[0] / n, a[1] + q[1] / n]);
+            (super::planar::twice_area(&flat) > 0.0, c)
+        };
+        let (l, r): (Vec<_>, Vec<_>) = (
+            lower.iter().map(shape).collect(),
+            upper.iter().map(shape).collect(),
+        );
+        let main = |side: &[(bool, Point)]| -> Vec<usize> {
+            (0..side.len()).filter(|&k| side[k].0 == outer).collect()
+        };
+        let (ml, mu) = (main(&l), main(&r));
+        if ml.len() != 1 || mu.len() != 1 || l.len() != r.len() {
+            return None;
+        }
+        let mut pairs = vec![(ml[0], mu[0])];
+        let mut free: Vec<usize> = (0..r.len()).filter(|&k| k != mu[0]).collect();
+        for a in (0..l.len()).filter(|&k| k != ml[0]) {
+            let d = |b: &usize| (l[a].1[0] - r[*b].1[0]).hypot(l[a].1[1] - r[*b].1[1]);
+            let best = (0..free.len()).min_by(|&x, &y| d(&free[x]).total_cmp(&d(&free[y])))?;
+            pairs.push((a, free.swap_remove(best)));
+        }
+        Some(pairs)
+    }
+
+    /// The rings of vertex ids through the contours `main` of slice `s`
+    /// and, each a ring of its own, `apart`: `main` joined by bridges (a
+    /// tree and `cycles` more), whose midpoints are added at `height` and
+    /// whose saddle patches are added facing the slab (`upper`: the slice is
+    /// the slab's upper one). None when fewer cycles could be closed.
+    fn rings(
+        &mut self,
+        s: usize,
+        main: &[usize],
+        apart: &[usize],
+        cycles: usize,
+        height: f64,
+        upper: bool,
+    ) -> Result<Option<Vec<Vec<u32>>>> {
+        let mut rings = Vec::with_capacity(1 + cycles + apart.len());
+        if let ([c], 0) = (main, cycles) {
             let mut ids = buffer(self.slices[s].contours[*c].points.len(), "band ring")?;
             ids.extend(self.contour_ids(s, *c));
-            return Ok(ids);
+            rings.push(ids);
+        } else {
+            if main.len() < 2 {
+                return Ok(None);
+            }
+            let contours = &self.slices[s].contours;
+            let joined = join(
+                &main.iter().map(|&c| &contours[c]).collect::<Vec<_>>(),
+                cycles,
+            )?;
+            if joined.rings.len() != 1 + cycles {
+                return Ok(None);
+            }
+            let mut mids = Vec::with_capacity(joined.mids.len());
+            for &m in &joined.mids {
+                mids.push(self.add(self.lift(m, height))?);
+            }
+            let node = |b: &Self, n: bridge::Node| match n {
+                bridge::Node::On(k, v) => b.first[s][main[k]] + v as u32,
+                bridge::Node::Mid(m) => mids[m],
+            };
+            for p in &joined.patches {
+                let [a, b, c] = p.map(|n| node(self, n));
+                self.face(if upper { [a, c, b] } else { [a, b, c] })?;
+            }
+            for ring in &joined.rings {
+                let mut ids = buffer(ring.len(), "band ring")?;
+                ids.extend(ring.iter().map(|&n| node(self, n)));
+                rings.push(ids);
+            }
         }
-        let contours = &self.slices[s].contours;
-        let joined = join(&members.iter().map(|&c| &contours[c]).collect::<Vec<_>>())?;
-        let mut mids = Vec::with_capacity(joined.mids.len());
-        for &m in &joined.mids {
-            mids.push(self.add(self.lift(m, height))?);
+        for &c in apart {
+            let mut ids = buffer(self.slices[s].contours[c].points.len(), "band ring")?;
+            ids.extend(self.contour_ids(s, c));
+            rings.push(ids);
         }
-        let node = |b: &Self, n: bridge::Node| match n {
-            bridge::Node::On(k, v) => b.first[s][members[k]] + v as u32,
-            bridge::Node::Mid(m) => mids[m],
-        };
-        for p in &joined.patches {
-            let [a, b, c] = p.map(|n| node(self, n));
-            self.face(if upper { [a, c, b] } else { [a, b, c] })?;
-        }
-        let mut ids = buffer(joined.ring.len(), "band ring")?;
-        ids.extend(joined.ring.iter().map(|&n| node(self, n)));
-        Ok(ids)
+        Ok(Some(rings))
     }
 
     /// Roofs over the regions of slice `s` formed by the contours marked
@@ -452,11 +585,33 @@ impl<'a> Builder<'a> {
     }
 }
 
-/// Moves into `mine` (a group's contours of `slice`) each contour without
-/// a partner (`open`) whose parent is in `mine` and that no contour of
+/// One side of a group of corresponding contours: those with partners
+/// across the slab, and those without that reach past the other side's
+/// contours and so belong to the group (see [`absorb`]).
+#[derive(Debug, Clone, Default)]
+struct GroupSide {
+    main: Vec<usize>,
+    absorbed: Vec<usize>,
+}
+
+impl GroupSide {
+    fn len(&self) -> usize {
+        self.main.len() + self.absorbed.len()
+    }
+}
+
+/// A group of contours connected by correspondence: its lower and upper
+/// side.
+#[derive(Debug, Clone, Default)]
+struct Group {
+    sides: [GroupSide; 2],
+}
+
+/// Adds to `mine` (a group's side on `slice`) each contour without a
+/// partner (`open`) whose parent is on that side and that no contour of
 /// `theirs` (the group's contours of the `other` slice) encloses.
 fn absorb(
-    mine: &mut Vec<usize>,
+    mine: &mut GroupSide,
     theirs: &[usize],
     open: &mut [bool],
     slice: &Section,
@@ -467,13 +622,15 @@ fn absorb(
     }
     for (c, contour) in slice.contours.iter().enumerate() {
         let reaches_out = open[c]
-            && contour.parent.is_some_and(|p| mine.contains(&p))
+            && contour
+                .parent
+                .is_some_and(|p| mine.main.contains(&p) || mine.absorbed.contains(&p))
             && !theirs
                 .iter()
                 .any(|&t| encloses(&other.contours[t], contour));
         if reaches_out {
             open[c] = false;
-            mine.push(c);
+            mine.absorbed.push(c);
         }
     }
 }
