@@ -7,7 +7,7 @@
 
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
-use super::planar::{side, Point, Side};
+use super::planar::Point;
 use crate::{Error, Result};
 
 /// The triangles of the region bounded by `rings[0]` (the outer contour,
@@ -40,17 +40,52 @@ pub fn cap(rings: &[&[Point]]) -> Result<Vec<[usize; 3]>> {
         }
         first += ring.len();
     }
-    let inside = |p: Point| {
-        side(rings[0], p) == Side::Inside && rings[1..].iter().all(|h| side(h, p) == Side::Outside)
-    };
+    // Breadth-first from the unbounded face: crossing a contour edge goes
+    // one ring deeper; odd depth is inside the region (material between the
+    // outer ring and its holes).
+    let mut depth = vec![usize::MAX; cdt.num_all_faces()];
+    let outer = cdt.outer_face().fix();
+    depth[outer.index()] = 0;
+    let mut queue = std::collections::VecDeque::from([outer]);
+    while let Some(f) = queue.pop_front() {
+        for e in face_edges(&cdt, cdt.face(f)) {
+            let next = e.rev().face().fix();
+            if depth[next.index()] == usize::MAX {
+                depth[next.index()] = depth[f.index()] + usize::from(e.is_constraint_edge());
+                queue.push_back(next);
+            }
+        }
+    }
     Ok(cdt
         .inner_faces()
-        .filter_map(|f| {
-            let [a, b, c] = f.positions();
-            let mid = [(a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0];
-            inside(mid).then(|| f.vertices().map(|v| v.fix().index()))
-        })
+        .filter(|f| depth[f.fix().index()] % 2 == 1)
+        .map(|f| f.vertices().map(|v| v.fix().index()))
         .collect())
+}
+
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+type Edge<'a> = spade::handles::DirectedEdgeHandle<'a, Point2<f64>, (), spade::CdtEdge<()>, ()>;
+
+/// The directed edges around a face (inner or the unbounded one), each
+/// with the face on its left.
+fn face_edges<'a>(
+    cdt: &'a Cdt,
+    face: spade::handles::FaceHandle<
+        'a,
+        spade::handles::PossiblyOuterTag,
+        Point2<f64>,
+        (),
+        spade::CdtEdge<()>,
+        (),
+    >,
+) -> Vec<Edge<'a>> {
+    match face.as_inner() {
+        Some(inner) => inner.adjacent_edges().to_vec(),
+        None => cdt
+            .convex_hull()
+            .map(|e| if e.face().is_outer() { e } else { e.rev() })
+            .collect(),
+    }
 }
 
 #[cfg(test)]
@@ -70,5 +105,26 @@ mod tests {
             .sum();
         assert_eq!(twice, 2.0 * 12.0);
         assert_eq!(t.len(), 8, "V − 2 + 2·holes triangles");
+    }
+
+    #[test]
+    fn nearly_coincident_points_leave_no_sliver_out_or_in_twice() {
+        // Marching squares puts two vertices 1e-16 apart where a contour
+        // passes through a grid node; the cap still covers the square once.
+        let ring = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [1.0 - 1e-16, 1.0 + 1e-16],
+            [0.0, 1.0],
+        ];
+        let t = cap(&[&ring]).unwrap();
+        assert_eq!(t.len(), 3);
+        let twice: f64 = t
+            .iter()
+            .map(|&[a, b, c]| super::super::planar::orient(ring[a], ring[b], ring[c]))
+            .inspect(|&o| assert!(o > 0.0))
+            .sum();
+        assert!((twice - 2.0).abs() < 1e-15);
     }
 }

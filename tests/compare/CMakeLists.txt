@@ -340,7 +340,16 @@ target_compile_options(contour_wrapper PRIVATE -Werror -Wshadow -Wconversion -Ws
 file(MAKE_DIRECTORY "${TESSERA_TEST_TMP}/contour_wrapper")
 add_test(NAME contour_wrapper COMMAND contour_wrapper "${TESSERA_TEST_TMP}/contour_wrapper")
 
-set_tests_properties(compare_vtk_contours contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)
+# Contour tiling beside vtkVoxelContoursToSurfaceFilter and
+# vtkRuledSurfaceFilter on branching stacks (VTK's figures recorded, Tessera's
+# checks required).
+find_package(VTK 9 REQUIRED COMPONENTS FiltersGeneral FiltersModeling)
+tessera_cxx_test(compare_vtk_tiling compare_vtk_tiling.cpp)
+target_link_libraries(compare_vtk_tiling PRIVATE Tessera::tessera VTK::CommonCore
+  VTK::CommonDataModel VTK::FiltersGeneral VTK::FiltersModeling)
+add_test(NAME compare_vtk_tiling COMMAND compare_vtk_tiling)
+
+set_tests_properties(compare_vtk_contours compare_vtk_tiling contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)
 
 # Isosurface C ABI: error paths, empty and tiny inputs, NaN holes, carried
 # fields (plain C11); the C++ wrapper (tessera::isosurface).
