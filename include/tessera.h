@@ -3904,6 +3904,28 @@ tsr_status tsr_polygon_stack_from_label(const struct tsr_grid *grid,
                                         struct tsr_polygon_stack **out);
 
 /**
+ * The CLOSED_PLANAR contours of the ROI named `roi` (UTF-8) in the DICOM
+ * RT structure set `path`: one slice per distinct position along the
+ * patient axis the contours are flat along (z for axial planning), points
+ * in that slice's frame (mm), keyhole contours split into outer contour
+ * and hole where their channel repeats a point. Tile it with
+ * `TSR_TILE_ORIENTATION_FROM_NESTING` (RT contours carry no reliable
+ * winding). Files without the Part 10 header are read as Implicit VR
+ * Little Endian data sets.
+ *
+ * On success `*out` receives a stack to release with
+ * `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+ * `TSR_ERROR_IO` (unreadable or not DICOM), `TSR_ERROR_INVALID_ARGUMENT`
+ * (not a structure set; no ROI of that name, the message listing the
+ * names; no closed contours; an OPEN_PLANAR contour or one not flat along
+ * a patient axis, naming it), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_polygon_stack_from_rtstruct(const char *path,
+                                           const char *roi,
+                                           struct tsr_polygon_stack **out);
+
+/**
  * The triangle surface through the closed contours of `stack` (contour
  * tiling; `options` may be NULL). The contours are checked first: closed,
  * simple, of nonzero area, not meeting others of their slice, slices in

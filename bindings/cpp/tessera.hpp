@@ -1399,6 +1399,15 @@ public:
         return PolygonStack(s);
     }
 
+    /// The closed planar contours of ROI `roi` of a DICOM RT structure set
+    /// (tsr_polygon_stack_from_rtstruct); tile it with
+    /// TSR_TILE_ORIENTATION_FROM_NESTING.
+    static PolygonStack from_rtstruct(const std::string& path, const std::string& roi) {
+        tsr_polygon_stack* s = nullptr;
+        check(tsr_polygon_stack_from_rtstruct(path.c_str(), roi.c_str(), &s));
+        return PolygonStack(s);
+    }
+
     /// Marching squares on grid slice `index` normal to `axis` (0, 1, 2 =
     /// x, y, z) at `iso`: a stack of one slice (see tsr_slice_contours).
     static PolygonStack slice(const Grid& grid, uint32_t axis, size_t index, double iso) {

@@ -23,6 +23,7 @@ pub mod png;
 pub mod points;
 pub mod polygon_stack;
 pub mod raw;
+pub mod rtstruct;
 pub mod subdiv_shape;
 pub mod surface;
 pub mod tetgen;

@@ -355,6 +355,39 @@ static void stack_create(void)
     tsr_polygon_stack_free(stack);
 }
 
+/* tsr_polygon_stack_from_rtstruct: bad arguments, a missing file; and
+   pydicom's structure set when ./scripts/test fetched it (the "patient" ROI:
+   a 400 x 300 mm rectangle on 3 planes 10 mm apart, a box of 2.4e6 mm^3). */
+static void rtstruct(void)
+{
+    tsr_polygon_stack *stack = SENTINEL_STACK;
+    printf("\n-- tsr_polygon_stack_from_rtstruct\n");
+    EXPECT_ERROR(tsr_polygon_stack_from_rtstruct(NULL, "patient", &stack), TSR_ERROR_NULL_ARGUMENT, "path");
+    EXPECT_ERROR(tsr_polygon_stack_from_rtstruct("rs.dcm", NULL, &stack), TSR_ERROR_NULL_ARGUMENT, "roi");
+    EXPECT_ERROR(tsr_polygon_stack_from_rtstruct("rs.dcm", "patient", NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT_ERROR(tsr_polygon_stack_from_rtstruct("/nonexistent/rs.dcm", "patient", &stack), TSR_ERROR_IO,
+                 "/nonexistent/rs.dcm");
+    EXPECT(stack == SENTINEL_STACK);
+    const char *root = getenv("TSR_REAL_DATA_ROOT");
+    if (!root) {
+        printf("   skipped pydicom's rtstruct.dcm: TSR_REAL_DATA_ROOT is not set\n");
+        return;
+    }
+    char path[1024];
+    snprintf(path, sizeof path, "%s/pydicom/data/test_files/rtstruct.dcm", root);
+    EXPECT_ERROR(tsr_polygon_stack_from_rtstruct(path, "Lung", &stack), TSR_ERROR_INVALID_ARGUMENT, "\"patient\"");
+    EXPECT_OK(tsr_polygon_stack_from_rtstruct(path, "patient", &stack));
+    tsr_tile_options o = tsr_tile_options_default();
+    o.orientation = TSR_TILE_ORIENTATION_FROM_NESTING;
+    tsr_surface *box = NULL;
+    EXPECT_OK(tsr_tile(stack, &o, &box));
+    tsr_tile_checks c;
+    EXPECT_OK(tsr_tile_check(box, stack, TSR_TILE_ORIENTATION_FROM_NESTING, &c));
+    EXPECT(c.passed == 1 && c.volume == 400.0 * 300.0 * 20.0);
+    tsr_surface_free(box);
+    tsr_polygon_stack_free(stack);
+}
+
 int main(int argc, char **argv)
 {
     tsr_grid *g = NULL;
@@ -370,6 +403,7 @@ int main(int argc, char **argv)
     progress(g);
     tiling(g);
     stack_create();
+    rtstruct();
     tsr_grid_free(g);
     printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;

@@ -122,5 +122,8 @@ int main(int argc, char** argv) {
     expect(status_of([&] { tessera::PolygonStack::create(2, {0.0}, {0, 1}, {0, 4}, {0, 0, 1, 0}); }) ==
                TSR_ERROR_INVALID_ARGUMENT,
            "PolygonStack::create: too few points throw TSR_ERROR_INVALID_ARGUMENT");
+    expect(status_of([&] { tessera::PolygonStack::from_rtstruct("/nonexistent/rs.dcm", "patient"); }) ==
+               TSR_ERROR_IO,
+           "PolygonStack::from_rtstruct: a missing file throws TSR_ERROR_IO");
     return failures == 0 ? 0 : 1;
 }

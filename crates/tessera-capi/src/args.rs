@@ -130,14 +130,18 @@ pub(crate) fn arg_lattice(
     ))
 }
 
-/// A NUL-terminated UTF-8 path.
-pub(crate) fn arg_path<'a>(p: *const c_char, name: &str) -> Result<&'a Path> {
+/// A NUL-terminated UTF-8 string.
+pub(crate) fn arg_str<'a>(p: *const c_char, name: &str) -> Result<&'a str> {
     check_pointer(p, name)?;
     // SAFETY: non-NULL; the caller guarantees a NUL-terminated string.
-    let s = unsafe { CStr::from_ptr(p) };
-    let s = s
+    unsafe { CStr::from_ptr(p) }
         .to_str()
-        .map_err(|_| Error::invalid(format!("`{name}` is not valid UTF-8")))?;
+        .map_err(|_| Error::invalid(format!("`{name}` is not valid UTF-8")))
+}
+
+/// A NUL-terminated UTF-8 path.
+pub(crate) fn arg_path<'a>(p: *const c_char, name: &str) -> Result<&'a Path> {
+    let s = arg_str(p, name)?;
     if s.is_empty() {
         return Err(Error::invalid(format!("`{name}` is an empty path")));
     }

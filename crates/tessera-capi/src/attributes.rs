@@ -3,7 +3,7 @@
 //! names as C strings beside the mesh, so that a borrowed name lives as long
 //! as the mesh.
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CString};
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
 
@@ -23,13 +23,7 @@ pub(crate) fn c_names(attributes: &[NamedArray]) -> Vec<CString> {
 
 /// The NUL-terminated UTF-8 argument `name`.
 pub(crate) fn arg_name<'a>(name: *const c_char) -> Result<&'a str> {
-    if name.is_null() {
-        return Err(crate::null_error("name"));
-    }
-    // SAFETY: non-NULL; the caller guarantees a NUL-terminated string.
-    unsafe { CStr::from_ptr(name) }
-        .to_str()
-        .map_err(|_| Error::invalid("`name` is not valid UTF-8"))
+    crate::arg_str(name, "name")
 }
 
 /// Attribute `index` of `attributes`, or an error naming how many there are.

@@ -8,7 +8,8 @@ use crate::read_progress_options;
 use super::contour::{give_stack, stack_ref, tsr_polygon_stack};
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, surface_ref, tsr_surface};
-use super::{arg_mut, guard, tsr_progress_fn, tsr_status, CProgress};
+use super::{arg_mut, arg_path, arg_str, guard, tsr_progress_fn, tsr_status, CProgress};
+use std::ffi::c_char;
 use tessera::contour::PolygonStack;
 use tessera::tiling::{check_surface, tile_with_progress, Sections, TileOptions};
 
@@ -59,6 +60,37 @@ pub unsafe extern "C" fn tsr_polygon_stack_from_label(
             out,
             PolygonStack::from_label(g, label, axis as usize, every)?,
         );
+        Ok(())
+    })
+}
+
+/// The CLOSED_PLANAR contours of the ROI named `roi` (UTF-8) in the DICOM
+/// RT structure set `path`: one slice per distinct position along the
+/// patient axis the contours are flat along (z for axial planning), points
+/// in that slice's frame (mm), keyhole contours split into outer contour
+/// and hole where their channel repeats a point. Tile it with
+/// `TSR_TILE_ORIENTATION_FROM_NESTING` (RT contours carry no reliable
+/// winding). Files without the Part 10 header are read as Implicit VR
+/// Little Endian data sets.
+///
+/// On success `*out` receives a stack to release with
+/// `tsr_polygon_stack_free`. Errors: `TSR_ERROR_NULL_ARGUMENT`,
+/// `TSR_ERROR_IO` (unreadable or not DICOM), `TSR_ERROR_INVALID_ARGUMENT`
+/// (not a structure set; no ROI of that name, the message listing the
+/// names; no closed contours; an OPEN_PLANAR contour or one not flat along
+/// a patient axis, naming it), `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+/// untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_polygon_stack_from_rtstruct(
+    path: *const c_char,
+    roi: *const c_char,
+    out: *mut *mut tsr_polygon_stack,
+) -> tsr_status {
+    guard(|| {
+        let path = arg_path(path, "path")?;
+        let roi = arg_str(roi, "roi")?;
+        let out = arg_mut(out, "out")?;
+        give_stack(out, tessera::io::rtstruct::read_roi(path, roi)?);
         Ok(())
     })
 }

@@ -17,11 +17,19 @@ use crate::slices::AxisName;
 #[derive(Args)]
 pub struct TileArgs {
     /// A polygon stack (`tessera-polygon-stack 1` text, as `tessera slices`
-    /// writes), or with --label a label volume (.nrrd, .nhdr, .vtk).
+    /// writes), with --label a label volume (.nrrd, .nhdr, .vtk), or with
+    /// --roi or --list a DICOM RT structure set.
     input: PathBuf,
     /// The surface to write, by extension (.ply, .obj, .off, .vtk, .stl).
-    #[arg(short, long)]
-    output: PathBuf,
+    #[arg(short, long, required_unless_present = "list")]
+    output: Option<PathBuf>,
+    /// List the ROIs of a DICOM RT structure set and stop.
+    #[arg(long, conflicts_with_all = ["label", "roi"])]
+    list: bool,
+    /// Tile this ROI (by name) of a DICOM RT structure set; its contours'
+    /// inside and outside come from their nesting.
+    #[arg(long, value_name = "NAME", conflicts_with = "label")]
+    roi: Option<String>,
     /// Tile this label of a label volume (an integer sample value).
     #[arg(long, allow_negative_numbers = true)]
     label: Option<f64>,
@@ -45,14 +53,31 @@ pub struct TileArgs {
 /// Reads the stack (or contours the label), tiles it, writes the surface
 /// and prints counts, the surface's checks and the time.
 pub fn run(args: &TileArgs) -> Result<()> {
-    let stack = match args.label {
-        Some(label) => {
+    if args.list {
+        for r in io::rtstruct::list(&args.input)? {
+            let volume = r
+                .volume
+                .map_or(String::new(), |v| format!(", ROIVolume {v}"));
+            println!(
+                "ROI {} \"{}\": {} contours, {} closed planar{volume}",
+                r.number, r.name, r.contours, r.closed_planar
+            );
+        }
+        return Ok(());
+    }
+    let output = args
+        .output
+        .as_ref()
+        .expect("clap requires -o without --list");
+    let stack = match (&args.roi, args.label) {
+        (Some(name), _) => io::rtstruct::read_roi(&args.input, name)?,
+        (None, Some(label)) => {
             let grid = io::read_grid(&args.input)?;
             PolygonStack::from_label(&grid, label, args.axis as usize, args.every)?
         }
-        None => polygon_stack::read(&args.input)?,
+        (None, None) => polygon_stack::read(&args.input)?,
     };
-    let orientation = if args.from_nesting {
+    let orientation = if args.from_nesting || args.roi.is_some() {
         Orientation::FromNesting
     } else {
         Orientation::Checked
@@ -65,10 +90,10 @@ pub fn run(args: &TileArgs) -> Result<()> {
     };
     let surface = tile_with_progress(&sections, &options, Some(&bar))?;
     let seconds = start.elapsed().as_secs_f64();
-    io::write_surface(&surface, &args.output)?;
+    io::write_surface(&surface, output)?;
     println!(
         "wrote {}: {} from {}, in {seconds:.3} s",
-        args.output.display(),
+        output.display(),
         crate::surface::summary(&surface),
         crate::slices::summary(&stack)
     );
