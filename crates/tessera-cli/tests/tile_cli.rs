@@ -143,3 +143,31 @@ fn errors_name_the_problem() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_structure_set_lists_its_rois_and_tiles_one() {
+    let Some(root) = std::env::var_os("TSR_REAL_DATA_ROOT") else {
+        eprintln!("skipped: TSR_REAL_DATA_ROOT is not set (./scripts/test fetches rtstruct.dcm)");
+        return;
+    };
+    let rs = PathBuf::from(root).join("pydicom/data/test_files/rtstruct.dcm");
+    let rs = rs.to_str().unwrap();
+    let run = tessera(&[rs, "--list"]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(
+        stdout,
+        "ROI 1 \"patient\": 3 contours, 3 closed planar, ROIVolume 49200\n\
+         ROI 2 \"Isocenter 1\": 1 contours, 0 closed planar\n\
+         ROI 3 \"Isocenter 2\": 1 contours, 0 closed planar\n"
+    );
+    let dir = scratch("rtstruct");
+    let out = dir.join("patient.stl");
+    let run = tessera(&[rs, "--roi", "patient", "-o", out.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success() && stdout.contains("checks passed"), "{stdout}");
+    assert!(stdout.contains("volume 2400000.000000"), "{stdout}");
+    let run = tessera(&[rs, "--roi", "Lung", "-o", out.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("no ROI is named \"Lung\""));
+}
