@@ -247,7 +247,11 @@ fn stack_of(name: &str, rings: &[Vec<[f64; 3]>]) -> Result<PolygonStack> {
 /// keyhole contour (outer, channel in, hole, channel back out) gives its
 /// outer contour and its hole; the channel's two-point pieces are dropped,
 /// as is a closing point equal to the first.
-pub fn split_keyholes(ring: Vec<[f64; 2]>) -> Vec<Vec<[f64; 2]>> {
+pub fn split_keyholes(mut ring: Vec<[f64; 2]>) -> Vec<Vec<[f64; 2]>> {
+    ring.dedup();
+    if ring.len() > 1 && ring.first() == ring.last() {
+        ring.pop();
+    }
     let key = |p: &[f64; 2]| [(p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits()];
     let mut seen: HashMap<[u64; 2], usize> = HashMap::new();
     for (j, p) in ring.iter().enumerate() {

@@ -154,7 +154,11 @@ fn a_structure_set_lists_its_rois_and_tiles_one() {
     let rs = rs.to_str().unwrap();
     let run = tessera(&[rs, "--list"]);
     let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert_eq!(
         stdout,
         "ROI 1 \"patient\": 3 contours, 3 closed planar, ROIVolume 49200\n\
@@ -165,7 +169,10 @@ fn a_structure_set_lists_its_rois_and_tiles_one() {
     let out = dir.join("patient.stl");
     let run = tessera(&[rs, "--roi", "patient", "-o", out.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(run.status.success() && stdout.contains("checks passed"), "{stdout}");
+    assert!(
+        run.status.success() && stdout.contains("checks passed"),
+        "{stdout}"
+    );
     assert!(stdout.contains("volume 2400000.000000"), "{stdout}");
     let run = tessera(&[rs, "--roi", "Lung", "-o", out.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(1));
