@@ -259,3 +259,65 @@ fn a_twisted_star_prism_tiles_without_losing_volume() {
     let v = s.volume();
     assert!((v - area).abs() < 0.03 * area, "{v} vs {area}");
 }
+
+/// CGAL's segmented liver (libcgal-demo's data.tar.gz, unpacked by
+/// ./scripts/test): under TSR_REAL_DATA_ROOT when set, else None.
+fn liver() -> Option<Grid> {
+    let root = std::env::var_os("TSR_REAL_DATA_ROOT")?;
+    let p =
+        std::path::PathBuf::from(root).join("usr/share/doc/libcgal-dev/data/images/liver.inr.gz");
+    assert!(p.exists(), "{} missing", p.display());
+    Some(tessera::io::read_grid(&p).unwrap())
+}
+
+#[test]
+fn a_real_segmentation_tiles_close_to_its_voxel_volume() {
+    use tessera::tiling::{check_surface, tile};
+    let Some(g) = liver() else {
+        eprintln!("skipped: TSR_REAL_DATA_ROOT is not set (./scripts/test unpacks liver.inr.gz)");
+        return;
+    };
+    // 438 × 353 × 165 u8 samples, 0.617 × 0.617 × 1.333 mm: labels 255
+    // (3,160,496 voxels, one section per slice) and 127 (314,086 voxels,
+    // many small pieces).
+    assert_eq!(g.dims(), [438, 353, 165]);
+    let voxel = g.spacing().iter().product::<f64>();
+    for (label, count) in [(255.0, 3_160_496.0), (127.0, 314_086.0)] {
+        for every in [1, 2, 4] {
+            let stack = PolygonStack::from_label(&g, label, 2, every).unwrap();
+            let sections = Sections::new(&stack, Orientation::Checked).unwrap();
+            let s = tile(&sections).unwrap();
+            let c = check_surface(&s, &sections).unwrap();
+            // Closed, manifold, outward, every contour edge kept, nothing
+            // across a slice plane. Self-intersections are recorded: the
+            // least-area band between dissimilar neighbours (the liver's
+            // concave rims) can fold, which the multi-pass tiling of the
+            // notes (steps 4–7, not built) would avoid.
+            assert!(
+                c.closed && c.edge_manifold && c.oriented,
+                "{label} every {every}: {c:?}"
+            );
+            assert_eq!((c.missing_contour_edges, c.crossing_triangles), (0, 0));
+            eprintln!(
+                "label {label} every {every}: {} triangles, {} self-intersecting pairs, volume {:.0} mm³ \
+                 vs {:.0} mm³ of voxels",
+                c.triangles,
+                c.self_intersections,
+                c.volume,
+                count * voxel
+            );
+            // The contours run half-way to the unlabelled samples, so the
+            // tiled volume is the voxels' up to the corners cut in-plane and
+            // the half voxel beyond the end slices; with every k-th slice,
+            // what the skipped slices held. Within 1% at k = 1 (measured
+            // 0.06% for label 255), 2% at k = 4.
+            let tolerance = if every == 1 { 0.01 } else { 0.02 };
+            let voxels = count * voxel;
+            assert!(
+                (c.volume - voxels).abs() < tolerance * voxels,
+                "label {label} every {every}: {} vs {voxels}",
+                c.volume
+            );
+        }
+    }
+}

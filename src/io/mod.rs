@@ -18,6 +18,7 @@
 //! kind `Io` when the operating system fails.
 
 pub mod hex;
+pub mod inr;
 pub mod nrrd;
 pub mod png;
 pub mod points;
@@ -73,6 +74,7 @@ impl Endian {
 pub fn read_grid(path: &Path) -> Result<Grid> {
     match extension(path).as_deref() {
         Some("nrrd" | "nhdr") => return nrrd::read(path),
+        Some("inr") => return inr::read(path),
         Some("vtk") => return vtk::read(path),
         Some("raw") => {
             return Err(Error::invalid(format!(
@@ -92,12 +94,14 @@ pub fn read_grid(path: &Path) -> Result<Grid> {
         .map_err(|e| Error::io_at(path, e))?;
     if magic.starts_with(b"NRRD000") {
         nrrd::read(path)
+    } else if magic.starts_with(b"#INRIMAGE-4#") || magic.starts_with(&[0x1f, 0x8b]) {
+        inr::read(path)
     } else if magic.starts_with(b"# vtk DataFile") {
         vtk::read(path)
     } else {
         Err(Error::parse(format!(
-            "{}: unrecognised grid format (expected a .nrrd, .nhdr or .vtk file, \
-             or one starting with \"NRRD000\" or \"# vtk DataFile\")",
+            "{}: unrecognised grid format (expected a .nrrd, .nhdr, .vtk or .inr file, \
+             or one starting with \"NRRD000\", \"# vtk DataFile\" or \"#INRIMAGE-4#\")",
             path.display()
         )))
     }

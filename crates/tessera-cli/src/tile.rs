@@ -17,7 +17,7 @@ use crate::slices::AxisName;
 #[derive(Args)]
 pub struct TileArgs {
     /// A polygon stack (`tessera-polygon-stack 1` text, as `tessera slices`
-    /// writes), with --label a label volume (.nrrd, .nhdr, .vtk), or with
+    /// writes), with --label a label volume (.nrrd, .nhdr, .vtk, .inr[.gz]), or with
     /// --roi or --list a DICOM RT structure set.
     input: PathBuf,
     /// The surface to write, by extension (.ply, .obj, .off, .vtk, .stl).
