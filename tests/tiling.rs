@@ -309,9 +309,14 @@ fn a_real_segmentation_tiles_close_to_its_voxel_volume() {
             // The contours run half-way to the unlabelled samples, so the
             // tiled volume is the voxels' up to the corners cut in-plane and
             // the half voxel beyond the end slices; with every k-th slice,
-            // what the skipped slices held. Within 1% at k = 1 (measured
-            // 0.06% for label 255), 2% at k = 4.
-            let tolerance = if every == 1 { 0.01 } else { 0.02 };
+            // what the skipped slices held. Measured −0.06% at k = 1 (both
+            // labels), −0.20% and −0.15% at k = 2, −0.99% and −0.30% at
+            // k = 4: asserted within 0.2%, 0.4% and 1.5%.
+            let tolerance = match every {
+                1 => 0.002,
+                2 => 0.004,
+                _ => 0.015,
+            };
             let voxels = count * voxel;
             assert!(
                 (c.volume - voxels).abs() < tolerance * voxels,

@@ -266,7 +266,7 @@ fn a_torus_across_its_axis_branches_one_two_one() {
     let three = tile(&sections).unwrap();
     tessera::parallel::set_num_threads(0).unwrap();
     assert_eq!(one, three);
-    converges("torus", &torus, (-1.4, 1.4), 14, 0, 0.5);
+    converges("torus", &torus, (-1.4, 1.4), 14, 0, 0.25);
 }
 
 #[test]
@@ -276,7 +276,7 @@ fn two_spheres_merge_and_part() {
         let d = |c: f64| 1.0 - length([p[0] - c, p[1], p[2]]);
         d(0.6).max(d(-0.6))
     };
-    converges("two spheres", &spheres, (-1.0, 1.0), 10, 2, 0.5);
+    converges("two spheres", &spheres, (-1.0, 1.0), 10, 2, 0.25);
 }
 
 #[test]
@@ -306,7 +306,7 @@ fn a_y_shaped_tube_branches_one_to_two() {
             .max(capsule(p, fork, [0.9, 0.0, 1.5], 0.3))
             .max(capsule(p, fork, [-0.9, 0.0, 1.5], 0.3))
     };
-    converges("Y tube", &y, (-1.2, 1.2), 12, 2, 0.6);
+    converges("Y tube", &y, (-1.2, 1.2), 12, 2, 0.3);
 }
 
 #[test]
@@ -374,7 +374,9 @@ fn three_to_two_in_one_slab() {
     assert!(c.passed(), "{c:?}");
     assert_eq!(c.euler_characteristic, 2);
     // The prisms below and above hold 0.5·(their areas) each; the branching
-    // slab holds between the smaller and the larger of the two areas.
+    // slab holds about the smaller prism, 0.5·min(a, b), a little less where
+    // the bridged gaps cut corners (measured 0.977 of it), and at most the
+    // larger one.
     let area = |circles: &[Circle]| -> f64 {
         let n = 48.0;
         circles
@@ -386,7 +388,7 @@ fn three_to_two_in_one_slab() {
     let prisms = 0.5 * (a + b);
     let slab = c.volume - prisms;
     assert!(
-        slab > 0.3 * a.min(b) && slab < 0.5 * a.max(b),
+        slab > 0.9 * 0.5 * a.min(b) && slab < 0.5 * a.max(b),
         "{} vs {a}, {b}",
         slab
     );
@@ -533,9 +535,10 @@ fn a_single_slice_tiles_into_a_lens_with_roofed_ends() {
         }
         let [lo, hi] = s.bounding_box().unwrap();
         assert_eq!((lo[2], hi[2]), (-0.25, 0.25));
-        // Each roof rises to 0.25 over all but a border: between a third
-        // and all of area × 0.25 on each side.
-        let (least, most) = (2.0 * area * 0.25 / 3.0, 2.0 * area * 0.25);
+        // Each roof rises to 0.25 at its centroids and split diagonals and
+        // slopes to the contour: measured 0.67 (disc) and 0.56 (annulus) of
+        // area × 0.25 on each side; asserted within 0.45 and 0.8 of it.
+        let (least, most) = (0.45 * 2.0 * area * 0.25, 0.8 * 2.0 * area * 0.25);
         assert!(
             c.volume > least && c.volume < most,
             "{} not in ({least}, {most})",

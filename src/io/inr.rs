@@ -7,9 +7,12 @@
 //! CPU (`decm`, `pc`, `alpha`: little-endian; `sun`, `sgi`: big-endian),
 //! VX VY VZ (spacing, default 1) and XO YO ZO (origin, default 0).
 
-use std::io::Read;
+use std::io::{BufRead, Read};
 use std::path::Path;
 
+use flate2::bufread::GzDecoder;
+
+use super::bounded::Source;
 use super::samples::{decode, DiskType};
 use super::Endian;
 use crate::grid::Grid;
@@ -17,31 +20,67 @@ use crate::{Error, Result};
 
 const MAGIC: &[u8] = b"#INRIMAGE-4#{";
 
-/// Reads an INRIMAGE-4 file, gzip-compressed or not. Errors: `Io`;
-/// `Parse` for a header that is not INRIMAGE-4, a missing or bad field, a
-/// type Tessera does not hold, or too few samples (naming the file).
+/// Header blocks read at most while looking for the closing `##}`.
+const MAX_HEADER_BLOCKS: usize = 64;
+
+/// Reads an INRIMAGE-4 file, gzip-compressed or not. At most the bytes the
+/// header's samples need are read (or inflated), so neither a header
+/// promising more than the file holds nor a gzip stream inflating past it
+/// costs more memory than the data. Errors: `Io`; `Parse` for a header
+/// that is not INRIMAGE-4, a missing or bad field, a type Tessera does not
+/// hold, too few samples or gzip data that does not decompress (naming the
+/// file); `OutOfMemory`.
 pub fn read(path: &Path) -> Result<Grid> {
-    let raw = std::fs::read(path).map_err(|e| Error::io_at(path, e))?;
-    let bytes = if raw.starts_with(&[0x1f, 0x8b]) {
-        let mut out = Vec::new();
-        flate2::read::GzDecoder::new(&raw[..])
-            .read_to_end(&mut out)
-            .map_err(|e| Error::io_at(path, e))?;
-        out
+    let mut source = Source::open(path)?;
+    let mut rest = source.rest();
+    let gzip = rest
+        .fill_buf()
+        .map_err(|e| Error::io_at(path, e))?
+        .starts_with(&[0x1f, 0x8b]);
+    if gzip {
+        from_reader(path, &mut GzDecoder::new(rest))
     } else {
-        raw
-    };
-    let bad = |what: String| Error::parse(format!("{}: {what}", path.display()));
-    if !bytes.starts_with(MAGIC) {
-        return Err(bad(
-            "not an INRIMAGE-4 file (no #INRIMAGE-4#{ header)".into()
-        ));
+        from_reader(path, &mut rest)
     }
-    let end = bytes
-        .windows(3)
-        .position(|w| w == b"##}")
-        .ok_or_else(|| bad("the header has no closing ##}".into()))?;
-    let header = String::from_utf8_lossy(&bytes[..end]);
+}
+
+/// Up to `max` bytes of `from`, in a buffer that grows with what arrives.
+fn take(path: &Path, from: &mut impl Read, max: usize) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    from.take(max as u64)
+        .read_to_end(&mut out)
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::OutOfMemory => Error::out_of_memory(format!(
+                "{}: cannot allocate memory to read the file",
+                path.display()
+            )),
+            _ => Error::parse(format!("{}: cannot be read: {e}", path.display())),
+        })?;
+    Ok(out)
+}
+
+fn from_reader(path: &Path, from: &mut impl Read) -> Result<Grid> {
+    let bad = |what: String| Error::parse(format!("{}: {what}", path.display()));
+    // The header: 256-byte blocks up to the one holding the closing ##}.
+    let mut head = Vec::new();
+    let end = loop {
+        let block = take(path, from, 256)?;
+        head.extend_from_slice(&block);
+        if !head.starts_with(MAGIC) {
+            return Err(bad(
+                "not an INRIMAGE-4 file (no #INRIMAGE-4#{ header)".into()
+            ));
+        }
+        // The closing line is "##}\n"; the block that ends it ends the header.
+        let closing = head.windows(3).position(|w| w == b"##}");
+        if let Some(end) = closing.filter(|&e| e + 4 <= head.len()) {
+            break end;
+        }
+        if block.len() < 256 || head.len() >= 256 * MAX_HEADER_BLOCKS {
+            return Err(bad("the header has no closing ##}".into()));
+        }
+    };
+    let header = String::from_utf8_lossy(&head[..end]);
     let field = |key: &str| {
         header.lines().find_map(|l| {
             let (k, v) = l.split_once('=')?;
@@ -104,21 +143,23 @@ pub fn read(path: &Path) -> Result<Grid> {
         number("YO", Some(0.0))?,
         number("ZO", Some(0.0))?,
     ];
-    // The header block: a multiple of 256 bytes holding the closing line.
-    let start = (end + 4).div_ceil(256) * 256;
-    let count = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
-    let need = count.and_then(|c| c.checked_mul(ty.size()));
-    let Some(need) = need.filter(|&n| start + n <= bytes.len()) else {
+    // The samples follow the header block (whole 256-byte blocks, all read).
+    let need = dims
+        .iter()
+        .try_fold(ty.size(), |a, &d| a.checked_mul(d))
+        .unwrap_or(usize::MAX);
+    let data = take(path, from, need)?;
+    if data.len() < need {
         return Err(bad(format!(
             "{} × {} × {} samples of {} bytes need more than the {} bytes after the header",
             dims[0],
             dims[1],
             dims[2],
             ty.size(),
-            bytes.len().saturating_sub(start)
+            data.len()
         )));
-    };
-    let values = decode(&bytes[start..start + need], ty, endian)?;
+    }
+    let values = decode(&data, ty, endian)?;
     Grid::with_type(dims, origin, spacing, values, ty.scalar_type())
 }
 

@@ -16,7 +16,6 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use dicom_dictionary_std::tags;
-use dicom_object::mem::InMemElement;
 use dicom_object::{InMemDicomObject, Tag};
 
 use crate::contour::{slice_frame, PolygonStack, Polyline, StackSlice};
@@ -45,7 +44,7 @@ fn open(path: &Path) -> Result<InMemDicomObject> {
         Err(first) => {
             // No Part 10 header: a bare data set in the default transfer
             // syntax.
-            let bytes = std::fs::read(path).map_err(|e| named(&e))?;
+            let bytes = super::bounded::read_whole(path)?;
             let ts = dicom_transfer_syntax_registry::entries::IMPLICIT_VR_LITTLE_ENDIAN.erased();
             InMemDicomObject::read_dataset_with_ts(&bytes[..], &ts).map_err(|_| named(&first))
         }
@@ -66,8 +65,11 @@ fn sequence<'a>(
     }
 }
 
-fn text(e: Option<&InMemElement>) -> Option<String> {
-    e.and_then(|e| e.to_str().ok())
+fn text(obj: &InMemDicomObject, tag: Tag) -> Option<String> {
+    obj.element_opt(tag)
+        .ok()
+        .flatten()
+        .and_then(|e| e.to_str().ok())
         .map(|s| s.trim().to_string())
 }
 
@@ -86,7 +88,9 @@ pub fn list(path: &Path) -> Result<Vec<Roi>> {
     rois(&obj, path)
 }
 
-fn rois(obj: &InMemDicomObject, path: &Path) -> Result<Vec<Roi>> {
+/// The items of the StructureSetROISequence (one per ROI). Errors:
+/// `InvalidArgument` when there is none (not a structure set).
+fn roi_items<'a>(obj: &'a InMemDicomObject, path: &Path) -> Result<&'a [InMemDicomObject]> {
     let set = sequence(
         obj,
         tags::STRUCTURE_SET_ROI_SEQUENCE,
@@ -99,26 +103,39 @@ fn rois(obj: &InMemDicomObject, path: &Path) -> Result<Vec<Roi>> {
             path.display()
         )));
     }
-    let contours = sequence(obj, tags::ROI_CONTOUR_SEQUENCE, "ROIContourSequence", path)?;
-    Ok(set
+    Ok(set)
+}
+
+/// The contours (items of ContourSequence) of ROI `number`.
+fn roi_contours<'a>(
+    obj: &'a InMemDicomObject,
+    number: i64,
+    path: &'a Path,
+) -> Result<impl Iterator<Item = &'a InMemDicomObject>> {
+    let all = sequence(obj, tags::ROI_CONTOUR_SEQUENCE, "ROIContourSequence", path)?;
+    Ok(all
+        .iter()
+        .filter(move |c| integer(c, tags::REFERENCED_ROI_NUMBER) == Some(number))
+        .flat_map(move |c| {
+            sequence(c, tags::CONTOUR_SEQUENCE, "ContourSequence", path).unwrap_or(&[])
+        }))
+}
+
+fn rois(obj: &InMemDicomObject, path: &Path) -> Result<Vec<Roi>> {
+    roi_items(obj, path)?
         .iter()
         .map(|item| {
             let number = integer(item, tags::ROI_NUMBER).unwrap_or(-1);
-            let mine = contours
-                .iter()
-                .filter(|c| integer(c, tags::REFERENCED_ROI_NUMBER) == Some(number))
-                .flat_map(|c| {
-                    sequence(c, tags::CONTOUR_SEQUENCE, "ContourSequence", path).unwrap_or(&[])
-                });
             let (mut all, mut closed) = (0, 0);
-            for c in mine {
+            for c in roi_contours(obj, number, path)? {
                 all += 1;
-                let kind = text(c.element_opt(tags::CONTOUR_GEOMETRIC_TYPE).ok().flatten());
-                closed += usize::from(kind.as_deref() == Some("CLOSED_PLANAR"));
+                closed += usize::from(
+                    text(c, tags::CONTOUR_GEOMETRIC_TYPE).as_deref() == Some("CLOSED_PLANAR"),
+                );
             }
-            Roi {
+            Ok(Roi {
                 number,
-                name: text(item.element_opt(tags::ROI_NAME).ok().flatten()).unwrap_or_default(),
+                name: text(item, tags::ROI_NAME).unwrap_or_default(),
                 contours: all,
                 closed_planar: closed,
                 volume: item
@@ -126,9 +143,9 @@ fn rois(obj: &InMemDicomObject, path: &Path) -> Result<Vec<Roi>> {
                     .ok()
                     .flatten()
                     .and_then(|e| e.to_float64().ok()),
-            }
+            })
         })
-        .collect())
+        .collect()
 }
 
 /// The CLOSED_PLANAR contours of the ROI named `name` in `path` as a
@@ -139,25 +156,26 @@ fn rois(obj: &InMemDicomObject, path: &Path) -> Result<Vec<Roi>> {
 /// contours flat along different axes, a non-finite coordinate.
 pub fn read_roi(path: &Path, name: &str) -> Result<PolygonStack> {
     let obj = open(path)?;
-    let all = rois(&obj, path)?;
-    let Some(roi) = all.iter().find(|r| r.name == name) else {
-        let names: Vec<String> = all.iter().map(|r| format!("\"{}\"", r.name)).collect();
+    let items = roi_items(&obj, path)?;
+    let Some(item) = items
+        .iter()
+        .find(|i| text(i, tags::ROI_NAME).as_deref() == Some(name))
+    else {
+        let names: Vec<String> = items
+            .iter()
+            .map(|i| format!("\"{}\"", text(i, tags::ROI_NAME).unwrap_or_default()))
+            .collect();
         return Err(Error::invalid(format!(
             "{}: no ROI is named \"{name}\" (the ROIs: {})",
             path.display(),
             names.join(", ")
         )));
     };
-    let contours = sequence(&obj, tags::ROI_CONTOUR_SEQUENCE, "ROIContourSequence", path)?;
+    let number = integer(item, tags::ROI_NUMBER).unwrap_or(-1);
     let mut rings: Vec<Vec<[f64; 3]>> = Vec::new();
-    for c in contours
-        .iter()
-        .filter(|c| integer(c, tags::REFERENCED_ROI_NUMBER) == Some(roi.number))
-        .flat_map(|c| sequence(c, tags::CONTOUR_SEQUENCE, "ContourSequence", path).unwrap_or(&[]))
-    {
+    for c in roi_contours(&obj, number, path)? {
         let k = rings.len();
-        let kind =
-            text(c.element_opt(tags::CONTOUR_GEOMETRIC_TYPE).ok().flatten()).unwrap_or_default();
+        let kind = text(c, tags::CONTOUR_GEOMETRIC_TYPE).unwrap_or_default();
         match kind.as_str() {
             "CLOSED_PLANAR" => {}
             "POINT" => continue,

@@ -10,6 +10,7 @@ use robust::{orient2d, Coord};
 use super::SurfaceMesh;
 use crate::memory::buffer;
 use crate::tet::predicates::orient;
+use crate::vec3::{empty_box, union};
 use crate::Result;
 
 type P = [f64; 3];
@@ -35,30 +36,19 @@ pub(crate) fn intersecting_pairs(
 ) -> Result<Vec<(usize, usize)>> {
     let corner = |t: [u32; 3]| t.map(|v| p[v as usize]);
     let mut boxes = buffer(tris.len(), "triangle boxes")?;
-    boxes.extend(tris.iter().map(|&t| bounds(corner(t))));
+    boxes.extend(
+        tris.iter()
+            .map(|&t| corner(t).iter().fold(empty_box(), |b, &q| union(b, [q, q]))),
+    );
     let mut found = Vec::new();
-    let grid = Cells::new(&boxes)?;
-    for (i, j) in grid.pairs(&boxes)? {
-        if intersect(tris[i], tris[j], corner(tris[i]), corner(tris[j])) {
+    Cells::new(&boxes)?.each_pair(&boxes, |i, j| {
+        if found.len() < limit && intersect(tris[i], tris[j], corner(tris[i]), corner(tris[j])) {
             found.push((i.min(j), i.max(j)));
-            if found.len() >= limit {
-                break;
-            }
         }
-    }
+        found.len() < limit
+    });
     found.sort_unstable();
     Ok(found)
-}
-
-fn bounds(t: [P; 3]) -> [P; 2] {
-    let mut b = [t[0], t[0]];
-    for q in &t[1..] {
-        for k in 0..3 {
-            b[0][k] = b[0][k].min(q[k]);
-            b[1][k] = b[1][k].max(q[k]);
-        }
-    }
-    b
 }
 
 fn boxes_meet(a: &[P; 2], b: &[P; 2]) -> bool {
@@ -78,13 +68,10 @@ struct Cells {
 
 impl Cells {
     fn new(boxes: &[[P; 2]]) -> Result<Self> {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
+        let [lo, hi] = boxes.iter().fold(empty_box(), |a, &b| union(a, b));
         let mut mean = [0.0; 3];
         for b in boxes {
             for k in 0..3 {
-                lo[k] = lo[k].min(b[0][k]);
-                hi[k] = hi[k].max(b[1][k]);
                 mean[k] += (b[1][k] - b[0][k]) / boxes.len() as f64;
             }
         }
@@ -117,7 +104,7 @@ impl Cells {
             count[c + 1] += count[c];
         }
         let mut items = crate::memory::try_vec::<u32>(count[total], "intersection cell lists")?;
-        let mut fill = count.clone();
+        let mut fill = crate::memory::try_copy(&count, "intersection cells")?;
         for (t, b) in boxes.iter().enumerate() {
             cells.each_cell(b, |c| {
                 items[fill[c]] = t as u32;
@@ -147,10 +134,10 @@ impl Cells {
         }
     }
 
-    /// Every pair of triangles whose boxes meet, once: in the cell that
-    /// holds the low corner of the boxes' intersection.
-    fn pairs(&self, boxes: &[[P; 2]]) -> Result<Vec<(usize, usize)>> {
-        let mut out = buffer(boxes.len(), "intersection candidates")?;
+    /// Calls `f` on every pair of triangles whose boxes meet, once: in the
+    /// cell that holds the low corner of the boxes' intersection; stops
+    /// when `f` returns false.
+    fn each_pair(&self, boxes: &[[P; 2]], mut f: impl FnMut(usize, usize) -> bool) {
         for c in 0..self.start.len() - 1 {
             let list = &self.items[self.start[c]..self.start[c + 1]];
             for (n, &i) in list.iter().enumerate() {
@@ -159,23 +146,15 @@ impl Cells {
                     if !boxes_meet(a, b) {
                         continue;
                     }
-                    let low = [
-                        a[0][0].max(b[0][0]),
-                        a[0][1].max(b[0][1]),
-                        a[0][2].max(b[0][2]),
-                    ];
+                    let low: P = std::array::from_fn(|k| a[0][k].max(b[0][k]));
                     let mut home = 0;
                     self.each_cell(&[low, low], |h| home = h);
-                    if home == c {
-                        out.try_reserve(1).map_err(|_| {
-                            crate::Error::out_of_memory("cannot allocate intersection candidates")
-                        })?;
-                        out.push((i as usize, j as usize));
+                    if home == c && !f(i as usize, j as usize) {
+                        return;
                     }
                 }
             }
         }
-        Ok(out)
     }
 }
 

@@ -105,12 +105,13 @@ pub fn band(lower: &[P], upper: &[P]) -> Result<Vec<[Corner; 3]>> {
 /// b[j]), a step in j adds (a[i], b[j], b[j−1]).
 fn least_path(a: &[P], b: &[P]) -> Result<Vec<(usize, usize)>> {
     let (m, n) = (a.len() - 1, b.len() - 1);
-    if (m + 1) * (n + 1) > FULL && m >= 4 && n >= 4 {
+    if (m + 1).saturating_mul(n + 1) > FULL && m >= 4 && n >= 4 {
         if let Some(path) = path_within(a, b, &corridor(a, b)?)? {
             return Ok(path);
         }
     }
-    let full = vec![(0, n); m + 1];
+    let mut full = try_vec::<(usize, usize)>(m + 1, "band rows")?;
+    full.fill((0, n));
     Ok(path_within(a, b, &full)?.expect("the full grid reaches every cell"))
 }
 
@@ -181,18 +182,21 @@ fn path_within(a: &[P], b: &[P], rows: &[(usize, usize)]) -> Result<Option<Vec<(
 /// (the last kept), widened by [`CORRIDOR`] cells and made to chain.
 fn corridor(a: &[P], b: &[P]) -> Result<Vec<(usize, usize)>> {
     let (m, n) = (a.len() - 1, b.len() - 1);
-    let keep = |len: usize| -> Vec<usize> {
-        let mut k: Vec<usize> = (0..=len).step_by(2).collect();
+    // Every other index, the last one kept, and the points there.
+    let keep = |len: usize, ring: &[P]| -> Result<(Vec<usize>, Vec<P>)> {
+        let mut k = crate::memory::buffer(len / 2 + 2, "coarse band ring")?;
+        k.extend((0..=len).step_by(2));
         if k.last() != Some(&len) {
             k.push(len);
         }
-        k
+        let mut points = crate::memory::buffer(k.len(), "coarse band ring")?;
+        points.extend(k.iter().map(|&i| ring[i]));
+        Ok((k, points))
     };
-    let (ka, kb) = (keep(m), keep(n));
-    let ca: Vec<P> = ka.iter().map(|&i| a[i]).collect();
-    let cb: Vec<P> = kb.iter().map(|&j| b[j]).collect();
+    let ((ka, ca), (kb, cb)) = (keep(m, a)?, keep(n, b)?);
     let coarse = least_path(&ca, &cb)?;
-    let mut rows = vec![(usize::MAX, 0usize); m + 1];
+    let mut rows = try_vec::<(usize, usize)>(m + 1, "band rows")?;
+    rows.fill((usize::MAX, 0));
     let mut widen = |i: usize, j0: usize, j1: usize| {
         let near = i.saturating_sub(CORRIDOR)..=(i + CORRIDOR).min(m);
         for (lo, hi) in &mut rows[near] {

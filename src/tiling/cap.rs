@@ -3,7 +3,10 @@
 //! no material beyond the slice. A constrained Delaunay triangulation of
 //! the region's contours (`spade`, exact predicates) with the triangles
 //! outside the region dropped: every contour edge is a cap edge, and no
-//! vertex is added.
+//! vertex is added. Inside and outside are told apart topologically, by
+//! the parity of contour edges crossed from the unbounded face, so slivers
+//! between nearly coincident contour points are classified as exactly as
+//! the triangulation itself.
 
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
@@ -14,7 +17,13 @@ use crate::{Error, Result};
 /// counter-clockwise) and `rings[1..]` (its holes, clockwise), as indices
 /// into the rings' vertices numbered ring after ring, counter-clockwise.
 pub fn cap(rings: &[&[Point]]) -> Result<Vec<[usize; 3]>> {
-    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
+    // spade allocates infallibly: its vertices, half-edges and faces, and
+    // the face depths here, are checked against the memory budget first.
+    let vertices: usize = rings.iter().map(|r| r.len()).sum();
+    crate::memory::check(vertices as u128 * BYTES_PER_VERTEX, || {
+        format!("a cap of {vertices} contour points")
+    })?;
+    let mut cdt = Cdt::new();
     let mut first = 0;
     for ring in rings {
         let mut handles = Vec::with_capacity(ring.len());
@@ -44,15 +53,28 @@ pub fn cap(rings: &[&[Point]]) -> Result<Vec<[usize; 3]>> {
     // one ring deeper; odd depth is inside the region (material between the
     // outer ring and its holes).
     let mut depth = vec![usize::MAX; cdt.num_all_faces()];
-    let outer = cdt.outer_face().fix();
-    depth[outer.index()] = 0;
-    let mut queue = std::collections::VecDeque::from([outer]);
+    let mut queue = std::collections::VecDeque::new();
+    for hull in cdt.convex_hull() {
+        let e = if hull.face().is_outer() {
+            hull.rev()
+        } else {
+            hull
+        };
+        if let Some(f) = e.face().as_inner() {
+            if depth[f.fix().index()] == usize::MAX {
+                depth[f.fix().index()] = usize::from(e.is_constraint_edge());
+                queue.push_back(f);
+            }
+        }
+    }
     while let Some(f) = queue.pop_front() {
-        for e in face_edges(&cdt, cdt.face(f)) {
-            let next = e.rev().face().fix();
-            if depth[next.index()] == usize::MAX {
-                depth[next.index()] = depth[f.index()] + usize::from(e.is_constraint_edge());
-                queue.push_back(next);
+        for e in f.adjacent_edges() {
+            if let Some(next) = e.rev().face().as_inner() {
+                if depth[next.fix().index()] == usize::MAX {
+                    depth[next.fix().index()] =
+                        depth[f.fix().index()] + usize::from(e.is_constraint_edge());
+                    queue.push_back(next);
+                }
             }
         }
     }
@@ -64,29 +86,11 @@ pub fn cap(rings: &[&[Point]]) -> Result<Vec<[usize; 3]>> {
 }
 
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
-type Edge<'a> = spade::handles::DirectedEdgeHandle<'a, Point2<f64>, (), spade::CdtEdge<()>, ()>;
 
-/// The directed edges around a face (inner or the unbounded one), each
-/// with the face on its left.
-fn face_edges<'a>(
-    cdt: &'a Cdt,
-    face: spade::handles::FaceHandle<
-        'a,
-        spade::handles::PossiblyOuterTag,
-        Point2<f64>,
-        (),
-        spade::CdtEdge<()>,
-        (),
-    >,
-) -> Vec<Edge<'a>> {
-    match face.as_inner() {
-        Some(inner) => inner.adjacent_edges().to_vec(),
-        None => cdt
-            .convex_hull()
-            .map(|e| if e.face().is_outer() { e } else { e.rev() })
-            .collect(),
-    }
-}
+/// Memory spade's triangulation takes per vertex, with room to spare: the
+/// vertex (24 bytes), about 3 edges of two half-edges and constraint data
+/// (some 100 bytes), 2 faces (16) and their depths here (16).
+const BYTES_PER_VERTEX: u128 = 256;
 
 #[cfg(test)]
 mod tests {

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use super::sections::Sections;
 use crate::contour::slice_frame;
-use crate::surface::SurfaceMesh;
+use crate::surface::{intersecting_pairs, SurfaceMesh};
 use crate::{Error, Result};
 
 /// At most this many self-intersecting pairs are counted.
@@ -60,8 +60,9 @@ impl SurfaceChecks {
 /// vertices by exact position.
 /// Errors: `OutOfMemory`; `InvalidArgument` for an axis out of range.
 pub fn check_surface(surface: &SurfaceMesh, sections: &Sections) -> Result<SurfaceChecks> {
-    let t = surface.topology();
     let edges = surface.edges();
+    let t = edges.topology(surface);
+    let tris = surface.triangles();
     let (u, v) = slice_frame(sections.axis())?;
     let axis = sections.axis();
     let key = |x: [f64; 3]| x.map(|c| (c + 0.0).to_bits());
@@ -94,8 +95,7 @@ pub fn check_surface(surface: &SurfaceMesh, sections: &Sections) -> Result<Surfa
     }
     let planes: Vec<f64> = sections.slices().iter().map(|s| s.position).collect();
     let p = surface.positions();
-    let crossing = surface
-        .triangles()
+    let crossing = tris
         .iter()
         .filter(|tri| {
             let h = tri.map(|i| p[i as usize][axis]);
@@ -106,12 +106,12 @@ pub fn check_surface(surface: &SurfaceMesh, sections: &Sections) -> Result<Surfa
         .count();
     Ok(SurfaceChecks {
         vertices: surface.num_vertices(),
-        triangles: surface.num_faces(),
+        triangles: tris.len(),
         closed: t.is_closed(),
         edge_manifold: t.is_edge_manifold(),
         oriented: t.is_consistently_oriented(),
         euler_characteristic: t.euler_characteristic(),
-        self_intersections: surface.self_intersections(INTERSECTION_LIMIT)?.len(),
+        self_intersections: intersecting_pairs(p, &tris, INTERSECTION_LIMIT)?.len(),
         missing_contour_edges: missing,
         crossing_triangles: crossing,
         volume: surface.volume(),

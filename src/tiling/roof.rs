@@ -12,7 +12,7 @@ use std::collections::HashMap;
 use super::cap::cap;
 use super::planar::Point;
 use crate::memory::buffer;
-use crate::Result;
+use crate::{Error, Result};
 
 /// A vertex of a roof: vertex `k` of the region's rings (numbered ring after
 /// ring), or new point `p`.
@@ -36,14 +36,17 @@ pub struct Roof {
 pub fn roof(rings: &[&[Point]], lifted: bool) -> Result<Roof> {
     let flat = cap(rings)?;
     if !lifted {
+        let mut triangles = buffer(flat.len(), "cap triangles")?;
+        triangles.extend(flat.iter().map(|t| t.map(Node::Ring)));
         return Ok(Roof {
             points: Vec::new(),
-            triangles: flat.iter().map(|t| t.map(Node::Ring)).collect(),
+            triangles,
         });
     }
     // Ring and place of every vertex, to tell contour edges from diagonals.
-    let mut place = Vec::new();
-    let mut all = Vec::new();
+    let vertices = rings.iter().map(|r| r.len()).sum();
+    let mut place = buffer(vertices, "roof vertices")?;
+    let mut all = buffer(vertices, "roof vertices")?;
     for (r, ring) in rings.iter().enumerate() {
         place.extend((0..ring.len()).map(|k| (r, k)));
         all.extend_from_slice(ring);
@@ -60,6 +63,9 @@ pub fn roof(rings: &[&[Point]], lifted: bool) -> Result<Roof> {
         triangles: buffer(6 * flat.len(), "roof triangles")?,
     };
     let mut split: HashMap<(usize, usize), usize> = HashMap::new();
+    split
+        .try_reserve(3 * flat.len() / 2 + 1)
+        .map_err(|_| Error::out_of_memory("cannot allocate the roof's split diagonals"))?;
     for t in &flat {
         let centre = out.points.len();
         let p = t.map(|k| all[k]);

@@ -4,10 +4,11 @@
 //! of the group has several contours (step 2, [`bridge`](super::bridge));
 //! each region with no partner across the slab roofed at mid-slab
 //! ([`roof`](super::roof)); flat caps on the first and last slices with
-//! contours. Not built yet: the tiling regions of vertices (step 4), the
-//! multi-pass tiling of dissimilar portions and the edge Voronoi diagram of
-//! untiled regions (steps 5–7 beyond one band per group), and stacks of a
-//! single slice.
+//! contours, or roofs beyond them ([`TileOptions::end_roof`], which also
+//! tiles a single slice). Not built yet: the tiling regions of vertices
+//! (step 4), the multi-pass tiling of dissimilar portions and the edge
+//! Voronoi diagram of untiled regions (steps 5–7 beyond one band per
+//! group).
 
 use super::band::{band, Corner};
 use super::bridge::{self, join};
@@ -113,19 +114,21 @@ pub fn tile_with_progress(
             .collect::<Result<_>>()
     })??;
     let added: usize = pieces.iter().map(|p| p.points.len()).sum();
-    let total = layout.positions.len() + added;
-    if total > u32::MAX as usize {
-        return Err(too_many(total));
+    let mut positions = layout.positions;
+    let base = positions.len();
+    if base + added > u32::MAX as usize {
+        return Err(too_many(base + added));
     }
-    let mut positions = buffer(total, "surface vertices")?;
-    positions.extend_from_slice(&layout.positions);
+    positions.try_reserve_exact(added).map_err(|_| {
+        Error::out_of_memory(format!("cannot allocate {} surface vertices", base + added))
+    })?;
     let mut faces = buffer(
         pieces.iter().map(|p| p.faces.len()).sum(),
         "surface triangles",
     )?;
-    let base = layout.positions.len() as u32;
     for piece in &pieces {
-        let shift = (positions.len() - layout.positions.len()) as u32;
+        let shift = (positions.len() - base) as u32;
+        let base = base as u32;
         faces.extend(
             piece
                 .faces
@@ -198,7 +201,6 @@ impl<'a> Layout<'a> {
 struct Builder<'a> {
     layout: &'a Layout<'a>,
     slices: &'a [Section],
-    first: &'a [Vec<u32>],
     points: Vec<[f64; 3]>,
     faces: Vec<[u32; 3]>,
 }
@@ -208,7 +210,6 @@ impl<'a> Builder<'a> {
         Builder {
             layout,
             slices: layout.slices,
-            first: &layout.first,
             points: Vec::new(),
             faces: Vec::new(),
         }
@@ -266,8 +267,15 @@ impl<'a> Builder<'a> {
 
     /// The ids of contour `c` of slice `s`, in ring order.
     fn contour_ids(&self, s: usize, c: usize) -> impl Iterator<Item = u32> + '_ {
-        let f = self.first[s][c];
+        let f = self.layout.first[s][c];
         (0..self.slices[s].contours[c].points.len() as u32).map(move |k| f + k)
+    }
+
+    /// [`Builder::contour_ids`] as a ring for a band.
+    fn contour_ring(&self, s: usize, c: usize) -> Result<Vec<u32>> {
+        let mut ids = buffer(self.slices[s].contours[c].points.len(), "band ring")?;
+        ids.extend(self.contour_ids(s, c));
+        Ok(ids)
     }
 
     /// Tiles the slab between slices `s` and `s + 1` whose corresponding
@@ -343,15 +351,20 @@ impl<'a> Builder<'a> {
         let tries = [first, 0.25, 0.125, 0.4]
             .into_iter()
             .flat_map(|share| (0..turns).map(move |turn| (share, turn)));
+        let mut kept = None;
         for (share, turn) in tries {
             self.branch(s, g, share, turn)?;
             if !self.tangled(faces)? {
                 return Ok(());
             }
-            self.faces.truncate(faces);
-            self.points.truncate(points);
+            let tried = (self.faces.split_off(faces), self.points.split_off(points));
+            kept.get_or_insert(tried);
         }
-        self.branch(s, g, first, 0)
+        if let Some((f, p)) = kept {
+            self.faces.extend(f);
+            self.points.extend(p);
+        }
+        Ok(())
     }
 
     /// Joins the group's contours of slice `s` to those of slice `s + 1`
@@ -489,9 +502,7 @@ impl<'a> Builder<'a> {
     ) -> Result<Option<Vec<Vec<u32>>>> {
         let mut rings = Vec::with_capacity(1 + cycles + apart.len());
         if let ([c], 0) = (main, cycles) {
-            let mut ids = buffer(self.slices[s].contours[*c].points.len(), "band ring")?;
-            ids.extend(self.contour_ids(s, *c));
-            rings.push(ids);
+            rings.push(self.contour_ring(s, *c)?);
         } else {
             if main.len() < 2 {
                 return Ok(None);
@@ -509,7 +520,7 @@ impl<'a> Builder<'a> {
                 mids.push(self.add(self.lift(m, height))?);
             }
             let node = |b: &Self, n: bridge::Node| match n {
-                bridge::Node::On(k, v) => b.first[s][main[k]] + v as u32,
+                bridge::Node::On(k, v) => b.layout.first[s][main[k]] + v as u32,
                 bridge::Node::Mid(m) => mids[m],
             };
             for p in &joined.patches {
@@ -523,9 +534,7 @@ impl<'a> Builder<'a> {
             }
         }
         for &c in apart {
-            let mut ids = buffer(self.slices[s].contours[c].points.len(), "band ring")?;
-            ids.extend(self.contour_ids(s, c));
-            rings.push(ids);
+            rings.push(self.contour_ring(s, c)?);
         }
         Ok(Some(rings))
     }
@@ -588,7 +597,7 @@ impl<'a> Builder<'a> {
 /// One side of a group of corresponding contours: those with partners
 /// across the slab, and those without that reach past the other side's
 /// contours and so belong to the group (see [`absorb`]).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 struct GroupSide {
     main: Vec<usize>,
     absorbed: Vec<usize>,
@@ -602,7 +611,7 @@ impl GroupSide {
 
 /// A group of contours connected by correspondence: its lower and upper
 /// side.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 struct Group {
     sides: [GroupSide; 2],
 }

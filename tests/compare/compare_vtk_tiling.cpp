@@ -19,7 +19,8 @@
 // Required to pass: Tessera's surface on every stack passes
 // tessera::check_tiling (closed, manifold, oriented, no self-intersection,
 // every contour edge kept, no triangle across a slice plane) and stays
-// within 0.7 spacings. VTK's figures are recorded, not required.
+// within 0.6 spacings (measured at most 0.46, on the hollow sphere's
+// cavity roofs). VTK's figures are recorded, not required.
 #include <tessera.hpp>
 
 #include <vtkCellArray.h>
@@ -236,8 +237,8 @@ int main() {
                    ck.crossing_triangles == 0,
                std::string(c.name) + ": Tessera's surface passes check_tiling");
         char what[160];
-        std::snprintf(what, sizeof what, "%s: Tessera within 0.7 spacings (%.4f)", c.name, mt.max);
-        report(mt.max < 0.7 * kSpacing, what);
+        std::snprintf(what, sizeof what, "%s: Tessera within 0.6 spacings (%.4f)", c.name, mt.max);
+        report(mt.max < 0.6 * kSpacing, what);
     }
     std::printf("\n%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;

@@ -130,6 +130,37 @@ pub(crate) fn arg_lattice(
     ))
 }
 
+/// `n + 1` offsets into an array (`n` items, item `i` from `o[i]` to
+/// `o[i + 1]`) from `p`, `[0]` for NULL with `n` 0, checked to start at 0;
+/// the caller checks how they grow before anything they index is touched
+/// ([`offsets_grow`], or its own rule).
+pub(crate) fn arg_offsets<'a>(p: *const usize, n: usize, name: &str) -> Result<&'a [usize]> {
+    if n == 0 && p.is_null() {
+        return Ok(&[0]);
+    }
+    let len = n
+        .checked_add(1)
+        .ok_or_else(|| Error::invalid(format!("`{name}`: {n} entries overflow")))?;
+    let o = arg_slice(p, len, name)?;
+    if o[0] != 0 {
+        return Err(Error::invalid(format!("{name}[0] is {}, expected 0", o[0])));
+    }
+    Ok(o)
+}
+
+/// Errors unless the offsets `o` (named `name`) never decrease.
+pub(crate) fn offsets_grow(o: &[usize], name: &str) -> Result<()> {
+    match (1..o.len()).find(|&i| o[i] < o[i - 1]) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(format!(
+            "{name}[{i}] = {} is less than {name}[{}] = {}: offsets must not decrease",
+            o[i],
+            i - 1,
+            o[i - 1]
+        ))),
+    }
+}
+
 /// A NUL-terminated UTF-8 string.
 pub(crate) fn arg_str<'a>(p: *const c_char, name: &str) -> Result<&'a str> {
     check_pointer(p, name)?;

@@ -9,7 +9,10 @@ use crate::read_progress_options;
 use crate::write_out;
 
 use super::grid::{grid_ref, tsr_grid};
-use super::{arg_mut, arg_opt_mut, arg_slice, guard, tsr_progress_fn, tsr_status, CProgress};
+use super::{
+    arg_mut, arg_offsets, arg_opt_mut, arg_slice, guard, offsets_grow, tsr_progress_fn, tsr_status,
+    CProgress,
+};
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::{Error, Result};
 
@@ -175,9 +178,11 @@ pub unsafe extern "C" fn tsr_polygon_stack_create(
     guard(|| {
         let out = arg_mut(out, "out")?;
         let positions = arg_slice(positions, n_slices, "positions")?;
-        let slice_offsets = offsets(slice_offsets, n_slices, "slice_offsets")?;
+        let slice_offsets = arg_offsets(slice_offsets, n_slices, "slice_offsets")?;
+        offsets_grow(slice_offsets, "slice_offsets")?;
         let n_contours = slice_offsets[n_slices];
-        let point_offsets = offsets(point_offsets, n_contours, "point_offsets")?;
+        let point_offsets = arg_offsets(point_offsets, n_contours, "point_offsets")?;
+        offsets_grow(point_offsets, "point_offsets")?;
         let n_points = point_offsets[n_contours];
         let closed = if closed.is_null() {
             None
@@ -203,30 +208,6 @@ pub unsafe extern "C" fn tsr_polygon_stack_create(
         give_stack(out, PolygonStack::new(axis as usize, slices)?);
         Ok(())
     })
-}
-
-/// `n + 1` offsets from `p` (an empty list `[0]` for NULL with `n` 0),
-/// checked to start at 0 and not decrease.
-fn offsets<'a>(p: *const usize, n: usize, name: &str) -> Result<&'a [usize]> {
-    if n == 0 && p.is_null() {
-        return Ok(&[0]);
-    }
-    let len = n
-        .checked_add(1)
-        .ok_or_else(|| Error::invalid(format!("`{name}`: {n} entries overflow")))?;
-    let o = arg_slice(p, len, name)?;
-    if o[0] != 0 {
-        return Err(Error::invalid(format!("{name}[0] is {}, expected 0", o[0])));
-    }
-    if let Some(i) = (1..o.len()).find(|&i| o[i] < o[i - 1]) {
-        return Err(Error::invalid(format!(
-            "{name}[{i}] = {} is less than {name}[{}] = {}: offsets must not decrease",
-            o[i],
-            i - 1,
-            o[i - 1]
-        )));
-    }
-    Ok(o)
 }
 
 free_function! {

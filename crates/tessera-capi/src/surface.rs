@@ -1,11 +1,11 @@
 //! C functions for polygon surface meshes: creation, arrays, normals,
 //! attributes, topology, area, volume, bounds, triangulation and files.
 
-use crate::arg_cells;
 use crate::handle::Handle;
 use crate::handle::{free_function, mesh_getter};
 use crate::handle::{load_function, save_function};
 use crate::write_out;
+use crate::{arg_cells, arg_offsets};
 use std::ffi::CString;
 use tessera::attributes::NamedArray;
 use tessera::memory::try_copy;
@@ -107,16 +107,8 @@ pub unsafe extern "C" fn tsr_surface_create(
     guard(|| {
         let positions = arg_points(positions, n_vertices, "positions")?;
         check_vertex_count(n_vertices)?;
-        let offsets: &[usize] = match (n_faces, face_offsets.is_null()) {
-            (0, true) => &[0],
-            _ => {
-                let len = n_faces
-                    .checked_add(1)
-                    .ok_or_else(|| Error::invalid(format!("{n_faces} faces overflow")))?;
-                arg_slice(face_offsets, len, "face_offsets")?
-            }
-        };
-        check_offsets(offsets)?;
+        let offsets = arg_offsets(face_offsets, n_faces, "face_offsets")?;
+        check_face_sizes(offsets)?;
         let indices = arg_slice(indices, offsets[n_faces], "indices")?;
         let out = arg_mut(out, "out")?;
         let mesh = SurfaceMesh::from_parts(
@@ -138,15 +130,9 @@ fn check_vertex_count(n: usize) -> Result<()> {
     }
 }
 
-/// Offsets start at 0 and grow by at least 3 per face: checked before the
+/// Offsets (from 0) that grow by at least 3 per face: checked before the
 /// index array (whose length is the last offset) is touched.
-fn check_offsets(offsets: &[usize]) -> Result<()> {
-    if offsets[0] != 0 {
-        return Err(Error::invalid(format!(
-            "face_offsets[0] is {}, expected 0",
-            offsets[0]
-        )));
-    }
+fn check_face_sizes(offsets: &[usize]) -> Result<()> {
     for (i, w) in offsets.windows(2).enumerate() {
         if w[1] < w[0] || w[1] - w[0] < 3 {
             return Err(Error::invalid(format!(

@@ -11,7 +11,7 @@ use super::surface::{give_surface, surface_ref, tsr_surface};
 use super::{arg_mut, arg_path, arg_str, guard, tsr_progress_fn, tsr_status, CProgress};
 use std::ffi::c_char;
 use tessera::contour::PolygonStack;
-use tessera::tiling::{check_surface, tile_with_progress, Sections, TileOptions};
+use tessera::tiling::{check_surface, tile_with_progress, Sections, SurfaceChecks, TileOptions};
 
 c_options! {
     /// Options for `tsr_tile`. Fill with `tsr_tile_options_default()`.
@@ -172,6 +172,25 @@ pub struct tsr_tile_checks {
     pub area: f64,
 }
 
+impl From<SurfaceChecks> for tsr_tile_checks {
+    fn from(c: SurfaceChecks) -> Self {
+        tsr_tile_checks {
+            vertices: c.vertices,
+            triangles: c.triangles,
+            closed: c.closed.into(),
+            edge_manifold: c.edge_manifold.into(),
+            oriented: c.oriented.into(),
+            passed: c.passed().into(),
+            euler_characteristic: c.euler_characteristic,
+            self_intersections: c.self_intersections,
+            missing_contour_edges: c.missing_contour_edges,
+            crossing_triangles: c.crossing_triangles,
+            volume: c.volume,
+            area: c.area,
+        }
+    }
+}
+
 /// Checks the surface `mesh` as a tiling of `stack` (whose
 /// contours are read as `tsr_tile` reads them, with `orientation`, a
 /// `TSR_TILE_ORIENTATION_*`): closed, edge-manifold, consistently
@@ -196,21 +215,7 @@ pub unsafe extern "C" fn tsr_tile_check(
         let s = stack_ref(stack)?;
         let orientation = orientation_from_c(orientation, "orientation is")?;
         let out = arg_mut(out, "out")?;
-        let c = check_surface(m, &Sections::new(s, orientation)?)?;
-        *out = tsr_tile_checks {
-            vertices: c.vertices,
-            triangles: c.triangles,
-            closed: c.closed.into(),
-            edge_manifold: c.edge_manifold.into(),
-            oriented: c.oriented.into(),
-            passed: c.passed().into(),
-            euler_characteristic: c.euler_characteristic,
-            self_intersections: c.self_intersections,
-            missing_contour_edges: c.missing_contour_edges,
-            crossing_triangles: c.crossing_triangles,
-            volume: c.volume,
-            area: c.area,
-        };
+        *out = check_surface(m, &Sections::new(s, orientation)?)?.into();
         Ok(())
     })
 }

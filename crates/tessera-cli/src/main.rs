@@ -174,10 +174,10 @@ enum Command {
     /// writes it as a VTK legacy unstructured grid.
     #[command(name = "hex-subdivide", alias = "hexsubdivide")]
     HexSubdivide(hexsubdivide::HexSubdivideArgs),
-    /// Tiles a stack of planar cross-sections (a polygon-stack file, or one
-    /// label of a label volume) into a closed triangle surface and writes it
-    /// by extension; prints the surface's checks (so far for stacks whose
-    /// contours correspond one to one).
+    /// Tiles a stack of planar cross-sections (a polygon-stack file, one
+    /// label of a label volume, or one ROI of a DICOM RT structure set) into
+    /// a closed triangle surface and writes it by extension; prints the
+    /// surface's checks.
     Tile(tile::TileArgs),
     /// Renders a volume (DVR, MIP or an isosurface) or a surface mesh to a PNG,
     /// with a camera viewing the whole bounding box; prints the backend used.

@@ -1,5 +1,6 @@
 //! The `tile` subcommand: a surface from a stack of planar cross-sections
-//! (a polygon-stack file, or one label of a label volume).
+//! (a polygon-stack file, one label of a label volume, or one ROI of a
+//! DICOM RT structure set, whose ROIs `--list` names).
 
 use std::path::PathBuf;
 use std::time::Instant;
