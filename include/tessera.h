@@ -1216,7 +1216,8 @@ typedef struct tsr_tile_options {
     double end_roof;
     /**
      * Called (when not NULL) with `progress_user` and the fraction of the
-     * slabs tiled, one call at a time; returning 0 cancels
+     * slabs tiled (`tsr_tile`) or carved into tets (`tsr_tile_tets`), one
+     * call at a time; returning 0 cancels
      * (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
      */
     tsr_progress_fn progress;
@@ -1274,6 +1275,45 @@ typedef struct tsr_tile_checks {
      */
     double area;
 } tsr_tile_checks;
+
+/**
+ * What `tsr_tile_tet_check` found. Flags are 1 (yes) or 0 (no).
+ */
+typedef struct tsr_tile_tet_checks {
+    size_t vertices;
+    size_t tets;
+    /**
+     * Mesh vertices beyond the surface's.
+     */
+    size_t steiner_points;
+    /**
+     * Tets whose orientation is not positive (exact predicate).
+     */
+    size_t inverted;
+    /**
+     * The mesh's boundary triangles are the surface's (same vertex ids and
+     * orientation, each once).
+     */
+    uint32_t boundary_is_surface;
+    /**
+     * 1 when no tet is inverted, the boundary is the surface and the
+     * volumes agree to a relative 1e-9.
+     */
+    uint32_t passed;
+    /**
+     * Sum of the tet volumes, world units cubed.
+     */
+    double volume;
+    /**
+     * The volume the surface encloses.
+     */
+    double surface_volume;
+    /**
+     * Smallest and largest dihedral angle, degrees.
+     */
+    double min_dihedral;
+    double max_dihedral;
+} tsr_tile_tet_checks;
 
 /**
  * The direct sum over the box of ceil(radius_factor·σ) voxels per axis,
@@ -3973,6 +4013,45 @@ tsr_status tsr_tile_check(const struct tsr_surface *mesh,
                           const struct tsr_polygon_stack *stack,
                           uint32_t orientation,
                           struct tsr_tile_checks *out);
+
+/**
+ * The tetrahedral mesh of the solid that `surface`, `tsr_tile`'s output
+ * for `stack` (with the same `options`; NULL: the defaults), bounds
+ * (Meshing II): the solid is cut by the slice planes into one polyhedron
+ * per slab, each slice region triangulated once for the slabs on both
+ * sides, and every slab carved by an advancing front whose tets take their
+ * fourth vertex from the slab's own vertices, best first by volume over
+ * longest edge cubed and the notes' weight factor; Steiner points are
+ * added inside only where no vertex can close what remains. The mesh's
+ * vertices are the surface's (same ids) followed by the Steiner points;
+ * its boundary is the surface, triangle for triangle, and its volume the
+ * surface's. `tsr_tile_tet_check` verifies that.
+ *
+ * On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
+ * contours as for `tsr_tile`; a surface that is not their tiling, or
+ * whose triangles intersect within a slab, naming the slab),
+ * `TSR_ERROR_INTERNAL` (a slab that cannot be carved), `TSR_ERROR_CANCELLED`,
+ * `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+ */
+tsr_status tsr_tile_tets(const struct tsr_polygon_stack *stack,
+                         const struct tsr_surface *surface,
+                         const struct tsr_tile_options *options,
+                         struct tsr_tetmesh **out);
+
+/**
+ * Checks the tet mesh `mesh` as a tetrahedralization of `surface` whose
+ * vertices come first (`tsr_tile_tets`' output, or another mesher's that
+ * keeps the boundary, TetGen's with `Y`): no inverted tet, boundary = the
+ * surface, volume = the surface's; the vertices beyond the surface's are
+ * counted as Steiner points.
+ *
+ * Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+ * untouched on error.
+ */
+tsr_status tsr_tile_tet_check(const struct tsr_surface *surface,
+                              const struct tsr_tetmesh *mesh,
+                              struct tsr_tile_tet_checks *out);
 
 #ifdef __cplusplus
 }  // extern "C"

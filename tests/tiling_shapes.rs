@@ -10,7 +10,9 @@
 use tessera::contour::{PolygonStack, Polyline, StackSlice};
 use tessera::grid::Grid;
 use tessera::surface::SurfaceMesh;
-use tessera::tiling::{check_surface, correspondences, tile, Orientation, Sections};
+use tessera::tiling::{
+    check_surface, check_tets, correspondences, tetrahedralize, tile, Orientation, Sections,
+};
 
 type P = [f64; 3];
 
@@ -178,6 +180,27 @@ struct Outcome {
     volume_error: f64,
 }
 
+/// Tetrahedralizes the tiling `s` of `sections` between its slices and
+/// checks the mesh: no inverted tet, its boundary the surface itself, its
+/// volume the surface's to rounding.
+fn tets_pass(name: &str, sections: &Sections, s: &SurfaceMesh) {
+    let start = std::time::Instant::now();
+    let tets = tetrahedralize(sections, s).unwrap_or_else(|e| panic!("{name} tets: {}", e.message));
+    let seconds = start.elapsed().as_secs_f64();
+    let t = check_tets(s, &tets.mesh).unwrap();
+    assert_eq!(t.steiner_points, tets.steiner_points);
+    assert!(t.passed(), "{name} tets: {t:?}");
+    eprintln!(
+        "{name}: {} tets in {seconds:.3} s, {} Steiner points, volume {:.6} vs surface {:.6}, dihedral {:.2}..{:.2} deg",
+        t.tets,
+        t.steiner_points,
+        t.volume,
+        t.surface_volume,
+        t.quality.min_dihedral.min,
+        t.quality.max_dihedral.max
+    );
+}
+
 /// Tiles `sdf` sliced at `z`, checks the tiling and its Euler
 /// characteristic, and measures it against the truth.
 fn tile_shape(name: &str, sdf: &dyn Fn(P) -> f64, z: &[f64], euler: i64, exact: f64) -> Outcome {
@@ -205,11 +228,40 @@ fn tile_shape(name: &str, sdf: &dyn Fn(P) -> f64, z: &[f64], euler: i64, exact: 
     outcome
 }
 
+/// The tiling of `sdf` on `n` slices between `lo` and `hi`, contoured on a
+/// 41 × 41 grid.
+fn coarse(sdf: &dyn Fn(P) -> f64, (lo, hi): (f64, f64), n: usize) -> (Sections, SurfaceMesh) {
+    let stack = implicit_stack(sdf, &planes(lo, hi, n), 41);
+    let sections = Sections::new(&stack, Orientation::Checked).unwrap();
+    let s = tile(&sections).unwrap();
+    assert!(
+        check_surface(&s, &sections).unwrap().passed(),
+        "coarse tiling"
+    );
+    (sections, s)
+}
+
 /// Tiles `sdf` on `levels` refinements of the slices (doubling their
 /// number from `n`) between `lo` and `hi`, and checks that the distance to
 /// the surface stays below `max_distance` spacings and that distance and
 /// volume error shrink as slices refine.
 fn converges(
+    name: &str,
+    sdf: &dyn Fn(P) -> f64,
+    (lo, hi): (f64, f64),
+    n: usize,
+    euler: i64,
+    max_distance: f64,
+) {
+    // The tets between slices, on the coarsest slices contoured on a coarser
+    // grid (the advancing front's cost grows with the contour length).
+    let (sections, s) = coarse(sdf, (lo, hi), n);
+    tets_pass(name, &sections, &s);
+    converges_surface(name, sdf, (lo, hi), n, euler, max_distance);
+}
+
+/// [`converges`] without the tets.
+fn converges_surface(
     name: &str,
     sdf: &dyn Fn(P) -> f64,
     (lo, hi): (f64, f64),
@@ -288,7 +340,14 @@ fn a_hollow_sphere_opens_and_closes_its_cavity() {
     let sections = Sections::new(&stack, Orientation::Checked).unwrap();
     let counts: Vec<usize> = sections.slices().iter().map(|s| s.contours.len()).collect();
     assert_eq!(counts, [1, 1, 2, 2, 2, 2, 2, 2, 1, 1]);
-    converges("hollow sphere", &hollow, (-0.97, 0.95), 10, 4, 0.6);
+    // Known limitation: the slab where the cavity closes leaves a pocket no
+    // Steiner point the front tries can close; it must fail cleanly, naming
+    // the slab (Internal), not panic or hang.
+    let (sections, s) = coarse(&hollow, (-0.97, 0.95), 10);
+    let e = tetrahedralize(&sections, &s).unwrap_err();
+    assert_eq!(e.kind, tessera::ErrorKind::Internal, "{}", e.message);
+    assert!(e.message.contains("between the slices at"), "{}", e.message);
+    converges_surface("hollow sphere", &hollow, (-0.97, 0.95), 10, 4, 0.6);
 }
 
 /// The inside distance of the capsule of radius `r` about segment (a, b).

@@ -1534,6 +1534,24 @@ inline tsr_tile_checks check_tiling(const Surface& surface, const PolygonStack& 
     return c;
 }
 
+/// The tets of the solid that `surface` (tile(stack, options)'s output)
+/// bounds, slab by slab: its vertices first, then any Steiner points; its
+/// boundary is the surface (tsr_tile_tets).
+inline TetMesh tile_tets(const PolygonStack& stack, const Surface& surface,
+                         const TileOptions& options = TileOptions()) {
+    tsr_tetmesh* m = nullptr;
+    check(tsr_tile_tets(stack.handle(), surface.handle(), &options, &m));
+    return TetMesh(m);
+}
+
+/// What tsr_tile_tet_check finds of `mesh` as a tetrahedralization of
+/// `surface`: inverted tets, boundary = surface, volumes, Steiner points.
+inline tsr_tile_tet_checks check_tile_tets(const Surface& surface, const TetMesh& mesh) {
+    tsr_tile_tet_checks c{};
+    check(tsr_tile_tet_check(surface.handle(), mesh.handle(), &c));
+    return c;
+}
+
 
 // --- Subdivision surfaces (tsr_subdivide_catmark, tsr_subdivide_loop, tsr_subdiv_*)
 

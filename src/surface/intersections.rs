@@ -159,8 +159,8 @@ impl Cells {
 }
 
 /// Whether triangles `s` and `t` (vertex ids, corners `a` and `b`) meet
-/// outside what they share.
-fn intersect(s: [u32; 3], t: [u32; 3], a: [P; 3], b: [P; 3]) -> bool {
+/// outside what they share (identical triangles always do).
+pub(crate) fn intersect(s: [u32; 3], t: [u32; 3], a: [P; 3], b: [P; 3]) -> bool {
     let shared: Vec<(usize, usize)> = (0..3)
         .flat_map(|i| (0..3).map(move |j| (i, j)))
         .filter(|&(i, j)| s[i] == t[j])

@@ -11,7 +11,7 @@ mod geometry;
 mod intersections;
 mod topology;
 
-pub(crate) use intersections::intersecting_pairs;
+pub(crate) use intersections::{intersect as triangles_meet, intersecting_pairs};
 pub use topology::{EdgeTable, EdgeUse, Topology};
 
 use crate::attributes::NamedArray;

@@ -153,7 +153,12 @@ fn path_within(a: &[P], b: &[P], rows: &[(usize, usize)]) -> Result<Option<Vec<(
             } else {
                 f64::INFINITY
             };
-            (cost[c], from_lower[c]) = if via_lower <= via_upper {
+            // Ties (symmetric quads) alternate with the row, so that a
+            // prism's quads are not all split the same way round: a band so
+            // twisted bounds a slab no tets fill without a Steiner point
+            // (Rambau's generalised Schönhardt prism).
+            let lower_first = via_lower < via_upper || (via_lower == via_upper && i % 2 == 0);
+            (cost[c], from_lower[c]) = if lower_first {
                 (via_lower, true)
             } else {
                 (via_upper, false)

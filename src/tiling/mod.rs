@@ -8,7 +8,8 @@
 //! corresponding contours, through augmented contours where a group
 //! branches (step 2), roofs at mid-slab over regions with no partner, and
 //! flat caps on the first and last slices. Every topological decision uses
-//! exact planar predicates.
+//! exact planar predicates. [`tetrahedralize`] fills the tiled solid with
+//! tets slab by slab (Meshing II), bounded by the surface itself.
 //!
 //! Floor: an algorithm module over `contour`'s polygon stacks; it never
 //! imports `io`.
@@ -18,13 +19,18 @@ mod bridge;
 mod cap;
 mod checks;
 mod correspond;
+mod front;
 mod planar;
 mod roof;
 mod sections;
+mod slab_tets;
 mod tiler;
 
 pub use checks::{check_surface, SurfaceChecks, INTERSECTION_LIMIT};
 pub use correspond::{correspondences, interiors_overlap};
 pub use planar::Point;
 pub use sections::{Contour, Orientation, Section, Sections};
+pub use slab_tets::{
+    check_tets, tetrahedralize, tetrahedralize_with_progress, SlabTets, TetChecks,
+};
 pub use tiler::{tile, tile_with_progress, TileOptions};

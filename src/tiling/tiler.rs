@@ -149,17 +149,17 @@ struct Piece {
 
 /// The contour vertices of the stack, numbered slice after slice, contour
 /// after contour, and where each contour's begin.
-struct Layout<'a> {
-    slices: &'a [Section],
+pub(super) struct Layout<'a> {
+    pub(super) slices: &'a [Section],
     /// The world axes of a slice point's (u, v) and of the slice position.
     frame: [usize; 3],
     /// The id of the first vertex of every contour of every slice.
-    first: Vec<Vec<u32>>,
-    positions: Vec<[f64; 3]>,
+    pub(super) first: Vec<Vec<u32>>,
+    pub(super) positions: Vec<[f64; 3]>,
 }
 
 impl<'a> Layout<'a> {
-    fn new(axis: usize, slices: &'a [Section]) -> Result<Self> {
+    pub(super) fn new(axis: usize, slices: &'a [Section]) -> Result<Self> {
         let (u, v) = slice_frame(axis)?;
         let total: usize = slices
             .iter()

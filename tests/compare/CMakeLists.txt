@@ -347,6 +347,11 @@ find_package(VTK 9 REQUIRED COMPONENTS FiltersGeneral FiltersModeling)
 tessera_cxx_test(compare_vtk_tiling compare_vtk_tiling.cpp)
 target_link_libraries(compare_vtk_tiling PRIVATE Tessera::tessera VTK::CommonCore
   VTK::CommonDataModel VTK::FiltersGeneral VTK::FiltersModeling)
+if(TETGEN_FOUND)
+  target_include_directories(compare_vtk_tiling PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(compare_vtk_tiling PRIVATE ${TETGEN_LIBRARY})
+  target_compile_definitions(compare_vtk_tiling PRIVATE TESSERA_HAVE_TETGEN)
+endif()
 add_test(NAME compare_vtk_tiling COMMAND compare_vtk_tiling)
 
 set_tests_properties(compare_vtk_contours compare_vtk_tiling contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)

@@ -260,6 +260,38 @@ static void tiling(const tsr_grid *ml)
     EXPECT(c.passed == 1 && c.closed == 1 && c.oriented == 1 && c.self_intersections == 0);
     EXPECT(c.missing_contour_edges == 0 && c.crossing_triangles == 0 && c.euler_characteristic == 2);
     EXPECT(fabs(c.volume - 46.5) < 1e-12);
+
+    /* tsr_tile_tets and tsr_tile_tet_check: the prism filled, bounded by the
+       surface itself; a surface that is not the stack's tiling is refused. */
+    tsr_tetmesh *tets = (tsr_tetmesh *)0x10;
+    EXPECT_ERROR(tsr_tile_tets(NULL, surface, NULL, &tets), TSR_ERROR_NULL_ARGUMENT, "stack");
+    EXPECT_ERROR(tsr_tile_tets(stack, NULL, NULL, &tets), TSR_ERROR_NULL_ARGUMENT, "surface");
+    EXPECT_ERROR(tsr_tile_tets(stack, surface, NULL, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    calls = 0;
+    EXPECT_ERROR(tsr_tile_tets(stack, surface, &o, &tets), TSR_ERROR_CANCELLED, "");
+    EXPECT(tets == (tsr_tetmesh *)0x10 && calls == 1);
+    const double box[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+    const uint32_t quads[24] = {0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7};
+    const size_t quad_offsets[7] = {0, 4, 8, 12, 16, 20, 24};
+    tsr_surface *cube = NULL;
+    EXPECT_OK(tsr_surface_create(box, 8, quad_offsets, quads, 6, &cube));
+    EXPECT_ERROR(tsr_tile_tets(stack, cube, NULL, &tets), TSR_ERROR_INVALID_ARGUMENT, "not the tiling");
+    EXPECT(tets == (tsr_tetmesh *)0x10);
+    tsr_surface_free(cube);
+    EXPECT_OK(tsr_tile_tets(stack, surface, NULL, &tets));
+    tsr_tile_tet_checks tc;
+    memset(&tc, 0xff, sizeof tc);
+    tsr_tile_tet_checks tc_unchanged = tc;
+    EXPECT_ERROR(tsr_tile_tet_check(NULL, tets, &tc), TSR_ERROR_NULL_ARGUMENT, "surface");
+    EXPECT_ERROR(tsr_tile_tet_check(surface, NULL, &tc), TSR_ERROR_NULL_ARGUMENT, "mesh");
+    EXPECT_ERROR(tsr_tile_tet_check(surface, tets, NULL), TSR_ERROR_NULL_ARGUMENT, "out");
+    EXPECT(memcmp(&tc, &tc_unchanged, sizeof tc) == 0);
+    EXPECT_OK(tsr_tile_tet_check(surface, tets, &tc));
+    EXPECT(tc.passed == 1 && tc.inverted == 0 && tc.boundary_is_surface == 1);
+    EXPECT(fabs(tc.volume - 46.5) < 1e-9 && tc.vertices == c.vertices + tc.steiner_points);
+    printf("    tsr_tile_tets: %zu tets, %zu Steiner points, dihedral %.2f..%.2f degrees\n", tc.tets,
+           tc.steiner_points, tc.min_dihedral, tc.max_dihedral);
+    tsr_tetmesh_free(tets);
     tsr_surface_free(surface);
     tsr_polygon_stack_free(stack);
     tsr_grid_free(g);

@@ -8,10 +8,14 @@ use crate::read_progress_options;
 use super::contour::{give_stack, stack_ref, tsr_polygon_stack};
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, surface_ref, tsr_surface};
+use super::tet::{give_mesh, mesh_ref, tsr_tetmesh};
 use super::{arg_mut, arg_path, arg_str, guard, tsr_progress_fn, tsr_status, CProgress};
 use std::ffi::c_char;
 use tessera::contour::PolygonStack;
-use tessera::tiling::{check_surface, tile_with_progress, Sections, SurfaceChecks, TileOptions};
+use tessera::tiling::{
+    check_surface, check_tets, tetrahedralize_with_progress, tile_with_progress, Sections,
+    SurfaceChecks, TetChecks, TileOptions,
+};
 
 c_options! {
     /// Options for `tsr_tile`. Fill with `tsr_tile_options_default()`.
@@ -28,7 +32,8 @@ c_options! {
         end_roof: f64 = 0.0,
     }
     /// Called (when not NULL) with `progress_user` and the fraction of the
-    /// slabs tiled, one call at a time; returning 0 cancels
+    /// slabs tiled (`tsr_tile`) or carved into tets (`tsr_tile_tets`), one
+    /// call at a time; returning 0 cancels
     /// (`TSR_ERROR_CANCELLED`, nothing written). Default NULL.
     progress;
 }
@@ -216,6 +221,112 @@ pub unsafe extern "C" fn tsr_tile_check(
         let orientation = orientation_from_c(orientation, "orientation is")?;
         let out = arg_mut(out, "out")?;
         *out = check_surface(m, &Sections::new(s, orientation)?)?.into();
+        Ok(())
+    })
+}
+
+/// The tetrahedral mesh of the solid that `surface`, `tsr_tile`'s output
+/// for `stack` (with the same `options`; NULL: the defaults), bounds
+/// (Meshing II): the solid is cut by the slice planes into one polyhedron
+/// per slab, each slice region triangulated once for the slabs on both
+/// sides, and every slab carved by an advancing front whose tets take their
+/// fourth vertex from the slab's own vertices, best first by volume over
+/// longest edge cubed and the notes' weight factor; Steiner points are
+/// added inside only where no vertex can close what remains. The mesh's
+/// vertices are the surface's (same ids) followed by the Steiner points;
+/// its boundary is the surface, triangle for triangle, and its volume the
+/// surface's. `tsr_tile_tet_check` verifies that.
+///
+/// On success `*out` receives a mesh to release with `tsr_tetmesh_free`.
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_INVALID_ARGUMENT` (bad
+/// contours as for `tsr_tile`; a surface that is not their tiling, or
+/// whose triangles intersect within a slab, naming the slab),
+/// `TSR_ERROR_INTERNAL` (a slab that cannot be carved), `TSR_ERROR_CANCELLED`,
+/// `TSR_ERROR_OUT_OF_MEMORY`. `*out` is untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tile_tets(
+    stack: *const tsr_polygon_stack,
+    surface: *const tsr_surface,
+    options: *const tsr_tile_options,
+    out: *mut *mut tsr_tetmesh,
+) -> tsr_status {
+    guard(|| {
+        let s = stack_ref(stack)?;
+        let m = surface_ref(surface)?;
+        let (o, progress) = read_progress_options(options, "options")?;
+        let orientation = orientation_from_c(o.orientation, "options.orientation is")?;
+        let out = arg_mut(out, "out")?;
+        let sections = Sections::new(s, orientation)?;
+        let tets = CProgress::lend(progress.as_ref(), |p| {
+            tetrahedralize_with_progress(&sections, m, p)
+        })?;
+        give_mesh(out, tets.mesh);
+        Ok(())
+    })
+}
+
+/// What `tsr_tile_tet_check` found. Flags are 1 (yes) or 0 (no).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct tsr_tile_tet_checks {
+    pub vertices: usize,
+    pub tets: usize,
+    /// Mesh vertices beyond the surface's.
+    pub steiner_points: usize,
+    /// Tets whose orientation is not positive (exact predicate).
+    pub inverted: usize,
+    /// The mesh's boundary triangles are the surface's (same vertex ids and
+    /// orientation, each once).
+    pub boundary_is_surface: u32,
+    /// 1 when no tet is inverted, the boundary is the surface and the
+    /// volumes agree to a relative 1e-9.
+    pub passed: u32,
+    /// Sum of the tet volumes, world units cubed.
+    pub volume: f64,
+    /// The volume the surface encloses.
+    pub surface_volume: f64,
+    /// Smallest and largest dihedral angle, degrees.
+    pub min_dihedral: f64,
+    pub max_dihedral: f64,
+}
+
+impl From<TetChecks> for tsr_tile_tet_checks {
+    fn from(c: TetChecks) -> Self {
+        tsr_tile_tet_checks {
+            vertices: c.vertices,
+            tets: c.tets,
+            steiner_points: c.steiner_points,
+            inverted: c.inverted,
+            boundary_is_surface: c.boundary_is_surface.into(),
+            passed: c.passed().into(),
+            volume: c.volume,
+            surface_volume: c.surface_volume,
+            min_dihedral: c.quality.min_dihedral.min,
+            max_dihedral: c.quality.max_dihedral.max,
+        }
+    }
+}
+
+/// Checks the tet mesh `mesh` as a tetrahedralization of `surface` whose
+/// vertices come first (`tsr_tile_tets`' output, or another mesher's that
+/// keeps the boundary, TetGen's with `Y`): no inverted tet, boundary = the
+/// surface, volume = the surface's; the vertices beyond the surface's are
+/// counted as Steiner points.
+///
+/// Errors: `TSR_ERROR_NULL_ARGUMENT`, `TSR_ERROR_OUT_OF_MEMORY`. `*out` is
+/// untouched on error.
+#[no_mangle]
+pub unsafe extern "C" fn tsr_tile_tet_check(
+    surface: *const tsr_surface,
+    mesh: *const tsr_tetmesh,
+    out: *mut tsr_tile_tet_checks,
+) -> tsr_status {
+    guard(|| {
+        let s = surface_ref(surface)?;
+        let m = mesh_ref(mesh)?;
+        let out = arg_mut(out, "out")?;
+        *out = check_tets(s, m)?.into();
         Ok(())
     })
 }

@@ -9,7 +9,8 @@ use clap::Args;
 use tessera::contour::PolygonStack;
 use tessera::io::{self, polygon_stack};
 use tessera::tiling::{
-    check_surface, tile_with_progress, Orientation, Sections, SurfaceChecks, TileOptions,
+    check_surface, check_tets, tetrahedralize_with_progress, tile_with_progress, Orientation,
+    Sections, SurfaceChecks, TetChecks, TileOptions,
 };
 use tessera::Result;
 
@@ -49,6 +50,10 @@ pub struct TileArgs {
     /// units) instead of capping them flat; needed for a single slice.
     #[arg(long, value_name = "D", default_value_t = 0.0)]
     end_roof: f64,
+    /// Also fill the surface with tetrahedra, slab by slab, and write them
+    /// here (.vtk or TetGen .ele/.node).
+    #[arg(long, value_name = "MESH")]
+    tets: Option<PathBuf>,
 }
 
 /// Reads the stack (or contours the label), tiles it, writes the surface
@@ -78,6 +83,15 @@ pub fn run(args: &TileArgs) -> Result<()> {
         }
         (None, None) => polygon_stack::read(&args.input)?,
     };
+    if let Some(path) = &args.tets {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !["vtk", "ele", "node"].contains(&ext) {
+            return Err(tessera::Error::invalid(format!(
+                "{}: unknown tetrahedral mesh format (expected .vtk, .ele or .node)",
+                path.display()
+            )));
+        }
+    }
     let orientation = if args.from_nesting || args.roi.is_some() {
         Orientation::FromNesting
     } else {
@@ -91,6 +105,17 @@ pub fn run(args: &TileArgs) -> Result<()> {
     };
     let surface = tile_with_progress(&sections, &options, Some(&bar))?;
     let seconds = start.elapsed().as_secs_f64();
+    // The tets come before anything is written: a surface they cannot fill
+    // leaves no files behind.
+    let tets = match &args.tets {
+        Some(_) => {
+            let start = Instant::now();
+            let bar = crate::progress_bar("tets");
+            let tets = tetrahedralize_with_progress(&sections, &surface, Some(&bar))?;
+            Some((tets, start.elapsed().as_secs_f64()))
+        }
+        None => None,
+    };
     io::write_surface(&surface, output)?;
     println!(
         "wrote {}: {} from {}, in {seconds:.3} s",
@@ -99,7 +124,35 @@ pub fn run(args: &TileArgs) -> Result<()> {
         crate::slices::summary(&stack)
     );
     println!("{}", checks_line(&check_surface(&surface, &sections)?));
+    if let (Some(path), Some((tets, seconds))) = (&args.tets, tets) {
+        io::write_tetmesh(path, &tets.mesh.to_data())?;
+        println!(
+            "wrote {}: {} tets over {} vertices, in {seconds:.3} s",
+            path.display(),
+            tets.mesh.num_tets(),
+            tets.mesh.num_points()
+        );
+        println!("{}", tet_checks_line(&check_tets(&surface, &tets.mesh)?));
+    }
     Ok(())
+}
+
+/// The checks of the tets between slices, on one line.
+fn tet_checks_line(c: &TetChecks) -> String {
+    format!(
+        "tet checks {}: inverted {}, boundary is the surface {}, volume {:.6} (surface {:.6}), \
+         Steiner points {}, dihedral angles {:.2}..{:.2} degrees, radius ratio min {:.4} mean {:.4}",
+        if c.passed() { "passed" } else { "FAILED" },
+        c.inverted,
+        if c.boundary_is_surface { "yes" } else { "no" },
+        c.volume,
+        c.surface_volume,
+        c.steiner_points,
+        c.quality.min_dihedral.min,
+        c.quality.max_dihedral.max,
+        c.quality.radius_ratio.min,
+        c.quality.radius_ratio.mean
+    )
 }
 
 /// The checks of a tiled surface, on one line.
@@ -126,7 +179,8 @@ fn checks_line(c: &SurfaceChecks) -> String {
 /// radius 14 in the y-z plane of a 64³ volume), every 2nd slice along z
 /// contoured (one section where a slice cuts the ring's top or bottom, two
 /// where it cuts both sides: 1 → 2 → 1 branching) and tiled into a closed
-/// solid of genus 1; the surface (PLY), its checks and a CPU rendering.
+/// solid of genus 1; the surface (PLY), its checks, the tets between its
+/// slices (VTK) with theirs, and a CPU rendering.
 pub fn demo(wrote: &mut crate::demo::Wrote) -> Result<()> {
     let n = 64;
     let c = 31.5;
@@ -158,6 +212,17 @@ pub fn demo(wrote: &mut crate::demo::Wrote) -> Result<()> {
             checks.vertices,
             checks.triangles,
             checks_line(&checks)
+        ),
+    )?;
+    let tets = tetrahedralize_with_progress(&sections, &surface, None)?;
+    let tet_checks = check_tets(&surface, &tets.mesh)?;
+    wrote.file(
+        "tiled_torus_tets.vtk",
+        |path| io::write_tetmesh(path, &tets.mesh.to_data()),
+        format!(
+            "the tiled torus filled with tets slab by slab (Meshing II): {} tets; {}",
+            tet_checks.tets,
+            tet_checks_line(&tet_checks)
         ),
     )?;
     let r = tessera::render::backend::Renderer::new(tessera::render::backend::Preference::Cpu)?;

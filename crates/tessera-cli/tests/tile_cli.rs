@@ -178,3 +178,49 @@ fn a_structure_set_lists_its_rois_and_tiles_one() {
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("no ROI is named \"Lung\""));
 }
+
+#[test]
+fn tets_fill_the_tiled_surface_and_are_written() {
+    let dir = scratch("tets");
+    let volume = dir.join("labels.nrrd");
+    nrrd::write(&ball_labels(), &volume, &Default::default()).unwrap();
+    let (surface, mesh) = (dir.join("ball.ply"), dir.join("ball.vtk"));
+    let v = volume.to_str().unwrap();
+    let args = [
+        v,
+        "--label",
+        "2",
+        "--every",
+        "2",
+        "-o",
+        surface.to_str().unwrap(),
+    ];
+    let mut with_tets = args.to_vec();
+    with_tets.extend(["--tets", mesh.to_str().unwrap()]);
+    let run = tessera(&with_tets);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        stdout.contains("tet checks passed: inverted 0, boundary is the surface yes"),
+        "{stdout}"
+    );
+    let data = io::read_tetmesh(&mesh).unwrap();
+    let s = io::read_surface(&surface).unwrap();
+    assert!(data.points.len() >= s.num_vertices());
+    // An unknown mesh format is refused before anything is written.
+    let (surface2, bad) = (dir.join("again.ply"), dir.join("ball.msh"));
+    let mut wrong = args.to_vec();
+    wrong[6] = surface2.to_str().unwrap();
+    wrong.extend(["--tets", bad.to_str().unwrap()]);
+    let run = tessera(&wrong);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success() && stderr.contains("unknown tetrahedral mesh format"),
+        "{stderr}"
+    );
+    assert!(!surface2.exists() && !bad.exists());
+}
