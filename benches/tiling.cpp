@@ -3,7 +3,7 @@
 // rasterises the contours into a distance volume, slice by slice, and
 // contours that) on the same stack, in one run, alternating.
 //
-//   tiling [--slices N] [--runs N]
+//   tiling [--slices N] [--runs N] [--tets]
 //
 // The input: four tubes of radius 32 voxels whose centres (128 ± a, 128 ± a)
 // move with a(z) = 42 + 34 cos(2π z / 100) over N slices (default 200, one
@@ -24,7 +24,17 @@
 // its vertices and triangle centroids to the analytic surface (the swept
 // discs cut off at the first and last slice), and the peak memory each needs
 // (measured in a child process: this program run again with --measure).
+//
+// With --tets, also the tets between slices: tsr_tile_tets on Tessera's
+// surface (1 and 2 threads) against TetGen 1.5's tetrahedralize("pYQ") on
+// the same surface (a PLC of its triangles, boundary kept), alternating;
+// tet counts, Steiner points, smallest dihedral angle and validity
+// (tsr_tile_tet_check) beside the times.
 #include <tessera.h>
+#ifdef TESSERA_HAVE_TETGEN
+#define TETLIBRARY
+#include <tetgen.h>
+#endif
 
 #include "bench_common.hpp"
 
@@ -190,12 +200,108 @@ double peak_mib(const char* self, const char* what, int threads, size_t slices) 
     return mib;
 }
 
+#ifdef TESSERA_HAVE_TETGEN
+// TetGen's tetrahedralize("pYQ") of surface `s` (one facet per triangle);
+// returns the mesh as a tsr_tetmesh (orientation fixed to Tessera's).
+tsr_tetmesh* tetgen_of(const tsr_surface* s) {
+    size_t nv = 0, nf = 0;
+    check(tsr_surface_counts(s, &nv, &nf, nullptr), "surface counts");
+    const double* p = nullptr;
+    const size_t* offsets = nullptr;
+    const uint32_t* idx = nullptr;
+    check(tsr_surface_arrays(s, &p, &offsets, &idx, nullptr), "arrays");
+    tetgenio in, out;
+    in.firstnumber = 0;
+    in.numberofpoints = static_cast<int>(nv);
+    in.pointlist = new REAL[3 * nv];
+    std::copy(p, p + 3 * nv, in.pointlist);
+    in.numberoffacets = static_cast<int>(nf);
+    in.facetlist = new tetgenio::facet[nf];
+    for (size_t f = 0; f < nf; ++f) {
+        tetgenio::facet& fa = in.facetlist[f];
+        tetgenio::init(&fa);
+        fa.numberofpolygons = 1;
+        fa.polygonlist = new tetgenio::polygon[1];
+        tetgenio::init(&fa.polygonlist[0]);
+        fa.polygonlist[0].numberofvertices = 3;
+        fa.polygonlist[0].vertexlist = new int[3];
+        for (size_t k = 0; k < 3; ++k) fa.polygonlist[0].vertexlist[k] = static_cast<int>(idx[offsets[f] + k]);
+    }
+    tetrahedralize(const_cast<char*>("pYQ"), &in, &out);
+    std::vector<uint32_t> t(4 * static_cast<size_t>(out.numberoftetrahedra));
+    for (size_t i = 0; i < t.size(); ++i) t[i] = static_cast<uint32_t>(out.tetrahedronlist[i] - out.firstnumber);
+    tsr_tetmesh_options o = tsr_tetmesh_options_default();
+    o.fix_orientation = 1;
+    tsr_tetmesh* m = nullptr;
+    check(tsr_tetmesh_create(out.pointlist, static_cast<size_t>(out.numberofpoints), t.data(),
+                             static_cast<size_t>(out.numberoftetrahedra), &o, &m),
+          "TetGen's mesh");
+    return m;
+}
+#endif
+
+void tet_row(const char* what, double seconds, const tsr_tile_tet_checks& c) {
+    std::printf("  %-40s %10.4f %10zu %8zu %10.3f %8s\n", what, seconds, c.tets, c.steiner_points, c.min_dihedral,
+                c.passed ? "yes" : "NO");
+}
+
+// Times the tets between slices of `surface` (the tiling of `stack`).
+void bench_tets(const tsr_polygon_stack* stack, const tsr_surface* surface, int runs) {
+    double t_tessera[2] = {1e300, 1e300}, t_tetgen = 1e300;
+    tsr_tetmesh* ours = nullptr;
+    tsr_tetmesh* theirs = nullptr;
+    for (int r = 0; r < runs; ++r) {
+        for (int threads_now : {1, 2}) {
+            check(tsr_set_num_threads(static_cast<uint32_t>(threads_now)), "threads");
+            char label[64];
+            std::snprintf(label, sizeof label, "Tessera tsr_tile_tets, %d thread(s)", threads_now);
+            t_tessera[threads_now - 1] = std::min(t_tessera[threads_now - 1], best_of(1, label, [&] {
+                                                      tsr_tetmesh_free(ours);
+                                                      ours = nullptr;
+                                                      check(tsr_tile_tets(stack, surface, nullptr, &ours),
+                                                            "tsr_tile_tets");
+                                                  }));
+            std::printf("\n");
+        }
+#ifdef TESSERA_HAVE_TETGEN
+        t_tetgen = std::min(t_tetgen, best_of(1, "TetGen tetrahedralize(\"pYQ\")", [&] {
+                                tsr_tetmesh_free(theirs);
+                                theirs = tetgen_of(surface);
+                            }));
+        std::printf("\n");
+#endif
+    }
+    tsr_tile_tet_checks c{};
+    check(tsr_tile_tet_check(surface, ours, &c), "tsr_tile_tet_check");
+    std::printf("\n  %-40s %10s %10s %8s %10s %8s\n", "tets between slices", "time (s)", "tets", "Steiner",
+                "min dihed", "valid");
+    tet_row("Tessera tsr_tile_tets, 1 thread", t_tessera[0], c);
+    tet_row("Tessera tsr_tile_tets, 2 threads", t_tessera[1], c);
+    if (theirs) {
+        tsr_tile_tet_checks g{};
+        check(tsr_tile_tet_check(surface, theirs, &g), "tsr_tile_tet_check");
+        tet_row("TetGen tetrahedralize(\"pYQ\")", t_tetgen, g);
+        std::printf("\n  ratio TetGen / Tessera: %.2fx on 1 thread, %.2fx on 2 threads\n", t_tetgen / t_tessera[0],
+                    t_tetgen / t_tessera[1]);
+    }
+    tsr_tetmesh_free(ours);
+    tsr_tetmesh_free(theirs);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
     size_t slices = 200;
     int runs = 3, threads = 1;
     std::string measure;
+    bool tets = false;
+    for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "--tets") {
+            tets = true;
+            for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+            --argc;
+            break;
+        }
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
         if (a == "--slices") slices = parse_size(argv[i + 1], "--slices");
@@ -203,7 +309,7 @@ int main(int argc, char** argv) {
         else if (a == "--measure") measure = argv[i + 1];
         else if (a == "--threads") threads = static_cast<int>(parse_size(argv[i + 1], "--threads"));
         else {
-            std::fprintf(stderr, "usage: %s [--slices N] [--runs N]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s [--slices N] [--runs N] [--tets]\n", argv[0]);
             return 2;
         }
     }
@@ -288,6 +394,7 @@ int main(int argc, char** argv) {
                 "characteristic %lld, volume %.1f)\n",
                 t_vtk / t_tessera[0], t_vtk / t_tessera[1], c.passed ? "passed" : "FAILED",
                 static_cast<long long>(c.euler_characteristic), c.volume);
+    if (tets) bench_tets(stack, surface, runs);
     tsr_surface_free(surface);
     tsr_polygon_stack_free(stack);
     return c.passed ? 0 : 1;

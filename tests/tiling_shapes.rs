@@ -340,14 +340,7 @@ fn a_hollow_sphere_opens_and_closes_its_cavity() {
     let sections = Sections::new(&stack, Orientation::Checked).unwrap();
     let counts: Vec<usize> = sections.slices().iter().map(|s| s.contours.len()).collect();
     assert_eq!(counts, [1, 1, 2, 2, 2, 2, 2, 2, 1, 1]);
-    // Known limitation: the slab where the cavity closes leaves a pocket no
-    // Steiner point the front tries can close; it must fail cleanly, naming
-    // the slab (Internal), not panic or hang.
-    let (sections, s) = coarse(&hollow, (-0.97, 0.95), 10);
-    let e = tetrahedralize(&sections, &s).unwrap_err();
-    assert_eq!(e.kind, tessera::ErrorKind::Internal, "{}", e.message);
-    assert!(e.message.contains("between the slices at"), "{}", e.message);
-    converges_surface("hollow sphere", &hollow, (-0.97, 0.95), 10, 4, 0.6);
+    converges("hollow sphere", &hollow, (-0.97, 0.95), 10, 4, 0.6);
 }
 
 /// The inside distance of the capsule of radius `r` about segment (a, b).

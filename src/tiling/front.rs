@@ -626,14 +626,38 @@ impl<'a> Front<'a> {
                     ErrorKind::Internal,
                     format!(
                         "slab tetrahedralization: no Steiner point closes any of {} remaining faces \
-                         (enclosing {:.3e} of volume)",
+                         (enclosing {:.3e} of volume, {} open edges, {} crossing pairs)",
                         self.live,
-                        self.remaining_volume()
+                        self.remaining_volume(),
+                        self.open_edges(),
+                        self.crossing_faces()
                     ),
                 ));
             };
             self.cone(q);
         }
+    }
+
+    /// Directed front edges without their reverse (0 for a closed front).
+    fn open_edges(&self) -> usize {
+        let mut e: HashMap<(u32, u32), i32> = HashMap::new();
+        for f in (0..self.faces.len()).filter(|&f| self.alive[f]) {
+            let t = self.faces[f];
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                *e.entry((a.min(b), a.max(b))).or_insert(0) += if a < b { 1 } else { -1 };
+            }
+        }
+        e.values().filter(|&&c| c != 0).count()
+    }
+
+    /// Pairs of front faces that meet other than where they share vertices.
+    fn crossing_faces(&self) -> usize {
+        let tris: Vec<[u32; 3]> = (0..self.faces.len())
+            .filter(|&f| self.alive[f])
+            .map(|f| self.faces[f])
+            .collect();
+        crate::surface::intersecting_pairs(&self.p, &tris, 100).map_or(0, |v| v.len())
     }
 
     /// The volume the front encloses (its faces face in).
@@ -728,9 +752,8 @@ impl<'a> Front<'a> {
                 return Some(q);
             }
         }
-        let remaining: Vec<u32> = remaining
-            .iter()
-            .copied()
+        // Widening changed the front: every face alive now is a candidate.
+        let remaining: Vec<u32> = (0..self.faces.len() as u32)
             .filter(|&f| self.alive[f as usize])
             .collect();
         let mut order: Vec<(f64, u32)> = remaining
@@ -761,7 +784,7 @@ impl<'a> Front<'a> {
             around.dedup();
             let mut tries: Vec<P> = [centre].into_iter().chain(self.kernel(&around)).collect();
             tries.extend(
-                [2.0, 1.0, 0.5, 0.25, 0.1, 0.03, 0.01, 0.001]
+                [2.0, 1.0, 0.5, 0.25, 0.1, 0.03, 0.01, 1e-3, 1e-4, 1e-5, 1e-6]
                     .iter()
                     .map(|t| std::array::from_fn(|k| mid[k] + normal[k] * t * inradius)),
             );

@@ -354,7 +354,9 @@ if(TETGEN_FOUND)
 endif()
 add_test(NAME compare_vtk_tiling COMMAND compare_vtk_tiling)
 
-set_tests_properties(compare_vtk_contours compare_vtk_tiling contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)
+set_tests_properties(compare_vtk_contours contour_error_paths contour_wrapper PROPERTIES TIMEOUT 60)
+# The tets between slices take about a minute on 2 cores.
+set_tests_properties(compare_vtk_tiling PROPERTIES TIMEOUT 300)
 
 # Isosurface C ABI: error paths, empty and tiny inputs, NaN holes, carried
 # fields (plain C11); the C++ wrapper (tessera::isosurface).

@@ -162,8 +162,10 @@ double now_s() {
 }
 
 void tet_row(const char* method, const tsr_tile_tet_checks& t, double seconds) {
-    std::printf("    %-34s %7zu tets %5zu Steiner  dihedral %6.2f..%6.2f deg  %s  %.4f s\n", method, t.tets,
-                t.steiner_points, t.min_dihedral, t.max_dihedral, t.passed ? "valid" : "NOT VALID", seconds);
+    std::printf("    %-34s %7zu tets %5zu Steiner  dihedral %6.2f..%6.2f deg  %s (boundary %s, volume %+.1e)  "
+                "%.4f s\n",
+                method, t.tets, t.steiner_points, t.min_dihedral, t.max_dihedral, t.passed ? "valid" : "NOT VALID",
+                t.boundary_is_surface ? "= surface" : "differs", t.volume / t.surface_volume - 1.0, seconds);
 }
 
 #ifdef TESSERA_HAVE_TETGEN
@@ -302,9 +304,6 @@ int main() {
         report(mt.max < 0.6 * kSpacing, what);
 
         // Tets between slices.
-        // Known limitation: the slab where the hollow sphere's cavity closes
-        // leaves a pocket the front cannot close (TSR_ERROR_INTERNAL).
-        const bool known_to_fail = std::string(c.name).rfind("hollow", 0) == 0;
         double t0 = now_s();
         try {
             const tessera::TetMesh tets = tessera::tile_tets(stack, s);
@@ -315,7 +314,7 @@ int main() {
                    std::string(c.name) + ": Tessera's tets are valid, bounded by the surface, of its volume");
         } catch (const std::exception& e) {
             std::printf("    %-34s failed: %s\n", "Tessera tessera::tile_tets", e.what());
-            report(known_to_fail, std::string(c.name) + ": tile_tets fails only where known to");
+            report(false, std::string(c.name) + ": tile_tets succeeds");
         }
 #ifdef TESSERA_HAVE_TETGEN
         double tetgen_s = 0;

@@ -6,6 +6,8 @@
 //   contour_wrapper <scratch directory>
 #include <tessera.hpp>
 
+#include <cmath>
+
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -106,6 +108,12 @@ int main(int argc, char** argv) {
     expect(c.passed && c.self_intersections == 0 && c.missing_contour_edges == 0 &&
                c.triangles == ball.num_faces(),
            "check_tiling: the tiled ball passes every check");
+    const tessera::TetMesh ball_tets = tessera::tile_tets(discs, ball);
+    const tsr_tile_tet_checks tc = tessera::check_tile_tets(ball, ball_tets);
+    expect(tc.passed == 1 && tc.boundary_is_surface == 1 && tc.inverted == 0 &&
+               ball_tets.num_points() == ball.num_vertices() + tc.steiner_points &&
+               std::fabs(tc.volume - v) <= 1e-9 * v,
+           "tile_tets: the ball's tets are bounded by its surface and have its volume");
     expect(status_of([&] { tessera::PolygonStack::from_label(lg, 4.0, 2); }) == TSR_ERROR_INVALID_ARGUMENT,
            "an absent label throws TSR_ERROR_INVALID_ARGUMENT");
     // The Marschner–Lobb slices have open contours: refused with a status.

@@ -9,7 +9,7 @@ use super::contour::{give_stack, stack_ref, tsr_polygon_stack};
 use super::grid::{grid_ref, tsr_grid};
 use super::surface::{give_surface, surface_ref, tsr_surface};
 use super::tet::{give_mesh, mesh_ref, tsr_tetmesh};
-use super::{arg_mut, arg_path, arg_str, guard, tsr_progress_fn, tsr_status, CProgress};
+use super::{arg_mut, arg_path, arg_ref, arg_str, guard, tsr_progress_fn, tsr_status, CProgress};
 use std::ffi::c_char;
 use tessera::contour::PolygonStack;
 use tessera::tiling::{
@@ -252,6 +252,7 @@ pub unsafe extern "C" fn tsr_tile_tets(
 ) -> tsr_status {
     guard(|| {
         let s = stack_ref(stack)?;
+        arg_ref(surface, "surface")?;
         let m = surface_ref(surface)?;
         let (o, progress) = read_progress_options(options, "options")?;
         let orientation = orientation_from_c(o.orientation, "options.orientation is")?;
@@ -323,6 +324,7 @@ pub unsafe extern "C" fn tsr_tile_tet_check(
     out: *mut tsr_tile_tet_checks,
 ) -> tsr_status {
     guard(|| {
+        arg_ref(surface, "surface")?;
         let s = surface_ref(surface)?;
         let m = mesh_ref(mesh)?;
         let out = arg_mut(out, "out")?;
