@@ -244,7 +244,8 @@ fn coarse(sdf: &dyn Fn(P) -> f64, (lo, hi): (f64, f64), n: usize) -> (Sections, 
 /// Tiles `sdf` on `levels` refinements of the slices (doubling their
 /// number from `n`) between `lo` and `hi`, and checks that the distance to
 /// the surface stays below `max_distance` spacings and that distance and
-/// volume error shrink as slices refine.
+/// volume error shrink as slices refine; first, that the tets between the
+/// coarsest slices pass [`tets_pass`].
 fn converges(
     name: &str,
     sdf: &dyn Fn(P) -> f64,
@@ -257,18 +258,6 @@ fn converges(
     // grid (the advancing front's cost grows with the contour length).
     let (sections, s) = coarse(sdf, (lo, hi), n);
     tets_pass(name, &sections, &s);
-    converges_surface(name, sdf, (lo, hi), n, euler, max_distance);
-}
-
-/// [`converges`] without the tets.
-fn converges_surface(
-    name: &str,
-    sdf: &dyn Fn(P) -> f64,
-    (lo, hi): (f64, f64),
-    n: usize,
-    euler: i64,
-    max_distance: f64,
-) {
     let mut last: Option<Outcome> = None;
     for level in 0..3 {
         let z = planes(lo, hi, n << level);

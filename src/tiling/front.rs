@@ -24,6 +24,7 @@ use std::collections::{BinaryHeap, HashMap};
 
 use crate::surface::triangles_meet;
 use crate::tet::predicates::orient;
+use crate::vec3::{cross, dot, empty_box, length, sub, union};
 use crate::{Error, ErrorKind, Result};
 
 type P = [f64; 3];
@@ -158,38 +159,11 @@ impl Grid {
 }
 
 fn bbox(pts: &[P]) -> [P; 2] {
-    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
-    for p in pts {
-        for k in 0..3 {
-            b[0][k] = b[0][k].min(p[k]);
-            b[1][k] = b[1][k].max(p[k]);
-        }
-    }
-    b
+    pts.iter().fold(empty_box(), |b, &p| union(b, [p, p]))
 }
 
 fn boxes_meet(a: &[P; 2], b: &[P; 2]) -> bool {
     (0..3).all(|k| a[0][k] <= b[1][k] && b[0][k] <= a[1][k])
-}
-
-fn sub(a: P, b: P) -> P {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: P, b: P) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: P, b: P) -> P {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn length(a: P) -> f64 {
-    dot(a, a).sqrt()
 }
 
 /// The sorted ids of a triangle: its key regardless of orientation.
@@ -309,6 +283,26 @@ impl<'a> Front<'a> {
             f.add_face(face, poly.on_slice[t]);
         }
         f
+    }
+
+    /// The ids of the faces on the front, ascending.
+    fn alive_faces(&self) -> Vec<u32> {
+        (0..self.faces.len() as u32)
+            .filter(|&f| self.alive[f as usize])
+            .collect()
+    }
+
+    /// `faces` with twice their areas, largest first (ties by id).
+    fn by_area(&self, faces: &[u32]) -> Vec<(f64, u32)> {
+        let mut order: Vec<(f64, u32)> = faces
+            .iter()
+            .map(|&f| {
+                let [a, b, c] = self.corners(self.faces[f as usize]);
+                (length(cross(sub(b, a), sub(c, a))), f)
+            })
+            .collect();
+        order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+        order
     }
 
     fn corners(&self, t: [u32; 3]) -> [P; 3] {
@@ -602,9 +596,7 @@ impl<'a> Front<'a> {
             // Every remaining face found no apex among its best nearby: try
             // more of them, further out, then add a Steiner point and cone
             // what it sees from it.
-            let remaining: Vec<u32> = (0..self.faces.len() as u32)
-                .filter(|&f| self.alive[f as usize])
-                .collect();
+            let remaining = self.alive_faces();
             let mut found = false;
             for &f in &remaining {
                 found |= self.push(f, WIDE, WIDE_TRIED);
@@ -641,8 +633,8 @@ impl<'a> Front<'a> {
     /// Directed front edges without their reverse (0 for a closed front).
     fn open_edges(&self) -> usize {
         let mut e: HashMap<(u32, u32), i32> = HashMap::new();
-        for f in (0..self.faces.len()).filter(|&f| self.alive[f]) {
-            let t = self.faces[f];
+        for f in self.alive_faces() {
+            let t = self.faces[f as usize];
             for k in 0..3 {
                 let (a, b) = (t[k], t[(k + 1) % 3]);
                 *e.entry((a.min(b), a.max(b))).or_insert(0) += if a < b { 1 } else { -1 };
@@ -653,19 +645,20 @@ impl<'a> Front<'a> {
 
     /// Pairs of front faces that meet other than where they share vertices.
     fn crossing_faces(&self) -> usize {
-        let tris: Vec<[u32; 3]> = (0..self.faces.len())
-            .filter(|&f| self.alive[f])
-            .map(|f| self.faces[f])
+        let tris: Vec<[u32; 3]> = self
+            .alive_faces()
+            .iter()
+            .map(|&f| self.faces[f as usize])
             .collect();
         crate::surface::intersecting_pairs(&self.p, &tris, 100).map_or(0, |v| v.len())
     }
 
     /// The volume the front encloses (its faces face in).
     fn remaining_volume(&self) -> f64 {
-        (0..self.faces.len())
-            .filter(|&f| self.alive[f])
-            .map(|f| {
-                let [a, b, c] = self.corners(self.faces[f]);
+        self.alive_faces()
+            .iter()
+            .map(|&f| {
+                let [a, b, c] = self.corners(self.faces[f as usize]);
                 -dot(a, cross(b, c)) / 6.0
             })
             .sum()
@@ -693,14 +686,7 @@ impl<'a> Front<'a> {
     /// or just inside the face, as the apex of a valid tet, trying the
     /// largest faces first; returns its id.
     fn steiner(&mut self, remaining: &[u32]) -> Option<u32> {
-        let mut order: Vec<(f64, u32)> = remaining
-            .iter()
-            .map(|&f| {
-                let [a, b, c] = self.corners(self.faces[f as usize]);
-                (length(cross(sub(b, a), sub(c, a))), f)
-            })
-            .collect();
-        order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+        let order = self.by_area(remaining);
         // The remaining faces fall into pockets (joined by shared
         // vertices); each pocket's vertex centroid is tried first.
         let mut verts: Vec<u32> = remaining
@@ -753,17 +739,7 @@ impl<'a> Front<'a> {
             }
         }
         // Widening changed the front: every face alive now is a candidate.
-        let remaining: Vec<u32> = (0..self.faces.len() as u32)
-            .filter(|&f| self.alive[f as usize])
-            .collect();
-        let mut order: Vec<(f64, u32)> = remaining
-            .iter()
-            .map(|&f| {
-                let [a, b, c] = self.corners(self.faces[f as usize]);
-                (length(cross(sub(b, a), sub(c, a))), f)
-            })
-            .collect();
-        order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+        let order = self.by_area(&self.alive_faces());
         for &(area, f) in &order {
             let [a, b, c] = self.corners(self.faces[f as usize]);
             let mid: P = std::array::from_fn(|k| (a[k] + b[k] + c[k]) / 3.0);

@@ -86,13 +86,13 @@ pub fn tetrahedralize_with_progress(
     // The region triangles of every slice, facing up (towards higher
     // positions): the caps where the surface has them, else triangulated.
     let regions: Vec<Vec<[u32; 3]>> = crate::parallel::install(|| {
-        (0..n)
-            .into_par_iter()
-            .map(|s| {
-                let tris = if flat[s].is_empty() {
+        flat.into_par_iter()
+            .enumerate()
+            .map(|(s, caps)| {
+                let tris = if caps.is_empty() {
                     slice_region(&layout, s)?
                 } else {
-                    flat[s].clone()
+                    caps
                 };
                 Ok(tris
                     .into_iter()
