@@ -161,6 +161,12 @@ impl Cells {
 /// Whether triangles `s` and `t` (vertex ids, corners `a` and `b`) meet
 /// outside what they share (identical triangles always do).
 pub(crate) fn intersect(s: [u32; 3], t: [u32; 3], a: [P; 3], b: [P; 3]) -> bool {
+    // Quick exit: the unshared corners of one triangle strictly on one side
+    // of the other's plane leave them nothing in common but what they share.
+    let (in_t, in_s) = (s.map(|v| t.contains(&v)), t.map(|v| s.contains(&v)));
+    if in_t.contains(&false) && (one_side(a, b, in_s) || one_side(b, a, in_t)) {
+        return false;
+    }
     let shared: Vec<(usize, usize)> = (0..3)
         .flat_map(|i| (0..3).map(move |j| (i, j)))
         .filter(|&(i, j)| s[i] == t[j])
@@ -198,6 +204,23 @@ pub(crate) fn intersect(s: [u32; 3], t: [u32; 3], a: [P; 3], b: [P; 3]) -> bool 
         }
         _ => true,
     }
+}
+
+/// Whether the corners of `pts` not marked `skip` all lie strictly on one
+/// side of the plane of `plane`.
+fn one_side(plane: [P; 3], pts: [P; 3], skip: [bool; 3]) -> bool {
+    let mut side = 0.0;
+    for (&x, &skip) in pts.iter().zip(&skip) {
+        if skip {
+            continue;
+        }
+        let o = orient(plane[0], plane[1], plane[2], x);
+        if o == 0.0 || o * side < 0.0 {
+            return false;
+        }
+        side = o;
+    }
+    true
 }
 
 /// Whether the segment from `v` (vertex `j` of triangle `t`) to `x` runs
@@ -268,4 +291,55 @@ fn segments_meet_2d(a: Coord<f64>, b: Coord<f64>, c: Coord<f64>, d: Coord<f64>) 
         || (o2 == 0.0 && within(a, b, d))
         || (o3 == 0.0 && within(c, d, a))
         || (o4 == 0.0 && within(c, d, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::intersect;
+
+    const A: [f64; 3] = [0.0, 0.0, 1.0];
+    const B: [f64; 3] = [4.0, 0.0, 1.0];
+    const C: [f64; 3] = [0.0, 4.0, 1.0];
+
+    /// Triangles sharing an edge: coplanar and folded onto each other they
+    /// meet; opened out, or tilted off the plane by any amount, they do not
+    /// (the quick one-side exit must not take an exact zero for a side).
+    #[test]
+    fn shared_edges_meet_only_when_folded() {
+        let s = [0, 1, 2];
+        let folded = [1.0, 1.0, 1.0];
+        let opened = [2.0, -3.0, 1.0];
+        let tilted = [1.0, 1.0, 1.0 + 1e-12];
+        assert!(intersect(s, [1, 0, 3], [A, B, C], [B, A, folded]));
+        assert!(!intersect(s, [1, 0, 3], [A, B, C], [B, A, opened]));
+        assert!(!intersect(s, [1, 0, 3], [A, B, C], [B, A, tilted]));
+    }
+
+    /// Triangles sharing a vertex meet where one passes through the other,
+    /// not where they only touch at the vertex, coplanar or not.
+    #[test]
+    fn shared_vertices_meet_only_beyond_the_vertex() {
+        let s = [0, 1, 2];
+        let through = [A, [1.0, 1.0, 0.0], [1.0, 1.0, 2.0]];
+        let away = [A, [-1.0, -1.0, 0.0], [-1.0, -2.0, 2.0]];
+        let flat_inside = [A, [1.0, 1.0, 1.0], [2.0, 1.0, 1.0]];
+        let flat_outside = [A, [-1.0, -1.0, 1.0], [-2.0, -1.0, 1.0]];
+        assert!(intersect(s, [0, 3, 4], [A, B, C], through));
+        assert!(!intersect(s, [0, 3, 4], [A, B, C], away));
+        assert!(intersect(s, [0, 3, 4], [A, B, C], flat_inside));
+        assert!(!intersect(s, [0, 3, 4], [A, B, C], flat_outside));
+    }
+
+    /// Unrelated triangles: crossing, parallel apart, coplanar overlapping.
+    #[test]
+    fn disjoint_ids_meet_where_the_triangles_do() {
+        let s = [0, 1, 2];
+        let t = [3, 4, 5];
+        let crossing = [[1.0, 1.0, 0.0], [1.0, 1.0, 2.0], [1.5, -3.0, 1.0]];
+        let parallel = [[0.0, 0.0, 2.0], [4.0, 0.0, 2.0], [0.0, 4.0, 2.0]];
+        let overlapping = [[1.0, 1.0, 1.0], [5.0, 1.0, 1.0], [1.0, 5.0, 1.0]];
+        assert!(intersect(s, t, [A, B, C], crossing));
+        assert!(!intersect(s, t, [A, B, C], parallel));
+        assert!(intersect(s, t, [A, B, C], overlapping));
+    }
 }
