@@ -14,7 +14,9 @@
 //! thin remainder is left behind). A candidate is accepted only if the tet
 //! lies inside what remains, decided exactly: no front vertex strictly
 //! inside it, and none of its new faces meeting a front face other than
-//! where they share vertices (`surface::triangles_meet`). The shelling of
+//! where they share vertices (`surface::triangles_meet`). A face none of
+//! whose candidates is valid waits on the front faces that blocked them and
+//! is looked at again once one of those has left the front. The shelling of
 //! the non-prismatoid parts of a slab (bridge saddles and roofs, whose
 //! vertices lie between the slices) is the same step: their faces are
 //! closed by the vertices around them like any other.
@@ -56,6 +58,10 @@ const BYTES_PER_FACE: u128 = 512;
 /// How many of a face's best-scored apexes within its own size are tested
 /// before the face waits for the front to change.
 const TRIED: usize = 6;
+
+/// How many of the vertices in a face's search box are scored per apex
+/// tried (the nearest to the face's centroid, besides its neighbours).
+const NEAREST_PER_TRY: usize = 8;
 
 /// Once no face advances: how far (in face sizes) and how many apexes each
 /// face tries before a Steiner point is added.
@@ -585,6 +591,7 @@ impl<'a> Front<'a> {
                 }
             }
         }
+        let around = candidates.len();
         let grid = &self.vertex_grid;
         grid.each(&b, |cell| {
             for &w in &grid.cells[cell] {
@@ -598,6 +605,27 @@ impl<'a> Front<'a> {
         // orientation test there is the slow, degenerate one).
         let axis = self.poly.axis;
         let flat = pts.iter().all(|p| p[axis] == pts[0][axis]);
+        // Of the vertices in the box that are not behind the face for
+        // certain, only the nearest are scored: a long face's box holds
+        // most of the slab.
+        let normal = cross(sub(pts[1], pts[0]), sub(pts[2], pts[0]));
+        let slack = 1e-9 * length(normal) * size;
+        let mut found = candidates.split_off(around);
+        found.retain(|&w| {
+            let x = self.p[w as usize];
+            !(flat && x[axis] == pts[0][axis]) && dot(normal, sub(x, pts[0])) > -slack
+        });
+        let most = NEAREST_PER_TRY * tried;
+        if found.len() > most {
+            let mid: P = std::array::from_fn(|k| (pts[0][k] + pts[1][k] + pts[2][k]) / 3.0);
+            let far = |w: &u32| {
+                let d = sub(self.p[*w as usize], mid);
+                dot(d, d)
+            };
+            found.select_nth_unstable_by(most, |x, y| far(x).total_cmp(&far(y)).then(x.cmp(y)));
+            found.truncate(most);
+        }
+        candidates.extend(found);
         let mut scored: Vec<(f64, u32)> = candidates
             .into_iter()
             .filter(|&w| {
