@@ -14,9 +14,7 @@
 //! thin remainder is left behind). A candidate is accepted only if the tet
 //! lies inside what remains, decided exactly: no front vertex strictly
 //! inside it, and none of its new faces meeting a front face other than
-//! where they share vertices (`surface::triangles_meet`). A face none of
-//! whose candidates is valid waits on the front faces that blocked them and
-//! is looked at again once one of those has left the front. The shelling of
+//! where they share vertices (`surface::triangles_meet`). The shelling of
 //! the non-prismatoid parts of a slab (bridge saddles and roofs, whose
 //! vertices lie between the slices) is the same step: their faces are
 //! closed by the vertices around them like any other.
@@ -58,10 +56,6 @@ const BYTES_PER_FACE: u128 = 512;
 /// How many of a face's best-scored apexes within its own size are tested
 /// before the face waits for the front to change.
 const TRIED: usize = 6;
-
-/// How many of the vertices in a face's search box are scored per apex
-/// tried (the nearest to the face's centroid, besides its neighbours).
-const NEAREST_PER_TRY: usize = 8;
 
 /// Once no face advances: how far (in face sizes) and how many apexes each
 /// face tries before a Steiner point is added.
@@ -107,9 +101,8 @@ impl Ord for Score {
     }
 }
 
-/// A uniform grid of cells listing ids (faces or vertices) by bounding
-/// box; faces leaving the front are taken out, enclosed vertices stay and
-/// are skipped by the caller.
+/// A uniform grid of cells listing ids (faces or vertices); removed ids
+/// stay listed and are skipped by the caller.
 struct Grid {
     lo: P,
     size: P,
@@ -162,62 +155,6 @@ impl Grid {
         for c in hit {
             self.cells[c].push(id);
         }
-    }
-
-    fn remove(&mut self, b: &[P; 2], id: u32) {
-        let mut hit = Vec::new();
-        self.each(b, |c| hit.push(c));
-        for c in hit {
-            let cell = &mut self.cells[c];
-            if let Some(at) = cell.iter().position(|&x| x == id) {
-                cell.swap_remove(at);
-            }
-        }
-    }
-}
-
-/// The four face planes of a tet, each with the tet on its positive side,
-/// with float error bounds: a front face whose corners all lie below one
-/// plane by more than the bound, but for corners that are vertices of the
-/// tet on that plane, meets the closed tet at most in those shared
-/// vertices (the exact orientation would agree), so it needs no exact
-/// test. A plane too close to its opposite vertex to be sure of its side
-/// is unusable.
-struct Planes {
-    ids: [u32; 4],
-    planes: [(P, P, f64); 4],
-}
-
-impl Planes {
-    fn of(ids: [u32; 4], c: [P; 4]) -> Self {
-        let planes = std::array::from_fn(|i| {
-            let [u, v, w] = [c[(i + 1) % 4], c[(i + 2) % 4], c[(i + 3) % 4]];
-            let (e, f) = (sub(v, u), sub(w, u));
-            let mut n = cross(e, f);
-            // Relative error of a few ulps in n and in y − u, generously.
-            let bound = 1e-12 * length(e) * length(f);
-            let s = dot(n, sub(c[i], u));
-            if s < 0.0 {
-                n = n.map(|x| -x);
-            }
-            let usable = s.abs() > bound * crate::vec3::norm_inf(sub(c[i], u)) * 3.0;
-            (n, u, if usable { bound } else { f64::INFINITY })
-        });
-        Planes { ids, planes }
-    }
-
-    /// Whether the triangle `ids` (corners `pts`) lies below one of the
-    /// planes for certain, but for the tet's vertices on that plane.
-    fn separate(&self, ids: [u32; 3], pts: &[P; 3]) -> bool {
-        self.planes.iter().enumerate().any(|(i, &(n, u, bound))| {
-            bound.is_finite()
-                && ids.iter().zip(pts).all(|(&v, &y)| {
-                    (v != self.ids[i] && self.ids.contains(&v)) || {
-                        let d = sub(y, u);
-                        dot(n, d) < -bound * 3.0 * crate::vec3::norm_inf(d)
-                    }
-                })
-        })
     }
 }
 
@@ -286,7 +223,7 @@ struct Front<'a> {
     slice: Vec<bool>,
     alive: Vec<bool>,
     live: usize,
-    by_key: foldhash::HashMap<[u32; 3], u32>,
+    by_key: HashMap<[u32; 3], u32>,
     incident: Vec<Vec<u32>>,
     degree: Vec<u32>,
     face_grid: Grid,
@@ -298,15 +235,8 @@ struct Front<'a> {
     diameter: f64,
     heap: BinaryHeap<(Score, Reverse<u32>, u32)>,
     tets: Vec<[u32; 4]>,
-    /// Faces that found no apex, until a face that blocked one of their
-    /// candidates leaves the front.
+    /// Faces that found no apex, until the front near them changes.
     waiting: Vec<bool>,
-    /// Faces that found no apex even in the wide search, likewise.
-    wide_failed: Vec<bool>,
-    /// For each face, the waiting faces it blocked.
-    watchers: Vec<Vec<u32>>,
-    /// Waiting faces whose blocker has left the front, to look again.
-    woken: Vec<u32>,
     /// Tets taken out again to widen a pocket (see [`Front::widened_kernel`]).
     dead: Vec<bool>,
 }
@@ -331,7 +261,7 @@ impl<'a> Front<'a> {
             slice: Vec::with_capacity(2 * n),
             alive: Vec::with_capacity(2 * n),
             live: 0,
-            by_key: foldhash::HashMap::with_capacity_and_hasher(2 * n, Default::default()),
+            by_key: HashMap::with_capacity(2 * n),
             incident: vec![Vec::new(); np],
             degree: vec![0; np],
             face_grid,
@@ -344,9 +274,6 @@ impl<'a> Front<'a> {
             tets: Vec::new(),
             dead: Vec::new(),
             waiting: Vec::with_capacity(2 * n),
-            wide_failed: Vec::with_capacity(2 * n),
-            watchers: Vec::with_capacity(2 * n),
-            woken: Vec::new(),
         };
         for v in 0..np {
             let x = f.p[v];
@@ -388,8 +315,6 @@ impl<'a> Front<'a> {
         self.slice.push(slice);
         self.alive.push(true);
         self.waiting.push(false);
-        self.wide_failed.push(false);
-        self.watchers.push(Vec::new());
         self.face_mark.push(0);
         self.live += 1;
         self.by_key.insert(key(t), id);
@@ -404,13 +329,9 @@ impl<'a> Front<'a> {
 
     fn remove_face(&mut self, id: u32) {
         self.alive[id as usize] = false;
-        let watchers = std::mem::take(&mut self.watchers[id as usize]);
-        self.woken.extend(watchers);
         self.live -= 1;
         let t = self.faces[id as usize];
         self.by_key.remove(&key(t));
-        let b = bbox(&self.corners(t));
-        self.face_grid.remove(&b, id);
         for v in t {
             self.degree[v as usize] -= 1;
         }
@@ -443,14 +364,13 @@ impl<'a> Front<'a> {
     }
 
     /// For each new face: the front face it closes (the same triangle facing
-    /// the other way), or `None`; `Err` with the front face that faces the
-    /// same way as one.
-    fn partners(&self, new: &[[u32; 3]; 3]) -> std::result::Result<[Option<u32>; 3], u32> {
+    /// the other way), or `None`; `Err(())` where one faces the same way.
+    fn partners(&self, new: &[[u32; 3]; 3]) -> std::result::Result<[Option<u32>; 3], ()> {
         let mut out = [None; 3];
         for (k, &g) in new.iter().enumerate() {
             if let Some(&id) = self.by_key.get(&key(g)) {
                 if same_turn(g, self.faces[id as usize]) {
-                    return Err(id);
+                    return Err(());
                 }
                 out[k] = Some(id);
             }
@@ -465,14 +385,13 @@ impl<'a> Front<'a> {
         let x = self.p[q as usize];
         let volume = dot(cross(sub(b, a), sub(c, a)), sub(x, a)).abs() / 6.0;
         let pts = [a, b, c, x];
-        let mut longest2: f64 = 0.0;
+        let mut longest: f64 = 0.0;
         for i in 0..4 {
             for j in i + 1..4 {
-                let e = sub(pts[i], pts[j]);
-                longest2 = longest2.max(dot(e, e));
+                longest = longest.max(length(sub(pts[i], pts[j])));
             }
         }
-        let mut s = 6.0 * std::f64::consts::SQRT_2 * volume / (longest2 * longest2.sqrt());
+        let mut s = 6.0 * std::f64::consts::SQRT_2 * volume / longest.powi(3);
         if self.slice[f as usize] && self.poly.height > 0.0 {
             let (u, v) = match self.poly.axis {
                 0 => (1, 2),
@@ -492,28 +411,22 @@ impl<'a> Front<'a> {
 
     /// Whether the tet on face `f` with apex `q` lies inside what remains.
     fn valid(&mut self, f: u32, q: u32) -> bool {
-        self.blocker(f, q).is_ok()
-    }
-
-    /// `Ok` where the tet on face `f` with apex `q` lies inside what
-    /// remains; otherwise the front face in its way, or `None` where it
-    /// can never be built (apex on or behind the face).
-    fn blocker(&mut self, f: u32, q: u32) -> std::result::Result<(), Option<u32>> {
         let t = self.faces[f as usize];
         let [a, b, c] = self.corners(t);
         let x = self.p[q as usize];
         if t.contains(&q) || orient(a, b, c, x) <= 0.0 {
-            return Err(None);
+            return false;
         }
         let new = Self::new_faces(t, q);
-        let partner = self.partners(&new).map_err(Some)?;
+        let Ok(partner) = self.partners(&new) else {
+            return false;
+        };
         let tet = [t[0], t[1], t[2], q];
         let corners = [a, b, c, x];
         let new_corners = new.map(|g| self.corners(g));
         let stamp = self.next_stamp();
         let mut hits = Vec::new();
         let tet_box = bbox(&corners);
-        let planes = Planes::of(tet, corners);
         self.face_grid.each(&tet_box, |cell| hits.push(cell));
         for cell in hits {
             for n in 0..self.face_grid.cells[cell].len() {
@@ -528,12 +441,12 @@ impl<'a> Front<'a> {
                 }
                 let ids = self.faces[gi];
                 let pts = self.corners(ids);
-                if !boxes_meet(&bbox(&pts), &tet_box) || planes.separate(ids, &pts) {
+                if !boxes_meet(&bbox(&pts), &tet_box) {
                     continue;
                 }
                 for k in 0..3 {
                     if partner[k].is_none() && triangles_meet(new[k], ids, new_corners[k], pts) {
-                        return Err(Some(g));
+                        return false;
                     }
                 }
                 for (&v, &y) in ids.iter().zip(&pts) {
@@ -544,23 +457,18 @@ impl<'a> Front<'a> {
                         && orient(a, b, y, x) > 0.0
                         && orient(a, b, c, y) > 0.0
                     {
-                        return Err(Some(g));
+                        return false;
                     }
                 }
             }
         }
-        Ok(())
+        true
     }
 
     /// The best valid apex for face `f` among the front vertices around it
     /// and those within `reach` × its size: the first valid one of the
-    /// `tried` best by score, or else the front faces that blocked them.
-    fn best(
-        &mut self,
-        f: u32,
-        reach: f64,
-        tried: usize,
-    ) -> std::result::Result<(f64, u32), Vec<u32>> {
+    /// `tried` best by score.
+    fn best(&mut self, f: u32, reach: f64, tried: usize) -> Option<(f64, u32)> {
         let t = self.faces[f as usize];
         let pts = self.corners(t);
         let mut size: f64 = 0.0;
@@ -591,7 +499,6 @@ impl<'a> Front<'a> {
                 }
             }
         }
-        let around = candidates.len();
         let grid = &self.vertex_grid;
         grid.each(&b, |cell| {
             for &w in &grid.cells[cell] {
@@ -601,51 +508,23 @@ impl<'a> Front<'a> {
                 }
             }
         });
-        // A face in a slice plane has no apex in that plane (and the exact
-        // orientation test there is the slow, degenerate one).
-        let axis = self.poly.axis;
-        let flat = pts.iter().all(|p| p[axis] == pts[0][axis]);
-        // Of the vertices in the box that are not behind the face for
-        // certain, only the nearest are scored: a long face's box holds
-        // most of the slab.
-        let normal = cross(sub(pts[1], pts[0]), sub(pts[2], pts[0]));
-        let slack = 1e-9 * length(normal) * size;
-        let mut found = candidates.split_off(around);
-        found.retain(|&w| {
-            let x = self.p[w as usize];
-            !(flat && x[axis] == pts[0][axis]) && dot(normal, sub(x, pts[0])) > -slack
-        });
-        let most = NEAREST_PER_TRY * tried;
-        if found.len() > most {
-            let mid: P = std::array::from_fn(|k| (pts[0][k] + pts[1][k] + pts[2][k]) / 3.0);
-            let far = |w: &u32| {
-                let d = sub(self.p[*w as usize], mid);
-                dot(d, d)
-            };
-            found.select_nth_unstable_by(most, |x, y| far(x).total_cmp(&far(y)).then(x.cmp(y)));
-            found.truncate(most);
-        }
-        candidates.extend(found);
         let mut scored: Vec<(f64, u32)> = candidates
             .into_iter()
             .filter(|&w| {
+                // A slice face's own plane holds no apex (and its exact
+                // orientation test is the slow, degenerate one).
                 let x = self.p[w as usize];
-                !(flat && x[axis] == pts[0][axis]) && orient(pts[0], pts[1], pts[2], x) > 0.0
+                let axis = self.poly.axis;
+                !(self.slice[f as usize] && x[axis] == pts[0][axis])
+                    && orient(pts[0], pts[1], pts[2], x) > 0.0
             })
             .map(|w| (self.score(f, w), w))
             .collect();
         scored.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-        let mut blockers = Vec::new();
-        for &(score, w) in scored.iter().take(tried) {
-            match self.blocker(f, w) {
-                Ok(()) => return Ok((score, w)),
-                Err(Some(g)) => blockers.push(g),
-                Err(None) => {}
-            }
-        }
-        blockers.sort_unstable();
-        blockers.dedup();
-        Err(blockers)
+        scored
+            .into_iter()
+            .take(tried)
+            .find(|&(_, w)| self.valid(f, w))
     }
 
     /// Adds the tet on face `f` with apex `q` and updates the front.
@@ -665,37 +544,31 @@ impl<'a> Front<'a> {
                 }
             }
         }
-    }
-
-    /// Looks again at the waiting faces whose blockers have gone; whether
-    /// any of them was queued.
-    fn wake(&mut self) -> bool {
-        let mut queued = false;
-        while let Some(g) = self.woken.pop() {
-            let gi = g as usize;
-            if self.alive[gi] && self.waiting[gi] {
-                self.waiting[gi] = false;
-                self.wide_failed[gi] = false;
-                queued |= self.push(g, 1.0, TRIED);
+        // Faces that found no apex look again once the front near them
+        // has changed.
+        let mut near = Vec::new();
+        for v in [t[0], t[1], t[2], q] {
+            for &g in &self.incident[v as usize] {
+                if self.alive[g as usize] && self.waiting[g as usize] {
+                    self.waiting[g as usize] = false;
+                    near.push(g);
+                }
             }
         }
-        queued
+        for g in near {
+            self.push(g, 1.0, TRIED);
+        }
     }
 
-    /// Queues face `f` with its best apex, or marks it waiting on the faces
-    /// that blocked its candidates (and, for the wide search, as failed).
+    /// Queues face `f` with its best apex, or marks it waiting.
     fn push(&mut self, f: u32, reach: f64, tried: usize) -> bool {
         match self.best(f, reach, tried) {
-            Ok((s, q)) => {
+            Some((s, q)) => {
                 self.heap.push((Score(s), Reverse(f), q));
                 true
             }
-            Err(blockers) => {
+            None => {
                 self.waiting[f as usize] = true;
-                self.wide_failed[f as usize] |= tried == WIDE_TRIED;
-                for g in blockers {
-                    self.watchers[g as usize].push(f);
-                }
                 false
             }
         }
@@ -717,11 +590,6 @@ impl<'a> Front<'a> {
                     self.push(f, 1.0, TRIED);
                 }
             }
-            // Faces that found no apex look again once a face that blocked
-            // them has gone.
-            if self.wake() {
-                continue;
-            }
             if self.live == 0 {
                 return Ok(());
             }
@@ -731,9 +599,7 @@ impl<'a> Front<'a> {
             let remaining = self.alive_faces();
             let mut found = false;
             for &f in &remaining {
-                if !self.wide_failed[f as usize] {
-                    found |= self.push(f, WIDE, WIDE_TRIED);
-                }
+                found |= self.push(f, WIDE, WIDE_TRIED);
             }
             if found {
                 continue;
